@@ -1,0 +1,48 @@
+# Halogen: a Killzone 2-style deferred renderer on Vulkan, fed by an ECS on a fiber job system.
+# One library target per top-level folder; dependencies point one way (docs/ARCHITECTURE.md).
+cmake_minimum_required(VERSION 3.25)
+project(Halogen VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HALOGEN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(HALOGEN_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(HALOGEN_BUILD_BENCH "Build the Google Benchmark targets" ON)
+set(HALOGEN_SANITIZE "" CACHE STRING "Sanitizer build: address, thread or undefined (empty: none)")
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(HALOGEN_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(HALOGEN_SANITIZE)
+  add_compile_options(-fsanitize=${HALOGEN_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${HALOGEN_SANITIZE})
+  # Lets spu_jobs annotate fiber switches for the sanitizer in use.
+  add_compile_definitions(HALOGEN_SANITIZE_$<UPPER_CASE:${HALOGEN_SANITIZE}>=1)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(HalogenShaders)
+
+find_package(Threads REQUIRED)
+
+# Libraries, in dependency order. A folder joins the build once it holds its CMakeLists.txt.
+foreach(lib spu_jobs ecs render gameplay scripts sandbox)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
+    add_subdirectory(${lib})
+  endif()
+endforeach()
+
+if(HALOGEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HALOGEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

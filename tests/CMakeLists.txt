@@ -1,0 +1,9 @@
+# Tests mirror the tree: tests/<library>/ holds the suites of <library>.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+foreach(dir support spu_jobs ecs render gameplay scripts sandbox)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
