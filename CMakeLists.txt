@@ -17,6 +17,9 @@ option(HALOGEN_BUILD_BENCH "Build the Google Benchmark targets" ON)
 set(HALOGEN_SANITIZE "" CACHE STRING "Sanitizer build: address, thread or undefined (empty: none)")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Vulkan structs are written `VkFooInfo info{VK_STRUCTURE_TYPE_FOO_INFO};`: the remaining members
+# are value-initialised (zero), which is exactly what is wanted, so this -Wextra warning is noise.
+add_compile_options(-Wno-missing-field-initializers)
 if(HALOGEN_WERROR)
   add_compile_options(-Werror)
 endif()

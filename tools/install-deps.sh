@@ -10,6 +10,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools vulkan-tools
   # maths, windowing, assets, images
   libglm-dev libglfw3-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libopenimageio-dev
+  openimageio-tools  # idiff/oiiotool, handy for inspecting goldens and diffs
   libmeshoptimizer-dev libimgui-dev
   # engine: scripting, fibers, hashing, CLI, queues
   liblua5.4-dev libboost-context-dev libxxhash-dev libcli11-dev libconcurrentqueue-dev

@@ -1,0 +1,74 @@
+// DeferredRenderer: the Killzone 2 frame. Owns the G-buffer, the pipelines and the per-frame
+// buffers; consumes a FrameDescription and a GpuScene; writes the final image either to its
+// own offscreen target (headless, read back with read_output()) or to a caller's image
+// (a swapchain image, see Window).
+//
+// Passes, in order (each is recorded only when it has work; FrameStats says which ran):
+//   geometry  fill the four render targets + D24S8; RT0 starts as ambient + emissive
+//   lighting  sun: a full-screen triangle at the far plane, depth GREATER, so only pixels with
+//             geometry are shaded; additive into RT0
+//   output    RT0 decoded from [0..2] to the display image
+#pragma once
+
+#include <memory>
+
+#include "halogen/render/frame.h"
+#include "halogen/render/gpu_resources.h"
+#include "halogen/render/gpu_scene.h"
+#include "halogen/render/host_image.h"
+#include "halogen/render/scene_asset.h"
+
+namespace halogen::render {
+
+class Context;
+class PipelineCache;
+
+struct RendererDesc {
+  uint32_t width = 1280;
+  uint32_t height = 720;
+  // Format of images passed to render_to(); the offscreen output always uses R8G8B8A8_SRGB.
+  VkFormat external_format = VK_FORMAT_UNDEFINED;
+};
+
+// The image render_to() writes into, with the layouts it arrives in and must leave in.
+struct ExternalTarget {
+  VkImage image = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;
+  VkImageLayout final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+  VkSemaphore wait = VK_NULL_HANDLE;    // signalled when the image may be written
+  VkSemaphore signal = VK_NULL_HANDLE;  // signalled when rendering finished
+};
+
+class DeferredRenderer {
+ public:
+  DeferredRenderer(const Context& ctx, const PipelineCache& cache, const RendererDesc& desc);
+  ~DeferredRenderer();
+  DeferredRenderer(const DeferredRenderer&) = delete;
+  DeferredRenderer& operator=(const DeferredRenderer&) = delete;
+
+  std::unique_ptr<GpuScene> upload(const SceneAsset& asset) const;
+
+  // Renders into the offscreen output and waits for the GPU.
+  FrameStats render(const FrameDescription& frame, const GpuScene& scene);
+  // Renders into `target` (same size as the renderer) and waits for the GPU.
+  FrameStats render_to(const FrameDescription& frame, const GpuScene& scene, const ExternalTarget& target);
+
+  // The last offscreen frame, as sRGB-encoded RGBA8.
+  HostImage read_output() const;
+
+  // Recreates size-dependent targets (window resize). Waits for the device.
+  void resize(uint32_t width, uint32_t height);
+
+  uint32_t width() const { return width_; }
+  uint32_t height() const { return height_; }
+  // Bytes of the G-buffer (4 colour targets + depth-stencil) at the current size.
+  std::size_t gbuffer_bytes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  uint32_t width_ = 0;
+  uint32_t height_ = 0;
+};
+
+}  // namespace halogen::render

@@ -1,0 +1,73 @@
+// FrameDescription: everything the Vulkan backend needs to draw one frame, as plain data.
+// Extraction jobs build it from the ECS (or a test builds it by hand); the backend reads only
+// this and the GPU resources it names, never game or ECS state.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace halogen::render {
+
+struct View {
+  glm::mat4 view{1.0f};  // world -> view (right-handed, camera looks down -Z)
+  glm::mat4 proj{1.0f};  // view -> clip (Vulkan: depth 0..1, Y down), no jitter
+  glm::mat4 prev_view_proj{1.0f};
+  float znear = 0.1f;
+  float zfar = 100.0f;
+};
+
+enum DrawFlags : uint32_t {
+  kDrawShadowCaster = 1u << 0,
+  kDrawDoubleSided = 1u << 1,
+  kDrawAlphaMask = 1u << 2,
+};
+
+// One DrawPart of the talk: geometry + material (shader and its inputs) + flags + constants.
+// `primitive` and `material` index the GpuScene the frame is rendered with.
+struct DrawPart {
+  uint32_t primitive = 0;
+  uint32_t material = 0;
+  uint32_t flags = 0;
+  glm::mat4 world{1.0f};
+  glm::mat4 prev_world{1.0f};
+};
+
+struct DirectionalLight {
+  glm::vec3 direction{0.0f, -1.0f, 0.0f};  // world space, the way the light travels
+  glm::vec3 color{1.0f};
+  float intensity = 1.0f;
+};
+
+struct FrameDescription {
+  View view;
+  std::vector<DrawPart> opaque;
+  std::vector<DirectionalLight> suns;
+  glm::vec3 ambient{0.03f};
+  glm::vec3 background{0.0f};  // linear colour where nothing was drawn
+};
+
+// Per-pass GPU time from timestamp queries, and what ran.
+struct PassStats {
+  const char* name = "";
+  bool recorded = false;
+  double gpu_ms = 0.0;
+};
+
+struct FrameStats {
+  std::vector<PassStats> passes;
+  uint32_t draws = 0;
+  uint64_t triangles = 0;
+  double cpu_record_ms = 0.0;
+  double frame_ms = 0.0;  // submit to fence signalled, wall clock
+};
+
+// A View for a camera placed by its world matrix (looking down its local -Z).
+View make_view(const glm::mat4& camera_world, float yfov, float aspect, float znear, float zfar);
+
+// A View that frames the box [min, max] from direction `from` (pointing from the box's centre
+// towards the camera), with near/far planes fitted around it.
+View frame_bounds(const glm::vec3& min, const glm::vec3& max, const glm::vec3& from, float yfov, float aspect);
+
+}  // namespace halogen::render

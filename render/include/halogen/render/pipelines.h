@@ -1,0 +1,54 @@
+// Shader modules and graphics pipelines. SPIR-V is compiled from render/shaders/ at build time
+// (cmake/HalogenShaders.cmake) into the build's shaders/ folder; HALOGEN_SHADER_DIR overrides
+// where it is read from. Pipelines use dynamic rendering (no VkRenderPass objects) with viewport,
+// scissor and stencil reference dynamic; everything else is baked from GraphicsPipelineDesc.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "halogen/render/vk_owned.h"
+
+namespace halogen::render {
+
+class Context;
+
+std::string shader_dir();
+
+// Loads `<shader_dir>/<name>.spv`; throws render::Error naming the file if it is missing.
+OwnedShaderModule load_shader(const Context& ctx, const std::string& name);
+
+struct GraphicsPipelineDesc {
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  std::string vertex_shader;    // e.g. "gbuffer.vert"
+  std::string fragment_shader;  // empty: depth/stencil-only pipeline
+  std::vector<VkVertexInputBindingDescription> vertex_bindings;
+  std::vector<VkVertexInputAttributeDescription> vertex_attributes;
+  VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+
+  std::vector<VkFormat> color_formats;
+  // One per colour attachment; empty means opaque writes of all channels everywhere.
+  std::vector<VkPipelineColorBlendAttachmentState> blend;
+  VkFormat depth_format = VK_FORMAT_UNDEFINED;
+  VkFormat stencil_format = VK_FORMAT_UNDEFINED;
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+
+  VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
+  VkFrontFace front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  bool depth_test = false;
+  bool depth_write = false;
+  VkCompareOp depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
+  bool stencil_test = false;
+  VkStencilOpState stencil_front{};
+  VkStencilOpState stencil_back{};
+};
+
+OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache, const GraphicsPipelineDesc& desc);
+
+// Additive blending (ONE, ONE) on colour and alpha: light accumulation.
+VkPipelineColorBlendAttachmentState additive_blend();
+VkPipelineColorBlendAttachmentState opaque_blend();
+
+}  // namespace halogen::render

@@ -1,0 +1,87 @@
+// The one definition of every G-buffer encoding, compiled both as GLSL (render/shaders include
+// it) and as C++ (namespace halogen::encoding, on GLM), so tests check the exact arithmetic the
+// shaders run. Keep to the common subset: float/vecN/matN, no references, no overloading,
+// literals with an f suffix.
+//
+// Layout (the talk's "G-Buffer: our approach"; about 18.4 MB at 1280x720):
+//   RT0 R8G8B8A8_SRGB     lighting accumulation RGB / 2 (range [0..2]), A = intensity / 2
+//   RT1 R16G16_SFLOAT     view-space normal X, Y (Z rebuilt, see decode_normal)
+//   RT2 R8G8B8A8_UNORM    screen-space motion XY (encode_motion), spec power, spec intensity
+//   RT3 R8G8B8A8_SRGB     diffuse albedo RGB, sun occlusion
+//   D24_UNORM_S8_UINT     depth (position rebuilt from it), stencil (light marking)
+#ifndef HALOGEN_GBUFFER_ENCODING_H
+#define HALOGEN_GBUFFER_ENCODING_H
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+namespace halogen::encoding {
+using namespace glm;
+#define HG_FN inline
+#define HG_CONST constexpr
+#else
+#define HG_FN
+#define HG_CONST const
+#endif
+
+// Accumulation and intensity are stored halved so that [0..2] fits UNORM's [0..1].
+HG_CONST float kAccumulationRange = 2.0f;
+
+// Specular power stored as log2(power) / 10.5: "high range and still high precision for low
+// shininess". Representable powers are [1, 2^10.5 = 1448.15]; larger ones clamp.
+HG_CONST float kSpecPowerLog2Scale = 10.5f;
+HG_CONST float kMaxSpecPower = 1448.1547f;
+
+// Motion vectors: screen-space delta in UV units (current - previous), scaled so +-1/16 of the
+// screen per frame fits UNORM8; 1 step = 1/(255*8) of the screen (0.63 px at 1280 wide).
+HG_CONST float kMotionScale = 8.0f;
+
+HG_FN float luminance(vec3 c) { return dot(c, vec3(0.2126f, 0.7152f, 0.0722f)); }
+
+HG_FN float encode_spec_power(float power) {
+  return clamp(log2(max(power, 1.0f)) / kSpecPowerLog2Scale, 0.0f, 1.0f);
+}
+HG_FN float decode_spec_power(float encoded) { return exp2(encoded * kSpecPowerLog2Scale); }
+
+// View-space normal: store X and Y; Z = +sqrt(1 - x^2 - y^2) (surfaces facing the camera).
+HG_FN vec2 encode_normal(vec3 n) { return vec2(n.x, n.y); }
+HG_FN vec3 decode_normal(vec2 e) { return vec3(e.x, e.y, sqrt(max(1.0f - dot(e, e), 0.0f))); }
+
+HG_FN vec2 encode_motion(vec2 delta_uv) { return clamp(delta_uv * kMotionScale + 0.5f, 0.0f, 1.0f); }
+HG_FN vec2 decode_motion(vec2 e) { return (e - 0.5f) / kMotionScale; }
+
+// RT0: accumulated light (linear, [0..2]) -> stored RGBA (before the sRGB encode of the format).
+HG_FN vec4 encode_accumulation(vec3 light) {
+  vec3 c = clamp(light, 0.0f, kAccumulationRange);
+  return vec4(c / kAccumulationRange, luminance(c) / kAccumulationRange);
+}
+HG_FN vec3 decode_accumulation(vec4 stored) { return vec3(stored.x, stored.y, stored.z) * kAccumulationRange; }
+
+// glTF metallic-roughness -> the G-buffer's Phong terms (documented in docs/RENDERING.md):
+//   diffuse albedo     = base colour * (1 - metallic)
+//   specular intensity = mix(0.04, max component of base colour, metallic)
+//   specular power     = 2 / alpha^2 - 2 with alpha = roughness^2 (the Blinn-Phong exponent
+//                        whose lobe matches GGX's width), clamped to [1, kMaxSpecPower]
+HG_FN vec3 material_albedo(vec3 base_color, float metallic) { return base_color * (1.0f - metallic); }
+HG_FN float material_spec_intensity(vec3 base_color, float metallic) {
+  return mix(0.04f, max(base_color.x, max(base_color.y, base_color.z)), metallic);
+}
+HG_FN float material_spec_power(float roughness) {
+  float alpha = max(roughness * roughness, 0.001f);
+  return clamp(2.0f / (alpha * alpha) - 2.0f, 1.0f, kMaxSpecPower);
+}
+
+// Phong with energy normalisation (p + 2) / 8, as every light shader evaluates it.
+// n, l, v: unit vectors in view space (l towards the light, v towards the eye).
+HG_FN vec3 phong(vec3 albedo, float spec_intensity, float spec_power, vec3 n, vec3 l, vec3 v) {
+  float n_dot_l = max(dot(n, l), 0.0f);
+  vec3 r = 2.0f * dot(n, l) * n - l;
+  float spec = spec_intensity * (spec_power + 2.0f) * 0.125f * pow(max(dot(r, v), 0.0f), spec_power);
+  return (albedo + vec3(spec)) * n_dot_l;
+}
+
+#ifdef __cplusplus
+}  // namespace halogen::encoding
+#endif
+#undef HG_FN
+#undef HG_CONST
+#endif

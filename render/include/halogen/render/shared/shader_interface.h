@@ -1,0 +1,47 @@
+// Structures shared by GLSL and C++ (uniform and storage buffer contents). Only vec4 and mat4
+// members, so std140/std430 and C++ layouts agree without padding rules.
+#ifndef HALOGEN_SHADER_INTERFACE_H
+#define HALOGEN_SHADER_INTERFACE_H
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+namespace halogen::shader {
+using glm::mat4;
+using glm::vec4;
+#endif
+
+// set 0, binding 0: per view.
+struct ViewData {
+  mat4 view;
+  mat4 proj;
+  mat4 inv_proj;
+  vec4 viewport;  // width, height, 1/width, 1/height
+  vec4 ambient;   // rgb: ambient light, a: unused
+};
+
+// set 0, binding 1: per draw, indexed by gl_InstanceIndex (the draw's firstInstance).
+struct DrawData {
+  mat4 world_view;            // object -> view space
+  mat4 world_view_proj;       // object -> clip, this frame
+  mat4 prev_world_view_proj;  // object -> clip, last frame (motion vectors)
+  mat4 normal_matrix;         // inverse transpose of world_view (upper 3x3 used)
+};
+
+// set 1, binding 0: per material.
+struct MaterialData {
+  vec4 base_color;
+  vec4 emissive;  // rgb, a: unused
+  vec4 params;    // metallic, roughness, normal scale, occlusion strength
+  vec4 flags;     // x: alpha cutoff (0: opaque), y: sun occlusion, zw: unused
+};
+
+// Push constants of the directional (sun) light pass.
+struct SunLightData {
+  vec4 direction;  // view space, towards the light; w unused
+  vec4 color;      // rgb * intensity
+};
+
+#ifdef __cplusplus
+}  // namespace halogen::shader
+#endif
+#endif

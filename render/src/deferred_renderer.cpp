@@ -1,0 +1,629 @@
+// See deferred_renderer.h. Read top to bottom: descriptor layouts, pipelines, targets, then
+// the frame: record -> submit -> wait -> timestamps.
+#include "halogen/render/deferred_renderer.h"
+
+#include <array>
+#include <chrono>
+#include <cstring>
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "halogen/render/context.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/pipelines.h"
+#include "halogen/render/shared/gbuffer_encoding.h"
+#include "halogen/render/shared/shader_interface.h"
+#include "halogen/render/vk_check.h"
+
+namespace halogen::render {
+namespace {
+
+constexpr VkFormat kAccumulationFormat = VK_FORMAT_R8G8B8A8_SRGB;  // RT0
+constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16_SFLOAT;        // RT1
+constexpr VkFormat kMotionSpecFormat = VK_FORMAT_R8G8B8A8_UNORM;   // RT2
+constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;        // RT3
+constexpr VkFormat kOutputFormat = VK_FORMAT_R8G8B8A8_SRGB;
+constexpr uint32_t kGBufferTargets = 4;
+
+enum Pass : uint32_t { kPassGeometry, kPassLighting, kPassOutput, kPassCount };
+constexpr const char* kPassNames[kPassCount] = {"geometry", "lighting", "output"};
+
+OwnedDescriptorSetLayout make_set_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayoutBinding> b) {
+  VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  info.bindingCount = static_cast<uint32_t>(b.size());
+  info.pBindings = b.begin();
+  VkDescriptorSetLayout layout;
+  HALOGEN_VK(vkCreateDescriptorSetLayout(ctx.device(), &info, nullptr, &layout));
+  return OwnedDescriptorSetLayout(ctx.device(), layout);
+}
+
+OwnedPipelineLayout make_pipeline_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayout> sets,
+                                         uint32_t push_bytes) {
+  VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, push_bytes};
+  VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  info.setLayoutCount = static_cast<uint32_t>(sets.size());
+  info.pSetLayouts = sets.begin();
+  info.pushConstantRangeCount = push_bytes ? 1 : 0;
+  info.pPushConstantRanges = &push;
+  VkPipelineLayout layout;
+  HALOGEN_VK(vkCreatePipelineLayout(ctx.device(), &info, nullptr, &layout));
+  return OwnedPipelineLayout(ctx.device(), layout);
+}
+
+OwnedSampler make_sampler(const Context& ctx, VkFilter filter, VkSamplerAddressMode address, bool mips) {
+  VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  info.magFilter = info.minFilter = filter;
+  info.mipmapMode = mips ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  info.addressModeU = info.addressModeV = info.addressModeW = address;
+  info.maxLod = mips ? VK_LOD_CLAMP_NONE : 0.0f;
+  VkSampler sampler;
+  HALOGEN_VK(vkCreateSampler(ctx.device(), &info, nullptr, &sampler));
+  return OwnedSampler(ctx.device(), sampler);
+}
+
+VkRenderingAttachmentInfo color_attachment(VkImageView view, VkAttachmentLoadOp load, VkClearColorValue clear) {
+  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  a.imageView = view;
+  a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  a.loadOp = load;
+  a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  a.clearValue.color = clear;
+  return a;
+}
+
+void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
+  VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
+  VkRect2D scissor{{0, 0}, {w, h}};
+  vkCmdSetViewport(cmd, 0, 1, &vp);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+
+}  // namespace
+
+View make_view(const glm::mat4& camera_world, float yfov, float aspect, float znear, float zfar) {
+  View v;
+  v.view = glm::inverse(camera_world);
+  // Right-handed, depth 0..1, with Y flipped for Vulkan's downward framebuffer Y.
+  const float f = 1.0f / std::tan(yfov * 0.5f);
+  glm::mat4 p(0.0f);
+  p[0][0] = f / aspect;
+  p[1][1] = -f;
+  p[2][2] = zfar / (znear - zfar);
+  p[2][3] = -1.0f;
+  p[3][2] = znear * zfar / (znear - zfar);
+  v.proj = p;
+  v.prev_view_proj = p * v.view;
+  v.znear = znear;
+  v.zfar = zfar;
+  return v;
+}
+
+View frame_bounds(const glm::vec3& min, const glm::vec3& max, const glm::vec3& from, float yfov, float aspect) {
+  const glm::vec3 centre = 0.5f * (min + max);
+  const float radius = std::max(0.5f * glm::length(max - min), 1e-3f);
+  const float fov = std::min(yfov, yfov * aspect);
+  const float distance = radius / std::sin(0.5f * fov);
+  const glm::vec3 eye = centre + glm::normalize(from) * distance;
+  const glm::vec3 up = std::abs(glm::normalize(from).y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+  const glm::mat4 camera_world = glm::inverse(glm::lookAt(eye, centre, up));
+  return make_view(camera_world, yfov, aspect, std::max(distance - radius * 1.5f, distance * 0.01f),
+                   distance + radius * 1.5f);
+}
+
+struct DeferredRenderer::Impl {
+  const Context& ctx;
+  const PipelineCache& cache;
+  RendererDesc desc;
+
+  OwnedSampler material_sampler;
+  OwnedSampler point_sampler;
+  OwnedDescriptorSetLayout frame_layout;     // set 0: ViewData UBO, DrawData SSBO
+  OwnedDescriptorSetLayout material_layout;  // set 1 (geometry): MaterialData + 5 textures
+  OwnedDescriptorSetLayout gbuffer_layout;   // set 1 (lighting): RT1, RT2, RT3, depth
+  OwnedDescriptorSetLayout output_layout;    // set 1 (output): RT0
+  OwnedPipelineLayout geometry_pipeline_layout;
+  OwnedPipelineLayout light_pipeline_layout;
+  OwnedPipelineLayout output_pipeline_layout;
+  OwnedPipeline geometry_pipeline;
+  OwnedPipeline geometry_double_sided_pipeline;
+  OwnedPipeline sun_pipeline;
+  OwnedPipeline output_pipeline;           // into kOutputFormat
+  OwnedPipeline output_external_pipeline;  // into desc.external_format
+
+  std::array<Image, kGBufferTargets> gbuffer;
+  Image depth;
+  Image output;
+
+  Buffer view_buffer;
+  Buffer draw_buffer;
+  std::size_t draw_capacity = 0;
+  OwnedDescriptorPool pool;
+  VkDescriptorSet frame_set = VK_NULL_HANDLE;
+  VkDescriptorSet gbuffer_set = VK_NULL_HANDLE;
+  VkDescriptorSet output_set = VK_NULL_HANDLE;
+
+  OwnedCommandPool command_pool;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  OwnedFence fence;
+  OwnedQueryPool timestamps;
+
+  Impl(const Context& c, const PipelineCache& pc, const RendererDesc& d) : ctx(c), cache(pc), desc(d) {}
+
+  void create_layouts() {
+    material_sampler = make_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true);
+    point_sampler = make_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, false);
+    constexpr VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    constexpr VkShaderStageFlags fs = VK_SHADER_STAGE_FRAGMENT_BIT;
+    frame_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, vf, nullptr},
+                                         {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}});
+    material_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, fs, nullptr},
+                                            {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 5, fs, nullptr}});
+    gbuffer_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                           {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                           {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                           {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr}});
+    output_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr}});
+    geometry_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, 0);
+    light_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout}, sizeof(shader::SunLightData));
+    output_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, output_layout}, 0);
+  }
+
+  void create_pipelines() {
+    const VkFormat ds = ctx.depth_stencil_format();
+    GraphicsPipelineDesc g;
+    g.layout = geometry_pipeline_layout;
+    g.vertex_shader = "gbuffer.vert";
+    g.fragment_shader = "gbuffer.frag";
+    g.vertex_bindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+    g.vertex_attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+                           {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+                           {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, tangent)},
+                           {3, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+    g.color_formats = {kAccumulationFormat, kNormalFormat, kMotionSpecFormat, kAlbedoFormat};
+    g.depth_format = ds;
+    g.stencil_format = ds;
+    g.depth_test = true;
+    g.depth_write = true;
+    g.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
+    // The projection flips Y for Vulkan, which mirrors glTF's counter-clockwise front faces.
+    g.front_face = VK_FRONT_FACE_CLOCKWISE;
+    g.cull = VK_CULL_MODE_BACK_BIT;
+    geometry_pipeline = create_graphics_pipeline(ctx, cache.handle(), g);
+    g.cull = VK_CULL_MODE_NONE;
+    geometry_double_sided_pipeline = create_graphics_pipeline(ctx, cache.handle(), g);
+
+    GraphicsPipelineDesc sun;
+    sun.layout = light_pipeline_layout;
+    sun.vertex_shader = "fullscreen.vert";
+    sun.fragment_shader = "sun.frag";
+    sun.color_formats = {kAccumulationFormat};
+    sun.blend = {additive_blend()};
+    sun.depth_format = ds;
+    sun.stencil_format = ds;
+    sun.cull = VK_CULL_MODE_NONE;
+    sun.depth_test = true;  // the triangle lies on the far plane: GREATER passes where geometry is
+    sun.depth_compare = VK_COMPARE_OP_GREATER;
+    sun_pipeline = create_graphics_pipeline(ctx, cache.handle(), sun);
+
+    GraphicsPipelineDesc out;
+    out.layout = output_pipeline_layout;
+    out.vertex_shader = "fullscreen.vert";
+    out.fragment_shader = "output.frag";
+    out.color_formats = {kOutputFormat};
+    out.cull = VK_CULL_MODE_NONE;
+    output_pipeline = create_graphics_pipeline(ctx, cache.handle(), out);
+    if (desc.external_format != VK_FORMAT_UNDEFINED) {
+      out.color_formats = {desc.external_format};
+      output_external_pipeline = create_graphics_pipeline(ctx, cache.handle(), out);
+    }
+  }
+
+  void create_targets(uint32_t w, uint32_t h) {
+    const VkFormat formats[kGBufferTargets] = {kAccumulationFormat, kNormalFormat, kMotionSpecFormat, kAlbedoFormat};
+    for (uint32_t i = 0; i < kGBufferTargets; ++i) {
+      ImageDesc d;
+      d.width = w;
+      d.height = h;
+      d.format = formats[i];
+      d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+      gbuffer[i] = Image(ctx, d);
+    }
+    ImageDesc dd;
+    dd.width = w;
+    dd.height = h;
+    dd.format = ctx.depth_stencil_format();
+    dd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    depth = Image(ctx, dd);
+    ImageDesc od;
+    od.width = w;
+    od.height = h;
+    od.format = kOutputFormat;
+    od.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    output = Image(ctx, od);
+  }
+
+  void create_frame_resources() {
+    view_buffer = Buffer(ctx, sizeof(shader::ViewData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+    VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
+                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
+                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 5}};
+    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pool_info.maxSets = 3;
+    pool_info.poolSizeCount = 3;
+    pool_info.pPoolSizes = sizes;
+    VkDescriptorPool p;
+    HALOGEN_VK(vkCreateDescriptorPool(ctx.device(), &pool_info, nullptr, &p));
+    pool = OwnedDescriptorPool(ctx.device(), p);
+    VkDescriptorSetLayout layouts[] = {frame_layout, gbuffer_layout, output_layout};
+    VkDescriptorSet sets[3];
+    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    alloc.descriptorPool = pool;
+    alloc.descriptorSetCount = 3;
+    alloc.pSetLayouts = layouts;
+    HALOGEN_VK(vkAllocateDescriptorSets(ctx.device(), &alloc, sets));
+    frame_set = sets[0];
+    gbuffer_set = sets[1];
+    output_set = sets[2];
+    ensure_draw_capacity(256);
+
+    VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    cp.queueFamilyIndex = ctx.queue_family();
+    VkCommandPool cpool;
+    HALOGEN_VK(vkCreateCommandPool(ctx.device(), &cp, nullptr, &cpool));
+    command_pool = OwnedCommandPool(ctx.device(), cpool);
+    VkCommandBufferAllocateInfo ca{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    ca.commandPool = command_pool;
+    ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ca.commandBufferCount = 1;
+    HALOGEN_VK(vkAllocateCommandBuffers(ctx.device(), &ca, &cmd));
+    VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VkFence f;
+    HALOGEN_VK(vkCreateFence(ctx.device(), &fi, nullptr, &f));
+    fence = OwnedFence(ctx.device(), f);
+    if (ctx.info().timestamps) {
+      VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+      qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+      qi.queryCount = 2 * kPassCount;
+      VkQueryPool q;
+      HALOGEN_VK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &q));
+      timestamps = OwnedQueryPool(ctx.device(), q);
+    }
+  }
+
+  void ensure_draw_capacity(std::size_t draws) {
+    if (draws <= draw_capacity) return;
+    draw_capacity = std::max<std::size_t>(draws, draw_capacity * 2);
+    draw_buffer = Buffer(ctx, draw_capacity * sizeof(shader::DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    VkDescriptorBufferInfo view_info{view_buffer.handle(), 0, sizeof(shader::ViewData)};
+    VkDescriptorBufferInfo draw_info{draw_buffer.handle(), 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet w[2]{};
+    for (int i = 0; i < 2; ++i) {
+      w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      w[i].dstSet = frame_set;
+      w[i].dstBinding = static_cast<uint32_t>(i);
+      w[i].descriptorCount = 1;
+    }
+    w[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    w[0].pBufferInfo = &view_info;
+    w[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w[1].pBufferInfo = &draw_info;
+    vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
+  }
+
+  void write_target_descriptors() {
+    VkDescriptorImageInfo g[4] = {
+        {point_sampler, gbuffer[1].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+        {point_sampler, gbuffer[2].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+        {point_sampler, gbuffer[3].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+        {point_sampler, depth.depth_view(), VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL}};
+    VkDescriptorImageInfo o{point_sampler, gbuffer[0].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet w[5]{};
+    for (uint32_t i = 0; i < 5; ++i) {
+      w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      w[i].dstSet = i < 4 ? gbuffer_set : output_set;
+      w[i].dstBinding = i < 4 ? i : 0;
+      w[i].descriptorCount = 1;
+      w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      w[i].pImageInfo = i < 4 ? &g[i] : &o;
+    }
+    vkUpdateDescriptorSets(ctx.device(), 5, w, 0, nullptr);
+  }
+
+  void write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h) {
+    shader::ViewData vd{};
+    vd.view = frame.view.view;
+    vd.proj = frame.view.proj;
+    vd.inv_proj = glm::inverse(frame.view.proj);
+    vd.viewport = glm::vec4(float(w), float(h), 1.0f / float(w), 1.0f / float(h));
+    vd.ambient = glm::vec4(frame.ambient, 0.0f);
+    std::memcpy(view_buffer.mapped(), &vd, sizeof vd);
+
+    ensure_draw_capacity(frame.opaque.size());
+    auto* draws = static_cast<shader::DrawData*>(draw_buffer.mapped());
+    const glm::mat4 view_proj = frame.view.proj * frame.view.view;
+    for (std::size_t i = 0; i < frame.opaque.size(); ++i) {
+      const DrawPart& part = frame.opaque[i];
+      shader::DrawData& d = draws[i];
+      d.world_view = frame.view.view * part.world;
+      d.world_view_proj = view_proj * part.world;
+      d.prev_world_view_proj = frame.view.prev_view_proj * part.prev_world;
+      d.normal_matrix = glm::inverseTranspose(d.world_view);
+    }
+  }
+
+  void timestamp(uint32_t query) {
+    if (timestamps) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps, query);
+  }
+
+  // Records the whole frame into `cmd`; returns which passes were recorded.
+  std::array<bool, kPassCount> record(const FrameDescription& frame, const GpuScene& scene, uint32_t w, uint32_t h,
+                                      VkImage target, VkImageView target_view, VkImageLayout target_final,
+                                      VkPipeline output_pso, FrameStats& stats) {
+    std::array<bool, kPassCount> ran{};
+    if (timestamps) vkCmdResetQueryPool(cmd, timestamps, 0, 2 * kPassCount);
+    const VkImageAspectFlags ds_aspect = depth.aspect();
+
+    // --- geometry pass ---
+    for (const Image& rt : gbuffer)
+      image_barrier(cmd, rt.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                    VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    image_barrier(cmd, depth.handle(), ds_aspect, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_NONE,
+                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+
+    timestamp(2 * kPassGeometry);
+    const glm::vec4 bg = encoding::encode_accumulation(frame.background);
+    VkRenderingAttachmentInfo colors[kGBufferTargets] = {
+        color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{bg.x, bg.y, bg.z, bg.w}}),
+        color_attachment(gbuffer[1].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}}),
+        color_attachment(gbuffer[2].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.5f, 0.5f, 0.0f, 0.0f}}),
+        color_attachment(gbuffer[3].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}})};
+    VkRenderingAttachmentInfo ds{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    ds.imageView = depth.view();
+    ds.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+    ds.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    ds.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    ds.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {w, h}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = kGBufferTargets;
+    ri.pColorAttachments = colors;
+    ri.pDepthAttachment = &ds;
+    ri.pStencilAttachment = &ds;
+    vkCmdBeginRendering(cmd, &ri);
+    set_viewport(cmd, w, h);
+    if (!frame.opaque.empty()) {
+      VkDeviceSize zero = 0;
+      VkBuffer vb = scene.vertices().handle();
+      vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+      vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 0, 1, &frame_set, 0,
+                              nullptr);
+      VkPipeline bound = VK_NULL_HANDLE;
+      uint32_t bound_material = UINT32_MAX;
+      for (uint32_t i = 0; i < frame.opaque.size(); ++i) {
+        const DrawPart& part = frame.opaque[i];
+        const GpuPrimitive& prim = scene.primitives().at(part.primitive);
+        VkPipeline pso = (part.flags & kDrawDoubleSided) ? geometry_double_sided_pipeline.get() : geometry_pipeline.get();
+        if (pso != bound) {
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
+          bound = pso;
+        }
+        if (part.material != bound_material) {
+          VkDescriptorSet set = scene.material_set(part.material);
+          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 1, 1, &set, 0,
+                                  nullptr);
+          bound_material = part.material;
+        }
+        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, prim.vertex_offset, i);
+        stats.draws += 1;
+        stats.triangles += prim.index_count / 3;
+      }
+    }
+    vkCmdEndRendering(cmd);
+    timestamp(2 * kPassGeometry + 1);
+    ran[kPassGeometry] = true;
+
+    // --- lighting pass ---
+    for (uint32_t i = 1; i < kGBufferTargets; ++i)
+      image_barrier(cmd, gbuffer[i].handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    image_barrier(cmd, depth.handle(), ds_aspect, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+                  VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                      VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    if (!frame.suns.empty() && !frame.opaque.empty()) {
+      timestamp(2 * kPassLighting);
+      VkRenderingAttachmentInfo accum = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
+      VkRenderingAttachmentInfo ds_read = ds;
+      ds_read.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL;
+      ds_read.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+      ds_read.storeOp = VK_ATTACHMENT_STORE_OP_NONE;
+      VkRenderingInfo li = ri;
+      li.colorAttachmentCount = 1;
+      li.pColorAttachments = &accum;
+      li.pDepthAttachment = &ds_read;
+      li.pStencilAttachment = &ds_read;
+      vkCmdBeginRendering(cmd, &li);
+      set_viewport(cmd, w, h);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sun_pipeline);
+      VkDescriptorSet sets[] = {frame_set, gbuffer_set};
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, sets, 0, nullptr);
+      for (const DirectionalLight& sun : frame.suns) {
+        shader::SunLightData push{};
+        const glm::vec3 to_light = -glm::normalize(glm::mat3(frame.view.view) * sun.direction);
+        push.direction = glm::vec4(to_light, 0.0f);
+        push.color = glm::vec4(sun.color * sun.intensity, 0.0f);
+        vkCmdPushConstants(cmd, light_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof push, &push);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+      }
+      vkCmdEndRendering(cmd);
+      timestamp(2 * kPassLighting + 1);
+      ran[kPassLighting] = true;
+    }
+
+    // --- output pass ---
+    image_barrier(cmd, gbuffer[0].handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    image_barrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    timestamp(2 * kPassOutput);
+    VkRenderingAttachmentInfo out = color_attachment(target_view, VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
+    VkRenderingInfo oi = ri;
+    oi.colorAttachmentCount = 1;
+    oi.pColorAttachments = &out;
+    oi.pDepthAttachment = nullptr;
+    oi.pStencilAttachment = nullptr;
+    vkCmdBeginRendering(cmd, &oi);
+    set_viewport(cmd, w, h);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, output_pso);
+    VkDescriptorSet osets[] = {frame_set, output_set};
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, output_pipeline_layout, 0, 2, osets, 0, nullptr);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRendering(cmd);
+    timestamp(2 * kPassOutput + 1);
+    ran[kPassOutput] = true;
+    image_barrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, target_final,
+                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+    return ran;
+  }
+
+  FrameStats run(const FrameDescription& frame, const GpuScene& scene, uint32_t w, uint32_t h, VkImage target,
+                 VkImageView target_view, VkImageLayout target_final, VkPipeline output_pso, VkSemaphore wait,
+                 VkSemaphore signal) {
+    for (const DrawPart& part : frame.opaque) {
+      if (part.primitive >= scene.primitives().size() || part.material >= scene.material_count())
+        throw Error("frame description names primitive " + std::to_string(part.primitive) + " / material " +
+                    std::to_string(part.material) + ", which the scene does not have");
+    }
+    FrameStats stats;
+    const auto t0 = std::chrono::steady_clock::now();
+    write_frame_data(frame, w, h);
+    HALOGEN_VK(vkResetCommandBuffer(cmd, 0));
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    HALOGEN_VK(vkBeginCommandBuffer(cmd, &begin));
+    const std::array<bool, kPassCount> ran =
+        record(frame, scene, w, h, target, target_view, target_final, output_pso, stats);
+    HALOGEN_VK(vkEndCommandBuffer(cmd));
+    const auto t1 = std::chrono::steady_clock::now();
+
+    VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmd;
+    submit.waitSemaphoreCount = wait ? 1 : 0;
+    submit.pWaitSemaphores = &wait;
+    submit.pWaitDstStageMask = &wait_stage;
+    submit.signalSemaphoreCount = signal ? 1 : 0;
+    submit.pSignalSemaphores = &signal;
+    VkFence f = fence;
+    HALOGEN_VK(vkResetFences(ctx.device(), 1, &f));
+    HALOGEN_VK(vkQueueSubmit(ctx.queue(), 1, &submit, fence));
+    HALOGEN_VK(vkWaitForFences(ctx.device(), 1, &f, VK_TRUE, UINT64_MAX));
+    const auto t2 = std::chrono::steady_clock::now();
+    stats.cpu_record_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    stats.frame_ms = std::chrono::duration<double, std::milli>(t2 - t0).count();
+
+    uint64_t ticks[2 * kPassCount]{};
+    for (uint32_t p = 0; p < kPassCount; ++p) {
+      PassStats ps;
+      ps.name = kPassNames[p];
+      ps.recorded = ran[p];
+      if (ran[p] && timestamps) {
+        if (vkGetQueryPoolResults(ctx.device(), timestamps, 2 * p, 2, sizeof(uint64_t) * 2, &ticks[2 * p],
+                                  sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT) == VK_SUCCESS)
+          ps.gpu_ms = double(ticks[2 * p + 1] - ticks[2 * p]) * ctx.info().timestamp_period_ns * 1e-6;
+      }
+      stats.passes.push_back(ps);
+    }
+    return stats;
+  }
+};
+
+DeferredRenderer::DeferredRenderer(const Context& ctx, const PipelineCache& cache, const RendererDesc& desc)
+    : impl_(std::make_unique<Impl>(ctx, cache, desc)), width_(desc.width), height_(desc.height) {
+  if (desc.width == 0 || desc.height == 0 || desc.width > 16384 || desc.height > 16384)
+    throw Error("renderer size " + std::to_string(desc.width) + "x" + std::to_string(desc.height) +
+                " is outside 1..16384");
+  impl_->create_layouts();
+  impl_->create_pipelines();
+  impl_->create_targets(width_, height_);
+  impl_->create_frame_resources();
+  impl_->write_target_descriptors();
+}
+
+DeferredRenderer::~DeferredRenderer() {
+  if (impl_) vkDeviceWaitIdle(impl_->ctx.device());
+}
+
+std::unique_ptr<GpuScene> DeferredRenderer::upload(const SceneAsset& asset) const {
+  return std::make_unique<GpuScene>(impl_->ctx, asset, impl_->material_layout, impl_->material_sampler);
+}
+
+FrameStats DeferredRenderer::render(const FrameDescription& frame, const GpuScene& scene) {
+  return impl_->run(frame, scene, width_, height_, impl_->output.handle(), impl_->output.view(),
+                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, impl_->output_pipeline, VK_NULL_HANDLE, VK_NULL_HANDLE);
+}
+
+FrameStats DeferredRenderer::render_to(const FrameDescription& frame, const GpuScene& scene,
+                                       const ExternalTarget& target) {
+  if (!impl_->output_external_pipeline)
+    throw Error("render_to() needs RendererDesc::external_format set when the renderer is made");
+  return impl_->run(frame, scene, width_, height_, target.image, target.view, target.final_layout,
+                    impl_->output_external_pipeline, target.wait, target.signal);
+}
+
+HostImage DeferredRenderer::read_output() const {
+  HostImage image;
+  image.width = width_;
+  image.height = height_;
+  image.channels = 4;
+  image.type = PixelType::u8;
+  const VkDeviceSize size = VkDeviceSize(width_) * height_ * 4;
+  Buffer readback(impl_->ctx, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+  impl_->ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {width_, height_, 1};
+    vkCmdCopyImageToBuffer(cmd, impl_->output.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.handle(), 1,
+                           &copy);
+  });
+  image.pixels.resize(size);
+  std::memcpy(image.pixels.data(), readback.mapped(), size);
+  return image;
+}
+
+void DeferredRenderer::resize(uint32_t width, uint32_t height) {
+  if (width == 0 || height == 0 || (width == width_ && height == height_)) return;
+  vkDeviceWaitIdle(impl_->ctx.device());
+  width_ = width;
+  height_ = height;
+  impl_->create_targets(width, height);
+  impl_->write_target_descriptors();
+}
+
+std::size_t DeferredRenderer::gbuffer_bytes() const {
+  return std::size_t(width_) * height_ * 4 * (kGBufferTargets + 1);
+}
+
+}  // namespace halogen::render

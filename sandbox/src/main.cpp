@@ -1,0 +1,133 @@
+// halogen_sandbox: README's main job. Headless (no display, or --headless) it renders the smoke
+// scene, writes a PNG and prints its path with the frame time; with a display it opens a window.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "halogen/render/context.h"
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/render/host_image.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/vk_check.h"
+#include "halogen/render/window.h"
+#include "halogen/sandbox/smoke.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+struct Options {
+  bool headless = false;
+  std::string out_dir = "out";
+  std::string device;
+  std::string scene;
+  uint32_t width = 1280;
+  uint32_t height = 720;
+  uint32_t frames = 5;
+  bool no_pipeline_cache = false;
+  bool validation = false;
+};
+
+int run(const Options& opt) {
+  const auto t_start = Clock::now();
+  const bool windowed = !opt.headless && halogen::render::display_available();
+
+  halogen::render::ContextDesc cd;
+  cd.validation = opt.validation;
+  cd.device_name = opt.device;
+  if (windowed) {
+    cd.instance_extensions = halogen::render::Window::required_instance_extensions();
+    cd.swapchain = true;
+  }
+  halogen::render::Context ctx(cd);
+  const double t_context = ms_since(t_start);
+
+  halogen::render::PipelineCache cache(ctx, opt.no_pipeline_cache ? "" : halogen::render::PipelineCache::default_folder());
+  const auto t_pipelines = Clock::now();
+  std::unique_ptr<halogen::render::Window> window;
+  halogen::render::RendererDesc rd{opt.width, opt.height};
+  if (windowed) {
+    window = std::make_unique<halogen::render::Window>(ctx, "Halogen sandbox", opt.width, opt.height);
+    rd.external_format = window->format();
+    rd.width = window->width();
+    rd.height = window->height();
+  }
+  halogen::render::DeferredRenderer renderer(ctx, cache, rd);
+  cache.save();
+  const double t_pipeline_ms = ms_since(t_pipelines);
+
+  const auto t_load = Clock::now();
+  const std::string scene_path = opt.scene.empty() ? halogen::sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf")
+                                                   : opt.scene;
+  const halogen::render::SceneAsset asset = halogen::render::load_gltf(scene_path);
+  const auto gpu_scene = renderer.upload(asset);
+  const double t_load_ms = ms_since(t_load);
+
+  std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms\n", t_context,
+              t_pipeline_ms, opt.no_pipeline_cache ? "off" : cache.path().c_str(), cache.loaded_bytes(), t_load_ms);
+
+  if (windowed) {
+    while (!window->should_close()) {
+      window->poll();
+      if (window->minimized()) {
+        window->wait_events();
+        continue;
+      }
+      const float aspect = float(window->width()) / float(window->height());
+      const halogen::render::FrameDescription frame = halogen::sandbox::smoke_frame(asset, *gpu_scene, aspect);
+      window->draw([&](const halogen::render::ExternalTarget& target, uint32_t w, uint32_t h) {
+        renderer.resize(w, h);
+        renderer.render_to(frame, *gpu_scene, target);
+      });
+    }
+    return 0;
+  }
+
+  const float aspect = float(opt.width) / float(opt.height);
+  const halogen::render::FrameDescription frame = halogen::sandbox::smoke_frame(asset, *gpu_scene, aspect);
+  std::vector<double> times;
+  halogen::render::FrameStats last;
+  for (uint32_t i = 0; i < std::max(opt.frames, 1u); ++i) {
+    last = renderer.render(frame, *gpu_scene);
+    times.push_back(last.frame_ms);
+  }
+  std::sort(times.begin(), times.end());
+  const std::string png = (std::filesystem::absolute(opt.out_dir) / "smoke.png").string();
+  halogen::render::write_image(renderer.read_output(), png);
+  std::printf("wrote %s\n", png.c_str());
+  std::printf("frame time: median %.2f ms over %zu frames at %ux%u (", times[times.size() / 2], times.size(),
+              opt.width, opt.height);
+  for (std::size_t i = 0; i < last.passes.size(); ++i)
+    std::printf("%s%s %.2f ms", i ? ", " : "", last.passes[i].name, last.passes[i].gpu_ms);
+  std::printf("; %u draws, %llu triangles)\n", last.draws, static_cast<unsigned long long>(last.triangles));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  CLI::App app{"Halogen sandbox: renders the smoke scene (headless) or opens a window"};
+  app.add_flag("--headless", opt.headless, "render offscreen even when a display is present");
+  app.add_option("--out", opt.out_dir, "folder for frames and stats (headless)");
+  app.add_option("--device", opt.device, "Vulkan device name substring (also HALOGEN_DEVICE)");
+  app.add_option("--scene", opt.scene, "glTF file to show instead of FlightHelmet");
+  app.add_option("--width", opt.width, "width in pixels")->check(CLI::Range(16u, 8192u));
+  app.add_option("--height", opt.height, "height in pixels")->check(CLI::Range(16u, 8192u));
+  app.add_option("--frames", opt.frames, "frames to render headless (median time reported)")->check(CLI::Range(1u, 100000u));
+  app.add_flag("--no-pipeline-cache", opt.no_pipeline_cache, "neither read nor write the pipeline cache");
+  app.add_flag("--validation", opt.validation, "enable the Vulkan validation layer (also HALOGEN_VALIDATION=1)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run(opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "halogen: error: %s\n", e.what());
+    return 1;
+  }
+}
