@@ -1,0 +1,180 @@
+// load_gltf: real assets load whole; broken ones give a clear error or a documented fallback
+// with a warning naming the file, and never crash.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "halogen/render/scene_asset.h"
+#include "halogen/render/vk_check.h"
+#include "halogen/sandbox/smoke.h"
+#include "halogen/testing/golden.h"
+
+namespace halogen::render {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kHelmet = "gltf/FlightHelmet/FlightHelmet.gltf";
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::path(testing::test_output_dir()) / "gltf" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+json helmet_json() { return json::parse(std::ifstream(sandbox::asset_path(kHelmet))); }
+
+// Writes `doc` next to copies of the helmet's buffer and textures (unless told otherwise).
+std::string write_helmet_variant(const std::string& name, const json& doc, bool copy_buffer = true) {
+  const fs::path dir = scratch(name);
+  const fs::path src = fs::path(sandbox::asset_path(kHelmet)).parent_path();
+  for (const auto& e : fs::directory_iterator(src)) {
+    if (e.path().extension() == ".gltf") continue;
+    if (e.path().extension() == ".bin" && !copy_buffer) continue;
+    fs::copy_file(e.path(), dir / e.path().filename());
+  }
+  const fs::path file = dir / "model.gltf";
+  std::ofstream(file) << doc.dump();
+  return file.string();
+}
+
+bool any_warning_contains(const SceneAsset& s, const std::string& what) {
+  for (const std::string& w : s.warnings)
+    if (w.find(what) != std::string::npos) return true;
+  return false;
+}
+
+TEST(GltfLoader, FlightHelmetLoadsWithAllMeshesMaterialsAndTextures) {
+  const SceneAsset s = load_gltf(sandbox::asset_path(kHelmet));
+  EXPECT_TRUE(s.warnings.empty());
+  EXPECT_EQ(s.meshes.size(), 6u);
+  EXPECT_EQ(s.instances.size(), 6u);
+  EXPECT_EQ(s.materials.size(), 6u);
+  EXPECT_EQ(s.textures.size(), 15u);
+  for (const TextureAsset& t : s.textures) {
+    EXPECT_GE(t.image.width, 32u) << t.name;  // decoded, not the 8x8 fallback
+    EXPECT_EQ(t.image.pixels.size(), std::size_t(t.image.width) * t.image.height * 4) << t.name;
+  }
+  EXPECT_TRUE(s.textures[s.materials[0].base_color_texture].srgb);
+  EXPECT_FALSE(s.textures[s.materials[0].normal_texture].srgb);
+  EXPECT_EQ(s.indices.size() % 3, 0u);
+  for (uint32_t i : s.indices) ASSERT_LT(i, s.vertices.size());
+  for (const Vertex& v : s.vertices) ASSERT_NEAR(glm::length(v.normal), 1.0f, 1e-3f);
+}
+
+TEST(GltfLoader, CornellBoxGlbLoadsAndGetsGeneratedTangents) {
+  const SceneAsset s = load_gltf(sandbox::asset_path("gltf/CornellBox/CornellBox.glb"));
+  EXPECT_FALSE(s.meshes.empty());
+  EXPECT_FALSE(s.instances.empty());
+  for (const Vertex& v : s.vertices) {
+    ASSERT_NEAR(glm::length(glm::vec3(v.tangent)), 1.0f, 1e-3f);
+    ASSERT_NEAR(glm::dot(glm::vec3(v.tangent), v.normal), 0.0f, 1e-3f);
+  }
+}
+
+TEST(GltfLoader, MissingFileIsAnErrorNamingIt) {
+  try {
+    load_gltf("/nonexistent/model.gltf");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/model.gltf"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GltfLoader, BrokenJsonIsAnErrorNamingTheFile) {
+  const fs::path file = scratch("broken-json") / "model.gltf";
+  std::ofstream(file) << "{ \"asset\": { \"version\": \"2.0\" }, \"meshes\": [ {";
+  try {
+    load_gltf(file.string());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+  }
+}
+
+TEST(GltfLoader, MissingBufferIsAnError) {
+  const std::string file = write_helmet_variant("missing-buffer", helmet_json(), /*copy_buffer=*/false);
+  EXPECT_THROW(load_gltf(file), Error);
+}
+
+TEST(GltfLoader, MissingTextureFallsBackToCheckerboardWithWarning) {
+  json doc = helmet_json();
+  doc["images"][0]["uri"] = "does-not-exist.png";
+  const SceneAsset s = load_gltf(write_helmet_variant("missing-texture", doc));
+  EXPECT_TRUE(any_warning_contains(s, "does-not-exist.png")) << (s.warnings.empty() ? "" : s.warnings[0]);
+  EXPECT_EQ(s.textures[0].image.width, 8u);  // the checkerboard
+  EXPECT_EQ(s.meshes.size(), 6u);            // everything else still loads
+}
+
+TEST(GltfLoader, OutOfRangeAccessorSkipsOnlyThatPrimitive) {
+  json doc = helmet_json();
+  const int position = doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  doc["accessors"][position]["count"] = 100000000;
+  const SceneAsset s = load_gltf(write_helmet_variant("bad-accessor", doc));
+  EXPECT_TRUE(any_warning_contains(s, "reads past the end")) << (s.warnings.empty() ? "" : s.warnings[0]);
+  EXPECT_TRUE(s.meshes[0].primitives.empty());
+  for (std::size_t m = 1; m < s.meshes.size(); ++m) EXPECT_EQ(s.meshes[m].primitives.size(), 1u);
+}
+
+TEST(GltfLoader, NoMaterialsGetsADefaultMaterial) {
+  json doc = helmet_json();
+  doc.erase("materials");
+  for (auto& mesh : doc["meshes"])
+    for (auto& prim : mesh["primitives"]) prim.erase("material");
+  const SceneAsset s = load_gltf(write_helmet_variant("no-materials", doc));
+  EXPECT_TRUE(any_warning_contains(s, "no materials"));
+  ASSERT_EQ(s.materials.size(), 1u);
+  for (const MeshAsset& m : s.meshes)
+    for (const PrimitiveAsset& p : m.primitives) EXPECT_EQ(p.material, 0u);
+}
+
+// A one-triangle glTF with its buffer inline (base64), positions given by the test.
+std::string triangle_gltf(const std::string& name, const float (&positions)[9]) {
+  static const char* b64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* bytes = reinterpret_cast<const unsigned char*>(positions);
+  std::string enc;
+  for (std::size_t i = 0; i < sizeof positions; i += 3) {
+    const uint32_t n = (bytes[i] << 16) | ((i + 1 < sizeof positions ? bytes[i + 1] : 0) << 8) |
+                       (i + 2 < sizeof positions ? bytes[i + 2] : 0);
+    enc += b64[(n >> 18) & 63];
+    enc += b64[(n >> 12) & 63];
+    enc += i + 1 < sizeof positions ? b64[(n >> 6) & 63] : '=';
+    enc += i + 2 < sizeof positions ? b64[n & 63] : '=';
+  }
+  json doc = {{"asset", {{"version", "2.0"}}},
+              {"scenes", {{{"nodes", {0}}}}},
+              {"nodes", {{{"mesh", 0}}}},
+              {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
+              {"buffers", {{{"byteLength", sizeof positions}, {"uri", "data:application/octet-stream;base64," + enc}}}},
+              {"bufferViews", {{{"buffer", 0}, {"byteLength", sizeof positions}}}},
+              {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}}};
+  const fs::path file = scratch(name) / "triangle.gltf";
+  std::ofstream(file) << doc.dump();
+  return file.string();
+}
+
+TEST(GltfLoader, TriangleWithoutNormalsGetsGeneratedOnes) {
+  const float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const SceneAsset s = load_gltf(triangle_gltf("triangle", p));
+  ASSERT_EQ(s.vertices.size(), 3u);
+  for (const Vertex& v : s.vertices) EXPECT_NEAR(v.normal.z, 1.0f, 1e-6f);
+}
+
+TEST(GltfLoader, NonFinitePositionsAreReplacedWithWarning) {
+  const float p[9] = {0, 0, 0, NAN, 0, 0, 0, INFINITY, 0};
+  const SceneAsset s = load_gltf(triangle_gltf("non-finite", p));
+  EXPECT_TRUE(any_warning_contains(s, "non-finite"));
+  for (const Vertex& v : s.vertices) {
+    EXPECT_TRUE(std::isfinite(v.position.x) && std::isfinite(v.position.y) && std::isfinite(v.position.z));
+    EXPECT_TRUE(std::isfinite(v.normal.x) && std::isfinite(v.tangent.x));
+  }
+  EXPECT_TRUE(std::isfinite(s.world_bounds().max.x));
+}
+
+}  // namespace
+}  // namespace halogen::render

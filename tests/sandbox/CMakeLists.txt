@@ -1,0 +1,23 @@
+# tests/sandbox: the main executable end to end, including its bad-input behaviour.
+set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh)
+set(sandbox $<TARGET_FILE:halogen_sandbox>)
+
+add_test(NAME Sandbox.HeadlessSmokeRunWritesPng
+         COMMAND ${sandbox} --headless --frames 2 --width 320 --height 180 --out ${CMAKE_BINARY_DIR}/test-output/sandbox)
+set_tests_properties(Sandbox.HeadlessSmokeRunWritesPng PROPERTIES
+  ENVIRONMENT "HALOGEN_VALIDATION=1"
+  PASS_REGULAR_EXPRESSION "wrote .*smoke\\.png"
+  FAIL_REGULAR_EXPRESSION "vulkan validation|error:")
+
+add_test(NAME Sandbox.NoVulkanDriverIsAClearError
+         COMMAND ${CMAKE_COMMAND} -E env VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json
+                 ${expect} "error: no Vulkan (driver|device) found" ${sandbox} --headless)
+add_test(NAME Sandbox.UnwritableOutputFolderIsAClearError
+         COMMAND ${expect} "error: cannot (create folder|write)" ${sandbox} --headless --frames 1 --width 64 --height 64
+                 --out /proc/halogen-unwritable)
+add_test(NAME Sandbox.UnknownDeviceNameIsAClearError
+         COMMAND ${expect} "error: no Vulkan 1.3 device .*matches the name 'no-such-gpu'" ${sandbox} --headless
+                 --device no-such-gpu)
+add_test(NAME Sandbox.MissingSceneFileIsAClearError
+         COMMAND ${expect} "error: glTF '/nonexistent.gltf' does not exist" ${sandbox} --headless
+                 --scene /nonexistent.gltf)
