@@ -11,3 +11,12 @@ add_executable(render_tests
 target_link_libraries(render_tests PRIVATE halogen::testing halogen::sandbox nlohmann_json::nlohmann_json
                                            GTest::gtest_main)
 gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS render)
+
+# Window mode needs a display: under ctest it runs inside xvfb-run (package xvfb).
+find_package(glfw3 REQUIRED)
+add_executable(window_test window_test.cpp)
+target_link_libraries(window_test PRIVATE halogen::testing halogen::sandbox glfw GTest::gtest_main)
+find_program(XVFB_RUN xvfb-run REQUIRED)
+add_test(NAME Window.DrawsResizesMinimisesAndCloses
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:window_test>)
+set_tests_properties(Window.DrawsResizesMinimisesAndCloses PROPERTIES LABELS render FAIL_REGULAR_EXPRESSION "SKIPPED|vulkan validation")
