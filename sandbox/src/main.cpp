@@ -34,9 +34,22 @@ struct Options {
   bool validation = false;
 };
 
+// Fails early, before any rendering, when the output folder cannot be created or written.
+void check_output_folder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string probe = dir + "/.halogen-write-test";
+  FILE* f = ec ? nullptr : std::fopen(probe.c_str(), "wb");
+  if (!f)
+    throw halogen::render::Error("cannot write to output folder '" + dir + "'" + (ec ? ": " + ec.message() : ""));
+  std::fclose(f);
+  std::filesystem::remove(probe, ec);
+}
+
 int run(const Options& opt) {
   const auto t_start = Clock::now();
   const bool windowed = !opt.headless && halogen::render::display_available();
+  if (!windowed) check_output_folder(opt.out_dir);
 
   halogen::render::ContextDesc cd;
   cd.validation = opt.validation;

@@ -1,6 +1,7 @@
 // load_gltf: real assets load whole; broken ones give a clear error or a documented fallback
 // with a warning naming the file, and never crash.
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -174,6 +175,43 @@ TEST(GltfLoader, NonFinitePositionsAreReplacedWithWarning) {
     EXPECT_TRUE(std::isfinite(v.normal.x) && std::isfinite(v.tangent.x));
   }
   EXPECT_TRUE(std::isfinite(s.world_bounds().max.x));
+}
+
+}  // namespace
+}  // namespace halogen::render
+
+namespace halogen::render {
+namespace {
+
+TEST(HostImage, ExrRoundTripKeepsFloatValuesAboveOne) {
+  HostImage img;
+  img.width = 4;
+  img.height = 2;
+  img.type = PixelType::f32;
+  std::vector<float> values(4 * 2 * 4);
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.25f * float(i);  // up to 7.75
+  img.pixels.resize(values.size() * 4);
+  std::memcpy(img.pixels.data(), values.data(), img.pixels.size());
+  const std::string path = testing::test_output_dir() + "/host-image/values.exr";
+  write_image(img, path);
+  const HostImage back = read_image(path, PixelType::f32);
+  ASSERT_EQ(back.width, 4u);
+  ASSERT_EQ(back.pixels.size(), img.pixels.size());
+  std::vector<float> got(values.size());
+  std::memcpy(got.data(), back.pixels.data(), back.pixels.size());
+  for (std::size_t i = 0; i < values.size(); ++i) EXPECT_NEAR(got[i], values[i], 1e-3f * values[i] + 1e-6f);
+}
+
+TEST(HostImage, WriteToUnwritablePathIsAClearError) {
+  HostImage img;
+  img.width = img.height = 1;
+  img.pixels.resize(4);
+  try {
+    write_image(img, "/proc/halogen-nope/x.png");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/proc/halogen-nope"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

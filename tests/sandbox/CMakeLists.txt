@@ -13,7 +13,7 @@ add_test(NAME Sandbox.NoVulkanDriverIsAClearError
          COMMAND ${CMAKE_COMMAND} -E env VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json
                  ${expect} "error: no Vulkan (driver|device) found" ${sandbox} --headless)
 add_test(NAME Sandbox.UnwritableOutputFolderIsAClearError
-         COMMAND ${expect} "error: cannot (create folder|write)" ${sandbox} --headless --frames 1 --width 64 --height 64
+         COMMAND ${expect} "error: cannot write to output folder '/proc/halogen-unwritable'" ${sandbox} --headless --frames 1 --width 64 --height 64
                  --out /proc/halogen-unwritable)
 add_test(NAME Sandbox.UnknownDeviceNameIsAClearError
          COMMAND ${expect} "error: no Vulkan 1.3 device .*matches the name 'no-such-gpu'" ${sandbox} --headless

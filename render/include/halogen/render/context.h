@@ -7,7 +7,7 @@
 // override is given (ContextDesc::device_name, or the HALOGEN_DEVICE environment variable): a
 // case-insensitive substring of VkPhysicalDeviceProperties::deviceName.
 //
-// Validation: ContextDesc::validation or HALOGEN_VALIDATION=1 enables VK_LAYER_KHRONOS_validation
+// Validation: debug builds, ContextDesc::validation or HALOGEN_VALIDATION=1 enable VK_LAYER_KHRONOS_validation
 // and a debug messenger that counts messages by severity (validation_counts()). Tests fail on
 // any error it counts.
 #pragma once
@@ -25,8 +25,14 @@
 
 namespace halogen::render {
 
+#ifdef NDEBUG
+inline constexpr bool kValidationByDefault = false;
+#else
+inline constexpr bool kValidationByDefault = true;  // debug builds always validate
+#endif
+
 struct ContextDesc {
-  bool validation = false;
+  bool validation = kValidationByDefault;
   std::string device_name;                       // empty: pick the best device
   std::vector<std::string> instance_extensions;  // e.g. what GLFW needs for a surface
   bool swapchain = false;                        // enable VK_KHR_swapchain on the device
