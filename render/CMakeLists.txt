@@ -14,10 +14,12 @@ add_library(halogen_render
   src/gltf_loader.cpp
   src/gpu_resources.cpp
   src/gpu_scene.cpp
+  src/light_volumes.cpp
   src/host_image.cpp
   src/log.cpp
   src/pipeline_cache.cpp
   src/pipelines.cpp
+  src/procedural.cpp
   src/vk_check.cpp
   src/window.cpp
 )

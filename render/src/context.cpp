@@ -291,6 +291,8 @@ void Context::create_device(const ContextDesc& desc) {
   enable.features.fillModeNonSolid = features.features.fillModeNonSolid;
   enable.features.depthClamp = features.features.depthClamp;
   enable.features.shaderStorageImageWriteWithoutFormat = features.features.shaderStorageImageWriteWithoutFormat;
+  info_.depth_clamp = features.features.depthClamp;
+  info_.precise_occlusion = features.features.occlusionQueryPrecise;
   enable12.hostQueryReset = v12.hostQueryReset;
   enable12.scalarBlockLayout = v12.scalarBlockLayout;
   enable13.dynamicRendering = VK_TRUE;

@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "halogen/render/context.h"
+#include "halogen/render/light_volumes.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/pipelines.h"
 #include "halogen/render/shared/gbuffer_encoding.h"
@@ -26,8 +27,18 @@ constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;        // RT3
 constexpr VkFormat kOutputFormat = VK_FORMAT_R8G8B8A8_SRGB;
 constexpr uint32_t kGBufferTargets = 4;
 
-enum Pass : uint32_t { kPassGeometry, kPassLighting, kPassOutput, kPassCount };
-constexpr const char* kPassNames[kPassCount] = {"geometry", "lighting", "output"};
+enum Pass : uint32_t { kPassGeometry, kPassLightQuery, kPassLighting, kPassOutput, kPassCount };
+constexpr const char* kPassNames[kPassCount] = {"geometry", "light_query", "lighting", "output"};
+
+// Depth is read (tested and sampled) while stencil is written during the light passes.
+constexpr VkImageLayout kLightingDepthLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_STENCIL_ATTACHMENT_OPTIMAL;
+
+// Stencil values 1..255 name the light that marked a pixel; wrapping clears the stencil.
+constexpr uint32_t kStencilRefs = 255;
+uint32_t stencil_ref(std::size_t light) { return static_cast<uint32_t>(light % kStencilRefs) + 1; }
+
+// How a light's volume is drawn, decided per light on the CPU.
+enum class VolumeMode { marked, unmarked, inside };
 
 OwnedDescriptorSetLayout make_set_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayoutBinding> b) {
   VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
@@ -111,6 +122,13 @@ View frame_bounds(const glm::vec3& min, const glm::vec3& max, const glm::vec3& f
                    distance + radius * 1.5f);
 }
 
+// One local light, prepared on the CPU: how its volume is drawn and its push constants.
+struct LightDraw {
+  VolumeMode mode = VolumeMode::marked;
+  bool cone = false;
+  shader::LocalLightData push{};
+};
+
 struct DeferredRenderer::Impl {
   const Context& ctx;
   const PipelineCache& cache;
@@ -128,6 +146,20 @@ struct DeferredRenderer::Impl {
   OwnedPipeline geometry_pipeline;
   OwnedPipeline geometry_double_sided_pipeline;
   OwnedPipeline sun_pipeline;
+  // Local lights: [mode] for query and shade; marking is one pipeline.
+  OwnedPipeline light_mark_pipeline;              // in the query pass (depth-stencil only)
+  OwnedPipeline light_mark_in_lighting_pipeline;  // in the lighting pass (RT0 attached, not written)
+  OwnedPipeline light_query_pipeline[3];
+  OwnedPipeline light_shade_pipeline[3];
+  Buffer volume_vertices;
+  Buffer volume_indices;
+  uint32_t sphere_index_count = 0;
+  uint32_t cone_first_index = 0;
+  uint32_t cone_index_count = 0;
+  int32_t cone_vertex_offset = 0;
+  OwnedQueryPool occlusion;
+  uint32_t occlusion_capacity = 0;
+  Buffer predicates;  // one uint32 per light: its query result, read by conditional rendering
   OwnedPipeline output_pipeline;           // into kOutputFormat
   OwnedPipeline output_external_pipeline;  // into desc.external_format
 
@@ -147,6 +179,7 @@ struct DeferredRenderer::Impl {
   VkCommandBuffer cmd = VK_NULL_HANDLE;
   OwnedFence fence;
   OwnedQueryPool timestamps;
+  std::vector<LightDraw> light_draws;  // rebuilt each frame; capacity kept
 
   Impl(const Context& c, const PipelineCache& pc, const RendererDesc& d) : ctx(c), cache(pc), desc(d) {}
 
@@ -165,7 +198,8 @@ struct DeferredRenderer::Impl {
                                            {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr}});
     output_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr}});
     geometry_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, 0);
-    light_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout}, sizeof(shader::SunLightData));
+    static_assert(sizeof(shader::LocalLightData) <= 128 && sizeof(shader::SunLightData) <= 128);
+    light_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout}, sizeof(shader::LocalLightData));
     output_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, output_layout}, 0);
   }
 
@@ -186,8 +220,9 @@ struct DeferredRenderer::Impl {
     g.depth_test = true;
     g.depth_write = true;
     g.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
-    // The projection flips Y for Vulkan, which mirrors glTF's counter-clockwise front faces.
-    g.front_face = VK_FRONT_FACE_CLOCKWISE;
+    // glTF's front faces are counter-clockwise; the projection's Y flip keeps them so on screen
+    // (Vulkan decides winding in framebuffer space, whose Y points down).
+    g.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     g.cull = VK_CULL_MODE_BACK_BIT;
     geometry_pipeline = create_graphics_pipeline(ctx, cache.handle(), g);
     g.cull = VK_CULL_MODE_NONE;
@@ -205,6 +240,61 @@ struct DeferredRenderer::Impl {
     sun.depth_test = true;  // the triangle lies on the far plane: GREATER passes where geometry is
     sun.depth_compare = VK_COMPARE_OP_GREATER;
     sun_pipeline = create_graphics_pipeline(ctx, cache.handle(), sun);
+
+    // Light volumes (the talk's "Determine lit pixels" and "Shade lit pixels").
+    GraphicsPipelineDesc vol;
+    vol.layout = light_pipeline_layout;
+    vol.vertex_shader = "light_volume.vert";
+    vol.vertex_bindings = {{0, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX}};
+    vol.vertex_attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
+    vol.depth_format = ds;
+    vol.stencil_format = ds;
+    vol.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;  // volume meshes are CCW seen from outside
+    vol.depth_clamp = true;
+    vol.depth_test = true;
+    VkStencilOpState keep_equal{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL,
+                                0xFF, 0x00, 0};
+    VkStencilOpState mark{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_ALWAYS,
+                          0xFF, 0xFF, 0};
+
+    // Mark: back faces, depth GREATER_EQUAL, write the light's value where the depth test passes.
+    GraphicsPipelineDesc d = vol;
+    d.cull = VK_CULL_MODE_FRONT_BIT;
+    d.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
+    d.stencil_test = true;
+    d.stencil_front = d.stencil_back = mark;
+    light_mark_pipeline = create_graphics_pipeline(ctx, cache.handle(), d);
+
+    for (int mode = 0; mode < 3; ++mode) {
+      d = vol;
+      if (mode == int(VolumeMode::inside)) {  // near plane may cut front faces: back faces, GREATER_EQUAL
+        d.cull = VK_CULL_MODE_FRONT_BIT;
+        d.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
+      } else {
+        d.cull = VK_CULL_MODE_BACK_BIT;
+        d.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
+      }
+      if (mode == int(VolumeMode::marked)) {
+        d.stencil_test = true;
+        d.stencil_front = d.stencil_back = keep_equal;
+      }
+      light_query_pipeline[mode] = create_graphics_pipeline(ctx, cache.handle(), d);  // no colour, no writes
+      d.fragment_shader = "local_light.frag";
+      d.color_formats = {kAccumulationFormat};
+      d.blend = {additive_blend()};
+      light_shade_pipeline[mode] = create_graphics_pipeline(ctx, cache.handle(), d);
+    }
+    // The lighting pass renders into RT0 with the depth-stencil attached; marking there needs a
+    // pipeline with the same attachments.
+    d = vol;
+    d.cull = VK_CULL_MODE_FRONT_BIT;
+    d.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
+    d.stencil_test = true;
+    d.stencil_front = d.stencil_back = mark;
+    d.color_formats = {kAccumulationFormat};
+    VkPipelineColorBlendAttachmentState no_writes{};
+    d.blend = {no_writes};
+    light_mark_in_lighting_pipeline = create_graphics_pipeline(ctx, cache.handle(), d);
 
     GraphicsPipelineDesc out;
     out.layout = output_pipeline_layout;
@@ -233,7 +323,7 @@ struct DeferredRenderer::Impl {
     dd.width = w;
     dd.height = h;
     dd.format = ctx.depth_stencil_format();
-    dd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    dd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     depth = Image(ctx, dd);
     ImageDesc od;
     od.width = w;
@@ -266,6 +356,8 @@ struct DeferredRenderer::Impl {
     gbuffer_set = sets[1];
     output_set = sets[2];
     ensure_draw_capacity(256);
+    create_light_volumes();
+    ensure_light_capacity(64);
 
     VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -290,6 +382,35 @@ struct DeferredRenderer::Impl {
       HALOGEN_VK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &q));
       timestamps = OwnedQueryPool(ctx.device(), q);
     }
+  }
+
+  void create_light_volumes() {
+    const VolumeMesh sphere = unit_sphere_volume(2);
+    const VolumeMesh cone = unit_cone_volume(16);
+    std::vector<glm::vec3> verts = sphere.vertices;
+    verts.insert(verts.end(), cone.vertices.begin(), cone.vertices.end());
+    std::vector<uint16_t> idx = sphere.indices;
+    idx.insert(idx.end(), cone.indices.begin(), cone.indices.end());
+    sphere_index_count = static_cast<uint32_t>(sphere.indices.size());
+    cone_first_index = sphere_index_count;
+    cone_index_count = static_cast<uint32_t>(cone.indices.size());
+    cone_vertex_offset = static_cast<int32_t>(sphere.vertices.size());
+    volume_vertices = upload_buffer(ctx, std::as_bytes(std::span(verts)), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    volume_indices = upload_buffer(ctx, std::as_bytes(std::span(idx)), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  }
+
+  void ensure_light_capacity(uint32_t lights) {
+    if (lights <= occlusion_capacity) return;
+    occlusion_capacity = std::max(lights, occlusion_capacity * 2);
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_OCCLUSION;
+    qi.queryCount = occlusion_capacity;
+    VkQueryPool q;
+    HALOGEN_VK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &q));
+    occlusion = OwnedQueryPool(ctx.device(), q);
+    VkBufferUsageFlags usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    if (ctx.info().conditional_rendering) usage |= VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT;
+    predicates = Buffer(ctx, sizeof(uint32_t) * occlusion_capacity, usage, false);
   }
 
   void ensure_draw_capacity(std::size_t draws) {
@@ -317,7 +438,7 @@ struct DeferredRenderer::Impl {
         {point_sampler, gbuffer[1].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
         {point_sampler, gbuffer[2].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
         {point_sampler, gbuffer[3].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-        {point_sampler, depth.depth_view(), VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL}};
+        {point_sampler, depth.depth_view(), kLightingDepthLayout}};
     VkDescriptorImageInfo o{point_sampler, gbuffer[0].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkWriteDescriptorSet w[5]{};
     for (uint32_t i = 0; i < 5; ++i) {
@@ -353,6 +474,30 @@ struct DeferredRenderer::Impl {
     }
   }
 
+  void prepare_lights(const FrameDescription& frame) {
+    light_draws.clear();
+    const glm::mat4 view_proj = frame.view.proj * frame.view.view;
+    const glm::vec3 eye = glm::vec3(glm::inverse(frame.view.view)[3]);
+    const float near_margin = near_plane_corner_distance(frame.view.proj);
+    for (const LocalLight& light : frame.lights) {
+      const LightVolume v = light_volume(light, eye, near_margin);
+      LightDraw ld;
+      ld.mode = v.camera_inside ? VolumeMode::inside : v.marked ? VolumeMode::marked : VolumeMode::unmarked;
+      ld.cone = v.cone;
+      ld.push.volume_to_clip = view_proj * v.world;
+      ld.push.position_radius = glm::vec4(glm::vec3(frame.view.view * glm::vec4(light.position, 1.0f)),
+                                          std::max(light.radius, 1e-4f));
+      ld.push.color = glm::vec4(light.color * light.intensity, 0.0f);
+      const bool spot = light.type == LocalLightType::spot;
+      const glm::vec3 dir = glm::length(light.direction) > 1e-6f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
+      ld.push.direction_cos_outer = glm::vec4(glm::normalize(glm::mat3(frame.view.view) * dir),
+                                              std::cos(std::clamp(light.outer_angle, 0.0f, 3.14159f)));
+      ld.push.params = glm::vec4(std::cos(std::clamp(light.inner_angle, 0.0f, light.outer_angle)), spot ? 1.0f : 0.0f,
+                                 0.0f, 0.0f);
+      light_draws.push_back(ld);
+    }
+  }
+
   void timestamp(uint32_t query) {
     if (timestamps) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps, query);
   }
@@ -363,6 +508,7 @@ struct DeferredRenderer::Impl {
                                       VkPipeline output_pso, FrameStats& stats) {
     std::array<bool, kPassCount> ran{};
     if (timestamps) vkCmdResetQueryPool(cmd, timestamps, 0, 2 * kPassCount);
+    if (!frame.lights.empty()) vkCmdResetQueryPool(cmd, occlusion, 0, static_cast<uint32_t>(frame.lights.size()));
     const VkImageAspectFlags ds_aspect = depth.aspect();
 
     // --- geometry pass ---
@@ -432,44 +578,152 @@ struct DeferredRenderer::Impl {
     timestamp(2 * kPassGeometry + 1);
     ran[kPassGeometry] = true;
 
-    // --- lighting pass ---
+    // --- light passes ---
+    // After the geometry pass: G-buffer targets become textures, depth becomes read-only
+    // (tested and sampled) while the stencil stays writable for light marking.
     for (uint32_t i = 1; i < kGBufferTargets; ++i)
       image_barrier(cmd, gbuffer[i].handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-    image_barrier(cmd, depth.handle(), ds_aspect, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-                  VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL,
+    image_barrier(cmd, depth.handle(), ds_aspect, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, kLightingDepthLayout,
                   VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
                       VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-    if (!frame.suns.empty() && !frame.opaque.empty()) {
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+
+    const bool has_geometry = !frame.opaque.empty();
+    const uint32_t light_count = has_geometry ? static_cast<uint32_t>(frame.lights.size()) : 0;
+    const bool conditional = ctx.info().conditional_rendering && ctx.cmd_begin_conditional_rendering;
+
+    VkRenderingAttachmentInfo depth_read{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth_read.imageView = depth.view();
+    depth_read.imageLayout = kLightingDepthLayout;
+    depth_read.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+    depth_read.storeOp = VK_ATTACHMENT_STORE_OP_NONE;
+    VkRenderingAttachmentInfo stencil_clear = depth_read;
+    stencil_clear.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    stencil_clear.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    stencil_clear.clearValue.depthStencil = {1.0f, 0};
+
+    VkBuffer volume_vb = volume_vertices.handle();
+    const VkDeviceSize zero_offset = 0;
+    auto bind_volumes = [&] {
+      vkCmdBindVertexBuffers(cmd, 0, 1, &volume_vb, &zero_offset);
+      vkCmdBindIndexBuffer(cmd, volume_indices.handle(), 0, VK_INDEX_TYPE_UINT16);
+      VkDescriptorSet sets[] = {frame_set, gbuffer_set};
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, sets, 0, nullptr);
+    };
+    auto draw_volume = [&](uint32_t light) {
+      const LightDraw& ld = light_draws[light];
+      vkCmdPushConstants(cmd, light_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                         sizeof ld.push, &ld.push);
+      if (ld.cone)
+        vkCmdDrawIndexed(cmd, cone_index_count, 1, cone_first_index, cone_vertex_offset, 0);
+      else
+        vkCmdDrawIndexed(cmd, sphere_index_count, 1, 0, 0, 0);
+    };
+    auto clear_stencil_on_wrap = [&](uint32_t light) {
+      if (light == 0 || light % kStencilRefs != 0) return;
+      VkClearAttachment clear{VK_IMAGE_ASPECT_STENCIL_BIT, 0, {}};
+      clear.clearValue.depthStencil = {1.0f, 0};
+      VkClearRect rect{{{0, 0}, {w, h}}, 0, 1};
+      vkCmdClearAttachments(cmd, 1, &clear, 1, &rect);
+    };
+
+    // Pass 1, "determine lit pixels": per light, mark the stencil with its back faces, then
+    // count the pixels inside the volume with an occlusion query over its front faces.
+    if (light_count > 0) {
+      timestamp(2 * kPassLightQuery);
+      VkRenderingInfo qi = ri;
+      qi.colorAttachmentCount = 0;
+      qi.pColorAttachments = nullptr;
+      qi.pDepthAttachment = &depth_read;
+      qi.pStencilAttachment = &stencil_clear;
+      vkCmdBeginRendering(cmd, &qi);
+      set_viewport(cmd, w, h);
+      bind_volumes();
+      const VkQueryControlFlags precise = ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0;
+      for (uint32_t i = 0; i < light_count; ++i) {
+        const LightDraw& ld = light_draws[i];
+        clear_stencil_on_wrap(i);
+        if (ld.mode == VolumeMode::marked) {
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_mark_pipeline);
+          vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
+          draw_volume(i);
+        }
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_query_pipeline[int(ld.mode)]);
+        vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
+        vkCmdBeginQuery(cmd, occlusion, i, precise);
+        draw_volume(i);
+        vkCmdEndQuery(cmd, occlusion, i);
+      }
+      vkCmdEndRendering(cmd);
+      // The query results become the predicates of conditional rendering.
+      vkCmdCopyQueryPoolResults(cmd, occlusion, 0, light_count, predicates.handle(), 0, sizeof(uint32_t),
+                                VK_QUERY_RESULT_WAIT_BIT);
+      VkBufferMemoryBarrier2 pb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+      pb.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+      pb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+      pb.dstStageMask = VK_PIPELINE_STAGE_2_CONDITIONAL_RENDERING_BIT_EXT;
+      pb.dstAccessMask = VK_ACCESS_2_CONDITIONAL_RENDERING_READ_BIT_EXT;
+      pb.srcQueueFamilyIndex = pb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+      pb.buffer = predicates.handle();
+      pb.size = VK_WHOLE_SIZE;
+      VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+      dep.bufferMemoryBarrierCount = 1;
+      dep.pBufferMemoryBarriers = &pb;
+      vkCmdPipelineBarrier2(cmd, &dep);
+      timestamp(2 * kPassLightQuery + 1);
+      ran[kPassLightQuery] = true;
+    }
+
+    // Pass 2, "shade lit pixels": the sun, then per light under conditional rendering (lights
+    // whose query found nothing are skipped by the GPU): re-mark, shade marked pixels only.
+    if (has_geometry && (!frame.suns.empty() || light_count > 0)) {
       timestamp(2 * kPassLighting);
       VkRenderingAttachmentInfo accum = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
-      VkRenderingAttachmentInfo ds_read = ds;
-      ds_read.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL;
-      ds_read.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-      ds_read.storeOp = VK_ATTACHMENT_STORE_OP_NONE;
       VkRenderingInfo li = ri;
       li.colorAttachmentCount = 1;
       li.pColorAttachments = &accum;
-      li.pDepthAttachment = &ds_read;
-      li.pStencilAttachment = &ds_read;
+      li.pDepthAttachment = &depth_read;
+      li.pStencilAttachment = &stencil_clear;
       vkCmdBeginRendering(cmd, &li);
       set_viewport(cmd, w, h);
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sun_pipeline);
-      VkDescriptorSet sets[] = {frame_set, gbuffer_set};
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, sets, 0, nullptr);
-      for (const DirectionalLight& sun : frame.suns) {
-        shader::SunLightData push{};
-        const glm::vec3 to_light = -glm::normalize(glm::mat3(frame.view.view) * sun.direction);
-        push.direction = glm::vec4(to_light, 0.0f);
-        push.color = glm::vec4(sun.color * sun.intensity, 0.0f);
-        vkCmdPushConstants(cmd, light_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                           sizeof push, &push);
-        vkCmdDraw(cmd, 3, 1, 0, 0);
+      if (!frame.suns.empty()) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sun_pipeline);
+        VkDescriptorSet sets[] = {frame_set, gbuffer_set};
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, sets, 0, nullptr);
+        for (const DirectionalLight& sun : frame.suns) {
+          shader::SunLightData push{};
+          const glm::vec3 to_light = -glm::normalize(glm::mat3(frame.view.view) * sun.direction);
+          push.direction = glm::vec4(to_light, 0.0f);
+          push.color = glm::vec4(sun.color * sun.intensity, 0.0f);
+          vkCmdPushConstants(cmd, light_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                             sizeof push, &push);
+          vkCmdDraw(cmd, 3, 1, 0, 0);
+        }
+      }
+      if (light_count > 0) bind_volumes();
+      for (uint32_t i = 0; i < light_count; ++i) {
+        const LightDraw& ld = light_draws[i];
+        clear_stencil_on_wrap(i);
+        if (conditional) {
+          VkConditionalRenderingBeginInfoEXT cr{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
+          cr.buffer = predicates.handle();
+          cr.offset = sizeof(uint32_t) * i;
+          ctx.cmd_begin_conditional_rendering(cmd, &cr);
+        }
+        vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
+        if (ld.mode == VolumeMode::marked) {
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_mark_in_lighting_pipeline);
+          draw_volume(i);
+        }
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_shade_pipeline[int(ld.mode)]);
+        draw_volume(i);
+        if (conditional) ctx.cmd_end_conditional_rendering(cmd);
       }
       vkCmdEndRendering(cmd);
       timestamp(2 * kPassLighting + 1);
@@ -518,6 +772,8 @@ struct DeferredRenderer::Impl {
     FrameStats stats;
     const auto t0 = std::chrono::steady_clock::now();
     write_frame_data(frame, w, h);
+    ensure_light_capacity(static_cast<uint32_t>(frame.lights.size()));
+    prepare_lights(frame);
     HALOGEN_VK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -555,6 +811,25 @@ struct DeferredRenderer::Impl {
           ps.gpu_ms = double(ticks[2 * p + 1] - ticks[2 * p]) * ctx.info().timestamp_period_ns * 1e-6;
       }
       stats.passes.push_back(ps);
+    }
+
+    stats.lights_submitted = static_cast<uint32_t>(frame.lights.size());
+    if (ran[kPassLightQuery]) {
+      std::vector<uint64_t> samples(frame.lights.size());
+      HALOGEN_VK(vkGetQueryPoolResults(ctx.device(), occlusion, 0, static_cast<uint32_t>(samples.size()),
+                                       samples.size() * sizeof(uint64_t), samples.data(), sizeof(uint64_t),
+                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+      const bool conditional = ctx.info().conditional_rendering;
+      for (std::size_t i = 0; i < samples.size(); ++i) {
+        LightStats ls;
+        ls.lit_pixels = samples[i];
+        ls.marked = light_draws[i].mode == VolumeMode::marked;
+        ls.camera_inside = light_draws[i].mode == VolumeMode::inside;
+        ls.shading_skipped = conditional && samples[i] == 0;
+        stats.lights_lit_nothing += samples[i] == 0 ? 1 : 0;
+        stats.pixels_shaded += samples[i];
+        stats.lights.push_back(ls);
+      }
     }
     return stats;
   }
@@ -611,6 +886,36 @@ HostImage DeferredRenderer::read_output() const {
   image.pixels.resize(size);
   std::memcpy(image.pixels.data(), readback.mapped(), size);
   return image;
+}
+
+std::vector<float> DeferredRenderer::read_depth() {
+  const VkFormat format = impl_->ctx.depth_stencil_format();
+  const VkDeviceSize size = VkDeviceSize(width_) * height_ * 4;  // D24 copies as 32-bit texels, D32 as float
+  Buffer readback(impl_->ctx, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+  impl_->ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+    // Every frame leaves depth in the lighting layout (see record()).
+    image_barrier(cmd, impl_->depth.handle(), impl_->depth.aspect(), kLightingDepthLayout,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                  VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+    copy.imageExtent = {width_, height_, 1};
+    vkCmdCopyImageToBuffer(cmd, impl_->depth.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.handle(), 1,
+                           &copy);
+    image_barrier(cmd, impl_->depth.handle(), impl_->depth.aspect(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                  kLightingDepthLayout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
+  });
+  std::vector<float> depth(std::size_t(width_) * height_);
+  const auto* texels = static_cast<const uint32_t*>(readback.mapped());
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    if (format == VK_FORMAT_D24_UNORM_S8_UINT) {
+      depth[i] = float(texels[i] & 0xFFFFFFu) / float(0xFFFFFF);
+    } else {
+      std::memcpy(&depth[i], &texels[i], 4);
+    }
+  }
+  return depth;
 }
 
 void DeferredRenderer::resize(uint32_t width, uint32_t height) {

@@ -86,6 +86,7 @@ OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache
 
   VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
   raster.polygonMode = VK_POLYGON_MODE_FILL;
+  raster.depthClampEnable = desc.depth_clamp && ctx.info().depth_clamp;
   raster.cullMode = desc.cull;
   raster.frontFace = desc.front_face;
   raster.lineWidth = 1.0f;

@@ -5,6 +5,7 @@ find_package(nlohmann_json REQUIRED)
 add_executable(render_tests
   context_test.cpp
   encoding_test.cpp
+  lights_test.cpp
   gltf_loader_test.cpp
   pipeline_cache_test.cpp
   smoke_golden_test.cpp)

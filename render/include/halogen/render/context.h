@@ -49,6 +49,8 @@ struct DeviceInfo {
   float timestamp_period_ns = 1.0f;
   bool timestamps = false;
   bool conditional_rendering = false;  // VK_EXT_conditional_rendering
+  bool depth_clamp = false;
+  bool precise_occlusion = false;  // occlusion queries count samples exactly
 };
 
 // Counts of debug-messenger callbacks, by severity. Atomic because the layer may call back

@@ -55,6 +55,8 @@ class DeferredRenderer {
 
   // The last offscreen frame, as sRGB-encoded RGBA8.
   HostImage read_output() const;
+  // The last frame's depth buffer as floats in [0, 1], row-major, top row first.
+  std::vector<float> read_depth();
 
   // Recreates size-dependent targets (window resize). Waits for the device.
   void resize(uint32_t width, uint32_t height);

@@ -40,10 +40,29 @@ struct DirectionalLight {
   float intensity = 1.0f;
 };
 
+enum class LocalLightType : uint8_t { point, spot };
+
+// A point (sphere volume) or spot (cone volume) light. Attenuation is
+// (1 - (d / radius)^2)^2: smooth, and exactly zero at the volume's edge.
+struct LocalLight {
+  LocalLightType type = LocalLightType::point;
+  glm::vec3 position{0.0f};  // world space
+  float radius = 1.0f;
+  glm::vec3 color{1.0f};
+  float intensity = 1.0f;
+  glm::vec3 direction{0.0f, -1.0f, 0.0f};  // spot: the way the light travels
+  float inner_angle = 0.3f;                // spot: half-angles in radians
+  float outer_angle = 0.5f;
+  // The talk's light optimisation: below this angular size on screen (radians) the light skips
+  // stencil marking (its volume is shaded directly, the shader's attenuation bounds it).
+  float min_marked_angular_size = 0.08f;
+};
+
 struct FrameDescription {
   View view;
   std::vector<DrawPart> opaque;
   std::vector<DirectionalLight> suns;
+  std::vector<LocalLight> lights;
   glm::vec3 ambient{0.03f};
   glm::vec3 background{0.0f};  // linear colour where nothing was drawn
 };
@@ -55,8 +74,20 @@ struct PassStats {
   double gpu_ms = 0.0;
 };
 
+// What happened to each LocalLight of the frame (same order as FrameDescription::lights).
+struct LightStats {
+  uint64_t lit_pixels = 0;     // occlusion query: pixels inside the volume (samples)
+  bool marked = false;         // stencil-marked (false: small light, or camera inside)
+  bool camera_inside = false;  // drawn with back faces, depth GREATER_EQUAL
+  bool shading_skipped = false;  // the query found no pixel, conditional rendering skipped it
+};
+
 struct FrameStats {
   std::vector<PassStats> passes;
+  std::vector<LightStats> lights;
+  uint32_t lights_submitted = 0;
+  uint32_t lights_lit_nothing = 0;
+  uint64_t pixels_shaded = 0;  // sum of lit pixels over local lights (plus sun pixels)
   uint32_t draws = 0;
   uint64_t triangles = 0;
   double cpu_record_ms = 0.0;

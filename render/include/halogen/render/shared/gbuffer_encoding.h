@@ -79,6 +79,17 @@ HG_FN vec3 phong(vec3 albedo, float spec_intensity, float spec_power, vec3 n, ve
   return (albedo + vec3(spec)) * n_dot_l;
 }
 
+// Local light distance attenuation: (1 - (d/r)^2)^2, exactly 0 at and beyond the radius.
+HG_FN float light_attenuation(float distance, float radius) {
+  float x = clamp(1.0f - (distance * distance) / (radius * radius), 0.0f, 1.0f);
+  return x * x;
+}
+
+// Spot cone falloff between the outer and inner half-angles (given as cosines).
+HG_FN float spot_falloff(float cos_angle, float cos_outer, float cos_inner) {
+  return smoothstep(cos_outer, max(cos_inner, cos_outer + 1e-4f), cos_angle);
+}
+
 #ifdef __cplusplus
 }  // namespace halogen::encoding
 #endif

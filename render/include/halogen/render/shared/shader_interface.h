@@ -41,6 +41,16 @@ struct SunLightData {
   vec4 color;      // rgb * intensity
 };
 
+// Push constants of the local light passes (volume marking, query and shading): 128 bytes,
+// the minimum every device guarantees.
+struct LocalLightData {
+  mat4 volume_to_clip;       // unit volume mesh -> clip space
+  vec4 position_radius;      // view-space position, radius
+  vec4 color;                // rgb * intensity
+  vec4 direction_cos_outer;  // view-space direction the spot shines along, cos(outer angle)
+  vec4 params;               // x: cos(inner angle), y: 1 for spot lights, zw: unused
+};
+
 #ifdef __cplusplus
 }  // namespace halogen::shader
 #endif

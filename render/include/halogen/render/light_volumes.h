@@ -1,0 +1,45 @@
+// Light volumes: the convex meshes lights are drawn as (point = sphere, spot = cone) and the
+// per-light decisions the talk makes on the CPU before drawing them: where the volume goes,
+// whether the camera is inside it, and how big it is on screen. Plain functions over plain
+// data; DeferredRenderer calls them per light, tests call them directly.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "halogen/render/frame.h"
+
+namespace halogen::render {
+
+struct VolumeMesh {
+  std::vector<glm::vec3> vertices;
+  std::vector<uint16_t> indices;  // counter-clockwise seen from outside
+};
+
+// A polyhedron that contains the unit sphere (every face at distance >= 1 from the centre).
+VolumeMesh unit_sphere_volume(int subdivisions = 2);
+// A pyramid-like cone, apex at the origin, axis -Z, height 1, containing the round cone of
+// base radius 1 (its base polygon circumscribes the unit circle).
+VolumeMesh unit_cone_volume(int segments = 16);
+
+// Spots wider than this are drawn with the sphere volume: a cone that wide covers more screen.
+constexpr float kMaxConeVolumeAngle = 1.15f;  // radians (about 66 degrees)
+
+struct LightVolume {
+  bool cone = false;             // false: sphere
+  glm::mat4 world{1.0f};         // unit volume -> world
+  bool camera_inside = false;    // the near plane may cut the volume: draw back faces instead
+  float angular_size = 0.0f;     // approximate size on screen: 2 asin(r / d), radians
+  bool marked = true;            // false: "very small" light, no stencil marking
+};
+
+// `camera_world_position` and `near_margin` (distance from the eye to the near plane's corner)
+// decide whether the volume may be clipped by the near plane.
+LightVolume light_volume(const LocalLight& light, const glm::vec3& camera_world_position, float near_margin);
+
+// Distance from the eye to a corner of the near plane for a symmetric perspective projection.
+float near_plane_corner_distance(const glm::mat4& proj);
+
+}  // namespace halogen::render

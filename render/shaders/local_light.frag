@@ -1,0 +1,31 @@
+#version 460
+// Point and spot lights: runs on the pixels the stencil marked inside the light volume, reads
+// and unpacks the G-buffer, rebuilds the position from depth, adds Phong into RT0.
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+
+layout(set = 1, binding = 0) uniform sampler2D u_normal;       // RT1
+layout(set = 1, binding = 1) uniform sampler2D u_motion_spec;  // RT2
+layout(set = 1, binding = 2) uniform sampler2D u_albedo;       // RT3
+layout(set = 1, binding = 3) uniform sampler2D u_depth;
+
+layout(push_constant) uniform LightBlock { LocalLightData u_light; };
+layout(location = 0) out vec4 out_light;
+
+void main() {
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  float depth = texelFetch(u_depth, pixel, 0).r;
+  vec3 position = view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, depth);
+  vec3 to_light = u_light.position_radius.xyz - position;
+  float distance = length(to_light);
+  vec3 l = to_light / max(distance, 1e-6);
+  float attenuation = light_attenuation(distance, u_light.position_radius.w);
+  if (u_light.params.y > 0.5)
+    attenuation *= spot_falloff(dot(-l, u_light.direction_cos_outer.xyz), u_light.direction_cos_outer.w,
+                                u_light.params.x);
+  vec3 n = decode_normal(texelFetch(u_normal, pixel, 0).xy);
+  vec4 ms = texelFetch(u_motion_spec, pixel, 0);
+  vec3 albedo = texelFetch(u_albedo, pixel, 0).rgb;
+  vec3 light = u_light.color.rgb * attenuation * phong(albedo, ms.w, decode_spec_power(ms.z), n, l, normalize(-position));
+  out_light = encode_accumulation(light);
+}

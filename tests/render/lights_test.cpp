@@ -1,0 +1,241 @@
+// Light accumulation with stencil volumes, occlusion queries and conditional rendering:
+// goldens of point, spot and sun lights, and the per-light statistics checked against the
+// geometry they light.
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/render/light_volumes.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/procedural.h"
+#include "halogen/sandbox/smoke.h"
+#include "halogen/testing/golden.h"
+#include "halogen/testing/vulkan_test.h"
+
+namespace halogen::render {
+namespace {
+
+using testing::VulkanTest;
+
+constexpr uint32_t kW = 320, kH = 180;
+
+MaterialAsset matte(glm::vec3 color, float roughness = 0.7f) {
+  MaterialAsset m;
+  m.base_color = glm::vec4(color, 1.0f);
+  m.metallic = 0.0f;
+  m.roughness = roughness;
+  return m;
+}
+
+// A 20 x 20 floor, optionally with a wall (a box at z = -2) between the camera and z < -2.
+SceneAsset floor_scene(bool wall) {
+  SceneAsset s;
+  const uint32_t grey = add_material(s, matte(glm::vec3(0.6f)));
+  add_plane(s, 20.0f, glm::mat4(1.0f), grey);
+  if (wall) add_box(s, {6.0f, 3.0f, 0.2f}, glm::translate(glm::mat4(1.0f), {0.0f, 3.0f, -2.0f}), grey);
+  return s;
+}
+
+FrameDescription frame_for(const SceneAsset& asset, const GpuScene& scene, glm::vec3 eye, glm::vec3 target) {
+  FrameDescription f;
+  const glm::mat4 camera_world = glm::inverse(glm::lookAt(eye, target, glm::vec3(0, 1, 0)));
+  f.view = make_view(camera_world, 0.9f, float(kW) / float(kH), 0.1f, 60.0f);
+  scene.append_draws(asset, glm::mat4(1.0f), f.opaque);
+  f.ambient = glm::vec3(0.02f);
+  return f;
+}
+
+LocalLight point(glm::vec3 p, float radius, glm::vec3 color, float intensity = 1.5f) {
+  LocalLight l;
+  l.position = p;
+  l.radius = radius;
+  l.color = color;
+  l.intensity = intensity;
+  return l;
+}
+
+struct Fixture {
+  PipelineCache cache;
+  DeferredRenderer renderer;
+  Fixture(const Context& ctx) : cache(ctx, ""), renderer(ctx, cache, {kW, kH}) {}
+};
+
+TEST_F(VulkanTest, GridOf64SmallPointLightsOverAFloorMatchesGolden) {
+  Fixture fx(context());
+  const SceneAsset asset = floor_scene(false);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {0.0f, 9.0f, 12.0f}, {0.0f, 0.0f, 0.5f});
+  for (int z = 0; z < 8; ++z)
+    for (int x = 0; x < 8; ++x) {
+      const glm::vec3 c(0.3f + 0.7f * float(x) / 7.0f, 0.3f + 0.7f * float(z) / 7.0f, 1.0f - 0.6f * float(x) / 7.0f);
+      f.lights.push_back(point({-7.0f + 2.0f * x, 0.4f, -7.0f + 2.0f * z}, 1.2f, c));
+    }
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  ASSERT_EQ(stats.lights.size(), 64u);
+  EXPECT_EQ(stats.lights_lit_nothing, 0u);
+  for (const LightStats& l : stats.lights) EXPECT_GT(l.lit_pixels, 0u);
+  const auto r = testing::check_golden("light_grid_64", fx.renderer.read_output());
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST_F(VulkanTest, FlightHelmetUnderPointSpotAndSunMatchesGolden) {
+  Fixture fx(context());
+  const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = sandbox::smoke_frame(asset, *scene, float(kW) / float(kH));
+  f.suns[0].intensity = 0.4f;
+  f.lights.push_back(point({0.25f, 0.45f, 0.3f}, 0.6f, {1.0f, 0.45f, 0.2f}, 2.0f));
+  LocalLight spot;
+  spot.type = LocalLightType::spot;
+  spot.position = {-0.4f, 0.7f, 0.4f};
+  spot.direction = glm::normalize(glm::vec3(0.4f, -0.35f, -0.4f));
+  spot.radius = 1.5f;
+  spot.color = {0.3f, 0.6f, 1.0f};
+  spot.intensity = 2.0f;
+  spot.inner_angle = 0.2f;
+  spot.outer_angle = 0.35f;
+  f.lights.push_back(spot);
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  EXPECT_GT(stats.lights.at(0).lit_pixels, 0u);
+  EXPECT_GT(stats.lights.at(1).lit_pixels, 0u);
+  const auto r = testing::check_golden("flighthelmet_point_spot_sun", fx.renderer.read_output());
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST_F(VulkanTest, CornellBoxLitByAPointLightMatchesGolden) {
+  Fixture fx(context());
+  const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/CornellBox/CornellBox.glb"));
+  const auto scene = fx.renderer.upload(asset);
+  const Bounds b = asset.world_bounds();
+  FrameDescription f;
+  f.view = frame_bounds(b.min, b.max, {0.0f, 0.0f, 1.0f}, 0.8f, float(kW) / float(kH));
+  scene->append_draws(asset, glm::mat4(1.0f), f.opaque);
+  const glm::vec3 centre = 0.5f * (b.min + b.max);
+  const float size = glm::length(b.max - b.min);
+  f.lights.push_back(point(centre + glm::vec3(0.0f, 0.25f, 0.0f) * size, 0.8f * size, {1.0f, 0.9f, 0.75f}, 1.6f));
+  f.ambient = glm::vec3(0.03f);
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  EXPECT_GT(stats.lights.at(0).lit_pixels, 0u);
+  const auto r = testing::check_golden("cornellbox_point", fx.renderer.read_output());
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+// Counts pixels whose rebuilt world position lies within `radius_scale * radius` of `light`.
+uint64_t cpu_pixels_inside(const std::vector<float>& depth, const View& view, const LocalLight& light,
+                           float radius_scale) {
+  const glm::mat4 inv = glm::inverse(view.proj * view.view);
+  uint64_t count = 0;
+  for (uint32_t y = 0; y < kH; ++y)
+    for (uint32_t x = 0; x < kW; ++x) {
+      const float d = depth[std::size_t(y) * kW + x];
+      if (d >= 1.0f) continue;
+      const glm::vec4 clip((x + 0.5f) / kW * 2.0f - 1.0f, (y + 0.5f) / kH * 2.0f - 1.0f, d, 1.0f);
+      const glm::vec4 world = inv * clip;
+      if (glm::length(glm::vec3(world) / world.w - light.position) <= light.radius * radius_scale) ++count;
+    }
+  return count;
+}
+
+TEST_F(VulkanTest, QueryLitPixelCountMatchesCpuCountOfPixelsInsideTheVolume) {
+  Fixture fx(context());
+  const SceneAsset asset = floor_scene(false);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {0.0f, 4.0f, 6.0f}, {0.0f, 0.0f, 0.0f});
+  f.lights.push_back(point({0.5f, 0.5f, 0.0f}, 2.0f, glm::vec3(1.0f)));
+  f.lights.push_back(point({-2.0f, 0.2f, 1.5f}, 1.0f, glm::vec3(1.0f)));
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  const std::vector<float> depth = fx.renderer.read_depth();
+  const VolumeMesh sphere = unit_sphere_volume(2);
+  const float outer = glm::length(sphere.vertices[0]);  // the polyhedron reaches this far out
+  for (std::size_t i = 0; i < f.lights.size(); ++i) {
+    const uint64_t lower = cpu_pixels_inside(depth, f.view, f.lights[i], 1.0f);
+    const uint64_t upper = cpu_pixels_inside(depth, f.view, f.lights[i], outer);
+    const uint64_t counted = stats.lights[i].lit_pixels;
+    std::printf("light %zu: query %llu, cpu sphere %llu, cpu circumscribed %llu\n", i, (unsigned long long)counted,
+                (unsigned long long)lower, (unsigned long long)upper);
+    EXPECT_TRUE(stats.lights[i].marked);
+    EXPECT_GT(lower, 100u);
+    // Rasterisation differs from the CPU test at edge pixels: allow 2 % around the bounds.
+    EXPECT_GE(double(counted), 0.98 * double(lower));
+    EXPECT_LE(double(counted), 1.02 * double(upper) + 2.0);
+  }
+}
+
+TEST_F(VulkanTest, LightBehindAWallLightsNothingAndItsShadingIsSkipped) {
+  Fixture fx(context());
+  const SceneAsset asset = floor_scene(true);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {0.0f, 2.0f, 6.0f}, {0.0f, 1.5f, 0.0f});
+  f.lights.push_back(point({0.0f, 1.5f, -5.0f}, 1.5f, glm::vec3(1.0f)));  // hidden by the wall
+  f.lights.push_back(point({0.0f, 0.5f, 2.0f}, 1.5f, glm::vec3(1.0f)));   // visible
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  ASSERT_EQ(stats.lights.size(), 2u);
+  EXPECT_EQ(stats.lights[0].lit_pixels, 0u);
+  EXPECT_GT(stats.lights[1].lit_pixels, 0u);
+  EXPECT_EQ(stats.lights_lit_nothing, 1u);
+  if (context().info().conditional_rendering) {
+    EXPECT_TRUE(stats.lights[0].shading_skipped);
+    EXPECT_FALSE(stats.lights[1].shading_skipped);
+  }
+  // The hidden light adds nothing: the image equals the one without it.
+  const HostImage with_hidden = fx.renderer.read_output();
+  f.lights.erase(f.lights.begin());
+  fx.renderer.render(f, *scene);
+  const auto r = testing::compare_images(with_hidden, fx.renderer.read_output(), {0.0f, 0.0f, 0.0f});
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST_F(VulkanTest, CameraInsideALightVolumeStillLightsTheScene) {
+  Fixture fx(context());
+  const SceneAsset asset = floor_scene(false);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {0.0f, 1.0f, 2.0f}, {0.0f, 0.0f, -2.0f});
+  f.lights.push_back(point({0.0f, 1.2f, 1.5f}, 4.0f, {1.0f, 0.8f, 0.6f}));  // the eye is inside
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  ASSERT_EQ(stats.lights.size(), 1u);
+  EXPECT_TRUE(stats.lights[0].camera_inside);
+  const std::vector<float> depth = fx.renderer.read_depth();
+  const uint64_t lower = cpu_pixels_inside(depth, f.view, f.lights[0], 1.0f);
+  EXPECT_GE(double(stats.lights[0].lit_pixels), 0.98 * double(lower));
+  const auto r = testing::check_golden("camera_inside_point_light", fx.renderer.read_output());
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST(LightVolumes, SphereVolumeContainsTheUnitSphere) {
+  const VolumeMesh m = unit_sphere_volume(2);
+  for (std::size_t i = 0; i < m.indices.size(); i += 3) {
+    const glm::vec3 a = m.vertices[m.indices[i]], b = m.vertices[m.indices[i + 1]], c = m.vertices[m.indices[i + 2]];
+    const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+    EXPECT_GE(glm::dot(n, a), 1.0f - 1e-5f);  // outward-facing and outside the sphere
+  }
+}
+
+TEST(LightVolumes, ConeVolumeContainsTheRoundCone) {
+  const VolumeMesh m = unit_cone_volume(16);
+  for (int k = 0; k < 64; ++k) {  // points on the round cone's rim and axis
+    const float a = 6.2831853f * k / 64.0f;
+    const glm::vec3 p(0.999f * std::cos(a), 0.999f * std::sin(a), -0.999f);
+    for (std::size_t i = 0; i < m.indices.size(); i += 3) {
+      const glm::vec3 va = m.vertices[m.indices[i]], vb = m.vertices[m.indices[i + 1]], vc = m.vertices[m.indices[i + 2]];
+      const glm::vec3 n = glm::normalize(glm::cross(vb - va, vc - va));
+      ASSERT_LE(glm::dot(n, p - va), 1e-5f) << "point outside face " << i / 3;
+    }
+  }
+}
+
+TEST(LightVolumes, SmallDistantLightsSkipMarkingAndNearOnesDoNot) {
+  LocalLight l = point({0.0f, 0.0f, -100.0f}, 1.0f, glm::vec3(1.0f));
+  l.min_marked_angular_size = 0.05f;
+  EXPECT_FALSE(light_volume(l, glm::vec3(0.0f), 0.1f).marked);  // 2 asin(1/100) = 0.02 rad
+  l.position = {0.0f, 0.0f, -10.0f};
+  EXPECT_TRUE(light_volume(l, glm::vec3(0.0f), 0.1f).marked);  // 0.2 rad
+  l.position = {0.0f, 0.0f, -0.5f};
+  const LightVolume inside = light_volume(l, glm::vec3(0.0f), 0.1f);
+  EXPECT_TRUE(inside.camera_inside);
+  EXPECT_FALSE(inside.marked);
+}
+
+}  // namespace
+}  // namespace halogen::render
