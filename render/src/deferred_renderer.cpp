@@ -92,6 +92,13 @@ void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
 
 }  // namespace
 
+const char* gbuffer_view_name(GBufferView view) {
+  static constexpr const char* names[] = {"final",  "albedo", "normals",       "spec_power", "spec_intensity",
+                                          "motion", "depth",  "sun_occlusion", "intensity"};
+  const auto i = static_cast<uint32_t>(view);
+  return i < static_cast<uint32_t>(GBufferView::count) ? names[i] : "unknown";
+}
+
 View make_view(const glm::mat4& camera_world, float yfov, float aspect, float znear, float zfar) {
   View v;
   v.view = glm::inverse(camera_world);
@@ -149,6 +156,7 @@ struct DeferredRenderer::Impl {
   // Local lights: [mode] for query and shade; marking is one pipeline.
   OwnedPipeline light_mark_pipeline;              // in the query pass (depth-stencil only)
   OwnedPipeline light_mark_in_lighting_pipeline;  // in the lighting pass (RT0 attached, not written)
+  OwnedPipeline light_fullscreen_pipeline;        // RendererSettings::light_volumes off
   OwnedPipeline light_query_pipeline[3];
   OwnedPipeline light_shade_pipeline[3];
   Buffer volume_vertices;
@@ -200,7 +208,7 @@ struct DeferredRenderer::Impl {
     geometry_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, 0);
     static_assert(sizeof(shader::LocalLightData) <= 128 && sizeof(shader::SunLightData) <= 128);
     light_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout}, sizeof(shader::LocalLightData));
-    output_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, output_layout}, 0);
+    output_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout, output_layout}, sizeof(uint32_t));
   }
 
   void create_pipelines() {
@@ -295,6 +303,10 @@ struct DeferredRenderer::Impl {
     VkPipelineColorBlendAttachmentState no_writes{};
     d.blend = {no_writes};
     light_mark_in_lighting_pipeline = create_graphics_pipeline(ctx, cache.handle(), d);
+
+    GraphicsPipelineDesc fs_light = sun;  // full-screen triangle on the far plane, depth GREATER
+    fs_light.fragment_shader = "local_light.frag";
+    light_fullscreen_pipeline = create_graphics_pipeline(ctx, cache.handle(), fs_light);
 
     GraphicsPipelineDesc out;
     out.layout = output_pipeline_layout;
@@ -505,7 +517,7 @@ struct DeferredRenderer::Impl {
   // Records the whole frame into `cmd`; returns which passes were recorded.
   std::array<bool, kPassCount> record(const FrameDescription& frame, const GpuScene& scene, uint32_t w, uint32_t h,
                                       VkImage target, VkImageView target_view, VkImageLayout target_final,
-                                      VkPipeline output_pso, FrameStats& stats) {
+                                      VkPipeline output_pso, const RendererSettings& settings, FrameStats& stats) {
     std::array<bool, kPassCount> ran{};
     if (timestamps) vkCmdResetQueryPool(cmd, timestamps, 0, 2 * kPassCount);
     if (!frame.lights.empty()) vkCmdResetQueryPool(cmd, occlusion, 0, static_cast<uint32_t>(frame.lights.size()));
@@ -596,7 +608,9 @@ struct DeferredRenderer::Impl {
 
     const bool has_geometry = !frame.opaque.empty();
     const uint32_t light_count = has_geometry ? static_cast<uint32_t>(frame.lights.size()) : 0;
-    const bool conditional = ctx.info().conditional_rendering && ctx.cmd_begin_conditional_rendering;
+    const bool volumes = settings.light_volumes;
+    const bool conditional =
+        volumes && settings.conditional_rendering && ctx.info().conditional_rendering && ctx.cmd_begin_conditional_rendering;
 
     VkRenderingAttachmentInfo depth_read{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     depth_read.imageView = depth.view();
@@ -635,7 +649,7 @@ struct DeferredRenderer::Impl {
 
     // Pass 1, "determine lit pixels": per light, mark the stencil with its back faces, then
     // count the pixels inside the volume with an occlusion query over its front faces.
-    if (light_count > 0) {
+    if (light_count > 0 && volumes) {
       timestamp(2 * kPassLightQuery);
       VkRenderingInfo qi = ri;
       qi.colorAttachmentCount = 0;
@@ -707,7 +721,15 @@ struct DeferredRenderer::Impl {
         }
       }
       if (light_count > 0) bind_volumes();
-      for (uint32_t i = 0; i < light_count; ++i) {
+      if (!volumes && light_count > 0) {  // the baseline: one full-screen pass per light
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_fullscreen_pipeline);
+        for (uint32_t i = 0; i < light_count; ++i) {
+          vkCmdPushConstants(cmd, light_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                             sizeof light_draws[i].push, &light_draws[i].push);
+          vkCmdDraw(cmd, 3, 1, 0, 0);
+        }
+      }
+      for (uint32_t i = 0; volumes && i < light_count; ++i) {
         const LightDraw& ld = light_draws[i];
         clear_stencil_on_wrap(i);
         if (conditional) {
@@ -749,8 +771,11 @@ struct DeferredRenderer::Impl {
     vkCmdBeginRendering(cmd, &oi);
     set_viewport(cmd, w, h);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, output_pso);
-    VkDescriptorSet osets[] = {frame_set, output_set};
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, output_pipeline_layout, 0, 2, osets, 0, nullptr);
+    VkDescriptorSet osets[] = {frame_set, gbuffer_set, output_set};
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, output_pipeline_layout, 0, 3, osets, 0, nullptr);
+    const auto view_mode = static_cast<uint32_t>(settings.view);
+    vkCmdPushConstants(cmd, output_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                       sizeof view_mode, &view_mode);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);
     timestamp(2 * kPassOutput + 1);
@@ -763,7 +788,7 @@ struct DeferredRenderer::Impl {
 
   FrameStats run(const FrameDescription& frame, const GpuScene& scene, uint32_t w, uint32_t h, VkImage target,
                  VkImageView target_view, VkImageLayout target_final, VkPipeline output_pso, VkSemaphore wait,
-                 VkSemaphore signal) {
+                 VkSemaphore signal, const RendererSettings& settings) {
     for (const DrawPart& part : frame.opaque) {
       if (part.primitive >= scene.primitives().size() || part.material >= scene.material_count())
         throw Error("frame description names primitive " + std::to_string(part.primitive) + " / material " +
@@ -779,7 +804,7 @@ struct DeferredRenderer::Impl {
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     HALOGEN_VK(vkBeginCommandBuffer(cmd, &begin));
     const std::array<bool, kPassCount> ran =
-        record(frame, scene, w, h, target, target_view, target_final, output_pso, stats);
+        record(frame, scene, w, h, target, target_view, target_final, output_pso, settings, stats);
     HALOGEN_VK(vkEndCommandBuffer(cmd));
     const auto t1 = std::chrono::steady_clock::now();
 
@@ -819,9 +844,10 @@ struct DeferredRenderer::Impl {
       HALOGEN_VK(vkGetQueryPoolResults(ctx.device(), occlusion, 0, static_cast<uint32_t>(samples.size()),
                                        samples.size() * sizeof(uint64_t), samples.data(), sizeof(uint64_t),
                                        VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-      const bool conditional = ctx.info().conditional_rendering;
+      const bool conditional = ctx.info().conditional_rendering && settings.conditional_rendering;
       for (std::size_t i = 0; i < samples.size(); ++i) {
         LightStats ls;
+        ls.queried = true;
         ls.lit_pixels = samples[i];
         ls.marked = light_draws[i].mode == VolumeMode::marked;
         ls.camera_inside = light_draws[i].mode == VolumeMode::inside;
@@ -830,6 +856,8 @@ struct DeferredRenderer::Impl {
         stats.pixels_shaded += samples[i];
         stats.lights.push_back(ls);
       }
+    } else {
+      stats.lights.resize(frame.lights.size());  // not queried: nothing known per light
     }
     return stats;
   }
@@ -857,7 +885,8 @@ std::unique_ptr<GpuScene> DeferredRenderer::upload(const SceneAsset& asset) cons
 
 FrameStats DeferredRenderer::render(const FrameDescription& frame, const GpuScene& scene) {
   return impl_->run(frame, scene, width_, height_, impl_->output.handle(), impl_->output.view(),
-                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, impl_->output_pipeline, VK_NULL_HANDLE, VK_NULL_HANDLE);
+                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, impl_->output_pipeline, VK_NULL_HANDLE, VK_NULL_HANDLE,
+                    settings_);
 }
 
 FrameStats DeferredRenderer::render_to(const FrameDescription& frame, const GpuScene& scene,
@@ -865,7 +894,7 @@ FrameStats DeferredRenderer::render_to(const FrameDescription& frame, const GpuS
   if (!impl_->output_external_pipeline)
     throw Error("render_to() needs RendererDesc::external_format set when the renderer is made");
   return impl_->run(frame, scene, width_, height_, target.image, target.view, target.final_layout,
-                    impl_->output_external_pipeline, target.wait, target.signal);
+                    impl_->output_external_pipeline, target.wait, target.signal, settings_);
 }
 
 HostImage DeferredRenderer::read_output() const {

@@ -239,3 +239,54 @@ TEST(LightVolumes, SmallDistantLightsSkipMarkingAndNearOnesDoNot) {
 
 }  // namespace
 }  // namespace halogen::render
+
+namespace halogen::render {
+namespace {
+
+TEST_F(VulkanTest, FullScreenLightPassesGiveTheSameImageAsStencilVolumes) {
+  Fixture fx(context());
+  const SceneAsset asset = floor_scene(true);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {1.0f, 3.0f, 7.0f}, {0.0f, 0.5f, 0.0f});
+  f.lights.push_back(point({-1.5f, 0.6f, 1.0f}, 2.0f, {1.0f, 0.5f, 0.2f}));
+  f.lights.push_back(point({1.5f, 1.0f, -1.0f}, 2.5f, {0.2f, 0.6f, 1.0f}));
+  f.lights.push_back(point({0.0f, 2.0f, -5.0f}, 1.0f, glm::vec3(1.0f)));  // behind the wall
+  LocalLight spot = point({2.0f, 2.5f, 2.0f}, 4.0f, {1.0f, 1.0f, 0.6f});
+  spot.type = LocalLightType::spot;
+  spot.direction = glm::normalize(glm::vec3(-0.5f, -1.0f, -0.3f));
+  f.lights.push_back(spot);
+  const FrameStats volumes = fx.renderer.render(f, *scene);
+  const HostImage with_volumes = fx.renderer.read_output();
+  fx.renderer.settings().light_volumes = false;
+  const FrameStats fullscreen = fx.renderer.render(f, *scene);
+  const HostImage with_fullscreen = fx.renderer.read_output();
+  EXPECT_TRUE(volumes.lights[0].queried);
+  EXPECT_FALSE(fullscreen.lights[0].queried);
+  bool ran_query = false;
+  for (const PassStats& p : fullscreen.passes)
+    if (std::string(p.name) == "light_query") ran_query = p.recorded;
+  EXPECT_FALSE(ran_query);
+  // Volumes only drop pixels where the attenuation is exactly zero: at most rounding differs.
+  const auto r = testing::compare_images(with_volumes, with_fullscreen, {1.5f / 255.0f, 0.0f, 2.0f / 255.0f});
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST_F(VulkanTest, DebugViewShowsTheAlbedoChannel) {
+  Fixture fx(context());
+  const SceneAsset asset = floor_scene(false);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {0.0f, 3.0f, 4.0f}, {0.0f, 0.0f, 0.0f});
+  fx.renderer.settings().view = GBufferView::albedo;
+  fx.renderer.render(f, *scene);
+  const HostImage img = fx.renderer.read_output();
+  const std::size_t centre = (std::size_t(kH / 2) * kW + kW / 2) * 4;
+  // Albedo 0.6 (linear) in an sRGB target reads back as 203.
+  EXPECT_NEAR(int(img.pixels[centre]), 203, 1);
+  fx.renderer.settings().view = GBufferView::normals;
+  fx.renderer.render(f, *scene);
+  const HostImage normals = fx.renderer.read_output();
+  EXPECT_NE(int(normals.pixels[centre + 1]), int(img.pixels[centre + 1]));
+}
+
+}  // namespace
+}  // namespace halogen::render

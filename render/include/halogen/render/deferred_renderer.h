@@ -23,6 +23,32 @@ namespace halogen::render {
 class Context;
 class PipelineCache;
 
+// What the output pass shows: the final image, or one G-buffer channel (the debug view).
+enum class GBufferView : uint32_t {
+  final_image = 0,
+  albedo,          // RT3 rgb
+  normals,         // RT1, rebuilt z, mapped to [0, 1]
+  spec_power,      // RT2 b (log2(p) / 10.5)
+  spec_intensity,  // RT2 a
+  motion,          // RT2 rg (0.5 = still)
+  depth,           // linearised view depth
+  sun_occlusion,   // RT3 a
+  intensity,       // RT0 a: luminance of the accumulation / 2
+  count
+};
+const char* gbuffer_view_name(GBufferView view);
+
+// Optimisation switches. The defaults are the talk's method; turning one off gives the
+// comparison point a benchmark needs.
+struct RendererSettings {
+  // false: every local light is a full-screen pass (no volume, stencil, query or conditional
+  // rendering): the "full-screen pass per light" the talk improves on.
+  bool light_volumes = true;
+  // false: lights whose query found no pixel are still shaded (stencil only limits them).
+  bool conditional_rendering = true;
+  GBufferView view = GBufferView::final_image;
+};
+
 struct RendererDesc {
   uint32_t width = 1280;
   uint32_t height = 720;
@@ -58,6 +84,8 @@ class DeferredRenderer {
   // The last frame's depth buffer as floats in [0, 1], row-major, top row first.
   std::vector<float> read_depth();
 
+  RendererSettings& settings() { return settings_; }
+
   // Recreates size-dependent targets (window resize). Waits for the device.
   void resize(uint32_t width, uint32_t height);
 
@@ -69,6 +97,7 @@ class DeferredRenderer {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  RendererSettings settings_;
   uint32_t width_ = 0;
   uint32_t height_ = 0;
 };

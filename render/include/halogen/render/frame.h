@@ -76,6 +76,7 @@ struct PassStats {
 
 // What happened to each LocalLight of the frame (same order as FrameDescription::lights).
 struct LightStats {
+  bool queried = false;        // false: drawn full-screen (RendererSettings::light_volumes off)
   uint64_t lit_pixels = 0;     // occlusion query: pixels inside the volume (samples)
   bool marked = false;         // stencil-marked (false: small light, or camera inside)
   bool camera_inside = false;  // drawn with back faces, depth GREATER_EQUAL

@@ -1,0 +1,2 @@
+add_executable(light_bench light_bench.cpp)
+target_link_libraries(light_bench PRIVATE halogen::render halogen::sandbox benchmark::benchmark)
