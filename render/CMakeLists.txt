@@ -7,10 +7,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(TinyGLTF REQUIRED)
 find_package(glfw3 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 add_library(halogen_render
   src/context.cpp
   src/deferred_renderer.cpp
+  src/frame_json.cpp
   src/gltf_loader.cpp
   src/gpu_resources.cpp
   src/gpu_scene.cpp
@@ -20,6 +22,7 @@ add_library(halogen_render
   src/pipeline_cache.cpp
   src/pipelines.cpp
   src/procedural.cpp
+  src/scene_description.cpp
   src/vk_check.cpp
   src/window.cpp
 )
@@ -27,7 +30,7 @@ add_library(halogen::render ALIAS halogen_render)
 target_include_directories(halogen_render PUBLIC include)
 target_link_libraries(halogen_render
   PUBLIC Vulkan::Vulkan glm::glm
-  PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF stb glfw)
+  PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF stb glfw nlohmann_json::nlohmann_json)
 # Debian's tinygltf includes <stb_image.h> from /usr/include/stb.
 target_include_directories(halogen_render PRIVATE /usr/include/stb)
 

@@ -5,12 +5,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "halogen/render/context.h"
 #include "halogen/render/deferred_renderer.h"
+#include "halogen/render/frame_json.h"
+#include "halogen/render/scene_description.h"
 #include "halogen/render/host_image.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/vk_check.h"
@@ -76,10 +79,21 @@ int run(const Options& opt) {
   const double t_pipeline_ms = ms_since(t_pipelines);
 
   const auto t_load = Clock::now();
-  const std::string scene_path = opt.scene.empty() ? halogen::sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf")
-                                                   : opt.scene;
-  const halogen::render::SceneAsset asset = halogen::render::load_gltf(scene_path);
+  // A .json scene description, a bare glTF (framed and lit like the smoke scene), or the smoke scene.
+  const bool is_description = opt.scene.size() > 5 && opt.scene.ends_with(".json");
+  halogen::render::LoadedScene described;
+  if (is_description) {
+    described = halogen::render::load_scene_file(opt.scene);
+  } else {
+    described.asset = halogen::render::load_gltf(
+        opt.scene.empty() ? halogen::sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf") : opt.scene);
+  }
+  const halogen::render::SceneAsset& asset = described.asset;
   const auto gpu_scene = renderer.upload(asset);
+  auto make_frame = [&](float aspect) {
+    return is_description ? halogen::render::frame_for_scene(described, *gpu_scene, aspect)
+                          : halogen::sandbox::smoke_frame(asset, *gpu_scene, aspect);
+  };
   const double t_load_ms = ms_since(t_load);
 
   std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms\n", t_context,
@@ -93,7 +107,7 @@ int run(const Options& opt) {
         continue;
       }
       const float aspect = float(window->width()) / float(window->height());
-      const halogen::render::FrameDescription frame = halogen::sandbox::smoke_frame(asset, *gpu_scene, aspect);
+      const halogen::render::FrameDescription frame = make_frame(aspect);
       window->draw([&](const halogen::render::ExternalTarget& target, uint32_t w, uint32_t h) {
         renderer.resize(w, h);
         renderer.render_to(frame, *gpu_scene, target);
@@ -103,7 +117,7 @@ int run(const Options& opt) {
   }
 
   const float aspect = float(opt.width) / float(opt.height);
-  const halogen::render::FrameDescription frame = halogen::sandbox::smoke_frame(asset, *gpu_scene, aspect);
+  const halogen::render::FrameDescription frame = make_frame(aspect);
   std::vector<double> times;
   halogen::render::FrameStats last;
   for (uint32_t i = 0; i < std::max(opt.frames, 1u); ++i) {
@@ -111,9 +125,12 @@ int run(const Options& opt) {
     times.push_back(last.frame_ms);
   }
   std::sort(times.begin(), times.end());
-  const std::string png = (std::filesystem::absolute(opt.out_dir) / "smoke.png").string();
+  const std::filesystem::path out = std::filesystem::absolute(opt.out_dir);
+  const std::string png = (out / "frame.png").string();
   halogen::render::write_image(renderer.read_output(), png);
-  std::printf("wrote %s\n", png.c_str());
+  std::ofstream(out / "stats.json") << halogen::render::stats_to_json(last);
+  std::ofstream(out / "frame.json") << halogen::render::frame_to_json(frame);
+  std::printf("wrote %s (statistics: %s)\n", png.c_str(), (out / "stats.json").c_str());
   std::printf("frame time: median %.2f ms over %zu frames at %ux%u (", times[times.size() / 2], times.size(),
               opt.width, opt.height);
   for (std::size_t i = 0; i < last.passes.size(); ++i)
@@ -130,7 +147,7 @@ int main(int argc, char** argv) {
   app.add_flag("--headless", opt.headless, "render offscreen even when a display is present");
   app.add_option("--out", opt.out_dir, "folder for frames and stats (headless)");
   app.add_option("--device", opt.device, "Vulkan device name substring (also HALOGEN_DEVICE)");
-  app.add_option("--scene", opt.scene, "glTF file to show instead of FlightHelmet");
+  app.add_option("--scene", opt.scene, "scene description (.json, docs/SCENES.md) or glTF file to show");
   app.add_option("--width", opt.width, "width in pixels")->check(CLI::Range(16u, 8192u));
   app.add_option("--height", opt.height, "height in pixels")->check(CLI::Range(16u, 8192u));
   app.add_option("--frames", opt.frames, "frames to render headless (median time reported)")->check(CLI::Range(1u, 100000u));

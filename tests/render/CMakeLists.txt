@@ -6,6 +6,7 @@ add_executable(render_tests
   context_test.cpp
   encoding_test.cpp
   lights_test.cpp
+  scene_description_test.cpp
   gltf_loader_test.cpp
   pipeline_cache_test.cpp
   smoke_golden_test.cpp)

@@ -6,7 +6,7 @@ add_test(NAME Sandbox.HeadlessSmokeRunWritesPng
          COMMAND ${sandbox} --headless --frames 2 --width 320 --height 180 --out ${CMAKE_BINARY_DIR}/test-output/sandbox)
 set_tests_properties(Sandbox.HeadlessSmokeRunWritesPng PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=1"
-  PASS_REGULAR_EXPRESSION "wrote .*smoke\\.png"
+  PASS_REGULAR_EXPRESSION "wrote .*frame\\.png"
   FAIL_REGULAR_EXPRESSION "vulkan validation|error:")
 
 add_test(NAME Sandbox.NoVulkanDriverIsAClearError

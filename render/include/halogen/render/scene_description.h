@@ -1,0 +1,43 @@
+// Scene description files: JSON that places glTF models, generated boxes, lights, suns and the
+// camera (format in docs/SCENES.md). load_scene_file() merges every model into one SceneAsset
+// so the scene uploads as one GpuScene; frame_for_scene() turns it into a FrameDescription.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "halogen/render/frame.h"
+#include "halogen/render/gpu_scene.h"
+#include "halogen/render/scene_asset.h"
+
+namespace halogen::render {
+
+struct SceneCamera {
+  glm::vec3 position{0.0f, 1.0f, 5.0f};
+  glm::vec3 target{0.0f};
+  float yfov = 0.8f;  // radians
+  float znear = 0.05f;
+  float zfar = 200.0f;
+};
+
+struct LoadedScene {
+  std::string source;
+  SceneAsset asset;  // every model and box, merged
+  SceneCamera camera;
+  std::vector<LocalLight> lights;
+  std::vector<DirectionalLight> suns;
+  glm::vec3 ambient{0.03f};
+  glm::vec3 background{0.0f};
+};
+
+// Throws render::Error naming the file and the JSON path of the problem (e.g.
+// "scene 'x.json': lights[2].radius: expected a finite number > 0").
+LoadedScene load_scene_file(const std::string& path);
+
+// Appends `src` to `dst` with every instance placed by `transform` (materials, textures and
+// meshes re-indexed).
+void append_asset(SceneAsset& dst, const SceneAsset& src, const glm::mat4& transform);
+
+FrameDescription frame_for_scene(const LoadedScene& scene, const GpuScene& gpu, float aspect);
+
+}  // namespace halogen::render

@@ -1,0 +1,71 @@
+// See frame_json.h.
+#include "halogen/render/frame_json.h"
+
+#include <nlohmann/json.hpp>
+
+namespace halogen::render {
+namespace {
+
+using nlohmann::json;
+
+json vec(const glm::vec3& v) { return json::array({v.x, v.y, v.z}); }
+json mat(const glm::mat4& m) {
+  json a = json::array();
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) a.push_back(m[c][r]);
+  return a;  // column-major, as GLM and GLSL store it
+}
+
+}  // namespace
+
+std::string frame_to_json(const FrameDescription& f) {
+  json j;
+  j["view"] = {{"view", mat(f.view.view)}, {"proj", mat(f.view.proj)}, {"znear", f.view.znear}, {"zfar", f.view.zfar}};
+  json draws = json::array();
+  for (const DrawPart& d : f.opaque)
+    draws.push_back({{"primitive", d.primitive}, {"material", d.material}, {"flags", d.flags}, {"world", mat(d.world)}});
+  j["opaque"] = draws;
+  json suns = json::array();
+  for (const DirectionalLight& s : f.suns)
+    suns.push_back({{"direction", vec(s.direction)}, {"color", vec(s.color)}, {"intensity", s.intensity}});
+  j["suns"] = suns;
+  json lights = json::array();
+  for (const LocalLight& l : f.lights)
+    lights.push_back({{"type", l.type == LocalLightType::spot ? "spot" : "point"},
+                      {"position", vec(l.position)},
+                      {"radius", l.radius},
+                      {"color", vec(l.color)},
+                      {"intensity", l.intensity},
+                      {"direction", vec(l.direction)},
+                      {"inner_angle", l.inner_angle},
+                      {"outer_angle", l.outer_angle}});
+  j["lights"] = lights;
+  j["ambient"] = vec(f.ambient);
+  j["background"] = vec(f.background);
+  return j.dump(1);
+}
+
+std::string stats_to_json(const FrameStats& s) {
+  json j;
+  json passes = json::array();
+  for (const PassStats& p : s.passes) passes.push_back({{"name", p.name}, {"recorded", p.recorded}, {"gpu_ms", p.gpu_ms}});
+  j["passes"] = passes;
+  json lights = json::array();
+  for (const LightStats& l : s.lights)
+    lights.push_back({{"queried", l.queried},
+                      {"lit_pixels", l.lit_pixels},
+                      {"marked", l.marked},
+                      {"camera_inside", l.camera_inside},
+                      {"shading_skipped", l.shading_skipped}});
+  j["lights"] = lights;
+  j["lights_submitted"] = s.lights_submitted;
+  j["lights_lit_nothing"] = s.lights_lit_nothing;
+  j["pixels_shaded"] = s.pixels_shaded;
+  j["draws"] = s.draws;
+  j["triangles"] = s.triangles;
+  j["cpu_record_ms"] = s.cpu_record_ms;
+  j["frame_ms"] = s.frame_ms;
+  return j.dump(1);
+}
+
+}  // namespace halogen::render

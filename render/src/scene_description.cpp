@@ -1,0 +1,182 @@
+// See scene_description.h. Every field is checked on the way in, so a bad file fails with
+// the file name and the field, not deep inside the renderer.
+#include "halogen/render/scene_description.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "halogen/render/procedural.h"
+#include "halogen/render/vk_check.h"
+
+namespace halogen::render {
+namespace {
+
+using nlohmann::json;
+
+struct Reader {
+  std::string file;
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw Error("scene '" + file + "': " + where + ": " + what);
+  }
+  float number(const json& j, const std::string& where, float fallback, float min = -INFINITY,
+               float max = INFINITY) const {
+    if (j.is_null()) return fallback;
+    if (!j.is_number()) fail(where, "expected a number");
+    const float v = j.get<float>();
+    if (!std::isfinite(v) || v < min || v > max)
+      fail(where, "expected a finite number in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
+                      j.dump());
+    return v;
+  }
+  glm::vec3 vec3(const json& j, const std::string& where, glm::vec3 fallback) const {
+    if (j.is_null()) return fallback;
+    if (!j.is_array() || j.size() != 3) fail(where, "expected an array of 3 numbers");
+    return {number(j[0], where + "[0]", 0), number(j[1], where + "[1]", 0), number(j[2], where + "[2]", 0)};
+  }
+  static json at(const json& j, const char* key) { return j.is_object() && j.contains(key) ? j[key] : json(); }
+};
+
+glm::mat4 placement(const Reader& r, const json& j, const std::string& where) {
+  glm::mat4 m = glm::translate(glm::mat4(1.0f), r.vec3(Reader::at(j, "position"), where + ".position", glm::vec3(0)));
+  m = glm::rotate(m, glm::radians(r.number(Reader::at(j, "rotation_y_degrees"), where + ".rotation_y_degrees", 0)),
+                  glm::vec3(0, 1, 0));
+  const float s = r.number(Reader::at(j, "scale"), where + ".scale", 1.0f, 1e-6f, 1e6f);
+  return glm::scale(m, glm::vec3(s));
+}
+
+}  // namespace
+
+void append_asset(SceneAsset& dst, const SceneAsset& src, const glm::mat4& transform) {
+  const auto vertex_base = static_cast<int32_t>(dst.vertices.size());
+  const auto index_base = static_cast<uint32_t>(dst.indices.size());
+  const auto material_base = static_cast<uint32_t>(dst.materials.size());
+  const auto texture_base = static_cast<int32_t>(dst.textures.size());
+  const auto mesh_base = static_cast<uint32_t>(dst.meshes.size());
+  dst.vertices.insert(dst.vertices.end(), src.vertices.begin(), src.vertices.end());
+  dst.indices.insert(dst.indices.end(), src.indices.begin(), src.indices.end());
+  dst.textures.insert(dst.textures.end(), src.textures.begin(), src.textures.end());
+  for (MaterialAsset m : src.materials) {
+    for (int32_t* t : {&m.base_color_texture, &m.normal_texture, &m.metallic_roughness_texture, &m.occlusion_texture,
+                       &m.emissive_texture})
+      if (*t != kNoTexture) *t += texture_base;
+    dst.materials.push_back(m);
+  }
+  for (MeshAsset mesh : src.meshes) {
+    for (PrimitiveAsset& p : mesh.primitives) {
+      p.first_index += index_base;
+      p.vertex_offset += vertex_base;
+      p.material += material_base;
+    }
+    dst.meshes.push_back(std::move(mesh));
+  }
+  for (const InstanceAsset& i : src.instances) dst.instances.push_back({i.mesh + mesh_base, transform * i.world});
+  dst.warnings.insert(dst.warnings.end(), src.warnings.begin(), src.warnings.end());
+}
+
+LoadedScene load_scene_file(const std::string& path) {
+  Reader r{path};
+  std::ifstream in(path);
+  if (!in) throw Error("scene '" + path + "' does not exist or cannot be read");
+  json doc;
+  try {
+    doc = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw Error("scene '" + path + "' is not valid JSON: " + e.what());
+  }
+  if (!doc.is_object()) r.fail("(top level)", "expected an object");
+  for (const char* list : {"models", "boxes", "lights", "suns"})
+    if (doc.contains(list) && !doc[list].is_array()) r.fail(list, "expected an array");
+
+  LoadedScene scene;
+  scene.source = path;
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+
+  const json cam = Reader::at(doc, "camera");
+  scene.camera.position = r.vec3(Reader::at(cam, "position"), "camera.position", scene.camera.position);
+  scene.camera.target = r.vec3(Reader::at(cam, "target"), "camera.target", scene.camera.target);
+  scene.camera.yfov = glm::radians(r.number(Reader::at(cam, "fov_y_degrees"), "camera.fov_y_degrees", 45.0f, 1.0f, 170.0f));
+  scene.camera.znear = r.number(Reader::at(cam, "near"), "camera.near", scene.camera.znear, 1e-5f, 1e5f);
+  scene.camera.zfar = r.number(Reader::at(cam, "far"), "camera.far", scene.camera.zfar, scene.camera.znear * 1.001f, 1e9f);
+  if (glm::length(scene.camera.target - scene.camera.position) < 1e-6f) r.fail("camera", "target equals position");
+  scene.ambient = r.vec3(Reader::at(doc, "ambient"), "ambient", scene.ambient);
+  scene.background = r.vec3(Reader::at(doc, "background"), "background", scene.background);
+
+  const json models = Reader::at(doc, "models");
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    const std::string where = "models[" + std::to_string(i) + "]";
+    const json gltf = Reader::at(models[i], "gltf");
+    if (!gltf.is_string()) r.fail(where + ".gltf", "expected a path (relative to the scene file)");
+    const std::filesystem::path model = dir / gltf.get<std::string>();
+    append_asset(scene.asset, load_gltf(model.string()), placement(r, models[i], where));
+  }
+
+  const json boxes = Reader::at(doc, "boxes");
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const std::string where = "boxes[" + std::to_string(i) + "]";
+    const json& b = boxes[i];
+    MaterialAsset m;
+    m.name = where;
+    m.base_color = glm::vec4(r.vec3(Reader::at(b, "color"), where + ".color", glm::vec3(0.7f)), 1.0f);
+    m.metallic = r.number(Reader::at(b, "metallic"), where + ".metallic", 0.0f, 0.0f, 1.0f);
+    m.roughness = r.number(Reader::at(b, "roughness"), where + ".roughness", 0.7f, 0.0f, 1.0f);
+    m.emissive = r.vec3(Reader::at(b, "emissive"), where + ".emissive", glm::vec3(0.0f));
+    const glm::vec3 half = r.vec3(Reader::at(b, "half_extents"), where + ".half_extents", glm::vec3(0.5f));
+    if (glm::min(half.x, glm::min(half.y, half.z)) <= 0.0f) r.fail(where + ".half_extents", "every extent must be > 0");
+    add_box(scene.asset, half, placement(r, b, where), add_material(scene.asset, m));
+  }
+
+  const json lights = Reader::at(doc, "lights");
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const std::string where = "lights[" + std::to_string(i) + "]";
+    const json& j = lights[i];
+    LocalLight l;
+    const json type = Reader::at(j, "type");
+    if (!type.is_string() || (type != "point" && type != "spot")) r.fail(where + ".type", "expected \"point\" or \"spot\"");
+    l.type = type == "spot" ? LocalLightType::spot : LocalLightType::point;
+    l.position = r.vec3(Reader::at(j, "position"), where + ".position", l.position);
+    l.radius = r.number(Reader::at(j, "radius"), where + ".radius", l.radius, 1e-4f, 1e6f);
+    l.color = r.vec3(Reader::at(j, "color"), where + ".color", l.color);
+    l.intensity = r.number(Reader::at(j, "intensity"), where + ".intensity", l.intensity, 0.0f, 1e6f);
+    l.direction = r.vec3(Reader::at(j, "direction"), where + ".direction", l.direction);
+    if (l.type == LocalLightType::spot && glm::length(l.direction) < 1e-6f) r.fail(where + ".direction", "must not be zero");
+    l.outer_angle = glm::radians(r.number(Reader::at(j, "outer_degrees"), where + ".outer_degrees", 30.0f, 0.1f, 89.0f));
+    l.inner_angle = glm::radians(r.number(Reader::at(j, "inner_degrees"), where + ".inner_degrees", 20.0f, 0.0f,
+                                          glm::degrees(l.outer_angle)));
+    scene.lights.push_back(l);
+  }
+
+  const json suns = Reader::at(doc, "suns");
+  for (std::size_t i = 0; i < suns.size(); ++i) {
+    const std::string where = "suns[" + std::to_string(i) + "]";
+    DirectionalLight s;
+    s.direction = r.vec3(Reader::at(suns[i], "direction"), where + ".direction", s.direction);
+    if (glm::length(s.direction) < 1e-6f) r.fail(where + ".direction", "must not be zero");
+    s.direction = glm::normalize(s.direction);
+    s.color = r.vec3(Reader::at(suns[i], "color"), where + ".color", s.color);
+    s.intensity = r.number(Reader::at(suns[i], "intensity"), where + ".intensity", s.intensity, 0.0f, 1e6f);
+    scene.suns.push_back(s);
+  }
+  return scene;
+}
+
+FrameDescription frame_for_scene(const LoadedScene& scene, const GpuScene& gpu, float aspect) {
+  FrameDescription f;
+  const glm::mat4 camera_world = glm::inverse(glm::lookAt(scene.camera.position, scene.camera.target,
+                                                          std::abs(glm::normalize(scene.camera.target - scene.camera.position).y) > 0.99f
+                                                              ? glm::vec3(0, 0, 1)
+                                                              : glm::vec3(0, 1, 0)));
+  f.view = make_view(camera_world, scene.camera.yfov, aspect, scene.camera.znear, scene.camera.zfar);
+  gpu.append_draws(scene.asset, glm::mat4(1.0f), f.opaque);
+  f.lights = scene.lights;
+  f.suns = scene.suns;
+  f.ambient = scene.ambient;
+  f.background = scene.background;
+  return f;
+}
+
+}  // namespace halogen::render
