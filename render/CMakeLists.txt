@@ -8,10 +8,13 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(TinyGLTF REQUIRED)
 find_package(glfw3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(meshoptimizer REQUIRED)
 
 add_library(halogen_render
   src/context.cpp
+  src/culling.cpp
   src/deferred_renderer.cpp
+  src/draw_tree.cpp
   src/frame_json.cpp
   src/gltf_loader.cpp
   src/gpu_resources.cpp
@@ -30,7 +33,7 @@ add_library(halogen::render ALIAS halogen_render)
 target_include_directories(halogen_render PUBLIC include)
 target_link_libraries(halogen_render
   PUBLIC Vulkan::Vulkan glm::glm
-  PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF stb glfw nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF stb glfw nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 # Debian's tinygltf includes <stb_image.h> from /usr/include/stb.
 target_include_directories(halogen_render PRIVATE /usr/include/stb)
 

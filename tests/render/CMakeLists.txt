@@ -4,6 +4,7 @@ find_package(nlohmann_json REQUIRED)
 
 add_executable(render_tests
   context_test.cpp
+  draw_tree_test.cpp
   encoding_test.cpp
   lights_test.cpp
   scene_description_test.cpp

@@ -1,0 +1,32 @@
+// Frustum culling over plain arrays: the kernel the culling jobs run (spans in, spans out),
+// for objects (bounding spheres) and lights (their volume's bounding sphere).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include <glm/glm.hpp>
+
+namespace halogen::render {
+
+// Six planes (xyz = inward normal, w = distance) of a view-projection with depth 0..1.
+struct Frustum {
+  std::array<glm::vec4, 6> planes;
+};
+
+Frustum frustum_from(const glm::mat4& view_proj);
+
+inline bool sphere_visible(const Frustum& f, const glm::vec3& centre, float radius) {
+  for (const glm::vec4& p : f.planes)
+    if (glm::dot(glm::vec3(p), centre) + p.w < -radius) return false;
+  return true;
+}
+
+// visible[i] = 1 when spheres[i] (xyz centre, w radius, world space) intersects the frustum.
+void cull_spheres(std::span<const glm::vec4> spheres, const Frustum& frustum, std::span<uint8_t> visible);
+
+// World-space bounding sphere of an object-space box under `world` (handles scale).
+glm::vec4 bounding_sphere(const glm::vec3& box_min, const glm::vec3& box_max, const glm::mat4& world);
+
+}  // namespace halogen::render
