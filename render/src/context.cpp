@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include <malloc.h>
+
 #include "halogen/render/log.h"
 #include "halogen/render/vk_check.h"
 
@@ -235,6 +237,15 @@ void Context::pick_physical_device(const std::string& name_override) {
             info_.pipeline_cache_uuid.begin());
   info_.timestamp_period_ns = properties_.limits.timestampPeriod;
   info_.timestamps = info_.timestamps && properties_.limits.timestampComputeAndGraphics;
+
+  if (properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) {
+    // lavapipe mallocs and frees its vertex-shading buffers on every draw. glibc serves blocks
+    // above M_MMAP_THRESHOLD with mmap/munmap, so each frame page-faults them in again: with
+    // FlightHelmet that made the geometry pass 7x slower (docs/BENCHMARKS.md). Keeping freed
+    // memory in the heap removes the churn. Process-wide, set once, only for CPU devices.
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  }
 
   for (VkFormat f : {VK_FORMAT_D24_UNORM_S8_UINT, VK_FORMAT_D32_SFLOAT_S8_UINT}) {
     VkFormatProperties fp;

@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <meshoptimizer.h>
 #include <tiny_gltf.h>
 
 #include "halogen/render/log.h"
@@ -382,6 +383,9 @@ SceneAsset load_gltf(const std::string& path) {
         continue;
       }
       idx.resize(idx.size() - idx.size() % 3);
+      // Reorder triangles for the post-transform vertex cache (large on lavapipe, which
+      // re-shades vertices that fall out of its small batch cache).
+      meshopt_optimizeVertexCache(idx.data(), idx.data(), idx.size(), pos.size());
       const bool has_normals = attr("NORMAL") >= 0 && read_floats<3>(model, attr("NORMAL"), nrm, why) &&
                                nrm.size() == pos.size();
       if (attr("NORMAL") >= 0 && !has_normals) lc.warn(label + ": normals unusable (" + why + "); regenerated");

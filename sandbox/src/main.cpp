@@ -35,6 +35,8 @@ struct Options {
   uint32_t frames = 5;
   bool no_pipeline_cache = false;
   bool validation = false;
+  std::string view = "final";
+  bool fullscreen_lights = false;
 };
 
 // Fails early, before any rendering, when the output folder cannot be created or written.
@@ -75,6 +77,10 @@ int run(const Options& opt) {
     rd.height = window->height();
   }
   halogen::render::DeferredRenderer renderer(ctx, cache, rd);
+  for (uint32_t v = 0; v < static_cast<uint32_t>(halogen::render::GBufferView::count); ++v)
+    if (opt.view == halogen::render::gbuffer_view_name(static_cast<halogen::render::GBufferView>(v)))
+      renderer.settings().view = static_cast<halogen::render::GBufferView>(v);
+  renderer.settings().light_volumes = !opt.fullscreen_lights;
   cache.save();
   const double t_pipeline_ms = ms_since(t_pipelines);
 
@@ -153,6 +159,11 @@ int main(int argc, char** argv) {
   app.add_option("--frames", opt.frames, "frames to render headless (median time reported)")->check(CLI::Range(1u, 100000u));
   app.add_flag("--no-pipeline-cache", opt.no_pipeline_cache, "neither read nor write the pipeline cache");
   app.add_flag("--validation", opt.validation, "enable the Vulkan validation layer (also HALOGEN_VALIDATION=1)");
+  app.add_option("--view", opt.view, "what to show: the final image or one G-buffer channel")
+      ->check(CLI::IsMember({"final", "albedo", "normals", "spec_power", "spec_intensity", "motion", "depth",
+                             "sun_occlusion", "intensity"}));
+  app.add_flag("--fullscreen-lights", opt.fullscreen_lights,
+               "draw every local light as a full-screen pass (no stencil volumes): the baseline");
   CLI11_PARSE(app, argc, argv);
   try {
     return run(opt);
