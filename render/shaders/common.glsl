@@ -5,8 +5,4 @@
 layout(set = 0, binding = 0, std140) uniform ViewBlock { ViewData u_view; };
 
 // View-space position of the pixel at `uv` (0..1, top-left origin) with stored depth `depth`.
-vec3 view_position_from_depth(vec2 uv, float depth) {
-  vec4 clip = vec4(uv * 2.0 - 1.0, depth, 1.0);
-  vec4 view = u_view.inv_proj * clip;
-  return view.xyz / view.w;
-}
+vec3 view_position_from_depth(vec2 uv, float depth) { return view_position_from_depth(u_view.inv_proj, uv, depth); }

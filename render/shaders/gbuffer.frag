@@ -44,7 +44,10 @@ void main() {
   vec2 uv_now = v_clip.xy / v_clip.w * 0.5;
   vec2 uv_prev = v_prev_clip.xy / v_prev_clip.w * 0.5;
 
-  out_accumulation = encode_accumulation(u_view.ambient.rgb * albedo * occlusion + emissive);
+  // Pre-baked light: ambient on the diffuse albedo, a constant specular term, incandescence.
+  // Lightmaps (static) and IBL (dynamic) will add to `prebaked` here.
+  vec3 prebaked = u_view.ambient.rgb * (albedo + vec3(spec_intensity)) * occlusion;
+  out_accumulation = encode_accumulation(prebaked + emissive);
   out_normal = encode_normal(normal);
   out_motion_spec = vec4(encode_motion(uv_now - uv_prev), encode_spec_power(spec_power), spec_intensity);
   out_albedo = vec4(albedo, u_material.flags.y);

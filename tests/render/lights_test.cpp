@@ -10,6 +10,7 @@
 #include "halogen/render/light_volumes.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
+#include "halogen/render/shared/gbuffer_encoding.h"
 #include "halogen/sandbox/smoke.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
@@ -104,7 +105,7 @@ TEST_F(VulkanTest, FlightHelmetUnderPointSpotAndSunMatchesGolden) {
   EXPECT_TRUE(r.passed) << r.message;
 }
 
-TEST_F(VulkanTest, CornellBoxLitByAPointLightMatchesGolden) {
+TEST_F(VulkanTest, CornellBoxLitByPointSpotAndSunMatchesGolden) {
   Fixture fx(context());
   const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/CornellBox/CornellBox.glb"));
   const auto scene = fx.renderer.upload(asset);
@@ -114,11 +115,19 @@ TEST_F(VulkanTest, CornellBoxLitByAPointLightMatchesGolden) {
   scene->append_draws(asset, glm::mat4(1.0f), f.opaque);
   const glm::vec3 centre = 0.5f * (b.min + b.max);
   const float size = glm::length(b.max - b.min);
-  f.lights.push_back(point(centre + glm::vec3(0.0f, 0.25f, 0.0f) * size, 0.8f * size, {1.0f, 0.9f, 0.75f}, 1.6f));
+  f.lights.push_back(point(centre + glm::vec3(0.0f, 0.25f, 0.0f) * size, 0.8f * size, {1.0f, 0.9f, 0.75f}, 1.2f));
+  LocalLight spot = point(centre + glm::vec3(-0.2f, 0.1f, 0.35f) * size, 0.9f * size, {0.4f, 0.7f, 1.0f}, 1.5f);
+  spot.type = LocalLightType::spot;
+  spot.direction = glm::normalize(glm::vec3(0.5f, -0.6f, -1.0f));
+  spot.outer_angle = 0.3f;
+  spot.inner_angle = 0.2f;
+  f.lights.push_back(spot);
+  f.suns.push_back({glm::normalize(glm::vec3(0.2f, -0.3f, -1.0f)), glm::vec3(1.0f, 0.8f, 0.6f), 0.3f});
   f.ambient = glm::vec3(0.03f);
   const FrameStats stats = fx.renderer.render(f, *scene);
   EXPECT_GT(stats.lights.at(0).lit_pixels, 0u);
-  const auto r = testing::check_golden("cornellbox_point", fx.renderer.read_output());
+  EXPECT_GT(stats.lights.at(1).lit_pixels, 0u);
+  const auto r = testing::check_golden("cornellbox_point_spot_sun", fx.renderer.read_output());
   EXPECT_TRUE(r.passed) << r.message;
 }
 
@@ -286,6 +295,43 @@ TEST_F(VulkanTest, DebugViewShowsTheAlbedoChannel) {
   fx.renderer.render(f, *scene);
   const HostImage normals = fx.renderer.read_output();
   EXPECT_NE(int(normals.pixels[centre + 1]), int(img.pixels[centre + 1]));
+}
+
+}  // namespace
+}  // namespace halogen::render
+
+namespace halogen::render {
+namespace {
+
+TEST_F(VulkanTest, PositionRebuiltFromD24DepthMatchesTheTrueSurface) {
+  Fixture fx(context());
+  const SceneAsset asset = floor_scene(false);
+  const auto scene = fx.renderer.upload(asset);
+  const glm::vec3 eye(0.0f, 2.0f, 6.0f);
+  FrameDescription f = frame_for(asset, *scene, eye, {0.0f, 0.0f, -4.0f});
+  fx.renderer.render(f, *scene);
+  const std::vector<float> depth = fx.renderer.read_depth();
+  const glm::mat4 inv_proj = glm::inverse(f.view.proj), inv_view = glm::inverse(f.view.view);
+  float worst_relative = 0.0f;
+  int checked = 0;
+  for (uint32_t y = 0; y < kH; y += 3)
+    for (uint32_t x = 0; x < kW; x += 3) {
+      const float d = depth[std::size_t(y) * kW + x];
+      if (d >= 1.0f) continue;
+      const glm::vec2 uv((x + 0.5f) / kW, (y + 0.5f) / kH);
+      const glm::vec3 rebuilt = encoding::view_position_from_depth(inv_proj, uv, d);
+      // The true surface: where the pixel's ray meets the floor plane y = 0.
+      const glm::vec3 far_point = encoding::view_position_from_depth(inv_proj, uv, 1.0f);
+      const glm::vec3 dir = glm::normalize(glm::vec3(inv_view * glm::vec4(far_point, 0.0f)));
+      const float t = -eye.y / dir.y;
+      const glm::vec3 truth = glm::vec3(f.view.view * glm::vec4(eye + t * dir, 1.0f));
+      worst_relative = std::max(worst_relative, glm::length(rebuilt - truth) / glm::length(truth));
+      ++checked;
+    }
+  std::printf("D24 position-from-depth: %d pixels, worst relative error %.2e (near 0.1, far 60)\n", checked,
+              worst_relative);
+  EXPECT_GT(checked, 1000);
+  EXPECT_LT(worst_relative, 1e-4f);
 }
 
 }  // namespace

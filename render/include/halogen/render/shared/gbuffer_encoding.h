@@ -46,6 +46,15 @@ HG_FN float decode_spec_power(float encoded) { return exp2(encoded * kSpecPowerL
 HG_FN vec2 encode_normal(vec3 n) { return vec2(n.x, n.y); }
 HG_FN vec3 decode_normal(vec2 e) { return vec3(e.x, e.y, sqrt(max(1.0f - dot(e, e), 0.0f))); }
 
+// Position rebuilt from depth: `uv` in [0, 1] with the top-left origin, `depth` as stored
+// (Vulkan 0..1), through the inverse projection. The talk's "position computed from depth
+// buffer and pixel coordinates".
+HG_FN vec3 view_position_from_depth(mat4 inv_proj, vec2 uv, float depth) {
+  vec4 clip = vec4(uv.x * 2.0f - 1.0f, uv.y * 2.0f - 1.0f, depth, 1.0f);
+  vec4 view = inv_proj * clip;
+  return vec3(view.x, view.y, view.z) / view.w;
+}
+
 HG_FN vec2 encode_motion(vec2 delta_uv) { return clamp(delta_uv * kMotionScale + 0.5f, 0.0f, 1.0f); }
 HG_FN vec2 decode_motion(vec2 e) { return (e - 0.5f) / kMotionScale; }
 
