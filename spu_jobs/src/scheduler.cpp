@@ -351,8 +351,9 @@ void SchedulerCore::worker_loop(Worker& worker) {
       }
       if (!warned_pool_exhausted_.exchange(true, std::memory_order_relaxed)) {
         std::fprintf(stderr,
-                     "halogen::jobs: fiber pool exhausted (every fiber is parked); raise "
-                     "SchedulerConfig::small_fibers/large_fibers if this persists\n");
+                     "halogen::jobs: fiber pool exhausted (every fiber is parked in a wait or "
+                     "yielded on a full job queue); if this persists it is a resource deadlock: "
+                     "raise SchedulerConfig::small_fibers/large_fibers or queue_capacity\n");
       }
     }
     worker.job_budget = 0;
