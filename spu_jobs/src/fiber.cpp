@@ -43,9 +43,8 @@ bool create_fiber(Fiber& fiber, std::size_t stack_bytes, void (*entry)(bc::trans
   fiber.ctx.stack_bottom = bottom;
   fiber.ctx.stack_size = stack_bytes;
   fiber.ctx.fctx = bc::make_fcontext(bottom + stack_bytes, stack_bytes, entry);
-#if defined(HALOGEN_SANITIZE_THREAD)
-  fiber.ctx.tsan_fiber = __tsan_create_fiber(0);
-#endif
+  // TSan's fiber context is created on first use (switch_context): each one costs as much as
+  // a thread context and most pooled fibers of a short-lived scheduler never run.
   return true;
 }
 
@@ -78,6 +77,7 @@ SwitchMessage switch_context(Context& from, Context& to, const SwitchMessage& me
   __sanitizer_start_switch_fiber(&fake_stack, to.stack_bottom, to.stack_size);
 #endif
 #if defined(HALOGEN_SANITIZE_THREAD)
+  if (!to.tsan_fiber) to.tsan_fiber = __tsan_create_fiber(0);
   // Sync (flag 0): hand-offs between a worker and its fiber carry the data passed along.
   __tsan_switch_to_fiber(to.tsan_fiber, 0);
 #endif

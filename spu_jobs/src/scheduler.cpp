@@ -3,7 +3,6 @@
 // worker moves on. Nothing here allocates after construction.
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <exception>
 
 #include "scheduler_core.hpp"
@@ -20,9 +19,10 @@ constexpr int kIdleSpins = 2000;
 constexpr std::uint32_t kQueueFullJobBudget = 256;
 constexpr std::uint32_t kMaxThreads = 256;
 
-#if defined(HALOGEN_SANITIZE_ADDRESS) || defined(HALOGEN_SANITIZE_THREAD) || \
-    defined(HALOGEN_SANITIZE_UNDEFINED)
-constexpr std::size_t kStackScale = 4;  // instrumented frames are several times larger
+#if defined(HALOGEN_SANITIZE_ADDRESS)
+constexpr std::size_t kStackScale = 4;  // redzones make frames several times larger
+#elif defined(HALOGEN_SANITIZE_THREAD) || defined(HALOGEN_SANITIZE_UNDEFINED)
+constexpr std::size_t kStackScale = 2;
 #else
 constexpr std::size_t kStackScale = 1;
 #endif
@@ -395,10 +395,10 @@ void SchedulerCore::idle(Worker& worker) {
     std::lock_guard<std::mutex> lock(sleep_mutex_);
     epoch = wake_epoch_;
   }
-  // Dekker with wake(): we publish "sleeping" then look for work; a submitter publishes work
-  // then looks for sleepers. Both fences are seq_cst, so one of us sees the other.
-  sleepers_.fetch_add(1, std::memory_order_seq_cst);
-  std::atomic_thread_fence(std::memory_order_seq_cst);
+  // Handshake with wake(): we publish "sleeping" then look for work; a submitter publishes
+  // work then reads sleepers_ with an RMW. The two RMWs on sleepers_ are ordered: if ours is
+  // first the submitter sees a sleeper, if theirs is first we acquire their queued work.
+  sleepers_.fetch_add(1, std::memory_order_acq_rel);
   if (!has_work(worker)) {
     std::unique_lock<std::mutex> lock(sleep_mutex_);
     sleep_cv_.wait(lock, [&] {
@@ -409,8 +409,8 @@ void SchedulerCore::idle(Worker& worker) {
 }
 
 void SchedulerCore::wake(std::size_t count) {
-  std::atomic_thread_fence(std::memory_order_seq_cst);
-  if (sleepers_.load(std::memory_order_relaxed) == 0) return;
+  // An RMW rather than a load + fence (TSan does not model fences); see idle().
+  if (sleepers_.fetch_add(0, std::memory_order_acq_rel) == 0) return;
   {
     std::lock_guard<std::mutex> lock(sleep_mutex_);
     ++wake_epoch_;
@@ -450,8 +450,7 @@ JobStatus SchedulerCore::run_main(const JobDecl& root) {
     // leave_main() fires inside the root job, just before its finish(): let that land.
     while (done.value() != 0) std::this_thread::yield();
     if (done.failed()) {
-      std::strncpy(main_message_, done.error_message(), sizeof(main_message_) - 1);
-      main_message_[sizeof(main_message_) - 1] = '\0';
+      std::snprintf(main_message_, sizeof(main_message_), "%s", done.error_message());
       status = JobStatus{JobError::JobThrew, main_message_};
     }
   }

@@ -52,7 +52,7 @@ struct FrameResult {
   std::atomic<std::uint64_t> batch{0};
   std::atomic<std::uint64_t> nested{0};
   std::uint64_t reduced = 0;
-  bool all_ok = true;
+  std::atomic<bool> all_ok{true};
 };
 
 void run_frame(JobScheduler& scheduler, FrameResult& r, std::span<std::uint64_t> partials) {
@@ -62,7 +62,7 @@ void run_frame(JobScheduler& scheduler, FrameResult& r, std::span<std::uint64_t>
     std::array<JobDecl, 4> decls;
     decls.fill(job_from(tiny, Priority::High));
     scheduler.run(decls, inner);
-    r.all_ok = r.all_ok && scheduler.wait(inner).ok();
+    if (!scheduler.wait(inner).ok()) r.all_ok = false;
     r.nested.fetch_add(1, std::memory_order_relaxed);
   };
   const JobStatus status = scheduler.run_main([&] {

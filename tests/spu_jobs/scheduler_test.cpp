@@ -44,8 +44,9 @@ TEST_P(SchedulerTest, BatchRunsEveryJobAndCounterDropsToZero) {
 }
 
 TEST_P(SchedulerTest, WaitWithTargetResumesWhileOtherJobsAreStillPending) {
-  // work = {A, B, C}; B and C wait on `gate`, whose only job G waits on work <= 2. So G must
-  // resume when A alone has finished, while B and C are provably still pending.
+  // G (the only job under `gate`) submits work = {B, C, A} and waits for work <= 2. B and C
+  // wait on `gate`, which G itself holds up, so G must resume after A alone has finished,
+  // with B and C provably still pending: it has to see exactly 2.
   JobScheduler scheduler(config_with(GetParam()));
   Counter work;
   Counter gate;
@@ -57,15 +58,15 @@ TEST_P(SchedulerTest, WaitWithTargetResumesWhileOtherJobsAreStillPending) {
     finished.fetch_add(1);
   };
   auto gate_job = [&] {
+    const std::array<JobDecl, 3> decls{job_from(gated), job_from(gated), job_from(quick)};
+    scheduler.run(decls, work);
     EXPECT_TRUE(scheduler.wait(work, 2).ok());
     value_seen_by_gate = work.value();
   };
   const JobStatus status = scheduler.run_main([&] {
     scheduler.run(job_from(gate_job), gate);
-    const std::array<JobDecl, 3> decls{job_from(gated), job_from(gated), job_from(quick)};
-    scheduler.run(decls, work);
-    EXPECT_TRUE(scheduler.wait(work).ok());
     EXPECT_TRUE(scheduler.wait(gate).ok());
+    EXPECT_TRUE(scheduler.wait(work).ok());
   });
   EXPECT_TRUE(status.ok());
   EXPECT_EQ(value_seen_by_gate.load(), 2u);
@@ -168,7 +169,7 @@ TEST_P(SchedulerTest, LargeStackJobsRunOnLargeFibers) {
 
 TEST(SchedulerStackDeathTest, OverflowingASmallFiberHitsItsGuardPage) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
-  // 200 KiB on a 64 KiB stack (256 KiB under sanitizers, so use 2 MiB there): must die at the
+  // 200 KiB on a 16 KiB stack (64 KiB at most once scaled for sanitizers): must die at the
   // guard page rather than silently scribble over a neighbouring stack.
   EXPECT_DEATH(
       {

@@ -25,8 +25,8 @@ struct SchedulerConfig {
   std::uint32_t threads = 0;
   std::uint32_t small_fibers = 128;
   std::uint32_t large_fibers = 16;
-  std::size_t small_stack_bytes = 64 * 1024;   // x4 in sanitizer builds (bigger frames)
-  std::size_t large_stack_bytes = 512 * 1024;  // x4 in sanitizer builds
+  std::size_t small_stack_bytes = 64 * 1024;   // x4 under ASan, x2 under TSan/UBSan
+  std::size_t large_stack_bytes = 512 * 1024;  // scaled like small_stack_bytes
   // Slots per priority queue (rounded up to a power of two). A full queue makes the
   // submitting fiber yield to let workers drain it; it never allocates.
   std::uint32_t queue_capacity = 16 * 1024;

@@ -1,0 +1,187 @@
+// spu_jobs benchmarks. Each job-system figure is measured next to its in-run baseline (a plain
+// call, a raw fcontext switch, a plain loop) so ratios survive a noisy shared machine.
+//   spu_jobs_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//                  --benchmark_out=spu_jobs.json --benchmark_out_format=json
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <boost/context/detail/fcontext.hpp>
+
+#include "halogen/spu_jobs/spu_jobs.hpp"
+#include "kernels.hpp"
+
+namespace {
+
+using namespace halogen::jobs;
+namespace bc = boost::context::detail;
+
+SchedulerConfig threads(std::int64_t n) {
+  SchedulerConfig config;
+  config.threads = static_cast<std::uint32_t>(n);
+  return config;
+}
+
+__attribute__((noinline)) void empty_fn(void* data) { benchmark::DoNotOptimize(data); }
+
+// Baseline for the empty job: the same function called through a pointer.
+void BM_PlainCall(benchmark::State& state) {
+  void (*volatile fn)(void*) = &empty_fn;
+  for (auto _ : state) {
+    for (int i = 0; i < 1000; ++i) fn(nullptr);
+  }
+  state.SetItemsProcessed(state.iterations() * 1000);
+}
+BENCHMARK(BM_PlainCall)->UseRealTime();
+
+// End-to-end cost of an empty job: submit (batch of 1000) + run + counter, then one wait.
+void BM_EmptyJob(benchmark::State& state) {
+  JobScheduler scheduler(threads(state.range(0)));
+  std::array<JobDecl, 1000> decls;
+  decls.fill(JobDecl{&empty_fn, nullptr});
+  (void)scheduler.run_main([&] {
+    Counter counter;
+    for (auto _ : state) {
+      scheduler.run(decls, counter);
+      (void)scheduler.wait(counter);
+    }
+  });
+  state.SetItemsProcessed(state.iterations() * 1000);
+}
+BENCHMARK(BM_EmptyJob)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime();
+
+// Baseline for park/resume: two raw fcontext switches (there and back).
+void bounce(bc::transfer_t t) {
+  for (;;) t = bc::jump_fcontext(t.fctx, nullptr);
+}
+void BM_FcontextSwitchPair(benchmark::State& state) {
+  std::vector<char> stack(64 * 1024);
+  bc::fcontext_t ctx = bc::make_fcontext(stack.data() + stack.size(), stack.size(), &bounce);
+  for (auto _ : state) ctx = bc::jump_fcontext(ctx, nullptr).fctx;
+}
+BENCHMARK(BM_FcontextSwitchPair)->UseRealTime();
+
+// Fiber park/resume: wait() on a counter whose one job has not run yet. With one thread the
+// wait always parks; the job then runs on another fiber, its finish() readies the waiter and
+// the waiter resumes. One iteration = submit + park + run + resume.
+void BM_ParkResume(benchmark::State& state) {
+  JobScheduler scheduler(threads(state.range(0)));
+  const JobDecl decl{&empty_fn, nullptr};
+  (void)scheduler.run_main([&] {
+    Counter counter;
+    for (auto _ : state) {
+      scheduler.run(decl, counter);
+      (void)scheduler.wait(counter);
+    }
+  });
+}
+BENCHMARK(BM_ParkResume)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime();
+
+// --- sphere-frustum cull, 1M spheres ----------------------------------------------------------
+struct CullScene {
+  std::vector<kernels::Sphere> spheres;
+  std::vector<std::uint8_t> visible;
+  kernels::Frustum frustum;
+  CullScene() : spheres(1'000'000), visible(1'000'000) {
+    std::uint32_t seed = 1;
+    auto rnd = [&] {
+      seed = seed * 1664525u + 1013904223u;
+      return static_cast<float>(seed >> 8) / 16777216.0f;
+    };
+    for (auto& s : spheres) s = {rnd() * 400 - 200, rnd() * 400 - 200, rnd() * 400 - 200, rnd() * 4};
+    frustum = kernels::frustum_from_matrix(kernels::perspective(1.0f, 16.0f / 9.0f, 0.1f, 300.0f));
+  }
+};
+CullScene& cull_scene() {
+  static CullScene scene;
+  return scene;
+}
+
+void BM_Cull_PlainLoop(benchmark::State& state) {
+  CullScene& s = cull_scene();
+  for (auto _ : state) {
+    kernels::cull_spheres(s.frustum, s.spheres, s.visible);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.spheres.size()));
+}
+BENCHMARK(BM_Cull_PlainLoop)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+void BM_Cull_ParallelFor(benchmark::State& state) {
+  CullScene& s = cull_scene();
+  JobScheduler scheduler(threads(state.range(0)));
+  (void)scheduler.run_main([&] {
+    for (auto _ : state) {
+      (void)parallel_for(scheduler, 0, s.spheres.size(), 16 * 1024, [&](std::size_t a, std::size_t b) {
+        kernels::cull_spheres(s.frustum, std::span(s.spheres).subspan(a, b - a),
+                              std::span(s.visible).subspan(a, b - a));
+      });
+      benchmark::ClobberMemory();
+    }
+  });
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.spheres.size()));
+}
+BENCHMARK(BM_Cull_ParallelFor)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// --- linear-blend skin, 100k vertices, 4 weights, 64-joint mat4 palette -----------------------
+struct SkinScene {
+  std::vector<kernels::Mat4> palette;
+  std::vector<kernels::SkinVertex> in;
+  std::vector<kernels::SkinnedVertex> out;
+  SkinScene() : palette(64), in(100'000), out(100'000) {
+    std::uint32_t seed = 2;
+    auto rnd = [&] {
+      seed = seed * 1664525u + 1013904223u;
+      return static_cast<float>(seed >> 8) / 16777216.0f;
+    };
+    for (auto& m : palette) {
+      for (float& f : m.m) f = rnd() * 0.2f;
+      m.m[0] += 1.0f;
+      m.m[5] += 1.0f;
+      m.m[10] += 1.0f;
+      m.m[15] = 1.0f;
+    }
+    for (auto& v : in) {
+      v = {{rnd(), rnd(), rnd()}, {0, 1, 0},
+           {std::uint16_t(seed % 64), std::uint16_t((seed >> 6) % 64), std::uint16_t((seed >> 12) % 64),
+            std::uint16_t((seed >> 18) % 64)},
+           {0.4f, 0.3f, 0.2f, 0.1f}};
+      rnd();
+    }
+  }
+};
+SkinScene& skin_scene() {
+  static SkinScene scene;
+  return scene;
+}
+
+void BM_Skin_PlainLoop(benchmark::State& state) {
+  SkinScene& s = skin_scene();
+  for (auto _ : state) {
+    kernels::skin_vertices(s.palette, s.in, s.out);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.in.size()));
+}
+BENCHMARK(BM_Skin_PlainLoop)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+void BM_Skin_ParallelFor(benchmark::State& state) {
+  SkinScene& s = skin_scene();
+  JobScheduler scheduler(threads(state.range(0)));
+  (void)scheduler.run_main([&] {
+    for (auto _ : state) {
+      (void)parallel_for(scheduler, 0, s.in.size(), 2048, [&](std::size_t a, std::size_t b) {
+        kernels::skin_vertices(s.palette, std::span(s.in).subspan(a, b - a), std::span(s.out).subspan(a, b - a));
+      });
+      benchmark::ClobberMemory();
+    }
+  });
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.in.size()));
+}
+BENCHMARK(BM_Skin_ParallelFor)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
