@@ -57,14 +57,19 @@ inline Mat4 perspective(float fov_y_radians, float aspect, float z_near, float z
 // visible[i] = 1 when sphere i touches the frustum (conservative near corners), else 0.
 inline void cull_spheres(const Frustum& frustum, std::span<const Sphere> spheres,
                          std::span<std::uint8_t> visible) {
+  // Local copy: stores through uint8_t* may alias anything, which would force the planes to be
+  // reloaded for every sphere. Branch-free so the compiler can vectorise over spheres.
+  const Frustum f = frustum;
   const std::size_t n = spheres.size() < visible.size() ? spheres.size() : visible.size();
+  const Sphere* in = spheres.data();
+  std::uint8_t* out = visible.data();
   for (std::size_t i = 0; i < n; ++i) {
-    const Sphere s = spheres[i];
-    bool inside = true;
-    for (const Plane& p : frustum.planes) {
-      inside = inside && (p.nx * s.x + p.ny * s.y + p.nz * s.z + p.d >= -s.radius);
+    const Sphere s = in[i];
+    int inside = 1;
+    for (const Plane& p : f.planes) {
+      inside &= static_cast<int>(p.nx * s.x + p.ny * s.y + p.nz * s.z + p.d >= -s.radius);
     }
-    visible[i] = inside ? 1 : 0;
+    out[i] = static_cast<std::uint8_t>(inside);
   }
 }
 

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <thread>
 #include <cstdint>
 #include <vector>
 
@@ -84,7 +85,7 @@ struct CullScene {
   std::vector<kernels::Sphere> spheres;
   std::vector<std::uint8_t> visible;
   kernels::Frustum frustum;
-  CullScene() : spheres(1'000'000), visible(1'000'000) {
+  CullScene() : spheres(1 << 20), visible(1 << 20) {
     std::uint32_t seed = 1;
     auto rnd = [&] {
       seed = seed * 1664525u + 1013904223u;
@@ -99,31 +100,57 @@ CullScene& cull_scene() {
   return scene;
 }
 
+// Arg "spheres": 1M is the required case (16 MB, streams from DRAM); 64k (1 MB) stays in
+// cache and shows what the split gives when memory bandwidth is not the limit.
 void BM_Cull_PlainLoop(benchmark::State& state) {
   CullScene& s = cull_scene();
+  const auto n = static_cast<std::size_t>(state.range(0));
   for (auto _ : state) {
-    kernels::cull_spheres(s.frustum, s.spheres, s.visible);
+    kernels::cull_spheres(s.frustum, std::span(s.spheres).first(n), std::span(s.visible).first(n));
     benchmark::ClobberMemory();
   }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.spheres.size()));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
 }
-BENCHMARK(BM_Cull_PlainLoop)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Cull_PlainLoop)->Arg(1 << 20)->Arg(1 << 16)->ArgName("spheres")->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 void BM_Cull_ParallelFor(benchmark::State& state) {
   CullScene& s = cull_scene();
+  const auto n = static_cast<std::size_t>(state.range(1));
+  const std::size_t grain = n / 64;  // 64 chunks: balance without per-chunk overhead
   JobScheduler scheduler(threads(state.range(0)));
   (void)scheduler.run_main([&] {
     for (auto _ : state) {
-      (void)parallel_for(scheduler, 0, s.spheres.size(), 16 * 1024, [&](std::size_t a, std::size_t b) {
+      (void)parallel_for(scheduler, 0, n, grain, [&](std::size_t a, std::size_t b) {
         kernels::cull_spheres(s.frustum, std::span(s.spheres).subspan(a, b - a),
                               std::span(s.visible).subspan(a, b - a));
       });
       benchmark::ClobberMemory();
     }
   });
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
+}
+BENCHMARK(BM_Cull_ParallelFor)
+    ->ArgsProduct({{1, 2}, {1 << 20, 1 << 16}})
+    ->ArgNames({"threads", "spheres"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+
+// Hardware reference without the job system: the same cull split in halves over two
+// std::threads (thread start included, ~tens of us). If this does not scale, neither can jobs.
+void BM_Cull_TwoStdThreads(benchmark::State& state) {
+  CullScene& s = cull_scene();
+  const std::size_t half = s.spheres.size() / 2;
+  for (auto _ : state) {
+    std::thread other([&] {
+      kernels::cull_spheres(s.frustum, std::span(s.spheres).subspan(half), std::span(s.visible).subspan(half));
+    });
+    kernels::cull_spheres(s.frustum, std::span(s.spheres).first(half), std::span(s.visible).first(half));
+    other.join();
+    benchmark::ClobberMemory();
+  }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.spheres.size()));
 }
-BENCHMARK(BM_Cull_ParallelFor)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Cull_TwoStdThreads)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // --- linear-blend skin, 100k vertices, 4 weights, 64-joint mat4 palette -----------------------
 struct SkinScene {
@@ -180,6 +207,21 @@ void BM_Skin_ParallelFor(benchmark::State& state) {
   });
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.in.size()));
 }
+void BM_Skin_TwoStdThreads(benchmark::State& state) {
+  SkinScene& s = skin_scene();
+  const std::size_t half = s.in.size() / 2;
+  for (auto _ : state) {
+    std::thread other([&] {
+      kernels::skin_vertices(s.palette, std::span(s.in).subspan(half), std::span(s.out).subspan(half));
+    });
+    kernels::skin_vertices(s.palette, std::span(s.in).first(half), std::span(s.out).first(half));
+    other.join();
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.in.size()));
+}
+BENCHMARK(BM_Skin_TwoStdThreads)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
 BENCHMARK(BM_Skin_ParallelFor)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -203,9 +203,9 @@ JobStatus SchedulerCore::wait(Counter& counter, std::uint64_t target) {
     if ((before & Counter::kValueMask) > target) {
       node.next = counter.waiters_;
       counter.waiters_ = &node;
-      // The worker unlocks once our registers are saved; only then can a finisher resume us.
-      handle_landing(switch_context(self->ctx, worker->ctx,
-                                    SwitchMessage{nullptr, nullptr, AfterSwitch::UnlockCounter, &counter}));
+      // Whoever we switch to unlocks once our registers are saved; only then can a finisher
+      // resume us.
+      leave_fiber(*worker, self, AfterSwitch::UnlockCounter, &counter);
     } else {
       if (!counter.waiters_) counter.state_.fetch_and(~Counter::kWaitersBit, std::memory_order_relaxed);
       counter.lock_.unlock();
@@ -326,9 +326,31 @@ void SchedulerCore::fiber_loop(Fiber* self) {
       worker->held = next;  // needs a larger stack: the worker finds it one
       worker->has_held = true;
     }
-    handle_landing(switch_context(self->ctx, worker->ctx,
-                                  SwitchMessage{nullptr, nullptr, AfterSwitch::ReleaseFiber, self}));
+    leave_fiber(*worker, self, AfterSwitch::ReleaseFiber, self);
   }
+}
+
+void SchedulerCore::leave_fiber(Worker& worker, Fiber* self, AfterSwitch action, void* arg) {
+  // Go straight to the next fiber when there is one: half the switches of a round trip
+  // through worker_loop. The worker context still handles exit, held jobs and budgets.
+  Fiber* next = nullptr;
+  if (!worker.exit_requested.load(std::memory_order_relaxed) && !worker.has_held && worker.job_budget == 0) {
+    if (!ready_->try_pop(next)) {
+      QueuedJob job;
+      if (pop_job(job)) {
+        next = acquire_fiber(job.stack);
+        if (next) {
+          next->job = job;
+        } else {
+          worker.held = job;
+          worker.has_held = true;
+        }
+      }
+    }
+  }
+  worker.current = next;  // null: back to worker_loop, which tracks current itself
+  Context& to = next ? next->ctx : worker.ctx;
+  handle_landing(switch_context(self->ctx, to, SwitchMessage{nullptr, next, action, arg}));
 }
 
 void SchedulerCore::worker_loop(Worker& worker) {

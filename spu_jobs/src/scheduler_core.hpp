@@ -53,6 +53,7 @@ class SchedulerCore {
  private:
   void worker_loop(Worker& worker);
   void resume(Worker& worker, Fiber* fiber);
+  void leave_fiber(Worker& worker, Fiber* self, AfterSwitch action, void* arg);
   bool pop_job(QueuedJob& out);
   Fiber* acquire_fiber(StackSize size);
   void execute(const QueuedJob& job);
