@@ -225,7 +225,9 @@ void SchedulerCore::finish(Counter& counter) {
 void SchedulerCore::wake_waiters(Counter& counter) {
   WaitNode* wake_list = nullptr;
   counter.lock_.lock();
-  const std::uint64_t value = counter.state_.load(std::memory_order_relaxed) & Counter::kValueMask;
+  // Acquire: we may see a later finisher's decrement (it then finds nobody left to wake), and
+  // the waiters we resume must see that finisher's writes too.
+  const std::uint64_t value = counter.state_.load(std::memory_order_acquire) & Counter::kValueMask;
   for (WaitNode** link = &counter.waiters_; *link;) {
     WaitNode* node = *link;
     if (value <= node->target) {
