@@ -53,7 +53,7 @@ void set_this_worker(Worker* worker) {
 // Misuse: assert in debug builds, an error value in release builds.
 JobStatus misuse(JobError error, const char* what) {
 #if !defined(NDEBUG)
-  std::fprintf(stderr, "halogen::jobs misuse: %s\n", what);
+  std::fprintf(stderr, "halogen::jobs misuse (%d): %s\n", static_cast<int>(error), what);
   std::abort();
 #else
   return JobStatus{error, what};
