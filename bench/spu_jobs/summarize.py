@@ -5,7 +5,7 @@ import json
 import sys
 
 runs = json.load(open(sys.argv[1]))["benchmarks"]
-median = {r["run_name"]: r for r in runs if r.get("aggregate_name") == "median"}
+median = {r["run_name"].replace("/real_time", ""): r for r in runs if r.get("aggregate_name") == "median"}
 
 
 def ns(name, per=1.0):
@@ -21,9 +21,16 @@ for t in (1, 2):
 print(f"fcontext switch pair            {ns('BM_FcontextSwitchPair'):8.2f} ns")
 for t in (1, 2):
     print(f"park/resume, {t} thread(s)        {ns(f'BM_ParkResume/threads:{t}'):8.2f} ns")
-for kernel in ("Cull", "Skin"):
-    plain = ns(f"BM_{kernel}_PlainLoop")
+cases = [("cull 1M", "BM_Cull_PlainLoop/spheres:1048576", "BM_Cull_ParallelFor/threads:{t}/spheres:1048576",
+          "BM_Cull_TwoStdThreads"),
+         ("cull 64k", "BM_Cull_PlainLoop/spheres:65536", "BM_Cull_ParallelFor/threads:{t}/spheres:65536", None),
+         ("skin 100k", "BM_Skin_PlainLoop", "BM_Skin_ParallelFor/threads:{t}", "BM_Skin_TwoStdThreads")]
+for label, plain_name, par_name, std_name in cases:
+    plain = ns(plain_name)
+    line = f"{label:10s} plain {plain/1e3:8.0f} us"
     for t in (1, 2):
-        par = ns(f"BM_{kernel}_ParallelFor/threads:{t}")
-        print(f"{kernel.lower()}: plain {plain/1e3:9.1f} us, parallel_for {t}T {par/1e3:9.1f} us, "
-              f"speed-up {plain/par:5.2f}x")
+        par = ns(par_name.format(t=t))
+        line += f" | parallel_for {t}T {par/1e3:8.0f} us = {plain/par:4.2f}x"
+    if std_name:
+        line += f" | 2 std::threads {ns(std_name)/1e3:8.0f} us = {plain/ns(std_name):4.2f}x"
+    print(line)
