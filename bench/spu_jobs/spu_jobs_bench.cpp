@@ -5,6 +5,8 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <chrono>
+#include <string_view>
 #include <thread>
 #include <cstdint>
 #include <vector>
@@ -19,9 +21,12 @@ namespace {
 using namespace halogen::jobs;
 namespace bc = boost::context::detail;
 
+bool g_pin = false;  // --pin: SchedulerConfig::pin_threads for every scheduler
+
 SchedulerConfig threads(std::int64_t n) {
   SchedulerConfig config;
   config.threads = static_cast<std::uint32_t>(n);
+  config.pin_threads = g_pin;
   return config;
 }
 
@@ -116,7 +121,7 @@ BENCHMARK(BM_Cull_PlainLoop)->Arg(1 << 20)->Arg(1 << 16)->ArgName("spheres")->Us
 void BM_Cull_ParallelFor(benchmark::State& state) {
   CullScene& s = cull_scene();
   const auto n = static_cast<std::size_t>(state.range(1));
-  const std::size_t grain = n / 64;  // 64 chunks: balance without per-chunk overhead
+  const std::size_t grain = n / static_cast<std::size_t>(state.range(2));
   JobScheduler scheduler(threads(state.range(0)));
   (void)scheduler.run_main([&] {
     for (auto _ : state) {
@@ -130,8 +135,10 @@ void BM_Cull_ParallelFor(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
 }
 BENCHMARK(BM_Cull_ParallelFor)
-    ->ArgsProduct({{1, 2}, {1 << 20, 1 << 16}})
-    ->ArgNames({"threads", "spheres"})
+    ->ArgsProduct({{1, 2}, {1 << 20, 1 << 16}, {64}})
+    ->Args({2, 1 << 20, 2})
+    ->Args({2, 1 << 20, 8})
+    ->ArgNames({"threads", "spheres", "chunks"})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 
@@ -224,6 +231,75 @@ BENCHMARK(BM_Skin_TwoStdThreads)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_Skin_ParallelFor)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
 
+// --- side by side: each iteration times the plain loop, then parallel_for, back to back, so a
+// load change on the shared machine hits both. Counters: plain_us, parallel_us, speedup.
+template <class Plain, class Parallel>
+void interleave(benchmark::State& state, JobScheduler& scheduler, Plain&& plain, Parallel&& parallel) {
+  using clock = std::chrono::steady_clock;
+  double plain_ns = 0;
+  double parallel_ns = 0;
+  (void)scheduler.run_main([&] {
+    for (auto _ : state) {
+      const auto t0 = clock::now();
+      plain();
+      benchmark::ClobberMemory();
+      const auto t1 = clock::now();
+      parallel();
+      benchmark::ClobberMemory();
+      const auto t2 = clock::now();
+      plain_ns += std::chrono::duration<double, std::nano>(t1 - t0).count();
+      parallel_ns += std::chrono::duration<double, std::nano>(t2 - t1).count();
+    }
+  });
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["plain_us"] = plain_ns / n / 1e3;
+  state.counters["parallel_us"] = parallel_ns / n / 1e3;
+  state.counters["speedup"] = plain_ns / parallel_ns;
+}
+
+void BM_Cull_SideBySide(benchmark::State& state) {
+  CullScene& s = cull_scene();
+  JobScheduler scheduler(threads(state.range(0)));
+  interleave(
+      state, scheduler, [&] { kernels::cull_spheres(s.frustum, s.spheres, s.visible); },
+      [&] {
+        (void)parallel_for(scheduler, 0, s.spheres.size(), s.spheres.size() / 64, [&](std::size_t a, std::size_t b) {
+          kernels::cull_spheres(s.frustum, std::span(s.spheres).subspan(a, b - a),
+                                std::span(s.visible).subspan(a, b - a));
+        });
+      });
+}
+BENCHMARK(BM_Cull_SideBySide)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+void BM_Skin_SideBySide(benchmark::State& state) {
+  SkinScene& s = skin_scene();
+  JobScheduler scheduler(threads(state.range(0)));
+  interleave(
+      state, scheduler, [&] { kernels::skin_vertices(s.palette, s.in, s.out); },
+      [&] {
+        (void)parallel_for(scheduler, 0, s.in.size(), 2048, [&](std::size_t a, std::size_t b) {
+          kernels::skin_vertices(s.palette, std::span(s.in).subspan(a, b - a), std::span(s.out).subspan(a, b - a));
+        });
+      });
+}
+BENCHMARK(BM_Skin_SideBySide)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // --pin is ours (SchedulerConfig::pin_threads); strip it before Google Benchmark parses.
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string_view(argv[i]) == "--pin") {
+      g_pin = true;
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

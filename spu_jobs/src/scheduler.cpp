@@ -1,6 +1,9 @@
 // JobScheduler and its core: worker threads pull jobs from per-priority queues and run them
 // on pooled fibers; a fiber that waits parks itself on the counter's wait list and the
 // worker moves on. Nothing here allocates after construction.
+#include <pthread.h>
+#include <sched.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -67,6 +70,26 @@ void fiber_entry(bc::transfer_t transfer) {
   self->core->fiber_loop(self);
 }
 
+// Worker i on CPU i (mod the CPUs we may use): a woken worker stays on its own core instead of
+// being placed next to its waker, which on a busy machine makes both share one core.
+void pin_this_thread(std::uint32_t index) {
+  cpu_set_t allowed;
+  if (sched_getaffinity(0, sizeof(allowed), &allowed) != 0) return;
+  const int count = CPU_COUNT(&allowed);
+  if (count <= 1) return;
+  int target = static_cast<int>(index % static_cast<std::uint32_t>(count));
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (!CPU_ISSET(cpu, &allowed)) continue;
+    if (target-- == 0) {
+      cpu_set_t one;
+      CPU_ZERO(&one);
+      CPU_SET(cpu, &one);
+      pthread_setaffinity_np(pthread_self(), sizeof(one), &one);
+      return;
+    }
+  }
+}
+
 struct RootJob {
   JobDecl decl;
   SchedulerCore* core;
@@ -88,6 +111,7 @@ SchedulerCore::SchedulerCore(const SchedulerConfig& config) {
   std::uint32_t threads = config.threads;
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   thread_count_ = std::min(threads, kMaxThreads);
+  pin_threads_ = config.pin_threads;
 
   const std::uint32_t per_size[kStackSizeCount] = {std::max(1u, config.small_fibers),
                                                    std::max(1u, config.large_fibers)};
@@ -119,7 +143,10 @@ SchedulerCore::SchedulerCore(const SchedulerConfig& config) {
   }
   threads_.reserve(thread_count_ - 1);
   for (std::uint32_t i = 1; i < thread_count_; ++i) {
-    threads_.emplace_back([this, i] { worker_loop(workers_[i]); });
+    threads_.emplace_back([this, i] {
+      if (pin_threads_) pin_this_thread(i);
+      worker_loop(workers_[i]);
+    });
   }
 }
 
@@ -470,7 +497,11 @@ JobStatus SchedulerCore::run_main(const JobDecl& root) {
   {
     Counter done;
     run(std::span<const JobDecl>(&wrapper, 1), done);
+    cpu_set_t previous;
+    const bool pinned = pin_threads_ && pthread_getaffinity_np(pthread_self(), sizeof(previous), &previous) == 0;
+    if (pinned) pin_this_thread(0);
     worker_loop(main_worker);
+    if (pinned) pthread_setaffinity_np(pthread_self(), sizeof(previous), &previous);
     // leave_main() fires inside the root job, just before its finish(): let that land.
     while (done.value() != 0) std::this_thread::yield();
     if (done.failed()) {

@@ -68,6 +68,7 @@ class SchedulerCore {
   Worker* own_worker() const;  // this thread's worker if it belongs to this scheduler
 
   std::uint32_t thread_count_ = 1;
+  bool pin_threads_ = false;
   std::unique_ptr<Worker[]> workers_;  // [0] is the run_main() slot
   std::vector<std::thread> threads_;
   std::unique_ptr<Fiber[]> fibers_;

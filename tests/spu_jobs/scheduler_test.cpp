@@ -2,6 +2,8 @@
 // worker indices and stack sizes.
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 #include <array>
 #include <atomic>
 #include <cstdio>
@@ -191,6 +193,33 @@ TEST_P(SchedulerTest, RunMainCanBeCalledRepeatedly) {
     EXPECT_TRUE(scheduler.run_main([&] { ++runs; }).ok());
   }
   EXPECT_EQ(runs, 50);
+}
+
+TEST(SchedulerPinning, PinnedWorkersRunJobsAndRunMainRestoresCallerAffinity) {
+  cpu_set_t before;
+  ASSERT_EQ(sched_getaffinity(0, sizeof(before), &before), 0);
+  SchedulerConfig config = config_with(2);
+  config.pin_threads = true;
+  JobScheduler scheduler(config);
+  std::atomic<int> total{0};
+  int cpus_inside = 0;
+  const JobStatus status = scheduler.run_main([&] {
+    cpu_set_t inside;
+    if (scheduler.worker_index() == 0 && sched_getaffinity(0, sizeof(inside), &inside) == 0) {
+      cpus_inside = CPU_COUNT(&inside);
+    }
+    EXPECT_TRUE(parallel_for(scheduler, 0, 1000, 10, [&](std::size_t a, std::size_t b) {
+                  total.fetch_add(static_cast<int>(b - a));
+                }).ok());
+  });
+  cpu_set_t after;
+  ASSERT_EQ(sched_getaffinity(0, sizeof(after), &after), 0);
+  EXPECT_TRUE(status.ok());
+  EXPECT_EQ(total.load(), 1000);
+  EXPECT_TRUE(CPU_EQUAL(&before, &after));
+  if (CPU_COUNT(&before) > 1 && cpus_inside != 0) {
+    EXPECT_EQ(cpus_inside, 1);  // the root ran on the main thread, pinned
+  }
 }
 
 TEST(SchedulerSubmit, JobsSubmittedFromOutsideRunOnBackgroundWorkers) {

@@ -30,6 +30,9 @@ struct SchedulerConfig {
   // Slots per priority queue (rounded up to a power of two). A full queue makes the
   // submitting fiber yield to let workers drain it; it never allocates.
   std::uint32_t queue_capacity = 16 * 1024;
+  // Pin worker i to CPU i (the thread inside run_main() to CPU 0, restored on return). Right
+  // for a machine the game owns; on a shared desktop it can pin a worker to a busy core.
+  bool pin_threads = false;
 };
 
 inline constexpr std::uint32_t kNotAWorker = ~std::uint32_t{0};
