@@ -51,6 +51,36 @@ TEST(View, VisitsExactlyTheEntitiesThatHaveAllComponents) {
   EXPECT_EQ(seen_abc, with_abc);
 }
 
+TEST(View, MostlyAlignedPoolsGiveTheSameResultAsTheModel) {
+  // Pools filled in lockstep take the view's aligned-block fast path; a few perturbations
+  // leave some blocks aligned and some not. Both paths must agree with the model.
+  Registry r;
+  std::map<Entity, std::pair<int, int>> model;
+  std::vector<Entity> es;
+  for (int i = 0; i < 1000; ++i) {
+    es.push_back(r.create());
+    r.emplace<A>(es.back(), i);
+    r.emplace<B>(es.back(), 10 * i);
+    model[es.back()] = {i, 10 * i};
+  }
+  for (int i : {5, 300, 301, 777}) {
+    r.remove<B>(es[static_cast<std::size_t>(i)]);
+    model.erase(es[static_cast<std::size_t>(i)]);
+  }
+  r.emplace<B>(es[300], -1);
+  model[es[300]] = {300, -1};
+  r.destroy(es[900]);
+  model.erase(es[900]);
+  std::map<Entity, std::pair<int, int>> seen;
+  r.view<A, const B>().each([&](Entity e, A& a, const B& b) {
+    EXPECT_TRUE(seen.emplace(e, std::make_pair(a.v, b.v)).second);
+    a.v += 1;
+  });
+  EXPECT_EQ(seen, model);
+  for (const auto& [e, v] : model) EXPECT_EQ(r.get<A>(e).v, v.first + 1);
+  EXPECT_EQ(r.get<A>(es[5]).v, 5);  // not in the view: untouched
+}
+
 TEST(View, IsDrivenByTheSmallestPoolInItsPackedOrder) {
   Registry r;
   std::vector<Entity> es;

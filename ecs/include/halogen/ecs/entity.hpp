@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <type_traits>
 
 namespace halogen::ecs {
 
@@ -41,3 +42,6 @@ struct std::hash<halogen::ecs::Entity> {
     return std::hash<std::uint64_t>{}((std::uint64_t{e.generation} << 32) | e.index);
   }
 };
+
+// Views compare runs of entity arrays with memcmp.
+static_assert(sizeof(halogen::ecs::Entity) == 8 && std::has_unique_object_representations_v<halogen::ecs::Entity>);

@@ -44,6 +44,10 @@ class SparseSet {
     return pages_[page][entity_index & (kPageSize - 1)];
   }
 
+  // Raw sparse pages for hot loops (View hoists them out of its inner loop).
+  const std::unique_ptr<std::uint32_t[]>* pages_data() const noexcept { return pages_.data(); }
+  std::size_t page_count() const noexcept { return pages_.size(); }
+
   // Packed position of `e` or kNull; safe for stale and null ids.
   std::uint32_t index_of(Entity e) const noexcept {
     const std::uint32_t i = slot(e.index);

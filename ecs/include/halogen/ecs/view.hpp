@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <string>
 #include <tuple>
@@ -151,6 +152,8 @@ class View {
   struct Cursor {
     std::tuple<std::remove_const_t<Ts>*...> data;
     std::array<std::uint32_t*, N> ticks;
+    std::array<const std::unique_ptr<std::uint32_t[]>*, N> pages;
+    std::array<std::size_t, N> page_counts;
     std::uint32_t tick;
   };
 
@@ -159,7 +162,10 @@ class View {
     c.tick = *tick_;
     c.data = std::apply([](auto*... p) { return std::make_tuple(p->data().data()...); }, pools_);
     std::size_t k = 0;
-    std::apply([&](auto*... p) { ((c.ticks[k++] = p->changed_ticks_data()), ...); }, pools_);
+    std::apply([&](auto*... p) {
+      ((c.ticks[k] = p->changed_ticks_data(), c.pages[k] = p->pages_data(),
+        c.page_counts[k] = p->page_count(), ++k), ...);
+    }, pools_);
     return c;
   }
 
@@ -198,13 +204,47 @@ class View {
     const Cursor c = cursor();
     const Entity* entities = lead.entities().data();
     const auto n = static_cast<std::uint32_t>(lead.size());
+    const bool filtered = filter_count_ != 0;
     if (n != 0) note_writes();
     std::array<std::uint32_t, N> at{};
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const Entity e = entities[i];
-      if (!resolve_all<L>(e, i, at, std::make_index_sequence<N>{})) continue;
-      if (filter_count_ != 0 && !passes_filters(e)) continue;
-      call(fn, c, e, at, std::make_index_sequence<N>{});
+    // Pools filled in the same order (the usual case: entities spawned with all their
+    // components) hold the same entities at the same positions. Where a whole block matches,
+    // skip the sparse lookups and walk the arrays in lockstep like a group does.
+    constexpr std::uint32_t kBlock = 128;
+    for (std::uint32_t base = 0; base < n; base += kBlock) {
+      const std::uint32_t end = std::min(n, base + kBlock);
+      if constexpr (N > 1) {
+        if (!filtered && aligned<L>(entities, base, end, std::make_index_sequence<N>{})) {
+          for (std::uint32_t i = base; i < end; ++i) call_aligned(fn, c, entities[i], i, std::make_index_sequence<N>{});
+          continue;
+        }
+      }
+      for (std::uint32_t i = base; i < end; ++i) {
+        const Entity e = entities[i];
+        if (!resolve_all<L>(c, e, i, at, std::make_index_sequence<N>{})) continue;
+        if (filtered && !passes_filters(e)) continue;
+        call(fn, c, e, at, std::make_index_sequence<N>{});
+      }
+    }
+  }
+
+  // Whether every pool holds exactly lead's entities at positions [base, end).
+  template <std::size_t L, std::size_t... K>
+  bool aligned(const Entity* lead, std::uint32_t base, std::uint32_t end,
+               std::index_sequence<K...>) const {
+    auto same = [&](const SparseSet& p) {
+      return p.size() >= end &&
+             std::memcmp(p.entities().data() + base, lead + base, (end - base) * sizeof(Entity)) == 0;
+    };
+    return ((K == L || same(*std::get<K>(pools_))) && ...);
+  }
+
+  template <class F, std::size_t... K>
+  void call_aligned(F& fn, const Cursor& c, Entity e, std::uint32_t i, std::index_sequence<K...>) const {
+    if constexpr (std::is_invocable_v<F&, Entity, decltype(ref<K>(c, 0))...>) {
+      fn(e, ref<K>(c, i)...);
+    } else {
+      fn(ref<K>(c, i)...);
     }
   }
 
@@ -217,7 +257,7 @@ class View {
     std::array<std::uint32_t, N> at{};
     for (std::uint32_t i = 0; i < n; ++i) {
       const Entity e = entities[i];
-      if (!resolve_all<N>(e, i, at, std::make_index_sequence<N>{})) continue;
+      if (!resolve_all<N>(c, e, i, at, std::make_index_sequence<N>{})) continue;
       if (!passes_filters(e)) continue;
       call(fn, c, e, at, std::make_index_sequence<N>{});
     }
@@ -225,17 +265,22 @@ class View {
 
   // Position of `e` in every pool; the driving pool L already knows it (i).
   template <std::size_t L, std::size_t... K>
-  bool resolve_all(Entity e, std::uint32_t i, std::array<std::uint32_t, N>& at,
-                   std::index_sequence<K...>) const {
-    return (resolve<L, K>(e, i, at[K]) && ...);
+  static bool resolve_all(const Cursor& c, Entity e, std::uint32_t i,
+                          std::array<std::uint32_t, N>& at, std::index_sequence<K...>) {
+    return (resolve<L, K>(c, e, i, at[K]) && ...);
   }
+  // Same as SparseSet::slot, on the hoisted page table.
   template <std::size_t L, std::size_t K>
-  bool resolve(Entity e, std::uint32_t i, std::uint32_t& out) const {
+  static bool resolve(const Cursor& c, Entity e, std::uint32_t i, std::uint32_t& out) {
     if constexpr (K == L) {
       out = i;
       return true;
     } else {
-      out = std::get<K>(pools_)->slot(e.index);
+      const std::uint32_t page = e.index >> SparseSet::kPageBits;
+      if (page >= c.page_counts[K]) return false;
+      const std::uint32_t* slots = c.pages[K][page].get();
+      if (slots == nullptr) return false;
+      out = slots[e.index & (SparseSet::kPageSize - 1)];
       return out != SparseSet::kNull;
     }
   }

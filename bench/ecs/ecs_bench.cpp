@@ -1,0 +1,314 @@
+// ECS micro-benchmarks, each beside its struct-of-arrays floor measured in the same run:
+// the question is how far the ECS is from the plain loop a programmer would write by hand.
+// Figures and the exact command: docs/ecs.md.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "halogen/ecs/registry.hpp"
+
+namespace {
+
+using halogen::ecs::Entity;
+using halogen::ecs::Registry;
+
+constexpr std::size_t kEntities = 1'000'000;
+
+struct Position {
+  float x = 0, y = 0, z = 0;
+};
+struct Velocity {
+  float x = 1, y = 2, z = 3;
+};
+struct Scale {
+  float s = 0.5f;
+};
+
+void finish(benchmark::State& state) {
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kEntities));
+}
+
+// --- iteration: struct-of-arrays floor ------------------------------------------------------
+
+void BM_Iterate1_SoA(benchmark::State& state) {
+  std::vector<Position> pos(kEntities);
+  for (auto _ : state) {
+    for (Position& p : pos) {
+      p.x += 1;
+      p.y += 1;
+      p.z += 1;
+    }
+    benchmark::ClobberMemory();
+  }
+  finish(state);
+}
+
+void BM_Iterate2_SoA(benchmark::State& state) {
+  std::vector<Position> pos(kEntities);
+  std::vector<Velocity> vel(kEntities);
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < kEntities; ++i) {
+      pos[i].x += vel[i].x;
+      pos[i].y += vel[i].y;
+      pos[i].z += vel[i].z;
+    }
+    benchmark::ClobberMemory();
+  }
+  finish(state);
+}
+
+void BM_Iterate3_SoA(benchmark::State& state) {
+  std::vector<Position> pos(kEntities);
+  std::vector<Velocity> vel(kEntities);
+  std::vector<Scale> scale(kEntities);
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < kEntities; ++i) {
+      pos[i].x += vel[i].x * scale[i].s;
+      pos[i].y += vel[i].y * scale[i].s;
+      pos[i].z += vel[i].z * scale[i].s;
+    }
+    benchmark::ClobberMemory();
+  }
+  finish(state);
+}
+
+// The same 2-component loop plus the 4-byte change-tick store the ECS does for every write:
+// isolates the cost of change detection from the cost of the ECS's indirections.
+void BM_Iterate2_SoAWithTicks(benchmark::State& state) {
+  std::vector<Position> pos(kEntities);
+  std::vector<Velocity> vel(kEntities);
+  std::vector<std::uint32_t> ticks(kEntities);
+  std::uint32_t tick = 1;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < kEntities; ++i) {
+      pos[i].x += vel[i].x;
+      pos[i].y += vel[i].y;
+      pos[i].z += vel[i].z;
+      ticks[i] = tick;
+    }
+    benchmark::ClobberMemory();
+    ++tick;
+  }
+  finish(state);
+}
+
+// --- iteration: ECS ---------------------------------------------------------------------------
+
+std::unique_ptr<Registry> make_world(int components) {
+  auto r = std::make_unique<Registry>();
+  r->reserve_entities(kEntities);
+  r->pool<Position>().reserve(kEntities);
+  if (components >= 2) r->pool<Velocity>().reserve(kEntities);
+  if (components >= 3) r->pool<Scale>().reserve(kEntities);
+  for (std::size_t i = 0; i < kEntities; ++i) {
+    const Entity e = r->create();
+    r->emplace<Position>(e);
+    if (components >= 2) r->emplace<Velocity>(e);
+    if (components >= 3) r->emplace<Scale>(e);
+  }
+  return r;
+}
+
+void BM_Iterate1_View(benchmark::State& state) {
+  auto r = make_world(1);
+  auto view = r->view<Position>();
+  for (auto _ : state) {
+    view.each([](Position& p) {
+      p.x += 1;
+      p.y += 1;
+      p.z += 1;
+    });
+    benchmark::ClobberMemory();
+    r->advance_frame();
+  }
+  finish(state);
+}
+
+void BM_Iterate2_View(benchmark::State& state) {
+  auto r = make_world(2);
+  auto view = r->view<Position, const Velocity>();
+  for (auto _ : state) {
+    view.each([](Position& p, const Velocity& v) {
+      p.x += v.x;
+      p.y += v.y;
+      p.z += v.z;
+    });
+    benchmark::ClobberMemory();
+    r->advance_frame();
+  }
+  finish(state);
+}
+
+// Velocity emplaced in a shuffled entity order: the pools share no order, every entity costs
+// a sparse lookup and a random gather. The worst case for a view; groups exist for it.
+void BM_Iterate2_ViewUnaligned(benchmark::State& state) {
+  auto r = std::make_unique<Registry>();
+  r->reserve_entities(kEntities);
+  r->pool<Position>().reserve(kEntities);
+  r->pool<Velocity>().reserve(kEntities);
+  std::vector<Entity> es(kEntities);
+  for (Entity& e : es) {
+    e = r->create();
+    r->emplace<Position>(e);
+  }
+  std::mt19937 rng(12345);
+  std::shuffle(es.begin(), es.end(), rng);
+  for (Entity e : es) r->emplace<Velocity>(e);
+  auto view = r->view<Position, const Velocity>();
+  for (auto _ : state) {
+    view.each([](Position& p, const Velocity& v) {
+      p.x += v.x;
+      p.y += v.y;
+      p.z += v.z;
+    });
+    benchmark::ClobberMemory();
+    r->advance_frame();
+  }
+  finish(state);
+}
+
+void BM_Iterate3_View(benchmark::State& state) {
+  auto r = make_world(3);
+  auto view = r->view<Position, const Velocity, const Scale>();
+  for (auto _ : state) {
+    view.each([](Position& p, const Velocity& v, const Scale& s) {
+      p.x += v.x * s.s;
+      p.y += v.y * s.s;
+      p.z += v.z * s.s;
+    });
+    benchmark::ClobberMemory();
+    r->advance_frame();
+  }
+  finish(state);
+}
+
+void BM_Iterate2_Group(benchmark::State& state) {
+  auto r = make_world(2);
+  auto group = r->group<Position, const Velocity>();
+  for (auto _ : state) {
+    group.each([](Position& p, const Velocity& v) {
+      p.x += v.x;
+      p.y += v.y;
+      p.z += v.z;
+    });
+    benchmark::ClobberMemory();
+    r->advance_frame();
+  }
+  finish(state);
+}
+
+void BM_Iterate3_Group(benchmark::State& state) {
+  auto r = make_world(3);
+  auto group = r->group<Position, const Velocity, const Scale>();
+  for (auto _ : state) {
+    group.each([](Position& p, const Velocity& v, const Scale& s) {
+      p.x += v.x * s.s;
+      p.y += v.y * s.s;
+      p.z += v.z * s.s;
+    });
+    benchmark::ClobberMemory();
+    r->advance_frame();
+  }
+  finish(state);
+}
+
+// --- create / destroy -------------------------------------------------------------------------
+
+// Floor: what any generational allocator must do at least, one generation word per slot.
+void BM_Create_SoA(benchmark::State& state) {
+  for (auto _ : state) {
+    std::vector<std::uint32_t> generations;
+    for (std::size_t i = 0; i < kEntities; ++i) generations.push_back(1);
+    benchmark::DoNotOptimize(generations.data());
+    state.PauseTiming();
+    generations = {};
+    state.ResumeTiming();
+  }
+  finish(state);
+}
+
+void BM_Create_Registry(benchmark::State& state) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto r = std::make_unique<Registry>();
+    state.ResumeTiming();
+    for (std::size_t i = 0; i < kEntities; ++i) benchmark::DoNotOptimize(r->create());
+    state.PauseTiming();
+    r.reset();
+    state.ResumeTiming();
+  }
+  finish(state);
+}
+
+// Floor: bump each generation and push the slot on a free list.
+void BM_Destroy_SoA(benchmark::State& state) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::vector<std::uint32_t> generations(kEntities, 1);
+    std::vector<std::uint32_t> free_list;
+    state.ResumeTiming();
+    for (std::size_t i = 0; i < kEntities; ++i) {
+      ++generations[i];
+      free_list.push_back(static_cast<std::uint32_t>(i));
+    }
+    benchmark::DoNotOptimize(free_list.data());
+  }
+  finish(state);
+}
+
+void BM_Destroy_Registry(benchmark::State& state) {
+  std::vector<Entity> es(kEntities);
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto r = std::make_unique<Registry>();
+    for (Entity& e : es) e = r->create();
+    state.ResumeTiming();
+    for (Entity e : es) r->destroy(e);
+    state.PauseTiming();
+    r.reset();
+    state.ResumeTiming();
+  }
+  finish(state);
+}
+
+// Destroy with components: every destroy also swap-and-pops the entity out of 2 pools.
+void BM_Destroy_RegistryWith2Components(benchmark::State& state) {
+  std::vector<Entity> es;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto r = make_world(2);
+    es.assign(r->pool<Position>().entities().begin(), r->pool<Position>().entities().end());
+    state.ResumeTiming();
+    for (Entity e : es) r->destroy(e);
+    state.PauseTiming();
+    r.reset();
+    state.ResumeTiming();
+  }
+  finish(state);
+}
+
+constexpr auto kUnit = benchmark::kMillisecond;
+
+BENCHMARK(BM_Iterate1_SoA)->Unit(kUnit);
+BENCHMARK(BM_Iterate1_View)->Unit(kUnit);
+BENCHMARK(BM_Iterate2_SoA)->Unit(kUnit);
+BENCHMARK(BM_Iterate2_SoAWithTicks)->Unit(kUnit);
+BENCHMARK(BM_Iterate2_View)->Unit(kUnit);
+BENCHMARK(BM_Iterate2_ViewUnaligned)->Unit(kUnit);
+BENCHMARK(BM_Iterate2_Group)->Unit(kUnit);
+BENCHMARK(BM_Iterate3_SoA)->Unit(kUnit);
+BENCHMARK(BM_Iterate3_View)->Unit(kUnit);
+BENCHMARK(BM_Iterate3_Group)->Unit(kUnit);
+BENCHMARK(BM_Create_SoA)->Unit(kUnit);
+BENCHMARK(BM_Create_Registry)->Unit(kUnit);
+BENCHMARK(BM_Destroy_SoA)->Unit(kUnit);
+BENCHMARK(BM_Destroy_Registry)->Unit(kUnit);
+BENCHMARK(BM_Destroy_RegistryWith2Components)->Unit(kUnit)->Iterations(5);
+
+}  // namespace
+
+BENCHMARK_MAIN();
