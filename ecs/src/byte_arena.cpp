@@ -1,6 +1,7 @@
 // Bump allocator; see byte_arena.hpp.
 #include "halogen/ecs/byte_arena.hpp"
 
+#include <algorithm>
 #include <cstdint>
 
 namespace halogen::ecs {
@@ -22,7 +23,16 @@ void* ByteArena::allocate(std::size_t size, std::size_t align) {
   return allocate(size, align);
 }
 
+void ByteArena::adopt(ByteArena&& other) {
+  for (Block& b : other.blocks_) adopted_.push_back(std::move(b));
+  for (Block& b : other.adopted_) adopted_.push_back(std::move(b));
+  other.blocks_.clear();
+  other.adopted_.clear();
+  other.used_ = 0;
+}
+
 void ByteArena::reset() noexcept {
+  adopted_.clear();
   if (blocks_.size() > 1) {
     Block keep = std::move(blocks_.front());
     blocks_.clear();

@@ -35,6 +35,21 @@ void CommandBuffer::destroy(Entity e) {
   commands_.push_back(Command{Op::kDestroy, e, nullptr, nullptr, nullptr});
 }
 
+void CommandBuffer::splice(CommandBuffer&& other) {
+  if (this == &other) return;
+  const std::uint32_t offset = placeholders_;
+  commands_.reserve(commands_.size() + other.commands_.size());
+  for (Command c : other.commands_) {
+    if (is_placeholder(c.entity)) c.entity.index += offset;
+    commands_.push_back(c);
+  }
+  placeholders_ += other.placeholders_;
+  arena_.adopt(std::move(other.arena_));
+  // Payload ownership moved with the commands: other must not destroy them.
+  other.commands_.clear();
+  other.placeholders_ = 0;
+}
+
 ApplyResult CommandBuffer::apply(Registry& registry) {
   ApplyResult result;
   result.created.reserve(placeholders_);

@@ -70,6 +70,28 @@ TEST(CommandBuffer, CommandsOnEntitiesDeadAtApplyAreSkippedAndCounted) {
   EXPECT_FALSE(r.has<A>(reused));
 }
 
+TEST(CommandBuffer, SplicedChunkBuffersApplyAsIfRecordedInChunkOrder) {
+  Registry r;
+  const Entity existing = r.create();
+  CommandBuffer chunk0, chunk1, merged;
+  const Entity a = chunk0.create();
+  chunk0.emplace<A>(a, 100);
+  const Entity b = chunk1.create();  // same placeholder number as `a` in its own buffer
+  chunk1.emplace<A>(b, 200);
+  chunk1.emplace<B>(existing, 7);
+  merged.emplace<A>(existing, 1);
+  merged.splice(std::move(chunk0));
+  merged.splice(std::move(chunk1));
+  EXPECT_TRUE(chunk0.empty());
+  EXPECT_EQ(merged.size(), 6u);
+  const ApplyResult res = merged.apply(r);
+  ASSERT_EQ(res.created.size(), 2u);
+  EXPECT_EQ(r.get<A>(res.created[0]).v, 100);
+  EXPECT_EQ(r.get<A>(res.created[1]).v, 200);
+  EXPECT_EQ(r.get<A>(existing).v, 1);
+  EXPECT_EQ(r.get<B>(existing).v, 7);
+}
+
 TEST(CommandBuffer, LaterEmplaceOfTheSameComponentWins) {
   Registry r;
   const Entity e = r.create();
@@ -114,8 +136,11 @@ TEST(CommandBuffer, RecordedPayloadsAreDestroyedWhetherAppliedOrDiscarded) {
       EXPECT_EQ(*live, 1000);
     }
     EXPECT_EQ(*live, 0);
-    CommandBuffer applied;
+    CommandBuffer applied, spliced;
     applied.emplace<Tracked>(e, live);
+    for (int i = 0; i < 300; ++i) spliced.emplace<Tracked>(e, live);
+    applied.splice(std::move(spliced));
+    EXPECT_EQ(*live, 301);
     applied.apply(r);
     EXPECT_EQ(*live, 1);  // only the one in the registry
   }

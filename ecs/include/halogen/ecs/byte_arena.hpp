@@ -23,6 +23,8 @@ class ByteArena {
   void* allocate(std::size_t size, std::size_t align);
   // Keeps the first block for reuse: a buffer recorded every frame stops allocating.
   void reset() noexcept;
+  // Takes over `other`'s blocks (objects in them stay put) until the next reset().
+  void adopt(ByteArena&& other);
 
  private:
   struct Block {
@@ -30,6 +32,7 @@ class ByteArena {
     std::size_t size = 0;
   };
   std::vector<Block> blocks_;
+  std::vector<Block> adopted_;
   std::size_t used_ = 0;  // in blocks_.back()
 };
 

@@ -59,6 +59,12 @@ class CommandBuffer {
     commands_.push_back(Command{Op::kRemove, e, nullptr, &remove_thunk<T>, nullptr});
   }
 
+  // Appends `other`'s commands as if they had been recorded here, renumbering its
+  // placeholders; `other` is left empty. For a system that fans out over threads: give each
+  // chunk its own buffer and splice them in chunk order, which keeps the result independent
+  // of which thread ran which chunk.
+  void splice(CommandBuffer&& other);
+
   // Applies and clears. Single-threaded, like every structural change.
   ApplyResult apply(Registry& registry);
   void clear() noexcept;
