@@ -216,6 +216,26 @@ void BM_Iterate3_Group(benchmark::State& state) {
   finish(state);
 }
 
+// Render extraction's question, "which transforms moved this frame": 1% of 1M written, the
+// changed<T> view finds them by scanning the 4-byte tick array.
+void BM_ExtractChanged1Percent(benchmark::State& state) {
+  auto r = make_world(1);
+  std::vector<Entity> es(r->pool<Position>().entities().begin(), r->pool<Position>().entities().end());
+  std::mt19937 rng(7);
+  std::vector<Entity> writes(kEntities / 100);
+  for (Entity& e : writes) e = es[rng() % es.size()];
+  for (auto _ : state) {
+    state.PauseTiming();
+    r->advance_frame();
+    for (Entity e : writes) r->write<Position>(e).x += 1;
+    state.ResumeTiming();
+    std::size_t n = 0;
+    r->view<const Position>(halogen::ecs::changed<Position>).each([&](const Position&) { ++n; });
+    benchmark::DoNotOptimize(n);
+  }
+  finish(state);
+}
+
 // --- create / destroy -------------------------------------------------------------------------
 
 // Floor: what any generational allocator must do at least, one generation word per slot.
@@ -303,6 +323,7 @@ BENCHMARK(BM_Iterate2_Group)->Unit(kUnit);
 BENCHMARK(BM_Iterate3_SoA)->Unit(kUnit);
 BENCHMARK(BM_Iterate3_View)->Unit(kUnit);
 BENCHMARK(BM_Iterate3_Group)->Unit(kUnit);
+BENCHMARK(BM_ExtractChanged1Percent)->Unit(kUnit);
 BENCHMARK(BM_Create_SoA)->Unit(kUnit);
 BENCHMARK(BM_Create_Registry)->Unit(kUnit);
 BENCHMARK(BM_Destroy_SoA)->Unit(kUnit);

@@ -55,6 +55,11 @@ class View {
       if (f.pool == nullptr) filtered_out_ = true;
       if (f.pool == nullptr) continue;
       HALOGEN_ECS_CHECK(filter_count_ < kMaxFilters, "View: too many changed<> filters");
+      // A filter on a viewed type reads the tick at the position the view resolved anyway.
+      std::uint8_t k = 0;
+      std::uint8_t match = N;
+      std::apply([&](auto*... p) { ((static_cast<const SparseSet*>(p) == f.pool ? (match = k) : 0, ++k), ...); }, pools_);
+      filter_component_[filter_count_] = match;
       filters_[filter_count_++] = f;
     }
   }
@@ -144,7 +149,11 @@ class View {
 
   template <class F, std::size_t... K>
   void dispatch_lead(std::size_t lead, F& fn, std::index_sequence<K...>) const {
-    ((lead == K ? (each_led<K>(fn), 0) : 0), ...);
+    if (filter_count_ != 0) {
+      ((lead == K ? (each_led_filtered<K>(fn), 0) : 0), ...);
+    } else {
+      ((lead == K ? (each_led<K>(fn), 0) : 0), ...);
+    }
   }
 
   // Per-pool raw pointers for the duration of one each(): keeps the inner loop free of
@@ -198,13 +207,27 @@ class View {
     ((std::is_const_v<TypeAt<K>> ? void() : std::get<K>(pools_)->note_write(*tick_)), ...);
   }
 
+  bool passes_filters(const Cursor& c, Entity e, const std::array<std::uint32_t, N>& at) const noexcept {
+    for (std::uint8_t f = 0; f < filter_count_; ++f) {
+      const std::uint32_t min_tick = filters_[f].this_frame ? c.tick : filters_[f].min_tick;
+      const std::uint8_t k = filter_component_[f];
+      if (k != N) {
+        if (c.ticks[k][at[k]] < min_tick) return false;
+        continue;
+      }
+      const SparseSet& p = *filters_[f].pool;
+      const std::uint32_t i = p.slot(e.index);
+      if (i == SparseSet::kNull || p.changed_ticks()[i] < min_tick) return false;
+    }
+    return true;
+  }
+
   template <std::size_t L, class F>
   void each_led(F& fn) const {
     const auto& lead = *std::get<L>(pools_);
     const Cursor c = cursor();
     const Entity* entities = lead.entities().data();
     const auto n = static_cast<std::uint32_t>(lead.size());
-    const bool filtered = filter_count_ != 0;
     if (n != 0) note_writes();
     std::array<std::uint32_t, N> at{};
     // Pools filled in the same order (the usual case: entities spawned with all their
@@ -214,7 +237,7 @@ class View {
     for (std::uint32_t base = 0; base < n; base += kBlock) {
       const std::uint32_t end = std::min(n, base + kBlock);
       if constexpr (N > 1) {
-        if (!filtered && aligned<L>(entities, base, end, std::make_index_sequence<N>{})) {
+        if (aligned<L>(entities, base, end, std::make_index_sequence<N>{})) {
           for (std::uint32_t i = base; i < end; ++i) call_aligned(fn, c, entities[i], i, std::make_index_sequence<N>{});
           continue;
         }
@@ -222,9 +245,34 @@ class View {
       for (std::uint32_t i = base; i < end; ++i) {
         const Entity e = entities[i];
         if (!resolve_all<L>(c, e, i, at, std::make_index_sequence<N>{})) continue;
-        if (filtered && !passes_filters(e)) continue;
         call(fn, c, e, at, std::make_index_sequence<N>{});
       }
+    }
+  }
+
+  // With changed<> filters. A filter on the driving type is checked first, on the tick array
+  // alone: extraction then costs one 4-byte load per unchanged entity.
+  template <std::size_t L, class F>
+  void each_led_filtered(F& fn) const {
+    const auto& lead = *std::get<L>(pools_);
+    const Cursor c = cursor();
+    const Entity* entities = lead.entities().data();
+    const std::uint32_t* lead_ticks = c.ticks[L];
+    const auto n = static_cast<std::uint32_t>(lead.size());
+    std::uint32_t lead_min = 0;
+    for (std::uint8_t f = 0; f < filter_count_; ++f) {
+      if (filter_component_[f] == L) {
+        lead_min = std::max(lead_min, filters_[f].this_frame ? c.tick : filters_[f].min_tick);
+      }
+    }
+    if (n != 0) note_writes();
+    std::array<std::uint32_t, N> at{};
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (lead_ticks[i] < lead_min) continue;
+      const Entity e = entities[i];
+      if (!resolve_all<L>(c, e, i, at, std::make_index_sequence<N>{})) continue;
+      if (!passes_filters(c, e, at)) continue;
+      call(fn, c, e, at, std::make_index_sequence<N>{});
     }
   }
 
@@ -287,6 +335,7 @@ class View {
 
   std::tuple<PoolOf<Ts>*...> pools_;
   std::array<ChangeFilter, kMaxFilters> filters_{};
+  std::array<std::uint8_t, kMaxFilters> filter_component_{};  // viewed type index, or N
   std::uint8_t filter_count_ = 0;
   bool filtered_out_ = false;
   const std::uint32_t* tick_;
