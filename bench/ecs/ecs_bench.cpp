@@ -34,13 +34,15 @@ void finish(benchmark::State& state) {
 
 // --- iteration: struct-of-arrays floor ------------------------------------------------------
 
+// __restrict: the floor must not pay for alias checks the ECS loops might also avoid.
 void BM_Iterate1_SoA(benchmark::State& state) {
   std::vector<Position> pos(kEntities);
   for (auto _ : state) {
-    for (Position& p : pos) {
-      p.x += 1;
-      p.y += 1;
-      p.z += 1;
+    Position* __restrict p = pos.data();
+    for (std::size_t i = 0; i < kEntities; ++i) {
+      p[i].x += 1;
+      p[i].y += 1;
+      p[i].z += 1;
     }
     benchmark::ClobberMemory();
   }
@@ -51,10 +53,35 @@ void BM_Iterate2_SoA(benchmark::State& state) {
   std::vector<Position> pos(kEntities);
   std::vector<Velocity> vel(kEntities);
   for (auto _ : state) {
+    Position* __restrict p = pos.data();
+    const Velocity* __restrict v = vel.data();
     for (std::size_t i = 0; i < kEntities; ++i) {
-      pos[i].x += vel[i].x;
-      pos[i].y += vel[i].y;
-      pos[i].z += vel[i].z;
+      p[i].x += v[i].x;
+      p[i].y += v[i].y;
+      p[i].z += v[i].z;
+    }
+    benchmark::ClobberMemory();
+  }
+  finish(state);
+}
+
+// Floor of the unaligned view: the same loop through a shuffled index, i.e. the random
+// gather that two pools with unrelated orders force on any storage.
+void BM_Iterate2_SoAGather(benchmark::State& state) {
+  std::vector<Position> pos(kEntities);
+  std::vector<Velocity> vel(kEntities);
+  std::vector<std::uint32_t> order(kEntities);
+  for (std::size_t i = 0; i < kEntities; ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::mt19937 rng(12345);
+  std::shuffle(order.begin(), order.end(), rng);
+  for (auto _ : state) {
+    Position* __restrict p = pos.data();
+    const Velocity* __restrict v = vel.data();
+    for (std::size_t i = 0; i < kEntities; ++i) {
+      const Velocity& w = v[order[i]];
+      p[i].x += w.x;
+      p[i].y += w.y;
+      p[i].z += w.z;
     }
     benchmark::ClobberMemory();
   }
@@ -66,10 +93,13 @@ void BM_Iterate3_SoA(benchmark::State& state) {
   std::vector<Velocity> vel(kEntities);
   std::vector<Scale> scale(kEntities);
   for (auto _ : state) {
+    Position* __restrict p = pos.data();
+    const Velocity* __restrict v = vel.data();
+    const Scale* __restrict s = scale.data();
     for (std::size_t i = 0; i < kEntities; ++i) {
-      pos[i].x += vel[i].x * scale[i].s;
-      pos[i].y += vel[i].y * scale[i].s;
-      pos[i].z += vel[i].z * scale[i].s;
+      p[i].x += v[i].x * s[i].s;
+      p[i].y += v[i].y * s[i].s;
+      p[i].z += v[i].z * s[i].s;
     }
     benchmark::ClobberMemory();
   }
@@ -84,11 +114,14 @@ void BM_Iterate2_SoAWithTicks(benchmark::State& state) {
   std::vector<std::uint32_t> ticks(kEntities);
   std::uint32_t tick = 1;
   for (auto _ : state) {
+    Position* __restrict p = pos.data();
+    const Velocity* __restrict v = vel.data();
+    std::uint32_t* __restrict t = ticks.data();
     for (std::size_t i = 0; i < kEntities; ++i) {
-      pos[i].x += vel[i].x;
-      pos[i].y += vel[i].y;
-      pos[i].z += vel[i].z;
-      ticks[i] = tick;
+      p[i].x += v[i].x;
+      p[i].y += v[i].y;
+      p[i].z += v[i].z;
+      t[i] = tick;
     }
     benchmark::ClobberMemory();
     ++tick;
@@ -266,10 +299,12 @@ void BM_Create_Registry(benchmark::State& state) {
 
 // Floor: bump each generation and push the slot on a free list.
 void BM_Destroy_SoA(benchmark::State& state) {
+  std::vector<std::uint32_t> generations;
+  std::vector<std::uint32_t> free_list;
   for (auto _ : state) {
     state.PauseTiming();
-    std::vector<std::uint32_t> generations(kEntities, 1);
-    std::vector<std::uint32_t> free_list;
+    generations.assign(kEntities, 1);
+    free_list = {};  // grows during the loop, like the registry's free list
     state.ResumeTiming();
     for (std::size_t i = 0; i < kEntities; ++i) {
       ++generations[i];
@@ -318,6 +353,7 @@ BENCHMARK(BM_Iterate1_View)->Unit(kUnit);
 BENCHMARK(BM_Iterate2_SoA)->Unit(kUnit);
 BENCHMARK(BM_Iterate2_SoAWithTicks)->Unit(kUnit);
 BENCHMARK(BM_Iterate2_View)->Unit(kUnit);
+BENCHMARK(BM_Iterate2_SoAGather)->Unit(kUnit);
 BENCHMARK(BM_Iterate2_ViewUnaligned)->Unit(kUnit);
 BENCHMARK(BM_Iterate2_Group)->Unit(kUnit);
 BENCHMARK(BM_Iterate3_SoA)->Unit(kUnit);

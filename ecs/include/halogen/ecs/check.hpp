@@ -26,10 +26,14 @@ namespace detail {
 
 }  // namespace halogen::ecs
 
-// The message expression is evaluated only on failure, so it may build strings freely.
-#define HALOGEN_ECS_CHECK(condition, message)                                  \
-  do {                                                                          \
-    if (!(condition)) [[unlikely]] {                                            \
-      ::halogen::ecs::detail::check_failed(__FILE__, __LINE__, (message));     \
-    }                                                                           \
+// The message expression is evaluated only on failure, so it may build strings freely. It is
+// built in a separate cold function so that the string code does not bloat the hot caller's
+// prologue (measurably slower destroy() otherwise).
+#define HALOGEN_ECS_CHECK(condition, message)                                      \
+  do {                                                                              \
+    if (!(condition)) [[unlikely]] {                                                \
+      [&]() __attribute__((noinline, cold)) {                                      \
+        ::halogen::ecs::detail::check_failed(__FILE__, __LINE__, (message));       \
+      }();                                                                          \
+    }                                                                               \
   } while (false)
