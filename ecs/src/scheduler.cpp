@@ -1,6 +1,8 @@
 // Job-graph execution of systems; see scheduler.hpp.
 #include "halogen/ecs/scheduler.hpp"
 
+#include <thread>
+
 #include "halogen/ecs/check.hpp"
 
 namespace halogen::ecs {
@@ -63,6 +65,9 @@ void Scheduler::run_task(void* context, std::uint32_t index) noexcept {
   }
   if (!ready.empty()) self.executor_->submit(ready);
   if (self.remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) self.remaining_.notify_all();
+  // Last touch of the scheduler from this thread: run_stage does not return before every
+  // task got here, so the scheduler may be destroyed right after run_frame.
+  self.in_flight_.fetch_sub(1, std::memory_order_release);
 }
 
 void Scheduler::run_stage(std::uint32_t stage, SystemExecutor& executor) {
@@ -77,8 +82,12 @@ void Scheduler::run_stage(std::uint32_t stage, SystemExecutor& executor) {
     if (preds == 0) roots.push_back(Task{&Scheduler::run_task, this, i});
   }
   remaining_.store(end - begin, std::memory_order_release);
+  in_flight_.store(end - begin, std::memory_order_release);
   executor.submit(roots);
   executor.wait(remaining_);
+  // The gap between a task's final decrement of remaining_ and of in_flight_ is a few
+  // instructions; spin it out.
+  while (in_flight_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
 }
 
 FrameResult Scheduler::run_frame(Registry& registry, SystemExecutor& executor) {

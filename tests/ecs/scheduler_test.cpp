@@ -104,7 +104,7 @@ TEST(Scheduler, ConflictingSystemsNeverOverlapAndRunInRegistrationOrder) {
   std::atomic<int> clock{0};
   std::array<std::atomic<int>, 8> started{}, finished{};
   for (std::size_t i = 0; i < kMix.size(); ++i) {
-    s.add_system("mix" + std::to_string(i), access_for(kMix[i].reads, kMix[i].writes),
+    s.add_system(std::string("mix").append(std::to_string(i)), access_for(kMix[i].reads, kMix[i].writes),
                  [&, i](SystemContext&) {
                    started[i] = clock.fetch_add(1);
                    monitor.enter(kMix[i].reads, kMix[i].writes);
@@ -284,6 +284,22 @@ TEST(Scheduler, SystemExceptionIsRethrownAndItsStageCommandsDiscarded) {
   ThreadPoolExecutor pool(2);
   EXPECT_THROW(s.run_frame(r, pool), std::runtime_error);
   EXPECT_EQ(r.alive(), 0u);
+}
+
+TEST(Scheduler, MayBeDestroyedRightAfterRunFrameWhileTheExecutorLivesOn) {
+  // Worker threads outlive each scheduler; a task touching the scheduler after run_frame
+  // returned would be a use-after-free. Smoke test only: the window (between a task's last
+  // counter decrement and its return) is too narrow to hit reliably, even under ASan; the
+  // guarantee comes from Scheduler::in_flight_.
+  ThreadPoolExecutor pool(3);
+  Registry r;
+  std::atomic<int> runs{0};
+  for (int i = 0; i < 200; ++i) {
+    Scheduler s;
+    for (int k = 0; k < 4; ++k) s.add_system(std::to_string(k), Access{}, [&](SystemContext&) { ++runs; });
+    s.run_frame(r, pool);
+  }
+  EXPECT_EQ(runs, 800);
 }
 
 // A small game whose systems read, write and spawn/destroy through commands.

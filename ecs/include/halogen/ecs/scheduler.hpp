@@ -66,7 +66,8 @@ class Scheduler {
   // Frame state, touched by tasks.
   Registry* registry_ = nullptr;
   SystemExecutor* executor_ = nullptr;
-  std::atomic<std::uint32_t> remaining_{0};
+  std::atomic<std::uint32_t> remaining_{0};   // tasks of the stage not finished
+  std::atomic<std::uint32_t> in_flight_{0};   // tasks still touching the scheduler
 };
 
 }  // namespace halogen::ecs
