@@ -3,7 +3,9 @@
 
 namespace halogen::ecs {
 
-Registry::Registry(RegistryConfig config) : entities_(config.max_generation) {}
+Registry::Registry(RegistryConfig config) : entities_(config.max_generation), tick_(config.first_tick) {
+  HALOGEN_ECS_CHECK(tick_ >= 1 && tick_ < ~0u - 1, "RegistryConfig: first_tick must be in [1, 2^32-3]");
+}
 
 Registry::~Registry() {
   groups_.clear();  // groups point into pools; drop them first

@@ -129,6 +129,24 @@ TEST(ChangeDetection, ChangedSinceSeesWritesFromEarlierFrames) {
   EXPECT_TRUE(changed_a(w.r).empty());
 }
 
+TEST(ChangeDetection, TickWrapAroundForgetsOldWritesAndKeepsWorking) {
+  Registry r(RegistryConfig{.first_tick = ~0u - 3});
+  const Entity e = r.create();
+  const Entity f = r.create();
+  r.emplace<A>(e);
+  r.emplace<A>(f);
+  for (int i = 0; i < 2; ++i) r.advance_frame();
+  r.write<A>(e);  // written in the last frame before the wrap
+  EXPECT_EQ(changed_a(r), std::set<Entity>{e});
+  r.advance_frame();  // wraps
+  EXPECT_EQ(r.tick(), 1u);
+  EXPECT_TRUE(changed_a(r).empty()) << "a pre-wrap write must not look new";
+  r.write<A>(f);
+  EXPECT_EQ(changed_a(r), std::set<Entity>{f});
+  r.advance_frame();
+  EXPECT_TRUE(changed_a(r).empty());
+}
+
 TEST(ChangeDetection, ChangedFilterOnATypeWithoutPoolIsEmpty) {
   Registry r;
   const Entity e = r.create();

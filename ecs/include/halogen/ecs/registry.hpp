@@ -36,6 +36,8 @@ namespace halogen::ecs {
 struct RegistryConfig {
   // Recycling a slot this many times retires it (see EntityAllocator).
   std::uint32_t max_generation = EntityAllocator::kMaxGeneration;
+  // First frame tick. Only tests change it, to reach the tick wrap-around quickly.
+  std::uint32_t first_tick = 1;
 };
 
 class Registry {
@@ -194,7 +196,9 @@ class Registry {
 
   // --- frames -------------------------------------------------------------------------------
   // Ends the current change-detection frame: changed<T> starts empty again. Called by the game
-  // loop once per frame, after extraction consumed this frame's changes.
+  // loop once per frame, after extraction consumed this frame's changes. When the 32-bit
+  // tick would wrap (~2 years at 60 Hz) all change history is dropped and ticks restart at
+  // 1; a changed_since tick read before that sees no changes until it is refreshed.
   void advance_frame();
   // Current frame tick (starts at 1): value for changed_since.
   std::uint32_t tick() const noexcept { return tick_; }
