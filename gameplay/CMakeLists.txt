@@ -1,0 +1,10 @@
+# gameplay/: components and systems of the game world, the ECS-on-jobs glue (JobExecutor),
+# and the extraction jobs that turn ECS render components into FrameDescriptions.
+add_library(halogen_gameplay
+  src/components.cpp
+  src/extraction.cpp
+  src/job_executor.cpp
+  src/transform_system.cpp)
+add_library(halogen::gameplay ALIAS halogen_gameplay)
+target_include_directories(halogen_gameplay PUBLIC include)
+target_link_libraries(halogen_gameplay PUBLIC halogen::ecs halogen::spu_jobs halogen::render)

@@ -1,0 +1,55 @@
+// The render components of Halogen's ECS (mesh, light, sun, camera) and the transforms they
+// hang on. Plain structs: gameplay systems and scripts write them, the extraction jobs
+// (extraction.h) read them to build the renderer's FrameDescription.
+#pragma once
+
+#include <cstdint>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "halogen/render/frame.h"
+
+namespace halogen::gameplay {
+
+// Where an entity is, as authored (no hierarchy yet: local = world).
+struct Transform {
+  glm::vec3 position{0.0f};
+  glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+  glm::vec3 scale{1.0f};
+};
+
+// The matrices the renderer needs, derived from Transform by update_world_transforms():
+// this frame's and last frame's (for motion vectors).
+struct WorldTransform {
+  glm::mat4 world{1.0f};
+  glm::mat4 prev_world{1.0f};
+  uint32_t moved_tick = 0;  // registry tick of the last Transform change
+};
+
+// A drawable object: its decision tree of DrawParts, by index into the level's tree library.
+struct MeshRenderer {
+  uint32_t draw_tree = 0;
+};
+
+// A point or spot light. Its position and direction come from the entity's transform (a spot
+// shines along the transform's local -Z); `light.position` and `light.direction` are ignored.
+struct LightComponent {
+  render::LocalLight light;
+  bool enabled = true;
+};
+
+struct SunComponent {
+  render::DirectionalLight sun;
+  bool enabled = true;
+};
+
+struct CameraComponent {
+  float yfov = 1.0f;  // radians
+  float znear = 0.05f;
+  float zfar = 200.0f;
+};
+
+glm::mat4 to_matrix(const Transform& t);
+
+}  // namespace halogen::gameplay

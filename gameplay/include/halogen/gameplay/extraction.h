@@ -1,0 +1,68 @@
+// FrameExtractor: the extraction jobs. Reads the ECS render components (MeshRenderer,
+// LightComponent, SunComponent with their WorldTransform) and builds the plain-data
+// FrameDescription the Vulkan backend consumes:
+//   1. gather   packed component arrays -> flat arrays (entity order = the ECS packed order)
+//   2. cull     parallel_for: bounding spheres of objects and lights against the view frustum
+//   3. build    parallel_for: each visible object's DrawTree is walked for the main pass into
+//               a per-chunk display list; chunks are concatenated in order, so the result is
+//               identical for any worker count
+// Scratch arrays persist across frames, so a steady frame allocates nothing new.
+// Must run inside a job (JobScheduler::run_main).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "halogen/ecs/registry.hpp"
+#include "halogen/render/draw_tree.h"
+#include "halogen/render/frame.h"
+#include "halogen/spu_jobs/scheduler.hpp"
+
+namespace halogen::gameplay {
+
+struct CameraView {
+  glm::mat4 world{1.0f};  // camera -> world (looks down its local -Z)
+  float yfov = 1.0f;
+  float aspect = 16.0f / 9.0f;
+  float znear = 0.05f;
+  float zfar = 200.0f;
+  glm::mat4 prev_view_proj{1.0f};  // last frame's, for motion vectors (identity: use this frame's)
+  bool has_prev = false;
+};
+
+struct ExtractionStats {
+  uint32_t objects = 0;
+  uint32_t objects_culled = 0;
+  uint32_t draw_parts = 0;
+  uint32_t lights = 0;          // enabled local lights
+  uint32_t lights_culled = 0;   // outside the view frustum
+  uint32_t suns = 0;
+};
+
+class FrameExtractor {
+ public:
+  // `grain`: objects per job in the cull and build steps.
+  explicit FrameExtractor(std::size_t grain = 256) : grain_(grain) {}
+
+  // `trees` is the level's DrawTree library that MeshRenderer::draw_tree indexes.
+  void extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry, std::span<const render::DrawTree> trees,
+               const CameraView& camera, render::FrameDescription& frame, ExtractionStats& stats);
+
+ private:
+  struct Object {
+    const glm::mat4* world;
+    const glm::mat4* prev_world;
+    uint32_t tree;
+  };
+  std::size_t grain_;
+  std::vector<Object> objects_;
+  std::vector<glm::vec4> object_spheres_;
+  std::vector<uint8_t> object_visible_;
+  std::vector<std::vector<render::DrawPart>> chunk_parts_;
+  std::vector<render::LocalLight> lights_;
+  std::vector<glm::vec4> light_spheres_;
+  std::vector<uint8_t> light_visible_;
+};
+
+}  // namespace halogen::gameplay

@@ -1,0 +1,17 @@
+// See components.h.
+#include "halogen/gameplay/components.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace halogen::gameplay {
+
+glm::mat4 to_matrix(const Transform& t) {
+  glm::mat4 m = glm::mat4_cast(t.rotation);
+  m[0] *= t.scale.x;
+  m[1] *= t.scale.y;
+  m[2] *= t.scale.z;
+  m[3] = glm::vec4(t.position, 1.0f);
+  return m;
+}
+
+}  // namespace halogen::gameplay

@@ -1,0 +1,188 @@
+// Extraction jobs: ECS render components -> FrameDescription, culled, deterministic for any
+// worker count, and rendered by the backend like a hand-built frame.
+#include <random>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include "halogen/ecs/registry.hpp"
+#include "halogen/ecs/scheduler.hpp"
+#include "halogen/gameplay/components.h"
+#include "halogen/gameplay/extraction.h"
+#include "halogen/gameplay/job_executor.h"
+#include "halogen/gameplay/transform_system.h"
+#include "halogen/render/culling.h"
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/procedural.h"
+#include "halogen/spu_jobs/scheduler.hpp"
+#include "halogen/testing/golden.h"
+#include "halogen/testing/vulkan_test.h"
+
+namespace halogen::gameplay {
+namespace {
+
+// A level: a floor and a 12 x 12 field of boxes around the origin, some behind the camera,
+// plus lights inside and outside the view.
+struct Level {
+  render::SceneAsset asset;
+  std::vector<render::DrawTree> trees;
+  ecs::Registry registry;
+
+  Level() {
+    render::MaterialAsset grey;
+    grey.base_color = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
+    grey.metallic = 0.0f;
+    const uint32_t mat = render::add_material(asset, grey);
+    const uint32_t floor = render::add_plane(asset, 40.0f, glm::mat4(1.0f), mat);
+    const uint32_t box = render::add_box(asset, glm::vec3(0.4f), glm::mat4(1.0f), mat);
+    asset.instances.clear();  // placement comes from the ECS, not the asset
+    trees.push_back(render::single_mesh_tree(asset, floor));
+    trees.push_back(render::single_mesh_tree(asset, box));
+    spawn_mesh(0, {});
+    for (int z = 0; z < 12; ++z)
+      for (int x = 0; x < 12; ++x) spawn_mesh(1, {-11.0f + 2.0f * x, 0.4f, -11.0f + 2.0f * z});
+    spawn_light({0.0f, 0.6f, -2.0f}, 2.0f);   // in view
+    spawn_light({0.0f, 0.6f, 30.0f}, 2.0f);   // behind the camera
+    spawn_light({-3.0f, 0.6f, -6.0f}, 2.5f);  // in view
+    SunComponent sun;
+    sun.sun.direction = glm::normalize(glm::vec3(-0.5f, -1.0f, -0.3f));
+    sun.sun.intensity = 0.4f;
+    registry.emplace<SunComponent>(registry.create(), sun);
+    update_world_transforms(registry);
+  }
+  void spawn_mesh(uint32_t tree, glm::vec3 p) {
+    const ecs::Entity e = registry.create();
+    registry.emplace<Transform>(e, Transform{p});
+    registry.emplace<WorldTransform>(e);
+    registry.emplace<MeshRenderer>(e, MeshRenderer{tree});
+  }
+  void spawn_light(glm::vec3 p, float radius) {
+    const ecs::Entity e = registry.create();
+    registry.emplace<Transform>(e, Transform{p});
+    registry.emplace<WorldTransform>(e);
+    LightComponent l;
+    l.light.radius = radius;
+    l.light.color = glm::vec3(1.0f, 0.8f, 0.6f);
+    registry.emplace<LightComponent>(e, l);
+  }
+};
+
+CameraView camera() {
+  CameraView c;
+  c.world = glm::inverse(glm::lookAt(glm::vec3(0.0f, 3.0f, 8.0f), glm::vec3(0.0f, 0.0f, -2.0f), glm::vec3(0, 1, 0)));
+  c.aspect = 320.0f / 180.0f;
+  c.zfar = 40.0f;
+  return c;
+}
+
+render::FrameDescription extract_with(uint32_t workers, Level& level, ExtractionStats& stats, std::size_t grain = 16) {
+  jobs::SchedulerConfig config;
+  config.threads = workers;
+  jobs::JobScheduler scheduler(config);
+  FrameExtractor extractor(grain);
+  render::FrameDescription frame;
+  const jobs::JobStatus status = scheduler.run_main(
+      [&] { extractor.extract(scheduler, level.registry, level.trees, camera(), frame, stats); });
+  EXPECT_TRUE(status.ok()) << status.message;
+  return frame;
+}
+
+TEST(Extraction, CullsObjectsAndLightsOutsideTheFrustum) {
+  Level level;
+  ExtractionStats stats;
+  const render::FrameDescription frame = extract_with(2, level, stats);
+  EXPECT_EQ(stats.objects, 1u + 144u);
+  EXPECT_EQ(stats.lights, 3u);
+  EXPECT_EQ(stats.lights_culled, 1u);
+  EXPECT_EQ(stats.suns, 1u);
+  ASSERT_EQ(frame.lights.size(), 2u);
+  EXPECT_FLOAT_EQ(frame.lights[0].position.z, -2.0f);  // ECS order kept
+  // Brute force: every box whose bounding sphere meets the frustum, and nothing else.
+  const render::Frustum f = render::frustum_from(frame.view.proj * frame.view.view);
+  uint32_t expected = 0;
+  level.registry.view<const WorldTransform, const MeshRenderer>().each([&](const WorldTransform& w, const MeshRenderer& m) {
+    const render::DrawTree& t = level.trees[m.draw_tree];
+    const glm::vec4 s = render::bounding_sphere(t.bounds_min, t.bounds_max, w.world);
+    expected += render::sphere_visible(f, glm::vec3(s), s.w) ? 1 : 0;
+  });
+  EXPECT_EQ(frame.opaque.size(), expected);
+  EXPECT_GT(stats.objects_culled, 20u);  // the rows behind and beside the camera
+  EXPECT_EQ(stats.objects_culled + expected, stats.objects);
+}
+
+TEST(Extraction, DisplayListIsIdenticalForOneAndManyWorkers) {
+  Level level;
+  ExtractionStats s1, s4;
+  const render::FrameDescription one = extract_with(1, level, s1, 7);
+  const render::FrameDescription four = extract_with(4, level, s4, 7);
+  ASSERT_EQ(one.opaque.size(), four.opaque.size());
+  for (std::size_t i = 0; i < one.opaque.size(); ++i) {
+    EXPECT_EQ(one.opaque[i].primitive, four.opaque[i].primitive);
+    EXPECT_EQ(one.opaque[i].world, four.opaque[i].world) << "draw " << i;
+  }
+}
+
+TEST(TransformSystem, OnlyMovedEntitiesGetNewWorldTransformsAndMotionStopsAfterOneFrame) {
+  ecs::Registry r;
+  const ecs::Entity still = r.create(), moving = r.create();
+  for (ecs::Entity e : {still, moving}) {
+    r.emplace<Transform>(e);
+    r.emplace<WorldTransform>(e);
+  }
+  update_world_transforms(r);
+  r.advance_frame();
+  r.write<Transform>(moving).position = {1.0f, 0.0f, 0.0f};
+  update_world_transforms(r);
+  EXPECT_FALSE(r.changed<WorldTransform>(still));
+  EXPECT_TRUE(r.changed<WorldTransform>(moving));
+  EXPECT_FLOAT_EQ(r.get<WorldTransform>(moving).world[3].x, 1.0f);
+  EXPECT_FLOAT_EQ(r.get<WorldTransform>(moving).prev_world[3].x, 0.0f);  // motion vectors see the move
+  r.advance_frame();
+  update_world_transforms(r);  // no move this frame: prev catches up
+  EXPECT_FLOAT_EQ(r.get<WorldTransform>(moving).prev_world[3].x, 1.0f);
+  r.advance_frame();
+  update_world_transforms(r);
+  EXPECT_FALSE(r.changed<WorldTransform>(moving));  // and then it is left alone
+}
+
+TEST(JobExecutor, RunsTheEcsSchedulerOnFibers) {
+  jobs::JobScheduler scheduler(jobs::SchedulerConfig{});
+  ecs::Registry r;
+  for (int i = 0; i < 100; ++i) {
+    const ecs::Entity e = r.create();
+    r.emplace<Transform>(e, Transform{glm::vec3(float(i), 0.0f, 0.0f)});
+    r.emplace<WorldTransform>(e);
+  }
+  ecs::Scheduler systems;
+  add_transform_system(systems);
+  std::atomic<int> reader_runs{0};
+  systems.add_system("count_lights", ecs::Access().read<LightComponent>(), [&](ecs::SystemContext&) { ++reader_runs; });
+  JobExecutor executor(scheduler);
+  const jobs::JobStatus status = scheduler.run_main([&] { systems.run_frame(r, executor); });
+  ASSERT_TRUE(status.ok()) << status.message;
+  EXPECT_EQ(reader_runs.load(), 1);
+  float sum = 0.0f;
+  r.view<const WorldTransform>().each([&](const WorldTransform& w) { sum += w.world[3].x; });
+  EXPECT_FLOAT_EQ(sum, 4950.0f);
+}
+
+using testing::VulkanTest;
+
+TEST_F(VulkanTest, ExtractedFrameRendersTheLevel) {
+  Level level;
+  ExtractionStats stats;
+  render::FrameDescription frame = extract_with(2, level, stats);
+  frame.ambient = glm::vec3(0.05f);
+  render::PipelineCache cache(context(), "");
+  render::DeferredRenderer renderer(context(), cache, {320, 180});
+  const auto scene = renderer.upload(level.asset);
+  const render::FrameStats fs = renderer.render(frame, *scene);
+  EXPECT_EQ(fs.draws, frame.opaque.size());
+  EXPECT_EQ(fs.lights_submitted, 2u);
+  const auto r = testing::check_golden("ecs_box_field", renderer.read_output());
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+}  // namespace
+}  // namespace halogen::gameplay
