@@ -1,10 +1,10 @@
 # sandbox/: the playable level and the README's main job (halogen_sandbox).
 find_package(CLI11 REQUIRED)
 
-add_library(halogen_sandbox_lib src/smoke.cpp)
+add_library(halogen_sandbox_lib src/level.cpp src/smoke.cpp)
 add_library(halogen::sandbox ALIAS halogen_sandbox_lib)
 target_include_directories(halogen_sandbox_lib PUBLIC include)
-target_link_libraries(halogen_sandbox_lib PUBLIC halogen::render)
+target_link_libraries(halogen_sandbox_lib PUBLIC halogen::render halogen::gameplay)
 target_compile_definitions(halogen_sandbox_lib PRIVATE HALOGEN_DEFAULT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 add_executable(halogen_sandbox src/main.cpp)

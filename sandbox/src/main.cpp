@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <stdexcept>
 #include <fstream>
 #include <vector>
 
@@ -18,7 +20,12 @@
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/vk_check.h"
 #include "halogen/render/window.h"
+#include "halogen/ecs/scheduler.hpp"
+#include "halogen/gameplay/job_executor.h"
+#include "halogen/gameplay/transform_system.h"
+#include "halogen/sandbox/level.h"
 #include "halogen/sandbox/smoke.h"
+#include "halogen/spu_jobs/scheduler.hpp"
 
 namespace {
 
@@ -85,25 +92,43 @@ int run(const Options& opt) {
   const double t_pipeline_ms = ms_since(t_pipelines);
 
   const auto t_load = Clock::now();
-  // A .json scene description, a bare glTF (framed and lit like the smoke scene), or the smoke scene.
+  // A .json scene description, or a glTF (default FlightHelmet) framed and lit as the smoke scene.
   const bool is_description = opt.scene.size() > 5 && opt.scene.ends_with(".json");
-  halogen::render::LoadedScene described;
-  if (is_description) {
-    described = halogen::render::load_scene_file(opt.scene);
-  } else {
-    described.asset = halogen::render::load_gltf(
-        opt.scene.empty() ? halogen::sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf") : opt.scene);
-  }
-  const halogen::render::SceneAsset& asset = described.asset;
-  const auto gpu_scene = renderer.upload(asset);
-  auto make_frame = [&](float aspect) {
-    return is_description ? halogen::render::frame_for_scene(described, *gpu_scene, aspect)
-                          : halogen::sandbox::smoke_frame(asset, *gpu_scene, aspect);
-  };
+  const float start_aspect = float(rd.width) / float(rd.height);
+  halogen::sandbox::Level level = halogen::sandbox::make_level(
+      is_description ? halogen::render::load_scene_file(opt.scene)
+                     : halogen::sandbox::smoke_scene(halogen::render::load_gltf(opt.scene.empty()
+                                                         ? halogen::sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf")
+                                                         : opt.scene),
+                                                     start_aspect),
+      start_aspect);
+  const auto gpu_scene = renderer.upload(level.asset);
   const double t_load_ms = ms_since(t_load);
 
   std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms\n", t_context,
               t_pipeline_ms, opt.no_pipeline_cache ? "off" : cache.path().c_str(), cache.loaded_bytes(), t_load_ms);
+
+  // The frame: ECS systems, then extraction, then the renderer, all inside jobs; the main thread
+  // only orchestrates.
+  halogen::jobs::JobScheduler jobs(halogen::jobs::SchedulerConfig{});
+  halogen::ecs::Scheduler systems;
+  halogen::gameplay::add_transform_system(systems);
+  halogen::gameplay::JobExecutor executor(jobs);
+  halogen::gameplay::FrameExtractor extractor;
+  halogen::render::FrameDescription frame;
+  halogen::gameplay::ExtractionStats extraction;
+  auto simulate_and_extract = [&](float aspect) {
+    systems.run_frame(*level.registry, executor);
+    level.camera.aspect = aspect;
+    extractor.extract(jobs, *level.registry, level.trees, level.camera, frame, extraction);
+    frame.ambient = level.ambient;
+    frame.background = level.background;
+  };
+  auto run_frame_jobs = [&](const std::function<void()>& body) {
+    const halogen::jobs::JobStatus status = jobs.run_main(body);
+    if (!status.ok()) throw std::runtime_error(std::string("frame job failed: ") + status.message);
+    level.registry->advance_frame();
+  };
 
   if (windowed) {
     while (!window->should_close()) {
@@ -112,31 +137,41 @@ int run(const Options& opt) {
         window->wait_events();
         continue;
       }
-      const float aspect = float(window->width()) / float(window->height());
-      const halogen::render::FrameDescription frame = make_frame(aspect);
-      window->draw([&](const halogen::render::ExternalTarget& target, uint32_t w, uint32_t h) {
-        renderer.resize(w, h);
-        renderer.render_to(frame, *gpu_scene, target);
+      run_frame_jobs([&] {
+        simulate_and_extract(float(window->width()) / float(window->height()));
+        window->draw([&](const halogen::render::ExternalTarget& target, uint32_t w, uint32_t h) {
+          renderer.resize(w, h);
+          renderer.render_to(frame, *gpu_scene, target);
+        });
       });
     }
     return 0;
   }
 
-  const float aspect = float(opt.width) / float(opt.height);
-  const halogen::render::FrameDescription frame = make_frame(aspect);
   std::vector<double> times;
   halogen::render::FrameStats last;
   for (uint32_t i = 0; i < std::max(opt.frames, 1u); ++i) {
-    last = renderer.render(frame, *gpu_scene);
+    run_frame_jobs([&] {
+      simulate_and_extract(float(opt.width) / float(opt.height));
+      last = renderer.render(frame, *gpu_scene);
+    });
     times.push_back(last.frame_ms);
   }
   std::sort(times.begin(), times.end());
   const std::filesystem::path out = std::filesystem::absolute(opt.out_dir);
   const std::string png = (out / "frame.png").string();
   halogen::render::write_image(renderer.read_output(), png);
-  std::ofstream(out / "stats.json") << halogen::render::stats_to_json(last);
+  std::ofstream(out / "stats.json") << "{\"extraction\": {\"objects\": " << extraction.objects
+                                    << ", \"objects_culled\": " << extraction.objects_culled
+                                    << ", \"draw_parts\": " << extraction.draw_parts
+                                    << ", \"lights\": " << extraction.lights
+                                    << ", \"lights_culled\": " << extraction.lights_culled
+                                    << ", \"suns\": " << extraction.suns
+                                    << "},\n\"render\": " << halogen::render::stats_to_json(last) << "}\n";
   std::ofstream(out / "frame.json") << halogen::render::frame_to_json(frame);
   std::printf("wrote %s (statistics: %s)\n", png.c_str(), (out / "stats.json").c_str());
+  std::printf("objects %u (culled %u), lights %u (culled %u, lit nothing %u)\n", extraction.objects,
+              extraction.objects_culled, extraction.lights, extraction.lights_culled, last.lights_lit_nothing);
   std::printf("frame time: median %.2f ms over %zu frames at %ux%u (", times[times.size() / 2], times.size(),
               opt.width, opt.height);
   for (std::size_t i = 0; i < last.passes.size(); ++i)

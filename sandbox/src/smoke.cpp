@@ -14,19 +14,49 @@ std::string asset_path(const std::string& relative) {
   return std::string(dir && *dir ? dir : HALOGEN_DEFAULT_ASSET_DIR) + "/" + relative;
 }
 
-render::FrameDescription smoke_frame(const render::SceneAsset& asset, const render::GpuScene& scene, float aspect) {
-  render::FrameDescription frame;
-  const render::Bounds b = asset.world_bounds();
-  frame.view = render::frame_bounds(b.min, b.max, glm::vec3(0.35f, 0.15f, 1.0f), 0.7f, aspect);
-  scene.append_draws(asset, glm::mat4(1.0f), frame.opaque);
+namespace {
+
+constexpr float kSmokeFov = 0.7f;
+const glm::vec3 kSmokeViewDirection(0.35f, 0.15f, 1.0f);
+
+render::DirectionalLight smoke_sun() {
   render::DirectionalLight sun;
   sun.direction = glm::normalize(glm::vec3(-0.4f, -0.6f, -0.7f));
   sun.color = glm::vec3(1.0f, 0.96f, 0.9f);
   sun.intensity = 1.6f;
-  frame.suns.push_back(sun);
-  frame.ambient = glm::vec3(0.12f, 0.13f, 0.16f);
-  frame.background = glm::vec3(0.18f, 0.2f, 0.24f);
+  return sun;
+}
+const glm::vec3 kSmokeAmbient(0.12f, 0.13f, 0.16f);
+const glm::vec3 kSmokeBackground(0.18f, 0.2f, 0.24f);
+
+}  // namespace
+
+render::FrameDescription smoke_frame(const render::SceneAsset& asset, const render::GpuScene& scene, float aspect) {
+  render::FrameDescription frame;
+  const render::Bounds b = asset.world_bounds();
+  frame.view = render::frame_bounds(b.min, b.max, kSmokeViewDirection, kSmokeFov, aspect);
+  scene.append_draws(asset, glm::mat4(1.0f), frame.opaque);
+  frame.suns.push_back(smoke_sun());
+  frame.ambient = kSmokeAmbient;
+  frame.background = kSmokeBackground;
   return frame;
+}
+
+render::LoadedScene smoke_scene(render::SceneAsset asset, float aspect) {
+  render::LoadedScene scene;
+  const render::Bounds b = asset.world_bounds();
+  const render::View v = render::frame_bounds(b.min, b.max, kSmokeViewDirection, kSmokeFov, aspect);
+  const glm::mat4 camera_world = glm::inverse(v.view);
+  scene.camera.position = glm::vec3(camera_world[3]);
+  scene.camera.target = scene.camera.position - glm::vec3(camera_world[2]);
+  scene.camera.yfov = kSmokeFov;
+  scene.camera.znear = v.znear;
+  scene.camera.zfar = v.zfar;
+  scene.asset = std::move(asset);
+  scene.suns.push_back(smoke_sun());
+  scene.ambient = kSmokeAmbient;
+  scene.background = kSmokeBackground;
+  return scene;
 }
 
 }  // namespace halogen::sandbox

@@ -21,3 +21,12 @@ add_test(NAME Sandbox.UnknownDeviceNameIsAClearError
 add_test(NAME Sandbox.MissingSceneFileIsAClearError
          COMMAND ${expect} "error: glTF '/nonexistent.gltf' does not exist" ${sandbox} --headless
                  --scene /nonexistent.gltf)
+
+# The sandbox's frame loop (ECS systems -> extraction jobs -> renderer) must draw exactly what
+# the hand-built smoke frame draws.
+find_program(IDIFF idiff REQUIRED)
+add_test(NAME Sandbox.EcsFrameLoopMatchesTheSmokeGolden
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/matches_golden.sh ${PROJECT_SOURCE_DIR}/tests/golden/flighthelmet_sun.png
+                 ${CMAKE_BINARY_DIR}/test-output/sandbox-ecs ${sandbox} --headless --frames 2 --width 640 --height 360)
+set_tests_properties(Sandbox.EcsFrameLoopMatchesTheSmokeGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     FAIL_REGULAR_EXPRESSION "vulkan validation")
