@@ -21,9 +21,9 @@ for t in (1, 2):
 print(f"fcontext switch pair            {ns('BM_FcontextSwitchPair'):8.2f} ns")
 for t in (1, 2):
     print(f"park/resume, {t} thread(s)        {ns(f'BM_ParkResume/threads:{t}'):8.2f} ns")
-cases = [("cull 1M", "BM_Cull_PlainLoop/spheres:1048576", "BM_Cull_ParallelFor/threads:{t}/spheres:1048576",
+cases = [("cull 1M", "BM_Cull_PlainLoop/spheres:1048576", "BM_Cull_ParallelFor/threads:{t}/spheres:1048576/chunks:64",
           "BM_Cull_TwoStdThreads"),
-         ("cull 64k", "BM_Cull_PlainLoop/spheres:65536", "BM_Cull_ParallelFor/threads:{t}/spheres:65536", None),
+         ("cull 64k", "BM_Cull_PlainLoop/spheres:65536", "BM_Cull_ParallelFor/threads:{t}/spheres:65536/chunks:64", None),
          ("skin 100k", "BM_Skin_PlainLoop", "BM_Skin_ParallelFor/threads:{t}", "BM_Skin_TwoStdThreads")]
 for label, plain_name, par_name, std_name in cases:
     plain = ns(plain_name)
@@ -34,3 +34,10 @@ for label, plain_name, par_name, std_name in cases:
     if std_name:
         line += f" | 2 std::threads {ns(std_name)/1e3:8.0f} us = {plain/ns(std_name):4.2f}x"
     print(line)
+for kernel in ("Cull", "Skin"):
+    for t in (1, 2):
+        name = f"BM_{kernel}_SideBySide/threads:{t}"
+        if name in median:
+            r = median[name]
+            print(f"side by side {kernel.lower()} {t}T: plain {r['plain_us']:8.0f} us, "
+                  f"parallel_for {r['parallel_us']:8.0f} us, speed-up {r['speedup']:4.2f}x")
