@@ -60,14 +60,15 @@ LocalLight point(glm::vec3 p, float radius, glm::vec3 color, float intensity = 1
 struct Fixture {
   PipelineCache cache;
   DeferredRenderer renderer;
-  Fixture(const Context& ctx) : cache(ctx, ""), renderer(ctx, cache, {kW, kH}) {}
+  Fixture(const Context& ctx, uint32_t w = kW, uint32_t h = kH) : cache(ctx, ""), renderer(ctx, cache, {w, h}) {}
 };
 
-TEST_F(VulkanTest, GridOf64SmallPointLightsOverAFloorMatchesGolden) {
-  Fixture fx(context());
+void light_grid_test(const Context& ctx, uint32_t w, uint32_t h, const char* golden) {
+  Fixture fx(ctx, w, h);
   const SceneAsset asset = floor_scene(false);
   const auto scene = fx.renderer.upload(asset);
   FrameDescription f = frame_for(asset, *scene, {0.0f, 9.0f, 12.0f}, {0.0f, 0.0f, 0.5f});
+  f.view = make_view(glm::inverse(f.view.view), 0.9f, float(w) / float(h), 0.1f, 60.0f);
   for (int z = 0; z < 8; ++z)
     for (int x = 0; x < 8; ++x) {
       const glm::vec3 c(0.3f + 0.7f * float(x) / 7.0f, 0.3f + 0.7f * float(z) / 7.0f, 1.0f - 0.6f * float(x) / 7.0f);
@@ -77,8 +78,14 @@ TEST_F(VulkanTest, GridOf64SmallPointLightsOverAFloorMatchesGolden) {
   ASSERT_EQ(stats.lights.size(), 64u);
   EXPECT_EQ(stats.lights_lit_nothing, 0u);
   for (const LightStats& l : stats.lights) EXPECT_GT(l.lit_pixels, 0u);
-  const auto r = testing::check_golden("light_grid_64", fx.renderer.read_output());
+  const auto r = testing::check_golden(golden, fx.renderer.read_output());
   EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST_F(VulkanTest, GridOf64SmallPointLightsOverAFloorMatchesGolden) { light_grid_test(context(), kW, kH, "light_grid_64"); }
+
+TEST_F(VulkanTest, GridOf64SmallPointLightsAt1280x720MatchesGolden) {
+  light_grid_test(context(), 1280, 720, "light_grid_64_1280x720");
 }
 
 TEST_F(VulkanTest, FlightHelmetUnderPointSpotAndSunMatchesGolden) {
