@@ -60,10 +60,21 @@ GroupState& Registry::group_state(std::vector<SparseSet*> sets) {
   return *groups_.back();
 }
 
+std::string Registry::describe(const char* op, std::string_view type, Entity e, const char* problem) {
+  // Appended piecewise: g++ 12 -Wrestrict misfires on long operator+ chains.
+  std::string out(op);
+  out += '<';
+  out += type;
+  out += ">: ";
+  out += to_string(e);
+  out += ' ';
+  out += problem;
+  return out;
+}
+
 void Registry::fail_access(const char* what, std::string_view type, Entity e) const {
-  const std::string reason = valid(e) ? " lacks the component" : " is dead or stale";
   detail::check_failed(__FILE__, __LINE__,
-                       std::string(what) + "<" + std::string(type) + ">: " + to_string(e) + reason);
+                       describe(what, type, e, valid(e) ? "lacks the component" : "is dead or stale"));
 }
 
 }  // namespace halogen::ecs

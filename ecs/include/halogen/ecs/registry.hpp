@@ -74,8 +74,8 @@ class Registry {
   template <class T, class... Args>
   T& emplace(Entity e, Args&&... args) {
     Pool<T>& p = pool<T>();
-    HALOGEN_ECS_CHECK(valid(e), "emplace<" + std::string(component_name<T>()) + "> on dead or stale " + to_string(e));
-    HALOGEN_ECS_CHECK(!p.contains(e), "emplace<" + std::string(component_name<T>()) + ">: " + to_string(e) + " already has it");
+    HALOGEN_ECS_CHECK(valid(e), describe("emplace", component_name<T>(), e, "is dead or stale"));
+    HALOGEN_ECS_CHECK(!p.contains(e), describe("emplace", component_name<T>(), e, "already has it"));
     p.emplace(e, tick_, std::forward<Args>(args)...);
     if (p.owner() != nullptr) p.owner()->on_emplace(e);
     return p.data()[p.index_of(e)];  // the group may have moved it
@@ -85,7 +85,7 @@ class Registry {
   template <class T, class... Args>
   T& emplace_or_replace(Entity e, Args&&... args) {
     Pool<T>& p = pool<T>();
-    HALOGEN_ECS_CHECK(valid(e), "emplace_or_replace<" + std::string(component_name<T>()) + "> on dead or stale " + to_string(e));
+    HALOGEN_ECS_CHECK(valid(e), describe("emplace_or_replace", component_name<T>(), e, "is dead or stale"));
     const std::uint32_t i = p.index_of(e);
     if (i == SparseSet::kNull) return emplace<T>(e, std::forward<Args>(args)...);
     p.data()[i] = T(std::forward<Args>(args)...);
@@ -96,7 +96,7 @@ class Registry {
   // Returns whether e had T. Checked: e valid (a stale id here is a bug, not a no-op).
   template <class T>
   bool remove(Entity e) {
-    HALOGEN_ECS_CHECK(valid(e), "remove<" + std::string(component_name<T>()) + "> on dead or stale " + to_string(e));
+    HALOGEN_ECS_CHECK(valid(e), describe("remove", component_name<T>(), e, "is dead or stale"));
     SparseSet* p = find_set(component_key<T>());
     if (p == nullptr || !p->contains(e)) return false;
     if (p->owner() != nullptr) p->owner()->on_remove(e);
@@ -191,7 +191,8 @@ class Registry {
   Group<Ts...> group() {
     static_assert(sizeof...(Ts) >= 2, "a group needs at least two components");
     std::vector<SparseSet*> sets{&pool<std::remove_const_t<Ts>>()...};
-    return Group<Ts...>(&group_state(std::move(sets)), std::make_tuple(&pool<std::remove_const_t<Ts>>()...), tick_);
+    GroupState& state = group_state(std::move(sets));
+    return Group<Ts...>(&state, std::make_tuple(&pool<std::remove_const_t<Ts>>()...), tick_);
   }
 
   // --- frames -------------------------------------------------------------------------------
@@ -209,7 +210,8 @@ class Registry {
  private:
   template <class... Ts>
   std::tuple<Pool<std::remove_const_t<Ts>>*...> pools_of() {
-    return std::make_tuple(static_cast<Pool<std::remove_const_t<Ts>>*>(find_set(component_key<Ts>()))...);
+    return std::make_tuple(
+        static_cast<Pool<std::remove_const_t<Ts>>*>(find_set(component_key<Ts>()))...);
   }
   template <class T>
   ChangeFilter resolve(Changed<T> f) const noexcept {
@@ -225,6 +227,8 @@ class Registry {
   SparseSet& add_pool(std::unique_ptr<SparseSet> pool);
   GroupState& group_state(std::vector<SparseSet*> sets);
   [[noreturn]] void fail_access(const char* what, std::string_view type, Entity e) const;
+  // "op<Type>: entity(3v1) problem", for check messages.
+  static std::string describe(const char* op, std::string_view type, Entity e, const char* problem);
 
   EntityAllocator entities_;
   std::vector<std::unique_ptr<SparseSet>> pools_;

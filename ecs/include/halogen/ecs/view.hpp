@@ -58,7 +58,9 @@ class View {
       // A filter on a viewed type reads the tick at the position the view resolved anyway.
       std::uint8_t k = 0;
       std::uint8_t match = N;
-      std::apply([&](auto*... p) { ((static_cast<const SparseSet*>(p) == f.pool ? (match = k) : 0, ++k), ...); }, pools_);
+      std::apply([&](auto*... p) {
+        ((static_cast<const SparseSet*>(p) == f.pool ? (match = k) : 0, ++k), ...);
+      }, pools_);
       filter_component_[filter_count_] = match;
       filters_[filter_count_++] = f;
     }
@@ -238,7 +240,9 @@ class View {
       const std::uint32_t end = std::min(n, base + kBlock);
       if constexpr (N > 1) {
         if (aligned<L>(entities, base, end, std::make_index_sequence<N>{})) {
-          for (std::uint32_t i = base; i < end; ++i) call_aligned(fn, c, entities[i], i, std::make_index_sequence<N>{});
+          for (std::uint32_t i = base; i < end; ++i) {
+            call_aligned(fn, c, entities[i], i, std::make_index_sequence<N>{});
+          }
           continue;
         }
       }
