@@ -21,12 +21,15 @@ ROWS = [
 
 def main(path):
     data = json.load(open(path))
-    med = {}
+    med, cv = {}, {}
     for b in data["benchmarks"]:
         if b.get("aggregate_name") == "median":
             med[b["run_name"]] = (b["cpu_time"], b["real_time"])
-    print("| benchmark (1M entities) | ECS cpu ms | ECS wall ms | anchor ms | ECS / anchor | SoA floor | floor cpu ms | ECS / floor |")
-    print("|---|---|---|---|---|---|---|---|")
+        if b.get("aggregate_name") == "cv":
+            cv[b["run_name"]] = b["cpu_time"] * 100
+    print("| benchmark (1M entities) | ECS cpu ms | cv | ECS wall ms | anchor ms | ECS / anchor "
+          "| SoA floor | floor cpu ms | ECS / floor |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for name, floor, anchor, label in ROWS:
         if name not in med or floor not in med:
             continue
@@ -34,7 +37,8 @@ def main(path):
         fcpu = med[floor][0]
         a = f"{anchor:g}" if anchor else "—"
         ra = f"{cpu / anchor:.2f}x" if anchor else "—"
-        print(f"| {label} | {cpu:.3f} | {wall:.3f} | {a} | {ra} | `{floor}` | {fcpu:.3f} | {cpu / fcpu:.2f}x |")
+        c = f"{cv[name]:.0f}%" if name in cv else "?"
+        print(f"| {label} | {cpu:.3f} | {c} | {wall:.3f} | {a} | {ra} | `{floor}` | {fcpu:.3f} | {cpu / fcpu:.2f}x |")
     ticks = med.get("BM_Iterate2_SoAWithTicks")
     if ticks:
         print(f"\n`BM_Iterate2_SoAWithTicks` (the 2-component floor plus the 4-byte change-tick store): "
