@@ -7,5 +7,5 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/tools/build.sh"
 build=${HALOGEN_BUILD_DIR:-$root/build}
-HALOGEN_UPDATE_GOLDENS=1 ctest --test-dir "$build" -R "${1:-.}" --output-on-failure -V | grep -E "updated golden" || true
+HALOGEN_UPDATE_GOLDENS=1 ctest --test-dir "$build" -R "${1:-.}" --output-on-failure -V | grep -E "golden .*: (new|changed|unchanged|replaced)" || true
 git -C "$root" status --short tests/golden

@@ -34,7 +34,8 @@ void main() {
   vec3 b = cross(n, t) * v_tangent.w;
   vec3 tn = texture(u_textures[1], v_uv).xyz * 2.0 - 1.0;
   tn.xy *= u_material.params.z;
-  vec3 normal = normalize(mat3(t, b, n) * tn);
+  // Without a normal map, the 8-bit "flat" texel (128, 128, 255) would tilt N by 0.004.
+  vec3 normal = u_material.flags.z > 0.5 ? normalize(mat3(t, b, n) * tn) : n;
   if (!gl_FrontFacing) normal = -normal;
 
   vec3 albedo = material_albedo(base.rgb, metallic);

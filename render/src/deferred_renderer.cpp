@@ -917,6 +917,34 @@ HostImage DeferredRenderer::read_output() const {
   return image;
 }
 
+HostImage DeferredRenderer::read_gbuffer(uint32_t target) {
+  if (target >= kGBufferTargets) throw Error("read_gbuffer: no render target " + std::to_string(target));
+  const Image& rt = impl_->gbuffer[target];
+  HostImage image;
+  image.width = width_;
+  image.height = height_;
+  image.channels = target == 1 ? 2 : 4;
+  image.type = target == 1 ? PixelType::f16 : PixelType::u8;
+  const VkDeviceSize size = VkDeviceSize(width_) * height_ * 4;  // every target is 32 bits per texel
+  Buffer readback(impl_->ctx, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+  // After a frame RT0 and RT1..RT3 are all in SHADER_READ_ONLY_OPTIMAL (see record()).
+  impl_->ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+    image_barrier(cmd, rt.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                  VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageExtent = {width_, height_, 1};
+    vkCmdCopyImageToBuffer(cmd, rt.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.handle(), 1, &copy);
+    image_barrier(cmd, rt.handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
+  });
+  image.pixels.resize(size);
+  std::memcpy(image.pixels.data(), readback.mapped(), size);
+  return image;
+}
+
 std::vector<float> DeferredRenderer::read_depth() {
   const VkFormat format = impl_->ctx.depth_stencil_format();
   const VkDeviceSize size = VkDeviceSize(width_) * height_ * 4;  // D24 copies as 32-bit texels, D32 as float

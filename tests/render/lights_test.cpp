@@ -1,9 +1,12 @@
 // Light accumulation with stencil volumes, occlusion queries and conditional rendering:
 // goldens of point, spot and sun lights, and the per-light statistics checked against the
 // geometry they light.
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
 #include "halogen/render/deferred_renderer.h"
@@ -339,6 +342,44 @@ TEST_F(VulkanTest, PositionRebuiltFromD24DepthMatchesTheTrueSurface) {
               worst_relative);
   EXPECT_GT(checked, 1000);
   EXPECT_LT(worst_relative, 1e-4f);
+}
+
+}  // namespace
+}  // namespace halogen::render
+
+namespace halogen::render {
+namespace {
+
+// The shader and the C++ share gbuffer_encoding.h; this checks the bits the shader wrote.
+TEST_F(VulkanTest, GBufferHoldsTheExactEncodingsTheSharedHeaderDefines) {
+  Fixture fx(context());
+  SceneAsset asset;
+  MaterialAsset m;
+  m.base_color = glm::vec4(0.8f, 0.5f, 0.2f, 1.0f);
+  m.metallic = 0.25f;
+  m.roughness = 0.35f;
+  add_plane(asset, 20.0f, glm::mat4(1.0f), add_material(asset, m));
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {0.0f, 3.0f, 4.0f}, {0.0f, 0.0f, 0.0f});
+  fx.renderer.render(f, *scene);
+  const HostImage rt2 = fx.renderer.read_gbuffer(2);
+  const HostImage rt3 = fx.renderer.read_gbuffer(3);
+  const HostImage rt1 = fx.renderer.read_gbuffer(1);
+  const std::size_t centre = std::size_t(kH / 2) * kW + kW / 2;
+  const glm::vec3 base(0.8f, 0.5f, 0.2f);
+  auto unorm8 = [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  EXPECT_NEAR(int(rt2.pixels[centre * 4 + 2]), unorm8(encoding::encode_spec_power(encoding::material_spec_power(0.35f))), 1);
+  EXPECT_NEAR(int(rt2.pixels[centre * 4 + 3]), unorm8(encoding::material_spec_intensity(base, 0.25f)), 1);
+  EXPECT_NEAR(int(rt2.pixels[centre * 4 + 0]), 128, 1);  // a static scene: zero motion
+  EXPECT_EQ(int(rt3.pixels[centre * 4 + 3]), 255);       // sun occlusion 1 (nothing baked)
+  // RT3 is sRGB: linear albedo 0.6 (= 0.8 * (1 - 0.25)) stores as 203.
+  EXPECT_NEAR(int(rt3.pixels[centre * 4 + 0]), 203, 1);
+  // RT1: the floor's view-space normal, X and Y as two FP16 values.
+  uint16_t half_y;
+  std::memcpy(&half_y, rt1.pixels.data() + centre * 4 + 2, 2);
+  const glm::vec3 up_in_view = glm::normalize(glm::mat3(f.view.view) * glm::vec3(0, 1, 0));
+  const float y = glm::unpackHalf2x16(half_y).x;
+  EXPECT_NEAR(y, up_in_view.y, 2e-3f);
 }
 
 }  // namespace

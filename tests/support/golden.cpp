@@ -89,17 +89,19 @@ CompareReport check_golden(const std::string& name, const render::HostImage& ren
   if (update_requested()) {
     CompareReport r;
     std::string before = "new golden";
+    bool write = true;
     if (std::filesystem::exists(path)) {
       try {
         const CompareReport old = compare_images(rendered, render::read_image(path), t);
-        before = old.passed ? "unchanged within thresholds (" + old.message + ")" : "changed (" + old.message + ")";
+        write = !old.passed;  // within thresholds: keep the file, so git shows only real changes
+        before = old.passed ? "unchanged within thresholds, kept (" + old.message + ")" : "changed (" + old.message + ")";
       } catch (const render::Error& e) {
         before = std::string("replaced unreadable golden (") + e.what() + ")";
       }
     }
-    render::write_image(rendered, path);
+    if (write) render::write_image(rendered, path);
     r.passed = true;
-    r.message = "updated golden " + path + ": " + before;
+    r.message = (write ? "updated golden " : "golden ") + path + ": " + before;
     std::printf("%s\n", r.message.c_str());
     return r;
   }

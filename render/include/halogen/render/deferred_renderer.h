@@ -81,6 +81,9 @@ class DeferredRenderer {
 
   // The last offscreen frame, as sRGB-encoded RGBA8.
   HostImage read_output() const;
+  // One G-buffer render target of the last frame (0..3 = RT0..RT3), raw texels as stored:
+  // RGBA8 targets as u8 RGBA (sRGB targets still encoded), RT1 as f16 with 2 channels.
+  HostImage read_gbuffer(uint32_t target);
   // The last frame's depth buffer as floats in [0, 1], row-major, top row first.
   std::vector<float> read_depth();
 

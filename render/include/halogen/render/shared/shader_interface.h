@@ -32,7 +32,7 @@ struct MaterialData {
   vec4 base_color;
   vec4 emissive;  // rgb, a: unused
   vec4 params;    // metallic, roughness, normal scale, occlusion strength
-  vec4 flags;     // x: alpha cutoff (0: opaque), y: sun occlusion, zw: unused
+  vec4 flags;     // x: alpha cutoff (0: opaque), y: sun occlusion, z: 1 if normal-mapped, w: unused
 };
 
 // Push constants of the directional (sun) light pass.
