@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "halogen/ecs/registry.hpp"
+#include "halogen/ecs/registry.h"
 
 namespace {
 

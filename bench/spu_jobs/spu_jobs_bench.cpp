@@ -13,8 +13,8 @@
 
 #include <boost/context/detail/fcontext.hpp>
 
-#include "halogen/spu_jobs/spu_jobs.hpp"
-#include "kernels.hpp"
+#include "halogen/spu_jobs/spu_jobs.h"
+#include "kernels.h"
 
 namespace {
 

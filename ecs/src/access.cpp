@@ -1,5 +1,5 @@
-// Access declarations and their conflict rule; see access.hpp.
-#include "halogen/ecs/access.hpp"
+// Access declarations and their conflict rule; see access.h.
+#include "halogen/ecs/access.h"
 
 #include <algorithm>
 

@@ -1,5 +1,5 @@
-// Bump allocator; see byte_arena.hpp.
-#include "halogen/ecs/byte_arena.hpp"
+// Bump allocator; see byte_arena.h.
+#include "halogen/ecs/byte_arena.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -1,5 +1,5 @@
-// Failure path of HALOGEN_ECS_CHECK; see check.hpp for the debug/release policy.
-#include "halogen/ecs/check.hpp"
+// Failure path of HALOGEN_ECS_CHECK; see check.h for the debug/release policy.
+#include "halogen/ecs/check.h"
 
 #include <cstdio>
 #include <cstdlib>

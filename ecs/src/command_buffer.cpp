@@ -1,7 +1,7 @@
-// Deferred structural changes; see command_buffer.hpp.
-#include "halogen/ecs/command_buffer.hpp"
+// Deferred structural changes; see command_buffer.h.
+#include "halogen/ecs/command_buffer.h"
 
-#include "halogen/ecs/check.hpp"
+#include "halogen/ecs/check.h"
 
 namespace halogen::ecs {
 

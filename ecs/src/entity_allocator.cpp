@@ -1,7 +1,7 @@
-// Generational slot allocator; see entity_allocator.hpp.
-#include "halogen/ecs/entity_allocator.hpp"
+// Generational slot allocator; see entity_allocator.h.
+#include "halogen/ecs/entity_allocator.h"
 
-#include "halogen/ecs/check.hpp"
+#include "halogen/ecs/check.h"
 
 namespace halogen::ecs {
 

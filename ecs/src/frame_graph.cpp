@@ -1,5 +1,5 @@
-// Frame-graph construction; see frame_graph.hpp.
-#include "halogen/ecs/frame_graph.hpp"
+// Frame-graph construction; see frame_graph.h.
+#include "halogen/ecs/frame_graph.h"
 
 #include <algorithm>
 

@@ -1,5 +1,5 @@
-// Owning-group maintenance; see group_state.hpp.
-#include "halogen/ecs/group_state.hpp"
+// Owning-group maintenance; see group_state.h.
+#include "halogen/ecs/group_state.h"
 
 #include <algorithm>
 

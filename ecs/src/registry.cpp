@@ -1,5 +1,5 @@
-// Registry: non-template parts; see registry.hpp.
-#include "halogen/ecs/registry.hpp"
+// Registry: non-template parts; see registry.h.
+#include "halogen/ecs/registry.h"
 
 namespace halogen::ecs {
 

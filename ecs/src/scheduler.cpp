@@ -1,9 +1,9 @@
-// Job-graph execution of systems; see scheduler.hpp.
-#include "halogen/ecs/scheduler.hpp"
+// Job-graph execution of systems; see scheduler.h.
+#include "halogen/ecs/scheduler.h"
 
 #include <thread>
 
-#include "halogen/ecs/check.hpp"
+#include "halogen/ecs/check.h"
 
 namespace halogen::ecs {
 

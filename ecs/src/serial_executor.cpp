@@ -1,7 +1,7 @@
-// Single-threaded executor; see serial_executor.hpp.
-#include "halogen/ecs/serial_executor.hpp"
+// Single-threaded executor; see serial_executor.h.
+#include "halogen/ecs/serial_executor.h"
 
-#include "halogen/ecs/check.hpp"
+#include "halogen/ecs/check.h"
 
 namespace halogen::ecs {
 

@@ -1,10 +1,10 @@
-// Paged sparse set; see sparse_set.hpp.
-#include "halogen/ecs/sparse_set.hpp"
+// Paged sparse set; see sparse_set.h.
+#include "halogen/ecs/sparse_set.h"
 
 #include <algorithm>
 #include <utility>
 
-#include "halogen/ecs/check.hpp"
+#include "halogen/ecs/check.h"
 
 namespace halogen::ecs {
 

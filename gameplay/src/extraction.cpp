@@ -4,10 +4,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "halogen/ecs/view.hpp"
+#include "halogen/ecs/view.h"
 #include "halogen/gameplay/components.h"
 #include "halogen/render/culling.h"
-#include "halogen/spu_jobs/parallel_for.hpp"
+#include "halogen/spu_jobs/parallel_for.h"
 
 namespace halogen::gameplay {
 namespace {

@@ -1,8 +1,8 @@
 // See transform_system.h.
 #include "halogen/gameplay/transform_system.h"
 
-#include "halogen/ecs/changed.hpp"
-#include "halogen/ecs/system_context.hpp"
+#include "halogen/ecs/changed.h"
+#include "halogen/ecs/system_context.h"
 #include "halogen/gameplay/components.h"
 
 namespace halogen::gameplay {

@@ -20,12 +20,12 @@
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/vk_check.h"
 #include "halogen/render/window.h"
-#include "halogen/ecs/scheduler.hpp"
+#include "halogen/ecs/scheduler.h"
 #include "halogen/gameplay/job_executor.h"
 #include "halogen/gameplay/transform_system.h"
 #include "halogen/sandbox/level.h"
 #include "halogen/sandbox/smoke.h"
-#include "halogen/spu_jobs/scheduler.hpp"
+#include "halogen/spu_jobs/scheduler.h"
 
 namespace {
 

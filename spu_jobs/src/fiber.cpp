@@ -1,6 +1,6 @@
 // Fiber stacks and context switches over Boost.Context fcontext, with the sanitizer
 // annotations TSan and ASan need to follow execution across stacks. Used by SchedulerCore.
-#include "fiber.hpp"
+#include "fiber.h"
 
 #include <sys/mman.h>
 #include <unistd.h>

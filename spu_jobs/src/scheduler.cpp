@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <exception>
 
-#include "scheduler_core.hpp"
+#include "scheduler_core.h"
 
 namespace halogen::jobs {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "halogen/ecs/command_buffer.hpp"
-#include "halogen/ecs/registry.hpp"
-#include "test_components.hpp"
+#include "halogen/ecs/command_buffer.h"
+#include "halogen/ecs/registry.h"
+#include "test_components.h"
 
 namespace halogen::ecs {
 namespace {

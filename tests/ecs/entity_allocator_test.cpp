@@ -6,8 +6,8 @@
 #include <set>
 #include <vector>
 
-#include "halogen/ecs/entity_allocator.hpp"
-#include "test_components.hpp"
+#include "halogen/ecs/entity_allocator.h"
+#include "test_components.h"
 
 namespace halogen::ecs {
 namespace {

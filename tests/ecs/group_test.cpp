@@ -7,8 +7,8 @@
 #include <set>
 #include <vector>
 
-#include "halogen/ecs/registry.hpp"
-#include "test_components.hpp"
+#include "halogen/ecs/registry.h"
+#include "test_components.h"
 
 namespace halogen::ecs {
 namespace {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "halogen/ecs/registry.hpp"
-#include "test_components.hpp"
+#include "halogen/ecs/registry.h"
+#include "test_components.h"
 
 namespace halogen::ecs {
 namespace {

@@ -12,10 +12,10 @@
 #include <thread>
 #include <vector>
 
-#include "halogen/ecs/scheduler.hpp"
-#include "halogen/ecs/serial_executor.hpp"
-#include "test_components.hpp"
-#include "thread_pool_executor.hpp"
+#include "halogen/ecs/scheduler.h"
+#include "halogen/ecs/serial_executor.h"
+#include "test_components.h"
+#include "thread_pool_executor.h"
 
 namespace halogen::ecs {
 namespace {

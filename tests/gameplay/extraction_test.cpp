@@ -5,8 +5,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
-#include "halogen/ecs/registry.hpp"
-#include "halogen/ecs/scheduler.hpp"
+#include "halogen/ecs/registry.h"
+#include "halogen/ecs/scheduler.h"
 #include "halogen/gameplay/components.h"
 #include "halogen/gameplay/extraction.h"
 #include "halogen/gameplay/job_executor.h"
@@ -15,7 +15,7 @@
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
-#include "halogen/spu_jobs/scheduler.hpp"
+#include "halogen/spu_jobs/scheduler.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
 

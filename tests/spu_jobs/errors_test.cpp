@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "halogen/spu_jobs/spu_jobs.hpp"
-#include "test_config.hpp"
+#include "halogen/spu_jobs/spu_jobs.h"
+#include "test_config.h"
 
 namespace halogen::jobs {
 namespace {

@@ -6,8 +6,8 @@
 #include <atomic>
 #include <vector>
 
-#include "halogen/spu_jobs/spu_jobs.hpp"
-#include "test_config.hpp"
+#include "halogen/spu_jobs/spu_jobs.h"
+#include "test_config.h"
 
 namespace halogen::jobs {
 namespace {

@@ -5,9 +5,9 @@
 #include <cstring>
 #include <vector>
 
-#include "halogen/spu_jobs/spu_jobs.hpp"
-#include "kernels.hpp"
-#include "test_config.hpp"
+#include "halogen/spu_jobs/spu_jobs.h"
+#include "kernels.h"
+#include "test_config.h"
 
 namespace halogen::jobs {
 namespace {

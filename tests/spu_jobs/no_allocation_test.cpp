@@ -8,7 +8,7 @@
 #include <new>
 #include <vector>
 
-#include "halogen/spu_jobs/spu_jobs.hpp"
+#include "halogen/spu_jobs/spu_jobs.h"
 
 namespace {
 std::atomic<bool> g_counting{false};

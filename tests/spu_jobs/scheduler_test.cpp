@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "halogen/spu_jobs/spu_jobs.hpp"
-#include "test_config.hpp"
+#include "halogen/spu_jobs/spu_jobs.h"
+#include "test_config.h"
 
 namespace halogen::jobs {
 namespace {

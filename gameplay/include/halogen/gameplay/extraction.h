@@ -14,10 +14,10 @@
 #include <span>
 #include <vector>
 
-#include "halogen/ecs/registry.hpp"
+#include "halogen/ecs/registry.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/frame.h"
-#include "halogen/spu_jobs/scheduler.hpp"
+#include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::gameplay {
 

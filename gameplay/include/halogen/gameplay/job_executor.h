@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "halogen/ecs/executor.hpp"
-#include "halogen/spu_jobs/counter.hpp"
-#include "halogen/spu_jobs/scheduler.hpp"
+#include "halogen/ecs/executor.h"
+#include "halogen/spu_jobs/counter.h"
+#include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::gameplay {
 

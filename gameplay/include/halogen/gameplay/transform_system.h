@@ -4,8 +4,8 @@
 // frame it also copies world into prev_world for entities that moved last frame.
 #pragma once
 
-#include "halogen/ecs/registry.hpp"
-#include "halogen/ecs/scheduler.hpp"
+#include "halogen/ecs/registry.h"
+#include "halogen/ecs/scheduler.h"
 
 namespace halogen::gameplay {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "halogen/ecs/registry.hpp"
+#include "halogen/ecs/registry.h"
 #include "halogen/gameplay/extraction.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/scene_description.h"

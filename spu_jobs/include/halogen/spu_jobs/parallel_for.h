@@ -10,7 +10,7 @@
 #include <exception>
 #include <type_traits>
 
-#include "halogen/spu_jobs/scheduler.hpp"
+#include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::jobs {
 

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "halogen/ecs/component_key.hpp"
+#include "halogen/ecs/component_key.h"
 
 namespace halogen::ecs {
 
@@ -57,7 +57,7 @@ class Access {
 
 }  // namespace halogen::ecs
 
-#include "halogen/ecs/registry.hpp"
+#include "halogen/ecs/registry.h"
 
 namespace halogen::ecs {
 

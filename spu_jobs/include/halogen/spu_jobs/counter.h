@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "halogen/spu_jobs/detail/spin_lock.hpp"
+#include "halogen/spu_jobs/detail/spin_lock.h"
 
 namespace halogen::jobs {
 

@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "halogen/ecs/check.hpp"
+#include "halogen/ecs/check.h"
 
 namespace halogen::ecs::test {
 
@@ -30,7 +30,7 @@ struct C {
 
 }  // namespace halogen::ecs::test
 
-// Contract violations abort in debug builds and throw ecs::Error in release ones (check.hpp);
+// Contract violations abort in debug builds and throw ecs::Error in release ones (check.h);
 // tests assert whichever the build promises. Variadic: the expression may contain commas (template arguments).
 #ifdef NDEBUG
 #define EXPECT_ECS_CHECK_FAILS(...) EXPECT_THROW((__VA_ARGS__), ::halogen::ecs::Error)

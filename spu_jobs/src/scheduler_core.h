@@ -11,9 +11,9 @@
 #include <thread>
 #include <vector>
 
-#include "bounded_queue.hpp"
-#include "fiber.hpp"
-#include "halogen/spu_jobs/scheduler.hpp"
+#include "bounded_queue.h"
+#include "fiber.h"
+#include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::jobs::detail {
 

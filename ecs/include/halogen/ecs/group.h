@@ -1,5 +1,5 @@
 // Group<Ts...>: fast path over the entities that have all of Ts (2..N components) when the
-// registry keeps those pools aligned for it (an owning group, see group_state.hpp). Iteration
+// registry keeps those pools aligned for it (an owning group, see group_state.h). Iteration
 // is a plain loop over parallel packed arrays, no sparse lookups. Made by Registry::group.
 // Like View, a non-const T is write access and marks visited components changed.
 #pragma once
@@ -11,8 +11,8 @@
 #include <type_traits>
 #include <utility>
 
-#include "halogen/ecs/group_state.hpp"
-#include "halogen/ecs/pool.hpp"
+#include "halogen/ecs/group_state.h"
+#include "halogen/ecs/pool.h"
 
 namespace halogen::ecs {
 

@@ -8,11 +8,11 @@
 #include <string_view>
 #include <type_traits>
 
-#include "halogen/ecs/access.hpp"
-#include "halogen/ecs/changed.hpp"
-#include "halogen/ecs/check.hpp"
-#include "halogen/ecs/command_buffer.hpp"
-#include "halogen/ecs/registry.hpp"
+#include "halogen/ecs/access.h"
+#include "halogen/ecs/changed.h"
+#include "halogen/ecs/check.h"
+#include "halogen/ecs/command_buffer.h"
+#include "halogen/ecs/registry.h"
 
 namespace halogen::ecs {
 

@@ -4,7 +4,7 @@
 
 #include <deque>
 
-#include "halogen/ecs/executor.hpp"
+#include "halogen/ecs/executor.h"
 
 namespace halogen::ecs {
 

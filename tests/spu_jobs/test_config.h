@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "halogen/spu_jobs/scheduler.hpp"
+#include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::jobs::test {
 

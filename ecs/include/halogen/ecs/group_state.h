@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "halogen/ecs/component_key.hpp"
-#include "halogen/ecs/sparse_set.hpp"
+#include "halogen/ecs/component_key.h"
+#include "halogen/ecs/sparse_set.h"
 
 namespace halogen::ecs {
 

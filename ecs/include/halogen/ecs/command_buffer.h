@@ -21,8 +21,8 @@
 #include <utility>
 #include <vector>
 
-#include "halogen/ecs/byte_arena.hpp"
-#include "halogen/ecs/entity.hpp"
+#include "halogen/ecs/byte_arena.h"
+#include "halogen/ecs/entity.h"
 
 namespace halogen::ecs {
 
@@ -105,8 +105,8 @@ class CommandBuffer {
 
 }  // namespace halogen::ecs
 
-// The thunks need the full Registry; registry.hpp does not depend on this header.
-#include "halogen/ecs/registry.hpp"
+// The thunks need the full Registry; registry.h does not depend on this header.
+#include "halogen/ecs/registry.h"
 
 namespace halogen::ecs {
 

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <span>
 
-#include "halogen/spu_jobs/parallel_for.hpp"
+#include "halogen/spu_jobs/parallel_for.h"
 
 namespace halogen::jobs {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "halogen/ecs/access.hpp"
+#include "halogen/ecs/access.h"
 
 namespace halogen::ecs {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "halogen/ecs/entity.hpp"
+#include "halogen/ecs/entity.h"
 
 namespace halogen::ecs {
 

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "halogen/ecs/sparse_set.hpp"
+#include "halogen/ecs/sparse_set.h"
 
 namespace halogen::ecs {
 

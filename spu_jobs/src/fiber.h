@@ -8,7 +8,7 @@
 
 #include <boost/context/detail/fcontext.hpp>
 
-#include "halogen/spu_jobs/job_decl.hpp"
+#include "halogen/spu_jobs/job_decl.h"
 
 namespace halogen::jobs {
 class Counter;

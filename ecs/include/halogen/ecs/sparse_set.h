@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "halogen/ecs/component_key.hpp"
-#include "halogen/ecs/entity.hpp"
+#include "halogen/ecs/component_key.h"
+#include "halogen/ecs/entity.h"
 
 namespace halogen::ecs {
 

@@ -23,13 +23,13 @@
 #include <utility>
 #include <vector>
 
-#include "halogen/ecs/changed.hpp"
-#include "halogen/ecs/check.hpp"
-#include "halogen/ecs/entity_allocator.hpp"
-#include "halogen/ecs/group.hpp"
-#include "halogen/ecs/group_state.hpp"
-#include "halogen/ecs/pool.hpp"
-#include "halogen/ecs/view.hpp"
+#include "halogen/ecs/changed.h"
+#include "halogen/ecs/check.h"
+#include "halogen/ecs/entity_allocator.h"
+#include "halogen/ecs/group.h"
+#include "halogen/ecs/group_state.h"
+#include "halogen/ecs/pool.h"
+#include "halogen/ecs/view.h"
 
 namespace halogen::ecs {
 

@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "halogen/ecs/executor.hpp"
+#include "halogen/ecs/executor.h"
 
 namespace halogen::ecs::test {
 

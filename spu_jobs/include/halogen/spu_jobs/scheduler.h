@@ -9,9 +9,9 @@
 #include <span>
 #include <type_traits>
 
-#include "halogen/spu_jobs/counter.hpp"
-#include "halogen/spu_jobs/job_decl.hpp"
-#include "halogen/spu_jobs/status.hpp"
+#include "halogen/spu_jobs/counter.h"
+#include "halogen/spu_jobs/job_decl.h"
+#include "halogen/spu_jobs/status.h"
 
 namespace halogen::jobs {
 

@@ -1,5 +1,5 @@
 // Scheduler: runs a frame's systems as a job graph. Systems are registered once with their
-// Access; the graph (frame_graph.hpp) orders conflicting systems by registration order and
+// Access; the graph (frame_graph.h) orders conflicting systems by registration order and
 // lets the rest run in parallel on the caller's SystemExecutor. Each system records structural
 // changes into its own CommandBuffer; at every sync point (add_sync_point, and the end of the
 // frame) the buffers of the finished stage are applied in registration order.
@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "halogen/ecs/access.hpp"
-#include "halogen/ecs/command_buffer.hpp"
-#include "halogen/ecs/executor.hpp"
-#include "halogen/ecs/frame_graph.hpp"
-#include "halogen/ecs/registry.hpp"
-#include "halogen/ecs/system_context.hpp"
+#include "halogen/ecs/access.h"
+#include "halogen/ecs/command_buffer.h"
+#include "halogen/ecs/executor.h"
+#include "halogen/ecs/frame_graph.h"
+#include "halogen/ecs/registry.h"
+#include "halogen/ecs/system_context.h"
 
 namespace halogen::ecs {
 

@@ -20,8 +20,8 @@
 #include <type_traits>
 #include <utility>
 
-#include "halogen/ecs/check.hpp"
-#include "halogen/ecs/pool.hpp"
+#include "halogen/ecs/check.h"
+#include "halogen/ecs/pool.h"
 
 namespace halogen::ecs {
 
