@@ -266,12 +266,19 @@ struct DeferredRenderer::Impl {
                           0xFF, 0xFF, 0};
 
     // Mark: back faces, depth GREATER_EQUAL, write the light's value where the depth test passes.
-    GraphicsPipelineDesc d = vol;
-    d.cull = VK_CULL_MODE_FRONT_BIT;
-    d.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
-    d.stencil_test = true;
-    d.stencil_front = d.stencil_back = mark;
-    light_mark_pipeline = create_graphics_pipeline(ctx, cache.handle(), d);
+    GraphicsPipelineDesc marking = vol;
+    marking.cull = VK_CULL_MODE_FRONT_BIT;
+    marking.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
+    marking.stencil_test = true;
+    marking.stencil_front = marking.stencil_back = mark;
+    light_mark_pipeline = create_graphics_pipeline(ctx, cache.handle(), marking);
+    // The lighting pass renders into RT0 with the depth-stencil attached; marking there needs a
+    // pipeline with the same attachments (RT0 attached, never written).
+    marking.color_formats = {kAccumulationFormat};
+    marking.blend = {VkPipelineColorBlendAttachmentState{}};
+    light_mark_in_lighting_pipeline = create_graphics_pipeline(ctx, cache.handle(), marking);
+
+    GraphicsPipelineDesc d;
 
     for (int mode = 0; mode < 3; ++mode) {
       d = vol;
@@ -292,17 +299,6 @@ struct DeferredRenderer::Impl {
       d.blend = {additive_blend()};
       light_shade_pipeline[mode] = create_graphics_pipeline(ctx, cache.handle(), d);
     }
-    // The lighting pass renders into RT0 with the depth-stencil attached; marking there needs a
-    // pipeline with the same attachments.
-    d = vol;
-    d.cull = VK_CULL_MODE_FRONT_BIT;
-    d.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
-    d.stencil_test = true;
-    d.stencil_front = d.stencil_back = mark;
-    d.color_formats = {kAccumulationFormat};
-    VkPipelineColorBlendAttachmentState no_writes{};
-    d.blend = {no_writes};
-    light_mark_in_lighting_pipeline = create_graphics_pipeline(ctx, cache.handle(), d);
 
     GraphicsPipelineDesc fs_light = sun;  // full-screen triangle on the far plane, depth GREATER
     fs_light.fragment_shader = "local_light.frag";

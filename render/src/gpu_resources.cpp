@@ -9,6 +9,19 @@
 #include "halogen/render/vk_check.h"
 
 namespace halogen::render {
+namespace {
+
+// One dedicated allocation of a memory type with `properties` (see the header: counts are small).
+OwnedMemory allocate(const Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags properties) {
+  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  alloc.allocationSize = req.size;
+  alloc.memoryTypeIndex = ctx.memory_type(req.memoryTypeBits, properties);
+  VkDeviceMemory mem;
+  HALOGEN_VK(vkAllocateMemory(ctx.device(), &alloc, nullptr, &mem));
+  return OwnedMemory(ctx.device(), mem);
+}
+
+}  // namespace
 
 Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible) : size_(size) {
   VkDevice dev = ctx.device();
@@ -22,16 +35,10 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, 
 
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(dev, raw, &req);
-  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  alloc.allocationSize = req.size;
-  alloc.memoryTypeIndex = ctx.memory_type(
-      req.memoryTypeBits, host_visible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
-                                       : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VkDeviceMemory mem;
-  HALOGEN_VK(vkAllocateMemory(dev, &alloc, nullptr, &mem));
-  memory_ = OwnedMemory(dev, mem);
-  HALOGEN_VK(vkBindBufferMemory(dev, raw, mem, 0));
-  if (host_visible) HALOGEN_VK(vkMapMemory(dev, mem, 0, VK_WHOLE_SIZE, 0, &mapped_));
+  memory_ = allocate(ctx, req, host_visible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                            : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  HALOGEN_VK(vkBindBufferMemory(dev, raw, memory_, 0));
+  if (host_visible) HALOGEN_VK(vkMapMemory(dev, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
 }
 
 bool is_depth_format(VkFormat format) {
@@ -93,13 +100,8 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : desc_(desc), aspect_(a
 
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(dev, raw, &req);
-  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  alloc.allocationSize = req.size;
-  alloc.memoryTypeIndex = ctx.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VkDeviceMemory mem;
-  HALOGEN_VK(vkAllocateMemory(dev, &alloc, nullptr, &mem));
-  memory_ = OwnedMemory(dev, mem);
-  HALOGEN_VK(vkBindImageMemory(dev, raw, mem, 0));
+  memory_ = allocate(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  HALOGEN_VK(vkBindImageMemory(dev, raw, memory_, 0));
 
   auto make_view = [&](VkImageAspectFlags aspect) {
     VkImageViewCreateInfo v{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
