@@ -30,3 +30,9 @@ add_test(NAME Sandbox.EcsFrameLoopMatchesTheSmokeGolden
                  ${CMAKE_BINARY_DIR}/test-output/sandbox-ecs ${sandbox} --headless --frames 2 --width 640 --height 360)
 set_tests_properties(Sandbox.EcsFrameLoopMatchesTheSmokeGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      FAIL_REGULAR_EXPRESSION "vulkan validation")
+add_test(NAME Sandbox.UnknownDeviceInHalogenDeviceEnvIsAClearError
+         COMMAND ${CMAKE_COMMAND} -E env HALOGEN_DEVICE=no-such-gpu
+                 ${expect} "error: no Vulkan 1.3 device .*matches the name 'no-such-gpu'" ${sandbox} --headless)
+add_test(NAME Sandbox.BrokenSceneFileIsAClearError
+         COMMAND ${expect} "error: scene '.*broken.json' is not valid JSON" ${sandbox} --headless
+                 --scene ${CMAKE_CURRENT_SOURCE_DIR}/broken.json)
