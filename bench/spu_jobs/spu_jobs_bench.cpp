@@ -5,10 +5,11 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <string_view>
 #include <thread>
-#include <cstdint>
 #include <vector>
 
 #include <boost/context/detail/fcontext.hpp>
@@ -84,6 +85,28 @@ void BM_ParkResume(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_ParkResume)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime();
+
+// The physical floor of any cross-thread hand-off on this machine: one atomic bounced between
+// two threads (a store seen by the other core and answered). A 2-thread park/resume needs at
+// least two such one-way trips (the job to the other worker, the waiter back), so it cannot
+// beat twice the one-way figure reported here.
+void BM_CoreToCoreRoundTrip(benchmark::State& state) {
+  alignas(64) std::atomic<int> flag{0};
+  std::atomic<bool> stop{false};
+  std::thread peer([&] {
+    while (!stop.load(std::memory_order_relaxed)) {
+      if (flag.load(std::memory_order_acquire) == 1) flag.store(0, std::memory_order_release);
+    }
+  });
+  for (auto _ : state) {
+    flag.store(1, std::memory_order_release);
+    while (flag.load(std::memory_order_acquire) != 0) {
+    }
+  }
+  stop.store(true);
+  peer.join();
+}
+BENCHMARK(BM_CoreToCoreRoundTrip)->UseRealTime();
 
 // --- sphere-frustum cull, 1M spheres ----------------------------------------------------------
 struct CullScene {

@@ -19,6 +19,7 @@ print(f"plain call through pointer      {plain_call:8.2f} ns")
 for t in (1, 2):
     print(f"empty job, {t} thread(s)          {ns(f'BM_EmptyJob/threads:{t}', 1000):8.2f} ns/job")
 print(f"fcontext switch pair            {ns('BM_FcontextSwitchPair'):8.2f} ns")
+print(f"core-to-core round trip         {ns('BM_CoreToCoreRoundTrip'):8.2f} ns (floor of a cross-thread hand-off)")
 for t in (1, 2):
     print(f"park/resume, {t} thread(s)        {ns(f'BM_ParkResume/threads:{t}'):8.2f} ns")
 cases = [("cull 1M", "BM_Cull_PlainLoop/spheres:1048576", "BM_Cull_ParallelFor/threads:{t}/spheres:1048576/chunks:64",
