@@ -5,6 +5,8 @@
 //                                 volumes + queries + conditional rendering against one
 //                                 full-screen pass per light, side by side in one run
 //   BM_LightRadius/r              one point light of growing radius: time against lit pixels
+//   BM_SunPrePass/stencil:1|0     the sun with and without its stencil pre-pass over a floor
+//                                 whose half is sun-occluded
 // Run: build/bench/render/light_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //        --benchmark_out=light_bench.json --benchmark_out_format=json
 #include <memory>
@@ -122,6 +124,34 @@ void BM_LightRadius(benchmark::State& state) {
 }
 BENCHMARK(BM_LightRadius)->ArgName("radius_x4")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(32)
     ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
+
+// The sun over a floor whose left half has sun occlusion 0 (as baking would mark a covered
+// area): with the stencil pre-pass the sun shader skips that half.
+void BM_SunPrePass(benchmark::State& state) {
+  static const struct HalfCovered {
+    SceneAsset asset;
+    std::unique_ptr<GpuScene> scene;
+    HalfCovered() {
+      MaterialAsset open_sky, covered;
+      open_sky.metallic = covered.metallic = 0.0f;
+      covered.sun_occlusion = 0.0f;
+      add_plane(asset, 40.0f, glm::translate(glm::mat4(1.0f), {-20.0f, 0.0f, 0.0f}), add_material(asset, covered));
+      add_plane(asset, 40.0f, glm::translate(glm::mat4(1.0f), {20.0f, 0.0f, 0.0f}), add_material(asset, open_sky));
+      scene = bench().renderer.upload(asset);
+    }
+  } half;
+  FrameDescription f;
+  f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(0, 6, 10), glm::vec3(0, 0, 0), glm::vec3(0, 1, 0))), 0.9f,
+                     float(kW) / float(kH), 0.1f, 100.0f);
+  half.scene->append_draws(half.asset, glm::mat4(1.0f), f.opaque);
+  f.suns.push_back({glm::normalize(glm::vec3(-0.3f, -1.0f, -0.2f)), glm::vec3(1.0f), 1.0f});
+  bench().renderer.settings().sun_stencil = state.range(0) != 0;
+  run_frames(state, f, *half.scene, {"lighting"});
+  const FrameStats s = bench().renderer.render(f, *half.scene);
+  state.counters["sun_marked_pixels"] = double(s.sun_marked_pixels);
+  bench().renderer.settings().sun_stencil = true;
+}
+BENCHMARK(BM_SunPrePass)->ArgName("stencil")->Arg(1)->Arg(0)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 }  // namespace halogen::render

@@ -34,8 +34,11 @@ constexpr const char* kPassNames[kPassCount] = {"geometry", "light_query", "ligh
 constexpr VkImageLayout kLightingDepthLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_STENCIL_ATTACHMENT_OPTIMAL;
 
 // Stencil values 1..255 name the light that marked a pixel; wrapping clears the stencil.
-constexpr uint32_t kStencilRefs = 255;
-uint32_t stencil_ref(std::size_t light) { return static_cast<uint32_t>(light % kStencilRefs) + 1; }
+// Stencil values in the lighting pass: 1 marks sun-reachable pixels (the sun pre-pass),
+// 2..255 name the local light that marked a pixel; wrapping clears the stencil.
+constexpr uint32_t kSunStencilRef = 1;
+constexpr uint32_t kStencilRefs = 254;
+uint32_t stencil_ref(std::size_t light) { return static_cast<uint32_t>(light % kStencilRefs) + 2; }
 
 // How a light's volume is drawn, decided per light on the CPU.
 enum class VolumeMode { marked, unmarked, inside };
@@ -152,7 +155,10 @@ struct DeferredRenderer::Impl {
   OwnedPipelineLayout output_pipeline_layout;
   OwnedPipeline geometry_pipeline;
   OwnedPipeline geometry_double_sided_pipeline;
-  OwnedPipeline sun_pipeline;
+  OwnedPipeline sun_pipeline;         // every pixel with geometry
+  OwnedPipeline sun_mark_pipeline;    // pre-pass: stencil-mark pixels with sun occlusion > 0
+  OwnedPipeline sun_marked_pipeline;  // shade marked pixels only
+  OwnedQueryPool sun_query;           // pixels the pre-pass marked
   // Local lights: [mode] for query and shade; marking is one pipeline.
   OwnedPipeline light_mark_pipeline;              // in the query pass (depth-stencil only)
   OwnedPipeline light_mark_in_lighting_pipeline;  // in the lighting pass (RT0 attached, not written)
@@ -188,6 +194,7 @@ struct DeferredRenderer::Impl {
   OwnedFence fence;
   OwnedQueryPool timestamps;
   std::vector<LightDraw> light_draws;  // rebuilt each frame; capacity kept
+  bool ran_sun_mark = false;           // this frame recorded the sun pre-pass (and its query)
 
   Impl(const Context& c, const PipelineCache& pc, const RendererDesc& d) : ctx(c), cache(pc), desc(d) {}
 
@@ -248,6 +255,18 @@ struct DeferredRenderer::Impl {
     sun.depth_test = true;  // the triangle lies on the far plane: GREATER passes where geometry is
     sun.depth_compare = VK_COMPARE_OP_GREATER;
     sun_pipeline = create_graphics_pipeline(ctx, cache.handle(), sun);
+    GraphicsPipelineDesc sun_marked = sun;
+    sun_marked.stencil_test = true;
+    sun_marked.stencil_front = sun_marked.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP,
+                                                          VK_COMPARE_OP_EQUAL, 0xFF, 0x00, 0};
+    sun_marked_pipeline = create_graphics_pipeline(ctx, cache.handle(), sun_marked);
+    GraphicsPipelineDesc sun_mark = sun;
+    sun_mark.fragment_shader = "sun_mark.frag";
+    sun_mark.blend = {VkPipelineColorBlendAttachmentState{}};  // RT0 attached, not written
+    sun_mark.stencil_test = true;
+    sun_mark.stencil_front = sun_mark.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP,
+                                                      VK_COMPARE_OP_ALWAYS, 0xFF, 0xFF, 0};
+    sun_mark_pipeline = create_graphics_pipeline(ctx, cache.handle(), sun_mark);
 
     // Light volumes (the talk's "Determine lit pixels" and "Shade lit pixels").
     GraphicsPipelineDesc vol;
@@ -366,6 +385,12 @@ struct DeferredRenderer::Impl {
     ensure_draw_capacity(256);
     create_light_volumes();
     ensure_light_capacity(64);
+    VkQueryPoolCreateInfo sq{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    sq.queryType = VK_QUERY_TYPE_OCCLUSION;
+    sq.queryCount = 1;
+    VkQueryPool q;
+    HALOGEN_VK(vkCreateQueryPool(ctx.device(), &sq, nullptr, &q));
+    sun_query = OwnedQueryPool(ctx.device(), q);
 
     VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -517,6 +542,8 @@ struct DeferredRenderer::Impl {
     std::array<bool, kPassCount> ran{};
     if (timestamps) vkCmdResetQueryPool(cmd, timestamps, 0, 2 * kPassCount);
     if (!frame.lights.empty()) vkCmdResetQueryPool(cmd, occlusion, 0, static_cast<uint32_t>(frame.lights.size()));
+    vkCmdResetQueryPool(cmd, sun_query, 0, 1);
+    ran_sun_mark = false;
     const VkImageAspectFlags ds_aspect = depth.aspect();
 
     // --- geometry pass ---
@@ -703,9 +730,18 @@ struct DeferredRenderer::Impl {
       vkCmdBeginRendering(cmd, &li);
       set_viewport(cmd, w, h);
       if (!frame.suns.empty()) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sun_pipeline);
         VkDescriptorSet sets[] = {frame_set, gbuffer_set};
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, sets, 0, nullptr);
+        vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, kSunStencilRef);
+        if (settings.sun_stencil) {  // "Stencil mark potentially lit pixels, use only sun occlusion"
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sun_mark_pipeline);
+          vkCmdBeginQuery(cmd, sun_query, 0, ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0);
+          vkCmdDraw(cmd, 3, 1, 0, 0);
+          vkCmdEndQuery(cmd, sun_query, 0);
+          ran_sun_mark = true;
+        }
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                          settings.sun_stencil ? sun_marked_pipeline.get() : sun_pipeline.get());
         for (const DirectionalLight& sun : frame.suns) {
           shader::SunLightData push{};
           const glm::vec3 to_light = -glm::normalize(glm::mat3(frame.view.view) * sun.direction);
@@ -834,6 +870,11 @@ struct DeferredRenderer::Impl {
       stats.passes.push_back(ps);
     }
 
+    if (ran_sun_mark) {
+      HALOGEN_VK(vkGetQueryPoolResults(ctx.device(), sun_query, 0, 1, sizeof(uint64_t), &stats.sun_marked_pixels,
+                                       sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+      stats.sun_stencil = true;
+    }
     stats.lights_submitted = static_cast<uint32_t>(frame.lights.size());
     if (ran[kPassLightQuery]) {
       std::vector<uint64_t> samples(frame.lights.size());

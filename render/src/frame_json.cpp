@@ -61,6 +61,8 @@ std::string stats_to_json(const FrameStats& s) {
   j["lights_submitted"] = s.lights_submitted;
   j["lights_lit_nothing"] = s.lights_lit_nothing;
   j["pixels_shaded"] = s.pixels_shaded;
+  j["sun_stencil"] = s.sun_stencil;
+  j["sun_marked_pixels"] = s.sun_marked_pixels;
   j["draws"] = s.draws;
   j["triangles"] = s.triangles;
   j["cpu_record_ms"] = s.cpu_record_ms;

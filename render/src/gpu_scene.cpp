@@ -61,7 +61,7 @@ GpuScene::GpuScene(const Context& ctx, const SceneAsset& asset, VkDescriptorSetL
     md.base_color = m.base_color;
     md.emissive = glm::vec4(m.emissive, 0.0f);
     md.params = glm::vec4(m.metallic, m.roughness, m.normal_scale, m.occlusion_strength);
-    md.flags = glm::vec4(m.alpha_mask ? m.alpha_cutoff : 0.0f, 1.0f, m.normal_texture == kNoTexture ? 0.0f : 1.0f, 0.0f);
+    md.flags = glm::vec4(m.alpha_mask ? m.alpha_cutoff : 0.0f, m.sun_occlusion, m.normal_texture == kNoTexture ? 0.0f : 1.0f, 0.0f);
     std::memcpy(data.data() + i * slot, &md, sizeof md);
   }
   materials_ = upload_buffer(ctx, data, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);

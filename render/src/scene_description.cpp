@@ -125,6 +125,7 @@ LoadedScene load_scene_file(const std::string& path) {
     m.metallic = r.number(Reader::at(b, "metallic"), where + ".metallic", 0.0f, 0.0f, 1.0f);
     m.roughness = r.number(Reader::at(b, "roughness"), where + ".roughness", 0.7f, 0.0f, 1.0f);
     m.emissive = r.vec3(Reader::at(b, "emissive"), where + ".emissive", glm::vec3(0.0f));
+    m.sun_occlusion = r.number(Reader::at(b, "sun_occlusion"), where + ".sun_occlusion", 1.0f, 0.0f, 1.0f);
     const glm::vec3 half = r.vec3(Reader::at(b, "half_extents"), where + ".half_extents", glm::vec3(0.5f));
     if (glm::min(half.x, glm::min(half.y, half.z)) <= 0.0f) r.fail(where + ".half_extents", "every extent must be > 0");
     add_box(scene.asset, half, placement(r, b, where), add_material(scene.asset, m));

@@ -23,3 +23,9 @@ find_program(XVFB_RUN xvfb-run REQUIRED)
 add_test(NAME Window.DrawsResizesMinimisesAndCloses
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:window_test>)
 set_tests_properties(Window.DrawsResizesMinimisesAndCloses PROPERTIES LABELS render FAIL_REGULAR_EXPRESSION "SKIPPED|vulkan validation")
+
+# Frames must not depend on lavapipe's thread count: the light goldens again, single-threaded.
+add_test(NAME Render.GoldensHoldWithOneLavapipeThread
+         COMMAND render_tests --gtest_filter=*Golden*)
+set_tests_properties(Render.GoldensHoldWithOneLavapipeThread PROPERTIES
+  ENVIRONMENT "HALOGEN_VALIDATION=1;LP_NUM_THREADS=1" LABELS render)

@@ -384,3 +384,46 @@ TEST_F(VulkanTest, GBufferHoldsTheExactEncodingsTheSharedHeaderDefines) {
 
 }  // namespace
 }  // namespace halogen::render
+
+namespace halogen::render {
+namespace {
+
+// The talk's sun pre-pass: only pixels whose G-buffer sun occlusion is above zero are shaded.
+TEST_F(VulkanTest, SunPrePassMarksExactlyThePixelsWithSunOcclusionAndSkipsTheRest) {
+  Fixture fx(context());
+  SceneAsset asset;
+  MaterialAsset open_sky, covered;
+  open_sky.metallic = covered.metallic = 0.0f;
+  covered.sun_occlusion = 0.0f;  // e.g. under a roof, as baking would say
+  add_plane(asset, 10.0f, glm::translate(glm::mat4(1.0f), {-5.0f, 0.0f, 0.0f}), add_material(asset, covered));
+  add_plane(asset, 10.0f, glm::translate(glm::mat4(1.0f), {5.0f, 0.0f, 0.0f}), add_material(asset, open_sky));
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {0.0f, 4.0f, 6.0f}, {0.0f, 0.0f, 0.0f});
+  f.suns.push_back({glm::normalize(glm::vec3(-0.3f, -1.0f, -0.2f)), glm::vec3(1.0f), 1.0f});
+  const FrameStats marked = fx.renderer.render(f, *scene);
+  const HostImage with_pre_pass = fx.renderer.read_output();
+  const HostImage rt3 = fx.renderer.read_gbuffer(3);
+  const std::vector<float> depth = fx.renderer.read_depth();
+  uint64_t geometry = 0, sunlit = 0;
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    if (depth[i] >= 1.0f) continue;
+    ++geometry;
+    sunlit += uint8_t(rt3.pixels[i * 4 + 3]) > 0 ? 1 : 0;
+  }
+  ASSERT_TRUE(marked.sun_stencil);
+  EXPECT_EQ(marked.sun_marked_pixels, sunlit);
+  const double skipped = 1.0 - double(marked.sun_marked_pixels) / double(geometry);
+  std::printf("sun pre-pass: %llu of %llu geometry pixels marked, %.1f %% skipped\n",
+              (unsigned long long)marked.sun_marked_pixels, (unsigned long long)geometry, 100.0 * skipped);
+  EXPECT_GT(skipped, 0.3);
+  EXPECT_LT(skipped, 0.7);
+  // Skipping changes nothing visible: occluded pixels got no sun light anyway.
+  fx.renderer.settings().sun_stencil = false;
+  const FrameStats unmarked = fx.renderer.render(f, *scene);
+  EXPECT_FALSE(unmarked.sun_stencil);
+  const auto r = testing::compare_images(with_pre_pass, fx.renderer.read_output(), {0.0f, 0.0f, 0.0f});
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+}  // namespace
+}  // namespace halogen::render

@@ -5,8 +5,10 @@
 //
 // Passes, in order (each is recorded only when it has work; FrameStats says which ran):
 //   geometry  fill the four render targets + D24S8; RT0 starts as ambient + emissive
-//   lighting  sun: a full-screen triangle at the far plane, depth GREATER, so only pixels with
-//             geometry are shaded; additive into RT0
+//   light_query  local lights: stencil marks and occlusion queries
+//   lighting  sun: a stencil pre-pass marks pixels with sun occlusion > 0, then a full-screen
+//             triangle at the far plane (depth GREATER: geometry only) shades the marked ones;
+//             then the local lights under conditional rendering; all additive into RT0
 //   output    RT0 decoded from [0..2] to the display image
 #pragma once
 
@@ -46,6 +48,9 @@ struct RendererSettings {
   bool light_volumes = true;
   // false: lights whose query found no pixel are still shaded (stencil only limits them).
   bool conditional_rendering = true;
+  // The sun's stencil pre-pass: only pixels whose G-buffer sun occlusion is above zero are
+  // shaded by the sun. false: every pixel with geometry is.
+  bool sun_stencil = true;
   GBufferView view = GBufferView::final_image;
 };
 

@@ -88,7 +88,9 @@ struct FrameStats {
   std::vector<LightStats> lights;
   uint32_t lights_submitted = 0;
   uint32_t lights_lit_nothing = 0;
-  uint64_t pixels_shaded = 0;  // sum of lit pixels over local lights (plus sun pixels)
+  uint64_t pixels_shaded = 0;      // sum of lit pixels over local lights
+  bool sun_stencil = false;        // the sun pre-pass ran
+  uint64_t sun_marked_pixels = 0;  // pixels it marked (shaded by the sun); the rest were skipped
   uint32_t draws = 0;
   uint64_t triangles = 0;
   double cpu_record_ms = 0.0;

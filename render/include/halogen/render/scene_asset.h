@@ -59,6 +59,7 @@ struct MaterialAsset {
   int32_t metallic_roughness_texture = kNoTexture;
   int32_t occlusion_texture = kNoTexture;
   int32_t emissive_texture = kNoTexture;
+  float sun_occlusion = 1.0f;  // pre-baked sun visibility until baking exists (0 = never sunlit)
   bool double_sided = false;
   bool alpha_mask = false;
   float alpha_cutoff = 0.5f;
