@@ -8,6 +8,8 @@ layout(set = 1, binding = 0) uniform sampler2D u_normal;       // RT1
 layout(set = 1, binding = 1) uniform sampler2D u_motion_spec;  // RT2
 layout(set = 1, binding = 2) uniform sampler2D u_albedo;       // RT3
 layout(set = 1, binding = 3) uniform sampler2D u_depth;
+layout(set = 1, binding = 4) uniform sampler2DShadow u_shadow_map;  // hardware depth compare
+layout(set = 1, binding = 5, std430) readonly buffer ShadowBlock { ShadowData u_shadows[]; };
 
 layout(push_constant) uniform LightBlock { LocalLightData u_light; };
 layout(location = 0) out vec4 out_light;
@@ -24,6 +26,19 @@ void main() {
     attenuation *= spot_falloff(dot(-l, u_light.direction_cos_outer.xyz), u_light.direction_cos_outer.w,
                                 u_light.params.x);
   vec3 n = decode_normal(texelFetch(u_normal, pixel, 0).xy);
+  if (u_light.params.z >= 0.0 && attenuation > 0.0) {
+    // 3x3 PCF (9 taps, each a hardware 2x2 bilinear compare); the position is pushed along the
+    // normal by a distance that grows with the shadow-map texel's footprint (normal offset).
+    ShadowData sd = u_shadows[int(u_light.params.z)];
+    vec3 p = position + n * (sd.params.z * distance);
+    vec4 clip = sd.view_to_light_clip * vec4(p, 1.0);
+    vec3 ndc = clip.xyz / clip.w;
+    vec2 uv = ndc.xy * 0.5 + 0.5;
+    float lit = 0.0;
+    for (int y = -1; y <= 1; ++y)
+      for (int x = -1; x <= 1; ++x) lit += texture(u_shadow_map, vec3(uv + vec2(x, y) * sd.params.y, ndc.z));
+    attenuation *= mix(1.0, lit / 9.0, sd.params.x);
+  }
   vec4 ms = texelFetch(u_motion_spec, pixel, 0);
   vec3 albedo = texelFetch(u_albedo, pixel, 0).rgb;
   vec3 light = u_light.color.rgb * attenuation * phong(albedo, ms.w, decode_spec_power(ms.z), n, l, normalize(-position));

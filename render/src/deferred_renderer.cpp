@@ -26,6 +26,8 @@ constexpr VkFormat kMotionSpecFormat = VK_FORMAT_R8G8B8A8_UNORM;   // RT2
 constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;        // RT3
 constexpr VkFormat kOutputFormat = VK_FORMAT_R8G8B8A8_SRGB;
 constexpr uint32_t kGBufferTargets = 4;
+constexpr VkFormat kShadowFormat = VK_FORMAT_D16_UNORM;  // "Max 1024x1024xD16 shadow map"
+constexpr uint32_t kShadowSize = 1024;
 
 enum Pass : uint32_t { kPassGeometry, kPassLightQuery, kPassLighting, kPassOutput, kPassCount };
 constexpr const char* kPassNames[kPassCount] = {"geometry", "light_query", "lighting", "output"};
@@ -136,6 +138,8 @@ View frame_bounds(const glm::vec3& min, const glm::vec3& max, const glm::vec3& f
 struct LightDraw {
   VolumeMode mode = VolumeMode::marked;
   bool cone = false;
+  int32_t shadow = -1;  // shadow list index when this light renders a shadow map this frame
+  float shadow_strength = 0.0f;
   shader::LocalLightData push{};
 };
 
@@ -146,6 +150,7 @@ struct DeferredRenderer::Impl {
 
   OwnedSampler material_sampler;
   OwnedSampler point_sampler;
+  OwnedSampler shadow_sampler;
   OwnedDescriptorSetLayout frame_layout;     // set 0: ViewData UBO, DrawData SSBO
   OwnedDescriptorSetLayout material_layout;  // set 1 (geometry): MaterialData + 5 textures
   OwnedDescriptorSetLayout gbuffer_layout;   // set 1 (lighting): RT1, RT2, RT3, depth
@@ -159,6 +164,14 @@ struct DeferredRenderer::Impl {
   OwnedPipeline sun_mark_pipeline;    // pre-pass: stencil-mark pixels with sun occlusion > 0
   OwnedPipeline sun_marked_pipeline;  // shade marked pixels only
   OwnedQueryPool sun_query;           // pixels the pre-pass marked
+  OwnedPipeline shadow_pipeline;      // depth only into the shadow map
+  Image shadow_map;                   // one D16 map reused by every casting light
+  Buffer shadow_draw_buffer;          // mat4 object -> light clip per shadow draw
+  std::size_t shadow_draw_capacity = 0;
+  Buffer shadow_data_buffer;          // ShadowData per shadow list
+  std::size_t shadow_data_capacity = 0;
+  VkDescriptorSet shadow_frame_set = VK_NULL_HANDLE;  // set 0 of the shadow pass
+  std::vector<uint32_t> shadow_list_first_draw;       // per list, its first entry in the draw buffer
   // Local lights: [mode] for query and shade; marking is one pipeline.
   OwnedPipeline light_mark_pipeline;              // in the query pass (depth-stencil only)
   OwnedPipeline light_mark_in_lighting_pipeline;  // in the lighting pass (RT0 attached, not written)
@@ -201,6 +214,17 @@ struct DeferredRenderer::Impl {
   void create_layouts() {
     material_sampler = make_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true);
     point_sampler = make_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, false);
+    {  // Depth-compare sampler: each tap is a hardware 2x2 bilinear PCF; outside the map is lit.
+      VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+      info.magFilter = info.minFilter = VK_FILTER_LINEAR;
+      info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+      info.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+      info.compareEnable = VK_TRUE;
+      info.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+      VkSampler sampler;
+      HALOGEN_VK(vkCreateSampler(ctx.device(), &info, nullptr, &sampler));
+      shadow_sampler = OwnedSampler(ctx.device(), sampler);
+    }
     constexpr VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     constexpr VkShaderStageFlags fs = VK_SHADER_STAGE_FRAGMENT_BIT;
     frame_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, vf, nullptr},
@@ -210,7 +234,9 @@ struct DeferredRenderer::Impl {
     gbuffer_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
                                            {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
                                            {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                           {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr}});
+                                           {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                           {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                           {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs, nullptr}});
     output_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr}});
     geometry_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, 0);
     static_assert(sizeof(shader::LocalLightData) <= 128 && sizeof(shader::SunLightData) <= 128);
@@ -323,6 +349,20 @@ struct DeferredRenderer::Impl {
     fs_light.fragment_shader = "local_light.frag";
     light_fullscreen_pipeline = create_graphics_pipeline(ctx, cache.handle(), fs_light);
 
+    GraphicsPipelineDesc shadow;
+    shadow.layout = geometry_pipeline_layout;  // set 0 = frame layout (view UBO + per-draw SSBO)
+    shadow.vertex_shader = "shadow.vert";
+    shadow.vertex_bindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+    shadow.vertex_attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
+    shadow.depth_format = kShadowFormat;
+    shadow.cull = VK_CULL_MODE_NONE;  // both faces: no light leaks through open or thin geometry
+    shadow.depth_test = true;
+    shadow.depth_write = true;
+    shadow.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
+    shadow.depth_clamp = true;  // casters behind the light's near plane still cast
+    shadow.depth_bias = true;
+    shadow_pipeline = create_graphics_pipeline(ctx, cache.handle(), shadow);
+
     GraphicsPipelineDesc out;
     out.layout = output_pipeline_layout;
     out.vertex_shader = "fullscreen.vert";
@@ -362,27 +402,40 @@ struct DeferredRenderer::Impl {
 
   void create_frame_resources() {
     view_buffer = Buffer(ctx, sizeof(shader::ViewData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-    VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
-                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 5}};
+    VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2},
+                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3},
+                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 6}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = 3;
+    pool_info.maxSets = 4;
     pool_info.poolSizeCount = 3;
     pool_info.pPoolSizes = sizes;
     VkDescriptorPool p;
     HALOGEN_VK(vkCreateDescriptorPool(ctx.device(), &pool_info, nullptr, &p));
     pool = OwnedDescriptorPool(ctx.device(), p);
-    VkDescriptorSetLayout layouts[] = {frame_layout, gbuffer_layout, output_layout};
-    VkDescriptorSet sets[3];
+    VkDescriptorSetLayout layouts[] = {frame_layout, gbuffer_layout, output_layout, frame_layout};
+    VkDescriptorSet sets[4];
     VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     alloc.descriptorPool = pool;
-    alloc.descriptorSetCount = 3;
+    alloc.descriptorSetCount = 4;
     alloc.pSetLayouts = layouts;
     HALOGEN_VK(vkAllocateDescriptorSets(ctx.device(), &alloc, sets));
     frame_set = sets[0];
     gbuffer_set = sets[1];
     output_set = sets[2];
+    shadow_frame_set = sets[3];
     ensure_draw_capacity(256);
+    ImageDesc sd;
+    sd.width = sd.height = kShadowSize;
+    sd.format = kShadowFormat;
+    sd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    shadow_map = Image(ctx, sd);
+    // Idle layout is shader-read, so the lighting set is valid in frames without shadows.
+    ctx.submit_and_wait([&](VkCommandBuffer c) {
+      image_barrier(c, shadow_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    });
+    ensure_shadow_capacity(64, 4);
     create_light_volumes();
     ensure_light_capacity(64);
     VkQueryPoolCreateInfo sq{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
@@ -446,6 +499,39 @@ struct DeferredRenderer::Impl {
     predicates = Buffer(ctx, sizeof(uint32_t) * occlusion_capacity, usage, false);
   }
 
+  void ensure_shadow_capacity(std::size_t draws, std::size_t lists) {
+    if (draws > shadow_draw_capacity) {
+      shadow_draw_capacity = std::max(draws, shadow_draw_capacity * 2);
+      shadow_draw_buffer = Buffer(ctx, shadow_draw_capacity * sizeof(glm::mat4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+      VkDescriptorBufferInfo view_info{view_buffer.handle(), 0, sizeof(shader::ViewData)};
+      VkDescriptorBufferInfo draw_info{shadow_draw_buffer.handle(), 0, VK_WHOLE_SIZE};
+      VkWriteDescriptorSet w[2]{};
+      for (int i = 0; i < 2; ++i) {
+        w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+        w[i].dstSet = shadow_frame_set;
+        w[i].dstBinding = static_cast<uint32_t>(i);
+        w[i].descriptorCount = 1;
+      }
+      w[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+      w[0].pBufferInfo = &view_info;
+      w[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      w[1].pBufferInfo = &draw_info;
+      vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
+    }
+    if (lists > shadow_data_capacity) {
+      shadow_data_capacity = std::max(lists, shadow_data_capacity * 2);
+      shadow_data_buffer = Buffer(ctx, shadow_data_capacity * sizeof(shader::ShadowData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+      VkDescriptorBufferInfo info{shadow_data_buffer.handle(), 0, VK_WHOLE_SIZE};
+      VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      w.dstSet = gbuffer_set;
+      w.dstBinding = 5;
+      w.descriptorCount = 1;
+      w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      w.pBufferInfo = &info;
+      vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
+    }
+  }
+
   void ensure_draw_capacity(std::size_t draws) {
     if (draws <= draw_capacity) return;
     draw_capacity = std::max<std::size_t>(draws, draw_capacity * 2);
@@ -473,16 +559,17 @@ struct DeferredRenderer::Impl {
         {point_sampler, gbuffer[3].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
         {point_sampler, depth.depth_view(), kLightingDepthLayout}};
     VkDescriptorImageInfo o{point_sampler, gbuffer[0].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet w[5]{};
-    for (uint32_t i = 0; i < 5; ++i) {
+    VkDescriptorImageInfo sm{shadow_sampler, shadow_map.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet w[6]{};
+    for (uint32_t i = 0; i < 6; ++i) {
       w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-      w[i].dstSet = i < 4 ? gbuffer_set : output_set;
-      w[i].dstBinding = i < 4 ? i : 0;
+      w[i].dstSet = i < 5 ? gbuffer_set : output_set;
+      w[i].dstBinding = i < 5 ? i : 0;
       w[i].descriptorCount = 1;
       w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-      w[i].pImageInfo = i < 4 ? &g[i] : &o;
+      w[i].pImageInfo = i < 4 ? &g[i] : i == 4 ? &sm : &o;
     }
-    vkUpdateDescriptorSets(ctx.device(), 5, w, 0, nullptr);
+    vkUpdateDescriptorSets(ctx.device(), 6, w, 0, nullptr);
   }
 
   void write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h) {
@@ -525,10 +612,93 @@ struct DeferredRenderer::Impl {
       const glm::vec3 dir = glm::length(light.direction) > 1e-6f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
       ld.push.direction_cos_outer = glm::vec4(glm::normalize(glm::mat3(frame.view.view) * dir),
                                               std::cos(std::clamp(light.outer_angle, 0.0f, 3.14159f)));
+      // Shadows: spot lights with a shadow list, at a size where the shadow has not faded out.
+      ld.shadow_strength = spot ? shadow_strength(light, v.angular_size) : 0.0f;
+      if (ld.shadow_strength > 0.0f && light.shadow_list >= 0 &&
+          light.shadow_list < static_cast<int32_t>(frame.shadow_lists.size()))
+        ld.shadow = light.shadow_list;
       ld.push.params = glm::vec4(std::cos(std::clamp(light.inner_angle, 0.0f, light.outer_angle)), spot ? 1.0f : 0.0f,
-                                 0.0f, 0.0f);
+                                 ld.shadow >= 0 ? float(ld.shadow) : -1.0f, 0.0f);
       light_draws.push_back(ld);
     }
+  }
+
+  void write_shadow_data(const FrameDescription& frame, const RendererSettings& settings) {
+    std::size_t draws = 0;
+    shadow_list_first_draw.clear();
+    for (const ShadowList& list : frame.shadow_lists) {
+      shadow_list_first_draw.push_back(static_cast<uint32_t>(draws));
+      draws += list.parts.size();
+    }
+    ensure_shadow_capacity(std::max<std::size_t>(draws, 1), std::max<std::size_t>(frame.shadow_lists.size(), 1));
+    auto* mvp = static_cast<glm::mat4*>(shadow_draw_buffer.mapped());
+    for (std::size_t l = 0; l < frame.shadow_lists.size(); ++l)
+      for (std::size_t p = 0; p < frame.shadow_lists[l].parts.size(); ++p)
+        mvp[shadow_list_first_draw[l] + p] = frame.shadow_lists[l].view_proj * frame.shadow_lists[l].parts[p].world;
+    auto* data = static_cast<shader::ShadowData*>(shadow_data_buffer.mapped());
+    const glm::mat4 inv_view = glm::inverse(frame.view.view);
+    for (std::size_t l = 0; l < frame.shadow_lists.size(); ++l) {
+      data[l].view_to_light_clip = frame.shadow_lists[l].view_proj * inv_view;
+      data[l].params = glm::vec4(0.0f, 1.0f / float(kShadowSize), 0.0f, 0.0f);
+    }
+    // Per light: fade strength and the normal offset (a texel's footprint grows with distance:
+    // 2 tan(fov / 2) / size per unit distance).
+    for (std::size_t i = 0; i < light_draws.size(); ++i) {
+      const LightDraw& ld = light_draws[i];
+      if (ld.shadow < 0) continue;
+      const float fov = std::min(2.0f * frame.lights[i].outer_angle + 0.05f, 3.0f);
+      data[ld.shadow].params.x = ld.shadow_strength;
+      data[ld.shadow].params.z = settings.shadow_normal_offset_texels * 2.0f * std::tan(0.5f * fov) / float(kShadowSize);
+    }
+  }
+
+  // Renders shadow list `list` into the shadow map, under the light's predicate when
+  // conditional rendering is on (a light that lit nothing costs no shadow draws).
+  void record_shadow_map(const FrameDescription& frame, const GpuScene& scene, int32_t list, uint32_t light,
+                         bool conditional, const RendererSettings& settings, FrameStats& stats) {
+    image_barrier(cmd, shadow_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    VkRenderingAttachmentInfo depth_att{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth_att.imageView = shadow_map.view();
+    depth_att.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth_att.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth_att.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    depth_att.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, {kShadowSize, kShadowSize}};
+    info.layerCount = 1;
+    info.pDepthAttachment = &depth_att;
+    vkCmdBeginRendering(cmd, &info);
+    if (conditional) {
+      VkConditionalRenderingBeginInfoEXT cr{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
+      cr.buffer = predicates.handle();
+      cr.offset = sizeof(uint32_t) * light;
+      ctx.cmd_begin_conditional_rendering(cmd, &cr);
+    }
+    set_viewport(cmd, kShadowSize, kShadowSize);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline);
+    vkCmdSetDepthBias(cmd, settings.shadow_bias_constant, 0.0f, settings.shadow_bias_slope);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 0, 1, &shadow_frame_set, 0,
+                            nullptr);
+    VkDeviceSize zero = 0;
+    VkBuffer vb = scene.vertices().handle();
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+    vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+    const ShadowList& sl = frame.shadow_lists[list];
+    for (uint32_t p = 0; p < sl.parts.size(); ++p) {
+      const GpuPrimitive& prim = scene.primitives().at(sl.parts[p].primitive);
+      vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, prim.vertex_offset, shadow_list_first_draw[list] + p);
+    }
+    stats.shadow_draws += static_cast<uint32_t>(sl.parts.size());
+    if (conditional) ctx.cmd_end_conditional_rendering(cmd);
+    vkCmdEndRendering(cmd);
+    image_barrier(cmd, shadow_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   }
 
   void timestamp(uint32_t query) {
@@ -642,7 +812,7 @@ struct DeferredRenderer::Impl {
     depth_read.storeOp = VK_ATTACHMENT_STORE_OP_NONE;
     VkRenderingAttachmentInfo stencil_clear = depth_read;
     stencil_clear.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    stencil_clear.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    stencil_clear.storeOp = VK_ATTACHMENT_STORE_OP_STORE;  // a shadow map may interrupt the pass
     stencil_clear.clearValue.depthStencil = {1.0f, 0};
 
     VkBuffer volume_vb = volume_vertices.handle();
@@ -728,6 +898,12 @@ struct DeferredRenderer::Impl {
       li.pDepthAttachment = &depth_read;
       li.pStencilAttachment = &stencil_clear;
       vkCmdBeginRendering(cmd, &li);
+      // After a shadow map the lighting pass resumes with everything loaded (stencil marks
+      // included: the light values must stay unique until the next wrap).
+      VkRenderingAttachmentInfo stencil_keep = depth_read;
+      stencil_keep.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+      VkRenderingInfo resume_lighting = li;
+      resume_lighting.pStencilAttachment = &stencil_keep;
       set_viewport(cmd, w, h);
       if (!frame.suns.empty()) {
         VkDescriptorSet sets[] = {frame_set, gbuffer_set};
@@ -763,6 +939,14 @@ struct DeferredRenderer::Impl {
       }
       for (uint32_t i = 0; volumes && i < light_count; ++i) {
         const LightDraw& ld = light_draws[i];
+        if (ld.shadow >= 0) {  // "If light contributes to screen: render shadow map", then shade
+          vkCmdEndRendering(cmd);
+          record_shadow_map(frame, scene, ld.shadow, i, conditional, settings, stats);
+          vkCmdBeginRendering(cmd, &resume_lighting);
+          set_viewport(cmd, w, h);
+          bind_volumes();
+          stats.shadow_maps += 1;
+        }
         clear_stencil_on_wrap(i);
         if (conditional) {
           VkConditionalRenderingBeginInfoEXT cr{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
@@ -831,6 +1015,7 @@ struct DeferredRenderer::Impl {
     write_frame_data(frame, w, h);
     ensure_light_capacity(static_cast<uint32_t>(frame.lights.size()));
     prepare_lights(frame);
+    write_shadow_data(frame, settings);
     HALOGEN_VK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -889,6 +1074,9 @@ struct DeferredRenderer::Impl {
         ls.marked = light_draws[i].mode == VolumeMode::marked;
         ls.camera_inside = light_draws[i].mode == VolumeMode::inside;
         ls.shading_skipped = conditional && samples[i] == 0;
+        ls.shadowed = light_draws[i].shadow >= 0;
+        ls.shadow_strength = light_draws[i].shadow_strength;
+        if (ls.shadowed && ls.shading_skipped) stats.shadow_maps_skipped += 1;
         stats.lights_lit_nothing += samples[i] == 0 ? 1 : 0;
         stats.pixels_shaded += samples[i];
         stats.lights.push_back(ls);

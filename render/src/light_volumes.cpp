@@ -64,6 +64,29 @@ VolumeMesh unit_cone_volume(int segments) {
   return m;
 }
 
+glm::mat4 spot_shadow_view_proj(const LocalLight& light) {
+  const glm::vec3 dir = glm::length(light.direction) > 1e-6f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
+  const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+  const glm::mat4 view = glm::lookAt(light.position, light.position + dir, up);
+  const float radius = std::max(light.radius, 1e-3f);
+  const float znear = radius * 0.01f, zfar = radius;
+  const float fov = std::min(2.0f * light.outer_angle + 0.05f, 3.0f);  // a margin for the PCF footprint
+  const float f = 1.0f / std::tan(0.5f * fov);
+  glm::mat4 p(0.0f);
+  p[0][0] = f;
+  p[1][1] = f;  // no Y flip: the map is only sampled, never shown
+  p[2][2] = zfar / (znear - zfar);
+  p[2][3] = -1.0f;
+  p[3][2] = znear * zfar / (znear - zfar);
+  return p * view;
+}
+
+float shadow_strength(const LocalLight& light, float angular_size) {
+  if (!light.cast_shadows || angular_size <= light.shadow_off_size) return 0.0f;
+  if (angular_size >= light.shadow_fade_start || light.shadow_fade_start <= light.shadow_off_size) return 1.0f;
+  return (angular_size - light.shadow_off_size) / (light.shadow_fade_start - light.shadow_off_size);
+}
+
 float near_plane_corner_distance(const glm::mat4& proj) {
   // proj[0][0] = f / aspect, proj[1][1] = -f (Vulkan Y flip); near from the depth terms.
   const float znear = proj[3][2] / proj[2][2];  // for the 0..1 depth projection: n*f/(n-f) / (f/(n-f))

@@ -87,6 +87,7 @@ OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache
   VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
   raster.polygonMode = VK_POLYGON_MODE_FILL;
   raster.depthClampEnable = desc.depth_clamp && ctx.info().depth_clamp;
+  raster.depthBiasEnable = desc.depth_bias;
   raster.cullMode = desc.cull;
   raster.frontFace = desc.front_face;
   raster.lineWidth = 1.0f;
@@ -112,9 +113,9 @@ OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache
   color_blend.pAttachments = blend.data();
 
   const VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
-                                           VK_DYNAMIC_STATE_STENCIL_REFERENCE};
+                                           VK_DYNAMIC_STATE_STENCIL_REFERENCE, VK_DYNAMIC_STATE_DEPTH_BIAS};
   VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-  dynamic.dynamicStateCount = 3;
+  dynamic.dynamicStateCount = desc.depth_bias ? 4 : 3;
   dynamic.pDynamicStates = dynamic_states;
 
   VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};

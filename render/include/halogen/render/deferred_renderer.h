@@ -51,6 +51,11 @@ struct RendererSettings {
   // The sun's stencil pre-pass: only pixels whose G-buffer sun occlusion is above zero are
   // shaded by the sun. false: every pixel with geometry is.
   bool sun_stencil = true;
+  // Shadow filtering defaults (docs/RENDERING.md): depth bias in D16 units and slope factor,
+  // normal offset in shadow-map texels.
+  float shadow_bias_constant = 2.0f;
+  float shadow_bias_slope = 2.5f;
+  float shadow_normal_offset_texels = 1.5f;
   GBufferView view = GBufferView::final_image;
 };
 

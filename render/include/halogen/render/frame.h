@@ -56,6 +56,21 @@ struct LocalLight {
   // The talk's light optimisation: below this angular size on screen (radians) the light skips
   // stencil marking (its volume is shaded directly, the shader's attenuation bounds it).
   float min_marked_angular_size = 0.08f;
+  // Shadows (spot lights; "Render shadow map" in the talk): one 1024x1024 D16 map, reused for
+  // every casting light in turn. The artist-set sizes decide: at angular sizes below
+  // shadow_fade_start the shadow fades out, continuously, until shadow_off_size, below which
+  // the light is non-shadow-casting (no shadow map is rendered for it).
+  bool cast_shadows = false;
+  float shadow_fade_start = 0.35f;  // radians on screen
+  float shadow_off_size = 0.15f;
+  int32_t shadow_list = -1;  // index into FrameDescription::shadow_lists, set by extraction
+};
+
+// What one shadow-casting light draws into the shadow map: its projection and the DrawParts
+// its own culling jobs kept (the light's frustum; small objects skipped).
+struct ShadowList {
+  glm::mat4 view_proj{1.0f};  // world -> light clip space
+  std::vector<DrawPart> parts;
 };
 
 struct FrameDescription {
@@ -63,6 +78,7 @@ struct FrameDescription {
   std::vector<DrawPart> opaque;
   std::vector<DirectionalLight> suns;
   std::vector<LocalLight> lights;
+  std::vector<ShadowList> shadow_lists;
   glm::vec3 ambient{0.03f};
   glm::vec3 background{0.0f};  // linear colour where nothing was drawn
 };
@@ -81,6 +97,8 @@ struct LightStats {
   bool marked = false;         // stencil-marked (false: small light, or camera inside)
   bool camera_inside = false;  // drawn with back faces, depth GREATER_EQUAL
   bool shading_skipped = false;  // the query found no pixel, conditional rendering skipped it
+  bool shadowed = false;         // a shadow map was recorded for it (under its predicate)
+  float shadow_strength = 0.0f;  // 1 full shadow, fading to 0 with the light's size on screen
 };
 
 struct FrameStats {
@@ -88,6 +106,9 @@ struct FrameStats {
   std::vector<LightStats> lights;
   uint32_t lights_submitted = 0;
   uint32_t lights_lit_nothing = 0;
+  uint32_t shadow_maps = 0;          // shadow passes recorded
+  uint32_t shadow_maps_skipped = 0;  // of those, skipped by the GPU (their light lit nothing)
+  uint32_t shadow_draws = 0;
   uint64_t pixels_shaded = 0;      // sum of lit pixels over local lights
   bool sun_stencil = false;        // the sun pre-pass ran
   uint64_t sun_marked_pixels = 0;  // pixels it marked (shaded by the sun); the rest were skipped

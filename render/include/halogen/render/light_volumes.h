@@ -39,6 +39,14 @@ struct LightVolume {
 // decide whether the volume may be clipped by the near plane.
 LightVolume light_volume(const LocalLight& light, const glm::vec3& camera_world_position, float near_margin);
 
+// The spot light's shadow projection (world -> light clip, Vulkan depth 0..1): a perspective
+// frustum along the spot's direction wide enough for its outer cone, from radius/100 to radius.
+glm::mat4 spot_shadow_view_proj(const LocalLight& light);
+
+// Shadow strength for a light of `angular_size`: 1 above shadow_fade_start, 0 at or below
+// shadow_off_size, linear in between (continuous, so a moving light never pops).
+float shadow_strength(const LocalLight& light, float angular_size);
+
 // Distance from the eye to a corner of the near plane for a symmetric perspective projection.
 float near_plane_corner_distance(const glm::mat4& proj);
 

@@ -48,7 +48,14 @@ struct LocalLightData {
   vec4 position_radius;      // view-space position, radius
   vec4 color;                // rgb * intensity
   vec4 direction_cos_outer;  // view-space direction the spot shines along, cos(outer angle)
-  vec4 params;               // x: cos(inner angle), y: 1 for spot lights, zw: unused
+  vec4 params;               // x: cos(inner angle), y: 1 for spot lights, z: shadow index or -1, w: unused
+};
+
+// set 1, binding 5 (lighting): one per shadow-casting light of the frame.
+struct ShadowData {
+  mat4 view_to_light_clip;  // view space -> the light's clip space
+  vec4 params;              // x: shadow strength (fade), y: shadow-map texel size (1/1024),
+                            // z: normal offset in view units per unit of distance to the light, w: unused
 };
 
 #ifdef __cplusplus
