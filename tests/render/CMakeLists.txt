@@ -8,6 +8,7 @@ add_executable(render_tests
   encoding_test.cpp
   lights_test.cpp
   scene_description_test.cpp
+  shadow_test.cpp
   gltf_loader_test.cpp
   pipeline_cache_test.cpp
   smoke_golden_test.cpp)

@@ -1,0 +1,163 @@
+// Spot-light shadows: the shadow map pass between query and shading, PCF, bias defaults, the
+// fade by size, and conditional rendering skipping the shadow work of a hidden light.
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/render/light_volumes.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/procedural.h"
+#include "halogen/testing/golden.h"
+#include "halogen/testing/vulkan_test.h"
+
+namespace halogen::render {
+namespace {
+
+using testing::VulkanTest;
+
+constexpr uint32_t kW = 320, kH = 180;
+
+struct ShadowScene {
+  SceneAsset asset;
+  uint32_t box_mesh = 0;
+  ShadowScene(bool wall) {
+    MaterialAsset m;
+    m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
+    m.metallic = 0.0f;
+    m.roughness = 0.8f;
+    const uint32_t mat = add_material(asset, m);
+    add_plane(asset, 20.0f, glm::mat4(1.0f), mat);
+    box_mesh = add_box(asset, glm::vec3(0.5f), glm::translate(glm::mat4(1.0f), {0.0f, 0.5f, 0.0f}), mat);
+    if (wall) add_box(asset, {6.0f, 3.0f, 0.2f}, glm::translate(glm::mat4(1.0f), {0.0f, 3.0f, -3.0f}), mat);
+  }
+};
+
+LocalLight shadow_spot(glm::vec3 position, glm::vec3 target) {
+  LocalLight l;
+  l.type = LocalLightType::spot;
+  l.position = position;
+  l.direction = glm::normalize(target - position);
+  l.radius = 12.0f;
+  l.outer_angle = 0.7f;
+  l.inner_angle = 0.5f;
+  l.intensity = 1.8f;
+  l.cast_shadows = true;
+  return l;
+}
+
+FrameDescription frame_with_shadow(const SceneAsset& asset, const GpuScene& scene, const LocalLight& light,
+                                   glm::vec3 eye, glm::vec3 target) {
+  FrameDescription f;
+  f.view = make_view(glm::inverse(glm::lookAt(eye, target, glm::vec3(0, 1, 0))), 0.9f, float(kW) / float(kH), 0.1f, 60.0f);
+  scene.append_draws(asset, glm::mat4(1.0f), f.opaque);
+  f.ambient = glm::vec3(0.02f);
+  f.lights.push_back(light);
+  ShadowList list;
+  list.view_proj = spot_shadow_view_proj(light);
+  list.parts = f.opaque;  // every object is a caster here
+  f.shadow_lists.push_back(list);
+  f.lights[0].shadow_list = 0;
+  return f;
+}
+
+TEST_F(VulkanTest, SpotLightCastsABoxShadowOntoTheFloorMatchingGolden) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const ShadowScene s(false);
+  const auto scene = renderer.upload(s.asset);
+  const LocalLight light = shadow_spot({-2.5f, 4.0f, 1.5f}, {0.0f, 0.0f, 0.0f});
+  const FrameDescription f = frame_with_shadow(s.asset, *scene, light, {1.0f, 4.0f, 6.0f}, {0.5f, 0.0f, -0.5f});
+  const FrameStats stats = renderer.render(f, *scene);
+  ASSERT_EQ(stats.lights.size(), 1u);
+  EXPECT_TRUE(stats.lights[0].shadowed);
+  EXPECT_FLOAT_EQ(stats.lights[0].shadow_strength, 1.0f);
+  EXPECT_EQ(stats.shadow_maps, 1u);
+  EXPECT_EQ(stats.shadow_draws, 2u);
+  const HostImage shadowed = renderer.read_output();
+  const auto r = testing::check_golden("spot_shadow_box", shadowed);
+  EXPECT_TRUE(r.passed) << r.message;
+
+  // The shadow darkens the floor behind the box (away from the light) and nowhere else:
+  // no acne on the lit floor at the default bias.
+  FrameDescription unshadowed = f;
+  unshadowed.lights[0].cast_shadows = false;
+  renderer.render(unshadowed, *scene);
+  const HostImage lit = renderer.read_output();
+  const glm::mat4 to_screen = f.view.proj * f.view.view;
+  auto pixel = [&](glm::vec3 world) {
+    const glm::vec4 c = to_screen * glm::vec4(world, 1.0f);
+    const int x = int((c.x / c.w * 0.5f + 0.5f) * kW), y = int((c.y / c.w * 0.5f + 0.5f) * kH);
+    return (std::size_t(y) * kW + x) * 4;
+  };
+  const std::size_t behind = pixel({1.3f, 0.0f, -0.9f});  // on the far side of the box from the light
+  EXPECT_LT(int(shadowed.pixels[behind]) + 20, int(lit.pixels[behind])) << "no shadow behind the box";
+  int acne = 0, checked = 0;
+  for (float x = -3.0f; x <= 0.0f; x += 0.25f)
+    for (float z = 0.5f; z <= 2.5f; z += 0.25f) {  // the lit floor between the light and the box
+      const std::size_t p = pixel({x, 0.0f, z});
+      ++checked;
+      if (std::abs(int(shadowed.pixels[p]) - int(lit.pixels[p])) > 2) ++acne;
+    }
+  EXPECT_EQ(acne, 0) << acne << " of " << checked << " lit floor samples are darkened (shadow acne)";
+}
+
+TEST_F(VulkanTest, BoxShadowTouchesTheBoxAtTheDefaultBias) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const ShadowScene s(false);
+  const auto scene = renderer.upload(s.asset);
+  // Light low and to the side: the shadow starts right at the box's base on the far side.
+  const LocalLight light = shadow_spot({-4.0f, 2.0f, 0.0f}, {0.0f, 0.3f, 0.0f});
+  // Seen from the +X side, so the floor right at the box's far face is in view.
+  const FrameDescription f = frame_with_shadow(s.asset, *scene, light, {3.0f, 5.0f, 2.5f}, {0.5f, 0.0f, 0.0f});
+  renderer.render(f, *scene);
+  const HostImage shadowed = renderer.read_output();
+  FrameDescription unshadowed = f;
+  unshadowed.lights[0].cast_shadows = false;
+  renderer.render(unshadowed, *scene);
+  const HostImage lit = renderer.read_output();
+  const glm::mat4 to_screen = f.view.proj * f.view.view;
+  // Floor points just past the box's far face (x = 0.5): in shadow already 2 cm from it.
+  for (float gap : {0.02f, 0.1f, 0.3f}) {
+    const glm::vec4 c = to_screen * glm::vec4(0.5f + gap, 0.0f, 0.0f, 1.0f);
+    const std::size_t p = (std::size_t(int((c.y / c.w * 0.5f + 0.5f) * kH)) * kW + int((c.x / c.w * 0.5f + 0.5f) * kW)) * 4;
+    EXPECT_LT(int(shadowed.pixels[p]) + 15, int(lit.pixels[p])) << "peter-panning: floor " << gap << " m behind the box is lit";
+  }
+}
+
+TEST_F(VulkanTest, HiddenShadowCastingLightRendersNoShadowMap) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const ShadowScene s(true);
+  const auto scene = renderer.upload(s.asset);
+  const LocalLight light = shadow_spot({0.0f, 2.0f, -6.0f}, {0.0f, 0.0f, -7.0f});  // behind the wall
+  const FrameDescription f = frame_with_shadow(s.asset, *scene, light, {0.0f, 2.0f, 6.0f}, {0.0f, 1.0f, 0.0f});
+  const FrameStats stats = renderer.render(f, *scene);
+  EXPECT_EQ(stats.lights[0].lit_pixels, 0u);
+  EXPECT_EQ(stats.shadow_maps, 1u);  // recorded...
+  if (context().info().conditional_rendering) {
+    EXPECT_EQ(stats.shadow_maps_skipped, 1u);  // ...and skipped by the GPU
+  }
+}
+
+TEST(Shadows, StrengthFadesContinuouslyWithLightSize) {
+  LocalLight l;
+  l.cast_shadows = true;
+  l.shadow_fade_start = 0.4f;
+  l.shadow_off_size = 0.2f;
+  EXPECT_FLOAT_EQ(shadow_strength(l, 0.5f), 1.0f);
+  EXPECT_FLOAT_EQ(shadow_strength(l, 0.2f), 0.0f);
+  EXPECT_FLOAT_EQ(shadow_strength(l, 0.1f), 0.0f);
+  // No pop: small steps in size give small steps in strength.
+  float previous = shadow_strength(l, 0.1f);
+  for (float size = 0.1f; size <= 0.5f; size += 0.001f) {
+    const float s = shadow_strength(l, size);
+    EXPECT_LE(std::abs(s - previous), 0.006f) << "at size " << size;
+    previous = s;
+  }
+  l.cast_shadows = false;
+  EXPECT_FLOAT_EQ(shadow_strength(l, 1.0f), 0.0f);
+}
+
+}  // namespace
+}  // namespace halogen::render
