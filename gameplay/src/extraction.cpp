@@ -7,6 +7,7 @@
 #include "halogen/ecs/view.h"
 #include "halogen/gameplay/components.h"
 #include "halogen/render/culling.h"
+#include "halogen/render/light_volumes.h"
 #include "halogen/spu_jobs/parallel_for.h"
 
 namespace halogen::gameplay {
@@ -56,7 +57,7 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   const std::size_t n = objects_.size();
   object_spheres_.resize(n);
   object_visible_.resize(n);
-  check(jobs::parallel_for(scheduler, 0, n, grain_,
+  check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
                            [&](std::size_t a, std::size_t b) {
                              for (std::size_t i = a; i < b; ++i) {
                                const render::DrawTree& t = trees[objects_[i].tree];
@@ -69,7 +70,7 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   light_spheres_.resize(lights_.size());
   light_visible_.resize(lights_.size());
   for (std::size_t i = 0; i < lights_.size(); ++i) light_spheres_[i] = glm::vec4(lights_[i].position, lights_[i].radius);
-  check(jobs::parallel_for(scheduler, 0, lights_.size(), grain_,
+  check(jobs::parallel_for(scheduler, 0, lights_.size(), settings_.grain,
                            [&](std::size_t a, std::size_t b) {
                              render::cull_spheres(std::span(light_spheres_).subspan(a, b - a), frustum,
                                                   std::span(light_visible_).subspan(a, b - a));
@@ -77,11 +78,11 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
         "light culling");
 
   // 3. build the display list, one chunk per job, concatenated in chunk order
-  const std::size_t chunks = jobs::chunk_count(0, n, grain_);
+  const std::size_t chunks = jobs::chunk_count(0, n, settings_.grain);
   if (chunk_parts_.size() < chunks) chunk_parts_.resize(chunks);
-  check(jobs::parallel_for(scheduler, 0, n, grain_,
+  check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
                            [&](std::size_t a, std::size_t b) {
-                             std::vector<render::DrawPart>& out = chunk_parts_[a / grain_];
+                             std::vector<render::DrawPart>& out = chunk_parts_[a / settings_.grain];
                              out.clear();
                              for (std::size_t i = a; i < b; ++i)
                                if (object_visible_[i])
@@ -95,12 +96,77 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   for (std::size_t i = 0; i < lights_.size(); ++i)
     if (light_visible_[i]) frame.lights.push_back(lights_[i]);
 
+  // 4. shadow lists, in light order
+  frame.shadow_lists.clear();
+  const float near_margin = render::near_plane_corner_distance(frame.view.proj);
+  for (render::LocalLight& light : frame.lights) {
+    light.shadow_list = -1;
+    if (!light.cast_shadows || light.type != render::LocalLightType::spot) continue;
+    const render::LightVolume v = render::light_volume(light, draw_ctx.eye, near_margin);
+    if (render::shadow_strength(light, v.angular_size) <= 0.0f) continue;  // faded out: non-casting
+    build_shadow_list(scheduler, trees, draw_ctx, light, frame, stats);
+  }
+
   stats.objects = static_cast<uint32_t>(n);
   for (uint8_t v : object_visible_) stats.objects_culled += v ? 0 : 1;
   stats.draw_parts = static_cast<uint32_t>(frame.opaque.size());
   stats.lights = static_cast<uint32_t>(lights_.size());
   stats.lights_culled = static_cast<uint32_t>(lights_.size() - frame.lights.size());
   stats.suns = static_cast<uint32_t>(frame.suns.size());
+  stats.shadow_lists = static_cast<uint32_t>(frame.shadow_lists.size());
+}
+
+void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
+                                       const render::DrawContext& screen, render::LocalLight& light,
+                                       render::FrameDescription& frame, ExtractionStats& stats) {
+  render::ShadowList list;
+  list.view_proj = render::spot_shadow_view_proj(light);
+  const render::Frustum frustum = render::frustum_from(list.view_proj);
+  // The shadow map's "screen": sizes are relative to its height, seen from the light.
+  render::DrawContext shadow_ctx;
+  shadow_ctx.eye = light.position;
+  shadow_ctx.proj_scale_y = 1.0f / std::tan(0.5f * render::spot_shadow_fov(light));
+  shadow_ctx.pass = render::kDrawPassShadow;
+  const float min_size = settings_.shadow_min_object_size;
+
+  const std::size_t n = objects_.size();
+  shadow_keep_.resize(n);
+  const std::size_t chunks = jobs::chunk_count(0, n, settings_.grain);
+  if (shadow_chunk_parts_.size() < chunks) shadow_chunk_parts_.resize(chunks);
+  check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
+                           [&](std::size_t a, std::size_t b) {
+                             std::vector<render::DrawPart>& out = shadow_chunk_parts_[a / settings_.grain];
+                             out.clear();
+                             for (std::size_t i = a; i < b; ++i) {
+                               const glm::vec4& s = object_spheres_[i];
+                               uint8_t keep = 0;  // 0 culled, 1 small, 2 drawn
+                               if (render::sphere_visible(frustum, glm::vec3(s), s.w)) {
+                                 const bool small = render::screen_size(s, shadow_ctx) < min_size &&
+                                                    render::screen_size(s, screen) < min_size;
+                                 keep = small ? 1 : 2;
+                               }
+                               shadow_keep_[i] = keep;
+                               if (keep != 2) continue;
+                               const std::size_t first = out.size();
+                               render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
+                                                          *objects_[i].prev_world, shadow_ctx, out);
+                               // Only shadow casters go into the map.
+                               std::size_t kept = first;
+                               for (std::size_t p = first; p < out.size(); ++p)
+                                 if (out[p].flags & render::kDrawShadowCaster) out[kept++] = out[p];
+                               out.resize(kept);
+                             }
+                           }),
+        "shadow culling");
+  for (std::size_t c = 0; c < chunks; ++c)
+    list.parts.insert(list.parts.end(), shadow_chunk_parts_[c].begin(), shadow_chunk_parts_[c].end());
+  for (uint8_t k : shadow_keep_) {
+    stats.shadow_objects_culled += k == 0 ? 1 : 0;
+    stats.shadow_objects_small += k == 1 ? 1 : 0;
+  }
+  stats.shadow_parts += static_cast<uint32_t>(list.parts.size());
+  light.shadow_list = static_cast<int32_t>(frame.shadow_lists.size());
+  frame.shadow_lists.push_back(std::move(list));
 }
 
 }  // namespace halogen::gameplay

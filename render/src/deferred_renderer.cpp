@@ -646,7 +646,7 @@ struct DeferredRenderer::Impl {
     for (std::size_t i = 0; i < light_draws.size(); ++i) {
       const LightDraw& ld = light_draws[i];
       if (ld.shadow < 0) continue;
-      const float fov = std::min(2.0f * frame.lights[i].outer_angle + 0.05f, 3.0f);
+      const float fov = spot_shadow_fov(frame.lights[i]);
       data[ld.shadow].params.x = ld.shadow_strength;
       data[ld.shadow].params.z = settings.shadow_normal_offset_texels * 2.0f * std::tan(0.5f * fov) / float(kShadowSize);
     }

@@ -38,8 +38,13 @@ std::string frame_to_json(const FrameDescription& f) {
                       {"intensity", l.intensity},
                       {"direction", vec(l.direction)},
                       {"inner_angle", l.inner_angle},
-                      {"outer_angle", l.outer_angle}});
+                      {"outer_angle", l.outer_angle},
+                      {"cast_shadows", l.cast_shadows},
+                      {"shadow_list", l.shadow_list}});
   j["lights"] = lights;
+  json shadow_lists = json::array();
+  for (const ShadowList& l : f.shadow_lists) shadow_lists.push_back({{"view_proj", mat(l.view_proj)}, {"parts", l.parts.size()}});
+  j["shadow_lists"] = shadow_lists;
   j["ambient"] = vec(f.ambient);
   j["background"] = vec(f.background);
   return j.dump(1);
@@ -56,11 +61,16 @@ std::string stats_to_json(const FrameStats& s) {
                       {"lit_pixels", l.lit_pixels},
                       {"marked", l.marked},
                       {"camera_inside", l.camera_inside},
-                      {"shading_skipped", l.shading_skipped}});
+                      {"shading_skipped", l.shading_skipped},
+                      {"shadowed", l.shadowed},
+                      {"shadow_strength", l.shadow_strength}});
   j["lights"] = lights;
   j["lights_submitted"] = s.lights_submitted;
   j["lights_lit_nothing"] = s.lights_lit_nothing;
   j["pixels_shaded"] = s.pixels_shaded;
+  j["shadow_maps"] = s.shadow_maps;
+  j["shadow_maps_skipped"] = s.shadow_maps_skipped;
+  j["shadow_draws"] = s.shadow_draws;
   j["sun_stencil"] = s.sun_stencil;
   j["sun_marked_pixels"] = s.sun_marked_pixels;
   j["draws"] = s.draws;

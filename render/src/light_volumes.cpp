@@ -70,8 +70,7 @@ glm::mat4 spot_shadow_view_proj(const LocalLight& light) {
   const glm::mat4 view = glm::lookAt(light.position, light.position + dir, up);
   const float radius = std::max(light.radius, 1e-3f);
   const float znear = radius * 0.01f, zfar = radius;
-  const float fov = std::min(2.0f * light.outer_angle + 0.05f, 3.0f);  // a margin for the PCF footprint
-  const float f = 1.0f / std::tan(0.5f * fov);
+  const float f = 1.0f / std::tan(0.5f * spot_shadow_fov(light));
   glm::mat4 p(0.0f);
   p[0][0] = f;
   p[1][1] = f;  // no Y flip: the map is only sampled, never shown
@@ -80,6 +79,8 @@ glm::mat4 spot_shadow_view_proj(const LocalLight& light) {
   p[3][2] = znear * zfar / (znear - zfar);
   return p * view;
 }
+
+float spot_shadow_fov(const LocalLight& light) { return std::min(2.0f * light.outer_angle + 0.05f, 3.0f); }
 
 float shadow_strength(const LocalLight& light, float angular_size) {
   if (!light.cast_shadows || angular_size <= light.shadow_off_size) return 0.0f;

@@ -148,6 +148,11 @@ LoadedScene load_scene_file(const std::string& path) {
     l.outer_angle = glm::radians(r.number(Reader::at(j, "outer_degrees"), where + ".outer_degrees", 30.0f, 0.1f, 89.0f));
     l.inner_angle = glm::radians(r.number(Reader::at(j, "inner_degrees"), where + ".inner_degrees", 20.0f, 0.0f,
                                           glm::degrees(l.outer_angle)));
+    const json shadows = Reader::at(j, "cast_shadows");
+    if (!shadows.is_null() && !shadows.is_boolean()) r.fail(where + ".cast_shadows", "expected true or false");
+    l.cast_shadows = shadows.is_boolean() && shadows.get<bool>();
+    if (l.cast_shadows && l.type != LocalLightType::spot)
+      r.fail(where + ".cast_shadows", "only spot lights cast shadows so far (point-light cube maps are not built yet)");
     scene.lights.push_back(l);
   }
 

@@ -167,6 +167,10 @@ int run(const Options& opt) {
                                     << ", \"lights\": " << extraction.lights
                                     << ", \"lights_culled\": " << extraction.lights_culled
                                     << ", \"suns\": " << extraction.suns
+                                    << ", \"shadow_lists\": " << extraction.shadow_lists
+                                    << ", \"shadow_parts\": " << extraction.shadow_parts
+                                    << ", \"shadow_objects_culled\": " << extraction.shadow_objects_culled
+                                    << ", \"shadow_objects_small\": " << extraction.shadow_objects_small
                                     << "},\n\"render\": " << halogen::render::stats_to_json(last) << "}\n";
   std::ofstream(out / "frame.json") << halogen::render::frame_to_json(frame);
   std::printf("wrote %s (statistics: %s)\n", png.c_str(), (out / "stats.json").c_str());

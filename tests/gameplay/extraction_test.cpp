@@ -80,7 +80,9 @@ render::FrameDescription extract_with(uint32_t workers, Level& level, Extraction
   jobs::SchedulerConfig config;
   config.threads = workers;
   jobs::JobScheduler scheduler(config);
-  FrameExtractor extractor(grain);
+  ExtractionSettings settings;
+  settings.grain = grain;
+  FrameExtractor extractor(settings);
   render::FrameDescription frame;
   const jobs::JobStatus status = scheduler.run_main(
       [&] { extractor.extract(scheduler, level.registry, level.trees, camera(), frame, stats); });
@@ -182,6 +184,58 @@ TEST_F(VulkanTest, ExtractedFrameRendersTheLevel) {
   EXPECT_EQ(fs.lights_submitted, 2u);
   const auto r = testing::check_golden("ecs_box_field", renderer.read_output());
   EXPECT_TRUE(r.passed) << r.message;
+}
+
+}  // namespace
+}  // namespace halogen::gameplay
+
+namespace halogen::gameplay {
+namespace {
+
+TEST(Extraction, ShadowListsComeFromTheLightsOwnCullingAndSkipSmallObjects) {
+  Level level;
+  // A shadow-casting spot light above the box field, looking down at the middle.
+  const ecs::Entity spot = level.registry.create();
+  Transform t;
+  t.position = {0.0f, 6.0f, -3.0f};
+  t.rotation = glm::quat_cast(glm::inverse(glm::lookAt(glm::vec3(0.0f), glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(0, 0, -1))));
+  level.registry.emplace<Transform>(spot, t);
+  level.registry.emplace<WorldTransform>(spot);
+  LightComponent l;
+  l.light.type = render::LocalLightType::spot;
+  l.light.radius = 12.0f;
+  l.light.outer_angle = 0.5f;
+  l.light.cast_shadows = true;
+  level.registry.emplace<LightComponent>(spot, l);
+  // Pebbles: tiny boxes right under the light, small in its map and on screen.
+  render::MaterialAsset grey;
+  const uint32_t pebble_mesh = render::add_box(level.asset, glm::vec3(0.01f), glm::mat4(1.0f), render::add_material(level.asset, grey));
+  level.asset.instances.clear();
+  level.trees.push_back(render::single_mesh_tree(level.asset, pebble_mesh));
+  for (int i = 0; i < 5; ++i) level.spawn_mesh(static_cast<uint32_t>(level.trees.size() - 1), {0.2f * i, 0.01f, -3.0f});
+  update_world_transforms(level.registry);
+
+  ExtractionStats stats;
+  const render::FrameDescription frame = extract_with(2, level, stats);
+  ASSERT_EQ(frame.shadow_lists.size(), 1u);
+  const render::LocalLight* shadowed = nullptr;
+  for (const render::LocalLight& light : frame.lights)
+    if (light.cast_shadows) shadowed = &light;
+  ASSERT_NE(shadowed, nullptr);
+  EXPECT_EQ(shadowed->shadow_list, 0);
+  EXPECT_EQ(stats.shadow_objects_small, 5u);  // the pebbles
+  EXPECT_GT(stats.shadow_objects_culled, 50u);  // most of the field is outside the light's cone
+  // Brute force over the light's frustum: every big object inside it is in the list.
+  const render::Frustum f = render::frustum_from(frame.shadow_lists[0].view_proj);
+  uint32_t expected = 0;
+  level.registry.view<const WorldTransform, const MeshRenderer>().each([&](const WorldTransform& w, const MeshRenderer& m) {
+    if (m.draw_tree == level.trees.size() - 1) return;  // pebble
+    const render::DrawTree& tree = level.trees[m.draw_tree];
+    const glm::vec4 s = render::bounding_sphere(tree.bounds_min, tree.bounds_max, w.world);
+    expected += render::sphere_visible(f, glm::vec3(s), s.w) ? 1 : 0;
+  });
+  EXPECT_EQ(frame.shadow_lists[0].parts.size(), expected);
+  EXPECT_EQ(stats.shadow_parts, expected);
 }
 
 }  // namespace

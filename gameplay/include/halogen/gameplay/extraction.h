@@ -6,6 +6,9 @@
 //   3. build    parallel_for: each visible object's DrawTree is walked for the main pass into
 //               a per-chunk display list; chunks are concatenated in order, so the result is
 //               identical for any worker count
+//   4. shadows  per visible shadow-casting spot light whose shadow has not faded out: its own
+//               culling job over the light's frustum, small objects skipped, DrawTrees walked
+//               for the shadow pass into the light's ShadowList
 // Scratch arrays persist across frames, so a steady frame allocates nothing new.
 // Must run inside a job (JobScheduler::run_main).
 #pragma once
@@ -31,6 +34,14 @@ struct CameraView {
   bool has_prev = false;
 };
 
+struct ExtractionSettings {
+  std::size_t grain = 256;  // objects per job in the cull and build steps
+  // The talk's "skip small objects: small in shadow map and on screen": an object is left out
+  // of a light's shadow map when its bounding sphere covers less than this fraction of the
+  // shadow map's height AND of the screen's height.
+  float shadow_min_object_size = 0.02f;
+};
+
 struct ExtractionStats {
   uint32_t objects = 0;
   uint32_t objects_culled = 0;
@@ -38,12 +49,15 @@ struct ExtractionStats {
   uint32_t lights = 0;          // enabled local lights
   uint32_t lights_culled = 0;   // outside the view frustum
   uint32_t suns = 0;
+  uint32_t shadow_lists = 0;            // shadow-casting lights given a shadow map this frame
+  uint32_t shadow_parts = 0;            // DrawParts in all shadow lists
+  uint32_t shadow_objects_culled = 0;   // outside a light's frustum (summed over lights)
+  uint32_t shadow_objects_small = 0;    // skipped as small in the map and on screen
 };
 
 class FrameExtractor {
  public:
-  // `grain`: objects per job in the cull and build steps.
-  explicit FrameExtractor(std::size_t grain = 256) : grain_(grain) {}
+  explicit FrameExtractor(ExtractionSettings settings = {}) : settings_(settings) {}
 
   // `trees` is the level's DrawTree library that MeshRenderer::draw_tree indexes.
   void extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry, std::span<const render::DrawTree> trees,
@@ -55,7 +69,13 @@ class FrameExtractor {
     const glm::mat4* prev_world;
     uint32_t tree;
   };
-  std::size_t grain_;
+  void build_shadow_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
+                         const render::DrawContext& screen, render::LocalLight& light, render::FrameDescription& frame,
+                         ExtractionStats& stats);
+
+  ExtractionSettings settings_;
+  std::vector<uint8_t> shadow_keep_;
+  std::vector<std::vector<render::DrawPart>> shadow_chunk_parts_;
   std::vector<Object> objects_;
   std::vector<glm::vec4> object_spheres_;
   std::vector<uint8_t> object_visible_;

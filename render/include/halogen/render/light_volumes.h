@@ -42,6 +42,8 @@ LightVolume light_volume(const LocalLight& light, const glm::vec3& camera_world_
 // The spot light's shadow projection (world -> light clip, Vulkan depth 0..1): a perspective
 // frustum along the spot's direction wide enough for its outer cone, from radius/100 to radius.
 glm::mat4 spot_shadow_view_proj(const LocalLight& light);
+// Its vertical (and horizontal) field of view: the outer cone plus a margin for the PCF footprint.
+float spot_shadow_fov(const LocalLight& light);
 
 // Shadow strength for a light of `angular_size`: 1 above shadow_fade_start, 0 at or below
 // shadow_off_size, linear in between (continuous, so a moving light never pops).
