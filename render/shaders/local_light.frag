@@ -17,6 +17,8 @@ layout(location = 0) out vec4 out_light;
 void main() {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   float depth = texelFetch(u_depth, pixel, 0).r;
+  // Volumes are depth-clamped, so a light crossing the far plane would reach sky pixels.
+  if (depth >= 1.0) discard;
   vec3 position = view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, depth);
   vec3 to_light = u_light.position_radius.xyz - position;
   float distance = length(to_light);

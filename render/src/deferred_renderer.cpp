@@ -88,6 +88,22 @@ VkRenderingAttachmentInfo color_attachment(VkImageView view, VkAttachmentLoadOp 
   return a;
 }
 
+// Orders attachment writes of one render pass instance before the next instance's loads and
+// writes of the same attachments (RT0 and the stencil are carried from pass to pass).
+void attachment_barrier(VkCommandBuffer cmd) {
+  VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  b.srcStageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                   VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+  b.srcAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  b.dstStageMask = b.srcStageMask;
+  b.dstAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  dep.memoryBarrierCount = 1;
+  dep.pMemoryBarriers = &b;
+  vkCmdPipelineBarrier2(cmd, &dep);
+}
+
 void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
   VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
   VkRect2D scissor{{0, 0}, {w, h}};
@@ -310,10 +326,13 @@ struct DeferredRenderer::Impl {
     VkStencilOpState mark{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_ALWAYS,
                           0xFF, 0xFF, 0};
 
-    // Mark: back faces, depth GREATER_EQUAL, write the light's value where the depth test passes.
+    // Mark: back faces, depth test GREATER, write the light's value where the depth test passes.
+    // (The talk says GREATER_EQUAL. With depth clamp, back faces beyond the far plane land on
+    // exactly 1.0, the cleared sky depth, and GREATER_EQUAL would mark the sky; a surface lying
+    // exactly on the back face is at the attenuation's zero, so strict costs nothing.)
     GraphicsPipelineDesc marking = vol;
     marking.cull = VK_CULL_MODE_FRONT_BIT;
-    marking.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
+    marking.depth_compare = VK_COMPARE_OP_GREATER;
     marking.stencil_test = true;
     marking.stencil_front = marking.stencil_back = mark;
     light_mark_pipeline = create_graphics_pipeline(ctx, cache.handle(), marking);
@@ -327,9 +346,9 @@ struct DeferredRenderer::Impl {
 
     for (int mode = 0; mode < 3; ++mode) {
       d = vol;
-      if (mode == int(VolumeMode::inside)) {  // near plane may cut front faces: back faces, GREATER_EQUAL
+      if (mode == int(VolumeMode::inside)) {  // near plane may cut front faces: back faces, GREATER
         d.cull = VK_CULL_MODE_FRONT_BIT;
-        d.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
+        d.depth_compare = VK_COMPARE_OP_GREATER;
       } else {
         d.cull = VK_CULL_MODE_BACK_BIT;
         d.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
@@ -610,14 +629,14 @@ struct DeferredRenderer::Impl {
       ld.push.color = glm::vec4(light.color * light.intensity, 0.0f);
       const bool spot = light.type == LocalLightType::spot;
       const glm::vec3 dir = glm::length(light.direction) > 1e-6f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
-      ld.push.direction_cos_outer = glm::vec4(glm::normalize(glm::mat3(frame.view.view) * dir),
-                                              std::cos(std::clamp(light.outer_angle, 0.0f, 3.14159f)));
+      const float outer = std::clamp(light.outer_angle, 0.0f, 3.14159f);
+      ld.push.direction_cos_outer = glm::vec4(glm::normalize(glm::mat3(frame.view.view) * dir), std::cos(outer));
       // Shadows: spot lights with a shadow list, at a size where the shadow has not faded out.
       ld.shadow_strength = spot ? shadow_strength(light, v.angular_size) : 0.0f;
       if (ld.shadow_strength > 0.0f && light.shadow_list >= 0 &&
           light.shadow_list < static_cast<int32_t>(frame.shadow_lists.size()))
         ld.shadow = light.shadow_list;
-      ld.push.params = glm::vec4(std::cos(std::clamp(light.inner_angle, 0.0f, light.outer_angle)), spot ? 1.0f : 0.0f,
+      ld.push.params = glm::vec4(std::cos(std::clamp(light.inner_angle, 0.0f, outer)), spot ? 1.0f : 0.0f,
                                  ld.shadow >= 0 ? float(ld.shadow) : -1.0f, 0.0f);
       light_draws.push_back(ld);
     }
@@ -784,6 +803,7 @@ struct DeferredRenderer::Impl {
     ran[kPassGeometry] = true;
 
     // --- light passes ---
+    attachment_barrier(cmd);  // RT0 (geometry writes it, lighting loads it)
     // After the geometry pass: G-buffer targets become textures, depth becomes read-only
     // (tested and sampled) while the stencil stays writable for light marking.
     for (uint32_t i = 1; i < kGBufferTargets; ++i)
@@ -868,6 +888,7 @@ struct DeferredRenderer::Impl {
         vkCmdEndQuery(cmd, occlusion, i);
       }
       vkCmdEndRendering(cmd);
+      attachment_barrier(cmd);  // the query pass's stencil writes before the lighting pass clears it
       // The query results become the predicates of conditional rendering.
       vkCmdCopyQueryPoolResults(cmd, occlusion, 0, light_count, predicates.handle(), 0, sizeof(uint32_t),
                                 VK_QUERY_RESULT_WAIT_BIT);
@@ -942,6 +963,7 @@ struct DeferredRenderer::Impl {
         if (ld.shadow >= 0) {  // "If light contributes to screen: render shadow map", then shade
           vkCmdEndRendering(cmd);
           record_shadow_map(frame, scene, ld.shadow, i, conditional, settings, stats);
+          attachment_barrier(cmd);  // RT0 and stencil stored before the shadow map, loaded now
           vkCmdBeginRendering(cmd, &resume_lighting);
           set_viewport(cmd, w, h);
           bind_volumes();
@@ -1066,7 +1088,8 @@ struct DeferredRenderer::Impl {
       HALOGEN_VK(vkGetQueryPoolResults(ctx.device(), occlusion, 0, static_cast<uint32_t>(samples.size()),
                                        samples.size() * sizeof(uint64_t), samples.data(), sizeof(uint64_t),
                                        VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-      const bool conditional = ctx.info().conditional_rendering && settings.conditional_rendering;
+      const bool conditional = settings.light_volumes && settings.conditional_rendering &&
+                               ctx.info().conditional_rendering && ctx.cmd_begin_conditional_rendering;
       for (std::size_t i = 0; i < samples.size(); ++i) {
         LightStats ls;
         ls.queried = true;

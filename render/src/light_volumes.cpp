@@ -84,6 +84,7 @@ float spot_shadow_fov(const LocalLight& light) { return std::min(2.0f * light.ou
 
 float shadow_strength(const LocalLight& light, float angular_size) {
   if (!light.cast_shadows || angular_size <= light.shadow_off_size) return 0.0f;
+  if (light.type == LocalLightType::spot && light.outer_angle > kMaxShadowedSpotAngle) return 0.0f;
   if (angular_size >= light.shadow_fade_start || light.shadow_fade_start <= light.shadow_off_size) return 1.0f;
   return (angular_size - light.shadow_off_size) / (light.shadow_fade_start - light.shadow_off_size);
 }

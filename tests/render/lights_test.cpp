@@ -427,3 +427,36 @@ TEST_F(VulkanTest, SunPrePassMarksExactlyThePixelsWithSunOcclusionAndSkipsTheRes
 
 }  // namespace
 }  // namespace halogen::render
+
+namespace halogen::render {
+namespace {
+
+TEST_F(VulkanTest, LightCrossingTheFarPlaneLeavesTheSkyAlone) {
+  Fixture fx(context());
+  const SceneAsset asset = floor_scene(false);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {0.0f, 1.0f, 0.0f}, {0.0f, 1.0f, -1.0f});
+  f.view = make_view(glm::inverse(f.view.view), 0.9f, float(kW) / float(kH), 0.1f, 8.0f);  // far plane at 8
+  f.background = glm::vec3(0.1f, 0.2f, 0.3f);
+  const FrameStats none = fx.renderer.render(f, *scene);
+  (void)none;
+  const HostImage without = fx.renderer.read_output();
+  f.lights.push_back(point({0.0f, 1.0f, -8.0f}, 3.0f, glm::vec3(1.0f), 2.0f));  // straddles the far plane
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  const HostImage with = fx.renderer.read_output();
+  const std::vector<float> depth = fx.renderer.read_depth();
+  // The query counts floor pixels inside the volume, never the sky behind it.
+  const uint64_t upper = cpu_pixels_inside(depth, f.view, f.lights[0], glm::length(unit_sphere_volume(2).vertices[0]));
+  EXPECT_LE(double(stats.lights[0].lit_pixels), 1.02 * double(upper) + 2.0);
+  int sky = 0, changed = 0;
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    if (depth[i] < 1.0f) continue;
+    ++sky;
+    for (int c = 0; c < 3; ++c) changed += with.pixels[i * 4 + c] != without.pixels[i * 4 + c] ? 1 : 0;
+  }
+  EXPECT_GT(sky, 1000);
+  EXPECT_EQ(changed, 0) << "the light added to sky pixels";
+}
+
+}  // namespace
+}  // namespace halogen::render

@@ -57,7 +57,9 @@ struct ExtractionStats {
 
 class FrameExtractor {
  public:
-  explicit FrameExtractor(ExtractionSettings settings = {}) : settings_(settings) {}
+  explicit FrameExtractor(ExtractionSettings settings = {}) : settings_(settings) {
+    if (settings_.grain == 0) settings_.grain = 1;
+  }
 
   // `trees` is the level's DrawTree library that MeshRenderer::draw_tree indexes.
   void extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry, std::span<const render::DrawTree> trees,

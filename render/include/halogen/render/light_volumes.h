@@ -45,7 +45,10 @@ glm::mat4 spot_shadow_view_proj(const LocalLight& light);
 // Its vertical (and horizontal) field of view: the outer cone plus a margin for the PCF footprint.
 float spot_shadow_fov(const LocalLight& light);
 
-// Shadow strength for a light of `angular_size`: 1 above shadow_fade_start, 0 at or below
+// Spots wider than this cast no shadow: one perspective map cannot cover the cone.
+constexpr float kMaxShadowedSpotAngle = 1.4f;  // radians (80 degrees)
+
+// Shadow strength for a light of `angular_size` (0 for spots wider than kMaxShadowedSpotAngle): 1 above shadow_fade_start, 0 at or below
 // shadow_off_size, linear in between (continuous, so a moving light never pops).
 float shadow_strength(const LocalLight& light, float angular_size);
 
