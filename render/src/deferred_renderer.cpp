@@ -522,32 +522,12 @@ struct DeferredRenderer::Impl {
     if (draws > shadow_draw_capacity) {
       shadow_draw_capacity = std::max(draws, shadow_draw_capacity * 2);
       shadow_draw_buffer = Buffer(ctx, shadow_draw_capacity * sizeof(glm::mat4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-      VkDescriptorBufferInfo view_info{view_buffer.handle(), 0, sizeof(shader::ViewData)};
-      VkDescriptorBufferInfo draw_info{shadow_draw_buffer.handle(), 0, VK_WHOLE_SIZE};
-      VkWriteDescriptorSet w[2]{};
-      for (int i = 0; i < 2; ++i) {
-        w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-        w[i].dstSet = shadow_frame_set;
-        w[i].dstBinding = static_cast<uint32_t>(i);
-        w[i].descriptorCount = 1;
-      }
-      w[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-      w[0].pBufferInfo = &view_info;
-      w[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      w[1].pBufferInfo = &draw_info;
-      vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
+      write_frame_set(shadow_frame_set, shadow_draw_buffer);
     }
     if (lists > shadow_data_capacity) {
       shadow_data_capacity = std::max(lists, shadow_data_capacity * 2);
       shadow_data_buffer = Buffer(ctx, shadow_data_capacity * sizeof(shader::ShadowData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-      VkDescriptorBufferInfo info{shadow_data_buffer.handle(), 0, VK_WHOLE_SIZE};
-      VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-      w.dstSet = gbuffer_set;
-      w.dstBinding = 5;
-      w.descriptorCount = 1;
-      w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      w.pBufferInfo = &info;
-      vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
+      write_buffer_descriptor(gbuffer_set, 5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, shadow_data_buffer, VK_WHOLE_SIZE);
     }
   }
 
@@ -555,20 +535,25 @@ struct DeferredRenderer::Impl {
     if (draws <= draw_capacity) return;
     draw_capacity = std::max<std::size_t>(draws, draw_capacity * 2);
     draw_buffer = Buffer(ctx, draw_capacity * sizeof(shader::DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    VkDescriptorBufferInfo view_info{view_buffer.handle(), 0, sizeof(shader::ViewData)};
-    VkDescriptorBufferInfo draw_info{draw_buffer.handle(), 0, VK_WHOLE_SIZE};
-    VkWriteDescriptorSet w[2]{};
-    for (int i = 0; i < 2; ++i) {
-      w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-      w[i].dstSet = frame_set;
-      w[i].dstBinding = static_cast<uint32_t>(i);
-      w[i].descriptorCount = 1;
-    }
-    w[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    w[0].pBufferInfo = &view_info;
-    w[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    w[1].pBufferInfo = &draw_info;
-    vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
+    write_frame_set(frame_set, draw_buffer);
+  }
+
+  void write_buffer_descriptor(VkDescriptorSet set, uint32_t binding, VkDescriptorType type, const Buffer& buffer,
+                               VkDeviceSize range) {
+    VkDescriptorBufferInfo info{buffer.handle(), 0, range};
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = set;
+    w.dstBinding = binding;
+    w.descriptorCount = 1;
+    w.descriptorType = type;
+    w.pBufferInfo = &info;
+    vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
+  }
+
+  // A set of the frame layout: binding 0 the view, binding 1 the per-draw array `per_draw`.
+  void write_frame_set(VkDescriptorSet set, const Buffer& per_draw) {
+    write_buffer_descriptor(set, 0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, view_buffer, sizeof(shader::ViewData));
+    write_buffer_descriptor(set, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, per_draw, VK_WHOLE_SIZE);
   }
 
   void write_target_descriptors() {
