@@ -7,6 +7,7 @@
 #include "halogen/render/light_volumes.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
+#include "halogen/sandbox/smoke.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
 
@@ -157,6 +158,69 @@ TEST(Shadows, StrengthFadesContinuouslyWithLightSize) {
   }
   l.cast_shadows = false;
   EXPECT_FLOAT_EQ(shadow_strength(l, 1.0f), 0.0f);
+}
+
+}  // namespace
+}  // namespace halogen::render
+
+namespace halogen::render {
+namespace {
+
+// "A light that fades its shadow over distance": the same light and box seen from three
+// distances; near the shadow is full, in between it is fading, far the light casts none.
+TEST_F(VulkanTest, ShadowFadesWithDistanceAtThreeDistancesMatchingGoldens) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const ShadowScene s(false);
+  const auto scene = renderer.upload(s.asset);
+  LocalLight light = shadow_spot({-2.5f, 4.0f, 1.5f}, {0.0f, 0.0f, 0.0f});
+  light.radius = 8.0f;
+  light.shadow_fade_start = 1.2f;
+  light.shadow_off_size = 0.6f;
+  const char* names[] = {"spot_shadow_fade_near", "spot_shadow_fade_mid", "spot_shadow_fade_far"};
+  const float distances[] = {8.0f, 18.0f, 30.0f};
+  float strengths[3];
+  for (int i = 0; i < 3; ++i) {
+    const glm::vec3 eye = glm::vec3(0.0f, 0.0f, 0.0f) + glm::normalize(glm::vec3(0.3f, 0.6f, 1.0f)) * distances[i];
+    FrameDescription f = frame_with_shadow(s.asset, *scene, light, eye, {0.0f, 0.3f, 0.0f});
+    f.view = make_view(glm::inverse(f.view.view), 0.5f, float(kW) / float(kH), 0.1f, 80.0f);
+    const FrameStats stats = renderer.render(f, *scene);
+    strengths[i] = stats.lights.at(0).shadow_strength;
+    const auto r = testing::check_golden(names[i], renderer.read_output());
+    EXPECT_TRUE(r.passed) << r.message;
+  }
+  std::printf("shadow strength at distances 8 / 18 / 30: %.2f / %.2f / %.2f\n", strengths[0], strengths[1], strengths[2]);
+  EXPECT_FLOAT_EQ(strengths[0], 1.0f);
+  EXPECT_GT(strengths[1], 0.0f);
+  EXPECT_LT(strengths[1], 1.0f);
+  EXPECT_FLOAT_EQ(strengths[2], 0.0f);
+}
+
+TEST_F(VulkanTest, CornellBoxSpotShadowMatchesGolden) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/CornellBox/CornellBox.glb"));
+  const auto scene = renderer.upload(asset);
+  const Bounds b = asset.world_bounds();
+  const glm::vec3 centre = 0.5f * (b.min + b.max);
+  const float size = glm::length(b.max - b.min);
+  LocalLight light = shadow_spot(centre + glm::vec3(0.15f, 0.3f, 0.3f) * size, centre - glm::vec3(0.0f, 0.35f, 0.0f) * size);
+  light.radius = size;
+  light.outer_angle = 0.6f;
+  FrameDescription f;
+  f.view = frame_bounds(b.min, b.max, {0.0f, 0.0f, 1.0f}, 0.8f, float(kW) / float(kH));
+  scene->append_draws(asset, glm::mat4(1.0f), f.opaque);
+  f.ambient = glm::vec3(0.02f);
+  f.lights.push_back(light);
+  ShadowList list;
+  list.view_proj = spot_shadow_view_proj(light);
+  list.parts = f.opaque;
+  f.shadow_lists.push_back(list);
+  f.lights[0].shadow_list = 0;
+  const FrameStats stats = renderer.render(f, *scene);
+  EXPECT_TRUE(stats.lights.at(0).shadowed);
+  const auto r = testing::check_golden("cornellbox_spot_shadow", renderer.read_output());
+  EXPECT_TRUE(r.passed) << r.message;
 }
 
 }  // namespace
