@@ -101,7 +101,7 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   const float near_margin = render::near_plane_corner_distance(frame.view.proj);
   for (render::LocalLight& light : frame.lights) {
     light.shadow_list = -1;
-    if (!light.cast_shadows || light.type != render::LocalLightType::spot) continue;
+    if (!light.cast_shadows) continue;
     const render::LightVolume v = render::light_volume(light, draw_ctx.eye, near_margin);
     if (render::shadow_strength(light, v.angular_size) <= 0.0f) continue;  // faded out: non-casting
     build_shadow_list(scheduler, trees, draw_ctx, light, frame, stats);
@@ -120,12 +120,19 @@ void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<
                                        const render::DrawContext& screen, render::LocalLight& light,
                                        render::FrameDescription& frame, ExtractionStats& stats) {
   render::ShadowList list;
-  list.view_proj = render::spot_shadow_view_proj(light);
-  const render::Frustum frustum = render::frustum_from(list.view_proj);
+  const bool cube = light.type == render::LocalLightType::point;
+  list.faces = cube ? 6 : 1;
+  if (cube)
+    list.view_proj = render::point_shadow_view_projs(light);
+  else
+    list.view_proj[0] = render::spot_shadow_view_proj(light);
+  // A point light's culling volume is its sphere; a spot's, its frustum.
+  const render::Frustum frustum = render::frustum_from(list.view_proj[0]);
+  const glm::vec4 light_sphere(light.position, light.radius);
   // The shadow map's "screen": sizes are relative to its height, seen from the light.
   render::DrawContext shadow_ctx;
   shadow_ctx.eye = light.position;
-  shadow_ctx.proj_scale_y = 1.0f / std::tan(0.5f * render::spot_shadow_fov(light));
+  shadow_ctx.proj_scale_y = 1.0f / std::tan(0.5f * (cube ? render::point_shadow_fov() : render::spot_shadow_fov(light)));
   shadow_ctx.pass = render::kDrawPassShadow;
   const float min_size = settings_.shadow_min_object_size;
 
@@ -140,7 +147,10 @@ void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<
                              for (std::size_t i = a; i < b; ++i) {
                                const glm::vec4& s = object_spheres_[i];
                                uint8_t keep = 0;  // 0 culled, 1 small, 2 drawn
-                               if (render::sphere_visible(frustum, glm::vec3(s), s.w)) {
+                               const bool inside = cube ? glm::length(glm::vec3(s) - glm::vec3(light_sphere)) <
+                                                              s.w + light_sphere.w
+                                                        : render::sphere_visible(frustum, glm::vec3(s), s.w);
+                               if (inside) {
                                  const bool small = render::screen_size(s, shadow_ctx) < min_size &&
                                                     render::screen_size(s, screen) < min_size;
                                  keep = small ? 1 : 2;

@@ -33,9 +33,21 @@ void main() {
     // normal by a distance that grows with the shadow-map texel's footprint (normal offset).
     ShadowData sd = u_shadows[int(u_light.params.z)];
     vec3 p = position + n * (sd.params.z * distance);
-    vec4 clip = sd.view_to_light_clip * vec4(p, 1.0);
-    vec3 ndc = clip.xyz / clip.w;
+    int faces = int(sd.params.w);
+    // Spot: the one projection. Point: the cube face the pixel lies in (its frustum holds it).
+    int face = 0;
+    vec3 ndc = vec3(0.0);
+    for (int f = 0; f < faces; ++f) {
+      vec4 clip = sd.view_to_light_clip[f] * vec4(p, 1.0);
+      ndc = clip.xyz / clip.w;
+      face = f;
+      if (clip.w > 0.0 && abs(ndc.x) <= 1.0 && abs(ndc.y) <= 1.0) break;
+    }
     vec2 uv = ndc.xy * 0.5 + 0.5;
+    if (faces > 1) {  // into the face's tile of the 3x2 grid (kCubeShadowTile = 341 texels)
+      const float tile = 341.0 / 1024.0;
+      uv = (vec2(face % 3, face / 3) + uv) * tile;
+    }
     float lit = 0.0;
     for (int y = -1; y <= 1; ++y)
       for (int x = -1; x <= 1; ++x) lit += texture(u_shadow_map, vec3(uv + vec2(x, y) * sd.params.y, ndc.z));

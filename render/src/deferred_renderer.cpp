@@ -28,6 +28,7 @@ constexpr VkFormat kOutputFormat = VK_FORMAT_R8G8B8A8_SRGB;
 constexpr uint32_t kGBufferTargets = 4;
 constexpr VkFormat kShadowFormat = VK_FORMAT_D16_UNORM;  // "Max 1024x1024xD16 shadow map"
 constexpr uint32_t kShadowSize = 1024;
+static_assert(3 * kCubeShadowTile <= kShadowSize && 2 * kCubeShadowTile <= kShadowSize);
 
 enum Pass : uint32_t { kPassGeometry, kPassLightQuery, kPassLighting, kPassOutput, kPassCount };
 constexpr const char* kPassNames[kPassCount] = {"geometry", "light_query", "lighting", "output"};
@@ -616,8 +617,8 @@ struct DeferredRenderer::Impl {
       const glm::vec3 dir = glm::length(light.direction) > 1e-6f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
       const float outer = std::clamp(light.outer_angle, 0.0f, 3.14159f);
       ld.push.direction_cos_outer = glm::vec4(glm::normalize(glm::mat3(frame.view.view) * dir), std::cos(outer));
-      // Shadows: spot lights with a shadow list, at a size where the shadow has not faded out.
-      ld.shadow_strength = spot ? shadow_strength(light, v.angular_size) : 0.0f;
+      // Shadows: lights with a shadow list, at a size where the shadow has not faded out.
+      ld.shadow_strength = shadow_strength(light, v.angular_size);
       if (ld.shadow_strength > 0.0f && light.shadow_list >= 0 &&
           light.shadow_list < static_cast<int32_t>(frame.shadow_lists.size()))
         ld.shadow = light.shadow_list;
@@ -632,27 +633,33 @@ struct DeferredRenderer::Impl {
     shadow_list_first_draw.clear();
     for (const ShadowList& list : frame.shadow_lists) {
       shadow_list_first_draw.push_back(static_cast<uint32_t>(draws));
-      draws += list.parts.size();
+      draws += list.parts.size() * std::clamp<uint32_t>(list.faces, 1, 6);
     }
     ensure_shadow_capacity(std::max<std::size_t>(draws, 1), std::max<std::size_t>(frame.shadow_lists.size(), 1));
+    // Per list: face-major entries (face f, part p at first + f * parts + p).
     auto* mvp = static_cast<glm::mat4*>(shadow_draw_buffer.mapped());
-    for (std::size_t l = 0; l < frame.shadow_lists.size(); ++l)
-      for (std::size_t p = 0; p < frame.shadow_lists[l].parts.size(); ++p)
-        mvp[shadow_list_first_draw[l] + p] = frame.shadow_lists[l].view_proj * frame.shadow_lists[l].parts[p].world;
     auto* data = static_cast<shader::ShadowData*>(shadow_data_buffer.mapped());
     const glm::mat4 inv_view = glm::inverse(frame.view.view);
     for (std::size_t l = 0; l < frame.shadow_lists.size(); ++l) {
-      data[l].view_to_light_clip = frame.shadow_lists[l].view_proj * inv_view;
-      data[l].params = glm::vec4(0.0f, 1.0f / float(kShadowSize), 0.0f, 0.0f);
+      const ShadowList& list = frame.shadow_lists[l];
+      const uint32_t faces = std::clamp<uint32_t>(list.faces, 1, 6);
+      for (uint32_t f = 0; f < faces; ++f) {
+        for (std::size_t p = 0; p < list.parts.size(); ++p)
+          mvp[shadow_list_first_draw[l] + f * list.parts.size() + p] = list.view_proj[f] * list.parts[p].world;
+        data[l].view_to_light_clip[f] = list.view_proj[f] * inv_view;
+      }
+      data[l].params = glm::vec4(0.0f, 1.0f / float(kShadowSize), 0.0f, float(faces));
     }
     // Per light: fade strength and the normal offset (a texel's footprint grows with distance:
     // 2 tan(fov / 2) / size per unit distance).
     for (std::size_t i = 0; i < light_draws.size(); ++i) {
       const LightDraw& ld = light_draws[i];
       if (ld.shadow < 0) continue;
-      const float fov = spot_shadow_fov(frame.lights[i]);
+      const bool cube = frame.shadow_lists[ld.shadow].faces == 6;
+      const float fov = cube ? point_shadow_fov() : spot_shadow_fov(frame.lights[i]);
+      const float texels = cube ? float(kCubeShadowTile) : float(kShadowSize);
       data[ld.shadow].params.x = ld.shadow_strength;
-      data[ld.shadow].params.z = settings.shadow_normal_offset_texels * 2.0f * std::tan(0.5f * fov) / float(kShadowSize);
+      data[ld.shadow].params.z = settings.shadow_normal_offset_texels * 2.0f * std::tan(0.5f * fov) / texels;
     }
   }
 
@@ -682,7 +689,6 @@ struct DeferredRenderer::Impl {
       cr.offset = sizeof(uint32_t) * light;
       ctx.cmd_begin_conditional_rendering(cmd, &cr);
     }
-    set_viewport(cmd, kShadowSize, kShadowSize);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline);
     vkCmdSetDepthBias(cmd, settings.shadow_bias_constant, 0.0f, settings.shadow_bias_slope);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 0, 1, &shadow_frame_set, 0,
@@ -692,11 +698,21 @@ struct DeferredRenderer::Impl {
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
     vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
     const ShadowList& sl = frame.shadow_lists[list];
-    for (uint32_t p = 0; p < sl.parts.size(); ++p) {
-      const GpuPrimitive& prim = scene.primitives().at(sl.parts[p].primitive);
-      vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, prim.vertex_offset, shadow_list_first_draw[list] + p);
+    const uint32_t faces = std::clamp<uint32_t>(sl.faces, 1, 6);
+    for (uint32_t f = 0; f < faces; ++f) {
+      // A spot fills the map; cube face f owns tile (f % 3, f / 3) of the 3x2 grid.
+      const uint32_t size = faces == 1 ? kShadowSize : kCubeShadowTile;
+      VkViewport vp{float((f % 3) * size), float((f / 3) * size), float(size), float(size), 0.0f, 1.0f};
+      VkRect2D scissor{{int32_t((f % 3) * size), int32_t((f / 3) * size)}, {size, size}};
+      vkCmdSetViewport(cmd, 0, 1, &vp);
+      vkCmdSetScissor(cmd, 0, 1, &scissor);
+      for (uint32_t p = 0; p < sl.parts.size(); ++p) {
+        const GpuPrimitive& prim = scene.primitives().at(sl.parts[p].primitive);
+        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, prim.vertex_offset,
+                         shadow_list_first_draw[list] + f * static_cast<uint32_t>(sl.parts.size()) + p);
+      }
     }
-    stats.shadow_draws += static_cast<uint32_t>(sl.parts.size());
+    stats.shadow_draws += static_cast<uint32_t>(sl.parts.size()) * faces;
     if (conditional) ctx.cmd_end_conditional_rendering(cmd);
     vkCmdEndRendering(cmd);
     image_barrier(cmd, shadow_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,

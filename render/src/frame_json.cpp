@@ -43,7 +43,11 @@ std::string frame_to_json(const FrameDescription& f) {
                       {"shadow_list", l.shadow_list}});
   j["lights"] = lights;
   json shadow_lists = json::array();
-  for (const ShadowList& l : f.shadow_lists) shadow_lists.push_back({{"view_proj", mat(l.view_proj)}, {"parts", l.parts.size()}});
+  for (const ShadowList& l : f.shadow_lists) {
+    json faces = json::array();
+    for (uint32_t i = 0; i < l.faces && i < 6; ++i) faces.push_back(mat(l.view_proj[i]));
+    shadow_lists.push_back({{"view_proj", faces}, {"parts", l.parts.size()}});
+  }
   j["shadow_lists"] = shadow_lists;
   j["ambient"] = vec(f.ambient);
   j["background"] = vec(f.background);

@@ -80,11 +80,33 @@ glm::mat4 spot_shadow_view_proj(const LocalLight& light) {
   return p * view;
 }
 
+float point_shadow_fov() {
+  // tan(fov / 2) = 1 + 3 texels of a 341-texel tile: 3x3 PCF plus bilinear never leaves the tile.
+  return 2.0f * std::atan(1.0f + 6.0f / float(kCubeShadowTile));
+}
+
+std::array<glm::mat4, 6> point_shadow_view_projs(const LocalLight& light) {
+  const glm::vec3 dirs[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const glm::vec3 ups[6] = {{0, 1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}, {0, 1, 0}, {0, 1, 0}};
+  const float radius = std::max(light.radius, 1e-3f);
+  const float znear = radius * 0.01f, zfar = radius;
+  const float f = 1.0f / std::tan(0.5f * point_shadow_fov());
+  glm::mat4 p(0.0f);
+  p[0][0] = f;
+  p[1][1] = f;
+  p[2][2] = zfar / (znear - zfar);
+  p[2][3] = -1.0f;
+  p[3][2] = znear * zfar / (znear - zfar);
+  std::array<glm::mat4, 6> out;
+  for (int i = 0; i < 6; ++i) out[i] = p * glm::lookAt(light.position, light.position + dirs[i], ups[i]);
+  return out;
+}
+
 float spot_shadow_fov(const LocalLight& light) { return std::min(2.0f * light.outer_angle + 0.05f, 3.0f); }
 
 float shadow_strength(const LocalLight& light, float angular_size) {
   if (!light.cast_shadows || angular_size <= light.shadow_off_size) return 0.0f;
-  if (light.type == LocalLightType::spot && light.outer_angle > kMaxShadowedSpotAngle) return 0.0f;
+  if (light.type == LocalLightType::spot && light.outer_angle > kMaxShadowedSpotAngle) return 0.0f;  // point: cube
   if (angular_size >= light.shadow_fade_start || light.shadow_fade_start <= light.shadow_off_size) return 1.0f;
   return (angular_size - light.shadow_off_size) / (light.shadow_fade_start - light.shadow_off_size);
 }

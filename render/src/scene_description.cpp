@@ -151,8 +151,6 @@ LoadedScene load_scene_file(const std::string& path) {
     const json shadows = Reader::at(j, "cast_shadows");
     if (!shadows.is_null() && !shadows.is_boolean()) r.fail(where + ".cast_shadows", "expected true or false");
     l.cast_shadows = shadows.is_boolean() && shadows.get<bool>();
-    if (l.cast_shadows && l.type != LocalLightType::spot)
-      r.fail(where + ".cast_shadows", "only spot lights cast shadows so far (point-light cube maps are not built yet)");
     scene.lights.push_back(l);
   }
 

@@ -226,7 +226,7 @@ TEST(Extraction, ShadowListsComeFromTheLightsOwnCullingAndSkipSmallObjects) {
   EXPECT_EQ(stats.shadow_objects_small, 5u);  // the pebbles
   EXPECT_GT(stats.shadow_objects_culled, 50u);  // most of the field is outside the light's cone
   // Brute force over the light's frustum: every big object inside it is in the list.
-  const render::Frustum f = render::frustum_from(frame.shadow_lists[0].view_proj);
+  const render::Frustum f = render::frustum_from(frame.shadow_lists[0].view_proj[0]);
   uint32_t expected = 0;
   level.registry.view<const WorldTransform, const MeshRenderer>().each([&](const WorldTransform& w, const MeshRenderer& m) {
     if (m.draw_tree == level.trees.size() - 1) return;  // pebble
@@ -236,6 +236,36 @@ TEST(Extraction, ShadowListsComeFromTheLightsOwnCullingAndSkipSmallObjects) {
   });
   EXPECT_EQ(frame.shadow_lists[0].parts.size(), expected);
   EXPECT_EQ(stats.shadow_parts, expected);
+}
+
+}  // namespace
+}  // namespace halogen::gameplay
+
+namespace halogen::gameplay {
+namespace {
+
+TEST(Extraction, PointLightShadowListsCullBySphereAndHaveSixFaces) {
+  Level level;
+  const ecs::Entity point = level.registry.create();
+  level.registry.emplace<Transform>(point, Transform{glm::vec3(0.0f, 1.5f, -2.0f)});
+  level.registry.emplace<WorldTransform>(point);
+  LightComponent l;
+  l.light.radius = 3.0f;
+  l.light.cast_shadows = true;
+  level.registry.emplace<LightComponent>(point, l);
+  update_world_transforms(level.registry);
+  ExtractionStats stats;
+  const render::FrameDescription frame = extract_with(2, level, stats);
+  ASSERT_EQ(frame.shadow_lists.size(), 1u);
+  EXPECT_EQ(frame.shadow_lists[0].faces, 6u);
+  uint32_t expected = 0;  // objects whose bounding sphere meets the light's sphere
+  level.registry.view<const WorldTransform, const MeshRenderer>().each([&](const WorldTransform& w, const MeshRenderer& m) {
+    const render::DrawTree& tree = level.trees[m.draw_tree];
+    const glm::vec4 s = render::bounding_sphere(tree.bounds_min, tree.bounds_max, w.world);
+    expected += glm::length(glm::vec3(s) - glm::vec3(0.0f, 1.5f, -2.0f)) < s.w + 3.0f ? 1 : 0;
+  });
+  EXPECT_EQ(frame.shadow_lists[0].parts.size(), expected);
+  EXPECT_GT(expected, 4u);
 }
 
 }  // namespace

@@ -54,7 +54,7 @@ FrameDescription frame_with_shadow(const SceneAsset& asset, const GpuScene& scen
   f.ambient = glm::vec3(0.02f);
   f.lights.push_back(light);
   ShadowList list;
-  list.view_proj = spot_shadow_view_proj(light);
+  list.view_proj[0] = spot_shadow_view_proj(light);
   list.parts = f.opaque;  // every object is a caster here
   f.shadow_lists.push_back(list);
   f.lights[0].shadow_list = 0;
@@ -213,7 +213,7 @@ TEST_F(VulkanTest, CornellBoxSpotShadowMatchesGolden) {
   f.ambient = glm::vec3(0.02f);
   f.lights.push_back(light);
   ShadowList list;
-  list.view_proj = spot_shadow_view_proj(light);
+  list.view_proj[0] = spot_shadow_view_proj(light);
   list.parts = f.opaque;
   f.shadow_lists.push_back(list);
   f.lights[0].shadow_list = 0;
@@ -221,6 +221,65 @@ TEST_F(VulkanTest, CornellBoxSpotShadowMatchesGolden) {
   EXPECT_TRUE(stats.lights.at(0).shadowed);
   const auto r = testing::check_golden("cornellbox_spot_shadow", renderer.read_output());
   EXPECT_TRUE(r.passed) << r.message;
+}
+
+}  // namespace
+}  // namespace halogen::render
+
+namespace halogen::render {
+namespace {
+
+// Point lights: six cube faces in a 3x2 grid of 341x341 tiles inside the same 1024x1024 map.
+TEST_F(VulkanTest, PointLightCastsCubeShadowsInTheSameMapMatchingGolden) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const ShadowScene s(false);
+  const auto scene = renderer.upload(s.asset);
+  LocalLight light;
+  light.position = {-1.5f, 1.6f, 0.8f};  // beside and above the box: shadows fall in several faces
+  light.radius = 6.0f;
+  light.intensity = 2.0f;
+  light.cast_shadows = true;
+  FrameDescription f;
+  f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(1.5f, 4.5f, 5.0f), glm::vec3(0.0f, 0.0f, -0.5f), glm::vec3(0, 1, 0))),
+                     0.9f, float(kW) / float(kH), 0.1f, 60.0f);
+  scene->append_draws(s.asset, glm::mat4(1.0f), f.opaque);
+  f.ambient = glm::vec3(0.02f);
+  f.lights.push_back(light);
+  ShadowList list;
+  list.faces = 6;
+  list.view_proj = point_shadow_view_projs(light);
+  list.parts = f.opaque;
+  f.shadow_lists.push_back(list);
+  f.lights[0].shadow_list = 0;
+  const FrameStats stats = renderer.render(f, *scene);
+  EXPECT_TRUE(stats.lights.at(0).shadowed);
+  EXPECT_EQ(stats.shadow_draws, 6u * 2u);
+  const HostImage shadowed = renderer.read_output();
+  const auto r = testing::check_golden("point_cube_shadow_box", shadowed);
+  EXPECT_TRUE(r.passed) << r.message;
+
+  FrameDescription unshadowed = f;
+  unshadowed.lights[0].cast_shadows = false;
+  renderer.render(unshadowed, *scene);
+  const HostImage lit = renderer.read_output();
+  const glm::mat4 to_screen = f.view.proj * f.view.view;
+  auto pixel = [&](glm::vec3 world) {
+    const glm::vec4 c = to_screen * glm::vec4(world, 1.0f);
+    return (std::size_t(int((c.y / c.w * 0.5f + 0.5f) * kH)) * kW + int((c.x / c.w * 0.5f + 0.5f) * kW)) * 4;
+  };
+  // Behind the box, away from the light: shadowed.
+  const std::size_t behind = pixel({1.0f, 0.0f, -0.6f});
+  EXPECT_LT(int(shadowed.pixels[behind]) + 15, int(lit.pixels[behind]));
+  // The floor around the light on its own side: no acne, across face boundaries too.
+  int acne = 0, checked = 0;
+  for (float x = -3.5f; x <= -1.0f; x += 0.25f)
+    for (float z = -0.5f; z <= 2.5f; z += 0.25f) {
+      const std::size_t p = pixel({x, 0.0f, z});
+      ++checked;
+      if (std::abs(int(shadowed.pixels[p]) - int(lit.pixels[p])) > 2) ++acne;
+    }
+  EXPECT_EQ(acne, 0) << acne << " of " << checked << " lit floor samples darkened";
 }
 
 }  // namespace

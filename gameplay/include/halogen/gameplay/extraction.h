@@ -6,9 +6,9 @@
 //   3. build    parallel_for: each visible object's DrawTree is walked for the main pass into
 //               a per-chunk display list; chunks are concatenated in order, so the result is
 //               identical for any worker count
-//   4. shadows  per visible shadow-casting spot light whose shadow has not faded out: its own
-//               culling job over the light's frustum, small objects skipped, DrawTrees walked
-//               for the shadow pass into the light's ShadowList
+//   4. shadows  per visible shadow-casting light whose shadow has not faded out: its own
+//               culling job (a spot's frustum, a point light's sphere), small objects skipped,
+//               DrawTrees walked for the shadow pass into the light's ShadowList
 // Scratch arrays persist across frames, so a steady frame allocates nothing new.
 // Must run inside a job (JobScheduler::run_main).
 #pragma once

@@ -3,6 +3,7 @@
 // this and the GPU resources it names, never game or ECS state.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -56,8 +57,8 @@ struct LocalLight {
   // The talk's light optimisation: below this angular size on screen (radians) the light skips
   // stencil marking (its volume is shaded directly, the shader's attenuation bounds it).
   float min_marked_angular_size = 0.08f;
-  // Shadows (spot lights; "Render shadow map" in the talk): one 1024x1024 D16 map, reused for
-  // every casting light in turn. The artist-set sizes decide: at angular sizes below
+  // Shadows ("Render shadow map" in the talk): one 1024x1024 D16 map, reused for every casting
+  // light in turn (spot: one projection; point: six cube faces in a 3x2 grid of tiles). The artist-set sizes decide: at angular sizes below
   // shadow_fade_start the shadow fades out, continuously, until shadow_off_size, below which
   // the light is non-shadow-casting (no shadow map is rendered for it).
   bool cast_shadows = false;
@@ -69,8 +70,11 @@ struct LocalLight {
 // What one shadow-casting light draws into the shadow map: its projection and the DrawParts
 // its own culling jobs kept (the light's frustum; small objects skipped).
 struct ShadowList {
-  glm::mat4 view_proj{1.0f};  // world -> light clip space
-  std::vector<DrawPart> parts;
+  // 1: a spot light's projection over the whole map; 6: a point light's cube faces, each in a
+  // 341x341 tile of a 3x2 grid inside the same 1024x1024 map (the cube-equivalent of the budget).
+  uint32_t faces = 1;
+  std::array<glm::mat4, 6> view_proj{};  // world -> light clip space, per face
+  std::vector<DrawPart> parts;           // drawn into every face
 };
 
 struct FrameDescription {

@@ -4,6 +4,7 @@
 // data; DeferredRenderer calls them per light, tests call them directly.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -44,6 +45,12 @@ LightVolume light_volume(const LocalLight& light, const glm::vec3& camera_world_
 glm::mat4 spot_shadow_view_proj(const LocalLight& light);
 // Its vertical (and horizontal) field of view: the outer cone plus a margin for the PCF footprint.
 float spot_shadow_fov(const LocalLight& light);
+
+// A point light's six cube-face projections (+X, -X, +Y, -Y, +Z, -Z), each a little wider than
+// 90 degrees so the PCF taps near a face edge stay inside the face's tile.
+std::array<glm::mat4, 6> point_shadow_view_projs(const LocalLight& light);
+float point_shadow_fov();
+constexpr uint32_t kCubeShadowTile = 341;  // 3 x 341 = 1023 <= 1024
 
 // Spots wider than this cast no shadow: one perspective map cannot cover the cone.
 constexpr float kMaxShadowedSpotAngle = 1.4f;  // radians (80 degrees)

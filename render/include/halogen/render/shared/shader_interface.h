@@ -53,9 +53,10 @@ struct LocalLightData {
 
 // set 1, binding 5 (lighting): one per shadow-casting light of the frame.
 struct ShadowData {
-  mat4 view_to_light_clip;  // view space -> the light's clip space
-  vec4 params;              // x: shadow strength (fade), y: shadow-map texel size (1/1024),
-                            // z: normal offset in view units per unit of distance to the light, w: unused
+  mat4 view_to_light_clip[6];  // view space -> the light's clip space, per face
+  vec4 params;                 // x: shadow strength (fade), y: shadow-map texel size (1/1024),
+                               // z: normal offset in view units per unit of distance to the light,
+                               // w: faces (1 spot, 6 point: 3x2 grid of kCubeTile-texel tiles)
 };
 
 #ifdef __cplusplus
