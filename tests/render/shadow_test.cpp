@@ -196,7 +196,7 @@ TEST_F(VulkanTest, ShadowFadesWithDistanceAtThreeDistancesMatchingGoldens) {
   EXPECT_FLOAT_EQ(strengths[2], 0.0f);
 }
 
-TEST_F(VulkanTest, CornellBoxSpotShadowMatchesGolden) {
+TEST_F(VulkanTest, CornellBoxSpotAndPointShadowsMatchGolden) {
   PipelineCache cache(context(), "");
   DeferredRenderer renderer(context(), cache, {kW, kH});
   const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/CornellBox/CornellBox.glb"));
@@ -204,22 +204,36 @@ TEST_F(VulkanTest, CornellBoxSpotShadowMatchesGolden) {
   const Bounds b = asset.world_bounds();
   const glm::vec3 centre = 0.5f * (b.min + b.max);
   const float size = glm::length(b.max - b.min);
-  LocalLight light = shadow_spot(centre + glm::vec3(0.15f, 0.3f, 0.3f) * size, centre - glm::vec3(0.0f, 0.35f, 0.0f) * size);
-  light.radius = size;
-  light.outer_angle = 0.6f;
+  LocalLight spot = shadow_spot(centre + glm::vec3(0.15f, 0.3f, 0.3f) * size, centre - glm::vec3(0.0f, 0.35f, 0.0f) * size);
+  spot.radius = size;
+  spot.outer_angle = 0.6f;
+  spot.intensity = 1.2f;
+  LocalLight point;
+  point.position = centre + glm::vec3(-0.2f, 0.05f, 0.1f) * size;
+  point.radius = 0.7f * size;
+  point.color = glm::vec3(1.0f, 0.7f, 0.4f);
+  point.intensity = 1.2f;
+  point.cast_shadows = true;
   FrameDescription f;
   f.view = frame_bounds(b.min, b.max, {0.0f, 0.0f, 1.0f}, 0.8f, float(kW) / float(kH));
   scene->append_draws(asset, glm::mat4(1.0f), f.opaque);
   f.ambient = glm::vec3(0.02f);
-  f.lights.push_back(light);
-  ShadowList list;
-  list.view_proj[0] = spot_shadow_view_proj(light);
-  list.parts = f.opaque;
-  f.shadow_lists.push_back(list);
+  f.lights = {spot, point};
+  ShadowList spot_list;
+  spot_list.view_proj[0] = spot_shadow_view_proj(spot);
+  spot_list.parts = f.opaque;
+  ShadowList cube_list;
+  cube_list.faces = 6;
+  cube_list.view_proj = point_shadow_view_projs(point);
+  cube_list.parts = f.opaque;
+  f.shadow_lists = {spot_list, cube_list};
   f.lights[0].shadow_list = 0;
+  f.lights[1].shadow_list = 1;
   const FrameStats stats = renderer.render(f, *scene);
   EXPECT_TRUE(stats.lights.at(0).shadowed);
-  const auto r = testing::check_golden("cornellbox_spot_shadow", renderer.read_output());
+  EXPECT_TRUE(stats.lights.at(1).shadowed);
+  EXPECT_EQ(stats.shadow_maps, 2u);  // one map, rendered twice in turn
+  const auto r = testing::check_golden("cornellbox_spot_point_shadows", renderer.read_output());
   EXPECT_TRUE(r.passed) << r.message;
 }
 
