@@ -33,6 +33,20 @@ struct ShadowScene {
   }
 };
 
+// Byte offset of the RGBA8 pixel where `world` lands in a kW x kH frame of `view`.
+std::size_t pixel_of(const View& view, glm::vec3 world) {
+  const glm::vec4 c = view.proj * view.view * glm::vec4(world, 1.0f);
+  const int x = int((c.x / c.w * 0.5f + 0.5f) * kW), y = int((c.y / c.w * 0.5f + 0.5f) * kH);
+  return (std::size_t(y) * kW + x) * 4;
+}
+
+// The same frame rendered with its lights' shadows off, for comparisons.
+HostImage render_unshadowed(DeferredRenderer& renderer, const GpuScene& scene, FrameDescription f) {
+  for (LocalLight& l : f.lights) l.cast_shadows = false;
+  renderer.render(f, scene);
+  return renderer.read_output();
+}
+
 LocalLight shadow_spot(glm::vec3 position, glm::vec3 target) {
   LocalLight l;
   l.type = LocalLightType::spot;
@@ -80,16 +94,8 @@ TEST_F(VulkanTest, SpotLightCastsABoxShadowOntoTheFloorMatchingGolden) {
 
   // The shadow darkens the floor behind the box (away from the light) and nowhere else:
   // no acne on the lit floor at the default bias.
-  FrameDescription unshadowed = f;
-  unshadowed.lights[0].cast_shadows = false;
-  renderer.render(unshadowed, *scene);
-  const HostImage lit = renderer.read_output();
-  const glm::mat4 to_screen = f.view.proj * f.view.view;
-  auto pixel = [&](glm::vec3 world) {
-    const glm::vec4 c = to_screen * glm::vec4(world, 1.0f);
-    const int x = int((c.x / c.w * 0.5f + 0.5f) * kW), y = int((c.y / c.w * 0.5f + 0.5f) * kH);
-    return (std::size_t(y) * kW + x) * 4;
-  };
+  const HostImage lit = render_unshadowed(renderer, *scene, f);
+  auto pixel = [&](glm::vec3 world) { return pixel_of(f.view, world); };
   const std::size_t behind = pixel({1.3f, 0.0f, -0.9f});  // on the far side of the box from the light
   EXPECT_LT(int(shadowed.pixels[behind]) + 20, int(lit.pixels[behind])) << "no shadow behind the box";
   int acne = 0, checked = 0;
@@ -113,15 +119,10 @@ TEST_F(VulkanTest, BoxShadowTouchesTheBoxAtTheDefaultBias) {
   const FrameDescription f = frame_with_shadow(s.asset, *scene, light, {3.0f, 5.0f, 2.5f}, {0.5f, 0.0f, 0.0f});
   renderer.render(f, *scene);
   const HostImage shadowed = renderer.read_output();
-  FrameDescription unshadowed = f;
-  unshadowed.lights[0].cast_shadows = false;
-  renderer.render(unshadowed, *scene);
-  const HostImage lit = renderer.read_output();
-  const glm::mat4 to_screen = f.view.proj * f.view.view;
+  const HostImage lit = render_unshadowed(renderer, *scene, f);
   // Floor points just past the box's far face (x = 0.5): in shadow already 2 cm from it.
   for (float gap : {0.02f, 0.1f, 0.3f}) {
-    const glm::vec4 c = to_screen * glm::vec4(0.5f + gap, 0.0f, 0.0f, 1.0f);
-    const std::size_t p = (std::size_t(int((c.y / c.w * 0.5f + 0.5f) * kH)) * kW + int((c.x / c.w * 0.5f + 0.5f) * kW)) * 4;
+    const std::size_t p = pixel_of(f.view, {0.5f + gap, 0.0f, 0.0f});
     EXPECT_LT(int(shadowed.pixels[p]) + 15, int(lit.pixels[p])) << "peter-panning: floor " << gap << " m behind the box is lit";
   }
 }
@@ -273,15 +274,8 @@ TEST_F(VulkanTest, PointLightCastsCubeShadowsInTheSameMapMatchingGolden) {
   const auto r = testing::check_golden("point_cube_shadow_box", shadowed);
   EXPECT_TRUE(r.passed) << r.message;
 
-  FrameDescription unshadowed = f;
-  unshadowed.lights[0].cast_shadows = false;
-  renderer.render(unshadowed, *scene);
-  const HostImage lit = renderer.read_output();
-  const glm::mat4 to_screen = f.view.proj * f.view.view;
-  auto pixel = [&](glm::vec3 world) {
-    const glm::vec4 c = to_screen * glm::vec4(world, 1.0f);
-    return (std::size_t(int((c.y / c.w * 0.5f + 0.5f) * kH)) * kW + int((c.x / c.w * 0.5f + 0.5f) * kW)) * 4;
-  };
+  const HostImage lit = render_unshadowed(renderer, *scene, f);
+  auto pixel = [&](glm::vec3 world) { return pixel_of(f.view, world); };
   // Behind the box, away from the light: shadowed.
   const std::size_t behind = pixel({1.0f, 0.0f, -0.6f});
   EXPECT_LT(int(shadowed.pixels[behind]) + 15, int(lit.pixels[behind]));
