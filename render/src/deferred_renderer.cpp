@@ -105,6 +105,18 @@ void attachment_barrier(VkCommandBuffer cmd) {
   vkCmdPipelineBarrier2(cmd, &dep);
 }
 
+// A depth (or depth-stencil) attachment cleared to the far plane when `load` is CLEAR.
+VkRenderingAttachmentInfo depth_attachment(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
+                                           VkAttachmentStoreOp store) {
+  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  a.imageView = view;
+  a.imageLayout = layout;
+  a.loadOp = load;
+  a.storeOp = store;
+  a.clearValue.depthStencil = {1.0f, 0};
+  return a;
+}
+
 void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
   VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
   VkRect2D scissor{{0, 0}, {w, h}};
@@ -663,6 +675,14 @@ struct DeferredRenderer::Impl {
     }
   }
 
+  // Following draws run only if light `light`'s occlusion query found pixels.
+  void begin_predicate(uint32_t light) {
+    VkConditionalRenderingBeginInfoEXT cr{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
+    cr.buffer = predicates.handle();
+    cr.offset = sizeof(uint32_t) * light;
+    ctx.cmd_begin_conditional_rendering(cmd, &cr);
+  }
+
   // Renders shadow list `list` into the shadow map, under the light's predicate when
   // conditional rendering is on (a light that lit nothing costs no shadow draws).
   void record_shadow_map(const FrameDescription& frame, const GpuScene& scene, int32_t list, uint32_t light,
@@ -672,23 +692,14 @@ struct DeferredRenderer::Impl {
                   VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
                   VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-    VkRenderingAttachmentInfo depth_att{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    depth_att.imageView = shadow_map.view();
-    depth_att.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    depth_att.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    depth_att.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    depth_att.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingAttachmentInfo depth_att = depth_attachment(shadow_map.view(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                                           VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
     info.renderArea = {{0, 0}, {kShadowSize, kShadowSize}};
     info.layerCount = 1;
     info.pDepthAttachment = &depth_att;
     vkCmdBeginRendering(cmd, &info);
-    if (conditional) {
-      VkConditionalRenderingBeginInfoEXT cr{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
-      cr.buffer = predicates.handle();
-      cr.offset = sizeof(uint32_t) * light;
-      ctx.cmd_begin_conditional_rendering(cmd, &cr);
-    }
+    if (conditional) begin_predicate(light);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline);
     vkCmdSetDepthBias(cmd, settings.shadow_bias_constant, 0.0f, settings.shadow_bias_slope);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 0, 1, &shadow_frame_set, 0,
@@ -756,12 +767,8 @@ struct DeferredRenderer::Impl {
         color_attachment(gbuffer[1].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}}),
         color_attachment(gbuffer[2].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.5f, 0.5f, 0.0f, 0.0f}}),
         color_attachment(gbuffer[3].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}})};
-    VkRenderingAttachmentInfo ds{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    ds.imageView = depth.view();
-    ds.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-    ds.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    ds.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    ds.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingAttachmentInfo ds = depth_attachment(depth.view(), VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+                                                    VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
     ri.renderArea = {{0, 0}, {w, h}};
     ri.layerCount = 1;
@@ -826,15 +833,11 @@ struct DeferredRenderer::Impl {
     const bool conditional =
         volumes && settings.conditional_rendering && ctx.info().conditional_rendering && ctx.cmd_begin_conditional_rendering;
 
-    VkRenderingAttachmentInfo depth_read{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    depth_read.imageView = depth.view();
-    depth_read.imageLayout = kLightingDepthLayout;
-    depth_read.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
-    depth_read.storeOp = VK_ATTACHMENT_STORE_OP_NONE;
+    VkRenderingAttachmentInfo depth_read =
+        depth_attachment(depth.view(), kLightingDepthLayout, VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_NONE);
     VkRenderingAttachmentInfo stencil_clear = depth_read;
     stencil_clear.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     stencil_clear.storeOp = VK_ATTACHMENT_STORE_OP_STORE;  // a shadow map may interrupt the pass
-    stencil_clear.clearValue.depthStencil = {1.0f, 0};
 
     VkBuffer volume_vb = volume_vertices.handle();
     const VkDeviceSize zero_offset = 0;
@@ -971,12 +974,7 @@ struct DeferredRenderer::Impl {
           stats.shadow_maps += 1;
         }
         clear_stencil_on_wrap(i);
-        if (conditional) {
-          VkConditionalRenderingBeginInfoEXT cr{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
-          cr.buffer = predicates.handle();
-          cr.offset = sizeof(uint32_t) * i;
-          ctx.cmd_begin_conditional_rendering(cmd, &cr);
-        }
+        if (conditional) begin_predicate(i);
         vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
         if (ld.mode == VolumeMode::marked) {
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_mark_in_lighting_pipeline);

@@ -186,11 +186,6 @@ TEST_F(VulkanTest, ExtractedFrameRendersTheLevel) {
   EXPECT_TRUE(r.passed) << r.message;
 }
 
-}  // namespace
-}  // namespace halogen::gameplay
-
-namespace halogen::gameplay {
-namespace {
 
 TEST(Extraction, ShadowListsComeFromTheLightsOwnCullingAndSkipSmallObjects) {
   Level level;
@@ -238,11 +233,6 @@ TEST(Extraction, ShadowListsComeFromTheLightsOwnCullingAndSkipSmallObjects) {
   EXPECT_EQ(stats.shadow_parts, expected);
 }
 
-}  // namespace
-}  // namespace halogen::gameplay
-
-namespace halogen::gameplay {
-namespace {
 
 TEST(Extraction, PointLightShadowListsCullBySphereAndHaveSixFaces) {
   Level level;

@@ -177,11 +177,6 @@ TEST(GltfLoader, NonFinitePositionsAreReplacedWithWarning) {
   EXPECT_TRUE(std::isfinite(s.world_bounds().max.x));
 }
 
-}  // namespace
-}  // namespace halogen::render
-
-namespace halogen::render {
-namespace {
 
 TEST(HostImage, ExrRoundTripKeepsFloatValuesAboveOne) {
   HostImage img;

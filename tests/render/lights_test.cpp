@@ -256,11 +256,6 @@ TEST(LightVolumes, SmallDistantLightsSkipMarkingAndNearOnesDoNot) {
   EXPECT_FALSE(inside.marked);
 }
 
-}  // namespace
-}  // namespace halogen::render
-
-namespace halogen::render {
-namespace {
 
 TEST_F(VulkanTest, FullScreenLightPassesGiveTheSameImageAsStencilVolumes) {
   Fixture fx(context());
@@ -307,11 +302,6 @@ TEST_F(VulkanTest, DebugViewShowsTheAlbedoChannel) {
   EXPECT_NE(int(normals.pixels[centre + 1]), int(img.pixels[centre + 1]));
 }
 
-}  // namespace
-}  // namespace halogen::render
-
-namespace halogen::render {
-namespace {
 
 TEST_F(VulkanTest, PositionRebuiltFromD24DepthMatchesTheTrueSurface) {
   Fixture fx(context());
@@ -344,11 +334,6 @@ TEST_F(VulkanTest, PositionRebuiltFromD24DepthMatchesTheTrueSurface) {
   EXPECT_LT(worst_relative, 1e-4f);
 }
 
-}  // namespace
-}  // namespace halogen::render
-
-namespace halogen::render {
-namespace {
 
 // The shader and the C++ share gbuffer_encoding.h; this checks the bits the shader wrote.
 TEST_F(VulkanTest, GBufferHoldsTheExactEncodingsTheSharedHeaderDefines) {
@@ -382,11 +367,6 @@ TEST_F(VulkanTest, GBufferHoldsTheExactEncodingsTheSharedHeaderDefines) {
   EXPECT_NEAR(y, up_in_view.y, 2e-3f);
 }
 
-}  // namespace
-}  // namespace halogen::render
-
-namespace halogen::render {
-namespace {
 
 // The talk's sun pre-pass: only pixels whose G-buffer sun occlusion is above zero are shaded.
 TEST_F(VulkanTest, SunPrePassMarksExactlyThePixelsWithSunOcclusionAndSkipsTheRest) {
@@ -425,11 +405,6 @@ TEST_F(VulkanTest, SunPrePassMarksExactlyThePixelsWithSunOcclusionAndSkipsTheRes
   EXPECT_TRUE(r.passed) << r.message;
 }
 
-}  // namespace
-}  // namespace halogen::render
-
-namespace halogen::render {
-namespace {
 
 TEST_F(VulkanTest, LightCrossingTheFarPlaneLeavesTheSkyAlone) {
   Fixture fx(context());

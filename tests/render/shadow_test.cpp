@@ -60,18 +60,29 @@ LocalLight shadow_spot(glm::vec3 position, glm::vec3 target) {
   return l;
 }
 
+// Adds `light` to `f` with a shadow list of every opaque DrawPart (every object is a caster in
+// these scenes): a spot's one projection or a point light's six cube faces.
+void add_shadowed_light(FrameDescription& f, LocalLight light) {
+  ShadowList list;
+  if (light.type == LocalLightType::point) {
+    list.faces = 6;
+    list.view_proj = point_shadow_view_projs(light);
+  } else {
+    list.view_proj[0] = spot_shadow_view_proj(light);
+  }
+  list.parts = f.opaque;
+  light.shadow_list = static_cast<int32_t>(f.shadow_lists.size());
+  f.shadow_lists.push_back(std::move(list));
+  f.lights.push_back(light);
+}
+
 FrameDescription frame_with_shadow(const SceneAsset& asset, const GpuScene& scene, const LocalLight& light,
                                    glm::vec3 eye, glm::vec3 target) {
   FrameDescription f;
   f.view = make_view(glm::inverse(glm::lookAt(eye, target, glm::vec3(0, 1, 0))), 0.9f, float(kW) / float(kH), 0.1f, 60.0f);
   scene.append_draws(asset, glm::mat4(1.0f), f.opaque);
   f.ambient = glm::vec3(0.02f);
-  f.lights.push_back(light);
-  ShadowList list;
-  list.view_proj[0] = spot_shadow_view_proj(light);
-  list.parts = f.opaque;  // every object is a caster here
-  f.shadow_lists.push_back(list);
-  f.lights[0].shadow_list = 0;
+  add_shadowed_light(f, light);
   return f;
 }
 
@@ -161,11 +172,6 @@ TEST(Shadows, StrengthFadesContinuouslyWithLightSize) {
   EXPECT_FLOAT_EQ(shadow_strength(l, 1.0f), 0.0f);
 }
 
-}  // namespace
-}  // namespace halogen::render
-
-namespace halogen::render {
-namespace {
 
 // "A light that fades its shadow over distance": the same light and box seen from three
 // distances; near the shadow is full, in between it is fading, far the light casts none.
@@ -219,17 +225,8 @@ TEST_F(VulkanTest, CornellBoxSpotAndPointShadowsMatchGolden) {
   f.view = frame_bounds(b.min, b.max, {0.0f, 0.0f, 1.0f}, 0.8f, float(kW) / float(kH));
   scene->append_draws(asset, glm::mat4(1.0f), f.opaque);
   f.ambient = glm::vec3(0.02f);
-  f.lights = {spot, point};
-  ShadowList spot_list;
-  spot_list.view_proj[0] = spot_shadow_view_proj(spot);
-  spot_list.parts = f.opaque;
-  ShadowList cube_list;
-  cube_list.faces = 6;
-  cube_list.view_proj = point_shadow_view_projs(point);
-  cube_list.parts = f.opaque;
-  f.shadow_lists = {spot_list, cube_list};
-  f.lights[0].shadow_list = 0;
-  f.lights[1].shadow_list = 1;
+  add_shadowed_light(f, spot);
+  add_shadowed_light(f, point);
   const FrameStats stats = renderer.render(f, *scene);
   EXPECT_TRUE(stats.lights.at(0).shadowed);
   EXPECT_TRUE(stats.lights.at(1).shadowed);
@@ -238,11 +235,6 @@ TEST_F(VulkanTest, CornellBoxSpotAndPointShadowsMatchGolden) {
   EXPECT_TRUE(r.passed) << r.message;
 }
 
-}  // namespace
-}  // namespace halogen::render
-
-namespace halogen::render {
-namespace {
 
 // Point lights: six cube faces in a 3x2 grid of 341x341 tiles inside the same 1024x1024 map.
 TEST_F(VulkanTest, PointLightCastsCubeShadowsInTheSameMapMatchingGolden) {
@@ -260,13 +252,7 @@ TEST_F(VulkanTest, PointLightCastsCubeShadowsInTheSameMapMatchingGolden) {
                      0.9f, float(kW) / float(kH), 0.1f, 60.0f);
   scene->append_draws(s.asset, glm::mat4(1.0f), f.opaque);
   f.ambient = glm::vec3(0.02f);
-  f.lights.push_back(light);
-  ShadowList list;
-  list.faces = 6;
-  list.view_proj = point_shadow_view_projs(light);
-  list.parts = f.opaque;
-  f.shadow_lists.push_back(list);
-  f.lights[0].shadow_list = 0;
+  add_shadowed_light(f, light);
   const FrameStats stats = renderer.render(f, *scene);
   EXPECT_TRUE(stats.lights.at(0).shadowed);
   EXPECT_EQ(stats.shadow_draws, 6u * 2u);

@@ -91,6 +91,7 @@ class DeferredRenderer {
 
   // The last offscreen frame, as sRGB-encoded RGBA8.
   HostImage read_output() const;
+  // The readbacks below need a frame rendered at the current size (after resize(), render first).
   // One G-buffer render target of the last frame (0..3 = RT0..RT3), raw texels as stored:
   // RGBA8 targets as u8 RGBA (sRGB targets still encoded), RT1 as f16 with 2 channels.
   HostImage read_gbuffer(uint32_t target);
