@@ -3,11 +3,9 @@ set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh)
 set(sandbox $<TARGET_FILE:halogen_sandbox>)
 
 add_test(NAME Sandbox.HeadlessSmokeRunWritesPng
-         COMMAND ${sandbox} --headless --frames 2 --width 320 --height 180 --out ${CMAKE_BINARY_DIR}/test-output/sandbox)
-set_tests_properties(Sandbox.HeadlessSmokeRunWritesPng PROPERTIES
-  ENVIRONMENT "HALOGEN_VALIDATION=1"
-  PASS_REGULAR_EXPRESSION "wrote .*frame\\.png"
-  FAIL_REGULAR_EXPRESSION "vulkan validation|error:")
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "wrote .*frame\\.png" ${sandbox} --headless --frames 2
+                 --width 320 --height 180 --out ${CMAKE_BINARY_DIR}/test-output/sandbox)
+set_tests_properties(Sandbox.HeadlessSmokeRunWritesPng PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1")
 
 add_test(NAME Sandbox.NoVulkanDriverIsAClearError
          COMMAND ${CMAKE_COMMAND} -E env VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json
