@@ -19,6 +19,7 @@ add_library(halogen_render
   src/gltf_loader.cpp
   src/gpu_resources.cpp
   src/gpu_scene.cpp
+  src/cascades.cpp
   src/light_volumes.cpp
   src/host_image.cpp
   src/log.cpp

@@ -9,6 +9,7 @@ layout(set = 1, binding = 0) uniform sampler2D u_normal;       // RT1
 layout(set = 1, binding = 1) uniform sampler2D u_motion_spec;  // RT2
 layout(set = 1, binding = 2) uniform sampler2D u_albedo;       // RT3
 layout(set = 1, binding = 3) uniform sampler2D u_depth;
+layout(set = 1, binding = 7, std140) uniform SunShadowBlock { SunShadowData u_sun_shadow; };
 layout(set = 2, binding = 0) uniform sampler2D u_accumulation;  // RT0
 
 layout(push_constant) uniform OutputBlock { uint u_view_mode; };  // GBufferView
@@ -34,6 +35,16 @@ void main() {
     }
     case 7u: c = vec3(texelFetch(u_albedo, p, 0).a); break;
     case 8u: c = vec3(accum.a); break;
+    case 9u: {  // the cascade the sun shader picks (same rule: first split beyond the depth)
+      float d = texelFetch(u_depth, p, 0).r;
+      float z = -view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, d).z;
+      int cascade = 0;
+      int count = int(u_sun_shadow.params.x);
+      while (cascade < count && z > u_sun_shadow.split_far[cascade]) ++cascade;
+      const vec3 tint[5] = vec3[5](vec3(1, 0.25, 0.25), vec3(0.25, 1, 0.25), vec3(0.3, 0.45, 1), vec3(1, 1, 0.25), vec3(1));
+      c = d >= 1.0 ? vec3(0.0) : texelFetch(u_albedo, p, 0).rgb * tint[cascade];
+      break;
+    }
     default: c = min(decode_accumulation(accum), vec3(1.0)); break;
   }
   out_color = vec4(c, 1.0);

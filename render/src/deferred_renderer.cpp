@@ -30,8 +30,10 @@ constexpr VkFormat kShadowFormat = VK_FORMAT_D16_UNORM;  // "Max 1024x1024xD16 s
 constexpr uint32_t kShadowSize = 1024;
 static_assert(3 * kCubeShadowTile <= kShadowSize && 2 * kCubeShadowTile <= kShadowSize);
 
-enum Pass : uint32_t { kPassGeometry, kPassLightQuery, kPassLighting, kPassOutput, kPassCount };
-constexpr const char* kPassNames[kPassCount] = {"geometry", "light_query", "lighting", "output"};
+static_assert(2 * kCascadeSize == kShadowSize);  // the sun's 2x2 cascade tiles fill one map
+
+enum Pass : uint32_t { kPassGeometry, kPassLightQuery, kPassSunShadow, kPassLighting, kPassOutput, kPassCount };
+constexpr const char* kPassNames[kPassCount] = {"geometry", "light_query", "sun_shadow", "lighting", "output"};
 
 // Depth is read (tested and sampled) while stencil is written during the light passes.
 constexpr VkImageLayout kLightingDepthLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_STENCIL_ATTACHMENT_OPTIMAL;
@@ -128,7 +130,7 @@ void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
 
 const char* gbuffer_view_name(GBufferView view) {
   static constexpr const char* names[] = {"final",  "albedo", "normals",       "spec_power", "spec_intensity",
-                                          "motion", "depth",  "sun_occlusion", "intensity"};
+                                          "motion", "depth",  "sun_occlusion", "intensity",  "cascades"};
   const auto i = static_cast<uint32_t>(view);
   return i < static_cast<uint32_t>(GBufferView::count) ? names[i] : "unknown";
 }
@@ -193,6 +195,10 @@ struct DeferredRenderer::Impl {
   OwnedPipeline sun_mark_pipeline;    // pre-pass: stencil-mark pixels with sun occlusion > 0
   OwnedPipeline sun_marked_pipeline;  // shade marked pixels only
   OwnedQueryPool sun_query;           // pixels the pre-pass marked
+  OwnedPipeline sky_pipeline;         // the background, on pixels at the far plane
+  Image cascade_map;                  // the sun's cascades, 2x2 tiles of kCascadeSize
+  Buffer sun_shadow_buffer;           // SunShadowData (uniform)
+  std::array<uint32_t, kMaxCascades> cascade_first_draw{};  // in shadow_draw_buffer
   OwnedPipeline shadow_pipeline;      // depth only into the shadow map
   Image shadow_map;                   // one D16 map reused by every casting light
   Buffer shadow_draw_buffer;          // mat4 object -> light clip per shadow draw
@@ -265,10 +271,13 @@ struct DeferredRenderer::Impl {
                                            {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
                                            {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
                                            {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                           {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs, nullptr}});
+                                           {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs, nullptr},
+                                           {6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                           {7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, fs, nullptr}});
     output_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr}});
     geometry_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, 0);
-    static_assert(sizeof(shader::LocalLightData) <= 128 && sizeof(shader::SunLightData) <= 128);
+    static_assert(sizeof(shader::LocalLightData) <= 128 && sizeof(shader::SunLightData) <= 128 &&
+                  sizeof(shader::SkyData) <= 128);
     light_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout}, sizeof(shader::LocalLightData));
     output_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout, output_layout}, sizeof(uint32_t));
   }
@@ -322,6 +331,13 @@ struct DeferredRenderer::Impl {
     sun_mark.stencil_front = sun_mark.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP,
                                                       VK_COMPARE_OP_ALWAYS, 0xFF, 0xFF, 0};
     sun_mark_pipeline = create_graphics_pipeline(ctx, cache.handle(), sun_mark);
+    GraphicsPipelineDesc sky = sun;  // the same triangle on the far plane: EQUAL finds the sky
+    sky.fragment_shader = "sky.frag";
+    sky.blend = {VkPipelineColorBlendAttachmentState{
+        VK_FALSE, {}, {}, {}, {}, {}, {},
+        VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT}};
+    sky.depth_compare = VK_COMPARE_OP_EQUAL;
+    sky_pipeline = create_graphics_pipeline(ctx, cache.handle(), sky);
 
     // Light volumes (the talk's "Determine lit pixels" and "Shade lit pixels").
     GraphicsPipelineDesc vol;
@@ -434,9 +450,9 @@ struct DeferredRenderer::Impl {
 
   void create_frame_resources() {
     view_buffer = Buffer(ctx, sizeof(shader::ViewData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-    VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2},
+    VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 3},
                                     {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3},
-                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 6}};
+                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 7}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = 4;
     pool_info.poolSizeCount = 3;
@@ -461,12 +477,18 @@ struct DeferredRenderer::Impl {
     sd.format = kShadowFormat;
     sd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
     shadow_map = Image(ctx, sd);
+    sd.usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;  // read_cascade_map()
+    cascade_map = Image(ctx, sd);
     // Idle layout is shader-read, so the lighting set is valid in frames without shadows.
     ctx.submit_and_wait([&](VkCommandBuffer c) {
-      image_barrier(c, shadow_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+      for (const Image* map : {&shadow_map, &cascade_map})
+        image_barrier(c, map->handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     });
+    sun_shadow_buffer = Buffer(ctx, sizeof(shader::SunShadowData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+    write_buffer_descriptor(gbuffer_set, 7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, sun_shadow_buffer,
+                            sizeof(shader::SunShadowData));
     ensure_shadow_capacity(64, 4);
     create_light_volumes();
     ensure_light_capacity(64);
@@ -577,16 +599,20 @@ struct DeferredRenderer::Impl {
         {point_sampler, depth.depth_view(), kLightingDepthLayout}};
     VkDescriptorImageInfo o{point_sampler, gbuffer[0].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorImageInfo sm{shadow_sampler, shadow_map.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet w[6]{};
-    for (uint32_t i = 0; i < 6; ++i) {
+    VkDescriptorImageInfo cm{shadow_sampler, cascade_map.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    // gbuffer_set bindings 0..4 and 6, then output_set binding 0.
+    const VkDescriptorImageInfo* infos[7] = {&g[0], &g[1], &g[2], &g[3], &sm, &cm, &o};
+    const uint32_t bindings[7] = {0, 1, 2, 3, 4, 6, 0};
+    VkWriteDescriptorSet w[7]{};
+    for (uint32_t i = 0; i < 7; ++i) {
       w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-      w[i].dstSet = i < 5 ? gbuffer_set : output_set;
-      w[i].dstBinding = i < 5 ? i : 0;
+      w[i].dstSet = i < 6 ? gbuffer_set : output_set;
+      w[i].dstBinding = bindings[i];
       w[i].descriptorCount = 1;
       w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-      w[i].pImageInfo = i < 4 ? &g[i] : i == 4 ? &sm : &o;
+      w[i].pImageInfo = infos[i];
     }
-    vkUpdateDescriptorSets(ctx.device(), 6, w, 0, nullptr);
+    vkUpdateDescriptorSets(ctx.device(), 7, w, 0, nullptr);
   }
 
   void write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h) {
@@ -647,6 +673,11 @@ struct DeferredRenderer::Impl {
       shadow_list_first_draw.push_back(static_cast<uint32_t>(draws));
       draws += list.parts.size() * std::clamp<uint32_t>(list.faces, 1, 6);
     }
+    const SunShadow& sun = frame.sun_shadow;
+    for (uint32_t c = 0; c < sun.count; ++c) {
+      cascade_first_draw[c] = static_cast<uint32_t>(draws);
+      draws += sun.parts[c].size();
+    }
     ensure_shadow_capacity(std::max<std::size_t>(draws, 1), std::max<std::size_t>(frame.shadow_lists.size(), 1));
     // Per list: face-major entries (face f, part p at first + f * parts + p).
     auto* mvp = static_cast<glm::mat4*>(shadow_draw_buffer.mapped());
@@ -673,6 +704,65 @@ struct DeferredRenderer::Impl {
       data[ld.shadow].params.x = ld.shadow_strength;
       data[ld.shadow].params.z = settings.shadow_normal_offset_texels * 2.0f * std::tan(0.5f * fov) / texels;
     }
+    // The sun's cascades: object -> cascade clip per draw, and the lighting pass's block.
+    shader::SunShadowData sd{};
+    for (uint32_t c = 0; c < sun.count; ++c) {
+      for (std::size_t p = 0; p < sun.parts[c].size(); ++p)
+        mvp[cascade_first_draw[c] + p] = sun.view_proj[c] * sun.parts[c][p].world;
+      sd.view_to_cascade_clip[c] = sun.view_proj[c] * inv_view;
+      sd.split_far[c] = sun.split_far[c];
+      sd.normal_offset[c] = settings.shadow_normal_offset_texels * sun.texel_world[c];
+    }
+    if (sun.count > 0) {  // the shadow fades out over the last tenth of the last cascade
+      const float end = sun.split_far[sun.count - 1];
+      sd.params = glm::vec4(float(sun.count), 0.9f * end, 1.0f / std::max(0.1f * end, 1e-4f), 0.0f);
+    }
+    std::memcpy(sun_shadow_buffer.mapped(), &sd, sizeof sd);
+  }
+
+  // The sun's cascades, one kCascadeSize tile each, into cascade_map (its own pass, before the
+  // lighting pass reads it).
+  void record_cascades(const FrameDescription& frame, const GpuScene& scene, const RendererSettings& settings,
+                       FrameStats& stats) {
+    const SunShadow& sun = frame.sun_shadow;
+    image_barrier(cmd, cascade_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    VkRenderingAttachmentInfo depth_att = depth_attachment(cascade_map.view(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                                           VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, {kShadowSize, kShadowSize}};
+    info.layerCount = 1;
+    info.pDepthAttachment = &depth_att;
+    vkCmdBeginRendering(cmd, &info);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline);
+    vkCmdSetDepthBias(cmd, settings.shadow_bias_constant, 0.0f, settings.shadow_bias_slope);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 0, 1, &shadow_frame_set, 0,
+                            nullptr);
+    VkDeviceSize zero = 0;
+    VkBuffer vb = scene.vertices().handle();
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+    vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+    for (uint32_t c = 0; c < sun.count; ++c) {
+      VkViewport vp{float((c % 2) * kCascadeSize), float((c / 2) * kCascadeSize), float(kCascadeSize),
+                    float(kCascadeSize), 0.0f, 1.0f};
+      VkRect2D scissor{{int32_t((c % 2) * kCascadeSize), int32_t((c / 2) * kCascadeSize)}, {kCascadeSize, kCascadeSize}};
+      vkCmdSetViewport(cmd, 0, 1, &vp);
+      vkCmdSetScissor(cmd, 0, 1, &scissor);
+      for (uint32_t p = 0; p < sun.parts[c].size(); ++p) {
+        const GpuPrimitive& prim = scene.primitives()[sun.parts[c][p].primitive];
+        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, prim.vertex_offset, cascade_first_draw[c] + p);
+      }
+      stats.cascade_draws += static_cast<uint32_t>(sun.parts[c].size());
+    }
+    stats.cascades = sun.count;
+    vkCmdEndRendering(cmd);
+    image_barrier(cmd, cascade_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   }
 
   // Following draws run only if light `light`'s occlusion query found pixels.
@@ -718,7 +808,7 @@ struct DeferredRenderer::Impl {
       vkCmdSetViewport(cmd, 0, 1, &vp);
       vkCmdSetScissor(cmd, 0, 1, &scissor);
       for (uint32_t p = 0; p < sl.parts.size(); ++p) {
-        const GpuPrimitive& prim = scene.primitives().at(sl.parts[p].primitive);
+        const GpuPrimitive& prim = scene.primitives()[sl.parts[p].primitive];  // validated in run()
         vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, prim.vertex_offset,
                          shadow_list_first_draw[list] + f * static_cast<uint32_t>(sl.parts.size()) + p);
       }
@@ -912,9 +1002,20 @@ struct DeferredRenderer::Impl {
       ran[kPassLightQuery] = true;
     }
 
-    // Pass 2, "shade lit pixels": the sun, then per light under conditional rendering (lights
-    // whose query found nothing are skipped by the GPU): re-mark, shade marked pixels only.
-    if (has_geometry && (!frame.suns.empty() || light_count > 0)) {
+    // The sun's cascades (their own culling jobs made the lists), before the lighting reads them.
+    const bool sun_shadowed = has_geometry && frame.sun_shadow.count > 0;
+    if (sun_shadowed) {
+      timestamp(2 * kPassSunShadow);
+      record_cascades(frame, scene, settings, stats);
+      timestamp(2 * kPassSunShadow + 1);
+      ran[kPassSunShadow] = true;
+    }
+
+    // Pass 2, "shade lit pixels": the sun and the sky, then per light under conditional
+    // rendering (lights whose query found nothing are skipped by the GPU): re-mark, shade
+    // marked pixels only.
+    const bool suns = has_geometry && !frame.suns.empty();
+    if (suns || light_count > 0 || frame.sky.enabled) {
       timestamp(2 * kPassLighting);
       VkRenderingAttachmentInfo accum = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
       VkRenderingInfo li = ri;
@@ -930,9 +1031,16 @@ struct DeferredRenderer::Impl {
       VkRenderingInfo resume_lighting = li;
       resume_lighting.pStencilAttachment = &stencil_keep;
       set_viewport(cmd, w, h);
-      if (!frame.suns.empty()) {
-        VkDescriptorSet sets[] = {frame_set, gbuffer_set};
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, sets, 0, nullptr);
+      VkDescriptorSet light_sets[] = {frame_set, gbuffer_set};
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, light_sets, 0, nullptr);
+      if (frame.sky.enabled) {  // "The skybox is drawn here"
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_pipeline);
+        const shader::SkyData push = sky_data(frame);
+        vkCmdPushConstants(cmd, light_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof push, &push);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+      }
+      if (suns) {
         vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, kSunStencilRef);
         if (settings.sun_stencil) {  // "Stencil mark potentially lit pixels, use only sun occlusion"
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sun_mark_pipeline);
@@ -943,10 +1051,11 @@ struct DeferredRenderer::Impl {
         }
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
                           settings.sun_stencil ? sun_marked_pipeline.get() : sun_pipeline.get());
-        for (const DirectionalLight& sun : frame.suns) {
+        for (std::size_t s = 0; s < frame.suns.size(); ++s) {
+          const DirectionalLight& sun = frame.suns[s];
           shader::SunLightData push{};
           const glm::vec3 to_light = -glm::normalize(glm::mat3(frame.view.view) * sun.direction);
-          push.direction = glm::vec4(to_light, 0.0f);
+          push.direction = glm::vec4(to_light, sun_shadowed && frame.sun_shadow.sun == s ? 1.0f : 0.0f);
           push.color = glm::vec4(sun.color * sun.intensity, 0.0f);
           vkCmdPushConstants(cmd, light_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                              sizeof push, &push);
@@ -1023,14 +1132,45 @@ struct DeferredRenderer::Impl {
     return ran;
   }
 
+  // Everything recording indexes is checked here, before a command is recorded.
+  static void validate(const FrameDescription& frame, const GpuScene& scene) {
+    auto check = [&](const DrawPart& part, const char* list) {
+      if (part.primitive >= scene.primitives().size() || part.material >= scene.material_count())
+        throw Error(std::string("frame description: ") + list + " names primitive " + std::to_string(part.primitive) +
+                    " / material " + std::to_string(part.material) + ", which the scene does not have");
+    };
+    for (const DrawPart& part : frame.opaque) check(part, "opaque");
+    for (const ShadowList& list : frame.shadow_lists)
+      for (const DrawPart& part : list.parts) check(part, "a shadow list");
+    const SunShadow& sun = frame.sun_shadow;
+    if (sun.count > kMaxCascades)
+      throw Error("frame description: " + std::to_string(sun.count) + " sun cascades, at most " +
+                  std::to_string(kMaxCascades));
+    if (sun.count > 0 && sun.sun >= frame.suns.size())
+      throw Error("frame description: sun shadow names sun " + std::to_string(sun.sun) + " of " +
+                  std::to_string(frame.suns.size()));
+    for (uint32_t c = 0; c < sun.count; ++c)
+      for (const DrawPart& part : sun.parts[c]) check(part, "a sun cascade");
+  }
+
+  static shader::SkyData sky_data(const FrameDescription& frame) {
+    shader::SkyData d{};
+    d.zenith = glm::vec4(frame.sky.zenith, 0.0f);
+    d.horizon = glm::vec4(frame.sky.horizon, 0.0f);
+    d.ground = glm::vec4(frame.sky.ground, 0.0f);
+    d.sun_direction = glm::vec4(0.0f, 1.0f, 0.0f, 2.0f);  // w > 1: no disc
+    if (!frame.suns.empty() && frame.sky.sun_disc > 0.0f) {
+      const DirectionalLight& sun = frame.suns[0];
+      d.sun_direction = glm::vec4(-glm::normalize(sun.direction), std::cos(frame.sky.sun_disc));
+      d.sun_color = glm::vec4(sun.color * sun.intensity, 0.0f);
+    }
+    return d;
+  }
+
   FrameStats run(const FrameDescription& frame, const GpuScene& scene, uint32_t w, uint32_t h, VkImage target,
                  VkImageView target_view, VkImageLayout target_final, VkPipeline output_pso, VkSemaphore wait,
                  VkSemaphore signal, const RendererSettings& settings) {
-    for (const DrawPart& part : frame.opaque) {
-      if (part.primitive >= scene.primitives().size() || part.material >= scene.material_count())
-        throw Error("frame description names primitive " + std::to_string(part.primitive) + " / material " +
-                    std::to_string(part.material) + ", which the scene does not have");
-    }
+    validate(frame, scene);
     FrameStats stats;
     const auto t0 = std::chrono::steady_clock::now();
     write_frame_data(frame, w, h);
@@ -1220,6 +1360,27 @@ std::vector<float> DeferredRenderer::read_depth() {
     }
   }
   return depth;
+}
+
+std::vector<uint16_t> DeferredRenderer::read_cascade_map() {
+  const VkDeviceSize size = VkDeviceSize(kShadowSize) * kShadowSize * sizeof(uint16_t);
+  Buffer readback(impl_->ctx, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+  const VkImage map = impl_->cascade_map.handle();
+  impl_->ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+    image_barrier(cmd, map, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                  VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+    copy.imageExtent = {kShadowSize, kShadowSize, 1};
+    vkCmdCopyImageToBuffer(cmd, map, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.handle(), 1, &copy);
+    image_barrier(cmd, map, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
+  });
+  std::vector<uint16_t> texels(std::size_t(kShadowSize) * kShadowSize);
+  std::memcpy(texels.data(), readback.mapped(), size);
+  return texels;
 }
 
 void DeferredRenderer::resize(uint32_t width, uint32_t height) {

@@ -6,7 +6,8 @@
 // Passes, in order (each is recorded only when it has work; FrameStats says which ran):
 //   geometry  fill the four render targets + D24S8; RT0 starts as ambient + emissive
 //   light_query  local lights: stencil marks and occlusion queries
-//   lighting  sun: a stencil pre-pass marks pixels with sun occlusion > 0, then a full-screen
+//   sun_shadow  the sun's cascaded shadow maps, 2x2 tiles of one 1024x1024 D16 map
+//   lighting  sky on pixels without geometry; sun: a stencil pre-pass marks pixels with sun occlusion > 0, then a full-screen
 //             triangle at the far plane (depth GREATER: geometry only) shades the marked ones;
 //             then the local lights under conditional rendering; all additive into RT0
 //   output    RT0 decoded from [0..2] to the display image
@@ -36,6 +37,7 @@ enum class GBufferView : uint32_t {
   depth,           // linearised view depth
   sun_occlusion,   // RT3 a
   intensity,       // RT0 a: luminance of the accumulation / 2
+  cascades,        // the sun shadow cascade each pixel reads (red, green, blue, yellow), over albedo
   count
 };
 const char* gbuffer_view_name(GBufferView view);
@@ -97,6 +99,9 @@ class DeferredRenderer {
   HostImage read_gbuffer(uint32_t target);
   // The last frame's depth buffer as floats in [0, 1], row-major, top row first.
   std::vector<float> read_depth();
+  // The sun's cascade map of the last frame: kShadowSize^2 D16 texels, row-major; cascade c is
+  // the kCascadeSize tile at (c % 2, c / 2).
+  std::vector<uint16_t> read_cascade_map();
 
   RendererSettings& settings() { return settings_; }
 

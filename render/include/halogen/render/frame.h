@@ -35,10 +35,52 @@ struct DrawPart {
   glm::mat4 prev_world{1.0f};
 };
 
+constexpr uint32_t kMaxCascades = 4;
+constexpr uint32_t kCascadeSize = 512;  // texels; cascade c is tile (c % 2, c / 2) of one 1024x1024 D16 map
+
+// The artist's settings of a sun's cascaded shadow maps (docs/RENDERING.md, "Sun shadows").
+struct CascadeSettings {
+  uint32_t count = 4;             // 1..kMaxCascades
+  float shadow_distance = 60.0f;  // view depth where the last cascade ends (clamped to the far plane)
+  // Split distances: the far view depth of each cascade, increasing, the last one at most
+  // shadow_distance. All zero: the practical split scheme, lambda between linear (0) and
+  // logarithmic (1) splits.
+  std::array<float, kMaxCascades> splits{};
+  float split_lambda = 0.75f;
+  // The talk's stabilisation: light matrix from the bounding sphere of the cascade's slice,
+  // projected world origin snapped to a texel corner. false: the naive tight fit (for the
+  // shimmer comparison).
+  bool stabilize = true;
+};
+
 struct DirectionalLight {
   glm::vec3 direction{0.0f, -1.0f, 0.0f};  // world space, the way the light travels
   glm::vec3 color{1.0f};
   float intensity = 1.0f;
+  bool cast_shadows = false;  // real-time cascaded shadows (the first casting sun of a frame)
+  CascadeSettings cascades;
+};
+
+// One frame's cascaded shadow maps of a sun (built by compute_sun_shadow, display lists by the
+// extraction jobs). The sun's light is min(real-time shadow, G-buffer sun occlusion).
+struct SunShadow {
+  uint32_t sun = 0;    // index into FrameDescription::suns
+  uint32_t count = 0;  // cascades; 0: no real-time sun shadow this frame
+  std::array<float, kMaxCascades> split_far{};        // view depth where cascade c ends
+  std::array<glm::mat4, kMaxCascades> view_proj{};    // world -> cascade clip (orthographic)
+  std::array<float, kMaxCascades> texel_world{};      // world size of one cascade texel
+  std::array<std::vector<DrawPart>, kMaxCascades> parts;  // casters drawn into cascade c
+};
+
+// The background ("the skybox is drawn here"): a gradient from the horizon to the zenith (and
+// to the ground below the horizon), with a disc for each sun. Drawn in the lighting pass over
+// pixels no geometry covered. Disabled: those pixels keep FrameDescription::background.
+struct Sky {
+  bool enabled = false;
+  glm::vec3 zenith{0.18f, 0.32f, 0.62f};
+  glm::vec3 horizon{0.62f, 0.70f, 0.80f};
+  glm::vec3 ground{0.20f, 0.19f, 0.18f};
+  float sun_disc = 0.02f;  // angular radius of the suns' discs, radians (0: none)
 };
 
 enum class LocalLightType : uint8_t { point, spot };
@@ -83,8 +125,10 @@ struct FrameDescription {
   std::vector<DirectionalLight> suns;
   std::vector<LocalLight> lights;
   std::vector<ShadowList> shadow_lists;
+  SunShadow sun_shadow;
+  Sky sky;
   glm::vec3 ambient{0.03f};
-  glm::vec3 background{0.0f};  // linear colour where nothing was drawn
+  glm::vec3 background{0.0f};  // linear colour where nothing was drawn (and no sky)
 };
 
 // Per-pass GPU time from timestamp queries, and what ran.
@@ -113,6 +157,8 @@ struct FrameStats {
   uint32_t shadow_maps = 0;          // shadow passes recorded
   uint32_t shadow_maps_skipped = 0;  // of those, skipped by the GPU (their light lit nothing)
   uint32_t shadow_draws = 0;
+  uint32_t cascades = 0;            // sun shadow cascades rendered
+  uint32_t cascade_draws = 0;       // their draws, all cascades
   uint64_t pixels_shaded = 0;      // sum of lit pixels over local lights
   bool sun_stencil = false;        // the sun pre-pass ran
   uint64_t sun_marked_pixels = 0;  // pixels it marked (shaded by the sun); the rest were skipped

@@ -37,8 +37,27 @@ struct MaterialData {
 
 // Push constants of the directional (sun) light pass.
 struct SunLightData {
-  vec4 direction;  // view space, towards the light; w unused
+  vec4 direction;  // view space, towards the light; w: 1 if this sun reads the cascades
   vec4 color;      // rgb * intensity
+};
+
+// set 1, binding 7 (lighting): the sun's cascaded shadow maps. Cascade c is tile (c % 2, c / 2)
+// of the 1024x1024 map at binding 6.
+struct SunShadowData {
+  mat4 view_to_cascade_clip[4];  // view space -> cascade clip (orthographic, depth 0..1)
+  vec4 split_far;                // view depth where each cascade ends
+  vec4 normal_offset;            // per cascade: normal offset in view units
+  vec4 params;                   // x: cascade count (0: none), y: view depth where the shadow
+                                 // starts to fade out, z: 1 / (fade length), w: unused
+};
+
+// Push constants of the sky (the background drawn in the lighting pass).
+struct SkyData {
+  vec4 zenith;         // rgb, a: unused
+  vec4 horizon;        // rgb
+  vec4 ground;         // rgb
+  vec4 sun_direction;  // world space, towards the sun; w: cos(disc radius), or 2 for no disc
+  vec4 sun_color;      // rgb * intensity of the disc
 };
 
 // Push constants of the local light passes (volume marking, query and shading): 128 bytes,
