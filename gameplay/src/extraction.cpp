@@ -6,6 +6,7 @@
 
 #include "halogen/ecs/view.h"
 #include "halogen/gameplay/components.h"
+#include "halogen/render/cascades.h"
 #include "halogen/render/culling.h"
 #include "halogen/render/light_volumes.h"
 #include "halogen/spu_jobs/parallel_for.h"
@@ -51,6 +52,10 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   frame.suns.clear();
   registry.view<const SunComponent>().each([&](const SunComponent& s) {
     if (s.enabled) frame.suns.push_back(s.sun);
+  });
+  frame.sky = render::Sky{};
+  registry.view<const SkyComponent>().each([&](const SkyComponent& s) {
+    if (s.enabled) frame.sky = s.sky;
   });
 
   // 2. cull (objects and lights in one parallel_for each)
@@ -105,6 +110,15 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
     const render::LightVolume v = render::light_volume(light, draw_ctx.eye, near_margin);
     if (render::shadow_strength(light, v.angular_size) <= 0.0f) continue;  // faded out: non-casting
     build_shadow_list(scheduler, trees, draw_ctx, light, frame, stats);
+  }
+
+  // 5. the sun's cascades: the first casting sun, one culling job per cascade
+  frame.sun_shadow = render::SunShadow{};
+  for (std::size_t s = 0; s < frame.suns.size(); ++s) {
+    if (!frame.suns[s].cast_shadows) continue;
+    frame.sun_shadow = render::compute_sun_shadow(frame.view, frame.suns[s], static_cast<uint32_t>(s));
+    for (uint32_t c = 0; c < frame.sun_shadow.count; ++c) build_cascade_list(scheduler, trees, draw_ctx, c, frame, stats);
+    break;
   }
 
   stats.objects = static_cast<uint32_t>(n);
@@ -177,6 +191,54 @@ void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<
   stats.shadow_parts += static_cast<uint32_t>(list.parts.size());
   light.shadow_list = static_cast<int32_t>(frame.shadow_lists.size());
   frame.shadow_lists.push_back(std::move(list));
+}
+
+void FrameExtractor::build_cascade_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
+                                        const render::DrawContext& screen, uint32_t cascade,
+                                        render::FrameDescription& frame, ExtractionStats& stats) {
+  render::SunShadow& sun = frame.sun_shadow;
+  const glm::mat4& view_proj = sun.view_proj[cascade];
+  const float map_size = sun.texel_world[cascade] * float(render::kCascadeSize);  // world units across
+  render::DrawContext lod_ctx = screen;  // LODs as on screen, parts for the shadow pass
+  lod_ctx.pass = render::kDrawPassShadow;
+  const float min_size = settings_.shadow_min_object_size;
+  const std::size_t n = objects_.size();
+  shadow_keep_.resize(n);
+  const std::size_t chunks = jobs::chunk_count(0, n, settings_.grain);
+  if (shadow_chunk_parts_.size() < chunks) shadow_chunk_parts_.resize(chunks);
+  check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
+                           [&](std::size_t a, std::size_t b) {
+                             std::vector<render::DrawPart>& out = shadow_chunk_parts_[a / settings_.grain];
+                             out.clear();
+                             for (std::size_t i = a; i < b; ++i) {
+                               const glm::vec4& s = object_spheres_[i];
+                               uint8_t keep = 0;  // 0 culled, 1 small, 2 drawn
+                               if (render::cascade_caster_visible(view_proj, s)) {
+                                 const bool small = 2.0f * s.w / map_size < min_size &&
+                                                    render::screen_size(s, screen) < min_size;
+                                 keep = small ? 1 : 2;
+                               }
+                               shadow_keep_[i] = keep;
+                               if (keep != 2) continue;
+                               const std::size_t first = out.size();
+                               render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
+                                                          *objects_[i].prev_world, lod_ctx, out);
+                               std::size_t kept = first;
+                               for (std::size_t p = first; p < out.size(); ++p)
+                                 if (out[p].flags & render::kDrawShadowCaster) out[kept++] = out[p];
+                               out.resize(kept);
+                             }
+                           }),
+        "cascade culling");
+  std::vector<render::DrawPart>& parts = sun.parts[cascade];
+  parts.clear();
+  for (std::size_t c = 0; c < chunks; ++c)
+    parts.insert(parts.end(), shadow_chunk_parts_[c].begin(), shadow_chunk_parts_[c].end());
+  for (uint8_t k : shadow_keep_) {
+    stats.cascade_objects_culled += k == 0 ? 1 : 0;
+    stats.cascade_objects_small += k == 1 ? 1 : 0;
+  }
+  stats.cascade_parts += static_cast<uint32_t>(parts.size());
 }
 
 }  // namespace halogen::gameplay

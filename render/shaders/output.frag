@@ -42,7 +42,7 @@ void main() {
       int count = int(u_sun_shadow.params.x);
       while (cascade < count && z > u_sun_shadow.split_far[cascade]) ++cascade;
       const vec3 tint[5] = vec3[5](vec3(1, 0.25, 0.25), vec3(0.25, 1, 0.25), vec3(0.3, 0.45, 1), vec3(1, 1, 0.25), vec3(1));
-      c = d >= 1.0 ? vec3(0.0) : texelFetch(u_albedo, p, 0).rgb * tint[cascade];
+      c = d >= 1.0 ? vec3(0.0) : texelFetch(u_albedo, p, 0).rgb * tint[cascade < count ? cascade : 4];
       break;
     }
     default: c = min(decode_accumulation(accum), vec3(1.0)); break;

@@ -19,11 +19,9 @@ glm::mat3 sun_rotation_rows(const glm::vec3& direction) {
   return glm::mat3(x, y, d);  // columns; used transposed
 }
 
-// world -> light space: q = R p + t, with R's rows the sun basis.
-glm::mat4 light_view(const glm::mat3& basis, const glm::vec3& translation) {
-  glm::mat4 v(1.0f);
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) v[c][r] = basis[r][c];
+// world -> light space: q = rotation p + translation.
+glm::mat4 light_view(const glm::mat3& rotation, const glm::vec3& translation) {
+  glm::mat4 v(rotation);
   v[3] = glm::vec4(translation, 1.0f);
   return v;
 }

@@ -163,7 +163,46 @@ LoadedScene load_scene_file(const std::string& path) {
     s.direction = glm::normalize(s.direction);
     s.color = r.vec3(Reader::at(suns[i], "color"), where + ".color", s.color);
     s.intensity = r.number(Reader::at(suns[i], "intensity"), where + ".intensity", s.intensity, 0.0f, 1e6f);
+    const json shadows = Reader::at(suns[i], "cast_shadows");
+    if (!shadows.is_null() && !shadows.is_boolean()) r.fail(where + ".cast_shadows", "expected true or false");
+    s.cast_shadows = shadows.is_boolean() && shadows.get<bool>();
+    const json cascades = Reader::at(suns[i], "cascades");
+    if (!cascades.is_null()) {
+      const std::string cw = where + ".cascades";
+      if (!cascades.is_object()) r.fail(cw, "expected an object");
+      CascadeSettings& c = s.cascades;
+      c.count = static_cast<uint32_t>(r.number(Reader::at(cascades, "count"), cw + ".count", float(c.count), 1.0f,
+                                               float(kMaxCascades)));
+      c.shadow_distance =
+          r.number(Reader::at(cascades, "shadow_distance"), cw + ".shadow_distance", c.shadow_distance, 1e-3f, 1e7f);
+      c.split_lambda = r.number(Reader::at(cascades, "split_lambda"), cw + ".split_lambda", c.split_lambda, 0.0f, 1.0f);
+      const json stabilize = Reader::at(cascades, "stabilize");
+      if (!stabilize.is_null() && !stabilize.is_boolean()) r.fail(cw + ".stabilize", "expected true or false");
+      if (stabilize.is_boolean()) c.stabilize = stabilize.get<bool>();
+      const json splits = Reader::at(cascades, "splits");
+      if (!splits.is_null()) {
+        if (!splits.is_array() || splits.size() != c.count)
+          r.fail(cw + ".splits", "expected an array of " + std::to_string(c.count) + " increasing distances");
+        float previous = 0.0f;
+        for (uint32_t k = 0; k < c.count; ++k) {
+          c.splits[k] = r.number(splits[k], cw + ".splits[" + std::to_string(k) + "]", 0.0f, 1e-3f, 1e7f);
+          if (c.splits[k] <= previous) r.fail(cw + ".splits", "distances must increase");
+          previous = c.splits[k];
+        }
+      }
+    }
     scene.suns.push_back(s);
+  }
+
+  const json sky = Reader::at(doc, "sky");
+  if (!sky.is_null()) {
+    if (!sky.is_object()) r.fail("sky", "expected an object");
+    scene.sky.enabled = true;
+    scene.sky.zenith = r.vec3(Reader::at(sky, "zenith"), "sky.zenith", scene.sky.zenith);
+    scene.sky.horizon = r.vec3(Reader::at(sky, "horizon"), "sky.horizon", scene.sky.horizon);
+    scene.sky.ground = r.vec3(Reader::at(sky, "ground"), "sky.ground", scene.sky.ground);
+    scene.sky.sun_disc = glm::radians(r.number(Reader::at(sky, "sun_disc_degrees"), "sky.sun_disc_degrees",
+                                               glm::degrees(scene.sky.sun_disc), 0.0f, 20.0f));
   }
   return scene;
 }
@@ -180,6 +219,7 @@ FrameDescription frame_for_scene(const LoadedScene& scene, const GpuScene& gpu, 
   f.suns = scene.suns;
   f.ambient = scene.ambient;
   f.background = scene.background;
+  f.sky = scene.sky;
   return f;
 }
 

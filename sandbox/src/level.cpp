@@ -39,6 +39,7 @@ Level make_level(const render::LoadedScene& scene, float aspect) {
   }
   for (const render::DirectionalLight& sun : scene.suns)
     r.emplace<gameplay::SunComponent>(r.create(), gameplay::SunComponent{sun, true});
+  if (scene.sky.enabled) r.emplace<gameplay::SkyComponent>(r.create(), gameplay::SkyComponent{scene.sky, true});
   gameplay::update_world_transforms(r);
 
   const glm::vec3 forward = glm::normalize(scene.camera.target - scene.camera.position);

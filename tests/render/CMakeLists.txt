@@ -3,12 +3,14 @@
 find_package(nlohmann_json REQUIRED)
 
 add_executable(render_tests
+  cascades_test.cpp
   context_test.cpp
   draw_tree_test.cpp
   encoding_test.cpp
   lights_test.cpp
   scene_description_test.cpp
   shadow_test.cpp
+  sun_shadow_test.cpp
   gltf_loader_test.cpp
   pipeline_cache_test.cpp
   smoke_golden_test.cpp)

@@ -1,4 +1,4 @@
-// The render components of Halogen's ECS (mesh, light, sun, camera) and the transforms they
+// The render components of Halogen's ECS (mesh, light, sun, sky, camera) and the transforms they
 // hang on. Plain structs: gameplay systems and scripts write them, the extraction jobs
 // (extraction.h) read them to build the renderer's FrameDescription.
 #pragma once
@@ -41,6 +41,12 @@ struct LightComponent {
 
 struct SunComponent {
   render::DirectionalLight sun;
+  bool enabled = true;
+};
+
+// The level's background (the first enabled one is drawn).
+struct SkyComponent {
+  render::Sky sky;
   bool enabled = true;
 };
 

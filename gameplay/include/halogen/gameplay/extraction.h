@@ -9,6 +9,8 @@
 //   4. shadows  per visible shadow-casting light whose shadow has not faded out: its own
 //               culling job (a spot's frustum, a point light's sphere), small objects skipped,
 //               DrawTrees walked for the shadow pass into the light's ShadowList
+//   5. cascades the first shadow-casting sun: its stabilised cascades (render/cascades.h), and
+//               per cascade a culling job keeping casters inside it or between it and the sun
 // Scratch arrays persist across frames, so a steady frame allocates nothing new.
 // Must run inside a job (JobScheduler::run_main).
 #pragma once
@@ -53,6 +55,9 @@ struct ExtractionStats {
   uint32_t shadow_parts = 0;            // DrawParts in all shadow lists
   uint32_t shadow_objects_culled = 0;   // outside a light's frustum (summed over lights)
   uint32_t shadow_objects_small = 0;    // skipped as small in the map and on screen
+  uint32_t cascade_parts = 0;           // DrawParts in all sun cascades
+  uint32_t cascade_objects_culled = 0;  // outside a cascade (summed over cascades)
+  uint32_t cascade_objects_small = 0;   // skipped as small in the cascade and on screen
 };
 
 class FrameExtractor {
@@ -74,6 +79,9 @@ class FrameExtractor {
   void build_shadow_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                          const render::DrawContext& screen, render::LocalLight& light, render::FrameDescription& frame,
                          ExtractionStats& stats);
+  void build_cascade_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
+                          const render::DrawContext& screen, uint32_t cascade, render::FrameDescription& frame,
+                          ExtractionStats& stats);
 
   ExtractionSettings settings_;
   std::vector<uint8_t> shadow_keep_;

@@ -28,6 +28,7 @@ struct LoadedScene {
   std::vector<DirectionalLight> suns;
   glm::vec3 ambient{0.03f};
   glm::vec3 background{0.0f};
+  Sky sky;  // enabled when the file has a "sky" object
 };
 
 // Throws render::Error naming the file and the JSON path of the problem (e.g.
