@@ -27,8 +27,28 @@ std::string frame_to_json(const FrameDescription& f) {
   j["opaque"] = draws;
   json suns = json::array();
   for (const DirectionalLight& s : f.suns)
-    suns.push_back({{"direction", vec(s.direction)}, {"color", vec(s.color)}, {"intensity", s.intensity}});
+    suns.push_back({{"direction", vec(s.direction)},
+                    {"color", vec(s.color)},
+                    {"intensity", s.intensity},
+                    {"cast_shadows", s.cast_shadows},
+                    {"cascades", {{"count", s.cascades.count},
+                                  {"shadow_distance", s.cascades.shadow_distance},
+                                  {"split_lambda", s.cascades.split_lambda},
+                                  {"splits", s.cascades.splits},
+                                  {"stabilize", s.cascades.stabilize}}}});
   j["suns"] = suns;
+  json cascades = json::array();
+  for (uint32_t c = 0; c < f.sun_shadow.count && c < kMaxCascades; ++c)
+    cascades.push_back({{"split_far", f.sun_shadow.split_far[c]},
+                        {"view_proj", mat(f.sun_shadow.view_proj[c])},
+                        {"texel_world", f.sun_shadow.texel_world[c]},
+                        {"parts", f.sun_shadow.parts[c].size()}});
+  j["sun_shadow"] = {{"sun", f.sun_shadow.sun}, {"cascades", cascades}};
+  j["sky"] = {{"enabled", f.sky.enabled},
+              {"zenith", vec(f.sky.zenith)},
+              {"horizon", vec(f.sky.horizon)},
+              {"ground", vec(f.sky.ground)},
+              {"sun_disc", f.sky.sun_disc}};
   json lights = json::array();
   for (const LocalLight& l : f.lights)
     lights.push_back({{"type", l.type == LocalLightType::spot ? "spot" : "point"},
@@ -75,6 +95,8 @@ std::string stats_to_json(const FrameStats& s) {
   j["shadow_maps"] = s.shadow_maps;
   j["shadow_maps_skipped"] = s.shadow_maps_skipped;
   j["shadow_draws"] = s.shadow_draws;
+  j["cascades"] = s.cascades;
+  j["cascade_draws"] = s.cascade_draws;
   j["sun_stencil"] = s.sun_stencil;
   j["sun_marked_pixels"] = s.sun_marked_pixels;
   j["draws"] = s.draws;

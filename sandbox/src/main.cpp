@@ -171,6 +171,9 @@ int run(const Options& opt) {
                                     << ", \"shadow_parts\": " << extraction.shadow_parts
                                     << ", \"shadow_objects_culled\": " << extraction.shadow_objects_culled
                                     << ", \"shadow_objects_small\": " << extraction.shadow_objects_small
+                                    << ", \"cascade_parts\": " << extraction.cascade_parts
+                                    << ", \"cascade_objects_culled\": " << extraction.cascade_objects_culled
+                                    << ", \"cascade_objects_small\": " << extraction.cascade_objects_small
                                     << "},\n\"render\": " << halogen::render::stats_to_json(last) << "}\n";
   std::ofstream(out / "frame.json") << halogen::render::frame_to_json(frame);
   std::printf("wrote %s (statistics: %s)\n", png.c_str(), (out / "stats.json").c_str());
@@ -200,7 +203,7 @@ int main(int argc, char** argv) {
   app.add_flag("--validation", opt.validation, "enable the Vulkan validation layer (also HALOGEN_VALIDATION=1)");
   app.add_option("--view", opt.view, "what to show: the final image or one G-buffer channel")
       ->check(CLI::IsMember({"final", "albedo", "normals", "spec_power", "spec_intensity", "motion", "depth",
-                             "sun_occlusion", "intensity"}));
+                             "sun_occlusion", "intensity", "cascades"}));
   app.add_flag("--fullscreen-lights", opt.fullscreen_lights,
                "draw every local light as a full-screen pass (no stencil volumes): the baseline");
   CLI11_PARSE(app, argc, argv);

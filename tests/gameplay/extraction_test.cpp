@@ -11,6 +11,7 @@
 #include "halogen/gameplay/extraction.h"
 #include "halogen/gameplay/job_executor.h"
 #include "halogen/gameplay/transform_system.h"
+#include "halogen/render/cascades.h"
 #include "halogen/render/culling.h"
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
@@ -256,6 +257,68 @@ TEST(Extraction, PointLightShadowListsCullBySphereAndHaveSixFaces) {
   });
   EXPECT_EQ(frame.shadow_lists[0].parts.size(), expected);
   EXPECT_GT(expected, 4u);
+}
+
+TEST(Extraction, SunCascadesGetTheirOwnCullingAndSkipSmallObjects) {
+  Level level;
+  level.registry.view<SunComponent>().each([](SunComponent& s) {
+    s.sun.cast_shadows = true;
+    s.sun.cascades.count = 3;
+    s.sun.cascades.shadow_distance = 30.0f;
+  });
+  // Pebbles near the camera (small in every cascade and on screen), and a box far outside
+  // every cascade.
+  render::MaterialAsset grey;
+  const uint32_t mat = render::add_material(level.asset, grey);
+  const uint32_t pebble_mesh = render::add_box(level.asset, glm::vec3(0.005f), glm::mat4(1.0f), mat);
+  level.asset.instances.clear();
+  level.trees.push_back(render::single_mesh_tree(level.asset, pebble_mesh));
+  const auto pebble_tree = static_cast<uint32_t>(level.trees.size() - 1);
+  for (int i = 0; i < 4; ++i) level.spawn_mesh(pebble_tree, {0.3f * i, 0.005f, 4.0f});
+  level.spawn_mesh(1, {300.0f, 0.4f, -300.0f});
+  update_world_transforms(level.registry);
+
+  ExtractionStats stats;
+  const render::FrameDescription frame = extract_with(2, level, stats);
+  ASSERT_EQ(frame.sun_shadow.count, 3u);
+  EXPECT_EQ(frame.sun_shadow.sun, 0u);
+  // The cascades are the pure function of the view and the sun.
+  const render::SunShadow expected_cascades = render::compute_sun_shadow(frame.view, frame.suns[0], 0);
+  uint32_t total = 0;
+  for (uint32_t c = 0; c < 3; ++c) {
+    EXPECT_EQ(frame.sun_shadow.view_proj[c], expected_cascades.view_proj[c]);
+    // Brute force: every non-pebble object the cascade can see is in its list, nothing else.
+    uint32_t expected = 0;
+    level.registry.view<const WorldTransform, const MeshRenderer>().each([&](const WorldTransform& w, const MeshRenderer& m) {
+      if (m.draw_tree == pebble_tree) return;
+      const render::DrawTree& tree = level.trees[m.draw_tree];
+      const glm::vec4 s = render::bounding_sphere(tree.bounds_min, tree.bounds_max, w.world);
+      expected += render::cascade_caster_visible(frame.sun_shadow.view_proj[c], s) ? 1 : 0;
+    });
+    EXPECT_EQ(frame.sun_shadow.parts[c].size(), expected) << "cascade " << c;
+    EXPECT_GT(expected, 0u);
+    total += expected;
+  }
+  EXPECT_EQ(stats.cascade_parts, total);
+  EXPECT_GE(stats.cascade_objects_small, 4u);   // the pebbles, in each cascade that holds them
+  EXPECT_GE(stats.cascade_objects_culled, 3u);  // the far box at least, in every cascade
+  // The same lists for one worker: deterministic.
+  ExtractionStats one_stats;
+  const render::FrameDescription one = extract_with(1, level, one_stats);
+  for (uint32_t c = 0; c < 3; ++c) {
+    ASSERT_EQ(one.sun_shadow.parts[c].size(), frame.sun_shadow.parts[c].size());
+    for (std::size_t p = 0; p < one.sun_shadow.parts[c].size(); ++p)
+      EXPECT_EQ(one.sun_shadow.parts[c][p].world, frame.sun_shadow.parts[c][p].world);
+  }
+}
+
+TEST(Extraction, NoCastingSunMeansNoCascades) {
+  Level level;
+  ExtractionStats stats;
+  const render::FrameDescription frame = extract_with(2, level, stats);
+  EXPECT_EQ(frame.suns.size(), 1u);
+  EXPECT_EQ(frame.sun_shadow.count, 0u);
+  EXPECT_EQ(stats.cascade_parts, 0u);
 }
 
 }  // namespace

@@ -45,6 +45,40 @@ TEST(SceneDescription, ExampleSceneLoadsModelsBoxesLightsAndCamera) {
     }
 }
 
+TEST(SceneDescription, SunCascadesAndTheSkyLoadFromTheCourtyardScene) {
+  const LoadedScene s = load_scene_file(sandbox::asset_path("scenes/sun_courtyard.json"));
+  ASSERT_EQ(s.suns.size(), 1u);
+  EXPECT_TRUE(s.suns[0].cast_shadows);
+  EXPECT_EQ(s.suns[0].cascades.count, 4u);
+  EXPECT_EQ(s.suns[0].cascades.shadow_distance, 60.0f);
+  EXPECT_TRUE(s.suns[0].cascades.stabilize);
+  EXPECT_TRUE(s.sky.enabled);
+  EXPECT_NEAR(s.sky.sun_disc, 1.2f * 3.14159265f / 180.0f, 1e-6f);
+  EXPECT_EQ(s.sky.zenith, glm::vec3(0.16f, 0.3f, 0.62f));
+  const std::string artist = write_scene("splits.json", R"({"suns": [{"cast_shadows": true,
+      "cascades": {"count": 3, "splits": [5, 15, 40], "stabilize": false}}]})");
+  const LoadedScene a = load_scene_file(artist);
+  EXPECT_EQ(a.suns[0].cascades.splits[1], 15.0f);
+  EXPECT_FALSE(a.suns[0].cascades.stabilize);
+  EXPECT_FALSE(a.sky.enabled);
+}
+
+TEST(SceneDescription, BrokenCascadeAndSkySettingsNameTheField) {
+  EXPECT_NE(error_of(write_scene("c1.json", R"({"suns": [{"cascades": {"count": 7}}]})")).find("suns[0].cascades.count"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_scene("c2.json", R"({"suns": [{"cascades": {"count": 2, "splits": [10, 5]}}]})"))
+                .find("distances must increase"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_scene("c3.json", R"({"suns": [{"cascades": {"count": 2, "splits": [10]}}]})"))
+                .find("suns[0].cascades.splits"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_scene("c4.json", R"({"suns": [{"cast_shadows": "yes"}]})")).find("suns[0].cast_shadows"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_scene("s1.json", R"({"sky": [1, 2]})")).find("sky: expected an object"), std::string::npos);
+  EXPECT_NE(error_of(write_scene("s2.json", R"({"sky": {"zenith": [0, "x", 0]}})")).find("sky.zenith[1]"),
+            std::string::npos);
+}
+
 TEST(SceneDescription, BrokenFilesNameTheFileAndTheField) {
   EXPECT_NE(error_of("/nonexistent/scene.json").find("/nonexistent/scene.json"), std::string::npos);
   const std::string bad_json = write_scene("bad.json", "{ \"lights\": [ ");
