@@ -14,6 +14,7 @@
 #include <benchmark/benchmark.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "halogen/render/cascades.h"
 #include "halogen/render/context.h"
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
@@ -126,7 +127,8 @@ BENCHMARK(BM_LightRadius)->ArgName("radius_x4")->Arg(1)->Arg(2)->Arg(4)->Arg(8)-
     ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
 
 // The sun over a floor whose left half has sun occlusion 0 (as baking would mark a covered
-// area): with the stencil pre-pass the sun shader skips that half.
+// area): with the stencil pre-pass the sun shader skips that half. cascades:1 gives the sun its
+// four shadow cascades (the real sun shader, 9 PCF taps per pixel).
 void BM_SunPrePass(benchmark::State& state) {
   static const struct HalfCovered {
     SceneAsset asset;
@@ -144,14 +146,22 @@ void BM_SunPrePass(benchmark::State& state) {
   f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(0, 6, 10), glm::vec3(0, 0, 0), glm::vec3(0, 1, 0))), 0.9f,
                      float(kW) / float(kH), 0.1f, 100.0f);
   half.scene->append_draws(half.asset, glm::mat4(1.0f), f.opaque);
-  f.suns.push_back({glm::normalize(glm::vec3(-0.3f, -1.0f, -0.2f)), glm::vec3(1.0f), 1.0f});
+  DirectionalLight sun;
+  sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.2f));
+  sun.cast_shadows = state.range(1) != 0;
+  f.suns.push_back(sun);
+  if (sun.cast_shadows) {
+    f.sun_shadow = compute_sun_shadow(f.view, sun, 0);
+    for (uint32_t c = 0; c < f.sun_shadow.count; ++c) f.sun_shadow.parts[c] = f.opaque;
+  }
   bench().renderer.settings().sun_stencil = state.range(0) != 0;
   run_frames(state, f, *half.scene, {"lighting"});
   const FrameStats s = bench().renderer.render(f, *half.scene);
   state.counters["sun_marked_pixels"] = double(s.sun_marked_pixels);
   bench().renderer.settings().sun_stencil = true;
 }
-BENCHMARK(BM_SunPrePass)->ArgName("stencil")->Arg(1)->Arg(0)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(BM_SunPrePass)->ArgNames({"stencil", "cascades"})->Args({1, 0})->Args({0, 0})->Args({1, 1})->Args({0, 1})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 }  // namespace halogen::render

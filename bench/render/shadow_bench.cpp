@@ -4,8 +4,12 @@
 //   BM_SpotShadow/mode:1   shadow map with every object in the light's frustum
 //   BM_SpotShadow/mode:2   shadow map with small objects skipped (the talk's default)
 // Manual time = GPU time of the lighting pass (which contains the shadow map pass).
+//   BM_SunCascades/count:N  the courtyard scene (assets/scenes/sun_courtyard.json) through the
+//   ECS and the extraction jobs with N sun cascades (0: the sun casts no shadow); manual time =
+//   sun_shadow + lighting passes.
 // Run: build/bench/render/shadow_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //        --benchmark_out=shadow_bench.json --benchmark_out_format=json
+#include <algorithm>
 #include <memory>
 
 #include <benchmark/benchmark.h>
@@ -19,6 +23,9 @@
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
+#include "halogen/render/scene_description.h"
+#include "halogen/sandbox/level.h"
+#include "halogen/sandbox/smoke.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen {
@@ -105,6 +112,42 @@ void BM_SpotShadow(benchmark::State& state) {
   state.counters["objects_small_skipped"] = double(stats.shadow_objects_small);
 }
 BENCHMARK(BM_SpotShadow)->ArgName("mode")->Arg(0)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
+
+void BM_SunCascades(benchmark::State& state) {
+  static sandbox::Level level = sandbox::make_level(
+      render::load_scene_file(sandbox::asset_path("scenes/sun_courtyard.json")), float(kW) / float(kH));
+  static const std::unique_ptr<render::GpuScene> scene = world().renderer.upload(level.asset);
+  const auto count = static_cast<uint32_t>(state.range(0));
+  level.registry->view<gameplay::SunComponent>().each([&](gameplay::SunComponent& s) {
+    s.sun.cast_shadows = count > 0;
+    s.sun.cascades.count = std::max(count, 1u);
+  });
+  gameplay::FrameExtractor extractor;
+  render::FrameDescription frame;
+  gameplay::ExtractionStats stats;
+  (void)world().scheduler.run_main(
+      [&] { extractor.extract(world().scheduler, *level.registry, level.trees, level.camera, frame, stats); });
+  frame.ambient = level.ambient;
+  world().renderer.render(frame, *scene);  // warm-up
+  render::FrameStats last;
+  std::vector<double> cascade_ms;
+  for (auto _ : state) {
+    last = world().renderer.render(frame, *scene);
+    double gpu = 0.0;
+    for (const render::PassStats& p : last.passes) {
+      if (std::string(p.name) == "lighting") gpu += p.gpu_ms;
+      if (std::string(p.name) == "sun_shadow") {
+        gpu += p.gpu_ms;
+        cascade_ms.push_back(p.gpu_ms);
+      }
+    }
+    state.SetIterationTime(gpu * 1e-3);
+  }
+  std::sort(cascade_ms.begin(), cascade_ms.end());
+  state.counters["sun_shadow_pass_ms"] = cascade_ms.empty() ? 0.0 : cascade_ms[cascade_ms.size() / 2];
+  state.counters["cascade_draws"] = double(last.cascade_draws);
+}
+BENCHMARK(BM_SunCascades)->ArgName("count")->DenseRange(0, 4)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 }  // namespace halogen

@@ -191,9 +191,10 @@ struct DeferredRenderer::Impl {
   OwnedPipelineLayout output_pipeline_layout;
   OwnedPipeline geometry_pipeline;
   OwnedPipeline geometry_double_sided_pipeline;
-  OwnedPipeline sun_pipeline;         // every pixel with geometry
-  OwnedPipeline sun_mark_pipeline;    // pre-pass: stencil-mark pixels with sun occlusion > 0
-  OwnedPipeline sun_marked_pipeline;  // shade marked pixels only
+  // The sun, [0] without and [1] with its cascades: every pixel with geometry, or marked ones.
+  OwnedPipeline sun_pipeline[2];
+  OwnedPipeline sun_marked_pipeline[2];
+  OwnedPipeline sun_mark_pipeline;  // pre-pass: stencil-mark pixels with sun occlusion > 0
   OwnedQueryPool sun_query;           // pixels the pre-pass marked
   OwnedPipeline sky_pipeline;         // the background, on pixels at the far plane
   Image cascade_map;                  // the sun's cascades, 2x2 tiles of kCascadeSize
@@ -318,12 +319,16 @@ struct DeferredRenderer::Impl {
     sun.cull = VK_CULL_MODE_NONE;
     sun.depth_test = true;  // the triangle lies on the far plane: GREATER passes where geometry is
     sun.depth_compare = VK_COMPARE_OP_GREATER;
-    sun_pipeline = create_graphics_pipeline(ctx, cache.handle(), sun);
     GraphicsPipelineDesc sun_marked = sun;
     sun_marked.stencil_test = true;
     sun_marked.stencil_front = sun_marked.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP,
                                                           VK_COMPARE_OP_EQUAL, 0xFF, 0x00, 0};
-    sun_marked_pipeline = create_graphics_pipeline(ctx, cache.handle(), sun_marked);
+    for (int cascades = 0; cascades < 2; ++cascades) {
+      sun.fragment_shader = sun_marked.fragment_shader = cascades ? "sun_cascades.frag" : "sun.frag";
+      sun_pipeline[cascades] = create_graphics_pipeline(ctx, cache.handle(), sun);
+      sun_marked_pipeline[cascades] = create_graphics_pipeline(ctx, cache.handle(), sun_marked);
+    }
+    sun.fragment_shader = "sun.frag";
     GraphicsPipelineDesc sun_mark = sun;
     sun_mark.fragment_shader = "sun_mark.frag";
     sun_mark.blend = {VkPipelineColorBlendAttachmentState{}};  // RT0 attached, not written
@@ -1049,13 +1054,14 @@ struct DeferredRenderer::Impl {
           vkCmdEndQuery(cmd, sun_query, 0);
           ran_sun_mark = true;
         }
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                          settings.sun_stencil ? sun_marked_pipeline.get() : sun_pipeline.get());
         for (std::size_t s = 0; s < frame.suns.size(); ++s) {
           const DirectionalLight& sun = frame.suns[s];
+          const int cascades = sun_shadowed && frame.sun_shadow.sun == s ? 1 : 0;
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                            settings.sun_stencil ? sun_marked_pipeline[cascades].get() : sun_pipeline[cascades].get());
           shader::SunLightData push{};
           const glm::vec3 to_light = -glm::normalize(glm::mat3(frame.view.view) * sun.direction);
-          push.direction = glm::vec4(to_light, sun_shadowed && frame.sun_shadow.sun == s ? 1.0f : 0.0f);
+          push.direction = glm::vec4(to_light, 0.0f);
           push.color = glm::vec4(sun.color * sun.intensity, 0.0f);
           vkCmdPushConstants(cmd, light_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                              sizeof push, &push);

@@ -34,3 +34,10 @@ add_test(NAME Sandbox.UnknownDeviceInHalogenDeviceEnvIsAClearError
 add_test(NAME Sandbox.BrokenSceneFileIsAClearError
          COMMAND ${expect} "error: scene '.*broken.json' is not valid JSON" ${sandbox} --headless
                  --scene ${CMAKE_CURRENT_SOURCE_DIR}/broken.json)
+# The courtyard scene through the whole loop: the sun's four cascades render (sun_shadow pass
+# in the timing line), under the validation layer.
+add_test(NAME Sandbox.CourtyardSceneRendersSunCascades
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "sun_shadow [0-9.]+ ms" ${sandbox} --headless --frames 1
+                 --width 320 --height 180 --scene ${PROJECT_SOURCE_DIR}/assets/scenes/sun_courtyard.json
+                 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-courtyard)
+set_tests_properties(Sandbox.CourtyardSceneRendersSunCascades PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1")

@@ -37,7 +37,7 @@ struct MaterialData {
 
 // Push constants of the directional (sun) light pass.
 struct SunLightData {
-  vec4 direction;  // view space, towards the light; w: 1 if this sun reads the cascades
+  vec4 direction;  // view space, towards the light; w: unused
   vec4 color;      // rgb * intensity
 };
 
