@@ -1148,6 +1148,15 @@ struct DeferredRenderer::Impl {
     for (const DrawPart& part : frame.opaque) check(part, "opaque");
     for (const ShadowList& list : frame.shadow_lists)
       for (const DrawPart& part : list.parts) check(part, "a shadow list");
+    // A shadow list carries its light's fade and offset: one light per list.
+    std::vector<uint8_t> list_used(frame.shadow_lists.size(), 0);
+    for (std::size_t i = 0; i < frame.lights.size(); ++i) {
+      const int32_t list = frame.lights[i].shadow_list;
+      if (list < 0 || list >= static_cast<int32_t>(list_used.size())) continue;
+      if (list_used[list]++)
+        throw Error("frame description: light " + std::to_string(i) + " names shadow list " + std::to_string(list) +
+                    ", which another light already uses");
+    }
     const SunShadow& sun = frame.sun_shadow;
     if (sun.count > kMaxCascades)
       throw Error("frame description: " + std::to_string(sun.count) + " sun cascades, at most " +

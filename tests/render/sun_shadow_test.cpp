@@ -366,5 +366,26 @@ TEST_F(VulkanTest, FrameNamingACascadePrimitiveTheSceneLacksIsRejectedBeforeReco
   EXPECT_EQ(renderer.render(f, *scene).cascades, 4u);
 }
 
+TEST_F(VulkanTest, TwoLightsNamingOneShadowListAreRejected) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {64, 64});
+  const BoxField field;
+  const auto scene = renderer.upload(field.asset);
+  FrameDescription f = field_frame(field.asset, *scene, kFieldView, field_sun());
+  ShadowList list;
+  list.parts = f.opaque;
+  f.shadow_lists.push_back(list);
+  LocalLight light;
+  light.cast_shadows = true;
+  light.shadow_list = 0;
+  f.lights = {light, light};
+  try {
+    renderer.render(f, *scene);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("light 1 names shadow list 0"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace halogen::render
