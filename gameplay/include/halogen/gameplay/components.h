@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -48,6 +49,24 @@ struct SunComponent {
 struct SkyComponent {
   render::Sky sky;
   bool enabled = true;
+};
+
+// What scripts and level files find entities by (need not be unique: find returns the first).
+struct NameComponent {
+  std::string name;
+};
+
+// A decal request, rendered into the G-buffer by the decal pass (issue 7): a box projected
+// along -normal, centred on the entity's Transform position, `size` wide and high and
+// `depth` deep. `material` indexes the level's decal materials. The simulation counts `age`
+// up each tick and destroys the entity when it reaches `lifetime` (0: lives forever).
+struct DecalComponent {
+  glm::vec3 normal{0.0f, 1.0f, 0.0f};
+  glm::vec2 size{0.5f};
+  float depth = 0.1f;
+  uint32_t material = 0;
+  float lifetime = 0.0f;
+  float age = 0.0f;
 };
 
 struct CameraComponent {
