@@ -4,6 +4,7 @@ add_library(halogen_gameplay
   src/components.cpp
   src/extraction.cpp
   src/job_executor.cpp
+  src/path_follower.cpp
   src/transform_system.cpp)
 add_library(halogen::gameplay ALIAS halogen_gameplay)
 target_include_directories(halogen_gameplay PUBLIC include)

@@ -1,6 +1,7 @@
 // See extraction.h.
 #include "halogen/gameplay/extraction.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +20,10 @@ void check(jobs::JobStatus status, const char* step) {
 }
 
 }  // namespace
+
+glm::mat4 interpolate_ticks(const glm::mat4& prev, const glm::mat4& current, float alpha) {
+  return prev + (current - prev) * alpha;
+}
 
 void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry,
                              std::span<const render::DrawTree> trees, const CameraView& camera,
@@ -41,12 +46,31 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
     if (o.tree >= trees.size())
       throw std::out_of_range("MeshRenderer names draw tree " + std::to_string(o.tree) + " of " +
                               std::to_string(trees.size()));
+  // Display between simulation ticks: objects that moved during the last tick are drawn at
+  // lerp(prev, world, alpha), and their motion vectors start one tick earlier (alpha - 1).
+  const float alpha = std::clamp(camera.tick_alpha, 0.0f, 1.0f);
+  interpolated_.clear();
+  if (alpha < 1.0f) {
+    std::size_t moving = 0;
+    for (const Object& o : objects_) moving += *o.world != *o.prev_world ? 1 : 0;
+    interpolated_.resize(2 * moving);
+    std::size_t k = 0;
+    for (Object& o : objects_) {
+      if (*o.world == *o.prev_world) continue;
+      interpolated_[k] = interpolate_ticks(*o.prev_world, *o.world, alpha);
+      interpolated_[k + 1] = interpolate_ticks(*o.prev_world, *o.world, alpha - 1.0f);
+      o.world = &interpolated_[k];
+      o.prev_world = &interpolated_[k + 1];
+      k += 2;
+    }
+  }
   lights_.clear();
   registry.view<const WorldTransform, const LightComponent>().each([&](const WorldTransform& w, const LightComponent& l) {
     if (!l.enabled) return;
     render::LocalLight light = l.light;
-    light.position = glm::vec3(w.world[3]);
-    light.direction = -glm::vec3(w.world[2]);
+    const glm::mat4 world = alpha < 1.0f ? interpolate_ticks(w.prev_world, w.world, alpha) : w.world;
+    light.position = glm::vec3(world[3]);
+    light.direction = -glm::normalize(glm::vec3(world[2]));
     lights_.push_back(light);
   });
   frame.suns.clear();

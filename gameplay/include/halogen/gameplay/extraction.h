@@ -34,7 +34,16 @@ struct CameraView {
   float zfar = 200.0f;
   glm::mat4 prev_view_proj{1.0f};  // last frame's, for motion vectors (identity: use this frame's)
   bool has_prev = false;
+  // Where the displayed frame lies between the last two simulation ticks: 1 draws the latest
+  // tick (WorldTransform::world), 0 the one before (prev_world). Moving objects and lights are
+  // drawn at interpolate_ticks(prev_world, world, tick_alpha).
+  float tick_alpha = 1.0f;
 };
+
+// The display matrix between two ticks: a component-wise lerp. At 60 Hz a tick turns an object
+// by a few degrees at most, where the lerp's shear is far below a pixel; alpha < 0 extrapolates
+// backwards (the motion-vector origin of an interpolated frame).
+glm::mat4 interpolate_ticks(const glm::mat4& prev, const glm::mat4& current, float alpha);
 
 struct ExtractionSettings {
   std::size_t grain = 256;  // objects per job in the cull and build steps
@@ -87,6 +96,7 @@ class FrameExtractor {
   std::vector<uint8_t> shadow_keep_;
   std::vector<std::vector<render::DrawPart>> shadow_chunk_parts_;
   std::vector<Object> objects_;
+  std::vector<glm::mat4> interpolated_;  // display and motion-origin matrices of moving objects
   std::vector<glm::vec4> object_spheres_;
   std::vector<uint8_t> object_visible_;
   std::vector<std::vector<render::DrawPart>> chunk_parts_;
