@@ -49,6 +49,43 @@ glm::mat4 placement(const Reader& r, const json& j, const std::string& where) {
   return glm::scale(m, glm::vec3(s));
 }
 
+// "repeat": {"count": [nx, ny, nz], "step": [dx, dy, dz]}: the entry is placed once per grid
+// cell, offset by step * cell. Absent: one placement, no offset.
+std::vector<glm::vec3> repeat_offsets(const Reader& r, const json& j, const std::string& where) {
+  const json rep = Reader::at(j, "repeat");
+  if (rep.is_null()) return {glm::vec3(0.0f)};
+  if (!rep.is_object()) r.fail(where + ".repeat", "expected an object with count and step");
+  const glm::vec3 count = r.vec3(Reader::at(rep, "count"), where + ".repeat.count", glm::vec3(1.0f));
+  const glm::vec3 step = r.vec3(Reader::at(rep, "step"), where + ".repeat.step", glm::vec3(0.0f));
+  for (int a = 0; a < 3; ++a)
+    if (count[a] < 1.0f || count[a] != std::floor(count[a]) || count[a] > 1000.0f)
+      r.fail(where + ".repeat.count", "expected three whole numbers in [1, 1000]");
+  if (count.x * count.y * count.z > 100000.0f) r.fail(where + ".repeat.count", "more than 100000 copies");
+  std::vector<glm::vec3> out;
+  for (int z = 0; z < int(count.z); ++z)
+    for (int y = 0; y < int(count.y); ++y)
+      for (int x = 0; x < int(count.x); ++x) out.push_back(step * glm::vec3(float(x), float(y), float(z)));
+  return out;
+}
+
+// The entry's "name" (copies of a repeated entry get _0, _1, ...) and its "extras" object,
+// kept as JSON text for the layers above (gameplay reads scripts, paths and such from it).
+SceneObject scene_object(const Reader& r, const json& j, const std::string& where, SceneObject::Kind kind,
+                         std::size_t copy, std::size_t copies) {
+  SceneObject o;
+  o.kind = kind;
+  const json name = Reader::at(j, "name");
+  if (!name.is_null() && !name.is_string()) r.fail(where + ".name", "expected a string");
+  if (name.is_string()) {
+    o.name = name.get<std::string>();
+    if (copies > 1) o.name.append("_").append(std::to_string(copy));
+  }
+  const json extras = Reader::at(j, "extras");
+  if (!extras.is_null() && !extras.is_object()) r.fail(where + ".extras", "expected an object");
+  if (extras.is_object()) o.extras = extras.dump();
+  return o;
+}
+
 }  // namespace
 
 void append_asset(SceneAsset& dst, const SceneAsset& src, const glm::mat4& transform) {
@@ -112,7 +149,15 @@ LoadedScene load_scene_file(const std::string& path) {
     const json gltf = Reader::at(models[i], "gltf");
     if (!gltf.is_string()) r.fail(where + ".gltf", "expected a path (relative to the scene file)");
     const std::filesystem::path model = dir / gltf.get<std::string>();
-    append_asset(scene.asset, load_gltf(model.string()), placement(r, models[i], where));
+    const SceneAsset loaded = load_gltf(model.string());
+    const std::vector<glm::vec3> offsets = repeat_offsets(r, models[i], where);
+    for (std::size_t k = 0; k < offsets.size(); ++k) {
+      SceneObject o = scene_object(r, models[i], where, SceneObject::Kind::model, k, offsets.size());
+      o.first = static_cast<uint32_t>(scene.asset.instances.size());
+      append_asset(scene.asset, loaded, glm::translate(glm::mat4(1.0f), offsets[k]) * placement(r, models[i], where));
+      o.count = static_cast<uint32_t>(scene.asset.instances.size()) - o.first;
+      scene.objects.push_back(std::move(o));
+    }
   }
 
   const json boxes = Reader::at(doc, "boxes");
@@ -128,7 +173,15 @@ LoadedScene load_scene_file(const std::string& path) {
     m.sun_occlusion = r.number(Reader::at(b, "sun_occlusion"), where + ".sun_occlusion", 1.0f, 0.0f, 1.0f);
     const glm::vec3 half = r.vec3(Reader::at(b, "half_extents"), where + ".half_extents", glm::vec3(0.5f));
     if (glm::min(half.x, glm::min(half.y, half.z)) <= 0.0f) r.fail(where + ".half_extents", "every extent must be > 0");
-    add_box(scene.asset, half, placement(r, b, where), add_material(scene.asset, m));
+    const uint32_t material = add_material(scene.asset, m);
+    const std::vector<glm::vec3> offsets = repeat_offsets(r, b, where);
+    for (std::size_t k = 0; k < offsets.size(); ++k) {
+      SceneObject o = scene_object(r, b, where, SceneObject::Kind::box, k, offsets.size());
+      o.first = static_cast<uint32_t>(scene.asset.instances.size());
+      add_box(scene.asset, half, glm::translate(glm::mat4(1.0f), offsets[k]) * placement(r, b, where), material);
+      o.count = 1;
+      scene.objects.push_back(std::move(o));
+    }
   }
 
   const json lights = Reader::at(doc, "lights");
@@ -151,7 +204,16 @@ LoadedScene load_scene_file(const std::string& path) {
     const json shadows = Reader::at(j, "cast_shadows");
     if (!shadows.is_null() && !shadows.is_boolean()) r.fail(where + ".cast_shadows", "expected true or false");
     l.cast_shadows = shadows.is_boolean() && shadows.get<bool>();
-    scene.lights.push_back(l);
+    const std::vector<glm::vec3> offsets = repeat_offsets(r, j, where);
+    for (std::size_t k = 0; k < offsets.size(); ++k) {
+      SceneObject o = scene_object(r, j, where, SceneObject::Kind::light, k, offsets.size());
+      o.first = static_cast<uint32_t>(scene.lights.size());
+      o.count = 1;
+      scene.objects.push_back(std::move(o));
+      LocalLight copy = l;
+      copy.position += offsets[k];
+      scene.lights.push_back(copy);
+    }
   }
 
   const json suns = Reader::at(doc, "suns");

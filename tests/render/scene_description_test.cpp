@@ -63,6 +63,33 @@ TEST(SceneDescription, SunCascadesAndTheSkyLoadFromTheCourtyardScene) {
   EXPECT_FALSE(a.sky.enabled);
 }
 
+TEST(SceneDescription, RepeatedNamedEntriesKeepTheirExtras) {
+  const std::string file = write_scene("repeat.json", R"({
+    "boxes": [{"name": "crate", "position": [1, 0, 0], "repeat": {"count": [3, 1, 2], "step": [2, 0, 5]},
+               "extras": {"script": "crate.lua"}}],
+    "lights": [{"type": "point", "name": "tube", "position": [0, 3, 0], "radius": 2,
+                "repeat": {"count": [1, 1, 4], "step": [0, 0, -3]}}]})");
+  const LoadedScene s = load_scene_file(file);
+  ASSERT_EQ(s.asset.instances.size(), 6u);
+  ASSERT_EQ(s.lights.size(), 4u);
+  ASSERT_EQ(s.objects.size(), 10u);
+  EXPECT_EQ(s.objects[0].name, "crate_0");
+  EXPECT_EQ(s.objects[5].name, "crate_5");
+  EXPECT_EQ(s.objects[5].extras, R"({"script":"crate.lua"})");
+  EXPECT_EQ(s.objects[5].first, 5u);
+  // Cell (x 1, z 1) of the grid: offset (2, 0, 5) from the first copy.
+  EXPECT_EQ(glm::vec3(s.asset.instances[4].world[3]), glm::vec3(3.0f, 0.0f, 5.0f));
+  EXPECT_EQ(s.objects[9].kind, SceneObject::Kind::light);
+  EXPECT_EQ(s.objects[9].name, "tube_3");
+  EXPECT_EQ(s.lights[3].position, glm::vec3(0.0f, 3.0f, -9.0f));
+  EXPECT_NE(error_of(write_scene("r1.json", R"({"boxes": [{"repeat": {"count": [0, 1, 1]}}]})")).find("boxes[0].repeat.count"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_scene("r2.json", R"({"boxes": [{"repeat": {"count": [1000, 1000, 1]}}]})")).find("more than 100000"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_scene("r3.json", R"({"lights": [{"type": "point", "extras": 3}]})")).find("lights[0].extras"),
+            std::string::npos);
+}
+
 TEST(SceneDescription, BrokenCascadeAndSkySettingsNameTheField) {
   EXPECT_NE(error_of(write_scene("c1.json", R"({"suns": [{"cascades": {"count": 7}}]})")).find("suns[0].cascades.count"),
             std::string::npos);

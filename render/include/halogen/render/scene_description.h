@@ -20,6 +20,18 @@ struct SceneCamera {
   float zfar = 200.0f;
 };
 
+// One entry of the file's models, boxes or lights (a repeated entry gives one per copy): its
+// name, its "extras" (JSON text, for the layers above the renderer), and what it became:
+// instances [first, first + count) of the asset, or lights [first, first + count).
+struct SceneObject {
+  enum class Kind { model, box, light };
+  Kind kind = Kind::box;
+  std::string name;
+  std::string extras;
+  uint32_t first = 0;
+  uint32_t count = 0;
+};
+
 struct LoadedScene {
   std::string source;
   SceneAsset asset;  // every model and box, merged
@@ -29,6 +41,7 @@ struct LoadedScene {
   glm::vec3 ambient{0.03f};
   glm::vec3 background{0.0f};
   Sky sky;  // enabled when the file has a "sky" object
+  std::vector<SceneObject> objects;  // in file order
 };
 
 // Throws render::Error naming the file and the JSON path of the problem (e.g.
