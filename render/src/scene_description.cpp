@@ -50,11 +50,20 @@ glm::mat4 placement(const Reader& r, const json& j, const std::string& where) {
 }
 
 // "repeat": {"count": [nx, ny, nz], "step": [dx, dy, dz]}: the entry is placed once per grid
-// cell, offset by step * cell. Absent: one placement, no offset.
+// cell, offset by step * cell (component-wise); {"count": n, "step": [dx, dy, dz]}: a line,
+// copy k offset by k * step (stairs, diagonal rows). Absent: one placement, no offset.
 std::vector<glm::vec3> repeat_offsets(const Reader& r, const json& j, const std::string& where) {
   const json rep = Reader::at(j, "repeat");
   if (rep.is_null()) return {glm::vec3(0.0f)};
   if (!rep.is_object()) r.fail(where + ".repeat", "expected an object with count and step");
+  if (Reader::at(rep, "count").is_number()) {  // a line: copy k at k * step
+    const float n = r.number(Reader::at(rep, "count"), where + ".repeat.count", 1.0f, 1.0f, 100000.0f);
+    if (n != std::floor(n)) r.fail(where + ".repeat.count", "expected a whole number");
+    const glm::vec3 step = r.vec3(Reader::at(rep, "step"), where + ".repeat.step", glm::vec3(0.0f));
+    std::vector<glm::vec3> out;
+    for (int k = 0; k < int(n); ++k) out.push_back(step * float(k));
+    return out;
+  }
   const glm::vec3 count = r.vec3(Reader::at(rep, "count"), where + ".repeat.count", glm::vec3(1.0f));
   const glm::vec3 step = r.vec3(Reader::at(rep, "step"), where + ".repeat.step", glm::vec3(0.0f));
   for (int a = 0; a < 3; ++a)

@@ -1,45 +1,145 @@
 // See level.h.
 #include "halogen/sandbox/level.h"
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtx/matrix_decompose.hpp>
+#include <nlohmann/json.hpp>
 
 #include "halogen/gameplay/components.h"
+#include "halogen/gameplay/path_follower.h"
 #include "halogen/gameplay/transform_system.h"
+#include "halogen/render/vk_check.h"
 
 namespace halogen::sandbox {
+namespace {
 
-Level make_level(const render::LoadedScene& scene, float aspect) {
+using nlohmann::json;
+
+gameplay::Transform decompose(const glm::mat4& m) {
+  gameplay::Transform t;
+  glm::vec3 skew;
+  glm::vec4 perspective;
+  glm::decompose(m, t.scale, t.rotation, t.position, skew, perspective);
+  return t;
+}
+
+// A spot shines along its transform's -Z.
+glm::mat4 light_matrix(const render::LocalLight& light) {
+  const glm::vec3 dir = glm::length(light.direction) > 1e-6f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
+  const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+  return glm::translate(glm::mat4(1.0f), light.position) * glm::inverse(glm::lookAt(glm::vec3(0.0f), dir, up));
+}
+
+struct ExtrasReader {
+  std::string file;
+  std::string where;
+  [[noreturn]] void fail(const std::string& what) const {
+    throw render::Error("level '" + file + "': " + where + ": " + what);
+  }
+  glm::vec3 vec3(const json& j, const std::string& key) const {
+    if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
+      fail(key + ": expected an array of 3 numbers");
+    return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
+  }
+  gameplay::PathFollower path(const json& p) const {
+    if (!p.is_object()) fail("extras.path: expected an object with points and speed");
+    gameplay::PathFollower f;
+    const json points = p.value("points", json());
+    if (!points.is_array() || points.size() < 2) fail("extras.path.points: expected at least 2 points");
+    for (std::size_t i = 0; i < points.size(); ++i) f.points.push_back(vec3(points[i], "extras.path.points"));
+    const json speed = p.value("speed", json(1.0));
+    if (!speed.is_number() || !(speed.get<float>() >= 0.0f) || speed.get<float>() > 1000.0f)
+      fail("extras.path.speed: expected a number in [0, 1000]");
+    f.speed = speed.get<float>();
+    const json loop = p.value("loop", json(true));
+    if (!loop.is_boolean()) fail("extras.path.loop: expected true or false");
+    f.loop = loop.get<bool>();
+    return f;
+  }
+  std::string string(const json& extras, const char* key) const {
+    if (!extras.contains(key)) return "";
+    if (!extras[key].is_string()) fail(std::string("extras.") + key + ": expected a string");
+    return extras[key].get<std::string>();
+  }
+};
+
+std::string kind_name(render::SceneObject::Kind k) {
+  return k == render::SceneObject::Kind::model ? "model" : k == render::SceneObject::Kind::box ? "box" : "light";
+}
+
+}  // namespace
+
+Level make_level(const render::LoadedScene& scene, float aspect, const std::string& level_json) {
   Level level;
+  level.source = scene.source;
   level.asset = scene.asset;
   for (uint32_t m = 0; m < level.asset.meshes.size(); ++m) level.trees.push_back(render::single_mesh_tree(level.asset, m));
   ecs::Registry& r = *level.registry;
-  for (const render::InstanceAsset& inst : scene.asset.instances) {
-    gameplay::Transform t;
-    glm::vec3 skew;
-    glm::vec4 perspective;
-    glm::decompose(inst.world, t.scale, t.rotation, t.position, skew, perspective);
+  const std::filesystem::path dir = std::filesystem::path(scene.source).parent_path();
+  const auto resolve = [&](const std::string& p) { return p.empty() ? p : (dir / p).lexically_normal().string(); };
+
+  // Entities of instances and lights, in file order; extras applied per object.
+  std::vector<ecs::Entity> instance_entity(scene.asset.instances.size(), ecs::null_entity);
+  std::vector<ecs::Entity> light_entity(scene.lights.size(), ecs::null_entity);
+  for (std::size_t i = 0; i < scene.asset.instances.size(); ++i) {
+    const render::InstanceAsset& inst = scene.asset.instances[i];
     const ecs::Entity e = r.create();
-    r.emplace<gameplay::Transform>(e, t);
+    r.emplace<gameplay::Transform>(e, decompose(inst.world));
     r.emplace<gameplay::WorldTransform>(e);
     r.emplace<gameplay::MeshRenderer>(e, gameplay::MeshRenderer{inst.mesh});
+    instance_entity[i] = e;
   }
-  for (const render::LocalLight& light : scene.lights) {
-    gameplay::Transform t;
-    t.position = light.position;
-    // A spot shines along its transform's -Z.
-    const glm::vec3 dir = glm::length(light.direction) > 1e-6f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
-    const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
-    t.rotation = glm::quat_cast(glm::inverse(glm::lookAt(glm::vec3(0.0f), dir, up)));
+  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     const ecs::Entity e = r.create();
-    r.emplace<gameplay::Transform>(e, t);
+    r.emplace<gameplay::Transform>(e, decompose(light_matrix(scene.lights[i])));
     r.emplace<gameplay::WorldTransform>(e);
-    r.emplace<gameplay::LightComponent>(e, gameplay::LightComponent{light, true});
+    r.emplace<gameplay::LightComponent>(e, gameplay::LightComponent{scene.lights[i], true});
+    light_entity[i] = e;
+  }
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    const render::SceneObject& obj = scene.objects[o];
+    const ExtrasReader reader{scene.source, kind_name(obj.kind) + " '" + obj.name + "' (entry " + std::to_string(o) + ")"};
+    const bool light = obj.kind == render::SceneObject::Kind::light;
+    std::vector<std::pair<ecs::Entity, glm::mat4>> entities;  // with their placement
+    for (uint32_t k = obj.first; k < obj.first + obj.count; ++k) {
+      if (light)
+        entities.emplace_back(light_entity.at(k), light_matrix(scene.lights.at(k)));
+      else
+        entities.emplace_back(instance_entity.at(k), scene.asset.instances.at(k).world);
+    }
+    if (!obj.name.empty())
+      for (auto& [e, m] : entities) r.emplace<gameplay::NameComponent>(e, gameplay::NameComponent{obj.name});
+    if (obj.extras.empty()) continue;
+    json extras;
+    try {
+      extras = json::parse(obj.extras);
+    } catch (const json::exception& e) {
+      reader.fail(std::string("extras: ") + e.what());
+    }
+    if (extras.contains("path")) {
+      const gameplay::PathFollower follower = reader.path(extras["path"]);
+      for (auto& [e, m] : entities) {
+        gameplay::PathFollower f = follower;
+        f.local = m;  // the entry's placement rides on the path frame
+        r.emplace<gameplay::PathFollower>(e, std::move(f));
+      }
+    }
+    const std::string script = reader.string(extras, "script");
+    const std::string clip = reader.string(extras, "animation");
+    for (auto& [e, m] : entities) {
+      if (!script.empty()) level.scripts.push_back({e, resolve(script)});
+      if (!clip.empty()) level.animations.push_back({e, clip});
+    }
   }
   for (const render::DirectionalLight& sun : scene.suns)
     r.emplace<gameplay::SunComponent>(r.create(), gameplay::SunComponent{sun, true});
   if (scene.sky.enabled) r.emplace<gameplay::SkyComponent>(r.create(), gameplay::SkyComponent{scene.sky, true});
+  gameplay::update_path_followers(r, 0.0f);  // path entities start on their path
   gameplay::update_world_transforms(r);
 
   const glm::vec3 forward = glm::normalize(scene.camera.target - scene.camera.position);
@@ -51,7 +151,47 @@ Level make_level(const render::LoadedScene& scene, float aspect) {
   level.camera.zfar = scene.camera.zfar;
   level.ambient = scene.ambient;
   level.background = scene.background;
+  level.player.position = scene.camera.position;
+
+  if (!level_json.empty()) {
+    const ExtrasReader reader{scene.source, "(top level)"};
+    json doc;
+    try {
+      doc = json::parse(level_json);
+    } catch (const json::exception& e) {
+      reader.fail(e.what());
+    }
+    if (doc.contains("player")) {
+      const json& p = doc["player"];
+      if (!p.is_object()) ExtrasReader{scene.source, "player"}.fail("expected an object");
+      if (p.contains("position")) level.player.position = ExtrasReader{scene.source, "player"}.vec3(p["position"], "position");
+      if (p.contains("yaw_degrees")) {
+        if (!p["yaw_degrees"].is_number()) ExtrasReader{scene.source, "player"}.fail("yaw_degrees: expected a number");
+        level.player.yaw = glm::radians(p["yaw_degrees"].get<float>());
+      }
+    }
+    if (doc.contains("seed")) {
+      if (!doc["seed"].is_number_unsigned()) ExtrasReader{scene.source, "seed"}.fail("expected a whole number >= 0");
+      level.seed = doc["seed"].get<uint64_t>();
+    }
+    if (doc.contains("scripts")) {
+      const json& s = doc["scripts"];
+      if (!s.is_array()) ExtrasReader{scene.source, "scripts"}.fail("expected an array of paths");
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        if (!s[i].is_string()) ExtrasReader{scene.source, "scripts[" + std::to_string(i) + "]"}.fail("expected a path");
+        level.scripts.push_back({ecs::null_entity, resolve(s[i].get<std::string>())});
+      }
+    }
+  }
   return level;
+}
+
+Level load_level(const std::string& path, float aspect) {
+  render::LoadedScene scene = render::load_scene_file(path);
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return make_level(scene, aspect, text.str());
 }
 
 }  // namespace halogen::sandbox

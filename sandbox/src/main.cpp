@@ -23,6 +23,7 @@
 #include "halogen/ecs/scheduler.h"
 #include "halogen/gameplay/job_executor.h"
 #include "halogen/gameplay/transform_system.h"
+#include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
 #include "halogen/sandbox/smoke.h"
 #include "halogen/spu_jobs/scheduler.h"
@@ -40,6 +41,7 @@ struct Options {
   uint32_t width = 1280;
   uint32_t height = 720;
   uint32_t frames = 5;
+  double fps = 30.0;
   bool no_pipeline_cache = false;
   bool validation = false;
   std::string view = "final";
@@ -95,50 +97,46 @@ int run(const Options& opt) {
   // A .json scene description, or a glTF (default FlightHelmet) framed and lit as the smoke scene.
   const bool is_description = opt.scene.size() > 5 && opt.scene.ends_with(".json");
   const float start_aspect = float(rd.width) / float(rd.height);
-  halogen::sandbox::Level level = halogen::sandbox::make_level(
-      is_description ? halogen::render::load_scene_file(opt.scene)
-                     : halogen::sandbox::smoke_scene(halogen::render::load_gltf(opt.scene.empty()
-                                                         ? halogen::sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf")
-                                                         : opt.scene),
-                                                     start_aspect),
-      start_aspect);
+  halogen::sandbox::Level level =
+      is_description ? halogen::sandbox::load_level(opt.scene, start_aspect)
+                     : halogen::sandbox::make_level(
+                           halogen::sandbox::smoke_scene(
+                               halogen::render::load_gltf(opt.scene.empty()
+                                                              ? halogen::sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf")
+                                                              : opt.scene),
+                               start_aspect),
+                           start_aspect);
   const auto gpu_scene = renderer.upload(level.asset);
   const double t_load_ms = ms_since(t_load);
 
   std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms\n", t_context,
               t_pipeline_ms, opt.no_pipeline_cache ? "off" : cache.path().c_str(), cache.loaded_bytes(), t_load_ms);
 
-  // The frame: ECS systems, then extraction, then the renderer, all inside jobs; the main thread
-  // only orchestrates.
+  // The frame: simulation ticks (ECS systems on the job system), then extraction, then the
+  // renderer, all inside jobs; the main thread only orchestrates and owns real time.
   halogen::jobs::JobScheduler jobs(halogen::jobs::SchedulerConfig{});
-  halogen::ecs::Scheduler systems;
-  halogen::gameplay::add_transform_system(systems);
-  halogen::gameplay::JobExecutor executor(jobs);
-  halogen::gameplay::FrameExtractor extractor;
+  halogen::sandbox::Game game(std::move(level), jobs);
   halogen::render::FrameDescription frame;
-  halogen::gameplay::ExtractionStats extraction;
-  auto simulate_and_extract = [&](float aspect) {
-    systems.run_frame(*level.registry, executor);
-    level.camera.aspect = aspect;
-    extractor.extract(jobs, *level.registry, level.trees, level.camera, frame, extraction);
-    frame.ambient = level.ambient;
-    frame.background = level.background;
-  };
   auto run_frame_jobs = [&](const std::function<void()>& body) {
     const halogen::jobs::JobStatus status = jobs.run_main(body);
     if (!status.ok()) throw std::runtime_error(std::string("frame job failed: ") + status.message);
-    level.registry->advance_frame();
   };
 
   if (windowed) {
+    auto last = Clock::now();
     while (!window->should_close()) {
       window->poll();
       if (window->minimized()) {
         window->wait_events();
+        last = Clock::now();
         continue;
       }
+      const auto now = Clock::now();
+      const double frame_seconds = std::chrono::duration<double>(now - last).count();
+      last = now;
       run_frame_jobs([&] {
-        simulate_and_extract(float(window->width()) / float(window->height()));
+        game.advance(frame_seconds);
+        game.extract(float(window->width()) / float(window->height()), frame);
         window->draw([&](const halogen::render::ExternalTarget& target, uint32_t w, uint32_t h) {
           renderer.resize(w, h);
           renderer.render_to(frame, *gpu_scene, target);
@@ -152,7 +150,9 @@ int run(const Options& opt) {
   halogen::render::FrameStats last;
   for (uint32_t i = 0; i < std::max(opt.frames, 1u); ++i) {
     run_frame_jobs([&] {
-      simulate_and_extract(float(opt.width) / float(opt.height));
+      // Headless: a fixed frame time, so the run is the same on every machine.
+      if (i > 0) game.advance(1.0 / opt.fps);
+      game.extract(float(opt.width) / float(opt.height), frame);
       last = renderer.render(frame, *gpu_scene);
     });
     times.push_back(last.frame_ms);
@@ -161,7 +161,8 @@ int run(const Options& opt) {
   const std::filesystem::path out = std::filesystem::absolute(opt.out_dir);
   const std::string png = (out / "frame.png").string();
   halogen::render::write_image(renderer.read_output(), png);
-  std::ofstream(out / "stats.json") << "{\"extraction\": {\"objects\": " << extraction.objects
+  const halogen::gameplay::ExtractionStats& extraction = game.extraction_stats();
+  std::ofstream(out / "stats.json") << "{\"ticks\": " << game.ticks() << ", \"extraction\": {\"objects\": " << extraction.objects
                                     << ", \"objects_culled\": " << extraction.objects_culled
                                     << ", \"draw_parts\": " << extraction.draw_parts
                                     << ", \"lights\": " << extraction.lights
@@ -199,6 +200,8 @@ int main(int argc, char** argv) {
   app.add_option("--width", opt.width, "width in pixels")->check(CLI::Range(16u, 8192u));
   app.add_option("--height", opt.height, "height in pixels")->check(CLI::Range(16u, 8192u));
   app.add_option("--frames", opt.frames, "frames to render headless (median time reported)")->check(CLI::Range(1u, 100000u));
+  app.add_option("--fps", opt.fps, "headless: simulated frames per second (the simulation ticks at 60 Hz)")
+      ->check(CLI::Range(1.0, 1000.0));
   app.add_flag("--no-pipeline-cache", opt.no_pipeline_cache, "neither read nor write the pipeline cache");
   app.add_flag("--validation", opt.validation, "enable the Vulkan validation layer (also HALOGEN_VALIDATION=1)");
   app.add_option("--view", opt.view, "what to show: the final image or one G-buffer channel")

@@ -82,6 +82,10 @@ TEST(SceneDescription, RepeatedNamedEntriesKeepTheirExtras) {
   EXPECT_EQ(s.objects[9].kind, SceneObject::Kind::light);
   EXPECT_EQ(s.objects[9].name, "tube_3");
   EXPECT_EQ(s.lights[3].position, glm::vec3(0.0f, 3.0f, -9.0f));
+  const LoadedScene stairs = load_scene_file(write_scene("stairs.json", R"({"boxes": [{"repeat": {"count": 5, "step": [0, 0.2, -0.3]}}]})"));
+  ASSERT_EQ(stairs.asset.instances.size(), 5u);
+  EXPECT_NEAR(stairs.asset.instances[4].world[3].y, 0.8f, 1e-6f);
+  EXPECT_NEAR(stairs.asset.instances[4].world[3].z, -1.2f, 1e-6f);
   EXPECT_NE(error_of(write_scene("r1.json", R"({"boxes": [{"repeat": {"count": [0, 1, 1]}}]})")).find("boxes[0].repeat.count"),
             std::string::npos);
   EXPECT_NE(error_of(write_scene("r2.json", R"({"boxes": [{"repeat": {"count": [1000, 1000, 1]}}]})")).find("more than 100000"),

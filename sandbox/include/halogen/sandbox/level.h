@@ -15,15 +15,46 @@
 
 namespace halogen::sandbox {
 
+// Where the player starts (level files: "player": {"position", "yaw_degrees"}).
+struct PlayerStart {
+  glm::vec3 position{0.0f};
+  float yaw = 0.0f;  // radians; 0 looks down -Z
+};
+
+// A script the level attaches (an entry's extras "script", or the file's "scripts" list with no
+// entity): run by the scripting layer once it is wired in.
+struct ScriptAttachment {
+  ecs::Entity entity = ecs::null_entity;  // null: a level script
+  std::string path;                       // resolved against the level file's folder
+};
+
+// An animated model (extras "animation": the clip name), for the skinning layer.
+struct AnimationAttachment {
+  ecs::Entity entity = ecs::null_entity;
+  std::string clip;
+};
+
 struct Level {
+  std::string source;                     // the file it came from ("" when built in code)
   render::SceneAsset asset;               // geometry and materials (instances unused)
   std::vector<render::DrawTree> trees;    // one per mesh
   std::unique_ptr<ecs::Registry> registry = std::make_unique<ecs::Registry>();
   gameplay::CameraView camera;
   glm::vec3 ambient{0.03f};
   glm::vec3 background{0.0f};
+  PlayerStart player;
+  uint64_t seed = 1;  // the level's random seed (scripts, gameplay)
+  std::vector<ScriptAttachment> scripts;
+  std::vector<AnimationAttachment> animations;
 };
 
-Level make_level(const render::LoadedScene& scene, float aspect);
+// Brings a loaded scene into the ECS. Entries' extras (docs/LEVELS.md): "path" gives the
+// entity a PathFollower, "script" and "animation" are collected for the layers that run them.
+// `level_json` is the file's text (top-level "player", "seed", "scripts"); "" for none.
+// Throws render::Error naming the file and the entry on malformed extras.
+Level make_level(const render::LoadedScene& scene, float aspect, const std::string& level_json = "");
+
+// load_scene_file + make_level, reading the gameplay keys from the same file.
+Level load_level(const std::string& path, float aspect);
 
 }  // namespace halogen::sandbox

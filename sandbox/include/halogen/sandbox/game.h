@@ -1,0 +1,56 @@
+// Game: the sandbox level running. One simulation tick is one ECS frame (the systems run on the
+// job system through the ECS scheduler: path followers, decal lifetimes, transforms); the
+// display samples the simulation with interpolation between the last two ticks. The caller
+// owns time: it passes real frame time in window mode, a fixed frame time in headless runs and
+// replays; the simulation only ever sees the fixed tick.
+#pragma once
+
+#include <cstdint>
+
+#include "halogen/ecs/scheduler.h"
+#include "halogen/gameplay/events.h"
+#include "halogen/gameplay/extraction.h"
+#include "halogen/gameplay/job_executor.h"
+#include "halogen/gameplay/simulation.h"
+#include "halogen/render/frame.h"
+#include "halogen/sandbox/level.h"
+#include "halogen/spu_jobs/scheduler.h"
+
+namespace halogen::sandbox {
+
+class Game {
+ public:
+  Game(Level level, jobs::JobScheduler& jobs, double tick_seconds = gameplay::FixedTimestep::kDefaultTickSeconds);
+
+  // Advances real (or replayed) time; runs the ticks that fall due. Must run inside a job.
+  uint32_t advance(double frame_seconds);
+  // Exactly one simulation tick. Must run inside a job.
+  void tick();
+  // The frame to draw now (interpolated), for a viewport of `aspect`. Must run inside a job.
+  void extract(float aspect, render::FrameDescription& frame);
+
+  Level& level() { return level_; }
+  const gameplay::ExtractionStats& extraction_stats() const { return extraction_stats_; }
+  gameplay::EventQueue& events() { return events_; }
+  uint64_t ticks() const { return ticks_; }
+  float alpha() const { return clock_.alpha(); }
+
+ private:
+  Level level_;
+  jobs::JobScheduler& jobs_;
+  ecs::Scheduler systems_;
+  gameplay::JobExecutor executor_;
+  gameplay::FixedTimestep clock_;
+  gameplay::FrameExtractor extractor_;
+  gameplay::ExtractionStats extraction_stats_;
+  gameplay::EventQueue events_;
+  uint64_t ticks_ = 0;
+  glm::mat4 prev_view_proj_{1.0f};
+  bool has_prev_view_ = false;
+};
+
+// The decal-lifetime system: ages every DecalComponent by dt and destroys the entities whose
+// lifetime has run out (0 lives forever).
+void add_decal_lifetime_system(ecs::Scheduler& scheduler, float tick_seconds);
+
+}  // namespace halogen::sandbox
