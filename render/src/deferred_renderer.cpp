@@ -244,6 +244,7 @@ struct DeferredRenderer::Impl {
   OwnedQueryPool timestamps;
   std::vector<LightDraw> light_draws;  // rebuilt each frame; capacity kept
   bool ran_sun_mark = false;           // this frame recorded the sun pre-pass (and its query)
+  const std::function<void(VkCommandBuffer)>* overlay = nullptr;  // render_to()'s, for one frame
 
   Impl(const Context& c, const PipelineCache& pc, const RendererDesc& d) : ctx(c), cache(pc), desc(d) {}
 
@@ -1132,6 +1133,7 @@ struct DeferredRenderer::Impl {
     vkCmdEndRendering(cmd);
     timestamp(2 * kPassOutput + 1);
     ran[kPassOutput] = true;
+    if (overlay && *overlay) (*overlay)(cmd);
     image_barrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, target_final,
                   VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
@@ -1295,6 +1297,11 @@ FrameStats DeferredRenderer::render_to(const FrameDescription& frame, const GpuS
                                        const ExternalTarget& target) {
   if (!impl_->output_external_pipeline)
     throw Error("render_to() needs RendererDesc::external_format set when the renderer is made");
+  impl_->overlay = &target.overlay;
+  struct Reset {
+    Impl* impl;
+    ~Reset() { impl->overlay = nullptr; }
+  } reset{impl_.get()};
   return impl_->run(frame, scene, width_, height_, target.image, target.view, target.final_layout,
                     impl_->output_external_pipeline, target.wait, target.signal, settings_);
 }

@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
 #include "halogen/render/context.h"
+#include "halogen/render/gpu_resources.h"
 #include "halogen/render/log.h"
 #include "halogen/render/vk_check.h"
 
@@ -127,7 +129,8 @@ void Window::create_swapchain() {
   info.imageColorSpace = color_space_;
   info.imageExtent = extent_;
   info.imageArrayLayers = 1;
-  info.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+  capture_supported_ = (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT) != 0;
+  info.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | (capture_supported_ ? VK_IMAGE_USAGE_TRANSFER_SRC_BIT : 0);
   info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
   info.preTransform = caps.currentTransform;
   info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
@@ -190,6 +193,32 @@ bool Window::draw(const std::function<void(const ExternalTarget&, uint32_t, uint
   target.wait = acquired_;
   target.signal = render_done_[index];
   render(target, extent_.width, extent_.height);
+  if (capture_ && capture_supported_) {  // render() waited for the GPU: the image is finished
+    capture_ = false;
+    const VkDeviceSize size = VkDeviceSize(extent_.width) * extent_.height * 4;
+    Buffer readback(ctx_, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    const VkImage image = images_[index];
+    ctx_.submit_and_wait([&](VkCommandBuffer cmd) {
+      image_barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                    VK_ACCESS_2_MEMORY_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+      VkBufferImageCopy copy{};
+      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      copy.imageExtent = {extent_.width, extent_.height, 1};
+      vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.handle(), 1, &copy);
+      image_barrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                    VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
+    });
+    capture_image_.width = extent_.width;
+    capture_image_.height = extent_.height;
+    capture_image_.channels = 4;
+    capture_image_.type = PixelType::u8;
+    capture_image_.pixels.resize(size);
+    std::memcpy(capture_image_.pixels.data(), readback.mapped(), size);
+    if (format_ == VK_FORMAT_B8G8R8A8_SRGB || format_ == VK_FORMAT_B8G8R8A8_UNORM)
+      for (std::size_t p = 0; p < size; p += 4) std::swap(capture_image_.pixels[p], capture_image_.pixels[p + 2]);
+  }
 
   VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
   VkSemaphore done = render_done_[index];

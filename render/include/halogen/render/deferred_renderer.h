@@ -13,6 +13,7 @@
 //   output    RT0 decoded from [0..2] to the display image
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include "halogen/render/frame.h"
@@ -75,6 +76,9 @@ struct ExternalTarget {
   VkImageLayout final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
   VkSemaphore wait = VK_NULL_HANDLE;    // signalled when the image may be written
   VkSemaphore signal = VK_NULL_HANDLE;  // signalled when rendering finished
+  // Recorded after the output pass into the frame's command buffer, with the image in
+  // COLOR_ATTACHMENT_OPTIMAL (and left so): the debug overlay draws here.
+  std::function<void(VkCommandBuffer)> overlay;
 };
 
 class DeferredRenderer {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "halogen/render/deferred_renderer.h"
+#include "halogen/render/host_image.h"
 #include "halogen/render/vk_owned.h"
 
 struct GLFWwindow;
@@ -46,6 +47,14 @@ class Window {
   // or swapchain out of date; it is recreated for the next call).
   bool draw(const std::function<void(const ExternalTarget&, uint32_t, uint32_t)>& render);
 
+  // The next draw() also copies the finished image back (screenshots, tests); read it with
+  // last_capture() (RGBA8, sRGB-encoded). Needs TRANSFER_SRC on the swapchain (asked for when
+  // the surface allows it; capture_supported() says).
+  void capture_next() { capture_ = true; }
+  bool capture_supported() const { return capture_supported_; }
+  const HostImage& last_capture() const { return capture_image_; }
+  uint32_t image_count() const { return static_cast<uint32_t>(images_.size()); }
+
  private:
   void create_swapchain();
   void destroy_swapchain();
@@ -62,6 +71,9 @@ class Window {
   std::vector<OwnedSemaphore> render_done_;  // one per swapchain image
   OwnedSemaphore acquired_;
   bool resized_ = false;
+  bool capture_ = false;
+  bool capture_supported_ = false;
+  HostImage capture_image_;
 };
 
 }  // namespace halogen::render
