@@ -2,11 +2,24 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-add_library(halogen_sandbox_lib src/game.cpp src/level.cpp src/smoke.cpp)
+# Dear ImGui (libimgui-dev 1.86) ships its GLFW and Vulkan backends as example sources: built
+# here as a third-party library, without our warning flags.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_package(glfw3 REQUIRED)
+find_package(Vulkan REQUIRED)
+set(imgui_backends /usr/share/doc/libimgui-dev/examples/backends)
+add_library(halogen_imgui_backends STATIC ${imgui_backends}/imgui_impl_glfw.cpp ${imgui_backends}/imgui_impl_vulkan.cpp)
+target_include_directories(halogen_imgui_backends SYSTEM PUBLIC /usr/include/imgui/backends)
+target_link_libraries(halogen_imgui_backends PUBLIC PkgConfig::IMGUI glfw Vulkan::Vulkan)
+target_compile_options(halogen_imgui_backends PRIVATE -w)
+
+add_library(halogen_sandbox_lib src/debug_overlay.cpp src/game.cpp src/level.cpp src/smoke.cpp)
 add_library(halogen::sandbox ALIAS halogen_sandbox_lib)
 target_include_directories(halogen_sandbox_lib PUBLIC include)
-target_link_libraries(halogen_sandbox_lib PUBLIC halogen::render halogen::gameplay PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(halogen_sandbox_lib PUBLIC halogen::render halogen::gameplay
+                      PRIVATE nlohmann_json::nlohmann_json halogen_imgui_backends)
 target_compile_definitions(halogen_sandbox_lib PRIVATE HALOGEN_DEFAULT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 add_executable(halogen_sandbox src/main.cpp)
-target_link_libraries(halogen_sandbox PRIVATE halogen_sandbox_lib CLI11::CLI11)
+target_link_libraries(halogen_sandbox PRIVATE halogen_sandbox_lib CLI11::CLI11 glfw)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <GLFW/glfw3.h>
 
 #include "halogen/render/context.h"
 #include "halogen/render/deferred_renderer.h"
@@ -23,6 +24,7 @@
 #include "halogen/ecs/scheduler.h"
 #include "halogen/gameplay/job_executor.h"
 #include "halogen/gameplay/transform_system.h"
+#include "halogen/sandbox/debug_overlay.h"
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
 #include "halogen/sandbox/smoke.h"
@@ -42,6 +44,9 @@ struct Options {
   uint32_t height = 720;
   uint32_t frames = 5;
   double fps = 30.0;
+  uint32_t window_frames = 0;  // 0: until closed
+  std::string screenshot;
+  bool no_overlay = false;
   bool no_pipeline_cache = false;
   bool validation = false;
   std::string view = "final";
@@ -123,26 +128,60 @@ int run(const Options& opt) {
   };
 
   if (windowed) {
+    std::unique_ptr<halogen::sandbox::DebugOverlay> overlay;
+    if (!opt.no_overlay)
+      overlay = std::make_unique<halogen::sandbox::DebugOverlay>(ctx, window->glfw(), window->format(),
+                                                                 window->image_count());
+    halogen::render::FrameStats stats;
+    bool f1_was_down = false;
     auto last = Clock::now();
-    while (!window->should_close()) {
+    double frame_ms = 0.0;
+    for (uint32_t drawn = 0; !window->should_close();) {
       window->poll();
+      if (glfwGetKey(window->glfw(), GLFW_KEY_ESCAPE) == GLFW_PRESS) window->request_close();
+      const bool f1 = glfwGetKey(window->glfw(), GLFW_KEY_F1) == GLFW_PRESS;
+      if (overlay && f1 && !f1_was_down) overlay->set_visible(!overlay->visible());
+      f1_was_down = f1;
       if (window->minimized()) {
         window->wait_events();
         last = Clock::now();
         continue;
       }
       const auto now = Clock::now();
-      const double frame_seconds = std::chrono::duration<double>(now - last).count();
+      const double frame_seconds = opt.window_frames ? 1.0 / opt.fps : std::chrono::duration<double>(now - last).count();
+      frame_ms = std::chrono::duration<double, std::milli>(now - last).count();
       last = now;
+      const bool final_frame = opt.window_frames && drawn + 1 >= opt.window_frames;
+      if (final_frame && !opt.screenshot.empty()) window->capture_next();
+      bool drew = false;
       run_frame_jobs([&] {
-        game.advance(frame_seconds);
+        if (drawn > 0) game.advance(frame_seconds);
         game.extract(float(window->width()) / float(window->height()), frame);
-        window->draw([&](const halogen::render::ExternalTarget& target, uint32_t w, uint32_t h) {
+        if (overlay) {
+          halogen::sandbox::OverlayModel model;
+          model.stats = &stats;
+          model.extraction = &game.extraction_stats();
+          model.frame_ms = frame_ms;
+          model.ticks = game.ticks();
+          overlay->build(renderer.settings(), model);
+        }
+        drew = window->draw([&](const halogen::render::ExternalTarget& target, uint32_t w, uint32_t h) {
           renderer.resize(w, h);
-          renderer.render_to(frame, *gpu_scene, target);
+          halogen::render::ExternalTarget t = target;
+          if (overlay) t.overlay = overlay->recorder(target.view, w, h);
+          stats = renderer.render_to(frame, *gpu_scene, t);
         });
       });
+      if (drew) ++drawn;
+      if (final_frame && drew) {
+        if (!opt.screenshot.empty()) {
+          halogen::render::write_image(window->last_capture(), opt.screenshot);
+          std::printf("wrote %s (window %ux%u)\n", opt.screenshot.c_str(), window->width(), window->height());
+        }
+        break;
+      }
     }
+    std::printf("window closed after %llu ticks\n", static_cast<unsigned long long>(game.ticks()));
     return 0;
   }
 
@@ -202,6 +241,10 @@ int main(int argc, char** argv) {
   app.add_option("--frames", opt.frames, "frames to render headless (median time reported)")->check(CLI::Range(1u, 100000u));
   app.add_option("--fps", opt.fps, "headless: simulated frames per second (the simulation ticks at 60 Hz)")
       ->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--window-frames", opt.window_frames,
+                 "window mode: close after this many frames, each advancing 1/fps (tests); 0 runs until closed");
+  app.add_option("--screenshot", opt.screenshot, "window mode: write the last frame's window image here (PNG)");
+  app.add_flag("--no-overlay", opt.no_overlay, "window mode: no debug overlay");
   app.add_flag("--no-pipeline-cache", opt.no_pipeline_cache, "neither read nor write the pipeline cache");
   app.add_flag("--validation", opt.validation, "enable the Vulkan validation layer (also HALOGEN_VALIDATION=1)");
   app.add_option("--view", opt.view, "what to show: the final image or one G-buffer channel")

@@ -56,5 +56,7 @@ using OwnedFence = Owned<VkFence, vkDestroyFence>;
 using OwnedSemaphore = Owned<VkSemaphore, vkDestroySemaphore>;
 using OwnedQueryPool = Owned<VkQueryPool, vkDestroyQueryPool>;
 using OwnedSwapchain = Owned<VkSwapchainKHR, vkDestroySwapchainKHR>;
+using OwnedRenderPass = Owned<VkRenderPass, vkDestroyRenderPass>;
+using OwnedFramebuffer = Owned<VkFramebuffer, vkDestroyFramebuffer>;
 
 }  // namespace halogen::render

@@ -1,0 +1,54 @@
+// DebugOverlay: the sandbox's Dear ImGui window in window mode (libimgui-dev 1.86 and its
+// GLFW + Vulkan backends): frame time per pass (timestamp queries), light, draw and culling
+// statistics, the G-buffer channel views and a toggle for each optimisation. Drawn into the
+// swapchain image after the output pass (ExternalTarget::overlay). F1 shows and hides it.
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include "halogen/gameplay/extraction.h"
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/render/frame.h"
+
+struct GLFWwindow;
+
+namespace halogen::render {
+class Context;
+}
+
+namespace halogen::sandbox {
+
+// What the overlay shows and lets the user change, besides the renderer's settings.
+struct OverlayModel {
+  const render::FrameStats* stats = nullptr;
+  const gameplay::ExtractionStats* extraction = nullptr;
+  double frame_ms = 0.0;
+  uint64_t ticks = 0;
+  bool* stabilize_cascades = nullptr;  // the sun's CascadeSettings::stabilize
+  bool* sun_shadows = nullptr;         // the sun's cast_shadows
+};
+
+class DebugOverlay {
+ public:
+  DebugOverlay(const render::Context& ctx, GLFWwindow* window, VkFormat format, uint32_t image_count);
+  ~DebugOverlay();
+  DebugOverlay(const DebugOverlay&) = delete;
+  DebugOverlay& operator=(const DebugOverlay&) = delete;
+
+  // Builds this frame's UI (call once per frame, before drawing).
+  void build(render::RendererSettings& settings, const OverlayModel& model);
+  // The ExternalTarget::overlay for the image `view` of size w x h.
+  std::function<void(VkCommandBuffer)> recorder(VkImageView view, uint32_t w, uint32_t h);
+  bool visible() const { return visible_; }
+  void set_visible(bool v) { visible_ = v; }
+  // True while ImGui wants the mouse (the player's look ignores it then).
+  bool wants_mouse() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  bool visible_ = true;
+};
+
+}  // namespace halogen::sandbox

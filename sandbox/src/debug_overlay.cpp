@@ -1,0 +1,204 @@
+// See debug_overlay.h.
+#include "halogen/sandbox/debug_overlay.h"
+
+#include <map>
+#include <string>
+#include <utility>
+
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
+
+#include "halogen/render/context.h"
+#include "halogen/render/vk_check.h"
+#include "halogen/render/vk_owned.h"
+
+namespace halogen::sandbox {
+namespace {
+
+void check_imgui_vk(VkResult r) {
+  if (r != VK_SUCCESS) throw render::Error("Dear ImGui's Vulkan backend failed: VkResult " + std::to_string(int(r)));
+}
+
+}  // namespace
+
+struct DebugOverlay::Impl {
+  const render::Context& ctx;
+  VkFormat format;
+  render::OwnedRenderPass render_pass;
+  render::OwnedDescriptorPool pool;
+  // One framebuffer per swapchain image view and size; dropped when the size changes.
+  std::map<VkImageView, render::OwnedFramebuffer> framebuffers;
+  uint32_t fb_width = 0, fb_height = 0;
+  bool built = false;
+
+  Impl(const render::Context& c, VkFormat f) : ctx(c), format(f) {}
+};
+
+DebugOverlay::DebugOverlay(const render::Context& ctx, GLFWwindow* window, VkFormat format, uint32_t image_count)
+    : impl_(std::make_unique<Impl>(ctx, format)) {
+  // ImGui 1.86's Vulkan backend needs a render pass: one colour attachment, loaded and kept in
+  // COLOR_ATTACHMENT_OPTIMAL (the renderer transitions to present afterwards).
+  VkAttachmentDescription color{};
+  color.format = format;
+  color.samples = VK_SAMPLE_COUNT_1_BIT;
+  color.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  color.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  color.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  color.initialLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  color.finalLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription subpass{};
+  subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  subpass.colorAttachmentCount = 1;
+  subpass.pColorAttachments = &ref;
+  VkSubpassDependency dep{};
+  dep.srcSubpass = VK_SUBPASS_EXTERNAL;
+  dep.dstSubpass = 0;
+  dep.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  dep.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  dep.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  dep.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  VkRenderPassCreateInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+  rp.attachmentCount = 1;
+  rp.pAttachments = &color;
+  rp.subpassCount = 1;
+  rp.pSubpasses = &subpass;
+  rp.dependencyCount = 1;
+  rp.pDependencies = &dep;
+  VkRenderPass pass;
+  HALOGEN_VK(vkCreateRenderPass(ctx.device(), &rp, nullptr, &pass));
+  impl_->render_pass = render::OwnedRenderPass(ctx.device(), pass);
+
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4};
+  VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+  pi.maxSets = 4;
+  pi.poolSizeCount = 1;
+  pi.pPoolSizes = &size;
+  VkDescriptorPool pool;
+  HALOGEN_VK(vkCreateDescriptorPool(ctx.device(), &pi, nullptr, &pool));
+  impl_->pool = render::OwnedDescriptorPool(ctx.device(), pool);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini next to the binary
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForVulkan(window, true);
+  ImGui_ImplVulkan_InitInfo info{};
+  info.Instance = ctx.instance();
+  info.PhysicalDevice = ctx.physical_device();
+  info.Device = ctx.device();
+  info.QueueFamily = ctx.queue_family();
+  info.Queue = ctx.queue();
+  info.DescriptorPool = pool;
+  info.MinImageCount = std::max(image_count, 2u);
+  info.ImageCount = std::max(image_count, 2u);
+  info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+  info.CheckVkResultFn = check_imgui_vk;
+  ImGui_ImplVulkan_Init(&info, pass);
+  ctx.submit_and_wait([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
+  ImGui_ImplVulkan_DestroyFontUploadObjects();
+}
+
+DebugOverlay::~DebugOverlay() {
+  vkDeviceWaitIdle(impl_->ctx.device());
+  ImGui_ImplVulkan_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+}
+
+bool DebugOverlay::wants_mouse() const { return visible_ && ImGui::GetIO().WantCaptureMouse; }
+
+void DebugOverlay::build(render::RendererSettings& settings, const OverlayModel& model) {
+  ImGui_ImplVulkan_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  impl_->built = true;
+  if (!visible_) {
+    ImGui::Render();
+    return;
+  }
+  ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowBgAlpha(0.8f);
+  ImGui::Begin("Halogen (F1 hides)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::Text("frame %.2f ms   tick %llu", model.frame_ms, static_cast<unsigned long long>(model.ticks));
+  if (model.stats && ImGui::CollapsingHeader("GPU time per pass", ImGuiTreeNodeFlags_DefaultOpen)) {
+    for (const render::PassStats& p : model.stats->passes)
+      ImGui::Text("%-12s %s %7.2f ms", p.name, p.recorded ? "ran    " : "skipped", p.gpu_ms);
+    ImGui::Text("draws %u, triangles %llu", model.stats->draws, static_cast<unsigned long long>(model.stats->triangles));
+  }
+  if (model.stats && ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const render::FrameStats& s = *model.stats;
+    ImGui::Text("local lights %u, lit nothing %u, pixels shaded %llu", s.lights_submitted, s.lights_lit_nothing,
+                static_cast<unsigned long long>(s.pixels_shaded));
+    ImGui::Text("shadow maps %u (skipped by the GPU %u), shadow draws %u", s.shadow_maps, s.shadow_maps_skipped,
+                s.shadow_draws);
+    ImGui::Text("sun cascades %u, cascade draws %u, sun-marked pixels %llu", s.cascades, s.cascade_draws,
+                static_cast<unsigned long long>(s.sun_marked_pixels));
+  }
+  if (model.extraction && ImGui::CollapsingHeader("Culling", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const gameplay::ExtractionStats& e = *model.extraction;
+    ImGui::Text("objects %u, culled %u, draw parts %u", e.objects, e.objects_culled, e.draw_parts);
+    ImGui::Text("lights %u, culled %u; shadow lists %u", e.lights, e.lights_culled, e.shadow_lists);
+    ImGui::Text("shadow objects culled %u, small skipped %u", e.shadow_objects_culled, e.shadow_objects_small);
+    ImGui::Text("cascade parts %u, small skipped %u", e.cascade_parts, e.cascade_objects_small);
+  }
+  if (ImGui::CollapsingHeader("View and optimisations", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int view = static_cast<int>(settings.view);
+    for (int v = 0; v < static_cast<int>(render::GBufferView::count); ++v) {
+      if (v % 4) ImGui::SameLine();
+      ImGui::RadioButton(render::gbuffer_view_name(static_cast<render::GBufferView>(v)), &view, v);
+    }
+    settings.view = static_cast<render::GBufferView>(view);
+    ImGui::Checkbox("light volumes (off: full-screen pass per light)", &settings.light_volumes);
+    ImGui::Checkbox("conditional rendering (occlusion-query predicates)", &settings.conditional_rendering);
+    ImGui::Checkbox("sun stencil pre-pass", &settings.sun_stencil);
+    if (model.sun_shadows) ImGui::Checkbox("sun cascaded shadows", model.sun_shadows);
+    if (model.stabilize_cascades) ImGui::Checkbox("stabilised cascades", model.stabilize_cascades);
+  }
+  ImGui::End();
+  ImGui::Render();
+}
+
+std::function<void(VkCommandBuffer)> DebugOverlay::recorder(VkImageView view, uint32_t w, uint32_t h) {
+  if (!impl_->built) return {};
+  impl_->built = false;
+  if (w != impl_->fb_width || h != impl_->fb_height) {
+    vkDeviceWaitIdle(impl_->ctx.device());
+    impl_->framebuffers.clear();
+    impl_->fb_width = w;
+    impl_->fb_height = h;
+  }
+  auto it = impl_->framebuffers.find(view);
+  if (it == impl_->framebuffers.end()) {
+    VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    fi.renderPass = impl_->render_pass;
+    fi.attachmentCount = 1;
+    fi.pAttachments = &view;
+    fi.width = w;
+    fi.height = h;
+    fi.layers = 1;
+    VkFramebuffer fb;
+    HALOGEN_VK(vkCreateFramebuffer(impl_->ctx.device(), &fi, nullptr, &fb));
+    it = impl_->framebuffers.emplace(view, render::OwnedFramebuffer(impl_->ctx.device(), fb)).first;
+  }
+  const VkFramebuffer fb = it->second;
+  const VkRenderPass pass = impl_->render_pass;
+  return [fb, pass, w, h](VkCommandBuffer cmd) {
+    ImDrawData* data = ImGui::GetDrawData();
+    if (!data || data->CmdListsCount == 0) return;
+    VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    begin.renderPass = pass;
+    begin.framebuffer = fb;
+    begin.renderArea = {{0, 0}, {w, h}};
+    vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
+    ImGui_ImplVulkan_RenderDrawData(data, cmd);
+    vkCmdEndRenderPass(cmd);
+  };
+}
+
+}  // namespace halogen::sandbox
