@@ -41,3 +41,25 @@ add_test(NAME Sandbox.CourtyardSceneRendersSunCascades
                  --width 320 --height 180 --scene ${PROJECT_SOURCE_DIR}/assets/scenes/sun_courtyard.json
                  --out ${CMAKE_BINARY_DIR}/test-output/sandbox-courtyard)
 set_tests_properties(Sandbox.CourtyardSceneRendersSunCascades PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1")
+
+# The industrial level (assets/levels/industrial.json) through the whole loop, headless: ten
+# frames at 30 fps (20 simulation ticks: the Foxes and drone lights have moved), golden-checked.
+set(level ${PROJECT_SOURCE_DIR}/assets/levels/industrial.json)
+find_program(XVFB_RUN xvfb-run REQUIRED)
+add_test(NAME Sandbox.IndustrialLevelHeadlessMatchesGolden
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/matches_golden.sh ${PROJECT_SOURCE_DIR}/tests/golden/sandbox_industrial_320x180.png
+                 ${CMAKE_BINARY_DIR}/test-output/sandbox-industrial ${sandbox} --headless --frames 10 --width 320 --height 180
+                 --scene ${level})
+set_tests_properties(Sandbox.IndustrialLevelHeadlessMatchesGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     FAIL_REGULAR_EXPRESSION "vulkan validation")
+# The same frames in a real window under Xvfb (overlay off so the image is comparable): the
+# window's image must match the headless golden; the window then closes cleanly. A second run
+# with the overlay on must also be free of validation messages.
+add_test(NAME Sandbox.WindowModeDrawsTheHeadlessFramesAndClosesCleanly
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/window_matches_golden.sh
+                 ${PROJECT_SOURCE_DIR}/tests/golden/sandbox_industrial_320x180.png
+                 ${CMAKE_BINARY_DIR}/test-output/sandbox-window.png ${sandbox} --validation --no-overlay
+                 --window-frames 10 --width 320 --height 180 --scene ${level})
+add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "window closed"
+                 ${sandbox} --validation --window-frames 3 --width 640 --height 360 --scene ${level})
