@@ -45,6 +45,7 @@ struct Options {
   uint32_t frames = 5;
   double fps = 30.0;
   uint32_t window_frames = 0;  // 0: until closed
+  uint32_t frame_every = 0;    // headless: write every Nth frame to <out>/frames (0: only the last)
   std::string screenshot;
   bool no_overlay = false;
   bool no_pipeline_cache = false;
@@ -185,8 +186,12 @@ int run(const Options& opt) {
     return 0;
   }
 
+  const std::filesystem::path out = std::filesystem::absolute(opt.out_dir);
+  if (opt.frame_every > 0) std::filesystem::create_directories(out / "frames");
   std::vector<double> times;
+  std::vector<std::vector<double>> pass_ms;  // per pass, per frame
   halogen::render::FrameStats last;
+  uint32_t frames_written = 0;
   for (uint32_t i = 0; i < std::max(opt.frames, 1u); ++i) {
     run_frame_jobs([&] {
       // Headless: a fixed frame time, so the run is the same on every machine.
@@ -195,11 +200,29 @@ int run(const Options& opt) {
       last = renderer.render(frame, *gpu_scene);
     });
     times.push_back(last.frame_ms);
+    pass_ms.resize(last.passes.size());
+    for (std::size_t p = 0; p < last.passes.size(); ++p) pass_ms[p].push_back(last.passes[p].gpu_ms);
+    if (opt.frame_every > 0 && i % opt.frame_every == 0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05u.png", i);
+      halogen::render::write_image(renderer.read_output(), (out / "frames" / name).string());
+      ++frames_written;
+    }
   }
-  std::sort(times.begin(), times.end());
-  const std::filesystem::path out = std::filesystem::absolute(opt.out_dir);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
   const std::string png = (out / "frame.png").string();
   halogen::render::write_image(renderer.read_output(), png);
+  {
+    std::ofstream summary(out / "summary.json");
+    summary << "{\"frames\": " << times.size() << ", \"ticks\": " << game.ticks() << ", \"width\": " << opt.width
+            << ", \"height\": " << opt.height << ", \"frame_ms_median\": " << median(times) << ", \"pass_gpu_ms_median\": {";
+    for (std::size_t p = 0; p < last.passes.size(); ++p)
+      summary << (p ? ", " : "") << "\"" << last.passes[p].name << "\": " << median(pass_ms[p]);
+    summary << "}}\n";
+  }
   const halogen::gameplay::ExtractionStats& extraction = game.extraction_stats();
   std::ofstream(out / "stats.json") << "{\"ticks\": " << game.ticks() << ", \"extraction\": {\"objects\": " << extraction.objects
                                     << ", \"objects_culled\": " << extraction.objects_culled
@@ -216,13 +239,14 @@ int run(const Options& opt) {
                                     << ", \"cascade_objects_small\": " << extraction.cascade_objects_small
                                     << "},\n\"render\": " << halogen::render::stats_to_json(last) << "}\n";
   std::ofstream(out / "frame.json") << halogen::render::frame_to_json(frame);
-  std::printf("wrote %s (statistics: %s)\n", png.c_str(), (out / "stats.json").c_str());
+  std::printf("wrote %s, %u frames in %s (statistics: %s, summary: %s)\n", png.c_str(), frames_written,
+              (out / "frames").c_str(), (out / "stats.json").c_str(), (out / "summary.json").c_str());
   std::printf("objects %u (culled %u), lights %u (culled %u, lit nothing %u)\n", extraction.objects,
               extraction.objects_culled, extraction.lights, extraction.lights_culled, last.lights_lit_nothing);
-  std::printf("frame time: median %.2f ms over %zu frames at %ux%u (", times[times.size() / 2], times.size(),
+  std::printf("frame time: median %.2f ms over %zu frames at %ux%u (GPU medians: ", median(times), times.size(),
               opt.width, opt.height);
   for (std::size_t i = 0; i < last.passes.size(); ++i)
-    std::printf("%s%s %.2f ms", i ? ", " : "", last.passes[i].name, last.passes[i].gpu_ms);
+    std::printf("%s%s %.2f ms", i ? ", " : "", last.passes[i].name, median(pass_ms[i]));
   std::printf("; %u draws, %llu triangles)\n", last.draws, static_cast<unsigned long long>(last.triangles));
   return 0;
 }
@@ -241,6 +265,7 @@ int main(int argc, char** argv) {
   app.add_option("--frames", opt.frames, "frames to render headless (median time reported)")->check(CLI::Range(1u, 100000u));
   app.add_option("--fps", opt.fps, "headless: simulated frames per second (the simulation ticks at 60 Hz)")
       ->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--frame-every", opt.frame_every, "headless: also write every Nth frame to <out>/frames (0: off)");
   app.add_option("--window-frames", opt.window_frames,
                  "window mode: close after this many frames, each advancing 1/fps (tests); 0 runs until closed");
   app.add_option("--screenshot", opt.screenshot, "window mode: write the last frame's window image here (PNG)");
