@@ -6,6 +6,7 @@
 
 #include "halogen/ecs/view.h"
 #include "halogen/gameplay/components.h"
+#include "halogen/gameplay/skinning.h"
 #include "halogen/render/cascades.h"
 #include "halogen/render/culling.h"
 #include "halogen/render/light_volumes.h"
@@ -19,6 +20,17 @@ void check(jobs::JobStatus status, const char* step) {
 }
 
 }  // namespace
+
+void FrameExtractor::use_skinned_vertices(const Object& object, std::vector<render::DrawPart>& parts,
+                                          std::size_t first) {
+  if (!object.skinned) return;
+  const SkinnedMesh& s = *object.skinned;
+  for (std::size_t p = first; p < parts.size(); ++p) {
+    const uint32_t local = parts[p].primitive - s.first_primitive;  // wraps above the range when below it
+    if (local < s.primitive_vertex_offsets.size() && s.primitive_vertex_offsets[local] != kNotSkinned)
+      parts[p].skinned_vertex_offset = object.skinned_base + static_cast<int32_t>(s.primitive_vertex_offsets[local]);
+  }
+}
 
 void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry,
                              std::span<const render::DrawTree> trees, const CameraView& camera,
@@ -35,12 +47,36 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
 
   // 1. gather
   objects_.clear();
+  skinned_objects_.clear();
+  std::size_t skinned_vertices = 0;
   registry.view<const WorldTransform, const MeshRenderer>().each(
-      [&](const WorldTransform& w, const MeshRenderer& m) { objects_.push_back({&w.world, &w.prev_world, m.draw_tree}); });
+      [&](ecs::Entity e, const WorldTransform& w, const MeshRenderer& m) {
+        const SkinnedMesh* s = registry.try_get<SkinnedMesh>(e);
+        if (s && (s->skinned_frames == 0 || s->vertices.empty() || s->prev_positions.size() != s->vertices.size()))
+          s = nullptr;  // not skinned yet: drawn in its rest vertices
+        if (s) skinned_objects_.push_back(static_cast<uint32_t>(objects_.size()));
+        objects_.push_back({&w.world, &w.prev_world, m.draw_tree, s, s ? static_cast<int32_t>(skinned_vertices) : -1});
+        if (s) skinned_vertices += s->vertices.size();
+      });
   for (const Object& o : objects_)
     if (o.tree >= trees.size())
       throw std::out_of_range("MeshRenderer names draw tree " + std::to_string(o.tree) + " of " +
                               std::to_string(trees.size()));
+  if (skinned_vertices > static_cast<std::size_t>(INT32_MAX))
+    throw std::length_error("extraction: " + std::to_string(skinned_vertices) + " skinned vertices in one frame");
+  frame.skinned_vertices.resize(skinned_vertices);
+  frame.skinned_prev_positions.resize(skinned_vertices);
+  check(jobs::parallel_for(scheduler, 0, skinned_objects_.size(), 1,
+                           [&](std::size_t a, std::size_t b) {
+                             for (std::size_t k = a; k < b; ++k) {
+                               const Object& o = objects_[skinned_objects_[k]];
+                               std::copy(o.skinned->vertices.begin(), o.skinned->vertices.end(),
+                                         frame.skinned_vertices.begin() + o.skinned_base);
+                               std::copy(o.skinned->prev_positions.begin(), o.skinned->prev_positions.end(),
+                                         frame.skinned_prev_positions.begin() + o.skinned_base);
+                             }
+                           }),
+        "skinned vertex copy");
   lights_.clear();
   registry.view<const WorldTransform, const LightComponent>().each([&](const WorldTransform& w, const LightComponent& l) {
     if (!l.enabled) return;
@@ -66,7 +102,11 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
                            [&](std::size_t a, std::size_t b) {
                              for (std::size_t i = a; i < b; ++i) {
                                const render::DrawTree& t = trees[objects_[i].tree];
-                               object_spheres_[i] = render::bounding_sphere(t.bounds_min, t.bounds_max, *objects_[i].world);
+                               const SkinnedMesh* skin = objects_[i].skinned;
+                               object_spheres_[i] = skin ? render::bounding_sphere(skin->bounds.min, skin->bounds.max,
+                                                                                   *objects_[i].world)
+                                                         : render::bounding_sphere(t.bounds_min, t.bounds_max,
+                                                                                   *objects_[i].world);
                              }
                              render::cull_spheres(std::span(object_spheres_).subspan(a, b - a), frustum,
                                                   std::span(object_visible_).subspan(a, b - a));
@@ -89,10 +129,13 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
                            [&](std::size_t a, std::size_t b) {
                              std::vector<render::DrawPart>& out = chunk_parts_[a / settings_.grain];
                              out.clear();
-                             for (std::size_t i = a; i < b; ++i)
-                               if (object_visible_[i])
-                                 render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
-                                                            *objects_[i].prev_world, draw_ctx, out);
+                             for (std::size_t i = a; i < b; ++i) {
+                               if (!object_visible_[i]) continue;
+                               const std::size_t first = out.size();
+                               render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
+                                                          *objects_[i].prev_world, draw_ctx, out);
+                               use_skinned_vertices(objects_[i], out, first);
+                             }
                            }),
         "display list");
   frame.opaque.clear();
@@ -174,6 +217,7 @@ void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<
                                const std::size_t first = out.size();
                                render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
                                                           *objects_[i].prev_world, shadow_ctx, out);
+                               use_skinned_vertices(objects_[i], out, first);
                                // Only shadow casters go into the map.
                                std::size_t kept = first;
                                for (std::size_t p = first; p < out.size(); ++p)
@@ -223,6 +267,7 @@ void FrameExtractor::build_cascade_list(jobs::JobScheduler& scheduler, std::span
                                const std::size_t first = out.size();
                                render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
                                                           *objects_[i].prev_world, lod_ctx, out);
+                               use_skinned_vertices(objects_[i], out, first);
                                std::size_t kept = first;
                                for (std::size_t p = first; p < out.size(); ++p)
                                  if (out[p].flags & render::kDrawShadowCaster) out[kept++] = out[p];

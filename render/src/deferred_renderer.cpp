@@ -191,6 +191,12 @@ struct DeferredRenderer::Impl {
   OwnedPipelineLayout output_pipeline_layout;
   OwnedPipeline geometry_pipeline;
   OwnedPipeline geometry_double_sided_pipeline;
+  // Skinned DrawParts: the frame's skinned vertices at binding 0, last frame's positions at
+  // binding 1 (motion vectors); [0] single-sided, [1] double-sided.
+  OwnedPipeline geometry_skinned_pipeline[2];
+  Buffer skinned_buffer;  // per frame: skinned Vertex array, then the previous positions
+  VkDeviceSize skinned_capacity = 0;
+  VkDeviceSize skinned_prev_offset = 0;
   // The sun, [0] without and [1] with its cascades: every pixel with geometry, or marked ones.
   OwnedPipeline sun_pipeline[2];
   OwnedPipeline sun_marked_pipeline[2];
@@ -307,6 +313,12 @@ struct DeferredRenderer::Impl {
     geometry_pipeline = create_graphics_pipeline(ctx, cache.handle(), g);
     g.cull = VK_CULL_MODE_NONE;
     geometry_double_sided_pipeline = create_graphics_pipeline(ctx, cache.handle(), g);
+    g.vertex_shader = "gbuffer_skinned.vert";
+    g.vertex_bindings.push_back({1, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX});
+    g.vertex_attributes.push_back({4, 1, VK_FORMAT_R32G32B32_SFLOAT, 0});
+    geometry_skinned_pipeline[1] = create_graphics_pipeline(ctx, cache.handle(), g);
+    g.cull = VK_CULL_MODE_BACK_BIT;
+    geometry_skinned_pipeline[0] = create_graphics_pipeline(ctx, cache.handle(), g);
 
     GraphicsPipelineDesc sun;
     sun.layout = light_pipeline_layout;
@@ -642,6 +654,44 @@ struct DeferredRenderer::Impl {
     }
   }
 
+  // The frame's skinned vertices, then their previous positions (this frame's when the frame
+  // has none), into the host-visible per-frame vertex buffer, grown as needed. The previous
+  // frame's commands have finished (run() waits on its fence), so the buffer is free.
+  void write_skinned_vertices(const FrameDescription& frame) {
+    const std::size_t n = frame.skinned_vertices.size();
+    if (n == 0) return;
+    const VkDeviceSize bytes = VkDeviceSize(n) * (sizeof(Vertex) + sizeof(glm::vec3));
+    if (bytes > skinned_capacity) {
+      skinned_capacity = std::max(bytes, skinned_capacity * 2);
+      skinned_buffer = Buffer(ctx, skinned_capacity, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
+    }
+    skinned_prev_offset = VkDeviceSize(n) * sizeof(Vertex);
+    auto* base = static_cast<std::byte*>(skinned_buffer.mapped());
+    std::memcpy(base, frame.skinned_vertices.data(), n * sizeof(Vertex));
+    auto* prev = reinterpret_cast<glm::vec3*>(base + skinned_prev_offset);
+    if (frame.skinned_prev_positions.size() == n) {
+      std::memcpy(prev, frame.skinned_prev_positions.data(), n * sizeof(glm::vec3));
+    } else {
+      for (std::size_t i = 0; i < n; ++i) prev[i] = frame.skinned_vertices[i].position;
+    }
+  }
+
+  // Binds the vertex stream `part` reads (the scene's, or the frame's skinned vertices, with
+  // their previous positions at binding 1 when `with_prev`) unless it is bound already
+  // (`bound`: -1 nothing, 0 scene, 1 skinned); returns the vertex offset of its draw.
+  int32_t bind_part_vertices(const GpuScene& scene, const DrawPart& part, const GpuPrimitive& prim, bool with_prev,
+                             int& bound) {
+    const int source = part.skinned_vertex_offset >= 0 ? 1 : 0;
+    if (source != bound) {
+      const VkBuffer skinned = skinned_buffer.handle();
+      const VkBuffer buffers[2] = {source ? skinned : scene.vertices().handle(), skinned};
+      const VkDeviceSize offsets[2] = {0, skinned_prev_offset};
+      vkCmdBindVertexBuffers(cmd, 0, source && with_prev ? 2 : 1, buffers, offsets);
+      bound = source;
+    }
+    return source ? part.skinned_vertex_offset : prim.vertex_offset;
+  }
+
   void prepare_lights(const FrameDescription& frame) {
     light_draws.clear();
     const glm::mat4 view_proj = frame.view.proj * frame.view.view;
@@ -750,6 +800,7 @@ struct DeferredRenderer::Impl {
     VkBuffer vb = scene.vertices().handle();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
     vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+    int bound = 0;
     for (uint32_t c = 0; c < sun.count; ++c) {
       VkViewport vp{float((c % 2) * kCascadeSize), float((c / 2) * kCascadeSize), float(kCascadeSize),
                     float(kCascadeSize), 0.0f, 1.0f};
@@ -758,7 +809,8 @@ struct DeferredRenderer::Impl {
       vkCmdSetScissor(cmd, 0, 1, &scissor);
       for (uint32_t p = 0; p < sun.parts[c].size(); ++p) {
         const GpuPrimitive& prim = scene.primitives()[sun.parts[c][p].primitive];
-        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, prim.vertex_offset, cascade_first_draw[c] + p);
+        const int32_t base = bind_part_vertices(scene, sun.parts[c][p], prim, false, bound);
+        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, cascade_first_draw[c] + p);
       }
       stats.cascade_draws += static_cast<uint32_t>(sun.parts[c].size());
     }
@@ -803,6 +855,7 @@ struct DeferredRenderer::Impl {
     VkBuffer vb = scene.vertices().handle();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
     vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+    int bound = 0;
     const ShadowList& sl = frame.shadow_lists[list];
     const uint32_t faces = std::clamp<uint32_t>(sl.faces, 1, 6);
     for (uint32_t f = 0; f < faces; ++f) {
@@ -814,7 +867,8 @@ struct DeferredRenderer::Impl {
       vkCmdSetScissor(cmd, 0, 1, &scissor);
       for (uint32_t p = 0; p < sl.parts.size(); ++p) {
         const GpuPrimitive& prim = scene.primitives()[sl.parts[p].primitive];  // validated in run()
-        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, prim.vertex_offset,
+        const int32_t base = bind_part_vertices(scene, sl.parts[p], prim, false, bound);
+        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base,
                          shadow_list_first_draw[list] + f * static_cast<uint32_t>(sl.parts.size()) + p);
       }
     }
@@ -882,10 +936,14 @@ struct DeferredRenderer::Impl {
                               nullptr);
       VkPipeline bound = VK_NULL_HANDLE;
       uint32_t bound_material = UINT32_MAX;
+      int bound_vertices = 0;
       for (uint32_t i = 0; i < frame.opaque.size(); ++i) {
         const DrawPart& part = frame.opaque[i];
         const GpuPrimitive& prim = scene.primitives().at(part.primitive);
-        VkPipeline pso = (part.flags & kDrawDoubleSided) ? geometry_double_sided_pipeline.get() : geometry_pipeline.get();
+        const bool double_sided = (part.flags & kDrawDoubleSided) != 0;
+        VkPipeline pso = part.skinned_vertex_offset >= 0 ? geometry_skinned_pipeline[double_sided ? 1 : 0].get()
+                         : double_sided             ? geometry_double_sided_pipeline.get()
+                                                    : geometry_pipeline.get();
         if (pso != bound) {
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
           bound = pso;
@@ -896,8 +954,10 @@ struct DeferredRenderer::Impl {
                                   nullptr);
           bound_material = part.material;
         }
-        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, prim.vertex_offset, i);
+        const int32_t base = bind_part_vertices(scene, part, prim, true, bound_vertices);
+        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, i);
         stats.draws += 1;
+        stats.skinned_draws += part.skinned_vertex_offset >= 0 ? 1 : 0;
         stats.triangles += prim.index_count / 3;
       }
     }
@@ -1140,10 +1200,20 @@ struct DeferredRenderer::Impl {
 
   // Everything recording indexes is checked here, before a command is recorded.
   static void validate(const FrameDescription& frame, const GpuScene& scene) {
+    const std::size_t skinned = frame.skinned_vertices.size();
+    if (!frame.skinned_prev_positions.empty() && frame.skinned_prev_positions.size() != skinned)
+      throw Error("frame description: " + std::to_string(frame.skinned_prev_positions.size()) +
+                  " previous skinned positions for " + std::to_string(skinned) + " skinned vertices");
     auto check = [&](const DrawPart& part, const char* list) {
       if (part.primitive >= scene.primitives().size() || part.material >= scene.material_count())
         throw Error(std::string("frame description: ") + list + " names primitive " + std::to_string(part.primitive) +
                     " / material " + std::to_string(part.material) + ", which the scene does not have");
+      if (part.skinned_vertex_offset == kSceneVertices) return;
+      const uint64_t end = uint64_t(int64_t(part.skinned_vertex_offset)) + scene.primitives()[part.primitive].vertex_count;
+      if (part.skinned_vertex_offset < 0 || end > skinned || skinned == 0)
+        throw Error(std::string("frame description: ") + list + " draws primitive " + std::to_string(part.primitive) +
+                    " from skinned vertices " + std::to_string(part.skinned_vertex_offset) + ".." + std::to_string(end) +
+                    " of " + std::to_string(skinned));
     };
     for (const DrawPart& part : frame.opaque) check(part, "opaque");
     for (const ShadowList& list : frame.shadow_lists)
@@ -1189,6 +1259,7 @@ struct DeferredRenderer::Impl {
     FrameStats stats;
     const auto t0 = std::chrono::steady_clock::now();
     write_frame_data(frame, w, h);
+    write_skinned_vertices(frame);
     ensure_light_capacity(static_cast<uint32_t>(frame.lights.size()));
     prepare_lights(frame);
     write_shadow_data(frame, settings);

@@ -41,7 +41,7 @@ GpuScene::GpuScene(const Context& ctx, const SceneAsset& asset, VkDescriptorSetL
   for (const MeshAsset& mesh : asset.meshes) {
     mesh_first_primitive_.push_back(static_cast<uint32_t>(primitives_.size()));
     for (const PrimitiveAsset& p : mesh.primitives)
-      primitives_.push_back({p.first_index, p.index_count, p.vertex_offset, p.material, p.bounds});
+      primitives_.push_back({p.first_index, p.index_count, p.vertex_offset, p.material, p.bounds, p.vertex_count});
   }
   mesh_first_primitive_.push_back(static_cast<uint32_t>(primitives_.size()));
 

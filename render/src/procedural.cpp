@@ -34,6 +34,7 @@ uint32_t finish_mesh(SceneAsset& scene, std::size_t first_vertex, std::size_t fi
   p.first_index = static_cast<uint32_t>(first_index);
   p.index_count = static_cast<uint32_t>(scene.indices.size() - first_index);
   p.vertex_offset = static_cast<int32_t>(first_vertex);
+  p.vertex_count = static_cast<uint32_t>(scene.vertices.size() - first_vertex);
   p.material = material;
   p.bounds = {glm::vec3(INFINITY), glm::vec3(-INFINITY)};
   for (std::size_t i = first_vertex; i < scene.vertices.size(); ++i) {

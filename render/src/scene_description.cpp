@@ -66,15 +66,35 @@ void append_asset(SceneAsset& dst, const SceneAsset& src, const glm::mat4& trans
       if (*t != kNoTexture) *t += texture_base;
     dst.materials.push_back(m);
   }
+  const auto skin_vertex_base = static_cast<int32_t>(dst.skin_vertices.size());
+  const auto node_base = static_cast<int32_t>(dst.nodes.size());
+  const auto skin_base = static_cast<int32_t>(dst.skins.size());
   for (MeshAsset mesh : src.meshes) {
     for (PrimitiveAsset& p : mesh.primitives) {
       p.first_index += index_base;
       p.vertex_offset += vertex_base;
       p.material += material_base;
+      if (p.skin_first >= 0) p.skin_first += skin_vertex_base;
     }
     dst.meshes.push_back(std::move(mesh));
   }
-  for (const InstanceAsset& i : src.instances) dst.instances.push_back({i.mesh + mesh_base, transform * i.world});
+  // Skinned vertices are in the skeleton's space; the instance's world (identity, then
+  // `transform`) places them, as it places rigid instances.
+  dst.skin_vertices.insert(dst.skin_vertices.end(), src.skin_vertices.begin(), src.skin_vertices.end());
+  for (NodeAsset n : src.nodes) {
+    if (n.parent >= 0) n.parent += node_base;
+    dst.nodes.push_back(std::move(n));
+  }
+  for (SkinAsset s : src.skins) {
+    for (uint32_t& j : s.joints) j += static_cast<uint32_t>(node_base);
+    dst.skins.push_back(std::move(s));
+  }
+  for (AnimationAsset a : src.animations) {
+    for (AnimationChannel& c : a.channels) c.node += static_cast<uint32_t>(node_base);
+    dst.animations.push_back(std::move(a));
+  }
+  for (const InstanceAsset& i : src.instances)
+    dst.instances.push_back({i.mesh + mesh_base, transform * i.world, i.skin >= 0 ? i.skin + skin_base : -1});
   dst.warnings.insert(dst.warnings.end(), src.warnings.begin(), src.warnings.end());
 }
 

@@ -1,10 +1,11 @@
-// The render components of Halogen's ECS (mesh, light, sun, sky, camera) and the transforms they
-// hang on. Plain structs: gameplay systems and scripts write them, the extraction jobs
+// The render components of Halogen's ECS (mesh, skinned mesh and its animator, light, sun, sky,
+// camera) and the transforms they hang on. Plain structs: gameplay systems and scripts write them, the extraction jobs
 // (extraction.h) read them to build the renderer's FrameDescription.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -31,6 +32,33 @@ struct WorldTransform {
 // A drawable object: its decision tree of DrawParts, by index into the level's tree library.
 struct MeshRenderer {
   uint32_t draw_tree = 0;
+};
+
+// Plays one clip of a skinned entity's model (AnimationSystem, animation_system.h). `time`
+// advances by the simulation's dt * speed each frame (never a wall clock) and is kept wrapped
+// into the clip when looping, clamped to it otherwise.
+struct Animator {
+  uint32_t clip = 0;  // index into the model's SceneAsset::animations
+  float time = 0.0f;  // seconds into the clip
+  float speed = 1.0f;
+  bool loop = true;
+  bool playing = true;
+};
+
+// A skinned mesh drawn with a MeshRenderer: `model` indexes the level's SkinnedModel library.
+// The rest is written by AnimationSystem every frame and read by extraction: this frame's
+// skinned vertices (object space: the entity's WorldTransform places them), last frame's
+// positions (motion vectors), their bounds (culling) and which primitives they hold.
+struct SkinnedMesh {
+  uint32_t model = 0;
+  // --- output of the animation system ---
+  std::vector<render::Vertex> vertices;
+  std::vector<glm::vec3> prev_positions;    // same size as vertices once the first frame ran
+  render::Bounds bounds;                    // of `vertices`
+  uint32_t first_primitive = 0;             // see SkinnedModel
+  std::vector<uint32_t> primitive_vertex_offsets;
+  std::vector<glm::mat4> palette;           // the skin's joint matrices this frame
+  uint32_t skinned_frames = 0;              // frames skinned so far (0: nothing to draw yet)
 };
 
 // A point or spot light. Its position and direction come from the entity's transform (a spot

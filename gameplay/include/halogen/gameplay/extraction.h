@@ -1,8 +1,11 @@
 // FrameExtractor: the extraction jobs. Reads the ECS render components (MeshRenderer,
-// LightComponent, SunComponent with their WorldTransform) and builds the plain-data
-// FrameDescription the Vulkan backend consumes:
-//   1. gather   packed component arrays -> flat arrays (entity order = the ECS packed order)
+// SkinnedMesh, LightComponent, SunComponent with their WorldTransform) and builds the
+// plain-data FrameDescription the Vulkan backend consumes:
+//   1. gather   packed component arrays -> flat arrays (entity order = the ECS packed order);
+//               every skinned mesh's vertices are copied (parallel_for) into the frame's
+//               skinned_vertices in that order, and its DrawParts point there
 //   2. cull     parallel_for: bounding spheres of objects and lights against the view frustum
+//               (a skinned mesh's sphere comes from this frame's skinned bounds, not the rest pose)
 //   3. build    parallel_for: each visible object's DrawTree is walked for the main pass into
 //               a per-chunk display list; chunks are concatenated in order, so the result is
 //               identical for any worker count
@@ -25,6 +28,8 @@
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::gameplay {
+
+struct SkinnedMesh;  // components.h
 
 struct CameraView {
   glm::mat4 world{1.0f};  // camera -> world (looks down its local -Z)
@@ -75,7 +80,11 @@ class FrameExtractor {
     const glm::mat4* world;
     const glm::mat4* prev_world;
     uint32_t tree;
+    const SkinnedMesh* skinned;  // null: drawn from the scene's vertices
+    int32_t skinned_base;                // its first vertex in FrameDescription::skinned_vertices
   };
+  // Points the DrawParts [first, end) of `object` at its skinned vertices.
+  static void use_skinned_vertices(const Object& object, std::vector<render::DrawPart>& parts, std::size_t first);
   void build_shadow_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                          const render::DrawContext& screen, render::LocalLight& light, render::FrameDescription& frame,
                          ExtractionStats& stats);
@@ -87,6 +96,7 @@ class FrameExtractor {
   std::vector<uint8_t> shadow_keep_;
   std::vector<std::vector<render::DrawPart>> shadow_chunk_parts_;
   std::vector<Object> objects_;
+  std::vector<uint32_t> skinned_objects_;
   std::vector<glm::vec4> object_spheres_;
   std::vector<uint8_t> object_visible_;
   std::vector<std::vector<render::DrawPart>> chunk_parts_;

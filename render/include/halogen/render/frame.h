@@ -9,6 +9,8 @@
 
 #include <glm/glm.hpp>
 
+#include "halogen/render/scene_asset.h"
+
 namespace halogen::render {
 
 struct View {
@@ -25,6 +27,8 @@ enum DrawFlags : uint32_t {
   kDrawAlphaMask = 1u << 2,
 };
 
+constexpr int32_t kSceneVertices = -1;
+
 // One DrawPart of the talk: geometry + material (shader and its inputs) + flags + constants.
 // `primitive` and `material` index the GpuScene the frame is rendered with.
 struct DrawPart {
@@ -33,6 +37,10 @@ struct DrawPart {
   uint32_t flags = 0;
   glm::mat4 world{1.0f};
   glm::mat4 prev_world{1.0f};
+  // kSceneVertices: the primitive's vertices in the GpuScene. >= 0: this frame's skinned
+  // vertices, FrameDescription::skinned_vertices[offset, offset + the primitive's vertex
+  // count), indexed by the primitive's own (scene) indices.
+  int32_t skinned_vertex_offset = kSceneVertices;
 };
 
 constexpr uint32_t kMaxCascades = 4;
@@ -129,6 +137,12 @@ struct FrameDescription {
   Sky sky;
   glm::vec3 ambient{0.03f};
   glm::vec3 background{0.0f};  // linear colour where nothing was drawn (and no sky)
+  // Vertices written this frame by the skinning jobs (object space of their DrawParts), drawn
+  // by DrawParts with a skinned_vertex_offset; uploaded into a per-frame vertex buffer.
+  std::vector<Vertex> skinned_vertices;
+  // Empty, or one per skinned vertex: its position last frame, for motion vectors (empty:
+  // the skinned vertices move only with their DrawPart's world matrices).
+  std::vector<glm::vec3> skinned_prev_positions;
 };
 
 // Per-pass GPU time from timestamp queries, and what ran.
@@ -163,6 +177,7 @@ struct FrameStats {
   bool sun_stencil = false;        // the sun pre-pass ran
   uint64_t sun_marked_pixels = 0;  // pixels it marked (shaded by the sun); the rest were skipped
   uint32_t draws = 0;
+  uint32_t skinned_draws = 0;  // of the geometry pass's draws, those reading skinned vertices
   uint64_t triangles = 0;
   double cpu_record_ms = 0.0;
   double frame_ms = 0.0;  // submit to fence signalled, wall clock

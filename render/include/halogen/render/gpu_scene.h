@@ -21,6 +21,7 @@ struct GpuPrimitive {
   int32_t vertex_offset = 0;
   uint32_t material = 0;
   Bounds bounds;
+  uint32_t vertex_count = 0;  // what a skinned draw of it reads from the frame's skinned vertices
 };
 
 class GpuScene {

@@ -1,8 +1,10 @@
 // SceneAsset: a glTF scene turned into plain arrays the renderer can upload as they are:
 // one vertex array and one 32-bit index array for all meshes, materials reduced to the
 // G-buffer's terms, decoded textures, and the node hierarchy flattened into world-space
-// instances, cameras and KHR_lights_punctual lights. Produced by load_gltf(); consumed by
-// GpuScene (upload) and by whoever builds frame descriptions.
+// instances, cameras and KHR_lights_punctual lights. Skinned meshes add a parallel stream of
+// joint influences, their skeletons (joints and their ancestors, parents first) and animation
+// clips (docs/animation.md). Produced by load_gltf(); consumed by GpuScene (upload), by the
+// skinning jobs (gameplay/skinning.h) and by whoever builds frame descriptions.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +12,8 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/ext/vector_uint4_sized.hpp>
 
 #include "halogen/render/host_image.h"
 
@@ -28,13 +32,29 @@ struct Bounds {
   glm::vec3 max{0.0f};
 };
 
+// Up to four joint influences of one skinned vertex (glTF JOINTS_0/WEIGHTS_0, and _1 when
+// present: the four largest are kept). Weights are finite, non-negative and sum to 1; unused
+// slots have weight 0 and joint 0. A vertex whose weights were all zero is bound to joint 0
+// with weight 1 (the loader warns). Joints index SkinAsset::joints.
+struct SkinVertex {
+  glm::u16vec4 joints{0};
+  glm::vec4 weights{1.0f, 0.0f, 0.0f, 0.0f};
+};
+static_assert(sizeof(SkinVertex) == 24);
+
 // One draw's worth of geometry: a glTF primitive.
 struct PrimitiveAsset {
   uint32_t first_index = 0;
   uint32_t index_count = 0;
   int32_t vertex_offset = 0;
+  uint32_t vertex_count = 0;  // vertices [vertex_offset, vertex_offset + vertex_count) are its own
   uint32_t material = 0;  // index into SceneAsset::materials (a default one is appended if needed)
-  Bounds bounds;          // object space
+  // Object space. For a skinned primitive: the bounds of its rest pose as skinned (what the
+  // skeleton at rest draws), which is where its vertices land, not the raw bind-space positions.
+  Bounds bounds;
+  // Skinned primitives: the first of vertex_count SkinVertex in SceneAsset::skin_vertices,
+  // parallel to its vertices. -1: not skinned.
+  int32_t skin_first = -1;
 };
 
 struct MeshAsset {
@@ -73,7 +93,51 @@ struct TextureAsset {
 
 struct InstanceAsset {
   uint32_t mesh = 0;
-  glm::mat4 world{1.0f};
+  glm::mat4 world{1.0f};  // skinned instances: identity (glTF ignores a skinned mesh node's transform)
+  int32_t skin = -1;      // index into SceneAsset::skins, -1: rigid
+};
+
+// A node of a skeleton: a joint or an ancestor of one, with its rest local transform. Skinned
+// vertices land in the space of the glTF scene's roots (the skeleton's ancestors included).
+struct NodeAsset {
+  std::string name;
+  int32_t parent = -1;  // index into SceneAsset::nodes, always below this node's own index
+  glm::vec3 translation{0.0f};
+  glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+  glm::vec3 scale{1.0f};
+  int32_t gltf_node = -1;  // the glTF node it came from (for messages)
+};
+
+// A glTF skin: joint matrix j = world(nodes[joints[j]]) * inverse_bind[j].
+struct SkinAsset {
+  std::string name;
+  std::vector<uint32_t> joints;         // indices into SceneAsset::nodes
+  std::vector<glm::mat4> inverse_bind;  // one per joint
+};
+
+enum class AnimationPath : uint8_t { translation, rotation, scale };
+enum class Interpolation : uint8_t { linear, step, cubic_spline };
+
+// Keyframes of one animated property. times: finite, strictly increasing, at least one.
+// values: translation/scale in xyz, rotation as a unit quaternion (x, y, z, w); one per key,
+// or three per key for cubic_spline (in-tangent, value, out-tangent), as glTF stores them.
+struct AnimationSampler {
+  Interpolation interpolation = Interpolation::linear;
+  std::vector<float> times;
+  std::vector<glm::vec4> values;
+};
+
+struct AnimationChannel {
+  uint32_t node = 0;  // index into SceneAsset::nodes
+  AnimationPath path = AnimationPath::rotation;
+  uint32_t sampler = 0;  // index into AnimationAsset::samplers
+};
+
+struct AnimationAsset {
+  std::string name;
+  std::vector<AnimationSampler> samplers;
+  std::vector<AnimationChannel> channels;
+  float duration = 0.0f;  // the last key time over all samplers (clips start at 0)
 };
 
 struct CameraAsset {
@@ -107,6 +171,10 @@ struct SceneAsset {
   std::vector<InstanceAsset> instances;
   std::vector<CameraAsset> cameras;
   std::vector<LightAsset> lights;
+  std::vector<SkinVertex> skin_vertices;  // skinned primitives' influences (PrimitiveAsset::skin_first)
+  std::vector<NodeAsset> nodes;           // the skeletons' nodes, parents before children
+  std::vector<SkinAsset> skins;
+  std::vector<AnimationAsset> animations;
   std::vector<std::string> warnings;  // recoverable problems, each naming the file
 
   // World-space bounds of all instances.
@@ -117,6 +185,14 @@ struct SceneAsset {
 // throw render::Error naming the file. Recoverable ones (missing or undecodable textures,
 // out-of-range accessors in one primitive, non-finite positions, missing normals/tangents,
 // no materials) are fixed with a documented fallback and recorded in `warnings` (also logged).
+// Skins and animations never make a file fail: broken skin data (joint or node indices out of
+// range, mismatched counts, non-finite matrices or weights) and broken animation data
+// (non-increasing or non-finite times, mismatched key counts, NaN values, unknown targets) are
+// dropped or repaired with a warning naming the file and the problem (docs/animation.md lists
+// each fallback).
 SceneAsset load_gltf(const std::string& path);
+
+// translate(t) * rotate(r) * scale(s): a node's local matrix from its TRS, as glTF composes it.
+glm::mat4 trs_matrix(const glm::vec3& translation, const glm::quat& rotation, const glm::vec3& scale);
 
 }  // namespace halogen::render

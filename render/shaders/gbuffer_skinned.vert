@@ -1,0 +1,29 @@
+#version 460
+// Geometry pass vertex shader for skinned DrawParts: gbuffer.vert, with last frame's skinned
+// position (binding 1) so motion vectors include the animation, not only the object's motion.
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+
+layout(set = 0, binding = 1, std430) readonly buffer DrawBlock { DrawData u_draws[]; };
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec4 in_tangent;
+layout(location = 3) in vec2 in_uv;
+layout(location = 4) in vec3 in_prev_position;
+
+layout(location = 0) out vec3 v_normal;   // view space
+layout(location = 1) out vec4 v_tangent;  // view space, w = bitangent sign
+layout(location = 2) out vec2 v_uv;
+layout(location = 3) out vec4 v_clip;
+layout(location = 4) out vec4 v_prev_clip;
+
+void main() {
+  DrawData d = u_draws[gl_InstanceIndex];
+  v_normal = mat3(d.normal_matrix) * in_normal;
+  v_tangent = vec4(mat3(d.world_view) * in_tangent.xyz, in_tangent.w);
+  v_uv = in_uv;
+  v_clip = d.world_view_proj * vec4(in_position, 1.0);
+  v_prev_clip = d.prev_world_view_proj * vec4(in_prev_position, 1.0);
+  gl_Position = v_clip;
+}
