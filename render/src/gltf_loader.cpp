@@ -313,6 +313,13 @@ SkinVertex make_skin_vertex(const float* joints, const float* weights, int n, In
   return v;
 }
 
+template <int N>
+bool all_finite(const glm::vec<N, float>& v) {
+  for (int c = 0; c < N; ++c)
+    if (!std::isfinite(v[c])) return false;
+  return true;
+}
+
 // Rest local transform of a glTF node as TRS (a `matrix` is decomposed; a mirrored matrix
 // keeps its reflection in a negative x scale). Returns false if it is not finite.
 bool node_trs(const tinygltf::Node& node, glm::vec3& t, glm::quat& r, glm::vec3& s) {
@@ -342,14 +349,12 @@ bool node_trs(const tinygltf::Node& node, glm::vec3& t, glm::quat& r, glm::vec3&
     }
     if (node.scale.size() == 3) s = glm::vec3(node.scale[0], node.scale[1], node.scale[2]);
   }
-  const bool finite = glm::all(glm::isfinite(t)) && glm::all(glm::isfinite(s)) &&
-                      glm::all(glm::isfinite(glm::vec4(r.x, r.y, r.z, r.w)));
-  return finite;
+  return all_finite(t) && all_finite(s) && all_finite(glm::vec4(r.x, r.y, r.z, r.w));
 }
 
 bool finite_matrix(const glm::mat4& m) {
   for (int c = 0; c < 4; ++c)
-    if (!glm::all(glm::isfinite(m[c]))) return false;
+    if (!all_finite(m[c])) return false;
   return true;
 }
 
@@ -542,7 +547,7 @@ bool read_sampler(const tinygltf::Model& model, const tinygltf::AnimationSampler
     return false;
   }
   for (std::size_t i = 0; i < out.values.size(); ++i)
-    if (!glm::all(glm::isfinite(out.values[i]))) {
+    if (!all_finite(out.values[i])) {
       why = "output value " + std::to_string(i) + " is not finite";
       return false;
     }

@@ -12,6 +12,7 @@ add_executable(render_tests
   shadow_test.cpp
   sun_shadow_test.cpp
   gltf_loader_test.cpp
+  gltf_skin_test.cpp
   pipeline_cache_test.cpp
   smoke_golden_test.cpp)
 target_link_libraries(render_tests PRIVATE halogen::testing halogen::sandbox nlohmann_json::nlohmann_json
