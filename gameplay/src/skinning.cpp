@@ -33,11 +33,12 @@ render::Bounds skin_vertices(std::span<const render::Vertex> rest, std::span<con
     const glm::vec3 k0 = glm::cross(c1, c2), k1 = glm::cross(c2, c0), k2 = glm::cross(c0, c1);
     const float det_sign = glm::dot(c0, k0) < 0.0f ? -1.0f : 1.0f;
     glm::vec3 nrm = (k0 * v.normal.x + k1 * v.normal.y + k2 * v.normal.z) * det_sign;
+    // One division per vector, not three (the compiler may not rewrite x / s without fast-math).
     const float nl = glm::dot(nrm, nrm);
-    nrm = nl > 1e-30f ? nrm / std::sqrt(nl) : v.normal;
+    nrm = nl > 1e-30f ? nrm * (1.0f / std::sqrt(nl)) : v.normal;
     glm::vec3 tan = c0 * v.tangent.x + c1 * v.tangent.y + c2 * v.tangent.z;
     const float tl = glm::dot(tan, tan);
-    tan = tl > 1e-30f ? tan / std::sqrt(tl) : glm::vec3(v.tangent);
+    tan = tl > 1e-30f ? tan * (1.0f / std::sqrt(tl)) : glm::vec3(v.tangent);
     o.normal = nrm;
     o.tangent = glm::vec4(tan, v.tangent.w);
     o.uv = v.uv;
