@@ -11,9 +11,11 @@
 // Counters: us_per_10k_vertices (real time), vertices; side by side also plain_us, system_us,
 // speedup. Timed with steady_clock inside the loop: fibers make Google Benchmark's CPU time
 // meaningless.
-// Run: build/bench/gameplay/skinning_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// --pin sets SchedulerConfig::pin_threads (worker i on CPU i), as spu_jobs_bench does.
+// Run: build/bench/gameplay/skinning_bench [--pin] --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //        --benchmark_out=bench/gameplay/results/skinning_bench.json --benchmark_out_format=json
 #include <chrono>
+#include <string_view>
 #include <thread>
 
 #include <benchmark/benchmark.h>
@@ -33,6 +35,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr uint32_t kFoxes = 64;
 constexpr uint32_t kWalk = 1;
+bool g_pin = false;
 
 struct Herd {
   render::SceneAsset asset = render::load_gltf(sandbox::asset_path("gltf/Fox/Fox.glb"));
@@ -73,7 +76,12 @@ Herd& herd() {
   return h;
 }
 
-uint32_t workers(int64_t arg) { return arg > 0 ? uint32_t(arg) : std::max(1u, std::thread::hardware_concurrency()); }
+jobs::SchedulerConfig workers(int64_t arg) {
+  jobs::SchedulerConfig config;
+  config.threads = arg > 0 ? uint32_t(arg) : std::max(1u, std::thread::hardware_concurrency());
+  config.pin_threads = g_pin;
+  return config;
+}
 
 void report(benchmark::State& state, double ns, uint64_t vertices) {
   const double per_iteration = ns / double(state.iterations());
@@ -96,7 +104,7 @@ BENCHMARK(BM_SkinKernel_PlainLoop)->UseRealTime()->Unit(benchmark::kMicrosecond)
 
 void BM_AnimationSystem(benchmark::State& state) {
   Herd& h = herd();
-  jobs::JobScheduler scheduler({.threads = workers(state.range(0))});
+  jobs::JobScheduler scheduler(workers(state.range(0)));
   AnimationSystem system(h.models);
   double ns = 0;
   (void)scheduler.run_main([&] {
@@ -116,7 +124,7 @@ BENCHMARK(BM_AnimationSystem)->Arg(1)->Arg(0)->ArgName("threads")->UseRealTime()
 
 void BM_AnimationSystem_SideBySide(benchmark::State& state) {
   Herd& h = herd();
-  jobs::JobScheduler scheduler({.threads = workers(state.range(0))});
+  jobs::JobScheduler scheduler(workers(state.range(0)));
   AnimationSystem system(h.models);
   double plain_ns = 0, system_ns = 0;
   (void)scheduler.run_main([&] {
@@ -145,4 +153,21 @@ BENCHMARK(BM_AnimationSystem_SideBySide)->Arg(1)->Arg(0)->ArgName("threads")->Us
 }  // namespace
 }  // namespace halogen::gameplay
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // --pin is ours; strip it before Google Benchmark parses the rest.
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string_view(argv[i]) == "--pin") {
+      halogen::gameplay::g_pin = true;
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::AddCustomContext("pinned", halogen::gameplay::g_pin ? "yes" : "no");
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
