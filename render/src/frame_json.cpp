@@ -22,9 +22,12 @@ std::string frame_to_json(const FrameDescription& f) {
   json j;
   j["view"] = {{"view", mat(f.view.view)}, {"proj", mat(f.view.proj)}, {"znear", f.view.znear}, {"zfar", f.view.zfar}};
   json draws = json::array();
-  for (const DrawPart& d : f.opaque)
+  for (const DrawPart& d : f.opaque) {
     draws.push_back({{"primitive", d.primitive}, {"material", d.material}, {"flags", d.flags}, {"world", mat(d.world)}});
+    if (d.skinned_vertex_offset >= 0) draws.back()["skinned_vertex_offset"] = d.skinned_vertex_offset;
+  }
   j["opaque"] = draws;
+  j["skinned_vertices"] = f.skinned_vertices.size();
   json suns = json::array();
   for (const DirectionalLight& s : f.suns)
     suns.push_back({{"direction", vec(s.direction)},
