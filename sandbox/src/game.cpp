@@ -24,10 +24,45 @@ void add_decal_lifetime_system(ecs::Scheduler& scheduler, float tick_seconds) {
 Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
     : level_(std::move(level)), jobs_(jobs), executor_(jobs), clock_(tick_seconds) {
   const auto dt = static_cast<float>(tick_seconds);
+  sim_time_.dt = dt;
+  attach_skinned_models();
   // Registration order is the order of conflicting systems: movers before transforms.
   gameplay::add_path_follower_system(systems_, dt);
+  animation_->add_to(systems_, jobs_, sim_time_);
   add_decal_lifetime_system(systems_, dt);
   gameplay::add_transform_system(systems_);
+}
+
+// Every skinned instance becomes a SkinnedMesh; the level's "animation" extras pick its clip
+// by name among the clips that drive its skin's joints (a merged level holds each model's).
+void Game::attach_skinned_models() {
+  const render::SceneAsset& asset = level_.asset;
+  ecs::Registry& r = *level_.registry;
+  std::vector<int32_t> model_of_instance(asset.instances.size(), -1);
+  for (uint32_t i = 0; i < asset.instances.size() && i < level_.instance_entities.size(); ++i) {
+    if (asset.instances[i].skin < 0) continue;
+    model_of_instance[i] = static_cast<int32_t>(skinned_models_.size());
+    skinned_models_.push_back(gameplay::make_skinned_model(asset, i));
+    r.emplace<gameplay::SkinnedMesh>(level_.instance_entities[i],
+                                     gameplay::SkinnedMesh{static_cast<uint32_t>(model_of_instance[i])});
+  }
+  animation_ = std::make_unique<gameplay::AnimationSystem>(skinned_models_);
+  for (const AnimationAttachment& a : level_.animations) {
+    const gameplay::SkinnedMesh* mesh = r.try_get<gameplay::SkinnedMesh>(a.entity);
+    if (!mesh) throw std::runtime_error("level '" + level_.source + "': animation '" + a.clip + "' on an unskinned model");
+    const render::SkinAsset& skin = asset.skins.at(skinned_models_.at(mesh->model).skin);
+    int32_t clip = -1;
+    for (std::size_t c = 0; c < asset.animations.size() && clip < 0; ++c) {
+      const render::AnimationAsset& anim = asset.animations[c];
+      if (anim.name != a.clip || anim.channels.empty()) continue;
+      for (uint32_t joint : skin.joints)
+        if (joint == anim.channels[0].node) clip = static_cast<int32_t>(c);
+    }
+    if (clip < 0) throw std::runtime_error("level '" + level_.source + "': no animation '" + a.clip + "' for its model");
+    gameplay::Animator animator;
+    animator.clip = static_cast<uint32_t>(clip);
+    r.emplace<gameplay::Animator>(a.entity, animator);
+  }
 }
 
 uint32_t Game::advance(double frame_seconds) {

@@ -136,6 +136,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
       if (!clip.empty()) level.animations.push_back({e, clip});
     }
   }
+  level.instance_entities = instance_entity;
   for (const render::DirectionalLight& sun : scene.suns)
     r.emplace<gameplay::SunComponent>(r.create(), gameplay::SunComponent{sun, true});
   if (scene.sky.enabled) r.emplace<gameplay::SkyComponent>(r.create(), gameplay::SkyComponent{scene.sky, true});

@@ -1,5 +1,6 @@
 // Game: the sandbox level running. One simulation tick is one ECS frame (the systems run on the
-// job system through the ECS scheduler: path followers, decal lifetimes, transforms); the
+// job system through the ECS scheduler: path followers, skeletal animation and skinning, decal
+// lifetimes, transforms); the
 // display samples the simulation with interpolation between the last two ticks. The caller
 // owns time: it passes real frame time in window mode, a fixed frame time in headless runs and
 // replays; the simulation only ever sees the fixed tick.
@@ -7,7 +8,11 @@
 
 #include <cstdint>
 
+#include <memory>
+#include <vector>
+
 #include "halogen/ecs/scheduler.h"
+#include "halogen/gameplay/animation_system.h"
 #include "halogen/gameplay/events.h"
 #include "halogen/gameplay/extraction.h"
 #include "halogen/gameplay/job_executor.h"
@@ -36,8 +41,13 @@ class Game {
   float alpha() const { return clock_.alpha(); }
 
  private:
+  void attach_skinned_models();
+
   Level level_;
   jobs::JobScheduler& jobs_;
+  std::vector<gameplay::SkinnedModel> skinned_models_;  // point into level_.asset
+  std::unique_ptr<gameplay::AnimationSystem> animation_;
+  gameplay::SimulationTime sim_time_;
   ecs::Scheduler systems_;
   gameplay::JobExecutor executor_;
   gameplay::FixedTimestep clock_;

@@ -46,6 +46,7 @@ struct Level {
   uint64_t seed = 1;  // the level's random seed (scripts, gameplay)
   std::vector<ScriptAttachment> scripts;
   std::vector<AnimationAttachment> animations;
+  std::vector<ecs::Entity> instance_entities;  // per SceneAsset instance (skinned models find theirs)
 };
 
 // Brings a loaded scene into the ECS. Entries' extras (docs/LEVELS.md): "path" gives the
