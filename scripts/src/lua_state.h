@@ -1,0 +1,43 @@
+// The sandbox around one script's lua_State: the capped allocator, the instruction-count hook,
+// the message handler that records line and traceback, the libraries a script may use, and
+// the protected calls through which the host does everything it does in a state (so that no
+// Lua error, not even running out of memory, can happen outside lua_pcall and abort).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "halogen/scripts/script_host.h"
+#include "script_state.h"
+
+struct lua_State;
+
+namespace halogen::scripts {
+
+struct CallResult {
+  bool ok = true;
+  ErrorKind kind = ErrorKind::runtime;
+  int line = 0;
+  std::string message;
+  std::string traceback;
+};
+
+// A new state for `s` (s.L): base without dofile/loadfile/load, string, table, math with the
+// script's random source, utf8, coroutine; the halogen API (lua_api.cpp); the count hook.
+CallResult open_state(Script& s);
+void close_state(Script& s);
+
+// Compiles `source` as text (binary chunks are refused) and runs it.
+CallResult run_chunk(Script& s, std::string_view source);
+
+// Runs body(L) with the light userdata `data` as its only argument, protected, with a fresh
+// instruction budget. `body` pushes arguments and lua_calls the script's function.
+using Body = int (*)(lua_State* L);
+CallResult invoke(Script& s, Body body, void* data);
+
+Script& script_of(lua_State* L);
+
+// Line number in a message "source:LINE: text" (0 if there is none).
+int line_of_message(std::string_view message);
+
+}  // namespace halogen::scripts
