@@ -1,0 +1,11 @@
+# GoogleTest suites of halogen_scripts: the bindings, the sandbox, hot reload, timers and
+# determinism, and the example scripts in scripts/lua/. No GPU needed.
+add_executable(scripts_tests
+  api_test.cpp
+  sandbox_test.cpp
+  reload_test.cpp
+  timer_test.cpp
+  examples_test.cpp)
+target_link_libraries(scripts_tests PRIVATE halogen::scripts halogen::gameplay GTest::gtest GTest::gtest_main)
+target_compile_definitions(scripts_tests PRIVATE HALOGEN_SCRIPTS_LUA_DIR="${PROJECT_SOURCE_DIR}/scripts/lua")
+gtest_discover_tests(scripts_tests TEST_PREFIX "scripts." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scripts)
