@@ -26,17 +26,24 @@ void capture_where(Memory& m) {
   m.traceback = "stack traceback:";
   for (int level = 0; level < 16 && lua_getstack(m.L, level, &ar); ++level) {
     if (lua_getinfo(m.L, "Sln", &ar) == 0) break;
-    char frame[LUA_IDSIZE + 96];
-    if (ar.currentline > 0) {
-      std::snprintf(frame, sizeof frame, "\n\t%s:%d: in %s '%s'", ar.short_src, ar.currentline,
-                    ar.namewhat[0] ? ar.namewhat : "function", ar.name ? ar.name : "?");
-      if (m.where.empty()) {
-        m.where = std::string(ar.short_src) + ":" + std::to_string(ar.currentline);
-        m.where_line = ar.currentline;
-      }
-    } else {
-      std::snprintf(frame, sizeof frame, "\n\t%s: in %s '%s'", ar.short_src,
-                    ar.namewhat[0] ? ar.namewhat : "function", ar.name ? ar.name : "?");
+    char frame[2 * LUA_IDSIZE + 96];
+    char where[LUA_IDSIZE + 16];
+    if (ar.currentline > 0)
+      std::snprintf(where, sizeof where, "%s:%d:", ar.short_src, ar.currentline);
+    else
+      std::snprintf(where, sizeof where, "%s:", ar.short_src);
+    // The wording of luaL_traceback.
+    if (ar.name != nullptr && ar.namewhat[0] != '\0')
+      std::snprintf(frame, sizeof frame, "\n\t%s in %s '%s'", where, ar.namewhat, ar.name);
+    else if (ar.what[0] == 'm')
+      std::snprintf(frame, sizeof frame, "\n\t%s in main chunk", where);
+    else if (ar.what[0] == 'C')
+      std::snprintf(frame, sizeof frame, "\n\t%s in ?", where);
+    else
+      std::snprintf(frame, sizeof frame, "\n\t%s in function <%s:%d>", where, ar.short_src, ar.linedefined);
+    if (ar.currentline > 0 && m.where.empty()) {
+      m.where = std::string(ar.short_src) + ":" + std::to_string(ar.currentline);
+      m.where_line = ar.currentline;
     }
     m.traceback += frame;
   }

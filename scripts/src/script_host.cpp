@@ -194,6 +194,17 @@ bool run_timers(ScriptHost::State& st, Script& s) {
 
 bool entity_gone(const ScriptHost::State& st, const Script& s) { return !is_null(s.entity) && !st.alive(s.entity); }
 
+// Step 5 for one script. A script whose entity was destroyed this tick (by itself or by an
+// earlier script) stops there: its later hooks would only fail on a stale self.
+void run_hooks(ScriptHost::State& st, Script& s) {
+  if (!s.enabled || entity_gone(st, s)) return;
+  for (const gameplay::Event& e : st.events.current())
+    if (!call_hook(st, s, HookCall{"on_event", nullptr, &e}) || entity_gone(st, s)) return;
+  if (!run_timers(st, s) || entity_gone(st, s)) return;
+  const double dt = st.step;
+  call_hook(st, s, HookCall{"on_update", &dt, nullptr});
+}
+
 }  // namespace
 
 const char* to_string(ErrorKind kind) {
@@ -366,18 +377,7 @@ void ScriptHost::run(ecs::SystemContext& ctx) {
   // 4, 5.
   for (auto& [key, s] : st.scripts)
     if (s->needs_load && !entity_gone(st, *s)) load(st, *s);
-  const double dt = st.step;
-  for (auto& [key, sp] : st.scripts) {
-    Script& s = *sp;
-    if (!s.enabled || entity_gone(st, s)) continue;
-    bool ok = true;
-    for (const gameplay::Event& e : st.events.current()) {
-      ok = call_hook(st, s, HookCall{"on_event", nullptr, &e});
-      if (!ok) break;
-    }
-    if (ok) ok = run_timers(st, s);
-    if (ok) call_hook(st, s, HookCall{"on_update", &dt, nullptr});
-  }
+  for (auto& [key, s] : st.scripts) run_hooks(st, *s);
 
   // 6. Spawned entities get their components at the end of the frame's stage.
   ecs::CommandBuffer& commands = ctx.commands();

@@ -15,10 +15,11 @@ using testing::TempDir;
 // A script that proves it still runs: one log line per update.
 constexpr const char* kHeartbeat = "function on_update() halogen.log('beat', halogen.tick()) end";
 
+// The one error reported (an empty one, after a failure, when there is none).
 const ScriptError& only_error(ScriptHost& host) {
+  static const ScriptError none;
   EXPECT_EQ(host.errors().size(), 1u);
-  for (const ScriptError& e : host.errors()) std::printf("reported: %s line %d: %s\n", to_string(e.kind), e.line, e.message.c_str());
-  return host.errors()[0];
+  return host.errors().empty() ? none : host.errors()[0];
 }
 
 TEST(ScriptSandbox, RunawayUpdateIsStoppedByTheBudgetReportedAndDisabledWhileOthersRun) {
