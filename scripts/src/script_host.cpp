@@ -325,7 +325,7 @@ ecs::Access ScriptHost::access() {
   return ecs::Access()
       .write<Transform>()
       .write<LightComponent>()
-      .write<DecalComponent>()
+      .read<DecalComponent>()
       .read<NameComponent>()
       .read<ScriptComponent>()
       .read<SpawnReserve>();
@@ -333,6 +333,11 @@ ecs::Access ScriptHost::access() {
 
 void ScriptHost::run(ecs::SystemContext& ctx) {
   State& st = *state_;
+  // The bindings reach the world only through ctx, and only during this call.
+  struct ContextScope {
+    State& st;
+    ~ContextScope() { st.ctx = nullptr; }
+  } scope{st};
   st.ctx = &ctx;
   ++st.tick;
   st.time += st.step;
@@ -393,7 +398,6 @@ void ScriptHost::run(ecs::SystemContext& ctx) {
   for (std::size_t left = st.reserve.size() - st.reserve_used; left < st.config.spawn_reserve; ++left)
     commands.emplace<SpawnReserve>(commands.create());
   st.spawned.clear();
-  st.ctx = nullptr;
 }
 
 std::span<const ScriptError> ScriptHost::errors() const { return state_->errors; }

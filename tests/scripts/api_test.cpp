@@ -198,6 +198,30 @@ TEST(ScriptApi, TransformRoundTripsPositionQuaternionEulerAndScale) {
   EXPECT_EQ(w.registry.get<gameplay::WorldTransform>(box).world, gameplay::to_matrix(t));
 }
 
+TEST(ScriptApi, SmallAccessorsAnswerAsDocumented) {
+  TempDir dir;
+  ScriptWorld w;
+  w.host().set_step(0.5);
+  Transform t;
+  t.scale = glm::vec3(1, 2, 3);
+  t.rotation = glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 1, 0));
+  const ecs::Entity box = w.entity("box", t);
+  w.attach(box, dir.write("small.lua", R"(
+    function on_update()
+      local s, q = halogen.get_scale(self), halogen.get_rotation(self)
+      halogen.log("small", halogen.describe(self), s.x, s.y, s.z, string.format("%.4f %.4f", q.y, q.w),
+                  halogen.exists(self), halogen.exists(nil), halogen.exists("box"), halogen.exists(self + 1),
+                  halogen.time(), halogen.tick(), halogen.has_light(self))
+      local ok, err = pcall(halogen.get_position, "box")
+      halogen.log("not a handle", err)
+    end)"));
+  w.tick(2);
+  expect_no_errors(w.host());
+  const std::string expected = "small " + ecs::to_string(box) + " 1.0 2.0 3.0 0.7071 0.7071 true false false false 1.0 2 false";
+  EXPECT_EQ(w.logged(expected).size(), 1u) << (w.log.size() > 2 ? w.log[2] : "");
+  EXPECT_EQ(w.logged("argument 1 must be an entity (got string)").size(), 2u);
+}
+
 TEST(ScriptApi, LightFieldsRoundTripWithAnglesInDegrees) {
   TempDir dir;
   ScriptWorld w;

@@ -85,8 +85,9 @@ class ScriptHost {
   // timers' clock. Never the wall clock.
   void set_step(double seconds);
 
-  // The declared access of the script system (writes Transform, LightComponent,
-  // DecalComponent; reads NameComponent, ScriptComponent, SpawnReserve).
+  // The declared access of the script system: writes Transform and LightComponent; reads
+  // DecalComponent, NameComponent, ScriptComponent, SpawnReserve. Spawns and destroys are
+  // recorded in its command buffer.
   static ecs::Access access();
   // The system body: one tick of every script. Called by the system add_script_system adds.
   void run(ecs::SystemContext& ctx);
