@@ -11,6 +11,8 @@
 #include <memory>
 #include <string>
 
+#include <unistd.h>
+
 #include "halogen/ecs/scheduler.h"
 #include "halogen/ecs/serial_executor.h"
 #include "halogen/gameplay/components.h"
@@ -113,11 +115,13 @@ void BM_ScriptTick_Examples(benchmark::State& state) {
 BENCHMARK(BM_ScriptTick_Examples)->Arg(30)->Arg(0)->ArgName("reload_check")->Unit(benchmark::kMicrosecond);
 
 void BM_ScriptTick_EmptyUpdate72(benchmark::State& state) {
-  const std::string path = (std::filesystem::temp_directory_path() / "halogen_bench_empty.lua").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / numbered("halogen_scripts_bench_empty.", ::getpid())).string() + ".lua";
   std::ofstream(path) << "function on_update(dt) end\n";
   Level level(0);
   level.empty(path);
   run(state, level);
+  std::filesystem::remove(path);
 }
 BENCHMARK(BM_ScriptTick_EmptyUpdate72)->Unit(benchmark::kMicrosecond);
 

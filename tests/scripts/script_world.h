@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "halogen/ecs/scheduler.h"
@@ -23,12 +25,13 @@ namespace halogen::scripts::testing {
 
 inline std::string example(const char* name) { return std::string(HALOGEN_SCRIPTS_LUA_DIR) + "/" + name; }
 
-// A folder of its own for each test, removed afterwards.
+// A folder of its own for each test (and process: two checkouts may test at once), removed
+// afterwards.
 class TempDir {
  public:
   TempDir() {
     const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() / "halogen_scripts_tests" /
+    dir_ = std::filesystem::temp_directory_path() / ("halogen_scripts_tests." + std::to_string(::getpid())) /
            (std::string(info->test_suite_name()) + "." + info->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
@@ -36,6 +39,7 @@ class TempDir {
   ~TempDir() {
     std::error_code ec;
     std::filesystem::remove_all(dir_, ec);
+    std::filesystem::remove(dir_.parent_path(), ec);  // only once empty
   }
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
