@@ -15,6 +15,8 @@
 #include <sstream>
 #include <system_error>
 
+#include <sys/stat.h>
+
 #include <lua.hpp>
 
 #include "lua_api.h"
@@ -46,16 +48,14 @@ std::uint64_t seed_of(std::uint64_t level_seed, const std::string& path, ecs::En
   return h ^ splitmix64(x);
 }
 
+// One stat() call: modification time (ns) and size.
 FileStamp stamp_of(const std::string& path) {
   FileStamp s;
-  std::error_code ec;
-  const auto mtime = std::filesystem::last_write_time(path, ec);
-  if (ec) return s;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) return s;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return s;
   s.exists = true;
-  s.mtime = mtime;
-  s.size = size;
+  s.mtime_ns = std::int64_t{st.st_mtim.tv_sec} * 1'000'000'000 + st.st_mtim.tv_nsec;
+  s.size = st.st_size;
   return s;
 }
 
@@ -375,9 +375,14 @@ void ScriptHost::run(ecs::SystemContext& ctx) {
 
   // 3. Hot reload: any change of the file, whether the script runs or was disabled by an error.
   const std::uint32_t interval = st.config.reload_check_interval;
-  if (interval != 0 && st.tick % interval == 0)
-    for (auto& [key, s] : st.scripts)
-      if (!s->needs_load && stamp_of(s->path) != s->stamp) s->needs_load = true;
+  if (interval != 0 && st.tick % interval == 0) {
+    std::map<std::string_view, FileStamp> stamps;  // one stat per file, however many instances
+    for (auto& [key, s] : st.scripts) {
+      auto [it, fresh] = stamps.try_emplace(s->path);
+      if (fresh) it->second = stamp_of(s->path);
+      if (!s->needs_load && it->second != s->stamp) s->needs_load = true;
+    }
+  }
 
   // 4, 5.
   for (auto& [key, s] : st.scripts)

@@ -5,7 +5,6 @@
 
 #include <compare>
 #include <cstdint>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -56,8 +55,8 @@ struct ScriptKey {
 
 struct FileStamp {
   bool exists = false;
-  std::filesystem::file_time_type mtime{};
-  std::uintmax_t size = 0;
+  std::int64_t mtime_ns = 0;
+  std::int64_t size = 0;
   friend bool operator==(const FileStamp&, const FileStamp&) = default;
 };
 
