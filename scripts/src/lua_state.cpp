@@ -313,9 +313,9 @@ CallResult run_chunk(Script& s, std::string_view source) {
   return call_function(s, 0);
 }
 
-CallResult invoke(Script& s, Body body, void* data) {
+CallResult invoke(Script& s, Body body, const void* data) {
   lua_pushcfunction(s.L, body);
-  lua_pushlightuserdata(s.L, data);
+  lua_pushlightuserdata(s.L, const_cast<void*>(data));  // body only reads it
   return call_function(s, 1);
 }
 

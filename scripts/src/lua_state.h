@@ -33,7 +33,7 @@ CallResult run_chunk(Script& s, std::string_view source);
 // Runs body(L) with the light userdata `data` as its only argument, protected, with a fresh
 // instruction budget. `body` pushes arguments and lua_calls the script's function.
 using Body = int (*)(lua_State* L);
-CallResult invoke(Script& s, Body body, void* data);
+CallResult invoke(Script& s, Body body, const void* data);
 
 Script& script_of(lua_State* L);
 

@@ -128,7 +128,7 @@ int timer_body(lua_State* L) {
 }
 
 bool call_hook(ScriptHost::State& st, Script& s, const HookCall& call) {
-  const CallResult r = invoke(s, call_hook_body, const_cast<HookCall*>(&call));
+  const CallResult r = invoke(s, call_hook_body, &call);
   if (r.ok) return true;
   report(st, s, call.name, r);
   disable(s);
