@@ -17,7 +17,7 @@ target_compile_options(halogen_imgui_backends PRIVATE -w)
 add_library(halogen_sandbox_lib src/debug_overlay.cpp src/game.cpp src/level.cpp src/smoke.cpp)
 add_library(halogen::sandbox ALIAS halogen_sandbox_lib)
 target_include_directories(halogen_sandbox_lib PUBLIC include)
-target_link_libraries(halogen_sandbox_lib PUBLIC halogen::render halogen::gameplay
+target_link_libraries(halogen_sandbox_lib PUBLIC halogen::render halogen::gameplay halogen::scripts
                       PRIVATE nlohmann_json::nlohmann_json halogen_imgui_backends)
 target_compile_definitions(halogen_sandbox_lib PRIVATE HALOGEN_DEFAULT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 

@@ -26,7 +26,20 @@ Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
   const auto dt = static_cast<float>(tick_seconds);
   sim_time_.dt = dt;
   attach_skinned_models();
-  // Registration order is the order of conflicting systems: movers before transforms.
+  scripts::ScriptConfig script_config;
+  script_config.level_seed = level_.seed;
+  script_config.root = level_.script_root;
+  scripts_ = std::make_unique<scripts::ScriptHost>(*level_.registry, events_, script_config);
+  scripts_->set_step(tick_seconds);
+  for (const ScriptAttachment& a : level_.scripts) {
+    if (ecs::is_null(a.entity))
+      scripts_->add_level_script(a.path, a.params);
+    else
+      level_.registry->emplace<scripts::ScriptComponent>(a.entity, scripts::ScriptComponent{a.path, a.params});
+  }
+  // Registration order is the order of conflicting systems: scripts and movers before
+  // transforms.
+  scripts::add_script_system(systems_, *scripts_);
   gameplay::add_path_follower_system(systems_, dt);
   animation_->add_to(systems_, jobs_, sim_time_);
   add_decal_lifetime_system(systems_, dt);

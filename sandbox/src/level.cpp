@@ -81,7 +81,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   for (uint32_t m = 0; m < level.asset.meshes.size(); ++m) level.trees.push_back(render::single_mesh_tree(level.asset, m));
   ecs::Registry& r = *level.registry;
   const std::filesystem::path dir = std::filesystem::path(scene.source).parent_path();
-  const auto resolve = [&](const std::string& p) { return p.empty() ? p : (dir / p).lexically_normal().string(); };
+  level.script_root = dir.string();
 
   // Entities of instances and lights, in file order; extras applied per object.
   std::vector<ecs::Entity> instance_entity(scene.asset.instances.size(), ecs::null_entity);
@@ -131,8 +131,14 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     }
     const std::string script = reader.string(extras, "script");
     const std::string clip = reader.string(extras, "animation");
+    std::map<std::string, std::string> params;
+    if (extras.contains("params")) {
+      if (!extras["params"].is_object()) reader.fail("extras.params: expected an object");
+      for (const auto& [key, value] : extras["params"].items())
+        params[key] = value.is_string() ? value.get<std::string>() : value.dump();
+    }
     for (auto& [e, m] : entities) {
-      if (!script.empty()) level.scripts.push_back({e, resolve(script)});
+      if (!script.empty()) level.scripts.push_back({e, script, params});
       if (!clip.empty()) level.animations.push_back({e, clip});
     }
   }
@@ -180,7 +186,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
       if (!s.is_array()) ExtrasReader{scene.source, "scripts"}.fail("expected an array of paths");
       for (std::size_t i = 0; i < s.size(); ++i) {
         if (!s[i].is_string()) ExtrasReader{scene.source, "scripts[" + std::to_string(i) + "]"}.fail("expected a path");
-        level.scripts.push_back({ecs::null_entity, resolve(s[i].get<std::string>())});
+        level.scripts.push_back({ecs::null_entity, s[i].get<std::string>(), {}});
       }
     }
   }

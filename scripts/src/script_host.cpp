@@ -68,6 +68,12 @@ bool read_file(const std::string& path, std::string& out) {
   return !in.bad();
 }
 
+// The file a script path names: relative paths are read from ScriptConfig::root.
+std::string file_of(const ScriptHost::State& st, const std::string& path) {
+  if (st.config.root.empty() || path.empty() || path.front() == '/') return path;
+  return st.config.root + "/" + path;
+}
+
 std::string entity_text(ecs::Entity e) { return is_null(e) ? std::string("level") : ecs::to_string(e); }
 
 void report(ScriptHost::State& st, Script& s, const char* hook, const CallResult& r) {
@@ -138,9 +144,9 @@ bool call_hook(ScriptHost::State& st, Script& s, const HookCall& call) {
 void load(ScriptHost::State& st, Script& s) {
   s.needs_load = false;
   disable(s);
-  s.stamp = stamp_of(s.path);
+  s.stamp = stamp_of(file_of(*s.host, s.path));
   std::string source;
-  if (!read_file(s.path, source)) {
+  if (!read_file(file_of(*s.host, s.path), source)) {
     CallResult r;
     r.ok = false;
     r.kind = ErrorKind::file;
@@ -379,7 +385,7 @@ void ScriptHost::run(ecs::SystemContext& ctx) {
     std::map<std::string_view, FileStamp> stamps;  // one stat per file, however many instances
     for (auto& [key, s] : st.scripts) {
       auto [it, fresh] = stamps.try_emplace(s->path);
-      if (fresh) it->second = stamp_of(s->path);
+      if (fresh) it->second = stamp_of(file_of(st, s->path));
       if (!s->needs_load && it->second != s->stamp) s->needs_load = true;
     }
   }

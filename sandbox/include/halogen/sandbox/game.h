@@ -1,6 +1,6 @@
 // Game: the sandbox level running. One simulation tick is one ECS frame (the systems run on the
-// job system through the ECS scheduler: path followers, skeletal animation and skinning, decal
-// lifetimes, transforms); the
+// job system through the ECS scheduler: Lua scripts, path followers, skeletal animation and
+// skinning, decal lifetimes, transforms); the
 // display samples the simulation with interpolation between the last two ticks. The caller
 // owns time: it passes real frame time in window mode, a fixed frame time in headless runs and
 // replays; the simulation only ever sees the fixed tick.
@@ -19,6 +19,7 @@
 #include "halogen/gameplay/simulation.h"
 #include "halogen/render/frame.h"
 #include "halogen/sandbox/level.h"
+#include "halogen/scripts/script_host.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::sandbox {
@@ -37,6 +38,7 @@ class Game {
   Level& level() { return level_; }
   const gameplay::ExtractionStats& extraction_stats() const { return extraction_stats_; }
   gameplay::EventQueue& events() { return events_; }
+  scripts::ScriptHost& scripts() { return *scripts_; }
   uint64_t ticks() const { return ticks_; }
   float alpha() const { return clock_.alpha(); }
 
@@ -54,6 +56,7 @@ class Game {
   gameplay::FrameExtractor extractor_;
   gameplay::ExtractionStats extraction_stats_;
   gameplay::EventQueue events_;
+  std::unique_ptr<scripts::ScriptHost> scripts_;
   uint64_t ticks_ = 0;
   glm::mat4 prev_view_proj_{1.0f};
   bool has_prev_view_ = false;

@@ -4,6 +4,7 @@
 // extraction jobs over it; the renderer only ever sees the FrameDescription they build.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,7 +26,8 @@ struct PlayerStart {
 // entity): run by the scripting layer once it is wired in.
 struct ScriptAttachment {
   ecs::Entity entity = ecs::null_entity;  // null: a level script
-  std::string path;                       // resolved against the level file's folder
+  std::string path;  // as the level file writes it: relative to Level::script_root
+  std::map<std::string, std::string> params;  // the entry's extras "params" (the script's `params`)
 };
 
 // An animated model (extras "animation": the clip name), for the skinning layer.
@@ -44,6 +46,7 @@ struct Level {
   glm::vec3 background{0.0f};
   PlayerStart player;
   uint64_t seed = 1;  // the level's random seed (scripts, gameplay)
+  std::string script_root;  // the level file's folder: script paths are relative to it
   std::vector<ScriptAttachment> scripts;
   std::vector<AnimationAttachment> animations;
   std::vector<ecs::Entity> instance_entities;  // per SceneAsset instance (skinned models find theirs)

@@ -37,6 +37,10 @@ struct ScriptConfig {
   std::uint32_t reload_check_interval = 30;
   // Entities kept ready for halogen.spawn: the most one tick can spawn, all scripts together.
   std::uint32_t spawn_reserve = 128;
+  // The folder relative script paths are read from ("": the working directory). Paths stay as
+  // given everywhere else (errors, logs, random seeds), so a level's scripts seed the same in
+  // every checkout.
+  std::string root;
   // Where halogen.log and print go, one line each, prefixed "[script path] "; empty: stderr.
   std::function<void(std::string_view)> log;
 };
