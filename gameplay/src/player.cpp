@@ -35,11 +35,16 @@ PlayerInput sanitise(const PlayerInput& raw) {
 
 float length_xz(const glm::vec3& v) { return std::sqrt(v.x * v.x + v.z * v.z); }
 
-// Removes the part of v going into the plane of n (unit).
-glm::vec3 clip(const glm::vec3& v, const glm::vec3& n) {
+// Removes the part of v going into the plane of n (unit), times `over`.
+glm::vec3 clip(const glm::vec3& v, const glm::vec3& n, float over = 1.0f) {
   const float into = glm::dot(v, n);
-  return into < 0.0f ? v - n * into : v;
+  return into < 0.0f ? v - n * (into * over) : v;
 }
+
+// Motion clipped against a surface keeps a trace (0.1 %) of the part taken away, pointing out:
+// exactly tangent motion, rounded, may point into the surface by an ulp and be stopped by it at
+// once (Quake's overclip, for the same reason).
+constexpr float kOverclip = 1.001f;
 
 bool finite3(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -165,31 +170,37 @@ bool PlayerController::walkable(const CollisionWorld& world, const SweepHit& hit
   return true;
 }
 
-// Collide and slide: sweep, stop a skin short of the surface, remove the motion into it, go
-// on with what is left; a second surface the result would enter clips it to their crease.
+// Every sweep of the player moves this capsule: the player's grown by the skin. Where it
+// touches, the real one is `skin` away; a surface already within the skin blocks only motion
+// towards it (CollisionWorld ignores overlaps the motion leaves), so resting on a floor does
+// not stop walking along it.
+Capsule PlayerController::sweep_shape(const glm::vec3& feet, bool crouched) const {
+  Capsule c = player_capsule(settings_, feet, crouched);
+  c.radius += settings_.skin;
+  return c;
+}
+
+// Collide and slide: sweep to the first contact, remove the motion into the surface, go on
+// with what is left; a second surface the result would enter clips it to their crease.
 void PlayerController::slide(const CollisionWorld& world, Move& m, glm::vec3 displacement, bool grounded) const {
-  const float skin = settings_.skin;
   for (int iter = 0; iter < settings_.slide_iterations; ++iter) {
     const float len = glm::length(displacement);
     if (!(len > 1e-6f)) return;
-    const auto hit = world.sweep_capsule(player_capsule(settings_, m.position, m.crouched), displacement);
+    const auto hit = world.sweep_capsule(sweep_shape(m.position, m.crouched), displacement);
     if (!hit) {
       m.position += displacement;
       return;
     }
     const glm::vec3 dir = displacement / len;
     glm::vec3 n = hit->normal;
-    // Stop `skin` short along the normal (capped for grazing hits; restore_skin() tops up).
-    const float cos_in = std::max(-glm::dot(dir, n), 0.2f);
-    const float travel = std::max(0.0f, hit->distance - skin / cos_in);
-    m.position += dir * travel;
-    displacement = dir * (len - travel);  // what is left, the skin's pull-back included
+    m.position += dir * hit->distance;
+    displacement = dir * (len - hit->distance);
     if (grounded && n.y >= settings_.walkable_slope_cos) {
       // Walkable ground (a ramp, a step's nosing): keep the horizontal motion and go up along
       // it; the velocity is ground-relative and stays as it is. (Not a crease plane: the
       // velocity points into it by design.)
       const float into = glm::dot(displacement, n);
-      if (into < 0.0f) displacement.y -= into / n.y;
+      if (into < 0.0f) displacement.y -= kOverclip * into / n.y;
       continue;
     }
     if (grounded) {
@@ -199,7 +210,7 @@ void PlayerController::slide(const CollisionWorld& world, Move& m, glm::vec3 dis
       const float h = length_xz(n);
       if (h > 1e-3f) n = glm::vec3(n.x / h, 0.0f, n.z / h);
     }
-    displacement = clip(displacement, n);
+    displacement = clip(displacement, n, kOverclip);
     m.velocity = clip(m.velocity, n);
     for (int p = 0; p < m.plane_count; ++p) {
       const glm::vec3& other = m.planes[p];
@@ -219,22 +230,26 @@ void PlayerController::slide(const CollisionWorld& world, Move& m, glm::vec3 dis
   }
 }
 
-// Rounding may leave the capsule nearer than the skin to a surface (after grazing slides, or
-// far from the origin where floats are coarse): push it back out to the skin, along the
-// contact normals, in triangle order.
+// Rounding, grazing slides and acute corners may leave the capsule nearer than half the skin
+// to a surface: push it back out to the skin from every surface within the skin together
+// (Gauss-Seidel passes over the contacts in triangle order, so a wedge pushes out along its
+// opening instead of from one side into the other).
 uint32_t PlayerController::restore_skin(const CollisionWorld& world) {
   const float skin = settings_.skin;
   std::vector<Contact>& contacts = contacts_;
   uint32_t pushes = 0;
   for (int iter = 0; iter < 4; ++iter) {
-    world.capsule_contacts(capsule(), skin * 0.5f, contacts);
-    if (contacts.empty()) break;
+    world.capsule_contacts(capsule(), skin, contacts);
+    bool close = false;
+    for (const Contact& c : contacts) close = close || -c.depth < 0.5f * skin;
+    if (!close) break;
     glm::vec3 push(0.0f);
-    for (const Contact& c : contacts) {
-      const float gap = -c.depth + glm::dot(push, c.normal);
-      if (gap < skin) push += c.normal * (skin - gap);
+    for (int pass = 0; pass < 4; ++pass) {
+      for (const Contact& c : contacts) {
+        const float gap = -c.depth + glm::dot(push, c.normal);
+        if (gap < skin) push += c.normal * (skin - gap);
+      }
     }
-    if (!(glm::dot(push, push) > 0.0f)) break;
     state_.position += push;
     ++pushes;
   }
@@ -261,8 +276,8 @@ PlayerTickResult PlayerController::update(const CollisionWorld& world, const Pla
   if (in.crouch) {
     st.crouched = true;
   } else if (st.crouched) {
-    const float rise = std::max(s.stand_height - s.crouch_height, 0.0f) + s.skin;
-    if (!world.sweep_capsule(player_capsule(s, st.position, true), glm::vec3(0.0f, rise, 0.0f))) st.crouched = false;
+    const float rise = std::max(s.stand_height - s.crouch_height, 0.0f);
+    if (!world.sweep_capsule(sweep_shape(st.position, true), glm::vec3(0.0f, rise, 0.0f))) st.crouched = false;
   }
   const float eye_target = st.crouched ? s.crouch_eye_height : s.stand_eye_height;
   const float eye_step = s.eye_height_speed * dt;
@@ -312,16 +327,16 @@ PlayerTickResult PlayerController::update(const CollisionWorld& world, const Pla
     // Step up: rise, move, settle; kept when it got further and landed on walkable ground.
     Move b{st.position, v, st.crouched};
     const glm::vec3 up(0.0f, s.step_height, 0.0f);
-    const auto ceiling = world.sweep_capsule(player_capsule(s, b.position, b.crouched), up);
-    const float rise = ceiling ? std::max(0.0f, ceiling->distance - s.skin) : s.step_height;
+    const auto ceiling = world.sweep_capsule(sweep_shape(b.position, b.crouched), up);
+    const float rise = ceiling ? ceiling->distance : s.step_height;
     if (rise > s.skin) {
       b.position.y += rise;
       slide(world, b, glm::vec3(v.x, 0.0f, v.z) * dt, true);
-      const auto floor = world.sweep_capsule(player_capsule(s, b.position, b.crouched), glm::vec3(0.0f, -rise - s.skin, 0.0f));
+      const auto floor = world.sweep_capsule(sweep_shape(b.position, b.crouched), glm::vec3(0.0f, -rise - s.skin, 0.0f));
       glm::vec3 floor_n;
       // (The landing's contact must be within a step of the feet: a taller block's edge is not a step.)
       if (floor && floor->point.y <= st.position.y + s.step_height && walkable(world, *floor, floor_n)) {
-        b.position.y -= std::max(0.0f, floor->distance - s.skin);
+        b.position.y -= floor->distance;
         if (length_xz(b.position - st.position) > length_xz(a.position - st.position) + 1e-4f) {
           a.position = b.position;
           a.velocity = glm::vec3(b.velocity.x, 0.0f, b.velocity.z);
@@ -337,11 +352,11 @@ PlayerTickResult PlayerController::update(const CollisionWorld& world, const Pla
   st.grounded = false;
   // (A grounded move keeps probing though sliding up a ramp gave it upward velocity.)
   if (!result.jumped && (move_grounded || v.y <= 0.0f)) {
-    const float probe = was_grounded ? s.step_height + s.skin : 3.0f * s.skin;
-    const auto floor = world.sweep_capsule(capsule(), glm::vec3(0.0f, -probe, 0.0f));
+    const float probe = was_grounded ? s.step_height : 2.0f * s.skin;
+    const auto floor = world.sweep_capsule(sweep_shape(st.position, st.crouched), glm::vec3(0.0f, -probe, 0.0f));
     glm::vec3 floor_n;
     if (floor && walkable(world, *floor, floor_n)) {
-      st.position.y -= std::max(0.0f, floor->distance - s.skin);
+      st.position.y -= floor->distance;
       st.grounded = true;
       st.ground_normal = floor_n;
       v.y = 0.0f;

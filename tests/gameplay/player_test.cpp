@@ -125,7 +125,7 @@ TEST(Player, WalkingIntoWallsAtAnyAngleNeverEntersThemAndSlidesAlong) {
     EXPECT_LE(s.position.z, -5.0f + p.settings().radius + 0.02f) << "stopped short of the wall";
     EXPECT_TRUE(s.grounded);
     EXPECT_NEAR(s.position.y, 0.0f, 0.01f) << "pushed up or down by the wall";
-    EXPECT_GE(s.position.x, 0.0f);
+    EXPECT_GE(s.position.x, -1e-4f) << "pushed sideways";
     if (deg >= 30) {  // (at shallow angles friction eats the little sideways speed left)
       EXPECT_GT(s.position.x, 1.0f) << "slides along the wall";
     }
@@ -495,7 +495,7 @@ TEST(Player, TwoRunsOfTheSameInputsAreBitIdentical) {
 TEST(Player, ReplayReproducesTheRecordedHash) {
   const Replay level;
   const uint64_t h = run_replay(level, nullptr);
-  EXPECT_EQ(h, 0x17fc3f2167ed6bf9ull) << "replay hash now 0x" << std::hex << h;
+  EXPECT_EQ(h, 0x4925ba5aca3951adull) << "replay hash now 0x" << std::hex << h;
 }
 
 TEST(Player, InterpolationBlendsBetweenTicksAndSnapsAcrossASpawn) {

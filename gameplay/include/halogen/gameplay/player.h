@@ -122,6 +122,7 @@ class PlayerController {
 
  private:
   struct Move;
+  Capsule sweep_shape(const glm::vec3& feet, bool crouched) const;
   void slide(const CollisionWorld& world, Move& m, glm::vec3 displacement, bool grounded) const;
   bool walkable(const CollisionWorld& world, const SweepHit& hit, glm::vec3& ground_normal) const;
   uint32_t restore_skin(const CollisionWorld& world);
