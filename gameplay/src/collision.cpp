@@ -167,9 +167,21 @@ struct SweepResult {
 // method started before the root approaches it from the left and never passes it: every time
 // tried is a position that does not overlap, and the one returned leaves a gap in
 // [min_gap, min_gap + tolerance].
-bool sweep_triangle(const dvec3& p, const dvec3& q, double radius, double gap_floor, const dvec3& motion,
-                    const dvec3& a, const dvec3& b, const dvec3& c, double t_limit, SweepResult& out) {
+bool sweep_triangle(const dvec3& p, const dvec3& q, double radius, double gap_floor, double max_gap,
+                    const dvec3& motion, const dvec3& a, const dvec3& b, const dvec3& c, double t_limit,
+                    SweepResult& out) {
   const double tol = CollisionWorld::sweep_tolerance();
+  {
+    // Cheap reject: the swept capsule (hull of the four end points, grown by the radius)
+    // stays on one side of the triangle's plane, further than it could ever report.
+    const dvec3 n = glm::cross(b - a, c - a);
+    const double reach = (radius + max_gap) * glm::length(n);
+    const double d0 = glm::dot(p - a, n), d1 = glm::dot(q - a, n);
+    const double d2 = d0 + glm::dot(motion, n), d3v = d1 + glm::dot(motion, n);
+    if ((d0 > reach && d1 > reach && d2 > reach && d3v > reach) ||
+        (d0 < -reach && d1 < -reach && d2 < -reach && d3v < -reach))
+      return false;
+  }
   double t = 0.0;
   for (int iter = 0; iter < kSweepIterations; ++iter) {
     const dvec3 pt = p + motion * t, qt = q + motion * t;
@@ -211,22 +223,22 @@ float round_down(double x) {
   return f;
 }
 
-// Slab test of the ray o + t * d, t in [0, t_max], against [lo, hi]; `inv` is 1 / d per axis
-// (unused where d is 0). Returns the entry time or a negative value for a miss.
-double ray_box(const dvec3& o, const dvec3& d, const dvec3& inv, const dvec3& lo, const dvec3& hi, double t_max) {
-  double t0 = 0.0, t1 = t_max;
-  for (int i = 0; i < 3; ++i) {
-    if (d[i] == 0.0) {
-      if (o[i] < lo[i] || o[i] > hi[i]) return -1.0;
-      continue;
-    }
-    double ta = (lo[i] - o[i]) * inv[i], tb = (hi[i] - o[i]) * inv[i];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-    if (t0 > t1) return -1.0;
-  }
-  return t0;
+// Slab test of the ray o + t * d, t in [0, t_max], against [lo, hi]; `inv` is 1 / d per
+// axis, where a zero component of d counts as 1e-300 (see slab_inverse): the slabs it is
+// parallel to then give +-1e300-scaled times, never NaN, and the answer is the exact one
+// for a parallel ray. Returns the entry time or a negative value for a miss. Branch-free.
+inline double ray_box(const dvec3& o, const dvec3& inv, const dvec3& lo, const dvec3& hi, double t_max) {
+  const dvec3 ta = (lo - o) * inv, tb = (hi - o) * inv;
+  const dvec3 near = glm::min(ta, tb), far = glm::max(ta, tb);
+  const double t0 = std::max(std::max(near.x, near.y), std::max(near.z, 0.0));
+  const double t1 = std::min(std::min(far.x, far.y), std::min(far.z, t_max));
+  return t0 <= t1 ? t0 : -1.0;
+}
+
+dvec3 slab_inverse(const dvec3& d) {
+  dvec3 inv;
+  for (int i = 0; i < 3; ++i) inv[i] = 1.0 / (d[i] != 0.0 ? d[i] : 1e-300);
+  return inv;
 }
 
 // Node boxes are padded so that rounding in the slab test can never reject a box that holds a
@@ -561,7 +573,7 @@ bool make_ray(const glm::vec3& origin, const glm::vec3& direction, float max_dis
   if (!(len > 1e-12)) return false;
   q.o = d3(origin);
   q.d = d / len;
-  for (int i = 0; i < 3; ++i) q.inv[i] = q.d[i] != 0.0 ? 1.0 / q.d[i] : 0.0;
+  q.inv = slab_inverse(q.d);
   q.t_max = std::min<double>(max_distance, 4.0 * kMaxCoord);
   return true;
 }
@@ -577,7 +589,7 @@ std::optional<RayHit> CollisionWorld::raycast(const glm::vec3& origin, const glm
   uint32_t best_id = ~0u;
   uint32_t stack[kStackSize];
   int top = 0;
-  if (ray_box(q.o, q.d, q.inv, d3(nodes_[0].min), d3(nodes_[0].max), best_t) < 0.0) return std::nullopt;
+  if (ray_box(q.o, q.inv, d3(nodes_[0].min), d3(nodes_[0].max), best_t) < 0.0) return std::nullopt;
   stack[top++] = 0;
   while (top > 0) {
     const Node& node = nodes_[stack[--top]];
@@ -596,7 +608,7 @@ std::optional<RayHit> CollisionWorld::raycast(const glm::vec3& origin, const glm
     const uint32_t children[2] = {static_cast<uint32_t>(&node - nodes_.data()) + 1, node.first};
     double entry[2];
     for (int k = 0; k < 2; ++k)
-      entry[k] = ray_box(q.o, q.d, q.inv, d3(nodes_[children[k]].min), d3(nodes_[children[k]].max), best_t);
+      entry[k] = ray_box(q.o, q.inv, d3(nodes_[children[k]].min), d3(nodes_[children[k]].max), best_t);
     // Push the farther child first so the nearer is visited first.
     const int near = entry[1] >= 0.0 && (entry[0] < 0.0 || entry[1] < entry[0]) ? 1 : 0;
     if (entry[1 - near] >= 0.0) stack[top++] = children[1 - near];
@@ -716,8 +728,13 @@ bool make_sweep(const Capsule& capsule, const glm::vec3& motion, SweepQuery& s) 
   const dvec3 lo = glm::min(s.p, s.q) - s.radius, hi = glm::max(s.p, s.q) + s.radius;
   s.center = (lo + hi) * 0.5;
   s.extent = (hi - lo) * 0.5 + (s.max_gap + 1e-4);
-  for (int i = 0; i < 3; ++i) s.inv[i] = s.motion[i] != 0.0 ? 1.0 / s.motion[i] : 0.0;
+  s.inv = slab_inverse(s.motion);
   return true;
+}
+
+bool sweep_one(const SweepQuery& s, const dvec3& a, const dvec3& b, const dvec3& c, double t_limit, SweepResult& r) {
+  return sweep_triangle(s.p, s.q, s.radius, CollisionWorld::sweep_tolerance(), s.max_gap, s.motion, a, b, c, t_limit,
+                        r);
 }
 
 }  // namespace
@@ -730,7 +747,7 @@ std::optional<SweepHit> CollisionWorld::sweep_capsule(const Capsule& capsule, co
   uint32_t best_id = ~0u;
   SweepResult best{};
   auto box_entry = [&](const glm::vec3& lo, const glm::vec3& hi, double t_max) {
-    return ray_box(s.center, s.motion, s.inv, d3(lo) - s.extent, d3(hi) + s.extent, t_max);
+    return ray_box(s.center, s.inv, d3(lo) - s.extent, d3(hi) + s.extent, t_max);
   };
   uint32_t stack[kStackSize];
   int top = 0;
@@ -744,7 +761,7 @@ std::optional<SweepHit> CollisionWorld::sweep_capsule(const Capsule& capsule, co
         const Bounds3 tb = triangle_bounds(&tri.v0);
         if (box_entry(tb.lo, tb.hi, best_t) < 0.0) continue;
         SweepResult r;
-        if (sweep_triangle(s.p, s.q, s.radius, CollisionWorld::sweep_tolerance(), s.motion, d3(tri.v0), d3(tri.v1), d3(tri.v2), best_t, r) &&
+        if (sweep_one(s, d3(tri.v0), d3(tri.v1), d3(tri.v2), best_t, r) &&
             closer(r.time, tri.id, best_t, best_id)) {
           best = r;
           best_t = r.time;
@@ -784,7 +801,7 @@ std::optional<SweepHit> CollisionWorld::sweep_capsule_brute_force(const Capsule&
   for (uint32_t id = 0; id < triangle_count(); ++id) {
     const glm::vec3* v = &triangles_[3 * std::size_t{id}];
     SweepResult r;
-    if (sweep_triangle(s.p, s.q, s.radius, CollisionWorld::sweep_tolerance(), s.motion, d3(v[0]), d3(v[1]), d3(v[2]), best_t, r) &&
+    if (sweep_one(s, d3(v[0]), d3(v[1]), d3(v[2]), best_t, r) &&
         closer(r.time, id, best_t, best_id)) {
       best = r;
       best_t = r.time;

@@ -66,8 +66,10 @@ glm::mat4 eye_transform(const PlayerState& st) {
   const detail::SinCos y = detail::det_sincos(st.yaw), p = detail::det_sincos(st.pitch);
   glm::mat4 m(1.0f);
   m[0] = glm::vec4(static_cast<float>(y.cos), 0.0f, static_cast<float>(-y.sin), 0.0f);                    // right
-  m[1] = glm::vec4(static_cast<float>(y.sin * p.sin), static_cast<float>(p.cos), static_cast<float>(y.cos * p.sin), 0.0f);  // up
-  m[2] = glm::vec4(static_cast<float>(y.sin * p.cos), static_cast<float>(-p.sin), static_cast<float>(y.cos * p.cos), 0.0f);  // back
+  m[1] = glm::vec4(static_cast<float>(y.sin * p.sin), static_cast<float>(p.cos), static_cast<float>(y.cos * p.sin),
+                   0.0f);  // up
+  m[2] = glm::vec4(static_cast<float>(y.sin * p.cos), static_cast<float>(-p.sin), static_cast<float>(y.cos * p.cos),
+                   0.0f);  // back: the view looks down -Z
   m[3] = glm::vec4(st.position + glm::vec3(0.0f, st.eye_height, 0.0f), 1.0f);
   return m;
 }
@@ -332,7 +334,8 @@ PlayerTickResult PlayerController::update(const CollisionWorld& world, const Pla
     if (rise > s.skin) {
       b.position.y += rise;
       slide(world, b, glm::vec3(v.x, 0.0f, v.z) * dt, true);
-      const auto floor = world.sweep_capsule(sweep_shape(b.position, b.crouched), glm::vec3(0.0f, -rise - s.skin, 0.0f));
+      const auto floor =
+          world.sweep_capsule(sweep_shape(b.position, b.crouched), glm::vec3(0.0f, -rise - s.skin, 0.0f));
       glm::vec3 floor_n;
       // (The landing's contact must be within a step of the feet: a taller block's edge is not a step.)
       if (floor && floor->point.y <= st.position.y + s.step_height && walkable(world, *floor, floor_n)) {

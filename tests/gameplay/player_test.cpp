@@ -138,7 +138,8 @@ TEST(Player, ACornerHoldsThePlayerWithoutJitter) {
   add_aabb(w, {-20, 0, -5.2f}, {20, 3, -5});  // face z = -5
   add_aabb(w, {3, 0, -20}, {3.2f, 3, 20});    // face x = 3
   // And an acute wedge: a wall at 30 degrees to the first.
-  w.add_box({0.1f, 1.5f, 6.0f}, glm::rotate(glm::translate(glm::mat4(1.0f), {-6, 1.5f, -2}), glm::radians(-60.0f), {0, 1, 0}));
+  w.add_box({0.1f, 1.5f, 6.0f},
+            glm::rotate(glm::translate(glm::mat4(1.0f), {-6, 1.5f, -2}), glm::radians(-60.0f), {0, 1, 0}));
   w.build();
   PlayerController p;
   p.spawn({0.0f, 0.0f, 0.0f}, -kPi / 4.0f);  // facing the corner (+X, -Z)
