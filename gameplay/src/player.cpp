@@ -133,7 +133,7 @@ void PlayerController::spawn(const glm::vec3& feet, float yaw, float pitch) {
   const uint32_t teleports = state_.teleports + 1;
   const uint64_t tick = state_.tick;
   state_ = PlayerState{};
-  state_.position = finite3(feet) ? feet : glm::vec3(0.0f);
+  state_.position = finite3(feet) ? glm::clamp(feet, -kMaxCoordinate, kMaxCoordinate) : glm::vec3(0.0f);
   state_.yaw = wrap_angle(finite_or_zero(yaw));
   state_.pitch = std::clamp(finite_or_zero(pitch), -settings_.max_pitch, settings_.max_pitch);
   state_.eye_height = settings_.stand_eye_height;

@@ -156,6 +156,29 @@ TEST(CollisionWorld, DegenerateAndInvalidTrianglesAreSkippedAndCounted) {
   EXPECT_THROW((void)w.triangle_vertices(1), std::out_of_range);
 }
 
+TEST(CollisionWorld, BrokenSceneAssetPrimitivesAreSkippedNotRead) {
+  render::SceneAsset scene;
+  const uint32_t mat = render::add_material(scene, {});
+  const uint32_t box = render::add_box(scene, {0.5f, 0.5f, 0.5f}, glm::mat4(1.0f), mat);
+  render::PrimitiveAsset past_end = scene.meshes[box].primitives[0];
+  past_end.first_index = static_cast<uint32_t>(scene.indices.size()) - 3;  // runs past the index array
+  render::PrimitiveAsset bad_offset = scene.meshes[box].primitives[0];
+  bad_offset.vertex_offset = -100000;  // every vertex index negative
+  scene.meshes.push_back({"broken", {past_end, bad_offset}});
+  CollisionWorld w;
+  w.add_mesh(scene, 1, glm::mat4(1.0f), 3);
+  w.add_mesh(scene, 99, glm::mat4(1.0f), 4);  // no such mesh: an empty instance
+  w.add_scene_instance(scene, 99, 5);         // no such instance: an empty instance
+  w.add_mesh(scene, box, glm::mat4(1.0f), 6);
+  w.build();
+  EXPECT_EQ(w.instances(), 4u);
+  EXPECT_EQ(w.triangle_count(), 12u);
+  EXPECT_EQ(w.stats().skipped_invalid, 12u + 12u);
+  const auto hit = w.raycast({0, 0, 5}, {0, 0, -1});
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(hit->user_id, 6u);
+}
+
 TEST(CollisionWorld, QueryAfterAddingGeometryWithoutRebuildIsACheckedError) {
   CollisionWorld w = one_box();
   w.add_box({1, 1, 1}, glm::mat4(1.0f));

@@ -642,6 +642,21 @@ TEST(Player, FlashlightTogglesOnEachPress) {
   EXPECT_FALSE(p.state().flashlight_on);
 }
 
+TEST(Player, SpawnedPartlyInsideAWallIsPushedOutAtOnce) {
+  CollisionWorld w;
+  add_floor(w);
+  add_aabb(w, {-5, 0, -5.2f}, {5, 3, -5}, 2);
+  w.build();
+  PlayerController p;
+  p.spawn({0.0f, 0.0f, -4.75f});  // 0.1 m into the wall
+  ASSERT_TRUE(w.overlap_capsule(p.capsule()));
+  const PlayerTickResult r = p.update(w, {}, kDt);
+  EXPECT_GT(r.depenetration_pushes, 0u);
+  EXPECT_FALSE(w.overlap_capsule(p.capsule()));
+  EXPECT_GE(p.state().position.z, -5.0f + 0.35f);
+  run(p, w, walk(0.0f, 1.0f), 30);  // and walking back into it stays out
+}
+
 TEST(Player, BadInputAndBadTimeStepsAreHarmless) {
   CollisionWorld w;
   add_floor(w);
