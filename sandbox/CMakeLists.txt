@@ -14,7 +14,7 @@ target_include_directories(halogen_imgui_backends SYSTEM PUBLIC /usr/include/img
 target_link_libraries(halogen_imgui_backends PUBLIC PkgConfig::IMGUI glfw Vulkan::Vulkan)
 target_compile_options(halogen_imgui_backends PRIVATE -w)
 
-add_library(halogen_sandbox_lib src/debug_overlay.cpp src/game.cpp src/level.cpp src/smoke.cpp)
+add_library(halogen_sandbox_lib src/debug_overlay.cpp src/game.cpp src/level.cpp src/replay.cpp src/smoke.cpp)
 add_library(halogen::sandbox ALIAS halogen_sandbox_lib)
 target_include_directories(halogen_sandbox_lib PUBLIC include)
 target_link_libraries(halogen_sandbox_lib PUBLIC halogen::render halogen::gameplay halogen::scripts

@@ -3,8 +3,13 @@
 
 #include <stdexcept>
 
+#define GLM_ENABLE_EXPERIMENTAL
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtx/matrix_decompose.hpp>
+
 #include "halogen/ecs/system_context.h"
 #include "halogen/gameplay/components.h"
+#include "halogen/gameplay/animation_system.h"
 #include "halogen/gameplay/path_follower.h"
 #include "halogen/gameplay/transform_system.h"
 
@@ -26,6 +31,8 @@ Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
   const auto dt = static_cast<float>(tick_seconds);
   sim_time_.dt = dt;
   attach_skinned_models();
+  build_collision();
+  spawn_player();
   scripts::ScriptConfig script_config;
   script_config.level_seed = level_.seed;
   script_config.root = level_.script_root;
@@ -78,22 +85,94 @@ void Game::attach_skinned_models() {
   }
 }
 
-uint32_t Game::advance(double frame_seconds) {
+// The level's static geometry: every mesh instance that no path moves and no skeleton bends,
+// each with its entity as user id (hits and "use" name the entity).
+void Game::build_collision() {
+  const ecs::Registry& r = *level_.registry;
+  for (uint32_t i = 0; i < level_.asset.instances.size() && i < level_.instance_entities.size(); ++i) {
+    const ecs::Entity e = level_.instance_entities[i];
+    if (r.has<gameplay::PathFollower>(e) || r.has<gameplay::SkinnedMesh>(e)) continue;
+    collision_.add_scene_instance(level_.asset, i, gameplay::entity_user_id(e));
+  }
+  collision_.build();
+}
+
+void Game::spawn_player() {
+  ecs::Registry& r = *level_.registry;
+  player_.spawn(level_.player.position, level_.player.yaw);
+  player_entity_ = r.create();
+  r.emplace<gameplay::NameComponent>(player_entity_, gameplay::NameComponent{"player"});
+  // The flashlight: a shadowed spot at the eye, off until toggled.
+  flashlight_ = r.create();
+  r.emplace<gameplay::NameComponent>(flashlight_, gameplay::NameComponent{"flashlight"});
+  r.emplace<gameplay::Transform>(flashlight_);
+  r.emplace<gameplay::WorldTransform>(flashlight_);
+  gameplay::LightComponent light;
+  light.light.type = render::LocalLightType::spot;
+  light.light.radius = 18.0f;
+  light.light.outer_angle = 0.42f;
+  light.light.inner_angle = 0.28f;
+  light.light.color = glm::vec3(1.0f, 0.96f, 0.88f);
+  light.light.intensity = 2.2f;
+  light.light.cast_shadows = true;
+  light.light.min_marked_angular_size = 0.0f;
+  light.enabled = false;
+  r.emplace<gameplay::LightComponent>(flashlight_, light);
+  weapon_ = r.create();
+  r.emplace<gameplay::NameComponent>(weapon_, gameplay::NameComponent{"weapon"});
+  r.emplace<gameplay::Transform>(weapon_);
+  r.emplace<gameplay::WorldTransform>(weapon_);
+  if (level_.player.enabled) r.emplace<gameplay::MeshRenderer>(weapon_, gameplay::MeshRenderer{level_.weapon_tree});
+  place_held_items();
+}
+
+// The flashlight and the weapon follow the eye: the light a little below and right of it,
+// the weapon held low on the right.
+void Game::place_held_items() {
+  ecs::Registry& r = *level_.registry;
+  const glm::mat4 eye = player_.eye_transform();
+  glm::vec3 skew;
+  glm::vec4 perspective;
+  gameplay::Transform t;
+  glm::decompose(eye * glm::translate(glm::mat4(1.0f), {0.15f, -0.12f, -0.1f}), t.scale, t.rotation, t.position,
+                 skew, perspective);
+  r.write<gameplay::Transform>(flashlight_) = t;
+  glm::decompose(eye * glm::translate(glm::mat4(1.0f), {0.16f, -0.15f, -0.36f}), t.scale, t.rotation, t.position,
+                 skew, perspective);
+  r.write<gameplay::Transform>(weapon_) = t;
+}
+
+uint32_t Game::advance(double frame_seconds, const std::function<gameplay::PlayerInput(uint64_t)>& input_for) {
   const uint32_t n = clock_.advance(frame_seconds);
-  for (uint32_t i = 0; i < n; ++i) tick();
+  for (uint32_t i = 0; i < n; ++i) tick(input_for ? input_for(ticks_) : gameplay::PlayerInput{});
   return n;
 }
 
-void Game::tick() {
+void Game::tick(const gameplay::PlayerInput& input) {
   events_.advance();
-  const ecs::FrameResult result = systems_.run_frame(*level_.registry, executor_);
-  (void)result;
+  ecs::Registry& r = *level_.registry;
+  const gameplay::PlayerTickResult result = player_.update(collision_, input, sim_time_.dt);
+  gameplay::raise_player_events(result, player_entity_, events_);
+  if (result.fire_hit) {  // the impact: a decal request that lives 20 s
+    gameplay::DecalComponent prototype;
+    prototype.size = glm::vec2(0.25f);
+    prototype.lifetime = 20.0f;
+    const gameplay::DecalRequest d = gameplay::impact_decal(*result.fire_hit, prototype);
+    const ecs::Entity e = r.create();
+    r.emplace<gameplay::Transform>(e, d.transform);
+    r.emplace<gameplay::DecalComponent>(e, d.decal);
+  }
+  if (result.flashlight_toggled) r.write<gameplay::LightComponent>(flashlight_).enabled = player_.state().flashlight_on;
+  place_held_items();
+  systems_.run_frame(*level_.registry, executor_);
   level_.registry->advance_frame();
   ++ticks_;
 }
 
 void Game::extract(float aspect, render::FrameDescription& frame) {
   gameplay::CameraView camera = level_.camera;
+  if (level_.player.enabled)
+    camera.world = gameplay::interpolate_eye_transform(player_.previous_state(), player_.state(), clock_.alpha());
   camera.aspect = aspect;
   camera.tick_alpha = clock_.alpha();
   camera.has_prev = has_prev_view_;

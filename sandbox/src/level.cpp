@@ -13,6 +13,7 @@
 #include "halogen/gameplay/components.h"
 #include "halogen/gameplay/path_follower.h"
 #include "halogen/gameplay/transform_system.h"
+#include "halogen/render/procedural.h"
 #include "halogen/render/vk_check.h"
 
 namespace halogen::sandbox {
@@ -143,6 +144,18 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     }
   }
   level.instance_entities = instance_entity;
+  {  // The weapon held in view: a placeholder (receiver and barrel) until the weapon pass lands.
+    render::MaterialAsset gunmetal;
+    gunmetal.name = "weapon placeholder";
+    gunmetal.base_color = glm::vec4(0.08f, 0.08f, 0.09f, 1.0f);
+    gunmetal.metallic = 0.8f;
+    gunmetal.roughness = 0.35f;
+    const uint32_t material = render::add_material(level.asset, gunmetal);
+    const uint32_t mesh = render::add_box(level.asset, {0.025f, 0.035f, 0.16f}, glm::mat4(1.0f), material);
+    level.asset.instances.pop_back();  // placed by the game each tick, not by the asset
+    level.weapon_tree = static_cast<uint32_t>(level.trees.size());
+    level.trees.push_back(render::single_mesh_tree(level.asset, mesh));
+  }
   for (const render::DirectionalLight& sun : scene.suns)
     r.emplace<gameplay::SunComponent>(r.create(), gameplay::SunComponent{sun, true});
   if (scene.sky.enabled) r.emplace<gameplay::SkyComponent>(r.create(), gameplay::SkyComponent{scene.sky, true});
@@ -171,6 +184,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     if (doc.contains("player")) {
       const json& p = doc["player"];
       if (!p.is_object()) ExtrasReader{scene.source, "player"}.fail("expected an object");
+      level.player.enabled = true;
       if (p.contains("position")) level.player.position = ExtrasReader{scene.source, "player"}.vec3(p["position"], "position");
       if (p.contains("yaw_degrees")) {
         if (!p["yaw_degrees"].is_number()) ExtrasReader{scene.source, "player"}.fail("yaw_degrees: expected a number");

@@ -2,6 +2,7 @@
 // scene, writes a PNG and prints its path with the frame time; with a display it opens a window.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -27,6 +28,7 @@
 #include "halogen/sandbox/debug_overlay.h"
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
+#include "halogen/sandbox/replay.h"
 #include "halogen/sandbox/smoke.h"
 #include "halogen/spu_jobs/scheduler.h"
 
@@ -43,11 +45,15 @@ struct Options {
   uint32_t width = 1280;
   uint32_t height = 720;
   uint32_t frames = 5;
+  bool frames_given = false;
   double fps = 30.0;
   uint32_t window_frames = 0;  // 0: until closed
   uint32_t frame_every = 0;    // headless: write every Nth frame to <out>/frames (0: only the last)
   std::string screenshot;
   bool no_overlay = false;
+  std::string replay;   // play this replay's inputs
+  std::string record;   // write the run's inputs here
+  bool autopilot = false;  // inputs from the demo autopilot (records the demo replay)
   bool no_pipeline_cache = false;
   bool validation = false;
   std::string view = "final";
@@ -101,22 +107,50 @@ int run(const Options& opt) {
 
   const auto t_load = Clock::now();
   // A .json scene description, or a glTF (default FlightHelmet) framed and lit as the smoke scene.
-  const bool is_description = opt.scene.size() > 5 && opt.scene.ends_with(".json");
+  const std::string default_level = halogen::sandbox::asset_path("levels/industrial.json");
+  const std::string scene_path = opt.scene.empty() ? default_level : opt.scene;
+  const bool is_description = scene_path.size() > 5 && scene_path.ends_with(".json");
   const float start_aspect = float(rd.width) / float(rd.height);
   halogen::sandbox::Level level =
-      is_description ? halogen::sandbox::load_level(opt.scene, start_aspect)
+      is_description ? halogen::sandbox::load_level(scene_path, start_aspect)
                      : halogen::sandbox::make_level(
-                           halogen::sandbox::smoke_scene(
-                               halogen::render::load_gltf(opt.scene.empty()
-                                                              ? halogen::sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf")
-                                                              : opt.scene),
-                               start_aspect),
+                           halogen::sandbox::smoke_scene(halogen::render::load_gltf(scene_path), start_aspect),
                            start_aspect);
+  // Inputs: a replay, the autopilot, or (window mode) the keyboard and mouse.
+  halogen::sandbox::Replay replay;
+  std::string replay_path = opt.replay;
+  if (replay_path.empty() && !windowed && !opt.autopilot && opt.scene.empty())
+    replay_path = halogen::sandbox::asset_path("replays/demo.hreplay");
+  if (!replay_path.empty()) {
+    replay = halogen::sandbox::load_replay(replay_path);
+    if (replay.seed != level.seed)
+      std::printf("note: replay '%s' was recorded with level seed %llu, this level's is %llu\n", replay_path.c_str(),
+                  static_cast<unsigned long long>(replay.seed), static_cast<unsigned long long>(level.seed));
+  }
+  halogen::sandbox::Replay recording;
+  recording.level = opt.scene.empty() ? "levels/industrial.json" : opt.scene;
+  recording.seed = level.seed;
   const auto gpu_scene = renderer.upload(level.asset);
   const double t_load_ms = ms_since(t_load);
 
   std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms\n", t_context,
               t_pipeline_ms, opt.no_pipeline_cache ? "off" : cache.path().c_str(), cache.loaded_bytes(), t_load_ms);
+
+  // Each tick's input: the replay's while it lasts, else the autopilot's or the live source's;
+  // recorded when asked.
+  auto idle_input = [](uint64_t) { return halogen::gameplay::PlayerInput{}; };
+  auto input_at = [&](uint64_t tick, const std::function<halogen::gameplay::PlayerInput(uint64_t)>& live) {
+    halogen::gameplay::PlayerInput in = tick < replay.inputs.size() ? replay.inputs[tick]
+                                        : opt.autopilot             ? halogen::sandbox::demo_autopilot(tick)
+                                                                    : live(tick);
+    if (!opt.record.empty()) recording.inputs.push_back(in);
+    return in;
+  };
+  auto save_recording = [&] {
+    if (opt.record.empty()) return;
+    halogen::sandbox::save_replay(recording, opt.record);
+    std::printf("recorded %zu ticks into %s\n", recording.inputs.size(), opt.record.c_str());
+  };
 
   // The frame: simulation ticks (ECS systems on the job system), then extraction, then the
   // renderer, all inside jobs; the main thread only orchestrates and owns real time.
@@ -134,7 +168,27 @@ int run(const Options& opt) {
       overlay = std::make_unique<halogen::sandbox::DebugOverlay>(ctx, window->glfw(), window->format(),
                                                                  window->image_count());
     halogen::render::FrameStats stats;
-    bool f1_was_down = false;
+    bool f1_was_down = false, tab_was_down = false;
+    bool captured = opt.window_frames == 0;  // the mouse looks around; Tab frees it for the overlay
+    GLFWwindow* glfw = window->glfw();
+    if (captured) glfwSetInputMode(glfw, GLFW_CURSOR, GLFW_CURSOR_DISABLED);
+    double mouse_x = 0.0, mouse_y = 0.0;
+    glfwGetCursorPos(glfw, &mouse_x, &mouse_y);
+    glm::vec2 look_this_frame{0.0f};
+    auto key = [&](int k) { return glfwGetKey(glfw, k) == GLFW_PRESS; };
+    auto live_input = [&](uint64_t) {
+      halogen::gameplay::PlayerInput in;
+      if (!captured) return in;
+      in.move = {float(key(GLFW_KEY_D)) - float(key(GLFW_KEY_A)), float(key(GLFW_KEY_W)) - float(key(GLFW_KEY_S))};
+      in.look_delta = look_this_frame;
+      look_this_frame = glm::vec2(0.0f);  // the frame's mouse motion goes to its first tick
+      in.jump = key(GLFW_KEY_SPACE);
+      in.crouch = key(GLFW_KEY_LEFT_CONTROL) || key(GLFW_KEY_C);
+      in.fire = glfwGetMouseButton(glfw, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+      in.use = key(GLFW_KEY_E);
+      in.flashlight_toggle = key(GLFW_KEY_F);
+      return in;
+    };
     auto last = Clock::now();
     double frame_ms = 0.0;
     for (uint32_t drawn = 0; !window->should_close();) {
@@ -143,6 +197,17 @@ int run(const Options& opt) {
       const bool f1 = glfwGetKey(window->glfw(), GLFW_KEY_F1) == GLFW_PRESS;
       if (overlay && f1 && !f1_was_down) overlay->set_visible(!overlay->visible());
       f1_was_down = f1;
+      const bool tab = glfwGetKey(window->glfw(), GLFW_KEY_TAB) == GLFW_PRESS;
+      if (tab && !tab_was_down) {
+        captured = !captured;
+        glfwSetInputMode(glfw, GLFW_CURSOR, captured ? GLFW_CURSOR_DISABLED : GLFW_CURSOR_NORMAL);
+      }
+      tab_was_down = tab;
+      double mx = 0.0, my = 0.0;
+      glfwGetCursorPos(glfw, &mx, &my);
+      if (captured) look_this_frame += glm::vec2(float(mx - mouse_x), float(mouse_y - my)) * 0.0025f;
+      mouse_x = mx;
+      mouse_y = my;
       if (window->minimized()) {
         window->wait_events();
         last = Clock::now();
@@ -156,7 +221,7 @@ int run(const Options& opt) {
       if (final_frame && !opt.screenshot.empty()) window->capture_next();
       bool drew = false;
       run_frame_jobs([&] {
-        if (drawn > 0) game.advance(frame_seconds);
+        if (drawn > 0) game.advance(frame_seconds, [&](uint64_t tick) { return input_at(tick, live_input); });
         game.extract(float(window->width()) / float(window->height()), frame);
         if (overlay) {
           halogen::sandbox::OverlayModel model;
@@ -182,6 +247,7 @@ int run(const Options& opt) {
         break;
       }
     }
+    save_recording();
     std::printf("window closed after %llu ticks\n", static_cast<unsigned long long>(game.ticks()));
     return 0;
   }
@@ -192,10 +258,16 @@ int run(const Options& opt) {
   std::vector<std::vector<double>> pass_ms;  // per pass, per frame
   halogen::render::FrameStats last;
   uint32_t frames_written = 0;
-  for (uint32_t i = 0; i < std::max(opt.frames, 1u); ++i) {
+  // With a replay (or the autopilot) and no --frames, the run covers all of it.
+  const uint64_t scripted_ticks = !replay.inputs.empty() ? replay.inputs.size() : opt.autopilot ? halogen::sandbox::kDemoTicks : 0;
+  const double ticks_per_frame = 60.0 / opt.fps;
+  const uint32_t frames = opt.frames_given || scripted_ticks == 0
+                              ? opt.frames
+                              : static_cast<uint32_t>(std::ceil(double(scripted_ticks) / ticks_per_frame)) + 1;
+  for (uint32_t i = 0; i < std::max(frames, 1u); ++i) {
     run_frame_jobs([&] {
       // Headless: a fixed frame time, so the run is the same on every machine.
-      if (i > 0) game.advance(1.0 / opt.fps);
+      if (i > 0) game.advance(1.0 / opt.fps, [&](uint64_t tick) { return input_at(tick, idle_input); });
       game.extract(float(opt.width) / float(opt.height), frame);
       last = renderer.render(frame, *gpu_scene);
     });
@@ -213,6 +285,7 @@ int run(const Options& opt) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
   };
+  save_recording();
   const std::string png = (out / "frame.png").string();
   halogen::render::write_image(renderer.read_output(), png);
   {
@@ -262,7 +335,9 @@ int main(int argc, char** argv) {
   app.add_option("--scene", opt.scene, "scene description (.json, docs/SCENES.md) or glTF file to show");
   app.add_option("--width", opt.width, "width in pixels")->check(CLI::Range(16u, 8192u));
   app.add_option("--height", opt.height, "height in pixels")->check(CLI::Range(16u, 8192u));
-  app.add_option("--frames", opt.frames, "frames to render headless (median time reported)")->check(CLI::Range(1u, 100000u));
+  CLI::Option* frames_option =
+      app.add_option("--frames", opt.frames, "frames to render headless (default: the whole replay, else 5)")
+          ->check(CLI::Range(1u, 100000u));
   app.add_option("--fps", opt.fps, "headless: simulated frames per second (the simulation ticks at 60 Hz)")
       ->check(CLI::Range(1.0, 1000.0));
   app.add_option("--frame-every", opt.frame_every, "headless: also write every Nth frame to <out>/frames (0: off)");
@@ -270,6 +345,10 @@ int main(int argc, char** argv) {
                  "window mode: close after this many frames, each advancing 1/fps (tests); 0 runs until closed");
   app.add_option("--screenshot", opt.screenshot, "window mode: write the last frame's window image here (PNG)");
   app.add_flag("--no-overlay", opt.no_overlay, "window mode: no debug overlay");
+  app.add_option("--replay", opt.replay,
+                 "play a recorded replay's inputs (headless default with the default level: assets/replays/demo.hreplay)");
+  app.add_option("--record", opt.record, "record the run's inputs, one per tick, into this replay file");
+  app.add_flag("--autopilot", opt.autopilot, "inputs from the demo autopilot (with --record: makes the demo replay)");
   app.add_flag("--no-pipeline-cache", opt.no_pipeline_cache, "neither read nor write the pipeline cache");
   app.add_flag("--validation", opt.validation, "enable the Vulkan validation layer (also HALOGEN_VALIDATION=1)");
   app.add_option("--view", opt.view, "what to show: the final image or one G-buffer channel")
@@ -278,6 +357,7 @@ int main(int argc, char** argv) {
   app.add_flag("--fullscreen-lights", opt.fullscreen_lights,
                "draw every local light as a full-screen pass (no stencil volumes): the baseline");
   CLI11_PARSE(app, argc, argv);
+  opt.frames_given = frames_option->count() > 0;
   try {
     return run(opt);
   } catch (const std::exception& e) {

@@ -5,6 +5,14 @@ set(sandbox $<TARGET_FILE:halogen_sandbox>)
 add_test(NAME Sandbox.HeadlessSmokeRunWritesPng
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "wrote .*frame\\.png" ${sandbox} --headless --frames 2
                  --width 320 --height 180 --out ${CMAKE_BINARY_DIR}/test-output/sandbox)
+# README's main command headless: the industrial level from the demo replay, every frame of it.
+add_test(NAME Sandbox.DefaultRunPlaysTheDemoReplay
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "wrote .*frame\\.png, 4 frames in .*over 361 frames" ${sandbox}
+                 --headless --width 160 --height 90 --frame-every 100 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-demo)
+set_tests_properties(Sandbox.DefaultRunPlaysTheDemoReplay PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1")
+add_test(NAME Sandbox.CorruptReplayIsAClearError
+         COMMAND ${expect} "error: replay '.*broken.json': not a Halogen replay \\(bad magic\\)" ${sandbox} --headless
+                 --replay ${CMAKE_CURRENT_SOURCE_DIR}/broken.json)
 set_tests_properties(Sandbox.HeadlessSmokeRunWritesPng PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1")
 
 add_test(NAME Sandbox.NoVulkanDriverIsAClearError
@@ -25,7 +33,8 @@ add_test(NAME Sandbox.MissingSceneFileIsAClearError
 find_program(IDIFF idiff REQUIRED)
 add_test(NAME Sandbox.EcsFrameLoopMatchesTheSmokeGolden
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/matches_golden.sh ${PROJECT_SOURCE_DIR}/tests/golden/flighthelmet_sun.png
-                 ${CMAKE_BINARY_DIR}/test-output/sandbox-ecs ${sandbox} --headless --frames 2 --width 640 --height 360)
+                 ${CMAKE_BINARY_DIR}/test-output/sandbox-ecs ${sandbox} --headless --frames 2 --width 640 --height 360
+                 --scene ${PROJECT_SOURCE_DIR}/assets/gltf/FlightHelmet/FlightHelmet.gltf)
 set_tests_properties(Sandbox.EcsFrameLoopMatchesTheSmokeGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      FAIL_REGULAR_EXPRESSION "vulkan validation")
 add_test(NAME Sandbox.UnknownDeviceInHalogenDeviceEnvIsAClearError

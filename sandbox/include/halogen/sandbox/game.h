@@ -8,6 +8,7 @@
 
 #include <cstdint>
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -15,7 +16,9 @@
 #include "halogen/gameplay/animation_system.h"
 #include "halogen/gameplay/events.h"
 #include "halogen/gameplay/extraction.h"
+#include "halogen/gameplay/collision.h"
 #include "halogen/gameplay/job_executor.h"
+#include "halogen/gameplay/player.h"
 #include "halogen/gameplay/simulation.h"
 #include "halogen/render/frame.h"
 #include "halogen/sandbox/level.h"
@@ -28,14 +31,20 @@ class Game {
  public:
   Game(Level level, jobs::JobScheduler& jobs, double tick_seconds = gameplay::FixedTimestep::kDefaultTickSeconds);
 
-  // Advances real (or replayed) time; runs the ticks that fall due. Must run inside a job.
-  uint32_t advance(double frame_seconds);
-  // Exactly one simulation tick. Must run inside a job.
-  void tick();
+  // Advances real (or replayed) time; runs the ticks that fall due, each with the input
+  // `input_for(tick number)` gives. Must run inside a job.
+  uint32_t advance(double frame_seconds, const std::function<gameplay::PlayerInput(uint64_t)>& input_for);
+  // Exactly one simulation tick: the player moves on `input` (shots spawn decal requests and
+  // "hit" events, "use" events, the flashlight), then the systems run. Must run inside a job.
+  void tick(const gameplay::PlayerInput& input = {});
   // The frame to draw now (interpolated), for a viewport of `aspect`. Must run inside a job.
   void extract(float aspect, render::FrameDescription& frame);
 
   Level& level() { return level_; }
+  const gameplay::PlayerController& player() const { return player_; }
+  const gameplay::CollisionWorld& collision() const { return collision_; }
+  ecs::Entity player_entity() const { return player_entity_; }
+  ecs::Entity flashlight() const { return flashlight_; }
   const gameplay::ExtractionStats& extraction_stats() const { return extraction_stats_; }
   gameplay::EventQueue& events() { return events_; }
   scripts::ScriptHost& scripts() { return *scripts_; }
@@ -44,6 +53,9 @@ class Game {
 
  private:
   void attach_skinned_models();
+  void build_collision();
+  void spawn_player();
+  void place_held_items();
 
   Level level_;
   jobs::JobScheduler& jobs_;
@@ -57,6 +69,11 @@ class Game {
   gameplay::ExtractionStats extraction_stats_;
   gameplay::EventQueue events_;
   std::unique_ptr<scripts::ScriptHost> scripts_;
+  gameplay::CollisionWorld collision_;
+  gameplay::PlayerController player_;
+  ecs::Entity player_entity_ = ecs::null_entity;
+  ecs::Entity flashlight_ = ecs::null_entity;
+  ecs::Entity weapon_ = ecs::null_entity;
   uint64_t ticks_ = 0;
   glm::mat4 prev_view_proj_{1.0f};
   bool has_prev_view_ = false;

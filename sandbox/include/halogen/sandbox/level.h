@@ -18,6 +18,7 @@ namespace halogen::sandbox {
 
 // Where the player starts (level files: "player": {"position", "yaw_degrees"}).
 struct PlayerStart {
+  bool enabled = false;  // a level without "player" is seen from its fixed camera
   glm::vec3 position{0.0f};
   float yaw = 0.0f;  // radians; 0 looks down -Z
 };
@@ -50,6 +51,7 @@ struct Level {
   std::vector<ScriptAttachment> scripts;
   std::vector<AnimationAttachment> animations;
   std::vector<ecs::Entity> instance_entities;  // per SceneAsset instance (skinned models find theirs)
+  uint32_t weapon_tree = 0;  // the held weapon's placeholder model (a tree of `trees`)
 };
 
 // Brings a loaded scene into the ECS. Entries' extras (docs/LEVELS.md): "path" gives the
