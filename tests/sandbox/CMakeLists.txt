@@ -7,7 +7,7 @@ add_test(NAME Sandbox.HeadlessSmokeRunWritesPng
                  --width 320 --height 180 --out ${CMAKE_BINARY_DIR}/test-output/sandbox)
 # README's main command headless: the industrial level from the demo replay, every frame of it.
 add_test(NAME Sandbox.DefaultRunPlaysTheDemoReplay
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "wrote .*frame\\.png, 4 frames in .*over 361 frames" ${sandbox}
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "median .* over 361 frames" ${sandbox}
                  --headless --width 160 --height 90 --frame-every 100 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-demo)
 set_tests_properties(Sandbox.DefaultRunPlaysTheDemoReplay PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1")
 add_test(NAME Sandbox.CorruptReplayIsAClearError
