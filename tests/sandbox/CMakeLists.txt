@@ -72,3 +72,8 @@ add_test(NAME Sandbox.WindowModeDrawsTheHeadlessFramesAndClosesCleanly
 add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "window closed"
                  ${sandbox} --validation --window-frames 3 --width 640 --height 360 --scene ${level})
+
+# The game without rendering: the demo replay, determinism, replay files.
+add_executable(sandbox_tests game_test.cpp)
+target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing GTest::gtest_main)
+gtest_discover_tests(sandbox_tests PROPERTIES LABELS sandbox)

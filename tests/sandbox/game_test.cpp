@@ -1,0 +1,140 @@
+// The sandbox game as a whole, without rendering: the demo replay through the level (player,
+// collision, scripts, paths, skinning, decals), deterministic for any worker count; replay
+// files round-trip and bad ones are refused with the file and the problem named.
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "halogen/ecs/view.h"
+#include "halogen/gameplay/components.h"
+#include "halogen/render/vk_check.h"
+#include "halogen/sandbox/game.h"
+#include "halogen/sandbox/replay.h"
+#include "halogen/sandbox/smoke.h"
+#include "halogen/testing/golden.h"
+
+namespace halogen::sandbox {
+namespace {
+
+struct DemoRun {
+  gameplay::PlayerState player;
+  std::vector<float> light_intensities;  // every light, entity order
+  std::vector<uint8_t> lights_enabled;
+  std::size_t decals = 0;
+  int ticks_inside_geometry = 0;
+  std::size_t script_errors = 0;
+  float min_z = 1e9f;
+  bool flashlight_on = false;
+  glm::vec3 fox{0.0f};
+};
+
+DemoRun run_demo(uint32_t workers) {
+  jobs::SchedulerConfig config;
+  config.threads = workers;
+  jobs::JobScheduler jobs(config);
+  Game game(load_level(asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
+  const Replay replay = load_replay(asset_path("replays/demo.hreplay"));
+  DemoRun run;
+  const jobs::JobStatus status = jobs.run_main([&] {
+    for (const gameplay::PlayerInput& in : replay.inputs) {
+      game.tick(in);
+      const gameplay::Capsule c = gameplay::player_capsule(game.player().settings(), game.player().state().position,
+                                                           game.player().state().crouched);
+      if (game.collision().overlap_capsule(c)) ++run.ticks_inside_geometry;
+      run.min_z = std::min(run.min_z, game.player().state().position.z);
+    }
+  });
+  EXPECT_TRUE(status.ok()) << status.message;
+  ecs::Registry& r = *game.level().registry;
+  run.player = game.player().state();
+  r.view<const gameplay::LightComponent>().each([&](const gameplay::LightComponent& l) {
+    run.light_intensities.push_back(l.light.intensity);
+    run.lights_enabled.push_back(l.enabled ? 1 : 0);
+  });
+  r.view<const gameplay::DecalComponent>().each([&](const gameplay::DecalComponent&) { ++run.decals; });
+  run.script_errors = game.scripts().errors().size();
+  run.flashlight_on = r.get<gameplay::LightComponent>(game.flashlight()).enabled;
+  r.view<const gameplay::NameComponent, const gameplay::Transform>().each(
+      [&](const gameplay::NameComponent& n, const gameplay::Transform& t) {
+        if (n.name == "fox_courtyard") run.fox = t.position;
+      });
+  return run;
+}
+
+TEST(Game, DemoReplayWalksIntoTheHallShootingWithoutEverEnteringGeometry) {
+  const DemoRun run = run_demo(2);
+  EXPECT_EQ(run.ticks_inside_geometry, 0);
+  EXPECT_LT(run.min_z, -8.0f) << "the player never got into the hall";
+  EXPECT_GT(run.player.position.y, -0.01f) << "fell through the floor";
+  EXPECT_TRUE(run.flashlight_on);
+  EXPECT_GT(run.decals, 5u) << "neither the shots nor the spray script left decals";
+  EXPECT_EQ(run.script_errors, 0u);
+  EXPECT_GE(run.light_intensities.size(), 100u + 1u);  // the level's 107 and the flashlight
+  EXPECT_NE(run.fox, glm::vec3(0.0f));
+}
+
+TEST(Game, DemoReplayIsBitIdenticalForOneAndTwoWorkers) {
+  const DemoRun a = run_demo(1);
+  const DemoRun b = run_demo(2);
+  EXPECT_EQ(std::memcmp(&a.player.position, &b.player.position, sizeof a.player.position), 0);
+  EXPECT_EQ(a.player.yaw, b.player.yaw);
+  EXPECT_EQ(a.player.pitch, b.player.pitch);
+  EXPECT_EQ(a.light_intensities, b.light_intensities);  // flickering tubes: seeded, not clocked
+  EXPECT_EQ(a.lights_enabled, b.lights_enabled);
+  EXPECT_EQ(a.decals, b.decals);
+  EXPECT_EQ(a.fox, b.fox);
+}
+
+std::string test_file(const std::string& name) {
+  const auto dir = std::filesystem::path(testing::test_output_dir()) / "replays";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::string load_error(const std::string& path) {
+  try {
+    load_replay(path);
+  } catch (const render::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Replay, RoundTripsAndRefusesBrokenFilesNamingTheProblem) {
+  Replay replay;
+  replay.level = "levels/industrial.json";
+  replay.seed = 42;
+  for (uint64_t t = 0; t < 100; ++t) replay.inputs.push_back(demo_autopilot(t * 7));
+  const std::string path = test_file("roundtrip.hreplay");
+  save_replay(replay, path);
+  const Replay back = load_replay(path);
+  EXPECT_EQ(back.level, replay.level);
+  EXPECT_EQ(back.seed, 42u);
+  ASSERT_EQ(back.inputs.size(), 100u);
+  EXPECT_EQ(std::memcmp(back.inputs.data(), replay.inputs.data(), 100 * sizeof(gameplay::PlayerInput)), 0);
+
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto write = [&](const std::string& name, const std::string& content) {
+    const std::string p = test_file(name);
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  };
+  EXPECT_NE(load_error(write("truncated.hreplay", bytes.substr(0, bytes.size() - 30))).find("the header says 100 ticks"),
+            std::string::npos);
+  EXPECT_NE(load_error(write("magic.hreplay", "NOTAREPLAYFILE")).find("bad magic"), std::string::npos);
+  std::string version = bytes;
+  version[8] = 9;
+  EXPECT_NE(load_error(write("version.hreplay", version)).find("version 9"), std::string::npos);
+  EXPECT_NE(load_error(write("header.hreplay", bytes.substr(0, 14))).find("truncated in the header"), std::string::npos);
+  std::string nan = bytes;
+  const float bad = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(&nan[bytes.size() - sizeof(gameplay::PlayerInput)], &bad, sizeof bad);
+  EXPECT_NE(load_error(write("nan.hreplay", nan)).find("tick 99 has a non-finite input"), std::string::npos);
+  EXPECT_NE(load_error(test_file("missing.hreplay")).find("does not exist"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace halogen::sandbox
