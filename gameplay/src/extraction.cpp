@@ -16,6 +16,8 @@
 namespace halogen::gameplay {
 namespace {
 
+constexpr uint8_t kCulled = 0, kSmall = 1, kDrawn = 2;  // a caster's fate in cull_casters
+
 void check(jobs::JobStatus status, const char* step) {
   if (!status.ok()) throw std::runtime_error(std::string("extraction ") + step + " failed: " + status.message);
 }
@@ -197,6 +199,45 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   stats.shadow_lists = static_cast<uint32_t>(frame.shadow_lists.size());
 }
 
+// One culling job per chunk of objects for a shadow map or cascade: `classify` says per object
+// bounding sphere whether it is culled, small (skipped) or drawn; drawn objects' DrawTrees are
+// walked for the shadow pass with `lod_ctx`, shadow casters only, into per-chunk lists
+// appended to `out` in chunk order (the same for any worker count).
+template <class Classify>
+void FrameExtractor::cull_casters(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
+                                  const render::DrawContext& lod_ctx, const Classify& classify,
+                                  std::vector<render::DrawPart>& out, uint32_t& culled, uint32_t& small,
+                                  const char* step) {
+  const std::size_t n = objects_.size();
+  shadow_keep_.resize(n);
+  const std::size_t chunks = jobs::chunk_count(0, n, settings_.grain);
+  if (shadow_chunk_parts_.size() < chunks) shadow_chunk_parts_.resize(chunks);
+  check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
+                           [&](std::size_t a, std::size_t b) {
+                             std::vector<render::DrawPart>& chunk = shadow_chunk_parts_[a / settings_.grain];
+                             chunk.clear();
+                             for (std::size_t i = a; i < b; ++i) {
+                               const uint8_t keep = classify(object_spheres_[i]);
+                               shadow_keep_[i] = keep;
+                               if (keep != kDrawn) continue;
+                               const std::size_t first = chunk.size();
+                               render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
+                                                          *objects_[i].prev_world, lod_ctx, chunk);
+                               use_skinned_vertices(objects_[i], chunk, first);
+                               std::size_t kept = first;  // only shadow casters go into the map
+                               for (std::size_t p = first; p < chunk.size(); ++p)
+                                 if (chunk[p].flags & render::kDrawShadowCaster) chunk[kept++] = chunk[p];
+                               chunk.resize(kept);
+                             }
+                           }),
+        step);
+  for (std::size_t c = 0; c < chunks; ++c) out.insert(out.end(), shadow_chunk_parts_[c].begin(), shadow_chunk_parts_[c].end());
+  for (uint8_t k : shadow_keep_) {
+    culled += k == kCulled ? 1 : 0;
+    small += k == kSmall ? 1 : 0;
+  }
+}
+
 void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                                        const render::DrawContext& screen, render::LocalLight& light,
                                        render::FrameDescription& frame, ExtractionStats& stats) {
@@ -217,45 +258,17 @@ void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<
   shadow_ctx.pass = render::kDrawPassShadow;
   const float min_size = settings_.shadow_min_object_size;
 
-  const std::size_t n = objects_.size();
-  shadow_keep_.resize(n);
-  const std::size_t chunks = jobs::chunk_count(0, n, settings_.grain);
-  if (shadow_chunk_parts_.size() < chunks) shadow_chunk_parts_.resize(chunks);
-  check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
-                           [&](std::size_t a, std::size_t b) {
-                             std::vector<render::DrawPart>& out = shadow_chunk_parts_[a / settings_.grain];
-                             out.clear();
-                             for (std::size_t i = a; i < b; ++i) {
-                               const glm::vec4& s = object_spheres_[i];
-                               uint8_t keep = 0;  // 0 culled, 1 small, 2 drawn
-                               const bool inside = cube ? glm::length(glm::vec3(s) - glm::vec3(light_sphere)) <
-                                                              s.w + light_sphere.w
-                                                        : render::sphere_visible(frustum, glm::vec3(s), s.w);
-                               if (inside) {
-                                 const bool small = render::screen_size(s, shadow_ctx) < min_size &&
-                                                    render::screen_size(s, screen) < min_size;
-                                 keep = small ? 1 : 2;
-                               }
-                               shadow_keep_[i] = keep;
-                               if (keep != 2) continue;
-                               const std::size_t first = out.size();
-                               render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
-                                                          *objects_[i].prev_world, shadow_ctx, out);
-                               use_skinned_vertices(objects_[i], out, first);
-                               // Only shadow casters go into the map.
-                               std::size_t kept = first;
-                               for (std::size_t p = first; p < out.size(); ++p)
-                                 if (out[p].flags & render::kDrawShadowCaster) out[kept++] = out[p];
-                               out.resize(kept);
-                             }
-                           }),
-        "shadow culling");
-  for (std::size_t c = 0; c < chunks; ++c)
-    list.parts.insert(list.parts.end(), shadow_chunk_parts_[c].begin(), shadow_chunk_parts_[c].end());
-  for (uint8_t k : shadow_keep_) {
-    stats.shadow_objects_culled += k == 0 ? 1 : 0;
-    stats.shadow_objects_small += k == 1 ? 1 : 0;
-  }
+  cull_casters(
+      scheduler, trees, shadow_ctx,
+      [&](const glm::vec4& s) {
+        const bool inside = cube ? glm::length(glm::vec3(s) - glm::vec3(light_sphere)) < s.w + light_sphere.w
+                                 : render::sphere_visible(frustum, glm::vec3(s), s.w);
+        if (!inside) return kCulled;
+        const bool small =
+            render::screen_size(s, shadow_ctx) < min_size && render::screen_size(s, screen) < min_size;
+        return small ? kSmall : kDrawn;
+      },
+      list.parts, stats.shadow_objects_culled, stats.shadow_objects_small, "shadow culling");
   stats.shadow_parts += static_cast<uint32_t>(list.parts.size());
   light.shadow_list = static_cast<int32_t>(frame.shadow_lists.size());
   frame.shadow_lists.push_back(std::move(list));
@@ -270,43 +283,16 @@ void FrameExtractor::build_cascade_list(jobs::JobScheduler& scheduler, std::span
   render::DrawContext lod_ctx = screen;  // LODs as on screen, parts for the shadow pass
   lod_ctx.pass = render::kDrawPassShadow;
   const float min_size = settings_.shadow_min_object_size;
-  const std::size_t n = objects_.size();
-  shadow_keep_.resize(n);
-  const std::size_t chunks = jobs::chunk_count(0, n, settings_.grain);
-  if (shadow_chunk_parts_.size() < chunks) shadow_chunk_parts_.resize(chunks);
-  check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
-                           [&](std::size_t a, std::size_t b) {
-                             std::vector<render::DrawPart>& out = shadow_chunk_parts_[a / settings_.grain];
-                             out.clear();
-                             for (std::size_t i = a; i < b; ++i) {
-                               const glm::vec4& s = object_spheres_[i];
-                               uint8_t keep = 0;  // 0 culled, 1 small, 2 drawn
-                               if (render::cascade_caster_visible(view_proj, s)) {
-                                 const bool small = 2.0f * s.w / map_size < min_size &&
-                                                    render::screen_size(s, screen) < min_size;
-                                 keep = small ? 1 : 2;
-                               }
-                               shadow_keep_[i] = keep;
-                               if (keep != 2) continue;
-                               const std::size_t first = out.size();
-                               render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
-                                                          *objects_[i].prev_world, lod_ctx, out);
-                               use_skinned_vertices(objects_[i], out, first);
-                               std::size_t kept = first;
-                               for (std::size_t p = first; p < out.size(); ++p)
-                                 if (out[p].flags & render::kDrawShadowCaster) out[kept++] = out[p];
-                               out.resize(kept);
-                             }
-                           }),
-        "cascade culling");
   std::vector<render::DrawPart>& parts = sun.parts[cascade];
   parts.clear();
-  for (std::size_t c = 0; c < chunks; ++c)
-    parts.insert(parts.end(), shadow_chunk_parts_[c].begin(), shadow_chunk_parts_[c].end());
-  for (uint8_t k : shadow_keep_) {
-    stats.cascade_objects_culled += k == 0 ? 1 : 0;
-    stats.cascade_objects_small += k == 1 ? 1 : 0;
-  }
+  cull_casters(
+      scheduler, trees, lod_ctx,
+      [&](const glm::vec4& s) {
+        if (!render::cascade_caster_visible(view_proj, s)) return kCulled;
+        const bool small = 2.0f * s.w / map_size < min_size && render::screen_size(s, screen) < min_size;
+        return small ? kSmall : kDrawn;
+      },
+      parts, stats.cascade_objects_culled, stats.cascade_objects_small, "cascade culling");
   stats.cascade_parts += static_cast<uint32_t>(parts.size());
 }
 

@@ -776,17 +776,15 @@ struct DeferredRenderer::Impl {
     std::memcpy(sun_shadow_buffer.mapped(), &sd, sizeof sd);
   }
 
-  // The sun's cascades, one kCascadeSize tile each, into cascade_map (its own pass, before the
-  // lighting pass reads it).
-  void record_cascades(const FrameDescription& frame, const GpuScene& scene, const RendererSettings& settings,
-                       FrameStats& stats) {
-    const SunShadow& sun = frame.sun_shadow;
-    image_barrier(cmd, cascade_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+  // A depth-only pass into `map` (one of the two 1024x1024 D16 maps), cleared, with the shadow
+  // pipeline, its bias and the scene's buffers bound; end_shadow_pass() makes it a texture again.
+  void begin_shadow_pass(const Image& map, const GpuScene& scene, const RendererSettings& settings) {
+    image_barrier(cmd, map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                   VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                   VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
                   VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-    VkRenderingAttachmentInfo depth_att = depth_attachment(cascade_map.view(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+    VkRenderingAttachmentInfo depth_att = depth_attachment(map.view(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                                                            VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
     info.renderArea = {{0, 0}, {kShadowSize, kShadowSize}};
@@ -801,6 +799,22 @@ struct DeferredRenderer::Impl {
     VkBuffer vb = scene.vertices().handle();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
     vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+  }
+
+  void end_shadow_pass(const Image& map) {
+    vkCmdEndRendering(cmd);
+    image_barrier(cmd, map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  }
+
+  // The sun's cascades, one kCascadeSize tile each, into cascade_map (its own pass, before the
+  // lighting pass reads it).
+  void record_cascades(const FrameDescription& frame, const GpuScene& scene, const RendererSettings& settings,
+                       FrameStats& stats) {
+    const SunShadow& sun = frame.sun_shadow;
+    begin_shadow_pass(cascade_map, scene, settings);
     int bound = 0;
     for (uint32_t c = 0; c < sun.count; ++c) {
       VkViewport vp{float((c % 2) * kCascadeSize), float((c / 2) * kCascadeSize), float(kCascadeSize),
@@ -816,11 +830,7 @@ struct DeferredRenderer::Impl {
       stats.cascade_draws += static_cast<uint32_t>(sun.parts[c].size());
     }
     stats.cascades = sun.count;
-    vkCmdEndRendering(cmd);
-    image_barrier(cmd, cascade_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    end_shadow_pass(cascade_map);
   }
 
   // Following draws run only if light `light`'s occlusion query found pixels.
@@ -835,27 +845,8 @@ struct DeferredRenderer::Impl {
   // conditional rendering is on (a light that lit nothing costs no shadow draws).
   void record_shadow_map(const FrameDescription& frame, const GpuScene& scene, int32_t list, uint32_t light,
                          bool conditional, const RendererSettings& settings, FrameStats& stats) {
-    image_barrier(cmd, shadow_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                  VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                  VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
-    VkRenderingAttachmentInfo depth_att = depth_attachment(shadow_map.view(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                                           VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
-    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    info.renderArea = {{0, 0}, {kShadowSize, kShadowSize}};
-    info.layerCount = 1;
-    info.pDepthAttachment = &depth_att;
-    vkCmdBeginRendering(cmd, &info);
-    if (conditional) begin_predicate(light);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline);
-    vkCmdSetDepthBias(cmd, settings.shadow_bias_constant, 0.0f, settings.shadow_bias_slope);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 0, 1, &shadow_frame_set, 0,
-                            nullptr);
-    VkDeviceSize zero = 0;
-    VkBuffer vb = scene.vertices().handle();
-    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
-    vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+    begin_shadow_pass(shadow_map, scene, settings);
+    if (conditional) begin_predicate(light);  // after the binds, which it would not skip anyway
     int bound = 0;
     const ShadowList& sl = frame.shadow_lists[list];
     const uint32_t faces = std::clamp<uint32_t>(sl.faces, 1, 6);
@@ -875,11 +866,7 @@ struct DeferredRenderer::Impl {
     }
     stats.shadow_draws += static_cast<uint32_t>(sl.parts.size()) * faces;
     if (conditional) ctx.cmd_end_conditional_rendering(cmd);
-    vkCmdEndRendering(cmd);
-    image_barrier(cmd, shadow_map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    end_shadow_pass(shadow_map);
   }
 
   void timestamp(uint32_t query) {

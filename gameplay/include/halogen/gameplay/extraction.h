@@ -97,6 +97,10 @@ class FrameExtractor {
   void build_shadow_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                          const render::DrawContext& screen, render::LocalLight& light, render::FrameDescription& frame,
                          ExtractionStats& stats);
+  template <class Classify>
+  void cull_casters(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
+                    const render::DrawContext& lod_ctx, const Classify& classify, std::vector<render::DrawPart>& out,
+                    uint32_t& culled, uint32_t& small, const char* step);
   void build_cascade_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                           const render::DrawContext& screen, uint32_t cascade, render::FrameDescription& frame,
                           ExtractionStats& stats);
