@@ -51,6 +51,7 @@ struct Options {
   uint32_t frame_every = 0;    // headless: write every Nth frame to <out>/frames (0: only the last)
   std::string screenshot;
   bool no_overlay = false;
+  bool resize_test = false;
   std::string replay;   // play this replay's inputs
   std::string record;   // write the run's inputs here
   bool autopilot = false;  // inputs from the demo autopilot (records the demo replay)
@@ -217,6 +218,19 @@ int run(const Options& opt) {
       const double frame_seconds = opt.window_frames ? 1.0 / opt.fps : std::chrono::duration<double>(now - last).count();
       frame_ms = std::chrono::duration<double, std::milli>(now - last).count();
       last = now;
+      // --resize-test: grow the window a third of the way through, restore it at two thirds (the
+      // swapchain, the renderer's targets and the overlay's framebuffers are rebuilt twice).
+      if (opt.resize_test && opt.window_frames >= 3) {
+        const uint32_t big_w = opt.width * 3 / 2, big_h = opt.height * 3 / 2;
+        if (drawn == opt.window_frames / 3 && window->width() == opt.width) {
+          window->set_size(big_w, big_h);
+          std::printf("resized to %ux%u\n", big_w, big_h);
+        }
+        if (drawn == 2 * opt.window_frames / 3 && window->width() != opt.width) {
+          window->set_size(opt.width, opt.height);
+          std::printf("resized back to %ux%u\n", opt.width, opt.height);
+        }
+      }
       const bool final_frame = opt.window_frames && drawn + 1 >= opt.window_frames;
       if (final_frame && !opt.screenshot.empty()) window->capture_next();
       bool drew = false;
@@ -248,7 +262,8 @@ int run(const Options& opt) {
       }
     }
     save_recording();
-    std::printf("window closed after %llu ticks\n", static_cast<unsigned long long>(game.ticks()));
+    std::printf("window closed after %llu ticks (%ux%u)\n", static_cast<unsigned long long>(game.ticks()),
+                window->width(), window->height());
     return 0;
   }
 
@@ -345,6 +360,8 @@ int main(int argc, char** argv) {
                  "window mode: close after this many frames, each advancing 1/fps (tests); 0 runs until closed");
   app.add_option("--screenshot", opt.screenshot, "window mode: write the last frame's window image here (PNG)");
   app.add_flag("--no-overlay", opt.no_overlay, "window mode: no debug overlay");
+  app.add_flag("--resize-test", opt.resize_test,
+               "window mode with --window-frames: resize the window up and back during the run (tests)");
   app.add_option("--replay", opt.replay,
                  "play a recorded replay's inputs (headless default with the default level: assets/replays/demo.hreplay)");
   app.add_option("--record", opt.record, "record the run's inputs, one per tick, into this replay file");

@@ -61,17 +61,18 @@ add_test(NAME Sandbox.IndustrialLevelHeadlessMatchesGolden
                  --scene ${level})
 set_tests_properties(Sandbox.IndustrialLevelHeadlessMatchesGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      FAIL_REGULAR_EXPRESSION "vulkan validation")
-# The same frames in a real window under Xvfb (overlay off so the image is comparable): the
-# window's image must match the headless golden; the window then closes cleanly. A second run
+# The same frames in a real window under Xvfb (overlay off so the image is comparable), resized
+# up and back on the way: the window's last image must match the headless golden; the window
+# then closes cleanly. A second run
 # with the overlay on must also be free of validation messages.
 add_test(NAME Sandbox.WindowModeDrawsTheHeadlessFramesAndClosesCleanly
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/window_matches_golden.sh
                  ${PROJECT_SOURCE_DIR}/tests/golden/sandbox_industrial_320x180.png
                  ${CMAKE_BINARY_DIR}/test-output/sandbox-window.png ${sandbox} --validation --no-overlay
-                 --window-frames 10 --width 320 --height 180 --scene ${level})
+                 --window-frames 10 --resize-test --width 320 --height 180 --scene ${level})
 add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "window closed"
-                 ${sandbox} --validation --window-frames 3 --width 640 --height 360 --scene ${level})
+                 ${sandbox} --validation --window-frames 6 --resize-test --width 640 --height 360 --scene ${level})
 
 # The game without rendering: the demo replay, determinism, replay files.
 add_executable(sandbox_tests game_test.cpp)

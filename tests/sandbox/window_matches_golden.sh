@@ -13,4 +13,5 @@ echo "$output"
 if [ "$rc" -ne 0 ]; then echo "FAIL: exit code $rc"; exit 1; fi
 if grep -q "vulkan validation" <<<"$output"; then echo "FAIL: validation messages"; exit 1; fi
 if ! grep -q "window closed" <<<"$output"; then echo "FAIL: the window did not close cleanly"; exit 1; fi
+if grep -q -- "--resize-test" <<<"$*" && ! grep -q "resized back" <<<"$output"; then echo "FAIL: no resize happened"; exit 1; fi
 idiff -fail 0.02 -failpercent 0.1 -hardfail 0.25 "$shot" "$golden"
