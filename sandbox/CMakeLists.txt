@@ -9,6 +9,11 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(glfw3 REQUIRED)
 find_package(Vulkan REQUIRED)
 set(imgui_backends /usr/share/doc/libimgui-dev/examples/backends)
+if(NOT EXISTS ${imgui_backends}/imgui_impl_vulkan.cpp OR NOT EXISTS ${imgui_backends}/imgui_impl_glfw.cpp)
+  message(FATAL_ERROR "Dear ImGui's GLFW/Vulkan backend sources are missing from ${imgui_backends}: "
+                      "reinstall libimgui-dev (apt-get install --reinstall libimgui-dev); an image that "
+                      "excludes /usr/share/doc from packages (dpkg path-exclude) must keep this folder")
+endif()
 add_library(halogen_imgui_backends STATIC ${imgui_backends}/imgui_impl_glfw.cpp ${imgui_backends}/imgui_impl_vulkan.cpp)
 target_include_directories(halogen_imgui_backends SYSTEM PUBLIC /usr/include/imgui/backends)
 target_link_libraries(halogen_imgui_backends PUBLIC PkgConfig::IMGUI glfw Vulkan::Vulkan)
