@@ -7,6 +7,7 @@ add_library(halogen_gameplay
   src/animation_system.cpp
   src/collision.cpp
   src/components.cpp
+  src/decals.cpp
   src/extraction.cpp
   src/job_executor.cpp
   src/path_follower.cpp

@@ -9,22 +9,12 @@
 
 #include "halogen/ecs/system_context.h"
 #include "halogen/gameplay/components.h"
+#include "halogen/gameplay/decals.h"
 #include "halogen/gameplay/animation_system.h"
 #include "halogen/gameplay/path_follower.h"
 #include "halogen/gameplay/transform_system.h"
 
 namespace halogen::sandbox {
-
-void add_decal_lifetime_system(ecs::Scheduler& scheduler, float tick_seconds) {
-  scheduler.add_system("decal_lifetimes", ecs::Access().write<gameplay::DecalComponent>(),
-                       [tick_seconds](ecs::SystemContext& ctx) {
-                         ctx.view<gameplay::DecalComponent>().each([&](ecs::Entity e, const gameplay::DecalComponent&) {
-                           gameplay::DecalComponent& d = ctx.write<gameplay::DecalComponent>(e);
-                           d.age += tick_seconds;
-                           if (d.lifetime > 0.0f && d.age >= d.lifetime) ctx.commands().destroy(e);
-                         });
-                       });
-}
 
 Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
     : level_(std::move(level)), jobs_(jobs), executor_(jobs), clock_(tick_seconds) {
@@ -49,7 +39,7 @@ Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
   scripts::add_script_system(systems_, *scripts_);
   gameplay::add_path_follower_system(systems_, dt);
   animation_->add_to(systems_, jobs_, sim_time_);
-  add_decal_lifetime_system(systems_, dt);
+  gameplay::add_decal_system(systems_, dt);
   gameplay::add_transform_system(systems_);
 }
 

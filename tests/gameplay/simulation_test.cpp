@@ -4,6 +4,7 @@
 
 #include "halogen/ecs/registry.h"
 #include "halogen/gameplay/components.h"
+#include "halogen/gameplay/decals.h"
 #include "halogen/gameplay/extraction.h"
 #include "halogen/gameplay/path_follower.h"
 #include "halogen/gameplay/simulation.h"
@@ -56,6 +57,28 @@ TEST(PathFollower, WalksThePolylineAtItsSpeedFacingTheWayItGoes) {
   for (int i = 0; i < 60 * 5; ++i) update_path_followers(r, 1.0f / 60.0f);  // 24 m: ping-pong, back 4 m
   EXPECT_NEAR(r.get<Transform>(e).position.x, 10.0f, 1e-3f);
   EXPECT_NEAR(r.get<Transform>(e).position.z, -6.0f, 1e-3f);
+}
+
+TEST(Decals, ExpireAtTheirLifetimeAndTheCapKeepsExactlyTheNewest) {
+  ecs::Registry r;
+  std::vector<ecs::Entity> spawned;
+  DecalSettings settings;
+  settings.max_live = 8;
+  // One decal per tick for 20 ticks (forever-lived), plus one that lives 0.05 s.
+  const ecs::Entity brief = r.create();
+  r.emplace<DecalComponent>(brief, DecalComponent{.lifetime = 0.05f});
+  for (int t = 0; t < 20; ++t) {
+    const ecs::Entity e = r.create();
+    r.emplace<DecalComponent>(e);
+    spawned.push_back(e);
+    update_decals(r, 1.0f / 60.0f, settings);
+  }
+  EXPECT_FALSE(r.valid(brief)) << "a decal outlived its lifetime";
+  std::size_t live = 0;
+  r.view<const DecalComponent>().each([&](const DecalComponent&) { ++live; });
+  EXPECT_EQ(live, 8u);
+  for (std::size_t i = 0; i < spawned.size(); ++i)
+    EXPECT_EQ(r.valid(spawned[i]), i >= spawned.size() - 8) << "decal " << i;
 }
 
 TEST(Interpolation, MovingObjectsAndLightsAreDrawnBetweenTheLastTwoTicks) {

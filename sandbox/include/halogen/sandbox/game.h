@@ -79,8 +79,4 @@ class Game {
   bool has_prev_view_ = false;
 };
 
-// The decal-lifetime system: ages every DecalComponent by dt and destroys the entities whose
-// lifetime has run out (0 lives forever).
-void add_decal_lifetime_system(ecs::Scheduler& scheduler, float tick_seconds);
-
 }  // namespace halogen::sandbox
