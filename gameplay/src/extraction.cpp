@@ -24,6 +24,19 @@ void check(jobs::JobStatus status, const char* step) {
 
 }  // namespace
 
+glm::mat4 decal_box(const glm::vec3& position, const DecalComponent& d) {
+  const glm::vec3 n = glm::length(d.normal) > 1e-6f ? glm::normalize(d.normal) : glm::vec3(0, 1, 0);
+  const glm::vec3 up = std::abs(n.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+  const glm::vec3 x = glm::normalize(glm::cross(up, n));
+  const glm::vec3 y = glm::cross(n, x);
+  glm::mat4 m(1.0f);
+  m[0] = glm::vec4(x * d.size.x, 0.0f);
+  m[1] = glm::vec4(y * d.size.y, 0.0f);
+  m[2] = glm::vec4(n * d.depth, 0.0f);  // local +Z out of the surface: -Z projects into it
+  m[3] = glm::vec4(position, 1.0f);
+  return m;
+}
+
 glm::mat4 interpolate_ticks(const glm::mat4& prev, const glm::mat4& current, float alpha) {
   return prev + (current - prev) * alpha;
 }
@@ -181,7 +194,34 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
     build_shadow_list(scheduler, trees, draw_ctx, light, frame, stats);
   }
 
-  // 5. the sun's cascades: the first casting sun, one culling job per cascade
+  // 5. decals: the visible projection boxes, oldest first, faded over the last fifth of their
+  // lifetime (the decal pass draws them in this order, so newer ones land on top)
+  frame.decals.clear();
+  decal_order_.clear();
+  registry.view<const Transform, const DecalComponent>().each(
+      [&](ecs::Entity e, const Transform& t, const DecalComponent& d) {
+        render::Decal decal;
+        decal.box = decal_box(t.position, d);
+        decal.material = d.material;
+        decal.opacity = d.lifetime > 0.0f ? std::clamp((d.lifetime - d.age) / (0.2f * d.lifetime), 0.0f, 1.0f) : 1.0f;
+        const float radius = 0.5f * glm::length(glm::vec3(d.size, d.depth));
+        if (decal.opacity <= 0.0f || !render::sphere_visible(frustum, t.position, radius)) {
+          ++stats.decals_culled;
+          return;
+        }
+        decal_order_.push_back({d.age, e, static_cast<uint32_t>(frame.decals.size())});
+        frame.decals.push_back(decal);
+      });
+  std::sort(decal_order_.begin(), decal_order_.end(), [](const DecalOrder& a, const DecalOrder& b) {
+    if (a.age != b.age) return a.age > b.age;
+    return a.entity.index != b.entity.index ? a.entity.index < b.entity.index : a.entity.generation < b.entity.generation;
+  });
+  decals_sorted_.clear();
+  for (const DecalOrder& o : decal_order_) decals_sorted_.push_back(frame.decals[o.slot]);
+  frame.decals.swap(decals_sorted_);
+  stats.decals = static_cast<uint32_t>(frame.decals.size());
+
+  // 6. the sun's cascades: the first casting sun, one culling job per cascade
   frame.sun_shadow = render::SunShadow{};
   for (std::size_t s = 0; s < frame.suns.size(); ++s) {
     if (!frame.suns[s].cast_shadows) continue;

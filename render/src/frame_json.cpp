@@ -72,6 +72,9 @@ std::string frame_to_json(const FrameDescription& f) {
     shadow_lists.push_back({{"view_proj", faces}, {"parts", l.parts.size()}});
   }
   j["shadow_lists"] = shadow_lists;
+  json decals = json::array();
+  for (const Decal& d : f.decals) decals.push_back({{"box", mat(d.box)}, {"material", d.material}, {"opacity", d.opacity}});
+  j["decals"] = decals;
   j["ambient"] = vec(f.ambient);
   j["background"] = vec(f.background);
   return j.dump(1);

@@ -321,5 +321,42 @@ TEST(Extraction, NoCastingSunMeansNoCascades) {
   EXPECT_EQ(stats.cascade_parts, 0u);
 }
 
+TEST(Extraction, DecalsBecomeProjectionBoxesOldestFirstFadedAndCulled) {
+  Level level;
+  auto spawn_decal = [&](glm::vec3 p, float age, float lifetime) {
+    const ecs::Entity e = level.registry.create();
+    level.registry.emplace<Transform>(e, Transform{p});
+    DecalComponent d;
+    d.normal = glm::vec3(0, 1, 0);
+    d.size = glm::vec2(0.4f, 0.2f);
+    d.depth = 0.1f;
+    d.material = 3;
+    d.age = age;
+    d.lifetime = lifetime;
+    level.registry.emplace<DecalComponent>(e, d);
+  };
+  spawn_decal({0, 0, -2}, 1.0f, 0.0f);    // in view, forever
+  spawn_decal({1, 0, -3}, 5.0f, 10.0f);   // in view, older, not fading yet
+  spawn_decal({-1, 0, -3}, 9.0f, 10.0f);  // in view, oldest, half faded (last fifth of 10 s)
+  spawn_decal({0, 0, 40}, 0.5f, 0.0f);    // behind the camera
+  spawn_decal({0, 0, -4}, 10.5f, 10.0f);  // expired: fully faded
+  ExtractionStats stats;
+  const render::FrameDescription frame = extract_with(2, level, stats);
+  ASSERT_EQ(frame.decals.size(), 3u);
+  EXPECT_EQ(stats.decals, 3u);
+  EXPECT_EQ(stats.decals_culled, 2u);
+  EXPECT_EQ(glm::vec3(frame.decals[0].box[3]), glm::vec3(-1, 0, -3));  // oldest first
+  EXPECT_NEAR(frame.decals[0].opacity, 0.5f, 1e-5f);
+  EXPECT_EQ(glm::vec3(frame.decals[1].box[3]), glm::vec3(1, 0, -3));
+  EXPECT_EQ(frame.decals[1].opacity, 1.0f);
+  EXPECT_EQ(glm::vec3(frame.decals[2].box[3]), glm::vec3(0, 0, -2));
+  EXPECT_EQ(frame.decals[2].material, 3u);
+  // The box: +Z along the normal scaled by the depth, X and Y across the surface.
+  EXPECT_NEAR(glm::length(glm::vec3(frame.decals[2].box[2])), 0.1f, 1e-6f);
+  EXPECT_NEAR(frame.decals[2].box[2].y, 0.1f, 1e-6f);
+  EXPECT_NEAR(glm::length(glm::vec3(frame.decals[2].box[0])), 0.4f, 1e-6f);
+  EXPECT_NEAR(glm::length(glm::vec3(frame.decals[2].box[1])), 0.2f, 1e-6f);
+}
+
 }  // namespace
 }  // namespace halogen::gameplay

@@ -12,7 +12,8 @@
 //   4. shadows  per visible shadow-casting light whose shadow has not faded out: its own
 //               culling job (a spot's frustum, a point light's sphere), small objects skipped,
 //               DrawTrees walked for the shadow pass into the light's ShadowList
-//   5. cascades the first shadow-casting sun: its stabilised cascades (render/cascades.h), and
+//   5. decals  visible DecalComponents as projection boxes, oldest first, lifetime fade applied
+//   6. cascades the first shadow-casting sun: its stabilised cascades (render/cascades.h), and
 //               per cascade a culling job keeping casters inside it or between it and the sun
 // Scratch arrays persist across frames, so a steady frame allocates nothing new.
 // Must run inside a job (JobScheduler::run_main).
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "halogen/ecs/registry.h"
+#include "halogen/gameplay/components.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/frame.h"
 #include "halogen/spu_jobs/scheduler.h"
@@ -50,6 +52,10 @@ struct CameraView {
 // backwards (the motion-vector origin of an interpolated frame).
 glm::mat4 interpolate_ticks(const glm::mat4& prev, const glm::mat4& current, float alpha);
 
+// The projection box of a decal at `position` (render::Decal::box): the unit cube scaled to
+// size x size x depth, its +Z along the surface normal.
+glm::mat4 decal_box(const glm::vec3& position, const DecalComponent& decal);
+
 struct ExtractionSettings {
   std::size_t grain = 256;  // objects per job in the cull and build steps
   // The talk's "skip small objects: small in shadow map and on screen": an object is left out
@@ -72,6 +78,8 @@ struct ExtractionStats {
   uint32_t cascade_parts = 0;           // DrawParts in all sun cascades
   uint32_t cascade_objects_culled = 0;  // outside a cascade (summed over cascades)
   uint32_t cascade_objects_small = 0;   // skipped as small in the cascade and on screen
+  uint32_t decals = 0;                  // in the frame
+  uint32_t decals_culled = 0;           // outside the view, or faded out
 };
 
 class FrameExtractor {
@@ -109,6 +117,13 @@ class FrameExtractor {
   std::vector<uint8_t> shadow_keep_;
   std::vector<std::vector<render::DrawPart>> shadow_chunk_parts_;
   std::vector<Object> objects_;
+  struct DecalOrder {
+    float age;
+    ecs::Entity entity;
+    uint32_t slot;
+  };
+  std::vector<DecalOrder> decal_order_;
+  std::vector<render::Decal> decals_sorted_;
   std::vector<glm::mat4> interpolated_;  // display and motion-origin matrices of moving objects
   std::vector<uint32_t> skinned_objects_;
   std::vector<glm::vec4> object_spheres_;

@@ -127,12 +127,22 @@ struct ShadowList {
   std::vector<DrawPart> parts;           // drawn into every face
 };
 
+// A box-projected decal for the decal pass (issue 7): the unit cube [-0.5, 0.5]^3 under
+// `box` is the projection volume (its local -Z is the projection direction, into the surface);
+// `material` indexes the level's decal materials; `opacity` already holds the lifetime fade.
+struct Decal {
+  glm::mat4 box{1.0f};
+  uint32_t material = 0;
+  float opacity = 1.0f;
+};
+
 struct FrameDescription {
   View view;
   std::vector<DrawPart> opaque;
   std::vector<DirectionalLight> suns;
   std::vector<LocalLight> lights;
   std::vector<ShadowList> shadow_lists;
+  std::vector<Decal> decals;  // visible decals, oldest first (drawn in this order)
   SunShadow sun_shadow;
   Sky sky;
   glm::vec3 ambient{0.03f};
