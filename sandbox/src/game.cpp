@@ -132,6 +132,11 @@ void Game::place_held_items() {
   r.write<gameplay::Transform>(weapon_) = t;
 }
 
+void Game::place_player(const glm::vec3& feet, float yaw, float pitch) {
+  player_.spawn(feet, yaw, pitch);
+  place_held_items();
+}
+
 uint32_t Game::advance(double frame_seconds, const std::function<gameplay::PlayerInput(uint64_t)>& input_for) {
   const uint32_t n = clock_.advance(frame_seconds);
   for (uint32_t i = 0; i < n; ++i) tick(input_for ? input_for(ticks_) : gameplay::PlayerInput{});

@@ -87,6 +87,39 @@ TEST(Game, DemoReplayIsBitIdenticalForOneAndTwoWorkers) {
   EXPECT_EQ(a.fox, b.fox);
 }
 
+TEST(Game, UsingTheSwitchByTheDoorTogglesTheLightsUnderTheCatwalk) {
+  jobs::JobScheduler jobs(jobs::SchedulerConfig{});
+  Game game(load_level(asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
+  ecs::Registry& r = *game.level().registry;
+  auto catwalk_lights_on = [&] {
+    int on = 0, total = 0;
+    r.view<const gameplay::NameComponent, const gameplay::LightComponent>().each(
+        [&](const gameplay::NameComponent& n, const gameplay::LightComponent& l) {
+          if (n.name.rfind("under_catwalk_", 0) != 0) return;
+          ++total;
+          on += l.enabled ? 1 : 0;
+        });
+    EXPECT_EQ(total, 8);
+    return on;
+  };
+  ASSERT_TRUE(jobs.run_main([&] {
+                    game.tick();  // scripts load
+                    ASSERT_EQ(catwalk_lights_on(), 8);
+                    // In the hall, facing the switch on the front wall (yaw pi looks down +Z).
+                    game.place_player({2.6f, 0.0f, -7.0f}, 3.14159265f, -0.39f);
+                    gameplay::PlayerInput use;
+                    use.use = true;
+                    game.tick(use);  // the use ray hits the switch: a "use" event
+                    for (int i = 0; i < 3; ++i) game.tick();  // the switch script sees it next tick
+                    EXPECT_EQ(catwalk_lights_on(), 0) << "the switch did not turn the lights off";
+                    game.tick(gameplay::PlayerInput{});
+                    game.tick(use);  // press again: back on
+                    for (int i = 0; i < 3; ++i) game.tick();
+                    EXPECT_EQ(catwalk_lights_on(), 8);
+                    EXPECT_TRUE(game.scripts().errors().empty());
+                  }).ok());
+}
+
 std::string test_file(const std::string& name) {
   const auto dir = std::filesystem::path(testing::test_output_dir()) / "replays";
   std::filesystem::create_directories(dir);

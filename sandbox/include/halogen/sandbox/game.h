@@ -40,6 +40,9 @@ class Game {
   // The frame to draw now (interpolated), for a viewport of `aspect`. Must run inside a job.
   void extract(float aspect, render::FrameDescription& frame);
 
+  // Puts the player's feet at `feet` looking along (yaw, pitch), at rest (tests, tools).
+  void place_player(const glm::vec3& feet, float yaw, float pitch);
+
   Level& level() { return level_; }
   const gameplay::PlayerController& player() const { return player_; }
   const gameplay::CollisionWorld& collision() const { return collision_; }
