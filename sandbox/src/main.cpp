@@ -1,5 +1,6 @@
-// halogen_sandbox: README's main job. Headless (no display, or --headless) it renders the smoke
-// scene, writes a PNG and prints its path with the frame time; with a display it opens a window.
+// halogen_sandbox: README's main job. With a display it opens a window on the industrial level
+// and the player plays (keyboard, mouse, debug overlay); headless (no display, or --headless) it
+// plays the demo replay offscreen, writes frames and a summary and prints where.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -107,7 +108,8 @@ int run(const Options& opt) {
   const double t_pipeline_ms = ms_since(t_pipelines);
 
   const auto t_load = Clock::now();
-  // A .json scene description, or a glTF (default FlightHelmet) framed and lit as the smoke scene.
+  // A .json level or scene description (default: the industrial level), or a glTF framed and lit
+  // as the smoke scene.
   const std::string default_level = halogen::sandbox::asset_path("levels/industrial.json");
   const std::string scene_path = opt.scene.empty() ? default_level : opt.scene;
   const bool is_description = scene_path.size() > 5 && scene_path.ends_with(".json");
@@ -343,7 +345,7 @@ int run(const Options& opt) {
 
 int main(int argc, char** argv) {
   Options opt;
-  CLI::App app{"Halogen sandbox: renders the smoke scene (headless) or opens a window"};
+  CLI::App app{"Halogen sandbox: plays the industrial level in a window, or its demo replay headless"};
   app.add_flag("--headless", opt.headless, "render offscreen even when a display is present");
   app.add_option("--out", opt.out_dir, "folder for frames and stats (headless)");
   app.add_option("--device", opt.device, "Vulkan device name substring (also HALOGEN_DEVICE)");

@@ -24,7 +24,7 @@ struct PlayerStart {
 };
 
 // A script the level attaches (an entry's extras "script", or the file's "scripts" list with no
-// entity): run by the scripting layer once it is wired in.
+// entity): Game gives it a ScriptComponent (or a level script) for the scripting layer.
 struct ScriptAttachment {
   ecs::Entity entity = ecs::null_entity;  // null: a level script
   std::string path;  // as the level file writes it: relative to Level::script_root
