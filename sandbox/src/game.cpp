@@ -127,7 +127,7 @@ void Game::place_held_items() {
   glm::decompose(eye * glm::translate(glm::mat4(1.0f), {0.15f, -0.12f, -0.1f}), t.scale, t.rotation, t.position,
                  skew, perspective);
   r.write<gameplay::Transform>(flashlight_) = t;
-  glm::decompose(eye * glm::translate(glm::mat4(1.0f), {0.16f, -0.15f, -0.36f}), t.scale, t.rotation, t.position,
+  glm::decompose(eye * glm::translate(glm::mat4(1.0f), {0.15f, -0.14f, -0.46f}), t.scale, t.rotation, t.position,
                  skew, perspective);
   r.write<gameplay::Transform>(weapon_) = t;
 }

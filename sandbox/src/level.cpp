@@ -151,7 +151,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     gunmetal.metallic = 0.8f;
     gunmetal.roughness = 0.35f;
     const uint32_t material = render::add_material(level.asset, gunmetal);
-    const uint32_t mesh = render::add_box(level.asset, {0.025f, 0.035f, 0.16f}, glm::mat4(1.0f), material);
+    const uint32_t mesh = render::add_box(level.asset, {0.02f, 0.028f, 0.13f}, glm::mat4(1.0f), material);
     level.asset.instances.pop_back();  // placed by the game each tick, not by the asset
     level.weapon_tree = static_cast<uint32_t>(level.trees.size());
     level.trees.push_back(render::single_mesh_tree(level.asset, mesh));

@@ -24,6 +24,7 @@
 #include "halogen/render/vk_check.h"
 #include "halogen/render/window.h"
 #include "halogen/ecs/scheduler.h"
+#include "halogen/gameplay/components.h"
 #include "halogen/gameplay/job_executor.h"
 #include "halogen/gameplay/transform_system.h"
 #include "halogen/sandbox/debug_overlay.h"
@@ -245,6 +246,12 @@ int run(const Options& opt) {
           model.extraction = &game.extraction_stats();
           model.frame_ms = frame_ms;
           model.ticks = game.ticks();
+          // The first sun's shadow toggles (used at once: the pointers do not outlive the call).
+          game.level().registry->view<halogen::gameplay::SunComponent>().each([&](halogen::gameplay::SunComponent& sun) {
+            if (model.sun_shadows) return;
+            model.sun_shadows = &sun.sun.cast_shadows;
+            model.stabilize_cascades = &sun.sun.cascades.stabilize;
+          });
           overlay->build(renderer.settings(), model);
         }
         drew = window->draw([&](const halogen::render::ExternalTarget& target, uint32_t w, uint32_t h) {
