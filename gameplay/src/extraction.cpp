@@ -16,7 +16,7 @@
 namespace halogen::gameplay {
 namespace {
 
-constexpr uint8_t kCulled = 0, kSmall = 1, kDrawn = 2;  // a caster's fate in cull_casters
+constexpr uint8_t kCulled = 0, kSmall = 1, kDrawn = 2;  // an object's fate in build_display_list
 
 void check(jobs::JobStatus status, const char* step) {
   if (!status.ok()) throw std::runtime_error(std::string("extraction ") + step + " failed: " + status.message);
@@ -162,23 +162,11 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
         "light culling");
 
   // 3. build the display list, one chunk per job, concatenated in chunk order
-  const std::size_t chunks = jobs::chunk_count(0, n, settings_.grain);
-  if (chunk_parts_.size() < chunks) chunk_parts_.resize(chunks);
-  check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
-                           [&](std::size_t a, std::size_t b) {
-                             std::vector<render::DrawPart>& out = chunk_parts_[a / settings_.grain];
-                             out.clear();
-                             for (std::size_t i = a; i < b; ++i) {
-                               if (!object_visible_[i]) continue;
-                               const std::size_t first = out.size();
-                               render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
-                                                          *objects_[i].prev_world, draw_ctx, out);
-                               use_skinned_vertices(objects_[i], out, first);
-                             }
-                           }),
-        "display list");
   frame.opaque.clear();
-  for (std::size_t c = 0; c < chunks; ++c) frame.opaque.insert(frame.opaque.end(), chunk_parts_[c].begin(), chunk_parts_[c].end());
+  uint32_t unused_culled = 0, unused_small = 0;  // objects_culled is counted from object_visible_
+  build_display_list(
+      scheduler, trees, draw_ctx, [&](std::size_t i) { return object_visible_[i] ? kDrawn : kCulled; },
+      /*casters_only=*/false, frame.opaque, unused_culled, unused_small, "display list");
   frame.lights.clear();
   for (std::size_t i = 0; i < lights_.size(); ++i)
     if (light_visible_[i]) frame.lights.push_back(lights_[i]);
@@ -239,40 +227,41 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   stats.shadow_lists = static_cast<uint32_t>(frame.shadow_lists.size());
 }
 
-// One culling job per chunk of objects for a shadow map or cascade: `classify` says per object
-// bounding sphere whether it is culled, small (skipped) or drawn; drawn objects' DrawTrees are
-// walked for the shadow pass with `lod_ctx`, shadow casters only, into per-chunk lists
-// appended to `out` in chunk order (the same for any worker count).
+// One job per chunk of objects: `classify(i)` says whether object i is culled, small (skipped)
+// or drawn; drawn objects' DrawTrees are walked with `lod_ctx` (shadow casters only when
+// `casters_only`) into per-chunk lists appended to `out` in chunk order, so the list is the
+// same for any worker count. Serves the main view, every shadow map and every cascade.
 template <class Classify>
-void FrameExtractor::cull_casters(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
-                                  const render::DrawContext& lod_ctx, const Classify& classify,
-                                  std::vector<render::DrawPart>& out, uint32_t& culled, uint32_t& small,
-                                  const char* step) {
+void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
+                                        const render::DrawContext& lod_ctx, const Classify& classify,
+                                        bool casters_only, std::vector<render::DrawPart>& out, uint32_t& culled,
+                                        uint32_t& small, const char* step) {
   const std::size_t n = objects_.size();
-  shadow_keep_.resize(n);
+  keep_.resize(n);
   const std::size_t chunks = jobs::chunk_count(0, n, settings_.grain);
-  if (shadow_chunk_parts_.size() < chunks) shadow_chunk_parts_.resize(chunks);
+  if (chunk_parts_.size() < chunks) chunk_parts_.resize(chunks);
   check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
                            [&](std::size_t a, std::size_t b) {
-                             std::vector<render::DrawPart>& chunk = shadow_chunk_parts_[a / settings_.grain];
+                             std::vector<render::DrawPart>& chunk = chunk_parts_[a / settings_.grain];
                              chunk.clear();
                              for (std::size_t i = a; i < b; ++i) {
-                               const uint8_t keep = classify(object_spheres_[i]);
-                               shadow_keep_[i] = keep;
+                               const uint8_t keep = classify(i);
+                               keep_[i] = keep;
                                if (keep != kDrawn) continue;
                                const std::size_t first = chunk.size();
                                render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
                                                           *objects_[i].prev_world, lod_ctx, chunk);
                                use_skinned_vertices(objects_[i], chunk, first);
-                               std::size_t kept = first;  // only shadow casters go into the map
+                               if (!casters_only) continue;
+                               std::size_t kept = first;
                                for (std::size_t p = first; p < chunk.size(); ++p)
                                  if (chunk[p].flags & render::kDrawShadowCaster) chunk[kept++] = chunk[p];
                                chunk.resize(kept);
                              }
                            }),
         step);
-  for (std::size_t c = 0; c < chunks; ++c) out.insert(out.end(), shadow_chunk_parts_[c].begin(), shadow_chunk_parts_[c].end());
-  for (uint8_t k : shadow_keep_) {
+  for (std::size_t c = 0; c < chunks; ++c) out.insert(out.end(), chunk_parts_[c].begin(), chunk_parts_[c].end());
+  for (uint8_t k : keep_) {
     culled += k == kCulled ? 1 : 0;
     small += k == kSmall ? 1 : 0;
   }
@@ -298,9 +287,10 @@ void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<
   shadow_ctx.pass = render::kDrawPassShadow;
   const float min_size = settings_.shadow_min_object_size;
 
-  cull_casters(
+  build_display_list(
       scheduler, trees, shadow_ctx,
-      [&](const glm::vec4& s) {
+      [&](std::size_t i) {
+        const glm::vec4& s = object_spheres_[i];
         const bool inside = cube ? glm::length(glm::vec3(s) - glm::vec3(light_sphere)) < s.w + light_sphere.w
                                  : render::sphere_visible(frustum, glm::vec3(s), s.w);
         if (!inside) return kCulled;
@@ -308,7 +298,7 @@ void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<
             render::screen_size(s, shadow_ctx) < min_size && render::screen_size(s, screen) < min_size;
         return small ? kSmall : kDrawn;
       },
-      list.parts, stats.shadow_objects_culled, stats.shadow_objects_small, "shadow culling");
+      /*casters_only=*/true, list.parts, stats.shadow_objects_culled, stats.shadow_objects_small, "shadow culling");
   stats.shadow_parts += static_cast<uint32_t>(list.parts.size());
   light.shadow_list = static_cast<int32_t>(frame.shadow_lists.size());
   frame.shadow_lists.push_back(std::move(list));
@@ -325,14 +315,15 @@ void FrameExtractor::build_cascade_list(jobs::JobScheduler& scheduler, std::span
   const float min_size = settings_.shadow_min_object_size;
   std::vector<render::DrawPart>& parts = sun.parts[cascade];
   parts.clear();
-  cull_casters(
+  build_display_list(
       scheduler, trees, lod_ctx,
-      [&](const glm::vec4& s) {
+      [&](std::size_t i) {
+        const glm::vec4& s = object_spheres_[i];
         if (!render::cascade_caster_visible(view_proj, s)) return kCulled;
         const bool small = 2.0f * s.w / map_size < min_size && render::screen_size(s, screen) < min_size;
         return small ? kSmall : kDrawn;
       },
-      parts, stats.cascade_objects_culled, stats.cascade_objects_small, "cascade culling");
+      /*casters_only=*/true, parts, stats.cascade_objects_culled, stats.cascade_objects_small, "cascade culling");
   stats.cascade_parts += static_cast<uint32_t>(parts.size());
 }
 

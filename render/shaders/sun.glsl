@@ -27,7 +27,7 @@ float sun_shadow(vec3 position, vec3 n) {
   if (c >= count) return 1.0;
   vec3 p = position + n * u_sun_shadow.normal_offset[c];
   vec3 ndc = (u_sun_shadow.view_to_cascade_clip[c] * vec4(p, 1.0)).xyz;
-  const float texel = 1.0 / 512.0;
+  float texel = u_sun_shadow.params.w;  // one texel of a cascade tile
   vec2 uv = clamp(ndc.xy * 0.5 + 0.5, vec2(2.0 * texel), vec2(1.0 - 2.0 * texel));
   uv = (vec2(c % 2, c / 2) + uv) * 0.5;
   float lit = 0.0;

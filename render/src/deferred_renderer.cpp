@@ -771,7 +771,7 @@ struct DeferredRenderer::Impl {
     }
     if (sun.count > 0) {  // the shadow fades out over the last tenth of the last cascade
       const float end = sun.split_far[sun.count - 1];
-      sd.params = glm::vec4(float(sun.count), 0.9f * end, 1.0f / std::max(0.1f * end, 1e-4f), 0.0f);
+      sd.params = glm::vec4(float(sun.count), 0.9f * end, 1.0f / std::max(0.1f * end, 1e-4f), 1.0f / float(kCascadeSize));
     }
     std::memcpy(sun_shadow_buffer.mapped(), &sd, sizeof sd);
   }

@@ -179,11 +179,12 @@ LoadedScene load_scene_file(const std::string& path) {
     if (!gltf.is_string()) r.fail(where + ".gltf", "expected a path (relative to the scene file)");
     const std::filesystem::path model = dir / gltf.get<std::string>();
     const SceneAsset loaded = load_gltf(model.string());
+    const glm::mat4 place = placement(r, models[i], where);
     const std::vector<glm::vec3> offsets = repeat_offsets(r, models[i], where);
     for (std::size_t k = 0; k < offsets.size(); ++k) {
       SceneObject o = scene_object(r, models[i], where, SceneObject::Kind::model, k, offsets.size());
       o.first = static_cast<uint32_t>(scene.asset.instances.size());
-      append_asset(scene.asset, loaded, glm::translate(glm::mat4(1.0f), offsets[k]) * placement(r, models[i], where));
+      append_asset(scene.asset, loaded, glm::translate(glm::mat4(1.0f), offsets[k]) * place);
       o.count = static_cast<uint32_t>(scene.asset.instances.size()) - o.first;
       scene.objects.push_back(std::move(o));
     }
@@ -203,11 +204,12 @@ LoadedScene load_scene_file(const std::string& path) {
     const glm::vec3 half = r.vec3(Reader::at(b, "half_extents"), where + ".half_extents", glm::vec3(0.5f));
     if (glm::min(half.x, glm::min(half.y, half.z)) <= 0.0f) r.fail(where + ".half_extents", "every extent must be > 0");
     const uint32_t material = add_material(scene.asset, m);
+    const glm::mat4 place = placement(r, b, where);
     const std::vector<glm::vec3> offsets = repeat_offsets(r, b, where);
     for (std::size_t k = 0; k < offsets.size(); ++k) {
       SceneObject o = scene_object(r, b, where, SceneObject::Kind::box, k, offsets.size());
       o.first = static_cast<uint32_t>(scene.asset.instances.size());
-      add_box(scene.asset, half, glm::translate(glm::mat4(1.0f), offsets[k]) * placement(r, b, where), material);
+      add_box(scene.asset, half, glm::translate(glm::mat4(1.0f), offsets[k]) * place, material);
       o.count = 1;
       scene.objects.push_back(std::move(o));
     }

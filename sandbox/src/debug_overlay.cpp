@@ -111,8 +111,6 @@ DebugOverlay::~DebugOverlay() {
   ImGui::DestroyContext();
 }
 
-bool DebugOverlay::wants_mouse() const { return visible_ && ImGui::GetIO().WantCaptureMouse; }
-
 void DebugOverlay::build(render::RendererSettings& settings, const OverlayModel& model) {
   ImGui_ImplVulkan_NewFrame();
   ImGui_ImplGlfw_NewFrame();

@@ -158,7 +158,7 @@ void Game::tick(const gameplay::PlayerInput& input) {
     r.emplace<gameplay::DecalComponent>(e, d.decal);
   }
   if (result.flashlight_toggled) r.write<gameplay::LightComponent>(flashlight_).enabled = player_.state().flashlight_on;
-  place_held_items();
+  if (level_.player.enabled) place_held_items();
   systems_.run_frame(*level_.registry, executor_);
   level_.registry->advance_frame();
   ++ticks_;

@@ -87,6 +87,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   // Entities of instances and lights, in file order; extras applied per object.
   std::vector<ecs::Entity> instance_entity(scene.asset.instances.size(), ecs::null_entity);
   std::vector<ecs::Entity> light_entity(scene.lights.size(), ecs::null_entity);
+  std::vector<glm::mat4> light_placement(scene.lights.size());
   for (std::size_t i = 0; i < scene.asset.instances.size(); ++i) {
     const render::InstanceAsset& inst = scene.asset.instances[i];
     const ecs::Entity e = r.create();
@@ -97,7 +98,8 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   }
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     const ecs::Entity e = r.create();
-    r.emplace<gameplay::Transform>(e, decompose(light_matrix(scene.lights[i])));
+    light_placement[i] = light_matrix(scene.lights[i]);
+    r.emplace<gameplay::Transform>(e, decompose(light_placement[i]));
     r.emplace<gameplay::WorldTransform>(e);
     r.emplace<gameplay::LightComponent>(e, gameplay::LightComponent{scene.lights[i], true});
     light_entity[i] = e;
@@ -109,7 +111,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     std::vector<std::pair<ecs::Entity, glm::mat4>> entities;  // with their placement
     for (uint32_t k = obj.first; k < obj.first + obj.count; ++k) {
       if (light)
-        entities.emplace_back(light_entity.at(k), light_matrix(scene.lights.at(k)));
+        entities.emplace_back(light_entity.at(k), light_placement.at(k));
       else
         entities.emplace_back(instance_entity.at(k), scene.asset.instances.at(k).world);
     }

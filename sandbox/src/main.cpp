@@ -284,7 +284,7 @@ int run(const Options& opt) {
   uint32_t frames_written = 0;
   // With a replay (or the autopilot) and no --frames, the run covers all of it.
   const uint64_t scripted_ticks = !replay.inputs.empty() ? replay.inputs.size() : opt.autopilot ? halogen::sandbox::kDemoTicks : 0;
-  const double ticks_per_frame = 60.0 / opt.fps;
+  const double ticks_per_frame = (1.0 / opt.fps) / game.tick_seconds();
   const uint32_t frames = opt.frames_given || scripted_ticks == 0
                               ? opt.frames
                               : static_cast<uint32_t>(std::ceil(double(scripted_ticks) / ticks_per_frame)) + 1;

@@ -284,7 +284,7 @@ TEST_F(VulkanTest, SkyIsDrawnWhereNoGeometryIsAndOnlyThere) {
   f.sky.zenith = glm::vec3(0.1f, 0.2f, 0.8f);
   f.sky.horizon = glm::vec3(0.8f, 0.8f, 0.7f);
   f.sky.sun_disc = 0.0f;
-  const FrameStats stats = renderer.render(f, *scene);
+  renderer.render(f, *scene);
   const HostImage with = renderer.read_output();
   const std::vector<float> depth = renderer.read_depth();
   int sky = 0, geometry = 0;
@@ -305,7 +305,6 @@ TEST_F(VulkanTest, SkyIsDrawnWhereNoGeometryIsAndOnlyThere) {
   // Up is bluer than the horizon: the top row leans to the zenith colour.
   const auto* top = reinterpret_cast<const uint8_t*>(&with.pixels[(kW / 2) * 4]);
   EXPECT_GT(int(top[2]) - int(top[0]), 30);
-  (void)stats;
 }
 
 TEST_F(VulkanTest, OneToFourCascadesAllRenderAndSplitTheView) {

@@ -46,7 +46,7 @@ add_test(NAME Sandbox.BrokenSceneFileIsAClearError
 # The courtyard scene through the whole loop: the sun's four cascades render (sun_shadow pass
 # in the timing line), under the validation layer.
 add_test(NAME Sandbox.CourtyardSceneRendersSunCascades
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "sun_shadow [0-9.]+ ms" ${sandbox} --headless --frames 1
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "sun_shadow (0\\.0[1-9]|0\\.[1-9]|[1-9])[0-9.]* ms" ${sandbox} --headless --frames 1
                  --width 320 --height 180 --scene ${PROJECT_SOURCE_DIR}/assets/scenes/sun_courtyard.json
                  --out ${CMAKE_BINARY_DIR}/test-output/sandbox-courtyard)
 set_tests_properties(Sandbox.CourtyardSceneRendersSunCascades PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1")

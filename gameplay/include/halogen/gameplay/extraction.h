@@ -106,16 +106,15 @@ class FrameExtractor {
                          const render::DrawContext& screen, render::LocalLight& light, render::FrameDescription& frame,
                          ExtractionStats& stats);
   template <class Classify>
-  void cull_casters(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
-                    const render::DrawContext& lod_ctx, const Classify& classify, std::vector<render::DrawPart>& out,
-                    uint32_t& culled, uint32_t& small, const char* step);
+  void build_display_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
+                          const render::DrawContext& lod_ctx, const Classify& classify, bool casters_only,
+                          std::vector<render::DrawPart>& out, uint32_t& culled, uint32_t& small, const char* step);
   void build_cascade_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                           const render::DrawContext& screen, uint32_t cascade, render::FrameDescription& frame,
                           ExtractionStats& stats);
 
   ExtractionSettings settings_;
-  std::vector<uint8_t> shadow_keep_;
-  std::vector<std::vector<render::DrawPart>> shadow_chunk_parts_;
+  std::vector<uint8_t> keep_;                                // per object, in build_display_list
   std::vector<Object> objects_;
   struct DecalOrder {
     float age;
@@ -128,7 +127,7 @@ class FrameExtractor {
   std::vector<uint32_t> skinned_objects_;
   std::vector<glm::vec4> object_spheres_;
   std::vector<uint8_t> object_visible_;
-  std::vector<std::vector<render::DrawPart>> chunk_parts_;
+  std::vector<std::vector<render::DrawPart>> chunk_parts_;  // per job, in build_display_list
   std::vector<render::LocalLight> lights_;
   std::vector<glm::vec4> light_spheres_;
   std::vector<uint8_t> light_visible_;

@@ -28,20 +28,17 @@ class FixedTimestep {
     } else {
       accumulator_ -= ticks * tick_;
     }
-    total_ticks_ += ticks;
     return ticks;
   }
 
   // 0..1: the fraction of a tick elapsed since the last one (display interpolation).
   float alpha() const { return static_cast<float>(std::clamp(accumulator_ / tick_, 0.0, 1.0)); }
   double tick_seconds() const { return tick_; }
-  uint64_t total_ticks() const { return total_ticks_; }
 
  private:
   double tick_;
   uint32_t max_ticks_;
   double accumulator_ = 0.0;
-  uint64_t total_ticks_ = 0;
 };
 
 }  // namespace halogen::gameplay

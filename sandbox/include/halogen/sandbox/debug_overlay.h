@@ -42,8 +42,6 @@ class DebugOverlay {
   std::function<void(VkCommandBuffer)> recorder(VkImageView view, uint32_t w, uint32_t h);
   bool visible() const { return visible_; }
   void set_visible(bool v) { visible_ = v; }
-  // True while ImGui wants the mouse (the player's look ignores it then).
-  bool wants_mouse() const;
 
  private:
   struct Impl;

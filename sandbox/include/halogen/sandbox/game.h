@@ -53,6 +53,7 @@ class Game {
   scripts::ScriptHost& scripts() { return *scripts_; }
   uint64_t ticks() const { return ticks_; }
   float alpha() const { return clock_.alpha(); }
+  double tick_seconds() const { return clock_.tick_seconds(); }
 
  private:
   void attach_skinned_models();

@@ -48,7 +48,7 @@ struct SunShadowData {
   vec4 split_far;                // view depth where each cascade ends
   vec4 normal_offset;            // per cascade: normal offset in view units
   vec4 params;                   // x: cascade count (0: none), y: view depth where the shadow
-                                 // starts to fade out, z: 1 / (fade length), w: unused
+                                 // starts to fade out, z: 1 / (fade length), w: 1 / kCascadeSize
 };
 
 // Push constants of the sky (the background drawn in the lighting pass).
