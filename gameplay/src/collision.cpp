@@ -716,6 +716,21 @@ struct SweepQuery {
   dvec3 center, extent;  // the capsule's box, as a point moving along `motion` against inflated boxes
 };
 
+// The public hit of the closest sweep result `r` (triangle `id`): times rounded down, so a
+// float position computed from them never overlaps.
+SweepHit sweep_hit(uint32_t id, uint32_t instance, uint64_t user_id, const SweepResult& r, const SweepQuery& s) {
+  SweepHit hit;
+  hit.triangle = id;
+  hit.instance = instance;
+  hit.user_id = user_id;
+  hit.time = round_down(r.time);
+  hit.distance = round_down(r.time * glm::length(s.motion));
+  hit.point = glm::vec3(r.point);
+  hit.normal = glm::vec3(r.normal);
+  hit.started_overlapping = r.started_overlapping;
+  return hit;
+}
+
 bool make_sweep(const Capsule& capsule, const glm::vec3& motion, SweepQuery& s) {
   if (!valid_capsule(capsule) || !finite_in_range(motion)) return false;
   s.motion = d3(motion);
@@ -778,16 +793,8 @@ std::optional<SweepHit> CollisionWorld::sweep_capsule(const Capsule& capsule, co
     if (entry[near] >= 0.0) stack[top++] = children[near];
   }
   if (best_id == ~0u) return std::nullopt;
-  SweepHit hit;
-  hit.triangle = best_id;
-  hit.instance = triangle_instance_[best_id];
-  hit.user_id = instance_user_ids_[hit.instance];
-  hit.time = round_down(best.time);
-  hit.distance = round_down(best.time * glm::length(s.motion));
-  hit.point = glm::vec3(best.point);
-  hit.normal = glm::vec3(best.normal);
-  hit.started_overlapping = best.started_overlapping;
-  return hit;
+  const uint32_t instance = triangle_instance_[best_id];
+  return sweep_hit(best_id, instance, instance_user_ids_[instance], best, s);
 }
 
 std::optional<SweepHit> CollisionWorld::sweep_capsule_brute_force(const Capsule& capsule,
@@ -809,16 +816,8 @@ std::optional<SweepHit> CollisionWorld::sweep_capsule_brute_force(const Capsule&
     }
   }
   if (best_id == ~0u) return std::nullopt;
-  SweepHit hit;
-  hit.triangle = best_id;
-  hit.instance = triangle_instance_[best_id];
-  hit.user_id = instance_user_ids_[hit.instance];
-  hit.time = round_down(best.time);
-  hit.distance = round_down(best.time * glm::length(s.motion));
-  hit.point = glm::vec3(best.point);
-  hit.normal = glm::vec3(best.normal);
-  hit.started_overlapping = best.started_overlapping;
-  return hit;
+  const uint32_t instance = triangle_instance_[best_id];
+  return sweep_hit(best_id, instance, instance_user_ids_[instance], best, s);
 }
 
 }  // namespace halogen::gameplay
