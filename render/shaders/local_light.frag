@@ -17,8 +17,10 @@ layout(location = 0) out vec4 out_light;
 void main() {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   float depth = texelFetch(u_depth, pixel, 0).r;
-  // Volumes are depth-clamped, so a light crossing the far plane would reach sky pixels.
-  if (depth >= 1.0) discard;
+  // Volumes are depth-clamped, so a light crossing the far plane would reach sky pixels. Each
+  // draw shades one depth range: the world's, or the weapon's (its volume in the weapon's projection).
+  float range = u_light.params.w;
+  if (depth >= 1.0 || (range < 1.5 && is_weapon_depth(depth) != (range > 0.5))) discard;
   vec3 position = view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, depth);
   vec3 to_light = u_light.position_radius.xyz - position;
   float distance = length(to_light);
@@ -55,6 +57,7 @@ void main() {
   }
   vec4 ms = texelFetch(u_motion_spec, pixel, 0);
   vec3 albedo = texelFetch(u_albedo, pixel, 0).rgb;
-  vec3 light = u_light.color.rgb * attenuation * phong(albedo, ms.w, decode_spec_power(ms.z), n, l, normalize(-position));
-  out_light = encode_accumulation(light);
+  vec3 irradiance = u_light.color.rgb * attenuation;
+  vec3 light = irradiance * phong(albedo, ms.w, decode_spec_power(ms.z), n, l, normalize(-position));
+  out_light = encode_accumulation(light, irradiance * max(dot(n, l), 0.0));
 }

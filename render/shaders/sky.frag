@@ -19,5 +19,5 @@ void main() {
   float cos_sun = dot(dir, u_sky.sun_direction.xyz);
   float edge = u_sky.sun_direction.w;  // cos(disc radius)
   if (edge <= 1.0) c += u_sky.sun_color.rgb * smoothstep(edge - 0.0005, edge + 0.0005, cos_sun);
-  out_color = encode_accumulation(c);
+  out_color = encode_accumulation(c, vec3(0.0));  // no surface: no irradiance
 }

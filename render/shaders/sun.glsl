@@ -47,12 +47,12 @@ void main() {
   vec4 albedo_occlusion = texelFetch(u_albedo, pixel, 0);
   vec3 v = normalize(-position);
   vec3 l = u_sun.direction.xyz;
-  vec3 light = u_sun.color.rgb * phong(albedo_occlusion.rgb, ms.w, decode_spec_power(ms.z), n, l, v);
 #if SUN_CASCADES
   float shadow = sun_shadow(position, n);
 #else
   float shadow = 1.0;
 #endif
-  light *= min(shadow, albedo_occlusion.a);
-  out_light = encode_accumulation(light);
+  vec3 irradiance = u_sun.color.rgb * min(shadow, albedo_occlusion.a);
+  vec3 light = irradiance * phong(albedo_occlusion.rgb, ms.w, decode_spec_power(ms.z), n, l, v);
+  out_light = encode_accumulation(light, irradiance * max(dot(n, l), 0.0));
 }

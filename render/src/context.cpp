@@ -287,6 +287,8 @@ void Context::create_device(const ContextDesc& desc) {
   vkGetPhysicalDeviceFeatures2(physical_device_, &features);
   if (!v13.dynamicRendering || !v13.synchronization2)
     throw Error("device '" + info_.name + "' lacks dynamicRendering or synchronization2");
+  if (!features.features.independentBlend)  // the decal pass blends each G-buffer target its own way
+    throw Error("device '" + info_.name + "' lacks independentBlend");
 
   // Enable exactly what Halogen uses, not everything the device offers.
   VkPhysicalDeviceFeatures2 enable{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
@@ -301,6 +303,7 @@ void Context::create_device(const ContextDesc& desc) {
   enable.features.occlusionQueryPrecise = features.features.occlusionQueryPrecise;
   enable.features.fillModeNonSolid = features.features.fillModeNonSolid;
   enable.features.depthClamp = features.features.depthClamp;
+  enable.features.independentBlend = VK_TRUE;
   enable.features.shaderStorageImageWriteWithoutFormat = features.features.shaderStorageImageWriteWithoutFormat;
   info_.depth_clamp = features.features.depthClamp;
   info_.precise_occlusion = features.features.occlusionQueryPrecise;

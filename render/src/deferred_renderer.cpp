@@ -4,12 +4,16 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <tuple>
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "halogen/render/context.h"
+#include "halogen/render/decal_set.h"
 #include "halogen/render/light_volumes.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/pipelines.h"
@@ -32,8 +36,27 @@ static_assert(3 * kCubeShadowTile <= kShadowSize && 2 * kCubeShadowTile <= kShad
 
 static_assert(2 * kCascadeSize == kShadowSize);  // the sun's 2x2 cascade tiles fill one map
 
-enum Pass : uint32_t { kPassGeometry, kPassLightQuery, kPassSunShadow, kPassLighting, kPassOutput, kPassCount };
-constexpr const char* kPassNames[kPassCount] = {"geometry", "light_query", "sun_shadow", "lighting", "output"};
+enum Pass : uint32_t {
+  kPassGeometry,
+  kPassWeapon,
+  kPassDecals,
+  kPassLightQuery,
+  kPassSunShadow,
+  kPassLighting,
+  kPassOutput,
+  kPassCount
+};
+constexpr const char* kPassNames[kPassCount] = {"geometry",   "weapon",   "decals", "light_query",
+                                                "sun_shadow", "lighting", "output"};
+
+// Stencil after the geometry and weapon passes: kDecalReceiverStencil where a decal may land
+// (static world surfaces), 0 elsewhere (kDrawNoDecals parts, the weapon, the sky). The light
+// passes clear it and reuse it for light marking.
+constexpr uint32_t kDecalReceiverStencil = 1;
+
+// The 2D array textures of a DecalSet: albedo (sRGB) and normal maps, one layer per kind.
+constexpr VkFormat kDecalAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;
+constexpr VkFormat kDecalNormalFormat = VK_FORMAT_R8G8B8A8_UNORM;
 
 // Depth is read (tested and sampled) while stencil is written during the light passes.
 constexpr VkImageLayout kLightingDepthLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_STENCIL_ATTACHMENT_OPTIMAL;
@@ -119,8 +142,14 @@ VkRenderingAttachmentInfo depth_attachment(VkImageView view, VkImageLayout layou
   return a;
 }
 
-void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h) {
-  VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
+// The depth-range split: world geometry and light volumes in [kWeaponDepthEnd, 1], the weapon
+// in [0, kWeaponDepthEnd]; full-screen triangles on the far plane use the whole range.
+enum class DepthRange { full, world, weapon };
+
+void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h, DepthRange range = DepthRange::full) {
+  const float min_depth = range == DepthRange::world ? encoding::kWeaponDepthEnd : 0.0f;
+  const float max_depth = range == DepthRange::weapon ? encoding::kWeaponDepthEnd : 1.0f;
+  VkViewport vp{0.0f, 0.0f, float(w), float(h), min_depth, max_depth};
   VkRect2D scissor{{0, 0}, {w, h}};
   vkCmdSetViewport(cmd, 0, 1, &vp);
   vkCmdSetScissor(cmd, 0, 1, &scissor);
@@ -135,9 +164,7 @@ const char* gbuffer_view_name(GBufferView view) {
   return i < static_cast<uint32_t>(GBufferView::count) ? names[i] : "unknown";
 }
 
-View make_view(const glm::mat4& camera_world, float yfov, float aspect, float znear, float zfar) {
-  View v;
-  v.view = glm::inverse(camera_world);
+glm::mat4 perspective(float yfov, float aspect, float znear, float zfar) {
   // Right-handed, depth 0..1, with Y flipped for Vulkan's downward framebuffer Y.
   const float f = 1.0f / std::tan(yfov * 0.5f);
   glm::mat4 p(0.0f);
@@ -146,8 +173,16 @@ View make_view(const glm::mat4& camera_world, float yfov, float aspect, float zn
   p[2][2] = zfar / (znear - zfar);
   p[2][3] = -1.0f;
   p[3][2] = znear * zfar / (znear - zfar);
-  v.proj = p;
-  v.prev_view_proj = p * v.view;
+  return p;
+}
+
+View make_view(const glm::mat4& camera_world, float yfov, float aspect, float znear, float zfar) {
+  View v;
+  v.view = glm::inverse(camera_world);
+  v.proj = perspective(yfov, aspect, znear, zfar);
+  v.prev_view_proj = v.proj * v.view;
+  v.weapon_proj = perspective(yfov, aspect, kWeaponNear, kWeaponFar);
+  v.prev_weapon_view_proj = v.weapon_proj * v.view;
   v.znear = znear;
   v.zfar = zfar;
   return v;
@@ -181,6 +216,7 @@ struct DeferredRenderer::Impl {
 
   OwnedSampler material_sampler;
   OwnedSampler point_sampler;
+  OwnedSampler decal_sampler;  // trilinear, clamped: a decal's image never wraps at its edges
   OwnedSampler shadow_sampler;
   OwnedDescriptorSetLayout frame_layout;     // set 0: ViewData UBO, DrawData SSBO
   OwnedDescriptorSetLayout material_layout;  // set 1 (geometry): MaterialData + 5 textures
@@ -232,6 +268,29 @@ struct DeferredRenderer::Impl {
   OwnedPipeline output_pipeline;           // into kOutputFormat
   OwnedPipeline output_external_pipeline;  // into desc.external_format
 
+  // Decals: the pass's set 1 (depth, the kinds' albedo and normal arrays, DecalData per decal),
+  // the unit cube drawn per decal, and what each kind sets per decal.
+  OwnedDescriptorSetLayout decal_layout;
+  OwnedPipelineLayout decal_pipeline_layout;
+  OwnedPipeline decal_pipeline;
+  Buffer cube_vertices;
+  Buffer cube_indices;
+  Image decal_albedo;  // one layer per kind (a 1x1 placeholder until set_decals)
+  Image decal_normal;
+  struct DecalKindParams {
+    glm::vec4 fade;      // DecalData::fade
+    glm::vec4 specular;  // DecalData::specular
+  };
+  std::vector<DecalKindParams> decal_kinds;
+  Buffer decal_buffer;  // DecalData per decal of the frame
+  std::size_t decal_capacity = 0;
+  VkDescriptorSet decal_set = VK_NULL_HANDLE;
+
+  // Local lights that reach the weapon view-model are shaded a second time over its pixels,
+  // their volume drawn with the weapon's projection into its depth range.
+  std::vector<int32_t> weapon_light_index;  // per light: index into weapon_light_draws, or -1
+  std::vector<LightDraw> weapon_light_draws;
+
   std::array<Image, kGBufferTargets> gbuffer;
   Image depth;
   Image output;
@@ -257,6 +316,7 @@ struct DeferredRenderer::Impl {
   void create_layouts() {
     material_sampler = make_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true);
     point_sampler = make_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, false);
+    decal_sampler = make_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, true);
     {  // Depth-compare sampler: each tap is a hardware 2x2 bilinear PCF; outside the map is lit.
       VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
       info.magFilter = info.minFilter = VK_FILTER_LINEAR;
@@ -283,6 +343,11 @@ struct DeferredRenderer::Impl {
                                            {6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
                                            {7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, fs, nullptr}});
     output_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr}});
+    decal_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                         {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                         {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                         {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vf, nullptr}});
+    decal_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, decal_layout}, 0);
     geometry_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, 0);
     static_assert(sizeof(shader::LocalLightData) <= 128 && sizeof(shader::SunLightData) <= 128 &&
                   sizeof(shader::SkyData) <= 128);
@@ -311,6 +376,10 @@ struct DeferredRenderer::Impl {
     // (Vulkan decides winding in framebuffer space, whose Y points down).
     g.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     g.cull = VK_CULL_MODE_BACK_BIT;
+    // Every surface writes the stencil: kDecalReceiverStencil or 0 (the reference, per draw).
+    g.stencil_test = true;
+    g.stencil_front = g.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP,
+                                        VK_COMPARE_OP_ALWAYS, 0xFF, 0xFF, 0};
     geometry_pipeline = create_graphics_pipeline(ctx, cache.handle(), g);
     g.cull = VK_CULL_MODE_NONE;
     geometry_double_sided_pipeline = create_graphics_pipeline(ctx, cache.handle(), g);
@@ -429,6 +498,44 @@ struct DeferredRenderer::Impl {
     shadow.depth_bias = true;
     shadow_pipeline = create_graphics_pipeline(ctx, cache.handle(), shadow);
 
+    // Decals: back faces of the box (the camera may be inside it) in front of or at the
+    // surface, on receiving surfaces only; depth read, never written. The blends are the
+    // subset-of-G-buffer updates documented in decal.frag.
+    GraphicsPipelineDesc dp;
+    dp.layout = decal_pipeline_layout;
+    dp.vertex_shader = "decal.vert";
+    dp.fragment_shader = "decal.frag";
+    dp.vertex_bindings = {{0, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX}};
+    dp.vertex_attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
+    dp.color_formats = {kAccumulationFormat, kNormalFormat, kMotionSpecFormat, kAlbedoFormat};
+    constexpr VkColorComponentFlags rgb = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT;
+    auto lerp_blend = [](VkColorComponentFlags mask) {
+      VkPipelineColorBlendAttachmentState b{};
+      b.blendEnable = VK_TRUE;
+      b.srcColorBlendFactor = b.srcAlphaBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+      b.dstColorBlendFactor = b.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+      b.colorBlendOp = b.alphaBlendOp = VK_BLEND_OP_ADD;
+      b.colorWriteMask = mask;
+      return b;
+    };
+    VkPipelineColorBlendAttachmentState fix_light = lerp_blend(rgb);  // the intensity channel as the factor
+    fix_light.srcColorBlendFactor = VK_BLEND_FACTOR_DST_ALPHA;
+    VkPipelineColorBlendAttachmentState spec = lerp_blend(VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT);
+    spec.srcAlphaBlendFactor = VK_BLEND_FACTOR_CONSTANT_ALPHA;  // the kind's spec intensity, per draw
+    dp.blend = {fix_light, lerp_blend(VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT), spec, lerp_blend(rgb)};
+    dp.blend_constants = true;
+    dp.depth_format = ds;
+    dp.stencil_format = ds;
+    dp.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    dp.cull = VK_CULL_MODE_FRONT_BIT;
+    dp.depth_clamp = true;
+    dp.depth_test = true;
+    dp.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
+    dp.stencil_test = true;
+    dp.stencil_front = dp.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP,
+                                          VK_COMPARE_OP_EQUAL, 0xFF, 0x00, kDecalReceiverStencil};
+    decal_pipeline = create_graphics_pipeline(ctx, cache.handle(), dp);
+
     GraphicsPipelineDesc out;
     out.layout = output_pipeline_layout;
     out.vertex_shader = "fullscreen.vert";
@@ -469,27 +576,29 @@ struct DeferredRenderer::Impl {
   void create_frame_resources() {
     view_buffer = Buffer(ctx, sizeof(shader::ViewData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
     VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 3},
-                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3},
-                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 7}};
+                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4},
+                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 10}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = 4;
+    pool_info.maxSets = 5;
     pool_info.poolSizeCount = 3;
     pool_info.pPoolSizes = sizes;
     VkDescriptorPool p;
     HALOGEN_VK(vkCreateDescriptorPool(ctx.device(), &pool_info, nullptr, &p));
     pool = OwnedDescriptorPool(ctx.device(), p);
-    VkDescriptorSetLayout layouts[] = {frame_layout, gbuffer_layout, output_layout, frame_layout};
-    VkDescriptorSet sets[4];
+    VkDescriptorSetLayout layouts[] = {frame_layout, gbuffer_layout, output_layout, frame_layout, decal_layout};
+    VkDescriptorSet sets[5];
     VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     alloc.descriptorPool = pool;
-    alloc.descriptorSetCount = 4;
+    alloc.descriptorSetCount = 5;
     alloc.pSetLayouts = layouts;
     HALOGEN_VK(vkAllocateDescriptorSets(ctx.device(), &alloc, sets));
     frame_set = sets[0];
     gbuffer_set = sets[1];
     output_set = sets[2];
     shadow_frame_set = sets[3];
+    decal_set = sets[4];
     ensure_draw_capacity(256);
+    create_decal_resources();
     ImageDesc sd;
     sd.width = sd.height = kShadowSize;
     sd.format = kShadowFormat;
@@ -540,6 +649,100 @@ struct DeferredRenderer::Impl {
       HALOGEN_VK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &q));
       timestamps = OwnedQueryPool(ctx.device(), q);
     }
+  }
+
+  // The decal box mesh, per-decal buffer and 1x1 placeholder kinds (replaced by set_decals).
+  void create_decal_resources() {
+    std::vector<glm::vec3> corners;
+    for (int i = 0; i < 8; ++i) corners.emplace_back(i & 1 ? 0.5f : -0.5f, i & 2 ? 0.5f : -0.5f, i & 4 ? 0.5f : -0.5f);
+    // Per face (axis, side): its four corners around the face, wound counter-clockwise seen
+    // from outside (the light volumes' convention).
+    std::vector<uint16_t> indices;
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side = 0; side < 2; ++side) {
+        const int u = 1 << ((axis + 1) % 3), v = 1 << ((axis + 2) % 3), base = side ? 1 << axis : 0;
+        uint16_t quad[4] = {uint16_t(base), uint16_t(base | u), uint16_t(base | u | v), uint16_t(base | v)};
+        glm::vec3 normal(0.0f);
+        normal[axis] = side ? 1.0f : -1.0f;
+        if (glm::dot(glm::cross(corners[quad[1]] - corners[quad[0]], corners[quad[2]] - corners[quad[0]]), normal) < 0.0f)
+          std::swap(quad[1], quad[3]);
+        for (int k : {0, 1, 2, 0, 2, 3}) indices.push_back(quad[k]);
+      }
+    cube_vertices = upload_buffer(ctx, std::as_bytes(std::span(corners)), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    cube_indices = upload_buffer(ctx, std::as_bytes(std::span(indices)), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    ensure_decal_capacity(64);
+    DecalSet placeholder;
+    placeholder.size = 1;
+    placeholder.kinds.resize(1);
+    placeholder.kinds[0].albedo = {1, 1, 4, PixelType::u8, std::vector<std::byte>(4, std::byte{0})};
+    upload_decals(placeholder);
+    decal_kinds.clear();  // no kind may be drawn until a real set arrives
+  }
+
+  void ensure_decal_capacity(std::size_t decals) {
+    if (decals <= decal_capacity) return;
+    decal_capacity = std::max(decals, decal_capacity * 2);
+    decal_buffer = Buffer(ctx, decal_capacity * sizeof(shader::DecalData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    write_buffer_descriptor(decal_set, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, decal_buffer, VK_WHOLE_SIZE);
+  }
+
+  // The kinds of `set` as layers of the two array textures (mip-mapped), and their parameters.
+  void upload_decals(const DecalSet& set) {
+    const auto layers = static_cast<uint32_t>(set.kinds.size());
+    const std::size_t layer_bytes = std::size_t(set.size) * set.size * 4;
+    std::vector<std::byte> albedo(layer_bytes * layers), normal(layer_bytes * layers);
+    std::vector<DecalKindParams> params;
+    for (uint32_t k = 0; k < layers; ++k) {
+      const DecalKind& kind = set.kinds[k];
+      auto fits = [&](const HostImage& image) {
+        return image.width == set.size && image.height == set.size && image.channels == 4 &&
+               image.type == PixelType::u8 && image.pixels.size() == layer_bytes;
+      };
+      if (!fits(kind.albedo) || (!kind.normal.empty() && !fits(kind.normal)))
+        throw Error("decal set: kind '" + kind.name + "' needs RGBA8 images of " + std::to_string(set.size) + "x" +
+                    std::to_string(set.size));
+      std::memcpy(albedo.data() + k * layer_bytes, kind.albedo.pixels.data(), layer_bytes);
+      if (!kind.normal.empty()) {
+        std::memcpy(normal.data() + k * layer_bytes, kind.normal.pixels.data(), layer_bytes);
+      } else {  // flat: the decal keeps the surface's normal anyway (strength 0)
+        for (std::size_t i = 0; i < layer_bytes; i += 4) {
+          normal[k * layer_bytes + i + 0] = normal[k * layer_bytes + i + 1] = std::byte{128};
+          normal[k * layer_bytes + i + 2] = normal[k * layer_bytes + i + 3] = std::byte{255};
+        }
+      }
+      DecalKindParams p;
+      p.fade = glm::vec4(std::cos(glm::radians(kind.fade_start_degrees)), std::cos(glm::radians(kind.fade_end_degrees)),
+                         kind.normal.empty() ? 0.0f : kind.normal_strength, 0.0f);
+      p.specular = glm::vec4(encoding::encode_spec_power(kind.spec_power), kind.spec_intensity,
+                             kind.writes_specular ? 1.0f : 0.0f, 0.0f);
+      params.push_back(p);
+    }
+    vkDeviceWaitIdle(ctx.device());  // the old textures may still be named by a recorded frame
+    for (auto [image, format, texels] : {std::tuple{&decal_albedo, kDecalAlbedoFormat, &albedo},
+                                         std::tuple{&decal_normal, kDecalNormalFormat, &normal}}) {
+      ImageDesc d;
+      d.width = d.height = set.size;
+      d.layers = layers;
+      d.array_view = true;
+      d.mip_levels = mip_count(set.size, set.size);
+      d.format = format;
+      d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+      *image = Image(ctx, d);
+      upload_image(ctx, *image, *texels);
+    }
+    VkDescriptorImageInfo infos[2] = {{decal_sampler, decal_albedo.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+                                      {decal_sampler, decal_normal.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+    VkWriteDescriptorSet w[2]{};
+    for (uint32_t i = 0; i < 2; ++i) {
+      w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+      w[i].dstSet = decal_set;
+      w[i].dstBinding = 1 + i;
+      w[i].descriptorCount = 1;
+      w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      w[i].pImageInfo = &infos[i];
+    }
+    vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
+    decal_kinds = std::move(params);
   }
 
   void create_light_volumes() {
@@ -618,19 +821,19 @@ struct DeferredRenderer::Impl {
     VkDescriptorImageInfo o{point_sampler, gbuffer[0].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorImageInfo sm{shadow_sampler, shadow_map.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorImageInfo cm{shadow_sampler, cascade_map.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    // gbuffer_set bindings 0..4 and 6, then output_set binding 0.
-    const VkDescriptorImageInfo* infos[7] = {&g[0], &g[1], &g[2], &g[3], &sm, &cm, &o};
-    const uint32_t bindings[7] = {0, 1, 2, 3, 4, 6, 0};
-    VkWriteDescriptorSet w[7]{};
-    for (uint32_t i = 0; i < 7; ++i) {
+    // gbuffer_set bindings 0..4 and 6, then output_set binding 0, then decal_set binding 0.
+    const VkDescriptorImageInfo* infos[8] = {&g[0], &g[1], &g[2], &g[3], &sm, &cm, &o, &g[3]};
+    const uint32_t bindings[8] = {0, 1, 2, 3, 4, 6, 0, 0};
+    VkWriteDescriptorSet w[8]{};
+    for (uint32_t i = 0; i < 8; ++i) {
       w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-      w[i].dstSet = i < 6 ? gbuffer_set : output_set;
+      w[i].dstSet = i < 6 ? gbuffer_set : i == 6 ? output_set : decal_set;
       w[i].dstBinding = bindings[i];
       w[i].descriptorCount = 1;
       w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
       w[i].pImageInfo = infos[i];
     }
-    vkUpdateDescriptorSets(ctx.device(), 7, w, 0, nullptr);
+    vkUpdateDescriptorSets(ctx.device(), 8, w, 0, nullptr);
   }
 
   void write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h) {
@@ -638,20 +841,41 @@ struct DeferredRenderer::Impl {
     vd.view = frame.view.view;
     vd.proj = frame.view.proj;
     vd.inv_proj = glm::inverse(frame.view.proj);
+    vd.inv_weapon_proj = glm::inverse(frame.view.weapon_proj);
     vd.viewport = glm::vec4(float(w), float(h), 1.0f / float(w), 1.0f / float(h));
     vd.ambient = glm::vec4(frame.ambient, 0.0f);
     std::memcpy(view_buffer.mapped(), &vd, sizeof vd);
 
-    ensure_draw_capacity(frame.opaque.size());
+    // Per draw: the world's parts, then the weapon's (its own projection, this and last frame).
+    ensure_draw_capacity(frame.opaque.size() + frame.weapon.size());
     auto* draws = static_cast<shader::DrawData*>(draw_buffer.mapped());
+    auto write_draws = [&](const std::vector<DrawPart>& parts, const glm::mat4& proj, const glm::mat4& prev_view_proj,
+                           shader::DrawData* out) {
+      const glm::mat4 view_proj = proj * frame.view.view;
+      for (std::size_t i = 0; i < parts.size(); ++i) {
+        out[i].world_view = frame.view.view * parts[i].world;
+        out[i].world_view_proj = view_proj * parts[i].world;
+        out[i].prev_world_view_proj = prev_view_proj * parts[i].prev_world;
+        out[i].normal_matrix = glm::inverseTranspose(out[i].world_view);
+      }
+    };
+    write_draws(frame.opaque, frame.view.proj, frame.view.prev_view_proj, draws);
+    write_draws(frame.weapon, frame.view.weapon_proj, frame.view.prev_weapon_view_proj, draws + frame.opaque.size());
+
+    ensure_decal_capacity(frame.decals.size());
+    auto* decals = static_cast<shader::DecalData*>(decal_buffer.mapped());
     const glm::mat4 view_proj = frame.view.proj * frame.view.view;
-    for (std::size_t i = 0; i < frame.opaque.size(); ++i) {
-      const DrawPart& part = frame.opaque[i];
-      shader::DrawData& d = draws[i];
-      d.world_view = frame.view.view * part.world;
-      d.world_view_proj = view_proj * part.world;
-      d.prev_world_view_proj = frame.view.prev_view_proj * part.prev_world;
-      d.normal_matrix = glm::inverseTranspose(d.world_view);
+    for (std::size_t i = 0; i < frame.decals.size(); ++i) {
+      const Decal& decal = frame.decals[i];
+      const DecalKindParams& kind = decal_kinds[decal.material];  // validated
+      const glm::mat4 box_view = frame.view.view * decal.box;
+      shader::DecalData& d = decals[i];
+      d.box_to_clip = view_proj * decal.box;
+      d.view_to_box = glm::inverse(box_view);
+      d.axis_x = glm::vec4(glm::normalize(glm::vec3(box_view[0])), float(decal.material));
+      d.axis_z = glm::vec4(glm::normalize(glm::vec3(box_view[2])), std::clamp(decal.opacity, 0.0f, 1.0f));
+      d.fade = kind.fade;
+      d.specular = kind.specular;
     }
   }
 
@@ -693,11 +917,32 @@ struct DeferredRenderer::Impl {
     return source ? part.skinned_vertex_offset : prim.vertex_offset;
   }
 
-  void prepare_lights(const FrameDescription& frame) {
+  // The weapon's bounding sphere in world space (radius < 0: no weapon this frame).
+  static glm::vec4 weapon_sphere(const FrameDescription& frame, const GpuScene& scene) {
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const DrawPart& part : frame.weapon) {
+      const Bounds& b = scene.primitives()[part.primitive].bounds;  // validated
+      for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner(i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y, i & 4 ? b.max.z : b.min.z);
+        const glm::vec3 p = glm::vec3(part.world * glm::vec4(corner, 1.0f));
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+      }
+    }
+    if (frame.weapon.empty()) return glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+    return glm::vec4(0.5f * (lo + hi), 0.5f * glm::length(hi - lo));
+  }
+
+  void prepare_lights(const FrameDescription& frame, const GpuScene& scene, bool volumes) {
     light_draws.clear();
+    weapon_light_index.assign(frame.lights.size(), -1);
+    weapon_light_draws.clear();
     const glm::mat4 view_proj = frame.view.proj * frame.view.view;
+    const glm::mat4 weapon_view_proj = frame.view.weapon_proj * frame.view.view;
     const glm::vec3 eye = glm::vec3(glm::inverse(frame.view.view)[3]);
     const float near_margin = near_plane_corner_distance(frame.view.proj);
+    const float weapon_near_margin = near_plane_corner_distance(frame.view.weapon_proj);
+    const glm::vec4 weapon = volumes ? weapon_sphere(frame, scene) : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
     for (const LocalLight& light : frame.lights) {
       const LightVolume v = light_volume(light, eye, near_margin);
       LightDraw ld;
@@ -716,8 +961,19 @@ struct DeferredRenderer::Impl {
       if (ld.shadow_strength > 0.0f && light.shadow_list >= 0 &&
           light.shadow_list < static_cast<int32_t>(frame.shadow_lists.size()))
         ld.shadow = light.shadow_list;
+      // Volumes shade the world's depth range; full-screen passes shade every pixel.
       ld.push.params = glm::vec4(std::cos(std::clamp(light.inner_angle, 0.0f, outer)), spot ? 1.0f : 0.0f,
-                                 ld.shadow >= 0 ? float(ld.shadow) : -1.0f, 0.0f);
+                                 ld.shadow >= 0 ? float(ld.shadow) : -1.0f, volumes ? 0.0f : 2.0f);
+      // A light that reaches the weapon shades it again: the volume in the weapon's projection
+      // and depth range (never stencil-marked: the weapon covers few pixels).
+      if (weapon.w >= 0.0f && glm::length(light.position - glm::vec3(weapon)) < light.radius + weapon.w) {
+        LightDraw wd = ld;
+        wd.mode = light_volume(light, eye, weapon_near_margin).camera_inside ? VolumeMode::inside : VolumeMode::unmarked;
+        wd.push.volume_to_clip = weapon_view_proj * v.world;
+        wd.push.params.w = 1.0f;
+        weapon_light_index[light_draws.size()] = static_cast<int32_t>(weapon_light_draws.size());
+        weapon_light_draws.push_back(wd);
+      }
       light_draws.push_back(ld);
     }
   }
@@ -898,7 +1154,7 @@ struct DeferredRenderer::Impl {
                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
 
     timestamp(2 * kPassGeometry);
-    const glm::vec4 bg = encoding::encode_accumulation(frame.background);
+    const glm::vec4 bg = encoding::encode_accumulation(frame.background, glm::vec3(0.0f));  // no surface: no irradiance
     VkRenderingAttachmentInfo colors[kGBufferTargets] = {
         color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{bg.x, bg.y, bg.z, bg.w}}),
         color_attachment(gbuffer[1].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}}),
@@ -914,8 +1170,9 @@ struct DeferredRenderer::Impl {
     ri.pDepthAttachment = &ds;
     ri.pStencilAttachment = &ds;
     vkCmdBeginRendering(cmd, &ri);
-    set_viewport(cmd, w, h);
-    if (!frame.opaque.empty()) {
+    // Draws `parts` (their DrawData from `first_draw` on) with the geometry pipelines; each
+    // writes the stencil: kDecalReceiverStencil unless `receivers` is false or it opts out.
+    auto draw_parts = [&](const std::vector<DrawPart>& parts, uint32_t first_draw, bool receivers) {
       VkDeviceSize zero = 0;
       VkBuffer vb = scene.vertices().handle();
       vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
@@ -924,10 +1181,11 @@ struct DeferredRenderer::Impl {
                               nullptr);
       VkPipeline bound = VK_NULL_HANDLE;
       uint32_t bound_material = UINT32_MAX;
+      uint32_t bound_stencil = UINT32_MAX;
       int bound_vertices = 0;
-      for (uint32_t i = 0; i < frame.opaque.size(); ++i) {
-        const DrawPart& part = frame.opaque[i];
-        const GpuPrimitive& prim = scene.primitives().at(part.primitive);
+      for (uint32_t i = 0; i < parts.size(); ++i) {
+        const DrawPart& part = parts[i];
+        const GpuPrimitive& prim = scene.primitives()[part.primitive];  // validated
         const bool double_sided = (part.flags & kDrawDoubleSided) != 0;
         VkPipeline pso = part.skinned_vertex_offset >= 0 ? geometry_skinned_pipeline[double_sided ? 1 : 0].get()
                          : double_sided             ? geometry_double_sided_pipeline.get()
@@ -942,26 +1200,49 @@ struct DeferredRenderer::Impl {
                                   nullptr);
           bound_material = part.material;
         }
+        const uint32_t stencil = receivers && !(part.flags & kDrawNoDecals) ? kDecalReceiverStencil : 0;
+        if (stencil != bound_stencil) {
+          vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil);
+          bound_stencil = stencil;
+        }
         const int32_t base = bind_part_vertices(scene, part, prim, true, bound_vertices);
-        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, i);
+        vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, first_draw + i);
         stats.draws += 1;
         stats.skinned_draws += part.skinned_vertex_offset >= 0 ? 1 : 0;
         stats.triangles += prim.index_count / 3;
       }
-    }
+    };
+    set_viewport(cmd, w, h, DepthRange::world);
+    if (!frame.opaque.empty()) draw_parts(frame.opaque, 0, true);
     vkCmdEndRendering(cmd);
     timestamp(2 * kPassGeometry + 1);
     ran[kPassGeometry] = true;
 
-    // --- light passes ---
-    attachment_barrier(cmd);  // RT0 (geometry writes it, lighting loads it)
-    // After the geometry pass: G-buffer targets become textures, depth becomes read-only
-    // (tested and sampled) while the stencil stays writable for light marking.
-    for (uint32_t i = 1; i < kGBufferTargets; ++i)
-      image_barrier(cmd, gbuffer[i].handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    // --- weapon pass: its own projection, into the first kWeaponDepthEnd of the depth range,
+    // so it is in front of every world surface and never clips into walls ---
+    VkRenderingAttachmentInfo gbuffer_load[kGBufferTargets];
+    for (uint32_t i = 0; i < kGBufferTargets; ++i)
+      gbuffer_load[i] = color_attachment(gbuffer[i].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
+    if (!frame.weapon.empty()) {
+      attachment_barrier(cmd);
+      timestamp(2 * kPassWeapon);
+      VkRenderingAttachmentInfo ds_load = ds;
+      ds_load.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+      VkRenderingInfo wi = ri;
+      wi.pColorAttachments = gbuffer_load;
+      wi.pDepthAttachment = wi.pStencilAttachment = &ds_load;
+      vkCmdBeginRendering(cmd, &wi);
+      set_viewport(cmd, w, h, DepthRange::weapon);
+      draw_parts(frame.weapon, static_cast<uint32_t>(frame.opaque.size()), false);
+      stats.weapon_draws = static_cast<uint32_t>(frame.weapon.size());
+      vkCmdEndRendering(cmd);
+      timestamp(2 * kPassWeapon + 1);
+      ran[kPassWeapon] = true;
+    }
+
+    // Depth becomes read-only (tested and sampled) while the stencil stays writable for light
+    // marking; the colour targets stay attachments for the decals.
+    attachment_barrier(cmd);
     image_barrier(cmd, depth.handle(), ds_aspect, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, kLightingDepthLayout,
                   VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
@@ -969,6 +1250,49 @@ struct DeferredRenderer::Impl {
                       VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+    VkRenderingAttachmentInfo depth_read =
+        depth_attachment(depth.view(), kLightingDepthLayout, VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_NONE);
+
+    // --- decal pass: box volumes blending a subset of the G-buffer (decal.frag) ---
+    if (!frame.decals.empty() && !frame.opaque.empty()) {
+      timestamp(2 * kPassDecals);
+      VkRenderingInfo di = ri;
+      di.pColorAttachments = gbuffer_load;
+      di.pDepthAttachment = di.pStencilAttachment = &depth_read;
+      vkCmdBeginRendering(cmd, &di);
+      set_viewport(cmd, w, h, DepthRange::world);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, decal_pipeline);
+      VkDescriptorSet sets[] = {frame_set, decal_set};
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, decal_pipeline_layout, 0, 2, sets, 0, nullptr);
+      const VkDeviceSize zero = 0;
+      const VkBuffer cube = cube_vertices.handle();
+      vkCmdBindVertexBuffers(cmd, 0, 1, &cube, &zero);
+      vkCmdBindIndexBuffer(cmd, cube_indices.handle(), 0, VK_INDEX_TYPE_UINT16);
+      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, kDecalReceiverStencil);
+      float bound_spec = -1.0f;
+      for (uint32_t i = 0; i < frame.decals.size(); ++i) {  // oldest first: newer ones land on top
+        const float spec = decal_kinds[frame.decals[i].material].specular.y;
+        if (spec != bound_spec) {
+          const float constants[4] = {0.0f, 0.0f, 0.0f, spec};
+          vkCmdSetBlendConstants(cmd, constants);
+          bound_spec = spec;
+        }
+        vkCmdDrawIndexed(cmd, 36, 1, 0, 0, i);
+      }
+      stats.decals = static_cast<uint32_t>(frame.decals.size());
+      vkCmdEndRendering(cmd);
+      attachment_barrier(cmd);  // RT0 (the decals fix it, lighting loads it)
+      timestamp(2 * kPassDecals + 1);
+      ran[kPassDecals] = true;
+    }
+
+    // --- light passes ---
+    // RT1..RT3 become textures.
+    for (uint32_t i = 1; i < kGBufferTargets; ++i)
+      image_barrier(cmd, gbuffer[i].handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
 
     const bool has_geometry = !frame.opaque.empty();
     const uint32_t light_count = has_geometry ? static_cast<uint32_t>(frame.lights.size()) : 0;
@@ -976,8 +1300,6 @@ struct DeferredRenderer::Impl {
     const bool conditional =
         volumes && settings.conditional_rendering && ctx.info().conditional_rendering && ctx.cmd_begin_conditional_rendering;
 
-    VkRenderingAttachmentInfo depth_read =
-        depth_attachment(depth.view(), kLightingDepthLayout, VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_NONE);
     VkRenderingAttachmentInfo stencil_clear = depth_read;
     stencil_clear.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     stencil_clear.storeOp = VK_ATTACHMENT_STORE_OP_STORE;  // a shadow map may interrupt the pass
@@ -990,8 +1312,7 @@ struct DeferredRenderer::Impl {
       VkDescriptorSet sets[] = {frame_set, gbuffer_set};
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, sets, 0, nullptr);
     };
-    auto draw_volume = [&](uint32_t light) {
-      const LightDraw& ld = light_draws[light];
+    auto draw_volume = [&](const LightDraw& ld) {
       vkCmdPushConstants(cmd, light_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                          sizeof ld.push, &ld.push);
       if (ld.cone)
@@ -1017,7 +1338,7 @@ struct DeferredRenderer::Impl {
       qi.pDepthAttachment = &depth_read;
       qi.pStencilAttachment = &stencil_clear;
       vkCmdBeginRendering(cmd, &qi);
-      set_viewport(cmd, w, h);
+      set_viewport(cmd, w, h, DepthRange::world);
       bind_volumes();
       const VkQueryControlFlags precise = ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0;
       for (uint32_t i = 0; i < light_count; ++i) {
@@ -1026,12 +1347,12 @@ struct DeferredRenderer::Impl {
         if (ld.mode == VolumeMode::marked) {
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_mark_pipeline);
           vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
-          draw_volume(i);
+          draw_volume(ld);
         }
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_query_pipeline[int(ld.mode)]);
         vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
         vkCmdBeginQuery(cmd, occlusion, i, precise);
-        draw_volume(i);
+        draw_volume(ld);
         vkCmdEndQuery(cmd, occlusion, i);
       }
       vkCmdEndRendering(cmd);
@@ -1117,6 +1438,7 @@ struct DeferredRenderer::Impl {
         }
       }
       if (light_count > 0) bind_volumes();
+      if (volumes) set_viewport(cmd, w, h, DepthRange::world);
       if (!volumes && light_count > 0) {  // the baseline: one full-screen pass per light
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_fullscreen_pipeline);
         for (uint32_t i = 0; i < light_count; ++i) {
@@ -1132,7 +1454,7 @@ struct DeferredRenderer::Impl {
           record_shadow_map(frame, scene, ld.shadow, i, conditional, settings, stats);
           attachment_barrier(cmd);  // RT0 and stencil stored before the shadow map, loaded now
           vkCmdBeginRendering(cmd, &resume_lighting);
-          set_viewport(cmd, w, h);
+          set_viewport(cmd, w, h, DepthRange::world);
           bind_volumes();
           stats.shadow_maps += 1;
         }
@@ -1141,11 +1463,19 @@ struct DeferredRenderer::Impl {
         vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
         if (ld.mode == VolumeMode::marked) {
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_mark_in_lighting_pipeline);
-          draw_volume(i);
+          draw_volume(ld);
         }
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_shade_pipeline[int(ld.mode)]);
-        draw_volume(i);
+        draw_volume(ld);
         if (conditional) ctx.cmd_end_conditional_rendering(cmd);
+        if (const int32_t wl = weapon_light_index[i]; wl >= 0) {  // the same light over the weapon
+          const LightDraw& wd = weapon_light_draws[wl];
+          set_viewport(cmd, w, h, DepthRange::weapon);
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_shade_pipeline[int(wd.mode)]);
+          draw_volume(wd);
+          set_viewport(cmd, w, h, DepthRange::world);
+          stats.weapon_lights += 1;
+        }
       }
       vkCmdEndRendering(cmd);
       timestamp(2 * kPassLighting + 1);
@@ -1188,7 +1518,7 @@ struct DeferredRenderer::Impl {
   }
 
   // Everything recording indexes is checked here, before a command is recorded.
-  static void validate(const FrameDescription& frame, const GpuScene& scene) {
+  void validate(const FrameDescription& frame, const GpuScene& scene) const {
     const std::size_t skinned = frame.skinned_vertices.size();
     if (!frame.skinned_prev_positions.empty() && frame.skinned_prev_positions.size() != skinned)
       throw Error("frame description: " + std::to_string(frame.skinned_prev_positions.size()) +
@@ -1205,6 +1535,18 @@ struct DeferredRenderer::Impl {
                     " of " + std::to_string(skinned));
     };
     for (const DrawPart& part : frame.opaque) check(part, "opaque");
+    for (const DrawPart& part : frame.weapon) check(part, "weapon");
+    for (std::size_t i = 0; i < frame.decals.size(); ++i) {
+      const Decal& decal = frame.decals[i];
+      if (decal.material >= decal_kinds.size())
+        throw Error("frame description: decal " + std::to_string(i) + " is of kind " + std::to_string(decal.material) +
+                    ", and the renderer's decal set has " + std::to_string(decal_kinds.size()) +
+                    (decal_kinds.empty() ? " (none was given: DeferredRenderer::set_decals)" : ""));
+      const float det = glm::determinant(decal.box);
+      if (!std::isfinite(det) || std::abs(det) < 1e-12f || !std::isfinite(decal.opacity))
+        throw Error("frame description: decal " + std::to_string(i) +
+                    " has a degenerate or non-finite box or opacity (determinant " + std::to_string(det) + ")");
+    }
     for (const ShadowList& list : frame.shadow_lists)
       for (const DrawPart& part : list.parts) check(part, "a shadow list");
     // A shadow list carries its light's fade and offset: one light per list.
@@ -1250,7 +1592,7 @@ struct DeferredRenderer::Impl {
     write_frame_data(frame, w, h);
     write_skinned_vertices(frame);
     ensure_light_capacity(static_cast<uint32_t>(frame.lights.size()));
-    prepare_lights(frame);
+    prepare_lights(frame, scene, settings.light_volumes);
     write_shadow_data(frame, settings);
     HALOGEN_VK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
@@ -1461,6 +1803,12 @@ std::vector<uint16_t> DeferredRenderer::read_cascade_map() {
   std::vector<uint16_t> texels(std::size_t(kShadowSize) * kShadowSize);
   std::memcpy(texels.data(), readback.mapped(), size);
   return texels;
+}
+
+void DeferredRenderer::set_decals(const DecalSet& set) {
+  if (set.kinds.empty() || set.size == 0) throw Error("decal set: no kinds");
+  if (set.kinds.size() > 256) throw Error("decal set: " + std::to_string(set.kinds.size()) + " kinds, at most 256");
+  impl_->upload_decals(set);
 }
 
 void DeferredRenderer::resize(uint32_t width, uint32_t height) {

@@ -106,7 +106,7 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : desc_(desc), aspect_(a
   auto make_view = [&](VkImageAspectFlags aspect) {
     VkImageViewCreateInfo v{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     v.image = raw;
-    v.viewType = desc.layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+    v.viewType = desc.layers > 1 || desc.array_view ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
     v.format = desc.format;
     v.subresourceRange = {aspect, 0, desc.mip_levels, 0, desc.layers};
     VkImageView view;
@@ -152,7 +152,7 @@ void upload_image(const Context& ctx, const Image& image, std::span<const std::b
                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
                   VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
     VkBufferImageCopy copy{};
-    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, d.layers};
     copy.imageExtent = {d.width, d.height, 1};
     vkCmdCopyBufferToImage(cmd, staging.handle(), image.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
 
@@ -168,18 +168,18 @@ void upload_image(const Context& ctx, const Image& image, std::span<const std::b
       b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
       b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
       b.image = image.handle();
-      b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, level - 1, 1, 0, 1};
+      b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, level - 1, 1, 0, d.layers};
       VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
       dep.imageMemoryBarrierCount = 1;
       dep.pImageMemoryBarriers = &b;
       vkCmdPipelineBarrier2(cmd, &dep);
 
       VkImageBlit blit{};
-      blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level - 1, 0, 1};
+      blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level - 1, 0, d.layers};
       blit.srcOffsets[1] = {w, h, 1};
       w = std::max(1, w / 2);
       h = std::max(1, h / 2);
-      blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level, 0, 1};
+      blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level, 0, d.layers};
       blit.dstOffsets[1] = {w, h, 1};
       vkCmdBlitImage(cmd, image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, image.handle(),
                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
@@ -199,11 +199,11 @@ void upload_image(const Context& ctx, const Image& image, std::span<const std::b
     uint32_t count = 0;
     if (d.mip_levels > 1) {
       b[count].oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-      b[count].subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, d.mip_levels - 1, 0, 1};
+      b[count].subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, d.mip_levels - 1, 0, d.layers};
       ++count;
     }
     b[count].oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-    b[count].subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, d.mip_levels - 1, 1, 0, 1};
+    b[count].subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, d.mip_levels - 1, 1, 0, d.layers};
     ++count;
     VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
     dep.imageMemoryBarrierCount = count;

@@ -112,11 +112,13 @@ OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache
   color_blend.attachmentCount = static_cast<uint32_t>(blend.size());
   color_blend.pAttachments = blend.data();
 
-  const VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
-                                           VK_DYNAMIC_STATE_STENCIL_REFERENCE, VK_DYNAMIC_STATE_DEPTH_BIAS};
+  std::vector<VkDynamicState> dynamic_states = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
+                                                VK_DYNAMIC_STATE_STENCIL_REFERENCE};
+  if (desc.depth_bias) dynamic_states.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
+  if (desc.blend_constants) dynamic_states.push_back(VK_DYNAMIC_STATE_BLEND_CONSTANTS);
   VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-  dynamic.dynamicStateCount = desc.depth_bias ? 4 : 3;
-  dynamic.pDynamicStates = dynamic_states;
+  dynamic.dynamicStateCount = static_cast<uint32_t>(dynamic_states.size());
+  dynamic.pDynamicStates = dynamic_states.data();
 
   VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
   rendering.colorAttachmentCount = static_cast<uint32_t>(desc.color_formats.size());

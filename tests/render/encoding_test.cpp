@@ -35,14 +35,41 @@ TEST(Encoding, NormalRoundTripsForCameraFacingNormals) {
   EXPECT_LT(worst, 1e-3f);
 }
 
-TEST(Encoding, AccumulationRangeIsZeroToTwoWithIntensityInAlpha) {
-  const vec4 e = encode_accumulation(vec3(1.0f, 0.5f, 0.25f));
+TEST(Encoding, AccumulationRangeIsZeroToTwoWithIrradianceIntensityInAlpha) {
+  const vec4 e = encode_accumulation(vec3(1.0f, 0.5f, 0.25f), vec3(0.6f, 0.4f, 0.2f));
   EXPECT_FLOAT_EQ(e.x, 0.5f);
-  EXPECT_NEAR(e.w, luminance(vec3(1.0f, 0.5f, 0.25f)) / 2.0f, 1e-6f);
-  const vec4 sat = encode_accumulation(vec3(5.0f));
+  EXPECT_NEAR(decode_intensity(e.w), luminance(vec3(0.6f, 0.4f, 0.2f)), 1e-6f);
+  const vec4 sat = encode_accumulation(vec3(5.0f), vec3(9.0f));
   EXPECT_FLOAT_EQ(sat.x, 1.0f);
   EXPECT_FLOAT_EQ(sat.w, 1.0f);
   EXPECT_FLOAT_EQ(decode_accumulation(e).y, 0.5f);
+}
+
+// The decal pass's fixed-function blend, evaluated on the stored (halved) values, is the
+// documented formula on the unhalved ones; with grey pre-baked light it equals the decal's
+// albedo lit like the surface under it.
+TEST(Encoding, DecalBlendOnStoredValuesIsTheIntensityFix) {
+  const vec3 ambient(0.2f), surface_albedo(0.7f, 0.6f, 0.5f), decal_albedo(0.1f, 0.3f, 0.05f);
+  const float spec = 0.04f, occlusion = 0.8f, a = 0.75f;
+  const vec4 stored = encode_accumulation(ambient * (surface_albedo + vec3(spec)) * occlusion, ambient * occlusion);
+  const vec3 src = a * decal_prebaked_colour(decal_albedo, spec);
+  const vec3 blended = src * stored.w + vec3(stored) * (1.0f - a);  // DST_ALPHA, ONE_MINUS_SRC_ALPHA
+  const vec3 expected = decal_fixed_accumulation(decode_accumulation(stored), decode_intensity(stored.w), decal_albedo, spec, a);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(blended[c] * kAccumulationRange, expected[c], 1e-6f);
+  const vec3 baked = (1.0f - a) * ambient * (surface_albedo + vec3(spec)) * occlusion +
+                     a * ambient * (decal_albedo + vec3(spec)) * occlusion;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(expected[c], baked[c], 1e-6f);
+}
+
+TEST(Encoding, DepthRangeSplitMapsBothProjectionsBack) {
+  EXPECT_TRUE(is_weapon_depth(0.0f));
+  EXPECT_TRUE(is_weapon_depth(0.049f));
+  EXPECT_FALSE(is_weapon_depth(kWeaponDepthEnd));
+  EXPECT_FLOAT_EQ(world_depth_from_stored(1.0f), 1.0f);
+  EXPECT_FLOAT_EQ(world_depth_from_stored(kWeaponDepthEnd), 0.0f);
+  EXPECT_NEAR(world_depth_from_stored(kWeaponDepthEnd + 0.5f * (1.0f - kWeaponDepthEnd)), 0.5f, 1e-6f);
+  EXPECT_FLOAT_EQ(weapon_depth_from_stored(kWeaponDepthEnd), 1.0f);
+  EXPECT_FLOAT_EQ(weapon_depth_from_stored(0.025f), 0.5f);
 }
 
 TEST(Encoding, MaterialConversionKeepsDielectricsDiffuseAndMetalsSpecular) {

@@ -148,7 +148,7 @@ uint64_t cpu_pixels_inside(const std::vector<float>& depth, const View& view, co
   uint64_t count = 0;
   for (uint32_t y = 0; y < kH; ++y)
     for (uint32_t x = 0; x < kW; ++x) {
-      const float d = depth[std::size_t(y) * kW + x];
+      const float d = encoding::world_depth_from_stored(depth[std::size_t(y) * kW + x]);
       if (d >= 1.0f) continue;
       const glm::vec4 clip((x + 0.5f) / kW * 2.0f - 1.0f, (y + 0.5f) / kH * 2.0f - 1.0f, d, 1.0f);
       const glm::vec4 world = inv * clip;
@@ -316,7 +316,7 @@ TEST_F(VulkanTest, PositionRebuiltFromD24DepthMatchesTheTrueSurface) {
   int checked = 0;
   for (uint32_t y = 0; y < kH; y += 3)
     for (uint32_t x = 0; x < kW; x += 3) {
-      const float d = depth[std::size_t(y) * kW + x];
+      const float d = encoding::world_depth_from_stored(depth[std::size_t(y) * kW + x]);
       if (d >= 1.0f) continue;
       const glm::vec2 uv((x + 0.5f) / kW, (y + 0.5f) / kH);
       const glm::vec3 rebuilt = encoding::view_position_from_depth(inv_proj, uv, d);

@@ -11,6 +11,7 @@
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
+#include "halogen/render/shared/gbuffer_encoding.h"
 #include "halogen/render/vk_check.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
@@ -92,7 +93,7 @@ long visible_pixel(const View& view, glm::vec3 world, const std::vector<float>& 
   if (c.w <= 0.0f || std::abs(ndc.x) >= 1.0f || std::abs(ndc.y) >= 1.0f) return -1;
   const int x = int((ndc.x * 0.5f + 0.5f) * kW), y = int((ndc.y * 0.5f + 0.5f) * kH);
   const std::size_t i = std::size_t(y) * kW + x;
-  if (std::abs(depth[i] - ndc.z) > 2e-4f) return -1;
+  if (std::abs(encoding::world_depth_from_stored(depth[i]) - ndc.z) > 2e-4f) return -1;
   return long(i * 4);
 }
 

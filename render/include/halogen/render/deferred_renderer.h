@@ -4,18 +4,24 @@
 // (a swapchain image, see Window).
 //
 // Passes, in order (each is recorded only when it has work; FrameStats says which ran):
-//   geometry  fill the four render targets + D24S8; RT0 starts as ambient + emissive
+//   geometry  fill the four render targets + D24S8 (world depth in [kWeaponDepthEnd, 1]); RT0
+//             starts as ambient + emissive, its alpha the intensity; stencil marks decal receivers
+//   weapon    the view-model with its own projection into depths [0, kWeaponDepthEnd]
+//   decals    box volumes blend albedo (and normal, specular) into the G-buffer and fix RT0's
+//             pre-baked light through the intensity channel; depth is never written
 //   light_query  local lights: stencil marks and occlusion queries
 //   sun_shadow  the sun's cascaded shadow maps, 2x2 tiles of one 1024x1024 D16 map
 //   lighting  sky on pixels without geometry; sun: a stencil pre-pass marks pixels with sun occlusion > 0, then a full-screen
 //             triangle at the far plane (depth GREATER: geometry only) shades the marked ones;
-//             then the local lights under conditional rendering; all additive into RT0
+//             then the local lights under conditional rendering (a light reaching the weapon
+//             again with its volume in the weapon's projection and depth range); all additive into RT0
 //   output    RT0 decoded from [0..2] to the display image
 #pragma once
 
 #include <functional>
 #include <memory>
 
+#include "halogen/render/decal_set.h"
 #include "halogen/render/frame.h"
 #include "halogen/render/gpu_resources.h"
 #include "halogen/render/gpu_scene.h"
@@ -101,13 +107,19 @@ class DeferredRenderer {
   // One G-buffer render target of the last frame (0..3 = RT0..RT3), raw texels as stored:
   // RGBA8 targets as u8 RGBA (sRGB targets still encoded), RT1 as f16 with 2 channels.
   HostImage read_gbuffer(uint32_t target);
-  // The last frame's depth buffer as floats in [0, 1], row-major, top row first.
+  // The last frame's depth buffer as stored, floats in [0, 1], row-major, top row first: the weapon
+  // in [0, kWeaponDepthEnd), the world after (encoding::world_depth_from_stored maps it back).
   std::vector<float> read_depth();
   // The sun's cascade map of the last frame: kShadowSize^2 D16 texels, row-major; cascade c is
   // the kCascadeSize tile at (c % 2, c / 2).
   std::vector<uint16_t> read_cascade_map();
 
   RendererSettings& settings() { return settings_; }
+
+  // The decal kinds frames may name (Decal::material indexes set.kinds), uploaded as array
+  // textures. Replaces the previous set; until the first, a frame with decals is refused.
+  // Throws render::Error for an empty set or images that do not match set.size.
+  void set_decals(const DecalSet& set);
 
   // Recreates size-dependent targets (window resize). Waits for the device.
   void resize(uint32_t width, uint32_t height);

@@ -19,12 +19,23 @@ struct View {
   glm::mat4 prev_view_proj{1.0f};
   float znear = 0.1f;
   float zfar = 100.0f;
+  // The weapon view-model's own projection (its field of view, a near plane much closer than
+  // the world's), drawn into the first kWeaponDepthEnd of the depth range; last frame's
+  // view * weapon projection for its motion vectors. make_view sets both (kWeaponNear/Far).
+  glm::mat4 weapon_proj{1.0f};
+  glm::mat4 prev_weapon_view_proj{1.0f};
 };
+
+constexpr float kWeaponNear = 0.01f;  // metres: the view-model never clips against this
+constexpr float kWeaponFar = 4.0f;
 
 enum DrawFlags : uint32_t {
   kDrawShadowCaster = 1u << 0,
   kDrawDoubleSided = 1u << 1,
   kDrawAlphaMask = 1u << 2,
+  // Moving objects: decals never land on them (the geometry pass leaves their stencil 0, the
+  // decal pass draws only where it is kDecalReceiverStencil). The weapon never receives decals.
+  kDrawNoDecals = 1u << 3,
 };
 
 constexpr int32_t kSceneVertices = -1;
@@ -127,9 +138,10 @@ struct ShadowList {
   std::vector<DrawPart> parts;           // drawn into every face
 };
 
-// A box-projected decal for the decal pass (issue 7): the unit cube [-0.5, 0.5]^3 under
-// `box` is the projection volume (its local -Z is the projection direction, into the surface);
-// `material` indexes the level's decal materials; `opacity` already holds the lifetime fade.
+// A box-projected decal for the decal pass: the unit cube [-0.5, 0.5]^3 under `box` is the
+// projection volume (its local -Z is the projection direction, into the surface; local X is
+// the image's u, local Y its up); `material` is the kind, an index into the renderer's
+// DecalSet; `opacity` already holds the lifetime fade.
 struct Decal {
   glm::mat4 box{1.0f};
   uint32_t material = 0;
@@ -143,6 +155,9 @@ struct FrameDescription {
   std::vector<LocalLight> lights;
   std::vector<ShadowList> shadow_lists;
   std::vector<Decal> decals;  // visible decals, oldest first (drawn in this order)
+  // The weapon view-model: drawn with View::weapon_proj into the first kWeaponDepthEnd of the
+  // depth range, after the world and its decals; lit like the world (it casts no shadows).
+  std::vector<DrawPart> weapon;
   SunShadow sun_shadow;
   Sky sky;
   glm::vec3 ambient{0.03f};
@@ -186,6 +201,9 @@ struct FrameStats {
   uint64_t pixels_shaded = 0;      // sum of lit pixels over local lights
   bool sun_stencil = false;        // the sun pre-pass ran
   uint64_t sun_marked_pixels = 0;  // pixels it marked (shaded by the sun); the rest were skipped
+  uint32_t decals = 0;           // decal volumes drawn
+  uint32_t weapon_draws = 0;     // view-model parts drawn (also counted in draws)
+  uint32_t weapon_lights = 0;    // local lights shaded a second time in the weapon's depth range
   uint32_t draws = 0;
   uint32_t skinned_draws = 0;  // of the geometry pass's draws, those reading skinned vertices
   uint64_t triangles = 0;
@@ -193,7 +211,11 @@ struct FrameStats {
   double frame_ms = 0.0;  // submit to fence signalled, wall clock
 };
 
-// A View for a camera placed by its world matrix (looking down its local -Z).
+// Vulkan perspective projection: right-handed view space, depth 0..1, Y flipped.
+glm::mat4 perspective(float yfov, float aspect, float znear, float zfar);
+
+// A View for a camera placed by its world matrix (looking down its local -Z); its weapon
+// projection has the same field of view and kWeaponNear..kWeaponFar.
 View make_view(const glm::mat4& camera_world, float yfov, float aspect, float znear, float zfar);
 
 // A View that frames the box [min, max] from direction `from` (pointing from the box's centre

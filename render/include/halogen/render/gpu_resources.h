@@ -37,6 +37,7 @@ struct ImageDesc {
   uint32_t height = 1;
   uint32_t mip_levels = 1;
   uint32_t layers = 1;
+  bool array_view = false;  // the view is a 2D array even with one layer (more layers: always)
   VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;
   VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
@@ -73,8 +74,8 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect
                    VkImageLayout to, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
 
-// Uploads tightly packed texels into mip 0 of `image` (all layers are not supported: layer 0),
-// then builds the rest of the mip chain with linear blits, leaving the image in
+// Uploads tightly packed texels into mip 0 of every layer of `image` (layer after layer), then
+// builds the rest of the mip chain with linear blits, leaving the image in
 // SHADER_READ_ONLY_OPTIMAL. Blocks until the copy is done.
 void upload_image(const Context& ctx, const Image& image, std::span<const std::byte> texels);
 

@@ -1,8 +1,8 @@
 // Shader modules and graphics pipelines. SPIR-V is compiled from render/shaders/ at build time
 // (cmake/HalogenShaders.cmake) into the build's shaders/ folder; HALOGEN_SHADER_DIR overrides
 // where it is read from. Pipelines use dynamic rendering (no VkRenderPass objects) with viewport,
-// scissor and stencil reference (and depth bias where enabled) dynamic; everything else is baked
-// from GraphicsPipelineDesc.
+// scissor and stencil reference (and depth bias, blend constants where enabled) dynamic;
+// everything else is baked from GraphicsPipelineDesc.
 #pragma once
 
 #include <string>
@@ -40,6 +40,7 @@ struct GraphicsPipelineDesc {
   VkFrontFace front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
   bool depth_clamp = false;  // light volumes: never clipped by the far plane
   bool depth_bias = false;  // shadow maps: depth bias on, set per draw with vkCmdSetDepthBias
+  bool blend_constants = false;  // blend constants dynamic (vkCmdSetBlendConstants per draw)
   bool depth_test = false;
   bool depth_write = false;
   VkCompareOp depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;

@@ -4,11 +4,15 @@
 // literals with an f suffix.
 //
 // Layout (the talk's "G-Buffer: our approach"; about 18.4 MB at 1280x720):
-//   RT0 R8G8B8A8_SRGB     lighting accumulation RGB / 2 (range [0..2]), A = intensity / 2
+//   RT0 R8G8B8A8_SRGB     lighting accumulation RGB / 2 (range [0..2]), A = intensity / 2: the
+//                         luminance of the light reaching the surface, before albedo (decals
+//                         fix the accumulation with it, docs/RENDERING.md "Decals")
 //   RT1 R16G16_SFLOAT     view-space normal X, Y (Z rebuilt, see decode_normal)
 //   RT2 R8G8B8A8_UNORM    screen-space motion XY (encode_motion), spec power, spec intensity
 //   RT3 R8G8B8A8_SRGB     diffuse albedo RGB, sun occlusion
-//   D24_UNORM_S8_UINT     depth (position rebuilt from it), stencil (light marking)
+//   D24_UNORM_S8_UINT     depth (position rebuilt from it), stencil (decal receivers, then
+//                         light marking). The weapon view-model owns stored depths
+//                         [0, kWeaponDepthEnd), the world [kWeaponDepthEnd, 1].
 #ifndef HALOGEN_GBUFFER_ENCODING_H
 #define HALOGEN_GBUFFER_ENCODING_H
 
@@ -46,9 +50,19 @@ HG_FN float decode_spec_power(float encoded) { return exp2(encoded * kSpecPowerL
 HG_FN vec2 encode_normal(vec3 n) { return vec2(n.x, n.y); }
 HG_FN vec3 decode_normal(vec2 e) { return vec3(e.x, e.y, sqrt(max(1.0f - dot(e, e), 0.0f))); }
 
-// Position rebuilt from depth: `uv` in [0, 1] with the top-left origin, `depth` as stored
-// (Vulkan 0..1), through the inverse projection. The talk's "position computed from depth
-// buffer and pixel coordinates".
+// The depth-range split ("rendered into first 5% of depth buffer range"): the weapon pass's
+// viewport maps its projection's depth 0..1 to stored [0, kWeaponDepthEnd], the world's to
+// [kWeaponDepthEnd, 1]. These map a stored depth back to the depth of its projection.
+HG_CONST float kWeaponDepthEnd = 0.05f;
+HG_FN bool is_weapon_depth(float stored) { return stored < kWeaponDepthEnd; }
+HG_FN float world_depth_from_stored(float stored) {
+  return max((stored - kWeaponDepthEnd) / (1.0f - kWeaponDepthEnd), 0.0f);
+}
+HG_FN float weapon_depth_from_stored(float stored) { return stored / kWeaponDepthEnd; }
+
+// Position rebuilt from depth: `uv` in [0, 1] with the top-left origin, `depth` the
+// projection's own depth (Vulkan 0..1, see world_depth_from_stored), through the inverse
+// projection. The talk's "position computed from depth buffer and pixel coordinates".
 HG_FN vec3 view_position_from_depth(mat4 inv_proj, vec2 uv, float depth) {
   vec4 clip = vec4(uv.x * 2.0f - 1.0f, uv.y * 2.0f - 1.0f, depth, 1.0f);
   vec4 view = inv_proj * clip;
@@ -58,11 +72,13 @@ HG_FN vec3 view_position_from_depth(mat4 inv_proj, vec2 uv, float depth) {
 HG_FN vec2 encode_motion(vec2 delta_uv) { return clamp(delta_uv * kMotionScale + 0.5f, 0.0f, 1.0f); }
 HG_FN vec2 decode_motion(vec2 e) { return (e - 0.5f) / kMotionScale; }
 
-// RT0: accumulated light (linear, [0..2]) -> stored RGBA (before the sRGB encode of the format).
-HG_FN vec4 encode_accumulation(vec3 light) {
+// RT0: accumulated light (linear, [0..2]) and the irradiance behind it (the light reaching
+// the surface, before albedo) -> stored RGBA (before the sRGB encode of the format's RGB).
+HG_FN vec4 encode_accumulation(vec3 light, vec3 irradiance) {
   vec3 c = clamp(light, 0.0f, kAccumulationRange);
-  return vec4(c / kAccumulationRange, luminance(c) / kAccumulationRange);
+  return vec4(c / kAccumulationRange, clamp(luminance(irradiance), 0.0f, kAccumulationRange) / kAccumulationRange);
 }
+HG_FN float decode_intensity(float stored) { return stored * kAccumulationRange; }
 HG_FN vec3 decode_accumulation(vec4 stored) { return vec3(stored.x, stored.y, stored.z) * kAccumulationRange; }
 
 // glTF metallic-roughness -> the G-buffer's Phong terms (documented in docs/RENDERING.md):
@@ -77,6 +93,20 @@ HG_FN float material_spec_intensity(vec3 base_color, float metallic) {
 HG_FN float material_spec_power(float roughness) {
   float alpha = max(roughness * roughness, 0.001f);
   return clamp(2.0f / (alpha * alpha) - 2.0f, 1.0f, kMaxSpecPower);
+}
+
+// Decals ("use G-Buffer intensity channel to fix accumulation"): where a decal of coverage a
+// lands, the pre-baked light already in RT0 was intensity * (surface albedo + specular) (+
+// emissive). The decal pass blends RT0 towards intensity * (decal albedo + specular) with the
+// fixed-function blend  rgb' = src * DST_ALPHA + rgb * (1 - SRC_ALPHA),  src = a * colour:
+// stored rgb = light / 2 and stored alpha = intensity / 2, so this is, unhalved,
+//   light' = (1 - a) * light + a * intensity * colour.
+// Exact for grey pre-baked light; a coloured ambient keeps only its luminance under decals.
+HG_FN vec3 decal_prebaked_colour(vec3 decal_albedo, float spec_intensity) {
+  return decal_albedo + vec3(spec_intensity);
+}
+HG_FN vec3 decal_fixed_accumulation(vec3 light, float intensity, vec3 decal_albedo, float spec_intensity, float a) {
+  return (1.0f - a) * light + a * intensity * decal_prebaked_colour(decal_albedo, spec_intensity);
 }
 
 // Phong with energy normalisation (p + 2) / 8, as every light shader evaluates it.

@@ -15,6 +15,7 @@ struct ViewData {
   mat4 view;
   mat4 proj;
   mat4 inv_proj;
+  mat4 inv_weapon_proj;  // the weapon view-model's projection, inverted (stored depth < kWeaponDepthEnd)
   vec4 viewport;  // width, height, 1/width, 1/height
   vec4 ambient;   // rgb: ambient light, a: unused
 };
@@ -33,6 +34,18 @@ struct MaterialData {
   vec4 emissive;  // rgb, a: unused
   vec4 params;    // metallic, roughness, normal scale, occlusion strength
   vec4 flags;     // x: alpha cutoff (0: opaque), y: sun occlusion, z: 1 if normal-mapped, w: unused
+};
+
+// set 1, binding 3 (decal pass): one per decal of the frame, indexed by gl_InstanceIndex.
+struct DecalData {
+  mat4 box_to_clip;    // unit cube [-0.5, 0.5]^3 -> clip (the world's projection)
+  mat4 view_to_box;    // view space -> the box's unit cube
+  vec4 axis_x;         // view space, unit: the box's X axis (the decal image's u); w: array layer
+  vec4 axis_z;         // view space, unit: the box's +Z, out of the surface; w: opacity (lifetime fade)
+  vec4 fade;           // x: cos(fade start angle), y: cos(fade end angle), z: normal strength
+                       // (0: the surface's normal is kept), w: unused
+  vec4 specular;       // x: encoded spec power, y: spec intensity, z: 1 if the kind writes
+                       // specular, w: unused
 };
 
 // Push constants of the directional (sun) light pass.
@@ -67,7 +80,8 @@ struct LocalLightData {
   vec4 position_radius;      // view-space position, radius
   vec4 color;                // rgb * intensity
   vec4 direction_cos_outer;  // view-space direction the spot shines along, cos(outer angle)
-  vec4 params;               // x: cos(inner angle), y: 1 for spot lights, z: shadow index or -1, w: unused
+  vec4 params;               // x: cos(inner angle), y: 1 for spot lights, z: shadow index or -1,
+                             // w: depth range shaded (0: the world's pixels, 1: the weapon's, 2: both)
 };
 
 // set 1, binding 5 (lighting): one per shadow-casting light of the frame.

@@ -1,0 +1,76 @@
+#version 460
+// Decal pass ("primitives updating a subset of the G-buffer"): runs on the pixels the decal's
+// box covers on decal-receiving surfaces (stencil), rebuilds the surface position from depth,
+// projects it into the box and blends the decal's kind into the G-buffer. Never writes depth.
+//   RT3 albedo      rgb' = lerp(rgb, decal albedo, a)                    (sun occlusion kept)
+//   RT0 light       rgb' = lerp(rgb, intensity * (decal albedo + spec), a): the blend reads the
+//                   intensity channel as DST_ALPHA (gbuffer_encoding.h, decal_fixed_accumulation)
+//   RT1 normal      xy'  = lerp(xy, decal normal, a) for kinds with a normal map
+//   RT2 specular    power' = lerp(power, decal power, a); intensity' = lerp(intensity, the blend
+//                   constant, a), for kinds that write specular (motion vectors kept)
+// a = image coverage * lifetime opacity * angle fade * fade towards the box's ends.
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+
+layout(set = 1, binding = 0) uniform sampler2D u_depth;
+layout(set = 1, binding = 1) uniform sampler2DArray u_decal_albedo;
+layout(set = 1, binding = 2) uniform sampler2DArray u_decal_normal;
+layout(set = 1, binding = 3, std430) readonly buffer DecalBlock { DecalData u_decals[]; };
+
+layout(location = 0) flat in uint v_decal;
+
+layout(location = 0) out vec4 out_accumulation;  // RT0: rgb = a * pre-baked colour, a = a
+layout(location = 1) out vec4 out_normal;        // RT1: xy, a = normal coverage
+layout(location = 2) out vec4 out_specular;      // RT2: b = spec power, a = specular coverage
+layout(location = 3) out vec4 out_albedo;        // RT3: rgb, a = coverage
+
+vec3 position_at(ivec2 p) {
+  p = clamp(p, ivec2(0), ivec2(u_view.viewport.xy) - 1);
+  return view_position_from_depth((vec2(p) + 0.5) * u_view.viewport.zw, texelFetch(u_depth, p, 0).r);
+}
+
+// Caps a texture-coordinate derivative: across a silhouette the neighbour lies on another
+// surface and would pick a blurry mip for one pixel.
+vec2 capped(vec2 d) { return d * min(1.0, 0.05 / max(length(d), 1e-8)); }
+
+void main() {
+  DecalData d = u_decals[v_decal];
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  vec3 p = position_at(pixel);
+  vec3 local = (d.view_to_box * vec4(p, 1.0)).xyz;
+  vec2 uv = vec2(local.x + 0.5, 0.5 - local.y);
+  vec2 duv_dx = capped(dFdx(uv)), duv_dy = capped(dFdy(uv));  // before any discard: the quad is whole
+  if (any(greaterThan(abs(local), vec3(0.5)))) discard;
+
+  // The surface's geometric normal from depth: per axis the neighbour nearer in depth, so
+  // silhouettes do not tilt it.
+  vec3 x0 = position_at(pixel - ivec2(1, 0)), x1 = position_at(pixel + ivec2(1, 0));
+  vec3 y0 = position_at(pixel - ivec2(0, 1)), y1 = position_at(pixel + ivec2(0, 1));
+  vec3 dx = abs(x1.z - p.z) < abs(p.z - x0.z) ? x1 - p : p - x0;
+  vec3 dy = abs(y1.z - p.z) < abs(p.z - y0.z) ? y1 - p : p - y0;
+  vec3 n = normalize(cross(dx, dy));
+  if (dot(n, p) > 0.0) n = -n;  // towards the eye
+
+  // Angle fade: no stretched decal on surfaces nearly parallel to the projection.
+  float fade = smoothstep(d.fade.y, d.fade.x, dot(n, d.axis_z.xyz)) * (1.0 - smoothstep(0.4, 0.5, abs(local.z)));
+  float layer = d.axis_x.w;
+  vec4 albedo = textureGrad(u_decal_albedo, vec3(uv, layer), duv_dx, duv_dy);
+  float a = albedo.a * d.axis_z.w * fade;
+  if (a <= 0.0) discard;
+
+  // The decal's normal map in the frame of the surface: u along the box's X, up along its Y.
+  vec3 t = normalize(d.axis_x.xyz - n * dot(n, d.axis_x.xyz));
+  vec3 b = cross(n, t);
+  vec3 tn = textureGrad(u_decal_normal, vec3(uv, layer), duv_dx, duv_dy).xyz * 2.0 - 1.0;
+  tn.xy *= d.fade.z;
+  vec3 normal = normalize(t * tn.x + b * tn.y + n * max(tn.z, 1e-3));
+
+  bool specular = d.specular.z > 0.5;
+  // Kinds that keep the surface's specular assume a dielectric's 0.04 for the pre-baked term
+  // (the surface's own value is in RT2, an attachment here, not readable).
+  float spec_intensity = specular ? d.specular.y : 0.04;
+  out_accumulation = vec4(a * decal_prebaked_colour(albedo.rgb, spec_intensity), a);
+  out_normal = vec4(encode_normal(normal), 0.0, d.fade.z > 0.0 ? a : 0.0);
+  out_specular = vec4(0.0, 0.0, d.specular.x, specular ? a : 0.0);
+  out_albedo = vec4(albedo.rgb, a);
+}
