@@ -14,7 +14,8 @@ add_executable(render_tests
   gltf_loader_test.cpp
   gltf_skin_test.cpp
   pipeline_cache_test.cpp
-  smoke_golden_test.cpp)
+  smoke_golden_test.cpp
+  decal_weapon_test.cpp)
 target_link_libraries(render_tests PRIVATE halogen::testing halogen::sandbox nlohmann_json::nlohmann_json
                                            GTest::gtest_main)
 gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS render)
