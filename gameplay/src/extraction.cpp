@@ -7,6 +7,7 @@
 
 #include "halogen/ecs/view.h"
 #include "halogen/gameplay/components.h"
+#include "halogen/gameplay/path_follower.h"
 #include "halogen/gameplay/skinning.h"
 #include "halogen/render/cascades.h"
 #include "halogen/render/culling.h"
@@ -65,21 +66,32 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   draw_ctx.proj_scale_y = std::abs(frame.view.proj[1][1]);
   draw_ctx.pass = render::kDrawPassMain;
 
-  // 1. gather
+  // 1. gather (the weapon view-model apart: it has its own pass)
   objects_.clear();
   skinned_objects_.clear();
+  weapon_objects_.clear();
+  const WeaponViewModel* weapon = nullptr;
   std::size_t skinned_vertices = 0;
   registry.view<const WorldTransform, const MeshRenderer>().each(
       [&](ecs::Entity e, const WorldTransform& w, const MeshRenderer& m) {
+        if (const WeaponViewModel* vm = registry.try_get<WeaponViewModel>(e)) {
+          if (!weapon) weapon = vm;
+          weapon_objects_.push_back({&w.world, &w.prev_world, m.draw_tree, nullptr, -1, render::kDrawNoDecals});
+          return;
+        }
         const SkinnedMesh* s = registry.try_get<SkinnedMesh>(e);
+        const bool moving = registry.try_get<PathFollower>(e) != nullptr || w.world != w.prev_world;
+        const uint32_t flags = !m.receives_decals || s || moving ? render::kDrawNoDecals : 0u;
         if (s && (s->skinned_frames == 0 || s->vertices.empty() || s->prev_positions.size() != s->vertices.size()))
           s = nullptr;  // not skinned yet: drawn in its rest vertices
         if (s) skinned_objects_.push_back(static_cast<uint32_t>(objects_.size()));
-        objects_.push_back({&w.world, &w.prev_world, m.draw_tree, s, s ? static_cast<int32_t>(skinned_vertices) : -1});
+        objects_.push_back(
+            {&w.world, &w.prev_world, m.draw_tree, s, s ? static_cast<int32_t>(skinned_vertices) : -1, flags});
         if (s) skinned_vertices += s->vertices.size();
       });
-  for (const Object& o : objects_)
-    if (o.tree >= trees.size())
+  for (const std::vector<Object>* list : {&objects_, &weapon_objects_})
+    for (const Object& o : *list)
+      if (o.tree >= trees.size())
       throw std::out_of_range("MeshRenderer names draw tree " + std::to_string(o.tree) + " of " +
                               std::to_string(trees.size()));
   // Display between simulation ticks: objects that moved during the last tick are drawn at
@@ -88,17 +100,19 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   interpolated_.clear();
   if (alpha < 1.0f) {
     std::size_t moving = 0;
-    for (const Object& o : objects_) moving += *o.world != *o.prev_world ? 1 : 0;
+    for (const std::vector<Object>* list : {&objects_, &weapon_objects_})
+      for (const Object& o : *list) moving += *o.world != *o.prev_world ? 1 : 0;
     interpolated_.resize(2 * moving);
     std::size_t k = 0;
-    for (Object& o : objects_) {
-      if (*o.world == *o.prev_world) continue;
-      interpolated_[k] = interpolate_ticks(*o.prev_world, *o.world, alpha);
-      interpolated_[k + 1] = interpolate_ticks(*o.prev_world, *o.world, alpha - 1.0f);
-      o.world = &interpolated_[k];
-      o.prev_world = &interpolated_[k + 1];
-      k += 2;
-    }
+    for (std::vector<Object>* list : {&objects_, &weapon_objects_})
+      for (Object& o : *list) {
+        if (*o.world == *o.prev_world) continue;
+        interpolated_[k] = interpolate_ticks(*o.prev_world, *o.world, alpha);
+        interpolated_[k + 1] = interpolate_ticks(*o.prev_world, *o.world, alpha - 1.0f);
+        o.world = &interpolated_[k];
+        o.prev_world = &interpolated_[k + 1];
+        k += 2;
+      }
   }
   if (skinned_vertices > static_cast<std::size_t>(INT32_MAX))
     throw std::length_error("extraction: " + std::to_string(skinned_vertices) + " skinned vertices in one frame");
@@ -170,6 +184,22 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   frame.lights.clear();
   for (std::size_t i = 0; i < lights_.size(); ++i)
     if (light_visible_[i]) frame.lights.push_back(lights_[i]);
+
+  // The weapon view-model: its own projection (last frame's view under it for its motion
+  // vectors), every part drawn (it is always in view).
+  frame.weapon.clear();
+  if (weapon) {
+    const float yfov = weapon->yfov > 0.0f ? weapon->yfov : camera.yfov;
+    frame.view.weapon_proj = render::perspective(yfov, camera.aspect, weapon->znear, weapon->zfar);
+    const glm::mat4 prev_view = glm::inverse(frame.view.proj) * frame.view.prev_view_proj;
+    frame.view.prev_weapon_view_proj = frame.view.weapon_proj * prev_view;
+    for (const Object& o : weapon_objects_) {
+      const std::size_t first = frame.weapon.size();
+      render::evaluate_draw_tree(trees[o.tree], *o.world, *o.prev_world, draw_ctx, frame.weapon);
+      for (std::size_t p = first; p < frame.weapon.size(); ++p) frame.weapon[p].flags |= o.flags;
+    }
+  }
+  stats.weapon_parts = static_cast<uint32_t>(frame.weapon.size());
 
   // 4. shadow lists, in light order
   frame.shadow_lists.clear();
@@ -252,6 +282,7 @@ void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span
                                render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
                                                           *objects_[i].prev_world, lod_ctx, chunk);
                                use_skinned_vertices(objects_[i], chunk, first);
+                               for (std::size_t p = first; p < chunk.size(); ++p) chunk[p].flags |= objects_[i].flags;
                                if (!casters_only) continue;
                                std::size_t kept = first;
                                for (std::size_t p = first; p < chunk.size(); ++p)

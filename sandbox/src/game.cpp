@@ -26,6 +26,7 @@ Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
   scripts::ScriptConfig script_config;
   script_config.level_seed = level_.seed;
   script_config.root = level_.script_root;
+  script_config.decal_kinds = static_cast<uint32_t>(level_.decals.kinds.size());
   scripts_ = std::make_unique<scripts::ScriptHost>(*level_.registry, events_, script_config);
   scripts_->set_step(tick_seconds);
   for (const ScriptAttachment& a : level_.scripts) {
@@ -112,7 +113,10 @@ void Game::spawn_player() {
   r.emplace<gameplay::NameComponent>(weapon_, gameplay::NameComponent{"weapon"});
   r.emplace<gameplay::Transform>(weapon_);
   r.emplace<gameplay::WorldTransform>(weapon_);
-  if (level_.player.enabled) r.emplace<gameplay::MeshRenderer>(weapon_, gameplay::MeshRenderer{level_.weapon_tree});
+  if (level_.player.enabled) {
+    r.emplace<gameplay::MeshRenderer>(weapon_, gameplay::MeshRenderer{level_.weapon_tree, false});
+    r.emplace<gameplay::WeaponViewModel>(weapon_, gameplay::WeaponViewModel{0.9f});  // its own, narrower FOV
+  }
   place_held_items();
 }
 
@@ -148,10 +152,11 @@ void Game::tick(const gameplay::PlayerInput& input) {
   ecs::Registry& r = *level_.registry;
   const gameplay::PlayerTickResult result = player_.update(collision_, input, sim_time_.dt);
   gameplay::raise_player_events(result, player_entity_, events_);
-  if (result.fire_hit) {  // the impact: a decal request that lives 20 s
+  if (result.fire_hit && !level_.decals.kinds.empty()) {  // the impact: a decal that lives 20 s
     gameplay::DecalComponent prototype;
     prototype.size = glm::vec2(0.25f);
     prototype.lifetime = 20.0f;
+    prototype.material = level_.impact_decal;
     const gameplay::DecalRequest d = gameplay::impact_decal(*result.fire_hit, prototype);
     const ecs::Entity e = r.create();
     r.emplace<gameplay::Transform>(e, d.transform);

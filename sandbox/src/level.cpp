@@ -197,6 +197,49 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
       if (!doc["seed"].is_number_unsigned()) ExtrasReader{scene.source, "seed"}.fail("expected a whole number >= 0");
       level.seed = doc["seed"].get<uint64_t>();
     }
+    if (doc.contains("decals")) {  // {"set": path, "placed": [{kind, position, normal, size, depth}]}
+      const ExtrasReader dr{scene.source, "decals"};
+      const json& d = doc["decals"];
+      if (!d.is_object() || !d.contains("set") || !d["set"].is_string())
+        dr.fail("expected an object with \"set\": the decal set file");
+      for (const auto& [key, value] : d.items())
+        if (key != "set" && key != "placed") dr.fail("unknown key '" + key + "' (set, placed)");
+      level.decals = render::load_decal_set((dir / d["set"].get<std::string>()).lexically_normal().string());
+      const int bullet = level.decals.find("bullet_hole");
+      level.impact_decal = bullet >= 0 ? static_cast<uint32_t>(bullet) : 0u;
+      const json placed = d.value("placed", json::array());
+      if (!placed.is_array()) dr.fail("placed: expected an array");
+      for (std::size_t i = 0; i < placed.size(); ++i) {
+        const ExtrasReader pr{scene.source, "decals.placed[" + std::to_string(i) + "]"};
+        const json& p = placed[i];
+        if (!p.is_object()) pr.fail("expected an object");
+        for (const auto& [key, value] : p.items())
+          if (key != "kind" && key != "position" && key != "normal" && key != "size" && key != "depth")
+            pr.fail("unknown key '" + key + "' (kind, position, normal, size, depth)");
+        if (!p.contains("kind") || !p["kind"].is_string()) pr.fail("kind: expected the name of a kind of the set");
+        const int kind = level.decals.find(p["kind"].get<std::string>());
+        if (kind < 0) pr.fail("kind: the set has no kind '" + p["kind"].get<std::string>() + "'");
+        gameplay::DecalComponent decal;
+        decal.material = static_cast<uint32_t>(kind);
+        gameplay::Transform t;
+        t.position = pr.vec3(p.value("position", json()), "position");
+        decal.normal = pr.vec3(p.value("normal", json()), "normal");
+        if (!(glm::length(decal.normal) > 1e-3f)) pr.fail("normal: must not be zero");
+        const json size = p.value("size", json::array({0.5, 0.5}));
+        if (!size.is_array() || size.size() != 2 || !size[0].is_number() || !size[1].is_number() ||
+            !(size[0].get<float>() > 0.0f && size[0].get<float>() <= 100.0f) ||
+            !(size[1].get<float>() > 0.0f && size[1].get<float>() <= 100.0f))
+          pr.fail("size: expected [width, height] in metres, each in (0, 100]");
+        decal.size = {size[0].get<float>(), size[1].get<float>()};
+        const json depth = p.value("depth", json(0.2));
+        if (!depth.is_number() || !(depth.get<float>() > 0.0f && depth.get<float>() <= 100.0f))
+          pr.fail("depth: expected metres in (0, 100]");
+        decal.depth = depth.get<float>();
+        const ecs::Entity e = r.create();
+        r.emplace<gameplay::Transform>(e, t);
+        r.emplace<gameplay::DecalComponent>(e, decal);  // lifetime 0: forever
+      }
+    }
     if (doc.contains("scripts")) {
       const json& s = doc["scripts"];
       if (!s.is_array()) ExtrasReader{scene.source, "scripts"}.fail("expected an array of paths");

@@ -135,6 +135,7 @@ int run(const Options& opt) {
   recording.level = opt.scene.empty() ? "levels/industrial.json" : opt.scene;
   recording.seed = level.seed;
   const auto gpu_scene = renderer.upload(level.asset);
+  if (!level.decals.kinds.empty()) renderer.set_decals(level.decals);
   const double t_load_ms = ms_since(t_load);
 
   std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms\n", t_context,

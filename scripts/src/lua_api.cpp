@@ -497,6 +497,9 @@ int l_spawn_decal(lua_State* L) {
   if (!(len > 1e-6f) || !std::isfinite(len)) return luaL_error(L, "halogen.spawn_decal: normal must be a non-zero vector");
   d.normal /= len;
   ScriptHost::State& host = host_of(L);
+  if (d.material >= host.config.decal_kinds)
+    return luaL_error(L, "halogen.spawn_decal: material %d, and the level has %d decal kinds", int(d.material),
+                      int(host.config.decal_kinds));
   const ecs::Entity e = host.spawn(t);
   if (is_null(e))
     return luaL_error(L, "halogen.spawn_decal: more than %d spawns in one tick (ScriptConfig::spawn_reserve)",

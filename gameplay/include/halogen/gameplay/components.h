@@ -32,6 +32,19 @@ struct WorldTransform {
 // A drawable object: its decision tree of DrawParts, by index into the level's tree library.
 struct MeshRenderer {
   uint32_t draw_tree = 0;
+  // false: decals never land on it (a moving object). Skinned objects, path followers and
+  // anything that moved during the last tick never receive them either.
+  bool receives_decals = true;
+};
+
+// Render component "weapon view-model": an entity with this, a MeshRenderer and a
+// WorldTransform is drawn by the weapon pass with its own projection into the first 5 % of
+// the depth range (never culled, never a shadow caster, never a decal receiver). The first
+// one found sets the frame's weapon projection.
+struct WeaponViewModel {
+  float yfov = 0.0f;  // radians; 0: the camera's
+  float znear = render::kWeaponNear;
+  float zfar = render::kWeaponFar;
 };
 
 // Plays one clip of a skinned entity's model (AnimationSystem, animation_system.h). `time`

@@ -80,6 +80,7 @@ struct ExtractionStats {
   uint32_t cascade_objects_small = 0;   // skipped as small in the cascade and on screen
   uint32_t decals = 0;                  // in the frame
   uint32_t decals_culled = 0;           // outside the view, or faded out
+  uint32_t weapon_parts = 0;            // DrawParts of the weapon view-model
 };
 
 class FrameExtractor {
@@ -99,6 +100,7 @@ class FrameExtractor {
     uint32_t tree;
     const SkinnedMesh* skinned;  // null: drawn from the scene's vertices
     int32_t skinned_base;                // its first vertex in FrameDescription::skinned_vertices
+    uint32_t flags;                      // OR-ed into its DrawParts (kDrawNoDecals)
   };
   // Points the DrawParts [first, end) of `object` at its skinned vertices.
   static void use_skinned_vertices(const Object& object, std::vector<render::DrawPart>& parts, std::size_t first);
@@ -116,6 +118,7 @@ class FrameExtractor {
   ExtractionSettings settings_;
   std::vector<uint8_t> keep_;                                // per object, in build_display_list
   std::vector<Object> objects_;
+  std::vector<Object> weapon_objects_;  // WeaponViewModel entities, drawn by the weapon pass
   struct DecalOrder {
     float age;
     ecs::Entity entity;

@@ -11,6 +11,7 @@
 
 #include "halogen/ecs/registry.h"
 #include "halogen/gameplay/extraction.h"
+#include "halogen/render/decal_set.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/scene_description.h"
 
@@ -52,11 +53,14 @@ struct Level {
   std::vector<AnimationAttachment> animations;
   std::vector<ecs::Entity> instance_entities;  // per SceneAsset instance (skinned models find theirs)
   uint32_t weapon_tree = 0;  // the held weapon's placeholder model (a tree of `trees`)
+  // The decal kinds ("decals": {"set": path}); empty: the level has none and spawns none.
+  render::DecalSet decals;
+  uint32_t impact_decal = 0;  // the kind a shot leaves (the set's "bullet_hole", else kind 0)
 };
 
 // Brings a loaded scene into the ECS. Entries' extras (docs/LEVELS.md): "path" gives the
 // entity a PathFollower, "script" and "animation" are collected for the layers that run them.
-// `level_json` is the file's text (top-level "player", "seed", "scripts"); "" for none.
+// `level_json` is the file's text (top-level "player", "seed", "scripts", "decals"); "" for none.
 // Throws render::Error naming the file and the entry on malformed extras.
 Level make_level(const render::LoadedScene& scene, float aspect, const std::string& level_json = "");
 

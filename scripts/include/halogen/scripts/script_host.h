@@ -41,6 +41,9 @@ struct ScriptConfig {
   // given everywhere else (errors, logs, random seeds), so a level's scripts seed the same in
   // every checkout.
   std::string root;
+  // The decal kinds of the level's set: halogen.spawn_decal with material >= this is the
+  // script's error (the renderer never sees a kind it lacks).
+  std::uint32_t decal_kinds = UINT32_MAX;
   // Where halogen.log and print go, one line each, prefixed "[script path] "; empty: stderr.
   std::function<void(std::string_view)> log;
 };
