@@ -80,6 +80,8 @@ void write_image(const HostImage& image, const std::string& path) {
   if (!out) throw Error("cannot write '" + path + "': no image format for this extension (" + OIIO::geterror() + ")");
   OIIO::ImageSpec spec(static_cast<int>(image.width), static_cast<int>(image.height),
                        static_cast<int>(image.channels), oiio_type(image.type));
+  // OIIO divides colour by alpha when writing a PNG unless told the pixels are straight already.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   if (!out->open(path, spec)) throw Error("cannot write '" + path + "': " + out->geterror());
   if (!out->write_image(oiio_type(image.type), image.pixels.data()))
     throw Error("cannot write '" + path + "': " + out->geterror());
@@ -88,13 +90,19 @@ void write_image(const HostImage& image, const std::string& path) {
 
 HostImage read_image(const std::string& path, PixelType type) {
   if (!std::filesystem::exists(path)) throw Error("image '" + path + "' does not exist");
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);
+  // Straight alpha, as stored: OIIO would premultiply a PNG's colour by alpha otherwise, and
+  // write_image then read_image would not give back the same pixels.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path, &config);
   if (!in) throw Error("image '" + path + "' could not be opened: " + OIIO::geterror());
   return read_rgba(*in, type, path);
 }
 
 HostImage decode_image(const std::byte* data, std::size_t size, const std::string& name) {
   // OIIO picks the codec from the file name's extension; glTF embeds PNG or JPEG.
+  // OIIO's default here: colour premultiplied by alpha (unlike read_image); the FlightHelmet's
+  // lenses and goldens depend on it.
   for (const char* ext : {".png", ".jpg"}) {
     OIIO::Filesystem::IOMemReader reader(data, size);
     std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(std::string("embedded") + ext, nullptr, &reader);

@@ -197,6 +197,19 @@ TEST(HostImage, ExrRoundTripKeepsFloatValuesAboveOne) {
   for (std::size_t i = 0; i < values.size(); ++i) EXPECT_NEAR(got[i], values[i], 1e-3f * values[i] + 1e-6f);
 }
 
+// Decal albedo keeps its colour under low coverage: no premultiplying on the way in or out.
+TEST(HostImage, PngRoundTripKeepsStraightAlphaExactly) {
+  HostImage img;
+  img.width = 8;
+  img.height = 1;
+  for (uint32_t i = 0; i < 8; ++i)
+    for (int c : {200, 120, 40, int(i * 36)}) img.pixels.push_back(std::byte(uint8_t(c)));
+  const std::string path = testing::test_output_dir() + "/host-image/straight_alpha.png";
+  write_image(img, path);
+  const HostImage back = read_image(path);
+  EXPECT_TRUE(back.pixels == img.pixels);
+}
+
 TEST(HostImage, WriteToUnwritablePathIsAClearError) {
   HostImage img;
   img.width = img.height = 1;

@@ -24,15 +24,18 @@ struct HostImage {
 };
 
 // Writes `image` to `path`; the format follows the extension (.png, .exr, ...). Creates
-// missing parent folders. Throws render::Error naming the path and the reason.
+// missing parent folders. Alpha is straight: colour is stored as given, not divided by alpha.
+// Throws render::Error naming the path and the reason.
 void write_image(const HostImage& image, const std::string& path);
 
 // Reads `path` into RGBA (`channels` forced to 4, missing alpha = 1) of the given pixel type.
-// Throws render::Error naming the path and the reason.
+// Alpha stays straight (colour not premultiplied), as the file stores it. Throws render::Error
+// naming the path and the reason.
 HostImage read_image(const std::string& path, PixelType type = PixelType::u8);
 
-// Decodes an in-memory encoded image (PNG/JPEG bytes from a .glb) into RGBA8.
-// `name` only labels errors.
+// Decodes an in-memory encoded image (PNG/JPEG bytes from a .glb) into RGBA8. Unlike
+// read_image, colour comes premultiplied by alpha (OIIO's default, which the glTF goldens were
+// made with). `name` only labels errors.
 HostImage decode_image(const std::byte* data, std::size_t size, const std::string& name);
 
 }  // namespace halogen::render
