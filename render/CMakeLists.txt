@@ -20,6 +20,7 @@ add_library(halogen_render
   src/gpu_resources.cpp
   src/gpu_scene.cpp
   src/cascades.cpp
+  src/decal_set.cpp
   src/light_volumes.cpp
   src/host_image.cpp
   src/log.cpp

@@ -1,5 +1,5 @@
 // DecalSet: the kinds of decal a level can spawn (bullet holes, posters, cracks, stains), as
-// loaded from a JSON description (docs/RENDERING.md, "Decals"). Every kind has an albedo image
+// loaded from a JSON description (docs/RENDERING.md, "Decal sets"). Every kind has an albedo image
 // (colour + coverage in alpha) and optionally a tangent-space normal map; all images of a set
 // have one size, so the renderer keeps them as layers of two array textures. A Decal's
 // `material` is the index of its kind.
