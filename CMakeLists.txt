@@ -41,6 +41,8 @@ foreach(lib spu_jobs ecs render gameplay scripts sandbox)
     add_subdirectory(${lib})
   endif()
 endforeach()
+# Asset generators (tools/make_decal_textures.cpp); built with the libraries, run by hand.
+add_subdirectory(tools)
 
 if(HALOGEN_BUILD_TESTS)
   enable_testing()

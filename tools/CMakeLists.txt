@@ -1,0 +1,9 @@
+# tools/: programs that make project assets. halogen_decal_textures is the image-making code of
+# halogen_make_decal_textures, a library so that tests can check the committed PNGs against it.
+add_library(halogen_decal_textures STATIC decal_textures.cpp)
+add_library(halogen::decal_textures ALIAS halogen_decal_textures)
+target_include_directories(halogen_decal_textures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(halogen_decal_textures PUBLIC halogen::render)
+
+add_executable(halogen_make_decal_textures make_decal_textures.cpp)
+target_link_libraries(halogen_make_decal_textures PRIVATE halogen::decal_textures)
