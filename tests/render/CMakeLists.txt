@@ -5,6 +5,7 @@ find_package(nlohmann_json REQUIRED)
 add_executable(render_tests
   cascades_test.cpp
   context_test.cpp
+  decal_set_test.cpp
   draw_tree_test.cpp
   encoding_test.cpp
   lights_test.cpp
@@ -17,6 +18,8 @@ add_executable(render_tests
   smoke_golden_test.cpp)
 target_link_libraries(render_tests PRIVATE halogen::testing halogen::sandbox nlohmann_json::nlohmann_json
                                            GTest::gtest_main)
+# decal_set_test.cpp checks assets/decals/ against the generator's image code.
+target_link_libraries(render_tests PRIVATE halogen::decal_textures)
 gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS render)
 
 # Window mode needs a display: under ctest it runs inside xvfb-run (package xvfb).
