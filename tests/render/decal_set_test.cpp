@@ -6,6 +6,7 @@
 #include <initializer_list>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "decal_textures.h"
@@ -95,7 +96,8 @@ TEST(DecalSet, NormalMapsAreFlatAwayFromTheRelief) {
 class DecalSetErrors : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::path(testing::test_output_dir()) / "decal_set";
+    // One folder per process: ctest runs each test in its own process, in parallel.
+    dir_ = fs::path(testing::test_output_dir()) / ("decal_set_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     image(32, 32, "a32.png");
@@ -106,6 +108,7 @@ class DecalSetErrors : public ::testing::Test {
     image(8, 8, "tiny8.png");
     image(4096, 4096, "huge4096.png", 1);
   }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static void image(uint32_t w, uint32_t h, const std::string& name, uint32_t channels = 4) {
     HostImage img;
     img.width = w;

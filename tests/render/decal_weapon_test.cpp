@@ -12,6 +12,7 @@
 #include "halogen/render/procedural.h"
 #include "halogen/render/shared/gbuffer_encoding.h"
 #include "halogen/render/vk_check.h"
+#include "halogen/sandbox/smoke.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
 
@@ -422,6 +423,86 @@ TEST_F(VulkanTest, FramesWithBadDecalsAreRejectedBeforeRecording) {
   mismatched.size = 32;
   EXPECT_THROW(renderer.set_decals(mismatched), Error);
   EXPECT_NO_THROW(renderer.render(f, *scene));  // the old set is still in place
+}
+
+// Goldens: the four kinds of the level's decal set on a wall, lit like the wall by a point
+// light moving along it; then the same kinds projected at growing angles to a wall (0, 40,
+// 65 and 80 degrees: the last fades out, nothing stretches).
+TEST_F(VulkanTest, EachDecalKindOnAWallUnderAMovingLightMatchesGoldens) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const DecalSet set = load_decal_set(sandbox::asset_path("decals/decals.json"));
+  ASSERT_EQ(set.kinds.size(), 4u);
+  renderer.set_decals(set);
+  const WallScene wall(glm::vec3(0.55f, 0.53f, 0.5f));
+  const auto scene = renderer.upload(wall.asset);
+  FrameDescription f;
+  f.view = wall_view();
+  f.ambient = glm::vec3(0.08f);
+  scene->append_draws(wall.asset, glm::mat4(1.0f), f.opaque);
+  for (uint32_t k = 0; k < 4; ++k)
+    f.decals.push_back({decal_box({-2.4f + 1.6f * float(k), 1.5f, -2.8f}, {0.0f, 0.0f, 1.0f}, 1.3f), k, 1.0f});
+  const char* names[] = {"decal_kinds_light_left", "decal_kinds_light_right"};
+  const float xs[] = {-2.2f, 1.8f};
+  HostImage frames[2];
+  for (int i = 0; i < 2; ++i) {
+    f.lights = {point_light({xs[i], 2.2f, -1.6f}, 4.0f, 0.9f)};
+    const FrameStats stats = renderer.render(f, *scene);
+    EXPECT_EQ(stats.decals, 4u);
+    frames[i] = renderer.read_output();
+    const auto r = testing::check_golden(names[i], frames[i]);
+    EXPECT_TRUE(r.passed) << r.message;
+  }
+  // Lit like the wall: the poster's paper (kind 1) brightens with the light as the wall does.
+  const std::size_t poster = pixel_of(f.view, {-0.8f, 1.0f, -2.8f}), wall_left = pixel_of(f.view, {-3.4f, 2.6f, -2.8f});
+  EXPECT_GT(int(uint8_t(frames[0].pixels[wall_left * 4])), int(uint8_t(frames[1].pixels[wall_left * 4])) + 10);
+  EXPECT_GT(int(uint8_t(frames[0].pixels[poster * 4 + 1])), int(uint8_t(frames[1].pixels[poster * 4 + 1])));
+
+  f.decals.clear();
+  const float angles[] = {0.0f, 40.0f, 65.0f, 80.0f};
+  for (uint32_t k = 0; k < 4; ++k) {
+    const float a = glm::radians(angles[k]);
+    f.decals.push_back({decal_box({-2.4f + 1.6f * float(k), 1.5f, -2.8f}, {std::sin(a), 0.0f, std::cos(a)}, 1.2f, 1.0f),
+                        k == 3 ? 1u : k, 1.0f});
+  }
+  f.lights = {point_light({0.0f, 2.2f, -1.5f}, 5.0f, 0.8f)};
+  renderer.render(f, *scene);
+  const HostImage grazing = renderer.read_output();
+  const auto r = testing::check_golden("decal_grazing_angles", grazing);
+  EXPECT_TRUE(r.passed) << r.message;
+  f.decals.pop_back();  // the 80-degree poster fades out completely (its kind fades from 50 to 75)
+  renderer.render(f, *scene);
+  EXPECT_EQ(testing::compare_images(renderer.read_output(), grazing).max_error, 0.0);
+}
+
+// Golden: the player pressed into a wall (its face 0.3 m ahead, the gun reaches 0.65 m): the gun is whole, lit by
+// the flashlight from the eye and a point light beside it, and the wall behind it by both.
+TEST_F(VulkanTest, WeaponPressedIntoAWallLitByFlashlightAndPointLightMatchesGolden) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const WeaponScene s;
+  const auto scene = renderer.upload(s.asset);
+  const glm::vec3 eye(0.3f, 1.4f, -2.5f);
+  const glm::mat4 cam = camera_at(eye, eye + glm::vec3(-0.15f, -0.05f, -1.0f));
+  FrameDescription f;
+  f.view = make_view(cam, kFov, float(kW) / float(kH), 0.1f, 40.0f);
+  f.ambient = glm::vec3(0.04f);
+  scene->append_draws(s.asset, glm::mat4(1.0f), f.opaque);
+  f.weapon.push_back(gun_part(*scene, s.gun_mesh, cam));
+  LocalLight flashlight;
+  flashlight.type = LocalLightType::spot;
+  flashlight.position = glm::vec3(cam * glm::vec4(0.15f, -0.12f, -0.1f, 1.0f));
+  flashlight.direction = -glm::vec3(cam[2]);
+  flashlight.radius = 10.0f;
+  flashlight.intensity = 0.9f;
+  flashlight.outer_angle = 0.7f;
+  flashlight.inner_angle = 0.4f;
+  f.lights.push_back(flashlight);
+  f.lights.push_back(point_light(glm::vec3(cam * glm::vec4(-0.3f, 0.12f, -0.2f, 1.0f)), 1.5f, 1.2f));
+  const FrameStats stats = renderer.render(f, *scene);
+  EXPECT_EQ(stats.weapon_lights, 2u);
+  const auto r = testing::check_golden("weapon_pressed_into_wall", renderer.read_output());
+  EXPECT_TRUE(r.passed) << r.message;
 }
 
 }  // namespace
