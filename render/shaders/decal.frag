@@ -39,16 +39,14 @@ void main() {
   vec3 p = position_at(pixel);
   vec3 local = (d.view_to_box * vec4(p, 1.0)).xyz;
   vec2 uv = vec2(local.x + 0.5, 0.5 - local.y);
-  vec2 duv_dx = capped(dFdx(uv)), duv_dy = capped(dFdy(uv));  // before any discard: the quad is whole
+  // Derivatives before any discard (the quad is whole): the image's footprint, and the
+  // surface's geometric normal from the rebuilt positions (on a silhouette pixel it is the
+  // neighbour surface's: one pixel, at most, of wrong fade). Four neighbour depth fetches
+  // picking the nearer side made the whole pass 1.6x slower on lavapipe (docs/BENCHMARKS.md).
+  vec2 duv_dx = capped(dFdx(uv)), duv_dy = capped(dFdy(uv));
+  vec3 n = cross(dFdx(p), dFdy(p));
   if (any(greaterThan(abs(local), vec3(0.5)))) discard;
-
-  // The surface's geometric normal from depth: per axis the neighbour nearer in depth, so
-  // silhouettes do not tilt it.
-  vec3 x0 = position_at(pixel - ivec2(1, 0)), x1 = position_at(pixel + ivec2(1, 0));
-  vec3 y0 = position_at(pixel - ivec2(0, 1)), y1 = position_at(pixel + ivec2(0, 1));
-  vec3 dx = abs(x1.z - p.z) < abs(p.z - x0.z) ? x1 - p : p - x0;
-  vec3 dy = abs(y1.z - p.z) < abs(p.z - y0.z) ? y1 - p : p - y0;
-  vec3 n = normalize(cross(dx, dy));
+  n = normalize(n);
   if (dot(n, p) > 0.0) n = -n;  // towards the eye
 
   // Angle fade: no stretched decal on surfaces nearly parallel to the projection.

@@ -1269,17 +1269,28 @@ struct DeferredRenderer::Impl {
       vkCmdBindVertexBuffers(cmd, 0, 1, &cube, &zero);
       vkCmdBindIndexBuffer(cmd, cube_indices.handle(), 0, VK_INDEX_TYPE_UINT16);
       vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, kDecalReceiverStencil);
-      float bound_spec = -1.0f;
-      for (uint32_t i = 0; i < frame.decals.size(); ++i) {  // oldest first: newer ones land on top
-        const float spec = decal_kinds[frame.decals[i].material].specular.y;
-        if (spec != bound_spec) {
-          const float constants[4] = {0.0f, 0.0f, 0.0f, spec};
-          vkCmdSetBlendConstants(cmd, constants);
-          bound_spec = spec;
-        }
-        vkCmdDrawIndexed(cmd, 36, 1, 0, 0, i);
+      // Oldest first (newer ones land on top), as instanced runs: instances keep their order.
+      // A run ends only where a decal that writes specular needs another blend constant (its
+      // spec intensity); kinds that keep the surface's specular fit any run.
+      const auto count = static_cast<uint32_t>(frame.decals.size());
+      uint32_t first = 0;
+      float run_spec = -1.0f;  // the run's blend constant; -1: none needed yet
+      auto flush = [&](uint32_t end) {
+        if (end == first) return;
+        const float constants[4] = {0.0f, 0.0f, 0.0f, std::max(run_spec, 0.0f)};
+        vkCmdSetBlendConstants(cmd, constants);
+        vkCmdDrawIndexed(cmd, 36, end - first, 0, 0, first);
+        stats.decal_draws += 1;
+        first = end;
+      };
+      for (uint32_t i = 0; i < count; ++i) {
+        const DecalKindParams& kind = decal_kinds[frame.decals[i].material];
+        if (kind.specular.z < 0.5f) continue;
+        if (run_spec >= 0.0f && kind.specular.y != run_spec) flush(i);
+        run_spec = kind.specular.y;
       }
-      stats.decals = static_cast<uint32_t>(frame.decals.size());
+      flush(count);
+      stats.decals = count;
       vkCmdEndRendering(cmd);
       attachment_barrier(cmd);  // RT0 (the decals fix it, lighting loads it)
       timestamp(2 * kPassDecals + 1);

@@ -202,6 +202,7 @@ struct FrameStats {
   bool sun_stencil = false;        // the sun pre-pass ran
   uint64_t sun_marked_pixels = 0;  // pixels it marked (shaded by the sun); the rest were skipped
   uint32_t decals = 0;           // decal volumes drawn
+  uint32_t decal_draws = 0;      // instanced draws they took (runs sharing a blend constant)
   uint32_t weapon_draws = 0;     // view-model parts drawn (also counted in draws)
   uint32_t weapon_lights = 0;    // local lights shaded a second time in the weapon's depth range
   uint32_t draws = 0;
