@@ -17,6 +17,9 @@ layout(set = 1, binding = 1) uniform sampler2DArray u_decal_albedo;
 layout(set = 1, binding = 2) uniform sampler2DArray u_decal_normal;
 layout(set = 1, binding = 3, std430) readonly buffer DecalBlock { DecalData u_decals[]; };
 
+// Depth and stencil are only tested, never written: test them before the shader (lavapipe
+// otherwise runs it on every covered pixel, receivers or not, because of the discards).
+layout(early_fragment_tests) in;
 layout(location = 0) flat in uint v_decal;
 
 layout(location = 0) out vec4 out_accumulation;  // RT0: rgb = a * pre-baked colour, a = a

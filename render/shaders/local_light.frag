@@ -11,6 +11,10 @@ layout(set = 1, binding = 3) uniform sampler2D u_depth;
 layout(set = 1, binding = 4) uniform sampler2DShadow u_shadow_map;  // hardware depth compare
 layout(set = 1, binding = 5, std430) readonly buffer ShadowBlock { ShadowData u_shadows[]; };
 
+// Depth and stencil are only tested here, never written: testing them before the shader keeps
+// lavapipe's early rejection despite the discards below (without it every rasterized pixel runs
+// the shader).
+layout(early_fragment_tests) in;
 layout(push_constant) uniform LightBlock { LocalLightData u_light; };
 layout(location = 0) out vec4 out_light;
 

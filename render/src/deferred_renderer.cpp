@@ -290,6 +290,7 @@ struct DeferredRenderer::Impl {
   // their volume drawn with the weapon's projection into its depth range.
   std::vector<int32_t> weapon_light_index;  // per light: index into weapon_light_draws, or -1
   std::vector<LightDraw> weapon_light_draws;
+  VkRect2D weapon_scissor{};  // the weapon's pixels lie inside: its lights rasterize nothing else
 
   std::array<Image, kGBufferTargets> gbuffer;
   Image depth;
@@ -917,23 +918,42 @@ struct DeferredRenderer::Impl {
     return source ? part.skinned_vertex_offset : prim.vertex_offset;
   }
 
-  // The weapon's bounding sphere in world space (radius < 0: no weapon this frame).
-  static glm::vec4 weapon_sphere(const FrameDescription& frame, const GpuScene& scene) {
+  // The weapon's bounding sphere in world space (radius < 0: no weapon this frame), and the
+  // screen rectangle its pixels lie in (weapon_scissor; the whole target if it reaches behind
+  // the eye).
+  glm::vec4 weapon_sphere(const FrameDescription& frame, const GpuScene& scene, uint32_t w, uint32_t h) {
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    glm::vec2 screen_lo(1.0f), screen_hi(-1.0f);
+    bool behind = false;
+    const glm::mat4 weapon_view_proj = frame.view.weapon_proj * frame.view.view;
     for (const DrawPart& part : frame.weapon) {
       const Bounds& b = scene.primitives()[part.primitive].bounds;  // validated
       for (int i = 0; i < 8; ++i) {
         const glm::vec3 corner(i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y, i & 4 ? b.max.z : b.min.z);
-        const glm::vec3 p = glm::vec3(part.world * glm::vec4(corner, 1.0f));
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
+        const glm::vec4 p = part.world * glm::vec4(corner, 1.0f);
+        lo = glm::min(lo, glm::vec3(p));
+        hi = glm::max(hi, glm::vec3(p));
+        const glm::vec4 clip = weapon_view_proj * p;
+        behind = behind || clip.w <= 1e-6f;
+        if (clip.w > 1e-6f) {
+          screen_lo = glm::min(screen_lo, glm::vec2(clip) / clip.w);
+          screen_hi = glm::max(screen_hi, glm::vec2(clip) / clip.w);
+        }
       }
     }
+    weapon_scissor = {{0, 0}, {w, h}};
     if (frame.weapon.empty()) return glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+    if (!behind) {
+      const auto x0 = std::clamp(int32_t(std::floor((screen_lo.x * 0.5f + 0.5f) * float(w))) - 1, 0, int32_t(w));
+      const auto y0 = std::clamp(int32_t(std::floor((screen_lo.y * 0.5f + 0.5f) * float(h))) - 1, 0, int32_t(h));
+      const auto x1 = std::clamp(int32_t(std::ceil((screen_hi.x * 0.5f + 0.5f) * float(w))) + 1, x0, int32_t(w));
+      const auto y1 = std::clamp(int32_t(std::ceil((screen_hi.y * 0.5f + 0.5f) * float(h))) + 1, y0, int32_t(h));
+      weapon_scissor = {{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
+    }
     return glm::vec4(0.5f * (lo + hi), 0.5f * glm::length(hi - lo));
   }
 
-  void prepare_lights(const FrameDescription& frame, const GpuScene& scene, bool volumes) {
+  void prepare_lights(const FrameDescription& frame, const GpuScene& scene, bool volumes, uint32_t w, uint32_t h) {
     light_draws.clear();
     weapon_light_index.assign(frame.lights.size(), -1);
     weapon_light_draws.clear();
@@ -941,8 +961,7 @@ struct DeferredRenderer::Impl {
     const glm::mat4 weapon_view_proj = frame.view.weapon_proj * frame.view.view;
     const glm::vec3 eye = glm::vec3(glm::inverse(frame.view.view)[3]);
     const float near_margin = near_plane_corner_distance(frame.view.proj);
-    const float weapon_near_margin = near_plane_corner_distance(frame.view.weapon_proj);
-    const glm::vec4 weapon = volumes ? weapon_sphere(frame, scene) : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+    const glm::vec4 weapon = volumes ? weapon_sphere(frame, scene, w, h) : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
     for (const LocalLight& light : frame.lights) {
       const LightVolume v = light_volume(light, eye, near_margin);
       LightDraw ld;
@@ -965,10 +984,12 @@ struct DeferredRenderer::Impl {
       ld.push.params = glm::vec4(std::cos(std::clamp(light.inner_angle, 0.0f, outer)), spot ? 1.0f : 0.0f,
                                  ld.shadow >= 0 ? float(ld.shadow) : -1.0f, volumes ? 0.0f : 2.0f);
       // A light that reaches the weapon shades it again: the volume in the weapon's projection
-      // and depth range (never stencil-marked: the weapon covers few pixels).
+      // and depth range, by its back faces with depth GREATER (the camera may be inside it).
+      // Every world pixel lies beyond the weapon range, so it fails the test and costs no
+      // shading (front faces with LESS_EQUAL would pass on all of them); no stencil marking.
       if (weapon.w >= 0.0f && glm::length(light.position - glm::vec3(weapon)) < light.radius + weapon.w) {
         LightDraw wd = ld;
-        wd.mode = light_volume(light, eye, weapon_near_margin).camera_inside ? VolumeMode::inside : VolumeMode::unmarked;
+        wd.mode = VolumeMode::inside;
         wd.push.volume_to_clip = weapon_view_proj * v.world;
         wd.push.params.w = 1.0f;
         weapon_light_index[light_draws.size()] = static_cast<int32_t>(weapon_light_draws.size());
@@ -1482,9 +1503,10 @@ struct DeferredRenderer::Impl {
         if (const int32_t wl = weapon_light_index[i]; wl >= 0) {  // the same light over the weapon
           const LightDraw& wd = weapon_light_draws[wl];
           set_viewport(cmd, w, h, DepthRange::weapon);
+          vkCmdSetScissor(cmd, 0, 1, &weapon_scissor);
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_shade_pipeline[int(wd.mode)]);
           draw_volume(wd);
-          set_viewport(cmd, w, h, DepthRange::world);
+          set_viewport(cmd, w, h, DepthRange::world);  // and the whole scissor again
           stats.weapon_lights += 1;
         }
       }
@@ -1603,7 +1625,7 @@ struct DeferredRenderer::Impl {
     write_frame_data(frame, w, h);
     write_skinned_vertices(frame);
     ensure_light_capacity(static_cast<uint32_t>(frame.lights.size()));
-    prepare_lights(frame, scene, settings.light_volumes);
+    prepare_lights(frame, scene, settings.light_volumes, w, h);
     write_shadow_data(frame, settings);
     HALOGEN_VK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
