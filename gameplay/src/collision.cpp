@@ -637,6 +637,27 @@ std::optional<RayHit> CollisionWorld::raycast_brute_force(const glm::vec3& origi
   return make_ray_hit(best_id, best_t, q.o, q.d);
 }
 
+// Depth first, second child pushed before the first, so the first child's subtree is visited
+// first: the same order for every query.
+template <class F>
+bool CollisionWorld::visit_box(const glm::vec3& lo, const glm::vec3& hi, F&& f) const {
+  uint32_t stack[kStackSize];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    if (glm::any(glm::lessThan(node.max, lo)) || glm::any(glm::greaterThan(node.min, hi))) continue;
+    if (node.count > 0) {
+      for (uint32_t i = node.first; i < node.first + node.count; ++i)
+        if (f(leaf_triangles_[i])) return true;
+      continue;
+    }
+    stack[top++] = node.first;
+    stack[top++] = static_cast<uint32_t>(&node - nodes_.data()) + 1;
+  }
+  return false;
+}
+
 bool CollisionWorld::overlap_sphere(const glm::vec3& center, float radius) const {
   return overlap_capsule({center, center, radius});
 }
@@ -648,23 +669,9 @@ bool CollisionWorld::overlap_capsule(const Capsule& capsule) const {
   const double r = capsule.radius, r2 = r * r;
   const glm::vec3 lo = glm::min(capsule.a, capsule.b) - capsule.radius;
   const glm::vec3 hi = glm::max(capsule.a, capsule.b) + capsule.radius;
-  uint32_t stack[kStackSize];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (glm::any(glm::lessThan(node.max, lo)) || glm::any(glm::greaterThan(node.min, hi))) continue;
-    if (node.count > 0) {
-      for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-        const LeafTriangle& t = leaf_triangles_[i];
-        if (closest_segment_triangle(p, q, d3(t.v0), d3(t.v1), d3(t.v2)).dist2 < r2) return true;
-      }
-      continue;
-    }
-    stack[top++] = node.first;
-    stack[top++] = static_cast<uint32_t>(&node - nodes_.data()) + 1;
-  }
-  return false;
+  return visit_box(lo, hi, [&](const LeafTriangle& t) {
+    return closest_segment_triangle(p, q, d3(t.v0), d3(t.v1), d3(t.v2)).dist2 < r2;
+  });
 }
 
 std::size_t CollisionWorld::capsule_contacts(const Capsule& capsule, float margin, std::vector<Contact>& out) const {
@@ -677,33 +684,21 @@ std::size_t CollisionWorld::capsule_contacts(const Capsule& capsule, float margi
   const double reach = double{capsule.radius} + margin;
   const glm::vec3 lo = glm::min(capsule.a, capsule.b) - (capsule.radius + margin);
   const glm::vec3 hi = glm::max(capsule.a, capsule.b) + (capsule.radius + margin);
-  uint32_t stack[kStackSize];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (glm::any(glm::lessThan(node.max, lo)) || glm::any(glm::greaterThan(node.min, hi))) continue;
-    if (node.count > 0) {
-      for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-        const LeafTriangle& t = leaf_triangles_[i];
-        const dvec3 a = d3(t.v0), b = d3(t.v1), c = d3(t.v2);
-        const Closest cl = closest_segment_triangle(p, q, a, b, c);
-        if (!(cl.dist2 < reach * reach)) continue;
-        const double dist = std::sqrt(cl.dist2);
-        Contact contact;
-        contact.triangle = t.id;
-        contact.instance = triangle_instance_[t.id];
-        contact.user_id = instance_user_ids_[contact.instance];
-        contact.point = glm::vec3(cl.on_triangle);
-        contact.normal = glm::vec3(separating_normal(cl, dist, p, q, a, b, c));
-        contact.depth = static_cast<float>(capsule.radius - dist);
-        out.push_back(contact);
-      }
-      continue;
-    }
-    stack[top++] = node.first;
-    stack[top++] = static_cast<uint32_t>(&node - nodes_.data()) + 1;
-  }
+  visit_box(lo, hi, [&](const LeafTriangle& t) {
+    const dvec3 a = d3(t.v0), b = d3(t.v1), c = d3(t.v2);
+    const Closest cl = closest_segment_triangle(p, q, a, b, c);
+    if (!(cl.dist2 < reach * reach)) return false;
+    const double dist = std::sqrt(cl.dist2);
+    Contact contact;
+    contact.triangle = t.id;
+    contact.instance = triangle_instance_[t.id];
+    contact.user_id = instance_user_ids_[contact.instance];
+    contact.point = glm::vec3(cl.on_triangle);
+    contact.normal = glm::vec3(separating_normal(cl, dist, p, q, a, b, c));
+    contact.depth = static_cast<float>(capsule.radius - dist);
+    out.push_back(contact);
+    return false;
+  });
   std::sort(out.begin(), out.end(), [](const Contact& x, const Contact& y) { return x.triangle < y.triangle; });
   return out.size();
 }

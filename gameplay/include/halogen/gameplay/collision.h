@@ -161,6 +161,10 @@ class CollisionWorld {
                       std::vector<uint32_t>& order);
   void require_built() const;
   RayHit make_ray_hit(uint32_t id, double t, const glm::dvec3& o, const glm::dvec3& d) const;
+  // Calls f(leaf triangle) for every leaf triangle whose node box overlaps [lo, hi], in a fixed
+  // order; f returns true to stop. Returns whether f stopped. Defined in collision.cpp.
+  template <class F>
+  bool visit_box(const glm::vec3& lo, const glm::vec3& hi, F&& f) const;
 
   std::vector<glm::vec3> triangles_;          // 3 vertices per triangle, insertion order
   std::vector<uint32_t> triangle_instance_;   // per triangle
