@@ -14,13 +14,10 @@ using gameplay::DecalComponent;
 using gameplay::LightComponent;
 using gameplay::NameComponent;
 using gameplay::Transform;
+using testing::expect_no_errors;
 using testing::handle;
 using testing::ScriptWorld;
 using testing::TempDir;
-
-void expect_no_errors(ScriptHost& host) {
-  for (const ScriptError& e : host.errors()) ADD_FAILURE() << e.script << ": " << e.message << "\n" << e.traceback;
-}
 
 TEST(ScriptApi, FindReturnsTheFirstEntityWithTheNameAndNilForAnUnknownOne) {
   TempDir dir;

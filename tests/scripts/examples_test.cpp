@@ -15,11 +15,8 @@ namespace {
 using gameplay::DecalComponent;
 using gameplay::Transform;
 using testing::example;
+using testing::expect_no_errors;
 using testing::ScriptWorld;
-
-void expect_no_errors(ScriptHost& host) {
-  for (const ScriptError& e : host.errors()) ADD_FAILURE() << e.script << ": " << e.message << "\n" << e.traceback;
-}
 
 // Where a spot points: its transform's -Z.
 glm::vec3 direction(const ScriptWorld& w, ecs::Entity e) {

@@ -117,6 +117,11 @@ class ScriptWorld {
   std::unique_ptr<ScriptHost> host_;
 };
 
+// Fails the test once per script error the host recorded, with its script, message and traceback.
+inline void expect_no_errors(ScriptHost& host) {
+  for (const ScriptError& e : host.errors()) ADD_FAILURE() << e.script << ": " << e.message << "\n" << e.traceback;
+}
+
 // The Lua handle of an entity, as scripts see it.
 inline long long handle(ecs::Entity e) {
   return static_cast<long long>((std::uint64_t{e.generation} << 32) | e.index);
