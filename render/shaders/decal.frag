@@ -27,19 +27,15 @@ layout(location = 1) out vec4 out_normal;        // RT1: xy, a = normal coverage
 layout(location = 2) out vec4 out_specular;      // RT2: b = spec power, a = specular coverage
 layout(location = 3) out vec4 out_albedo;        // RT3: rgb, a = coverage
 
-vec3 position_at(ivec2 p) {
-  p = clamp(p, ivec2(0), ivec2(u_view.viewport.xy) - 1);
-  return view_position_from_depth((vec2(p) + 0.5) * u_view.viewport.zw, texelFetch(u_depth, p, 0).r);
-}
-
 // Caps a texture-coordinate derivative: across a silhouette the neighbour lies on another
 // surface and would pick a blurry mip for one pixel.
 vec2 capped(vec2 d) { return d * min(1.0, 0.05 / max(length(d), 1e-8)); }
 
 void main() {
   DecalData d = u_decals[v_decal];
-  ivec2 pixel = ivec2(gl_FragCoord.xy);
-  vec3 p = position_at(pixel);
+  // The stencil passes world surfaces only: the world's projection rebuilds the position.
+  float depth = world_depth_from_stored(texelFetch(u_depth, ivec2(gl_FragCoord.xy), 0).r);
+  vec3 p = view_position_from_depth(u_view.inv_proj, gl_FragCoord.xy * u_view.viewport.zw, depth);
   vec3 local = (d.view_to_box * vec4(p, 1.0)).xyz;
   vec2 uv = vec2(local.x + 0.5, 0.5 - local.y);
   // Derivatives before any discard (the quad is whole): the image's footprint, and the
