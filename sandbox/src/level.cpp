@@ -1,9 +1,12 @@
 // See level.h.
 #include "halogen/sandbox/level.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <initializer_list>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtc/matrix_transform.hpp>
@@ -61,6 +64,15 @@ struct ExtrasReader {
     if (!loop.is_boolean()) fail("extras.path.loop: expected true or false");
     f.loop = loop.get<bool>();
     return f;
+  }
+  // Fails on a key of `object` not in `allowed`, naming it and the allowed ones.
+  void only_keys(const json& object, std::initializer_list<std::string_view> allowed) const {
+    for (const auto& [key, value] : object.items()) {
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::string names;
+      for (std::string_view a : allowed) names += (names.empty() ? "" : ", ") + std::string(a);
+      fail("unknown key '" + key + "' (" + names + ")");
+    }
   }
   std::string string(const json& extras, const char* key) const {
     if (!extras.contains(key)) return "";
@@ -202,9 +214,12 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
       const json& d = doc["decals"];
       if (!d.is_object() || !d.contains("set") || !d["set"].is_string())
         dr.fail("expected an object with \"set\": the decal set file");
-      for (const auto& [key, value] : d.items())
-        if (key != "set" && key != "placed") dr.fail("unknown key '" + key + "' (set, placed)");
-      level.decals = render::load_decal_set((dir / d["set"].get<std::string>()).lexically_normal().string());
+      dr.only_keys(d, {"set", "placed"});
+      try {
+        level.decals = render::load_decal_set((dir / d["set"].get<std::string>()).lexically_normal().string());
+      } catch (const render::Error& e) {
+        dr.fail(e.what());  // the set's own message, with the level that names it
+      }
       const int bullet = level.decals.find("bullet_hole");
       level.impact_decal = bullet >= 0 ? static_cast<uint32_t>(bullet) : 0u;
       const json placed = d.value("placed", json::array());
@@ -213,9 +228,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
         const ExtrasReader pr{scene.source, "decals.placed[" + std::to_string(i) + "]"};
         const json& p = placed[i];
         if (!p.is_object()) pr.fail("expected an object");
-        for (const auto& [key, value] : p.items())
-          if (key != "kind" && key != "position" && key != "normal" && key != "size" && key != "depth")
-            pr.fail("unknown key '" + key + "' (kind, position, normal, size, depth)");
+        pr.only_keys(p, {"kind", "position", "normal", "size", "depth"});
         if (!p.contains("kind") || !p["kind"].is_string()) pr.fail("kind: expected the name of a kind of the set");
         const int kind = level.decals.find(p["kind"].get<std::string>());
         if (kind < 0) pr.fail("kind: the set has no kind '" + p["kind"].get<std::string>() + "'");

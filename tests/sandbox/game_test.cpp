@@ -11,6 +11,7 @@
 #include "halogen/gameplay/components.h"
 #include "halogen/render/vk_check.h"
 #include "halogen/sandbox/game.h"
+#include "halogen/sandbox/level.h"
 #include "halogen/sandbox/replay.h"
 #include "halogen/sandbox/smoke.h"
 #include "halogen/testing/golden.h"
@@ -133,6 +134,58 @@ std::string load_error(const std::string& path) {
     return e.what();
   }
   return "";
+}
+
+// A level's "decals": the set's kinds, the kind a shot leaves, placed decals as entities that
+// live forever; bad entries are refused naming the level file, the entry and the problem.
+TEST(Level, DecalsKeyLoadsTheSetAndPlacesDecals) {
+  const Level industrial = load_level(asset_path("levels/industrial.json"), 16.0f / 9.0f);
+  ASSERT_EQ(industrial.decals.kinds.size(), 4u);
+  EXPECT_EQ(industrial.impact_decal, static_cast<uint32_t>(industrial.decals.find("bullet_hole")));
+  std::size_t placed = 0, posters = 0;
+  industrial.registry->view<const gameplay::DecalComponent>().each([&](const gameplay::DecalComponent& d) {
+    ++placed;
+    posters += d.material == static_cast<uint32_t>(industrial.decals.find("poster")) ? 1 : 0;
+    EXPECT_EQ(d.lifetime, 0.0f);
+    EXPECT_LT(d.material, 4u);
+  });
+  EXPECT_EQ(placed, 12u);
+  EXPECT_EQ(posters, 4u);
+
+  const render::LoadedScene scene = render::load_scene_file(asset_path("scenes/sun_courtyard.json"));
+  const std::string set = R"("set": "../decals/decals.json")";
+  const Level ok = make_level(scene, 1.0f, R"({"decals": {)" + set +
+                                               R"(, "placed": [{"kind": "stain", "position": [1, 0, 2], "normal": [0, 1, 0], "size": [2, 1]}]}})");
+  std::size_t stains = 0;
+  ok.registry->view<const gameplay::Transform, const gameplay::DecalComponent>().each(
+      [&](const gameplay::Transform& t, const gameplay::DecalComponent& d) {
+        ++stains;
+        EXPECT_EQ(t.position, glm::vec3(1, 0, 2));
+        EXPECT_EQ(d.size, glm::vec2(2, 1));
+        EXPECT_FLOAT_EQ(d.depth, 0.2f);
+      });
+  EXPECT_EQ(stains, 1u);
+  auto expect_error = [&](const std::string& level_json, const std::string& needle) {
+    try {
+      make_level(scene, 1.0f, level_json);
+      ADD_FAILURE() << "accepted: " << level_json;
+    } catch (const render::Error& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("sun_courtyard.json"), std::string::npos) << message;
+      EXPECT_NE(message.find(needle), std::string::npos) << "'" << needle << "' not in: " << message;
+    }
+  };
+  expect_error(R"({"decals": {"placed": []}})", "decal set file");
+  expect_error(R"({"decals": {)" + set + R"(, "plaed": []}})", "unknown key 'plaed'");
+  expect_error(R"({"decals": {"set": "../decals/missing.json"}})", "missing.json");
+  expect_error(R"({"decals": {)" + set + R"(, "placed": [{"kind": "graffiti", "position": [0, 0, 0], "normal": [0, 1, 0]}]}})",
+               "no kind 'graffiti'");
+  expect_error(R"({"decals": {)" + set + R"(, "placed": [{"kind": "stain", "position": [0, 0, 0], "normal": [0, 0, 0]}]}})",
+               "decals.placed[0]: normal");
+  expect_error(R"({"decals": {)" + set + R"(, "placed": [{"kind": "stain", "position": [0, 0, 0], "normal": [0, 1, 0], "size": [0, 1]}]}})",
+               "size");
+  expect_error(R"({"decals": {)" + set + R"(, "placed": [{"kind": "stain", "position": [0, 0, 0], "normal": [0, 1, 0], "sise": 1}]}})",
+               "unknown key 'sise'");
 }
 
 TEST(Replay, RoundTripsAndRefusesBrokenFilesNamingTheProblem) {
