@@ -191,6 +191,8 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   if (weapon) {
     const float yfov = weapon->yfov > 0.0f ? weapon->yfov : camera.yfov;
     frame.view.weapon_proj = render::perspective(yfov, camera.aspect, weapon->znear, weapon->zfar);
+    // CameraView keeps last frame's view * projection only: its view, taking the projection
+    // as unchanged (a resize between two frames gives one frame of off motion vectors).
     const glm::mat4 prev_view = glm::inverse(frame.view.proj) * frame.view.prev_view_proj;
     frame.view.prev_weapon_view_proj = frame.view.weapon_proj * prev_view;
     for (const Object& o : weapon_objects_) {

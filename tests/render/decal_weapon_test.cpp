@@ -314,7 +314,6 @@ TEST_F(VulkanTest, WeaponIsLitLikeTheSameGeometryInTheWorld) {
 TEST_F(VulkanTest, WeaponMotionVectorsFollowItsOwnProjection) {
   PipelineCache cache(context(), "");
   DeferredRenderer renderer(context(), cache, {kW, kH});
-  renderer.settings().view = GBufferView::final_image;
   const WeaponScene s;
   const auto scene = renderer.upload(s.asset);
   const glm::vec3 eye(0.0f, 1.2f, 1.0f);
