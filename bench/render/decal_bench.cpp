@@ -5,15 +5,16 @@
 //                          blend constant), M = 0: bullet holes only (one instanced draw);
 //                          manual time = the decals pass's GPU time. N = 0 records no decal
 //                          pass (its time is 0), so the per-decal cost is time / N.
-//   BM_WeaponPass/mode:M   mode 0: no weapon; 1: the view-model (a 0.1 x 0.1 x 0.5 m gun) in
-//                          its pass; manual time = the weapon pass's GPU time. The counter
-//                          lighting_ms says what re-shading the gun's pixels costs in lighting
-//                          (two lights reach it).
+//   BM_WeaponPass          the view-model (a 0.1 x 0.1 x 0.5 m gun, two lights reach it);
+//                          manual time = the weapon pass's GPU time; counters: the lighting
+//                          pass's median GPU time with and without the gun, rendered in turn.
 // Run: build/bench/render/decal_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //        --benchmark_out=decal_bench.json --benchmark_out_format=json
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -103,28 +104,35 @@ void BM_DecalPass(benchmark::State& state) {
 }
 BENCHMARK(BM_DecalPass)->ArgNames({"decals", "mixed"})->ArgsProduct({{0, 10, 100, 1000}, {0, 1}})->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
 
+// Both frames, with and without the gun, rendered in turn in every iteration, so the lighting
+// pass's two times are measured side by side (the machine's load drifts between benchmarks).
 void BM_WeaponPass(benchmark::State& state) {
   Bench& b = bench();
-  render::FrameDescription f = b.frame;
-  if (state.range(0) == 1) {
-    render::DrawPart gun;
-    gun.primitive = b.gun;
-    gun.material = b.scene->primitives()[b.gun].material;
-    gun.world = gun.prev_world = b.camera * glm::translate(glm::mat4(1.0f), {0.12f, -0.1f, -0.4f});
-    f.weapon.push_back(gun);
-  }
-  b.renderer.render(f, *b.scene);  // warm-up
+  const render::FrameDescription without = b.frame;
+  render::FrameDescription with = b.frame;
+  render::DrawPart gun;
+  gun.primitive = b.gun;
+  gun.material = b.scene->primitives()[b.gun].material;
+  gun.world = gun.prev_world = b.camera * glm::translate(glm::mat4(1.0f), {0.12f, -0.1f, -0.4f});
+  with.weapon.push_back(gun);
+  b.renderer.render(with, *b.scene);  // warm-up
+  std::vector<double> lighting_without, lighting_with;
   render::FrameStats last;
-  double lighting = 0.0;
   for (auto _ : state) {
-    last = b.renderer.render(f, *b.scene);
+    lighting_without.push_back(pass_ms(b.renderer.render(without, *b.scene), "lighting"));
+    last = b.renderer.render(with, *b.scene);
+    lighting_with.push_back(pass_ms(last, "lighting"));
     state.SetIterationTime(pass_ms(last, "weapon") * 1e-3);
-    lighting += pass_ms(last, "lighting");
   }
-  state.counters["lighting_ms"] = lighting / double(state.iterations());
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  state.counters["lighting_without_ms"] = median(lighting_without);
+  state.counters["lighting_with_ms"] = median(lighting_with);
   state.counters["weapon_lights"] = double(last.weapon_lights);
 }
-BENCHMARK(BM_WeaponPass)->ArgName("mode")->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(BM_WeaponPass)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 }  // namespace halogen
