@@ -82,8 +82,11 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
         const SkinnedMesh* s = registry.try_get<SkinnedMesh>(e);
         const bool moving = registry.try_get<PathFollower>(e) != nullptr || w.world != w.prev_world;
         const uint32_t flags = !m.receives_decals || s || moving ? render::kDrawNoDecals : 0u;
+        // Not posed yet (before the first tick's skinning): its vertices are in bind space, which
+        // for a glTF skin is not the model's placement (the Fox's is 100x its size, at the
+        // origin), so it is not drawn at all until the animation system has skinned it.
         if (s && (s->skinned_frames == 0 || s->vertices.empty() || s->prev_positions.size() != s->vertices.size()))
-          s = nullptr;  // not skinned yet: drawn in its rest vertices
+          return;
         if (s) skinned_objects_.push_back(static_cast<uint32_t>(objects_.size()));
         objects_.push_back(
             {&w.world, &w.prev_world, m.draw_tree, s, s ? static_cast<int32_t>(skinned_vertices) : -1, flags});

@@ -42,6 +42,9 @@ Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
   animation_->add_to(systems_, jobs_, sim_time_);
   gameplay::add_decal_system(systems_, dt);
   gameplay::add_transform_system(systems_);
+  // The held items were placed after the level's transforms were composed: compose them now, so
+  // a frame drawn before the first tick shows them where the player holds them.
+  gameplay::update_world_transforms(*level_.registry);
 }
 
 // Every skinned instance becomes a SkinnedMesh; the level's "animation" extras pick its clip

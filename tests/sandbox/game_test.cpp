@@ -188,6 +188,34 @@ TEST(Level, DecalsKeyLoadsTheSetAndPlacesDecals) {
                "unknown key 'sise'");
 }
 
+// A frame drawn before the first tick: the held weapon is where the player holds it (its
+// transform composed at start), and skinned models not yet posed are left out rather than
+// drawn in bind space (the Fox's bind pose is about 100 times its size, at the origin): after
+// one idle tick the same view draws the same parts plus the posed Foxes.
+TEST(Game, FrameBeforeTheFirstTickShowsTheLevelAsPlaced) {
+  jobs::JobScheduler jobs(jobs::SchedulerConfig{});
+  Game game(load_level(asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
+  render::FrameDescription before, after;
+  ASSERT_TRUE(jobs.run_main([&] { game.extract(16.0f / 9.0f, before); }).ok());
+  const glm::vec3 eye = glm::vec3(game.player().eye_transform()[3]);
+  int weapons = 0;
+  game.level().registry->view<const gameplay::WeaponViewModel, const gameplay::WorldTransform>().each(
+      [&](const gameplay::WeaponViewModel&, const gameplay::WorldTransform& w) {
+        ++weapons;
+        EXPECT_LT(glm::length(glm::vec3(w.world[3]) - eye), 1.0f) << "the weapon is not in the player's hands";
+      });
+  EXPECT_EQ(weapons, 1);
+  EXPECT_TRUE(before.skinned_vertices.empty());
+  ASSERT_TRUE(jobs.run_main([&] {
+                    game.tick(gameplay::PlayerInput{});
+                    game.extract(16.0f / 9.0f, after);
+                  }).ok());
+  std::size_t posed = 0;
+  for (const render::DrawPart& part : after.opaque) posed += part.skinned_vertex_offset >= 0 ? 1 : 0;
+  EXPECT_GT(posed, 0u);
+  EXPECT_EQ(before.opaque.size() + posed, after.opaque.size());
+}
+
 TEST(Replay, RoundTripsAndRefusesBrokenFilesNamingTheProblem) {
   Replay replay;
   replay.level = "levels/industrial.json";
