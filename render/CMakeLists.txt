@@ -23,6 +23,7 @@ add_library(halogen_render
   src/decal_set.cpp
   src/light_volumes.cpp
   src/host_image.cpp
+  src/image_compare.cpp
   src/log.cpp
   src/pipeline_cache.cpp
   src/pipelines.cpp

@@ -170,6 +170,7 @@ void Game::tick(const gameplay::PlayerInput& input) {
   systems_.run_frame(*level_.registry, executor_);
   level_.registry->advance_frame();
   ++ticks_;
+  if (after_tick_) after_tick_();
 }
 
 void Game::extract(float aspect, render::FrameDescription& frame) {
@@ -180,6 +181,24 @@ void Game::extract(float aspect, render::FrameDescription& frame) {
   camera.tick_alpha = clock_.alpha();
   camera.has_prev = has_prev_view_;
   camera.prev_view_proj = prev_view_proj_;
+  extractor_.extract(jobs_, *level_.registry, level_.trees, camera, frame, extraction_stats_);
+  frame.ambient = level_.ambient;
+  frame.background = level_.background;
+  prev_view_proj_ = frame.view.proj * frame.view.view;
+  has_prev_view_ = true;
+}
+
+void Game::extract_tick(float aspect, render::FrameDescription& frame) {
+  gameplay::CameraView camera = level_.camera;
+  camera.aspect = aspect;
+  camera.tick_alpha = 1.0f;
+  if (level_.player.enabled) {
+    camera.world = gameplay::eye_transform(player_.state());
+    const render::View prev = render::make_view(gameplay::eye_transform(player_.previous_state()), camera.yfov,
+                                                aspect, camera.znear, camera.zfar);
+    camera.prev_view_proj = prev.proj * prev.view;
+    camera.has_prev = true;
+  }
   extractor_.extract(jobs_, *level_.registry, level_.trees, camera, frame, extraction_stats_);
   frame.ambient = level_.ambient;
   frame.background = level_.background;

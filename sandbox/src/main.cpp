@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <fstream>
 #include <vector>
@@ -30,7 +31,9 @@
 #include "halogen/sandbox/debug_overlay.h"
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
+#include "halogen/sandbox/autopilot.h"
 #include "halogen/sandbox/replay.h"
+#include "halogen/sandbox/replay_runner.h"
 #include "halogen/sandbox/smoke.h"
 #include "halogen/spu_jobs/scheduler.h"
 
@@ -120,20 +123,24 @@ int run(const Options& opt) {
                      : halogen::sandbox::make_level(
                            halogen::sandbox::smoke_scene(halogen::render::load_gltf(scene_path), start_aspect),
                            start_aspect);
-  // Inputs: a replay, the autopilot, or (window mode) the keyboard and mouse.
+  // Inputs: a replay, the autopilot, or (window mode) the keyboard and mouse. A replay must
+  // have been recorded in this level, as it is now, with this build's simulation settings.
+  const std::string level_name = opt.scene.empty() ? "levels/industrial.json" : opt.scene;
   halogen::sandbox::Replay replay;
   std::string replay_path = opt.replay;
   if (replay_path.empty() && !windowed && !opt.autopilot && opt.scene.empty())
     replay_path = halogen::sandbox::asset_path("replays/demo.hreplay");
   if (!replay_path.empty()) {
     replay = halogen::sandbox::load_replay(replay_path);
-    if (replay.seed != level.seed)
-      std::printf("note: replay '%s' was recorded with level seed %llu, this level's is %llu\n", replay_path.c_str(),
-                  static_cast<unsigned long long>(replay.seed), static_cast<unsigned long long>(level.seed));
+    halogen::sandbox::check_compatible(replay, replay_path, level_name, halogen::sandbox::level_content_hash(level),
+                                       halogen::sandbox::simulation_settings(replay.tick_seconds));
+    level.seed = replay.seed;
   }
   halogen::sandbox::Replay recording;
-  recording.level = opt.scene.empty() ? "levels/industrial.json" : opt.scene;
+  recording.level = level_name;
+  recording.level_hash = halogen::sandbox::level_content_hash(level);
   recording.seed = level.seed;
+  recording.settings = halogen::sandbox::simulation_settings(recording.tick_seconds);
   const auto gpu_scene = renderer.upload(level.asset);
   if (!level.decals.kinds.empty()) renderer.set_decals(level.decals);
   const double t_load_ms = ms_since(t_load);
@@ -156,11 +163,32 @@ int run(const Options& opt) {
     halogen::sandbox::save_replay(recording, opt.record);
     std::printf("recorded %zu ticks into %s\n", recording.inputs.size(), opt.record.c_str());
   };
+  // After every tick: the state hash, recorded and compared with the replay's.
+  std::optional<halogen::sandbox::Divergence> divergence;
+  uint64_t ticks_compared = 0;
+  auto after_tick = [&](const halogen::sandbox::Game& g) {
+    const halogen::sandbox::StateHash h = g.state_hash();
+    if (!opt.record.empty()) recording.hashes.push_back(h);
+    const uint64_t t = g.ticks();
+    if (t == 0 || t > replay.hashes.size()) return;
+    ++ticks_compared;
+    if (!divergence && !(h == replay.hashes[t - 1])) {
+      divergence = halogen::sandbox::Divergence{t, replay.hashes[t - 1].total, h.total,
+                                                halogen::sandbox::differing_parts(replay.hashes[t - 1], h)};
+      std::printf("warning: replay '%s' %s\n", replay_path.c_str(), divergence->describe().c_str());
+    }
+  };
+  auto report_replay = [&] {
+    if (ticks_compared && !divergence)
+      std::printf("replay '%s': the state matched the recording at all %llu ticks\n", replay_path.c_str(),
+                  static_cast<unsigned long long>(ticks_compared));
+  };
 
   // The frame: simulation ticks (ECS systems on the job system), then extraction, then the
   // renderer, all inside jobs; the main thread only orchestrates and owns real time.
   halogen::jobs::JobScheduler jobs(halogen::jobs::SchedulerConfig{});
   halogen::sandbox::Game game(std::move(level), jobs);
+  game.set_after_tick([&] { after_tick(game); });
   halogen::render::FrameDescription frame;
   auto run_frame_jobs = [&](const std::function<void()>& body) {
     const halogen::jobs::JobStatus status = jobs.run_main(body);
@@ -272,6 +300,7 @@ int run(const Options& opt) {
       }
     }
     save_recording();
+    report_replay();
     std::printf("window closed after %llu ticks (%ux%u)\n", static_cast<unsigned long long>(game.ticks()),
                 window->width(), window->height());
     return 0;
@@ -311,6 +340,7 @@ int run(const Options& opt) {
     return v.empty() ? 0.0 : v[v.size() / 2];
   };
   save_recording();
+  report_replay();
   const std::string png = (out / "frame.png").string();
   halogen::render::write_image(renderer.read_output(), png);
   {

@@ -9,7 +9,9 @@ add_test(NAME Sandbox.HeadlessSmokeRunWritesPng
 add_test(NAME Sandbox.DefaultRunPlaysTheDemoReplay
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "median .* over 361 frames" ${sandbox}
                  --headless --width 160 --height 90 --frame-every 100 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-demo)
-set_tests_properties(Sandbox.DefaultRunPlaysTheDemoReplay PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1")
+# ... and the run reproduces the replay's recorded state hash at every tick.
+set_tests_properties(Sandbox.DefaultRunPlaysTheDemoReplay PROPERTIES ENVIRONMENT
+                     "HALOGEN_VALIDATION=1;EXPECT_ALSO=the state matched the recording at all 720 ticks")
 add_test(NAME Sandbox.CorruptReplayIsAClearError
          COMMAND ${expect} "error: replay '.*broken.json': not a Halogen replay \\(bad magic\\)" ${sandbox} --headless
                  --replay ${CMAKE_CURRENT_SOURCE_DIR}/broken.json)
@@ -75,6 +77,7 @@ add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
                  ${sandbox} --validation --window-frames 6 --resize-test --width 640 --height 360 --scene ${level})
 
 # The game without rendering: the demo replay, determinism, replay files.
-add_executable(sandbox_tests game_test.cpp)
+add_executable(sandbox_tests game_test.cpp replay_test.cpp)
 target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing GTest::gtest_main)
+target_compile_definitions(sandbox_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 gtest_discover_tests(sandbox_tests PROPERTIES LABELS sandbox)

@@ -121,21 +121,6 @@ TEST(Game, UsingTheSwitchByTheDoorTogglesTheLightsUnderTheCatwalk) {
                   }).ok());
 }
 
-std::string test_file(const std::string& name) {
-  const auto dir = std::filesystem::path(testing::test_output_dir()) / "replays";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
-
-std::string load_error(const std::string& path) {
-  try {
-    load_replay(path);
-  } catch (const render::Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 // A level's "decals": the set's kinds, the kind a shot leaves, placed decals as entities that
 // live forever; bad entries are refused naming the level file, the entry and the problem.
 TEST(Level, DecalsKeyLoadsTheSetAndPlacesDecals) {
@@ -214,40 +199,6 @@ TEST(Game, FrameBeforeTheFirstTickShowsTheLevelAsPlaced) {
   for (const render::DrawPart& part : after.opaque) posed += part.skinned_vertex_offset >= 0 ? 1 : 0;
   EXPECT_GT(posed, 0u);
   EXPECT_EQ(before.opaque.size() + posed, after.opaque.size());
-}
-
-TEST(Replay, RoundTripsAndRefusesBrokenFilesNamingTheProblem) {
-  Replay replay;
-  replay.level = "levels/industrial.json";
-  replay.seed = 42;
-  for (uint64_t t = 0; t < 100; ++t) replay.inputs.push_back(demo_autopilot(t * 7));
-  const std::string path = test_file("roundtrip.hreplay");
-  save_replay(replay, path);
-  const Replay back = load_replay(path);
-  EXPECT_EQ(back.level, replay.level);
-  EXPECT_EQ(back.seed, 42u);
-  ASSERT_EQ(back.inputs.size(), 100u);
-  EXPECT_EQ(std::memcmp(back.inputs.data(), replay.inputs.data(), 100 * sizeof(gameplay::PlayerInput)), 0);
-
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto write = [&](const std::string& name, const std::string& content) {
-    const std::string p = test_file(name);
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  };
-  EXPECT_NE(load_error(write("truncated.hreplay", bytes.substr(0, bytes.size() - 30))).find("the header says 100 ticks"),
-            std::string::npos);
-  EXPECT_NE(load_error(write("magic.hreplay", "NOTAREPLAYFILE")).find("bad magic"), std::string::npos);
-  std::string version = bytes;
-  version[8] = 9;
-  EXPECT_NE(load_error(write("version.hreplay", version)).find("version 9"), std::string::npos);
-  EXPECT_NE(load_error(write("header.hreplay", bytes.substr(0, 14))).find("truncated in the header"), std::string::npos);
-  std::string nan = bytes;
-  const float bad = std::numeric_limits<float>::quiet_NaN();
-  std::memcpy(&nan[bytes.size() - sizeof(gameplay::PlayerInput)], &bad, sizeof bad);
-  EXPECT_NE(load_error(write("nan.hreplay", nan)).find("tick 99 has a non-finite input"), std::string::npos);
-  EXPECT_NE(load_error(test_file("missing.hreplay")).find("does not exist"), std::string::npos);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "halogen/ecs/entity.h"
@@ -37,6 +38,11 @@ class EntityAllocator {
   // Slots ever used (live, free or retired); entity indices are below this.
   std::size_t slot_count() const noexcept { return slots_.size(); }
   std::uint32_t max_generation() const noexcept { return max_generation_; }
+  // The slot table (a live slot's generation, or a free one's next generation with bit 31 set)
+  // and the free list in reuse order (last first): together they decide every future id, which
+  // is what a replay's state hash needs of the allocator.
+  std::span<const std::uint32_t> slot_table() const noexcept { return slots_; }
+  std::span<const std::uint32_t> free_list() const noexcept { return free_; }
 
  private:
   static constexpr std::uint32_t kFreeBit = 0x80000000u;

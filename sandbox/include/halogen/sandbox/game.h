@@ -22,6 +22,7 @@
 #include "halogen/gameplay/simulation.h"
 #include "halogen/render/frame.h"
 #include "halogen/sandbox/level.h"
+#include "halogen/sandbox/state_hash.h"
 #include "halogen/scripts/script_host.h"
 #include "halogen/spu_jobs/scheduler.h"
 
@@ -34,11 +35,20 @@ class Game {
   // Advances real (or replayed) time; runs the ticks that fall due, each with the input
   // `input_for(tick number)` gives. Must run inside a job.
   uint32_t advance(double frame_seconds, const std::function<gameplay::PlayerInput(uint64_t)>& input_for);
+  // Called at the end of every tick (replays hash the state there); empty: nothing.
+  void set_after_tick(std::function<void()> after_tick) { after_tick_ = std::move(after_tick); }
   // Exactly one simulation tick: the player moves on `input` (shots spawn decal requests and
   // "hit" events, "use" events, the flashlight), then the systems run. Must run inside a job.
   void tick(const gameplay::PlayerInput& input = {});
   // The frame to draw now (interpolated), for a viewport of `aspect`. Must run inside a job.
   void extract(float aspect, render::FrameDescription& frame);
+
+  // The frame of the last tick exactly: no interpolation, and the previous view (motion vectors)
+  // is the previous tick's. Replay frame checks draw this, so a checked frame depends on its
+  // tick alone, never on which frames were drawn before it. Must run inside a job.
+  void extract_tick(float aspect, render::FrameDescription& frame);
+  // The simulation's state now, as a replay records it (state_hash.h).
+  StateHash state_hash() const { return hash_state(*level_.registry, player_.state()); }
 
   // Puts the player's feet at `feet` looking along (yaw, pitch), at rest (tests, tools).
   void place_player(const glm::vec3& feet, float yaw, float pitch);
@@ -79,6 +89,7 @@ class Game {
   ecs::Entity flashlight_ = ecs::null_entity;
   ecs::Entity weapon_ = ecs::null_entity;
   uint64_t ticks_ = 0;
+  std::function<void()> after_tick_;
   glm::mat4 prev_view_proj_{1.0f};
   bool has_prev_view_ = false;
 };

@@ -13,28 +13,15 @@
 #include <string>
 
 #include "halogen/render/host_image.h"
+#include "halogen/render/image_compare.h"
 
 namespace halogen::testing {
 
-struct GoldenThresholds {
-  float fail = 0.02f;          // per channel
-  float fail_percent = 0.1f;   // % of pixels allowed above `fail`
-  float hard_fail = 0.25f;     // no channel may differ more than this
-};
-
-struct CompareReport {
-  bool passed = false;
-  std::string message;  // one line: why it failed, or the figures when it passed
-  double psnr = 0.0;
-  double max_error = 0.0;
-  double mean_error = 0.0;
-  std::size_t failing_pixels = 0;
-  std::size_t pixels = 0;
-};
-
-// Compares two in-memory images; sizes must match (a clear message otherwise).
-CompareReport compare_images(const render::HostImage& rendered, const render::HostImage& golden,
-                             const GoldenThresholds& thresholds = {});
+// The comparison itself is render/image_compare.h (shared with the replay frame checks).
+using GoldenThresholds = render::ImageThresholds;
+using CompareReport = render::ImageComparison;
+using render::compare_images;
+using render::write_diff_image;
 
 // Compares `rendered` with tests/golden/<name>.png, writing artefacts on failure; with
 // HALOGEN_UPDATE_GOLDENS=1 writes the golden instead and reports what changed.
@@ -43,8 +30,5 @@ CompareReport check_golden(const std::string& name, const render::HostImage& ren
 
 std::string golden_dir();
 std::string test_output_dir();
-
-// Writes |a - b| * gain (alpha forced to 1) to `path`; a and b must have the same size.
-void write_diff_image(const render::HostImage& a, const render::HostImage& b, float gain, const std::string& path);
 
 }  // namespace halogen::testing

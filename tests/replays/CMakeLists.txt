@@ -1,0 +1,21 @@
+# tests/replays: every recorded replay here runs under ctest (docs/REPLAYS.md). For NAME.hreplay,
+# NAME/ holds its goldens (<tick>_<marker>.png) and checks.json (frame size, thresholds, why).
+#   Replay.NAME: halogen_replay check, under the validation layer: every tick's state hash
+#     against the recording, every frame marker against its golden; the HTML report of a
+#     failure is in <build>/test-output/replays/NAME/index.html.
+#   Replay.NAME.Determinism: the same replay with 1 worker and LP_NUM_THREADS=1, then with 3
+#     workers and LP_NUM_THREADS=2: the same hash at every tick and byte-identical frames.
+# Refresh after a deliberate change: tools/update-goldens.sh (runs halogen_replay update).
+file(GLOB replays CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hreplay)
+set(tool $<TARGET_FILE:halogen_replay>)
+foreach(replay ${replays})
+  get_filename_component(name ${replay} NAME_WE)
+  add_test(NAME Replay.${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../sandbox/expect_success.sh "^passed$" ${tool} check ${replay}
+                   --goldens ${CMAKE_CURRENT_SOURCE_DIR}/${name} --report ${CMAKE_BINARY_DIR}/test-output/replays/${name})
+  set_tests_properties(Replay.${name} PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS replay)
+  add_test(NAME Replay.${name}.Determinism
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/determinism.sh ${tool} ${replay} ${CMAKE_CURRENT_SOURCE_DIR}/${name}
+                   ${CMAKE_BINARY_DIR}/test-output/replays/${name}-determinism)
+  set_tests_properties(Replay.${name}.Determinism PROPERTIES LABELS replay)
+endforeach()
