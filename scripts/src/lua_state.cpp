@@ -1,9 +1,12 @@
 // See lua_state.h. Everything here runs on the script system's one job.
 #include "lua_state.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string_view>
+#include <vector>
 
 #include <lua.hpp>
 
@@ -226,6 +229,101 @@ int randomseed(lua_State* L) {
   return 0;
 }
 
+// pairs(t) in a canonical order. Lua 5.4 seeds its string hashes per state from the clock and
+// addresses, so its own pairs() order changes from run to run; a script whose effects follow
+// that order (one spawn per key, say) would make replays diverge. Keys come booleans first
+// (false, true), then numbers ascending, then strings bytewise; other keys (tables, functions)
+// last, in next() order (unspecified: their hashes are addresses). A __pairs metamethod is
+// honoured. Keys cleared during the loop are skipped, as with next().
+enum class KeyRank : int { boolean, number, string, other };
+
+struct Key {
+  KeyRank rank;
+  bool boolean = false;
+  bool is_integer = false;
+  lua_Integer integer = 0;
+  lua_Number number = 0;
+  std::string_view text;
+  int slot = 0;  // in the key table, which also keeps the strings alive
+};
+
+bool key_less(const Key& a, const Key& b) {
+  if (a.rank != b.rank) return a.rank < b.rank;
+  switch (a.rank) {
+    case KeyRank::boolean: return a.boolean < b.boolean;
+    case KeyRank::number:
+      if (a.is_integer && b.is_integer) return a.integer < b.integer;
+      return (a.is_integer ? lua_Number(a.integer) : a.number) < (b.is_integer ? lua_Number(b.integer) : b.number);
+    case KeyRank::string: return a.text < b.text;
+    case KeyRank::other: return a.slot < b.slot;
+  }
+  return false;
+}
+
+int ordered_next(lua_State* L) {
+  // upvalue 1: the sorted keys; upvalue 2: the position reached.
+  lua_Integer at = lua_tointeger(L, lua_upvalueindex(2));
+  for (;;) {
+    ++at;
+    if (lua_rawgeti(L, lua_upvalueindex(1), at) == LUA_TNIL) return 0;  // done
+    lua_pushvalue(L, -1);
+    if (lua_rawget(L, 1) != LUA_TNIL) break;  // still in the table
+    lua_pop(L, 2);
+  }
+  lua_pushinteger(L, at);
+  lua_replace(L, lua_upvalueindex(2));
+  return 2;  // key, value
+}
+
+int ordered_pairs(lua_State* L) {
+  luaL_checkany(L, 1);
+  if (luaL_getmetafield(L, 1, "__pairs") != LUA_TNIL) {
+    lua_pushvalue(L, 1);
+    lua_call(L, 1, 3);
+    return 3;
+  }
+  luaL_checktype(L, 1, LUA_TTABLE);
+  lua_newtable(L);  // the keys in next() order, then sorted into a second table
+  const int unsorted = lua_gettop(L);
+  std::vector<Key> keys;
+  lua_pushnil(L);
+  while (lua_next(L, 1) != 0) {
+    lua_pop(L, 1);
+    Key k{KeyRank::other};
+    switch (lua_type(L, -1)) {
+      case LUA_TBOOLEAN: k.rank = KeyRank::boolean, k.boolean = lua_toboolean(L, -1); break;
+      case LUA_TNUMBER:
+        k.rank = KeyRank::number;
+        k.is_integer = lua_isinteger(L, -1);
+        if (k.is_integer) k.integer = lua_tointeger(L, -1);
+        else k.number = lua_tonumber(L, -1);
+        break;
+      case LUA_TSTRING: {
+        std::size_t n = 0;
+        const char* p = lua_tolstring(L, -1, &n);  // a string key: no conversion happens
+        k.rank = KeyRank::string, k.text = std::string_view(p, n);
+        break;
+      }
+      default: break;
+    }
+    k.slot = static_cast<int>(keys.size()) + 1;
+    lua_pushvalue(L, -1);
+    lua_rawseti(L, unsorted, k.slot);
+    keys.push_back(k);
+  }
+  std::sort(keys.begin(), keys.end(), key_less);
+  lua_createtable(L, static_cast<int>(keys.size()), 0);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    lua_rawgeti(L, unsorted, keys[i].slot);
+    lua_rawseti(L, -2, static_cast<lua_Integer>(i) + 1);
+  }
+  lua_pushinteger(L, 0);
+  lua_pushcclosure(L, ordered_next, 2);
+  lua_pushvalue(L, 1);
+  lua_pushnil(L);
+  return 3;
+}
+
 int setup(lua_State* L) {
   const luaL_Reg libs[] = {{LUA_GNAME, luaopen_base},      {LUA_STRLIBNAME, luaopen_string},
                            {LUA_TABLIBNAME, luaopen_table}, {LUA_MATHLIBNAME, luaopen_math},
@@ -239,6 +337,8 @@ int setup(lua_State* L) {
     lua_pushnil(L);
     lua_setglobal(L, name);
   }
+  lua_pushcfunction(L, ordered_pairs);
+  lua_setglobal(L, "pairs");
   lua_getglobal(L, LUA_MATHLIBNAME);
   lua_pushcfunction(L, random);
   lua_setfield(L, -2, "random");

@@ -151,5 +151,35 @@ TEST(ScriptDeterminism, MathRandomseedRestartsTheScriptsSequence) {
   EXPECT_EQ(w.logged("ranges true").size(), 1u);
 }
 
+// pairs() walks keys in a canonical order (booleans, numbers ascending, strings bytewise), not
+// Lua's hash order, which is seeded per state from the clock and addresses: a script that
+// spawns one entity per key spawns them in the same order in every run (replays depend on it).
+TEST(ScriptDeterminism, PairsWalksKeysInACanonicalOrder) {
+  TempDir dir;
+  ScriptWorld w;
+  w.host().add_level_script(dir.write("pairs.lua", R"(
+    function on_spawn()
+      local t = {}
+      for _, k in ipairs({ "theta", "alpha", "eta", "beta", "zeta", "gamma", "eps", "delta" }) do t[k] = #k end
+      t[10], t[2], t[-1.5], t[true], t[false] = "a", "b", "c", "d", "e"
+      local order = {}
+      for k, v in pairs(t) do order[#order + 1] = tostring(k) .. "=" .. tostring(v) end
+      halogen.log("order", table.concat(order, " "))
+      local seen = 0
+      for k in pairs(t) do  -- clearing keys during the walk: the cleared ones are skipped
+        seen = seen + 1
+        t.zeta, t.theta = nil, nil
+      end
+      halogen.log("seen", seen)
+      local proxy = setmetatable({}, { __pairs = function() return function(_, k) if not k then return 1, "m" end end, nil, nil end })
+      for k, v in pairs(proxy) do halogen.log("meta", k, v) end
+    end)"));
+  w.tick();
+  EXPECT_TRUE(w.host().errors().empty());
+  EXPECT_EQ(w.logged("order false=e true=d -1.5=c 2=b 10=a alpha=5 beta=4 delta=5 eps=3 eta=3 gamma=5 theta=5 zeta=4").size(), 1u);
+  EXPECT_EQ(w.logged("seen 11").size(), 1u);
+  EXPECT_EQ(w.logged("meta 1 m").size(), 1u);
+}
+
 }  // namespace
 }  // namespace halogen::scripts
