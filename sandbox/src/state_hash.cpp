@@ -5,7 +5,6 @@
 #include <bit>
 #include <numeric>
 
-#define XXH_STATIC_LINKING_ONLY  // XXH3_state_t on the stack
 #include <xxhash.h>
 
 #include "halogen/gameplay/components.h"
@@ -15,13 +14,14 @@
 namespace halogen::sandbox {
 namespace {
 
-// Streams fields into one XXH3-64 state; every value goes in as fixed-width little-endian bits.
+// Gathers fields as fixed-width little-endian bits, then hashes them in one XXH3-64 call (a
+// streaming update per 4-byte field cost more than the simulation tick itself).
 class Hasher {
  public:
-  Hasher() { XXH3_64bits_reset(&state_); }
-  uint64_t digest() const { return XXH3_64bits_digest(&state_); }
+  Hasher() { bytes_.reserve(4096); }
+  uint64_t digest() const { return XXH3_64bits(bytes_.data(), bytes_.size()); }
 
-  void bytes(const void* p, std::size_t n) { XXH3_64bits_update(&state_, p, n); }
+  void bytes(const void* p, std::size_t n) { bytes_.append(static_cast<const char*>(p), n); }
   void u32(uint32_t v) { bytes(&v, sizeof v); }
   void u64(uint64_t v) { bytes(&v, sizeof v); }
   void boolean(bool v) { u32(v ? 1u : 0u); }
@@ -40,7 +40,7 @@ class Hasher {
   void entity(ecs::Entity e) { u32(e.index), u32(e.generation); }
 
  private:
-  XXH3_state_t state_;
+  std::string bytes_;
 };
 
 // Every component of type T in entity order, each as (entity, fields).

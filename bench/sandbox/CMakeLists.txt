@@ -1,0 +1,4 @@
+# Google Benchmark of replays: simulation speed with and without frame capture (docs/BENCHMARKS.md).
+add_executable(replay_bench replay_bench.cpp)
+target_link_libraries(replay_bench PRIVATE halogen::sandbox benchmark::benchmark)
+target_compile_definitions(replay_bench PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
