@@ -64,6 +64,7 @@ struct Options {
   bool validation = false;
   std::string view = "final";
   bool fullscreen_lights = false;
+  double speed = 1.0;  // window mode: simulated seconds per real second
 };
 
 // Fails early, before any rendering, when the output folder cannot be created or written.
@@ -247,7 +248,8 @@ int run(const Options& opt) {
         continue;
       }
       const auto now = Clock::now();
-      const double frame_seconds = opt.window_frames ? 1.0 / opt.fps : std::chrono::duration<double>(now - last).count();
+      const double frame_seconds =
+          opt.speed * (opt.window_frames ? 1.0 / opt.fps : std::chrono::duration<double>(now - last).count());
       frame_ms = std::chrono::duration<double, std::milli>(now - last).count();
       last = now;
       // --resize-test: grow the window a third of the way through, restore it at two thirds (the
@@ -411,6 +413,10 @@ int main(int argc, char** argv) {
   app.add_option("--view", opt.view, "what to show: the final image or one G-buffer channel")
       ->check(CLI::IsMember({"final", "albedo", "normals", "spec_power", "spec_intensity", "motion", "depth",
                              "sun_occlusion", "intensity", "cascades"}));
+  app.add_option("--speed", opt.speed,
+                 "window mode: simulated time per real time (a replay at 0.25 is slow motion; the simulation "
+                 "still runs at most 8 ticks per frame)")
+      ->check(CLI::Range(0.01, 100.0));
   app.add_flag("--fullscreen-lights", opt.fullscreen_lights,
                "draw every local light as a full-screen pass (no stencil volumes): the baseline");
   CLI11_PARSE(app, argc, argv);
