@@ -81,3 +81,10 @@ add_executable(sandbox_tests game_test.cpp replay_test.cpp)
 target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing GTest::gtest_main)
 target_compile_definitions(sandbox_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 gtest_discover_tests(sandbox_tests PROPERTIES LABELS sandbox)
+
+# A replay played in a window drives the same simulation as headless: after 60 frames at 30 fps
+# (118 ticks) its state hash has matched the recording at every tick.
+add_test(NAME Sandbox.WindowModePlaysAReplayMatchingItsRecordedHashes
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh
+                 "state matched the recording at all 118 ticks" ${sandbox} --validation --no-overlay --window-frames 60
+                 --width 320 --height 180 --replay ${PROJECT_SOURCE_DIR}/tests/replays/stress.hreplay)
