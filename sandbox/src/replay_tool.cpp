@@ -392,6 +392,15 @@ int info(const std::string& replay_path) {
   std::printf("  level %s (content hash %s), seed %llu, tick %.6f s (%.0f Hz)\n", replay.level.c_str(),
               hex(replay.level_hash).c_str(), static_cast<unsigned long long>(replay.seed), replay.tick_seconds,
               1.0 / replay.tick_seconds);
+  Replay bare = replay;  // the sizes of the sections, from what each adds to the file
+  bare.hashes.clear();
+  const std::size_t without_hashes = halogen::sandbox::serialize_replay(bare).size();
+  bare.inputs.clear();
+  bare.markers.clear();
+  const std::size_t inputs = without_hashes - halogen::sandbox::serialize_replay(bare).size();
+  std::printf("  inputs %zu bytes (%.0f per minute), state hashes %llu bytes (%.0f per minute)\n", inputs,
+              minutes > 0 ? double(inputs) / minutes : 0.0, static_cast<unsigned long long>(bytes - without_hashes),
+              minutes > 0 ? double(bytes - without_hashes) / minutes : 0.0);
   std::printf("  %zu ticks (%.1f s), %zu state hashes, %zu settings, %zu markers\n", replay.inputs.size(),
               double(replay.inputs.size()) * replay.tick_seconds, replay.hashes.size(), replay.settings.size(),
               replay.markers.size());
