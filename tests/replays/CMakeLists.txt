@@ -19,3 +19,9 @@ foreach(replay ${replays})
                    ${CMAKE_BINARY_DIR}/test-output/replays/${name}-determinism)
   set_tests_properties(Replay.${name}.Determinism PROPERTIES LABELS replay)
 endforeach()
+
+# The check can fail: a golden with a red block painted in is caught, with its report.
+add_test(NAME Replay.AWrongGoldenFailsTheCheckWithAReport
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/catches_a_wrong_golden.sh ${tool} ${CMAKE_CURRENT_SOURCE_DIR}/stress.hreplay
+                 ${CMAKE_CURRENT_SOURCE_DIR}/stress ${CMAKE_BINARY_DIR}/test-output/replays/wrong-golden)
+set_tests_properties(Replay.AWrongGoldenFailsTheCheckWithAReport PROPERTIES LABELS replay)

@@ -88,3 +88,7 @@ add_test(NAME Sandbox.WindowModePlaysAReplayMatchingItsRecordedHashes
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh
                  "state matched the recording at all 118 ticks" ${sandbox} --validation --no-overlay --window-frames 60
                  --width 320 --height 180 --replay ${PROJECT_SOURCE_DIR}/tests/replays/stress.hreplay)
+
+# --record writes inputs and state hashes; --replay of that file matches it at every tick.
+add_test(NAME Sandbox.ARecordedRunReplaysMatchingItsHashes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record_then_replay.sh ${sandbox} ${CMAKE_BINARY_DIR}/test-output/sandbox-record)
