@@ -137,32 +137,32 @@ Autopilot stress() {
 }
 
 gameplay::PlayerInput stress_step(uint64_t tick, const gameplay::PlayerState& state) {
-    gameplay::PlayerInput in;
-    const double s = double(tick) / 60.0;
-    if (s < 3.0) {  // spin while firing
-      in.look_delta = {0.45f, float(0.05 * std::sin(s * 9.0))};
-      in.fire = true;
-    } else if (s < 6.5) {  // run and jump into the courtyard's west wall
-      in.look_delta.x = turn_towards(state, yaw_to(state, {-17.0f, state.position.z}), 0.3f);
-      in.move = {0.3f, 1.0f};
-      in.jump = std::fmod(s, 0.7) < 0.1;
-      in.crouch = std::fmod(s, 1.3) > 1.1;
-      in.fire = std::fmod(s, 0.5) < 0.1;
-    } else if (s < 8.0) {  // mouse flicks at the clamp, pitch against its limits
-      in.look_delta = {tick % 2 ? 3.5f : -2.5f, tick % 3 ? 0.6f : -0.9f};
-      in.fire = true;
-    } else if (s < 11.5) {  // into the corner of the south and west walls, jumping
-      in.look_delta.x = turn_towards(state, yaw_to(state, {-17.0f, 19.0f}), 0.25f);
-      in.look_delta.y = std::clamp(-state.pitch, -0.05f, 0.05f);
-      in.move = {float(std::sin(s * 5.0)), 1.0f};
-      in.jump = true;
-      in.fire = std::fmod(s, 0.3) < 0.1;
-    } else {  // spin the other way, crouched
-      in.look_delta = {-0.6f, 0.0f};
-      in.crouch = true;
-      in.fire = true;
-    }
-    return in;
+  gameplay::PlayerInput in;
+  const double s = double(tick) / 60.0;
+  if (s < 3.0) {  // spin while firing
+    in.look_delta = {0.45f, float(0.05 * std::sin(s * 9.0))};
+    in.fire = true;
+  } else if (s < 6.5) {  // run and jump into the courtyard's west wall
+    in.look_delta.x = turn_towards(state, yaw_to(state, {-17.0f, state.position.z}), 0.3f);
+    in.move = {0.3f, 1.0f};
+    in.jump = std::fmod(s, 0.7) < 0.1;
+    in.crouch = std::fmod(s, 1.3) > 1.1;
+    in.fire = std::fmod(s, 0.5) < 0.1;
+  } else if (s < 8.0) {  // mouse flicks at the clamp, pitch against its limits
+    in.look_delta = {tick % 2 ? 3.5f : -2.5f, tick % 3 ? 0.6f : -0.9f};
+    in.fire = true;
+  } else if (s < 11.5) {  // into the corner of the south and west walls, jumping
+    in.look_delta.x = turn_towards(state, yaw_to(state, {-17.0f, 19.0f}), 0.25f);
+    in.look_delta.y = std::clamp(-state.pitch, -0.05f, 0.05f);
+    in.move = {float(std::sin(s * 5.0)), 1.0f};
+    in.jump = true;
+    in.fire = std::fmod(s, 0.3) < 0.1;
+  } else {  // spin the other way, crouched
+    in.look_delta = {-0.6f, 0.0f};
+    in.crouch = true;
+    in.fire = true;
+  }
+  return in;
 }
 
 Autopilot demo() {

@@ -7,9 +7,12 @@
 
 namespace halogen::sandbox {
 
+std::string replay_level_path(const Replay& replay) {
+  return std::filesystem::path(replay.level).is_absolute() ? replay.level : asset_path(replay.level);
+}
+
 Level load_replay_level(const Replay& replay, const std::string& replay_name, float aspect) {
-  const std::string path = std::filesystem::path(replay.level).is_absolute() ? replay.level : asset_path(replay.level);
-  Level level = load_level(path, aspect);
+  Level level = load_level(replay_level_path(replay), aspect);
   check_compatible(replay, replay_name, replay.level, level_content_hash(level), simulation_settings(replay.tick_seconds));
   level.seed = replay.seed;
   return level;

@@ -129,7 +129,7 @@ RunResult run(const std::string& replay_path, const CheckSettings& settings, con
   const float aspect = float(settings.width) / float(settings.height);
   halogen::sandbox::Level level =
       check_level ? halogen::sandbox::load_replay_level(replay, replay_path, aspect)
-                  : halogen::sandbox::load_level(halogen::sandbox::asset_path(replay.level), aspect);
+                  : halogen::sandbox::load_level(halogen::sandbox::replay_level_path(replay), aspect);
   level.seed = replay.seed;
 
   const bool any_frames = std::any_of(replay.markers.begin(), replay.markers.end(),
@@ -328,7 +328,7 @@ int update(const std::string& replay_path, const fs::path& goldens, const RunOpt
   const CheckSettings settings = load_check_settings(goldens);
   RunResult r = run(replay_path, settings, opt, /*check_level=*/false);
   Replay replay = r.replay;
-  halogen::sandbox::Level level = halogen::sandbox::load_level(halogen::sandbox::asset_path(replay.level), 1.0f);
+  halogen::sandbox::Level level = halogen::sandbox::load_level(halogen::sandbox::replay_level_path(replay), 1.0f);
   const uint64_t level_hash = halogen::sandbox::level_content_hash(level);
   std::vector<std::string> changes;
   if (replay.level_hash != level_hash) changes.push_back("level content hash " + hex(replay.level_hash) + " -> " + hex(level_hash));

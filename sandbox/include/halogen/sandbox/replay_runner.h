@@ -16,8 +16,10 @@
 
 namespace halogen::sandbox {
 
-// The replay's level (assets/<level> unless the path is absolute), refused unless it is the one
-// recorded (check_compatible), with the replay's seed applied.
+// Where the replay's level file is: assets/<level>, unless the path is absolute.
+std::string replay_level_path(const Replay& replay);
+// The replay's level, refused unless it is the one recorded (check_compatible), with the
+// replay's seed applied.
 Level load_replay_level(const Replay& replay, const std::string& replay_name, float aspect);
 
 struct ReplayRun {
