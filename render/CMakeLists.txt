@@ -24,6 +24,7 @@ add_library(halogen_render
   src/light_volumes.cpp
   src/host_image.cpp
   src/image_compare.cpp
+  src/image_error.cpp
   src/log.cpp
   src/pipeline_cache.cpp
   src/pipelines.cpp

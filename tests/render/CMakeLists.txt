@@ -8,6 +8,7 @@ add_executable(render_tests
   decal_set_test.cpp
   draw_tree_test.cpp
   encoding_test.cpp
+  image_error_test.cpp
   lights_test.cpp
   scene_description_test.cpp
   shadow_test.cpp
