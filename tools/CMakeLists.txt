@@ -1,4 +1,4 @@
-# tools/: programs that make project assets. halogen_decal_textures is the image-making code of
+# tools/: programs that make project assets, and halogen_flip. halogen_decal_textures is the image-making code of
 # halogen_make_decal_textures, a library so that tests can check the committed PNGs against it.
 add_library(halogen_decal_textures STATIC decal_textures.cpp)
 add_library(halogen::decal_textures ALIAS halogen_decal_textures)
@@ -7,3 +7,8 @@ target_link_libraries(halogen_decal_textures PUBLIC halogen::render)
 
 add_executable(halogen_make_decal_textures make_decal_textures.cpp)
 target_link_libraries(halogen_make_decal_textures PRIVATE halogen::decal_textures)
+
+# halogen_flip: the image error between two images (render/image_error.h).
+find_package(CLI11 REQUIRED)
+add_executable(halogen_flip flip.cpp)
+target_link_libraries(halogen_flip PRIVATE halogen::render CLI11::CLI11)

@@ -24,23 +24,31 @@ struct Plane {
   float at(uint32_t x, uint32_t y) const { return v[std::size_t(y) * w + x]; }
 };
 
-// k is centred: index r is offset 0. Rows, then columns; borders replicate.
+// k is centred: index r is offset 0. Rows, then columns; borders replicate. Both passes run
+// their inner loop along a row, so it vectorises.
 Plane convolve(const Plane& in, const std::vector<float>& kx, const std::vector<float>& ky) {
   const int rx = int(kx.size() / 2), ry = int(ky.size() / 2);
-  Plane tmp(in.w, in.h), out(in.w, in.h);
   const int w = int(in.w), h = int(in.h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      float s = 0.0f;
-      for (int i = -rx; i <= rx; ++i) s += kx[std::size_t(i + rx)] * in.at(uint32_t(std::clamp(x + i, 0, w - 1)), uint32_t(y));
-      tmp.at(uint32_t(x), uint32_t(y)) = s;
+  Plane tmp(in.w, in.h), out(in.w, in.h);
+  std::vector<float> padded(std::size_t(w + 2 * rx));
+  for (int y = 0; y < h; ++y) {
+    const float* row = &in.v[std::size_t(y) * in.w];
+    for (int x = -rx; x < w + rx; ++x) padded[std::size_t(x + rx)] = row[std::clamp(x, 0, w - 1)];
+    float* dst = &tmp.v[std::size_t(y) * in.w];
+    for (int i = 0; i <= 2 * rx; ++i) {
+      const float k = kx[std::size_t(i)];
+      const float* src = &padded[std::size_t(i)];
+      for (int x = 0; x < w; ++x) dst[x] += k * src[x];
     }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      float s = 0.0f;
-      for (int i = -ry; i <= ry; ++i) s += ky[std::size_t(i + ry)] * tmp.at(uint32_t(x), uint32_t(std::clamp(y + i, 0, h - 1)));
-      out.at(uint32_t(x), uint32_t(y)) = s;
+  }
+  for (int y = 0; y < h; ++y) {
+    float* dst = &out.v[std::size_t(y) * in.w];
+    for (int i = -ry; i <= ry; ++i) {
+      const float k = ky[std::size_t(i + ry)];
+      const float* src = &tmp.v[std::size_t(std::clamp(y + i, 0, h - 1)) * in.w];
+      for (int x = 0; x < w; ++x) dst[x] += k * src[x];
     }
+  }
   return out;
 }
 
