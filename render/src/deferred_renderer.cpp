@@ -975,10 +975,13 @@ struct DeferredRenderer::Impl {
       const glm::vec3 dir = glm::length(light.direction) > 1e-6f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
       const float outer = std::clamp(light.outer_angle, 0.0f, 3.14159f);
       ld.push.direction_cos_outer = glm::vec4(glm::normalize(glm::mat3(frame.view.view) * dir), std::cos(outer));
-      // Shadows: lights with a shadow list, at a size where the shadow has not faded out.
+      // Shadows: lights with a shadow list that holds a caster, at a size where the shadow has
+      // not faded out. A list without casters would render an empty map that shadows nothing:
+      // the light is shaded unshadowed instead, the same image without the pass.
       ld.shadow_strength = shadow_strength(light, v.angular_size);
       if (ld.shadow_strength > 0.0f && light.shadow_list >= 0 &&
-          light.shadow_list < static_cast<int32_t>(frame.shadow_lists.size()))
+          light.shadow_list < static_cast<int32_t>(frame.shadow_lists.size()) &&
+          !frame.shadow_lists[light.shadow_list].parts.empty())
         ld.shadow = light.shadow_list;
       // Volumes shade the world's depth range; full-screen passes shade every pixel.
       ld.push.params = glm::vec4(std::cos(std::clamp(light.inner_angle, 0.0f, outer)), spot ? 1.0f : 0.0f,
@@ -1046,7 +1049,7 @@ struct DeferredRenderer::Impl {
       sd.split_far[c] = sun.split_far[c];
       sd.normal_offset[c] = settings.shadow_normal_offset_texels * sun.texel_world[c];
     }
-    if (sun.count > 0) {  // the shadow fades out over the last tenth of the last cascade
+    if (has_casters(sun)) {  // the shadow fades out over the last tenth of the last cascade
       const float end = sun.split_far[sun.count - 1];
       sd.params = glm::vec4(float(sun.count), 0.9f * end, 1.0f / std::max(0.1f * end, 1e-4f), 1.0f / float(kCascadeSize));
     }
@@ -1084,6 +1087,14 @@ struct DeferredRenderer::Impl {
                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                   VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  }
+
+  // Cascades with nothing to draw would shadow nothing: without a caster in any of them the sun
+  // is shaded by its G-buffer occlusion alone and no cascade pass is recorded.
+  static bool has_casters(const SunShadow& sun) {
+    for (uint32_t c = 0; c < sun.count && c < kMaxCascades; ++c)
+      if (!sun.parts[c].empty()) return true;
+    return false;
   }
 
   // The sun's cascades, one kCascadeSize tile each, into cascade_map (its own pass, before the
@@ -1409,7 +1420,7 @@ struct DeferredRenderer::Impl {
     }
 
     // The sun's cascades (their own culling jobs made the lists), before the lighting reads them.
-    const bool sun_shadowed = has_geometry && frame.sun_shadow.count > 0;
+    const bool sun_shadowed = has_geometry && has_casters(frame.sun_shadow);
     if (sun_shadowed) {
       timestamp(2 * kPassSunShadow);
       record_cascades(frame, scene, settings, stats);

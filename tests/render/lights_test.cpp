@@ -206,6 +206,29 @@ TEST_F(VulkanTest, LightBehindAWallLightsNothingAndItsShadingIsSkipped) {
   EXPECT_TRUE(r.passed) << r.message;
 }
 
+// A light behind the camera (its volume entirely behind the eye) costs no shading: its query
+// finds nothing, conditional rendering skips its shading, no pixel is counted as shaded, and
+// the image equals the one without it.
+TEST_F(VulkanTest, LightBehindTheCameraLightsNothingAndItsShadingIsSkipped) {
+  Fixture fx(context());
+  const SceneAsset asset = floor_scene(false);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {0.0f, 2.0f, 6.0f}, {0.0f, 1.5f, 0.0f});
+  f.lights.push_back(point({0.0f, 2.0f, 9.0f}, 2.0f, glm::vec3(1.0f)));  // 3 m behind the eye
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  ASSERT_EQ(stats.lights.size(), 1u);
+  EXPECT_EQ(stats.lights[0].lit_pixels, 0u);
+  EXPECT_EQ(stats.lights_lit_nothing, 1u);
+  EXPECT_EQ(stats.pixels_shaded, 0u);
+  if (context().info().conditional_rendering) {
+    EXPECT_TRUE(stats.lights[0].shading_skipped);
+  }
+  const HostImage with_light = fx.renderer.read_output();
+  f.lights.clear();
+  fx.renderer.render(f, *scene);
+  EXPECT_EQ(fx.renderer.read_output().pixels, with_light.pixels);
+}
+
 TEST_F(VulkanTest, CameraInsideALightVolumeStillLightsTheScene) {
   Fixture fx(context());
   const SceneAsset asset = floor_scene(false);

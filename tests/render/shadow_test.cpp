@@ -153,6 +153,25 @@ TEST_F(VulkanTest, HiddenShadowCastingLightRendersNoShadowMap) {
   }
 }
 
+// A shadow-casting light whose shadow list holds no caster (nothing inside its frustum) gets
+// no shadow map: the image is the unshadowed one and no shadow pass is recorded. With the
+// casters back, the map is rendered again.
+TEST_F(VulkanTest, ShadowCastingLightWithoutCastersRendersNoShadowMapAndTheSameImage) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const ShadowScene s(false);
+  const auto scene = renderer.upload(s.asset);
+  const LocalLight light = shadow_spot({2.0f, 4.0f, 2.0f}, {0.0f, 0.0f, 0.0f});
+  FrameDescription f = frame_with_shadow(s.asset, *scene, light, {0.0f, 3.0f, 6.0f}, {0.0f, 0.5f, 0.0f});
+  EXPECT_EQ(renderer.render(f, *scene).shadow_maps, 1u);
+  f.shadow_lists[0].parts.clear();
+  const FrameStats stats = renderer.render(f, *scene);
+  EXPECT_EQ(stats.shadow_maps, 0u);
+  EXPECT_EQ(stats.shadow_draws, 0u);
+  const HostImage image = renderer.read_output();
+  EXPECT_EQ(render_unshadowed(renderer, *scene, f).pixels, image.pixels);
+}
+
 TEST(Shadows, StrengthFadesContinuouslyWithLightSize) {
   LocalLight l;
   l.cast_shadows = true;

@@ -43,10 +43,14 @@ TEST_F(VulkanTest, EmptyFrameShowsOnlyTheBackground) {
     ASSERT_NEAR(int(out.pixels[p * 4 + 1]), 137, 1);
     ASSERT_EQ(int(out.pixels[p * 4 + 2]), 0);
   }
+  // Nothing to draw: the geometry pass is only its clear (no draw), the output pass shows the
+  // background; every other pass, shadow map and cascade is skipped. (Its cost against the
+  // clear-only floor is a benchmark figure: docs/BENCHMARKS.md.)
   for (const PassStats& p : stats.passes)
-    if (std::string(p.name) == "lighting") {
-      EXPECT_FALSE(p.recorded) << "no light, no lighting pass";
-    }
+    EXPECT_EQ(p.recorded, std::string(p.name) == "geometry" || std::string(p.name) == "output") << p.name;
+  EXPECT_EQ(stats.shadow_maps, 0u);
+  EXPECT_EQ(stats.cascades, 0u);
+  EXPECT_EQ(stats.pixels_shaded, 0u);
 }
 
 }  // namespace

@@ -387,5 +387,52 @@ TEST_F(VulkanTest, TwoLightsNamingOneShadowListAreRejected) {
   }
 }
 
+// Skip what a scene does not need (issue 9): the sun's passes exist only for a sun, and its
+// cascades only when something casts into them.
+bool recorded(const FrameStats& stats, const char* pass) {
+  for (const PassStats& p : stats.passes)
+    if (std::string(p.name) == pass) return p.recorded;
+  ADD_FAILURE() << "no pass " << pass;
+  return false;
+}
+
+TEST_F(VulkanTest, AFrameWithoutASunRecordsNoSunPasses) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const BoxField field;
+  const auto scene = renderer.upload(field.asset);
+  FrameDescription f = field_frame(field.asset, *scene, kFieldView, field_sun());
+  const FrameStats with_sun = renderer.render(f, *scene);
+  EXPECT_TRUE(recorded(with_sun, "sun_shadow"));
+  EXPECT_TRUE(with_sun.sun_stencil);
+  f.suns.clear();
+  f.sun_shadow = SunShadow{};
+  const FrameStats without = renderer.render(f, *scene);
+  EXPECT_FALSE(recorded(without, "sun_shadow"));
+  EXPECT_FALSE(without.sun_stencil);
+  EXPECT_EQ(without.cascades, 0u);
+  EXPECT_EQ(without.cascade_draws, 0u);
+}
+
+TEST_F(VulkanTest, ASunWithoutCastersRendersNoCascadesAndTheSameImage) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const BoxField field;
+  const auto scene = renderer.upload(field.asset);
+  // Looking up at the sky: no part casts into the cascades the view needs. The frame with
+  // empty cascade lists must equal the same sun without shadows, with no cascade pass.
+  FrameDescription f = field_frame(field.asset, *scene, kFieldView, field_sun());
+  for (uint32_t c = 0; c < f.sun_shadow.count; ++c) f.sun_shadow.parts[c].clear();
+  const FrameStats empty = renderer.render(f, *scene);
+  const HostImage empty_image = renderer.read_output();
+  EXPECT_FALSE(recorded(empty, "sun_shadow"));
+  EXPECT_EQ(empty.cascades, 0u);
+  FrameDescription unshadowed = f;
+  unshadowed.suns[0].cast_shadows = false;
+  unshadowed.sun_shadow = SunShadow{};
+  renderer.render(unshadowed, *scene);
+  EXPECT_EQ(renderer.read_output().pixels, empty_image.pixels);
+}
+
 }  // namespace
 }  // namespace halogen::render
