@@ -34,7 +34,7 @@ vec2 capped(vec2 d) { return d * min(1.0, 0.05 / max(length(d), 1e-8)); }
 void main() {
   DecalData d = u_decals[v_decal];
   // The stencil passes world surfaces only: the world's projection rebuilds the position.
-  float depth = world_depth_from_stored(texelFetch(u_depth, ivec2(gl_FragCoord.xy), 0).r);
+  float depth = gbuffer_world_depth(texelFetch(u_depth, ivec2(gl_FragCoord.xy), 0).r);
   vec3 p = view_position_from_depth(u_view.inv_proj, gl_FragCoord.xy * u_view.viewport.zw, depth);
   vec3 local = (d.view_to_box * vec4(p, 1.0)).xyz;
   vec2 uv = vec2(local.x + 0.5, 0.5 - local.y);
@@ -67,7 +67,7 @@ void main() {
   // (the surface's own value is in RT2, an attachment here, not readable).
   float spec_intensity = specular ? d.specular.y : 0.04;
   out_accumulation = vec4(a * decal_prebaked_colour(albedo.rgb, spec_intensity), a);
-  out_normal = vec4(encode_normal(normal), 0.0, d.fade.z > 0.0 ? a : 0.0);
+  out_normal = vec4(gbuffer_encode_normal(normal), 0.0, d.fade.z > 0.0 ? a : 0.0);
   out_specular = vec4(0.0, 0.0, d.specular.x, specular ? a : 0.0);
   out_albedo = vec4(albedo.rgb, a);
 }

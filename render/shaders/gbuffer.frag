@@ -48,8 +48,8 @@ void main() {
   // Pre-baked light: ambient on the diffuse albedo, a constant specular term, incandescence.
   // Lightmaps (static) and IBL (dynamic) will add to `prebaked` here.
   vec3 prebaked = u_view.ambient.rgb * (albedo + vec3(spec_intensity)) * occlusion;
-  out_accumulation = encode_accumulation(prebaked + emissive, u_view.ambient.rgb * occlusion);
-  out_normal = encode_normal(normal);
+  out_accumulation = gbuffer_encode_accumulation(prebaked + emissive, u_view.ambient.rgb * occlusion);
+  out_normal = gbuffer_encode_normal(normal);
   out_motion_spec = vec4(encode_motion(uv_now - uv_prev), encode_spec_power(spec_power), spec_intensity);
   out_albedo = vec4(albedo, u_material.flags.y);
 }

@@ -24,7 +24,7 @@ void main() {
   // Volumes are depth-clamped, so a light crossing the far plane would reach sky pixels. Each
   // draw shades one depth range: the world's, or the weapon's (its volume in the weapon's projection).
   float range = u_light.params.w;
-  if (depth >= 1.0 || (range < 1.5 && is_weapon_depth(depth) != (range > 0.5))) discard;
+  if (is_background_depth(depth) || (range < 1.5 && gbuffer_is_weapon_depth(depth) != (range > 0.5))) discard;
   vec3 position = view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, depth);
   vec3 to_light = u_light.position_radius.xyz - position;
   float distance = length(to_light);
@@ -33,7 +33,7 @@ void main() {
   if (u_light.params.y > 0.5)
     attenuation *= spot_falloff(dot(-l, u_light.direction_cos_outer.xyz), u_light.direction_cos_outer.w,
                                 u_light.params.x);
-  vec3 n = decode_normal(texelFetch(u_normal, pixel, 0).xy);
+  vec3 n = gbuffer_decode_normal(texelFetch(u_normal, pixel, 0).xy);
   if (u_light.params.z >= 0.0 && attenuation > 0.0) {
     // 3x3 PCF (9 taps, each a hardware 2x2 bilinear compare); the position is pushed along the
     // normal by a distance that grows with the shadow-map texel's footprint (normal offset).
@@ -63,5 +63,5 @@ void main() {
   vec3 albedo = texelFetch(u_albedo, pixel, 0).rgb;
   vec3 irradiance = u_light.color.rgb * attenuation;
   vec3 light = irradiance * phong(albedo, ms.w, decode_spec_power(ms.z), n, l, normalize(-position));
-  out_light = encode_accumulation(light, irradiance * max(dot(n, l), 0.0));
+  out_light = gbuffer_encode_accumulation(light, irradiance * max(dot(n, l), 0.0));
 }

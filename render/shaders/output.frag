@@ -23,14 +23,14 @@ void main() {
   vec3 c;
   switch (u_view_mode) {
     case 1u: c = texelFetch(u_albedo, p, 0).rgb; break;
-    case 2u: c = decode_normal(texelFetch(u_normal, p, 0).xy) * 0.5 + 0.5; break;
+    case 2u: c = gbuffer_decode_normal(texelFetch(u_normal, p, 0).xy) * 0.5 + 0.5; break;
     case 3u: c = vec3(texelFetch(u_motion_spec, p, 0).b); break;
     case 4u: c = vec3(texelFetch(u_motion_spec, p, 0).a); break;
     case 5u: c = vec3(texelFetch(u_motion_spec, p, 0).rg, 0.5); break;
     case 6u: {
       float d = texelFetch(u_depth, p, 0).r;
       float z = -view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, d).z;
-      c = vec3(d >= 1.0 ? 1.0 : clamp(log2(1.0 + z) / 8.0, 0.0, 1.0));
+      c = vec3(is_background_depth(d) ? 1.0 : clamp(log2(1.0 + z) / 8.0, 0.0, 1.0));
       break;
     }
     case 7u: c = vec3(texelFetch(u_albedo, p, 0).a); break;
@@ -42,10 +42,10 @@ void main() {
       int count = int(u_sun_shadow.params.x);
       while (cascade < count && z > u_sun_shadow.split_far[cascade]) ++cascade;
       const vec3 tint[5] = vec3[5](vec3(1, 0.25, 0.25), vec3(0.25, 1, 0.25), vec3(0.3, 0.45, 1), vec3(1, 1, 0.25), vec3(1));
-      c = d >= 1.0 ? vec3(0.0) : texelFetch(u_albedo, p, 0).rgb * tint[cascade < count ? cascade : 4];
+      c = is_background_depth(d) ? vec3(0.0) : texelFetch(u_albedo, p, 0).rgb * tint[cascade < count ? cascade : 4];
       break;
     }
-    default: c = min(decode_accumulation(accum), vec3(1.0)); break;
+    default: c = min(gbuffer_decode_accumulation(accum), vec3(1.0)); break;
   }
   out_color = vec4(c, 1.0);
 }

@@ -42,7 +42,7 @@ void main() {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   float depth = texelFetch(u_depth, pixel, 0).r;
   vec3 position = view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, depth);
-  vec3 n = decode_normal(texelFetch(u_normal, pixel, 0).xy);
+  vec3 n = gbuffer_decode_normal(texelFetch(u_normal, pixel, 0).xy);
   vec4 ms = texelFetch(u_motion_spec, pixel, 0);
   vec4 albedo_occlusion = texelFetch(u_albedo, pixel, 0);
   vec3 v = normalize(-position);
@@ -54,5 +54,5 @@ void main() {
 #endif
   vec3 irradiance = u_sun.color.rgb * min(shadow, albedo_occlusion.a);
   vec3 light = irradiance * phong(albedo_occlusion.rgb, ms.w, decode_spec_power(ms.z), n, l, v);
-  out_light = encode_accumulation(light, irradiance * max(dot(n, l), 0.0));
+  out_light = gbuffer_encode_accumulation(light, irradiance * max(dot(n, l), 0.0));
 }

@@ -24,8 +24,12 @@
 namespace halogen::render {
 namespace {
 
+// RT0 and RT1 in the talk's packing; the reference mode's are RGBA16F and RG32F (gbuffer_encoding.h).
 constexpr VkFormat kAccumulationFormat = VK_FORMAT_R8G8B8A8_SRGB;  // RT0
 constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16_SFLOAT;        // RT1
+constexpr VkFormat kReferenceAccumulationFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kReferenceNormalFormat = VK_FORMAT_R32G32_SFLOAT;
+constexpr VkFormat kReferenceDepthFormat = VK_FORMAT_D32_SFLOAT_S8_UINT;
 constexpr VkFormat kMotionSpecFormat = VK_FORMAT_R8G8B8A8_UNORM;   // RT2
 constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;        // RT3
 constexpr VkFormat kOutputFormat = VK_FORMAT_R8G8B8A8_SRGB;
@@ -130,25 +134,30 @@ void attachment_barrier(VkCommandBuffer cmd) {
   vkCmdPipelineBarrier2(cmd, &dep);
 }
 
-// A depth (or depth-stencil) attachment cleared to the far plane when `load` is CLEAR.
+// A depth (or depth-stencil) attachment cleared to the far plane (`far_depth`: 1, or 0 with
+// reversed Z) when `load` is CLEAR.
 VkRenderingAttachmentInfo depth_attachment(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
-                                           VkAttachmentStoreOp store) {
+                                           VkAttachmentStoreOp store, float far_depth = 1.0f) {
   VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   a.imageView = view;
   a.imageLayout = layout;
   a.loadOp = load;
   a.storeOp = store;
-  a.clearValue.depthStencil = {1.0f, 0};
+  a.clearValue.depthStencil = {far_depth, 0};
   return a;
 }
 
 // The depth-range split: world geometry and light volumes in [kWeaponDepthEnd, 1], the weapon
-// in [0, kWeaponDepthEnd]; full-screen triangles on the far plane use the whole range.
+// in [0, kWeaponDepthEnd]; full-screen triangles on the far plane use the whole range. With
+// reversed Z (the reference mode) the near end is 1: the world in [0, 1 - kWeaponDepthEnd],
+// the weapon above it.
 enum class DepthRange { full, world, weapon };
 
-void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h, DepthRange range = DepthRange::full) {
-  const float min_depth = range == DepthRange::world ? encoding::kWeaponDepthEnd : 0.0f;
-  const float max_depth = range == DepthRange::weapon ? encoding::kWeaponDepthEnd : 1.0f;
+void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h, DepthRange range = DepthRange::full, bool reversed = false) {
+  constexpr float e = encoding::kWeaponDepthEnd;
+  float min_depth = 0.0f, max_depth = 1.0f;
+  if (range == DepthRange::world) (reversed ? max_depth : min_depth) = reversed ? 1.0f - e : e;
+  if (range == DepthRange::weapon) (reversed ? min_depth : max_depth) = reversed ? 1.0f - e : e;
   VkViewport vp{0.0f, 0.0f, float(w), float(h), min_depth, max_depth};
   VkRect2D scissor{{0, 0}, {w, h}};
   vkCmdSetViewport(cmd, 0, 1, &vp);
@@ -312,7 +321,41 @@ struct DeferredRenderer::Impl {
   bool ran_sun_mark = false;           // this frame recorded the sun pre-pass (and its query)
   const std::function<void(VkCommandBuffer)>* overlay = nullptr;  // render_to()'s, for one frame
 
-  Impl(const Context& c, const PipelineCache& pc, const RendererDesc& d) : ctx(c), cache(pc), desc(d) {}
+  Impl(const Context& c, const PipelineCache& pc, const RendererDesc& d)
+      : ctx(c), cache(pc), desc(d), reference(d.precision == GBufferPrecision::reference), reversed_z(reference),
+        accumulation_format(reference ? kReferenceAccumulationFormat : kAccumulationFormat),
+        normal_format(reference ? kReferenceNormalFormat : kNormalFormat),
+        depth_format(reference ? kReferenceDepthFormat : c.depth_stencil_format()),
+        far_depth(reversed_z ? 0.0f : 1.0f) {
+    if (reference) {
+      for (VkFormat f : {kReferenceAccumulationFormat, kReferenceNormalFormat, kReferenceDepthFormat}) {
+        VkFormatProperties fp;
+        vkGetPhysicalDeviceFormatProperties(ctx.physical_device(), f, &fp);
+        const VkFormatFeatureFlags need = VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT |
+                                          (f == kReferenceDepthFormat ? VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT
+                                                                      : VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT);
+        if ((fp.optimalTilingFeatures & need) != need)
+          throw Error(std::string("device '") + ctx.info().name + "' cannot render the reference G-buffer (format " +
+                      std::to_string(int(f)) + " unsupported)");
+      }
+    }
+  }
+
+  // The G-buffer precision (RendererDesc::precision): the talk's packing, or the reference
+  // mode's formats with reversed Z. Shaders see it as specialization constant 0.
+  bool reference;
+  bool reversed_z;
+  VkFormat accumulation_format, normal_format, depth_format;
+  float far_depth;  // what depth is cleared to
+  FrameDescription reversed_frame;  // reversed Z: the frame with its projections flipped (capacity kept)
+
+  // Every G-buffer pipeline through here: the precision's specialization, and the depth test
+  // flipped for reversed Z on the G-buffer's depth (shadow maps keep the standard convention).
+  OwnedPipeline make_pipeline(GraphicsPipelineDesc d) const {
+    d.specialization = {reference ? 1u : 0u};
+    d.reversed_depth = reversed_z && d.depth_format == depth_format && d.depth_format != VK_FORMAT_UNDEFINED;
+    return create_graphics_pipeline(ctx, cache.handle(), d);
+  }
 
   void create_layouts() {
     material_sampler = make_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true);
@@ -357,7 +400,7 @@ struct DeferredRenderer::Impl {
   }
 
   void create_pipelines() {
-    const VkFormat ds = ctx.depth_stencil_format();
+    const VkFormat ds = depth_format;
     GraphicsPipelineDesc g;
     g.layout = geometry_pipeline_layout;
     g.vertex_shader = "gbuffer.vert";
@@ -367,7 +410,7 @@ struct DeferredRenderer::Impl {
                            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
                            {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, tangent)},
                            {3, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
-    g.color_formats = {kAccumulationFormat, kNormalFormat, kMotionSpecFormat, kAlbedoFormat};
+    g.color_formats = {accumulation_format, normal_format, kMotionSpecFormat, kAlbedoFormat};
     g.depth_format = ds;
     g.stencil_format = ds;
     g.depth_test = true;
@@ -381,21 +424,21 @@ struct DeferredRenderer::Impl {
     g.stencil_test = true;
     g.stencil_front = g.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP,
                                         VK_COMPARE_OP_ALWAYS, 0xFF, 0xFF, 0};
-    geometry_pipeline = create_graphics_pipeline(ctx, cache.handle(), g);
+    geometry_pipeline = make_pipeline(g);
     g.cull = VK_CULL_MODE_NONE;
-    geometry_double_sided_pipeline = create_graphics_pipeline(ctx, cache.handle(), g);
+    geometry_double_sided_pipeline = make_pipeline(g);
     g.vertex_shader = "gbuffer_skinned.vert";
     g.vertex_bindings.push_back({1, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX});
     g.vertex_attributes.push_back({4, 1, VK_FORMAT_R32G32B32_SFLOAT, 0});
-    geometry_skinned_pipeline[1] = create_graphics_pipeline(ctx, cache.handle(), g);
+    geometry_skinned_pipeline[1] = make_pipeline(g);
     g.cull = VK_CULL_MODE_BACK_BIT;
-    geometry_skinned_pipeline[0] = create_graphics_pipeline(ctx, cache.handle(), g);
+    geometry_skinned_pipeline[0] = make_pipeline(g);
 
     GraphicsPipelineDesc sun;
     sun.layout = light_pipeline_layout;
     sun.vertex_shader = "fullscreen.vert";
     sun.fragment_shader = "sun.frag";
-    sun.color_formats = {kAccumulationFormat};
+    sun.color_formats = {accumulation_format};
     sun.blend = {additive_blend()};
     sun.depth_format = ds;
     sun.stencil_format = ds;
@@ -408,8 +451,8 @@ struct DeferredRenderer::Impl {
                                                           VK_COMPARE_OP_EQUAL, 0xFF, 0x00, 0};
     for (int cascades = 0; cascades < 2; ++cascades) {
       sun.fragment_shader = sun_marked.fragment_shader = cascades ? "sun_cascades.frag" : "sun.frag";
-      sun_pipeline[cascades] = create_graphics_pipeline(ctx, cache.handle(), sun);
-      sun_marked_pipeline[cascades] = create_graphics_pipeline(ctx, cache.handle(), sun_marked);
+      sun_pipeline[cascades] = make_pipeline(sun);
+      sun_marked_pipeline[cascades] = make_pipeline(sun_marked);
     }
     sun.fragment_shader = "sun.frag";
     GraphicsPipelineDesc sun_mark = sun;
@@ -418,14 +461,14 @@ struct DeferredRenderer::Impl {
     sun_mark.stencil_test = true;
     sun_mark.stencil_front = sun_mark.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP,
                                                       VK_COMPARE_OP_ALWAYS, 0xFF, 0xFF, 0};
-    sun_mark_pipeline = create_graphics_pipeline(ctx, cache.handle(), sun_mark);
+    sun_mark_pipeline = make_pipeline(sun_mark);
     GraphicsPipelineDesc sky = sun;  // the same triangle on the far plane: EQUAL finds the sky
     sky.fragment_shader = "sky.frag";
     sky.blend = {VkPipelineColorBlendAttachmentState{
         VK_FALSE, {}, {}, {}, {}, {}, {},
         VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT}};
     sky.depth_compare = VK_COMPARE_OP_EQUAL;
-    sky_pipeline = create_graphics_pipeline(ctx, cache.handle(), sky);
+    sky_pipeline = make_pipeline(sky);
 
     // Light volumes (the talk's "Determine lit pixels" and "Shade lit pixels").
     GraphicsPipelineDesc vol;
@@ -452,12 +495,12 @@ struct DeferredRenderer::Impl {
     marking.depth_compare = VK_COMPARE_OP_GREATER;
     marking.stencil_test = true;
     marking.stencil_front = marking.stencil_back = mark;
-    light_mark_pipeline = create_graphics_pipeline(ctx, cache.handle(), marking);
+    light_mark_pipeline = make_pipeline(marking);
     // The lighting pass renders into RT0 with the depth-stencil attached; marking there needs a
     // pipeline with the same attachments (RT0 attached, never written).
-    marking.color_formats = {kAccumulationFormat};
+    marking.color_formats = {accumulation_format};
     marking.blend = {VkPipelineColorBlendAttachmentState{}};
-    light_mark_in_lighting_pipeline = create_graphics_pipeline(ctx, cache.handle(), marking);
+    light_mark_in_lighting_pipeline = make_pipeline(marking);
 
     GraphicsPipelineDesc d;
 
@@ -474,16 +517,16 @@ struct DeferredRenderer::Impl {
         d.stencil_test = true;
         d.stencil_front = d.stencil_back = keep_equal;
       }
-      light_query_pipeline[mode] = create_graphics_pipeline(ctx, cache.handle(), d);  // no colour, no writes
+      light_query_pipeline[mode] = make_pipeline(d);  // no colour, no writes
       d.fragment_shader = "local_light.frag";
-      d.color_formats = {kAccumulationFormat};
+      d.color_formats = {accumulation_format};
       d.blend = {additive_blend()};
-      light_shade_pipeline[mode] = create_graphics_pipeline(ctx, cache.handle(), d);
+      light_shade_pipeline[mode] = make_pipeline(d);
     }
 
     GraphicsPipelineDesc fs_light = sun;  // full-screen triangle on the far plane, depth GREATER
     fs_light.fragment_shader = "local_light.frag";
-    light_fullscreen_pipeline = create_graphics_pipeline(ctx, cache.handle(), fs_light);
+    light_fullscreen_pipeline = make_pipeline(fs_light);
 
     GraphicsPipelineDesc shadow;
     shadow.layout = geometry_pipeline_layout;  // set 0 = frame layout (view UBO + per-draw SSBO)
@@ -497,7 +540,7 @@ struct DeferredRenderer::Impl {
     shadow.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
     shadow.depth_clamp = true;  // casters behind the light's near plane still cast
     shadow.depth_bias = true;
-    shadow_pipeline = create_graphics_pipeline(ctx, cache.handle(), shadow);
+    shadow_pipeline = make_pipeline(shadow);
 
     // Decals: back faces of the box (the camera may be inside it) in front of or at the
     // surface, on receiving surfaces only; depth read, never written. The blends are the
@@ -508,7 +551,7 @@ struct DeferredRenderer::Impl {
     dp.fragment_shader = "decal.frag";
     dp.vertex_bindings = {{0, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX}};
     dp.vertex_attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
-    dp.color_formats = {kAccumulationFormat, kNormalFormat, kMotionSpecFormat, kAlbedoFormat};
+    dp.color_formats = {accumulation_format, normal_format, kMotionSpecFormat, kAlbedoFormat};
     constexpr VkColorComponentFlags rgb = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT;
     auto lerp_blend = [](VkColorComponentFlags mask) {
       VkPipelineColorBlendAttachmentState b{};
@@ -535,7 +578,7 @@ struct DeferredRenderer::Impl {
     dp.stencil_test = true;
     dp.stencil_front = dp.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP,
                                           VK_COMPARE_OP_EQUAL, 0xFF, 0x00, kDecalReceiverStencil};
-    decal_pipeline = create_graphics_pipeline(ctx, cache.handle(), dp);
+    decal_pipeline = make_pipeline(dp);
 
     GraphicsPipelineDesc out;
     out.layout = output_pipeline_layout;
@@ -543,15 +586,15 @@ struct DeferredRenderer::Impl {
     out.fragment_shader = "output.frag";
     out.color_formats = {kOutputFormat};
     out.cull = VK_CULL_MODE_NONE;
-    output_pipeline = create_graphics_pipeline(ctx, cache.handle(), out);
+    output_pipeline = make_pipeline(out);
     if (desc.external_format != VK_FORMAT_UNDEFINED) {
       out.color_formats = {desc.external_format};
-      output_external_pipeline = create_graphics_pipeline(ctx, cache.handle(), out);
+      output_external_pipeline = make_pipeline(out);
     }
   }
 
   void create_targets(uint32_t w, uint32_t h) {
-    const VkFormat formats[kGBufferTargets] = {kAccumulationFormat, kNormalFormat, kMotionSpecFormat, kAlbedoFormat};
+    const VkFormat formats[kGBufferTargets] = {accumulation_format, normal_format, kMotionSpecFormat, kAlbedoFormat};
     for (uint32_t i = 0; i < kGBufferTargets; ++i) {
       ImageDesc d;
       d.width = w;
@@ -563,7 +606,7 @@ struct DeferredRenderer::Impl {
     ImageDesc dd;
     dd.width = w;
     dd.height = h;
-    dd.format = ctx.depth_stencil_format();
+    dd.format = depth_format;
     dd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     depth = Image(ctx, dd);
     ImageDesc od;
@@ -1193,7 +1236,7 @@ struct DeferredRenderer::Impl {
         color_attachment(gbuffer[2].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.5f, 0.5f, 0.0f, 0.0f}}),
         color_attachment(gbuffer[3].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}})};
     VkRenderingAttachmentInfo ds = depth_attachment(depth.view(), VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-                                                    VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
+                                                    VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE, far_depth);
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
     ri.renderArea = {{0, 0}, {w, h}};
     ri.layerCount = 1;
@@ -1244,7 +1287,7 @@ struct DeferredRenderer::Impl {
         stats.triangles += prim.index_count / 3;
       }
     };
-    set_viewport(cmd, w, h, DepthRange::world);
+    set_viewport(cmd, w, h, DepthRange::world, reversed_z);
     if (!frame.opaque.empty()) draw_parts(frame.opaque, 0, true);
     vkCmdEndRendering(cmd);
     timestamp(2 * kPassGeometry + 1);
@@ -1264,7 +1307,7 @@ struct DeferredRenderer::Impl {
       wi.pColorAttachments = gbuffer_load;
       wi.pDepthAttachment = wi.pStencilAttachment = &ds_load;
       vkCmdBeginRendering(cmd, &wi);
-      set_viewport(cmd, w, h, DepthRange::weapon);
+      set_viewport(cmd, w, h, DepthRange::weapon, reversed_z);
       draw_parts(frame.weapon, static_cast<uint32_t>(frame.opaque.size()), false);
       stats.weapon_draws = static_cast<uint32_t>(frame.weapon.size());
       vkCmdEndRendering(cmd);
@@ -1292,7 +1335,7 @@ struct DeferredRenderer::Impl {
       di.pColorAttachments = gbuffer_load;
       di.pDepthAttachment = di.pStencilAttachment = &depth_read;
       vkCmdBeginRendering(cmd, &di);
-      set_viewport(cmd, w, h, DepthRange::world);
+      set_viewport(cmd, w, h, DepthRange::world, reversed_z);
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, decal_pipeline);
       VkDescriptorSet sets[] = {frame_set, decal_set};
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, decal_pipeline_layout, 0, 2, sets, 0, nullptr);
@@ -1381,7 +1424,7 @@ struct DeferredRenderer::Impl {
       qi.pDepthAttachment = &depth_read;
       qi.pStencilAttachment = &stencil_clear;
       vkCmdBeginRendering(cmd, &qi);
-      set_viewport(cmd, w, h, DepthRange::world);
+      set_viewport(cmd, w, h, DepthRange::world, reversed_z);
       bind_volumes();
       const VkQueryControlFlags precise = ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0;
       for (uint32_t i = 0; i < light_count; ++i) {
@@ -1481,7 +1524,7 @@ struct DeferredRenderer::Impl {
         }
       }
       if (light_count > 0) bind_volumes();
-      if (volumes) set_viewport(cmd, w, h, DepthRange::world);
+      if (volumes) set_viewport(cmd, w, h, DepthRange::world, reversed_z);
       if (!volumes && light_count > 0) {  // the baseline: one full-screen pass per light
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_fullscreen_pipeline);
         for (uint32_t i = 0; i < light_count; ++i) {
@@ -1497,7 +1540,7 @@ struct DeferredRenderer::Impl {
           record_shadow_map(frame, scene, ld.shadow, i, conditional, settings, stats);
           attachment_barrier(cmd);  // RT0 and stencil stored before the shadow map, loaded now
           vkCmdBeginRendering(cmd, &resume_lighting);
-          set_viewport(cmd, w, h, DepthRange::world);
+          set_viewport(cmd, w, h, DepthRange::world, reversed_z);
           bind_volumes();
           stats.shadow_maps += 1;
         }
@@ -1513,11 +1556,11 @@ struct DeferredRenderer::Impl {
         if (conditional) ctx.cmd_end_conditional_rendering(cmd);
         if (const int32_t wl = weapon_light_index[i]; wl >= 0) {  // the same light over the weapon
           const LightDraw& wd = weapon_light_draws[wl];
-          set_viewport(cmd, w, h, DepthRange::weapon);
+          set_viewport(cmd, w, h, DepthRange::weapon, reversed_z);
           vkCmdSetScissor(cmd, 0, 1, &weapon_scissor);
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_shade_pipeline[int(wd.mode)]);
           draw_volume(wd);
-          set_viewport(cmd, w, h, DepthRange::world);  // and the whole scissor again
+          set_viewport(cmd, w, h, DepthRange::world, reversed_z);  // and the whole scissor again
           stats.weapon_lights += 1;
         }
       }
@@ -1627,10 +1670,27 @@ struct DeferredRenderer::Impl {
     return d;
   }
 
-  FrameStats run(const FrameDescription& frame, const GpuScene& scene, uint32_t w, uint32_t h, VkImage target,
+  // Reversed Z: clip depth z' = w - z (near 1, far 0), applied to the frame's projections; every
+  // matrix and inverse built from them follows.
+  const FrameDescription& with_depth_convention(const FrameDescription& frame) {
+    if (!reversed_z) return frame;
+    glm::mat4 flip(1.0f);
+    flip[2][2] = -1.0f;
+    flip[3][2] = 1.0f;
+    reversed_frame = frame;
+    View& v = reversed_frame.view;
+    v.proj = flip * v.proj;
+    v.weapon_proj = flip * v.weapon_proj;
+    v.prev_view_proj = flip * v.prev_view_proj;
+    v.prev_weapon_view_proj = flip * v.prev_weapon_view_proj;
+    return reversed_frame;
+  }
+
+  FrameStats run(const FrameDescription& input, const GpuScene& scene, uint32_t w, uint32_t h, VkImage target,
                  VkImageView target_view, VkImageLayout target_final, VkPipeline output_pso, VkSemaphore wait,
                  VkSemaphore signal, const RendererSettings& settings) {
-    validate(frame, scene);
+    validate(input, scene);
+    const FrameDescription& frame = with_depth_convention(input);
     FrameStats stats;
     const auto t0 = std::chrono::steady_clock::now();
     write_frame_data(frame, w, h);
@@ -1776,9 +1836,12 @@ HostImage DeferredRenderer::read_gbuffer(uint32_t target) {
   HostImage image;
   image.width = width_;
   image.height = height_;
+  // The talk's targets are all 32 bits per texel (RT1 two f16); the reference mode's RT0 is four
+  // f16 and its RT1 two f32.
+  const bool ref = impl_->reference;
   image.channels = target == 1 ? 2 : 4;
-  image.type = target == 1 ? PixelType::f16 : PixelType::u8;
-  const VkDeviceSize size = VkDeviceSize(width_) * height_ * 4;  // every target is 32 bits per texel
+  image.type = target == 1 ? (ref ? PixelType::f32 : PixelType::f16) : (target == 0 && ref ? PixelType::f16 : PixelType::u8);
+  const VkDeviceSize size = VkDeviceSize(width_) * height_ * image.bytes_per_pixel();
   Buffer readback(impl_->ctx, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
   // After a frame RT0 and RT1..RT3 are all in SHADER_READ_ONLY_OPTIMAL (see record()).
   impl_->ctx.submit_and_wait([&](VkCommandBuffer cmd) {
@@ -1799,7 +1862,7 @@ HostImage DeferredRenderer::read_gbuffer(uint32_t target) {
 }
 
 std::vector<float> DeferredRenderer::read_depth() {
-  const VkFormat format = impl_->ctx.depth_stencil_format();
+  const VkFormat format = impl_->depth_format;
   const VkDeviceSize size = VkDeviceSize(width_) * height_ * 4;  // D24 copies as 32-bit texels, D32 as float
   Buffer readback(impl_->ctx, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
   impl_->ctx.submit_and_wait([&](VkCommandBuffer cmd) {

@@ -56,6 +56,16 @@ VkPipelineColorBlendAttachmentState additive_blend() {
   return b;
 }
 
+VkCompareOp reversed_compare(VkCompareOp op) {
+  switch (op) {
+    case VK_COMPARE_OP_LESS: return VK_COMPARE_OP_GREATER;
+    case VK_COMPARE_OP_LESS_OR_EQUAL: return VK_COMPARE_OP_GREATER_OR_EQUAL;
+    case VK_COMPARE_OP_GREATER: return VK_COMPARE_OP_LESS;
+    case VK_COMPARE_OP_GREATER_OR_EQUAL: return VK_COMPARE_OP_LESS_OR_EQUAL;
+    default: return op;  // NEVER, EQUAL, NOT_EQUAL, ALWAYS mean the same
+  }
+}
+
 OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache, const GraphicsPipelineDesc& desc) {
   OwnedShaderModule vs = load_shader(ctx, desc.vertex_shader);
   OwnedShaderModule fs;
@@ -70,6 +80,12 @@ OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = fs;
   stages[1].pName = "main";
+  std::vector<VkSpecializationMapEntry> entries;
+  for (uint32_t i = 0; i < desc.specialization.size(); ++i)
+    entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+  VkSpecializationInfo spec{static_cast<uint32_t>(entries.size()), entries.data(), desc.specialization.size() * sizeof(uint32_t),
+                            desc.specialization.data()};
+  if (!entries.empty()) stages[0].pSpecializationInfo = stages[1].pSpecializationInfo = &spec;
 
   VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   vertex_input.vertexBindingDescriptionCount = static_cast<uint32_t>(desc.vertex_bindings.size());
@@ -98,7 +114,7 @@ OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache
   VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
   depth.depthTestEnable = desc.depth_test;
   depth.depthWriteEnable = desc.depth_write;
-  depth.depthCompareOp = desc.depth_compare;
+  depth.depthCompareOp = desc.reversed_depth ? reversed_compare(desc.depth_compare) : desc.depth_compare;
   depth.stencilTestEnable = desc.stencil_test;
   depth.front = desc.stencil_front;
   depth.back = desc.stencil_back;

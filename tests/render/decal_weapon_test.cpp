@@ -2,6 +2,7 @@
 // colour (the intensity-channel fix), angle fade, the receiver mask, the depth-range split,
 // the weapon lit like the same geometry in the world, its motion vectors, and goldens.
 #include <cmath>
+#include <cstdio>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -105,16 +106,23 @@ int channel_diff(const HostImage& a, const HostImage& b, std::size_t pixel) {
 // "Reuse lighting of underlying surface": a solid decal on a grey wall renders as the wall
 // would if it were painted the decal's colour, under ambient, the sun and a moving point
 // light. The pre-baked light under the decal is fixed through the intensity channel; without
-// the fix it would keep the wall's colour.
-TEST_F(VulkanTest, SolidDecalIsLitExactlyLikeASurfaceOfItsColourUnderAMovingLight) {
-  PipelineCache cache(context(), "");
-  DeferredRenderer renderer(context(), cache, {kW, kH});
+// the fix it would keep the wall's colour. `decal_precision` renders the decal (or, with
+// `paint_instead`, the painted wall too), `painted_precision` the painted wall; returns the
+// worst channel difference over the samples.
+int decal_against_painted_wall(const Context& ctx, GBufferPrecision decal_precision, GBufferPrecision painted_precision,
+                               bool paint_instead = false) {
+  PipelineCache cache(ctx, "");
+  RendererDesc decal_desc{kW, kH}, painted_desc{kW, kH};
+  decal_desc.precision = decal_precision;
+  painted_desc.precision = painted_precision;
+  DeferredRenderer decal_renderer(ctx, cache, decal_desc), painted_renderer(ctx, cache, painted_desc);
   const glm::u8vec4 texel(40, 120, 200, 255);
-  renderer.set_decals(solid_decal_set(texel));
+  decal_renderer.set_decals(solid_decal_set(texel));
   const glm::vec3 decal_linear(srgb_to_linear(40 / 255.0f), srgb_to_linear(120 / 255.0f), srgb_to_linear(200 / 255.0f));
   const WallScene grey(glm::vec3(0.6f)), painted(decal_linear);
-  const auto grey_scene = renderer.upload(grey.asset);
-  const auto painted_scene = renderer.upload(painted.asset);
+  const WallScene& first = paint_instead ? painted : grey;
+  const auto grey_scene = decal_renderer.upload(first.asset);
+  const auto painted_scene = painted_renderer.upload(painted.asset);
 
   int worst = 0, checked = 0, changed = 0;
   for (const float x : {-2.0f, 0.0f, 1.5f}) {  // the light moves along the wall
@@ -123,16 +131,18 @@ TEST_F(VulkanTest, SolidDecalIsLitExactlyLikeASurfaceOfItsColourUnderAMovingLigh
     f.ambient = glm::vec3(0.25f);  // bright enough that the pre-baked term matters
     f.suns.push_back({glm::normalize(glm::vec3(0.3f, -0.5f, -1.0f)), glm::vec3(1.0f), 0.4f});
     f.lights.push_back(point_light({x, 1.8f, -1.8f}, 4.0f, 1.5f));
-    grey_scene->append_draws(grey.asset, glm::mat4(1.0f), f.opaque);
-    f.decals.push_back({decal_box({0.0f, 1.5f, -2.8f}, {0.0f, 0.0f, 1.0f}, 2.0f), 0, 1.0f});
-    const FrameStats stats = renderer.render(f, *grey_scene);
-    EXPECT_EQ(stats.decals, 1u);
-    const HostImage with_decal = renderer.read_output();
+    grey_scene->append_draws(first.asset, glm::mat4(1.0f), f.opaque);
+    if (!paint_instead) f.decals.push_back({decal_box({0.0f, 1.5f, -2.8f}, {0.0f, 0.0f, 1.0f}, 2.0f), 0, 1.0f});
+    const FrameStats stats = decal_renderer.render(f, *grey_scene);
+    EXPECT_EQ(stats.decals, paint_instead ? 0u : 1u);
+    const HostImage with_decal = decal_renderer.read_output();
     f.decals.clear();
-    renderer.render(f, *grey_scene);
-    const HostImage bare = renderer.read_output();
-    renderer.render(f, *painted_scene);
-    const HostImage reference = renderer.read_output();
+    decal_renderer.render(f, *grey_scene);
+    const HostImage bare = decal_renderer.read_output();
+    f.opaque.clear();
+    painted_scene->append_draws(painted.asset, glm::mat4(1.0f), f.opaque);
+    painted_renderer.render(f, *painted_scene);
+    const HostImage reference = painted_renderer.read_output();
     for (float u = -0.85f; u <= 0.85f; u += 0.1f)
       for (float v = -0.85f; v <= 0.85f; v += 0.1f) {
         const std::size_t p = pixel_of(f.view, {u, 1.5f + v, -2.8f});
@@ -141,9 +151,28 @@ TEST_F(VulkanTest, SolidDecalIsLitExactlyLikeASurfaceOfItsColourUnderAMovingLigh
         ++checked;
       }
   }
-  std::printf("decal vs painted wall: worst channel difference %d / 255 over %d samples\n", worst, checked);
-  EXPECT_LE(worst, 2);
-  EXPECT_EQ(changed, checked) << "the decal did not change the wall everywhere inside it";
+  std::printf("%s (%s) vs painted wall (%s): worst channel difference %d / 255 over %d samples\n",
+              paint_instead ? "painted wall" : "decal", decal_precision == GBufferPrecision::talk ? "talk" : "reference",
+              painted_precision == GBufferPrecision::talk ? "talk" : "reference", worst, checked);
+  if (!paint_instead) {
+    EXPECT_EQ(changed, checked) << "the decal did not change the wall everywhere inside it";
+  }
+  return worst;
+}
+
+TEST_F(VulkanTest, SolidDecalIsLitExactlyLikeASurfaceOfItsColourUnderAMovingLight) {
+  EXPECT_LE(decal_against_painted_wall(context(), GBufferPrecision::talk, GBufferPrecision::talk), 2);
+}
+
+// Issue 7's check against the reference mode: the talk's decal fix (RGBA8 accumulation and
+// intensity, halved) is as close to the painted wall the reference mode renders (RGBA16F,
+// unscaled, nothing packed) as the talk's own painted wall is, i.e. the fix adds no error of
+// its own beyond the 8-bit packing; and the reference mode's decal matches its painted wall.
+TEST_F(VulkanTest, SolidDecalMatchesThePaintedWallRenderedInTheReferenceMode) {
+  const int packing = decal_against_painted_wall(context(), GBufferPrecision::talk, GBufferPrecision::reference, true);
+  EXPECT_LE(decal_against_painted_wall(context(), GBufferPrecision::talk, GBufferPrecision::reference), packing + 1);
+  EXPECT_LE(decal_against_painted_wall(context(), GBufferPrecision::reference, GBufferPrecision::reference), 1);
+  EXPECT_LE(packing, 4) << "the talk's packing drifted from the reference";
 }
 
 // The shader's angle fade: a decal box pushed through the corner of a wall and a floor

@@ -68,9 +68,17 @@ struct RendererSettings {
   GBufferView view = GBufferView::final_image;
 };
 
+// The G-buffer's precision. `talk`: the talk's packing (gbuffer_encoding.h: 4x RGBA8-class
+// targets + D24S8). `reference`: nothing packed for speed, the measure every optimisation's
+// image error is taken against (docs/RENDERING.md "Reference mode"): RGBA16F accumulation
+// without the [0..2] clamp, octahedral RG32F normals, D32 depth with reversed Z. The same
+// FrameDescription renders in either.
+enum class GBufferPrecision : uint8_t { talk, reference };
+
 struct RendererDesc {
   uint32_t width = 1280;
   uint32_t height = 720;
+  GBufferPrecision precision = GBufferPrecision::talk;
   // Format of images passed to render_to(); the offscreen output always uses R8G8B8A8_SRGB.
   VkFormat external_format = VK_FORMAT_UNDEFINED;
 };
@@ -105,10 +113,13 @@ class DeferredRenderer {
   HostImage read_output() const;
   // The readbacks below need a frame rendered at the current size (after resize(), render first).
   // One G-buffer render target of the last frame (0..3 = RT0..RT3), raw texels as stored:
-  // RGBA8 targets as u8 RGBA (sRGB targets still encoded), RT1 as f16 with 2 channels.
+  // RGBA8 targets as u8 RGBA (sRGB targets still encoded), RT1 as f16 with 2 channels; with the
+  // reference precision RT0 as f16 RGBA and RT1 as f32 with 2 channels.
   HostImage read_gbuffer(uint32_t target);
   // The last frame's depth buffer as stored, floats in [0, 1], row-major, top row first: the weapon
   // in [0, kWeaponDepthEnd), the world after (encoding::world_depth_from_stored maps it back).
+  // The reference precision stores reversed Z: the background 0, the world in [0, 1 -
+  // kWeaponDepthEnd], the weapon above (encoding::*_reference map it back).
   std::vector<float> read_depth();
   // The sun's cascade map of the last frame: kShadowSize^2 D16 texels, row-major; cascade c is
   // the kCascadeSize tile at (c % 2, c / 2).

@@ -47,7 +47,16 @@ struct GraphicsPipelineDesc {
   bool stencil_test = false;
   VkStencilOpState stencil_front{};
   VkStencilOpState stencil_back{};
+  // Reversed Z (the reference mode's depth buffer): the depth test's sense flips, LESS <->
+  // GREATER and LESS_OR_EQUAL <-> GREATER_OR_EQUAL, so descriptions are written once for the
+  // standard convention.
+  bool reversed_depth = false;
+  // Specialization constants of both stages: constant_id i takes specialization[i].
+  std::vector<uint32_t> specialization;
 };
+
+// The compare op that means the same with reversed Z.
+VkCompareOp reversed_compare(VkCompareOp op);
 
 OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache, const GraphicsPipelineDesc& desc);
 

@@ -13,6 +13,11 @@
 //   D24_UNORM_S8_UINT     depth (position rebuilt from it), stencil (decal receivers, then
 //                         light marking). The weapon view-model owns stored depths
 //                         [0, kWeaponDepthEnd), the world [kWeaponDepthEnd, 1].
+// The reference precision (RendererDesc::precision, docs/RENDERING.md "Reference mode") keeps
+// the layout but not the packing: RT0 R16G16B16A16_SFLOAT with light and intensity unscaled
+// (no [0..2] clamp), RT1 R32G32_SFLOAT with octahedral normals (the sign of z kept), and
+// D32_SFLOAT_S8_UINT with reversed Z (near 1, far 0): the world in stored [0, 1 -
+// kWeaponDepthEnd], the weapon in (1 - kWeaponDepthEnd, 1]. The *_reference functions below.
 #ifndef HALOGEN_GBUFFER_ENCODING_H
 #define HALOGEN_GBUFFER_ENCODING_H
 
@@ -67,6 +72,30 @@ HG_FN vec3 view_position_from_depth(mat4 inv_proj, vec2 uv, float depth) {
   vec4 clip = vec4(uv.x * 2.0f - 1.0f, uv.y * 2.0f - 1.0f, depth, 1.0f);
   vec4 view = inv_proj * clip;
   return vec3(view.x, view.y, view.z) / view.w;
+}
+
+// --- the reference precision ---
+// Octahedral normal: the unit sphere folded onto the square [-1, 1]^2 (lower hemisphere into
+// the corners), so every direction, z < 0 included, survives.
+HG_FN vec2 encode_normal_octahedral(vec3 n) {
+  vec3 m = n / max(abs(n.x) + abs(n.y) + abs(n.z), 1e-20f);
+  if (m.z >= 0.0f) return vec2(m.x, m.y);
+  return vec2((1.0f - abs(m.y)) * (m.x >= 0.0f ? 1.0f : -1.0f), (1.0f - abs(m.x)) * (m.y >= 0.0f ? 1.0f : -1.0f));
+}
+HG_FN vec3 decode_normal_octahedral(vec2 e) {
+  vec3 n = vec3(e.x, e.y, 1.0f - abs(e.x) - abs(e.y));
+  float t = max(-n.z, 0.0f);
+  n.x += n.x >= 0.0f ? -t : t;
+  n.y += n.y >= 0.0f ? -t : t;
+  return normalize(n);
+}
+HG_FN vec4 encode_accumulation_reference(vec3 light, vec3 irradiance) {
+  return vec4(max(light, vec3(0.0f)), max(luminance(irradiance), 0.0f));
+}
+HG_FN bool is_weapon_depth_reference(float stored) { return stored > 1.0f - kWeaponDepthEnd; }
+HG_FN float world_depth_from_stored_reference(float stored) { return min(stored / (1.0f - kWeaponDepthEnd), 1.0f); }
+HG_FN float weapon_depth_from_stored_reference(float stored) {
+  return (stored - (1.0f - kWeaponDepthEnd)) / kWeaponDepthEnd;
 }
 
 HG_FN vec2 encode_motion(vec2 delta_uv) { return clamp(delta_uv * kMotionScale + 0.5f, 0.0f, 1.0f); }
