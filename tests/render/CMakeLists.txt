@@ -16,6 +16,7 @@ add_executable(render_tests
   gltf_loader_test.cpp
   gltf_skin_test.cpp
   pipeline_cache_test.cpp
+  reference_mode_test.cpp
   smoke_golden_test.cpp
   decal_weapon_test.cpp)
 target_link_libraries(render_tests PRIVATE halogen::testing halogen::sandbox nlohmann_json::nlohmann_json

@@ -1,5 +1,6 @@
 // The G-buffer encodings (render/include/halogen/render/shared/gbuffer_encoding.h), checked on
 // the same source the shaders compile.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -78,6 +79,48 @@ TEST(Encoding, MaterialConversionKeepsDielectricsDiffuseAndMetalsSpecular) {
   EXPECT_FLOAT_EQ(material_albedo(vec3(0.9f), 1.0f).x, 0.0f);
   EXPECT_GT(material_spec_power(0.1f), material_spec_power(0.5f));
   EXPECT_FLOAT_EQ(material_spec_power(1.0f), 1.0f);
+}
+
+// The reference precision's octahedral normals keep every direction, including the ones
+// facing away from the camera (z < 0) that the talk's X/Y encoding folds onto z > 0: over the
+// whole sphere the round trip through float32 is exact to 1e-5 radians (measured as the chord,
+// acos near 1 is too coarse in float); the talk's encoding errs by up to pi for z < 0.
+TEST(Encoding, OctahedralNormalsRoundTripOverTheWholeSphere) {
+  float worst = 0.0f, talk_worst = 0.0f;
+  for (int i = 0; i <= 128; ++i)
+    for (int j = 0; j < 128; ++j) {
+      const float theta = 3.14159265f * float(i) / 128.0f;  // 0: +z, pi: -z
+      const float phi = 6.2831853f * float(j) / 128.0f;
+      const vec3 n(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      const vec2 e = encode_normal_octahedral(n);
+      ASSERT_LE(std::max(std::abs(e.x), std::abs(e.y)), 1.0f + 1e-6f);  // the square: the lower half in its corners
+      worst = std::max(worst, length(decode_normal_octahedral(e) - n));  // the chord: the angle, for small ones
+      talk_worst = std::max(talk_worst, std::acos(std::clamp(dot(decode_normal(encode_normal(n)), n), -1.0f, 1.0f)));
+    }
+  EXPECT_LT(worst, 1e-5f);
+  EXPECT_GT(talk_worst, 3.0f);
+}
+
+TEST(Encoding, ReferenceAccumulationIsUnscaledAndUnclamped) {
+  const vec4 e = encode_accumulation_reference(vec3(3.5f, 0.25f, 7.0f), vec3(5.0f));
+  EXPECT_FLOAT_EQ(e.x, 3.5f);
+  EXPECT_FLOAT_EQ(e.z, 7.0f);
+  EXPECT_FLOAT_EQ(e.w, 5.0f);  // the luminance of a grey irradiance is itself
+  EXPECT_EQ(encode_accumulation_reference(vec3(-1.0f), vec3(-1.0f)), vec4(0.0f));
+  EXPECT_FLOAT_EQ(decode_accumulation(encode_accumulation(vec3(3.5f), vec3(0.0f))).x, kAccumulationRange);  // the talk's clamps
+}
+
+// Reversed Z with the split: the world in stored [0, 1 - kWeaponDepthEnd], the weapon above;
+// both map back to their projection's depth.
+TEST(Encoding, ReversedDepthRangeSplitMapsBothProjectionsBack) {
+  const float e = kWeaponDepthEnd;
+  EXPECT_FALSE(is_weapon_depth_reference(0.0f));
+  EXPECT_FALSE(is_weapon_depth_reference(1.0f - e));
+  EXPECT_TRUE(is_weapon_depth_reference(1.0f - e + 1e-4f));
+  EXPECT_FLOAT_EQ(world_depth_from_stored_reference(0.0f), 0.0f);
+  EXPECT_FLOAT_EQ(world_depth_from_stored_reference(1.0f - e), 1.0f);
+  EXPECT_FLOAT_EQ(weapon_depth_from_stored_reference(1.0f), 1.0f);
+  EXPECT_NEAR(weapon_depth_from_stored_reference(1.0f - 0.5f * e), 0.5f, 1e-5f);
 }
 
 }  // namespace
