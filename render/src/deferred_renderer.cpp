@@ -1003,12 +1003,15 @@ struct DeferredRenderer::Impl {
     const glm::mat4 view_proj = frame.view.proj * frame.view.view;
     const glm::mat4 weapon_view_proj = frame.view.weapon_proj * frame.view.view;
     const glm::vec3 eye = glm::vec3(glm::inverse(frame.view.view)[3]);
-    const float near_margin = near_plane_corner_distance(frame.view.proj);
+    // The near plane from the standard projection (the reversed one's depth terms differ).
+    const float near_margin = near_plane_corner_distance(reversed_z ? depth_flip() * frame.view.proj : frame.view.proj);
     const glm::vec4 weapon = volumes ? weapon_sphere(frame, scene, w, h) : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
     for (const LocalLight& light : frame.lights) {
       const LightVolume v = light_volume(light, eye, near_margin);
       LightDraw ld;
-      ld.mode = v.camera_inside ? VolumeMode::inside : v.marked ? VolumeMode::marked : VolumeMode::unmarked;
+      // The reference skips nothing: every light is stencil-marked (unless the camera is inside).
+      const bool marked = v.marked || reference;
+      ld.mode = v.camera_inside ? VolumeMode::inside : marked ? VolumeMode::marked : VolumeMode::unmarked;
       ld.cone = v.cone;
       ld.push.volume_to_clip = view_proj * v.world;
       ld.push.position_radius = glm::vec4(glm::vec3(frame.view.view * glm::vec4(light.position, 1.0f)),
@@ -1021,7 +1024,8 @@ struct DeferredRenderer::Impl {
       // Shadows: lights with a shadow list that holds a caster, at a size where the shadow has
       // not faded out. A list without casters would render an empty map that shadows nothing:
       // the light is shaded unshadowed instead, the same image without the pass.
-      ld.shadow_strength = shadow_strength(light, v.angular_size);
+      // The reference shadows every casting light at full strength, whatever its size on screen.
+      ld.shadow_strength = shadow_strength(light, reference ? std::numeric_limits<float>::infinity() : v.angular_size);
       if (ld.shadow_strength > 0.0f && light.shadow_list >= 0 &&
           light.shadow_list < static_cast<int32_t>(frame.shadow_lists.size()) &&
           !frame.shadow_lists[light.shadow_list].parts.empty())
@@ -1670,13 +1674,18 @@ struct DeferredRenderer::Impl {
     return d;
   }
 
-  // Reversed Z: clip depth z' = w - z (near 1, far 0), applied to the frame's projections; every
-  // matrix and inverse built from them follows.
-  const FrameDescription& with_depth_convention(const FrameDescription& frame) {
-    if (!reversed_z) return frame;
+  // Reversed Z: clip depth z' = w - z (near 1, far 0). Its own inverse.
+  static glm::mat4 depth_flip() {
     glm::mat4 flip(1.0f);
     flip[2][2] = -1.0f;
     flip[3][2] = 1.0f;
+    return flip;
+  }
+
+  // Applied to the frame's projections; every matrix and inverse built from them follows.
+  const FrameDescription& with_depth_convention(const FrameDescription& frame) {
+    if (!reversed_z) return frame;
+    const glm::mat4 flip = depth_flip();
     reversed_frame = frame;
     View& v = reversed_frame.view;
     v.proj = flip * v.proj;

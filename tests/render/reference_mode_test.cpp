@@ -192,5 +192,46 @@ TEST_F(VulkanTest, ReferenceAccumulationKeepsLightBeyondTheTalksRange) {
   EXPECT_GT(red, 1.5f * encoding::kAccumulationRange);
 }
 
+// The reference skips nothing the talk's optimisations skip: a small distant light is
+// stencil-marked, a distant shadow-casting spot (its shadow faded out by size in the talk's
+// mode) renders its shadow map at full strength; a light around the camera is still drawn from
+// inside (the near-plane test works on the reversed projection too).
+TEST_F(VulkanTest, ReferenceModeMarksEveryLightAndShadowsEveryCaster) {
+  PipelineCache cache(context(), "");
+  RendererDesc ref_desc{kW, kH};
+  ref_desc.precision = GBufferPrecision::reference;
+  DeferredRenderer talk(context(), cache, {kW, kH}), reference(context(), cache, ref_desc);
+  const Scene s;
+  const auto talk_scene = talk.upload(s.asset);
+  const auto ref_scene = reference.upload(s.asset);
+  FrameDescription f = make_frame(s, *talk_scene);
+  f.lights.resize(1);  // the shadowed spot only
+  LocalLight& spot = f.lights[0];
+  spot.position = {-3.0f, 1.5f, -30.0f};  // far away: small on screen
+  spot.direction = glm::normalize(glm::vec3(0.0f, -1.0f, -0.3f));
+  spot.radius = 2.0f;  // 0.12 rad at 33 m: below shadow_off_size
+  f.shadow_lists[0].view_proj[0] = spot_shadow_view_proj(spot);
+  LocalLight tiny;
+  tiny.position = {2.0f, 0.3f, -25.0f};
+  tiny.radius = 0.4f;
+  f.lights.push_back(tiny);
+  LocalLight around;  // the camera is inside it
+  around.position = {0.0f, 1.7f, 3.0f};
+  around.radius = 3.0f;
+  around.intensity = 0.5f;
+  f.lights.push_back(around);
+  const FrameStats t = talk.render(f, *talk_scene);
+  const FrameStats r = reference.render(f, *ref_scene);
+  ASSERT_EQ(t.lights.size(), 3u);
+  ASSERT_EQ(r.lights.size(), 3u);
+  EXPECT_EQ(t.shadow_maps, 0u) << "the far spot's shadow should have faded out in the talk's mode";
+  EXPECT_EQ(r.shadow_maps, 1u);
+  EXPECT_FALSE(t.lights[1].marked) << "the tiny light should skip marking in the talk's mode";
+  EXPECT_TRUE(r.lights[1].marked);
+  EXPECT_TRUE(t.lights[2].camera_inside);
+  EXPECT_TRUE(r.lights[2].camera_inside);
+  EXPECT_GT(r.lights[2].lit_pixels, 1000u);
+}
+
 }  // namespace
 }  // namespace halogen::render
