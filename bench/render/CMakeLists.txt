@@ -6,3 +6,11 @@ target_link_libraries(shadow_bench PRIVATE halogen::gameplay halogen::sandbox be
 
 add_executable(decal_bench decal_bench.cpp)
 target_link_libraries(decal_bench PRIVATE halogen::render halogen::sandbox benchmark::benchmark)
+
+# Run time against image error per optimisation knob, against the reference mode (not Google
+# Benchmark: each setting is one measurement with its own FLIP; JSON rows of its own).
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+add_executable(error_bench error_bench.cpp)
+target_link_libraries(error_bench PRIVATE halogen::render halogen::sandbox CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(error_bench PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")

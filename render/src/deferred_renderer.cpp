@@ -1233,7 +1233,8 @@ struct DeferredRenderer::Impl {
                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
 
     timestamp(2 * kPassGeometry);
-    const glm::vec4 bg = encoding::encode_accumulation(frame.background, glm::vec3(0.0f));  // no surface: no irradiance
+    const glm::vec4 bg = reference ? encoding::encode_accumulation_reference(frame.background, glm::vec3(0.0f))
+                                   : encoding::encode_accumulation(frame.background, glm::vec3(0.0f));  // no surface: no irradiance
     VkRenderingAttachmentInfo colors[kGBufferTargets] = {
         color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{bg.x, bg.y, bg.z, bg.w}}),
         color_attachment(gbuffer[1].view(), VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 0.0f}}),
@@ -1532,6 +1533,16 @@ struct DeferredRenderer::Impl {
       if (!volumes && light_count > 0) {  // the baseline: one full-screen pass per light
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_fullscreen_pipeline);
         for (uint32_t i = 0; i < light_count; ++i) {
+          if (light_draws[i].shadow >= 0) {  // its shadow map first, as with volumes (no query to skip it)
+            vkCmdEndRendering(cmd);
+            record_shadow_map(frame, scene, light_draws[i].shadow, i, false, settings, stats);
+            attachment_barrier(cmd);
+            vkCmdBeginRendering(cmd, &resume_lighting);
+            set_viewport(cmd, w, h);
+            bind_volumes();
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_fullscreen_pipeline);
+            stats.shadow_maps += 1;
+          }
           vkCmdPushConstants(cmd, light_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                              sizeof light_draws[i].push, &light_draws[i].push);
           vkCmdDraw(cmd, 3, 1, 0, 0);

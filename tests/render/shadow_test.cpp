@@ -172,6 +172,26 @@ TEST_F(VulkanTest, ShadowCastingLightWithoutCastersRendersNoShadowMapAndTheSameI
   EXPECT_EQ(render_unshadowed(renderer, *scene, f).pixels, image.pixels);
 }
 
+// The full-screen baseline (RendererSettings::light_volumes off) renders each shadowed light's
+// map before its pass too: the same shadow as the stencil-volume path (found by the error
+// benchmark, where the full-screen baseline sampled a stale map).
+TEST_F(VulkanTest, FullScreenLightPassesRenderShadowsLikeVolumes) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const ShadowScene s(false);
+  const auto scene = renderer.upload(s.asset);
+  const FrameDescription f =
+      frame_with_shadow(s.asset, *scene, shadow_spot({2.0f, 4.0f, 2.0f}, {0.0f, 0.0f, 0.0f}), {0.0f, 3.0f, 6.0f}, {0.0f, 0.5f, 0.0f});
+  renderer.render(f, *scene);
+  const HostImage volumes = renderer.read_output();
+  renderer.settings().light_volumes = false;
+  const FrameStats stats = renderer.render(f, *scene);
+  EXPECT_EQ(stats.shadow_maps, 1u);
+  const auto r = testing::compare_images(renderer.read_output(), volumes, {1.5f / 255.0f, 0.0f, 2.0f / 255.0f});
+  EXPECT_TRUE(r.passed) << r.message;
+  EXPECT_NE(render_unshadowed(renderer, *scene, f).pixels, volumes.pixels) << "the scene shows no shadow";
+}
+
 TEST(Shadows, StrengthFadesContinuouslyWithLightSize) {
   LocalLight l;
   l.cast_shadows = true;

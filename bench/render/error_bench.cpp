@@ -1,0 +1,374 @@
+// error_bench: run time against image error for each of the renderer's optimisation knobs
+// (issue 9, docs/BENCHMARKS.md "Run time against image error"). For every scene and size:
+//   - the reference image (RendererDesc::precision = reference: nothing packed, nothing skipped);
+//   - the default settings;
+//   - each knob swept alone away from the default.
+// Each row holds the median GPU time (the sum of the passes' timestamps) and wall time over the
+// timed frames, and the image's error against the reference: mean and 99th-percentile FLIP,
+// PSNR and the max 8-bit difference. It also holds the frame's physical floor, measured in the
+// same run: the G-buffer clear, plus the constant fill per covered pixel, plus one full-screen
+// light's shading per shaded pixel. frame / floor says how far the frame is from what its
+// pixels must cost.
+//
+// Scenes: the sandbox level at two replay markers (the courtyard fight's burst at the spray
+// wall, tick 240; the corridor walk at the hall door, tick 200), FlightHelmet (the smoke
+// frame), and a grid of 64 small point lights over a floor.
+//
+// Run: build/bench/render/error_bench [--frames 5] [--sizes 1280x720,640x360] [--scenes a,b]
+//        [--out bench/render/results/error_bench.json]
+// Plot: python3 bench/render/plot_error.py bench/render/results/error_bench.json docs/images
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "halogen/render/cascades.h"
+#include "halogen/render/context.h"
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/render/scene_asset.h"
+#include "halogen/render/image_error.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/procedural.h"
+#include "halogen/render/shared/gbuffer_encoding.h"
+#include "halogen/sandbox/game.h"
+#include "halogen/sandbox/replay.h"
+#include "halogen/sandbox/replay_runner.h"
+#include "halogen/sandbox/smoke.h"
+#include "halogen/spu_jobs/scheduler.h"
+
+namespace halogen {
+namespace {
+
+using render::FrameDescription;
+using render::HostImage;
+
+// A scene: its asset and one frame of it (the frame's aspect is the sizes' 16:9).
+struct Scene {
+  std::string name;
+  render::SceneAsset asset;
+  FrameDescription frame;
+  render::DecalSet decals;
+};
+
+Scene sandbox_scene(const std::string& name, const std::string& replay_file, uint64_t tick) {
+  const std::string path = std::string(HALOGEN_TEST_REPLAY_DIR) + "/" + replay_file;
+  const sandbox::Replay replay = sandbox::load_replay(path);
+  sandbox::Level level = sandbox::load_replay_level(replay, path, 16.0f / 9.0f);
+  Scene s;
+  s.name = name;
+  s.asset = level.asset;
+  s.decals = level.decals;
+  jobs::JobScheduler jobs(jobs::SchedulerConfig{});
+  sandbox::Game game(std::move(level), jobs, replay.tick_seconds);
+  const jobs::JobStatus status = jobs.run_main([&] {
+    for (uint64_t t = 0; t < tick && t < replay.inputs.size(); ++t) game.tick(replay.inputs[t]);
+    game.extract_tick(16.0f / 9.0f, s.frame);
+  });
+  if (!status.ok()) throw std::runtime_error(std::string("replay job failed: ") + status.message);
+  s.asset.instances.clear();  // the frame's display lists already place everything
+  return s;
+}
+
+Scene helmet_scene() {
+  Scene s;
+  s.name = "flighthelmet";
+  s.asset = render::load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  return s;
+}
+
+Scene light_grid_scene() {
+  Scene s;
+  s.name = "light_grid_64";
+  render::MaterialAsset m;
+  m.base_color = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
+  m.metallic = 0.0f;
+  m.roughness = 0.7f;
+  render::add_plane(s.asset, 20.0f, glm::mat4(1.0f), render::add_material(s.asset, m));
+  s.frame.view = render::make_view(glm::inverse(glm::lookAt(glm::vec3(0.0f, 9.0f, 12.0f), glm::vec3(0.0f, 0.0f, 0.5f), glm::vec3(0, 1, 0))),
+                                   0.9f, 16.0f / 9.0f, 0.1f, 60.0f);
+  s.frame.ambient = glm::vec3(0.02f);
+  for (int z = 0; z < 8; ++z)
+    for (int x = 0; x < 8; ++x) {
+      render::LocalLight l;
+      l.position = {-7.0f + 2.0f * float(x), 0.4f, -7.0f + 2.0f * float(z)};
+      l.radius = 1.2f;
+      l.color = {0.3f + 0.7f * float(x) / 7.0f, 0.3f + 0.7f * float(z) / 7.0f, 1.0f - 0.6f * float(x) / 7.0f};
+      l.intensity = 1.5f;
+      s.frame.lights.push_back(l);
+    }
+  return s;
+}
+
+// One setting of the sweep: a knob at a value, applied to a copy of the frame and the
+// renderer's settings; `scale` < 1 renders smaller and upsamples to the full size.
+struct Setting {
+  std::string knob;
+  std::string value;
+  std::function<void(FrameDescription&, render::RendererSettings&)> apply;
+  float scale = 1.0f;
+};
+
+std::vector<Setting> settings_for(const FrameDescription& f) {
+  std::vector<Setting> out;
+  out.push_back({"default", "talk", [](FrameDescription&, render::RendererSettings&) {}});
+  auto lights = [](auto fn) { return [fn](FrameDescription& f, render::RendererSettings&) { for (auto& l : f.lights) fn(l); }; };
+  if (!f.lights.empty()) {
+    for (float t : {0.0f, 0.2f, 0.5f, 10.0f})  // default 0.08 rad
+      out.push_back({"marking_threshold", std::to_string(t), lights([t](render::LocalLight& l) { l.min_marked_angular_size = t; })});
+    bool shadows = std::any_of(f.lights.begin(), f.lights.end(), [](const render::LocalLight& l) { return l.cast_shadows; });
+    if (shadows)
+      for (float off : {0.0f, 0.3f, 0.6f})  // default 0.15 (fade from 0.35)
+        out.push_back({"shadow_off_size", std::to_string(off), lights([off](render::LocalLight& l) {
+                         l.shadow_off_size = off;
+                         l.shadow_fade_start = off > 0.0f ? off * 2.33f : 0.0f;
+                       })});
+    out.push_back({"light_volumes", "off", [](FrameDescription&, render::RendererSettings& s) { s.light_volumes = false; }});
+    out.push_back({"conditional_rendering", "off",
+                   [](FrameDescription&, render::RendererSettings& s) { s.conditional_rendering = false; }});
+  }
+  if (!f.suns.empty()) {
+    out.push_back({"sun_stencil", "off", [](FrameDescription&, render::RendererSettings& s) { s.sun_stencil = false; }});
+    if (f.sun_shadow.count > 0)
+      for (uint32_t n : {1u, 2u, 3u}) {  // default 4
+        out.push_back({"cascades", std::to_string(n), [n](FrameDescription& frame, render::RendererSettings&) {
+                         render::DirectionalLight sun = frame.suns[frame.sun_shadow.sun];
+                         sun.cascades.count = n;
+                         std::vector<render::DrawPart> casters;
+                         for (uint32_t c = 0; c < frame.sun_shadow.count; ++c)
+                           for (const render::DrawPart& p : frame.sun_shadow.parts[c])
+                             if (std::none_of(casters.begin(), casters.end(), [&](const render::DrawPart& q) {
+                                   return q.primitive == p.primitive && q.world == p.world;
+                                 }))
+                               casters.push_back(p);
+                         const uint32_t index = frame.sun_shadow.sun;
+                         frame.suns[index] = sun;
+                         frame.sun_shadow = render::compute_sun_shadow(frame.view, sun, index);
+                         for (uint32_t c = 0; c < frame.sun_shadow.count; ++c) frame.sun_shadow.parts[c] = casters;
+                       }});
+      }
+  }
+  for (float scale : {0.75f, 0.5f})
+    out.push_back({"resolution_scale", std::to_string(scale), [](FrameDescription&, render::RendererSettings&) {}, scale});
+  return out;
+}
+
+// Bilinear upsampling of sRGB bytes (the comparison's stand-in for a display scaler).
+HostImage upsample(const HostImage& in, uint32_t w, uint32_t h) {
+  HostImage out;
+  out.width = w;
+  out.height = h;
+  out.pixels.resize(std::size_t(w) * h * 4);
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const float sx = std::clamp((float(x) + 0.5f) * float(in.width) / float(w) - 0.5f, 0.0f, float(in.width - 1));
+      const float sy = std::clamp((float(y) + 0.5f) * float(in.height) / float(h) - 0.5f, 0.0f, float(in.height - 1));
+      const uint32_t x0 = uint32_t(sx), y0 = uint32_t(sy), x1 = std::min(x0 + 1, in.width - 1), y1 = std::min(y0 + 1, in.height - 1);
+      const float fx = sx - float(x0), fy = sy - float(y0);
+      for (int c = 0; c < 4; ++c) {
+        auto at = [&](uint32_t px, uint32_t py) { return float(uint8_t(in.pixels[(std::size_t(py) * in.width + px) * 4 + c])); };
+        const float v = (at(x0, y0) * (1 - fx) + at(x1, y0) * fx) * (1 - fy) + (at(x0, y1) * (1 - fx) + at(x1, y1) * fx) * fy;
+        out.pixels[(std::size_t(y) * w + x) * 4 + c] = std::byte(uint8_t(std::lround(v)));
+      }
+    }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+double gpu_ms(const render::FrameStats& s) {
+  double t = 0.0;
+  for (const render::PassStats& p : s.passes) t += p.recorded ? p.gpu_ms : 0.0;
+  return t;
+}
+
+struct Timed {
+  double gpu = 0.0, wall = 0.0;
+  render::FrameStats last;
+};
+
+Timed time_frames(render::DeferredRenderer& r, const FrameDescription& f, const render::GpuScene& scene, int frames) {
+  r.render(f, scene);  // warm-up
+  std::vector<double> g, w;
+  Timed t;
+  for (int i = 0; i < frames; ++i) {
+    t.last = r.render(f, scene);
+    g.push_back(gpu_ms(t.last));
+    w.push_back(t.last.frame_ms);
+  }
+  t.gpu = median(g);
+  t.wall = median(w);
+  return t;
+}
+
+// The physical floor at one size: the G-buffer clear (an empty frame), the constant fill of a
+// screen-filling plane, and one full-screen light over it; per-pixel costs from their difference.
+struct Floor {
+  double clear_ms = 0.0, fill_ms_per_px = 0.0, shade_ms_per_px = 0.0;
+  double of(std::size_t covered, uint64_t shaded) const {
+    return clear_ms + fill_ms_per_px * double(covered) + shade_ms_per_px * double(shaded);
+  }
+};
+
+double pass_ms(const render::FrameStats& s, const char* name) {
+  for (const render::PassStats& p : s.passes)
+    if (std::string(p.name) == name) return p.gpu_ms;
+  return 0.0;
+}
+
+Floor measure_floor(const render::Context& ctx, render::PipelineCache& cache, uint32_t w, uint32_t h, int frames) {
+  render::DeferredRenderer r(ctx, cache, {w, h});
+  render::SceneAsset asset;
+  render::MaterialAsset m;
+  m.base_color = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+  render::add_plane(asset, 400.0f, glm::mat4(1.0f), render::add_material(asset, m));
+  const auto scene = r.upload(asset);
+  FrameDescription empty;
+  empty.view = render::make_view(glm::inverse(glm::lookAt(glm::vec3(0, 2, 0), glm::vec3(0, 0, -0.001f), glm::vec3(0, 0, -1))), 1.0f,
+                                 float(w) / float(h), 0.1f, 100.0f);
+  FrameDescription filled = empty;
+  scene->append_draws(asset, glm::mat4(1.0f), filled.opaque);
+  FrameDescription lit = filled;
+  render::LocalLight l;
+  l.position = {0.0f, 1.0f, 0.0f};
+  l.radius = 50.0f;
+  lit.lights.push_back(l);
+  r.settings().light_volumes = false;  // one full-screen light: every pixel shaded once
+  Floor f;
+  std::vector<double> clear, fill, shade;
+  for (int i = 0; i < frames + 1; ++i) {
+    const render::FrameStats e = r.render(empty, *scene), g = r.render(filled, *scene), s = r.render(lit, *scene);
+    if (i == 0) continue;
+    clear.push_back(pass_ms(e, "geometry"));
+    fill.push_back(pass_ms(g, "geometry"));
+    shade.push_back(pass_ms(s, "lighting"));
+  }
+  const double px = double(w) * double(h);
+  f.clear_ms = median(clear);
+  f.fill_ms_per_px = std::max(median(fill) - f.clear_ms, 0.0) / px;
+  f.shade_ms_per_px = median(shade) / px;
+  return f;
+}
+
+std::size_t covered_pixels(render::DeferredRenderer& r) {
+  std::size_t n = 0;
+  for (float d : r.read_depth()) n += d < 1.0f ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+}  // namespace halogen
+
+int main(int argc, char** argv) {
+  using namespace halogen;
+  CLI::App app{"error_bench: run time against image error per optimisation knob, against the reference mode"};
+  int frames = 5;
+  std::string sizes_arg = "1280x720,640x360", scenes_arg, out = "error_bench.json";
+  app.add_option("--frames", frames, "timed frames per setting (median)")->check(CLI::Range(1, 100));
+  app.add_option("--sizes", sizes_arg, "WxH,WxH,...");
+  app.add_option("--scenes", scenes_arg, "only these scenes (sandbox_courtyard, sandbox_hall, flighthelmet, light_grid_64)");
+  app.add_option("--out", out, "JSON output");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    std::vector<std::pair<uint32_t, uint32_t>> sizes;
+    std::stringstream ss(sizes_arg);
+    for (std::string item; std::getline(ss, item, ',');) {
+      uint32_t w = 0, h = 0;
+      if (std::sscanf(item.c_str(), "%ux%u", &w, &h) != 2 || w < 16 || h < 16) throw std::runtime_error("bad size '" + item + "'");
+      sizes.emplace_back(w, h);
+    }
+    render::Context ctx(render::ContextDesc{});
+    render::PipelineCache cache(ctx, render::PipelineCache::default_folder());
+    std::vector<Scene> scenes;
+    auto wanted = [&](const std::string& name) { return scenes_arg.empty() || scenes_arg.find(name) != std::string::npos; };
+    if (wanted("sandbox_courtyard")) scenes.push_back(sandbox_scene("sandbox_courtyard", "courtyard_fight.hreplay", 240));
+    if (wanted("sandbox_hall")) scenes.push_back(sandbox_scene("sandbox_hall", "corridor_walk.hreplay", 200));
+    if (wanted("flighthelmet")) scenes.push_back(helmet_scene());
+    if (wanted("light_grid_64")) scenes.push_back(light_grid_scene());
+
+    nlohmann::json rows = nlohmann::json::array();
+    std::printf("%-18s %-9s %-22s %-7s %9s %9s %9s %8s %8s %6s %9s\n", "scene", "size", "knob", "value", "gpu ms", "wall ms",
+                "FLIP", "p99", "PSNR", "max", "x floor");
+    for (const auto& [w, h] : sizes) {
+      const Floor floor = measure_floor(ctx, cache, w, h, frames);
+      std::printf("floor %ux%u: clear %.2f ms, fill %.2f ns/px, one full-screen light %.2f ns/px\n", w, h, floor.clear_ms,
+                  floor.fill_ms_per_px * 1e6, floor.shade_ms_per_px * 1e6);
+      rows.push_back({{"floor", true}, {"width", w}, {"height", h}, {"clear_ms", floor.clear_ms},
+                      {"fill_ns_per_px", floor.fill_ms_per_px * 1e6}, {"shade_ns_per_px", floor.shade_ms_per_px * 1e6}});
+      for (Scene& s : scenes) {
+        render::RendererDesc ref_desc{w, h};
+        ref_desc.precision = render::GBufferPrecision::reference;
+        render::DeferredRenderer reference(ctx, cache, ref_desc), talk(ctx, cache, {w, h});
+        const auto ref_scene = reference.upload(s.asset);
+        const auto talk_scene = talk.upload(s.asset);
+        if (!s.decals.kinds.empty()) {
+          reference.set_decals(s.decals);
+          talk.set_decals(s.decals);
+        }
+        FrameDescription base = s.frame;
+        if (s.name == "flighthelmet") base = sandbox::smoke_frame(s.asset, *talk_scene, float(w) / float(h));
+        if (s.name == "light_grid_64") talk_scene->append_draws(s.asset, glm::mat4(1.0f), base.opaque);
+        const Timed ref_t = time_frames(reference, base, *ref_scene, frames);
+        const HostImage ref_image = reference.read_output();
+        auto emit = [&](const std::string& knob, const std::string& value, const Timed& t, const HostImage& image,
+                        std::size_t covered) {
+          const render::FlipResult fr = render::flip(ref_image, image);
+          const double p = render::psnr(ref_image, image);
+          const int md = render::max_channel_difference(ref_image, image);
+          const uint64_t shaded = t.last.pixels_shaded + t.last.sun_marked_pixels;
+          const double floor_ms = floor.of(covered, shaded);
+          std::printf("%-18s %4ux%-4u %-22s %-7s %9.2f %9.2f %9.5f %8.5f %8.2f %6d %9.2f\n", s.name.c_str(), w, h, knob.c_str(),
+                      value.c_str(), t.gpu, t.wall, fr.mean, fr.p99, std::isinf(p) ? 999.0 : p, md, t.gpu / floor_ms);
+          std::fflush(stdout);
+          rows.push_back({{"scene", s.name}, {"width", w}, {"height", h}, {"knob", knob}, {"value", value}, {"gpu_ms", t.gpu},
+                          {"wall_ms", t.wall}, {"flip_mean", fr.mean}, {"flip_p99", fr.p99}, {"psnr", std::isinf(p) ? 999.0 : p},
+                          {"max_diff", md}, {"floor_ms", floor_ms}, {"frame_over_floor", t.gpu / floor_ms},
+                          {"pixels_shaded", shaded}, {"covered_pixels", covered}, {"draws", t.last.draws},
+                          {"shadow_maps", t.last.shadow_maps}, {"cascades", t.last.cascades}});
+        };
+        {
+          // The reference's covered pixels come from its reversed depth: background is 0 there.
+          std::size_t covered = 0;
+          for (float d : reference.read_depth()) covered += d > 0.0f ? 1 : 0;
+          emit("reference", "reference", ref_t, ref_image, covered);
+        }
+        for (const Setting& setting : settings_for(base)) {
+          FrameDescription f = base;
+          render::RendererSettings rs;
+          setting.apply(f, rs);
+          if (setting.scale < 1.0f) {
+            const uint32_t sw = std::max(16u, uint32_t(float(w) * setting.scale)), sh = std::max(16u, uint32_t(float(h) * setting.scale));
+            render::DeferredRenderer small(ctx, cache, {sw, sh});
+            const auto small_scene = small.upload(s.asset);
+            if (!s.decals.kinds.empty()) small.set_decals(s.decals);
+            const Timed t = time_frames(small, f, *small_scene, frames);
+            emit(setting.knob, setting.value, t, upsample(small.read_output(), w, h), std::size_t(double(covered_pixels(small)) / (setting.scale * setting.scale)));
+            continue;
+          }
+          talk.settings() = rs;
+          const Timed t = time_frames(talk, f, *talk_scene, frames);
+          emit(setting.knob, setting.value, t, talk.read_output(), covered_pixels(talk));
+        }
+      }
+    }
+    std::ofstream(out) << rows.dump(1) << "\n";
+    std::printf("wrote %s\n", out.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error_bench: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
