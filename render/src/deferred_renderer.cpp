@@ -246,7 +246,13 @@ struct DeferredRenderer::Impl {
   OwnedPipeline sun_pipeline[2];
   OwnedPipeline sun_marked_pipeline[2];
   OwnedPipeline sun_mark_pipeline;  // pre-pass: stencil-mark pixels with sun occlusion > 0
+  OwnedPipeline sun_reach_pipeline;  // the same test before the cascades, only counted
   OwnedQueryPool sun_query;           // pixels the pre-pass marked
+  // The sun's reach: pixels its G-buffer occlusion lets it light, counted before the cascades,
+  // whose draws are predicated on it (sun_predicate) so an interior view renders none.
+  OwnedQueryPool sun_reach_query;
+  Buffer sun_predicate;
+  bool ran_sun_reach = false;
   OwnedPipeline sky_pipeline;         // the background, on pixels at the far plane
   Image cascade_map;                  // the sun's cascades, 2x2 tiles of kCascadeSize
   Buffer sun_shadow_buffer;           // SunShadowData (uniform)
@@ -462,6 +468,9 @@ struct DeferredRenderer::Impl {
     sun_mark.stencil_front = sun_mark.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP,
                                                       VK_COMPARE_OP_ALWAYS, 0xFF, 0xFF, 0};
     sun_mark_pipeline = make_pipeline(sun_mark);
+    GraphicsPipelineDesc sun_reach = sun_mark;  // the same test, counted by a query, nothing written
+    sun_reach.stencil_test = false;
+    sun_reach_pipeline = make_pipeline(sun_reach);
     GraphicsPipelineDesc sky = sun;  // the same triangle on the far plane: EQUAL finds the sky
     sky.fragment_shader = "sky.frag";
     sky.blend = {VkPipelineColorBlendAttachmentState{
@@ -669,6 +678,11 @@ struct DeferredRenderer::Impl {
     VkQueryPool q;
     HALOGEN_VK(vkCreateQueryPool(ctx.device(), &sq, nullptr, &q));
     sun_query = OwnedQueryPool(ctx.device(), q);
+    HALOGEN_VK(vkCreateQueryPool(ctx.device(), &sq, nullptr, &q));
+    sun_reach_query = OwnedQueryPool(ctx.device(), q);
+    if (ctx.info().conditional_rendering)
+      sun_predicate = Buffer(ctx, sizeof(uint32_t),
+                             VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT, false);
 
     VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -1147,9 +1161,10 @@ struct DeferredRenderer::Impl {
   // The sun's cascades, one kCascadeSize tile each, into cascade_map (its own pass, before the
   // lighting pass reads it).
   void record_cascades(const FrameDescription& frame, const GpuScene& scene, const RendererSettings& settings,
-                       FrameStats& stats) {
+                       FrameStats& stats, bool conditional) {
     const SunShadow& sun = frame.sun_shadow;
     begin_shadow_pass(cascade_map, scene, settings);
+    if (conditional) begin_conditional(sun_predicate.handle(), 0);  // the map is still cleared: all lit
     int bound = 0;
     for (uint32_t c = 0; c < sun.count; ++c) {
       VkViewport vp{float((c % 2) * kCascadeSize), float((c / 2) * kCascadeSize), float(kCascadeSize),
@@ -1165,15 +1180,35 @@ struct DeferredRenderer::Impl {
       stats.cascade_draws += static_cast<uint32_t>(sun.parts[c].size());
     }
     stats.cascades = sun.count;
+    if (conditional) ctx.cmd_end_conditional_rendering(cmd);
     end_shadow_pass(cascade_map);
   }
 
   // Following draws run only if light `light`'s occlusion query found pixels.
-  void begin_predicate(uint32_t light) {
+  void begin_predicate(uint32_t light) { begin_conditional(predicates.handle(), sizeof(uint32_t) * light); }
+  void begin_conditional(VkBuffer buffer, VkDeviceSize offset) {
     VkConditionalRenderingBeginInfoEXT cr{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
-    cr.buffer = predicates.handle();
-    cr.offset = sizeof(uint32_t) * light;
+    cr.buffer = buffer;
+    cr.offset = offset;
     ctx.cmd_begin_conditional_rendering(cmd, &cr);
+  }
+
+  // Copies query 0 of `pool` into `buffer` for conditional rendering, and orders the copy
+  // before the predicate is read.
+  void query_to_predicate(VkQueryPool pool, uint32_t first, uint32_t count, const Buffer& buffer) {
+    vkCmdCopyQueryPoolResults(cmd, pool, first, count, buffer.handle(), 0, sizeof(uint32_t), VK_QUERY_RESULT_WAIT_BIT);
+    VkBufferMemoryBarrier2 pb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+    pb.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    pb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    pb.dstStageMask = VK_PIPELINE_STAGE_2_CONDITIONAL_RENDERING_BIT_EXT;
+    pb.dstAccessMask = VK_ACCESS_2_CONDITIONAL_RENDERING_READ_BIT_EXT;
+    pb.srcQueueFamilyIndex = pb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    pb.buffer = buffer.handle();
+    pb.size = VK_WHOLE_SIZE;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.bufferMemoryBarrierCount = 1;
+    dep.pBufferMemoryBarriers = &pb;
+    vkCmdPipelineBarrier2(cmd, &dep);
   }
 
   // Renders shadow list `list` into the shadow map, under the light's predicate when
@@ -1216,7 +1251,9 @@ struct DeferredRenderer::Impl {
     if (timestamps) vkCmdResetQueryPool(cmd, timestamps, 0, 2 * kPassCount);
     if (!frame.lights.empty()) vkCmdResetQueryPool(cmd, occlusion, 0, static_cast<uint32_t>(frame.lights.size()));
     vkCmdResetQueryPool(cmd, sun_query, 0, 1);
+    vkCmdResetQueryPool(cmd, sun_reach_query, 0, 1);
     ran_sun_mark = false;
+    ran_sun_reach = false;
     const VkImageAspectFlags ds_aspect = depth.aspect();
 
     // --- geometry pass ---
@@ -1449,29 +1486,40 @@ struct DeferredRenderer::Impl {
       vkCmdEndRendering(cmd);
       attachment_barrier(cmd);  // the query pass's stencil writes before the lighting pass clears it
       // The query results become the predicates of conditional rendering.
-      vkCmdCopyQueryPoolResults(cmd, occlusion, 0, light_count, predicates.handle(), 0, sizeof(uint32_t),
-                                VK_QUERY_RESULT_WAIT_BIT);
-      VkBufferMemoryBarrier2 pb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
-      pb.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-      pb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-      pb.dstStageMask = VK_PIPELINE_STAGE_2_CONDITIONAL_RENDERING_BIT_EXT;
-      pb.dstAccessMask = VK_ACCESS_2_CONDITIONAL_RENDERING_READ_BIT_EXT;
-      pb.srcQueueFamilyIndex = pb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-      pb.buffer = predicates.handle();
-      pb.size = VK_WHOLE_SIZE;
-      VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-      dep.bufferMemoryBarrierCount = 1;
-      dep.pBufferMemoryBarriers = &pb;
-      vkCmdPipelineBarrier2(cmd, &dep);
+      query_to_predicate(occlusion, 0, light_count, predicates);
       timestamp(2 * kPassLightQuery + 1);
       ran[kPassLightQuery] = true;
     }
 
     // The sun's cascades (their own culling jobs made the lists), before the lighting reads them.
     const bool sun_shadowed = has_geometry && has_casters(frame.sun_shadow);
+    // First the sun's reach (the talk's "conditional rendering skips shadow maps" for the sun):
+    // the pre-pass's test over the whole screen, nothing written, counted; the cascades' draws
+    // run only if it found a pixel the sun can light.
+    const bool sun_conditional = sun_shadowed && settings.sun_stencil && settings.conditional_rendering &&
+                                 ctx.info().conditional_rendering && ctx.cmd_begin_conditional_rendering;
     if (sun_shadowed) {
       timestamp(2 * kPassSunShadow);
-      record_cascades(frame, scene, settings, stats);
+      if (sun_conditional) {
+        VkRenderingAttachmentInfo rt0 = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
+        VkRenderingInfo reach = ri;
+        reach.colorAttachmentCount = 1;
+        reach.pColorAttachments = &rt0;
+        reach.pDepthAttachment = &depth_read;
+        reach.pStencilAttachment = &depth_read;
+        vkCmdBeginRendering(cmd, &reach);
+        set_viewport(cmd, w, h);
+        VkDescriptorSet sets[] = {frame_set, gbuffer_set};
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, sets, 0, nullptr);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sun_reach_pipeline);
+        vkCmdBeginQuery(cmd, sun_reach_query, 0, 0);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+        vkCmdEndQuery(cmd, sun_reach_query, 0);
+        vkCmdEndRendering(cmd);
+        query_to_predicate(sun_reach_query, 0, 1, sun_predicate);
+        ran_sun_reach = true;
+      }
+      record_cascades(frame, scene, settings, stats, sun_conditional);
       timestamp(2 * kPassSunShadow + 1);
       ran[kPassSunShadow] = true;
     }
@@ -1757,6 +1805,12 @@ struct DeferredRenderer::Impl {
       stats.passes.push_back(ps);
     }
 
+    if (ran_sun_reach) {
+      uint64_t reach = 0;
+      HALOGEN_VK(vkGetQueryPoolResults(ctx.device(), sun_reach_query, 0, 1, sizeof(uint64_t), &reach, sizeof(uint64_t),
+                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+      stats.cascades_skipped = reach == 0;
+    }
     if (ran_sun_mark) {
       HALOGEN_VK(vkGetQueryPoolResults(ctx.device(), sun_query, 0, 1, sizeof(uint64_t), &stats.sun_marked_pixels,
                                        sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));

@@ -102,6 +102,7 @@ std::string stats_to_json(const FrameStats& s) {
   j["shadow_maps_skipped"] = s.shadow_maps_skipped;
   j["shadow_draws"] = s.shadow_draws;
   j["cascades"] = s.cascades;
+  j["cascades_skipped"] = s.cascades_skipped;
   j["cascade_draws"] = s.cascade_draws;
   j["sun_stencil"] = s.sun_stencil;
   j["sun_marked_pixels"] = s.sun_marked_pixels;

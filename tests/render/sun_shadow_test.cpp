@@ -434,5 +434,32 @@ TEST_F(VulkanTest, ASunWithoutCastersRendersNoCascadesAndTheSameImage) {
   EXPECT_EQ(renderer.read_output().pixels, empty_image.pixels);
 }
 
+// An interior view: every visible surface has sun occlusion 0, so no pixel can receive the
+// sun. The sun's reach query finds none and the GPU skips the cascades' draws; the image is the
+// one without the sun's shadows. Outdoors the same query lets them run.
+TEST_F(VulkanTest, CascadesAreSkippedWhenNoPixelCanReceiveTheSun) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const BoxField outdoors;
+  SceneAsset indoors = outdoors.asset;
+  for (MaterialAsset& m : indoors.materials) m.sun_occlusion = 0.0f;
+  const auto out_scene = renderer.upload(outdoors.asset);
+  const auto in_scene = renderer.upload(indoors);
+  const FrameStats outside = renderer.render(field_frame(outdoors.asset, *out_scene, kFieldView, field_sun()), *out_scene);
+  EXPECT_EQ(outside.cascades, 4u);
+  EXPECT_FALSE(outside.cascades_skipped);
+  FrameDescription f = field_frame(indoors, *in_scene, kFieldView, field_sun());
+  const FrameStats inside = renderer.render(f, *in_scene);
+  EXPECT_EQ(inside.sun_marked_pixels, 0u);
+  if (context().info().conditional_rendering) {
+    EXPECT_TRUE(inside.cascades_skipped);
+  }
+  const HostImage image = renderer.read_output();
+  f.suns[0].cast_shadows = false;
+  f.sun_shadow = SunShadow{};
+  renderer.render(f, *in_scene);
+  EXPECT_EQ(renderer.read_output().pixels, image.pixels);
+}
+
 }  // namespace
 }  // namespace halogen::render

@@ -78,9 +78,9 @@ enum class GBufferPrecision : uint8_t { talk, reference };
 struct RendererDesc {
   uint32_t width = 1280;
   uint32_t height = 720;
-  GBufferPrecision precision = GBufferPrecision::talk;
   // Format of images passed to render_to(); the offscreen output always uses R8G8B8A8_SRGB.
   VkFormat external_format = VK_FORMAT_UNDEFINED;
+  GBufferPrecision precision = GBufferPrecision::talk;
 };
 
 // The image render_to() writes into, with the layouts it arrives in and must leave in.

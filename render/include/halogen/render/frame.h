@@ -197,6 +197,9 @@ struct FrameStats {
   uint32_t shadow_maps_skipped = 0;  // of those, skipped by the GPU (their light lit nothing)
   uint32_t shadow_draws = 0;
   uint32_t cascades = 0;            // sun shadow cascades rendered
+  // Their draws were skipped by the GPU: no pixel of the frame can receive the sun (its
+  // G-buffer occlusion is 0 everywhere: an interior view), counted before the cascades.
+  bool cascades_skipped = false;
   uint32_t cascade_draws = 0;       // their draws, all cascades
   uint64_t pixels_shaded = 0;      // sum of lit pixels over local lights
   bool sun_stencil = false;        // the sun pre-pass ran
