@@ -41,6 +41,7 @@
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
 #include "halogen/render/shared/gbuffer_encoding.h"
+#include "halogen/gameplay/extraction.h"
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/replay.h"
 #include "halogen/sandbox/replay_runner.h"
@@ -53,13 +54,18 @@ namespace {
 using render::FrameDescription;
 using render::HostImage;
 
-// A scene: its asset and one frame of it (the frame's aspect is the sizes' 16:9).
+// A scene: its asset and one frame of it (the frame's aspect is the sizes' 16:9). Scenes from
+// the sandbox also hold the frame extracted with other small-object thresholds for shadow
+// maps (0: nothing skipped, the reference's; the default's is `frame`).
 struct Scene {
   std::string name;
   render::SceneAsset asset;
   FrameDescription frame;
   render::DecalSet decals;
+  std::map<float, FrameDescription> by_shadow_min_size;
 };
+
+constexpr float kDefaultShadowMinSize = gameplay::ExtractionSettings{}.shadow_min_object_size;
 
 Scene sandbox_scene(const std::string& name, const std::string& replay_file, uint64_t tick) {
   const std::string path = std::string(HALOGEN_TEST_REPLAY_DIR) + "/" + replay_file;
@@ -74,6 +80,12 @@ Scene sandbox_scene(const std::string& name, const std::string& replay_file, uin
   const jobs::JobStatus status = jobs.run_main([&] {
     for (uint64_t t = 0; t < tick && t < replay.inputs.size(); ++t) game.tick(replay.inputs[t]);
     game.extract_tick(16.0f / 9.0f, s.frame);
+    for (float size : {0.0f, 0.05f, 0.1f}) {
+      gameplay::ExtractionSettings es;
+      es.shadow_min_object_size = size;
+      game.set_extraction_settings(es);
+      game.extract_tick(16.0f / 9.0f, s.by_shadow_min_size[size]);
+    }
   });
   if (!status.ok()) throw std::runtime_error(std::string("replay job failed: ") + status.message);
   s.asset.instances.clear();  // the frame's display lists already place everything
@@ -119,9 +131,18 @@ struct Setting {
   float scale = 1.0f;
 };
 
-std::vector<Setting> settings_for(const FrameDescription& f) {
+std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene) {
   std::vector<Setting> out;
   out.push_back({"default", "talk", [](FrameDescription&, render::RendererSettings&) {}});
+  for (const auto& [size, frame] : scene.by_shadow_min_size) {
+    if (size == 0.0f || size == kDefaultShadowMinSize) continue;  // 0 is the reference's
+    const FrameDescription* other = &frame;
+    out.push_back({"shadow_min_object_size", std::to_string(size),
+                   [other](FrameDescription& f, render::RendererSettings&) { f = *other; }});
+  }
+  if (scene.by_shadow_min_size.count(0.0f))
+    out.push_back({"shadow_min_object_size", "0.000000", [other = &scene.by_shadow_min_size.at(0.0f)](
+                                                              FrameDescription& f, render::RendererSettings&) { f = *other; }});
   auto lights = [](auto fn) { return [fn](FrameDescription& f, render::RendererSettings&) { for (auto& l : f.lights) fn(l); }; };
   if (!f.lights.empty()) {
     for (float t : {0.0f, 0.2f, 0.5f, 10.0f})  // default 0.08 rad
@@ -306,6 +327,18 @@ int main(int argc, char** argv) {
       const Floor floor = measure_floor(ctx, cache, w, h, frames);
       std::printf("floor %ux%u: clear %.2f ms, fill %.2f ns/px, one full-screen light %.2f ns/px\n", w, h, floor.clear_ms,
                   floor.fill_ms_per_px * 1e6, floor.shade_ms_per_px * 1e6);
+      {  // an empty frame against the clear-only floor ("a pass with nothing to do costs nothing")
+        render::DeferredRenderer r(ctx, cache, {w, h});
+        const render::SceneAsset none;
+        const auto empty_scene = r.upload(none);
+        FrameDescription empty;
+        empty.view = render::make_view(glm::mat4(1.0f), 1.0f, float(w) / float(h), 0.1f, 10.0f);
+        const Timed t = time_frames(r, empty, *empty_scene, frames);
+        std::printf("empty frame %ux%u: %.2f ms GPU (geometry clear %.2f + output %.2f), clear-only floor %.2f ms: ratio %.2f\n",
+                    w, h, t.gpu, pass_ms(t.last, "geometry"), pass_ms(t.last, "output"), floor.clear_ms, t.gpu / floor.clear_ms);
+        rows.push_back({{"empty_frame", true}, {"width", w}, {"height", h}, {"gpu_ms", t.gpu}, {"clear_ms", floor.clear_ms},
+                        {"ratio", t.gpu / floor.clear_ms}});
+      }
       rows.push_back({{"floor", true}, {"width", w}, {"height", h}, {"clear_ms", floor.clear_ms},
                       {"fill_ns_per_px", floor.fill_ms_per_px * 1e6}, {"shade_ns_per_px", floor.shade_ms_per_px * 1e6}});
       for (Scene& s : scenes) {
@@ -321,7 +354,10 @@ int main(int argc, char** argv) {
         FrameDescription base = s.frame;
         if (s.name == "flighthelmet") base = sandbox::smoke_frame(s.asset, *talk_scene, float(w) / float(h));
         if (s.name == "light_grid_64") talk_scene->append_draws(s.asset, glm::mat4(1.0f), base.opaque);
-        const Timed ref_t = time_frames(reference, base, *ref_scene, frames);
+        // The reference skips nothing: for the sandbox frames, extracted without small-object
+        // skipping in shadow maps.
+        const FrameDescription& ref_frame = s.by_shadow_min_size.count(0.0f) ? s.by_shadow_min_size.at(0.0f) : base;
+        const Timed ref_t = time_frames(reference, ref_frame, *ref_scene, frames);
         const HostImage ref_image = reference.read_output();
         auto emit = [&](const std::string& knob, const std::string& value, const Timed& t, const HostImage& image,
                         std::size_t covered) {
@@ -345,7 +381,7 @@ int main(int argc, char** argv) {
           for (float d : reference.read_depth()) covered += d > 0.0f ? 1 : 0;
           emit("reference", "reference", ref_t, ref_image, covered);
         }
-        for (const Setting& setting : settings_for(base)) {
+        for (const Setting& setting : settings_for(base, s)) {
           FrameDescription f = base;
           render::RendererSettings rs;
           setting.apply(f, rs);

@@ -27,7 +27,7 @@ def pareto(points):
 
 
 def main():
-    rows = [r for r in json.load(open(sys.argv[1])) if not r.get("floor")]
+    rows = [r for r in json.load(open(sys.argv[1])) if not r.get("floor") and not r.get("empty_frame")]
     out = sys.argv[2] if len(sys.argv) > 2 else "docs/images"
     panels = sorted({(r["scene"], r["width"], r["height"]) for r in rows}, key=lambda k: (k[0], -k[1]))
     cols = 2

@@ -1642,21 +1642,32 @@ struct DeferredRenderer::Impl {
                   VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                   VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     timestamp(2 * kPassOutput);
-    VkRenderingAttachmentInfo out = color_attachment(target_view, VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
+    // Nothing on screen but the background (no geometry, no weapon, no sky): the output is one
+    // colour, so the target is cleared to it instead of running the full-screen shader, which
+    // costs as much as a full-screen light on lavapipe. Only for the sRGB offscreen target,
+    // whose clear encodes the linear colour exactly as the shader's write does.
+    const bool background_only = frame.opaque.empty() && frame.weapon.empty() && !frame.sky.enabled &&
+                                 settings.view == GBufferView::final_image && output_pso == output_pipeline.get();
+    VkRenderingAttachmentInfo out = color_attachment(
+        target_view, background_only ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE,
+        {{std::clamp(frame.background.x, 0.0f, 1.0f), std::clamp(frame.background.y, 0.0f, 1.0f),
+          std::clamp(frame.background.z, 0.0f, 1.0f), 1.0f}});
     VkRenderingInfo oi = ri;
     oi.colorAttachmentCount = 1;
     oi.pColorAttachments = &out;
     oi.pDepthAttachment = nullptr;
     oi.pStencilAttachment = nullptr;
     vkCmdBeginRendering(cmd, &oi);
-    set_viewport(cmd, w, h);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, output_pso);
-    VkDescriptorSet osets[] = {frame_set, gbuffer_set, output_set};
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, output_pipeline_layout, 0, 3, osets, 0, nullptr);
-    const auto view_mode = static_cast<uint32_t>(settings.view);
-    vkCmdPushConstants(cmd, output_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                       sizeof view_mode, &view_mode);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
+    if (!background_only) {
+      set_viewport(cmd, w, h);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, output_pso);
+      VkDescriptorSet osets[] = {frame_set, gbuffer_set, output_set};
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, output_pipeline_layout, 0, 3, osets, 0, nullptr);
+      const auto view_mode = static_cast<uint32_t>(settings.view);
+      vkCmdPushConstants(cmd, output_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                         sizeof view_mode, &view_mode);
+      vkCmdDraw(cmd, 3, 1, 0, 0);
+    }
     vkCmdEndRendering(cmd);
     timestamp(2 * kPassOutput + 1);
     ran[kPassOutput] = true;

@@ -89,6 +89,12 @@ class FrameExtractor {
     if (settings_.grain == 0) settings_.grain = 1;
   }
 
+  const ExtractionSettings& settings() const { return settings_; }
+  void set_settings(ExtractionSettings settings) {
+    settings_ = settings;
+    if (settings_.grain == 0) settings_.grain = 1;
+  }
+
   // `trees` is the level's DrawTree library that MeshRenderer::draw_tree indexes.
   void extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry, std::span<const render::DrawTree> trees,
                const CameraView& camera, render::FrameDescription& frame, ExtractionStats& stats);

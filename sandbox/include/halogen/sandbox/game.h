@@ -47,6 +47,9 @@ class Game {
   // is the previous tick's. Replay frame checks draw this, so a checked frame depends on its
   // tick alone, never on which frames were drawn before it. Must run inside a job.
   void extract_tick(float aspect, render::FrameDescription& frame);
+  // How the frame is extracted (small-object skipping in shadow maps, job grain): the error
+  // benchmark extracts reference frames with nothing skipped.
+  void set_extraction_settings(const gameplay::ExtractionSettings& settings) { extractor_.set_settings(settings); }
   // The simulation's state now, as a replay records it (state_hash.h).
   StateHash state_hash() const { return hash_state(*level_.registry, player_.state()); }
 
