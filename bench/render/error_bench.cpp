@@ -149,6 +149,10 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
       out.push_back({"marking_threshold", std::to_string(t), lights([t](render::LocalLight& l) { l.min_marked_angular_size = t; })});
     bool shadows = std::any_of(f.lights.begin(), f.lights.end(), [](const render::LocalLight& l) { return l.cast_shadows; });
     if (shadows)
+      for (uint32_t taps : {1u, 4u, 16u})  // default 9 (3x3)
+        out.push_back({"shadow_filter_taps", std::to_string(taps),
+                       [taps](FrameDescription&, render::RendererSettings& s) { s.shadow_filter_taps = taps; }});
+    if (shadows)
       for (float off : {0.0f, 0.3f, 0.6f})  // default 0.15 (fade from 0.35)
         out.push_back({"shadow_off_size", std::to_string(off), lights([off](render::LocalLight& l) {
                          l.shadow_off_size = off;

@@ -35,8 +35,9 @@ void main() {
                                 u_light.params.x);
   vec3 n = gbuffer_decode_normal(texelFetch(u_normal, pixel, 0).xy);
   if (u_light.params.z >= 0.0 && attenuation > 0.0) {
-    // 3x3 PCF (9 taps, each a hardware 2x2 bilinear compare); the position is pushed along the
-    // normal by a distance that grows with the shadow-map texel's footprint (normal offset).
+    // k x k PCF (RendererSettings::shadow_filter_taps; 3x3 by default), each tap a hardware 2x2
+    // bilinear compare; the position is pushed along the normal by a distance that grows with
+    // the shadow-map texel's footprint (normal offset).
     ShadowData sd = u_shadows[int(u_light.params.z)];
     vec3 p = position + n * (sd.params.z * distance);
     int faces = int(sd.params.w);
@@ -55,9 +56,12 @@ void main() {
       uv = (vec2(face % 3, face / 3) + uv) * tile;
     }
     float lit = 0.0;
-    for (int y = -1; y <= 1; ++y)
-      for (int x = -1; x <= 1; ++x) lit += texture(u_shadow_map, vec3(uv + vec2(x, y) * sd.params.y, ndc.z));
-    attenuation *= mix(1.0, lit / 9.0, sd.params.x);
+    int k = int(u_view.options.x);
+    float centre = 0.5 * float(k - 1);
+    for (int iy = 0; iy < k; ++iy)
+      for (int ix = 0; ix < k; ++ix)
+        lit += texture(u_shadow_map, vec3(uv + vec2(float(ix) - centre, float(iy) - centre) * sd.params.y, ndc.z));
+    attenuation *= mix(1.0, lit / float(k * k), sd.params.x);
   }
   vec4 ms = texelFetch(u_motion_spec, pixel, 0);
   vec3 albedo = texelFetch(u_albedo, pixel, 0).rgb;

@@ -894,7 +894,7 @@ struct DeferredRenderer::Impl {
     vkUpdateDescriptorSets(ctx.device(), 8, w, 0, nullptr);
   }
 
-  void write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h) {
+  void write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h, const RendererSettings& settings) {
     shader::ViewData vd{};
     vd.view = frame.view.view;
     vd.proj = frame.view.proj;
@@ -902,6 +902,8 @@ struct DeferredRenderer::Impl {
     vd.inv_weapon_proj = glm::inverse(frame.view.weapon_proj);
     vd.viewport = glm::vec4(float(w), float(h), 1.0f / float(w), 1.0f / float(h));
     vd.ambient = glm::vec4(frame.ambient, 0.0f);
+    // The PCF kernel: the reference takes the largest, 4x4.
+    vd.options = glm::vec4(reference ? 4.0f : float(shadow_kernel_width(settings.shadow_filter_taps)), 0.0f, 0.0f, 0.0f);
     std::memcpy(view_buffer.mapped(), &vd, sizeof vd);
 
     // Per draw: the world's parts, then the weapon's (its own projection, this and last frame).
@@ -1772,7 +1774,7 @@ struct DeferredRenderer::Impl {
     const FrameDescription& frame = with_depth_convention(input);
     FrameStats stats;
     const auto t0 = std::chrono::steady_clock::now();
-    write_frame_data(frame, w, h);
+    write_frame_data(frame, w, h, settings);
     write_skinned_vertices(frame);
     ensure_light_capacity(static_cast<uint32_t>(frame.lights.size()));
     prepare_lights(frame, scene, settings.light_volumes, w, h);
@@ -1874,6 +1876,10 @@ DeferredRenderer::~DeferredRenderer() {
 
 std::unique_ptr<GpuScene> DeferredRenderer::upload(const SceneAsset& asset) const {
   return std::make_unique<GpuScene>(impl_->ctx, asset, impl_->material_layout, impl_->material_sampler);
+}
+
+uint32_t shadow_kernel_width(uint32_t taps) {
+  return std::clamp(static_cast<uint32_t>(std::lround(std::sqrt(double(taps)))), 1u, 4u);
 }
 
 FrameStats DeferredRenderer::render(const FrameDescription& frame, const GpuScene& scene) {

@@ -1,5 +1,7 @@
 // Spot-light shadows: the shadow map pass between query and shading, PCF, bias defaults, the
 // fade by size, and conditional rendering skipping the shadow work of a hidden light.
+#include <cstdio>
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
@@ -190,6 +192,45 @@ TEST_F(VulkanTest, FullScreenLightPassesRenderShadowsLikeVolumes) {
   const auto r = testing::compare_images(renderer.read_output(), volumes, {1.5f / 255.0f, 0.0f, 2.0f / 255.0f});
   EXPECT_TRUE(r.passed) << r.message;
   EXPECT_NE(render_unshadowed(renderer, *scene, f).pixels, volumes.pixels) << "the scene shows no shadow";
+}
+
+// RendererSettings::shadow_filter_taps: 9 (3x3) is the default and renders the goldens; 1 tap
+// and 16 taps change the image only along the shadow's edge (a few percent of the pixels), and
+// the two differ from each other there.
+TEST_F(VulkanTest, ShadowFilterTapsChangeOnlyThePenumbra) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const ShadowScene s(false);
+  const auto scene = renderer.upload(s.asset);
+  const FrameDescription f =
+      frame_with_shadow(s.asset, *scene, shadow_spot({2.0f, 4.0f, 2.0f}, {0.0f, 0.0f, 0.0f}), {0.0f, 3.0f, 6.0f}, {0.0f, 0.5f, 0.0f});
+  auto render_with = [&](uint32_t taps) {
+    renderer.settings().shadow_filter_taps = taps;
+    renderer.render(f, *scene);
+    return renderer.read_output();
+  };
+  const HostImage nine = render_with(9), one = render_with(1), sixteen = render_with(16);
+  renderer.settings() = RendererSettings{};
+  renderer.render(f, *scene);
+  EXPECT_EQ(renderer.read_output().pixels, nine.pixels) << "the default is not 9 taps";
+  auto differing = [](const HostImage& a, const HostImage& b) {
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < std::size_t(a.width) * a.height; ++p)
+      for (int c = 0; c < 3; ++c)
+        if (a.pixels[p * 4 + c] != b.pixels[p * 4 + c]) {
+          ++n;
+          break;
+        }
+    return n;
+  };
+  const std::size_t d = differing(one, sixteen), pixels = std::size_t(kW) * kH;
+  std::printf("1 vs 16 shadow taps: %zu of %zu pixels differ\n", d, pixels);
+  EXPECT_GT(d, 30u);
+  EXPECT_LT(d, pixels / 20);
+  EXPECT_EQ(shadow_kernel_width(9), 3u);
+  EXPECT_EQ(shadow_kernel_width(12), 3u);
+  EXPECT_EQ(shadow_kernel_width(0), 1u);
+  EXPECT_EQ(shadow_kernel_width(100), 4u);
 }
 
 TEST(Shadows, StrengthFadesContinuouslyWithLightSize) {

@@ -65,6 +65,11 @@ struct RendererSettings {
   float shadow_bias_constant = 2.0f;
   float shadow_bias_slope = 2.5f;
   float shadow_normal_offset_texels = 1.5f;
+  // PCF taps per local-light shadow lookup, each a hardware 2x2 bilinear compare, in a square
+  // kernel one texel apart: 1, 4, 9 (3x3, the default) or 16; other counts take the nearest
+  // square (shadow_kernel_width). The reference mode always takes 16. The sun's cascades keep
+  // their 3x3 kernel.
+  uint32_t shadow_filter_taps = 9;
   GBufferView view = GBufferView::final_image;
 };
 
@@ -74,6 +79,9 @@ struct RendererSettings {
 // without the [0..2] clamp, octahedral RG32F normals, D32 depth with reversed Z. The same
 // FrameDescription renders in either.
 enum class GBufferPrecision : uint8_t { talk, reference };
+
+// The kernel width (1..4) for a tap count: the nearest square.
+uint32_t shadow_kernel_width(uint32_t taps);
 
 struct RendererDesc {
   uint32_t width = 1280;

@@ -18,6 +18,7 @@ struct ViewData {
   mat4 inv_weapon_proj;  // the weapon view-model's projection, inverted (stored depth < kWeaponDepthEnd)
   vec4 viewport;  // width, height, 1/width, 1/height
   vec4 ambient;   // rgb: ambient light, a: unused
+  vec4 options;   // x: the local lights' shadow PCF kernel width in taps (1..4: 1, 4, 9, 16 taps)
 };
 
 // set 0, binding 1: per draw, indexed by gl_InstanceIndex (the draw's firstInstance).
