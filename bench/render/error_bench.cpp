@@ -37,6 +37,7 @@
 #include "halogen/render/context.h"
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/scene_asset.h"
+#include "halogen/render/image_compare.h"
 #include "halogen/render/image_error.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
@@ -56,11 +57,13 @@ using render::HostImage;
 
 // A scene: its asset and one frame of it (the frame's aspect is the sizes' 16:9). Scenes from
 // the sandbox also hold the frame extracted with other small-object thresholds for shadow
-// maps (0: nothing skipped, the reference's; the default's is `frame`).
+// maps (0: nothing skipped, the reference's; the default's is `frame`). `complete` adds what
+// needs the uploaded scene (display lists built from the asset's instances).
 struct Scene {
   std::string name;
   render::SceneAsset asset;
   FrameDescription frame;
+  std::function<void(const Scene&, const render::GpuScene&, FrameDescription&)> complete;
   render::DecalSet decals;
   std::map<float, FrameDescription> by_shadow_min_size;
 };
@@ -96,6 +99,9 @@ Scene helmet_scene() {
   Scene s;
   s.name = "flighthelmet";
   s.asset = render::load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  s.complete = [](const Scene& scene, const render::GpuScene& gpu, FrameDescription& f) {
+    f = sandbox::smoke_frame(scene.asset, gpu, 16.0f / 9.0f);
+  };
   return s;
 }
 
@@ -119,6 +125,9 @@ Scene light_grid_scene() {
       l.intensity = 1.5f;
       s.frame.lights.push_back(l);
     }
+  s.complete = [](const Scene& scene, const render::GpuScene& gpu, FrameDescription& f) {
+    gpu.append_draws(scene.asset, glm::mat4(1.0f), f.opaque);
+  };
   return s;
 }
 
@@ -185,27 +194,6 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
   }
   for (float scale : {0.75f, 0.5f})
     out.push_back({"resolution_scale", std::to_string(scale), [](FrameDescription&, render::RendererSettings&) {}, scale});
-  return out;
-}
-
-// Bilinear upsampling of sRGB bytes (the comparison's stand-in for a display scaler).
-HostImage upsample(const HostImage& in, uint32_t w, uint32_t h) {
-  HostImage out;
-  out.width = w;
-  out.height = h;
-  out.pixels.resize(std::size_t(w) * h * 4);
-  for (uint32_t y = 0; y < h; ++y)
-    for (uint32_t x = 0; x < w; ++x) {
-      const float sx = std::clamp((float(x) + 0.5f) * float(in.width) / float(w) - 0.5f, 0.0f, float(in.width - 1));
-      const float sy = std::clamp((float(y) + 0.5f) * float(in.height) / float(h) - 0.5f, 0.0f, float(in.height - 1));
-      const uint32_t x0 = uint32_t(sx), y0 = uint32_t(sy), x1 = std::min(x0 + 1, in.width - 1), y1 = std::min(y0 + 1, in.height - 1);
-      const float fx = sx - float(x0), fy = sy - float(y0);
-      for (int c = 0; c < 4; ++c) {
-        auto at = [&](uint32_t px, uint32_t py) { return float(uint8_t(in.pixels[(std::size_t(py) * in.width + px) * 4 + c])); };
-        const float v = (at(x0, y0) * (1 - fx) + at(x1, y0) * fx) * (1 - fy) + (at(x0, y1) * (1 - fx) + at(x1, y1) * fx) * fy;
-        out.pixels[(std::size_t(y) * w + x) * 4 + c] = std::byte(uint8_t(std::lround(v)));
-      }
-    }
   return out;
 }
 
@@ -313,6 +301,7 @@ int main(int argc, char** argv) {
     for (std::string item; std::getline(ss, item, ',');) {
       uint32_t w = 0, h = 0;
       if (std::sscanf(item.c_str(), "%ux%u", &w, &h) != 2 || w < 16 || h < 16) throw std::runtime_error("bad size '" + item + "'");
+      if (w * 9 != h * 16) throw std::runtime_error("size '" + item + "' is not 16:9, the scenes' frames are");
       sizes.emplace_back(w, h);
     }
     render::Context ctx(render::ContextDesc{});
@@ -356,8 +345,7 @@ int main(int argc, char** argv) {
           talk.set_decals(s.decals);
         }
         FrameDescription base = s.frame;
-        if (s.name == "flighthelmet") base = sandbox::smoke_frame(s.asset, *talk_scene, float(w) / float(h));
-        if (s.name == "light_grid_64") talk_scene->append_draws(s.asset, glm::mat4(1.0f), base.opaque);
+        if (s.complete) s.complete(s, *talk_scene, base);
         // The reference skips nothing: for the sandbox frames, extracted without small-object
         // skipping in shadow maps.
         const FrameDescription& ref_frame = s.by_shadow_min_size.count(0.0f) ? s.by_shadow_min_size.at(0.0f) : base;
@@ -395,7 +383,7 @@ int main(int argc, char** argv) {
             const auto small_scene = small.upload(s.asset);
             if (!s.decals.kinds.empty()) small.set_decals(s.decals);
             const Timed t = time_frames(small, f, *small_scene, frames);
-            emit(setting.knob, setting.value, t, upsample(small.read_output(), w, h), std::size_t(double(covered_pixels(small)) / (setting.scale * setting.scale)));
+            emit(setting.knob, setting.value, t, render::resize_image(small.read_output(), w, h), std::size_t(double(covered_pixels(small)) / (setting.scale * setting.scale)));
             continue;
           }
           talk.settings() = rs;

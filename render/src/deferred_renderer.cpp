@@ -173,6 +173,13 @@ const char* gbuffer_view_name(GBufferView view) {
   return i < static_cast<uint32_t>(GBufferView::count) ? names[i] : "unknown";
 }
 
+glm::mat4 reversed_z_projection(const glm::mat4& proj) {
+  glm::mat4 flip(1.0f);
+  flip[2][2] = -1.0f;
+  flip[3][2] = 1.0f;
+  return flip * proj;
+}
+
 glm::mat4 perspective(float yfov, float aspect, float znear, float zfar) {
   // Right-handed, depth 0..1, with Y flipped for Vulkan's downward framebuffer Y.
   const float f = 1.0f / std::tan(yfov * 0.5f);
@@ -1020,7 +1027,7 @@ struct DeferredRenderer::Impl {
     const glm::mat4 weapon_view_proj = frame.view.weapon_proj * frame.view.view;
     const glm::vec3 eye = glm::vec3(glm::inverse(frame.view.view)[3]);
     // The near plane from the standard projection (the reversed one's depth terms differ).
-    const float near_margin = near_plane_corner_distance(reversed_z ? depth_flip() * frame.view.proj : frame.view.proj);
+    const float near_margin = near_plane_corner_distance(reversed_z ? reversed_z_projection(frame.view.proj) : frame.view.proj);
     const glm::vec4 weapon = volumes ? weapon_sphere(frame, scene, w, h) : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
     for (const LocalLight& light : frame.lights) {
       const LightVolume v = light_volume(light, eye, near_margin);
@@ -1195,8 +1202,8 @@ struct DeferredRenderer::Impl {
     ctx.cmd_begin_conditional_rendering(cmd, &cr);
   }
 
-  // Copies query 0 of `pool` into `buffer` for conditional rendering, and orders the copy
-  // before the predicate is read.
+  // Copies queries [first, first + count) of `pool` into `buffer`, one uint32 each, for
+  // conditional rendering, and orders the copy before the predicates are read.
   void query_to_predicate(VkQueryPool pool, uint32_t first, uint32_t count, const Buffer& buffer) {
     vkCmdCopyQueryPoolResults(cmd, pool, first, count, buffer.handle(), 0, sizeof(uint32_t), VK_QUERY_RESULT_WAIT_BIT);
     VkBufferMemoryBarrier2 pb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
@@ -1433,6 +1440,17 @@ struct DeferredRenderer::Impl {
     VkRenderingAttachmentInfo stencil_clear = depth_read;
     stencil_clear.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     stencil_clear.storeOp = VK_ATTACHMENT_STORE_OP_STORE;  // a shadow map may interrupt the pass
+    // The sun's reach and the lighting pass: RT0 (loaded) the only colour target, depth read,
+    // `stencil` as each needs it.
+    const VkRenderingAttachmentInfo rt0_load = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
+    auto rt0_pass = [&](const VkRenderingAttachmentInfo* stencil) {
+      VkRenderingInfo info = ri;
+      info.colorAttachmentCount = 1;
+      info.pColorAttachments = &rt0_load;
+      info.pDepthAttachment = &depth_read;
+      info.pStencilAttachment = stencil;
+      return info;
+    };
 
     VkBuffer volume_vb = volume_vertices.handle();
     const VkDeviceSize zero_offset = 0;
@@ -1503,12 +1521,7 @@ struct DeferredRenderer::Impl {
     if (sun_shadowed) {
       timestamp(2 * kPassSunShadow);
       if (sun_conditional) {
-        VkRenderingAttachmentInfo rt0 = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
-        VkRenderingInfo reach = ri;
-        reach.colorAttachmentCount = 1;
-        reach.pColorAttachments = &rt0;
-        reach.pDepthAttachment = &depth_read;
-        reach.pStencilAttachment = &depth_read;
+        const VkRenderingInfo reach = rt0_pass(&depth_read);
         vkCmdBeginRendering(cmd, &reach);
         set_viewport(cmd, w, h);
         VkDescriptorSet sets[] = {frame_set, gbuffer_set};
@@ -1532,12 +1545,7 @@ struct DeferredRenderer::Impl {
     const bool suns = has_geometry && !frame.suns.empty();
     if (suns || light_count > 0 || frame.sky.enabled) {
       timestamp(2 * kPassLighting);
-      VkRenderingAttachmentInfo accum = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
-      VkRenderingInfo li = ri;
-      li.colorAttachmentCount = 1;
-      li.pColorAttachments = &accum;
-      li.pDepthAttachment = &depth_read;
-      li.pStencilAttachment = &stencil_clear;
+      const VkRenderingInfo li = rt0_pass(&stencil_clear);
       vkCmdBeginRendering(cmd, &li);
       // After a shadow map the lighting pass resumes with everything loaded (stencil marks
       // included: the light values must stay unique until the next wrap).
@@ -1746,24 +1754,16 @@ struct DeferredRenderer::Impl {
     return d;
   }
 
-  // Reversed Z: clip depth z' = w - z (near 1, far 0). Its own inverse.
-  static glm::mat4 depth_flip() {
-    glm::mat4 flip(1.0f);
-    flip[2][2] = -1.0f;
-    flip[3][2] = 1.0f;
-    return flip;
-  }
-
-  // Applied to the frame's projections; every matrix and inverse built from them follows.
+  // Reversed Z applied to the frame's projections; every matrix and inverse built from them
+  // follows. (The copy is the reference mode's only per-frame extra on the CPU.)
   const FrameDescription& with_depth_convention(const FrameDescription& frame) {
     if (!reversed_z) return frame;
-    const glm::mat4 flip = depth_flip();
     reversed_frame = frame;
     View& v = reversed_frame.view;
-    v.proj = flip * v.proj;
-    v.weapon_proj = flip * v.weapon_proj;
-    v.prev_view_proj = flip * v.prev_view_proj;
-    v.prev_weapon_view_proj = flip * v.prev_weapon_view_proj;
+    v.proj = reversed_z_projection(v.proj);
+    v.weapon_proj = reversed_z_projection(v.weapon_proj);
+    v.prev_view_proj = reversed_z_projection(v.prev_view_proj);
+    v.prev_weapon_view_proj = reversed_z_projection(v.prev_weapon_view_proj);
     return reversed_frame;
   }
 

@@ -71,4 +71,21 @@ void write_diff_image(const HostImage& a, const HostImage& b, float gain, const 
   if (!diff.write(path, OIIO::TypeDesc::UINT8)) throw Error("cannot write diff image '" + path + "': " + diff.geterror());
 }
 
+HostImage resize_image(const HostImage& image, uint32_t w, uint32_t h) {
+  const OIIO::ImageBuf src = to_imagebuf(image);
+  OIIO::ImageBuf dst(OIIO::ImageSpec(static_cast<int>(w), static_cast<int>(h), static_cast<int>(image.channels),
+                                     src.spec().format));
+  if (!OIIO::ImageBufAlgo::resample(dst, src, /*interpolate=*/true))
+    throw Error("cannot resample an image to " + std::to_string(w) + "x" + std::to_string(h) + ": " + dst.geterror());
+  HostImage out;
+  out.width = w;
+  out.height = h;
+  out.channels = image.channels;
+  out.type = image.type;
+  out.pixels.resize(std::size_t(w) * h * image.bytes_per_pixel());
+  if (!dst.get_pixels(OIIO::ROI::All(), src.spec().format, out.pixels.data()))
+    throw Error("cannot read a resampled image: " + dst.geterror());
+  return out;
+}
+
 }  // namespace halogen::render

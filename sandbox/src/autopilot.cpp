@@ -12,7 +12,6 @@ namespace {
 
 constexpr float kPi = 3.14159265f;
 
-gameplay::PlayerInput stress_step(uint64_t tick, const gameplay::PlayerState& state);
 
 float wrap(float a) {
   while (a > kPi) a -= 2.0f * kPi;
@@ -48,38 +47,30 @@ struct Waypoints {
   }
 };
 
-std::vector<ReplayMarker> frames_and_state(std::initializer_list<std::pair<uint64_t, const char*>> frames,
-                                           uint64_t ticks, uint64_t state_every) {
+// An autopilot on the industrial level: its frame markers (frame and state checks) and a state
+// marker every `state_every` ticks that has none.
+Autopilot pilot(std::string name, std::string description, uint64_t ticks, std::function<AutopilotStep()> start,
+                std::initializer_list<std::pair<uint64_t, const char*>> frames, uint64_t state_every) {
   std::vector<ReplayMarker> markers;
-  for (const auto& [tick, name] : frames) markers.push_back({tick, uint8_t(kCheckFrame | kCheckState), name});
+  for (const auto& [tick, marker] : frames) markers.push_back({tick, uint8_t(kCheckFrame | kCheckState), marker});
   for (uint64_t t = state_every; t <= ticks; t += state_every)
     if (std::none_of(markers.begin(), markers.end(), [&](const ReplayMarker& m) { return m.tick == t; }))
       markers.push_back({t, kCheckState, "state_" + std::to_string(t)});
   std::sort(markers.begin(), markers.end(), [](const ReplayMarker& a, const ReplayMarker& b) { return a.tick < b.tick; });
-  return markers;
+  return {std::move(name), std::move(description), "levels/industrial.json", ticks, std::move(start), std::move(markers)};
 }
 
 // Through the door into the hall with the flashlight on, west along the front wall, down the
 // corridor to its far end, back up it and out into the hall by the helmet table.
-Autopilot corridor_walk() {
-  Autopilot a;
-  a.name = "corridor_walk";
-  a.description = "courtyard -> hall door -> flashlight on -> the west corridor to its end and back out";
-  a.ticks = 60 * 16;
-  a.start = [] {
-    Waypoints route;
-    route.points = {{0.0f, -4.0f}, {0.0f, -7.0f}, {-10.5f, -7.0f}, {-10.5f, -26.5f}, {-10.5f, -13.0f}, {-6.0f, -13.0f}};
-    return AutopilotStep([route](uint64_t tick, const gameplay::PlayerState& state) mutable {
-      gameplay::PlayerInput in;
-      if (tick == 150) in.flashlight_toggle = true;
-      if (!route.steer(state, in)) in.look_delta.x = 0.02f;  // done: look round slowly
-      return in;
-    });
+AutopilotStep corridor_walk_start() {
+  Waypoints route;
+  route.points = {{0.0f, -4.0f}, {0.0f, -7.0f}, {-10.5f, -7.0f}, {-10.5f, -26.5f}, {-10.5f, -13.0f}, {-6.0f, -13.0f}};
+  return [route](uint64_t tick, const gameplay::PlayerState& state) mutable {
+    gameplay::PlayerInput in;
+    if (tick == 150) in.flashlight_toggle = true;
+    if (!route.steer(state, in)) in.look_delta.x = 0.02f;  // done: look round slowly
+    return in;
   };
-  a.markers = frames_and_state({{200, "hall_door"}, {450, "corridor"}, {625, "corridor_end"}, {760, "corridor_back"},
-                                {900, "back_in_hall"}},
-                               a.ticks, 60);
-  return a;
 }
 
 // The courtyard: strafing left and right in front of the spray wall while firing bursts at it
@@ -112,30 +103,9 @@ gameplay::PlayerInput courtyard_fight_step(uint64_t tick, const gameplay::Player
   return in;
 }
 
-Autopilot courtyard_fight() {
-  Autopilot a;
-  a.name = "courtyard_fight";
-  a.description = "courtyard: strafing and firing at the spray wall, the container and the crates under the sun";
-  a.ticks = 60 * 16;
-  a.start = [] { return AutopilotStep(courtyard_fight_step); };
-  a.markers = frames_and_state({{240, "spray_wall_burst"}, {460, "container"}, {720, "crates"}, {950, "last_burst"}},
-                               a.ticks, 60);
-  return a;
-}
-
 // What breaks players and renderers: spinning at the per-tick limit, huge mouse deltas,
 // jumping into walls and corners, crouch spam, firing while spinning (every hit spawns an
 // impact light that a timer destroys a quarter-second later).
-Autopilot stress() {
-  Autopilot a;
-  a.name = "stress";
-  a.description = "fast turning, huge mouse deltas, jumping against walls, crouch spam, lights spawned and destroyed by shots";
-  a.ticks = 60 * 14;
-  a.start = [] { return AutopilotStep(stress_step); };
-  a.markers = frames_and_state({{120, "spinning_fire"}, {360, "wall_jump"}, {460, "mouse_flicks"}, {780, "corner"}}, a.ticks, 60);
-  return a;
-}
-
 gameplay::PlayerInput stress_step(uint64_t tick, const gameplay::PlayerState& state) {
   gameplay::PlayerInput in;
   const double s = double(tick) / 60.0;
@@ -165,20 +135,23 @@ gameplay::PlayerInput stress_step(uint64_t tick, const gameplay::PlayerState& st
   return in;
 }
 
-Autopilot demo() {
-  Autopilot a;
-  a.name = "demo";
-  a.description = "README's headless run: courtyard into the hall and back (shots, flashlight, a jump, a crouch)";
-  a.ticks = kDemoTicks;
-  a.start = [] { return AutopilotStep([](uint64_t tick, const gameplay::PlayerState&) { return demo_autopilot(tick); }); };
-  a.markers = frames_and_state({}, a.ticks, 120);
-  return a;
-}
-
 }  // namespace
 
 const std::vector<Autopilot>& autopilots() {
-  static const std::vector<Autopilot> all = {demo(), corridor_walk(), courtyard_fight(), stress()};
+  static const std::vector<Autopilot> all = {
+      pilot("demo", "README's headless run: courtyard into the hall and back (shots, flashlight, a jump, a crouch)",
+            kDemoTicks, [] { return AutopilotStep([](uint64_t tick, const gameplay::PlayerState&) { return demo_autopilot(tick); }); },
+            {}, 120),
+      pilot("corridor_walk", "courtyard -> hall door -> flashlight on -> the west corridor to its end and back out", 60 * 16,
+            corridor_walk_start,
+            {{200, "hall_door"}, {450, "corridor"}, {625, "corridor_end"}, {760, "corridor_back"}, {900, "back_in_hall"}}, 60),
+      pilot("courtyard_fight", "courtyard: strafing and firing at the spray wall, the container and the crates under the sun",
+            60 * 16, [] { return AutopilotStep(courtyard_fight_step); },
+            {{240, "spray_wall_burst"}, {460, "container"}, {720, "crates"}, {950, "last_burst"}}, 60),
+      pilot("stress", "fast turning, huge mouse deltas, jumping against walls, crouch spam, lights spawned and destroyed by shots",
+            60 * 14, [] { return AutopilotStep(stress_step); },
+            {{120, "spinning_fire"}, {360, "wall_jump"}, {460, "mouse_flicks"}, {780, "corner"}}, 60),
+  };
   return all;
 }
 

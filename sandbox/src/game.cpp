@@ -181,11 +181,7 @@ void Game::extract(float aspect, render::FrameDescription& frame) {
   camera.tick_alpha = clock_.alpha();
   camera.has_prev = has_prev_view_;
   camera.prev_view_proj = prev_view_proj_;
-  extractor_.extract(jobs_, *level_.registry, level_.trees, camera, frame, extraction_stats_);
-  frame.ambient = level_.ambient;
-  frame.background = level_.background;
-  prev_view_proj_ = frame.view.proj * frame.view.view;
-  has_prev_view_ = true;
+  extract_from(camera, frame);
 }
 
 void Game::extract_tick(float aspect, render::FrameDescription& frame) {
@@ -199,6 +195,10 @@ void Game::extract_tick(float aspect, render::FrameDescription& frame) {
     camera.prev_view_proj = prev.proj * prev.view;
     camera.has_prev = true;
   }
+  extract_from(camera, frame);
+}
+
+void Game::extract_from(const gameplay::CameraView& camera, render::FrameDescription& frame) {
   extractor_.extract(jobs_, *level_.registry, level_.trees, camera, frame, extraction_stats_);
   frame.ambient = level_.ambient;
   frame.background = level_.background;

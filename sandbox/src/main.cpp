@@ -127,19 +127,20 @@ int run(const Options& opt) {
   // Inputs: a replay, the autopilot, or (window mode) the keyboard and mouse. A replay must
   // have been recorded in this level, as it is now, with this build's simulation settings.
   const std::string level_name = opt.scene.empty() ? "levels/industrial.json" : opt.scene;
+  const uint64_t level_hash = halogen::sandbox::level_content_hash(level);
   halogen::sandbox::Replay replay;
   std::string replay_path = opt.replay;
   if (replay_path.empty() && !windowed && !opt.autopilot && opt.scene.empty())
     replay_path = halogen::sandbox::asset_path("replays/demo.hreplay");
   if (!replay_path.empty()) {
     replay = halogen::sandbox::load_replay(replay_path);
-    halogen::sandbox::check_compatible(replay, replay_path, level_name, halogen::sandbox::level_content_hash(level),
+    halogen::sandbox::check_compatible(replay, replay_path, level_name, level_hash,
                                        halogen::sandbox::simulation_settings(replay.tick_seconds));
     level.seed = replay.seed;
   }
   halogen::sandbox::Replay recording;
   recording.level = level_name;
-  recording.level_hash = halogen::sandbox::level_content_hash(level);
+  recording.level_hash = level_hash;
   recording.seed = level.seed;
   recording.settings = halogen::sandbox::simulation_settings(recording.tick_seconds);
   const auto gpu_scene = renderer.upload(level.asset);
@@ -173,11 +174,9 @@ int run(const Options& opt) {
     const uint64_t t = g.ticks();
     if (t == 0 || t > replay.hashes.size()) return;
     ++ticks_compared;
-    if (!divergence && !(h == replay.hashes[t - 1])) {
-      divergence = halogen::sandbox::Divergence{t, replay.hashes[t - 1].total, h.total,
-                                                halogen::sandbox::differing_parts(replay.hashes[t - 1], h)};
-      std::printf("warning: replay '%s' %s\n", replay_path.c_str(), divergence->describe().c_str());
-    }
+    if (divergence) return;
+    divergence = halogen::sandbox::compare_to_recording(replay, t, h);
+    if (divergence) std::printf("warning: replay '%s' %s\n", replay_path.c_str(), divergence->describe().c_str());
   };
   auto report_replay = [&] {
     if (ticks_compared && !divergence)

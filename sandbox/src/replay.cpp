@@ -112,7 +112,7 @@ std::string format_setting(double v) {
 
 }  // namespace
 
-uint64_t replay_checksum(const std::string& body) { return XXH3_64bits(body.data(), body.size()); }
+uint64_t replay_checksum(std::string_view body) { return XXH3_64bits(body.data(), body.size()); }
 
 std::string serialize_replay(const Replay& replay) {
   Writer w;
@@ -186,7 +186,7 @@ Replay parse_replay(const std::string& data, const std::string& name) {
   const std::size_t body = data.size() - sizeof(uint64_t);
   uint64_t stored = 0;
   std::memcpy(&stored, data.data() + body, sizeof stored);
-  if (replay_checksum(data.substr(0, body)) != stored)
+  if (replay_checksum(std::string_view(data).substr(0, body)) != stored)
     Reader(name, data, data.size()).fail("corrupt or truncated (checksum mismatch over " + std::to_string(body) + " bytes)");
 
   Reader r(name, data, body);
@@ -375,6 +375,13 @@ uint64_t level_content_hash(const Level& level) {
     XXH3_64bits_update(&state, &i.world, sizeof i.world);
   }
   return XXH3_64bits_digest(&state);
+}
+
+std::optional<Divergence> compare_to_recording(const Replay& replay, uint64_t tick, const StateHash& actual) {
+  if (tick == 0 || tick > replay.hashes.size()) return std::nullopt;
+  const StateHash& recorded = replay.hashes[tick - 1];
+  if (recorded == actual) return std::nullopt;
+  return Divergence{tick, recorded.total, actual.total, differing_parts(recorded, actual)};
 }
 
 std::string Divergence::describe() const {

@@ -25,14 +25,7 @@ ReplayRun run_replay(Game& game, const Replay& replay, const std::function<void(
     game.tick(replay.inputs[t]);
     const StateHash h = game.state_hash();
     run.hashes.push_back(h);
-    if (!run.divergence && t < replay.hashes.size() && !(h == replay.hashes[t])) {
-      Divergence d;
-      d.tick = t + 1;
-      d.expected = replay.hashes[t].total;
-      d.actual = h.total;
-      d.parts = differing_parts(replay.hashes[t], h);
-      run.divergence = std::move(d);
-    }
+    if (!run.divergence) run.divergence = compare_to_recording(replay, t + 1, h);
     if (after_tick) after_tick(t + 1);
   }
   return run;

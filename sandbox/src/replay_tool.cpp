@@ -117,6 +117,7 @@ struct RunResult {
   double simulate_seconds = 0.0;  // wall time of the whole run, rendering included
   double render_seconds = 0.0;    // of which drawing and reading back marker frames
   uint32_t workers = 0;
+  uint64_t level_hash = 0;  // level_content_hash() of the level as it is now
 };
 
 std::string marker_key(const ReplayMarker& m) { return std::to_string(m.tick) + "_" + m.name; }
@@ -131,6 +132,7 @@ RunResult run(const std::string& replay_path, const CheckSettings& settings, con
       check_level ? halogen::sandbox::load_replay_level(replay, replay_path, aspect)
                   : halogen::sandbox::load_level(halogen::sandbox::replay_level_path(replay), aspect);
   level.seed = replay.seed;
+  result.level_hash = halogen::sandbox::level_content_hash(level);
 
   const bool any_frames = std::any_of(replay.markers.begin(), replay.markers.end(),
                                       [](const ReplayMarker& m) { return m.checks & halogen::sandbox::kCheckFrame; });
@@ -191,6 +193,39 @@ struct Row {
   bool failed = false;
   std::string rendered_png, golden_png, diff_png;  // report-relative, failed frames only
 };
+
+// The HTML report a person opens: the settings, the divergence, the table, and for every
+// failing frame its rendered, golden and difference images side by side.
+void write_report(const fs::path& path, const std::string& replay_path, const fs::path& goldens,
+                  const CheckSettings& settings, const RunResult& r, const std::vector<Row>& rows, bool failed) {
+  const Replay& replay = r.replay;
+  std::ofstream html(path);
+  html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>Replay check: " << html_escape(replay_path)
+       << "</title><style>body{font-family:sans-serif;margin:1em}table{border-collapse:collapse}td,th{border:1px solid "
+          "#999;padding:3px 8px;text-align:left}.fail{background:#fcc}.pass{background:#cfc}img{image-rendering:pixelated;"
+          "width:480px;margin-right:6px}</style></head><body>\n";
+  html << "<h1>" << (failed ? "FAILED" : "passed") << ": " << html_escape(replay_path) << "</h1>\n";
+  html << "<p>" << replay.inputs.size() << " ticks, level " << html_escape(replay.level) << ", seed " << replay.seed << ", "
+       << r.workers << " workers; goldens " << html_escape(goldens.string()) << " (" << settings.width << "x"
+       << settings.height << ", thresholds fail " << settings.thresholds.fail << ", fail_percent "
+       << settings.thresholds.fail_percent << " %, hard_fail " << settings.thresholds.hard_fail << ")"
+       << (settings.why.empty() ? "" : "; " + html_escape(settings.why)) << "</p>\n";
+  if (r.run.divergence) html << "<p class=\"fail\">" << html_escape(r.run.divergence->describe()) << "</p>\n";
+  html << "<table><tr><th>tick</th><th>marker</th><th>state</th><th>frame</th><th>detail</th></tr>\n";
+  for (const Row& row : rows)
+    html << "<tr class=\"" << (row.failed ? "fail" : "pass") << "\"><td>" << row.marker->tick << "</td><td>"
+         << html_escape(row.marker->name) << "</td><td>" << row.state << "</td><td>" << row.frame << "</td><td>"
+         << html_escape(row.detail) << "</td></tr>\n";
+  html << "</table>\n";
+  for (const Row& row : rows) {
+    if (row.rendered_png.empty()) continue;
+    html << "<h2>" << row.marker->tick << " " << html_escape(row.marker->name) << "</h2><p>rendered, golden, |difference| x10</p><p>";
+    for (const std::string& png : {row.rendered_png, row.golden_png, row.diff_png})
+      if (!png.empty()) html << "<img src=\"" << png << "\" alt=\"" << png << "\">";
+    html << "</p>\n";
+  }
+  html << "</body></html>\n";
+}
 
 int check(const std::string& replay_path, const fs::path& goldens, const std::string& report_dir,
           const std::string& frames_out, const std::string& hashes_out, const RunOptions& opt) {
@@ -292,32 +327,7 @@ int check(const std::string& replay_path, const fs::path& goldens, const std::st
               double(replay.inputs.size()) / std::max(sim_only, 1e-9), r.frames.size(), r.render_seconds);
 
   if (!report.empty()) {
-    std::ofstream html(report / "index.html");
-    html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>Replay check: " << html_escape(replay_path)
-         << "</title><style>body{font-family:sans-serif;margin:1em}table{border-collapse:collapse}td,th{border:1px solid "
-            "#999;padding:3px 8px;text-align:left}.fail{background:#fcc}.pass{background:#cfc}img{image-rendering:pixelated;"
-            "width:480px;margin-right:6px}</style></head><body>\n";
-    html << "<h1>" << (failed ? "FAILED" : "passed") << ": " << html_escape(replay_path) << "</h1>\n";
-    html << "<p>" << replay.inputs.size() << " ticks, level " << html_escape(replay.level) << ", seed " << replay.seed << ", "
-         << r.workers << " workers; goldens " << html_escape(goldens.string()) << " (" << settings.width << "x"
-         << settings.height << ", thresholds fail " << settings.thresholds.fail << ", fail_percent "
-         << settings.thresholds.fail_percent << " %, hard_fail " << settings.thresholds.hard_fail << ")"
-         << (settings.why.empty() ? "" : "; " + html_escape(settings.why)) << "</p>\n";
-    if (r.run.divergence) html << "<p class=\"fail\">" << html_escape(r.run.divergence->describe()) << "</p>\n";
-    html << "<table><tr><th>tick</th><th>marker</th><th>state</th><th>frame</th><th>detail</th></tr>\n";
-    for (const Row& row : rows)
-      html << "<tr class=\"" << (row.failed ? "fail" : "pass") << "\"><td>" << row.marker->tick << "</td><td>"
-           << html_escape(row.marker->name) << "</td><td>" << row.state << "</td><td>" << row.frame << "</td><td>"
-           << html_escape(row.detail) << "</td></tr>\n";
-    html << "</table>\n";
-    for (const Row& row : rows) {
-      if (row.rendered_png.empty()) continue;
-      html << "<h2>" << row.marker->tick << " " << html_escape(row.marker->name) << "</h2><p>rendered, golden, |difference| x10</p><p>";
-      for (const std::string& png : {row.rendered_png, row.golden_png, row.diff_png})
-        if (!png.empty()) html << "<img src=\"" << png << "\" alt=\"" << png << "\">";
-      html << "</p>\n";
-    }
-    html << "</body></html>\n";
+    write_report(report / "index.html", replay_path, goldens, settings, r, rows, failed);
     if (failed) std::printf("report: %s\n", (report / "index.html").c_str());
   }
   std::printf("%s\n", failed ? "FAILED" : "passed");
@@ -328,8 +338,7 @@ int update(const std::string& replay_path, const fs::path& goldens, const RunOpt
   const CheckSettings settings = load_check_settings(goldens);
   RunResult r = run(replay_path, settings, opt, /*check_level=*/false);
   Replay replay = r.replay;
-  halogen::sandbox::Level level = halogen::sandbox::load_level(halogen::sandbox::replay_level_path(replay), 1.0f);
-  const uint64_t level_hash = halogen::sandbox::level_content_hash(level);
+  const uint64_t level_hash = r.level_hash;
   std::vector<std::string> changes;
   if (replay.level_hash != level_hash) changes.push_back("level content hash " + hex(replay.level_hash) + " -> " + hex(level_hash));
   const auto settings_now = halogen::sandbox::simulation_settings(replay.tick_seconds);

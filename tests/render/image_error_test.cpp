@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "halogen/render/image_compare.h"
 #include "halogen/render/image_error.h"
 #include "halogen/render/vk_check.h"
 
@@ -148,6 +149,26 @@ TEST(Flip, RefusesImagesOfDifferentSizes) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("sizes differ (8x8 and 9x8)"), std::string::npos) << e.what();
   }
+}
+
+// resize_image (the error benchmark's upsampling of lower-resolution frames): bilinear, so a
+// black-to-white pair of pixels becomes a ramp, and a flat image stays flat.
+TEST(ResizeImage, InterpolatesBilinearlyAndKeepsFlatImagesFlat) {
+  HostImage pair = solid(2, 1, 0, 0, 0);
+  set(pair, 1, 0, 255, 255, 255);
+  const HostImage wide = resize_image(pair, 8, 1);
+  ASSERT_EQ(wide.width, 8u);
+  ASSERT_EQ(wide.height, 1u);
+  int last = -1;
+  for (uint32_t x = 0; x < 8; ++x) {
+    const int v = int(uint8_t(wide.pixels[x * 4]));
+    EXPECT_GE(v, last) << "not a ramp at x = " << x;
+    last = v;
+  }
+  EXPECT_LT(int(uint8_t(wide.pixels[0])), 40);
+  EXPECT_GT(int(uint8_t(wide.pixels[7 * 4])), 215);
+  const HostImage flat = resize_image(solid(5, 3, 90, 140, 30), 20, 12);
+  EXPECT_EQ(flat.pixels, solid(20, 12, 90, 140, 30).pixels);
 }
 
 }  // namespace

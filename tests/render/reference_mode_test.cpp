@@ -53,6 +53,20 @@ struct Scene {
   }
 };
 
+RendererDesc reference_desc() {
+  RendererDesc d{kW, kH};
+  d.precision = GBufferPrecision::reference;
+  return d;
+}
+
+// A renderer in each precision, sharing one pipeline cache.
+struct BothPrecisions {
+  PipelineCache cache;
+  DeferredRenderer talk, reference;
+  explicit BothPrecisions(const Context& ctx)
+      : cache(ctx, ""), talk(ctx, cache, {kW, kH}), reference(ctx, cache, reference_desc()) {}
+};
+
 FrameDescription make_frame(const Scene& s, const GpuScene& scene) {
   FrameDescription f;
   const glm::mat4 camera = glm::inverse(glm::lookAt(glm::vec3(0.0f, 1.7f, 3.0f), glm::vec3(0.0f, 0.6f, -5.0f), glm::vec3(0, 1, 0)));
@@ -97,10 +111,8 @@ FrameDescription make_frame(const Scene& s, const GpuScene& scene) {
 }
 
 TEST_F(VulkanTest, ReferenceModeAgreesWithTheTalksPackingWithinASmallFlip) {
-  PipelineCache cache(context(), "");
-  RendererDesc ref_desc{kW, kH};
-  ref_desc.precision = GBufferPrecision::reference;
-  DeferredRenderer talk(context(), cache, {kW, kH}), reference(context(), cache, ref_desc);
+  BothPrecisions both(context());
+  DeferredRenderer &talk = both.talk, &reference = both.reference;
   const Scene s;
   const auto talk_scene = talk.upload(s.asset);
   const auto ref_scene = reference.upload(s.asset);
@@ -126,9 +138,7 @@ TEST_F(VulkanTest, ReferenceModeAgreesWithTheTalksPackingWithinASmallFlip) {
 
 TEST_F(VulkanTest, ReferenceModeStoresReversedDepthWithTheWeaponNearest) {
   PipelineCache cache(context(), "");
-  RendererDesc desc{kW, kH};
-  desc.precision = GBufferPrecision::reference;
-  DeferredRenderer renderer(context(), cache, desc);
+  DeferredRenderer renderer(context(), cache, reference_desc());
   const Scene s;
   const auto scene = renderer.upload(s.asset);
   const FrameDescription f = make_frame(s, *scene);
@@ -147,10 +157,7 @@ TEST_F(VulkanTest, ReferenceModeStoresReversedDepthWithTheWeaponNearest) {
   const std::size_t x = kW / 2, y = kH - 10;
   const float stored = depth[y * kW + x];
   ASSERT_FALSE(encoding::is_weapon_depth_reference(stored));
-  glm::mat4 flip(1.0f);
-  flip[2][2] = -1.0f;
-  flip[3][2] = 1.0f;
-  const glm::vec3 p = encoding::view_position_from_depth(glm::inverse(flip * f.view.proj),
+  const glm::vec3 p = encoding::view_position_from_depth(glm::inverse(reversed_z_projection(f.view.proj)),
                                                          {(float(x) + 0.5f) / kW, (float(y) + 0.5f) / kH},
                                                          encoding::world_depth_from_stored_reference(stored));
   const glm::vec3 world_p = glm::vec3(glm::inverse(f.view.view) * glm::vec4(p, 1.0f));
@@ -160,10 +167,8 @@ TEST_F(VulkanTest, ReferenceModeStoresReversedDepthWithTheWeaponNearest) {
 // Three bright lights over one white spot: their sum passes the talk's [0..2] range, where its
 // RGBA8 accumulation stops (255 = 2.0); the reference keeps the sum.
 TEST_F(VulkanTest, ReferenceAccumulationKeepsLightBeyondTheTalksRange) {
-  PipelineCache cache(context(), "");
-  RendererDesc ref_desc{kW, kH};
-  ref_desc.precision = GBufferPrecision::reference;
-  DeferredRenderer talk(context(), cache, {kW, kH}), reference(context(), cache, ref_desc);
+  BothPrecisions both(context());
+  DeferredRenderer &talk = both.talk, &reference = both.reference;
   SceneAsset asset;
   add_plane(asset, 20.0f, glm::mat4(1.0f), add_material(asset, material(glm::vec3(1.0f), 1.0f)));
   const auto talk_scene = talk.upload(asset);
@@ -197,10 +202,8 @@ TEST_F(VulkanTest, ReferenceAccumulationKeepsLightBeyondTheTalksRange) {
 // mode) renders its shadow map at full strength; a light around the camera is still drawn from
 // inside (the near-plane test works on the reversed projection too).
 TEST_F(VulkanTest, ReferenceModeMarksEveryLightAndShadowsEveryCaster) {
-  PipelineCache cache(context(), "");
-  RendererDesc ref_desc{kW, kH};
-  ref_desc.precision = GBufferPrecision::reference;
-  DeferredRenderer talk(context(), cache, {kW, kH}), reference(context(), cache, ref_desc);
+  BothPrecisions both(context());
+  DeferredRenderer &talk = both.talk, &reference = both.reference;
   const Scene s;
   const auto talk_scene = talk.upload(s.asset);
   const auto ref_scene = reference.upload(s.asset);

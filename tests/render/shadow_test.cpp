@@ -1,6 +1,7 @@
 // Spot-light shadows: the shadow map pass between query and shading, PCF, bias defaults, the
 // fade by size, and conditional rendering skipping the shadow work of a hidden light.
 #include <cstdio>
+#include <memory>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -155,16 +156,28 @@ TEST_F(VulkanTest, HiddenShadowCastingLightRendersNoShadowMap) {
   }
 }
 
+// The box on the floor under one shadow-casting spot, seen from the front: the scene of the
+// tests of what the shadow path may skip or change.
+struct BoxUnderASpot {
+  PipelineCache cache;
+  DeferredRenderer renderer;
+  const ShadowScene s{false};
+  std::unique_ptr<GpuScene> scene;
+  FrameDescription f;
+  explicit BoxUnderASpot(const Context& ctx)
+      : cache(ctx, ""), renderer(ctx, cache, {kW, kH}), scene(renderer.upload(s.asset)),
+        f(frame_with_shadow(s.asset, *scene, shadow_spot({2.0f, 4.0f, 2.0f}, {0.0f, 0.0f, 0.0f}), {0.0f, 3.0f, 6.0f},
+                            {0.0f, 0.5f, 0.0f})) {}
+};
+
 // A shadow-casting light whose shadow list holds no caster (nothing inside its frustum) gets
 // no shadow map: the image is the unshadowed one and no shadow pass is recorded. With the
 // casters back, the map is rendered again.
 TEST_F(VulkanTest, ShadowCastingLightWithoutCastersRendersNoShadowMapAndTheSameImage) {
-  PipelineCache cache(context(), "");
-  DeferredRenderer renderer(context(), cache, {kW, kH});
-  const ShadowScene s(false);
-  const auto scene = renderer.upload(s.asset);
-  const LocalLight light = shadow_spot({2.0f, 4.0f, 2.0f}, {0.0f, 0.0f, 0.0f});
-  FrameDescription f = frame_with_shadow(s.asset, *scene, light, {0.0f, 3.0f, 6.0f}, {0.0f, 0.5f, 0.0f});
+  BoxUnderASpot box(context());
+  DeferredRenderer& renderer = box.renderer;
+  const GpuScene* scene = box.scene.get();
+  FrameDescription& f = box.f;
   EXPECT_EQ(renderer.render(f, *scene).shadow_maps, 1u);
   f.shadow_lists[0].parts.clear();
   const FrameStats stats = renderer.render(f, *scene);
@@ -178,12 +191,10 @@ TEST_F(VulkanTest, ShadowCastingLightWithoutCastersRendersNoShadowMapAndTheSameI
 // map before its pass too: the same shadow as the stencil-volume path (found by the error
 // benchmark, where the full-screen baseline sampled a stale map).
 TEST_F(VulkanTest, FullScreenLightPassesRenderShadowsLikeVolumes) {
-  PipelineCache cache(context(), "");
-  DeferredRenderer renderer(context(), cache, {kW, kH});
-  const ShadowScene s(false);
-  const auto scene = renderer.upload(s.asset);
-  const FrameDescription f =
-      frame_with_shadow(s.asset, *scene, shadow_spot({2.0f, 4.0f, 2.0f}, {0.0f, 0.0f, 0.0f}), {0.0f, 3.0f, 6.0f}, {0.0f, 0.5f, 0.0f});
+  BoxUnderASpot box(context());
+  DeferredRenderer& renderer = box.renderer;
+  const GpuScene* scene = box.scene.get();
+  const FrameDescription& f = box.f;
   renderer.render(f, *scene);
   const HostImage volumes = renderer.read_output();
   renderer.settings().light_volumes = false;
@@ -198,12 +209,10 @@ TEST_F(VulkanTest, FullScreenLightPassesRenderShadowsLikeVolumes) {
 // and 16 taps change the image only along the shadow's edge (a few percent of the pixels), and
 // the two differ from each other there.
 TEST_F(VulkanTest, ShadowFilterTapsChangeOnlyThePenumbra) {
-  PipelineCache cache(context(), "");
-  DeferredRenderer renderer(context(), cache, {kW, kH});
-  const ShadowScene s(false);
-  const auto scene = renderer.upload(s.asset);
-  const FrameDescription f =
-      frame_with_shadow(s.asset, *scene, shadow_spot({2.0f, 4.0f, 2.0f}, {0.0f, 0.0f, 0.0f}), {0.0f, 3.0f, 6.0f}, {0.0f, 0.5f, 0.0f});
+  BoxUnderASpot box(context());
+  DeferredRenderer& renderer = box.renderer;
+  const GpuScene* scene = box.scene.get();
+  const FrameDescription& f = box.f;
   auto render_with = [&](uint32_t taps) {
     renderer.settings().shadow_filter_taps = taps;
     renderer.render(f, *scene);

@@ -215,6 +215,10 @@ struct FrameStats {
   double frame_ms = 0.0;  // submit to fence signalled, wall clock
 };
 
+// The reference mode's reversed Z applied to a projection: clip depth z' = w - z (near 1, far
+// 0). Its own inverse: applied twice it gives `proj` back.
+glm::mat4 reversed_z_projection(const glm::mat4& proj);
+
 // Vulkan perspective projection: right-handed view space, depth 0..1, Y flipped.
 glm::mat4 perspective(float yfov, float aspect, float znear, float zfar);
 

@@ -1,6 +1,7 @@
 // Image comparison with idiff's semantics, through OpenImageIO's ImageBufAlgo::compare: the one
 // definition the golden-image tests (tests/support/golden.h) and the replay frame checks
-// (halogen_replay) both use.
+// (halogen_replay) both use; and the other ImageBufAlgo operations those and the benchmarks
+// need (difference images, resampling).
 //   a pixel fails when any channel differs by more than `fail`;
 //   the comparison fails when more than `fail_percent` % of pixels fail, or any channel of any
 //   pixel differs by more than `hard_fail`.
@@ -35,5 +36,8 @@ ImageComparison compare_images(const HostImage& rendered, const HostImage& golde
 
 // Writes |a - b| * gain (alpha forced to 1) to `path` (PNG); a and b must have the same size.
 void write_diff_image(const HostImage& a, const HostImage& b, float gain, const std::string& path);
+
+// `image` resampled to w x h with bilinear interpolation (ImageBufAlgo::resample), same type.
+HostImage resize_image(const HostImage& image, uint32_t w, uint32_t h);
 
 }  // namespace halogen::render

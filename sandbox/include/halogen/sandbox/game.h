@@ -73,6 +73,9 @@ class Game {
   void build_collision();
   void spawn_player();
   void place_held_items();
+  // Both extracts end here: the jobs, the level's ambient and background, the view kept as the
+  // next frame's previous one.
+  void extract_from(const gameplay::CameraView& camera, render::FrameDescription& frame);
 
   Level level_;
   jobs::JobScheduler& jobs_;

@@ -4,8 +4,9 @@
 // the state). The format (version 2, little-endian) is documented in docs/REPLAYS.md:
 //   "HGREPLAY" | u32 version | header | inputs | markers | state hashes | u64 XXH3-64 of all
 //   bytes before it
-// Inputs are delta-coded (a tick equal to the one before costs nothing beyond its run length),
-// so an idle minute is a few bytes and a minute of constant mouse look about 1.3 KB per second.
+// Inputs are delta-coded: a run of ticks equal to the one before costs a mask byte and its
+// length, a tick whose look changes 9 bytes. An idle minute is a few bytes; the recorded
+// replays take 9 to 27 KB per minute, the per-tick state hashes 202 KB (docs/REPLAYS.md).
 //
 // Loading checks the checksum first and then every field and length: a truncated, corrupt,
 // wrong-version or otherwise bad file is a render::Error naming the file and the problem,
@@ -14,7 +15,9 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "halogen/gameplay/player.h"
@@ -60,7 +63,7 @@ Replay load_replay(const std::string& path);
 Replay parse_replay(const std::string& bytes, const std::string& name);
 std::string serialize_replay(const Replay& replay);
 // The trailing checksum of a file whose bytes before it are `body` (XXH3-64).
-uint64_t replay_checksum(const std::string& body);
+uint64_t replay_checksum(std::string_view body);
 
 // This build's simulation settings: the tick, the player's movement constants, the script
 // budgets, the decal cap.
@@ -84,5 +87,9 @@ struct Divergence {
   std::vector<std::string> parts;
   std::string describe() const;
 };
+
+// The divergence at `tick` (1-based) when `actual` differs from the replay's recorded hash of
+// that tick; none when it matches or the replay recorded none for it.
+std::optional<Divergence> compare_to_recording(const Replay& replay, uint64_t tick, const StateHash& actual);
 
 }  // namespace halogen::sandbox
