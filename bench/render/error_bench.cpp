@@ -167,7 +167,10 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
                          l.shadow_off_size = off;
                          l.shadow_fade_start = off > 0.0f ? off * 2.33f : 0.0f;
                        })});
-    out.push_back({"light_volumes", "off", [](FrameDescription&, render::RendererSettings& s) { s.light_volumes = false; }});
+    for (auto m : {render::LightingMethod::full_screen, render::LightingMethod::tiled,
+                   render::LightingMethod::forward_single_pass, render::LightingMethod::forward_multi_pass})
+      out.push_back({"lighting", render::lighting_method_name(m),
+                     [m](FrameDescription&, render::RendererSettings& s) { s.lighting = m; }});
     out.push_back({"conditional_rendering", "off",
                    [](FrameDescription&, render::RendererSettings& s) { s.conditional_rendering = false; }});
   }
@@ -259,7 +262,7 @@ Floor measure_floor(const render::Context& ctx, render::PipelineCache& cache, ui
   l.position = {0.0f, 1.0f, 0.0f};
   l.radius = 50.0f;
   lit.lights.push_back(l);
-  r.settings().light_volumes = false;  // one full-screen light: every pixel shaded once
+  r.settings().lighting = render::LightingMethod::full_screen;  // one full-screen light: every pixel shaded once
   Floor f;
   std::vector<double> clear, fill, shade;
   for (int i = 0; i < frames + 1; ++i) {

@@ -108,9 +108,9 @@ void BM_LightGrid64(benchmark::State& state) {
       l.color = glm::vec3(0.4f + 0.6f * float(x) / 7.0f, 0.8f, 1.0f - 0.5f * float(z) / 7.0f);
       f.lights.push_back(l);
     }
-  bench().renderer.settings().light_volumes = state.range(0) != 0;
+  bench().renderer.settings().lighting = state.range(0) != 0 ? render::LightingMethod::stencil_volumes : render::LightingMethod::full_screen;
   run_frames(state, f, *fl.scene, {"light_query", "lighting"});
-  bench().renderer.settings().light_volumes = true;
+  bench().renderer.settings().lighting = render::LightingMethod::stencil_volumes;
 }
 BENCHMARK(BM_LightGrid64)->ArgName("volumes")->Arg(1)->Arg(0)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(10);
 

@@ -1,4 +1,6 @@
 // Included by every Halogen shader: the shared C++/GLSL definitions and set 0 (per view).
+#ifndef HALOGEN_COMMON_GLSL
+#define HALOGEN_COMMON_GLSL
 #include "halogen/render/shared/gbuffer_encoding.h"
 #include "halogen/render/shared/shader_interface.h"
 
@@ -34,3 +36,7 @@ vec3 view_position_from_depth(vec2 uv, float stored) {
   return gbuffer_is_weapon_depth(stored) ? view_position_from_depth(u_view.inv_weapon_proj, uv, gbuffer_weapon_depth(stored))
                                          : view_position_from_depth(u_view.inv_proj, uv, gbuffer_world_depth(stored));
 }
+
+// set 0, binding 2 (the tiled and forward lighting methods): every local light of the frame.
+layout(set = 0, binding = 2, std430) readonly buffer LocalLightBlock { LocalLightData u_local_lights[]; };
+#endif

@@ -17,6 +17,10 @@ layout(location = 1) out vec4 v_tangent;  // view space, w = bitangent sign
 layout(location = 2) out vec2 v_uv;
 layout(location = 3) out vec4 v_clip;
 layout(location = 4) out vec4 v_prev_clip;
+layout(location = 5) flat out uint v_draw;  // forward lighting: the draw's light list
+// (The forward multi-pass draws every surface again with depth EQUAL through this same shader:
+// the same code on the same inputs gives the same position bits. `invariant gl_Position`
+// would say so, but glslang decorates a struct member with it, which SPIR-V rejects.)
 
 void main() {
   DrawData d = u_draws[gl_InstanceIndex];
@@ -25,5 +29,6 @@ void main() {
   v_uv = in_uv;
   v_clip = d.world_view_proj * vec4(in_position, 1.0);
   v_prev_clip = d.prev_world_view_proj * vec4(in_prev_position, 1.0);
+  v_draw = gl_InstanceIndex;
   gl_Position = v_clip;
 }

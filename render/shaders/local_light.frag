@@ -2,7 +2,7 @@
 // Point and spot lights: runs on the pixels the stencil marked inside the light volume, reads
 // and unpacks the G-buffer, rebuilds the position from depth, adds Phong into RT0.
 #extension GL_GOOGLE_include_directive : require
-#include "common.glsl"
+#include "local_light.glsl"
 
 layout(set = 1, binding = 0) uniform sampler2D u_normal;       // RT1
 layout(set = 1, binding = 1) uniform sampler2D u_motion_spec;  // RT2
@@ -26,13 +26,9 @@ void main() {
   float range = u_light.params.w;
   if (is_background_depth(depth) || (range < 1.5 && gbuffer_is_weapon_depth(depth) != (range > 0.5))) discard;
   vec3 position = view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, depth);
-  vec3 to_light = u_light.position_radius.xyz - position;
-  float distance = length(to_light);
-  vec3 l = to_light / max(distance, 1e-6);
-  float attenuation = light_attenuation(distance, u_light.position_radius.w);
-  if (u_light.params.y > 0.5)
-    attenuation *= spot_falloff(dot(-l, u_light.direction_cos_outer.xyz), u_light.direction_cos_outer.w,
-                                u_light.params.x);
+  vec3 l;
+  float distance;
+  float attenuation = local_light_attenuation(u_light, position, l, distance);
   vec3 n = gbuffer_decode_normal(texelFetch(u_normal, pixel, 0).xy);
   if (u_light.params.z >= 0.0 && attenuation > 0.0) {
     // k x k PCF (RendererSettings::shadow_filter_taps; 3x3 by default), each tap a hardware 2x2

@@ -43,15 +43,19 @@ static_assert(2 * kCascadeSize == kShadowSize);  // the sun's 2x2 cascade tiles 
 enum Pass : uint32_t {
   kPassGeometry,
   kPassWeapon,
+  kPassForwardLights,  // forward_multi_pass: each object again per light
   kPassDecals,
   kPassLightQuery,
   kPassSunShadow,
   kPassLighting,
+  kPassTiledLights,  // tiled: the compute dispatch
   kPassOutput,
   kPassCount
 };
-constexpr const char* kPassNames[kPassCount] = {"geometry",   "weapon",   "decals", "light_query",
-                                                "sun_shadow", "lighting", "output"};
+constexpr const char* kPassNames[kPassCount] = {"geometry",    "weapon",     "forward_lights", "decals",      "light_query",
+                                                "sun_shadow",  "lighting",   "tiled_lights",   "output"};
+
+constexpr uint32_t kTileSize = 16;  // tiled_lights.glsl's workgroup
 
 // Stencil after the geometry and weapon passes: kDecalReceiverStencil where a decal may land
 // (static world surfaces), 0 elsewhere (kDrawNoDecals parts, the weapon, the sky). The light
@@ -85,8 +89,10 @@ OwnedDescriptorSetLayout make_set_layout(const Context& ctx, std::initializer_li
 }
 
 OwnedPipelineLayout make_pipeline_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayout> sets,
-                                         uint32_t push_bytes) {
-  VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, push_bytes};
+                                         uint32_t push_bytes,
+                                         VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT |
+                                                                          VK_SHADER_STAGE_FRAGMENT_BIT) {
+  VkPushConstantRange push{push_stages, 0, push_bytes};
   VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   info.setLayoutCount = static_cast<uint32_t>(sets.size());
   info.pSetLayouts = sets.begin();
@@ -165,6 +171,14 @@ void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h, DepthRange range 
 }
 
 }  // namespace
+
+const char* lighting_method_name(LightingMethod method) {
+  static constexpr const char* kNames[] = {"stencil_volumes", "full_screen", "tiled", "forward_single_pass",
+                                           "forward_multi_pass"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(LightingMethod::count));
+  const auto i = static_cast<std::size_t>(method);
+  return i < std::size(kNames) ? kNames[i] : "unknown";
+}
 
 const char* gbuffer_view_name(GBufferView view) {
   static constexpr const char* names[] = {"final",  "albedo", "normals",       "spec_power", "spec_intensity",
@@ -275,7 +289,7 @@ struct DeferredRenderer::Impl {
   // Local lights: [mode] for query and shade; marking is one pipeline.
   OwnedPipeline light_mark_pipeline;              // in the query pass (depth-stencil only)
   OwnedPipeline light_mark_in_lighting_pipeline;  // in the lighting pass (RT0 attached, not written)
-  OwnedPipeline light_fullscreen_pipeline;        // RendererSettings::light_volumes off
+  OwnedPipeline light_fullscreen_pipeline;        // LightingMethod::full_screen
   OwnedPipeline light_query_pipeline[3];
   OwnedPipeline light_shade_pipeline[3];
   Buffer volume_vertices;
@@ -289,6 +303,26 @@ struct DeferredRenderer::Impl {
   Buffer predicates;  // one uint32 per light: its query result, read by conditional rendering
   OwnedPipeline output_pipeline;           // into kOutputFormat
   OwnedPipeline output_external_pipeline;  // into desc.external_format
+
+  // The tiled and forward lighting methods (RendererSettings::lighting): every light of the
+  // frame in one buffer, and their pipelines, made the first time a frame uses the method.
+  Buffer local_light_buffer;  // LocalLightData per light (set 0, binding 2)
+  std::size_t local_light_capacity = 0;
+  Buffer forward_list_buffer;  // forward_single_pass: per draw its light list (set 0, binding 3)
+  std::size_t forward_list_capacity = 0;
+  // Per draw (world parts, then the weapon's): [2d] first entry, [2d + 1] count; the lists follow.
+  std::vector<uint32_t> forward_lists;
+  // forward_multi_pass: per light, its draws: light_first_draw[l] .. light_first_draw[l + 1].
+  std::vector<uint32_t> light_first_draw;
+  std::vector<uint32_t> light_draw_list;
+  OwnedPipelineLayout forward_pipeline_layout;  // the geometry sets + the light's index
+  OwnedPipeline forward_single_pipeline[4];     // [2 * skinned + double-sided]
+  OwnedPipeline forward_multi_pipeline[4];
+  OwnedDescriptorSetLayout tiled_layout;  // set 1 (tiled): RT1, RT2, RT3, depth, RT0 as storage
+  OwnedPipelineLayout tiled_pipeline_layout;
+  OwnedPipeline tiled_pipeline;
+  VkDescriptorSet tiled_set = VK_NULL_HANDLE;
+  uint32_t lights_unshadowed = 0;  // this frame's, by prepare_lights
 
   // Decals: the pass's set 1 (depth, the kinds' albedo and normal arrays, DecalData per decal),
   // the unit cube drawn per decal, and what each kind sets per decal.
@@ -387,8 +421,11 @@ struct DeferredRenderer::Impl {
     }
     constexpr VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     constexpr VkShaderStageFlags fs = VK_SHADER_STAGE_FRAGMENT_BIT;
-    frame_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, vf, nullptr},
-                                         {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}});
+    constexpr VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+    frame_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, vf | cs, nullptr},
+                                         {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+                                         {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs | cs, nullptr},
+                                         {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs, nullptr}});
     material_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, fs, nullptr},
                                             {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 5, fs, nullptr}});
     gbuffer_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
@@ -400,6 +437,11 @@ struct DeferredRenderer::Impl {
                                            {6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
                                            {7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, fs, nullptr}});
     output_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr}});
+    tiled_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
+                                         {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
+                                         {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
+                                         {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
+                                         {4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr}});
     decal_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
                                          {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
                                          {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
@@ -410,42 +452,79 @@ struct DeferredRenderer::Impl {
                   sizeof(shader::SkyData) <= 128);
     light_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout}, sizeof(shader::LocalLightData));
     output_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout, output_layout}, sizeof(uint32_t));
+    forward_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, sizeof(uint32_t));
+    tiled_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, tiled_layout}, sizeof(uint32_t), cs);
   }
 
-  void create_pipelines() {
-    const VkFormat ds = depth_format;
+  // The geometry pass's pipeline description for a kind of part (static or skinned, single-
+  // or double-sided).
+  GraphicsPipelineDesc geometry_desc(bool skinned, bool double_sided) const {
     GraphicsPipelineDesc g;
     g.layout = geometry_pipeline_layout;
-    g.vertex_shader = "gbuffer.vert";
+    g.vertex_shader = skinned ? "gbuffer_skinned.vert" : "gbuffer.vert";
     g.fragment_shader = "gbuffer.frag";
     g.vertex_bindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
     g.vertex_attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
                            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
                            {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, tangent)},
                            {3, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+    if (skinned) {  // last frame's skinned positions at binding 1 (motion vectors)
+      g.vertex_bindings.push_back({1, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX});
+      g.vertex_attributes.push_back({4, 1, VK_FORMAT_R32G32B32_SFLOAT, 0});
+    }
     g.color_formats = {accumulation_format, normal_format, kMotionSpecFormat, kAlbedoFormat};
-    g.depth_format = ds;
-    g.stencil_format = ds;
+    g.depth_format = depth_format;
+    g.stencil_format = depth_format;
     g.depth_test = true;
     g.depth_write = true;
     g.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
     // glTF's front faces are counter-clockwise; the projection's Y flip keeps them so on screen
     // (Vulkan decides winding in framebuffer space, whose Y points down).
     g.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-    g.cull = VK_CULL_MODE_BACK_BIT;
+    g.cull = double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
     // Every surface writes the stencil: kDecalReceiverStencil or 0 (the reference, per draw).
     g.stencil_test = true;
     g.stencil_front = g.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP,
                                         VK_COMPARE_OP_ALWAYS, 0xFF, 0xFF, 0};
-    geometry_pipeline = make_pipeline(g);
-    g.cull = VK_CULL_MODE_NONE;
-    geometry_double_sided_pipeline = make_pipeline(g);
-    g.vertex_shader = "gbuffer_skinned.vert";
-    g.vertex_bindings.push_back({1, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX});
-    g.vertex_attributes.push_back({4, 1, VK_FORMAT_R32G32B32_SFLOAT, 0});
-    geometry_skinned_pipeline[1] = make_pipeline(g);
-    g.cull = VK_CULL_MODE_BACK_BIT;
-    geometry_skinned_pipeline[0] = make_pipeline(g);
+    return g;
+  }
+
+  // The pipelines of the tiled and forward methods, the first time a frame uses one.
+  void ensure_method_pipelines(LightingMethod method) {
+    if (method == LightingMethod::tiled && !tiled_pipeline) {
+      tiled_pipeline = create_compute_pipeline(ctx, cache.handle(), tiled_pipeline_layout,
+                                               reference ? "tiled_lights_reference.comp" : "tiled_lights.comp",
+                                               {reference ? 1u : 0u});
+    }
+    if (method == LightingMethod::forward_single_pass && !forward_single_pipeline[0]) {
+      for (int k = 0; k < 4; ++k) {
+        GraphicsPipelineDesc g = geometry_desc(k >= 2, k % 2 == 1);
+        g.specialization = {reference ? 1u : 0u, 1u};  // kForwardLights
+        g.reversed_depth = reversed_z;
+        forward_single_pipeline[k] = create_graphics_pipeline(ctx, cache.handle(), g);
+      }
+    }
+    if (method == LightingMethod::forward_multi_pass && !forward_multi_pipeline[0]) {
+      for (int k = 0; k < 4; ++k) {
+        GraphicsPipelineDesc g = geometry_desc(k >= 2, k % 2 == 1);
+        g.layout = forward_pipeline_layout;
+        g.fragment_shader = "forward_light.frag";
+        g.color_formats = {accumulation_format};
+        g.blend = {additive_blend()};
+        g.depth_write = false;
+        g.depth_compare = VK_COMPARE_OP_EQUAL;  // the surface the geometry pass kept, no other
+        g.stencil_test = false;
+        forward_multi_pipeline[k] = make_pipeline(g);
+      }
+    }
+  }
+
+  void create_pipelines() {
+    const VkFormat ds = depth_format;
+    geometry_pipeline = make_pipeline(geometry_desc(false, false));
+    geometry_double_sided_pipeline = make_pipeline(geometry_desc(false, true));
+    geometry_skinned_pipeline[0] = make_pipeline(geometry_desc(true, false));
+    geometry_skinned_pipeline[1] = make_pipeline(geometry_desc(true, true));
 
     GraphicsPipelineDesc sun;
     sun.layout = light_pipeline_layout;
@@ -617,6 +696,9 @@ struct DeferredRenderer::Impl {
       d.height = h;
       d.format = formats[i];
       d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+      // RT0 is also the tiled method's storage image: the talk's sRGB target through a UNORM
+      // view (sRGB formats have no storage support), the reference's RGBA16F as it is.
+      if (i == 0) d.storage_format = reference ? accumulation_format : VK_FORMAT_R8G8B8A8_UNORM;
       gbuffer[i] = Image(ctx, d);
     }
     ImageDesc dd;
@@ -636,20 +718,21 @@ struct DeferredRenderer::Impl {
   void create_frame_resources() {
     view_buffer = Buffer(ctx, sizeof(shader::ViewData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
     VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 3},
-                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4},
-                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 10}};
+                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 8},
+                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 14},
+                                    {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = 5;
-    pool_info.poolSizeCount = 3;
+    pool_info.maxSets = 6;
+    pool_info.poolSizeCount = 4;
     pool_info.pPoolSizes = sizes;
     VkDescriptorPool p;
     HALOGEN_VK(vkCreateDescriptorPool(ctx.device(), &pool_info, nullptr, &p));
     pool = OwnedDescriptorPool(ctx.device(), p);
-    VkDescriptorSetLayout layouts[] = {frame_layout, gbuffer_layout, output_layout, frame_layout, decal_layout};
-    VkDescriptorSet sets[5];
+    VkDescriptorSetLayout layouts[] = {frame_layout, gbuffer_layout, output_layout, frame_layout, decal_layout, tiled_layout};
+    VkDescriptorSet sets[6];
     VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     alloc.descriptorPool = pool;
-    alloc.descriptorSetCount = 5;
+    alloc.descriptorSetCount = 6;
     alloc.pSetLayouts = layouts;
     HALOGEN_VK(vkAllocateDescriptorSets(ctx.device(), &alloc, sets));
     frame_set = sets[0];
@@ -657,7 +740,10 @@ struct DeferredRenderer::Impl {
     output_set = sets[2];
     shadow_frame_set = sets[3];
     decal_set = sets[4];
+    tiled_set = sets[5];
     ensure_draw_capacity(256);
+    ensure_local_light_capacity(64);
+    ensure_forward_list_capacity(1024);
     create_decal_resources();
     ImageDesc sd;
     sd.width = sd.height = kShadowSize;
@@ -852,6 +938,21 @@ struct DeferredRenderer::Impl {
     }
   }
 
+  void ensure_local_light_capacity(std::size_t lights) {
+    if (lights <= local_light_capacity) return;
+    local_light_capacity = std::max(lights, local_light_capacity * 2);
+    local_light_buffer = Buffer(ctx, local_light_capacity * sizeof(shader::LocalLightData),
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    write_buffer_descriptor(frame_set, 2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, local_light_buffer, VK_WHOLE_SIZE);
+  }
+
+  void ensure_forward_list_capacity(std::size_t entries) {
+    if (entries <= forward_list_capacity) return;
+    forward_list_capacity = std::max(entries, forward_list_capacity * 2);
+    forward_list_buffer = Buffer(ctx, forward_list_capacity * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    write_buffer_descriptor(frame_set, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, forward_list_buffer, VK_WHOLE_SIZE);
+  }
+
   void ensure_draw_capacity(std::size_t draws) {
     if (draws <= draw_capacity) return;
     draw_capacity = std::max<std::size_t>(draws, draw_capacity * 2);
@@ -899,6 +1000,17 @@ struct DeferredRenderer::Impl {
       w[i].pImageInfo = infos[i];
     }
     vkUpdateDescriptorSets(ctx.device(), 8, w, 0, nullptr);
+    // The tiled method's set: the same G-buffer textures, RT0 as a storage image.
+    VkDescriptorImageInfo rt0{VK_NULL_HANDLE, gbuffer[0].storage_view(), VK_IMAGE_LAYOUT_GENERAL};
+    for (uint32_t i = 0; i < 5; ++i) {
+      w[i] = VkWriteDescriptorSet{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      w[i].dstSet = tiled_set;
+      w[i].dstBinding = i;
+      w[i].descriptorCount = 1;
+      w[i].descriptorType = i < 4 ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER : VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+      w[i].pImageInfo = i < 4 ? &g[i] : &rt0;
+    }
+    vkUpdateDescriptorSets(ctx.device(), 5, w, 0, nullptr);
   }
 
   void write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h, const RendererSettings& settings) {
@@ -1019,7 +1131,11 @@ struct DeferredRenderer::Impl {
     return glm::vec4(0.5f * (lo + hi), 0.5f * glm::length(hi - lo));
   }
 
-  void prepare_lights(const FrameDescription& frame, const GpuScene& scene, bool volumes, uint32_t w, uint32_t h) {
+  void prepare_lights(const FrameDescription& frame, const GpuScene& scene, LightingMethod method, uint32_t w, uint32_t h) {
+    const bool volumes = method == LightingMethod::stencil_volumes;
+    // Only the light passes (volumes or full screen) render local shadow maps.
+    const bool shadow_maps = volumes || method == LightingMethod::full_screen;
+    lights_unshadowed = 0;
     light_draws.clear();
     weapon_light_index.assign(frame.lights.size(), -1);
     weapon_light_draws.clear();
@@ -1051,8 +1167,12 @@ struct DeferredRenderer::Impl {
       ld.shadow_strength = shadow_strength(light, reference ? std::numeric_limits<float>::infinity() : v.angular_size);
       if (ld.shadow_strength > 0.0f && light.shadow_list >= 0 &&
           light.shadow_list < static_cast<int32_t>(frame.shadow_lists.size()) &&
-          !frame.shadow_lists[light.shadow_list].parts.empty())
-        ld.shadow = light.shadow_list;
+          !frame.shadow_lists[light.shadow_list].parts.empty()) {
+        if (shadow_maps)
+          ld.shadow = light.shadow_list;
+        else
+          lights_unshadowed += 1;
+      }
       // Volumes shade the world's depth range; full-screen passes shade every pixel.
       ld.push.params = glm::vec4(std::cos(std::clamp(light.inner_angle, 0.0f, outer)), spot ? 1.0f : 0.0f,
                                  ld.shadow >= 0 ? float(ld.shadow) : -1.0f, volumes ? 0.0f : 2.0f);
@@ -1264,6 +1384,10 @@ struct DeferredRenderer::Impl {
     ran_sun_mark = false;
     ran_sun_reach = false;
     const VkImageAspectFlags ds_aspect = depth.aspect();
+    const bool has_geometry = !frame.opaque.empty();
+    const uint32_t light_count = has_geometry ? static_cast<uint32_t>(frame.lights.size()) : 0;
+    const LightingMethod method = settings.lighting;
+    const bool forward_single = method == LightingMethod::forward_single_pass && light_count > 0;
 
     // --- geometry pass ---
     for (const Image& rt : gbuffer)
@@ -1313,9 +1437,11 @@ struct DeferredRenderer::Impl {
         const DrawPart& part = parts[i];
         const GpuPrimitive& prim = scene.primitives()[part.primitive];  // validated
         const bool double_sided = (part.flags & kDrawDoubleSided) != 0;
-        VkPipeline pso = part.skinned_vertex_offset >= 0 ? geometry_skinned_pipeline[double_sided ? 1 : 0].get()
-                         : double_sided             ? geometry_double_sided_pipeline.get()
-                                                    : geometry_pipeline.get();
+        const bool skinned = part.skinned_vertex_offset >= 0;
+        VkPipeline pso = forward_single ? forward_single_pipeline[2 * skinned + double_sided].get()
+                         : skinned      ? geometry_skinned_pipeline[double_sided ? 1 : 0].get()
+                         : double_sided ? geometry_double_sided_pipeline.get()
+                                        : geometry_pipeline.get();
         if (pso != bound) {
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
           bound = pso;
@@ -1372,12 +1498,66 @@ struct DeferredRenderer::Impl {
     image_barrier(cmd, depth.handle(), ds_aspect, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, kLightingDepthLayout,
                   VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                      VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT |
+                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                   VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
     VkRenderingAttachmentInfo depth_read =
         depth_attachment(depth.view(), kLightingDepthLayout, VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_NONE);
+
+    // --- forward multi-pass: each object again per light that reaches it, into RT0 ---
+    if (method == LightingMethod::forward_multi_pass && light_count > 0 && !light_draw_list.empty()) {
+      timestamp(2 * kPassForwardLights);
+      const VkRenderingAttachmentInfo rt0 = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
+      VkRenderingInfo fi = ri;
+      fi.colorAttachmentCount = 1;
+      fi.pColorAttachments = &rt0;
+      fi.pDepthAttachment = fi.pStencilAttachment = &depth_read;
+      vkCmdBeginRendering(cmd, &fi);
+      VkDeviceSize zero = 0;
+      VkBuffer vb = scene.vertices().handle();
+      vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+      vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, forward_pipeline_layout, 0, 1, &frame_set, 0,
+                              nullptr);
+      const auto world_draws = static_cast<uint32_t>(frame.opaque.size());
+      VkPipeline bound = VK_NULL_HANDLE;
+      uint32_t bound_material = UINT32_MAX;
+      int bound_vertices = 0;
+      int bound_range = -1;  // 0 world, 1 weapon
+      for (uint32_t l = 0; l < light_count; ++l) {
+        vkCmdPushConstants(cmd, forward_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof l, &l);
+        for (uint32_t k = light_first_draw[l]; k < light_first_draw[l + 1]; ++k) {
+          const uint32_t d = light_draw_list[k];
+          const DrawPart& part = d < world_draws ? frame.opaque[d] : frame.weapon[d - world_draws];
+          const GpuPrimitive& prim = scene.primitives()[part.primitive];
+          const int range = d < world_draws ? 0 : 1;
+          if (range != bound_range) {
+            set_viewport(cmd, w, h, range ? DepthRange::weapon : DepthRange::world, reversed_z);
+            bound_range = range;
+          }
+          const bool skinned = part.skinned_vertex_offset >= 0;
+          VkPipeline pso = forward_multi_pipeline[2 * skinned + ((part.flags & kDrawDoubleSided) != 0)];
+          if (pso != bound) {
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
+            bound = pso;
+          }
+          if (part.material != bound_material) {
+            VkDescriptorSet set = scene.material_set(part.material);
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, forward_pipeline_layout, 1, 1, &set, 0,
+                                    nullptr);
+            bound_material = part.material;
+          }
+          const int32_t base = bind_part_vertices(scene, part, prim, true, bound_vertices);
+          vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, d);
+        }
+      }
+      vkCmdEndRendering(cmd);
+      attachment_barrier(cmd);  // RT0's blends before the decals and the lighting pass load it
+      timestamp(2 * kPassForwardLights + 1);
+      ran[kPassForwardLights] = true;
+    }
 
     // --- decal pass: box volumes blending a subset of the G-buffer (decal.frag) ---
     if (!frame.decals.empty() && !frame.opaque.empty()) {
@@ -1424,16 +1604,18 @@ struct DeferredRenderer::Impl {
     }
 
     // --- light passes ---
-    // RT1..RT3 become textures.
+    // RT1..RT3 become textures (of the light passes, or of the tiled method's compute shader).
     for (uint32_t i = 1; i < kGBufferTargets; ++i)
       image_barrier(cmd, gbuffer[i].handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
 
-    const bool has_geometry = !frame.opaque.empty();
-    const uint32_t light_count = has_geometry ? static_cast<uint32_t>(frame.lights.size()) : 0;
-    const bool volumes = settings.light_volumes;
+    const bool volumes = method == LightingMethod::stencil_volumes;
+    const bool full_screen = method == LightingMethod::full_screen;
+    // The local lights the light passes shade (the other methods shade them elsewhere).
+    const uint32_t pass_lights = volumes || full_screen ? light_count : 0;
     const bool conditional =
         volumes && settings.conditional_rendering && ctx.info().conditional_rendering && ctx.cmd_begin_conditional_rendering;
 
@@ -1478,7 +1660,7 @@ struct DeferredRenderer::Impl {
 
     // Pass 1, "determine lit pixels": per light, mark the stencil with its back faces, then
     // count the pixels inside the volume with an occlusion query over its front faces.
-    if (light_count > 0 && volumes) {
+    if (pass_lights > 0 && volumes) {
       timestamp(2 * kPassLightQuery);
       VkRenderingInfo qi = ri;
       qi.colorAttachmentCount = 0;
@@ -1489,7 +1671,7 @@ struct DeferredRenderer::Impl {
       set_viewport(cmd, w, h, DepthRange::world, reversed_z);
       bind_volumes();
       const VkQueryControlFlags precise = ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0;
-      for (uint32_t i = 0; i < light_count; ++i) {
+      for (uint32_t i = 0; i < pass_lights; ++i) {
         const LightDraw& ld = light_draws[i];
         clear_stencil_on_wrap(i);
         if (ld.mode == VolumeMode::marked) {
@@ -1506,7 +1688,7 @@ struct DeferredRenderer::Impl {
       vkCmdEndRendering(cmd);
       attachment_barrier(cmd);  // the query pass's stencil writes before the lighting pass clears it
       // The query results become the predicates of conditional rendering.
-      query_to_predicate(occlusion, 0, light_count, predicates);
+      query_to_predicate(occlusion, 0, pass_lights, predicates);
       timestamp(2 * kPassLightQuery + 1);
       ran[kPassLightQuery] = true;
     }
@@ -1543,7 +1725,7 @@ struct DeferredRenderer::Impl {
     // rendering (lights whose query found nothing are skipped by the GPU): re-mark, shade
     // marked pixels only.
     const bool suns = has_geometry && !frame.suns.empty();
-    if (suns || light_count > 0 || frame.sky.enabled) {
+    if (suns || pass_lights > 0 || frame.sky.enabled) {
       timestamp(2 * kPassLighting);
       const VkRenderingInfo li = rt0_pass(&stencil_clear);
       vkCmdBeginRendering(cmd, &li);
@@ -1586,11 +1768,11 @@ struct DeferredRenderer::Impl {
           vkCmdDraw(cmd, 3, 1, 0, 0);
         }
       }
-      if (light_count > 0) bind_volumes();
+      if (pass_lights > 0) bind_volumes();
       if (volumes) set_viewport(cmd, w, h, DepthRange::world, reversed_z);
-      if (!volumes && light_count > 0) {  // the baseline: one full-screen pass per light
+      if (full_screen && pass_lights > 0) {  // the baseline: one full-screen pass per light
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_fullscreen_pipeline);
-        for (uint32_t i = 0; i < light_count; ++i) {
+        for (uint32_t i = 0; i < pass_lights; ++i) {
           if (light_draws[i].shadow >= 0) {  // its shadow map first, as with volumes (no query to skip it)
             vkCmdEndRendering(cmd);
             record_shadow_map(frame, scene, light_draws[i].shadow, i, false, settings, stats);
@@ -1606,7 +1788,7 @@ struct DeferredRenderer::Impl {
           vkCmdDraw(cmd, 3, 1, 0, 0);
         }
       }
-      for (uint32_t i = 0; volumes && i < light_count; ++i) {
+      for (uint32_t i = 0; volumes && i < pass_lights; ++i) {
         const LightDraw& ld = light_draws[i];
         if (ld.shadow >= 0) {  // "If light contributes to screen: render shadow map", then shade
           vkCmdEndRendering(cmd);
@@ -1642,11 +1824,33 @@ struct DeferredRenderer::Impl {
       ran[kPassLighting] = true;
     }
 
+    // --- tiled lights: one compute dispatch, a workgroup per 16x16 tile, adding into RT0 ---
+    VkImageLayout rt0_layout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    VkPipelineStageFlags2 rt0_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    VkAccessFlags2 rt0_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+    if (method == LightingMethod::tiled && light_count > 0) {
+      timestamp(2 * kPassTiledLights);
+      image_barrier(cmd, gbuffer[0].handle(), VK_IMAGE_ASPECT_COLOR_BIT, rt0_layout, VK_IMAGE_LAYOUT_GENERAL, rt0_stage,
+                    rt0_access | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+      rt0_layout = VK_IMAGE_LAYOUT_GENERAL;
+      rt0_stage = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+      rt0_access = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, tiled_pipeline);
+      VkDescriptorSet sets[] = {frame_set, tiled_set};
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, tiled_pipeline_layout, 0, 2, sets, 0, nullptr);
+      vkCmdPushConstants(cmd, tiled_pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof light_count, &light_count);
+      const uint32_t gx = (w + kTileSize - 1) / kTileSize;
+      const uint32_t gy = (h + kTileSize - 1) / kTileSize;
+      vkCmdDispatch(cmd, gx, gy, 1);
+      stats.tiles = gx * gy;
+      timestamp(2 * kPassTiledLights + 1);
+      ran[kPassTiledLights] = true;
+    }
+
     // --- output pass ---
-    image_barrier(cmd, gbuffer[0].handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    image_barrier(cmd, gbuffer[0].handle(), VK_IMAGE_ASPECT_COLOR_BIT, rt0_layout, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  rt0_stage, rt0_access, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     image_barrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                   VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
@@ -1686,6 +1890,65 @@ struct DeferredRenderer::Impl {
                   VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
     return ran;
+  }
+
+  // The tiled and forward methods' light buffer: every light's LocalLightData (prepare_lights
+  // made them) in frame order.
+  void write_local_lights() {
+    ensure_local_light_capacity(light_draws.size());
+    auto* out = static_cast<shader::LocalLightData*>(local_light_buffer.mapped());
+    for (std::size_t i = 0; i < light_draws.size(); ++i) out[i] = light_draws[i].push;
+  }
+
+  // The forward methods' light lists: which lights reach each draw (the world's parts, then
+  // the weapon's, in draw order), a light's sphere against the part's world-space box; for
+  // the multi-pass, the same pairs by light. Returns the number of pairs.
+  uint32_t build_forward_lists(const FrameDescription& frame, const GpuScene& scene) {
+    const std::size_t draws = frame.opaque.size() + frame.weapon.size();
+    const std::size_t lights = frame.lights.size();
+    forward_lists.assign(2 * draws, 0);
+    std::vector<uint32_t> per_light(lights + 1, 0);
+    for (std::size_t d = 0; d < draws; ++d) {
+      const DrawPart& part = d < frame.opaque.size() ? frame.opaque[d] : frame.weapon[d - frame.opaque.size()];
+      const GpuPrimitive& prim = scene.primitives()[part.primitive];  // validated
+      Bounds local = prim.bounds;
+      if (part.skinned_vertex_offset >= 0) {  // this frame's pose, not the bind pose
+        local = Bounds{glm::vec3(std::numeric_limits<float>::max()), glm::vec3(-std::numeric_limits<float>::max())};
+        for (uint32_t v = 0; v < prim.vertex_count; ++v) {
+          const glm::vec3& p = frame.skinned_vertices[std::size_t(part.skinned_vertex_offset) + v].position;
+          local.min = glm::min(local.min, p);
+          local.max = glm::max(local.max, p);
+        }
+      }
+      glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+      for (int c = 0; c < 8; ++c) {
+        const glm::vec3 corner(c & 1 ? local.max.x : local.min.x, c & 2 ? local.max.y : local.min.y,
+                               c & 4 ? local.max.z : local.min.z);
+        const glm::vec3 p = glm::vec3(part.world * glm::vec4(corner, 1.0f));
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+      }
+      forward_lists[2 * d] = static_cast<uint32_t>(forward_lists.size());
+      for (std::size_t l = 0; l < lights; ++l) {
+        const LocalLight& light = frame.lights[l];
+        const glm::vec3 nearest = glm::clamp(light.position, lo, hi) - light.position;
+        const float r = std::max(light.radius, 1e-4f);
+        if (glm::dot(nearest, nearest) >= r * r) continue;
+        forward_lists.push_back(static_cast<uint32_t>(l));
+        per_light[l + 1] += 1;
+      }
+      forward_lists[2 * d + 1] = static_cast<uint32_t>(forward_lists.size()) - forward_lists[2 * d];
+    }
+    // By light: a counting sort keeps each light's draws in draw order.
+    for (std::size_t l = 0; l < lights; ++l) per_light[l + 1] += per_light[l];
+    light_first_draw = per_light;
+    light_draw_list.resize(per_light[lights]);
+    for (std::size_t d = 0; d < draws; ++d)
+      for (uint32_t k = 0; k < forward_lists[2 * d + 1]; ++k)
+        light_draw_list[per_light[forward_lists[forward_lists[2 * d] + k]]++] = static_cast<uint32_t>(d);
+    ensure_forward_list_capacity(forward_lists.size());
+    std::memcpy(forward_list_buffer.mapped(), forward_lists.data(), forward_lists.size() * sizeof(uint32_t));
+    return static_cast<uint32_t>(light_draw_list.size());
   }
 
   // Everything recording indexes is checked here, before a command is recorded.
@@ -1777,7 +2040,13 @@ struct DeferredRenderer::Impl {
     write_frame_data(frame, w, h, settings);
     write_skinned_vertices(frame);
     ensure_light_capacity(static_cast<uint32_t>(frame.lights.size()));
-    prepare_lights(frame, scene, settings.light_volumes, w, h);
+    ensure_method_pipelines(settings.lighting);
+    prepare_lights(frame, scene, settings.lighting, w, h);
+    stats.lights_unshadowed = lights_unshadowed;
+    const bool forward = settings.lighting == LightingMethod::forward_single_pass ||
+                         settings.lighting == LightingMethod::forward_multi_pass;
+    if (forward || settings.lighting == LightingMethod::tiled) write_local_lights();
+    if (forward && !frame.lights.empty() && !frame.opaque.empty()) stats.forward_light_pairs = build_forward_lists(frame, scene);
     write_shadow_data(frame, settings);
     HALOGEN_VK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
@@ -1835,7 +2104,7 @@ struct DeferredRenderer::Impl {
       HALOGEN_VK(vkGetQueryPoolResults(ctx.device(), occlusion, 0, static_cast<uint32_t>(samples.size()),
                                        samples.size() * sizeof(uint64_t), samples.data(), sizeof(uint64_t),
                                        VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-      const bool conditional = settings.light_volumes && settings.conditional_rendering &&
+      const bool conditional = settings.lighting == LightingMethod::stencil_volumes && settings.conditional_rendering &&
                                ctx.info().conditional_rendering && ctx.cmd_begin_conditional_rendering;
       for (std::size_t i = 0; i < samples.size(); ++i) {
         LightStats ls;

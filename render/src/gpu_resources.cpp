@@ -91,7 +91,11 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : desc_(desc), aspect_(a
   info.arrayLayers = desc.layers;
   info.samples = desc.samples;
   info.tiling = VK_IMAGE_TILING_OPTIMAL;
-  info.usage = desc.usage;
+  const bool storage = desc.storage_format != VK_FORMAT_UNDEFINED;
+  const bool mutable_format = storage && desc.storage_format != desc.format;
+  info.usage = desc.usage | (storage ? VK_IMAGE_USAGE_STORAGE_BIT : 0);
+  // The storage usage is checked against the storage view's format, not the image's.
+  if (mutable_format) info.flags = VK_IMAGE_CREATE_MUTABLE_FORMAT_BIT | VK_IMAGE_CREATE_EXTENDED_USAGE_BIT;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
   VkImage raw;
@@ -103,17 +107,24 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : desc_(desc), aspect_(a
   memory_ = allocate(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   HALOGEN_VK(vkBindImageMemory(dev, raw, memory_, 0));
 
-  auto make_view = [&](VkImageAspectFlags aspect) {
+  auto make_view = [&](VkImageAspectFlags aspect, VkFormat format = VK_FORMAT_UNDEFINED, VkImageUsageFlags usage = 0) {
     VkImageViewCreateInfo v{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    VkImageViewUsageCreateInfo view_usage{VK_STRUCTURE_TYPE_IMAGE_VIEW_USAGE_CREATE_INFO};
+    if (usage) {
+      view_usage.usage = usage;
+      v.pNext = &view_usage;
+    }
     v.image = raw;
     v.viewType = desc.layers > 1 || desc.array_view ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
-    v.format = desc.format;
+    v.format = format != VK_FORMAT_UNDEFINED ? format : desc.format;
     v.subresourceRange = {aspect, 0, desc.mip_levels, 0, desc.layers};
     VkImageView view;
     HALOGEN_VK(vkCreateImageView(dev, &v, nullptr, &view));
     return OwnedImageView(dev, view);
   };
-  view_ = make_view(aspect_);
+  // A mutable-format image's default view leaves the storage usage to the storage view.
+  view_ = make_view(aspect_, VK_FORMAT_UNDEFINED, mutable_format ? desc.usage : 0);
+  if (storage) storage_view_ = make_view(aspect_, desc.storage_format, mutable_format ? VK_IMAGE_USAGE_STORAGE_BIT : 0);
   if (aspect_ == (VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT) &&
       (desc.usage & VK_IMAGE_USAGE_SAMPLED_BIT))
     depth_view_ = make_view(VK_IMAGE_ASPECT_DEPTH_BIT);

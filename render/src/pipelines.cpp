@@ -66,6 +66,26 @@ VkCompareOp reversed_compare(VkCompareOp op) {
   }
 }
 
+OwnedPipeline create_compute_pipeline(const Context& ctx, VkPipelineCache cache, VkPipelineLayout layout,
+                                      const std::string& shader, const std::vector<uint32_t>& specialization) {
+  OwnedShaderModule module = load_shader(ctx, shader);
+  std::vector<VkSpecializationMapEntry> entries;
+  for (uint32_t i = 0; i < specialization.size(); ++i)
+    entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+  const VkSpecializationInfo spec{static_cast<uint32_t>(entries.size()), entries.data(),
+                                  specialization.size() * sizeof(uint32_t), specialization.data()};
+  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = module;
+  info.stage.pName = "main";
+  if (!entries.empty()) info.stage.pSpecializationInfo = &spec;
+  info.layout = layout;
+  VkPipeline pipeline;
+  HALOGEN_VK(vkCreateComputePipelines(ctx.device(), cache, 1, &info, nullptr, &pipeline));
+  return OwnedPipeline(ctx.device(), pipeline);
+}
+
 OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache, const GraphicsPipelineDesc& desc) {
   OwnedShaderModule vs = load_shader(ctx, desc.vertex_shader);
   OwnedShaderModule fs;

@@ -2,6 +2,9 @@
 #include "halogen/render/procedural.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 namespace halogen::render {
 
@@ -68,6 +71,59 @@ uint32_t add_plane(SceneAsset& scene, float size, const glm::mat4& world, uint32
   quad(scene.vertices, scene.indices, static_cast<uint32_t>(first_vertex), {-s, 0, s}, {size, 0, 0}, {0, 0, -size},
        {0, 1, 0});
   return finish_mesh(scene, first_vertex, first_index, material, world, "plane");
+}
+
+LightGrid make_light_grid(uint32_t lights, float aspect) {
+  constexpr float kSize = 24.0f;
+  constexpr int kTiles = 8;
+  constexpr float kTile = kSize / kTiles;
+  LightGrid g;
+  MaterialAsset floor;
+  floor.base_color = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
+  floor.roughness = 0.7f;
+  MaterialAsset stone = floor;
+  stone.base_color = glm::vec4(0.55f, 0.5f, 0.45f, 1.0f);
+  stone.roughness = 0.5f;
+  const uint32_t floor_material = add_material(g.asset, floor);
+  const uint32_t stone_material = add_material(g.asset, stone);
+  const uint32_t tile = add_plane(g.asset, kTile, glm::mat4(1.0f), floor_material);
+  g.asset.instances.clear();
+  uint32_t pillar = UINT32_MAX;
+  for (int z = 0; z < kTiles; ++z)
+    for (int x = 0; x < kTiles; ++x) {
+      const glm::vec3 centre(-0.5f * kSize + (float(x) + 0.5f) * kTile, 0.0f, -0.5f * kSize + (float(z) + 0.5f) * kTile);
+      InstanceAsset floor_tile;
+      floor_tile.mesh = tile;
+      floor_tile.world = glm::translate(glm::mat4(1.0f), centre);
+      g.asset.instances.push_back(floor_tile);
+      if ((x + z) % 2) continue;
+      const glm::mat4 at = glm::translate(glm::mat4(1.0f), centre + glm::vec3(0.7f, 1.0f, 0.7f));
+      if (pillar == UINT32_MAX) {
+        pillar = add_box(g.asset, glm::vec3(0.25f, 1.0f, 0.25f), at, stone_material);
+      } else {
+        InstanceAsset p;
+        p.mesh = pillar;
+        p.world = at;
+        g.asset.instances.push_back(p);
+      }
+    }
+  g.view = make_view(glm::inverse(glm::lookAt(glm::vec3(0.0f, 15.0f, 19.0f), glm::vec3(0.0f, 0.0f, -1.5f), glm::vec3(0, 1, 0))),
+                     0.9f, aspect, 0.5f, 80.0f);
+  const auto side = static_cast<uint32_t>(std::ceil(std::sqrt(double(std::max(lights, 1u)))));
+  const float spacing = kSize / float(side);
+  // The lights reaching a floor point grow as 1 / spacing^2: dim each to keep the sum level.
+  const float intensity = std::clamp(spacing * spacing / (0.5f * kLightGridRadius * kLightGridRadius), 0.05f, 1.5f);
+  for (uint32_t z = 0; z < side; ++z)
+    for (uint32_t x = 0; x < side; ++x) {
+      LocalLight l;
+      const float u = side > 1 ? float(x) / float(side - 1) : 0.5f, v = side > 1 ? float(z) / float(side - 1) : 0.5f;
+      l.position = {-0.5f * kSize + (float(x) + 0.5f) * spacing, 0.5f, -0.5f * kSize + (float(z) + 0.5f) * spacing};
+      l.radius = kLightGridRadius;
+      l.color = {0.3f + 0.7f * u, 0.3f + 0.7f * v, 1.0f - 0.6f * u};
+      l.intensity = intensity;
+      g.lights.push_back(l);
+    }
+  return g;
 }
 
 }  // namespace halogen::render

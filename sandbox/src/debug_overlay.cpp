@@ -152,7 +152,12 @@ void DebugOverlay::build(render::RendererSettings& settings, const OverlayModel&
       ImGui::RadioButton(render::gbuffer_view_name(static_cast<render::GBufferView>(v)), &view, v);
     }
     settings.view = static_cast<render::GBufferView>(view);
-    ImGui::Checkbox("light volumes (off: full-screen pass per light)", &settings.light_volumes);
+    int method = static_cast<int>(settings.lighting);
+    for (int m = 0; m < static_cast<int>(render::LightingMethod::count); ++m) {
+      if (m % 3) ImGui::SameLine();
+      ImGui::RadioButton(render::lighting_method_name(static_cast<render::LightingMethod>(m)), &method, m);
+    }
+    settings.lighting = static_cast<render::LightingMethod>(method);
     ImGui::Checkbox("conditional rendering (occlusion-query predicates)", &settings.conditional_rendering);
     ImGui::Checkbox("sun stencil pre-pass", &settings.sun_stencil);
     if (model.sun_shadows) ImGui::Checkbox("sun cascaded shadows", model.sun_shadows);

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <fstream>
@@ -63,7 +64,7 @@ struct Options {
   bool no_pipeline_cache = false;
   bool validation = false;
   std::string view = "final";
-  bool fullscreen_lights = false;
+  halogen::render::LightingMethod lighting = halogen::render::LightingMethod::stencil_volumes;
   double speed = 1.0;  // window mode: simulated seconds per real second
 };
 
@@ -108,7 +109,7 @@ int run(const Options& opt) {
   for (uint32_t v = 0; v < static_cast<uint32_t>(halogen::render::GBufferView::count); ++v)
     if (opt.view == halogen::render::gbuffer_view_name(static_cast<halogen::render::GBufferView>(v)))
       renderer.settings().view = static_cast<halogen::render::GBufferView>(v);
-  renderer.settings().light_volumes = !opt.fullscreen_lights;
+  renderer.settings().lighting = opt.lighting;
   cache.save();
   const double t_pipeline_ms = ms_since(t_pipelines);
 
@@ -416,8 +417,14 @@ int main(int argc, char** argv) {
                  "window mode: simulated time per real time (a replay at 0.25 is slow motion; the simulation "
                  "still runs at most 8 ticks per frame)")
       ->check(CLI::Range(0.01, 100.0));
-  app.add_flag("--fullscreen-lights", opt.fullscreen_lights,
-               "draw every local light as a full-screen pass (no stencil volumes): the baseline");
+  using halogen::render::LightingMethod;
+  std::map<std::string, LightingMethod> methods;
+  for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m)
+    methods[halogen::render::lighting_method_name(static_cast<LightingMethod>(m))] = static_cast<LightingMethod>(m);
+  app.add_option("--lighting", opt.lighting,
+                 "how local lights are shaded: stencil_volumes (the talk's, default), full_screen, tiled, "
+                 "forward_single_pass, forward_multi_pass (docs/RENDERING.md, \"Lighting methods\")")
+      ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case));
   CLI11_PARSE(app, argc, argv);
   opt.frames_given = frames_option->count() > 0;
   try {

@@ -10,6 +10,7 @@ add_executable(render_tests
   encoding_test.cpp
   image_error_test.cpp
   lights_test.cpp
+  lighting_methods_test.cpp
   scene_description_test.cpp
   shadow_test.cpp
   sun_shadow_test.cpp

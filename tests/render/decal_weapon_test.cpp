@@ -253,8 +253,7 @@ TEST_F(VulkanTest, WeaponOwnsTheFirstFivePercentOfDepthAndNeverClipsIntoAWall) {
     renderer.render(frame(eye, false), *scene);
     const std::vector<float> bare = renderer.read_depth();
     const FrameStats stats = renderer.render(frame(eye, true), *scene);
-    EXPECT_TRUE(stats.passes[1].recorded);
-    EXPECT_STREQ(stats.passes[1].name, "weapon");
+    EXPECT_TRUE(stats.pass("weapon") && stats.pass("weapon")->recorded);
     EXPECT_EQ(stats.weapon_draws, 1u);
     const std::vector<float> depth = renderer.read_depth();
     int gun = 0;
@@ -402,8 +401,8 @@ TEST_F(VulkanTest, DecalsSkipMovingObjectsAndTheWeapon) {
   f.decals.push_back({decal_box({0.0f, 1.0f, -2.0f}, {0.0f, 0.0f, 1.0f}, 2.5f, 2.2f), 0, 1.0f});
   const FrameStats stats = renderer.render(f, *scene);
   const HostImage with_decal = renderer.read_output();
-  EXPECT_TRUE(stats.passes[2].recorded);
-  EXPECT_STREQ(stats.passes[2].name, "decals");
+  ASSERT_NE(stats.pass("decals"), nullptr);
+  EXPECT_TRUE(stats.pass("decals")->recorded);
   const std::vector<float> depth = renderer.read_depth();
   const std::size_t crate = pixel_of(f.view, {0.0f, 1.0f, -2.2f});
   const std::size_t wall = pixel_of(f.view, {-0.9f, 1.6f, -2.8f});

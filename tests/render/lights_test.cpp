@@ -294,7 +294,7 @@ TEST_F(VulkanTest, FullScreenLightPassesGiveTheSameImageAsStencilVolumes) {
   f.lights.push_back(spot);
   const FrameStats volumes = fx.renderer.render(f, *scene);
   const HostImage with_volumes = fx.renderer.read_output();
-  fx.renderer.settings().light_volumes = false;
+  fx.renderer.settings().lighting = render::LightingMethod::full_screen;
   const FrameStats fullscreen = fx.renderer.render(f, *scene);
   const HostImage with_fullscreen = fx.renderer.read_output();
   EXPECT_TRUE(volumes.lights[0].queried);

@@ -187,7 +187,7 @@ TEST_F(VulkanTest, ShadowCastingLightWithoutCastersRendersNoShadowMapAndTheSameI
   EXPECT_EQ(render_unshadowed(renderer, *scene, f).pixels, image.pixels);
 }
 
-// The full-screen baseline (RendererSettings::light_volumes off) renders each shadowed light's
+// The full-screen baseline (RendererSettings::lighting full_screen) renders each shadowed light's
 // map before its pass too: the same shadow as the stencil-volume path (found by the error
 // benchmark, where the full-screen baseline sampled a stale map).
 TEST_F(VulkanTest, FullScreenLightPassesRenderShadowsLikeVolumes) {
@@ -197,7 +197,7 @@ TEST_F(VulkanTest, FullScreenLightPassesRenderShadowsLikeVolumes) {
   const FrameDescription& f = box.f;
   renderer.render(f, *scene);
   const HostImage volumes = renderer.read_output();
-  renderer.settings().light_volumes = false;
+  renderer.settings().lighting = render::LightingMethod::full_screen;
   const FrameStats stats = renderer.render(f, *scene);
   EXPECT_EQ(stats.shadow_maps, 1u);
   const auto r = testing::compare_images(renderer.read_output(), volumes, {1.5f / 255.0f, 0.0f, 2.0f / 255.0f});

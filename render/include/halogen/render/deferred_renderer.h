@@ -49,13 +49,38 @@ enum class GBufferView : uint32_t {
 };
 const char* gbuffer_view_name(GBufferView view);
 
+// How local lights are shaded (docs/RENDERING.md, "Lighting methods"). The default is the
+// talk's; the others are the comparison it makes (forward single- and multi-pass, a
+// full-screen pass per light) and the modern answer (tiled deferred in a compute shader),
+// measured side by side in bench/render/light_scaling_bench. The methods other than the
+// talk's and full-screen do not render local lights' shadow maps: they shade every light
+// unshadowed (FrameStats::lights_unshadowed counts the shadowed ones) and skip the weapon's
+// second light draw (they light it with the world).
+enum class LightingMethod : uint8_t {
+  // Per light: its volume stencil-marks the lit pixels and counts them with an occlusion
+  // query; conditional rendering skips the shading (and shadow map) of lights that lit nothing.
+  stencil_volumes,
+  // Per light a full-screen pass (no volume, stencil, query or conditional rendering).
+  full_screen,
+  // One compute dispatch after the G-buffer: lights culled per 16x16 tile against the box of
+  // the tile's pixels, the G-buffer read once per pixel for all the tile's lights.
+  tiled,
+  // The geometry pass shades, per object, every light whose sphere reaches the object's
+  // bounds, in one loop (the G-buffer is still written for the sun, decals and debug views).
+  forward_single_pass,
+  // After the geometry pass, each object is drawn again per light that reaches it, depth
+  // EQUAL, added into the accumulation.
+  forward_multi_pass,
+  count
+};
+const char* lighting_method_name(LightingMethod method);
+
 // Optimisation switches. The defaults are the talk's method; turning one off gives the
 // comparison point a benchmark needs.
 struct RendererSettings {
-  // false: every local light is a full-screen pass (no volume, stencil, query or conditional
-  // rendering): the "full-screen pass per light" the talk improves on.
-  bool light_volumes = true;
-  // false: lights whose query found no pixel are still shaded (stencil only limits them).
+  LightingMethod lighting = LightingMethod::stencil_volumes;
+  // stencil_volumes, false: lights whose query found no pixel are still shaded (the stencil
+  // only limits them).
   bool conditional_rendering = true;
   // The sun's stencil pre-pass: only pixels whose G-buffer sun occlusion is above zero are
   // shaded by the sun. false: every pixel with geometry is.

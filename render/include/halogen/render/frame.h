@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -179,7 +180,7 @@ struct PassStats {
 
 // What happened to each LocalLight of the frame (same order as FrameDescription::lights).
 struct LightStats {
-  bool queried = false;        // false: drawn full-screen (RendererSettings::light_volumes off)
+  bool queried = false;        // false: not the stencil_volumes lighting method (RendererSettings::lighting)
   uint64_t lit_pixels = 0;     // occlusion query: pixels inside the volume (samples)
   bool marked = false;         // stencil-marked (false: small light, or camera inside)
   bool camera_inside = false;  // drawn with back faces, depth GREATER_EQUAL
@@ -193,6 +194,13 @@ struct FrameStats {
   std::vector<LightStats> lights;
   uint32_t lights_submitted = 0;
   uint32_t lights_lit_nothing = 0;
+  // Lights with a shadow shaded without it: the lighting method renders no local shadow maps
+  // (RendererSettings::lighting tiled and forward).
+  uint32_t lights_unshadowed = 0;
+  // forward_multi_pass: the (object, light) draws after the geometry pass;
+  // forward_single_pass: the (object, light) pairs the geometry pass shaded.
+  uint32_t forward_light_pairs = 0;
+  uint32_t tiles = 0;  // tiled: the compute workgroups (16x16 pixel tiles) dispatched
   uint32_t shadow_maps = 0;          // shadow passes recorded
   uint32_t shadow_maps_skipped = 0;  // of those, skipped by the GPU (their light lit nothing)
   uint32_t shadow_draws = 0;
@@ -213,6 +221,14 @@ struct FrameStats {
   uint64_t triangles = 0;
   double cpu_record_ms = 0.0;
   double frame_ms = 0.0;  // submit to fence signalled, wall clock
+
+  // The pass named `name` ("geometry", "lighting", ...), or nullptr: a renderer lists every
+  // pass it has, recorded or not.
+  const PassStats* pass(std::string_view name) const {
+    for (const PassStats& p : passes)
+      if (name == p.name) return &p;
+    return nullptr;
+  }
 };
 
 // The reference mode's reversed Z applied to a projection: clip depth z' = w - z (near 1, far

@@ -41,6 +41,11 @@ struct ImageDesc {
   VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;
   VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+  // Not UNDEFINED: the image also gets storage_view() in this format (a compute shader's
+  // image load/store). A format of the same size class as `format` without storage support
+  // itself (an sRGB target seen as UNORM) makes the image mutable-format, its default view
+  // used for everything but storage.
+  VkFormat storage_format = VK_FORMAT_UNDEFINED;
 };
 
 // A 2D image (or array) with memory and a default view over all of it.
@@ -53,6 +58,8 @@ class Image {
   VkImageView view() const { return view_; }
   // A view of a single aspect, e.g. DEPTH of a depth-stencil image for sampling.
   VkImageView depth_view() const { return depth_view_ ? depth_view_.get() : view_.get(); }
+  // The view in ImageDesc::storage_format (null without one).
+  VkImageView storage_view() const { return storage_view_ ? storage_view_.get() : VK_NULL_HANDLE; }
   const ImageDesc& desc() const { return desc_; }
   VkImageAspectFlags aspect() const { return aspect_; }
   explicit operator bool() const { return static_cast<bool>(image_); }
@@ -62,6 +69,7 @@ class Image {
   OwnedMemory memory_;
   OwnedImageView view_;
   OwnedImageView depth_view_;
+  OwnedImageView storage_view_;
   ImageDesc desc_;
   VkImageAspectFlags aspect_ = VK_IMAGE_ASPECT_COLOR_BIT;
 };

@@ -60,6 +60,11 @@ VkCompareOp reversed_compare(VkCompareOp op);
 
 OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache, const GraphicsPipelineDesc& desc);
 
+// A compute pipeline from `<shader>.spv` (e.g. "tiled_lights.comp"), constant_id i taking
+// specialization[i].
+OwnedPipeline create_compute_pipeline(const Context& ctx, VkPipelineCache cache, VkPipelineLayout layout,
+                                      const std::string& shader, const std::vector<uint32_t>& specialization = {});
+
 // Additive blending (ONE, ONE) on colour and alpha: light accumulation.
 VkPipelineColorBlendAttachmentState additive_blend();
 VkPipelineColorBlendAttachmentState opaque_blend();

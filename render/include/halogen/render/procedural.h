@@ -4,6 +4,9 @@
 
 #include <glm/glm.hpp>
 
+#include <vector>
+
+#include "halogen/render/frame.h"
 #include "halogen/render/scene_asset.h"
 
 namespace halogen::render {
@@ -18,5 +21,18 @@ uint32_t add_box(SceneAsset& scene, const glm::vec3& half_extents, const glm::ma
 
 // A flat quad in the XZ plane facing +Y, size x size, one instance at `world`.
 uint32_t add_plane(SceneAsset& scene, float size, const glm::mat4& world, uint32_t material);
+
+// The light-grid stress scene of the lighting-method comparison (bench/render/
+// light_scaling_bench, tests/render/lighting_methods_test): a 24 m square floor of 8 x 8 tiles
+// with a pillar on every other tile, seen from above at an angle, and `lights` point lights of
+// fixed radius (kLightGridRadius) in a square grid over it (the count rounded up to a square),
+// each the dimmer the denser the grid so the floor keeps about the same brightness.
+constexpr float kLightGridRadius = 2.0f;
+struct LightGrid {
+  SceneAsset asset;
+  View view;
+  std::vector<LocalLight> lights;
+};
+LightGrid make_light_grid(uint32_t lights, float aspect);
 
 }  // namespace halogen::render

@@ -1,0 +1,142 @@
+// light_scaling_bench: the talk's own claim, measured (issue 9; docs/BENCHMARKS.md "Light
+// scaling"). The light grid (render::make_light_grid: a tiled floor with pillars under 1, 4,
+// 16, 64, 256, 1024 point lights of one fixed radius), rendered with each lighting method:
+//   stencil_volumes      the talk's deferred (volumes, stencil marks, queries, conditional rendering)
+//   full_screen          deferred with a full-screen pass per light
+//   tiled                deferred, lights culled per 16x16 tile in one compute dispatch
+//   forward_single_pass  each object's shader loops over the lights reaching it
+//   forward_multi_pass   each object drawn again per light reaching it, additive
+// Each row: the median over the timed frames of the GPU time (the sum of the passes'
+// timestamps) and the wall time, and the image's FLIP against the talk's method at the same
+// light count (the methods must agree: tests/render/lighting_methods_test asserts it small).
+// All methods of one size and light count run back to back in one process, so their ratios
+// are measured side by side.
+//
+// Run: build/bench/render/light_scaling_bench [--frames 3] [--sizes 1280x720,640x360]
+//        [--lights 1,4,16,64,256,1024] [--out bench/render/results/light_scaling.json]
+// Plot: /usr/bin/python3 bench/render/plot_light_scaling.py bench/render/results/light_scaling.json docs/images
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "halogen/render/context.h"
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/render/image_error.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/procedural.h"
+
+namespace halogen {
+namespace {
+
+using render::LightingMethod;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+double gpu_ms(const render::FrameStats& s) {
+  double t = 0.0;
+  for (const render::PassStats& p : s.passes) t += p.recorded ? p.gpu_ms : 0.0;
+  return t;
+}
+
+std::vector<uint32_t> parse_list(const std::string& text) {
+  std::vector<uint32_t> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    char* end = nullptr;
+    const unsigned long v = std::strtoul(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || v == 0 || v > 65536) throw std::runtime_error("bad light count '" + item + "'");
+    out.push_back(static_cast<uint32_t>(v));
+  }
+  return out;
+}
+
+}  // namespace
+}  // namespace halogen
+
+int main(int argc, char** argv) {
+  using namespace halogen;
+  CLI::App app{"light_scaling_bench: frame time against light count for every lighting method"};
+  int frames = 3;
+  std::string sizes_arg = "1280x720,640x360", lights_arg = "1,4,16,64,256,1024", out = "light_scaling.json";
+  app.add_option("--frames", frames, "timed frames per method and light count (median)")->check(CLI::Range(1, 100));
+  app.add_option("--sizes", sizes_arg, "WxH,WxH,...");
+  app.add_option("--lights", lights_arg, "light counts (each rounded up to a square grid)");
+  app.add_option("--out", out, "JSON output");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    std::vector<std::pair<uint32_t, uint32_t>> sizes;
+    std::stringstream ss(sizes_arg);
+    for (std::string item; std::getline(ss, item, ',');) {
+      uint32_t w = 0, h = 0;
+      if (std::sscanf(item.c_str(), "%ux%u", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192)
+        throw std::runtime_error("bad size '" + item + "'");
+      sizes.emplace_back(w, h);
+    }
+    const std::vector<uint32_t> counts = parse_list(lights_arg);
+    render::Context ctx(render::ContextDesc{});
+    render::PipelineCache cache(ctx, render::PipelineCache::default_folder());
+    nlohmann::json rows = nlohmann::json::array();
+    std::printf("%-9s %6s %-20s %10s %10s %9s %8s %8s\n", "size", "lights", "method", "gpu ms", "wall ms", "FLIP", "p99",
+                "x talk");
+    for (const auto& [w, h] : sizes) {
+      render::DeferredRenderer renderer(ctx, cache, {w, h});
+      for (uint32_t n : counts) {
+        const render::LightGrid grid = render::make_light_grid(n, float(w) / float(h));
+        const auto scene = renderer.upload(grid.asset);
+        render::FrameDescription f;
+        f.view = grid.view;
+        f.ambient = glm::vec3(0.02f);
+        f.lights = grid.lights;
+        scene->append_draws(grid.asset, glm::mat4(1.0f), f.opaque);
+        render::HostImage talk_image;
+        double talk_gpu = 0.0;
+        for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m) {
+          const auto method = static_cast<LightingMethod>(m);
+          renderer.settings().lighting = method;
+          renderer.render(f, *scene);  // warm-up (pipelines of the method made here)
+          std::vector<double> g, wall;
+          render::FrameStats last;
+          for (int i = 0; i < frames; ++i) {
+            last = renderer.render(f, *scene);
+            g.push_back(gpu_ms(last));
+            wall.push_back(last.frame_ms);
+          }
+          const render::HostImage image = renderer.read_output();
+          if (method == LightingMethod::stencil_volumes) {
+            talk_image = image;
+            talk_gpu = median(g);
+          }
+          const render::FlipResult e = render::flip(talk_image, image);
+          std::printf("%4ux%-4u %6zu %-20s %10.2f %10.2f %9.5f %8.5f %8.2f\n", w, h, f.lights.size(),
+                      render::lighting_method_name(method), median(g), median(wall), e.mean, e.p99, median(g) / talk_gpu);
+          std::fflush(stdout);
+          nlohmann::json passes = nlohmann::json::object();
+          for (const render::PassStats& p : last.passes)
+            if (p.recorded) passes[p.name] = p.gpu_ms;
+          rows.push_back({{"width", w}, {"height", h}, {"lights", f.lights.size()},
+                          {"method", render::lighting_method_name(method)}, {"gpu_ms", median(g)}, {"wall_ms", median(wall)},
+                          {"flip_mean", e.mean}, {"flip_p99", e.p99}, {"max_diff", render::max_channel_difference(talk_image, image)},
+                          {"draws", last.draws}, {"forward_light_pairs", last.forward_light_pairs}, {"tiles", last.tiles},
+                          {"pixels_shaded", last.pixels_shaded}, {"lights_lit_nothing", last.lights_lit_nothing},
+                          {"passes", passes}});
+        }
+      }
+    }
+    std::ofstream(out) << rows.dump(1) << "\n";
+    std::printf("wrote %s\n", out.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "light_scaling_bench: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,6 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Tiled deferred lighting, the reference mode's G-buffer: RT0 is RGBA16F.
+#define TILED_RT0_FORMAT rgba16f
+#define TILED_RT0_SRGB 0
+#include "tiled_lights.glsl"

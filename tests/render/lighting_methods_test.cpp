@@ -1,0 +1,163 @@
+// The five lighting methods (RendererSettings::lighting) render the same frame description to
+// the same image within a small FLIP, in both precisions: the talk's stencil volumes, a
+// full-screen pass per light, tiled compute, forward single-pass and forward multi-pass. The
+// scene is the light grid of the comparison benchmark (bench/render/light_scaling_bench) with
+// a spot light and the weapon view-model added, at a small size. Each method records its own
+// passes and nothing else, and the methods without local shadow maps say which lights they
+// shaded unshadowed. Runs under the validation layer like every Vulkan test.
+#include <cstdio>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/render/image_error.h"
+#include "halogen/render/light_volumes.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/procedural.h"
+#include "halogen/testing/vulkan_test.h"
+
+namespace halogen::render {
+namespace {
+
+using testing::VulkanTest;
+
+constexpr uint32_t kW = 192, kH = 108;
+constexpr LightingMethod kMethods[] = {LightingMethod::stencil_volumes, LightingMethod::full_screen,
+                                       LightingMethod::tiled, LightingMethod::forward_single_pass,
+                                       LightingMethod::forward_multi_pass};
+
+struct Scene {
+  LightGrid grid = make_light_grid(64, float(kW) / float(kH));
+  uint32_t gun = 0;
+  Scene() {
+    MaterialAsset metal;
+    metal.base_color = glm::vec4(0.8f, 0.8f, 0.85f, 1.0f);
+    metal.roughness = 0.35f;
+    metal.metallic = 1.0f;
+    gun = add_box(grid.asset, {0.05f, 0.05f, 0.25f}, glm::mat4(1.0f), add_material(grid.asset, metal));
+    grid.asset.instances.pop_back();  // drawn only as the weapon
+  }
+
+  FrameDescription frame(const GpuScene& scene) const {
+    FrameDescription f;
+    f.view = grid.view;
+    f.ambient = glm::vec3(0.02f);
+    scene.append_draws(grid.asset, glm::mat4(1.0f), f.opaque);
+    f.lights = grid.lights;
+    LocalLight spot;
+    spot.type = LocalLightType::spot;
+    spot.position = {-4.0f, 4.0f, 2.0f};
+    spot.direction = glm::normalize(glm::vec3(1.0f, -2.0f, -1.0f));
+    spot.radius = 9.0f;
+    spot.intensity = 1.2f;
+    f.lights.push_back(spot);
+    // A light at the eye reaches the weapon (the talk's method shades it a second time there).
+    LocalLight lamp;
+    lamp.position = glm::vec3(glm::inverse(f.view.view) * glm::vec4(0.3f, 0.0f, 0.2f, 1.0f));
+    lamp.radius = 3.0f;
+    lamp.intensity = 1.5f;
+    f.lights.push_back(lamp);
+    DrawPart gun_part;
+    gun_part.primitive = gun;
+    gun_part.material = scene.primitives()[gun].material;
+    gun_part.world = gun_part.prev_world = glm::inverse(f.view.view) * glm::translate(glm::mat4(1.0f), {0.15f, -0.14f, -0.46f});
+    f.weapon.push_back(gun_part);
+    return f;
+  }
+};
+
+void expect_same_image_from_every_method(const Context& ctx, GBufferPrecision precision, double mean_bound,
+                                         double p99_bound) {
+  PipelineCache cache(ctx, "");
+  RendererDesc desc{kW, kH};
+  desc.precision = precision;
+  DeferredRenderer renderer(ctx, cache, desc);
+  const Scene s;
+  const auto scene = renderer.upload(s.grid.asset);
+  const FrameDescription f = s.frame(*scene);
+  renderer.render(f, *scene);
+  const HostImage talk = renderer.read_output();
+  for (LightingMethod m : kMethods) {
+    renderer.settings().lighting = m;
+    const FrameStats stats = renderer.render(f, *scene);
+    const HostImage image = renderer.read_output();
+    const FlipResult e = flip(talk, image);
+    std::printf("%-20s vs stencil_volumes: mean FLIP %.5f, p99 %.5f, max difference %d/255\n", lighting_method_name(m),
+                e.mean, e.p99, max_channel_difference(talk, image));
+    EXPECT_LT(e.mean, mean_bound) << lighting_method_name(m);
+    EXPECT_LT(e.p99, p99_bound) << lighting_method_name(m);
+    // Only the method's own light passes ran.
+    EXPECT_EQ(stats.pass("light_query")->recorded, m == LightingMethod::stencil_volumes) << lighting_method_name(m);
+    EXPECT_EQ(stats.pass("tiled_lights")->recorded, m == LightingMethod::tiled) << lighting_method_name(m);
+    EXPECT_EQ(stats.pass("forward_lights")->recorded, m == LightingMethod::forward_multi_pass) << lighting_method_name(m);
+    EXPECT_EQ(stats.weapon_lights, m == LightingMethod::stencil_volumes ? 1u : 0u) << lighting_method_name(m);
+    if (m == LightingMethod::tiled) {
+      EXPECT_EQ(stats.tiles, ((kW + 15) / 16) * ((kH + 15) / 16));
+    }
+    if (m == LightingMethod::forward_single_pass || m == LightingMethod::forward_multi_pass) {
+      // Each light reaches a few of the 64 floor tiles and 32 pillars, never all of them.
+      EXPECT_GT(stats.forward_light_pairs, f.lights.size());
+      EXPECT_LT(stats.forward_light_pairs, f.lights.size() * (f.opaque.size() + 1) / 4);
+    }
+  }
+}
+
+// Measured (192x108), against the stencil volumes: full-screen passes identical; tiled and
+// forward mean FLIP 0.0016-0.0019, p99 0.015-0.017, at most 2/255 in the talk's precision (its
+// RGBA8 target rounds after every light in the light passes and forward multi-pass, once in
+// tiled and forward single-pass); in the reference precision tiled 0.00001 and the forward
+// methods 0.0016 (they shade the material unquantised, not read back from the G-buffer).
+TEST_F(VulkanTest, EveryLightingMethodRendersTheSameImageInTheTalksPrecision) {
+  expect_same_image_from_every_method(context(), GBufferPrecision::talk, 0.006, 0.05);
+}
+
+TEST_F(VulkanTest, EveryLightingMethodRendersTheSameImageInTheReferencePrecision) {
+  expect_same_image_from_every_method(context(), GBufferPrecision::reference, 0.006, 0.05);
+}
+
+// The methods without local shadow maps shade a shadowed light unshadowed, and say so.
+TEST_F(VulkanTest, TiledAndForwardMethodsCountTheShadowsTheyDoNotRender) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const Scene s;
+  const auto scene = renderer.upload(s.grid.asset);
+  FrameDescription f = s.frame(*scene);
+  LocalLight& spot = f.lights[f.lights.size() - 2];
+  spot.cast_shadows = true;
+  spot.shadow_list = 0;
+  ShadowList list;
+  list.view_proj[0] = spot_shadow_view_proj(spot);
+  list.parts = f.opaque;
+  f.shadow_lists.push_back(list);
+  for (LightingMethod m : kMethods) {
+    renderer.settings().lighting = m;
+    const FrameStats stats = renderer.render(f, *scene);
+    const bool light_passes = m == LightingMethod::stencil_volumes || m == LightingMethod::full_screen;
+    EXPECT_EQ(stats.shadow_maps, light_passes ? 1u : 0u) << lighting_method_name(m);
+    EXPECT_EQ(stats.lights_unshadowed, light_passes ? 0u : 1u) << lighting_method_name(m);
+  }
+}
+
+// A tile whose pixels are all sky culls every light; a frame without lights or without
+// geometry dispatches nothing.
+TEST_F(VulkanTest, TiledLightingSkipsFramesWithNothingToShade) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  renderer.settings().lighting = LightingMethod::tiled;
+  const Scene s;
+  const auto scene = renderer.upload(s.grid.asset);
+  FrameDescription f = s.frame(*scene);
+  f.lights.clear();
+  FrameStats stats = renderer.render(f, *scene);
+  EXPECT_FALSE(stats.pass("tiled_lights")->recorded);
+  EXPECT_EQ(stats.tiles, 0u);
+  f = s.frame(*scene);
+  f.opaque.clear();
+  f.weapon.clear();
+  stats = renderer.render(f, *scene);
+  EXPECT_FALSE(stats.pass("tiled_lights")->recorded);
+}
+
+}  // namespace
+}  // namespace halogen::render
