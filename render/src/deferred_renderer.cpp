@@ -55,7 +55,12 @@ enum Pass : uint32_t {
 constexpr const char* kPassNames[kPassCount] = {"geometry",    "weapon",     "forward_lights", "decals",      "light_query",
                                                 "sun_shadow",  "lighting",   "tiled_lights",   "output"};
 
-constexpr uint32_t kTileSize = 16;  // tiled_lights.glsl's workgroup
+constexpr uint32_t kTileSize = 16;  // tiled_common.glsl's
+
+// The tiled method's push constants (tiled_common.glsl).
+struct TiledPush {
+  uint32_t light_count, tiles_x, tiles_y, mask_words;
+};
 
 // Stencil after the geometry and weapon passes: kDecalReceiverStencil where a decal may land
 // (static world surfaces), 0 elsewhere (kDrawNoDecals parts, the weapon, the sky). The light
@@ -318,9 +323,12 @@ struct DeferredRenderer::Impl {
   OwnedPipelineLayout forward_pipeline_layout;  // the geometry sets + the light's index
   OwnedPipeline forward_single_pipeline[4];     // [2 * skinned + double-sided]
   OwnedPipeline forward_multi_pipeline[4];
-  OwnedDescriptorSetLayout tiled_layout;  // set 1 (tiled): RT1, RT2, RT3, depth, RT0 as storage
+  OwnedDescriptorSetLayout tiled_layout;  // set 1 (tiled): RT1, RT2, RT3, depth, RT0 as storage, tile masks
   OwnedPipelineLayout tiled_pipeline_layout;
-  OwnedPipeline tiled_pipeline;
+  OwnedPipeline tiled_cull_pipeline;  // per tile: its lights' bit mask
+  OwnedPipeline tiled_pipeline;       // per pixel: shade the tile's lights
+  Buffer tile_mask_buffer;
+  VkDeviceSize tile_mask_capacity = 0;
   VkDescriptorSet tiled_set = VK_NULL_HANDLE;
   uint32_t lights_unshadowed = 0;  // this frame's, by prepare_lights
 
@@ -441,7 +449,8 @@ struct DeferredRenderer::Impl {
                                          {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
                                          {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
                                          {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
-                                         {4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr}});
+                                         {4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
+                                         {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}});
     decal_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
                                          {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
                                          {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
@@ -453,7 +462,7 @@ struct DeferredRenderer::Impl {
     light_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout}, sizeof(shader::LocalLightData));
     output_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout, output_layout}, sizeof(uint32_t));
     forward_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, sizeof(uint32_t));
-    tiled_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, tiled_layout}, sizeof(uint32_t), cs);
+    tiled_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, tiled_layout}, sizeof(TiledPush), cs);
   }
 
   // The geometry pass's pipeline description for a kind of part (static or skinned, single-
@@ -492,6 +501,8 @@ struct DeferredRenderer::Impl {
   // The pipelines of the tiled and forward methods, the first time a frame uses one.
   void ensure_method_pipelines(LightingMethod method) {
     if (method == LightingMethod::tiled && !tiled_pipeline) {
+      tiled_cull_pipeline =
+          create_compute_pipeline(ctx, cache.handle(), tiled_pipeline_layout, "tiled_cull.comp", {reference ? 1u : 0u});
       tiled_pipeline = create_compute_pipeline(ctx, cache.handle(), tiled_pipeline_layout,
                                                reference ? "tiled_lights_reference.comp" : "tiled_lights.comp",
                                                {reference ? 1u : 0u});
@@ -718,7 +729,7 @@ struct DeferredRenderer::Impl {
   void create_frame_resources() {
     view_buffer = Buffer(ctx, sizeof(shader::ViewData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
     VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 3},
-                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 8},
+                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 9},
                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 14},
                                     {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -744,6 +755,7 @@ struct DeferredRenderer::Impl {
     ensure_draw_capacity(256);
     ensure_local_light_capacity(64);
     ensure_forward_list_capacity(1024);
+    ensure_tile_mask_capacity(4096);
     create_decal_resources();
     ImageDesc sd;
     sd.width = sd.height = kShadowSize;
@@ -951,6 +963,13 @@ struct DeferredRenderer::Impl {
     forward_list_capacity = std::max(entries, forward_list_capacity * 2);
     forward_list_buffer = Buffer(ctx, forward_list_capacity * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     write_buffer_descriptor(frame_set, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, forward_list_buffer, VK_WHOLE_SIZE);
+  }
+
+  void ensure_tile_mask_capacity(VkDeviceSize bytes) {
+    if (bytes <= tile_mask_capacity) return;
+    tile_mask_capacity = std::max(bytes, tile_mask_capacity * 2);
+    tile_mask_buffer = Buffer(ctx, tile_mask_capacity, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
+    write_buffer_descriptor(tiled_set, 5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, tile_mask_buffer, VK_WHOLE_SIZE);
   }
 
   void ensure_draw_capacity(std::size_t draws) {
@@ -1836,14 +1855,25 @@ struct DeferredRenderer::Impl {
       rt0_layout = VK_IMAGE_LAYOUT_GENERAL;
       rt0_stage = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
       rt0_access = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, tiled_pipeline);
+      const TiledPush push{light_count, (w + kTileSize - 1) / kTileSize, (h + kTileSize - 1) / kTileSize,
+                           (light_count + 31) / 32};
       VkDescriptorSet sets[] = {frame_set, tiled_set};
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, tiled_pipeline_layout, 0, 2, sets, 0, nullptr);
-      vkCmdPushConstants(cmd, tiled_pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof light_count, &light_count);
-      const uint32_t gx = (w + kTileSize - 1) / kTileSize;
-      const uint32_t gy = (h + kTileSize - 1) / kTileSize;
-      vkCmdDispatch(cmd, gx, gy, 1);
-      stats.tiles = gx * gy;
+      vkCmdPushConstants(cmd, tiled_pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+      const uint32_t tiles = push.tiles_x * push.tiles_y;
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, tiled_cull_pipeline);
+      vkCmdDispatch(cmd, (tiles + 63) / 64, 1, 1);
+      VkMemoryBarrier2 masks{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+      masks.srcStageMask = masks.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+      masks.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+      masks.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
+      VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+      dep.memoryBarrierCount = 1;
+      dep.pMemoryBarriers = &masks;
+      vkCmdPipelineBarrier2(cmd, &dep);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, tiled_pipeline);
+      vkCmdDispatch(cmd, (w + 7) / 8, (h + 7) / 8, 1);
+      stats.tiles = tiles;
       timestamp(2 * kPassTiledLights + 1);
       ran[kPassTiledLights] = true;
     }
@@ -2046,6 +2076,9 @@ struct DeferredRenderer::Impl {
     const bool forward = settings.lighting == LightingMethod::forward_single_pass ||
                          settings.lighting == LightingMethod::forward_multi_pass;
     if (forward || settings.lighting == LightingMethod::tiled) write_local_lights();
+    if (settings.lighting == LightingMethod::tiled)
+      ensure_tile_mask_capacity(VkDeviceSize((w + kTileSize - 1) / kTileSize) * ((h + kTileSize - 1) / kTileSize) *
+                                ((frame.lights.size() + 31) / 32) * sizeof(uint32_t));
     if (forward && !frame.lights.empty() && !frame.opaque.empty()) stats.forward_light_pairs = build_forward_lists(frame, scene);
     write_shadow_data(frame, settings);
     HALOGEN_VK(vkResetCommandBuffer(cmd, 0));

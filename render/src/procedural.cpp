@@ -73,10 +73,12 @@ uint32_t add_plane(SceneAsset& scene, float size, const glm::mat4& world, uint32
   return finish_mesh(scene, first_vertex, first_index, material, world, "plane");
 }
 
-LightGrid make_light_grid(uint32_t lights, float aspect) {
+LightGrid make_light_grid(uint32_t lights, float aspect, uint32_t floor_tiles) {
   constexpr float kSize = 24.0f;
-  constexpr int kTiles = 8;
-  constexpr float kTile = kSize / kTiles;
+  constexpr int kCells = 8;  // pillars on every other cell of an 8 x 8 grid
+  constexpr float kCell = kSize / kCells;
+  floor_tiles = std::clamp(floor_tiles, 1u, 64u);
+  const float tile_size = kSize / float(floor_tiles);
   LightGrid g;
   MaterialAsset floor;
   floor.base_color = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
@@ -86,17 +88,21 @@ LightGrid make_light_grid(uint32_t lights, float aspect) {
   stone.roughness = 0.5f;
   const uint32_t floor_material = add_material(g.asset, floor);
   const uint32_t stone_material = add_material(g.asset, stone);
-  const uint32_t tile = add_plane(g.asset, kTile, glm::mat4(1.0f), floor_material);
+  const uint32_t tile = add_plane(g.asset, tile_size, glm::mat4(1.0f), floor_material);
   g.asset.instances.clear();
-  uint32_t pillar = UINT32_MAX;
-  for (int z = 0; z < kTiles; ++z)
-    for (int x = 0; x < kTiles; ++x) {
-      const glm::vec3 centre(-0.5f * kSize + (float(x) + 0.5f) * kTile, 0.0f, -0.5f * kSize + (float(z) + 0.5f) * kTile);
+  for (uint32_t z = 0; z < floor_tiles; ++z)
+    for (uint32_t x = 0; x < floor_tiles; ++x) {
       InstanceAsset floor_tile;
       floor_tile.mesh = tile;
-      floor_tile.world = glm::translate(glm::mat4(1.0f), centre);
+      floor_tile.world = glm::translate(glm::mat4(1.0f), {-0.5f * kSize + (float(x) + 0.5f) * tile_size, 0.0f,
+                                                          -0.5f * kSize + (float(z) + 0.5f) * tile_size});
       g.asset.instances.push_back(floor_tile);
+    }
+  uint32_t pillar = UINT32_MAX;
+  for (int z = 0; z < kCells; ++z)
+    for (int x = 0; x < kCells; ++x) {
       if ((x + z) % 2) continue;
+      const glm::vec3 centre(-0.5f * kSize + (float(x) + 0.5f) * kCell, 0.0f, -0.5f * kSize + (float(z) + 0.5f) * kCell);
       const glm::mat4 at = glm::translate(glm::mat4(1.0f), centre + glm::vec3(0.7f, 1.0f, 0.7f));
       if (pillar == UINT32_MAX) {
         pillar = add_box(g.asset, glm::vec3(0.25f, 1.0f, 0.25f), at, stone_material);

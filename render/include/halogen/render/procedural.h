@@ -23,8 +23,9 @@ uint32_t add_box(SceneAsset& scene, const glm::vec3& half_extents, const glm::ma
 uint32_t add_plane(SceneAsset& scene, float size, const glm::mat4& world, uint32_t material);
 
 // The light-grid stress scene of the lighting-method comparison (bench/render/
-// light_scaling_bench, tests/render/lighting_methods_test): a 24 m square floor of 8 x 8 tiles
-// with a pillar on every other tile, seen from above at an angle, and `lights` point lights of
+// light_scaling_bench, tests/render/lighting_methods_test): a 24 m square floor of
+// floor_tiles x floor_tiles meshes (the objects forward lighting culls lights against) with
+// 32 pillars, seen from above at an angle, and `lights` point lights of
 // fixed radius (kLightGridRadius) in a square grid over it (the count rounded up to a square),
 // each the dimmer the denser the grid so the floor keeps about the same brightness.
 constexpr float kLightGridRadius = 2.0f;
@@ -33,6 +34,6 @@ struct LightGrid {
   View view;
   std::vector<LocalLight> lights;
 };
-LightGrid make_light_grid(uint32_t lights, float aspect);
+LightGrid make_light_grid(uint32_t lights, float aspect, uint32_t floor_tiles = 8);
 
 }  // namespace halogen::render

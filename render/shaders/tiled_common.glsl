@@ -1,0 +1,22 @@
+// What the two tiled lighting steps share (tiled_cull.comp, tiled_lights.glsl): set 1 and the
+// push constants.
+#ifndef HALOGEN_TILED_COMMON_GLSL
+#define HALOGEN_TILED_COMMON_GLSL
+#include "local_light.glsl"
+
+const int kTileSize = 16;  // pixels; the renderer's kTileSize
+
+layout(set = 1, binding = 0) uniform sampler2D u_normal;       // RT1
+layout(set = 1, binding = 1) uniform sampler2D u_motion_spec;  // RT2
+layout(set = 1, binding = 2) uniform sampler2D u_albedo;       // RT3
+layout(set = 1, binding = 3) uniform sampler2D u_depth;
+// Per tile (row-major), mask_words words: bit i set where light i may reach the tile.
+layout(set = 1, binding = 5, std430) buffer TileMaskBlock { uint u_tile_masks[]; };
+
+layout(push_constant) uniform TiledBlock {
+  uint light_count;
+  uint tiles_x;
+  uint tiles_y;
+  uint mask_words;  // ceil(light_count / 32)
+} u_tiled;
+#endif

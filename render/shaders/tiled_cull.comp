@@ -1,0 +1,42 @@
+#version 460
+// Tiled deferred lighting, step 1 of 2 (RendererSettings::lighting = tiled): one invocation
+// per 16x16 tile reduces the tile's pixels to their view-space bounding box (from the depth
+// buffer: the world's and the weapon's projections both) and tests every light's sphere
+// against it, writing the tile's lights as a bit mask. Step 2 (tiled_lights.glsl) shades.
+//
+// No shared memory and no barriers: a tile's work is one invocation's, which keeps lavapipe
+// (whose compute barriers switch every invocation's coroutine) fast and the result free of
+// any dependence on invocation order.
+#extension GL_GOOGLE_include_directive : require
+#include "tiled_common.glsl"
+
+layout(local_size_x = 64) in;
+
+void main() {
+  const uint tile = gl_GlobalInvocationID.x;
+  if (tile >= u_tiled.tiles_x * u_tiled.tiles_y) return;
+  const ivec2 origin = ivec2(tile % u_tiled.tiles_x, tile / u_tiled.tiles_x) * kTileSize;
+  const ivec2 size = ivec2(u_view.viewport.xy);
+  vec3 lo = vec3(3.0e38), hi = vec3(-3.0e38);
+  for (int y = origin.y; y < min(origin.y + kTileSize, size.y); ++y)
+    for (int x = origin.x; x < min(origin.x + kTileSize, size.x); ++x) {
+      const float depth = texelFetch(u_depth, ivec2(x, y), 0).r;
+      if (is_background_depth(depth)) continue;
+      const vec3 p = view_position_from_depth((vec2(x, y) + 0.5) * u_view.viewport.zw, depth);
+      lo = min(lo, p);
+      hi = max(hi, p);
+    }
+  const bool empty = lo.x > hi.x;  // sky only: no light reaches it
+  const uint base = tile * u_tiled.mask_words;
+  for (uint w = 0; w < u_tiled.mask_words; ++w) {
+    uint bits = 0u;
+    for (uint b = 0; !empty && b < 32u; ++b) {
+      const uint i = w * 32u + b;
+      if (i >= u_tiled.light_count) break;
+      const vec4 pr = u_local_lights[i].position_radius;
+      const vec3 d = clamp(pr.xyz, lo, hi) - pr.xyz;  // the sphere against the tile's box
+      if (dot(d, d) < pr.w * pr.w) bits |= 1u << b;
+    }
+    u_tile_masks[base + w] = bits;
+  }
+}
