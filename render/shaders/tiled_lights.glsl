@@ -19,6 +19,12 @@ vec3 linear_to_srgb(vec3 c) {
 void main() {
   const ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
   if (pixel.x >= int(u_view.viewport.x) || pixel.y >= int(u_view.viewport.y)) return;
+  // A tile no light reaches (or all sky) costs one look at its mask.
+  const uvec2 tile = uvec2(pixel) / uint(kTileSize);
+  const uint base = (tile.y * u_tiled.tiles_x + tile.x) * u_tiled.mask_words;
+  uint any_light = 0u;
+  for (uint w = 0; w < u_tiled.mask_words; ++w) any_light |= u_tile_masks[base + w];
+  if (any_light == 0u) return;
   const float depth = texelFetch(u_depth, pixel, 0).r;
   if (is_background_depth(depth)) return;
   const vec3 position = view_position_from_depth((vec2(pixel) + 0.5) * u_view.viewport.zw, depth);
@@ -27,8 +33,6 @@ void main() {
   const vec3 albedo = texelFetch(u_albedo, pixel, 0).rgb;
   const float spec_power = decode_spec_power(ms.z);
 
-  const uvec2 tile = uvec2(pixel) / uint(kTileSize);
-  const uint base = (tile.y * u_tiled.tiles_x + tile.x) * u_tiled.mask_words;
   vec3 light = vec3(0.0);
   vec3 irradiance = vec3(0.0);
   for (uint w = 0; w < u_tiled.mask_words; ++w) {
