@@ -35,6 +35,7 @@
 
 #include "halogen/render/cascades.h"
 #include "halogen/render/context.h"
+#include "halogen/render/draw_tree.h"
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/scene_asset.h"
 #include "halogen/render/image_compare.h"
@@ -66,7 +67,12 @@ struct Scene {
   std::function<void(const Scene&, const render::GpuScene&, FrameDescription&)> complete;
   render::DecalSet decals;
   std::map<float, FrameDescription> by_shadow_min_size;
+  // Scenes with LOD trees: the frame with other LOD biases (the reference's: the finest level
+  // everywhere; the default's is `frame`).
+  std::map<float, FrameDescription> by_lod_bias;
 };
+
+constexpr float kReferenceLodBias = 1e6f;  // every object at its finest level
 
 constexpr float kDefaultShadowMinSize = gameplay::ExtractionSettings{}.shadow_min_object_size;
 
@@ -102,6 +108,45 @@ Scene helmet_scene() {
   s.complete = [](const Scene& scene, const render::GpuScene& gpu, FrameDescription& f) {
     f = sandbox::smoke_frame(scene.asset, gpu, 16.0f / 9.0f);
   };
+  return s;
+}
+
+// Ten FlightHelmets receding from the camera, each of its meshes with three simplified levels
+// (meshoptimizer: 50, 25 and 10 % of the triangles, at 30, 15 and 7 % of the screen height),
+// under the smoke test's sun.
+Scene lod_field_scene() {
+  Scene s;
+  s.name = "lod_field";
+  const render::SceneAsset helmet = render::load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  s.asset = helmet;
+  s.asset.instances.clear();
+  std::vector<render::DrawTree> trees;
+  for (uint32_t m = 0; m < helmet.meshes.size(); ++m)
+    trees.push_back(render::make_lod_tree(s.asset, m, {0.5f, 0.25f, 0.1f}, {0.3f, 0.15f, 0.07f, 0.0f}));
+  const glm::mat4 camera = glm::inverse(glm::lookAt(glm::vec3(0.0f, 0.4f, 1.3f), glm::vec3(0.0f, 0.25f, -6.0f), glm::vec3(0, 1, 0)));
+  FrameDescription base;
+  base.view = render::make_view(camera, 0.8f, 16.0f / 9.0f, 0.05f, 60.0f);
+  render::DirectionalLight sun;
+  sun.direction = glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f));
+  sun.intensity = 2.0f;
+  base.suns.push_back(sun);
+  base.ambient = glm::vec3(0.08f);
+  base.background = glm::vec3(0.3f, 0.35f, 0.4f);
+  auto frame_with_bias = [&](float bias) {
+    FrameDescription f = base;
+    render::DrawContext ctx;
+    ctx.eye = glm::vec3(camera[3]);
+    ctx.proj_scale_y = std::abs(f.view.proj[1][1]);
+    ctx.lod_bias = bias;
+    for (int k = 0; k < 10; ++k) {
+      const glm::mat4 at = glm::translate(glm::mat4(1.0f), {k % 2 ? 0.45f : -0.45f, 0.0f, -1.2f * float(k)});
+      for (const render::InstanceAsset& inst : helmet.instances)
+        render::evaluate_draw_tree(trees[inst.mesh], at * inst.world, at * inst.world, ctx, f.opaque);
+    }
+    return f;
+  };
+  s.frame = frame_with_bias(1.0f);
+  for (float bias : {0.5f, 2.0f, kReferenceLodBias}) s.by_lod_bias[bias] = frame_with_bias(bias);
   return s;
 }
 
@@ -149,6 +194,9 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
     out.push_back({"shadow_min_object_size", std::to_string(size),
                    [other](FrameDescription& f, render::RendererSettings&) { f = *other; }});
   }
+  for (const auto& [bias, frame] : scene.by_lod_bias)
+    out.push_back({"lod_bias", bias == kReferenceLodBias ? "finest" : std::to_string(bias),
+                   [other = &frame](FrameDescription& f, render::RendererSettings&) { f = *other; }});
   if (scene.by_shadow_min_size.count(0.0f))
     out.push_back({"shadow_min_object_size", "0.000000", [other = &scene.by_shadow_min_size.at(0.0f)](
                                                               FrameDescription& f, render::RendererSettings&) { f = *other; }});
@@ -161,6 +209,10 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
       for (uint32_t taps : {1u, 4u, 16u})  // default 9 (3x3)
         out.push_back({"shadow_filter_taps", std::to_string(taps),
                        [taps](FrameDescription&, render::RendererSettings& s) { s.shadow_filter_taps = taps; }});
+    if (shadows)
+      for (uint32_t size : {512u, 2048u})  // default 1024
+        out.push_back({"shadow_map_size", std::to_string(size),
+                       [size](FrameDescription&, render::RendererSettings& s) { s.shadow_map_size = size; }});
     if (shadows)
       for (float off : {0.0f, 0.3f, 0.6f})  // default 0.15 (fade from 0.35)
         out.push_back({"shadow_off_size", std::to_string(off), lights([off](render::LocalLight& l) {
@@ -176,24 +228,35 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
   }
   if (!f.suns.empty()) {
     out.push_back({"sun_stencil", "off", [](FrameDescription&, render::RendererSettings& s) { s.sun_stencil = false; }});
-    if (f.sun_shadow.count > 0)
-      for (uint32_t n : {1u, 2u, 3u}) {  // default 4
-        out.push_back({"cascades", std::to_string(n), [n](FrameDescription& frame, render::RendererSettings&) {
-                         render::DirectionalLight sun = frame.suns[frame.sun_shadow.sun];
-                         sun.cascades.count = n;
-                         std::vector<render::DrawPart> casters;
-                         for (uint32_t c = 0; c < frame.sun_shadow.count; ++c)
-                           for (const render::DrawPart& p : frame.sun_shadow.parts[c])
-                             if (std::none_of(casters.begin(), casters.end(), [&](const render::DrawPart& q) {
-                                   return q.primitive == p.primitive && q.world == p.world;
-                                 }))
-                               casters.push_back(p);
-                         const uint32_t index = frame.sun_shadow.sun;
-                         frame.suns[index] = sun;
-                         frame.sun_shadow = render::compute_sun_shadow(frame.view, sun, index);
-                         for (uint32_t c = 0; c < frame.sun_shadow.count; ++c) frame.sun_shadow.parts[c] = casters;
-                       }});
-      }
+    // The sun's cascades again with other settings, over the same casters.
+    auto recascade = [](auto change) {
+      return [change](FrameDescription& frame, render::RendererSettings&) {
+        render::DirectionalLight sun = frame.suns[frame.sun_shadow.sun];
+        change(sun.cascades);
+        std::vector<render::DrawPart> casters;
+        for (uint32_t c = 0; c < frame.sun_shadow.count; ++c)
+          for (const render::DrawPart& p : frame.sun_shadow.parts[c])
+            if (std::none_of(casters.begin(), casters.end(), [&](const render::DrawPart& q) {
+                  return q.primitive == p.primitive && q.world == p.world;
+                }))
+              casters.push_back(p);
+        const uint32_t index = frame.sun_shadow.sun;
+        frame.suns[index] = sun;
+        frame.sun_shadow = render::compute_sun_shadow(frame.view, sun, index);
+        for (uint32_t c = 0; c < frame.sun_shadow.count; ++c) frame.sun_shadow.parts[c] = casters;
+      };
+    };
+    if (f.sun_shadow.count > 0) {
+      for (uint32_t n : {1u, 2u, 3u})  // default 4
+        out.push_back({"cascades", std::to_string(n), recascade([n](render::CascadeSettings& c) { c.count = n; })});
+      for (float lambda : {0.3f, 0.5f, 0.95f})  // default 0.75: between linear (0) and logarithmic (1) splits
+        out.push_back({"cascade_split_lambda", std::to_string(lambda),
+                       recascade([lambda](render::CascadeSettings& c) { c.split_lambda = lambda; })});
+      // Default 60 m. Only shorter: the frame's casters were culled for the default's volume.
+      for (float distance : {30.0f})
+        out.push_back({"cascade_shadow_distance", std::to_string(distance),
+                       recascade([distance](render::CascadeSettings& c) { c.shadow_distance = distance; })});
+    }
   }
   for (float scale : {0.75f, 0.5f})
     out.push_back({"resolution_scale", std::to_string(scale), [](FrameDescription&, render::RendererSettings&) {}, scale});
@@ -295,7 +358,7 @@ int main(int argc, char** argv) {
   std::string sizes_arg = "1280x720,640x360", scenes_arg, out = "error_bench.json";
   app.add_option("--frames", frames, "timed frames per setting (median)")->check(CLI::Range(1, 100));
   app.add_option("--sizes", sizes_arg, "WxH,WxH,...");
-  app.add_option("--scenes", scenes_arg, "only these scenes (sandbox_courtyard, sandbox_hall, flighthelmet, light_grid_64)");
+  app.add_option("--scenes", scenes_arg, "only these scenes (sandbox_courtyard, sandbox_hall, flighthelmet, light_grid_64, lod_field)");
   app.add_option("--out", out, "JSON output");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -315,6 +378,7 @@ int main(int argc, char** argv) {
     if (wanted("sandbox_hall")) scenes.push_back(sandbox_scene("sandbox_hall", "corridor_walk.hreplay", 200));
     if (wanted("flighthelmet")) scenes.push_back(helmet_scene());
     if (wanted("light_grid_64")) scenes.push_back(light_grid_scene());
+    if (wanted("lod_field")) scenes.push_back(lod_field_scene());
 
     nlohmann::json rows = nlohmann::json::array();
     std::printf("%-18s %-9s %-22s %-7s %9s %9s %9s %8s %8s %6s %9s\n", "scene", "size", "knob", "value", "gpu ms", "wall ms",
@@ -351,7 +415,9 @@ int main(int argc, char** argv) {
         if (s.complete) s.complete(s, *talk_scene, base);
         // The reference skips nothing: for the sandbox frames, extracted without small-object
         // skipping in shadow maps.
-        const FrameDescription& ref_frame = s.by_shadow_min_size.count(0.0f) ? s.by_shadow_min_size.at(0.0f) : base;
+        const FrameDescription& ref_frame = s.by_shadow_min_size.count(0.0f)   ? s.by_shadow_min_size.at(0.0f)
+                                            : s.by_lod_bias.count(kReferenceLodBias) ? s.by_lod_bias.at(kReferenceLodBias)
+                                                                                     : base;
         const Timed ref_t = time_frames(reference, ref_frame, *ref_scene, frames);
         const HostImage ref_image = reference.read_output();
         auto emit = [&](const std::string& knob, const std::string& value, const Timed& t, const HostImage& image,

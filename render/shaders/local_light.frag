@@ -47,8 +47,8 @@ void main() {
       if (clip.w > 0.0 && abs(ndc.x) <= 1.0 && abs(ndc.y) <= 1.0) break;
     }
     vec2 uv = ndc.xy * 0.5 + 0.5;
-    if (faces > 1) {  // into the face's tile of the 3x2 grid (kCubeShadowTile = 341 texels)
-      const float tile = 341.0 / 1024.0;
+    if (faces > 1) {  // into the face's tile of the 3x2 grid, size / 3 texels each
+      const float tile = floor(1.0 / (3.0 * sd.params.y)) * sd.params.y;
       uv = (vec2(face % 3, face / 3) + uv) * tile;
     }
     float lit = 0.0;

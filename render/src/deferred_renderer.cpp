@@ -35,7 +35,7 @@ constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;        // RT3
 constexpr VkFormat kOutputFormat = VK_FORMAT_R8G8B8A8_SRGB;
 constexpr uint32_t kGBufferTargets = 4;
 constexpr VkFormat kShadowFormat = VK_FORMAT_D16_UNORM;  // "Max 1024x1024xD16 shadow map"
-constexpr uint32_t kShadowSize = 1024;
+constexpr uint32_t kShadowSize = 1024;  // the sun's cascade map; the local map's default
 static_assert(3 * kCubeShadowTile <= kShadowSize && 2 * kCubeShadowTile <= kShadowSize);
 
 static_assert(2 * kCascadeSize == kShadowSize);  // the sun's 2x2 cascade tiles fill one map
@@ -285,6 +285,7 @@ struct DeferredRenderer::Impl {
   std::array<uint32_t, kMaxCascades> cascade_first_draw{};  // in shadow_draw_buffer
   OwnedPipeline shadow_pipeline;      // depth only into the shadow map
   Image shadow_map;                   // one D16 map reused by every casting light
+  uint32_t shadow_size = kShadowSize;  // its side (RendererSettings::shadow_map_size)
   Buffer shadow_draw_buffer;          // mat4 object -> light clip per shadow draw
   std::size_t shadow_draw_capacity = 0;
   Buffer shadow_data_buffer;          // ShadowData per shadow list
@@ -757,20 +758,8 @@ struct DeferredRenderer::Impl {
     ensure_forward_list_capacity(1024);
     ensure_tile_mask_capacity(4096);
     create_decal_resources();
-    ImageDesc sd;
-    sd.width = sd.height = kShadowSize;
-    sd.format = kShadowFormat;
-    sd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    shadow_map = Image(ctx, sd);
-    sd.usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;  // read_cascade_map()
-    cascade_map = Image(ctx, sd);
-    // Idle layout is shader-read, so the lighting set is valid in frames without shadows.
-    ctx.submit_and_wait([&](VkCommandBuffer c) {
-      for (const Image* map : {&shadow_map, &cascade_map})
-        image_barrier(c, map->handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-    });
+    cascade_map = make_shadow_map(kShadowSize, VK_IMAGE_USAGE_TRANSFER_SRC_BIT);  // read_cascade_map()
+    shadow_map = make_shadow_map(shadow_size, 0);
     sun_shadow_buffer = Buffer(ctx, sizeof(shader::SunShadowData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
     write_buffer_descriptor(gbuffer_set, 7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, sun_shadow_buffer,
                             sizeof(shader::SunShadowData));
@@ -812,6 +801,32 @@ struct DeferredRenderer::Impl {
       HALOGEN_VK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &q));
       timestamps = OwnedQueryPool(ctx.device(), q);
     }
+  }
+
+  // A size x size D16 shadow map, left in its idle layout, shader-read (so the lighting set is
+  // valid in frames without shadows).
+  Image make_shadow_map(uint32_t size, VkImageUsageFlags extra_usage) const {
+    ImageDesc sd;
+    sd.width = sd.height = size;
+    sd.format = kShadowFormat;
+    sd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | extra_usage;
+    Image map(ctx, sd);
+    ctx.submit_and_wait([&](VkCommandBuffer c) {
+      image_barrier(c, map.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    });
+    return map;
+  }
+
+  // The local shadow map at the size the settings ask for (the previous frame has finished).
+  void ensure_shadow_map_size(const RendererSettings& settings) {
+    uint32_t size = shadow_map_size_of(settings.shadow_map_size);
+    if (reference) size = std::max(size, kReferenceShadowMapSize);
+    if (size == shadow_size) return;
+    shadow_map = make_shadow_map(size, 0);
+    shadow_size = size;
+    write_target_descriptors();
   }
 
   // The decal box mesh, per-decal buffer and 1x1 placeholder kinds (replaced by set_decals).
@@ -1236,7 +1251,7 @@ struct DeferredRenderer::Impl {
           mvp[shadow_list_first_draw[l] + f * list.parts.size() + p] = list.view_proj[f] * list.parts[p].world;
         data[l].view_to_light_clip[f] = list.view_proj[f] * inv_view;
       }
-      data[l].params = glm::vec4(0.0f, 1.0f / float(kShadowSize), 0.0f, float(faces));
+      data[l].params = glm::vec4(0.0f, 1.0f / float(shadow_size), 0.0f, float(faces));
     }
     // Per light: fade strength and the normal offset (a texel's footprint grows with distance:
     // 2 tan(fov / 2) / size per unit distance).
@@ -1245,7 +1260,7 @@ struct DeferredRenderer::Impl {
       if (ld.shadow < 0) continue;
       const bool cube = frame.shadow_lists[ld.shadow].faces == 6;
       const float fov = cube ? point_shadow_fov() : spot_shadow_fov(frame.lights[i]);
-      const float texels = cube ? float(kCubeShadowTile) : float(kShadowSize);
+      const float texels = cube ? float(shadow_size / 3) : float(shadow_size);
       data[ld.shadow].params.x = ld.shadow_strength;
       data[ld.shadow].params.z = settings.shadow_normal_offset_texels * 2.0f * std::tan(0.5f * fov) / texels;
     }
@@ -1276,7 +1291,7 @@ struct DeferredRenderer::Impl {
     VkRenderingAttachmentInfo depth_att = depth_attachment(map.view(), VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                                                            VK_ATTACHMENT_LOAD_OP_CLEAR, VK_ATTACHMENT_STORE_OP_STORE);
     VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    info.renderArea = {{0, 0}, {kShadowSize, kShadowSize}};
+    info.renderArea = {{0, 0}, {map.desc().width, map.desc().height}};
     info.layerCount = 1;
     info.pDepthAttachment = &depth_att;
     vkCmdBeginRendering(cmd, &info);
@@ -1370,7 +1385,7 @@ struct DeferredRenderer::Impl {
     const uint32_t faces = std::clamp<uint32_t>(sl.faces, 1, 6);
     for (uint32_t f = 0; f < faces; ++f) {
       // A spot fills the map; cube face f owns tile (f % 3, f / 3) of the 3x2 grid.
-      const uint32_t size = faces == 1 ? kShadowSize : kCubeShadowTile;
+      const uint32_t size = faces == 1 ? shadow_size : shadow_size / 3;
       VkViewport vp{float((f % 3) * size), float((f / 3) * size), float(size), float(size), 0.0f, 1.0f};
       VkRect2D scissor{{int32_t((f % 3) * size), int32_t((f / 3) * size)}, {size, size}};
       vkCmdSetViewport(cmd, 0, 1, &vp);
@@ -2071,6 +2086,7 @@ struct DeferredRenderer::Impl {
     write_skinned_vertices(frame);
     ensure_light_capacity(static_cast<uint32_t>(frame.lights.size()));
     ensure_method_pipelines(settings.lighting);
+    ensure_shadow_map_size(settings);
     prepare_lights(frame, scene, settings.lighting, w, h);
     stats.lights_unshadowed = lights_unshadowed;
     const bool forward = settings.lighting == LightingMethod::forward_single_pass ||
@@ -2178,6 +2194,12 @@ DeferredRenderer::~DeferredRenderer() {
 
 std::unique_ptr<GpuScene> DeferredRenderer::upload(const SceneAsset& asset) const {
   return std::make_unique<GpuScene>(impl_->ctx, asset, impl_->material_layout, impl_->material_sampler);
+}
+
+uint32_t shadow_map_size_of(uint32_t requested) {
+  uint32_t size = 256;
+  while (size < 4096 && size * 3 < requested * 2) size *= 2;  // past 1.5x the size: the next one
+  return size;
 }
 
 uint32_t shadow_kernel_width(uint32_t taps) {

@@ -117,6 +117,9 @@ TEST_F(VulkanTest, ReferenceModeAgreesWithTheTalksPackingWithinASmallFlip) {
   const auto talk_scene = talk.upload(s.asset);
   const auto ref_scene = reference.upload(s.asset);
   const FrameDescription f = make_frame(s, *talk_scene);
+  // The reference's shadow map is larger (kReferenceShadowMapSize): the same here, so the
+  // packing is the only difference.
+  talk.settings().shadow_map_size = kReferenceShadowMapSize;
   const FrameStats ts = talk.render(f, *talk_scene);
   const FrameStats rs = reference.render(f, *ref_scene);
   EXPECT_EQ(ts.draws, rs.draws);

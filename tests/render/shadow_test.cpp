@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "halogen/render/deferred_renderer.h"
+#include "halogen/render/image_error.h"
 #include "halogen/render/light_volumes.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
@@ -363,6 +364,54 @@ TEST_F(VulkanTest, PointLightCastsCubeShadowsInTheSameMapMatchingGolden) {
       if (std::abs(int(shadowed.pixels[p]) - int(lit.pixels[p])) > 2) ++acne;
     }
   EXPECT_EQ(acne, 0) << acne << " of " << checked << " lit floor samples darkened";
+}
+
+// RendererSettings::shadow_map_size: a larger map moves the spot's shadow closer to the one a
+// 4096 map casts (the error falls with every doubling), and a point light's six faces land in
+// the map's 3x2 grid at every size (its image stays within a small FLIP of the 1024 default,
+// which renders the golden above).
+TEST_F(VulkanTest, ShadowMapSizeConvergesAndKeepsTheCubeGrid) {
+  EXPECT_EQ(shadow_map_size_of(1024), 1024u);
+  EXPECT_EQ(shadow_map_size_of(700), 512u);
+  EXPECT_EQ(shadow_map_size_of(0), 256u);
+  EXPECT_EQ(shadow_map_size_of(100000), 4096u);
+  BoxUnderASpot box(context());
+  DeferredRenderer& renderer = box.renderer;
+  auto render_at = [&](DeferredRenderer& r, const GpuScene& scene, const FrameDescription& f, uint32_t size) {
+    r.settings().shadow_map_size = size;
+    r.render(f, scene);
+    return r.read_output();
+  };
+  const HostImage truth = render_at(renderer, *box.scene, box.f, 4096);
+  double previous = 1.0;
+  for (uint32_t size : {256u, 512u, 1024u, 2048u}) {
+    const double e = flip(truth, render_at(renderer, *box.scene, box.f, size)).mean;
+    std::printf("spot shadow at %u against 4096: mean FLIP %.5f\n", size, e);
+    EXPECT_LT(e, previous) << size;
+    previous = e;
+  }
+  EXPECT_GT(flip(truth, render_at(renderer, *box.scene, box.f, 256)).mean, 2.0 * previous)
+      << "the map's size barely matters: is it used?";
+
+  const ShadowScene s(false);
+  const auto scene = renderer.upload(s.asset);
+  LocalLight light;
+  light.position = {-1.5f, 1.6f, 0.8f};
+  light.radius = 6.0f;
+  light.intensity = 2.0f;
+  light.cast_shadows = true;
+  FrameDescription f;
+  f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(1.5f, 4.5f, 5.0f), glm::vec3(0.0f, 0.0f, -0.5f), glm::vec3(0, 1, 0))),
+                     0.9f, float(kW) / float(kH), 0.1f, 60.0f);
+  scene->append_draws(s.asset, glm::mat4(1.0f), f.opaque);
+  f.ambient = glm::vec3(0.02f);
+  add_shadowed_light(f, light);
+  const HostImage cube_1024 = render_at(renderer, *scene, f, 1024);
+  for (uint32_t size : {512u, 2048u}) {
+    const FlipResult e = flip(cube_1024, render_at(renderer, *scene, f, size));
+    std::printf("point shadow at %u against 1024: mean FLIP %.5f, p99 %.5f\n", size, e.mean, e.p99);
+    EXPECT_LT(e.mean, 0.006) << size;  // measured 0.0026 (512), 0.0016 (2048)
+  }
 }
 
 }  // namespace

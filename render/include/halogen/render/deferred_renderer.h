@@ -95,6 +95,11 @@ struct RendererSettings {
   // square (shadow_kernel_width). The reference mode always takes 16. The sun's cascades keep
   // their 3x3 kernel.
   uint32_t shadow_filter_taps = 9;
+  // The local lights' shadow map, texels per side ("Max 1024x1024xD16 shadow map" in the talk):
+  // a spot fills it, a point light's six faces take a 3x2 grid of size / 3 tiles. Rounded to a
+  // power of two in [256, 4096] (shadow_map_size_of). The reference mode takes at least
+  // kReferenceShadowMapSize. The sun's cascade map stays 1024 (2x2 tiles of kCascadeSize).
+  uint32_t shadow_map_size = 1024;
   GBufferView view = GBufferView::final_image;
 };
 
@@ -107,6 +112,10 @@ enum class GBufferPrecision : uint8_t { talk, reference };
 
 // The kernel width (1..4) for a tap count: the nearest square.
 uint32_t shadow_kernel_width(uint32_t taps);
+// The shadow map side RendererSettings::shadow_map_size asks for: the nearest power of two in
+// [256, 4096].
+uint32_t shadow_map_size_of(uint32_t requested);
+constexpr uint32_t kReferenceShadowMapSize = 2048;
 
 struct RendererDesc {
   uint32_t width = 1280;
