@@ -4,7 +4,8 @@ lighting method, one panel per size and floor granularity; prints the ratios to 
 method (stencil_volumes) at each light count.
 
 Usage: /usr/bin/python3 bench/render/plot_light_scaling.py bench/render/results/light_scaling.json docs/images
-Writes docs/images/light_scaling.png."""
+Writes docs/images/light_scaling.png; with --markdown prints the tables of docs/BENCHMARKS.md
+("Light scaling") instead of the ratios."""
 import json
 import sys
 
@@ -19,10 +20,37 @@ LABELS = {"stencil_volumes": "talk's deferred (stencil volumes)", "full_screen":
           "forward_multi_pass": "forward multi-pass"}
 
 
+def markdown(rows, panels):
+    """Per panel: GPU ms (and x the talk's method) per method and light count; then the FLIP
+    of each method against the reference precision's image."""
+    for w, h, floor in panels:
+        panel = [r for r in rows if (r["width"], r["height"], r["floor"]) == (w, h, floor)]
+        counts = sorted({r["lights"] for r in panel})
+        by = {(r["method"], r["lights"]): r for r in panel}
+        print(f"\n{w}x{h}, {floor} floor ({panel[0]['objects']} objects): GPU ms (x the talk's method)\n")
+        print("| method | " + " | ".join(str(c) for c in counts) + " |")
+        print("|---|" + "---:|" * len(counts))
+        for m in METHODS:
+            cells = []
+            for c in counts:
+                r, t = by.get((m, c)), by.get(("stencil_volumes", c))
+                cells.append("" if r is None else f"{r['gpu_ms']:.1f} ({r['gpu_ms'] / t['gpu_ms']:.2f})")
+            print(f"| {m} | " + " | ".join(cells) + " |")
+        print(f"\nmean FLIP against the reference precision ({w}x{h}, {floor})\n")
+        print("| method | " + " | ".join(str(c) for c in counts) + " |")
+        print("|---|" + "---:|" * len(counts))
+        for m in METHODS:
+            print(f"| {m} | " + " | ".join(f"{by[(m, c)]['flip_vs_reference']:.4f}" for c in counts if (m, c) in by) + " |")
+
+
 def main():
-    rows = json.load(open(sys.argv[1]))
-    out_dir = sys.argv[2] if len(sys.argv) > 2 else "."
+    args = [a for a in sys.argv[1:] if a != "--markdown"]
+    rows = json.load(open(args[0]))
+    out_dir = args[1] if len(args) > 1 else "."
     panels = sorted({(r["width"], r["height"], r["floor"]) for r in rows}, key=lambda p: (-p[0], p[2] != "fine"))
+    if "--markdown" in sys.argv:
+        markdown(rows, panels)
+        return
     fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.4), squeeze=False)
     for ax, (w, h, floor) in zip(axes[0], panels):
         panel = [r for r in rows if (r["width"], r["height"], r["floor"]) == (w, h, floor)]
