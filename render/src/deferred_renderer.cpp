@@ -405,10 +405,12 @@ struct DeferredRenderer::Impl {
   float far_depth;  // what depth is cleared to
   FrameDescription reversed_frame;  // reversed Z: the frame with its projections flipped (capacity kept)
 
-  // Every G-buffer pipeline through here: the precision's specialization, and the depth test
-  // flipped for reversed Z on the G-buffer's depth (shadow maps keep the standard convention).
+  // Every G-buffer pipeline through here: the precision as specialization constant 0 (others the
+  // caller sets stay), and the depth test flipped for reversed Z on the G-buffer's depth (shadow
+  // maps keep the standard convention).
   OwnedPipeline make_pipeline(GraphicsPipelineDesc d) const {
-    d.specialization = {reference ? 1u : 0u};
+    if (d.specialization.empty()) d.specialization.push_back(0);
+    d.specialization[0] = reference ? 1u : 0u;
     d.reversed_depth = reversed_z && d.depth_format == depth_format && d.depth_format != VK_FORMAT_UNDEFINED;
     return create_graphics_pipeline(ctx, cache.handle(), d);
   }
@@ -511,9 +513,8 @@ struct DeferredRenderer::Impl {
     if (method == LightingMethod::forward_single_pass && !forward_single_pipeline[0]) {
       for (int k = 0; k < 4; ++k) {
         GraphicsPipelineDesc g = geometry_desc(k >= 2, k % 2 == 1);
-        g.specialization = {reference ? 1u : 0u, 1u};  // kForwardLights
-        g.reversed_depth = reversed_z;
-        forward_single_pipeline[k] = create_graphics_pipeline(ctx, cache.handle(), g);
+        g.specialization = {0u, 1u};  // [1]: kForwardLights ([0], the precision, make_pipeline sets)
+        forward_single_pipeline[k] = make_pipeline(g);
       }
     }
     if (method == LightingMethod::forward_multi_pass && !forward_multi_pipeline[0]) {
