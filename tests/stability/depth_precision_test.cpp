@@ -77,20 +77,21 @@ TEST(StabilityDepth, RebuiltPositionErrorOverTheDepthRange) {
   std::printf("near %.2f  far      D24 standard: error at far, adequate to   D32F reversed: error at far, adequate to\n",
               kNear);
   std::vector<Curve> d24, d32;
-  for (double ratio : {1e2, 1e3, 1e4, 1e5, 1e6}) {
+  for (double ratio : {1e2, 1e3, 4e3, 1e4, 1e5, 1e6}) {  // 4e3: the sandbox level (0.05 to 200 m)
     const float far = float(kNear * ratio);
     d24.push_back(d24_standard(far));
     d32.push_back(d32_reversed(far));
-    std::printf("1:%-8.0e %9.1f  %12.2e  %6.4f of far            %12.2e  %6.4f of far\n", ratio, far, d24.back().far_error,
+    std::printf("1:%-8.1e %9.1f  %12.2e  %6.4f of far            %12.2e  %6.4f of far\n", ratio, far, d24.back().far_error,
                 d24.back().adequate_until, d32.back().far_error, d32.back().adequate_until);
   }
-  // Measured: D24 stays within 0.1 % to the far plane up to 1:1e3 (2.5e-5 at far); at 1:1e4 it
+  // Measured: D24 stays within 0.1 % to the far plane up to 1:4e3 (1.8e-4 at far); at 1:1e4 it
   // passes 0.1 % at 0.89 of far, at 1:1e5 at 0.069 (0.9 % at far), at 1:1e6 at 0.012 (5.3 % at
   // far). Reversed D32F stays under 1e-7 at every ratio.
   EXPECT_EQ(d24[0].adequate_until, 1.0);  // 1:100
   EXPECT_EQ(d24[1].adequate_until, 1.0);  // 1:1000
-  EXPECT_LT(d24[2].adequate_until, 1.0);  // 1:1e4: no longer
-  EXPECT_GT(d24[4].far_error, 1e-2);      // 1:1e6: percents
+  EXPECT_EQ(d24[2].adequate_until, 1.0);  // 1:4000, the sandbox level's camera
+  EXPECT_LT(d24[3].adequate_until, 1.0);  // 1:1e4: no longer
+  EXPECT_GT(d24[5].far_error, 1e-2);      // 1:1e6: percents
   for (const Curve& c : d32) {
     EXPECT_EQ(c.adequate_until, 1.0);
     EXPECT_LT(c.far_error, 1e-5);
