@@ -11,8 +11,10 @@ layout(set = 0, binding = 0, std140) uniform ViewBlock { ViewData u_view; };
 // below, never the packing directly.
 layout(constant_id = 0) const bool kReferencePrecision = false;
 
-vec2 gbuffer_encode_normal(vec3 n) { return kReferencePrecision ? encode_normal_octahedral(n) : encode_normal(n); }
-vec3 gbuffer_decode_normal(vec2 e) { return kReferencePrecision ? decode_normal_octahedral(e) : decode_normal(e); }
+// Normals are octahedral in both precisions (RG16F or RG32F): the talk's X/Y with z rebuilt
+// loses every normal facing away from the view axis (docs/STABILITY.md "Normals").
+vec2 gbuffer_encode_normal(vec3 n) { return encode_normal_octahedral(n); }
+vec3 gbuffer_decode_normal(vec2 e) { return decode_normal_octahedral(e); }
 vec4 gbuffer_encode_accumulation(vec3 light, vec3 irradiance) {
   return kReferencePrecision ? encode_accumulation_reference(light, irradiance) : encode_accumulation(light, irradiance);
 }

@@ -382,12 +382,14 @@ TEST_F(VulkanTest, GBufferHoldsTheExactEncodingsTheSharedHeaderDefines) {
   EXPECT_EQ(int(rt3.pixels[centre * 4 + 3]), 255);       // sun occlusion 1 (nothing baked)
   // RT3 is sRGB: linear albedo 0.6 (= 0.8 * (1 - 0.25)) stores as 203.
   EXPECT_NEAR(int(rt3.pixels[centre * 4 + 0]), 203, 1);
-  // RT1: the floor's view-space normal, X and Y as two FP16 values.
-  uint16_t half_y;
-  std::memcpy(&half_y, rt1.pixels.data() + centre * 4 + 2, 2);
+  // RT1: the floor's view-space normal, octahedral, as two FP16 values.
+  uint32_t halves;
+  std::memcpy(&halves, rt1.pixels.data() + centre * 4, 4);
   const glm::vec3 up_in_view = glm::normalize(glm::mat3(f.view.view) * glm::vec3(0, 1, 0));
-  const float y = glm::unpackHalf2x16(half_y).x;
-  EXPECT_NEAR(y, up_in_view.y, 2e-3f);
+  const glm::vec3 n = encoding::decode_normal_octahedral(glm::unpackHalf2x16(halves));
+  EXPECT_NEAR(n.x, up_in_view.x, 2e-3f);
+  EXPECT_NEAR(n.y, up_in_view.y, 2e-3f);
+  EXPECT_NEAR(n.z, up_in_view.z, 2e-3f);
 }
 
 

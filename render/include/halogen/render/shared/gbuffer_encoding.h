@@ -7,7 +7,9 @@
 //   RT0 R8G8B8A8_SRGB     lighting accumulation RGB / 2 (range [0..2]), A = intensity / 2: the
 //                         luminance of the light reaching the surface, before albedo (decals
 //                         fix the accumulation with it, docs/RENDERING.md "Decals")
-//   RT1 R16G16_SFLOAT     view-space normal X, Y (Z rebuilt, see decode_normal)
+//   RT1 R16G16_SFLOAT     view-space normal, octahedral (encode_normal_octahedral). The
+//                         talk's X, Y with Z rebuilt (encode_normal, kept for comparison)
+//                         mirrors normals facing away from the view axis: docs/STABILITY.md
 //   RT2 R8G8B8A8_UNORM    screen-space motion XY (encode_motion), spec power, spec intensity
 //   RT3 R8G8B8A8_SRGB     diffuse albedo RGB, sun occlusion
 //   D24_UNORM_S8_UINT     depth (position rebuilt from it), stencil (decal receivers, then
@@ -15,7 +17,7 @@
 //                         [0, kWeaponDepthEnd), the world [kWeaponDepthEnd, 1].
 // The reference precision (RendererDesc::precision, docs/RENDERING.md "Reference mode") keeps
 // the layout but not the packing: RT0 R16G16B16A16_SFLOAT with light and intensity unscaled
-// (no [0..2] clamp), RT1 R32G32_SFLOAT with octahedral normals (the sign of z kept), and
+// (no [0..2] clamp), RT1 R32G32_SFLOAT (octahedral, as in the default), and
 // D32_SFLOAT_S8_UINT with reversed Z (near 1, far 0): the world in stored [0, 1 -
 // kWeaponDepthEnd], the weapon in (1 - kWeaponDepthEnd, 1]. The *_reference functions below.
 #ifndef HALOGEN_GBUFFER_ENCODING_H
@@ -51,7 +53,8 @@ HG_FN float encode_spec_power(float power) {
 }
 HG_FN float decode_spec_power(float encoded) { return exp2(encoded * kSpecPowerLog2Scale); }
 
-// View-space normal: store X and Y; Z = +sqrt(1 - x^2 - y^2) (surfaces facing the camera).
+// The talk's view-space normal: store X and Y; Z = +sqrt(1 - x^2 - y^2) (surfaces facing the
+// camera). Not what the G-buffer stores any more (see RT1 above); kept as the measured baseline.
 HG_FN vec2 encode_normal(vec3 n) { return vec2(n.x, n.y); }
 HG_FN vec3 decode_normal(vec2 e) { return vec3(e.x, e.y, sqrt(max(1.0f - dot(e, e), 0.0f))); }
 
