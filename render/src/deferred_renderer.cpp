@@ -15,6 +15,7 @@
 #include "halogen/render/context.h"
 #include "halogen/render/decal_set.h"
 #include "halogen/render/light_volumes.h"
+#include "halogen/render/log.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/pipelines.h"
 #include "halogen/render/shared/gbuffer_encoding.h"
@@ -80,6 +81,13 @@ constexpr VkImageLayout kLightingDepthLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_S
 constexpr uint32_t kSunStencilRef = 1;
 constexpr uint32_t kStencilRefs = 254;
 uint32_t stencil_ref(std::size_t light) { return static_cast<uint32_t>(light % kStencilRefs) + 2; }
+
+bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool is_finite(const LocalLight& l) {
+  return is_finite(l.position) && is_finite(l.color) && is_finite(l.direction) && std::isfinite(l.radius) &&
+         std::isfinite(l.intensity) && std::isfinite(l.inner_angle) && std::isfinite(l.outer_angle) &&
+         std::isfinite(l.min_marked_angular_size) && std::isfinite(l.shadow_fade_start) && std::isfinite(l.shadow_off_size);
+}
 
 // How a light's volume is drawn, decided per light on the CPU.
 enum class VolumeMode { marked, unmarked, inside };
@@ -332,6 +340,8 @@ struct DeferredRenderer::Impl {
   VkDeviceSize tile_mask_capacity = 0;
   VkDescriptorSet tiled_set = VK_NULL_HANDLE;
   uint32_t lights_unshadowed = 0;  // this frame's, by prepare_lights
+  uint32_t lights_non_finite = 0;  // this frame's lights with a non-finite field, not drawn
+  bool warned_non_finite = false;
 
   // Decals: the pass's set 1 (depth, the kinds' albedo and normal arrays, DecalData per decal),
   // the unit cube drawn per decal, and what each kind sets per decal.
@@ -1180,7 +1190,23 @@ struct DeferredRenderer::Impl {
     // The near plane from the standard projection (the reversed one's depth terms differ).
     const float near_margin = near_plane_corner_distance(reversed_z ? reversed_z_projection(frame.view.proj) : frame.view.proj);
     const glm::vec4 weapon = volumes ? weapon_sphere(frame, scene, w, h) : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
-    for (const LocalLight& light : frame.lights) {
+    lights_non_finite = 0;
+    for (std::size_t index = 0; index < frame.lights.size(); ++index) {
+      // A light with a NaN or infinite field (a bad source upstream) is drawn as nothing: a
+      // dark speck behind the eye, so the frame's light indices stay as they are.
+      LocalLight light = frame.lights[index];
+      if (!is_finite(light)) {
+        if (lights_non_finite++ == 0 && !warned_non_finite) {
+          HALOGEN_LOG_WARN("frame description: light %zu has a non-finite position, radius, colour, intensity or "
+                           "angle; such lights are not drawn (warned once)",
+                           index);
+          warned_non_finite = true;
+        }
+        light = LocalLight{};
+        light.position = eye + 10.0f * glm::vec3(glm::inverse(frame.view.view)[2]);  // behind the camera
+        light.radius = 1e-3f;
+        light.intensity = 0.0f;
+      }
       const LightVolume v = light_volume(light, eye, near_margin);
       LightDraw ld;
       // The reference skips nothing: every light is stencil-marked (unless the camera is inside).
@@ -2090,6 +2116,7 @@ struct DeferredRenderer::Impl {
     ensure_shadow_map_size(settings);
     prepare_lights(frame, scene, settings.lighting, w, h);
     stats.lights_unshadowed = lights_unshadowed;
+    stats.lights_non_finite = lights_non_finite;
     const bool forward = settings.lighting == LightingMethod::forward_single_pass ||
                          settings.lighting == LightingMethod::forward_multi_pass;
     if (forward || settings.lighting == LightingMethod::tiled) write_local_lights();

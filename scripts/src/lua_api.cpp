@@ -88,9 +88,14 @@ void read_vec(lua_State* L, int idx, float* v, int n, const char* fn, const char
       lua_pop(L, 1);
       type = lua_geti(L, idx, i + 1);
     }
-    if (type == LUA_TNUMBER)
+    if (type == LUA_TNUMBER) {
       v[i] = static_cast<float>(lua_tonumber(L, -1));
-    else if (type != LUA_TNIL)
+      // NaN and infinities (and doubles beyond float's range) stop here, at the boundary: the
+      // script fails with its name in the warning, the engine keeps the old value.
+      if (!std::isfinite(v[i]))
+        luaL_error(L, "halogen.%s: %s.%s is not a finite number (%f)", fn, what, colour ? rgb[i] : xyz[i],
+                   lua_tonumber(L, -1));
+    } else if (type != LUA_TNIL)
       luaL_error(L, "halogen.%s: %s.%s must be a number (got %s)", fn, what, colour ? rgb[i] : xyz[i], luaL_typename(L, -1));
     lua_pop(L, 1);
   }
@@ -170,7 +175,9 @@ const char* field_key(lua_State* L, const char* fn) {
 
 float check_number_field(lua_State* L, const char* fn, const char* key) {
   if (lua_type(L, -1) != LUA_TNUMBER) luaL_error(L, "halogen.%s: %s must be a number (got %s)", fn, key, luaL_typename(L, -1));
-  return static_cast<float>(lua_tonumber(L, -1));
+  const float v = static_cast<float>(lua_tonumber(L, -1));
+  if (!std::isfinite(v)) luaL_error(L, "halogen.%s: %s is not a finite number (%f)", fn, key, lua_tonumber(L, -1));
+  return v;
 }
 
 bool check_bool_field(lua_State* L, const char* fn, const char* key) {

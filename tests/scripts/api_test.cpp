@@ -267,6 +267,37 @@ TEST(ScriptApi, SetLightWithAWrongFieldChangesNothingAndNamesTheField) {
   EXPECT_EQ(w.light_of(lamp).light.intensity, 1.0f);
 }
 
+// NaN and infinities stop at the boundary (docs/STABILITY.md "Non-finite input"): a script
+// putting one into a light or a transform gets an error naming the function and the field, and
+// the component keeps its value.
+TEST(ScriptApi, NonFiniteNumbersAreRefusedAtTheBoundaryAndChangeNothing) {
+  TempDir dir;
+  ScriptWorld w;
+  const ecs::Entity lamp = w.light("lamp", render::LocalLightType::point);
+  w.attach(lamp, dir.write("nan.lua", R"(
+    function on_spawn()
+      local nan, inf = 0 / 0, math.huge
+      local ok, err = pcall(halogen.set_position, self, { x = nan })
+      halogen.log("position", ok, err)
+      ok, err = pcall(halogen.set_light, self, { intensity = inf })
+      halogen.log("intensity", ok, err)
+      ok, err = pcall(halogen.set_light, self, { color = { r = 1, g = nan, b = 1 } })
+      halogen.log("colour", ok, err)
+      ok, err = pcall(halogen.set_light, self, { radius = 1e300 })
+      halogen.log("radius", ok, err)
+    end)"));
+  const glm::vec3 before = w.registry.get<Transform>(lamp).position;
+  w.tick();
+  expect_no_errors(w.host());
+  EXPECT_EQ(w.logged("halogen.set_position: position.x is not a finite number").size(), 1u);
+  EXPECT_EQ(w.logged("halogen.set_light: intensity is not a finite number").size(), 1u);
+  EXPECT_EQ(w.logged("halogen.set_light: color.g is not a finite number").size(), 1u);
+  EXPECT_EQ(w.logged("halogen.set_light: radius is not a finite number").size(), 1u) << "1e300 overflows a float";
+  EXPECT_EQ(w.registry.get<Transform>(lamp).position, before);
+  EXPECT_EQ(w.light_of(lamp).light.intensity, 1.0f);
+  EXPECT_TRUE(std::isfinite(w.light_of(lamp).light.color.g));
+}
+
 TEST(ScriptApi, SpawnDecalCreatesTransformAndDecalComponentWithLifetime) {
   TempDir dir;
   ScriptWorld w;

@@ -197,6 +197,8 @@ struct FrameStats {
   // Lights with a shadow shaded without it: the lighting method renders no local shadow maps
   // (RendererSettings::lighting tiled and forward).
   uint32_t lights_unshadowed = 0;
+  // Lights with a NaN or infinite field: not drawn (a warning names the first, once).
+  uint32_t lights_non_finite = 0;
   // forward_multi_pass: the (object, light) draws after the geometry pass;
   // forward_single_pass: the (object, light) pairs the geometry pass shaded.
   uint32_t forward_light_pairs = 0;

@@ -92,8 +92,12 @@ HG_FN vec3 decode_normal_octahedral(vec2 e) {
   n.y += n.y >= 0.0f ? -t : t;
   return normalize(n);
 }
+// The reference's RGBA16F keeps light far beyond the talk's range, but each write at most
+// kMaxReferenceLight: 65 of them on one pixel still sum to a finite half (65504), where a
+// 1e6-intensity light would otherwise store infinity (docs/STABILITY.md, "Light extremes").
+HG_CONST float kMaxReferenceLight = 1000.0f;
 HG_FN vec4 encode_accumulation_reference(vec3 light, vec3 irradiance) {
-  return vec4(max(light, vec3(0.0f)), max(luminance(irradiance), 0.0f));
+  return vec4(clamp(light, vec3(0.0f), vec3(kMaxReferenceLight)), clamp(luminance(irradiance), 0.0f, kMaxReferenceLight));
 }
 HG_FN bool is_weapon_depth_reference(float stored) { return stored > 1.0f - kWeaponDepthEnd; }
 HG_FN float world_depth_from_stored_reference(float stored) { return min(stored / (1.0f - kWeaponDepthEnd), 1.0f); }
