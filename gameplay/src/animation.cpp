@@ -6,13 +6,19 @@
 
 namespace halogen::gameplay {
 
-float clip_time(float time, float duration, bool loop) {
-  if (!(duration > 0.0f) || !std::isfinite(time)) return 0.0f;
-  if (!loop) return std::clamp(time, 0.0f, duration);
-  float t = std::fmod(time, duration);
-  if (t < 0.0f) t += duration;
-  return t < duration ? t : 0.0f;  // fmod of a value just below a multiple can round up to it
+namespace {
+template <typename T>
+T wrap_clip_time(T time, T duration, bool loop) {
+  if (!(duration > T(0)) || !std::isfinite(time)) return T(0);
+  if (!loop) return std::clamp(time, T(0), duration);
+  T t = std::fmod(time, duration);
+  if (t < T(0)) t += duration;
+  return t < duration ? t : T(0);  // fmod of a value just below a multiple can round up to it
 }
+}  // namespace
+
+float clip_time(float time, float duration, bool loop) { return wrap_clip_time(time, duration, loop); }
+double clip_time(double time, double duration, bool loop) { return wrap_clip_time(time, duration, loop); }
 
 glm::vec4 slerp_shortest(const glm::vec4& a, const glm::vec4& b_in, float u) {
   glm::vec4 b = b_in;

@@ -54,7 +54,7 @@ void AnimationSystem::run(jobs::JobScheduler& scheduler, World& world, float dt)
                                 std::to_string(clips) + " (" + model.asset->source + ")");
       const float duration = model.asset->animations[animator->clip].duration;
       if (animator->playing && std::isfinite(dt))
-        animator->time = clip_time(animator->time + dt * animator->speed, duration, animator->loop);
+        animator->time = clip_time(animator->time + double(dt) * animator->speed, double(duration), animator->loop);
     }
     const std::size_t n = model.rest.size();
     const bool had_prev = mesh.skinned_frames > 0 && mesh.vertices.size() == n && mesh.prev_positions.size() == n &&
@@ -82,7 +82,7 @@ void AnimationSystem::run(jobs::JobScheduler& scheduler, World& world, float dt)
                                const std::span<JointPose> pose(poses_.data() + e.pose_first, asset.nodes.size());
                                const std::span<glm::mat4> world(worlds_.data() + e.pose_first, asset.nodes.size());
                                rest_pose(asset.nodes, pose);
-                               if (e.animator) sample_clip(asset.animations[e.animator->clip], e.animator->time, pose);
+                               if (e.animator) sample_clip(asset.animations[e.animator->clip], float(e.animator->time), pose);
                                world_matrices(asset.nodes, pose, world);
                                skinning_matrices(asset.skins[e.model->skin], world, e.mesh->palette);
                              }

@@ -139,7 +139,7 @@ StateHash hash_state(const ecs::Registry& r, const gameplay::PlayerState& p) {
         h.f32(f.speed), h.boolean(f.loop), h.mat(f.local), h.f32(f.distance);
       }));
   set(StatePart::animator, hash_pool<Animator>(r, [](Hasher& h, const Animator& a) {
-        h.u32(a.clip), h.f32(a.time), h.f32(a.speed), h.boolean(a.loop), h.boolean(a.playing);
+        h.u32(a.clip), h.u64(std::bit_cast<uint64_t>(a.time)), h.f32(a.speed), h.boolean(a.loop), h.boolean(a.playing);
       }));
   set(StatePart::skinned_pose, hash_pool<SkinnedMesh>(r, [](Hasher& h, const SkinnedMesh& s) {
         h.u32(s.model), h.u32(s.skinned_frames);

@@ -235,12 +235,12 @@ TEST(AnimationSystem, TimeAdvancesBySimulationDtTimesSpeedAndWraps) {
   const float dt = 0.1f;
   const int frames = int(std::ceil(duration / dt)) + 3;
   for (int i = 0; i < frames; ++i) run_update(system, w.registry, dt, 2);
-  float expected = 0.0f;
-  for (int i = 0; i < frames; ++i) expected = clip_time(expected + dt * 2.0f, duration, true);
-  EXPECT_FLOAT_EQ(w.registry.get<Animator>(looping).time, expected);
+  double expected = 0.0;  // the clock is a double (docs/STABILITY.md "Time")
+  for (int i = 0; i < frames; ++i) expected = clip_time(expected + double(dt) * 2.0, double(duration), true);
+  EXPECT_DOUBLE_EQ(w.registry.get<Animator>(looping).time, expected);
   EXPECT_LT(w.registry.get<Animator>(looping).time, duration);
-  EXPECT_FLOAT_EQ(w.registry.get<Animator>(once).time, duration);  // held on the last frame
-  EXPECT_FLOAT_EQ(w.registry.get<Animator>(paused).time, 0.25f);
+  EXPECT_DOUBLE_EQ(w.registry.get<Animator>(once).time, duration);  // held on the last frame
+  EXPECT_DOUBLE_EQ(w.registry.get<Animator>(paused).time, 0.25);
 }
 
 TEST(AnimationSystem, PreviousPositionsAreLastFramesAndEqualTheCurrentOnTheFirstFrame) {

@@ -5,7 +5,8 @@ add_executable(stability_tests
   accumulation_test.cpp
   depth_precision_test.cpp
   light_extremes_test.cpp
-  normal_encoding_test.cpp)
+  normal_encoding_test.cpp
+  time_test.cpp)
 target_link_libraries(stability_tests PRIVATE halogen::testing halogen::sandbox GTest::gtest_main)
 target_compile_definitions(stability_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 gtest_discover_tests(stability_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS stability)

@@ -24,6 +24,7 @@ struct JointPose {
 // (negative times wrap backwards), clamped to [0, duration] otherwise. A clip of duration 0
 // always samples at 0.
 float clip_time(float time, float duration, bool loop);
+double clip_time(double time, double duration, bool loop);
 
 // The sampler's value at `time`, held at its first and last keys outside their range.
 // Translation and scale: xyz. Rotation: a unit quaternion (x, y, z, w); LINEAR is a slerp

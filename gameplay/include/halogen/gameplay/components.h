@@ -52,7 +52,9 @@ struct WeaponViewModel {
 // into the clip when looping, clamped to it otherwise.
 struct Animator {
   uint32_t clip = 0;  // index into the model's SceneAsset::animations
-  float time = 0.0f;  // seconds into the clip
+  // Seconds into the clip. Double: the clock adds a tick and wraps every tick, and in float it
+  // drifted 35 ms from the exact clip time over 24 hours of ticks (docs/STABILITY.md "Time").
+  double time = 0.0;
   float speed = 1.0f;
   bool loop = true;
   bool playing = true;

@@ -20,7 +20,8 @@ class FixedTimestep {
   // Adds `frame_seconds` of real time; returns the ticks to simulate now (at most
   // max_ticks_per_frame: after a long stall the simulation slows down instead of spiralling).
   uint32_t advance(double frame_seconds) {
-    accumulator_ += std::clamp(frame_seconds, 0.0, 1.0);
+    // NaN and negative frame times add nothing (a NaN would stay in the accumulator for good).
+    accumulator_ += frame_seconds > 0.0 ? std::min(frame_seconds, 1.0) : 0.0;
     auto ticks = static_cast<uint32_t>(accumulator_ / tick_);
     if (ticks > max_ticks_) {
       ticks = max_ticks_;
