@@ -33,6 +33,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench_args.h"
 #include "halogen/render/cascades.h"
 #include "halogen/render/context.h"
 #include "halogen/render/draw_tree.h"
@@ -362,14 +363,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "JSON output");
   CLI11_PARSE(app, argc, argv);
   try {
-    std::vector<std::pair<uint32_t, uint32_t>> sizes;
-    std::stringstream ss(sizes_arg);
-    for (std::string item; std::getline(ss, item, ',');) {
-      uint32_t w = 0, h = 0;
-      if (std::sscanf(item.c_str(), "%ux%u", &w, &h) != 2 || w < 16 || h < 16) throw std::runtime_error("bad size '" + item + "'");
-      if (w * 9 != h * 16) throw std::runtime_error("size '" + item + "' is not 16:9, the scenes' frames are");
-      sizes.emplace_back(w, h);
-    }
+    const auto sizes = bench::parse_sizes(sizes_arg, true);
     render::Context ctx(render::ContextDesc{});
     render::PipelineCache cache(ctx, render::PipelineCache::default_folder());
     std::vector<Scene> scenes;

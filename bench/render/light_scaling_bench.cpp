@@ -31,6 +31,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench_args.h"
 #include "halogen/render/context.h"
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/image_error.h"
@@ -83,14 +84,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "JSON output");
   CLI11_PARSE(app, argc, argv);
   try {
-    std::vector<std::pair<uint32_t, uint32_t>> sizes;
-    std::stringstream ss(sizes_arg);
-    for (std::string item; std::getline(ss, item, ',');) {
-      uint32_t w = 0, h = 0;
-      if (std::sscanf(item.c_str(), "%ux%u", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192)
-        throw std::runtime_error("bad size '" + item + "'");
-      sizes.emplace_back(w, h);
-    }
+    const auto sizes = bench::parse_sizes(sizes_arg, false);
     const std::vector<uint32_t> counts = parse_list(lights_arg);
     render::Context ctx(render::ContextDesc{});
     render::PipelineCache cache(ctx, render::PipelineCache::default_folder());

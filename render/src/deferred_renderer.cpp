@@ -1429,6 +1429,25 @@ struct DeferredRenderer::Impl {
     end_shadow_pass(shadow_map);
   }
 
+  // What a loop of DrawPart draws has bound, so that it rebinds only what changes.
+  struct DrawBindings {
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    uint32_t material = UINT32_MAX;
+    int vertices = 0;  // bind_part_vertices' `bound`
+  };
+  // Binds `pso` and the material's set (set 1 of `layout`) unless they are bound already.
+  void bind_draw(DrawBindings& bound, VkPipeline pso, VkPipelineLayout layout, const GpuScene& scene, uint32_t material) {
+    if (pso != bound.pipeline) {
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
+      bound.pipeline = pso;
+    }
+    if (material != bound.material) {
+      VkDescriptorSet set = scene.material_set(material);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &set, 0, nullptr);
+      bound.material = material;
+    }
+  }
+
   void timestamp(uint32_t query) {
     if (timestamps) vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps, query);
   }
@@ -1490,10 +1509,8 @@ struct DeferredRenderer::Impl {
       vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 0, 1, &frame_set, 0,
                               nullptr);
-      VkPipeline bound = VK_NULL_HANDLE;
-      uint32_t bound_material = UINT32_MAX;
+      DrawBindings bound;
       uint32_t bound_stencil = UINT32_MAX;
-      int bound_vertices = 0;
       for (uint32_t i = 0; i < parts.size(); ++i) {
         const DrawPart& part = parts[i];
         const GpuPrimitive& prim = scene.primitives()[part.primitive];  // validated
@@ -1503,22 +1520,13 @@ struct DeferredRenderer::Impl {
                          : skinned      ? geometry_skinned_pipeline[double_sided ? 1 : 0].get()
                          : double_sided ? geometry_double_sided_pipeline.get()
                                         : geometry_pipeline.get();
-        if (pso != bound) {
-          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
-          bound = pso;
-        }
-        if (part.material != bound_material) {
-          VkDescriptorSet set = scene.material_set(part.material);
-          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 1, 1, &set, 0,
-                                  nullptr);
-          bound_material = part.material;
-        }
+        bind_draw(bound, pso, geometry_pipeline_layout, scene, part.material);
         const uint32_t stencil = receivers && !(part.flags & kDrawNoDecals) ? kDecalReceiverStencil : 0;
         if (stencil != bound_stencil) {
           vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil);
           bound_stencil = stencil;
         }
-        const int32_t base = bind_part_vertices(scene, part, prim, true, bound_vertices);
+        const int32_t base = bind_part_vertices(scene, part, prim, true, bound.vertices);
         vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, first_draw + i);
         stats.draws += 1;
         stats.skinned_draws += part.skinned_vertex_offset >= 0 ? 1 : 0;
@@ -1582,9 +1590,7 @@ struct DeferredRenderer::Impl {
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, forward_pipeline_layout, 0, 1, &frame_set, 0,
                               nullptr);
       const auto world_draws = static_cast<uint32_t>(frame.opaque.size());
-      VkPipeline bound = VK_NULL_HANDLE;
-      uint32_t bound_material = UINT32_MAX;
-      int bound_vertices = 0;
+      DrawBindings bound;
       int bound_range = -1;  // 0 world, 1 weapon
       for (uint32_t l = 0; l < light_count; ++l) {
         vkCmdPushConstants(cmd, forward_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
@@ -1599,18 +1605,9 @@ struct DeferredRenderer::Impl {
             bound_range = range;
           }
           const bool skinned = part.skinned_vertex_offset >= 0;
-          VkPipeline pso = forward_multi_pipeline[2 * skinned + ((part.flags & kDrawDoubleSided) != 0)];
-          if (pso != bound) {
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
-            bound = pso;
-          }
-          if (part.material != bound_material) {
-            VkDescriptorSet set = scene.material_set(part.material);
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, forward_pipeline_layout, 1, 1, &set, 0,
-                                    nullptr);
-            bound_material = part.material;
-          }
-          const int32_t base = bind_part_vertices(scene, part, prim, true, bound_vertices);
+          bind_draw(bound, forward_multi_pipeline[2 * skinned + ((part.flags & kDrawDoubleSided) != 0)],
+                    forward_pipeline_layout, scene, part.material);
+          const int32_t base = bind_part_vertices(scene, part, prim, true, bound.vertices);
           vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, d);
         }
       }

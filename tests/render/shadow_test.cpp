@@ -327,22 +327,28 @@ TEST_F(VulkanTest, CornellBoxSpotAndPointShadowsMatchGolden) {
 
 
 // Point lights: six cube faces in a 3x2 grid of 341x341 tiles inside the same 1024x1024 map.
-TEST_F(VulkanTest, PointLightCastsCubeShadowsInTheSameMapMatchingGolden) {
-  PipelineCache cache(context(), "");
-  DeferredRenderer renderer(context(), cache, {kW, kH});
-  const ShadowScene s(false);
-  const auto scene = renderer.upload(s.asset);
+// A shadow-casting point light beside and above the box: its shadows fall in several cube faces.
+FrameDescription point_light_beside_the_box(const ShadowScene& s, const GpuScene& scene) {
   LocalLight light;
-  light.position = {-1.5f, 1.6f, 0.8f};  // beside and above the box: shadows fall in several faces
+  light.position = {-1.5f, 1.6f, 0.8f};
   light.radius = 6.0f;
   light.intensity = 2.0f;
   light.cast_shadows = true;
   FrameDescription f;
   f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(1.5f, 4.5f, 5.0f), glm::vec3(0.0f, 0.0f, -0.5f), glm::vec3(0, 1, 0))),
                      0.9f, float(kW) / float(kH), 0.1f, 60.0f);
-  scene->append_draws(s.asset, glm::mat4(1.0f), f.opaque);
+  scene.append_draws(s.asset, glm::mat4(1.0f), f.opaque);
   f.ambient = glm::vec3(0.02f);
   add_shadowed_light(f, light);
+  return f;
+}
+
+TEST_F(VulkanTest, PointLightCastsCubeShadowsInTheSameMapMatchingGolden) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const ShadowScene s(false);
+  const auto scene = renderer.upload(s.asset);
+  const FrameDescription f = point_light_beside_the_box(s, *scene);
   const FrameStats stats = renderer.render(f, *scene);
   EXPECT_TRUE(stats.lights.at(0).shadowed);
   EXPECT_EQ(stats.shadow_draws, 6u * 2u);
@@ -395,17 +401,7 @@ TEST_F(VulkanTest, ShadowMapSizeConvergesAndKeepsTheCubeGrid) {
 
   const ShadowScene s(false);
   const auto scene = renderer.upload(s.asset);
-  LocalLight light;
-  light.position = {-1.5f, 1.6f, 0.8f};
-  light.radius = 6.0f;
-  light.intensity = 2.0f;
-  light.cast_shadows = true;
-  FrameDescription f;
-  f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(1.5f, 4.5f, 5.0f), glm::vec3(0.0f, 0.0f, -0.5f), glm::vec3(0, 1, 0))),
-                     0.9f, float(kW) / float(kH), 0.1f, 60.0f);
-  scene->append_draws(s.asset, glm::mat4(1.0f), f.opaque);
-  f.ambient = glm::vec3(0.02f);
-  add_shadowed_light(f, light);
+  const FrameDescription f = point_light_beside_the_box(s, *scene);
   const HostImage cube_1024 = render_at(renderer, *scene, f, 1024);
   for (uint32_t size : {512u, 2048u}) {
     const FlipResult e = flip(cube_1024, render_at(renderer, *scene, f, size));
