@@ -35,8 +35,12 @@ bool evaluate_surface(out Surface s) {
   s.emissive = u_material.emissive.rgb * texture(u_textures[4], v_uv).rgb;
 
   // Tangent-space normal map -> view space. Back faces of double-sided materials flip N.
-  vec3 n = normalize(v_normal);
-  vec3 t = normalize(v_tangent.xyz - n * dot(n, v_tangent.xyz));
+  // Collapsed (zero) normals and tangents from degenerate input would normalise to NaN, which
+  // poisons every light on the pixel: the normal then faces the camera, the tangent frame is
+  // any frame around it (docs/STABILITY.md "Degenerate geometry").
+  vec3 n = dot(v_normal, v_normal) > 1e-20 ? normalize(v_normal) : vec3(0.0, 0.0, 1.0);
+  vec3 t_raw = v_tangent.xyz - n * dot(n, v_tangent.xyz);
+  vec3 t = dot(t_raw, t_raw) > 1e-20 ? normalize(t_raw) : normalize(cross(n, abs(n.x) < 0.9 ? vec3(1, 0, 0) : vec3(0, 1, 0)));
   vec3 b = cross(n, t) * v_tangent.w;
   vec3 tn = texture(u_textures[1], v_uv).xyz * 2.0 - 1.0;
   tn.xy *= u_material.params.z;

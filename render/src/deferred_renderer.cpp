@@ -503,6 +503,7 @@ struct DeferredRenderer::Impl {
     // glTF's front faces are counter-clockwise; the projection's Y flip keeps them so on screen
     // (Vulkan decides winding in framebuffer space, whose Y points down).
     g.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    g.dynamic_front_face = true;  // clockwise for mirrored parts (bind_draw)
     g.cull = double_sided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
     // Every surface writes the stencil: kDecalReceiverStencil or 0 (the reference, per draw).
     g.stencil_test = true;
@@ -1434,12 +1435,22 @@ struct DeferredRenderer::Impl {
     VkPipeline pipeline = VK_NULL_HANDLE;
     uint32_t material = UINT32_MAX;
     int vertices = 0;  // bind_part_vertices' `bound`
+    int mirrored = -1;  // the front face set: 0 counter-clockwise, 1 clockwise, -1 not yet
   };
-  // Binds `pso` and the material's set (set 1 of `layout`) unless they are bound already.
-  void bind_draw(DrawBindings& bound, VkPipeline pso, VkPipelineLayout layout, const GpuScene& scene, uint32_t material) {
+  // Binds `pso`, the material's set (set 1 of `layout`) and the part's winding unless they are
+  // bound already. A mirrored world transform (negative determinant) turns the mesh's
+  // counter-clockwise front faces clockwise on screen (glTF: "the determinant of the node's
+  // global transform defines the winding order").
+  void bind_draw(DrawBindings& bound, VkPipeline pso, VkPipelineLayout layout, const GpuScene& scene, uint32_t material,
+                 const glm::mat4& world) {
     if (pso != bound.pipeline) {
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
       bound.pipeline = pso;
+    }
+    const int mirrored = glm::determinant(glm::mat3(world)) < 0.0f ? 1 : 0;
+    if (mirrored != bound.mirrored) {
+      vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+      bound.mirrored = mirrored;
     }
     if (material != bound.material) {
       VkDescriptorSet set = scene.material_set(material);
@@ -1520,7 +1531,7 @@ struct DeferredRenderer::Impl {
                          : skinned      ? geometry_skinned_pipeline[double_sided ? 1 : 0].get()
                          : double_sided ? geometry_double_sided_pipeline.get()
                                         : geometry_pipeline.get();
-        bind_draw(bound, pso, geometry_pipeline_layout, scene, part.material);
+        bind_draw(bound, pso, geometry_pipeline_layout, scene, part.material, part.world);
         const uint32_t stencil = receivers && !(part.flags & kDrawNoDecals) ? kDecalReceiverStencil : 0;
         if (stencil != bound_stencil) {
           vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil);
@@ -1606,7 +1617,7 @@ struct DeferredRenderer::Impl {
           }
           const bool skinned = part.skinned_vertex_offset >= 0;
           bind_draw(bound, forward_multi_pipeline[2 * skinned + ((part.flags & kDrawDoubleSided) != 0)],
-                    forward_pipeline_layout, scene, part.material);
+                    forward_pipeline_layout, scene, part.material, part.world);
           const int32_t base = bind_part_vertices(scene, part, prim, true, bound.vertices);
           vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, d);
         }

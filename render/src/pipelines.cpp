@@ -152,6 +152,7 @@ OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache
                                                 VK_DYNAMIC_STATE_STENCIL_REFERENCE};
   if (desc.depth_bias) dynamic_states.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
   if (desc.blend_constants) dynamic_states.push_back(VK_DYNAMIC_STATE_BLEND_CONSTANTS);
+  if (desc.dynamic_front_face) dynamic_states.push_back(VK_DYNAMIC_STATE_FRONT_FACE);
   VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
   dynamic.dynamicStateCount = static_cast<uint32_t>(dynamic_states.size());
   dynamic.pDynamicStates = dynamic_states.data();

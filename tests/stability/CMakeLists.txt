@@ -3,6 +3,7 @@
 # under the validation layer like every Vulkan test.
 add_executable(stability_tests
   accumulation_test.cpp
+  degenerate_geometry_test.cpp
   depth_precision_test.cpp
   light_extremes_test.cpp
   normal_encoding_test.cpp

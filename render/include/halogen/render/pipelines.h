@@ -41,6 +41,9 @@ struct GraphicsPipelineDesc {
   bool depth_clamp = false;  // light volumes: never clipped by the far plane
   bool depth_bias = false;  // shadow maps: depth bias on, set per draw with vkCmdSetDepthBias
   bool blend_constants = false;  // blend constants dynamic (vkCmdSetBlendConstants per draw)
+  // The winding is dynamic (vkCmdSetFrontFace per draw, Vulkan 1.3 core): mirrored transforms
+  // (a negative determinant) turn a mesh's counter-clockwise front faces clockwise.
+  bool dynamic_front_face = false;
   bool depth_test = false;
   bool depth_write = false;
   VkCompareOp depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
