@@ -33,7 +33,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
-#include "bench_args.h"
+#include "bench_common.h"
 #include "halogen/render/cascades.h"
 #include "halogen/render/context.h"
 #include "halogen/render/draw_tree.h"
@@ -264,35 +264,10 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
   return out;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
-double gpu_ms(const render::FrameStats& s) {
-  double t = 0.0;
-  for (const render::PassStats& p : s.passes) t += p.recorded ? p.gpu_ms : 0.0;
-  return t;
-}
-
-struct Timed {
-  double gpu = 0.0, wall = 0.0;
-  render::FrameStats last;
-};
-
-Timed time_frames(render::DeferredRenderer& r, const FrameDescription& f, const render::GpuScene& scene, int frames) {
-  r.render(f, scene);  // warm-up
-  std::vector<double> g, w;
-  Timed t;
-  for (int i = 0; i < frames; ++i) {
-    t.last = r.render(f, scene);
-    g.push_back(gpu_ms(t.last));
-    w.push_back(t.last.frame_ms);
-  }
-  t.gpu = median(g);
-  t.wall = median(w);
-  return t;
-}
+using bench::median;
+using bench::pass_ms;
+using bench::time_frames;
+using bench::Timed;
 
 // The physical floor at one size: the G-buffer clear (an empty frame), the constant fill of a
 // screen-filling plane, and one full-screen light over it; per-pixel costs from their difference.
@@ -302,12 +277,6 @@ struct Floor {
     return clear_ms + fill_ms_per_px * double(covered) + shade_ms_per_px * double(shaded);
   }
 };
-
-double pass_ms(const render::FrameStats& s, const char* name) {
-  for (const render::PassStats& p : s.passes)
-    if (std::string(p.name) == name) return p.gpu_ms;
-  return 0.0;
-}
 
 Floor measure_floor(const render::Context& ctx, render::PipelineCache& cache, uint32_t w, uint32_t h, int frames) {
   render::DeferredRenderer r(ctx, cache, {w, h});

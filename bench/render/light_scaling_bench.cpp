@@ -31,7 +31,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "bench_args.h"
+#include "bench_common.h"
 #include "halogen/render/context.h"
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/image_error.h"
@@ -42,17 +42,6 @@ namespace halogen {
 namespace {
 
 using render::LightingMethod;
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
-double gpu_ms(const render::FrameStats& s) {
-  double t = 0.0;
-  for (const render::PassStats& p : s.passes) t += p.recorded ? p.gpu_ms : 0.0;
-  return t;
-}
 
 std::vector<uint32_t> parse_list(const std::string& text) {
   std::vector<uint32_t> out;
@@ -113,30 +102,24 @@ int main(int argc, char** argv) {
         for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m) {
           const auto method = static_cast<LightingMethod>(m);
           renderer.settings().lighting = method;
-          renderer.render(f, *scene);  // warm-up (pipelines of the method made here)
-          std::vector<double> g, wall;
-          render::FrameStats last;
-          for (int i = 0; i < frames; ++i) {
-            last = renderer.render(f, *scene);
-            g.push_back(gpu_ms(last));
-            wall.push_back(last.frame_ms);
-          }
+          const bench::Timed t = bench::time_frames(renderer, f, *scene, frames);  // warm-up: the method's pipelines
+          const render::FrameStats& last = t.last;
           const render::HostImage image = renderer.read_output();
           if (method == LightingMethod::stencil_volumes) {
             talk_image = image;
-            talk_gpu = median(g);
+            talk_gpu = t.gpu;
           }
           const render::FlipResult e = render::flip(talk_image, image);
           const render::FlipResult er = render::flip(ref_image, image);
           std::printf("%4ux%-4u %-6s %6zu %-20s %10.2f %10.2f %9.5f %8.5f %9.5f %8.2f\n", w, h, floor.c_str(), f.lights.size(),
-                      render::lighting_method_name(method), median(g), median(wall), e.mean, e.p99, er.mean,
-                      median(g) / talk_gpu);
+                      render::lighting_method_name(method), t.gpu, t.wall, e.mean, e.p99, er.mean,
+                      t.gpu / talk_gpu);
           std::fflush(stdout);
           nlohmann::json passes = nlohmann::json::object();
           for (const render::PassStats& p : last.passes)
             if (p.recorded) passes[p.name] = p.gpu_ms;
           rows.push_back({{"width", w}, {"height", h}, {"floor", floor}, {"objects", f.opaque.size()}, {"lights", f.lights.size()},
-                          {"method", render::lighting_method_name(method)}, {"gpu_ms", median(g)}, {"wall_ms", median(wall)},
+                          {"method", render::lighting_method_name(method)}, {"gpu_ms", t.gpu}, {"wall_ms", t.wall},
                           {"flip_mean", e.mean}, {"flip_p99", e.p99}, {"flip_vs_reference", er.mean},
                           {"flip_p99_vs_reference", er.p99}, {"max_diff", render::max_channel_difference(talk_image, image)},
                           {"draws", last.draws}, {"forward_light_pairs", last.forward_light_pairs}, {"tiles", last.tiles},

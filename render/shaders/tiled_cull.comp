@@ -4,9 +4,9 @@
 // buffer: the world's and the weapon's projections both) and tests every light's sphere
 // against it, writing the tile's lights as a bit mask. Step 2 (tiled_lights.glsl) shades.
 //
-// No shared memory and no barriers: a tile's work is one invocation's, which keeps lavapipe
-// (whose compute barriers switch every invocation's coroutine) fast and the result free of
-// any dependence on invocation order.
+// No shared memory and no barriers: a tile's work is one invocation's, which measured 3x faster
+// on lavapipe than a workgroup-per-tile shared-memory version (docs/RENDERING.md) and keeps the
+// result free of any dependence on invocation order.
 #extension GL_GOOGLE_include_directive : require
 #include "tiled_common.glsl"
 

@@ -1187,7 +1187,8 @@ struct DeferredRenderer::Impl {
     weapon_light_draws.clear();
     const glm::mat4 view_proj = frame.view.proj * frame.view.view;
     const glm::mat4 weapon_view_proj = frame.view.weapon_proj * frame.view.view;
-    const glm::vec3 eye = glm::vec3(glm::inverse(frame.view.view)[3]);
+    const glm::mat4 camera_world = glm::inverse(frame.view.view);
+    const glm::vec3 eye = glm::vec3(camera_world[3]);
     // The near plane from the standard projection (the reversed one's depth terms differ).
     const float near_margin = near_plane_corner_distance(reversed_z ? reversed_z_projection(frame.view.proj) : frame.view.proj);
     const glm::vec4 weapon = volumes ? weapon_sphere(frame, scene, w, h) : glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
@@ -1204,7 +1205,7 @@ struct DeferredRenderer::Impl {
           warned_non_finite = true;
         }
         light = LocalLight{};
-        light.position = eye + 10.0f * glm::vec3(glm::inverse(frame.view.view)[2]);  // behind the camera
+        light.position = eye + 10.0f * glm::vec3(camera_world[2]);  // behind the camera
         light.radius = 1e-3f;
         light.intensity = 0.0f;
       }
@@ -1325,12 +1326,7 @@ struct DeferredRenderer::Impl {
     vkCmdBeginRendering(cmd, &info);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow_pipeline);
     vkCmdSetDepthBias(cmd, settings.shadow_bias_constant, 0.0f, settings.shadow_bias_slope);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 0, 1, &shadow_frame_set, 0,
-                            nullptr);
-    VkDeviceSize zero = 0;
-    VkBuffer vb = scene.vertices().handle();
-    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
-    vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+    bind_scene(scene, geometry_pipeline_layout, shadow_frame_set);
   }
 
   void end_shadow_pass(const Image& map) {
@@ -1430,6 +1426,16 @@ struct DeferredRenderer::Impl {
     end_shadow_pass(shadow_map);
   }
 
+  // The scene's vertex (binding 0) and index buffers, and `frame` as set 0 of `layout`: what
+  // every pass drawing DrawParts starts with.
+  void bind_scene(const GpuScene& scene, VkPipelineLayout layout, VkDescriptorSet frame) {
+    const VkDeviceSize zero = 0;
+    const VkBuffer vb = scene.vertices().handle();
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+    vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &frame, 0, nullptr);
+  }
+
   // What a loop of DrawPart draws has bound, so that it rebinds only what changes.
   struct DrawBindings {
     VkPipeline pipeline = VK_NULL_HANDLE;
@@ -1514,12 +1520,7 @@ struct DeferredRenderer::Impl {
     // Draws `parts` (their DrawData from `first_draw` on) with the geometry pipelines; each
     // writes the stencil: kDecalReceiverStencil unless `receivers` is false or it opts out.
     auto draw_parts = [&](const std::vector<DrawPart>& parts, uint32_t first_draw, bool receivers) {
-      VkDeviceSize zero = 0;
-      VkBuffer vb = scene.vertices().handle();
-      vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
-      vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, geometry_pipeline_layout, 0, 1, &frame_set, 0,
-                              nullptr);
+      bind_scene(scene, geometry_pipeline_layout, frame_set);
       DrawBindings bound;
       uint32_t bound_stencil = UINT32_MAX;
       for (uint32_t i = 0; i < parts.size(); ++i) {
@@ -1584,26 +1585,29 @@ struct DeferredRenderer::Impl {
                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
     VkRenderingAttachmentInfo depth_read =
         depth_attachment(depth.view(), kLightingDepthLayout, VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_NONE);
+    // The forward lights, the sun's reach and the lighting pass: RT0 (loaded) the only colour
+    // target, depth read, `stencil` as each needs it.
+    const VkRenderingAttachmentInfo rt0_load = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
+    auto rt0_pass = [&](const VkRenderingAttachmentInfo* stencil) {
+      VkRenderingInfo info = ri;
+      info.colorAttachmentCount = 1;
+      info.pColorAttachments = &rt0_load;
+      info.pDepthAttachment = &depth_read;
+      info.pStencilAttachment = stencil;
+      return info;
+    };
 
     // --- forward multi-pass: each object again per light that reaches it, into RT0 ---
     if (method == LightingMethod::forward_multi_pass && light_count > 0 && !light_draw_list.empty()) {
       timestamp(2 * kPassForwardLights);
-      const VkRenderingAttachmentInfo rt0 = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
-      VkRenderingInfo fi = ri;
-      fi.colorAttachmentCount = 1;
-      fi.pColorAttachments = &rt0;
-      fi.pDepthAttachment = fi.pStencilAttachment = &depth_read;
+      const VkRenderingInfo fi = rt0_pass(&depth_read);
       vkCmdBeginRendering(cmd, &fi);
-      VkDeviceSize zero = 0;
-      VkBuffer vb = scene.vertices().handle();
-      vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
-      vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, forward_pipeline_layout, 0, 1, &frame_set, 0,
-                              nullptr);
+      bind_scene(scene, forward_pipeline_layout, frame_set);
       const auto world_draws = static_cast<uint32_t>(frame.opaque.size());
       DrawBindings bound;
       int bound_range = -1;  // 0 world, 1 weapon
       for (uint32_t l = 0; l < light_count; ++l) {
+        if (light_first_draw[l] == light_first_draw[l + 1]) continue;  // it reaches no object
         vkCmdPushConstants(cmd, forward_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                            sizeof l, &l);
         for (uint32_t k = light_first_draw[l]; k < light_first_draw[l + 1]; ++k) {
@@ -1691,17 +1695,6 @@ struct DeferredRenderer::Impl {
     VkRenderingAttachmentInfo stencil_clear = depth_read;
     stencil_clear.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     stencil_clear.storeOp = VK_ATTACHMENT_STORE_OP_STORE;  // a shadow map may interrupt the pass
-    // The sun's reach and the lighting pass: RT0 (loaded) the only colour target, depth read,
-    // `stencil` as each needs it.
-    const VkRenderingAttachmentInfo rt0_load = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
-    auto rt0_pass = [&](const VkRenderingAttachmentInfo* stencil) {
-      VkRenderingInfo info = ri;
-      info.colorAttachmentCount = 1;
-      info.pColorAttachments = &rt0_load;
-      info.pDepthAttachment = &depth_read;
-      info.pStencilAttachment = stencil;
-      return info;
-    };
 
     VkBuffer volume_vb = volume_vertices.handle();
     const VkDeviceSize zero_offset = 0;

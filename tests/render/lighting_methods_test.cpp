@@ -139,8 +139,7 @@ TEST_F(VulkanTest, TiledAndForwardMethodsCountTheShadowsTheyDoNotRender) {
   }
 }
 
-// A tile whose pixels are all sky culls every light; a frame without lights or without
-// geometry dispatches nothing.
+// A frame without lights or without geometry dispatches nothing.
 TEST_F(VulkanTest, TiledLightingSkipsFramesWithNothingToShade) {
   PipelineCache cache(context(), "");
   DeferredRenderer renderer(context(), cache, {kW, kH});
