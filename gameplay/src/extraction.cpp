@@ -38,8 +38,26 @@ glm::mat4 decal_box(const glm::vec3& position, const DecalComponent& d) {
   return m;
 }
 
-glm::mat4 interpolate_ticks(const glm::mat4& prev, const glm::mat4& current, float alpha) {
+glm::dmat4 interpolate_ticks(const glm::dmat4& prev, const glm::dmat4& current, double alpha) {
   return prev + (current - prev) * alpha;
+}
+
+glm::mat4 relative_to(const glm::dmat4& world, const glm::dvec3& origin) {
+  glm::dmat4 m = world;
+  m[3] -= glm::dvec4(origin, 0.0);
+  return glm::mat4(m);
+}
+
+void FrameExtractor::place(const Object& o, double alpha, const glm::dvec3& origin, glm::mat4* out) const {
+  // Display between simulation ticks: objects that moved during the last tick are drawn at
+  // lerp(prev, world, alpha), and their motion vectors start one tick earlier (alpha - 1).
+  if (alpha >= 1.0 || *o.world == *o.prev_world) {
+    out[0] = relative_to(*o.world, origin);
+    out[1] = relative_to(*o.prev_world, origin);
+    return;
+  }
+  out[0] = relative_to(interpolate_ticks(*o.prev_world, *o.world, alpha), origin);
+  out[1] = relative_to(interpolate_ticks(*o.prev_world, *o.world, alpha - 1.0), origin);
 }
 
 void FrameExtractor::use_skinned_vertices(const Object& object, std::vector<render::DrawPart>& parts,
@@ -57,12 +75,20 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
                              std::span<const render::DrawTree> trees, const CameraView& camera,
                              render::FrameDescription& frame, ExtractionStats& stats) {
   stats = ExtractionStats{};
-  frame.view = render::make_view(camera.world, camera.yfov, camera.aspect, camera.znear, camera.zfar);
-  if (camera.has_prev) frame.view.prev_view_proj = camera.prev_view_proj;
+  // The frame's space: the world relative to the camera (or the world's own origin).
+  const glm::dvec3 origin = settings_.camera_relative ? glm::dvec3(camera.world[3]) : glm::dvec3(0.0);
+  frame.origin = origin;
+  const glm::mat4 camera_world = relative_to(camera.world, origin);
+  frame.view = render::make_view(camera_world, camera.yfov, camera.aspect, camera.znear, camera.zfar);
+  if (camera.has_prev) {
+    glm::dmat4 prev = camera.prev_world;
+    prev[3] -= glm::dvec4(origin, 0.0);
+    frame.view.prev_view_proj = camera.prev_proj * glm::mat4(glm::inverse(prev));
+  }
   const glm::mat4 view_proj = frame.view.proj * frame.view.view;
   const render::Frustum frustum = render::frustum_from(view_proj);
   render::DrawContext draw_ctx;
-  draw_ctx.eye = glm::vec3(camera.world[3]);
+  draw_ctx.eye = glm::vec3(camera_world[3]);
   draw_ctx.proj_scale_y = std::abs(frame.view.proj[1][1]);
   draw_ctx.pass = render::kDrawPassMain;
 
@@ -97,26 +123,9 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
       if (o.tree >= trees.size())
       throw std::out_of_range("MeshRenderer names draw tree " + std::to_string(o.tree) + " of " +
                               std::to_string(trees.size()));
-  // Display between simulation ticks: objects that moved during the last tick are drawn at
-  // lerp(prev, world, alpha), and their motion vectors start one tick earlier (alpha - 1).
-  const float alpha = std::clamp(camera.tick_alpha, 0.0f, 1.0f);
-  interpolated_.clear();
-  if (alpha < 1.0f) {
-    std::size_t moving = 0;
-    for (const std::vector<Object>* list : {&objects_, &weapon_objects_})
-      for (const Object& o : *list) moving += *o.world != *o.prev_world ? 1 : 0;
-    interpolated_.resize(2 * moving);
-    std::size_t k = 0;
-    for (std::vector<Object>* list : {&objects_, &weapon_objects_})
-      for (Object& o : *list) {
-        if (*o.world == *o.prev_world) continue;
-        interpolated_[k] = interpolate_ticks(*o.prev_world, *o.world, alpha);
-        interpolated_[k + 1] = interpolate_ticks(*o.prev_world, *o.world, alpha - 1.0f);
-        o.world = &interpolated_[k];
-        o.prev_world = &interpolated_[k + 1];
-        k += 2;
-      }
-  }
+  const double alpha = std::clamp(double(camera.tick_alpha), 0.0, 1.0);
+  weapon_placed_.resize(2 * weapon_objects_.size());
+  for (std::size_t i = 0; i < weapon_objects_.size(); ++i) place(weapon_objects_[i], alpha, origin, &weapon_placed_[2 * i]);
   if (skinned_vertices > static_cast<std::size_t>(INT32_MAX))
     throw std::length_error("extraction: " + std::to_string(skinned_vertices) + " skinned vertices in one frame");
   frame.skinned_vertices.resize(skinned_vertices);
@@ -136,7 +145,8 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   registry.view<const WorldTransform, const LightComponent>().each([&](const WorldTransform& w, const LightComponent& l) {
     if (!l.enabled) return;
     render::LocalLight light = l.light;
-    const glm::mat4 world = alpha < 1.0f ? interpolate_ticks(w.prev_world, w.world, alpha) : w.world;
+    const glm::mat4 world =
+        relative_to(alpha < 1.0 ? interpolate_ticks(w.prev_world, w.world, alpha) : w.world, origin);
     light.position = glm::vec3(world[3]);
     light.direction = -glm::normalize(glm::vec3(world[2]));
     lights_.push_back(light);
@@ -150,19 +160,20 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
     if (s.enabled) frame.sky = s.sky;
   });
 
-  // 2. cull (objects and lights in one parallel_for each)
+  // 2. place (the frame's matrices) and cull (objects and lights in one parallel_for each)
   const std::size_t n = objects_.size();
+  placed_.resize(2 * n);
   object_spheres_.resize(n);
   object_visible_.resize(n);
   check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
                            [&](std::size_t a, std::size_t b) {
                              for (std::size_t i = a; i < b; ++i) {
+                               place(objects_[i], alpha, origin, &placed_[2 * i]);
                                const render::DrawTree& t = trees[objects_[i].tree];
                                const SkinnedMesh* skin = objects_[i].skinned;
-                               object_spheres_[i] = skin ? render::bounding_sphere(skin->bounds.min, skin->bounds.max,
-                                                                                   *objects_[i].world)
-                                                         : render::bounding_sphere(t.bounds_min, t.bounds_max,
-                                                                                   *objects_[i].world);
+                               object_spheres_[i] =
+                                   skin ? render::bounding_sphere(skin->bounds.min, skin->bounds.max, placed_[2 * i])
+                                        : render::bounding_sphere(t.bounds_min, t.bounds_max, placed_[2 * i]);
                              }
                              render::cull_spheres(std::span(object_spheres_).subspan(a, b - a), frustum,
                                                   std::span(object_visible_).subspan(a, b - a));
@@ -198,10 +209,11 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
     // as unchanged (a resize between two frames gives one frame of off motion vectors).
     const glm::mat4 prev_view = glm::inverse(frame.view.proj) * frame.view.prev_view_proj;
     frame.view.prev_weapon_view_proj = frame.view.weapon_proj * prev_view;
-    for (const Object& o : weapon_objects_) {
+    for (std::size_t i = 0; i < weapon_objects_.size(); ++i) {
       const std::size_t first = frame.weapon.size();
-      render::evaluate_draw_tree(trees[o.tree], *o.world, *o.prev_world, draw_ctx, frame.weapon);
-      for (std::size_t p = first; p < frame.weapon.size(); ++p) frame.weapon[p].flags |= o.flags;
+      render::evaluate_draw_tree(trees[weapon_objects_[i].tree], weapon_placed_[2 * i], weapon_placed_[2 * i + 1],
+                                 draw_ctx, frame.weapon);
+      for (std::size_t p = first; p < frame.weapon.size(); ++p) frame.weapon[p].flags |= weapon_objects_[i].flags;
     }
   }
   stats.weapon_parts = static_cast<uint32_t>(frame.weapon.size());
@@ -224,11 +236,12 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   registry.view<const Transform, const DecalComponent>().each(
       [&](ecs::Entity e, const Transform& t, const DecalComponent& d) {
         render::Decal decal;
-        decal.box = decal_box(t.position, d);
+        const glm::vec3 position(t.position - origin);
+        decal.box = decal_box(position, d);
         decal.material = d.material;
         decal.opacity = d.lifetime > 0.0f ? std::clamp((d.lifetime - d.age) / (0.2f * d.lifetime), 0.0f, 1.0f) : 1.0f;
         const float radius = 0.5f * glm::length(glm::vec3(d.size, d.depth));
-        if (decal.opacity <= 0.0f || !render::sphere_visible(frustum, t.position, radius)) {
+        if (decal.opacity <= 0.0f || !render::sphere_visible(frustum, position, radius)) {
           ++stats.decals_culled;
           return;
         }
@@ -248,7 +261,7 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   frame.sun_shadow = render::SunShadow{};
   for (std::size_t s = 0; s < frame.suns.size(); ++s) {
     if (!frame.suns[s].cast_shadows) continue;
-    frame.sun_shadow = render::compute_sun_shadow(frame.view, frame.suns[s], static_cast<uint32_t>(s));
+    frame.sun_shadow = render::compute_sun_shadow(frame.view, frame.suns[s], static_cast<uint32_t>(s), origin);
     for (uint32_t c = 0; c < frame.sun_shadow.count; ++c) build_cascade_list(scheduler, trees, draw_ctx, c, frame, stats);
     break;
   }
@@ -284,8 +297,8 @@ void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span
                                keep_[i] = keep;
                                if (keep != kDrawn) continue;
                                const std::size_t first = chunk.size();
-                               render::evaluate_draw_tree(trees[objects_[i].tree], *objects_[i].world,
-                                                          *objects_[i].prev_world, lod_ctx, chunk);
+                               render::evaluate_draw_tree(trees[objects_[i].tree], placed_[2 * i],
+                                                          placed_[2 * i + 1], lod_ctx, chunk);
                                use_skinned_vertices(objects_[i], chunk, first);
                                for (std::size_t p = first; p < chunk.size(); ++p) chunk[p].flags |= objects_[i].flags;
                                if (!casters_only) continue;

@@ -1,9 +1,7 @@
 // See path_follower.h.
 #include "halogen/gameplay/path_follower.h"
 
-#define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtx/matrix_decompose.hpp>
 
 #include "halogen/ecs/system_context.h"
 #include "halogen/gameplay/components.h"
@@ -28,10 +26,7 @@ void update(World& world, float dt) {
     const float period = f.loop ? total : 2.0f * total;
     if (period > 0.0f) f.distance = std::fmod(f.distance, period);
     const glm::mat4 m = path_frame(f, f.distance) * f.local;
-    Transform& t = world.template write<Transform>(e);
-    glm::vec3 skew;
-    glm::vec4 perspective;
-    glm::decompose(m, t.scale, t.rotation, t.position, skew, perspective);
+    world.template write<Transform>(e) = transform_from(m);
   });
 }
 

@@ -82,7 +82,8 @@ SliceSphere slice_bounding_sphere(const glm::mat4& proj, float n, float f) {
   return {c, std::sqrt(std::max(near_r2, far_r2))};
 }
 
-SunShadow compute_sun_shadow(const View& view, const DirectionalLight& sun, uint32_t sun_index) {
+SunShadow compute_sun_shadow(const View& view, const DirectionalLight& sun, uint32_t sun_index,
+                             const glm::dvec3& origin) {
   const CascadeSettings& s = sun.cascades;
   if (!(glm::length(sun.direction) > 1e-6f)) throw Error("sun cascades: the sun has no direction");
   SunShadow out;
@@ -102,14 +103,18 @@ SunShadow compute_sun_shadow(const View& view, const DirectionalLight& sun, uint
       const glm::vec3 centre = glm::vec3(camera_world * glm::vec4(0.0f, 0.0f, -sphere.centre_depth, 1.0f));
       // The projected world origin is -centre / texel in texels (light space, before the
       // projection's scale): round it to a whole texel, and the depth offset to whole steps.
-      // The matrix is then built from those integers, so it keeps the same bits until the
-      // rounding gives another texel.
-      const glm::vec3 lc = rows * centre;
-      const glm::vec3 snapped(std::round(lc.x / texel) * texel, std::round(lc.y / texel) * texel,
-                              std::round(lc.z / texel) * texel);
+      // With a frame origin o the centre's true light-space position is rows o + lc: it is
+      // rounded there, in double, and o's part taken off again, so the snapped centre is a
+      // small float relative to the frame and a fixed grid point in the world. At o = 0 the
+      // matrix is built from those integers and keeps the same bits until the rounding gives
+      // another texel.
+      const glm::dvec3 true_lc = glm::dmat3(rows) * origin + glm::dvec3(rows * centre);
+      const glm::dvec3 texels = glm::round(true_lc / double(texel));
+      const glm::vec3 snapped(texels * double(texel) - glm::dmat3(rows) * origin);
       const float margin = texel;  // the sphere is within half a step of the snapped centre
       out.view_proj[c] = light_ortho(r, r, -r - margin, r + margin) * light_view(rows, -snapped);
       out.texel_world[c] = texel;
+      out.texel_centre[c] = texels;
     } else {
       // The naive fit: the light-space box of the slice's eight corners. Tighter, but it turns
       // and resizes with the camera, and nothing is snapped: shadows shimmer.

@@ -3,9 +3,7 @@
 
 #include <stdexcept>
 
-#define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtx/matrix_decompose.hpp>
 
 #include "halogen/ecs/system_context.h"
 #include "halogen/gameplay/components.h"
@@ -128,15 +126,10 @@ void Game::spawn_player() {
 void Game::place_held_items() {
   ecs::Registry& r = *level_.registry;
   const glm::mat4 eye = player_.eye_transform();
-  glm::vec3 skew;
-  glm::vec4 perspective;
-  gameplay::Transform t;
-  glm::decompose(eye * glm::translate(glm::mat4(1.0f), {0.15f, -0.12f, -0.1f}), t.scale, t.rotation, t.position,
-                 skew, perspective);
-  r.write<gameplay::Transform>(flashlight_) = t;
-  glm::decompose(eye * glm::translate(glm::mat4(1.0f), {0.15f, -0.14f, -0.46f}), t.scale, t.rotation, t.position,
-                 skew, perspective);
-  r.write<gameplay::Transform>(weapon_) = t;
+  r.write<gameplay::Transform>(flashlight_) =
+      gameplay::transform_from(eye * glm::translate(glm::mat4(1.0f), {0.15f, -0.12f, -0.1f}));
+  r.write<gameplay::Transform>(weapon_) =
+      gameplay::transform_from(eye * glm::translate(glm::mat4(1.0f), {0.15f, -0.14f, -0.46f}));
 }
 
 void Game::place_player(const glm::vec3& feet, float yaw, float pitch) {
@@ -180,7 +173,8 @@ void Game::extract(float aspect, render::FrameDescription& frame) {
   camera.aspect = aspect;
   camera.tick_alpha = clock_.alpha();
   camera.has_prev = has_prev_view_;
-  camera.prev_view_proj = prev_view_proj_;
+  camera.prev_world = prev_camera_world_;
+  camera.prev_proj = prev_proj_;
   extract_from(camera, frame);
 }
 
@@ -190,9 +184,8 @@ void Game::extract_tick(float aspect, render::FrameDescription& frame) {
   camera.tick_alpha = 1.0f;
   if (level_.player.enabled) {
     camera.world = gameplay::eye_transform(player_.state());
-    const render::View prev = render::make_view(gameplay::eye_transform(player_.previous_state()), camera.yfov,
-                                                aspect, camera.znear, camera.zfar);
-    camera.prev_view_proj = prev.proj * prev.view;
+    camera.prev_world = gameplay::eye_transform(player_.previous_state());
+    camera.prev_proj = render::perspective(camera.yfov, aspect, camera.znear, camera.zfar);
     camera.has_prev = true;
   }
   extract_from(camera, frame);
@@ -202,7 +195,8 @@ void Game::extract_from(const gameplay::CameraView& camera, render::FrameDescrip
   extractor_.extract(jobs_, *level_.registry, level_.trees, camera, frame, extraction_stats_);
   frame.ambient = level_.ambient;
   frame.background = level_.background;
-  prev_view_proj_ = frame.view.proj * frame.view.view;
+  prev_camera_world_ = camera.world;
+  prev_proj_ = frame.view.proj;
   has_prev_view_ = true;
 }
 

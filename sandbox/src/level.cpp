@@ -8,9 +8,7 @@
 #include <sstream>
 #include <string_view>
 
-#define GLM_ENABLE_EXPERIMENTAL
 #include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtx/matrix_decompose.hpp>
 #include <nlohmann/json.hpp>
 
 #include "halogen/gameplay/components.h"
@@ -23,14 +21,6 @@ namespace halogen::sandbox {
 namespace {
 
 using nlohmann::json;
-
-gameplay::Transform decompose(const glm::mat4& m) {
-  gameplay::Transform t;
-  glm::vec3 skew;
-  glm::vec4 perspective;
-  glm::decompose(m, t.scale, t.rotation, t.position, skew, perspective);
-  return t;
-}
 
 // A spot shines along its transform's -Z.
 glm::mat4 light_matrix(const render::LocalLight& light) {
@@ -103,7 +93,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   for (std::size_t i = 0; i < scene.asset.instances.size(); ++i) {
     const render::InstanceAsset& inst = scene.asset.instances[i];
     const ecs::Entity e = r.create();
-    r.emplace<gameplay::Transform>(e, decompose(inst.world));
+    r.emplace<gameplay::Transform>(e, gameplay::transform_from(inst.world));
     r.emplace<gameplay::WorldTransform>(e);
     r.emplace<gameplay::MeshRenderer>(e, gameplay::MeshRenderer{inst.mesh});
     instance_entity[i] = e;
@@ -111,7 +101,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     const ecs::Entity e = r.create();
     light_placement[i] = light_matrix(scene.lights[i]);
-    r.emplace<gameplay::Transform>(e, decompose(light_placement[i]));
+    r.emplace<gameplay::Transform>(e, gameplay::transform_from(light_placement[i]));
     r.emplace<gameplay::WorldTransform>(e);
     r.emplace<gameplay::LightComponent>(e, gameplay::LightComponent{scene.lights[i], true});
     light_entity[i] = e;

@@ -26,11 +26,17 @@ class Hasher {
   void u64(uint64_t v) { bytes(&v, sizeof v); }
   void boolean(bool v) { u32(v ? 1u : 0u); }
   void f32(float v) { u32(std::bit_cast<uint32_t>(v)); }
+  void f64(double v) { u64(std::bit_cast<uint64_t>(v)); }
   void vec(const glm::vec2& v) { f32(v.x), f32(v.y); }
   void vec(const glm::vec3& v) { f32(v.x), f32(v.y), f32(v.z); }
   void vec(const glm::vec4& v) { f32(v.x), f32(v.y), f32(v.z), f32(v.w); }
   void quat(const glm::quat& q) { f32(q.x), f32(q.y), f32(q.z), f32(q.w); }
+  void vec(const glm::dvec3& v) { f64(v.x), f64(v.y), f64(v.z); }
+  void vec(const glm::dvec4& v) { f64(v.x), f64(v.y), f64(v.z), f64(v.w); }
   void mat(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c) vec(m[c]);
+  }
+  void mat(const glm::dmat4& m) {
     for (int c = 0; c < 4; ++c) vec(m[c]);
   }
   void str(const std::string& s) {

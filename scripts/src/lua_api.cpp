@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <string_view>
 
 #include <glm/gtc/quaternion.hpp>
@@ -77,7 +78,11 @@ ecs::Entity opt_entity_field(lua_State* L, int table, const char* field, const c
 
 // A vector: {x=, y=, z=} or {a, b, c} (colours: {r=, g=, b=}); a field left out keeps its value
 // in `v`. `n` is 2 or 3.
-void read_vec(lua_State* L, int idx, float* v, int n, const char* fn, const char* what, bool colour = false) {
+// Reads n numbers ({x=, y=, z=} or {r=, g=, b=}, or a sequence) into v, refusing non-finite
+// values, values whose magnitude passes `limit`, and doubles beyond T's range.
+template <class T>
+void read_vec(lua_State* L, int idx, T* v, int n, const char* fn, const char* what, bool colour = false,
+              double limit = std::numeric_limits<double>::infinity()) {
   idx = lua_absindex(L, idx);
   if (!lua_istable(L, idx)) luaL_error(L, "halogen.%s: %s must be a table (got %s)", fn, what, luaL_typename(L, idx));
   static const char* const xyz[] = {"x", "y", "z"};
@@ -89,12 +94,15 @@ void read_vec(lua_State* L, int idx, float* v, int n, const char* fn, const char
       type = lua_geti(L, idx, i + 1);
     }
     if (type == LUA_TNUMBER) {
-      v[i] = static_cast<float>(lua_tonumber(L, -1));
+      const double x = lua_tonumber(L, -1);
       // NaN and infinities (and doubles beyond float's range) stop here, at the boundary: the
       // script fails with its name in the warning, the engine keeps the old value.
-      if (!std::isfinite(v[i]))
-        luaL_error(L, "halogen.%s: %s.%s is not a finite number (%f)", fn, what, colour ? rgb[i] : xyz[i],
-                   lua_tonumber(L, -1));
+      if (!std::isfinite(static_cast<T>(x)))
+        luaL_error(L, "halogen.%s: %s.%s is not a finite number (%f)", fn, what, colour ? rgb[i] : xyz[i], x);
+      if (std::abs(x) > limit)
+        luaL_error(L, "halogen.%s: %s.%s is out of range (%f; the limit is %f)", fn, what, colour ? rgb[i] : xyz[i],
+                   x, limit);
+      v[i] = static_cast<T>(x);
     } else if (type != LUA_TNIL)
       luaL_error(L, "halogen.%s: %s.%s must be a number (got %s)", fn, what, colour ? rgb[i] : xyz[i], luaL_typename(L, -1));
     lua_pop(L, 1);
@@ -106,7 +114,14 @@ glm::vec3 check_vec3(lua_State* L, int idx, const char* fn, const char* what, gl
   return v;
 }
 
-void push_vec3(lua_State* L, glm::vec3 v, bool colour = false) {
+// A world position: doubles (Transform::position), at most kMaxWorldCoordinate from the origin.
+glm::dvec3 check_position(lua_State* L, int idx, const char* fn, glm::dvec3 v) {
+  read_vec(L, idx, &v.x, 3, fn, "position", false, gameplay::kMaxWorldCoordinate);
+  return v;
+}
+
+template <class T>
+void push_vec3(lua_State* L, glm::vec<3, T> v, bool colour = false) {
   lua_createtable(L, 0, 3);
   lua_pushnumber(L, v.x);
   lua_setfield(L, -2, colour ? "r" : "x");
@@ -197,7 +212,7 @@ void apply_transform_fields(lua_State* L, int idx, Transform& t, const char* fn,
   while (lua_next(L, idx) != 0) {
     const char* key = field_key(L, fn);
     if (is_field(key, "position"))
-      t.position = check_vec3(L, -1, fn, "position", t.position);
+      t.position = check_position(L, -1, fn, t.position);
     else if (is_field(key, "rotation"))
       t.rotation = check_quat(L, -1, fn);
     else if (is_field(key, "euler"))
@@ -402,7 +417,7 @@ int l_get_position(lua_State* L) {
   return 1;
 }
 int l_set_position(lua_State* L) {
-  const glm::vec3 p = check_vec3(L, 2, "set_position", "position", read_transform(L, 1, "set_position").position);
+  const glm::dvec3 p = check_position(L, 2, "set_position", read_transform(L, 1, "set_position").position);
   write_transform(L, 1, "set_position").position = p;
   return 0;
 }
@@ -476,7 +491,7 @@ int l_spawn_decal(lua_State* L) {
   while (lua_next(L, 1) != 0) {
     const char* key = field_key(L, fn);
     if (is_field(key, "position")) {
-      t.position = check_vec3(L, -1, fn, "position", t.position);
+      t.position = check_position(L, -1, fn, t.position);
     } else if (is_field(key, "normal")) {
       d.normal = check_vec3(L, -1, fn, "normal", d.normal);
     } else if (is_field(key, "size")) {

@@ -399,7 +399,7 @@ void ScriptHost::run(ecs::SystemContext& ctx) {
   ecs::CommandBuffer& commands = ctx.commands();
   for (Spawned& sp : st.spawned) {
     if (sp.destroyed) continue;
-    const glm::mat4 world = gameplay::to_matrix(sp.transform);
+    const glm::dmat4 world = gameplay::to_matrix(sp.transform);
     commands.emplace<Transform>(sp.entity, sp.transform);
     commands.emplace<gameplay::WorldTransform>(sp.entity, gameplay::WorldTransform{world, world, 0});
     if (sp.name) commands.emplace<NameComponent>(sp.entity, std::move(*sp.name));

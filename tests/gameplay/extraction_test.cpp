@@ -23,14 +23,15 @@
 namespace halogen::gameplay {
 namespace {
 
-// A level: a floor and a 12 x 12 field of boxes around the origin, some behind the camera,
-// plus lights inside and outside the view.
+// A level: a floor and a 12 x 12 field of boxes around the origin (or around `offset`), some
+// behind the camera, plus lights inside and outside the view.
 struct Level {
   render::SceneAsset asset;
   std::vector<render::DrawTree> trees;
   ecs::Registry registry;
+  glm::dvec3 offset{0.0};
 
-  Level() {
+  explicit Level(glm::dvec3 at = glm::dvec3(0.0)) : offset(at) {
     render::MaterialAsset grey;
     grey.base_color = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
     grey.metallic = 0.0f;
@@ -54,13 +55,13 @@ struct Level {
   }
   void spawn_mesh(uint32_t tree, glm::vec3 p) {
     const ecs::Entity e = registry.create();
-    registry.emplace<Transform>(e, Transform{p});
+    registry.emplace<Transform>(e, Transform{offset + glm::dvec3(p)});
     registry.emplace<WorldTransform>(e);
     registry.emplace<MeshRenderer>(e, MeshRenderer{tree});
   }
   void spawn_light(glm::vec3 p, float radius) {
     const ecs::Entity e = registry.create();
-    registry.emplace<Transform>(e, Transform{p});
+    registry.emplace<Transform>(e, Transform{offset + glm::dvec3(p)});
     registry.emplace<WorldTransform>(e);
     LightComponent l;
     l.light.radius = radius;
@@ -69,24 +70,27 @@ struct Level {
   }
 };
 
-CameraView camera() {
+CameraView camera(glm::dvec3 offset = glm::dvec3(0.0)) {
   CameraView c;
   c.world = glm::inverse(glm::lookAt(glm::vec3(0.0f, 3.0f, 8.0f), glm::vec3(0.0f, 0.0f, -2.0f), glm::vec3(0, 1, 0)));
+  c.world[3] += glm::dvec4(offset, 0.0);
   c.aspect = 320.0f / 180.0f;
   c.zfar = 40.0f;
   return c;
 }
 
-render::FrameDescription extract_with(uint32_t workers, Level& level, ExtractionStats& stats, std::size_t grain = 16) {
+render::FrameDescription extract_with(uint32_t workers, Level& level, ExtractionStats& stats, std::size_t grain = 16,
+                                      bool camera_relative = true) {
   jobs::SchedulerConfig config;
   config.threads = workers;
   jobs::JobScheduler scheduler(config);
   ExtractionSettings settings;
   settings.grain = grain;
+  settings.camera_relative = camera_relative;
   FrameExtractor extractor(settings);
   render::FrameDescription frame;
   const jobs::JobStatus status = scheduler.run_main(
-      [&] { extractor.extract(scheduler, level.registry, level.trees, camera(), frame, stats); });
+      [&] { extractor.extract(scheduler, level.registry, level.trees, camera(level.offset), frame, stats); });
   EXPECT_TRUE(status.ok()) << status.message;
   return frame;
 }
@@ -100,18 +104,51 @@ TEST(Extraction, CullsObjectsAndLightsOutsideTheFrustum) {
   EXPECT_EQ(stats.lights_culled, 1u);
   EXPECT_EQ(stats.suns, 1u);
   ASSERT_EQ(frame.lights.size(), 2u);
-  EXPECT_FLOAT_EQ(frame.lights[0].position.z, -2.0f);  // ECS order kept
+  // The frame is camera-relative: the origin is the camera, positions are relative to it.
+  EXPECT_LT(glm::distance(frame.origin, glm::dvec3(0.0, 3.0, 8.0)), 1e-5);
+  EXPECT_EQ(glm::vec3(frame.view.view[3]), glm::vec3(0.0f)) << "the view has no translation";
+  EXPECT_FLOAT_EQ(frame.lights[0].position.z, -2.0f - 8.0f);  // ECS order kept
   // Brute force: every box whose bounding sphere meets the frustum, and nothing else.
   const render::Frustum f = render::frustum_from(frame.view.proj * frame.view.view);
   uint32_t expected = 0;
   level.registry.view<const WorldTransform, const MeshRenderer>().each([&](const WorldTransform& w, const MeshRenderer& m) {
     const render::DrawTree& t = level.trees[m.draw_tree];
-    const glm::vec4 s = render::bounding_sphere(t.bounds_min, t.bounds_max, w.world);
+    const glm::vec4 s = render::bounding_sphere(t.bounds_min, t.bounds_max, relative_to(w.world, frame.origin));
     expected += render::sphere_visible(f, glm::vec3(s), s.w) ? 1 : 0;
   });
   EXPECT_EQ(frame.opaque.size(), expected);
   EXPECT_GT(stats.objects_culled, 20u);  // the rows behind and beside the camera
   EXPECT_EQ(stats.objects_culled + expected, stats.objects);
+}
+
+// Camera-relative frames (docs/STABILITY.md "Far from the origin"): the level and the camera
+// moved 1000 km away give the same frame, to float rounding, as at the origin; with the world's
+// origin instead, the matrices lose their low bits (6 cm steps at 1e6 m).
+TEST(Extraction, CameraRelativeFramesAreTheSameWhereverTheLevelIs) {
+  const glm::dvec3 far(1e6, 250.0, -1e6);
+  Level home, away(far);
+  ExtractionStats s0, s1, s2;
+  const render::FrameDescription at_home = extract_with(2, home, s0);
+  const render::FrameDescription relative = extract_with(2, away, s1);
+  const render::FrameDescription absolute = extract_with(2, away, s2, 16, /*camera_relative=*/false);
+  EXPECT_EQ(relative.origin, at_home.origin + far);
+  EXPECT_EQ(absolute.origin, glm::dvec3(0.0));
+  ASSERT_EQ(relative.opaque.size(), at_home.opaque.size());
+  ASSERT_EQ(relative.lights.size(), at_home.lights.size());
+  float relative_error = 0.0f, absolute_error = 0.0f;
+  for (std::size_t i = 0; i < at_home.opaque.size(); ++i) {
+    const glm::mat4 home_clip = at_home.view.proj * at_home.view.view * at_home.opaque[i].world;
+    const glm::mat4 rel_clip = relative.view.proj * relative.view.view * relative.opaque[i].world;
+    const glm::mat4 abs_clip = absolute.view.proj * absolute.view.view * absolute.opaque[i].world;
+    for (int c = 0; c < 4; ++c) {
+      relative_error = std::max(relative_error, glm::length(rel_clip[c] - home_clip[c]));
+      absolute_error = std::max(absolute_error, glm::length(abs_clip[c] - home_clip[c]));
+    }
+  }
+  for (std::size_t i = 0; i < at_home.lights.size(); ++i)
+    EXPECT_LT(glm::length(relative.lights[i].position - at_home.lights[i].position), 1e-5f);
+  EXPECT_LT(relative_error, 1e-5f) << "object to clip, camera-relative at 1e6 m";
+  EXPECT_GT(absolute_error, 1e-2f) << "object to clip, world origin at 1e6 m (expected to break)";
 }
 
 TEST(Extraction, DisplayListIsIdenticalForOneAndManyWorkers) {
@@ -227,7 +264,7 @@ TEST(Extraction, ShadowListsComeFromTheLightsOwnCullingAndSkipSmallObjects) {
   level.registry.view<const WorldTransform, const MeshRenderer>().each([&](const WorldTransform& w, const MeshRenderer& m) {
     if (m.draw_tree == level.trees.size() - 1) return;  // pebble
     const render::DrawTree& tree = level.trees[m.draw_tree];
-    const glm::vec4 s = render::bounding_sphere(tree.bounds_min, tree.bounds_max, w.world);
+    const glm::vec4 s = render::bounding_sphere(tree.bounds_min, tree.bounds_max, relative_to(w.world, frame.origin));
     expected += render::sphere_visible(f, glm::vec3(s), s.w) ? 1 : 0;
   });
   EXPECT_EQ(frame.shadow_lists[0].parts.size(), expected);
@@ -252,8 +289,8 @@ TEST(Extraction, PointLightShadowListsCullBySphereAndHaveSixFaces) {
   uint32_t expected = 0;  // objects whose bounding sphere meets the light's sphere
   level.registry.view<const WorldTransform, const MeshRenderer>().each([&](const WorldTransform& w, const MeshRenderer& m) {
     const render::DrawTree& tree = level.trees[m.draw_tree];
-    const glm::vec4 s = render::bounding_sphere(tree.bounds_min, tree.bounds_max, w.world);
-    expected += glm::length(glm::vec3(s) - glm::vec3(0.0f, 1.5f, -2.0f)) < s.w + 3.0f ? 1 : 0;
+    const glm::vec4 s = render::bounding_sphere(tree.bounds_min, tree.bounds_max, relative_to(w.world, frame.origin));
+    expected += glm::length(glm::vec3(s) - glm::vec3(glm::dvec3(0.0, 1.5, -2.0) - frame.origin)) < s.w + 3.0f ? 1 : 0;
   });
   EXPECT_EQ(frame.shadow_lists[0].parts.size(), expected);
   EXPECT_GT(expected, 4u);
@@ -283,7 +320,7 @@ TEST(Extraction, SunCascadesGetTheirOwnCullingAndSkipSmallObjects) {
   ASSERT_EQ(frame.sun_shadow.count, 3u);
   EXPECT_EQ(frame.sun_shadow.sun, 0u);
   // The cascades are the pure function of the view and the sun.
-  const render::SunShadow expected_cascades = render::compute_sun_shadow(frame.view, frame.suns[0], 0);
+  const render::SunShadow expected_cascades = render::compute_sun_shadow(frame.view, frame.suns[0], 0, frame.origin);
   uint32_t total = 0;
   for (uint32_t c = 0; c < 3; ++c) {
     EXPECT_EQ(frame.sun_shadow.view_proj[c], expected_cascades.view_proj[c]);
@@ -292,7 +329,7 @@ TEST(Extraction, SunCascadesGetTheirOwnCullingAndSkipSmallObjects) {
     level.registry.view<const WorldTransform, const MeshRenderer>().each([&](const WorldTransform& w, const MeshRenderer& m) {
       if (m.draw_tree == pebble_tree) return;
       const render::DrawTree& tree = level.trees[m.draw_tree];
-      const glm::vec4 s = render::bounding_sphere(tree.bounds_min, tree.bounds_max, w.world);
+      const glm::vec4 s = render::bounding_sphere(tree.bounds_min, tree.bounds_max, relative_to(w.world, frame.origin));
       expected += render::cascade_caster_visible(frame.sun_shadow.view_proj[c], s) ? 1 : 0;
     });
     EXPECT_EQ(frame.sun_shadow.parts[c].size(), expected) << "cascade " << c;
@@ -345,11 +382,11 @@ TEST(Extraction, DecalsBecomeProjectionBoxesOldestFirstFadedAndCulled) {
   ASSERT_EQ(frame.decals.size(), 3u);
   EXPECT_EQ(stats.decals, 3u);
   EXPECT_EQ(stats.decals_culled, 2u);
-  EXPECT_EQ(glm::vec3(frame.decals[0].box[3]), glm::vec3(-1, 0, -3));  // oldest first
+  EXPECT_EQ(glm::vec3(frame.decals[0].box[3]), glm::vec3(glm::dvec3(-1, 0, -3) - frame.origin));  // oldest first
   EXPECT_NEAR(frame.decals[0].opacity, 0.5f, 1e-5f);
-  EXPECT_EQ(glm::vec3(frame.decals[1].box[3]), glm::vec3(1, 0, -3));
+  EXPECT_EQ(glm::vec3(frame.decals[1].box[3]), glm::vec3(glm::dvec3(1, 0, -3) - frame.origin));
   EXPECT_EQ(frame.decals[1].opacity, 1.0f);
-  EXPECT_EQ(glm::vec3(frame.decals[2].box[3]), glm::vec3(0, 0, -2));
+  EXPECT_EQ(glm::vec3(frame.decals[2].box[3]), glm::vec3(glm::dvec3(0, 0, -2) - frame.origin));
   EXPECT_EQ(frame.decals[2].material, 3u);
   // The box: +Z along the normal scaled by the depth, X and Y across the surface.
   EXPECT_NEAR(glm::length(glm::vec3(frame.decals[2].box[2])), 0.1f, 1e-6f);

@@ -577,7 +577,7 @@ TEST(Player, FireHitsWhatTheEyeSeesAndRaisesAHitEventWithADecal) {
   proto.size = glm::vec2(0.2f);
   proto.lifetime = 30.0f;
   const DecalRequest d = impact_decal(*r.fire_hit, proto);
-  EXPECT_EQ(d.transform.position, r.fire_hit->point);
+  EXPECT_EQ(d.transform.position, glm::dvec3(r.fire_hit->point));
   EXPECT_EQ(d.decal.normal, r.fire_hit->normal);
   EXPECT_EQ(d.decal.lifetime, 30.0f);
   EXPECT_EQ(d.decal.size, glm::vec2(0.2f));

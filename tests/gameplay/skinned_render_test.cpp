@@ -76,7 +76,7 @@ struct FoxLevel {
     const ecs::Entity spot = registry.create();
     Transform st;
     st.position = {1.2f, 2.2f, 1.0f};
-    st.rotation = glm::quat_cast(glm::inverse(glm::lookAt(st.position, glm::vec3(0, 0.3f, -0.1f), glm::vec3(0, 1, 0))));
+    st.rotation = glm::quat_cast(glm::inverse(glm::lookAt(glm::vec3(st.position), glm::vec3(0, 0.3f, -0.1f), glm::vec3(0, 1, 0))));
     registry.emplace<Transform>(spot, st);
     registry.emplace<WorldTransform>(spot);
     LightComponent l;

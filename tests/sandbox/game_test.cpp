@@ -145,7 +145,7 @@ TEST(Level, DecalsKeyLoadsTheSetAndPlacesDecals) {
   ok.registry->view<const gameplay::Transform, const gameplay::DecalComponent>().each(
       [&](const gameplay::Transform& t, const gameplay::DecalComponent& d) {
         ++stains;
-        EXPECT_EQ(t.position, glm::vec3(1, 0, 2));
+        EXPECT_EQ(t.position, glm::dvec3(1, 0, 2));
         EXPECT_EQ(d.size, glm::vec2(2, 1));
         EXPECT_FLOAT_EQ(d.depth, 0.2f);
       });

@@ -86,7 +86,7 @@ TEST(ScriptApi, SpawnedEntityIsUsableAtOnceAndGetsItsComponentsAtTheEndOfTheTick
   ASSERT_FALSE(is_null(lamp));
   EXPECT_FALSE(w.registry.has<SpawnReserve>(lamp));
   const Transform& t = w.registry.get<Transform>(lamp);
-  EXPECT_EQ(t.position, glm::vec3(1, 7, 3));
+  EXPECT_EQ(t.position, glm::dvec3(1, 7, 3));
   EXPECT_EQ(t.scale, glm::vec3(2));
   EXPECT_NEAR(glm::dot(t.rotation, glm::quat(glm::radians(glm::vec3(0, 90, 0)))), 1.0f, 1e-6f);
   EXPECT_TRUE(w.registry.has<gameplay::WorldTransform>(lamp));
@@ -184,7 +184,7 @@ TEST(ScriptApi, TransformRoundTripsPositionQuaternionEulerAndScale) {
   EXPECT_EQ(w.logged("quat 0.7071 0.7071 2.0 3.0").size(), 1u);
   EXPECT_EQ(w.logged("euler 10.000 20.000 30.000").size(), 1u);
   const Transform& t = w.registry.get<Transform>(box);
-  EXPECT_EQ(t.position, glm::vec3(-1, 2, 3));
+  EXPECT_EQ(t.position, glm::dvec3(-1, 2, 3));
   EXPECT_EQ(t.scale, glm::vec3(0.5f));
   // Euler degrees mean glm::quat(radians(euler)): R = Rz(roll) Ry(yaw) Rx(pitch).
   const glm::quat expected = glm::angleAxis(glm::radians(30.0f), glm::vec3(0, 0, 1)) *
@@ -285,14 +285,18 @@ TEST(ScriptApi, NonFiniteNumbersAreRefusedAtTheBoundaryAndChangeNothing) {
       halogen.log("colour", ok, err)
       ok, err = pcall(halogen.set_light, self, { radius = 1e300 })
       halogen.log("radius", ok, err)
+      ok, err = pcall(halogen.set_position, self, { x = 1, y = 1e12, z = 0 })
+      halogen.log("far", ok, err)
     end)"));
-  const glm::vec3 before = w.registry.get<Transform>(lamp).position;
+  const glm::dvec3 before = w.registry.get<Transform>(lamp).position;
   w.tick();
   expect_no_errors(w.host());
   EXPECT_EQ(w.logged("halogen.set_position: position.x is not a finite number").size(), 1u);
   EXPECT_EQ(w.logged("halogen.set_light: intensity is not a finite number").size(), 1u);
   EXPECT_EQ(w.logged("halogen.set_light: color.g is not a finite number").size(), 1u);
   EXPECT_EQ(w.logged("halogen.set_light: radius is not a finite number").size(), 1u) << "1e300 overflows a float";
+  EXPECT_EQ(w.logged("halogen.set_position: position.y is out of range (1000000000000.0; the limit is 1000000000.0)").size(), 1u)
+      << "positions are doubles, but a trillion metres is absurd";
   EXPECT_EQ(w.registry.get<Transform>(lamp).position, before);
   EXPECT_EQ(w.light_of(lamp).light.intensity, 1.0f);
   EXPECT_TRUE(std::isfinite(w.light_of(lamp).light.color.g));
@@ -315,7 +319,7 @@ TEST(ScriptApi, SpawnDecalCreatesTransformAndDecalComponentWithLifetime) {
   w.registry.view<const DecalComponent, const Transform, const NameComponent>().each(
       [&](const DecalComponent& d, const Transform& t, const NameComponent& n) {
         EXPECT_EQ(n.name, "scorch");
-        EXPECT_EQ(t.position, glm::vec3(1, 2, 3));
+        EXPECT_EQ(t.position, glm::dvec3(1, 2, 3));
         EXPECT_EQ(d.normal, glm::vec3(0, 0, 1));
         EXPECT_EQ(d.size, glm::vec2(0.5f, 0.25f));
         EXPECT_EQ(d.depth, 0.2f);

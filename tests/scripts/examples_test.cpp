@@ -159,7 +159,7 @@ TEST(ExampleScripts, DecalSprayPutsDecalsOnItsWallOnATimerAndWhereShotsHit) {
   ASSERT_EQ(w.registry.size<DecalComponent>(), 3u);
   int at_hit = 0;
   w.registry.view<const DecalComponent, const Transform>().each([&](const DecalComponent& d, const Transform& t) {
-    if (t.position == glm::vec3(5, 6, 7) && d.normal == glm::vec3(1, 0, 0)) ++at_hit;
+    if (t.position == glm::dvec3(5, 6, 7) && d.normal == glm::vec3(1, 0, 0)) ++at_hit;
   });
   EXPECT_EQ(at_hit, 1);
 }

@@ -14,18 +14,25 @@
 
 namespace halogen::gameplay {
 
-// Where an entity is, as authored (no hierarchy yet: local = world).
+// The boundaries (scripts, level files) refuse positions farther than this on any axis: 1e9 m
+// still has 0.1 micrometre steps in double.
+constexpr double kMaxWorldCoordinate = 1e9;
+
+// Where an entity is, as authored (no hierarchy yet: local = world). The position is a double:
+// a float holds a metre to 0.06 mm at 1 km but only to 6 cm at 1000 km from the origin, and the
+// renderer draws everything relative to the camera (docs/STABILITY.md "Far from the origin").
 struct Transform {
-  glm::vec3 position{0.0f};
+  glm::dvec3 position{0.0};  // metres, at most kMaxWorldCoordinate from the origin on every axis
   glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
   glm::vec3 scale{1.0f};
 };
 
 // The matrices the renderer needs, derived from Transform by update_world_transforms():
-// this frame's and last frame's (for motion vectors).
+// this frame's and last frame's (for motion vectors). Double, like the position: extraction
+// subtracts the camera's position from them before they become the renderer's float matrices.
 struct WorldTransform {
-  glm::mat4 world{1.0f};
-  glm::mat4 prev_world{1.0f};
+  glm::dmat4 world{1.0};
+  glm::dmat4 prev_world{1.0};
   uint32_t moved_tick = 0;  // registry tick of the last Transform change
 };
 
@@ -118,6 +125,10 @@ struct CameraComponent {
   float zfar = 200.0f;
 };
 
-glm::mat4 to_matrix(const Transform& t);
+// The world matrix of `t`, composed in double.
+glm::dmat4 to_matrix(const Transform& t);
+
+// The Transform of an affine float matrix (translation, rotation, scale; any shear is lost).
+Transform transform_from(const glm::mat4& m);
 
 }  // namespace halogen::gameplay

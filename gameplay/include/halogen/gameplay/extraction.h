@@ -34,12 +34,15 @@ namespace halogen::gameplay {
 struct SkinnedMesh;  // components.h
 
 struct CameraView {
-  glm::mat4 world{1.0f};  // camera -> world (looks down its local -Z)
+  glm::dmat4 world{1.0};  // camera -> world (looks down its local -Z)
   float yfov = 1.0f;
   float aspect = 16.0f / 9.0f;
   float znear = 0.05f;
   float zfar = 200.0f;
-  glm::mat4 prev_view_proj{1.0f};  // last frame's, for motion vectors (identity: use this frame's)
+  // Last frame's camera, for motion vectors: its placement and projection (has_prev false:
+  // this frame's camera is taken as last frame's too).
+  glm::dmat4 prev_world{1.0};
+  glm::mat4 prev_proj{1.0f};
   bool has_prev = false;
   // Where the displayed frame lies between the last two simulation ticks: 1 draws the latest
   // tick (WorldTransform::world), 0 the one before (prev_world). Moving objects and lights are
@@ -50,11 +53,15 @@ struct CameraView {
 // The display matrix between two ticks: a component-wise lerp. At 60 Hz a tick turns an object
 // by a few degrees at most, where the lerp's shear is far below a pixel; alpha < 0 extrapolates
 // backwards (the motion-vector origin of an interpolated frame).
-glm::mat4 interpolate_ticks(const glm::mat4& prev, const glm::mat4& current, float alpha);
+glm::dmat4 interpolate_ticks(const glm::dmat4& prev, const glm::dmat4& current, double alpha);
 
 // The projection box of a decal at `position` (render::Decal::box): the unit cube scaled to
 // size x size x depth, its +Z along the surface normal.
 glm::mat4 decal_box(const glm::vec3& position, const DecalComponent& decal);
+
+// `world` relative to `origin` (its translation minus the origin, in double), as the renderer's
+// float matrix.
+glm::mat4 relative_to(const glm::dmat4& world, const glm::dvec3& origin);
 
 struct ExtractionSettings {
   std::size_t grain = 256;  // objects per job in the cull and build steps
@@ -62,6 +69,12 @@ struct ExtractionSettings {
   // of a light's shadow map when its bounding sphere covers less than this fraction of the
   // shadow map's height AND of the screen's height.
   float shadow_min_object_size = 0.02f;
+  // Camera-relative rendering: the frame's origin (FrameDescription::origin) is the camera's
+  // position, and every matrix and position is made relative to it in double before it becomes
+  // float, so precision is the same wherever in the world the camera is. false: the origin is
+  // the world's (positions far from it lose their low bits in float); kept as the measured
+  // baseline of docs/STABILITY.md "Far from the origin".
+  bool camera_relative = true;
 };
 
 struct ExtractionStats {
@@ -101,13 +114,16 @@ class FrameExtractor {
 
  private:
   struct Object {
-    const glm::mat4* world;
-    const glm::mat4* prev_world;
+    const glm::dmat4* world;  // the ECS's WorldTransform
+    const glm::dmat4* prev_world;
     uint32_t tree;
     const SkinnedMesh* skinned;  // null: drawn from the scene's vertices
     int32_t skinned_base;                // its first vertex in FrameDescription::skinned_vertices
     uint32_t flags;                      // OR-ed into its DrawParts (kDrawNoDecals)
   };
+  // Object i's display matrix (placed_[2 i]) and motion-vector origin (placed_[2 i + 1]) in the
+  // frame's space: relative to the origin, between the ticks.
+  void place(const Object& object, double alpha, const glm::dvec3& origin, glm::mat4* out) const;
   // Points the DrawParts [first, end) of `object` at its skinned vertices.
   static void use_skinned_vertices(const Object& object, std::vector<render::DrawPart>& parts, std::size_t first);
   void build_shadow_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
@@ -132,7 +148,8 @@ class FrameExtractor {
   };
   std::vector<DecalOrder> decal_order_;
   std::vector<render::Decal> decals_sorted_;
-  std::vector<glm::mat4> interpolated_;  // display and motion-origin matrices of moving objects
+  std::vector<glm::mat4> placed_;         // per object: display and motion-origin matrices (place())
+  std::vector<glm::mat4> weapon_placed_;  // the same for weapon_objects_
   std::vector<uint32_t> skinned_objects_;
   std::vector<glm::vec4> object_spheres_;
   std::vector<uint8_t> object_visible_;

@@ -33,9 +33,13 @@ struct SliceSphere {
 };
 SliceSphere slice_bounding_sphere(const glm::mat4& proj, float n, float f);
 
-// The cascades of `sun` for `view` (SunShadow::parts left empty). Throws render::Error when
-// the settings are absurd (count outside 1..4, splits not increasing).
-SunShadow compute_sun_shadow(const View& view, const DirectionalLight& sun, uint32_t sun_index);
+// The cascades of `sun` for `view` (SunShadow::parts left empty). `origin` is the frame's
+// (FrameDescription::origin): `view` is relative to it, and the texel snapping is done in the
+// true world's light space, in double, so the grid stays fixed in the world when the origin
+// follows the camera. Throws render::Error when the settings are absurd (count outside 1..4,
+// splits not increasing).
+SunShadow compute_sun_shadow(const View& view, const DirectionalLight& sun, uint32_t sun_index,
+                             const glm::dvec3& origin = glm::dvec3(0.0));
 
 // Whether a caster's bounding sphere can throw a shadow into a cascade: inside the cascade's
 // box sideways and not beyond its far side. Casters between the sun and the box are kept: the

@@ -89,6 +89,9 @@ struct SunShadow {
   std::array<float, kMaxCascades> split_far{};        // view depth where cascade c ends
   std::array<glm::mat4, kMaxCascades> view_proj{};    // world -> cascade clip (orthographic)
   std::array<float, kMaxCascades> texel_world{};      // world size of one cascade texel
+  // Stabilised cascades: the centre of cascade c in whole texels of the true world's light
+  // space (the frame's origin added back in double); the cascade moved iff it changed.
+  std::array<glm::dvec3, kMaxCascades> texel_centre{};
   std::array<std::vector<DrawPart>, kMaxCascades> parts;  // casters drawn into cascade c
 };
 
@@ -150,6 +153,11 @@ struct Decal {
 };
 
 struct FrameDescription {
+  // Where the frame's world space lies in the true world: every matrix and position below is
+  // relative to it (extraction puts it at the camera, so the view has no translation and floats
+  // keep their precision far from the world's origin). The renderer needs it only where the
+  // true world matters: the sun cascades' texel snapping (compute_sun_shadow).
+  glm::dvec3 origin{0.0};
   View view;
   std::vector<DrawPart> opaque;
   std::vector<DirectionalLight> suns;

@@ -96,7 +96,8 @@ class Game {
   ecs::Entity weapon_ = ecs::null_entity;
   uint64_t ticks_ = 0;
   std::function<void()> after_tick_;
-  glm::mat4 prev_view_proj_{1.0f};
+  glm::dmat4 prev_camera_world_{1.0};  // last extracted frame's camera, for motion vectors
+  glm::mat4 prev_proj_{1.0f};
   bool has_prev_view_ = false;
 };
 
