@@ -5,6 +5,7 @@ add_executable(stability_tests
   accumulation_test.cpp
   degenerate_geometry_test.cpp
   depth_precision_test.cpp
+  far_from_origin_test.cpp
   light_extremes_test.cpp
   normal_encoding_test.cpp
   time_test.cpp)
