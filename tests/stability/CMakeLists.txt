@@ -8,6 +8,7 @@ add_executable(stability_tests
   far_from_origin_test.cpp
   light_extremes_test.cpp
   normal_encoding_test.cpp
+  skin_weights_test.cpp
   time_test.cpp)
 target_link_libraries(stability_tests PRIVATE halogen::testing halogen::sandbox GTest::gtest_main)
 target_compile_definitions(stability_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")

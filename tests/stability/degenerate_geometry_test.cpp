@@ -6,11 +6,13 @@
 //     a singular normal matrix): no NaN;
 //   - with collapsed (zero) normals and tangents and a zero-area triangle: no NaN reaches the
 //     image (no pixel darker than the floor alone, where the crate is not).
+#include <algorithm>
 #include <cstdio>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include "halogen/gameplay/components.h"
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/image_error.h"
@@ -142,6 +144,44 @@ TEST_F(VulkanTest, MirroredAndCollapsedCratesRenderWithoutBreakage) {
   EXPECT_NE(broken.pixels, floor_only.pixels) << "the broken crate was not drawn";
   // (lavapipe's normalize of a zero vector gives zero, not NaN, so this case passes there even
   // without material.glsl's guard; the GLSL result is undefined and NaN on most GPUs.)
+}
+
+// Non-unit quaternions: gameplay::to_matrix normalises the Transform's rotation (and takes a
+// zero one as no rotation). The crate turned by q, 2 q and q / 2 renders the same; the matrix
+// glm::mat4_cast makes of 2 q or q / 2 directly ((1 - s^2) I + s^2 R) turns it by another angle
+// and scales it.
+TEST_F(VulkanTest, NonUnitQuaternionsTurnTheCrateLikeTheUnitOne) {
+  Bench b(context());
+  const glm::quat q = glm::angleAxis(0.6f, glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f)));
+  auto placed = [](glm::quat rotation) {
+    gameplay::Transform t;
+    t.position = {0.0, 0.5, 0.0};
+    t.rotation = rotation;
+    return glm::mat4(gameplay::to_matrix(t));
+  };
+  const HostImage unit = b.render({{b.crate_mesh, placed(q)}});
+  double worst_normalised = 0.0, best_raw = 1.0;
+  for (float s : {2.0f, 0.5f, 1.001f}) {
+    const HostImage normalised = b.render({{b.crate_mesh, placed(q * s)}});
+    const HostImage raw = b.render({{b.crate_mesh, glm::translate(glm::mat4(1.0f), {0.0f, 0.5f, 0.0f}) * glm::mat4_cast(q * s)}});
+    const FlipResult n = flip(unit, normalised), r = flip(unit, raw);
+    const glm::mat3 m = glm::mat3_cast(q * s);
+    float shortest = 1e9f, longest = 0.0f;  // the raw matrix's axes: 1 for a rotation
+    for (int c = 0; c < 3; ++c) {
+      shortest = std::min(shortest, glm::length(m[c]));
+      longest = std::max(longest, glm::length(m[c]));
+    }
+    std::printf("quaternion of length %.3f: normalised mean FLIP %.5f (max %d/255); mat4_cast as it is: axes %.3f..%.3f "
+                "long, mean FLIP %.5f\n",
+                s, n.mean, max_channel_difference(unit, normalised), shortest, longest, r.mean);
+    worst_normalised = std::max(worst_normalised, n.mean);
+    if (s != 1.001f) best_raw = std::min(best_raw, r.mean);
+  }
+  const HostImage zero = b.render({{b.crate_mesh, placed(glm::quat(0.0f, 0.0f, 0.0f, 0.0f))}});
+  const HostImage unturned = b.render({{b.crate_mesh, placed(glm::quat(1.0f, 0.0f, 0.0f, 0.0f))}});
+  EXPECT_EQ(max_channel_difference(zero, unturned), 0) << "a zero quaternion is no rotation";
+  EXPECT_LT(worst_normalised, 1e-4);
+  EXPECT_GT(best_raw, 0.001) << "mat4_cast of a non-unit quaternion was expected to distort the crate";
 }
 
 }  // namespace
