@@ -325,7 +325,11 @@ std::uint32_t ScriptHost::add_level_script(std::string path, std::map<std::strin
   return id;
 }
 
-void ScriptHost::set_step(double seconds) { state_->step = seconds; }
+void ScriptHost::set_step(double seconds) {
+  state_->time_base = state_->time;  // the clock goes on from here at the new step
+  state_->tick_base = state_->tick;
+  state_->step = seconds;
+}
 
 ecs::Access ScriptHost::access() {
   return ecs::Access()
@@ -346,7 +350,9 @@ void ScriptHost::run(ecs::SystemContext& ctx) {
   } scope{st};
   st.ctx = &ctx;
   ++st.tick;
-  st.time += st.step;
+  // The tick count times the step, not a running sum: summing 1/60 drifts 1.4 us in 24 hours,
+  // enough to move a timer due on a whole second to the next tick (docs/STABILITY.md "Time").
+  st.time = st.time_base + double(st.tick - st.tick_base) * st.step;
   st.reserve.clear();
   st.reserve_used = 0;
   st.spawned.clear();

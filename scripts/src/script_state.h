@@ -15,7 +15,7 @@
 #include "halogen/gameplay/components.h"
 #include "halogen/gameplay/events.h"
 #include "halogen/scripts/script_host.h"
-#include "random.h"
+#include "halogen/scripts/random.h"
 
 struct lua_State;
 
@@ -109,6 +109,8 @@ struct ScriptHost::State {
   std::uint32_t next_level_id = 0;
   double step = 1.0 / 60.0;
   double time = 0.0;
+  double time_base = 0.0;        // time at tick_base, where the step last changed
+  std::uint64_t tick_base = 0;
   std::uint64_t tick = 0;
 
   // Valid during run() only.

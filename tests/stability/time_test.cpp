@@ -1,6 +1,7 @@
 // Stability, time (docs/STABILITY.md "Time"): a dt spike (a 2-second stall) through the fixed
 // timestep, and a simulated 24 hours of 60 Hz ticks through the animation clock, against the
 // exact (double, closed-form) answer.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -9,6 +10,7 @@
 
 #include "halogen/gameplay/animation.h"
 #include "halogen/gameplay/simulation.h"
+#include "halogen/scripts/random.h"
 
 namespace halogen::gameplay {
 namespace {
@@ -68,6 +70,43 @@ TEST(StabilityTime, TwentyFourHoursOfTicksKeepTheAnimationClockWithinAFrame) {
   EXPECT_GT(off(double(t_float)), 5.0 * worst) << "the float clock was the problem";
   EXPECT_GE(t, 0.0);
   EXPECT_LT(t, double(duration));
+}
+
+// The scripts' random source over a day: 24 h of 60 Hz ticks with eight draws each (41.5
+// million), then the last million draws: uniform() in [0, 1), its mean and a 64-bin histogram
+// as at the start, and every one of its 53 bits still random (a generator that accumulated
+// floats would lose the low bits; xoshiro256** works on integers, so none may).
+TEST(StabilityTime, TheScriptsRandomSourceIsAsUniformAfterADayOfDraws) {
+  constexpr uint64_t kDraws = 24ull * 3600ull * 60ull * 8ull;
+  constexpr uint64_t kSample = 1'000'000;
+  scripts::Rng rng;
+  rng.seed(0x5eedull);
+  for (uint64_t i = 0; i < kDraws - kSample; ++i) rng.next();
+  double sum = 0.0;
+  std::array<uint64_t, 64> bins{};
+  std::array<uint64_t, 53> bit_set{};
+  bool in_range = true;
+  for (uint64_t i = 0; i < kSample; ++i) {
+    const double u = rng.uniform();
+    in_range &= u >= 0.0 && u < 1.0;
+    sum += u;
+    bins[std::min<std::size_t>(63, std::size_t(u * 64.0))] += 1;
+    const uint64_t bits = uint64_t(u * 0x1.0p53);  // exact: u has 53 bits
+    for (int b = 0; b < 53; ++b) bit_set[b] += (bits >> b) & 1u;
+  }
+  const double mean = sum / double(kSample);
+  double chi2 = 0.0;
+  for (uint64_t n : bins) chi2 += (double(n) - kSample / 64.0) * (double(n) - kSample / 64.0) / (kSample / 64.0);
+  double worst_bit = 0.0;  // the share of draws with bit b set, farthest from 1/2
+  for (uint64_t n : bit_set) worst_bit = std::max(worst_bit, std::abs(double(n) / double(kSample) - 0.5));
+  std::printf("random source after %llu draws (24 h at 8 per tick): mean of the next million %.5f (1/2 +- %.5f at 5 "
+              "sigma), 64-bin chi-square %.1f (63 degrees of freedom: the 1e-6 tail starts near 132), every bit set in "
+              "1/2 +- %.4f of draws\n",
+              static_cast<unsigned long long>(kDraws - kSample), mean, 5.0 * 0.288675 / 1000.0, chi2, worst_bit);
+  EXPECT_TRUE(in_range);
+  EXPECT_NEAR(mean, 0.5, 5.0 * 0.288675 / 1000.0);
+  EXPECT_LT(chi2, 132.0);
+  EXPECT_LT(worst_bit, 5.0 * 0.5 / 1000.0) << "a bit of uniform() stopped being random";
 }
 
 }  // namespace

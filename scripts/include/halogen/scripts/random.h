@@ -1,6 +1,7 @@
 // Rng: the random source of one script (math.random, halogen.random). xoshiro256** seeded
 // through splitmix64, so a script's sequence depends only on its seed (level seed, path,
-// entity), never on the clock or on addresses, as Lua's own math.random would.
+// entity), never on the clock or on addresses, as Lua's own math.random would. Its statistics
+// over a day of draws are measured in tests/stability/time_test.cpp.
 #pragma once
 
 #include <cstdint>
