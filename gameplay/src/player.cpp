@@ -28,8 +28,8 @@ PlayerInput sanitise(const PlayerInput& raw) {
   in.move = {std::clamp(finite_or_zero(raw.move.x), -1.0f, 1.0f), std::clamp(finite_or_zero(raw.move.y), -1.0f, 1.0f)};
   const float len2 = glm::dot(in.move, in.move);
   if (len2 > 1.0f) in.move /= std::sqrt(len2);
-  in.look_delta = {std::clamp(finite_or_zero(raw.look_delta.x), -kPi, kPi),
-                   std::clamp(finite_or_zero(raw.look_delta.y), -kPi, kPi)};
+  in.look_delta = {std::clamp(finite_or_zero(raw.look_delta.x), -kMaxLookPerTick, kMaxLookPerTick),
+                   std::clamp(finite_or_zero(raw.look_delta.y), -kMaxLookPerTick, kMaxLookPerTick)};
   return in;
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -11,6 +12,8 @@
 #include <xxhash.h>
 
 #include "halogen/gameplay/decals.h"
+#include "halogen/gameplay/player.h"
+#include "halogen/render/log.h"
 #include "halogen/render/vk_check.h"
 #include "halogen/sandbox/level.h"
 #include "halogen/scripts/script_host.h"
@@ -211,6 +214,8 @@ Replay parse_replay(const std::string& data, const std::string& name) {
   if (ticks > kMaxTicks) r.fail(std::to_string(ticks) + " ticks (limit " + std::to_string(kMaxTicks) + ")");
   replay.inputs.reserve(std::min<uint64_t>(ticks, r.left() * 64));
   gameplay::PlayerInput prev{};
+  uint64_t wild_looks = 0;  // look deltas beyond what the player takes in one tick
+  std::string first_wild;
   while (replay.inputs.size() < ticks) {
     const std::string at = "tick " + std::to_string(replay.inputs.size() + 1);
     const auto mask = r.get<uint8_t>("the inputs");
@@ -232,6 +237,13 @@ Replay parse_replay(const std::string& data, const std::string& name) {
     if (mask & kMove) in.move = r.get<glm::vec2>("the inputs");
     if (mask & kLook) in.look_delta = r.get<glm::vec2>("the inputs");
     if (!r.finite_vec(in.move) || !r.finite_vec(in.look_delta)) r.fail(at + " has a non-finite input");
+    if ((mask & kLook) && (std::abs(in.look_delta.x) > gameplay::kMaxLookPerTick || std::abs(in.look_delta.y) > gameplay::kMaxLookPerTick)) {
+      if (wild_looks++ == 0) {
+        char v[64];
+        std::snprintf(v, sizeof v, " (%g, %g)", double(in.look_delta.x), double(in.look_delta.y));
+        first_wild = at + v;
+      }
+    }
     replay.inputs.push_back(in);
     prev = in;
   }
@@ -272,6 +284,10 @@ Replay parse_replay(const std::string& data, const std::string& name) {
     }
   }
   if (r.left() != 0) r.fail(std::to_string(r.left()) + " unexpected bytes after the state hashes");
+  if (wild_looks > 0)
+    replay.warnings.push_back("replay '" + name + "': " + std::to_string(wild_looks) +
+                              " ticks look further than pi radians in one tick (the first at " + first_wild +
+                              "); the player clamps each to +-pi");
   return replay;
 }
 
@@ -286,7 +302,9 @@ Replay load_replay(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw render::Error("replay '" + path + "' does not exist or cannot be read");
   const std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  return parse_replay(data, path);
+  Replay replay = parse_replay(data, path);
+  for (const std::string& w : replay.warnings) HALOGEN_LOG_WARN("%s", w.c_str());
+  return replay;
 }
 
 std::vector<SimulationSetting> simulation_settings(double tick_seconds) {

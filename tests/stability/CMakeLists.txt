@@ -7,6 +7,7 @@ add_executable(stability_tests
   depth_precision_test.cpp
   far_from_origin_test.cpp
   light_extremes_test.cpp
+  non_finite_input_test.cpp
   normal_encoding_test.cpp
   skin_weights_test.cpp
   time_test.cpp)

@@ -6,121 +6,20 @@
 // file's weights as they are (what happens without that boundary).
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <memory>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
-#include "halogen/ecs/registry.h"
-#include "halogen/gameplay/animation_system.h"
-#include "halogen/gameplay/components.h"
-#include "halogen/gameplay/extraction.h"
-#include "halogen/gameplay/skinning.h"
-#include "halogen/gameplay/transform_system.h"
-#include "halogen/render/deferred_renderer.h"
-#include "halogen/render/draw_tree.h"
+#include "fox_scene.h"
 #include "halogen/render/image_error.h"
 #include "halogen/render/pipeline_cache.h"
-#include "halogen/render/procedural.h"
-#include "halogen/sandbox/smoke.h"
 #include "halogen/testing/vulkan_test.h"
 
 namespace halogen::gameplay {
 namespace {
 
-constexpr uint32_t kW = 320, kH = 180;
+using namespace stability;
 constexpr float kScales[] = {0.5f, 2.0f, 0.3f, 1.7f};
-
-// Fox.glb with its first primitive's WEIGHTS_0 rewritten by `patch(vertex, weights)`.
-template <class Patch>
-std::filesystem::path patched_fox(const std::filesystem::path& out, const Patch& patch) {
-  std::ifstream in(sandbox::asset_path("gltf/Fox/Fox.glb"), std::ios::binary);
-  std::vector<char> glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  uint32_t json_length = 0;
-  std::memcpy(&json_length, glb.data() + 12, 4);
-  const nlohmann::json doc = nlohmann::json::parse(glb.begin() + 20, glb.begin() + 20 + json_length);
-  const std::size_t bin = 20 + json_length + 8;  // the BIN chunk's data
-  const nlohmann::json& accessor = doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"].get<int>()];
-  const nlohmann::json& view = doc["bufferViews"][accessor["bufferView"].get<int>()];
-  EXPECT_EQ(accessor["componentType"].get<int>(), 5126) << "float weights expected";
-  const std::size_t stride = view.value("byteStride", 16), count = accessor["count"].get<std::size_t>();
-  const std::size_t first = bin + view["byteOffset"].get<std::size_t>() + accessor.value("byteOffset", std::size_t{0});
-  for (std::size_t v = 0; v < count; ++v) {
-    glm::vec4 w;
-    std::memcpy(&w, glb.data() + first + v * stride, sizeof w);
-    w = patch(v, w);
-    std::memcpy(glb.data() + first + v * stride, &w, sizeof w);
-  }
-  std::ofstream(out, std::ios::binary).write(glb.data(), std::streamsize(glb.size()));
-  return out;
-}
-
-struct Posed {
-  render::HostImage image;
-  std::vector<render::Vertex> vertices;  // this frame's skinned vertices (object space)
-};
-
-// The Fox mid-walk on a floor under a sun, skinned with `model`'s influences.
-Posed pose(render::DeferredRenderer& renderer, const render::GpuScene& scene, const render::SceneAsset& asset,
-           SkinnedModel model) {
-  std::vector<SkinnedModel> models{std::move(model)};
-  AnimationSystem animation(models);
-  jobs::JobScheduler jobs(jobs::SchedulerConfig{.threads = 2});
-  ecs::Registry r;
-  std::vector<render::DrawTree> trees{render::single_mesh_tree(asset, 0),
-                                      render::single_mesh_tree(asset, uint32_t(asset.meshes.size() - 1))};
-  const ecs::Entity floor = r.create();
-  r.emplace<Transform>(floor);
-  r.emplace<WorldTransform>(floor);
-  r.emplace<MeshRenderer>(floor, MeshRenderer{1});
-  const ecs::Entity fox = r.create();
-  Transform t;
-  t.scale = glm::vec3(0.01f);
-  r.emplace<Transform>(fox, t);
-  r.emplace<WorldTransform>(fox);
-  r.emplace<MeshRenderer>(fox, MeshRenderer{0});
-  r.emplace<SkinnedMesh>(fox, SkinnedMesh{0});
-  Animator a;
-  a.clip = 1;     // the walk
-  a.time = 0.35;  // mid-stride
-  r.emplace<Animator>(fox, a);
-  SunComponent sun;
-  sun.sun.direction = glm::normalize(glm::vec3(-0.5f, -1.0f, -0.6f));
-  sun.sun.intensity = 1.6f;
-  r.emplace<SunComponent>(r.create(), sun);
-  update_world_transforms(r);
-  CameraView camera;
-  camera.world = glm::inverse(glm::lookAt(glm::vec3(2.1f, 0.75f, 0.5f), glm::vec3(0.0f, 0.35f, -0.1f), glm::vec3(0, 1, 0)));
-  camera.yfov = 0.6f;
-  camera.aspect = float(kW) / float(kH);
-  camera.zfar = 30.0f;
-  FrameExtractor extractor;
-  render::FrameDescription frame;
-  ExtractionStats stats;
-  const jobs::JobStatus s = jobs.run_main([&] {
-    animation.update(jobs, r, 0.0f);
-    extractor.extract(jobs, r, trees, camera, frame, stats);
-  });
-  EXPECT_TRUE(s.ok()) << s.message;
-  frame.ambient = glm::vec3(0.12f);
-  frame.background = glm::vec3(0.3f, 0.4f, 0.5f);
-  renderer.render(frame, scene);
-  return {renderer.read_output(), frame.skinned_vertices};
-}
-
-// The asset as loaded, plus a floor (the last mesh).
-render::SceneAsset with_floor(render::SceneAsset asset) {
-  render::MaterialAsset m;
-  m.base_color = glm::vec4(0.55f, 0.55f, 0.5f, 1.0f);
-  m.metallic = 0.0f;
-  render::add_plane(asset, 6.0f, glm::mat4(1.0f), render::add_material(asset, m));
-  return asset;
-}
 
 float max_distance(const std::vector<render::Vertex>& a, const std::vector<render::Vertex>& b, int skip_every = 0) {
   float worst = 0.0f;
@@ -149,9 +48,9 @@ TEST_F(SkinWeights, WeightsNotSummingToOneAreRenormalisedAtTheLoaderAndFramesMat
   std::filesystem::create_directories(dir);
   const render::SceneAsset original = with_floor(render::load_gltf(sandbox::asset_path("gltf/Fox/Fox.glb")));
   const render::SceneAsset scaled = with_floor(render::load_gltf(
-      patched_fox(dir / "scaled.glb", [](std::size_t v, glm::vec4 w) { return w * kScales[v % 4]; }).string()));
+      patched_fox<glm::vec4>(dir / "scaled.glb", "WEIGHTS_0", [](std::size_t v, glm::vec4 w) { return w * kScales[v % 4]; }).string()));
   const render::SceneAsset zeroed = with_floor(render::load_gltf(
-      patched_fox(dir / "zeroed.glb", [](std::size_t v, glm::vec4 w) { return v % 25 == 0 ? glm::vec4(0.0f) : w; })
+      patched_fox<glm::vec4>(dir / "zeroed.glb", "WEIGHTS_0", [](std::size_t v, glm::vec4 w) { return v % 25 == 0 ? glm::vec4(0.0f) : w; })
           .string()));
 
   // The loaded influences.
@@ -174,7 +73,7 @@ TEST_F(SkinWeights, WeightsNotSummingToOneAreRenormalisedAtTheLoaderAndFramesMat
   for (std::size_t i = 0; i < raw_zeroed.influences.size(); i += 25) raw_zeroed.influences[i].weights = glm::vec4(0.0f);
 
   render::PipelineCache cache(context(), "");
-  render::DeferredRenderer renderer(context(), cache, {kW, kH});
+  render::DeferredRenderer renderer(context(), cache, {kFoxW, kFoxH});
   const auto scene = renderer.upload(original);
   const Posed base = pose(renderer, *scene, original, make_skinned_model(original, 0));
   const Posed loaded_scaled = pose(renderer, *scene, scaled, make_skinned_model(scaled, 0));

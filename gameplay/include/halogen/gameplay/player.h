@@ -28,11 +28,14 @@ namespace halogen::gameplay {
 
 // One tick of input. Recorded verbatim in replays: trivially copyable, no pointers, explicit
 // padding (value-initialise it, PlayerInput{}, and its bytes are all defined).
+constexpr float kMaxLookPerTick = 3.14159265358979f;  // radians: half a turn
+
 struct PlayerInput {
   // Walk direction in the view's horizontal frame: x > 0 strafes right, y > 0 walks forward.
   // Each in [-1, 1]; a longer vector is scaled to length 1 (analogue sticks give less).
   glm::vec2 move{0.0f};
-  // Mouse look this tick, radians: x > 0 turns right, y > 0 looks up. Clamped to +-pi per tick.
+  // Mouse look this tick, radians: x > 0 turns right, y > 0 looks up. Clamped to
+  // +-kMaxLookPerTick (non-finite values count as 0).
   glm::vec2 look_delta{0.0f};
   bool jump = false;               // held: jumps whenever grounded
   bool crouch = false;             // held: crouched while held (and until there is head room)

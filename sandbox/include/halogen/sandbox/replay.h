@@ -55,6 +55,9 @@ struct Replay {
   std::vector<ReplayMarker> markers;          // ascending ticks
   // hashes[t] is the state after tick t + 1; empty when none were recorded, else one per input.
   std::vector<StateHash> hashes;
+  // Recoverable oddities found on load, each naming the replay (load_replay logs them): look
+  // deltas beyond +-pi radians in one tick, which the player clamps.
+  std::vector<std::string> warnings;
 };
 
 void save_replay(const Replay& replay, const std::string& path);
