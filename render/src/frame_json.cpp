@@ -20,6 +20,7 @@ json mat(const glm::mat4& m) {
 
 std::string frame_to_json(const FrameDescription& f) {
   json j;
+  j["origin"] = json::array({f.origin.x, f.origin.y, f.origin.z});  // positions below are relative to it
   j["view"] = {{"view", mat(f.view.view)}, {"proj", mat(f.view.proj)}, {"znear", f.view.znear}, {"zfar", f.view.zfar}};
   json draws = json::array();
   for (const DrawPart& d : f.opaque) {
