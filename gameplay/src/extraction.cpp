@@ -43,15 +43,18 @@ glm::dmat4 interpolate_ticks(const glm::dmat4& prev, const glm::dmat4& current, 
 }
 
 glm::mat4 relative_to(const glm::dmat4& world, const glm::dvec3& origin) {
-  glm::dmat4 m = world;
-  m[3] -= glm::dvec4(origin, 0.0);
-  return glm::mat4(m);
+  return glm::mat4(glm::vec4(world[0]), glm::vec4(world[1]), glm::vec4(world[2]),
+                   glm::vec4(glm::vec3(glm::dvec3(world[3]) - origin), float(world[3].w)));
 }
 
 void FrameExtractor::place(const Object& o, double alpha, const glm::dvec3& origin, glm::mat4* out) const {
   // Display between simulation ticks: objects that moved during the last tick are drawn at
   // lerp(prev, world, alpha), and their motion vectors start one tick earlier (alpha - 1).
-  if (alpha >= 1.0 || *o.world == *o.prev_world) {
+  if (!o.moved) {
+    out[0] = out[1] = relative_to(*o.world, origin);
+    return;
+  }
+  if (alpha >= 1.0) {
     out[0] = relative_to(*o.world, origin);
     out[1] = relative_to(*o.prev_world, origin);
     return;
@@ -102,11 +105,13 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
       [&](ecs::Entity e, const WorldTransform& w, const MeshRenderer& m) {
         if (const WeaponViewModel* vm = registry.try_get<WeaponViewModel>(e)) {
           if (!weapon) weapon = vm;
-          weapon_objects_.push_back({&w.world, &w.prev_world, m.draw_tree, nullptr, -1, render::kDrawNoDecals});
+          weapon_objects_.push_back(
+              {&w.world, &w.prev_world, m.draw_tree, nullptr, -1, render::kDrawNoDecals, w.world != w.prev_world});
           return;
         }
         const SkinnedMesh* s = registry.try_get<SkinnedMesh>(e);
-        const bool moving = registry.try_get<PathFollower>(e) != nullptr || w.world != w.prev_world;
+        const bool moved = w.world != w.prev_world;
+        const bool moving = moved || registry.try_get<PathFollower>(e) != nullptr;
         const uint32_t flags = !m.receives_decals || s || moving ? render::kDrawNoDecals : 0u;
         // Not posed yet (before the first tick's skinning): its vertices are in bind space, which
         // for a glTF skin is not the model's placement (the Fox's is 100x its size, at the
@@ -115,7 +120,7 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
           return;
         if (s) skinned_objects_.push_back(static_cast<uint32_t>(objects_.size()));
         objects_.push_back(
-            {&w.world, &w.prev_world, m.draw_tree, s, s ? static_cast<int32_t>(skinned_vertices) : -1, flags});
+            {&w.world, &w.prev_world, m.draw_tree, s, s ? static_cast<int32_t>(skinned_vertices) : -1, flags, moved});
         if (s) skinned_vertices += s->vertices.size();
       });
   for (const std::vector<Object>* list : {&objects_, &weapon_objects_})

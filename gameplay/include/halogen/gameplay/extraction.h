@@ -122,6 +122,7 @@ class FrameExtractor {
     const SkinnedMesh* skinned;  // null: drawn from the scene's vertices
     int32_t skinned_base;                // its first vertex in FrameDescription::skinned_vertices
     uint32_t flags;                      // OR-ed into its DrawParts (kDrawNoDecals)
+    bool moved;                          // world != prev_world: it moved during the last tick
   };
   // Object i's display matrix (placed_[2 i]) and motion-vector origin (placed_[2 i + 1]) in the
   // frame's space: relative to the origin, between the ticks.
