@@ -243,7 +243,7 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
               casters.push_back(p);
         const uint32_t index = frame.sun_shadow.sun;
         frame.suns[index] = sun;
-        frame.sun_shadow = render::compute_sun_shadow(frame.view, sun, index);
+        frame.sun_shadow = render::compute_sun_shadow(frame.view, sun, index, frame.origin);
         for (uint32_t c = 0; c < frame.sun_shadow.count; ++c) frame.sun_shadow.parts[c] = casters;
       };
     };

@@ -151,7 +151,7 @@ void BM_SunPrePass(benchmark::State& state) {
   sun.cast_shadows = state.range(1) != 0;
   f.suns.push_back(sun);
   if (sun.cast_shadows) {
-    f.sun_shadow = compute_sun_shadow(f.view, sun, 0);
+    f.sun_shadow = compute_sun_shadow(f.view, sun, 0, f.origin);
     for (uint32_t c = 0; c < f.sun_shadow.count; ++c) f.sun_shadow.parts[c] = f.opaque;
   }
   bench().renderer.settings().sun_stencil = state.range(0) != 0;

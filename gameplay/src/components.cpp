@@ -25,16 +25,22 @@ glm::dmat4 to_matrix(const Transform& t) {
   return m;
 }
 
-Transform transform_from(const glm::mat4& m) {
+Transform transform_from(const glm::dmat4& m) {
   Transform t;
-  glm::vec3 position(m[3]), skew(0.0f);
-  glm::vec4 perspective(0.0f);
-  if (!glm::decompose(m, t.scale, t.rotation, position, skew, perspective)) {  // not affine: keep the place
-    t.scale = glm::vec3(glm::length(glm::vec3(m[0])), glm::length(glm::vec3(m[1])), glm::length(glm::vec3(m[2])));
-    t.rotation = glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  glm::dvec3 position(m[3]), skew(0.0);
+  glm::dvec4 perspective(0.0);
+  glm::dvec3 scale(1.0);
+  glm::dquat rotation(1.0, 0.0, 0.0, 0.0);
+  if (!glm::decompose(m, scale, rotation, position, skew, perspective)) {  // not affine: keep the place
+    scale = glm::dvec3(glm::length(glm::dvec3(m[0])), glm::length(glm::dvec3(m[1])), glm::length(glm::dvec3(m[2])));
+    rotation = glm::dquat(1.0, 0.0, 0.0, 0.0);
   }
   t.position = position;
+  t.rotation = glm::quat(rotation);
+  t.scale = glm::vec3(scale);
   return t;
 }
+
+Transform transform_from(const glm::mat4& m) { return transform_from(glm::dmat4(m)); }
 
 }  // namespace halogen::gameplay

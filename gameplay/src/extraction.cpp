@@ -83,10 +83,13 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   frame.origin = origin;
   const glm::mat4 camera_world = relative_to(camera.world, origin);
   frame.view = render::make_view(camera_world, camera.yfov, camera.aspect, camera.znear, camera.zfar);
+  // Last frame's camera in this frame's space (the origin has moved with the camera since).
+  glm::mat4 prev_view = frame.view.view;
   if (camera.has_prev) {
     glm::dmat4 prev = camera.prev_world;
     prev[3] -= glm::dvec4(origin, 0.0);
-    frame.view.prev_view_proj = camera.prev_proj * glm::mat4(glm::inverse(prev));
+    prev_view = glm::mat4(glm::inverse(prev));
+    frame.view.prev_view_proj = camera.prev_proj * prev_view;
   }
   const glm::mat4 view_proj = frame.view.proj * frame.view.view;
   const render::Frustum frustum = render::frustum_from(view_proj);
@@ -210,9 +213,6 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   if (weapon) {
     const float yfov = weapon->yfov > 0.0f ? weapon->yfov : camera.yfov;
     frame.view.weapon_proj = render::perspective(yfov, camera.aspect, weapon->znear, weapon->zfar);
-    // CameraView keeps last frame's view * projection only: its view, taking the projection
-    // as unchanged (a resize between two frames gives one frame of off motion vectors).
-    const glm::mat4 prev_view = glm::inverse(frame.view.proj) * frame.view.prev_view_proj;
     frame.view.prev_weapon_view_proj = frame.view.weapon_proj * prev_view;
     for (std::size_t i = 0; i < weapon_objects_.size(); ++i) {
       const std::size_t first = frame.weapon.size();

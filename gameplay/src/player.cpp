@@ -62,27 +62,37 @@ glm::vec3 view_direction(float yaw, float pitch) {
   return glm::vec3(glm::dvec3(-y.sin * p.cos, p.sin, -y.cos * p.cos));
 }
 
-glm::mat4 eye_transform(const PlayerState& st) {
-  const detail::SinCos y = detail::det_sincos(st.yaw), p = detail::det_sincos(st.pitch);
-  glm::mat4 m(1.0f);
-  m[0] = glm::vec4(static_cast<float>(y.cos), 0.0f, static_cast<float>(-y.sin), 0.0f);                    // right
-  m[1] = glm::vec4(static_cast<float>(y.sin * p.sin), static_cast<float>(p.cos), static_cast<float>(y.cos * p.sin),
-                   0.0f);  // up
-  m[2] = glm::vec4(static_cast<float>(y.sin * p.cos), static_cast<float>(-p.sin), static_cast<float>(y.cos * p.cos),
-                   0.0f);  // back: the view looks down -Z
-  m[3] = glm::vec4(st.position + glm::vec3(0.0f, st.eye_height, 0.0f), 1.0f);
+namespace {
+
+// The camera -> world matrix at `eye`, rotated by yaw then pitch.
+glm::dmat4 eye_matrix(float yaw, float pitch, const glm::dvec3& eye) {
+  const detail::SinCos y = detail::det_sincos(yaw), p = detail::det_sincos(pitch);
+  glm::dmat4 m(1.0);
+  // The rotation's entries are rounded to float, as the renderer's matrices are.
+  auto f = [](double v) { return double(static_cast<float>(v)); };
+  m[0] = glm::dvec4(f(y.cos), 0.0, f(-y.sin), 0.0);                   // right
+  m[1] = glm::dvec4(f(y.sin * p.sin), f(p.cos), f(y.cos * p.sin), 0.0);  // up
+  m[2] = glm::dvec4(f(y.sin * p.cos), f(-p.sin), f(y.cos * p.cos), 0.0);  // back: the view looks down -Z
+  m[3] = glm::dvec4(eye, 1.0);
   return m;
 }
 
-glm::mat4 interpolate_eye_transform(const PlayerState& previous, const PlayerState& current, float alpha) {
+glm::dvec3 eye_of(const glm::dvec3& feet, double eye_height) { return feet + glm::dvec3(0.0, eye_height, 0.0); }
+
+}  // namespace
+
+glm::dmat4 eye_transform(const PlayerState& st) {
+  return eye_matrix(st.yaw, st.pitch, eye_of(glm::dvec3(st.position), st.eye_height));
+}
+
+glm::dmat4 interpolate_eye_transform(const PlayerState& previous, const PlayerState& current, float alpha) {
   if (previous.teleports != current.teleports || !(alpha >= 0.0f)) return eye_transform(current);
-  alpha = std::min(alpha, 1.0f);
-  PlayerState s = current;
-  s.position = previous.position + (current.position - previous.position) * alpha;
-  s.eye_height = previous.eye_height + (current.eye_height - previous.eye_height) * alpha;
-  s.pitch = previous.pitch + (current.pitch - previous.pitch) * alpha;
-  s.yaw = wrap_angle(previous.yaw + wrap_angle(current.yaw - previous.yaw) * alpha);
-  return eye_transform(s);
+  const double a = std::min(alpha, 1.0f);
+  const glm::dvec3 feet = glm::dvec3(previous.position) + (glm::dvec3(current.position) - glm::dvec3(previous.position)) * a;
+  const double eye_height = previous.eye_height + (double(current.eye_height) - double(previous.eye_height)) * a;
+  const float pitch = previous.pitch + (current.pitch - previous.pitch) * float(a);
+  const float yaw = wrap_angle(previous.yaw + wrap_angle(current.yaw - previous.yaw) * float(a));
+  return eye_matrix(yaw, pitch, eye_of(feet, eye_height));
 }
 
 void raise_player_events(const PlayerTickResult& result, ecs::Entity player, EventQueue& events) {
@@ -151,7 +161,7 @@ void PlayerController::set_velocity(const glm::vec3& velocity) {
 
 Capsule PlayerController::capsule() const { return player_capsule(settings_, state_.position, state_.crouched); }
 glm::vec3 PlayerController::eye_position() const { return state_.position + glm::vec3(0.0f, state_.eye_height, 0.0f); }
-glm::mat4 PlayerController::eye_transform() const { return gameplay::eye_transform(state_); }
+glm::dmat4 PlayerController::eye_transform() const { return gameplay::eye_transform(state_); }
 
 // A surface the feet can stand on: walkable by its normal, or the edge of a walkable face (a
 // step's nosing, a ledge): the sweep's normal there points from the edge to the capsule, so

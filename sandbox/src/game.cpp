@@ -125,11 +125,13 @@ void Game::spawn_player() {
 // the weapon held low on the right.
 void Game::place_held_items() {
   ecs::Registry& r = *level_.registry;
-  const glm::mat4 eye = player_.eye_transform();
+  // Composed in double, like the eye: at 100 km a float would round their offsets from the
+  // camera to 8 mm, and the view-model would shake.
+  const glm::dmat4 eye = player_.eye_transform();
   r.write<gameplay::Transform>(flashlight_) =
-      gameplay::transform_from(eye * glm::translate(glm::mat4(1.0f), {0.15f, -0.12f, -0.1f}));
+      gameplay::transform_from(eye * glm::translate(glm::dmat4(1.0), {0.15, -0.12, -0.1}));
   r.write<gameplay::Transform>(weapon_) =
-      gameplay::transform_from(eye * glm::translate(glm::mat4(1.0f), {0.15f, -0.14f, -0.46f}));
+      gameplay::transform_from(eye * glm::translate(glm::dmat4(1.0), {0.15, -0.14, -0.46}));
 }
 
 void Game::place_player(const glm::vec3& feet, float yaw, float pitch) {

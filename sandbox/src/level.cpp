@@ -2,6 +2,7 @@
 #include "halogen/sandbox/level.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <initializer_list>
 #include <fstream>
@@ -38,6 +39,12 @@ struct ExtrasReader {
   glm::vec3 vec3(const json& j, const std::string& key) const {
     if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
       fail(key + ": expected an array of 3 numbers");
+    for (int i = 0; i < 3; ++i)
+      if (!(std::abs(j[i].get<double>()) <= gameplay::kMaxWorldCoordinate)) {
+        char v[32];
+        std::snprintf(v, sizeof v, "%g", j[i].get<double>());
+        fail(key + ": " + v + " is out of range (the limit is 1e9)");
+      }
     return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
   }
   gameplay::PathFollower path(const json& p) const {

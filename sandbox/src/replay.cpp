@@ -214,8 +214,6 @@ Replay parse_replay(const std::string& data, const std::string& name) {
   if (ticks > kMaxTicks) r.fail(std::to_string(ticks) + " ticks (limit " + std::to_string(kMaxTicks) + ")");
   replay.inputs.reserve(std::min<uint64_t>(ticks, r.left() * 64));
   gameplay::PlayerInput prev{};
-  uint64_t wild_looks = 0;  // look deltas beyond what the player takes in one tick
-  std::string first_wild;
   while (replay.inputs.size() < ticks) {
     const std::string at = "tick " + std::to_string(replay.inputs.size() + 1);
     const auto mask = r.get<uint8_t>("the inputs");
@@ -237,13 +235,6 @@ Replay parse_replay(const std::string& data, const std::string& name) {
     if (mask & kMove) in.move = r.get<glm::vec2>("the inputs");
     if (mask & kLook) in.look_delta = r.get<glm::vec2>("the inputs");
     if (!r.finite_vec(in.move) || !r.finite_vec(in.look_delta)) r.fail(at + " has a non-finite input");
-    if ((mask & kLook) && (std::abs(in.look_delta.x) > gameplay::kMaxLookPerTick || std::abs(in.look_delta.y) > gameplay::kMaxLookPerTick)) {
-      if (wild_looks++ == 0) {
-        char v[64];
-        std::snprintf(v, sizeof v, " (%g, %g)", double(in.look_delta.x), double(in.look_delta.y));
-        first_wild = at + v;
-      }
-    }
     replay.inputs.push_back(in);
     prev = in;
   }
@@ -284,9 +275,21 @@ Replay parse_replay(const std::string& data, const std::string& name) {
     }
   }
   if (r.left() != 0) r.fail(std::to_string(r.left()) + " unexpected bytes after the state hashes");
-  if (wild_looks > 0)
-    replay.warnings.push_back("replay '" + name + "': " + std::to_string(wild_looks) +
-                              " ticks look further than pi radians in one tick (the first at " + first_wild +
+  // Ticks looking further than the player takes in one tick (runs of repeated inputs included).
+  uint64_t wild = 0;
+  std::string first;
+  for (std::size_t t = 0; t < replay.inputs.size(); ++t) {
+    const glm::vec2 look = replay.inputs[t].look_delta;
+    if (std::abs(look.x) <= gameplay::kMaxLookPerTick && std::abs(look.y) <= gameplay::kMaxLookPerTick) continue;
+    if (wild++ == 0) {
+      char v[96];
+      std::snprintf(v, sizeof v, "tick %zu (%g, %g)", t + 1, double(look.x), double(look.y));
+      first = v;
+    }
+  }
+  if (wild > 0)
+    replay.warnings.push_back("replay '" + name + "': " + std::to_string(wild) +
+                              " ticks look further than pi radians in one tick (the first at " + first +
                               "); the player clamps each to +-pi");
   return replay;
 }

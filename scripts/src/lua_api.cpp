@@ -76,10 +76,9 @@ ecs::Entity opt_entity_field(lua_State* L, int table, const char* field, const c
 
 // --- values ----------------------------------------------------------------------------------
 
-// A vector: {x=, y=, z=} or {a, b, c} (colours: {r=, g=, b=}); a field left out keeps its value
-// in `v`. `n` is 2 or 3.
-// Reads n numbers ({x=, y=, z=} or {r=, g=, b=}, or a sequence) into v, refusing non-finite
-// values, values whose magnitude passes `limit`, and doubles beyond T's range.
+// A vector: {x=, y=, z=} or {a, b, c} (colours: {r=, g=, b=}) into v[0..n), n 2 or 3; a field
+// left out keeps its value. Refused with an error naming the field: non-finite numbers, numbers
+// beyond T's range (a float's, for T = float), magnitudes above `limit`.
 template <class T>
 void read_vec(lua_State* L, int idx, T* v, int n, const char* fn, const char* what, bool colour = false,
               double limit = std::numeric_limits<double>::infinity()) {
@@ -95,7 +94,7 @@ void read_vec(lua_State* L, int idx, T* v, int n, const char* fn, const char* wh
     }
     if (type == LUA_TNUMBER) {
       const double x = lua_tonumber(L, -1);
-      // NaN and infinities (and doubles beyond float's range) stop here, at the boundary: the
+      // NaN and infinities (and numbers beyond T's range) stop here, at the boundary: the
       // script fails with its name in the warning, the engine keeps the old value.
       if (!std::isfinite(static_cast<T>(x)))
         luaL_error(L, "halogen.%s: %s.%s is not a finite number (%f)", fn, what, colour ? rgb[i] : xyz[i], x);

@@ -1,5 +1,5 @@
 // See script_host.h. One tick of the script system, in this order:
-//   1. time += step; the spawn reserve of this tick is read (entities tagged SpawnReserve);
+//   1. time = the tick count x step (from the last step change); the spawn reserve of this tick is read (entities tagged SpawnReserve);
 //   2. entity scripts follow their ScriptComponents (new ones queued for loading, changed ones
 //      reloaded, those whose entity or component went away closed);
 //   3. every reload_check_interval ticks, files whose (mtime, size) changed are queued;

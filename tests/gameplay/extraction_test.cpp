@@ -80,7 +80,7 @@ CameraView camera(glm::dvec3 offset = glm::dvec3(0.0)) {
 }
 
 render::FrameDescription extract_with(uint32_t workers, Level& level, ExtractionStats& stats, std::size_t grain = 16,
-                                      bool camera_relative = true) {
+                                      bool camera_relative = true, const CameraView* view = nullptr) {
   jobs::SchedulerConfig config;
   config.threads = workers;
   jobs::JobScheduler scheduler(config);
@@ -90,7 +90,7 @@ render::FrameDescription extract_with(uint32_t workers, Level& level, Extraction
   FrameExtractor extractor(settings);
   render::FrameDescription frame;
   const jobs::JobStatus status = scheduler.run_main(
-      [&] { extractor.extract(scheduler, level.registry, level.trees, camera(level.offset), frame, stats); });
+      [&] { extractor.extract(scheduler, level.registry, level.trees, view ? *view : camera(level.offset), frame, stats); });
   EXPECT_TRUE(status.ok()) << status.message;
   return frame;
 }
@@ -149,6 +149,43 @@ TEST(Extraction, CameraRelativeFramesAreTheSameWhereverTheLevelIs) {
     EXPECT_LT(glm::length(relative.lights[i].position - at_home.lights[i].position), 1e-5f);
   EXPECT_LT(relative_error, 1e-5f) << "object to clip, camera-relative at 1e6 m";
   EXPECT_GT(absolute_error, 1e-2f) << "object to clip, world origin at 1e6 m (expected to break)";
+}
+
+// Motion vectors far from the origin: the camera moved 10 cm since last frame, one box moved
+// and the frame lies between ticks. Each object's last-frame clip position
+// (prev_view_proj * prev_world, both in this frame's space) is the same at 1e6 m as at home.
+TEST(Extraction, CameraRelativeMotionVectorsAreTheSameWhereverTheLevelIs) {
+  const glm::dvec3 far(1e6, 250.0, -1e6);
+  auto run = [&](glm::dvec3 at) {
+    Level level(at);
+    level.registry.advance_frame();
+    level.registry.view<const MeshRenderer, Transform>().each([&](ecs::Entity e, const MeshRenderer& m, Transform&) {
+      if (m.draw_tree == 1 && e.index == 5) level.registry.write<Transform>(e).position.x += 0.05;
+    });
+    update_world_transforms(level.registry);
+    CameraView c = camera(at);
+    c.has_prev = true;
+    c.prev_world = c.world;
+    c.prev_world[3].x -= 0.1;
+    c.prev_proj = render::perspective(c.yfov, c.aspect, c.znear, c.zfar);
+    c.tick_alpha = 0.5f;
+    ExtractionStats stats;
+    return extract_with(2, level, stats, 16, true, &c);
+  };
+  const render::FrameDescription home = run(glm::dvec3(0.0)), away = run(far);
+  ASSERT_EQ(home.opaque.size(), away.opaque.size());
+  float worst = 0.0f, moved = 0.0f;
+  for (std::size_t i = 0; i < home.opaque.size(); ++i) {
+    const glm::mat4 a = home.view.prev_view_proj * home.opaque[i].prev_world;
+    const glm::mat4 b = away.view.prev_view_proj * away.opaque[i].prev_world;
+    const glm::mat4 now = home.view.proj * home.view.view * home.opaque[i].world;
+    for (int c = 0; c < 4; ++c) {
+      worst = std::max(worst, glm::length(a[c] - b[c]));
+      moved = std::max(moved, glm::length(a[3] - now[3]));
+    }
+  }
+  EXPECT_GT(moved, 0.01f) << "the camera's motion must show in last frame's clip positions";
+  EXPECT_LT(worst, 1e-5f) << "last frame's clip positions at 1e6 m differ from the level at home";
 }
 
 TEST(Extraction, DisplayListIsIdenticalForOneAndManyWorkers) {

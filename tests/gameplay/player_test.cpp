@@ -514,14 +514,14 @@ TEST(Player, InterpolationBlendsBetweenTicksAndSnapsAcrossASpawn) {
   const PlayerState& b = p.state();
   ASSERT_GT(glm::length(b.position - a.position), 0.05f);
   ASSERT_LT(b.yaw, 0.0f) << "wrapped";
-  const glm::mat4 m0 = interpolate_eye_transform(a, b, 0.0f), m1 = interpolate_eye_transform(a, b, 1.0f);
-  const glm::mat4 e0 = eye_transform(a), e1 = eye_transform(b);
+  const glm::dmat4 m0 = interpolate_eye_transform(a, b, 0.0f), m1 = interpolate_eye_transform(a, b, 1.0f);
+  const glm::dmat4 e0 = eye_transform(a), e1 = eye_transform(b);
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) {
       EXPECT_NEAR(m0[c][r], e0[c][r], 1e-6f);
       EXPECT_NEAR(m1[c][r], e1[c][r], 1e-6f);
     }
-  const glm::mat4 mid = interpolate_eye_transform(a, b, 0.5f);
+  const glm::dmat4 mid = interpolate_eye_transform(a, b, 0.5f);
   const glm::vec3 expected = (a.position + b.position) * 0.5f + glm::vec3(0, (a.eye_height + b.eye_height) * 0.5f, 0);
   EXPECT_NEAR(glm::length(glm::vec3(mid[3]) - expected), 0.0f, 1e-5f);
   // The view turned the short way: the halfway view lies between the two, not behind them.

@@ -104,8 +104,8 @@ TEST(SliceBoundingSphere, HoldsEveryCornerOfTheSlice) {
 
 TEST(StabilisedCascades, NeitherTurnNorResizeWithTheCamera) {
   const DirectionalLight sun = casting_sun();
-  const SunShadow a = compute_sun_shadow(camera_at({0, 2, 0}, 0.0f, 0.0f), sun, 0);
-  const SunShadow b = compute_sun_shadow(camera_at({0, 2, 0}, 1.3f, -0.4f), sun, 0);
+  const SunShadow a = compute_sun_shadow(camera_at({0, 2, 0}, 0.0f, 0.0f), sun, 0, glm::dvec3(0.0));
+  const SunShadow b = compute_sun_shadow(camera_at({0, 2, 0}, 1.3f, -0.4f), sun, 0, glm::dvec3(0.0));
   ASSERT_EQ(a.count, 4u);
   for (uint32_t c = 0; c < a.count; ++c) {
     // The upper 3x3 (orientation and scale) is the same bits; only the translation differs.
@@ -115,7 +115,7 @@ TEST(StabilisedCascades, NeitherTurnNorResizeWithTheCamera) {
 }
 
 TEST(StabilisedCascades, ProjectTheWorldOriginOntoATexelCorner) {
-  const SunShadow s = compute_sun_shadow(camera_at({3.3f, 2.0f, -7.7f}, 0.4f, -0.2f), casting_sun(), 0);
+  const SunShadow s = compute_sun_shadow(camera_at({3.3f, 2.0f, -7.7f}, 0.4f, -0.2f), casting_sun(), 0, glm::dvec3(0.0));
   for (uint32_t c = 0; c < s.count; ++c) {
     const glm::vec4 origin = s.view_proj[c] * glm::vec4(0, 0, 0, 1);
     for (int axis = 0; axis < 2; ++axis) {
@@ -127,7 +127,7 @@ TEST(StabilisedCascades, ProjectTheWorldOriginOntoATexelCorner) {
 
 TEST(StabilisedCascades, HoldTheirSliceInsideTheMap) {
   const View v = camera_at({1, 2, 3}, 0.7f, -0.3f);
-  const SunShadow s = compute_sun_shadow(v, casting_sun(), 0);
+  const SunShadow s = compute_sun_shadow(v, casting_sun(), 0, glm::dvec3(0.0));
   const glm::mat4 camera_world = glm::inverse(v.view);
   const float tx = 1.0f / v.proj[0][0], ty = 1.0f / std::abs(v.proj[1][1]);
   for (uint32_t c = 0; c < s.count; ++c) {
@@ -151,15 +151,15 @@ TEST(StabilisedCascades, SubTexelMotionKeepsTheMatrixBits) {
   const DirectionalLight sun = casting_sun();
   DirectionalLight naive_sun = sun;
   naive_sun.cascades.stabilize = false;
-  const float texel0 = compute_sun_shadow(camera_at({0, 2, 0}, 0, 0), sun, 0).texel_world[0];
+  const float texel0 = compute_sun_shadow(camera_at({0, 2, 0}, 0, 0), sun, 0, glm::dvec3(0.0)).texel_world[0];
   int stable_changes = 0, naive_changes = 0;
-  SunShadow prev = compute_sun_shadow(camera_at({0, 2, 0}, 0, 0), sun, 0);
-  SunShadow prev_naive = compute_sun_shadow(camera_at({0, 2, 0}, 0, 0), naive_sun, 0);
+  SunShadow prev = compute_sun_shadow(camera_at({0, 2, 0}, 0, 0), sun, 0, glm::dvec3(0.0));
+  SunShadow prev_naive = compute_sun_shadow(camera_at({0, 2, 0}, 0, 0), naive_sun, 0, glm::dvec3(0.0));
   for (int i = 1; i <= 60; ++i) {
     // A total drift of under one texel of the finest cascade, translation and rotation.
     const View v = camera_at({texel0 * 0.012f * i, 2.0f, -texel0 * 0.008f * i}, 1e-5f * i, -0.5e-5f * i);
-    const SunShadow s = compute_sun_shadow(v, sun, 0);
-    const SunShadow n = compute_sun_shadow(v, naive_sun, 0);
+    const SunShadow s = compute_sun_shadow(v, sun, 0, glm::dvec3(0.0));
+    const SunShadow n = compute_sun_shadow(v, naive_sun, 0, glm::dvec3(0.0));
     for (uint32_t c = 0; c < s.count; ++c) {
       stable_changes += same_bits(s.view_proj[c], prev.view_proj[c]) ? 0 : 1;
       naive_changes += same_bits(n.view_proj[c], prev_naive.view_proj[c]) ? 0 : 1;
@@ -172,7 +172,7 @@ TEST(StabilisedCascades, SubTexelMotionKeepsTheMatrixBits) {
 }
 
 TEST(CascadeCasters, KeepsCastersTowardsTheSunAndDropsThoseBesideOrBeyond) {
-  const SunShadow s = compute_sun_shadow(camera_at({0, 2, 0}, 0, 0), casting_sun(), 0);
+  const SunShadow s = compute_sun_shadow(camera_at({0, 2, 0}, 0, 0), casting_sun(), 0, glm::dvec3(0.0));
   const glm::mat4& m = s.view_proj[0];
   const glm::mat4 inv = glm::inverse(m);
   const glm::vec3 centre = glm::vec3(inv * glm::vec4(0, 0, 0.5f, 1));

@@ -78,7 +78,7 @@ FrameDescription make_frame(const Scene& s, const GpuScene& scene) {
   sun.intensity = 1.0f;
   sun.cast_shadows = true;
   f.suns.push_back(sun);
-  f.sun_shadow = compute_sun_shadow(f.view, sun, 0);
+  f.sun_shadow = compute_sun_shadow(f.view, sun, 0, f.origin);
   for (uint32_t c = 0; c < f.sun_shadow.count; ++c) f.sun_shadow.parts[c] = f.opaque;
   LocalLight spot;
   spot.type = LocalLightType::spot;

@@ -77,7 +77,7 @@ FrameDescription field_frame(const SceneAsset& asset, const GpuScene& scene, con
   f.ambient = glm::vec3(0.04f);
   f.suns.push_back(sun);
   if (sun.cast_shadows) {
-    f.sun_shadow = compute_sun_shadow(view, sun, 0);
+    f.sun_shadow = compute_sun_shadow(view, sun, 0, glm::dvec3(0.0));
     for (uint32_t c = 0; c < f.sun_shadow.count; ++c) f.sun_shadow.parts[c] = f.opaque;
   }
   return f;
@@ -258,7 +258,7 @@ TEST_F(VulkanTest, StabilisedCascadesDoNotShimmerUnderSubTexelMotionAndTheNaiveF
   DeferredRenderer renderer(context(), cache, {160, 90});
   const BoxField field;
   const auto scene = renderer.upload(field.asset);
-  ASSERT_GT(compute_sun_shadow(field_view({0, 3, 6}, 0, -0.2f), field_sun(), 0).texel_world[0], 0.016f)
+  ASSERT_GT(compute_sun_shadow(field_view({0, 3, 6}, 0, -0.2f), field_sun(), 0, glm::dvec3(0.0)).texel_world[0], 0.016f)
       << "the motion must stay under one texel of the finest cascade";
   const ShimmerResult stable = run_shimmer(renderer, field, *scene, true);
   EXPECT_EQ(stable.unchanged_matrix_but_content_differs, 0);

@@ -171,6 +171,8 @@ TEST(Level, DecalsKeyLoadsTheSetAndPlacesDecals) {
                "size");
   expect_error(R"({"decals": {)" + set + R"(, "placed": [{"kind": "stain", "position": [0, 0, 0], "normal": [0, 1, 0], "sise": 1}]}})",
                "unknown key 'sise'");
+  expect_error(R"({"decals": {)" + set + R"(, "placed": [{"kind": "stain", "position": [0, 1e40, 0], "normal": [0, 1, 0]}]}})",
+               "decals.placed[0]: position: 1e+40 is out of range (the limit is 1e9)");
 }
 
 // A frame drawn before the first tick: the held weapon is where the player holds it (its

@@ -20,15 +20,12 @@ std::vector<double> times(const ScriptWorld& w, const std::string& tag) {
 }
 
 // The clock is the tick count times the step (from the last step change), so it does not
-// drift: a running sum of 1/60 is already 2e-12 s off after 3600 ticks and 1.4 us after a day
-// (docs/STABILITY.md "Time").
+// drift: the running sum of 1/60 it replaced is 2e-12 s off 60 s after 3600 ticks, which this
+// equality would catch (the day-long figures: tests/stability/time_test.cpp).
 TEST(ScriptTimers, TheClockIsTheTickCountTimesTheStepAndDoesNotDrift) {
   ScriptWorld w;
   w.tick(3600);
   EXPECT_EQ(w.host().time(), 3600.0 / 60.0);
-  double sum = 0.0;
-  for (int i = 0; i < 3600; ++i) sum += 1.0 / 60.0;
-  EXPECT_NE(sum, 60.0) << "the running sum this replaced was expected to drift";
   w.host().set_step(0.1);
   w.tick(1000);
   EXPECT_EQ(w.host().time(), 60.0 + 1000 * 0.1) << "after a step change the clock goes on from where it was";

@@ -9,7 +9,8 @@
 //   - the cascades under sub-texel camera motion at 1e5 m: the texel snapping holds (each
 //     cascade moves by whole texels, its map's content stays put between moves); snapping in
 //     the frame's space instead (ignoring its origin) shimmers on every frame.
-// HALOGEN_STABILITY_JSON=path writes the curve (tools/plot_far_from_origin.py draws it).
+// HALOGEN_STABILITY_JSON=path writes the curve (tests/stability/plot_far_from_origin.py draws it);
+// HALOGEN_STABILITY_IMAGES=folder writes the frames.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -216,12 +217,14 @@ TEST_F(VulkanTest, FarFromTheOriginCameraRelativeKeepsTheErrorFlat) {
   std::printf("  distance   | camera-relative: FLIP mean  p99     PSNR   position median  p99  | world origin: FLIP "
               "mean  p99     PSNR   position median  p99\n");
   for (double distance : distances) {
-    relative.push_back(compare(distance, home, fx.render(distance, true)));
-    absolute.push_back(compare(distance, home, fx.render(distance, false)));
+    const Rendered rel = fx.render(distance, true), abs = fx.render(distance, false);
+    relative.push_back(compare(distance, home, rel));
+    absolute.push_back(compare(distance, home, abs));
     const Error &r = relative.back(), &a = absolute.back();
     if (const char* dir = std::getenv("HALOGEN_STABILITY_IMAGES")) {
-      render::write_image(fx.render(distance, true).image, std::string(dir) + "/far_relative_" + std::to_string(int(distance)) + ".png");
-      render::write_image(fx.render(distance, false).image, std::string(dir) + "/far_world_" + std::to_string(int(distance)) + ".png");
+      const std::string at = std::to_string(int64_t(distance)) + ".png";
+      render::write_image(rel.image, std::string(dir) + "/far_relative_" + at);
+      render::write_image(abs.image, std::string(dir) + "/far_world_" + at);
     }
     std::printf("  %10.0f | %10.5f %7.4f %7.2f %10.2e %9.2e | %10.5f %7.4f %7.2f %10.2e %9.2e\n", distance,
                 r.flip_mean, r.flip_p99, r.psnr, r.position_median, r.position_p99, a.flip_mean, a.flip_p99, a.psnr,
@@ -289,7 +292,7 @@ Shimmer run_shimmer(Fixture& fx, double distance, bool snap_in_world) {
     render::FrameDescription f =
         fx.extract(r, camera_at(placement(distance), glm::dvec3(1e-4 * i, 0.0, -7.5e-5 * i)), true);
     if (!snap_in_world) {  // the grid in the frame's space, as if its origin were the world's
-      const render::SunShadow frame_space = render::compute_sun_shadow(f.view, f.suns[0], 0);
+      const render::SunShadow frame_space = render::compute_sun_shadow(f.view, f.suns[0], 0, glm::dvec3(0.0));
       f.sun_shadow.view_proj = frame_space.view_proj;
       f.sun_shadow.texel_centre = frame_space.texel_centre;
     }

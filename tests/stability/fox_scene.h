@@ -56,6 +56,7 @@ std::filesystem::path patched_fox(const std::filesystem::path& out, const char* 
 struct Posed {
   render::HostImage image;
   std::vector<render::Vertex> vertices;  // this frame's skinned vertices (object space)
+  render::FrameStats stats;
 };
 
 // The Fox mid-walk on a floor under a sun, skinned with `model`'s influences (`asset` is the
@@ -103,8 +104,8 @@ inline Posed pose(render::DeferredRenderer& renderer, const render::GpuScene& sc
   EXPECT_TRUE(s.ok()) << s.message;
   frame.ambient = glm::vec3(0.12f);
   frame.background = glm::vec3(0.3f, 0.4f, 0.5f);
-  renderer.render(frame, scene);
-  return {renderer.read_output(), frame.skinned_vertices};
+  const render::FrameStats frame_stats = renderer.render(frame, scene);
+  return {renderer.read_output(), frame.skinned_vertices, frame_stats};
 }
 
 // The asset as loaded, plus a floor (the last mesh).

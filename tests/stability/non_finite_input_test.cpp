@@ -88,7 +88,8 @@ TEST_F(NonFiniteInput, NaNAndInfinitePositionsInAGltfAccessorAreReplacedAndTheFr
   EXPECT_EQ(vertices_non_finite, 0);
   EXPECT_EQ(bad_non_finite, 0);
   EXPECT_EQ(good_non_finite, 0);
-  EXPECT_GT(f.mean, 0.0) << "the broken Fox was not drawn";
+  EXPECT_EQ(bad.stats.skinned_draws, 1u) << "the broken Fox was not drawn";
+  EXPECT_EQ(bad.vertices.size(), good.vertices.size());
   std::filesystem::remove_all(dir);
 }
 
@@ -101,12 +102,13 @@ TEST_F(NonFiniteInput, AReplayLookingAndWalkingAbsurdlyFarIsClampedWithAWarningA
     if (t == 10) in.look_delta = {1e30f, -1e30f};
     if (t == 11) in.look_delta = {-4.0f, 0.5f};
     if (t == 12) in.move = {1e30f, -1e30f};
+    if (t >= 13 && t < 16) in.look_delta = {5.0f, 0.0f};  // held: run-coded in the file
     wild.inputs.push_back(in);
   }
   const sandbox::Replay parsed = sandbox::parse_replay(sandbox::serialize_replay(wild), "wild.hreplay");
   ASSERT_EQ(parsed.warnings.size(), 1u);
   std::printf("replay warning: %s\n", parsed.warnings[0].c_str());
-  EXPECT_TRUE(any_contains(parsed.warnings, "wild.hreplay", "2 ticks look further than pi"));
+  EXPECT_TRUE(any_contains(parsed.warnings, "wild.hreplay", "5 ticks look further than pi"));
   EXPECT_TRUE(any_contains(parsed.warnings, "tick 11", "")) << "the first such tick is named";
 
   sandbox::Level level = sandbox::load_level(sandbox::asset_path("levels/industrial.json"), 16.0f / 9.0f);
@@ -125,7 +127,7 @@ TEST_F(NonFiniteInput, AReplayLookingAndWalkingAbsurdlyFarIsClampedWithAWarningA
                     game.extract_tick(16.0f / 9.0f, frame);
                   }).ok());
   const PlayerState& end = game.player().state();
-  const glm::mat4 eye = game.player().eye_transform();
+  const glm::dmat4 eye = game.player().eye_transform();
   bool eye_finite = true;
   for (int c = 0; c < 4; ++c) eye_finite &= std::isfinite(eye[c].x + eye[c].y + eye[c].z + eye[c].w);
   renderer.render(frame, *scene);
@@ -134,7 +136,7 @@ TEST_F(NonFiniteInput, AReplayLookingAndWalkingAbsurdlyFarIsClampedWithAWarningA
               "RT1\n",
               glm::distance(start.position, end.position), end.yaw, end.pitch, int(eye_finite), non_finite);
   EXPECT_TRUE(eye_finite);
-  EXPECT_LE(std::abs(end.yaw), 3.1416f);
+  EXPECT_LE(std::abs(end.pitch), PlayerSettings{}.max_pitch);
   EXPECT_LT(glm::distance(start.position, end.position), 30 * 0.2f) << "walked faster than any tick allows";
   EXPECT_EQ(non_finite, 0);
 }

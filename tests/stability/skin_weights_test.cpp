@@ -65,6 +65,10 @@ TEST_F(SkinWeights, WeightsNotSummingToOneAreRenormalisedAtTheLoaderAndFramesMat
   for (std::size_t i = 0; i < zeroed.skin_vertices.size(); i += 25)
     zero_bound += zeroed.skin_vertices[i].weights == glm::vec4(1, 0, 0, 0) && zeroed.skin_vertices[i].joints[0] == 0;
   EXPECT_EQ(zero_bound, int((zeroed.skin_vertices.size() + 24) / 25)) << "all-zero weights bind to joint 0";
+  bool warned = false;
+  for (const std::string& w : zeroed.warnings)
+    warned |= w.find("zeroed.glb") != std::string::npos && w.find("70 skinned vertices have no weight") != std::string::npos;
+  EXPECT_TRUE(warned) << "the loader must warn, naming the file";
 
   // The same scaling skinned as it is (no renormalisation): the boundary's absence.
   SkinnedModel raw_scaled = make_skinned_model(original, 0);

@@ -14,8 +14,8 @@
 
 namespace halogen::gameplay {
 
-// The boundaries (scripts, level files) refuse positions farther than this on any axis: 1e9 m
-// still has 0.1 micrometre steps in double.
+// The script bindings and the level reader's extras (decals, paths) refuse positions farther
+// than this on any axis: 1e9 m still has 0.1 micrometre steps in double.
 constexpr double kMaxWorldCoordinate = 1e9;
 
 // Where an entity is, as authored (no hierarchy yet: local = world). The position is a double:
@@ -128,7 +128,9 @@ struct CameraComponent {
 // The world matrix of `t`, composed in double.
 glm::dmat4 to_matrix(const Transform& t);
 
-// The Transform of an affine float matrix (translation, rotation, scale; any shear is lost).
+// The Transform of an affine matrix (translation, rotation, scale; any shear is lost). The
+// double one keeps its translation in double (its rotation and scale become float).
+Transform transform_from(const glm::dmat4& m);
 Transform transform_from(const glm::mat4& m);
 
 }  // namespace halogen::gameplay

@@ -4,8 +4,8 @@
 //   1. gather   packed component arrays -> flat arrays (entity order = the ECS packed order);
 //               every skinned mesh's vertices are copied (parallel_for) into the frame's
 //               skinned_vertices in that order, and its DrawParts point there
-//   2. cull     parallel_for: each object's double matrices made relative to the frame's origin
-//               (the camera: ExtractionSettings::camera_relative) and interpolated between ticks,
+//   2. cull     parallel_for: each object's double matrices interpolated between ticks and made
+//               relative to the frame's origin (the camera: ExtractionSettings::camera_relative),
 //               in double, then float; bounding spheres of objects and lights against the view
 //               frustum (a skinned mesh's sphere comes from this frame's skinned bounds)
 //   3. build    parallel_for: each visible object's DrawTree is walked for the main pass into

@@ -26,10 +26,10 @@
 
 namespace halogen::gameplay {
 
-// One tick of input. Recorded verbatim in replays: trivially copyable, no pointers, explicit
-// padding (value-initialise it, PlayerInput{}, and its bytes are all defined).
 constexpr float kMaxLookPerTick = 3.14159265358979f;  // radians: half a turn
 
+// One tick of input. Recorded verbatim in replays: trivially copyable, no pointers, explicit
+// padding (value-initialise it, PlayerInput{}, and its bytes are all defined).
 struct PlayerInput {
   // Walk direction in the view's horizontal frame: x > 0 strafes right, y > 0 walks forward.
   // Each in [-1, 1]; a longer vector is scaled to length 1 (analogue sticks give less).
@@ -121,7 +121,7 @@ class PlayerController {
   const PlayerSettings& settings() const { return settings_; }
   Capsule capsule() const;
   glm::vec3 eye_position() const;
-  glm::mat4 eye_transform() const;  // camera -> world
+  glm::dmat4 eye_transform() const;  // camera -> world
 
  private:
   struct Move;
@@ -140,12 +140,14 @@ class PlayerController {
 Capsule player_capsule(const PlayerSettings& settings, const glm::vec3& feet, bool crouched);
 // Unit view direction for the look angles (PlayerState::yaw, pitch).
 glm::vec3 view_direction(float yaw, float pitch);
-// Camera -> world matrix of a state: at the eye, rotated by yaw then pitch.
-glm::mat4 eye_transform(const PlayerState& state);
+// Camera -> world matrix of a state: at the eye, rotated by yaw then pitch. Double, like the
+// ECS's matrices: the eye (feet + eye height) and everything placed from it (the held items,
+// the camera between ticks) are composed in double, so they stay in step far from the origin.
+glm::dmat4 eye_transform(const PlayerState& state);
 // The eye between two ticks for rendering: alpha 0 gives `previous`, 1 gives `current`
-// (clamped; NaN gives current). Positions and pitch are blended linearly, yaw along the
-// shorter way round; across a spawn (teleports differ) it is `current`.
-glm::mat4 interpolate_eye_transform(const PlayerState& previous, const PlayerState& current, float alpha);
+// (clamped; NaN gives current). Positions (in double) and pitch are blended linearly, yaw along
+// the shorter way round; across a spawn (teleports differ) it is `current`.
+glm::dmat4 interpolate_eye_transform(const PlayerState& previous, const PlayerState& current, float alpha);
 
 // Entity ids as CollisionWorld user ids and back (null_entity <-> kNoUserId).
 constexpr uint64_t entity_user_id(ecs::Entity e) { return (uint64_t{e.generation} << 32) | e.index; }

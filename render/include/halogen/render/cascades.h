@@ -39,7 +39,7 @@ SliceSphere slice_bounding_sphere(const glm::mat4& proj, float n, float f);
 // follows the camera. Throws render::Error when the settings are absurd (count outside 1..4,
 // splits not increasing).
 SunShadow compute_sun_shadow(const View& view, const DirectionalLight& sun, uint32_t sun_index,
-                             const glm::dvec3& origin = glm::dvec3(0.0));
+                             const glm::dvec3& origin);
 
 // Whether a caster's bounding sphere can throw a shadow into a cascade: inside the cascade's
 // box sideways and not beyond its far side. Casters between the sun and the box are kept: the

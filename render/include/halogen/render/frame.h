@@ -15,9 +15,10 @@
 namespace halogen::render {
 
 struct View {
+  // "World" in this file is the frame's space: the world relative to FrameDescription::origin.
   glm::mat4 view{1.0f};  // world -> view (right-handed, camera looks down -Z)
   glm::mat4 proj{1.0f};  // view -> clip (Vulkan: depth 0..1, Y down), no jitter
-  glm::mat4 prev_view_proj{1.0f};
+  glm::mat4 prev_view_proj{1.0f};  // last frame's camera and projection, in this frame's space
   float znear = 0.1f;
   float zfar = 100.0f;
   // The weapon view-model's own projection (its field of view, a near plane much closer than
@@ -90,7 +91,8 @@ struct SunShadow {
   std::array<glm::mat4, kMaxCascades> view_proj{};    // world -> cascade clip (orthographic)
   std::array<float, kMaxCascades> texel_world{};      // world size of one cascade texel
   // Stabilised cascades: the centre of cascade c in whole texels of the true world's light
-  // space (the frame's origin added back in double); the cascade moved iff it changed.
+  // space (the frame's origin added back in double); the cascade moved iff it changed. Zero
+  // when CascadeSettings::stabilize is false.
   std::array<glm::dvec3, kMaxCascades> texel_centre{};
   std::array<std::vector<DrawPart>, kMaxCascades> parts;  // casters drawn into cascade c
 };
@@ -155,8 +157,8 @@ struct Decal {
 struct FrameDescription {
   // Where the frame's world space lies in the true world: every matrix and position below is
   // relative to it (extraction puts it at the camera, so the view has no translation and floats
-  // keep their precision far from the world's origin). The renderer needs it only where the
-  // true world matters: the sun cascades' texel snapping (compute_sun_shadow).
+  // keep their precision far from the world's origin). The renderer does not read it; extraction
+  // uses it where the true world matters, the sun cascades' texel snapping (compute_sun_shadow).
   glm::dvec3 origin{0.0};
   View view;
   std::vector<DrawPart> opaque;
