@@ -104,17 +104,21 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   weapon_objects_.clear();
   const WeaponViewModel* weapon = nullptr;
   std::size_t skinned_vertices = 0;
+  // The optional components' pools, looked up once (a try_get per entity is a hash lookup each).
+  const auto* weapon_pool = registry.find_pool<WeaponViewModel>();
+  const auto* skinned_pool = registry.find_pool<SkinnedMesh>();
+  const auto* path_pool = registry.find_pool<PathFollower>();
   registry.view<const WorldTransform, const MeshRenderer>().each(
       [&](ecs::Entity e, const WorldTransform& w, const MeshRenderer& m) {
-        if (const WeaponViewModel* vm = registry.try_get<WeaponViewModel>(e)) {
+        if (const WeaponViewModel* vm = weapon_pool ? weapon_pool->try_get(e) : nullptr) {
           if (!weapon) weapon = vm;
           weapon_objects_.push_back(
               {&w.world, &w.prev_world, m.draw_tree, nullptr, -1, render::kDrawNoDecals, w.world != w.prev_world});
           return;
         }
-        const SkinnedMesh* s = registry.try_get<SkinnedMesh>(e);
+        const SkinnedMesh* s = skinned_pool ? skinned_pool->try_get(e) : nullptr;
         const bool moved = w.world != w.prev_world;
-        const bool moving = moved || registry.try_get<PathFollower>(e) != nullptr;
+        const bool moving = moved || (path_pool && path_pool->try_get(e) != nullptr);
         const uint32_t flags = !m.receives_decals || s || moving ? render::kDrawNoDecals : 0u;
         // Not posed yet (before the first tick's skinning): its vertices are in bind space, which
         // for a glTF skin is not the model's placement (the Fox's is 100x its size, at the
