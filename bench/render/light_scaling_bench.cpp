@@ -3,7 +3,7 @@
 // 16, 64, 256, 1024 point lights of one fixed radius), rendered with each lighting method:
 //   stencil_volumes      the talk's deferred (volumes, stencil marks, queries, conditional rendering)
 //   full_screen          deferred with a full-screen pass per light
-//   tiled                deferred, lights culled per 16x16 tile in one compute dispatch
+//   tiled                deferred, lights culled per 16x16 tile, then shaded per pixel (two compute dispatches)
 //   forward_single_pass  each object's shader loops over the lights reaching it
 //   forward_multi_pass   each object drawn again per light reaching it, additive
 // Two granularities of the floor: "fine", 8 x 8 floor meshes, and "coarse", one floor mesh

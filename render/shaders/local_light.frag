@@ -47,16 +47,24 @@ void main() {
       if (clip.w > 0.0 && abs(ndc.x) <= 1.0 && abs(ndc.y) <= 1.0) break;
     }
     vec2 uv = ndc.xy * 0.5 + 0.5;
-    if (faces > 1) {  // into the face's tile of the 3x2 grid, size / 3 texels each
+    // Taps stay inside the map, or for a cube inside the face's tile of the 3x2 grid (size / 3
+    // texels each): the faces' guard band is 3 texels of a 341-texel tile (point_shadow_fov),
+    // which smaller maps' PCF can reach past.
+    vec2 lo = vec2(0.5 * sd.params.y), hi = vec2(1.0 - 0.5 * sd.params.y);
+    if (faces > 1) {
       const float tile = floor(1.0 / (3.0 * sd.params.y)) * sd.params.y;
-      uv = (vec2(face % 3, face / 3) + uv) * tile;
+      const vec2 corner = vec2(face % 3, face / 3) * tile;
+      uv = corner + uv * tile;
+      lo = corner + 0.5 * sd.params.y;
+      hi = corner + tile - 0.5 * sd.params.y;
     }
     float lit = 0.0;
     int k = int(u_view.options.x);
     float centre = 0.5 * float(k - 1);
     for (int iy = 0; iy < k; ++iy)
       for (int ix = 0; ix < k; ++ix)
-        lit += texture(u_shadow_map, vec3(uv + vec2(float(ix) - centre, float(iy) - centre) * sd.params.y, ndc.z));
+        lit += texture(u_shadow_map,
+                       vec3(clamp(uv + vec2(float(ix) - centre, float(iy) - centre) * sd.params.y, lo, hi), ndc.z));
     attenuation *= mix(1.0, lit / float(k * k), sd.params.x);
   }
   vec4 ms = texelFetch(u_motion_spec, pixel, 0);

@@ -4,9 +4,10 @@
 // buffer: the world's and the weapon's projections both) and tests every light's sphere
 // against it, writing the tile's lights as a bit mask. Step 2 (tiled_lights.glsl) shades.
 //
-// No shared memory and no barriers: a tile's work is one invocation's, which measured 3x faster
-// on lavapipe than a workgroup-per-tile shared-memory version (docs/RENDERING.md) and keeps the
-// result free of any dependence on invocation order.
+// No shared memory and no barriers: a tile's work is one invocation's, which keeps the result
+// free of any dependence on invocation order. A fused single-dispatch version (workgroup per
+// tile, lights gathered with shared-memory atomics) measured 3x slower on lavapipe in single
+// runs (docs/RENDERING.md, "Lighting methods").
 #extension GL_GOOGLE_include_directive : require
 #include "tiled_common.glsl"
 

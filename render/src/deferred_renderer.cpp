@@ -326,6 +326,7 @@ struct DeferredRenderer::Impl {
   std::size_t forward_list_capacity = 0;
   // Per draw (world parts, then the weapon's): [2d] first entry, [2d + 1] count; the lists follow.
   std::vector<uint32_t> forward_lists;
+  std::vector<uint32_t> per_light;  // build_forward_lists scratch: each light's pair count, then its first pair
   // forward_multi_pass: per light, its draws: light_first_draw[l] .. light_first_draw[l + 1].
   std::vector<uint32_t> light_first_draw;
   std::vector<uint32_t> light_draw_list;
@@ -1886,7 +1887,8 @@ struct DeferredRenderer::Impl {
       ran[kPassLighting] = true;
     }
 
-    // --- tiled lights: one compute dispatch, a workgroup per 16x16 tile, adding into RT0 ---
+    // --- tiled lights: two compute dispatches (an invocation per 16x16 tile culls the lights,
+    // then 8x8 workgroups shade each pixel with its tile's lights), adding into RT0 ---
     VkImageLayout rt0_layout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     VkPipelineStageFlags2 rt0_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
     VkAccessFlags2 rt0_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
@@ -1980,7 +1982,7 @@ struct DeferredRenderer::Impl {
     const std::size_t draws = frame.opaque.size() + frame.weapon.size();
     const std::size_t lights = frame.lights.size();
     forward_lists.assign(2 * draws, 0);
-    std::vector<uint32_t> per_light(lights + 1, 0);
+    per_light.assign(lights + 1, 0);
     for (std::size_t d = 0; d < draws; ++d) {
       const DrawPart& part = d < frame.opaque.size() ? frame.opaque[d] : frame.weapon[d - frame.opaque.size()];
       const GpuPrimitive& prim = scene.primitives()[part.primitive];  // validated
@@ -2004,6 +2006,7 @@ struct DeferredRenderer::Impl {
       forward_lists[2 * d] = static_cast<uint32_t>(forward_lists.size());
       for (std::size_t l = 0; l < lights; ++l) {
         const LocalLight& light = frame.lights[l];
+        if (!is_finite(light)) continue;  // not drawn (prepare_lights warns); a NaN would pair with every draw
         const glm::vec3 nearest = glm::clamp(light.position, lo, hi) - light.position;
         const float r = std::max(light.radius, 1e-4f);
         if (glm::dot(nearest, nearest) >= r * r) continue;

@@ -87,7 +87,11 @@ void expect_same_image_from_every_method(const Context& ctx, GBufferPrecision pr
                 e.mean, e.p99, max_channel_difference(talk, image));
     EXPECT_LT(e.mean, mean_bound) << lighting_method_name(m);
     EXPECT_LT(e.p99, p99_bound) << lighting_method_name(m);
+    if (m == LightingMethod::full_screen) {  // the same light passes, only without volumes
+      EXPECT_EQ(max_channel_difference(talk, image), 0);
+    }
     // Only the method's own light passes ran.
+    for (const char* pass : {"light_query", "tiled_lights", "forward_lights"}) ASSERT_NE(stats.pass(pass), nullptr) << pass;
     EXPECT_EQ(stats.pass("light_query")->recorded, m == LightingMethod::stencil_volumes) << lighting_method_name(m);
     EXPECT_EQ(stats.pass("tiled_lights")->recorded, m == LightingMethod::tiled) << lighting_method_name(m);
     EXPECT_EQ(stats.pass("forward_lights")->recorded, m == LightingMethod::forward_multi_pass) << lighting_method_name(m);

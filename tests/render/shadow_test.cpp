@@ -334,13 +334,21 @@ FrameDescription point_light_beside_the_box(const ShadowScene& s, const GpuScene
   light.radius = 6.0f;
   light.intensity = 2.0f;
   light.cast_shadows = true;
-  FrameDescription f;
-  f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(1.5f, 4.5f, 5.0f), glm::vec3(0.0f, 0.0f, -0.5f), glm::vec3(0, 1, 0))),
-                     0.9f, float(kW) / float(kH), 0.1f, 60.0f);
-  scene.append_draws(s.asset, glm::mat4(1.0f), f.opaque);
-  f.ambient = glm::vec3(0.02f);
-  add_shadowed_light(f, light);
-  return f;
+  return frame_with_shadow(s.asset, scene, light, {1.5f, 4.5f, 5.0f}, {0.0f, 0.0f, -0.5f});
+}
+
+// Lit floor samples around the point light of point_light_beside_the_box, on its own side,
+// darkened in `shadowed` against `lit` beyond 2/255: acne, or taps leaking across cube faces.
+int cube_acne(const FrameDescription& f, const HostImage& shadowed, const HostImage& lit, int* checked = nullptr) {
+  int acne = 0, n = 0;
+  for (float x = -3.5f; x <= -1.0f; x += 0.25f)
+    for (float z = -0.5f; z <= 2.5f; z += 0.25f) {
+      const std::size_t p = pixel_of(f.view, {x, 0.0f, z});
+      ++n;
+      if (std::abs(int(shadowed.pixels[p]) - int(lit.pixels[p])) > 2) ++acne;
+    }
+  if (checked) *checked = n;
+  return acne;
 }
 
 TEST_F(VulkanTest, PointLightCastsCubeShadowsInTheSameMapMatchingGolden) {
@@ -362,13 +370,8 @@ TEST_F(VulkanTest, PointLightCastsCubeShadowsInTheSameMapMatchingGolden) {
   const std::size_t behind = pixel({1.0f, 0.0f, -0.6f});
   EXPECT_LT(int(shadowed.pixels[behind]) + 15, int(lit.pixels[behind]));
   // The floor around the light on its own side: no acne, across face boundaries too.
-  int acne = 0, checked = 0;
-  for (float x = -3.5f; x <= -1.0f; x += 0.25f)
-    for (float z = -0.5f; z <= 2.5f; z += 0.25f) {
-      const std::size_t p = pixel({x, 0.0f, z});
-      ++checked;
-      if (std::abs(int(shadowed.pixels[p]) - int(lit.pixels[p])) > 2) ++acne;
-    }
+  int checked = 0;
+  const int acne = cube_acne(f, shadowed, lit, &checked);
   EXPECT_EQ(acne, 0) << acne << " of " << checked << " lit floor samples darkened";
 }
 
@@ -389,24 +392,29 @@ TEST_F(VulkanTest, ShadowMapSizeConvergesAndKeepsTheCubeGrid) {
     return r.read_output();
   };
   const HostImage truth = render_at(renderer, *box.scene, box.f, 4096);
-  double previous = 1.0;
+  double previous = 1.0, at_256 = 0.0;
   for (uint32_t size : {256u, 512u, 1024u, 2048u}) {
     const double e = flip(truth, render_at(renderer, *box.scene, box.f, size)).mean;
     std::printf("spot shadow at %u against 4096: mean FLIP %.5f\n", size, e);
     EXPECT_LT(e, previous) << size;
     previous = e;
+    if (size == 256u) at_256 = e;
   }
-  EXPECT_GT(flip(truth, render_at(renderer, *box.scene, box.f, 256)).mean, 2.0 * previous)
-      << "the map's size barely matters: is it used?";
+  EXPECT_GT(at_256, 2.0 * previous) << "the map's size barely matters: is it used?";
 
   const ShadowScene s(false);
   const auto scene = renderer.upload(s.asset);
   const FrameDescription f = point_light_beside_the_box(s, *scene);
   const HostImage cube_1024 = render_at(renderer, *scene, f, 1024);
-  for (uint32_t size : {512u, 2048u}) {
-    const FlipResult e = flip(cube_1024, render_at(renderer, *scene, f, size));
-    std::printf("point shadow at %u against 1024: mean FLIP %.5f, p99 %.5f\n", size, e.mean, e.p99);
-    EXPECT_LT(e.mean, 0.006) << size;  // measured 0.0026 (512), 0.0016 (2048)
+  const HostImage lit = render_unshadowed(renderer, *scene, f);
+  for (uint32_t size : {256u, 512u, 2048u}) {
+    const HostImage cube = render_at(renderer, *scene, f, size);
+    const FlipResult e = flip(cube_1024, cube);
+    const int acne = cube_acne(f, cube, lit);
+    std::printf("point shadow at %u against 1024: mean FLIP %.5f, p99 %.5f; %d lit floor samples darkened\n", size,
+                e.mean, e.p99, acne);
+    EXPECT_LT(e.mean, size == 256u ? 0.012 : 0.006) << size;
+    EXPECT_EQ(acne, 0) << size << ": taps leaked into a neighbouring cube face";
   }
 }
 

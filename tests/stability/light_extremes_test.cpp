@@ -21,6 +21,7 @@
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
+#include "stability_support.h"
 #include "halogen/testing/vulkan_test.h"
 
 namespace halogen::render {
@@ -82,15 +83,7 @@ std::vector<Case> cases() {
 
 struct Scene {
   SceneAsset asset;
-  Scene() {
-    MaterialAsset floor;
-    floor.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
-    floor.roughness = 0.5f;
-    add_plane(asset, 20.0f, glm::mat4(1.0f), add_material(asset, floor));
-    MaterialAsset crate = floor;
-    crate.base_color = glm::vec4(0.6f, 0.4f, 0.2f, 1.0f);
-    add_box(asset, glm::vec3(0.5f), glm::translate(glm::mat4(1.0f), {0.5f, 0.5f, -1.5f}), add_material(asset, crate));
-  }
+  Scene() { stability::add_floor_and_crate(asset, glm::translate(glm::mat4(1.0f), {0.5f, 0.5f, -1.5f})); }
   FrameDescription frame(const GpuScene& scene) const {
     FrameDescription f;
     f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(0.0f, 2.5f, 4.0f), glm::vec3(0.0f, 0.3f, -1.0f), glm::vec3(0, 1, 0))),
@@ -115,7 +108,7 @@ void check_extremes(const Context& ctx, GBufferPrecision precision, LightingMeth
   const Scene s;
   const auto scene = renderer.upload(s.asset);
   const FrameDescription base = s.frame(*scene);
-  renderer.render(base, *scene);
+  const uint32_t base_pairs = renderer.render(base, *scene).forward_light_pairs;
   const HostImage before = renderer.read_output();
   for (const Case& c : cases()) {
     FrameDescription f = base;
@@ -129,16 +122,8 @@ void check_extremes(const Context& ctx, GBufferPrecision precision, LightingMeth
       darker += d < -1 ? 1 : 0;
       brighter += d > 1 ? 1 : 0;
     }
-    int non_finite = 0;
-    if (precision == GBufferPrecision::reference) {
-      const HostImage rt0 = renderer.read_gbuffer(0);
-      for (std::size_t i = 0; i + 1 < rt0.pixels.size(); i += 2) {
-        uint16_t half;
-        std::memcpy(&half, &rt0.pixels[i], 2);
-        non_finite += std::isfinite(glm::unpackHalf2x16(half).x) ? 0 : 1;
-      }
-    }
-    std::printf("%-22s %-9s %-16s darker %5d  brighter %5d  non-finite RT0 %d  lights not drawn %u\n", c.name.c_str(),
+    const int non_finite = precision == GBufferPrecision::reference ? stability::non_finite_texels(renderer) : 0;
+    std::printf("%-22s %-9s %-16s darker %5d  brighter %5d  non-finite RT0/RT1 %d  lights not drawn %u\n", c.name.c_str(),
                 precision == GBufferPrecision::reference ? "reference" : "talk", lighting_method_name(method), darker,
                 brighter, non_finite, stats.lights_non_finite);
     EXPECT_EQ(darker, 0) << c.name;
@@ -149,6 +134,9 @@ void check_extremes(const Context& ctx, GBufferPrecision precision, LightingMeth
       EXPECT_GT(brighter, c.min_lit) << c.name << " lit nothing";
     const bool finite_light = c.name.find("NaN") == std::string::npos && c.name.find("infinite") == std::string::npos;
     EXPECT_EQ(stats.lights_non_finite, finite_light ? 0u : 1u) << c.name;
+    if (!finite_light) {
+      EXPECT_EQ(stats.forward_light_pairs, base_pairs) << c.name << ": paired with draws";
+    }
   }
 }
 
@@ -162,6 +150,10 @@ TEST_F(VulkanTest, ExtremeLightsNeitherDarkenNorPoisonTheReferencePrecision) {
 
 TEST_F(VulkanTest, ExtremeLightsNeitherDarkenNorPoisonTiledLighting) {
   check_extremes(context(), GBufferPrecision::reference, LightingMethod::tiled);
+}
+
+TEST_F(VulkanTest, ExtremeLightsNeitherDarkenNorPoisonForwardLighting) {
+  check_extremes(context(), GBufferPrecision::reference, LightingMethod::forward_multi_pass);
 }
 
 }  // namespace
