@@ -18,6 +18,7 @@
 #include "halogen/render/image_error.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
+#include "stability_support.h"
 #include "halogen/testing/vulkan_test.h"
 
 namespace halogen::render {
@@ -34,14 +35,8 @@ struct Bench {
   uint32_t crate_mesh = 0;
   std::unique_ptr<GpuScene> scene;
   explicit Bench(const Context& ctx) : cache(ctx, ""), renderer(ctx, cache, {kW, kH}) {
-    MaterialAsset grey;
-    grey.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
-    grey.roughness = 0.4f;
-    add_plane(asset, 20.0f, glm::mat4(1.0f), add_material(asset, grey));
-    MaterialAsset wood = grey;
-    wood.base_color = glm::vec4(0.6f, 0.35f, 0.2f, 1.0f);
-    crate_mesh = add_box(asset, glm::vec3(0.5f), glm::mat4(1.0f), add_material(asset, wood));
-    asset.instances.pop_back();  // placed per test
+    crate_mesh = stability::add_floor_and_crate(asset, glm::mat4(1.0f));
+    asset.instances.pop_back();  // the crate is placed per test
     // A copy of the crate with every normal and tangent collapsed to zero and one triangle
     // collapsed to a point.
     MeshAsset broken = asset.meshes[crate_mesh];

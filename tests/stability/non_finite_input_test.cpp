@@ -12,7 +12,6 @@
 #include <cstring>
 #include <filesystem>
 
-#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
 #include "fox_scene.h"
@@ -22,29 +21,13 @@
 #include "halogen/sandbox/level.h"
 #include "halogen/sandbox/replay.h"
 #include "halogen/testing/vulkan_test.h"
+#include "stability_support.h"
 
 namespace halogen::gameplay {
 namespace {
 
 using namespace stability;
-
-// Non-finite texels of the last frame's RT0 (RGBA16F) and RT1 (RG32F), reference precision.
-int non_finite_texels(render::DeferredRenderer& renderer) {
-  int n = 0;
-  const render::HostImage rt0 = renderer.read_gbuffer(0);
-  for (std::size_t i = 0; i + 2 <= rt0.pixels.size(); i += 2) {
-    uint16_t half;
-    std::memcpy(&half, &rt0.pixels[i], 2);
-    n += std::isfinite(glm::unpackHalf1x16(half)) ? 0 : 1;
-  }
-  const render::HostImage rt1 = renderer.read_gbuffer(1);
-  for (std::size_t i = 0; i + 4 <= rt1.pixels.size(); i += 4) {
-    float f;
-    std::memcpy(&f, &rt1.pixels[i], 4);
-    n += std::isfinite(f) ? 0 : 1;
-  }
-  return n;
-}
+using render::stability::non_finite_texels;
 
 bool any_contains(const std::vector<std::string>& lines, const std::string& a, const std::string& b) {
   for (const std::string& l : lines)
