@@ -24,7 +24,6 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,35 +37,19 @@
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
 
-namespace halogen {
-namespace {
-
-using render::LightingMethod;
-
-std::vector<uint32_t> parse_list(const std::string& text) {
-  std::vector<uint32_t> out;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) {
-    char* end = nullptr;
-    const unsigned long v = std::strtoul(item.c_str(), &end, 10);
-    if (item.empty() || *end != '\0' || v == 0 || v > 65536) throw std::runtime_error("bad light count '" + item + "'");
-    out.push_back(static_cast<uint32_t>(v));
-  }
-  return out;
-}
-
-}  // namespace
-}  // namespace halogen
-
 int main(int argc, char** argv) {
   using namespace halogen;
+  using render::LightingMethod;
   CLI::App app{"light_scaling_bench: frame time against light count for every lighting method"};
   int frames = 3;
-  std::string sizes_arg = "1280x720,640x360", lights_arg = "1,4,16,64,256,1024", out = "light_scaling.json";
+  std::string sizes_arg = "1280x720,640x360", out = "light_scaling.json";
+  std::vector<uint32_t> counts = {1, 4, 16, 64, 256, 1024};
   std::vector<std::string> floors = {"fine", "coarse"};
   app.add_option("--frames", frames, "timed frames per method and light count (median)")->check(CLI::Range(1, 100));
   app.add_option("--sizes", sizes_arg, "WxH,WxH,...");
-  app.add_option("--lights", lights_arg, "light counts (each rounded up to a square grid)");
+  app.add_option("--lights", counts, "light counts, comma-separated (each rounded up to a square grid)")
+      ->delimiter(',')
+      ->check(CLI::Range(1u, 65536u));
   app.add_option("--floors", floors, "floor granularities: fine (8 x 8 meshes), coarse (one mesh)")
       ->delimiter(',')
       ->check(CLI::IsMember({"fine", "coarse"}));
@@ -74,7 +57,6 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     const auto sizes = bench::parse_sizes(sizes_arg, false);
-    const std::vector<uint32_t> counts = parse_list(lights_arg);
     render::Context ctx(render::ContextDesc{});
     render::PipelineCache cache(ctx, render::PipelineCache::default_folder());
     nlohmann::json rows = nlohmann::json::array();

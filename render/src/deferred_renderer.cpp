@@ -58,10 +58,13 @@ constexpr const char* kPassNames[kPassCount] = {"geometry",    "weapon",     "fo
 
 constexpr uint32_t kTileSize = 16;  // tiled_common.glsl's
 
-// The tiled method's push constants (tiled_common.glsl).
+// The tiled method's push constants (tiled_common.glsl), for a w x h frame and its lights.
 struct TiledPush {
   uint32_t light_count, tiles_x, tiles_y, mask_words;
 };
+TiledPush tiled_push(uint32_t w, uint32_t h, uint32_t light_count) {
+  return {light_count, (w + kTileSize - 1) / kTileSize, (h + kTileSize - 1) / kTileSize, (light_count + 31) / 32};
+}
 
 // Stencil after the geometry and weapon passes: kDecalReceiverStencil where a decal may land
 // (static world surfaces), 0 elsewhere (kDrawNoDecals parts, the weapon, the sky). The light
@@ -321,9 +324,9 @@ struct DeferredRenderer::Impl {
   // The tiled and forward lighting methods (RendererSettings::lighting): every light of the
   // frame in one buffer, and their pipelines, made the first time a frame uses the method.
   Buffer local_light_buffer;  // LocalLightData per light (set 0, binding 2)
-  std::size_t local_light_capacity = 0;
+  VkDeviceSize local_light_capacity = 0;  // bytes
   Buffer forward_list_buffer;  // forward_single_pass: per draw its light list (set 0, binding 3)
-  std::size_t forward_list_capacity = 0;
+  VkDeviceSize forward_list_capacity = 0;  // bytes
   // Per draw (world parts, then the weapon's): [2d] first entry, [2d + 1] count; the lists follow.
   std::vector<uint32_t> forward_lists;
   std::vector<uint32_t> per_light;  // build_forward_lists scratch: each light's pair count, then its first pair
@@ -978,26 +981,24 @@ struct DeferredRenderer::Impl {
     }
   }
 
+  // Grows the storage buffer bound at (set, binding) to at least `bytes` (doubling, so a growing
+  // frame reallocates rarely) and points the descriptor at the new one.
+  void grow_storage_buffer(Buffer& buffer, VkDeviceSize& capacity, VkDeviceSize bytes, bool host_visible,
+                           VkDescriptorSet set, uint32_t binding) {
+    if (bytes <= capacity) return;
+    capacity = std::max(bytes, capacity * 2);
+    buffer = Buffer(ctx, capacity, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, host_visible);
+    write_buffer_descriptor(set, binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer, VK_WHOLE_SIZE);
+  }
   void ensure_local_light_capacity(std::size_t lights) {
-    if (lights <= local_light_capacity) return;
-    local_light_capacity = std::max(lights, local_light_capacity * 2);
-    local_light_buffer = Buffer(ctx, local_light_capacity * sizeof(shader::LocalLightData),
-                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    write_buffer_descriptor(frame_set, 2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, local_light_buffer, VK_WHOLE_SIZE);
+    grow_storage_buffer(local_light_buffer, local_light_capacity, lights * sizeof(shader::LocalLightData), true,
+                        frame_set, 2);
   }
-
   void ensure_forward_list_capacity(std::size_t entries) {
-    if (entries <= forward_list_capacity) return;
-    forward_list_capacity = std::max(entries, forward_list_capacity * 2);
-    forward_list_buffer = Buffer(ctx, forward_list_capacity * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    write_buffer_descriptor(frame_set, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, forward_list_buffer, VK_WHOLE_SIZE);
+    grow_storage_buffer(forward_list_buffer, forward_list_capacity, entries * sizeof(uint32_t), true, frame_set, 3);
   }
-
   void ensure_tile_mask_capacity(VkDeviceSize bytes) {
-    if (bytes <= tile_mask_capacity) return;
-    tile_mask_capacity = std::max(bytes, tile_mask_capacity * 2);
-    tile_mask_buffer = Buffer(ctx, tile_mask_capacity, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
-    write_buffer_descriptor(tiled_set, 5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, tile_mask_buffer, VK_WHOLE_SIZE);
+    grow_storage_buffer(tile_mask_buffer, tile_mask_capacity, bytes, false, tiled_set, 5);
   }
 
   void ensure_draw_capacity(std::size_t draws) {
@@ -1900,8 +1901,7 @@ struct DeferredRenderer::Impl {
       rt0_layout = VK_IMAGE_LAYOUT_GENERAL;
       rt0_stage = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
       rt0_access = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-      const TiledPush push{light_count, (w + kTileSize - 1) / kTileSize, (h + kTileSize - 1) / kTileSize,
-                           (light_count + 31) / 32};
+      const TiledPush push = tiled_push(w, h, light_count);
       VkDescriptorSet sets[] = {frame_set, tiled_set};
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, tiled_pipeline_layout, 0, 2, sets, 0, nullptr);
       vkCmdPushConstants(cmd, tiled_pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
@@ -2124,9 +2124,10 @@ struct DeferredRenderer::Impl {
     const bool forward = settings.lighting == LightingMethod::forward_single_pass ||
                          settings.lighting == LightingMethod::forward_multi_pass;
     if (forward || settings.lighting == LightingMethod::tiled) write_local_lights();
-    if (settings.lighting == LightingMethod::tiled)
-      ensure_tile_mask_capacity(VkDeviceSize((w + kTileSize - 1) / kTileSize) * ((h + kTileSize - 1) / kTileSize) *
-                                ((frame.lights.size() + 31) / 32) * sizeof(uint32_t));
+    if (settings.lighting == LightingMethod::tiled) {
+      const TiledPush grid = tiled_push(w, h, static_cast<uint32_t>(frame.lights.size()));
+      ensure_tile_mask_capacity(VkDeviceSize(grid.tiles_x) * grid.tiles_y * grid.mask_words * sizeof(uint32_t));
+    }
     if (forward && !frame.lights.empty() && !frame.opaque.empty()) stats.forward_light_pairs = build_forward_lists(frame, scene);
     write_shadow_data(frame, settings);
     HALOGEN_VK(vkResetCommandBuffer(cmd, 0));
