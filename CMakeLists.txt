@@ -41,6 +41,12 @@ foreach(lib spu_jobs ecs render gameplay scripts sandbox)
     add_subdirectory(${lib})
   endif()
 endforeach()
+# The game side never sees Vulkan: gameplay and scripts link the renderer's CPU side
+# (halogen::render_data), not its backend.
+include(HalogenLinkCheck)
+foreach(lib halogen_gameplay halogen_scripts)
+  halogen_forbid_links(${lib} FORBIDDEN halogen_render Vulkan::Vulkan glfw)
+endforeach()
 # Asset generators (tools/make_decal_textures.cpp); built with the libraries, run by hand.
 add_subdirectory(tools)
 

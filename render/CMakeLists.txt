@@ -1,4 +1,5 @@
-# render/: the Vulkan backend. Consumes FrameDescriptions; depends on no other Halogen library.
+# render/: the Vulkan backend (halogen::render) over its CPU side, render/data (halogen::render_data:
+# frame description, assets, image comparison; no Vulkan). Depends on no other Halogen library.
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
 # Debian 12's OpenImageIO CMake config names /usr/include/opencv4 even without OpenCV installed;
@@ -10,44 +11,31 @@ find_package(glfw3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(meshoptimizer REQUIRED)
 
+add_subdirectory(data)
+
 add_library(halogen_render
   src/context.cpp
-  src/culling.cpp
   src/deferred_renderer.cpp
-  src/draw_tree.cpp
-  src/frame_json.cpp
-  src/gltf_loader.cpp
   src/gpu_resources.cpp
   src/gpu_scene.cpp
-  src/cascades.cpp
-  src/decal_set.cpp
-  src/light_volumes.cpp
-  src/host_image.cpp
-  src/image_compare.cpp
-  src/image_error.cpp
-  src/log.cpp
   src/pipeline_cache.cpp
   src/pipelines.cpp
-  src/procedural.cpp
-  src/scene_description.cpp
   src/vk_check.cpp
   src/window.cpp
 )
 add_library(halogen::render ALIAS halogen_render)
 target_include_directories(halogen_render PUBLIC include)
 target_link_libraries(halogen_render
-  PUBLIC Vulkan::Vulkan glm::glm
-  PRIVATE PkgConfig::OIIO TinyGLTF::TinyGLTF stb glfw nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
-# Debian's tinygltf includes <stb_image.h> from /usr/include/stb.
-target_include_directories(halogen_render PRIVATE /usr/include/stb)
+  PUBLIC halogen::render_data Vulkan::Vulkan glm::glm
+  PRIVATE glfw)
 
 set(HALOGEN_SHADER_OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders)
 file(GLOB halogen_shader_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.vert
      ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.frag ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.comp)
 halogen_add_shaders(halogen_shaders
   OUTPUT_DIR ${HALOGEN_SHADER_OUTPUT_DIR}
-  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_SOURCE_DIR}/include
-               ${CMAKE_CURRENT_SOURCE_DIR}/include/halogen/render/shared
+  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_SOURCE_DIR}/data/include
+               ${CMAKE_CURRENT_SOURCE_DIR}/data/include/halogen/render/shared
   SOURCES ${halogen_shader_sources})
 add_dependencies(halogen_render halogen_shaders)
 target_compile_definitions(halogen_render PRIVATE HALOGEN_DEFAULT_SHADER_DIR="${HALOGEN_SHADER_OUTPUT_DIR}")

@@ -21,12 +21,11 @@ target_compile_options(halogen_imgui_backends PRIVATE -w)
 
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 add_library(halogen_sandbox_lib src/autopilot.cpp src/debug_overlay.cpp src/game.cpp src/level.cpp src/replay.cpp
-            src/replay_runner.cpp src/smoke.cpp src/state_hash.cpp)
+            src/replay_runner.cpp src/state_hash.cpp)
 add_library(halogen::sandbox ALIAS halogen_sandbox_lib)
 target_include_directories(halogen_sandbox_lib PUBLIC include)
 target_link_libraries(halogen_sandbox_lib PUBLIC halogen::render halogen::gameplay halogen::scripts
                       PRIVATE nlohmann_json::nlohmann_json halogen_imgui_backends PkgConfig::XXHASH)
-target_compile_definitions(halogen_sandbox_lib PRIVATE HALOGEN_DEFAULT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 add_executable(halogen_sandbox src/main.cpp)
 target_link_libraries(halogen_sandbox PRIVATE halogen_sandbox_lib CLI11::CLI11 glfw)

@@ -3,7 +3,7 @@
 add_library(halogen_decal_textures STATIC decal_textures.cpp)
 add_library(halogen::decal_textures ALIAS halogen_decal_textures)
 target_include_directories(halogen_decal_textures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(halogen_decal_textures PUBLIC halogen::render)
+target_link_libraries(halogen_decal_textures PUBLIC halogen::render_data)
 
 add_executable(halogen_make_decal_textures make_decal_textures.cpp)
 target_link_libraries(halogen_make_decal_textures PRIVATE halogen::decal_textures)
@@ -11,4 +11,4 @@ target_link_libraries(halogen_make_decal_textures PRIVATE halogen::decal_texture
 # halogen_flip: the image error between two images (render/image_error.h).
 find_package(CLI11 REQUIRED)
 add_executable(halogen_flip flip.cpp)
-target_link_libraries(halogen_flip PRIVATE halogen::render CLI11::CLI11)
+target_link_libraries(halogen_flip PRIVATE halogen::render_data CLI11::CLI11)

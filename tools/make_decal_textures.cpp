@@ -7,7 +7,7 @@
 #include <string>
 
 #include "decal_textures.h"
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 
 int main(int argc, char** argv) {
   if (argc != 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {

@@ -26,7 +26,7 @@
 #include "halogen/gameplay/components.h"
 #include "halogen/gameplay/skinning.h"
 #include "halogen/render/scene_asset.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::gameplay {
@@ -38,7 +38,7 @@ constexpr uint32_t kWalk = 1;
 bool g_pin = false;
 
 struct Herd {
-  render::SceneAsset asset = render::load_gltf(sandbox::asset_path("gltf/Fox/Fox.glb"));
+  render::SceneAsset asset = render::load_gltf(render::asset_path("gltf/Fox/Fox.glb"));
   std::vector<SkinnedModel> models{make_skinned_model(asset, 0)};
   ecs::Registry registry;
   std::vector<std::vector<glm::mat4>> palettes;  // per fox, for the plain loop

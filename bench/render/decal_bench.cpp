@@ -24,7 +24,7 @@
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 
 namespace halogen {
 namespace {
@@ -51,7 +51,7 @@ struct Bench {
     gun = render::add_box(asset, {0.05f, 0.05f, 0.25f}, glm::mat4(1.0f), mat);
     asset.instances.pop_back();
     scene = renderer.upload(asset);
-    renderer.set_decals(render::load_decal_set(sandbox::asset_path("decals/decals.json")));
+    renderer.set_decals(render::load_decal_set(render::asset_path("decals/decals.json")));
     camera = glm::inverse(glm::lookAt(glm::vec3(0.0f, 2.0f, 1.0f), glm::vec3(0.0f, 2.0f, -4.0f), glm::vec3(0, 1, 0)));
     frame.view = render::make_view(camera, 1.0f, float(kW) / float(kH), 0.1f, 50.0f);
     frame.ambient = glm::vec3(0.1f);

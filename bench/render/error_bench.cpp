@@ -48,7 +48,7 @@
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/replay.h"
 #include "halogen/sandbox/replay_runner.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen {
@@ -105,9 +105,9 @@ Scene sandbox_scene(const std::string& name, const std::string& replay_file, uin
 Scene helmet_scene() {
   Scene s;
   s.name = "flighthelmet";
-  s.asset = render::load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
-  s.complete = [](const Scene& scene, const render::GpuScene& gpu, FrameDescription& f) {
-    f = sandbox::smoke_frame(scene.asset, gpu, 16.0f / 9.0f);
+  s.asset = render::load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  s.complete = [](const Scene& scene, const render::GpuScene&, FrameDescription& f) {
+    f = render::smoke_frame(scene.asset, 16.0f / 9.0f);
   };
   return s;
 }
@@ -118,7 +118,7 @@ Scene helmet_scene() {
 Scene lod_field_scene() {
   Scene s;
   s.name = "lod_field";
-  const render::SceneAsset helmet = render::load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  const render::SceneAsset helmet = render::load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
   s.asset = helmet;
   s.asset.instances.clear();
   std::vector<render::DrawTree> trees;

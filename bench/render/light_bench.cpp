@@ -19,7 +19,7 @@
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 
 namespace halogen::render {
 namespace {
@@ -64,9 +64,9 @@ void run_frames(benchmark::State& state, const FrameDescription& frame, const Gp
 
 void BM_GBufferFlightHelmet(benchmark::State& state) {
   Bench& b = bench();
-  static const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  static const SceneAsset asset = load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
   static const std::unique_ptr<GpuScene> scene = b.renderer.upload(asset);
-  FrameDescription f = sandbox::smoke_frame(asset, *scene, float(kW) / float(kH));
+  FrameDescription f = render::smoke_frame(asset, float(kW) / float(kH));
   f.suns.clear();
   run_frames(state, f, *scene, {"geometry"});
 }

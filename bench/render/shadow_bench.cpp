@@ -25,7 +25,7 @@
 #include "halogen/render/procedural.h"
 #include "halogen/render/scene_description.h"
 #include "halogen/sandbox/level.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen {
@@ -115,7 +115,7 @@ BENCHMARK(BM_SpotShadow)->ArgName("mode")->Arg(0)->Arg(1)->Arg(2)->UseManualTime
 
 void BM_SunCascades(benchmark::State& state) {
   static sandbox::Level level = sandbox::make_level(
-      render::load_scene_file(sandbox::asset_path("scenes/sun_courtyard.json")), float(kW) / float(kH));
+      render::load_scene_file(render::asset_path("scenes/sun_courtyard.json")), float(kW) / float(kH));
   static const std::unique_ptr<render::GpuScene> scene = world().renderer.upload(level.asset);
   const auto count = static_cast<uint32_t>(state.range(0));
   level.registry->view<gameplay::SunComponent>().each([&](gameplay::SunComponent& s) {

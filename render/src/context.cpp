@@ -116,7 +116,9 @@ void Context::destroy() {
 }
 
 void Context::create_instance(const ContextDesc& desc) {
-  const bool validation = desc.validation || env_flag("HALOGEN_VALIDATION");
+  const char* env = std::getenv("HALOGEN_VALIDATION");
+  const bool sync = desc.sync_validation || (env && std::strcmp(env, "sync") == 0);
+  const bool validation = desc.validation || sync || env_flag("HALOGEN_VALIDATION");
 
   uint32_t loader_version = VK_API_VERSION_1_0;
   if (vkEnumerateInstanceVersion(&loader_version) != VK_SUCCESS || loader_version < VK_API_VERSION_1_3)
@@ -141,6 +143,7 @@ void Context::create_instance(const ContextDesc& desc) {
   std::vector<const char*> extensions;
   for (const std::string& e : desc.instance_extensions) extensions.push_back(e.c_str());
   if (validation) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  if (sync) extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);  // the layer provides it
 
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "Halogen";
@@ -164,6 +167,16 @@ void Context::create_instance(const ContextDesc& desc) {
   info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
   info.ppEnabledExtensionNames = extensions.data();
   if (validation) info.pNext = &messenger_info;  // also catches instance creation itself
+  // Synchronization validation: the layer tracks every access and reports hazards as errors.
+  const VkValidationFeatureEnableEXT sync_feature = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+  VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+  features.enabledValidationFeatureCount = 1;
+  features.pEnabledValidationFeatures = &sync_feature;
+  if (sync) {
+    features.pNext = info.pNext;
+    info.pNext = &features;
+    validation_layer_ += " with synchronization validation";
+  }
 
   VkResult result = vkCreateInstance(&info, nullptr, &instance_);
   if (result == VK_ERROR_INCOMPATIBLE_DRIVER)

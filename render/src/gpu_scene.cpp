@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "halogen/render/context.h"
+#include "halogen/render/draw_tree.h"
 #include "halogen/render/shared/shader_interface.h"
 #include "halogen/render/vk_check.h"
 
@@ -113,20 +114,7 @@ GpuScene::GpuScene(const Context& ctx, const SceneAsset& asset, VkDescriptorSetL
 }
 
 void GpuScene::append_draws(const SceneAsset& asset, const glm::mat4& transform, std::vector<DrawPart>& out) const {
-  for (const InstanceAsset& inst : asset.instances) {
-    const glm::mat4 world = transform * inst.world;
-    for (uint32_t p = mesh_first_primitive_[inst.mesh]; p < mesh_first_primitive_[inst.mesh + 1]; ++p) {
-      DrawPart part;
-      part.primitive = p;
-      part.material = primitives_[p].material;
-      part.flags = kDrawShadowCaster;
-      if (asset.materials[part.material].double_sided) part.flags |= kDrawDoubleSided;
-      if (asset.materials[part.material].alpha_mask) part.flags |= kDrawAlphaMask;
-      part.world = world;
-      part.prev_world = world;
-      out.push_back(part);
-    }
-  }
+  append_asset_draws(asset, transform, out);
 }
 
 }  // namespace halogen::render

@@ -35,7 +35,7 @@
 #include "halogen/sandbox/autopilot.h"
 #include "halogen/sandbox/replay.h"
 #include "halogen/sandbox/replay_runner.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace {
@@ -116,14 +116,14 @@ int run(const Options& opt) {
   const auto t_load = Clock::now();
   // A .json level or scene description (default: the industrial level), or a glTF framed and lit
   // as the smoke scene.
-  const std::string default_level = halogen::sandbox::asset_path("levels/industrial.json");
+  const std::string default_level = halogen::render::asset_path("levels/industrial.json");
   const std::string scene_path = opt.scene.empty() ? default_level : opt.scene;
   const bool is_description = scene_path.size() > 5 && scene_path.ends_with(".json");
   const float start_aspect = float(rd.width) / float(rd.height);
   halogen::sandbox::Level level =
       is_description ? halogen::sandbox::load_level(scene_path, start_aspect)
                      : halogen::sandbox::make_level(
-                           halogen::sandbox::smoke_scene(halogen::render::load_gltf(scene_path), start_aspect),
+                           halogen::render::smoke_scene(halogen::render::load_gltf(scene_path), start_aspect),
                            start_aspect);
   // Inputs: a replay, the autopilot, or (window mode) the keyboard and mouse. A replay must
   // have been recorded in this level, as it is now, with this build's simulation settings.
@@ -132,7 +132,7 @@ int run(const Options& opt) {
   halogen::sandbox::Replay replay;
   std::string replay_path = opt.replay;
   if (replay_path.empty() && !windowed && !opt.autopilot && opt.scene.empty())
-    replay_path = halogen::sandbox::asset_path("replays/demo.hreplay");
+    replay_path = halogen::render::asset_path("replays/demo.hreplay");
   if (!replay_path.empty()) {
     replay = halogen::sandbox::load_replay(replay_path);
     halogen::sandbox::check_compatible(replay, replay_path, level_name, level_hash,

@@ -3,12 +3,12 @@
 
 #include <filesystem>
 
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 
 namespace halogen::sandbox {
 
 std::string replay_level_path(const Replay& replay) {
-  return std::filesystem::path(replay.level).is_absolute() ? replay.level : asset_path(replay.level);
+  return std::filesystem::path(replay.level).is_absolute() ? replay.level : render::asset_path(replay.level);
 }
 
 Level load_replay_level(const Replay& replay, const std::string& replay_name, float aspect) {
@@ -35,7 +35,7 @@ Replay record_autopilot(const Autopilot& pilot, jobs::JobScheduler& jobs,
                         const std::function<void(uint64_t, const gameplay::PlayerState&)>& on_tick, float aspect) {
   Replay replay;
   replay.level = pilot.level;
-  Level level = load_level(asset_path(pilot.level), aspect);
+  Level level = load_level(render::asset_path(pilot.level), aspect);
   replay.level_hash = level_content_hash(level);
   replay.seed = level.seed;
   replay.settings = simulation_settings(replay.tick_seconds);

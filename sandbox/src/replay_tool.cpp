@@ -36,7 +36,7 @@
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/replay.h"
 #include "halogen/sandbox/replay_runner.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace {

@@ -7,7 +7,7 @@
 
 #include "halogen/gameplay/animation.h"
 #include "halogen/render/scene_asset.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 
 namespace halogen::gameplay {
 namespace {
@@ -139,7 +139,7 @@ TEST(Pose, SampleClipOverwritesOnlyAnimatedNodesAndWorldMatricesComposeParentsFi
 }
 
 TEST(Pose, SimpleSkinPaletteAtRestAndMidClip) {
-  const render::SceneAsset asset = render::load_gltf(sandbox::asset_path("gltf/SimpleSkin/SimpleSkin.gltf"));
+  const render::SceneAsset asset = render::load_gltf(render::asset_path("gltf/SimpleSkin/SimpleSkin.gltf"));
   ASSERT_EQ(asset.skins.size(), 1u);
   std::vector<JointPose> pose(asset.nodes.size());
   std::vector<glm::mat4> world(asset.nodes.size()), palette(2);

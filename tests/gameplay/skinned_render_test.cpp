@@ -18,7 +18,7 @@
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
 #include "halogen/render/vk_check.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
 
@@ -30,7 +30,7 @@ constexpr uint32_t kWalk = 1;
 
 // The Fox (scaled to ~1.5 m) on a floor, a casting sun with two cascades and a casting spot.
 struct FoxLevel {
-  render::SceneAsset asset = render::load_gltf(sandbox::asset_path("gltf/Fox/Fox.glb"));
+  render::SceneAsset asset = render::load_gltf(render::asset_path("gltf/Fox/Fox.glb"));
   std::vector<render::DrawTree> trees;
   std::vector<SkinnedModel> models;
   ecs::Registry registry;

@@ -18,14 +18,14 @@
 #include "halogen/gameplay/job_executor.h"
 #include "halogen/gameplay/skinning.h"
 #include "halogen/render/scene_asset.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::gameplay {
 namespace {
 
 const render::SceneAsset& fox() {
-  static const render::SceneAsset asset = render::load_gltf(sandbox::asset_path("gltf/Fox/Fox.glb"));
+  static const render::SceneAsset asset = render::load_gltf(render::asset_path("gltf/Fox/Fox.glb"));
   return asset;
 }
 
@@ -160,7 +160,7 @@ TEST(Skinning, FoxWeightsAreRenormalisedToOne) {
 }
 
 TEST(Skinning, SimpleSkinVerticesLandWhereTheSpecPutsThem) {
-  const render::SceneAsset asset = render::load_gltf(sandbox::asset_path("gltf/SimpleSkin/SimpleSkin.gltf"));
+  const render::SceneAsset asset = render::load_gltf(render::asset_path("gltf/SimpleSkin/SimpleSkin.gltf"));
   World w(asset);
   w.spawn(0, 1.0f);  // key 3 (1 s): joint 1 turned 90 degrees about z
   AnimationSystem system(w.models);

@@ -20,7 +20,7 @@ add_executable(render_tests
   reference_mode_test.cpp
   smoke_golden_test.cpp
   decal_weapon_test.cpp)
-target_link_libraries(render_tests PRIVATE halogen::testing halogen::sandbox nlohmann_json::nlohmann_json
+target_link_libraries(render_tests PRIVATE halogen::testing nlohmann_json::nlohmann_json
                                            GTest::gtest_main)
 # decal_set_test.cpp checks assets/decals/ against the generator's image code.
 target_link_libraries(render_tests PRIVATE halogen::decal_textures)
@@ -29,7 +29,7 @@ gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" 
 # Window mode needs a display: under ctest it runs inside xvfb-run (package xvfb).
 find_package(glfw3 REQUIRED)
 add_executable(window_test window_test.cpp)
-target_link_libraries(window_test PRIVATE halogen::testing halogen::sandbox glfw GTest::gtest_main)
+target_link_libraries(window_test PRIVATE halogen::testing glfw GTest::gtest_main)
 find_program(XVFB_RUN xvfb-run REQUIRED)
 add_test(NAME Window.DrawsResizesMinimisesAndCloses
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:window_test>)
@@ -40,3 +40,4 @@ add_test(NAME Render.GoldensHoldWithOneLavapipeThread
          COMMAND render_tests --gtest_filter=*Golden*)
 set_tests_properties(Render.GoldensHoldWithOneLavapipeThread PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=1;LP_NUM_THREADS=1" LABELS render)
+

@@ -12,7 +12,7 @@
 #include "decal_textures.h"
 #include "halogen/render/decal_set.h"
 #include "halogen/render/vk_check.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 
 namespace halogen::render {
@@ -26,7 +26,7 @@ uint8_t channel(const HostImage& image, uint32_t x, uint32_t y, uint32_t c) {
 }
 
 TEST(DecalSet, CommittedSetLoadsTheFourKinds) {
-  const DecalSet set = load_decal_set(sandbox::asset_path("decals/decals.json"));
+  const DecalSet set = load_decal_set(render::asset_path("decals/decals.json"));
   ASSERT_EQ(set.kinds.size(), 4u);
   EXPECT_EQ(set.size, 256u);
   const char* names[] = {"bullet_hole", "poster", "crack", "stain"};
@@ -72,7 +72,7 @@ TEST(DecalSet, CommittedTexturesAreTheGeneratorsDeterministicOutput) {
     SCOPED_TRACE(first[i].file);
     EXPECT_EQ(first[i].file, second[i].file);
     EXPECT_TRUE(first[i].image.pixels == second[i].image.pixels);
-    const HostImage committed = read_image(sandbox::asset_path("decals/" + first[i].file));
+    const HostImage committed = read_image(render::asset_path("decals/" + first[i].file));
     ASSERT_EQ(committed.width, first[i].image.width);
     ASSERT_EQ(committed.height, first[i].image.height);
     EXPECT_TRUE(committed.pixels == first[i].image.pixels)

@@ -13,7 +13,7 @@
 #include "halogen/render/procedural.h"
 #include "halogen/render/shared/gbuffer_encoding.h"
 #include "halogen/render/vk_check.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
 
@@ -458,7 +458,7 @@ TEST_F(VulkanTest, FramesWithBadDecalsAreRejectedBeforeRecording) {
 TEST_F(VulkanTest, EachDecalKindOnAWallUnderAMovingLightMatchesGoldens) {
   PipelineCache cache(context(), "");
   DeferredRenderer renderer(context(), cache, {kW, kH});
-  const DecalSet set = load_decal_set(sandbox::asset_path("decals/decals.json"));
+  const DecalSet set = load_decal_set(render::asset_path("decals/decals.json"));
   ASSERT_EQ(set.kinds.size(), 4u);
   renderer.set_decals(set);
   const WallScene wall(glm::vec3(0.55f, 0.53f, 0.5f));

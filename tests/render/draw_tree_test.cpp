@@ -5,7 +5,7 @@
 #include "halogen/render/culling.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/procedural.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 
 namespace halogen::render {
 namespace {
@@ -35,7 +35,7 @@ TEST(Culling, SpheresOutsideTheFrustumAreCulledAndStraddlingOnesKept) {
 }
 
 TEST(DrawTree, LodNodePicksCoarserLevelsAsTheObjectShrinksOnScreen) {
-  SceneAsset asset = load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  SceneAsset asset = load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
   uint32_t mesh = 0;  // the mesh with the most triangles
   for (uint32_t m = 0; m < asset.meshes.size(); ++m)
     if (asset.meshes[m].primitives[0].index_count > asset.meshes[mesh].primitives[0].index_count) mesh = m;

@@ -10,7 +10,7 @@
 
 #include "halogen/render/scene_asset.h"
 #include "halogen/render/vk_check.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 
 namespace halogen::render {
@@ -28,12 +28,12 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
-json helmet_json() { return json::parse(std::ifstream(sandbox::asset_path(kHelmet))); }
+json helmet_json() { return json::parse(std::ifstream(render::asset_path(kHelmet))); }
 
 // Writes `doc` next to copies of the helmet's buffer and textures (unless told otherwise).
 std::string write_helmet_variant(const std::string& name, const json& doc, bool copy_buffer = true) {
   const fs::path dir = scratch(name);
-  const fs::path src = fs::path(sandbox::asset_path(kHelmet)).parent_path();
+  const fs::path src = fs::path(render::asset_path(kHelmet)).parent_path();
   for (const auto& e : fs::directory_iterator(src)) {
     if (e.path().extension() == ".gltf") continue;
     if (e.path().extension() == ".bin" && !copy_buffer) continue;
@@ -51,7 +51,7 @@ bool any_warning_contains(const SceneAsset& s, const std::string& what) {
 }
 
 TEST(GltfLoader, FlightHelmetLoadsWithAllMeshesMaterialsAndTextures) {
-  const SceneAsset s = load_gltf(sandbox::asset_path(kHelmet));
+  const SceneAsset s = load_gltf(render::asset_path(kHelmet));
   EXPECT_TRUE(s.warnings.empty());
   EXPECT_EQ(s.meshes.size(), 6u);
   EXPECT_EQ(s.instances.size(), 6u);
@@ -69,7 +69,7 @@ TEST(GltfLoader, FlightHelmetLoadsWithAllMeshesMaterialsAndTextures) {
 }
 
 TEST(GltfLoader, CornellBoxGlbLoadsAndGetsGeneratedTangents) {
-  const SceneAsset s = load_gltf(sandbox::asset_path("gltf/CornellBox/CornellBox.glb"));
+  const SceneAsset s = load_gltf(render::asset_path("gltf/CornellBox/CornellBox.glb"));
   EXPECT_FALSE(s.meshes.empty());
   EXPECT_FALSE(s.instances.empty());
   for (const Vertex& v : s.vertices) {

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "halogen/render/scene_asset.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 
 namespace halogen::render {
@@ -62,7 +62,7 @@ struct SimpleSkin {
   std::vector<std::vector<uint8_t>> buffers;
 
   SimpleSkin() {
-    doc = json::parse(std::ifstream(sandbox::asset_path(kSimpleSkin)));
+    doc = json::parse(std::ifstream(render::asset_path(kSimpleSkin)));
     for (const json& b : doc["buffers"]) {
       const std::string uri = b["uri"];
       buffers.push_back(decode_base64(uri.substr(uri.find(',') + 1)));
@@ -94,7 +94,7 @@ constexpr std::size_t kRotations = 48;
 
 // The Fox's GLB with its JSON chunk replaced by `doc` (the binary chunk kept).
 std::string write_fox_variant(const std::string& name, const std::function<void(json&)>& edit) {
-  std::ifstream in(sandbox::asset_path(kFox), std::ios::binary);
+  std::ifstream in(render::asset_path(kFox), std::ios::binary);
   std::vector<char> glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   uint32_t json_length;
   std::memcpy(&json_length, glb.data() + 12, 4);
@@ -146,7 +146,7 @@ void expect_unit_weights(const SceneAsset& s) {
 }
 
 TEST(GltfSkin, FoxLoadsItsSkeletonSkinInfluencesAndThreeClips) {
-  const SceneAsset s = load_gltf(sandbox::asset_path(kFox));
+  const SceneAsset s = load_gltf(render::asset_path(kFox));
   EXPECT_TRUE(s.warnings.empty()) << all_warnings(s);
   ASSERT_EQ(s.skins.size(), 1u);
   EXPECT_EQ(s.skins[0].joints.size(), 24u);
@@ -180,7 +180,7 @@ TEST(GltfSkin, FoxLoadsItsSkeletonSkinInfluencesAndThreeClips) {
 }
 
 TEST(GltfSkin, SimpleSkinLoadsAndItsBoundsAreTheRestPoseAsSkinned) {
-  const SceneAsset s = load_gltf(sandbox::asset_path(kSimpleSkin));
+  const SceneAsset s = load_gltf(render::asset_path(kSimpleSkin));
   EXPECT_TRUE(only_material_warning(s)) << all_warnings(s);
   ASSERT_EQ(s.skins.size(), 1u);
   EXPECT_EQ(s.nodes.size(), 3u);  // the mesh node is the joints' parent

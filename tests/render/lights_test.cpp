@@ -14,7 +14,7 @@
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
 #include "halogen/render/shared/gbuffer_encoding.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
 
@@ -93,9 +93,9 @@ TEST_F(VulkanTest, GridOf64SmallPointLightsAt1280x720MatchesGolden) {
 
 TEST_F(VulkanTest, FlightHelmetUnderPointSpotAndSunMatchesGolden) {
   Fixture fx(context());
-  const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  const SceneAsset asset = load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
   const auto scene = fx.renderer.upload(asset);
-  FrameDescription f = sandbox::smoke_frame(asset, *scene, float(kW) / float(kH));
+  FrameDescription f = render::smoke_frame(asset, float(kW) / float(kH));
   f.suns[0].intensity = 0.4f;
   f.lights.push_back(point({0.25f, 0.45f, 0.3f}, 0.6f, {1.0f, 0.45f, 0.2f}, 2.0f));
   LocalLight spot;
@@ -117,7 +117,7 @@ TEST_F(VulkanTest, FlightHelmetUnderPointSpotAndSunMatchesGolden) {
 
 TEST_F(VulkanTest, CornellBoxLitByPointSpotAndSunMatchesGolden) {
   Fixture fx(context());
-  const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/CornellBox/CornellBox.glb"));
+  const SceneAsset asset = load_gltf(render::asset_path("gltf/CornellBox/CornellBox.glb"));
   const auto scene = fx.renderer.upload(asset);
   const Bounds b = asset.world_bounds();
   FrameDescription f;

@@ -6,7 +6,7 @@
 
 #include "halogen/render/scene_description.h"
 #include "halogen/render/vk_check.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 
 namespace halogen::render {
@@ -30,7 +30,7 @@ std::string error_of(const std::string& path) {
 }
 
 TEST(SceneDescription, ExampleSceneLoadsModelsBoxesLightsAndCamera) {
-  const LoadedScene s = load_scene_file(sandbox::asset_path("scenes/helmet_room.json"));
+  const LoadedScene s = load_scene_file(render::asset_path("scenes/helmet_room.json"));
   EXPECT_TRUE(s.asset.warnings.empty());
   EXPECT_EQ(s.asset.meshes.size(), 6u + 3u);  // FlightHelmet's six meshes and three boxes
   EXPECT_EQ(s.lights.size(), 3u);
@@ -46,7 +46,7 @@ TEST(SceneDescription, ExampleSceneLoadsModelsBoxesLightsAndCamera) {
 }
 
 TEST(SceneDescription, SunCascadesAndTheSkyLoadFromTheCourtyardScene) {
-  const LoadedScene s = load_scene_file(sandbox::asset_path("scenes/sun_courtyard.json"));
+  const LoadedScene s = load_scene_file(render::asset_path("scenes/sun_courtyard.json"));
   ASSERT_EQ(s.suns.size(), 1u);
   EXPECT_TRUE(s.suns[0].cast_shadows);
   EXPECT_EQ(s.suns[0].cascades.count, 4u);

@@ -11,7 +11,7 @@
 #include "halogen/render/light_volumes.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
 
@@ -296,7 +296,7 @@ TEST_F(VulkanTest, ShadowFadesWithDistanceAtThreeDistancesMatchingGoldens) {
 TEST_F(VulkanTest, CornellBoxSpotAndPointShadowsMatchGolden) {
   PipelineCache cache(context(), "");
   DeferredRenderer renderer(context(), cache, {kW, kH});
-  const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/CornellBox/CornellBox.glb"));
+  const SceneAsset asset = load_gltf(render::asset_path("gltf/CornellBox/CornellBox.glb"));
   const auto scene = renderer.upload(asset);
   const Bounds b = asset.world_bounds();
   const glm::vec3 centre = 0.5f * (b.min + b.max);

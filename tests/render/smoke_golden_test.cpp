@@ -4,7 +4,7 @@
 
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
 
@@ -16,10 +16,10 @@ using testing::VulkanTest;
 TEST_F(VulkanTest, FlightHelmetLitBySunMatchesGolden) {
   PipelineCache cache(context(), "");
   DeferredRenderer renderer(context(), cache, {640, 360});
-  const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  const SceneAsset asset = load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
   EXPECT_TRUE(asset.warnings.empty()) << asset.warnings.front();
   const auto scene = renderer.upload(asset);
-  const FrameDescription frame = sandbox::smoke_frame(asset, *scene, 640.0f / 360.0f);
+  const FrameDescription frame = render::smoke_frame(asset, 640.0f / 360.0f);
   const FrameStats stats = renderer.render(frame, *scene);
   EXPECT_EQ(stats.draws, 6u);
   EXPECT_GT(stats.triangles, 90000u);
@@ -30,7 +30,7 @@ TEST_F(VulkanTest, FlightHelmetLitBySunMatchesGolden) {
 TEST_F(VulkanTest, EmptyFrameShowsOnlyTheBackground) {
   PipelineCache cache(context(), "");
   DeferredRenderer renderer(context(), cache, {64, 32});
-  const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  const SceneAsset asset = load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
   const auto scene = renderer.upload(asset);
   FrameDescription frame;
   frame.background = glm::vec3(0.5f, 0.25f, 0.0f);

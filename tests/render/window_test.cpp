@@ -7,7 +7,7 @@
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/window.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 
 namespace halogen::render {
 namespace {
@@ -22,7 +22,7 @@ TEST(Window, DrawsResizesMinimisesAndCloses) {
   PipelineCache cache(ctx, "");
   Window window(ctx, "halogen window test", 320, 240);
   DeferredRenderer renderer(ctx, cache, {window.width(), window.height(), window.format()});
-  const SceneAsset asset = load_gltf(sandbox::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  const SceneAsset asset = load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
   const auto scene = renderer.upload(asset);
 
   int drawn = 0;
@@ -30,7 +30,7 @@ TEST(Window, DrawsResizesMinimisesAndCloses) {
     window.poll();
     return window.draw([&](const ExternalTarget& target, uint32_t w, uint32_t h) {
       renderer.resize(w, h);
-      renderer.render_to(sandbox::smoke_frame(asset, *scene, float(w) / float(h)), *scene, target);
+      renderer.render_to(render::smoke_frame(asset, float(w) / float(h)), *scene, target);
       ++drawn;
     });
   };

@@ -13,7 +13,7 @@
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
 #include "halogen/sandbox/replay.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 
 namespace halogen::sandbox {
@@ -35,8 +35,8 @@ DemoRun run_demo(uint32_t workers) {
   jobs::SchedulerConfig config;
   config.threads = workers;
   jobs::JobScheduler jobs(config);
-  Game game(load_level(asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
-  const Replay replay = load_replay(asset_path("replays/demo.hreplay"));
+  Game game(load_level(render::asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
+  const Replay replay = load_replay(render::asset_path("replays/demo.hreplay"));
   DemoRun run;
   const jobs::JobStatus status = jobs.run_main([&] {
     for (const gameplay::PlayerInput& in : replay.inputs) {
@@ -90,7 +90,7 @@ TEST(Game, DemoReplayIsBitIdenticalForOneAndTwoWorkers) {
 
 TEST(Game, UsingTheSwitchByTheDoorTogglesTheLightsUnderTheCatwalk) {
   jobs::JobScheduler jobs(jobs::SchedulerConfig{});
-  Game game(load_level(asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
+  Game game(load_level(render::asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
   ecs::Registry& r = *game.level().registry;
   auto catwalk_lights_on = [&] {
     int on = 0, total = 0;
@@ -124,7 +124,7 @@ TEST(Game, UsingTheSwitchByTheDoorTogglesTheLightsUnderTheCatwalk) {
 // A level's "decals": the set's kinds, the kind a shot leaves, placed decals as entities that
 // live forever; bad entries are refused naming the level file, the entry and the problem.
 TEST(Level, DecalsKeyLoadsTheSetAndPlacesDecals) {
-  const Level industrial = load_level(asset_path("levels/industrial.json"), 16.0f / 9.0f);
+  const Level industrial = load_level(render::asset_path("levels/industrial.json"), 16.0f / 9.0f);
   ASSERT_EQ(industrial.decals.kinds.size(), 4u);
   EXPECT_EQ(industrial.impact_decal, static_cast<uint32_t>(industrial.decals.find("bullet_hole")));
   std::size_t placed = 0, posters = 0;
@@ -137,7 +137,7 @@ TEST(Level, DecalsKeyLoadsTheSetAndPlacesDecals) {
   EXPECT_EQ(placed, 12u);
   EXPECT_EQ(posters, 4u);
 
-  const render::LoadedScene scene = render::load_scene_file(asset_path("scenes/sun_courtyard.json"));
+  const render::LoadedScene scene = render::load_scene_file(render::asset_path("scenes/sun_courtyard.json"));
   const std::string set = R"("set": "../decals/decals.json")";
   const Level ok = make_level(scene, 1.0f, R"({"decals": {)" + set +
                                                R"(, "placed": [{"kind": "stain", "position": [1, 0, 2], "normal": [0, 1, 0], "size": [2, 1]}]}})");
@@ -181,7 +181,7 @@ TEST(Level, DecalsKeyLoadsTheSetAndPlacesDecals) {
 // one idle tick the same view draws the same parts plus the posed Foxes.
 TEST(Game, FrameBeforeTheFirstTickShowsTheLevelAsPlaced) {
   jobs::JobScheduler jobs(jobs::SchedulerConfig{});
-  Game game(load_level(asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
+  Game game(load_level(render::asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
   render::FrameDescription before, after;
   ASSERT_TRUE(jobs.run_main([&] { game.extract(16.0f / 9.0f, before); }).ok());
   const glm::vec3 eye = glm::vec3(game.player().eye_transform()[3]);

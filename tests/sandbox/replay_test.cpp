@@ -15,7 +15,7 @@
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/replay.h"
 #include "halogen/sandbox/replay_runner.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
 
 namespace halogen::sandbox {
@@ -182,7 +182,7 @@ TEST(ReplayFile, ReplaysForAnotherLevelOrOtherSettingsAreRefused) {
   more.push_back({"player.new_knob", 1.0});
   EXPECT_NE(error(r.level, r.level_hash, more).find("without the setting player.new_knob"), std::string::npos);
   // The level as it is now is the one every test replay was recorded in.
-  EXPECT_EQ(level_content_hash(load_level(asset_path(r.level), 1.0f)), r.level_hash)
+  EXPECT_EQ(level_content_hash(load_level(render::asset_path(r.level), 1.0f)), r.level_hash)
       << "assets/levels/industrial.json or its scripts changed: refresh the replays (docs/REPLAYS.md)";
 }
 

@@ -22,7 +22,7 @@
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/procedural.h"
-#include "halogen/sandbox/smoke.h"
+#include "halogen/render/smoke_scene.h"
 
 namespace halogen::gameplay::stability {
 
@@ -32,7 +32,7 @@ constexpr uint32_t kFoxW = 320, kFoxH = 180;
 // vec3) rewritten by `patch(vertex, value)`, written to `out`.
 template <class T, class Patch>
 std::filesystem::path patched_fox(const std::filesystem::path& out, const char* attribute, const Patch& patch) {
-  std::ifstream in(sandbox::asset_path("gltf/Fox/Fox.glb"), std::ios::binary);
+  std::ifstream in(render::asset_path("gltf/Fox/Fox.glb"), std::ios::binary);
   std::vector<char> glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   uint32_t json_length = 0;
   std::memcpy(&json_length, glb.data() + 12, 4);

@@ -45,7 +45,7 @@ TEST_F(NonFiniteInput, NaNAndInfinitePositionsInAGltfAccessorAreReplacedAndTheFr
     if (v % 50 == 25) return glm::vec3(p.x, INFINITY, -INFINITY);
     return p;
   });
-  const render::SceneAsset original = with_floor(render::load_gltf(sandbox::asset_path("gltf/Fox/Fox.glb")));
+  const render::SceneAsset original = with_floor(render::load_gltf(render::asset_path("gltf/Fox/Fox.glb")));
   const render::SceneAsset broken = with_floor(render::load_gltf(file.string()));
   EXPECT_TRUE(any_contains(broken.warnings, file.string(), "non-finite vertex positions replaced"))
       << "the warning must name the file";
@@ -94,7 +94,7 @@ TEST_F(NonFiniteInput, AReplayLookingAndWalkingAbsurdlyFarIsClampedWithAWarningA
   EXPECT_TRUE(any_contains(parsed.warnings, "wild.hreplay", "5 ticks look further than pi"));
   EXPECT_TRUE(any_contains(parsed.warnings, "tick 11", "")) << "the first such tick is named";
 
-  sandbox::Level level = sandbox::load_level(sandbox::asset_path("levels/industrial.json"), 16.0f / 9.0f);
+  sandbox::Level level = sandbox::load_level(render::asset_path("levels/industrial.json"), 16.0f / 9.0f);
   render::PipelineCache cache(context(), "");
   render::RendererDesc desc{kFoxW, kFoxH};
   desc.precision = render::GBufferPrecision::reference;

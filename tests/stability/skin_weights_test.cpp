@@ -46,7 +46,7 @@ class SkinWeights : public testing::VulkanTest {};
 TEST_F(SkinWeights, WeightsNotSummingToOneAreRenormalisedAtTheLoaderAndFramesMatch) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "halogen_skin_weights_test";
   std::filesystem::create_directories(dir);
-  const render::SceneAsset original = with_floor(render::load_gltf(sandbox::asset_path("gltf/Fox/Fox.glb")));
+  const render::SceneAsset original = with_floor(render::load_gltf(render::asset_path("gltf/Fox/Fox.glb")));
   const render::SceneAsset scaled = with_floor(render::load_gltf(
       patched_fox<glm::vec4>(dir / "scaled.glb", "WEIGHTS_0", [](std::size_t v, glm::vec4 w) { return w * kScales[v % 4]; }).string()));
   const render::SceneAsset zeroed = with_floor(render::load_gltf(

@@ -9,7 +9,9 @@
 //
 // Validation: debug builds, ContextDesc::validation or HALOGEN_VALIDATION=1 enable VK_LAYER_KHRONOS_validation
 // and a debug messenger that counts messages by severity (validation_counts()). Tests fail on
-// any error it counts.
+// any error it counts. ContextDesc::sync_validation or HALOGEN_VALIDATION=sync also turns on the
+// layer's synchronization validation (hazards between commands, reported as errors: the ctest
+// label `sync`).
 #pragma once
 
 #include <array>
@@ -33,6 +35,7 @@ inline constexpr bool kValidationByDefault = true;  // debug builds always valid
 
 struct ContextDesc {
   bool validation = kValidationByDefault;
+  bool sync_validation = false;                  // implies validation
   std::string device_name;                       // empty: pick the best device
   std::vector<std::string> instance_extensions;  // e.g. what GLFW needs for a surface
   bool swapchain = false;                        // enable VK_KHR_swapchain on the device

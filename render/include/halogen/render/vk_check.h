@@ -2,18 +2,13 @@
 // message names the call and the result, so a caller can print one clear line and exit.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 
 #include <vulkan/vulkan.h>
 
-namespace halogen::render {
+#include "halogen/render/error.h"
 
-// The one exception type of the render library: bad input, missing driver, Vulkan failures.
-class Error : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace halogen::render {
 
 const char* vk_result_name(VkResult result);
 

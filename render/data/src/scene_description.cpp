@@ -9,8 +9,9 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "halogen/render/draw_tree.h"
+#include "halogen/render/error.h"
 #include "halogen/render/procedural.h"
-#include "halogen/render/vk_check.h"
 
 namespace halogen::render {
 namespace {
@@ -300,14 +301,14 @@ LoadedScene load_scene_file(const std::string& path) {
   return scene;
 }
 
-FrameDescription frame_for_scene(const LoadedScene& scene, const GpuScene& gpu, float aspect) {
+FrameDescription frame_for_scene(const LoadedScene& scene, float aspect) {
   FrameDescription f;
   const glm::mat4 camera_world = glm::inverse(glm::lookAt(scene.camera.position, scene.camera.target,
                                                           std::abs(glm::normalize(scene.camera.target - scene.camera.position).y) > 0.99f
                                                               ? glm::vec3(0, 0, 1)
                                                               : glm::vec3(0, 1, 0)));
   f.view = make_view(camera_world, scene.camera.yfov, aspect, scene.camera.znear, scene.camera.zfar);
-  gpu.append_draws(scene.asset, glm::mat4(1.0f), f.opaque);
+  append_asset_draws(scene.asset, glm::mat4(1.0f), f.opaque);
   f.lights = scene.lights;
   f.suns = scene.suns;
   f.ambient = scene.ambient;

@@ -7,7 +7,7 @@
 #include <meshoptimizer.h>
 
 #include "halogen/render/culling.h"
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 
 namespace halogen::render {
 
@@ -60,6 +60,25 @@ std::vector<uint32_t> primitive_offsets(const SceneAsset& asset) {
   }
   offsets.push_back(n);
   return offsets;
+}
+
+void append_asset_draws(const SceneAsset& asset, const glm::mat4& transform, std::vector<DrawPart>& out) {
+  const std::vector<uint32_t> first = primitive_offsets(asset);
+  for (const InstanceAsset& inst : asset.instances) {
+    const glm::mat4 world = transform * inst.world;
+    const MeshAsset& mesh = asset.meshes.at(inst.mesh);
+    for (uint32_t i = 0; i < mesh.primitives.size(); ++i) {
+      DrawPart part;
+      part.primitive = first[inst.mesh] + i;
+      part.material = mesh.primitives[i].material;
+      part.flags = kDrawShadowCaster;
+      if (asset.materials[part.material].double_sided) part.flags |= kDrawDoubleSided;
+      if (asset.materials[part.material].alpha_mask) part.flags |= kDrawAlphaMask;
+      part.world = world;
+      part.prev_world = world;
+      out.push_back(part);
+    }
+  }
 }
 
 namespace {

@@ -1,13 +1,12 @@
 // Scene description files: JSON that places glTF models, generated boxes, lights, suns and the
 // camera (format in docs/SCENES.md). load_scene_file() merges every model into one SceneAsset
-// so the scene uploads as one GpuScene; frame_for_scene() turns it into a FrameDescription.
+// so the scene uploads as one GpuScene (the Vulkan backend); frame_for_scene() turns it into a FrameDescription.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "halogen/render/frame.h"
-#include "halogen/render/gpu_scene.h"
 #include "halogen/render/scene_asset.h"
 
 namespace halogen::render {
@@ -52,6 +51,6 @@ LoadedScene load_scene_file(const std::string& path);
 // meshes re-indexed).
 void append_asset(SceneAsset& dst, const SceneAsset& src, const glm::mat4& transform);
 
-FrameDescription frame_for_scene(const LoadedScene& scene, const GpuScene& gpu, float aspect);
+FrameDescription frame_for_scene(const LoadedScene& scene, float aspect);
 
 }  // namespace halogen::render

@@ -14,7 +14,7 @@
 
 #include "halogen/render/log.h"
 #include "halogen/render/scene_asset.h"
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 
 namespace halogen::render {
 namespace {

@@ -1,13 +1,15 @@
-// See smoke.h.
-#include "halogen/sandbox/smoke.h"
+// See smoke_scene.h.
+#include "halogen/render/smoke_scene.h"
 
 #include <cstdlib>
 
+#include "halogen/render/draw_tree.h"
+
 #ifndef HALOGEN_DEFAULT_ASSET_DIR
-#error "sandbox/CMakeLists.txt defines HALOGEN_DEFAULT_ASSET_DIR"
+#error "render/data/CMakeLists.txt defines HALOGEN_DEFAULT_ASSET_DIR"
 #endif
 
-namespace halogen::sandbox {
+namespace halogen::render {
 
 std::string asset_path(const std::string& relative) {
   const char* dir = std::getenv("HALOGEN_ASSET_DIR");
@@ -19,8 +21,8 @@ namespace {
 constexpr float kSmokeFov = 0.7f;
 const glm::vec3 kSmokeViewDirection(0.35f, 0.15f, 1.0f);
 
-render::DirectionalLight smoke_sun() {
-  render::DirectionalLight sun;
+DirectionalLight smoke_sun() {
+  DirectionalLight sun;
   sun.direction = glm::normalize(glm::vec3(-0.4f, -0.6f, -0.7f));
   sun.color = glm::vec3(1.0f, 0.96f, 0.9f);
   sun.intensity = 1.6f;
@@ -31,21 +33,21 @@ const glm::vec3 kSmokeBackground(0.18f, 0.2f, 0.24f);
 
 }  // namespace
 
-render::FrameDescription smoke_frame(const render::SceneAsset& asset, const render::GpuScene& scene, float aspect) {
-  render::FrameDescription frame;
-  const render::Bounds b = asset.world_bounds();
-  frame.view = render::frame_bounds(b.min, b.max, kSmokeViewDirection, kSmokeFov, aspect);
-  scene.append_draws(asset, glm::mat4(1.0f), frame.opaque);
+FrameDescription smoke_frame(const SceneAsset& asset, float aspect) {
+  FrameDescription frame;
+  const Bounds b = asset.world_bounds();
+  frame.view = frame_bounds(b.min, b.max, kSmokeViewDirection, kSmokeFov, aspect);
+  append_asset_draws(asset, glm::mat4(1.0f), frame.opaque);
   frame.suns.push_back(smoke_sun());
   frame.ambient = kSmokeAmbient;
   frame.background = kSmokeBackground;
   return frame;
 }
 
-render::LoadedScene smoke_scene(render::SceneAsset asset, float aspect) {
-  render::LoadedScene scene;
-  const render::Bounds b = asset.world_bounds();
-  const render::View v = render::frame_bounds(b.min, b.max, kSmokeViewDirection, kSmokeFov, aspect);
+LoadedScene smoke_scene(SceneAsset asset, float aspect) {
+  LoadedScene scene;
+  const Bounds b = asset.world_bounds();
+  const View v = frame_bounds(b.min, b.max, kSmokeViewDirection, kSmokeFov, aspect);
   const glm::mat4 camera_world = glm::inverse(v.view);
   scene.camera.position = glm::vec3(camera_world[3]);
   scene.camera.target = scene.camera.position - glm::vec3(camera_world[2]);
@@ -59,4 +61,4 @@ render::LoadedScene smoke_scene(render::SceneAsset asset, float aspect) {
   return scene;
 }
 
-}  // namespace halogen::sandbox
+}  // namespace halogen::render

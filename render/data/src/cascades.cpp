@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 
 namespace halogen::render {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 
 namespace halogen::render {
 namespace {

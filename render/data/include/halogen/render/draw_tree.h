@@ -63,6 +63,10 @@ void evaluate_draw_tree(const DrawTree& tree, const glm::mat4& world, const glm:
 // primitives), plus a final entry with the total.
 std::vector<uint32_t> primitive_offsets(const SceneAsset& asset);
 
+// Appends one DrawPart per primitive of every instance in `asset`, placed by `transform`, in the
+// GpuScene numbering (shadow casters; double-sided and alpha-masked from their materials).
+void append_asset_draws(const SceneAsset& asset, const glm::mat4& transform, std::vector<DrawPart>& out);
+
 // A tree that draws every primitive of `mesh` (one parts node).
 DrawTree single_mesh_tree(const SceneAsset& asset, uint32_t mesh);
 

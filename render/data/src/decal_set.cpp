@@ -28,7 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "halogen/render/shared/gbuffer_encoding.h"
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 
 namespace halogen::render {
 namespace {

@@ -8,7 +8,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 
 namespace halogen::render {
 namespace {

@@ -9,7 +9,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 
 namespace halogen::render {
 namespace {

@@ -1,0 +1,41 @@
+# halogen_forbid_links(<target> FORBIDDEN <t>...): fails the configure step when <target> links any
+# of the forbidden targets, directly or through the libraries it links (their LINK_LIBRARIES and
+# INTERFACE_LINK_LIBRARIES, followed to the end). The top-level CMakeLists.txt uses it to keep the
+# Vulkan backend out of gameplay and scripts (docs/ARCHITECTURE.md).
+function(halogen_collect_links target out_var)
+  set(seen "")
+  set(queue ${target})
+  while(queue)
+    list(POP_FRONT queue current)
+    if(current IN_LIST seen OR NOT TARGET ${current})
+      continue()
+    endif()
+    list(APPEND seen ${current})
+    get_target_property(aliased ${current} ALIASED_TARGET)
+    if(aliased)
+      list(APPEND queue ${aliased})
+    endif()
+    foreach(property LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+      get_target_property(links ${current} ${property})
+      if(links)
+        foreach(link IN LISTS links)
+          # $<LINK_ONLY:x> (how CMake records a static library's private links) still links x.
+          string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" link "${link}")
+          list(APPEND queue ${link})
+        endforeach()
+      endif()
+    endforeach()
+  endwhile()
+  set(${out_var} ${seen} PARENT_SCOPE)
+endfunction()
+
+function(halogen_forbid_links target)
+  cmake_parse_arguments(ARG "" "" "FORBIDDEN" ${ARGN})
+  halogen_collect_links(${target} linked)
+  foreach(forbidden IN LISTS ARG_FORBIDDEN)
+    if(forbidden IN_LIST linked)
+      message(FATAL_ERROR "${target} links ${forbidden}, which it must not (docs/ARCHITECTURE.md); "
+                          "it reaches: ${linked}")
+    endif()
+  endforeach()
+endfunction()
