@@ -16,15 +16,27 @@ add_subdirectory(data)
 add_library(halogen_render
   src/context.cpp
   src/deferred_renderer.cpp
+  src/frame_graph.cpp
   src/gpu_resources.cpp
   src/gpu_scene.cpp
   src/pipeline_cache.cpp
   src/pipelines.cpp
   src/vk_check.cpp
   src/window.cpp
+  # The pass modules over their shared frame resources (src/passes/core.h).
+  src/passes/core.cpp
+  src/passes/decal_pass.cpp
+  src/passes/forward_lights.cpp
+  src/passes/geometry_pass.cpp
+  src/passes/light_list.cpp
+  src/passes/lighting_pass.cpp
+  src/passes/shadow_maps.cpp
+  src/passes/sun.cpp
+  src/passes/tiled_lights.cpp
+  src/passes/volume_lights.cpp
 )
 add_library(halogen::render ALIAS halogen_render)
-target_include_directories(halogen_render PUBLIC include)
+target_include_directories(halogen_render PUBLIC include PRIVATE src)
 target_link_libraries(halogen_render
   PUBLIC halogen::render_data Vulkan::Vulkan glm::glm
   PRIVATE glfw)

@@ -126,7 +126,7 @@ void DebugOverlay::build(render::RendererSettings& settings, const OverlayModel&
   ImGui::Text("frame %.2f ms   tick %llu", model.frame_ms, static_cast<unsigned long long>(model.ticks));
   if (model.stats && ImGui::CollapsingHeader("GPU time per pass", ImGuiTreeNodeFlags_DefaultOpen)) {
     for (const render::PassStats& p : model.stats->passes)
-      ImGui::Text("%-12s %s %7.2f ms", p.name, p.recorded ? "ran    " : "skipped", p.gpu_ms);
+      ImGui::Text("%-12s %s %7.2f ms", p.name.c_str(), p.recorded ? "ran    " : "culled ", p.gpu_ms);
     ImGui::Text("draws %u, triangles %llu", model.stats->draws, static_cast<unsigned long long>(model.stats->triangles));
   }
   if (model.stats && ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen)) {

@@ -63,6 +63,7 @@ struct Options {
   bool autopilot = false;  // inputs from the demo autopilot (records the demo replay)
   bool no_pipeline_cache = false;
   bool validation = false;
+  std::string dump_graph;  // headless: the last frame's graph as Graphviz text
   std::string view = "final";
   halogen::render::LightingMethod lighting = halogen::render::LightingMethod::stencil_volumes;
   double speed = 1.0;  // window mode: simulated seconds per real second
@@ -369,6 +370,9 @@ int run(const Options& opt) {
                                     << ", \"cascade_objects_small\": " << extraction.cascade_objects_small
                                     << "},\n\"render\": " << halogen::render::stats_to_json(last) << "}\n";
   std::ofstream(out / "frame.json") << halogen::render::frame_to_json(frame);
+  // The last frame's pass graph (Graphviz: `dot -Tsvg frame_graph.dot`), and where asked.
+  std::ofstream(out / "frame_graph.dot") << renderer.frame_graph_dot();
+  if (!opt.dump_graph.empty()) std::ofstream(opt.dump_graph) << renderer.frame_graph_dot();
   std::printf("wrote %s, %u frames in %s (statistics: %s, summary: %s)\n", png.c_str(), frames_written,
               (out / "frames").c_str(), (out / "stats.json").c_str(), (out / "summary.json").c_str());
   std::printf("objects %u (culled %u), lights %u (culled %u, lit nothing %u)\n", extraction.objects,
@@ -376,7 +380,7 @@ int run(const Options& opt) {
   std::printf("frame time: median %.2f ms over %zu frames at %ux%u (GPU medians: ", median(times), times.size(),
               opt.width, opt.height);
   for (std::size_t i = 0; i < last.passes.size(); ++i)
-    std::printf("%s%s %.2f ms", i ? ", " : "", last.passes[i].name, median(pass_ms[i]));
+    std::printf("%s%s %.2f ms", i ? ", " : "", last.passes[i].name.c_str(), median(pass_ms[i]));
   std::printf("; %u draws, %llu triangles)\n", last.draws, static_cast<unsigned long long>(last.triangles));
   return 0;
 }
@@ -409,6 +413,8 @@ int main(int argc, char** argv) {
   app.add_option("--record", opt.record, "record the run's inputs, one per tick, into this replay file");
   app.add_flag("--autopilot", opt.autopilot, "inputs from the demo autopilot (with --record: makes the demo replay)");
   app.add_flag("--no-pipeline-cache", opt.no_pipeline_cache, "neither read nor write the pipeline cache");
+  app.add_option("--dump-graph", opt.dump_graph,
+                 "headless: write the last frame's pass graph (Graphviz dot) here (always also <out>/frame_graph.dot)");
   app.add_flag("--validation", opt.validation, "enable the Vulkan validation layer (also HALOGEN_VALIDATION=1)");
   app.add_option("--view", opt.view, "what to show: the final image or one G-buffer channel")
       ->check(CLI::IsMember({"final", "albedo", "normals", "spec_power", "spec_intensity", "motion", "depth",

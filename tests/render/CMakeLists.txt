@@ -8,6 +8,7 @@ add_executable(render_tests
   decal_set_test.cpp
   draw_tree_test.cpp
   encoding_test.cpp
+  frame_graph_test.cpp
   image_error_test.cpp
   lights_test.cpp
   lighting_methods_test.cpp
@@ -22,6 +23,10 @@ add_executable(render_tests
   decal_weapon_test.cpp)
 target_link_libraries(render_tests PRIVATE halogen::testing nlohmann_json::nlohmann_json
                                            GTest::gtest_main)
+# The frame graph test's own pass shader, beside the renderer's (the pipelines load from there).
+halogen_add_shaders(render_test_shaders OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tint.frag)
+add_dependencies(render_tests render_test_shaders)
 # decal_set_test.cpp checks assets/decals/ against the generator's image code.
 target_link_libraries(render_tests PRIVATE halogen::decal_textures)
 gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS render)
@@ -41,3 +46,9 @@ add_test(NAME Render.GoldensHoldWithOneLavapipeThread
 set_tests_properties(Render.GoldensHoldWithOneLavapipeThread PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=1;LP_NUM_THREADS=1" LABELS render)
 
+# Synchronization validation (the layer's hazard tracking; the barriers are the frame graph's):
+# the goldens and the frame graph's own tests, every hazard an error that fails the test.
+add_test(NAME Render.GoldensAreCleanUnderSynchronizationValidation
+         COMMAND render_tests --gtest_filter=*Golden*:*FrameGraph*:*CameraInsideALightVolume*:*LightingMethod*)
+set_tests_properties(Render.GoldensAreCleanUnderSynchronizationValidation PROPERTIES
+  ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")

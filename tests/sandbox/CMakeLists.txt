@@ -92,3 +92,10 @@ add_test(NAME Sandbox.WindowModePlaysAReplayMatchingItsRecordedHashes
 # --record writes inputs and state hashes; --replay of that file matches it at every tick.
 add_test(NAME Sandbox.ARecordedRunReplaysMatchingItsHashes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record_then_replay.sh ${sandbox} ${CMAKE_BINARY_DIR}/test-output/sandbox-record)
+
+# The demo replay under synchronization validation (label sync): no hazard in any frame.
+add_test(NAME Sandbox.DemoReplayIsCleanUnderSynchronizationValidation
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "median .* over 361 frames" ${sandbox}
+                 --headless --width 160 --height 90 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-sync)
+set_tests_properties(Sandbox.DemoReplayIsCleanUnderSynchronizationValidation PROPERTIES
+  ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "sandbox;sync")

@@ -84,7 +84,7 @@ std::string frame_to_json(const FrameDescription& f) {
 std::string stats_to_json(const FrameStats& s) {
   json j;
   json passes = json::array();
-  for (const PassStats& p : s.passes) passes.push_back({{"name", p.name}, {"recorded", p.recorded}, {"gpu_ms", p.gpu_ms}});
+  for (const PassStats& p : s.passes) passes.push_back({{"name", p.name}, {"recorded", p.recorded}, {"culled", p.culled}, {"gpu_ms", p.gpu_ms}});
   j["passes"] = passes;
   json lights = json::array();
   for (const LightStats& l : s.lights)

@@ -3,23 +3,31 @@
 // own offscreen target (headless, read back with read_output()) or to a caller's image
 // (a swapchain image, see Window).
 //
-// Passes, in order (each is recorded only when it has work; FrameStats says which ran):
-//   geometry  fill the four render targets + D24S8 (world depth in [kWeaponDepthEnd, 1]); RT0
-//             starts as ambient + emissive, its alpha the intensity; stencil marks decal receivers
-//   weapon    the view-model with its own projection into depths [0, kWeaponDepthEnd]
-//   decals    box volumes blend albedo (and normal, specular) into the G-buffer and fix RT0's
-//             pre-baked light through the intensity channel; depth is never written
-//   light_query  local lights: stencil marks and occlusion queries
-//   sun_shadow  the sun's cascaded shadow maps, 2x2 tiles of one 1024x1024 D16 map
-//   lighting  sky on pixels without geometry; sun: a stencil pre-pass marks pixels with sun occlusion > 0, then a full-screen
-//             triangle at the far plane (depth GREATER: geometry only) shades the marked ones;
-//             then the local lights under conditional rendering (a light reaching the weapon
-//             again with its volume in the weapon's projection and depth range); all additive into RT0
-//   output    RT0 decoded from [0..2] to the display image
+// Each frame is a graph of pass modules (frame_graph.h, render_pass.h; docs/RENDERING.md "The
+// frame graph and its passes"), in the talk's order; passes without work or without a reader
+// are culled, and FrameStats::passes says which ran, which were culled and why:
+//   geometry      fill the four render targets + D24S8 (world depth in [kWeaponDepthEnd, 1]); RT0
+//                 starts as ambient + emissive, its alpha the intensity; stencil marks decal receivers
+//   weapon        the view-model with its own projection into depths [0, kWeaponDepthEnd]
+//   forward_lights  forward multi-pass only: each object again per light
+//   decals        box volumes blend albedo (and normal, specular) into the G-buffer and fix RT0's
+//                 pre-baked light through the intensity channel; depth is never written
+//   light_query   local lights: stencil marks and occlusion queries
+//   sun_reach     the sun pre-pass's test, counted: predicates the cascades
+//   sun_shadow    the sun's cascaded shadow maps, 2x2 tiles of one 1024x1024 D16 map
+//   lighting      sky on pixels without geometry; sun: a stencil pre-pass marks pixels with sun
+//                 occlusion > 0, then a full-screen triangle at the far plane (depth GREATER:
+//                 geometry only) shades the marked ones; then the local lights under conditional
+//                 rendering (a light reaching the weapon again with its volume in the weapon's
+//                 projection and depth range); all additive into RT0
+//   tiled_lights  tiled method only: two compute dispatches
+//   output        RT0 decoded from [0..2] to the display image
+//   overlay       render_to()'s callback (the debug UI)
 #pragma once
 
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "halogen/render/decal_set.h"
 #include "halogen/render/frame.h"
@@ -32,6 +40,7 @@ namespace halogen::render {
 
 class Context;
 class PipelineCache;
+class PassModule;
 
 // What the output pass shows: the final image, or one G-buffer channel (the debug view).
 enum class GBufferView : uint32_t {
@@ -168,6 +177,13 @@ class DeferredRenderer {
   std::vector<uint16_t> read_cascade_map();
 
   RendererSettings& settings() { return settings_; }
+
+  // Adds a pass module to every following frame, after the built-in passes and before the
+  // output pass (render_pass.h: one new file and this line).
+  void add_pass(std::unique_ptr<PassModule> pass);
+  // The last frame's graph as Graphviz text: passes, resources, reads and writes, what was culled
+  // and why (halogen_sandbox --dump-graph).
+  std::string frame_graph_dot() const;
 
   // The decal kinds frames may name (Decal::material indexes set.kinds), uploaded as array
   // textures. Replaces the previous set; until the first, a frame with decals is refused.

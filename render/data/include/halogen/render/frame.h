@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -182,10 +183,13 @@ struct FrameDescription {
 };
 
 // Per-pass GPU time from timestamp queries, and what ran.
+// One pass of the frame graph (DeferredRenderer lists every pass it has, recorded or not).
 struct PassStats {
-  const char* name = "";
+  std::string name;
   bool recorded = false;
-  double gpu_ms = 0.0;
+  // Not recorded: why ("no work: no decals", "no consumer": nothing read what it writes).
+  std::string culled;
+  double gpu_ms = 0.0;  // timestamp queries around the pass, where the device has them
 };
 
 // What happened to each LocalLight of the frame (same order as FrameDescription::lights).

@@ -1,0 +1,449 @@
+// See core.h.
+#include "passes/core.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include <glm/gtc/matrix_inverse.hpp>
+
+#include "halogen/render/shared/gbuffer_encoding.h"
+#include "halogen/render/vk_check.h"
+
+namespace halogen::render {
+
+OwnedDescriptorSetLayout make_set_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayoutBinding> b) {
+  VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  info.bindingCount = static_cast<uint32_t>(b.size());
+  info.pBindings = b.begin();
+  VkDescriptorSetLayout layout;
+  HALOGEN_VK(vkCreateDescriptorSetLayout(ctx.device(), &info, nullptr, &layout));
+  return OwnedDescriptorSetLayout(ctx.device(), layout);
+}
+
+OwnedPipelineLayout make_pipeline_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayout> sets,
+                                         uint32_t push_bytes, VkShaderStageFlags push_stages) {
+  VkPushConstantRange push{push_stages, 0, push_bytes};
+  VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  info.setLayoutCount = static_cast<uint32_t>(sets.size());
+  info.pSetLayouts = sets.begin();
+  info.pushConstantRangeCount = push_bytes ? 1 : 0;
+  info.pPushConstantRanges = &push;
+  VkPipelineLayout layout;
+  HALOGEN_VK(vkCreatePipelineLayout(ctx.device(), &info, nullptr, &layout));
+  return OwnedPipelineLayout(ctx.device(), layout);
+}
+
+OwnedSampler make_sampler(const Context& ctx, VkFilter filter, VkSamplerAddressMode address, bool mips) {
+  VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  info.magFilter = info.minFilter = filter;
+  info.mipmapMode = mips ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  info.addressModeU = info.addressModeV = info.addressModeW = address;
+  info.maxLod = mips ? VK_LOD_CLAMP_NONE : 0.0f;
+  VkSampler sampler;
+  HALOGEN_VK(vkCreateSampler(ctx.device(), &info, nullptr, &sampler));
+  return OwnedSampler(ctx.device(), sampler);
+}
+
+VkRenderingAttachmentInfo color_attachment(VkImageView view, VkAttachmentLoadOp load, VkClearColorValue clear) {
+  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  a.imageView = view;
+  a.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  a.loadOp = load;
+  a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  a.clearValue.color = clear;
+  return a;
+}
+
+void attachment_barrier(VkCommandBuffer cmd) {
+  VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  b.srcStageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                   VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+  b.srcAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  b.dstStageMask = b.srcStageMask;
+  b.dstAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  dep.memoryBarrierCount = 1;
+  dep.pMemoryBarriers = &b;
+  vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+// A depth (or depth-stencil) attachment cleared to `clear_depth` (the far plane: 1, or 0 with
+// reversed Z) when `load` is CLEAR.
+VkRenderingAttachmentInfo depth_attachment(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
+                                           VkAttachmentStoreOp store, float clear_depth) {
+  VkRenderingAttachmentInfo a{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  a.imageView = view;
+  a.imageLayout = layout;
+  a.loadOp = load;
+  a.storeOp = store;
+  a.clearValue.depthStencil = {clear_depth, 0};
+  return a;
+}
+
+void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h, DepthRange range, bool reversed) {
+  constexpr float e = encoding::kWeaponDepthEnd;
+  float min_depth = 0.0f, max_depth = 1.0f;
+  if (range == DepthRange::world) (reversed ? max_depth : min_depth) = reversed ? 1.0f - e : e;
+  if (range == DepthRange::weapon) (reversed ? min_depth : max_depth) = reversed ? 1.0f - e : e;
+  VkViewport vp{0.0f, 0.0f, float(w), float(h), min_depth, max_depth};
+  VkRect2D scissor{{0, 0}, {w, h}};
+  vkCmdSetViewport(cmd, 0, 1, &vp);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+
+namespace {
+bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+}  // namespace
+
+bool is_finite(const LocalLight& l) {
+  return is_finite(l.position) && is_finite(l.color) && is_finite(l.direction) && std::isfinite(l.radius) &&
+         std::isfinite(l.intensity) && std::isfinite(l.inner_angle) && std::isfinite(l.outer_angle) &&
+         std::isfinite(l.min_marked_angular_size) && std::isfinite(l.shadow_fade_start) && std::isfinite(l.shadow_off_size);
+}
+
+const char* idle_lights_reason(const FrameState& f, bool active_method) {
+  return !active_method ? "not the lighting method" : f.has_geometry ? "no local lights" : "no geometry";
+}
+
+Core::Core(const Context& c, const PipelineCache& pc, const RendererDesc& d)
+    : ctx(c), cache(pc), desc(d), reference(d.precision == GBufferPrecision::reference), reversed_z(reference),
+      accumulation_format(reference ? kReferenceAccumulationFormat : kAccumulationFormat),
+      normal_format(reference ? kReferenceNormalFormat : kNormalFormat),
+      depth_format(reference ? kReferenceDepthFormat : c.depth_stencil_format()),
+      far_depth(reversed_z ? 0.0f : 1.0f) {
+  if (reference) {
+    for (VkFormat f : {kReferenceAccumulationFormat, kReferenceNormalFormat, kReferenceDepthFormat}) {
+      VkFormatProperties fp;
+      vkGetPhysicalDeviceFormatProperties(ctx.physical_device(), f, &fp);
+      const VkFormatFeatureFlags need = VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT |
+                                        (f == kReferenceDepthFormat ? VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT
+                                                                    : VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT);
+      if ((fp.optimalTilingFeatures & need) != need)
+        throw Error(std::string("device '") + ctx.info().name + "' cannot render the reference G-buffer (format " +
+                    std::to_string(int(f)) + " unsupported)");
+    }
+  }
+  material_sampler = make_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true);
+  point_sampler = make_sampler(ctx, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, false);
+  decal_sampler = make_sampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, true);
+  {
+    VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    info.magFilter = info.minFilter = VK_FILTER_LINEAR;
+    info.addressModeU = info.addressModeV = info.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+    info.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+    info.compareEnable = VK_TRUE;
+    info.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+    VkSampler sampler;
+    HALOGEN_VK(vkCreateSampler(ctx.device(), &info, nullptr, &sampler));
+    shadow_sampler = OwnedSampler(ctx.device(), sampler);
+  }
+  constexpr VkShaderStageFlags vf = kVertexFragment;
+  constexpr VkShaderStageFlags fs = VK_SHADER_STAGE_FRAGMENT_BIT;
+  constexpr VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+  frame_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, vf | cs, nullptr},
+                                       {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+                                       {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs | cs, nullptr},
+                                       {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs, nullptr}});
+  material_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, fs, nullptr},
+                                          {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 5, fs, nullptr}});
+  gbuffer_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                         {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                         {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                         {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                         {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                         {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs, nullptr},
+                                         {6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
+                                         {7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, fs, nullptr}});
+  geometry_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, 0);
+  static_assert(sizeof(shader::LocalLightData) <= 128 && sizeof(shader::SunLightData) <= 128 &&
+                sizeof(shader::SkyData) <= 128);
+  light_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout}, sizeof(shader::LocalLightData));
+
+  // One pool for every module's sets (each allocates its own through allocate_set).
+  VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 4},
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 12},
+                                  {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16},
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2}};
+  VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pool_info.maxSets = 8;
+  pool_info.poolSizeCount = 4;
+  pool_info.pPoolSizes = sizes;
+  VkDescriptorPool p;
+  HALOGEN_VK(vkCreateDescriptorPool(ctx.device(), &pool_info, nullptr, &p));
+  pool = OwnedDescriptorPool(ctx.device(), p);
+  frame_set = allocate_set(frame_layout);
+  gbuffer_set = allocate_set(gbuffer_layout);
+  view_buffer = Buffer(ctx, sizeof(shader::ViewData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+  draw_capacity = 256;
+  draw_buffer = Buffer(ctx, draw_capacity * sizeof(shader::DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+  write_frame_set(frame_set, draw_buffer);
+  ensure_local_light_capacity(64);
+}
+
+OwnedPipeline Core::make_pipeline(GraphicsPipelineDesc d) const {
+  if (d.specialization.empty()) d.specialization.push_back(0);
+  d.specialization[0] = reference ? 1u : 0u;
+  d.reversed_depth = reversed_z && d.depth_format == depth_format && d.depth_format != VK_FORMAT_UNDEFINED;
+  return create_graphics_pipeline(ctx, cache.handle(), d);
+}
+
+VkDescriptorSet Core::allocate_set(VkDescriptorSetLayout layout) {
+  VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  alloc.descriptorPool = pool;
+  alloc.descriptorSetCount = 1;
+  alloc.pSetLayouts = &layout;
+  VkDescriptorSet set;
+  HALOGEN_VK(vkAllocateDescriptorSets(ctx.device(), &alloc, &set));
+  return set;
+}
+
+void Core::write_buffer_descriptor(VkDescriptorSet set, uint32_t binding, VkDescriptorType type, const Buffer& buffer,
+                                   VkDeviceSize range) const {
+  VkDescriptorBufferInfo info{buffer.handle(), 0, range};
+  VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  w.dstSet = set;
+  w.dstBinding = binding;
+  w.descriptorCount = 1;
+  w.descriptorType = type;
+  w.pBufferInfo = &info;
+  vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
+}
+
+void Core::write_image_descriptor(VkDescriptorSet set, uint32_t binding, VkDescriptorType type, VkSampler sampler,
+                                  VkImageView view, VkImageLayout layout) const {
+  VkDescriptorImageInfo info{sampler, view, layout};
+  VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  w.dstSet = set;
+  w.dstBinding = binding;
+  w.descriptorCount = 1;
+  w.descriptorType = type;
+  w.pImageInfo = &info;
+  vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
+}
+
+void Core::write_frame_set(VkDescriptorSet set, const Buffer& per_draw) const {
+  write_buffer_descriptor(set, 0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, view_buffer, sizeof(shader::ViewData));
+  write_buffer_descriptor(set, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, per_draw, VK_WHOLE_SIZE);
+}
+
+void Core::grow_storage_buffer(Buffer& buffer, VkDeviceSize& capacity, VkDeviceSize bytes, bool host_visible,
+                               VkDescriptorSet set, uint32_t binding) {
+  if (bytes <= capacity) return;
+  capacity = std::max(bytes, capacity * 2);
+  buffer = Buffer(ctx, capacity, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, host_visible);
+  write_buffer_descriptor(set, binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer, VK_WHOLE_SIZE);
+}
+
+void Core::ensure_local_light_capacity(std::size_t lights) {
+  grow_storage_buffer(local_light_buffer, local_light_capacity, lights * sizeof(shader::LocalLightData), true,
+                      frame_set, 2);
+}
+
+void Core::create_targets(uint32_t w, uint32_t h) {
+  const VkFormat formats[kGBufferTargets] = {accumulation_format, normal_format, kMotionSpecFormat, kAlbedoFormat};
+  for (uint32_t i = 0; i < kGBufferTargets; ++i) {
+    ImageDesc d;
+    d.width = w;
+    d.height = h;
+    d.format = formats[i];
+    d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    // RT0 is also the tiled method's storage image: the talk's sRGB target through a UNORM
+    // view (sRGB formats have no storage support), the reference's RGBA16F as it is.
+    if (i == 0) d.storage_format = reference ? accumulation_format : VK_FORMAT_R8G8B8A8_UNORM;
+    gbuffer[i] = Image(ctx, d);
+  }
+  ImageDesc dd;
+  dd.width = w;
+  dd.height = h;
+  dd.format = depth_format;
+  dd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  depth = Image(ctx, dd);
+  ImageDesc od;
+  od.width = w;
+  od.height = h;
+  od.format = kOutputFormat;
+  od.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  output = Image(ctx, od);
+}
+
+void Core::write_target_descriptors() {
+  constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  for (uint32_t i = 1; i < kGBufferTargets; ++i)
+    write_image_descriptor(gbuffer_set, i - 1, t, point_sampler, gbuffer[i].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  write_image_descriptor(gbuffer_set, 3, t, point_sampler, depth.depth_view(), kLightingDepthLayout);
+}
+
+void Core::write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h, const RendererSettings& settings) {
+  shader::ViewData vd{};
+  vd.view = frame.view.view;
+  vd.proj = frame.view.proj;
+  vd.inv_proj = glm::inverse(frame.view.proj);
+  vd.inv_weapon_proj = glm::inverse(frame.view.weapon_proj);
+  vd.viewport = glm::vec4(float(w), float(h), 1.0f / float(w), 1.0f / float(h));
+  vd.ambient = glm::vec4(frame.ambient, 0.0f);
+  // The PCF kernel: the reference takes the largest, 4x4.
+  vd.options = glm::vec4(reference ? 4.0f : float(shadow_kernel_width(settings.shadow_filter_taps)), 0.0f, 0.0f, 0.0f);
+  std::memcpy(view_buffer.mapped(), &vd, sizeof vd);
+
+  // Per draw: the world's parts, then the weapon's (its own projection, this and last frame).
+  const std::size_t draws = frame.opaque.size() + frame.weapon.size();
+  if (draws > draw_capacity) {
+    draw_capacity = std::max<std::size_t>(draws, draw_capacity * 2);
+    draw_buffer = Buffer(ctx, draw_capacity * sizeof(shader::DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    write_frame_set(frame_set, draw_buffer);
+  }
+  auto* out = static_cast<shader::DrawData*>(draw_buffer.mapped());
+  auto write_draws = [&](const std::vector<DrawPart>& parts, const glm::mat4& proj, const glm::mat4& prev_view_proj,
+                         shader::DrawData* o) {
+    const glm::mat4 view_proj = proj * frame.view.view;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      o[i].world_view = frame.view.view * parts[i].world;
+      o[i].world_view_proj = view_proj * parts[i].world;
+      o[i].prev_world_view_proj = prev_view_proj * parts[i].prev_world;
+      o[i].normal_matrix = glm::inverseTranspose(o[i].world_view);
+    }
+  };
+  write_draws(frame.opaque, frame.view.proj, frame.view.prev_view_proj, out);
+  write_draws(frame.weapon, frame.view.weapon_proj, frame.view.prev_weapon_view_proj, out + frame.opaque.size());
+}
+
+// The frame's skinned vertices, then their previous positions (this frame's when the frame has
+// none), into the host-visible per-frame vertex buffer, grown as needed. The previous frame's
+// commands have finished (run() waits on its fence), so the buffer is free.
+void Core::write_skinned_vertices(const FrameDescription& frame) {
+  const std::size_t n = frame.skinned_vertices.size();
+  if (n == 0) return;
+  const VkDeviceSize bytes = VkDeviceSize(n) * (sizeof(Vertex) + sizeof(glm::vec3));
+  if (bytes > skinned_capacity) {
+    skinned_capacity = std::max(bytes, skinned_capacity * 2);
+    skinned_buffer = Buffer(ctx, skinned_capacity, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
+  }
+  skinned_prev_offset = VkDeviceSize(n) * sizeof(Vertex);
+  auto* base = static_cast<std::byte*>(skinned_buffer.mapped());
+  std::memcpy(base, frame.skinned_vertices.data(), n * sizeof(Vertex));
+  auto* prev = reinterpret_cast<glm::vec3*>(base + skinned_prev_offset);
+  if (frame.skinned_prev_positions.size() == n) {
+    std::memcpy(prev, frame.skinned_prev_positions.data(), n * sizeof(glm::vec3));
+  } else {
+    for (std::size_t i = 0; i < n; ++i) prev[i] = frame.skinned_vertices[i].position;
+  }
+}
+
+void Core::bind_scene(VkCommandBuffer cmd, const GpuScene& scene, VkPipelineLayout layout, VkDescriptorSet set) const {
+  const VkDeviceSize zero = 0;
+  const VkBuffer vb = scene.vertices().handle();
+  vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &zero);
+  vkCmdBindIndexBuffer(cmd, scene.indices().handle(), 0, VK_INDEX_TYPE_UINT32);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &set, 0, nullptr);
+}
+
+int32_t Core::bind_part_vertices(VkCommandBuffer cmd, const GpuScene& scene, const DrawPart& part,
+                                 const GpuPrimitive& prim, bool with_prev, int& bound) const {
+  const int source = part.skinned_vertex_offset >= 0 ? 1 : 0;
+  if (source != bound) {
+    const VkBuffer skinned = skinned_buffer.handle();
+    const VkBuffer buffers[2] = {source ? skinned : scene.vertices().handle(), skinned};
+    const VkDeviceSize offsets[2] = {0, skinned_prev_offset};
+    vkCmdBindVertexBuffers(cmd, 0, source && with_prev ? 2 : 1, buffers, offsets);
+    bound = source;
+  }
+  return source ? part.skinned_vertex_offset : prim.vertex_offset;
+}
+
+void Core::bind_draw(VkCommandBuffer cmd, DrawBindings& bound, VkPipeline pso, VkPipelineLayout layout,
+                     const GpuScene& scene, uint32_t material, const glm::mat4& world) const {
+  if (pso != bound.pipeline) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
+    bound.pipeline = pso;
+  }
+  const int mirrored = glm::determinant(glm::mat3(world)) < 0.0f ? 1 : 0;
+  if (mirrored != bound.mirrored) {
+    vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    bound.mirrored = mirrored;
+  }
+  if (material != bound.material) {
+    VkDescriptorSet set = scene.material_set(material);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &set, 0, nullptr);
+    bound.material = material;
+  }
+}
+
+void Core::bind_lighting_sets(VkCommandBuffer cmd) const {
+  VkDescriptorSet sets[] = {frame_set, gbuffer_set};
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, sets, 0, nullptr);
+}
+
+VkRenderingAttachmentInfo Core::depth_read() const {
+  return depth_attachment(depth.view(), kLightingDepthLayout, VK_ATTACHMENT_LOAD_OP_LOAD, VK_ATTACHMENT_STORE_OP_NONE);
+}
+
+void Core::begin_rt0_pass(VkCommandBuffer cmd, const VkRenderingAttachmentInfo* stencil) const {
+  const VkRenderingAttachmentInfo rt0 = color_attachment(gbuffer[0].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
+  const VkRenderingAttachmentInfo depth_att = depth_read();
+  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  info.renderArea = {{0, 0}, {frame.w, frame.h}};
+  info.layerCount = 1;
+  info.colorAttachmentCount = 1;
+  info.pColorAttachments = &rt0;
+  info.pDepthAttachment = &depth_att;
+  info.pStencilAttachment = stencil;
+  vkCmdBeginRendering(cmd, &info);
+}
+
+void Core::begin_gbuffer_load(VkCommandBuffer cmd, const VkRenderingAttachmentInfo& depth_stencil) const {
+  std::array<VkRenderingAttachmentInfo, kGBufferTargets> targets;
+  for (uint32_t i = 0; i < kGBufferTargets; ++i)
+    targets[i] = color_attachment(gbuffer[i].view(), VK_ATTACHMENT_LOAD_OP_LOAD, {});
+  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  info.renderArea = {{0, 0}, {frame.w, frame.h}};
+  info.layerCount = 1;
+  info.colorAttachmentCount = kGBufferTargets;
+  info.pColorAttachments = targets.data();
+  info.pDepthAttachment = info.pStencilAttachment = &depth_stencil;
+  vkCmdBeginRendering(cmd, &info);
+}
+
+GraphicsPipelineDesc Core::fullscreen_light_desc(const char* fragment_shader) const {
+  GraphicsPipelineDesc d;
+  d.layout = light_pipeline_layout;
+  d.vertex_shader = "fullscreen.vert";
+  d.fragment_shader = fragment_shader;
+  d.color_formats = {accumulation_format};
+  d.blend = {additive_blend()};
+  d.depth_format = depth_format;
+  d.stencil_format = depth_format;
+  d.cull = VK_CULL_MODE_NONE;
+  d.depth_test = true;  // the triangle lies on the far plane: GREATER passes where geometry is
+  d.depth_compare = VK_COMPARE_OP_GREATER;
+  return d;
+}
+
+void Core::begin_lighting(VkCommandBuffer cmd, bool clear_stencil) const {
+  VkRenderingAttachmentInfo stencil = depth_read();
+  if (clear_stencil) stencil.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  stencil.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  begin_rt0_pass(cmd, &stencil);
+}
+
+void Core::begin_conditional(VkCommandBuffer cmd, VkBuffer buffer, VkDeviceSize offset) const {
+  VkConditionalRenderingBeginInfoEXT cr{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
+  cr.buffer = buffer;
+  cr.offset = offset;
+  ctx.cmd_begin_conditional_rendering(cmd, &cr);
+}
+
+void Core::copy_queries(VkCommandBuffer cmd, VkQueryPool pool_, uint32_t first, uint32_t count, VkBuffer buffer) const {
+  vkCmdCopyQueryPoolResults(cmd, pool_, first, count, buffer, 0, sizeof(uint32_t), VK_QUERY_RESULT_WAIT_BIT);
+}
+
+OwnedQueryPool Core::make_query_pool(VkQueryType type, uint32_t count) const {
+  VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+  qi.queryType = type;
+  qi.queryCount = count;
+  VkQueryPool q;
+  HALOGEN_VK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &q));
+  return OwnedQueryPool(ctx.device(), q);
+}
+
+}  // namespace halogen::render

@@ -1,0 +1,232 @@
+// Core: what the pass modules share (render/src/passes/). The G-buffer, depth and output targets,
+// the samplers and descriptor layouts every pass binds, the per-frame view and per-draw buffers
+// (set 0 of every pass), the lighting inputs set (set 1 of the light passes and the output), the
+// command helpers that draw DrawParts, and `frame`: the frame being recorded. DeferredRenderer
+// owns one Core and the modules, which each hold a reference to it.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "halogen/render/context.h"
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/render/frame.h"
+#include "halogen/render/frame_graph.h"
+#include "halogen/render/gpu_resources.h"
+#include "halogen/render/gpu_scene.h"
+#include "halogen/render/light_volumes.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/pipelines.h"
+#include "halogen/render/render_pass.h"
+#include "halogen/render/shared/shader_interface.h"
+
+namespace halogen::render {
+
+// RT0 and RT1 in the talk's packing; the reference mode's are RGBA16F and RG32F (gbuffer_encoding.h).
+constexpr VkFormat kAccumulationFormat = VK_FORMAT_R8G8B8A8_SRGB;  // RT0
+constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16_SFLOAT;        // RT1
+constexpr VkFormat kReferenceAccumulationFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kReferenceNormalFormat = VK_FORMAT_R32G32_SFLOAT;
+constexpr VkFormat kReferenceDepthFormat = VK_FORMAT_D32_SFLOAT_S8_UINT;
+constexpr VkFormat kMotionSpecFormat = VK_FORMAT_R8G8B8A8_UNORM;  // RT2
+constexpr VkFormat kAlbedoFormat = VK_FORMAT_R8G8B8A8_SRGB;       // RT3
+constexpr VkFormat kOutputFormat = VK_FORMAT_R8G8B8A8_SRGB;
+constexpr uint32_t kGBufferTargets = 4;
+constexpr VkFormat kShadowFormat = VK_FORMAT_D16_UNORM;  // "Max 1024x1024xD16 shadow map"
+constexpr uint32_t kShadowSize = 1024;                   // the sun's cascade map; the local map's default
+static_assert(3 * kCubeShadowTile <= kShadowSize && 2 * kCubeShadowTile <= kShadowSize);
+static_assert(2 * kCascadeSize == kShadowSize);  // the sun's 2x2 cascade tiles fill one map
+
+// Stencil after the geometry and weapon passes: kDecalReceiverStencil where a decal may land
+// (static world surfaces), 0 elsewhere (kDrawNoDecals parts, the weapon, the sky). The light
+// passes clear it and reuse it for light marking: 1 marks sun-reachable pixels (the sun
+// pre-pass), 2..255 name the local light that marked a pixel; wrapping clears the stencil.
+constexpr uint32_t kDecalReceiverStencil = 1;
+constexpr uint32_t kSunStencilRef = 1;
+constexpr uint32_t kStencilRefs = 254;
+inline uint32_t stencil_ref(std::size_t light) { return static_cast<uint32_t>(light % kStencilRefs) + 2; }
+// Depth is read (tested and sampled) while stencil is written during the light passes.
+constexpr VkImageLayout kLightingDepthLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_STENCIL_ATTACHMENT_OPTIMAL;
+
+// How a light's volume is drawn, decided per light on the CPU.
+enum class VolumeMode { marked, unmarked, inside };
+
+// One local light, prepared on the CPU (LightList): how its volume is drawn and its push constants.
+struct LightDraw {
+  VolumeMode mode = VolumeMode::marked;
+  bool cone = false;
+  int32_t shadow = -1;  // shadow list index when this light renders a shadow map this frame
+  float shadow_strength = 0.0f;
+  shader::LocalLightData push{};
+};
+
+class LocalLighting;
+
+// The frame being recorded: its description, the lights prepared for it, and its graph's
+// resources. Filled by DeferredRenderer each frame before the modules add their passes.
+struct FrameState {
+  const FrameDescription* desc = nullptr;
+  const GpuScene* scene = nullptr;
+  const RendererSettings* settings = nullptr;
+  FrameStats* stats = nullptr;
+  LocalLighting* method = nullptr;  // the settings' lighting method
+  uint32_t w = 0, h = 0;
+  bool has_geometry = false;
+  uint32_t light_count = 0;  // the frame's local lights, 0 without geometry (nothing to light)
+  std::vector<LightDraw> lights;  // per frame light, in order (LightList)
+  // Graph resources of the frame.
+  std::array<ResourceId, kGBufferTargets> gbuffer{};
+  ResourceId depth = 0, display = 0, cascade_map = 0, predicates = 0, sun_predicate = 0;
+  // The display image: the offscreen output or the caller's, and the output pipeline for it.
+  VkImageView display_view = VK_NULL_HANDLE;
+  VkPipeline output_pso = VK_NULL_HANDLE;
+  bool offscreen = true;
+  const std::function<void(VkCommandBuffer)>* overlay = nullptr;
+};
+
+// The depth-range split: world geometry and light volumes in [kWeaponDepthEnd, 1], the weapon
+// in [0, kWeaponDepthEnd]; full-screen triangles on the far plane use the whole range. With
+// reversed Z (the reference mode) the near end is 1: the world in [0, 1 - kWeaponDepthEnd],
+// the weapon above it.
+enum class DepthRange { full, world, weapon };
+
+// What a loop of DrawPart draws has bound, so that it rebinds only what changes.
+struct DrawBindings {
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  uint32_t material = UINT32_MAX;
+  int vertices = 0;   // bind_part_vertices' `bound`
+  int mirrored = -1;  // the front face set: 0 counter-clockwise, 1 clockwise, -1 not yet
+};
+
+OwnedDescriptorSetLayout make_set_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayoutBinding> b);
+OwnedPipelineLayout make_pipeline_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayout> sets,
+                                         uint32_t push_bytes,
+                                         VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT |
+                                                                          VK_SHADER_STAGE_FRAGMENT_BIT);
+OwnedSampler make_sampler(const Context& ctx, VkFilter filter, VkSamplerAddressMode address, bool mips);
+VkRenderingAttachmentInfo color_attachment(VkImageView view, VkAttachmentLoadOp load, VkClearColorValue clear);
+VkRenderingAttachmentInfo depth_attachment(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
+                                           VkAttachmentStoreOp store, float clear_depth = 1.0f);
+// Orders attachment writes of one render pass instance before the next instance's loads and
+// writes of the same attachments, inside one graph pass (a shadow map interrupting the lighting).
+void attachment_barrier(VkCommandBuffer cmd);
+// Viewport over the whole w x h target with the depth range of `range`, and the full scissor.
+void set_viewport(VkCommandBuffer cmd, uint32_t w, uint32_t h, DepthRange range = DepthRange::full,
+                  bool reversed = false);
+bool is_finite(const LocalLight& l);
+// Why a lighting method's own pass has nothing to do this frame.
+const char* idle_lights_reason(const FrameState& f, bool active_method);
+constexpr VkShaderStageFlags kVertexFragment = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+
+class Core {
+ public:
+  Core(const Context& ctx, const PipelineCache& cache, const RendererDesc& desc);
+
+  const Context& ctx;
+  const PipelineCache& cache;
+  RendererDesc desc;
+  // The G-buffer precision (RendererDesc::precision): the talk's packing, or the reference
+  // mode's formats with reversed Z. Shaders see it as specialization constant 0.
+  bool reference;
+  bool reversed_z;
+  VkFormat accumulation_format, normal_format, depth_format;
+  float far_depth;  // what depth is cleared to
+
+  OwnedSampler material_sampler;
+  OwnedSampler point_sampler;
+  OwnedSampler decal_sampler;   // trilinear, clamped: a decal's image never wraps at its edges
+  OwnedSampler shadow_sampler;  // depth compare, each tap a hardware 2x2 PCF; outside the map is lit
+  OwnedDescriptorSetLayout frame_layout;     // set 0: ViewData UBO, DrawData SSBO, lights, forward lists
+  OwnedDescriptorSetLayout material_layout;  // set 1 (geometry): MaterialData + 5 textures
+  OwnedDescriptorSetLayout gbuffer_layout;   // set 1 (lighting): RT1, RT2, RT3, depth, shadows, sun
+  OwnedPipelineLayout geometry_pipeline_layout;
+  OwnedPipelineLayout light_pipeline_layout;  // sky, sun, local lights: LocalLightData push constants
+  OwnedDescriptorPool pool;
+  VkDescriptorSet frame_set = VK_NULL_HANDLE;
+  VkDescriptorSet gbuffer_set = VK_NULL_HANDLE;
+
+  std::array<Image, kGBufferTargets> gbuffer;
+  Image depth;
+  Image output;
+
+  Buffer view_buffer;
+  Buffer draw_buffer;
+  std::size_t draw_capacity = 0;
+  Buffer local_light_buffer;  // LocalLightData per light (set 0, binding 2): tiled and forward
+  VkDeviceSize local_light_capacity = 0;
+  // Skinned DrawParts: the frame's skinned vertices, then their previous positions.
+  Buffer skinned_buffer;
+  VkDeviceSize skinned_capacity = 0;
+  VkDeviceSize skinned_prev_offset = 0;
+
+  FrameState frame;  // the frame being recorded
+
+  // Every G-buffer pipeline through here: the precision as specialization constant 0 (others the
+  // caller sets stay), and the depth test flipped for reversed Z on the G-buffer's depth (shadow
+  // maps keep the standard convention).
+  OwnedPipeline make_pipeline(GraphicsPipelineDesc d) const;
+  VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
+  void write_buffer_descriptor(VkDescriptorSet set, uint32_t binding, VkDescriptorType type, const Buffer& buffer,
+                               VkDeviceSize range) const;
+  void write_image_descriptor(VkDescriptorSet set, uint32_t binding, VkDescriptorType type, VkSampler sampler,
+                              VkImageView view, VkImageLayout layout) const;
+  // A set of the frame layout: binding 0 the view, binding 1 the per-draw array `per_draw`.
+  void write_frame_set(VkDescriptorSet set, const Buffer& per_draw) const;
+  // Grows the storage buffer bound at (set, binding) to at least `bytes` (doubling, so a growing
+  // frame reallocates rarely) and points the descriptor at the new one.
+  void grow_storage_buffer(Buffer& buffer, VkDeviceSize& capacity, VkDeviceSize bytes, bool host_visible,
+                           VkDescriptorSet set, uint32_t binding);
+  void ensure_local_light_capacity(std::size_t lights);
+  void create_targets(uint32_t w, uint32_t h);
+  // Points the G-buffer bindings of the lighting set at the current targets.
+  void write_target_descriptors();
+
+  // Per frame: the view block and per-draw matrices, and the skinned vertices.
+  void write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h, const RendererSettings& settings);
+  void write_skinned_vertices(const FrameDescription& frame);
+
+  // The scene's vertex (binding 0) and index buffers, and `set` as set 0 of `layout`: what
+  // every pass drawing DrawParts starts with.
+  void bind_scene(VkCommandBuffer cmd, const GpuScene& scene, VkPipelineLayout layout, VkDescriptorSet set) const;
+  // Binds the vertex stream `part` reads (the scene's, or the frame's skinned vertices, with
+  // their previous positions at binding 1 when `with_prev`) unless it is bound already
+  // (`bound`: -1 nothing, 0 scene, 1 skinned); returns the vertex offset of its draw.
+  int32_t bind_part_vertices(VkCommandBuffer cmd, const GpuScene& scene, const DrawPart& part,
+                             const GpuPrimitive& prim, bool with_prev, int& bound) const;
+  // Binds `pso`, the material's set (set 1 of `layout`) and the part's winding unless they are
+  // bound already. A mirrored world transform (negative determinant) turns the mesh's
+  // counter-clockwise front faces clockwise on screen (glTF: "the determinant of the node's
+  // global transform defines the winding order").
+  void bind_draw(VkCommandBuffer cmd, DrawBindings& bound, VkPipeline pso, VkPipelineLayout layout,
+                 const GpuScene& scene, uint32_t material, const glm::mat4& world) const;
+  // Binds the frame set and the lighting set (sets 0 and 1 of light_pipeline_layout).
+  void bind_lighting_sets(VkCommandBuffer cmd) const;
+  // Begins a render pass instance over RT0 (loaded) with depth read-only and `stencil` (null:
+  // none) as the stencil attachment: what the forward lights, the sun's reach and the lighting
+  // passes render into.
+  void begin_rt0_pass(VkCommandBuffer cmd, const VkRenderingAttachmentInfo* stencil) const;
+  VkRenderingAttachmentInfo depth_read() const;
+  // A render pass instance over the four G-buffer targets (loaded) and `depth_stencil`: the
+  // weapon (depth written) and decal (depth read-only) passes.
+  void begin_gbuffer_load(VkCommandBuffer cmd, const VkRenderingAttachmentInfo& depth_stencil) const;
+  // A full-screen triangle on the far plane, depth GREATER (geometry only), additive into RT0 with
+  // the lighting sets: the sun's and the full-screen lights' pipelines start from it.
+  GraphicsPipelineDesc fullscreen_light_desc(const char* fragment_shader) const;
+  // The lighting pass's render pass instance over RT0 and the depth-stencil: the stencil cleared
+  // at its start, or loaded when it resumes after a shadow map (the light values must stay
+  // unique until the next wrap). Stored either way: a shadow map may interrupt it.
+  void begin_lighting(VkCommandBuffer cmd, bool clear_stencil) const;
+  uint32_t conditional_rendering() const { return ctx.info().conditional_rendering && ctx.cmd_begin_conditional_rendering; }
+  void begin_conditional(VkCommandBuffer cmd, VkBuffer buffer, VkDeviceSize offset) const;
+  // Copies queries [first, first + count) of `pool` into `buffer`, one uint32 each, for
+  // conditional rendering (the graph orders the copy before the predicates are read).
+  void copy_queries(VkCommandBuffer cmd, VkQueryPool pool, uint32_t first, uint32_t count, VkBuffer buffer) const;
+  OwnedQueryPool make_query_pool(VkQueryType type, uint32_t count) const;
+};
+
+}  // namespace halogen::render

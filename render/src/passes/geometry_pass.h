@@ -1,0 +1,43 @@
+// The geometry pass (the talk's "fill the G-buffer": four render targets and D24S8, RT0 started
+// as ambient + emissive, the stencil marking decal receivers) and the weapon pass (the
+// view-model with its own projection into the first kWeaponDepthEnd of the depth range, so it is
+// in front of every world surface and never clips into walls). Both draw DrawParts with the
+// geometry pipelines, which this module owns.
+#pragma once
+
+#include "passes/core.h"
+
+namespace halogen::render {
+
+class GeometryPass : public PassModule {
+ public:
+  explicit GeometryPass(Core& core);
+  const char* name() const override { return "geometry"; }
+  void add(PassContext& pc) override;
+
+  // The geometry pass's pipeline description for a kind of part (static or skinned, single- or
+  // double-sided); the forward methods derive theirs from it.
+  GraphicsPipelineDesc pipeline_desc(bool skinned, bool double_sided) const;
+  // Draws `parts` (their DrawData from `first_draw` on) with the geometry pipelines, or the
+  // lighting method's (forward single pass); each writes the stencil: kDecalReceiverStencil
+  // unless `receivers` is false or it opts out.
+  void draw_parts(VkCommandBuffer cmd, const std::vector<DrawPart>& parts, uint32_t first_draw, bool receivers);
+
+ private:
+  void record(VkCommandBuffer cmd);
+  Core& core_;
+  OwnedPipeline pipeline_[2][2];  // [skinned][double-sided]
+};
+
+class WeaponPass : public PassModule {
+ public:
+  WeaponPass(Core& core, GeometryPass& geometry) : core_(core), geometry_(geometry) {}
+  const char* name() const override { return "weapon"; }
+  void add(PassContext& pc) override;
+
+ private:
+  Core& core_;
+  GeometryPass& geometry_;
+};
+
+}  // namespace halogen::render

@@ -1,0 +1,55 @@
+// ShadowMaps: depth-only rendering of shadow casters ("Max 1024x1024xD16 shadow map", "reused
+// for all lights"). Owns the local lights' one D16 map (a spot fills it, a point light's six
+// faces take a 3x2 grid), the shadow pipeline with its depth bias, and one buffer of
+// object -> light clip matrices for every shadow draw of the frame: the local lights' lists,
+// then the sun's cascades (SunShadowPass renders those with render_list below).
+#pragma once
+
+#include "passes/core.h"
+
+namespace halogen::render {
+
+class ShadowMaps {
+ public:
+  explicit ShadowMaps(Core& core);
+
+  // The local map at the size the settings ask for (the previous frame has finished).
+  void ensure_size(const RendererSettings& settings);
+  // Per frame: every shadow draw's matrix (lists, then cascades), each list's ShadowData (fade
+  // strength and normal offset of its light, from core.frame.lights).
+  void write(const FrameDescription& frame, const RendererSettings& settings);
+  // A depth-only pass into `map`, cleared, with the shadow pipeline, its bias and the scene's
+  // buffers bound (the map in DEPTH_ATTACHMENT_OPTIMAL); end_pass() ends it.
+  void begin_pass(VkCommandBuffer cmd, const Image& map) const;
+  static void end_pass(VkCommandBuffer cmd) { vkCmdEndRendering(cmd); }
+  // Draws `parts` into the current pass with their matrices from `first_draw` on; `bound` is
+  // Core::bind_part_vertices' (0 after begin_pass).
+  void draw(VkCommandBuffer cmd, const std::vector<DrawPart>& parts, uint32_t first_draw, int& bound) const;
+  // Renders shadow list `list` into the local map, whose layout it changes and restores
+  // (SHADER_READ_ONLY before and after: it interrupts the lighting pass), under `predicate`
+  // (conditional rendering, null: unconditionally) so that a light that lit nothing costs no
+  // shadow draws.
+  void render_list(VkCommandBuffer cmd, int32_t list, const VkConditionalRenderingBeginInfoEXT* predicate);
+  // A size x size D16 map, left in SHADER_READ_ONLY (so the lighting set is valid in frames
+  // without shadows).
+  Image make_map(uint32_t size, VkImageUsageFlags extra_usage) const;
+
+  uint32_t cascade_first_draw(uint32_t cascade) const { return cascade_first_draw_[cascade]; }
+  const Image& map() const { return map_; }
+
+ private:
+  Core& core_;
+  OwnedPipeline pipeline_;
+  VkDescriptorSet frame_set_ = VK_NULL_HANDLE;  // set 0 of the shadow pass: the draw matrices
+  Image map_;
+  uint32_t size_ = kShadowSize;
+  Buffer draw_buffer_;  // mat4 object -> light clip per shadow draw
+  std::size_t draw_capacity_ = 0;
+  Buffer data_buffer_;  // ShadowData per shadow list (the lighting set's binding 5)
+  std::size_t data_capacity_ = 0;
+  std::vector<uint32_t> list_first_draw_;
+  std::array<uint32_t, kMaxCascades> cascade_first_draw_{};
+  void ensure_capacity(std::size_t draws, std::size_t lists);
+};
+
+}  // namespace halogen::render

@@ -1,0 +1,99 @@
+// See light_methods.h: the tiled compute method.
+#include "passes/light_methods.h"
+
+namespace halogen::render {
+namespace {
+
+constexpr uint32_t kTileSize = 16;  // tiled_common.glsl's
+
+// The tiled method's push constants (tiled_common.glsl), for a w x h frame and its lights.
+struct TiledPush {
+  uint32_t light_count, tiles_x, tiles_y, mask_words;
+};
+TiledPush tiled_push(uint32_t w, uint32_t h, uint32_t light_count) {
+  return {light_count, (w + kTileSize - 1) / kTileSize, (h + kTileSize - 1) / kTileSize, (light_count + 31) / 32};
+}
+
+}  // namespace
+
+TiledLights::TiledLights(Core& core) : core_(core) {
+  constexpr VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+  layout_ = make_set_layout(core_.ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
+                                        {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
+                                        {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
+                                        {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
+                                        {4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
+                                        {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}});
+  pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, layout_}, sizeof(TiledPush), cs);
+  set_ = core_.allocate_set(layout_);
+  core_.grow_storage_buffer(tile_masks_, tile_mask_capacity_, 4096, false, set_, 5);
+}
+
+void TiledLights::ensure_pipelines() {
+  if (shade_) return;
+  const uint32_t precision = core_.reference ? 1u : 0u;
+  cull_ = create_compute_pipeline(core_.ctx, core_.cache.handle(), pipeline_layout_, "tiled_cull.comp", {precision});
+  shade_ = create_compute_pipeline(core_.ctx, core_.cache.handle(), pipeline_layout_,
+                                   core_.reference ? "tiled_lights_reference.comp" : "tiled_lights.comp", {precision});
+}
+
+void TiledLights::write_target_descriptors() {
+  constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  for (uint32_t i = 1; i < kGBufferTargets; ++i)
+    core_.write_image_descriptor(set_, i - 1, t, core_.point_sampler, core_.gbuffer[i].view(),
+                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  core_.write_image_descriptor(set_, 3, t, core_.point_sampler, core_.depth.depth_view(), kLightingDepthLayout);
+  core_.write_image_descriptor(set_, 4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_NULL_HANDLE,
+                               core_.gbuffer[0].storage_view(), VK_IMAGE_LAYOUT_GENERAL);
+}
+
+// Every light's LocalLightData (LightList made them) in frame order, and room for the masks.
+void TiledLights::prepare() {
+  const FrameState& f = core_.frame;
+  core_.ensure_local_light_capacity(f.lights.size());
+  auto* out = static_cast<shader::LocalLightData*>(core_.local_light_buffer.mapped());
+  for (std::size_t i = 0; i < f.lights.size(); ++i) out[i] = f.lights[i].push;
+  const TiledPush grid = tiled_push(f.w, f.h, static_cast<uint32_t>(f.lights.size()));
+  core_.grow_storage_buffer(tile_masks_, tile_mask_capacity_,
+                            VkDeviceSize(grid.tiles_x) * grid.tiles_y * grid.mask_words * sizeof(uint32_t), false, set_,
+                            5);
+}
+
+void TiledLights::Pass::add(PassContext& pc) {
+  const FrameState& f = m_.core_.frame;
+  const bool active = f.method == &m_;
+  pc.graph.add_pass(
+      name(),
+      [&](PassBuilder& b) {
+        b.use(f.gbuffer[0], use::storage_compute);
+        for (uint32_t i = 1; i < kGBufferTargets; ++i) b.use(f.gbuffer[i], use::sampled);
+        b.use(f.depth, use::depth_sampled);
+        b.has_work(active && f.light_count > 0, idle_lights_reason(f, active));
+      },
+      [this](VkCommandBuffer cmd) { m_.record(cmd); });
+}
+
+void TiledLights::record(VkCommandBuffer cmd) {
+  const FrameState& f = core_.frame;
+  const TiledPush push = tiled_push(f.w, f.h, f.light_count);
+  VkDescriptorSet sets[] = {core_.frame_set, set_};
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 2, sets, 0, nullptr);
+  vkCmdPushConstants(cmd, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+  const uint32_t tiles = push.tiles_x * push.tiles_y;
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_);
+  vkCmdDispatch(cmd, (tiles + 63) / 64, 1, 1);
+  // The masks, written by the first dispatch, read by the second (inside this pass).
+  VkMemoryBarrier2 masks{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+  masks.srcStageMask = masks.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  masks.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  masks.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
+  VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+  dep.memoryBarrierCount = 1;
+  dep.pMemoryBarriers = &masks;
+  vkCmdPipelineBarrier2(cmd, &dep);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade_);
+  vkCmdDispatch(cmd, (f.w + 7) / 8, (f.h + 7) / 8, 1);
+  f.stats->tiles = tiles;
+}
+
+}  // namespace halogen::render
