@@ -36,7 +36,7 @@ include(HalogenShaders)
 find_package(Threads REQUIRED)
 
 # Libraries, in dependency order. A folder joins the build once it holds its CMakeLists.txt.
-foreach(lib spu_jobs ecs render gameplay scripts sandbox)
+foreach(lib spu_jobs ecs render bake gameplay scripts sandbox)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
     add_subdirectory(${lib})
   endif()

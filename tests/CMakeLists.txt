@@ -2,7 +2,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-foreach(dir support spu_jobs ecs render gameplay scripts sandbox replays stability)
+foreach(dir support spu_jobs ecs render bake gameplay scripts sandbox replays stability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -12,6 +12,8 @@ packages=(
   libglm-dev libglfw3-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libopenimageio-dev
   openimageio-tools  # idiff/oiiotool, handy for inspecting goldens and diffs
   libmeshoptimizer-dev libimgui-dev
+  # CPU ray tracing: ground truth and baking (bake/)
+  libembree-dev
   # engine: scripting, fibers, hashing, CLI, queues
   liblua5.4-dev libboost-context-dev libxxhash-dev libcli11-dev libconcurrentqueue-dev
   # tests, benchmarks, plots, window tests

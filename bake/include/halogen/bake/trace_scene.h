@@ -1,0 +1,92 @@
+// TraceScene: static geometry in an Embree 3 scene, the one ray-query structure of the bake
+// library. Built from a SceneAsset and DrawParts (a frame's opaque parts for ground truth, the
+// asset's rigid instances for baking), each part flattened into world space as one Embree
+// triangle geometry (geometry id = part index). Queries are thread-safe and take no lock, so any
+// number of jobs trace at once. Camera rays skip the back faces of single-sided parts (the
+// geometry pass culls them); every ray skips what an alpha mask cuts away; shadow rays are
+// stopped by both faces (the shadow pass draws both). Used by ground_truth.cpp and the baker.
+//
+// Bad input: a part naming a primitive, material, index or skinned vertex that does not exist
+// throws bake::Error naming the part; a part with a non-finite matrix is left out with a
+// warning; triangles with non-finite or coincident vertices are never hit (Embree skips them).
+// The BVH build runs on the calling thread only (Embree "threads=1"): no thread pool beside the
+// job system's workers, and the same structure whatever the machine.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "halogen/bake/material.h"
+#include "halogen/render/frame.h"
+#include "halogen/render/scene_asset.h"
+
+namespace halogen::bake {
+
+struct Ray {
+  glm::vec3 origin{0.0f};
+  glm::vec3 direction{0.0f, 0.0f, -1.0f};  // need not be unit; t is in its units
+  float tnear = 0.0f;
+  float tfar = std::numeric_limits<float>::infinity();
+};
+
+struct TraceHit {
+  float t = 0.0f;
+  uint32_t part = 0;      // index into the parts the scene was built from
+  uint32_t triangle = 0;  // within the part's primitive
+  glm::vec2 barycentric{0.0f};  // Embree's u, v: weights of the triangle's 2nd and 3rd vertex
+};
+
+// What a hit looks like to shading: world position (from the barycentrics, not origin + t *
+// direction, for precision), the unit geometric normal on the side the ray came from (where
+// shadow rays start), and the material's inputs.
+struct HitPoint {
+  glm::vec3 position{0.0f};
+  glm::vec3 geometric_normal{0.0f, 1.0f, 0.0f};
+  SurfaceInputs inputs;
+  const render::MaterialAsset* material = nullptr;
+};
+
+class TraceScene {
+ public:
+  // `asset` (and `skinned_vertices`) must outlive the scene. Part primitives index the asset's
+  // primitives in GpuScene order (meshes in order, each mesh's primitives in order).
+  TraceScene(const render::SceneAsset& asset, std::span<const render::DrawPart> parts,
+             std::span<const render::Vertex> skinned_vertices = {});
+  ~TraceScene();
+  TraceScene(TraceScene&&) noexcept;
+  TraceScene& operator=(TraceScene&&) noexcept;
+
+  // The frame's opaque parts (skinned ones through the frame's skinned vertices).
+  static TraceScene of_frame(const render::SceneAsset& asset, const render::FrameDescription& frame);
+  // The asset's rigid instances as DrawParts (what GpuScene::append_draws makes), for baking.
+  static std::vector<render::DrawPart> instance_parts(const render::SceneAsset& asset);
+
+  // Closest accepted hit. `camera`: the ray is a primary one (back faces of single-sided parts
+  // are not seen).
+  std::optional<TraceHit> intersect(const Ray& ray, bool camera) const;
+  // Any accepted hit in (tnear, tfar).
+  bool occluded(const Ray& ray) const;
+  HitPoint hit_point(const TraceHit& hit, const glm::vec3& ray_direction) const;
+
+  // A start point for rays leaving `p` on the side of `geometric_normal`: far enough out that
+  // the surface under it is not hit again, scaled with the coordinates' magnitude.
+  static glm::vec3 offset_origin(const glm::vec3& p, const glm::vec3& geometric_normal);
+
+  const render::SceneAsset& asset() const;
+  std::size_t part_count() const;
+  uint64_t triangle_count() const;
+  const std::vector<std::string>& warnings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace halogen::bake

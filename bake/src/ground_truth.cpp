@@ -1,0 +1,244 @@
+// See ground_truth.h. The shading below follows render/shaders/gbuffer.frag, sun.glsl,
+// local_light.frag and sky.frag term by term; the arithmetic they share comes from the same
+// encoding header, compiled here as C++.
+#include "halogen/bake/ground_truth.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "halogen/bake/error.h"
+#include "halogen/bake/tiles.h"
+#include "halogen/render/shared/gbuffer_encoding.h"
+
+namespace halogen::bake {
+namespace {
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// A local light as the renderer's prepare_lights() hands it to the shaders (LocalLightData).
+struct Light {
+  glm::vec3 position{0.0f};
+  float radius = 1.0f;
+  glm::vec3 color{0.0f};
+  bool spot = false;
+  glm::vec3 direction{0.0f, -1.0f, 0.0f};
+  float cos_outer = -1.0f, cos_inner = 1.0f;
+  bool shadowed = false;
+};
+
+struct Sun {
+  glm::vec3 to_light{0.0f, 1.0f, 0.0f};
+  glm::vec3 color{0.0f};
+  bool shadowed = false;
+};
+
+bool is_finite(const render::LocalLight& l) {
+  return finite(l.position) && finite(l.color) && finite(l.direction) && std::isfinite(l.radius) &&
+         std::isfinite(l.intensity) && std::isfinite(l.inner_angle) && std::isfinite(l.outer_angle);
+}
+
+struct Shader {
+  const TraceScene& scene;
+  const render::FrameDescription& frame;
+  const GroundTruthSettings& settings;
+  std::vector<Light> lights;
+  std::vector<Sun> suns;
+  glm::mat4 inv_view{1.0f}, inv_proj{1.0f};
+
+  Shader(const TraceScene& s, const render::FrameDescription& f, const GroundTruthSettings& g) : scene(s), frame(f), settings(g) {
+    inv_view = glm::inverse(frame.view.view);
+    inv_proj = glm::inverse(frame.view.proj);
+    const bool every = settings.visibility == Visibility::every_light;
+    const bool casting = settings.visibility == Visibility::casting_lights;
+    for (const render::LocalLight& l : frame.lights) {
+      if (!is_finite(l)) continue;  // the renderer draws such a light as nothing
+      Light out;
+      out.position = l.position;
+      out.radius = std::max(l.radius, 1e-4f);
+      out.color = l.color * l.intensity;
+      out.spot = l.type == render::LocalLightType::spot;
+      out.direction = glm::length(l.direction) > 1e-6f ? glm::normalize(l.direction) : glm::vec3(0, -1, 0);
+      const float outer = std::clamp(l.outer_angle, 0.0f, 3.14159f);
+      out.cos_outer = std::cos(outer);
+      out.cos_inner = std::cos(std::clamp(l.inner_angle, 0.0f, outer));
+      out.shadowed = every || (casting && l.cast_shadows);
+      lights.push_back(out);
+    }
+    for (const render::DirectionalLight& s : frame.suns) {
+      if (!finite(s.direction) || !finite(s.color) || !std::isfinite(s.intensity) || glm::length(s.direction) <= 0.0f) continue;
+      suns.push_back({-glm::normalize(s.direction), s.color * s.intensity, every || (casting && s.cast_shadows)});
+    }
+  }
+
+  glm::vec3 sky(const glm::vec3& direction) const {
+    if (!frame.sky.enabled) return frame.background;
+    const glm::vec3 dir = glm::normalize(direction);
+    const float up = dir.y;
+    glm::vec3 c = up >= 0.0f ? glm::mix(frame.sky.horizon, frame.sky.zenith, std::sqrt(up))
+                             : glm::mix(frame.sky.horizon, frame.sky.ground, std::sqrt(-up));
+    if (!frame.suns.empty() && frame.sky.sun_disc > 0.0f) {
+      const render::DirectionalLight& sun = frame.suns[0];
+      const float edge = std::cos(frame.sky.sun_disc);
+      const float cos_sun = glm::dot(dir, -glm::normalize(sun.direction));
+      c += sun.color * sun.intensity * glm::smoothstep(edge - 0.0005f, edge + 0.0005f, cos_sun);
+    }
+    return c;
+  }
+
+  // One camera ray through (px, py) in pixels: its light and irradiance; `rays` counts queries.
+  void shade(float px, float py, glm::vec3& light, glm::vec3& irradiance, uint64_t& rays) const {
+    using namespace encoding;
+    const glm::vec2 uv(px / float(settings.width), py / float(settings.height));
+    const glm::vec3 near_view = view_position_from_depth(inv_proj, uv, 0.0f);
+    const glm::vec3 far_view = view_position_from_depth(inv_proj, uv, 1.0f);
+    const glm::vec3 near = glm::vec3(inv_view * glm::vec4(near_view, 1.0f));
+    const glm::vec3 far = glm::vec3(inv_view * glm::vec4(far_view, 1.0f));
+    Ray camera{near, far - near, 0.0f, 1.0f};
+    rays += 1;
+    const std::optional<TraceHit> hit = scene.intersect(camera, true);
+    if (!hit) {
+      light = sky(camera.direction);
+      irradiance = glm::vec3(0.0f);
+      return;
+    }
+    const HitPoint hp = scene.hit_point(*hit, camera.direction);
+    const Surface s = evaluate_surface(scene.asset(), *hp.material, hp.inputs);
+    const glm::vec3 v = hp.inputs.to_eye;
+    light = frame.ambient * (s.albedo + glm::vec3(s.spec_intensity)) * s.occlusion + s.emissive;
+    irradiance = frame.ambient * s.occlusion;
+    const glm::vec3 origin = TraceScene::offset_origin(hp.position, hp.geometric_normal);
+    for (const Sun& sun : suns) {
+      float shadow = 1.0f;
+      if (sun.shadowed && glm::dot(s.normal, sun.to_light) > 0.0f) {
+        rays += 1;
+        shadow = scene.occluded({origin, sun.to_light}) ? 0.0f : 1.0f;
+      }
+      if (settings.material_sun_occlusion) shadow = std::min(shadow, s.sun_occlusion);
+      const glm::vec3 e = sun.color * shadow;
+      light += e * phong(s.albedo, s.spec_intensity, s.spec_power, s.normal, sun.to_light, v);
+      irradiance += e * std::max(glm::dot(s.normal, sun.to_light), 0.0f);
+    }
+    for (const Light& l : lights) {
+      const glm::vec3 to_light = l.position - hp.position;
+      const float distance = glm::length(to_light);
+      const glm::vec3 dir = to_light / std::max(distance, 1e-6f);
+      float attenuation = light_attenuation(distance, l.radius);
+      if (l.spot) attenuation *= spot_falloff(glm::dot(-dir, l.direction), l.cos_outer, l.cos_inner);
+      if (attenuation <= 0.0f) continue;
+      // A light behind the shading normal adds nothing, shadowed or not: no ray for it.
+      if (l.shadowed && glm::dot(s.normal, dir) > 0.0f) {
+        rays += 1;
+        if (scene.occluded({origin, l.position - origin, 0.0f, 1.0f})) continue;
+      }
+      const glm::vec3 e = l.color * attenuation;
+      light += e * phong(s.albedo, s.spec_intensity, s.spec_power, s.normal, dir, v);
+      irradiance += e * std::max(glm::dot(s.normal, dir), 0.0f);
+    }
+  }
+};
+
+}  // namespace
+
+uint8_t linear_to_srgb8(float c) {
+  c = std::clamp(std::isnan(c) ? 0.0f : c, 0.0f, 1.0f);
+  const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+  return static_cast<uint8_t>(std::lround(s * 255.0f));
+}
+
+render::HostImage GroundTruth::light_image() const {
+  render::HostImage img;
+  img.width = width;
+  img.height = height;
+  img.type = render::PixelType::f32;
+  img.pixels.resize(std::size_t(width) * height * 4 * sizeof(float));
+  auto* out = reinterpret_cast<float*>(img.pixels.data());
+  for (std::size_t i = 0; i < light.size(); ++i) {
+    out[4 * i] = light[i].r;
+    out[4 * i + 1] = light[i].g;
+    out[4 * i + 2] = light[i].b;
+    out[4 * i + 3] = 1.0f;
+  }
+  return img;
+}
+
+render::HostImage GroundTruth::display_image() const {
+  render::HostImage img;
+  img.width = width;
+  img.height = height;
+  img.pixels.resize(std::size_t(width) * height * 4);
+  for (std::size_t i = 0; i < light.size(); ++i) {
+    img.pixels[4 * i] = std::byte{linear_to_srgb8(light[i].r)};
+    img.pixels[4 * i + 1] = std::byte{linear_to_srgb8(light[i].g)};
+    img.pixels[4 * i + 2] = std::byte{linear_to_srgb8(light[i].b)};
+    img.pixels[4 * i + 3] = std::byte{255};
+  }
+  return img;
+}
+
+GroundTruth render_ground_truth(jobs::JobScheduler& jobs, const TraceScene& scene, const render::FrameDescription& frame,
+                                const GroundTruthSettings& settings, const RunControl& control) {
+  if (settings.width == 0 || settings.height == 0 || settings.width > 16384 || settings.height > 16384)
+    throw Error("ground truth: size " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+                " is outside 1..16384");
+  if (settings.samples_per_pixel == 0 || settings.samples_per_pixel > 4096)
+    throw Error("ground truth: samples_per_pixel " + std::to_string(settings.samples_per_pixel) + " is outside 1..4096");
+  const auto start = std::chrono::steady_clock::now();
+  const Shader shader(scene, frame, settings);
+  GroundTruth gt;
+  gt.width = settings.width;
+  gt.height = settings.height;
+  gt.light.assign(std::size_t(gt.width) * gt.height, glm::vec3(0.0f));
+  gt.irradiance.assign(gt.light.size(), glm::vec3(0.0f));
+  std::atomic<uint64_t> rays{0};
+  const uint32_t spp = settings.samples_per_pixel;
+  gt.complete = run_tiles(
+      jobs, gt.width, gt.height, settings.tile_size,
+      [&](const Tile& tile) {
+        uint64_t tile_rays = 0;
+        for (uint32_t y = tile.y0; y < tile.y1; ++y)
+          for (uint32_t x = tile.x0; x < tile.x1; ++x) {
+            const uint64_t pixel = uint64_t(y) * gt.width + x;
+            glm::vec3 light(0.0f), irradiance(0.0f);
+            for (uint32_t s = 0; s < spp; ++s) {
+              float jx = 0.5f, jy = 0.5f;
+              if (spp > 1) {
+                uint32_t state = sample_seed(pixel, s, 0);
+                jx = next_uniform(state);
+                jy = next_uniform(state);
+              }
+              glm::vec3 l, e;
+              shader.shade(float(x) + jx, float(y) + jy, l, e, tile_rays);
+              light += l;
+              irradiance += e;
+            }
+            gt.light[pixel] = light / float(spp);
+            gt.irradiance[pixel] = irradiance / float(spp);
+          }
+        rays.fetch_add(tile_rays, std::memory_order_relaxed);
+      },
+      control);
+  gt.rays = rays.load();
+  gt.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return gt;
+}
+
+void write_ground_truth(const GroundTruth& gt, const std::string& stem) {
+  if (!gt.complete) throw Error("ground truth for " + stem + " is incomplete (cancelled); nothing written");
+  for (const auto& [image, ext] : {std::pair{gt.light_image(), std::string(".exr")}, std::pair{gt.display_image(), std::string(".png")}}) {
+    const std::string path = stem + ext, partial = stem + ".partial" + ext;
+    try {
+      render::write_image(image, partial);
+      std::filesystem::rename(partial, path);
+    } catch (const std::exception& e) {
+      std::error_code ignored;
+      std::filesystem::remove(partial, ignored);
+      throw Error("writing " + path + ": " + e.what());
+    }
+  }
+}
+
+}  // namespace halogen::bake
