@@ -2,7 +2,7 @@
 # Figures and the commands that produced them live in docs/BENCHMARKS.md.
 find_package(benchmark REQUIRED)
 
-foreach(dir spu_jobs ecs render gameplay scripts sandbox)
+foreach(dir spu_jobs ecs render bake gameplay scripts sandbox)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -12,3 +12,7 @@ target_link_libraries(halogen_make_decal_textures PRIVATE halogen::decal_texture
 find_package(CLI11 REQUIRED)
 add_executable(halogen_flip flip.cpp)
 target_link_libraries(halogen_flip PRIVATE halogen::render_data CLI11::CLI11)
+
+# halogen_bake: a level's SH light probes, cached next to it by content hash (docs/BAKING.md).
+add_executable(halogen_bake bake_level.cpp)
+target_link_libraries(halogen_bake PRIVATE halogen::bake CLI11::CLI11)

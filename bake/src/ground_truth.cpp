@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "direct_light.h"
 #include "halogen/bake/error.h"
 #include "halogen/bake/tiles.h"
 #include "halogen/render/shared/gbuffer_encoding.h"
@@ -17,76 +18,23 @@
 namespace halogen::bake {
 namespace {
 
-bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
-// A local light as the renderer's prepare_lights() hands it to the shaders (LocalLightData).
-struct Light {
-  glm::vec3 position{0.0f};
-  float radius = 1.0f;
-  glm::vec3 color{0.0f};
-  bool spot = false;
-  glm::vec3 direction{0.0f, -1.0f, 0.0f};
-  float cos_outer = -1.0f, cos_inner = 1.0f;
-  bool shadowed = false;
-};
-
-struct Sun {
-  glm::vec3 to_light{0.0f, 1.0f, 0.0f};
-  glm::vec3 color{0.0f};
-  bool shadowed = false;
-};
-
-bool is_finite(const render::LocalLight& l) {
-  return finite(l.position) && finite(l.color) && finite(l.direction) && std::isfinite(l.radius) &&
-         std::isfinite(l.intensity) && std::isfinite(l.inner_angle) && std::isfinite(l.outer_angle);
-}
-
 struct Shader {
   const TraceScene& scene;
   const render::FrameDescription& frame;
   const GroundTruthSettings& settings;
-  std::vector<Light> lights;
-  std::vector<Sun> suns;
+  detail::DirectLights lights;
   glm::mat4 inv_view{1.0f}, inv_proj{1.0f};
 
-  Shader(const TraceScene& s, const render::FrameDescription& f, const GroundTruthSettings& g) : scene(s), frame(f), settings(g) {
+  Shader(const TraceScene& s, const render::FrameDescription& f, const GroundTruthSettings& g)
+      : scene(s), frame(f), settings(g), lights(f.lights, f.suns, [&g](const auto& light) {
+          return g.visibility == Visibility::every_light || (g.visibility == Visibility::casting_lights && light.cast_shadows);
+        }) {
     inv_view = glm::inverse(frame.view.view);
     inv_proj = glm::inverse(frame.view.proj);
-    const bool every = settings.visibility == Visibility::every_light;
-    const bool casting = settings.visibility == Visibility::casting_lights;
-    for (const render::LocalLight& l : frame.lights) {
-      if (!is_finite(l)) continue;  // the renderer draws such a light as nothing
-      Light out;
-      out.position = l.position;
-      out.radius = std::max(l.radius, 1e-4f);
-      out.color = l.color * l.intensity;
-      out.spot = l.type == render::LocalLightType::spot;
-      out.direction = glm::length(l.direction) > 1e-6f ? glm::normalize(l.direction) : glm::vec3(0, -1, 0);
-      const float outer = std::clamp(l.outer_angle, 0.0f, 3.14159f);
-      out.cos_outer = std::cos(outer);
-      out.cos_inner = std::cos(std::clamp(l.inner_angle, 0.0f, outer));
-      out.shadowed = every || (casting && l.cast_shadows);
-      lights.push_back(out);
-    }
-    for (const render::DirectionalLight& s : frame.suns) {
-      if (!finite(s.direction) || !finite(s.color) || !std::isfinite(s.intensity) || glm::length(s.direction) <= 0.0f) continue;
-      suns.push_back({-glm::normalize(s.direction), s.color * s.intensity, every || (casting && s.cast_shadows)});
-    }
   }
 
   glm::vec3 sky(const glm::vec3& direction) const {
-    if (!frame.sky.enabled) return frame.background;
-    const glm::vec3 dir = glm::normalize(direction);
-    const float up = dir.y;
-    glm::vec3 c = up >= 0.0f ? glm::mix(frame.sky.horizon, frame.sky.zenith, std::sqrt(up))
-                             : glm::mix(frame.sky.horizon, frame.sky.ground, std::sqrt(-up));
-    if (!frame.suns.empty() && frame.sky.sun_disc > 0.0f) {
-      const render::DirectionalLight& sun = frame.suns[0];
-      const float edge = std::cos(frame.sky.sun_disc);
-      const float cos_sun = glm::dot(dir, -glm::normalize(sun.direction));
-      c += sun.color * sun.intensity * glm::smoothstep(edge - 0.0005f, edge + 0.0005f, cos_sun);
-    }
-    return c;
+    return frame.sky.enabled ? detail::sky_radiance(frame.sky, glm::normalize(direction), &frame.suns) : frame.background;
   }
 
   // One camera ray through (px, py) in pixels: its light and irradiance; `rays` counts queries.
@@ -111,33 +59,11 @@ struct Shader {
     light = frame.ambient * (s.albedo + glm::vec3(s.spec_intensity)) * s.occlusion + s.emissive;
     irradiance = frame.ambient * s.occlusion;
     const glm::vec3 origin = TraceScene::offset_origin(hp.position, hp.geometric_normal);
-    for (const Sun& sun : suns) {
-      float shadow = 1.0f;
-      if (sun.shadowed && glm::dot(s.normal, sun.to_light) > 0.0f) {
-        rays += 1;
-        shadow = scene.occluded({origin, sun.to_light}) ? 0.0f : 1.0f;
-      }
-      if (settings.material_sun_occlusion) shadow = std::min(shadow, s.sun_occlusion);
-      const glm::vec3 e = sun.color * shadow;
-      light += e * phong(s.albedo, s.spec_intensity, s.spec_power, s.normal, sun.to_light, v);
-      irradiance += e * std::max(glm::dot(s.normal, sun.to_light), 0.0f);
-    }
-    for (const Light& l : lights) {
-      const glm::vec3 to_light = l.position - hp.position;
-      const float distance = glm::length(to_light);
-      const glm::vec3 dir = to_light / std::max(distance, 1e-6f);
-      float attenuation = light_attenuation(distance, l.radius);
-      if (l.spot) attenuation *= spot_falloff(glm::dot(-dir, l.direction), l.cos_outer, l.cos_inner);
-      if (attenuation <= 0.0f) continue;
-      // A light behind the shading normal adds nothing, shadowed or not: no ray for it.
-      if (l.shadowed && glm::dot(s.normal, dir) > 0.0f) {
-        rays += 1;
-        if (scene.occluded({origin, l.position - origin, 0.0f, 1.0f})) continue;
-      }
-      const glm::vec3 e = l.color * attenuation;
-      light += e * phong(s.albedo, s.spec_intensity, s.spec_power, s.normal, dir, v);
-      irradiance += e * std::max(glm::dot(s.normal, dir), 0.0f);
-    }
+    const float sun_occlusion = settings.material_sun_occlusion ? s.sun_occlusion : 1.0f;
+    lights.gather(scene, hp.position, origin, s.normal, sun_occlusion, rays, [&](const glm::vec3& l, const glm::vec3& e) {
+      light += e * phong(s.albedo, s.spec_intensity, s.spec_power, s.normal, l, v);
+      irradiance += e * std::max(glm::dot(s.normal, l), 0.0f);
+    });
   }
 };
 

@@ -14,24 +14,15 @@ uint64_t tile_count(uint32_t width, uint32_t height, uint32_t tile_size) {
   return uint64_t((width + tile_size - 1) / tile_size) * uint64_t((height + tile_size - 1) / tile_size);
 }
 
-bool run_tiles(jobs::JobScheduler& jobs, uint32_t width, uint32_t height, uint32_t tile_size,
-               const std::function<void(const Tile&)>& fn, const RunControl& control) {
-  tile_size = tile_size == 0 ? kDefaultTileSize : tile_size;
-  const uint32_t across = (width + tile_size - 1) / tile_size;
-  const uint64_t count = tile_count(width, height, tile_size);
+bool run_items(jobs::JobScheduler& jobs, uint64_t count, const std::function<void(uint64_t)>& fn, const RunControl& control) {
   std::atomic<bool> skipped{false};
   auto body = [&](std::size_t first, std::size_t last) {
-    for (std::size_t t = first; t < last; ++t) {
+    for (std::size_t i = first; i < last; ++i) {
       if (control.cancelled()) {
         skipped.store(true, std::memory_order_relaxed);
         return;
       }
-      Tile tile;
-      tile.x0 = uint32_t(t % across) * tile_size;
-      tile.y0 = uint32_t(t / across) * tile_size;
-      tile.x1 = std::min(tile.x0 + tile_size, width);
-      tile.y1 = std::min(tile.y0 + tile_size, height);
-      fn(tile);
+      fn(i);
       if (control.progress) control.progress->advance(1);
     }
   };
@@ -49,8 +40,25 @@ bool run_tiles(jobs::JobScheduler& jobs, uint32_t width, uint32_t height, uint32
     const jobs::JobStatus status = jobs.run_main(run);
     if (!status.ok() && failure.empty()) failure = status.message;
   }
-  if (!failure.empty()) throw Error("ray tracing tiles: " + failure);
+  if (!failure.empty()) throw Error("ray tracing jobs: " + failure);
   return !skipped.load() && !control.cancelled();
+}
+
+bool run_tiles(jobs::JobScheduler& jobs, uint32_t width, uint32_t height, uint32_t tile_size,
+               const std::function<void(const Tile&)>& fn, const RunControl& control) {
+  tile_size = tile_size == 0 ? kDefaultTileSize : tile_size;
+  const uint32_t across = (width + tile_size - 1) / tile_size;
+  return run_items(
+      jobs, tile_count(width, height, tile_size),
+      [&](uint64_t t) {
+        Tile tile;
+        tile.x0 = uint32_t(t % across) * tile_size;
+        tile.y0 = uint32_t(t / across) * tile_size;
+        tile.x1 = std::min(tile.x0 + tile_size, width);
+        tile.y1 = std::min(tile.y0 + tile_size, height);
+        fn(tile);
+      },
+      control);
 }
 
 uint32_t sample_seed(uint64_t pixel, uint32_t sample, uint32_t stream) {

@@ -12,7 +12,7 @@ target_link_libraries(decal_bench PRIVATE halogen::render halogen::sandbox bench
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 add_executable(error_bench error_bench.cpp)
-target_link_libraries(error_bench PRIVATE halogen::render halogen::sandbox CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(error_bench PRIVATE halogen::render halogen::sandbox halogen::bake CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(error_bench PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 
 # The talk's comparison: frame time against light count for the five lighting methods.

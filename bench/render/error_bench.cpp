@@ -5,7 +5,11 @@
 //   - each knob swept alone away from the default.
 // Each row holds the median GPU time (the sum of the passes' timestamps) and wall time over the
 // timed frames, and the image's error against the reference: mean and 99th-percentile FLIP,
-// PSNR and the max 8-bit difference. It also holds the frame's physical floor, measured in the
+// PSNR and the max 8-bit difference. Beside it, the same figures against the ground truth
+// (bake/ground_truth.h: the CPU ray tracer, the same light model with exact visibility for the
+// lights the frame shadows, direct light only): errors the reference mode shares with the
+// default (shadow maps, PCF, cascades, biases) show only there. Decals and the weapon are not
+// traced, so the ground-truth figures compare the setting's frame rendered again without them. It also holds the frame's physical floor, measured in the
 // same run: the G-buffer clear, plus the constant fill per covered pixel, plus one full-screen
 // light's shading per shaded pixel. frame / floor says how far the frame is from what its
 // pixels must cost.
@@ -15,7 +19,7 @@
 // frame), and a grid of 64 small point lights over a floor.
 //
 // Run: build/bench/render/error_bench [--frames 5] [--sizes 1280x720,640x360] [--scenes a,b]
-//        [--out bench/render/results/error_bench.json]
+//        [--out bench/render/results/error_bench.json] [--no-ground-truth] [--ground-truth-dir DIR]
 // Plot: python3 bench/render/plot_error.py bench/render/results/error_bench.json docs/images
 #include <algorithm>
 #include <chrono>
@@ -34,6 +38,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_common.h"
+#include "halogen/bake/ground_truth.h"
+#include "halogen/bake/trace_scene.h"
 #include "halogen/render/cascades.h"
 #include "halogen/render/context.h"
 #include "halogen/render/draw_tree.h"
@@ -220,6 +226,18 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
                          l.shadow_off_size = off;
                          l.shadow_fade_start = off > 0.0f ? off * 2.33f : 0.0f;
                        })});
+    if (shadows) {  // the shadow maps' biases (defaults: constant 2, slope 2.5, normal offset 1.5 texels)
+      for (float b : {0.0f, 1.0f, 4.0f})
+        out.push_back({"shadow_bias_constant", std::to_string(b),
+                       [b](FrameDescription&, render::RendererSettings& s) { s.shadow_bias_constant = b; }});
+      for (float b : {0.0f, 5.0f})
+        out.push_back({"shadow_bias_slope", std::to_string(b),
+                       [b](FrameDescription&, render::RendererSettings& s) { s.shadow_bias_slope = b; }});
+    }
+    if (shadows || f.sun_shadow.count > 0)
+      for (float n : {0.0f, 0.75f, 3.0f})
+        out.push_back({"shadow_normal_offset_texels", std::to_string(n),
+                       [n](FrameDescription&, render::RendererSettings& s) { s.shadow_normal_offset_texels = n; }});
     for (auto m : {render::LightingMethod::full_screen, render::LightingMethod::tiled,
                    render::LightingMethod::forward_single_pass, render::LightingMethod::forward_multi_pass})
       out.push_back({"lighting", render::lighting_method_name(m),
@@ -318,6 +336,37 @@ std::size_t covered_pixels(render::DeferredRenderer& r) {
   return n;
 }
 
+// The frame as the ground truth sees it: no decals, no weapon view-model (neither is traced).
+bool has_untraced(const FrameDescription& f) { return !f.decals.empty() || !f.weapon.empty(); }
+FrameDescription without_untraced(FrameDescription f) {
+  f.decals.clear();
+  f.weapon.clear();
+  return f;
+}
+
+// What the ground-truth figures compare: the image itself, or for a frame with decals or the
+// weapon, the same frame rendered once more without them.
+HostImage traced_comparable(render::DeferredRenderer& r, const FrameDescription& f, const render::GpuScene& scene,
+                            const HostImage& image) {
+  if (!has_untraced(f)) return image;
+  r.render(without_untraced(f), scene);
+  return r.read_output();
+}
+
+bake::GroundTruth ground_truth(jobs::JobScheduler& jobs, const std::string& name, const render::SceneAsset& asset,
+                               const FrameDescription& frame, uint32_t w, uint32_t h) {
+  const FrameDescription f = without_untraced(frame);
+  const bake::TraceScene scene = bake::TraceScene::of_frame(asset, f);
+  bake::GroundTruthSettings gs;
+  gs.width = w;
+  gs.height = h;
+  gs.visibility = bake::Visibility::casting_lights;
+  bake::ProgressBar bar("ground truth " + name, bake::tile_count(w, h, gs.tile_size), bake::ProgressBar::stderr_is_terminal());
+  bake::RunControl control;
+  control.progress = &bar;
+  return bake::render_ground_truth(jobs, scene, f, gs, control);
+}
+
 }  // namespace
 }  // namespace halogen
 
@@ -330,6 +379,10 @@ int main(int argc, char** argv) {
   app.add_option("--sizes", sizes_arg, "WxH,WxH,...");
   app.add_option("--scenes", scenes_arg, "only these scenes (sandbox_courtyard, sandbox_hall, flighthelmet, light_grid_64, lod_field)");
   app.add_option("--out", out, "JSON output");
+  bool no_ground_truth = false;
+  std::string ground_truth_dir;
+  app.add_flag("--no-ground-truth", no_ground_truth, "skip the ray-traced ground truth and its columns");
+  app.add_option("--ground-truth-dir", ground_truth_dir, "write each ground truth there as <scene>_<W>x<H>.exr/.png");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto sizes = bench::parse_sizes(sizes_arg, true);
@@ -344,8 +397,9 @@ int main(int argc, char** argv) {
     if (wanted("lod_field")) scenes.push_back(lod_field_scene());
 
     nlohmann::json rows = nlohmann::json::array();
-    std::printf("%-18s %-9s %-22s %-7s %9s %9s %9s %8s %8s %6s %9s\n", "scene", "size", "knob", "value", "gpu ms", "wall ms",
-                "FLIP", "p99", "PSNR", "max", "x floor");
+    jobs::JobScheduler trace_jobs(jobs::SchedulerConfig{});
+    std::printf("%-18s %-9s %-27s %-9s %8s %8s %8s %7s %6s %4s %7s %8s %6s %4s\n", "scene", "size", "knob", "value", "gpu ms",
+                "wall ms", "FLIP", "p99", "PSNR", "max", "x floor", "GT FLIP", "PSNR", "max");
     for (const auto& [w, h] : sizes) {
       const Floor floor = measure_floor(ctx, cache, w, h, frames);
       std::printf("floor %ux%u: clear %.2f ms, fill %.2f ns/px, one full-screen light %.2f ns/px\n", w, h, floor.clear_ms,
@@ -383,27 +437,52 @@ int main(int argc, char** argv) {
                                                                                      : base;
         const Timed ref_t = time_frames(reference, ref_frame, *ref_scene, frames);
         const HostImage ref_image = reference.read_output();
+        // The ground truth of the reference's frame (nothing skipped, the finest LOD).
+        HostImage gt_image;
+        if (!no_ground_truth) {
+          const bake::GroundTruth gt = ground_truth(trace_jobs, s.name, s.asset, ref_frame, w, h);
+          gt_image = gt.display_image();
+          std::printf("ground truth %s %ux%u: %.2f s, %.2f Mrays\n", s.name.c_str(), w, h, gt.seconds, double(gt.rays) * 1e-6);
+          rows.push_back({{"ground_truth", true}, {"scene", s.name}, {"width", w}, {"height", h}, {"seconds", gt.seconds},
+                          {"rays", gt.rays}, {"workers", trace_jobs.worker_count()}});
+          if (!ground_truth_dir.empty())
+            bake::write_ground_truth(gt, ground_truth_dir + "/" + s.name + "_" + std::to_string(w) + "x" + std::to_string(h));
+        }
         auto emit = [&](const std::string& knob, const std::string& value, const Timed& t, const HostImage& image,
-                        std::size_t covered) {
+                        const HostImage& comparable, std::size_t covered) {
           const render::FlipResult fr = render::flip(ref_image, image);
           const double p = render::psnr(ref_image, image);
           const int md = render::max_channel_difference(ref_image, image);
           const uint64_t shaded = t.last.pixels_shaded + t.last.sun_marked_pixels;
           const double floor_ms = floor.of(covered, shaded);
-          std::printf("%-18s %4ux%-4u %-22s %-7s %9.2f %9.2f %9.5f %8.5f %8.2f %6d %9.2f\n", s.name.c_str(), w, h, knob.c_str(),
+          nlohmann::json row = {{"scene", s.name}, {"width", w}, {"height", h}, {"knob", knob}, {"value", value}, {"gpu_ms", t.gpu},
+                                {"wall_ms", t.wall}, {"flip_mean", fr.mean}, {"flip_p99", fr.p99}, {"psnr", std::isinf(p) ? 999.0 : p},
+                                {"max_diff", md}, {"floor_ms", floor_ms}, {"frame_over_floor", t.gpu / floor_ms},
+                                {"pixels_shaded", shaded}, {"covered_pixels", covered}, {"draws", t.last.draws},
+                                {"shadow_maps", t.last.shadow_maps}, {"cascades", t.last.cascades}};
+          std::printf("%-18s %4ux%-4u %-27s %-9s %8.2f %8.2f %8.5f %7.4f %6.2f %4d %7.2f", s.name.c_str(), w, h, knob.c_str(),
                       value.c_str(), t.gpu, t.wall, fr.mean, fr.p99, std::isinf(p) ? 999.0 : p, md, t.gpu / floor_ms);
+          if (!gt_image.empty()) {
+            const render::FlipResult gf = render::flip(gt_image, comparable);
+            const double gp = render::psnr(gt_image, comparable);
+            const int gm = render::max_channel_difference(gt_image, comparable);
+            std::printf(" %8.5f %6.2f %4d", gf.mean, std::isinf(gp) ? 999.0 : gp, gm);
+            row["gt_flip_mean"] = gf.mean;
+            row["gt_flip_p99"] = gf.p99;
+            row["gt_psnr"] = std::isinf(gp) ? 999.0 : gp;
+            row["gt_max_diff"] = gm;
+          }
+          std::printf("\n");
           std::fflush(stdout);
-          rows.push_back({{"scene", s.name}, {"width", w}, {"height", h}, {"knob", knob}, {"value", value}, {"gpu_ms", t.gpu},
-                          {"wall_ms", t.wall}, {"flip_mean", fr.mean}, {"flip_p99", fr.p99}, {"psnr", std::isinf(p) ? 999.0 : p},
-                          {"max_diff", md}, {"floor_ms", floor_ms}, {"frame_over_floor", t.gpu / floor_ms},
-                          {"pixels_shaded", shaded}, {"covered_pixels", covered}, {"draws", t.last.draws},
-                          {"shadow_maps", t.last.shadow_maps}, {"cascades", t.last.cascades}});
+          rows.push_back(row);
         };
+        auto comparable = [&](render::DeferredRenderer& r, const FrameDescription& f, const render::GpuScene& scene,
+                              const HostImage& image) { return gt_image.empty() ? image : traced_comparable(r, f, scene, image); };
         {
           // The reference's covered pixels come from its reversed depth: background is 0 there.
           std::size_t covered = 0;
           for (float d : reference.read_depth()) covered += d > 0.0f ? 1 : 0;
-          emit("reference", "reference", ref_t, ref_image, covered);
+          emit("reference", "reference", ref_t, ref_image, comparable(reference, ref_frame, *ref_scene, ref_image), covered);
         }
         for (const Setting& setting : settings_for(base, s)) {
           FrameDescription f = base;
@@ -415,12 +494,18 @@ int main(int argc, char** argv) {
             const auto small_scene = small.upload(s.asset);
             if (!s.decals.kinds.empty()) small.set_decals(s.decals);
             const Timed t = time_frames(small, f, *small_scene, frames);
-            emit(setting.knob, setting.value, t, render::resize_image(small.read_output(), w, h), std::size_t(double(covered_pixels(small)) / (setting.scale * setting.scale)));
+            const std::size_t covered = std::size_t(double(covered_pixels(small)) / (setting.scale * setting.scale));
+            const HostImage image = render::resize_image(small.read_output(), w, h);
+            emit(setting.knob, setting.value, t, image,
+                 has_untraced(f) && !gt_image.empty() ? render::resize_image(traced_comparable(small, f, *small_scene, image), w, h) : image,
+                 covered);
             continue;
           }
           talk.settings() = rs;
           const Timed t = time_frames(talk, f, *talk_scene, frames);
-          emit(setting.knob, setting.value, t, talk.read_output(), covered_pixels(talk));
+          const std::size_t covered = covered_pixels(talk);
+          const HostImage image = talk.read_output();
+          emit(setting.knob, setting.value, t, image, comparable(talk, f, *talk_scene, image), covered);
         }
       }
     }

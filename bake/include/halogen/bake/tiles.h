@@ -1,4 +1,4 @@
-// Image-space ray work as jobs: a w x h grid cut into square tiles, each tile one chunk of
+// Ray work as jobs. Image space: a w x h grid cut into square tiles, each tile one chunk of
 // jobs::parallel_for on the fiber scheduler. A tile writes only its own pixels, and whatever
 // is random in it is seeded per pixel (sample_seed), so the image is the same for any worker
 // count and any order the workers take the tiles in. Called by ground_truth.cpp.
@@ -24,6 +24,10 @@ constexpr uint32_t kDefaultTileSize = 16;
 // its message.
 bool run_tiles(jobs::JobScheduler& jobs, uint32_t width, uint32_t height, uint32_t tile_size,
                const std::function<void(const Tile&)>& fn, const RunControl& control = {});
+
+// The same for `count` independent work items (probes' sample blocks, texels' rows): `fn(i)`
+// once per item, progress by one per item.
+bool run_items(jobs::JobScheduler& jobs, uint64_t count, const std::function<void(uint64_t)>& fn, const RunControl& control = {});
 
 // Tiles of a w x h image at `tile_size` (what the progress bar counts).
 uint64_t tile_count(uint32_t width, uint32_t height, uint32_t tile_size);

@@ -1,0 +1,47 @@
+// See level_bake.h.
+#include "halogen/bake/level_bake.h"
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "halogen/bake/error.h"
+#include "halogen/bake/probe_file.h"
+
+namespace halogen::bake {
+namespace {
+
+// The file's "probes": false when it has none; throws naming the entry that is not [x, y, z].
+bool listed_probes(const std::string& path, std::vector<glm::vec3>& out) {
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false, true);
+  if (j.is_discarded() || !j.is_object() || !j.contains("probes")) return false;
+  const nlohmann::json& list = j["probes"];
+  if (!list.is_array()) throw Error("'" + path + "': probes: expected an array of [x, y, z]");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const nlohmann::json& p = list[i];
+    if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+      throw Error("'" + path + "': probes[" + std::to_string(i) + "]: expected [x, y, z]");
+    out.push_back({p[0].get<float>(), p[1].get<float>(), p[2].get<float>()});
+    if (!std::isfinite(out.back().x) || !std::isfinite(out.back().y) || !std::isfinite(out.back().z))
+      throw Error("'" + path + "': probes[" + std::to_string(i) + "]: not finite");
+  }
+  return true;
+}
+
+}  // namespace
+
+LevelBake prepare_level_bake(const std::string& level, const ProbeBakeSettings& settings, float spacing, uint32_t max_probes) {
+  LevelBake b;
+  b.scene = render::load_scene_file(level);
+  b.listed = listed_probes(level, b.positions);
+  if (!b.listed) b.positions = probe_grid(b.scene.asset.world_bounds(), spacing, 0.5f, max_probes);
+  b.lights = {b.scene.lights, b.scene.suns, b.scene.sky, b.scene.background};
+  b.settings = settings;
+  b.content_hash = probe_content_hash(b.scene.asset, b.lights, b.positions, settings);
+  const std::string stem = level.size() > 5 && level.ends_with(".json") ? level.substr(0, level.size() - 5) : level;
+  b.probe_file = stem + ".probes.json";
+  return b;
+}
+
+}  // namespace halogen::bake

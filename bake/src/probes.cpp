@@ -1,0 +1,164 @@
+// See probes.h.
+#include "halogen/bake/probes.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "direct_light.h"
+#include "halogen/bake/error.h"
+#include "halogen/bake/tiles.h"
+
+namespace halogen::bake {
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+constexpr uint32_t kBlock = 64;  // sphere samples per job item
+
+// Builds a frame around n and returns a cosine-distributed direction from (u1, u2).
+glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2) {
+  const glm::vec3 t = glm::normalize(glm::cross(n, std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0)));
+  const glm::vec3 b = glm::cross(n, t);
+  const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
+  return glm::normalize(r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::max(0.0f, 1.0f - u1)) * n);
+}
+
+glm::vec3 sphere_direction(float u, float v) {
+  const float z = 1.0f - 2.0f * u, r = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * v;
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+struct Tracer {
+  const TraceScene& scene;
+  const StaticLights& statics;
+  detail::DirectLights lights;
+
+  Tracer(const TraceScene& s, const StaticLights& l)
+      : scene(s), statics(l), lights(l.lights, l.suns, [](const auto&) { return true; }) {}
+
+  glm::vec3 escaped(const glm::vec3& d) const {
+    return statics.sky.enabled ? detail::sky_radiance(statics.sky, d, nullptr) : statics.background;
+  }
+
+  // Radiance arriving at `origin` from unit direction `d`.
+  glm::vec3 radiance(glm::vec3 origin, glm::vec3 d, uint32_t bounces, uint32_t& rng, uint64_t& rays) const {
+    glm::vec3 sum(0.0f), throughput(1.0f);
+    for (uint32_t depth = 0;; ++depth) {
+      rays += 1;
+      const std::optional<TraceHit> hit = scene.intersect({origin, d}, false);
+      if (!hit) return sum + throughput * escaped(d);
+      const HitPoint hp = scene.hit_point(*hit, d);
+      const Surface s = evaluate_surface(scene.asset(), *hp.material, hp.inputs);
+      const glm::vec3 out = TraceScene::offset_origin(hp.position, hp.geometric_normal);
+      glm::vec3 direct(0.0f);
+      lights.gather(scene, hp.position, out, s.normal, 1.0f, rays,
+                    [&](const glm::vec3& l, const glm::vec3& e) { direct += e * std::max(glm::dot(s.normal, l), 0.0f); });
+      sum += throughput * (s.emissive + s.albedo * direct);
+      if (depth >= bounces) return sum;
+      throughput *= s.albedo;
+      if (std::max({throughput.r, throughput.g, throughput.b}) <= 0.0f) return sum;
+      // The bounce leaves on the side the ray arrived from, around the geometric side's normal.
+      glm::vec3 n = s.normal;
+      if (glm::dot(n, hp.geometric_normal) < 0.0f) n = hp.geometric_normal;
+      const float u1 = next_uniform(rng), u2 = next_uniform(rng);
+      origin = out;
+      d = cosine_direction(n, u1, u2);
+    }
+  }
+
+  // The lights seen from a point in free space, each as a delta of its colour.
+  template <class Fn>
+  void deltas(const glm::vec3& p, uint64_t& rays, Fn&& fn) const {
+    lights.gather(scene, p, p, glm::vec3(0.0f), 1.0f, rays, fn);
+  }
+};
+
+}  // namespace
+
+uint64_t probe_work_items(std::size_t probes, const ProbeBakeSettings& settings) {
+  const auto k = static_cast<uint64_t>(std::ceil(std::sqrt(double(settings.samples))));
+  return uint64_t(probes) * ((k * k + kBlock - 1) / kBlock);
+}
+
+ProbeBake bake_probes(jobs::JobScheduler& jobs, const TraceScene& scene, const StaticLights& statics,
+                      std::span<const glm::vec3> positions, const ProbeBakeSettings& settings, const RunControl& control) {
+  if (settings.samples == 0 || settings.samples > (1u << 24))
+    throw Error("probe bake: samples " + std::to_string(settings.samples) + " is outside 1..16777216");
+  if (settings.bounces > 64) throw Error("probe bake: bounces " + std::to_string(settings.bounces) + " is above 64");
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    if (!detail::finite(positions[i])) throw Error("probe bake: probe " + std::to_string(i) + " has a non-finite position");
+  const auto start = std::chrono::steady_clock::now();
+  const Tracer tracer(scene, statics);
+  const auto k = static_cast<uint32_t>(std::ceil(std::sqrt(double(settings.samples))));
+  const uint32_t samples = k * k;
+  const uint32_t blocks = (samples + kBlock - 1) / kBlock;
+  std::vector<Sh9> partial(positions.size() * blocks);
+  std::vector<uint64_t> block_rays(partial.size(), 0);
+  ProbeBake bake;
+  bake.complete = run_items(
+      jobs, partial.size(),
+      [&](uint64_t item) {
+        const uint64_t probe = item / blocks;
+        const uint32_t block = uint32_t(item % blocks);
+        const glm::vec3 p = positions[probe];
+        Sh9 sh;
+        uint64_t rays = 0;
+        for (uint32_t i = block * kBlock; i < std::min(samples, (block + 1) * kBlock); ++i) {
+          uint32_t rng = sample_seed(probe ^ (uint64_t(settings.seed) << 32), i, 1);
+          const float u = (float(i % k) + next_uniform(rng)) / float(k), v = (float(i / k) + next_uniform(rng)) / float(k);
+          const glm::vec3 d = sphere_direction(u, v);
+          sh_add(sh, d, tracer.radiance(p, d, settings.bounces, rng, rays), 4.0f * kPi / float(samples));
+        }
+        if (block == 0) tracer.deltas(p, rays, [&](const glm::vec3& l, const glm::vec3& e) { sh_add_directional(sh, l, e); });
+        partial[item] = sh;
+        block_rays[item] = rays;
+      },
+      control);
+  bake.probes.resize(positions.size());
+  for (std::size_t i = 0; i < partial.size(); ++i) {  // in block order: the same sum on any worker count
+    bake.probes[i / blocks] += partial[i];
+    bake.rays += block_rays[i];
+  }
+  bake.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return bake;
+}
+
+glm::vec3 traced_cosine_mean(const TraceScene& scene, const StaticLights& statics, const glm::vec3& p, const glm::vec3& n,
+                             uint32_t samples, uint32_t bounces, uint32_t seed) {
+  const Tracer tracer(scene, statics);
+  const glm::vec3 unit = glm::normalize(n);
+  uint64_t rays = 0;
+  glm::vec3 sum(0.0f);
+  const auto k = static_cast<uint32_t>(std::ceil(std::sqrt(double(std::max(samples, 1u)))));
+  for (uint32_t i = 0; i < k * k; ++i) {
+    uint32_t rng = sample_seed(seed, i, 2);
+    const float u1 = (float(i % k) + next_uniform(rng)) / float(k), u2 = (float(i / k) + next_uniform(rng)) / float(k);
+    sum += tracer.radiance(p, cosine_direction(unit, u1, u2), bounces, rng, rays);
+  }
+  glm::vec3 direct(0.0f);
+  tracer.deltas(p, rays, [&](const glm::vec3& l, const glm::vec3& e) { direct += e * std::max(glm::dot(unit, l), 0.0f); });
+  return sum / float(k * k) + direct;
+}
+
+std::vector<glm::vec3> probe_grid(const render::Bounds& bounds, float spacing, float margin, uint32_t max_probes) {
+  glm::vec3 lo = bounds.min + margin, hi = bounds.max - margin;
+  if (!detail::finite(lo) || !detail::finite(hi) || !(spacing > 0.0f) || max_probes == 0) return {};
+  lo = glm::min(lo, (bounds.min + bounds.max) * 0.5f);
+  hi = glm::max(hi, lo);
+  for (;;) {
+    const glm::uvec3 n = glm::uvec3(glm::floor((hi - lo) / spacing)) + 1u;
+    if (uint64_t(n.x) * n.y * n.z <= max_probes) {
+      std::vector<glm::vec3> out;
+      const glm::vec3 offset = ((hi - lo) - glm::vec3(n - 1u) * spacing) * 0.5f;  // centred in the box
+      for (uint32_t z = 0; z < n.z; ++z)
+        for (uint32_t y = 0; y < n.y; ++y)
+          for (uint32_t x = 0; x < n.x; ++x) out.push_back(lo + offset + glm::vec3(x, y, z) * spacing);
+      return out;
+    }
+    spacing *= 1.25f;
+  }
+}
+
+}  // namespace halogen::bake
