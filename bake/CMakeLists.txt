@@ -12,6 +12,7 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 add_library(halogen_bake_lib
   src/ground_truth.cpp
   src/level_bake.cpp
+  src/lightmap.cpp
   src/material.cpp
   src/probe_file.cpp
   src/probes.cpp

@@ -14,66 +14,15 @@
 namespace halogen::bake {
 namespace {
 
-constexpr float kPi = std::numbers::pi_v<float>;
-constexpr uint32_t kBlock = 64;  // sphere samples per job item
-
-// Builds a frame around n and returns a cosine-distributed direction from (u1, u2).
-glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2) {
-  const glm::vec3 t = glm::normalize(glm::cross(n, std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0)));
-  const glm::vec3 b = glm::cross(n, t);
-  const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
-  return glm::normalize(r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::max(0.0f, 1.0f - u1)) * n);
-}
+using detail::cosine_direction;
+using detail::kPi;
+using Tracer = detail::PathTracer;
 
 glm::vec3 sphere_direction(float u, float v) {
   const float z = 1.0f - 2.0f * u, r = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * v;
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
-
-struct Tracer {
-  const TraceScene& scene;
-  const StaticLights& statics;
-  detail::DirectLights lights;
-
-  Tracer(const TraceScene& s, const StaticLights& l)
-      : scene(s), statics(l), lights(l.lights, l.suns, [](const auto&) { return true; }) {}
-
-  glm::vec3 escaped(const glm::vec3& d) const {
-    return statics.sky.enabled ? detail::sky_radiance(statics.sky, d, nullptr) : statics.background;
-  }
-
-  // Radiance arriving at `origin` from unit direction `d`.
-  glm::vec3 radiance(glm::vec3 origin, glm::vec3 d, uint32_t bounces, uint32_t& rng, uint64_t& rays) const {
-    glm::vec3 sum(0.0f), throughput(1.0f);
-    for (uint32_t depth = 0;; ++depth) {
-      rays += 1;
-      const std::optional<TraceHit> hit = scene.intersect({origin, d}, false);
-      if (!hit) return sum + throughput * escaped(d);
-      const HitPoint hp = scene.hit_point(*hit, d);
-      const Surface s = evaluate_surface(scene.asset(), *hp.material, hp.inputs);
-      const glm::vec3 out = TraceScene::offset_origin(hp.position, hp.geometric_normal);
-      glm::vec3 direct(0.0f);
-      lights.gather(scene, hp.position, out, s.normal, 1.0f, rays,
-                    [&](const glm::vec3& l, const glm::vec3& e) { direct += e * std::max(glm::dot(s.normal, l), 0.0f); });
-      sum += throughput * (s.emissive + s.albedo * direct);
-      if (depth >= bounces) return sum;
-      throughput *= s.albedo;
-      if (std::max({throughput.r, throughput.g, throughput.b}) <= 0.0f) return sum;
-      // The bounce leaves on the side the ray arrived from, around the geometric side's normal.
-      glm::vec3 n = s.normal;
-      if (glm::dot(n, hp.geometric_normal) < 0.0f) n = hp.geometric_normal;
-      const float u1 = next_uniform(rng), u2 = next_uniform(rng);
-      origin = out;
-      d = cosine_direction(n, u1, u2);
-    }
-  }
-
-  // The lights seen from a point in free space, each as a delta of its colour.
-  template <class Fn>
-  void deltas(const glm::vec3& p, uint64_t& rays, Fn&& fn) const {
-    lights.gather(scene, p, p, glm::vec3(0.0f), 1.0f, rays, fn);
-  }
-};
+constexpr uint32_t kBlock = 64;  // sphere samples per job item
 
 }  // namespace
 

@@ -309,6 +309,23 @@ glm::vec3 TraceScene::offset_origin(const glm::vec3& p, const glm::vec3& n) {
   return out;
 }
 
+uint32_t TraceScene::part_triangles(std::size_t part) const {
+  const auto& p = impl_->parts.at(part);
+  return p ? static_cast<uint32_t>(p->indices.size() / 3) : 0;
+}
+
+std::array<glm::vec3, 3> TraceScene::triangle_positions(std::size_t part, uint32_t triangle) const {
+  const PartData& p = *impl_->parts.at(part);
+  const uint32_t* t = &p.indices.at(3 * std::size_t(triangle));
+  return {p.position(t[0]), p.position(t[1]), p.position(t[2])};
+}
+
+std::array<uint32_t, 3> TraceScene::triangle_indices(std::size_t part, uint32_t triangle) const {
+  const PartData& p = *impl_->parts.at(part);
+  const uint32_t* t = &p.indices.at(3 * std::size_t(triangle));
+  return {t[0], t[1], t[2]};
+}
+
 const render::SceneAsset& TraceScene::asset() const { return *impl_->asset; }
 std::size_t TraceScene::part_count() const { return impl_->parts.size(); }
 uint64_t TraceScene::triangle_count() const { return impl_->triangles; }

@@ -13,6 +13,7 @@
 // job system's workers, and the same structure whatever the machine.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -78,6 +79,13 @@ class TraceScene {
   // A start point for rays leaving `p` on the side of `geometric_normal`: far enough out that
   // the surface under it is not hit again, scaled with the coordinates' magnitude.
   static glm::vec3 offset_origin(const glm::vec3& p, const glm::vec3& geometric_normal);
+
+  // A part's triangles as traced (world space). 0 for a part left out (non-finite matrix).
+  uint32_t part_triangles(std::size_t part) const;
+  // Triangle `triangle` of `part`: its world positions and the vertex indices (relative to the
+  // primitive) they came from, for charts that follow the mesh's shared edges.
+  std::array<glm::vec3, 3> triangle_positions(std::size_t part, uint32_t triangle) const;
+  std::array<uint32_t, 3> triangle_indices(std::size_t part, uint32_t triangle) const;
 
   const render::SceneAsset& asset() const;
   std::size_t part_count() const;
