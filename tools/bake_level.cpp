@@ -1,11 +1,16 @@
-// halogen_bake: bakes a level's (or any scene file's) light probes with the CPU ray tracer
-// (bake/probes.h) and writes them next to it as <level>.probes.json, unless the file there
-// already holds a bake of the same content (bake/probe_file.h: the content hash). Probe
-// positions come from the file's top-level "probes" list ([[x, y, z], ...]); a file without one
-// gets an automatic grid over its geometry's bounds. Ctrl-C stops the bake and writes nothing.
+// halogen_bake: bakes a level's (or any scene file's) static light with the CPU ray tracer and
+// writes it next to the level, unless what is there already holds a bake of the same content
+// (bake/probe_file.h: content hashes):
+//   - SH light probes (bake/probes.h) into <level>.probes.json. Positions come from the file's
+//     top-level "probes" list ([[x, y, z], ...]); a file without one gets an automatic grid over
+//     its geometry's bounds;
+//   - lightmaps with per-texel sun occlusion (bake/lightmap.h) for the file's boxes, into
+//     <level>.lightmap.json and <level>.lightmap_<page>.exr.
+// Ctrl-C stops the bake and writes nothing more (every file goes through a rename).
 //
 //   halogen_bake assets/levels/industrial.json [--samples 1024] [--bounces 2] [--spacing 4]
-//                [--max-probes 4096] [--out PATH] [--force] [--no-progress]
+//                [--max-probes 4096] [--texels-per-metre 4] [--lightmap-samples 64]
+//                [--no-lightmaps] [--out PATH] [--force] [--no-progress]
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -16,6 +21,7 @@
 
 #include "halogen/bake/error.h"
 #include "halogen/bake/level_bake.h"
+#include "halogen/bake/lightmap.h"
 #include "halogen/bake/probe_file.h"
 #include "halogen/bake/probes.h"
 #include "halogen/bake/trace_scene.h"
@@ -23,81 +29,133 @@
 
 namespace {
 
+using namespace halogen;
+
 std::atomic<bool> g_cancel{false};
 
 void on_interrupt(int) { g_cancel.store(true); }
 
+struct Options {
+  std::string level, out;
+  bake::ProbeBakeSettings probes;
+  bake::LightmapSettings lightmaps;
+  float spacing = bake::kDefaultProbeSpacing;
+  uint32_t max_probes = bake::kDefaultMaxProbes;
+  bool no_lightmaps = false, force = false, no_progress = false;
+};
+
+bake::RunControl control_for(bake::ProgressBar& bar) {
+  bake::RunControl control;
+  control.cancel = &g_cancel;
+  control.progress = &bar;
+  return control;
+}
+
+// 0 done or up to date, 130 cancelled.
+int bake_probes(const Options& o, const bake::LevelBake& lb, const bake::TraceScene& traced, jobs::JobScheduler& jobs) {
+  const std::string out = o.out.empty() ? lb.probe_file : o.out;
+  if (lb.listed)
+    std::printf("halogen_bake: %zu probes listed in %s\n", lb.positions.size(), o.level.c_str());
+  else
+    std::printf("halogen_bake: %s lists no probes: an automatic grid of %zu over its geometry's bounds (%.2f m apart at most)\n",
+                o.level.c_str(), lb.positions.size(), o.spacing);
+  if (!o.force) {
+    try {
+      if (const auto existing = bake::read_probe_file(out); existing && existing->content_hash == lb.content_hash) {
+        std::printf("halogen_bake: %s is up to date (content %s); not rebaked (--force bakes anyway)\n", out.c_str(),
+                    bake::hash_hex(lb.content_hash).c_str());
+        return 0;
+      }
+    } catch (const bake::Error& e) {
+      std::printf("halogen_bake: rebaking over an unreadable file: %s\n", e.what());
+    }
+  }
+  bake::ProgressBar bar("baking " + std::to_string(lb.positions.size()) + " probes",
+                        bake::probe_work_items(lb.positions.size(), o.probes), !o.no_progress && bake::ProgressBar::stderr_is_terminal());
+  const bake::ProbeBake result = bake::bake_probes(jobs, traced, lb.lights, lb.positions, o.probes, control_for(bar));
+  bar.finish();
+  if (!result.complete) {
+    std::fprintf(stderr, "halogen_bake: cancelled; %s not written\n", out.c_str());
+    return 130;
+  }
+  bake::ProbeFile file;
+  file.content_hash = lb.content_hash;
+  file.settings = o.probes;
+  file.seconds = result.seconds;
+  file.positions = lb.positions;
+  file.probes = result.probes;
+  bake::write_probe_file(out, file);
+  std::printf("halogen_bake: baked %zu probes (%u samples, %u bounces) in %.2f s with %u workers, %.1f Mrays: %s\n",
+              lb.positions.size(), o.probes.samples, o.probes.bounces, result.seconds, jobs.worker_count(),
+              double(result.rays) * 1e-6, out.c_str());
+  return 0;
+}
+
+int bake_lightmaps(const Options& o, const bake::LevelBake& lb, const bake::TraceScene& traced, jobs::JobScheduler& jobs) {
+  if (lb.box_parts.empty()) {
+    std::printf("halogen_bake: %s has no boxes: no lightmaps\n", o.level.c_str());
+    return 0;
+  }
+  bake::LightmapSettings settings = o.lightmaps;
+  settings.parts = lb.box_parts;
+  const uint64_t hash = bake::lightmap_content_hash(lb.scene.asset, lb.lights, settings);
+  if (!o.force && bake::read_lightmap_hash(lb.lightmap_stem) == hash) {
+    std::printf("halogen_bake: %s.lightmap.json is up to date (content %s); not rebaked\n", lb.lightmap_stem.c_str(),
+                bake::hash_hex(hash).c_str());
+    return 0;
+  }
+  const bake::LightmapLayout layout = bake::layout_lightmap(traced, settings);
+  bake::ProgressBar bar("baking lightmaps of " + std::to_string(lb.box_parts.size()) + " box parts", layout.charts.size(),
+                        !o.no_progress && bake::ProgressBar::stderr_is_terminal());
+  const bake::Lightmap map = bake::bake_lightmap(jobs, traced, lb.lights, settings, control_for(bar));
+  bar.finish();
+  if (!map.complete) {
+    std::fprintf(stderr, "halogen_bake: cancelled; %s.lightmap.json not written\n", lb.lightmap_stem.c_str());
+    return 130;
+  }
+  bake::write_lightmap_files(lb.lightmap_stem, map, hash, settings);
+  std::size_t covered = 0;
+  for (uint8_t c : map.covered) covered += c;
+  std::printf("halogen_bake: baked %zu charts, %zu texels on %u pages of %u (%u samples, %u bounces, sun occlusion %u rays) in "
+              "%.2f s, %.1f Mrays: %s.lightmap.json\n",
+              map.layout.charts.size(), covered, map.layout.pages, map.layout.page_size, settings.samples, settings.bounces,
+              settings.sun_samples, map.seconds, double(map.rays) * 1e-6, lb.lightmap_stem.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace halogen;
-  CLI::App app{"halogen_bake: bake a level's SH light probes (path-traced, cached by content hash)"};
-  std::string level, out;
-  bake::ProbeBakeSettings settings;
-  float spacing = bake::kDefaultProbeSpacing;
-  uint32_t max_probes = bake::kDefaultMaxProbes;
-  bool force = false, no_progress = false;
-  app.add_option("level", level, "level or scene file (JSON)")->required()->check(CLI::ExistingFile);
-  app.add_option("--samples", settings.samples, "sphere rays per probe")->check(CLI::Range(1u, 1u << 20));
-  app.add_option("--bounces", settings.bounces, "surface bounces after the first hit")->check(CLI::Range(0u, 16u));
-  app.add_option("--spacing", spacing, "automatic grid: metres between probes")->check(CLI::Range(0.25f, 100.0f));
-  app.add_option("--max-probes", max_probes, "automatic grid: at most this many (the spacing widens)")->check(CLI::Range(1u, 1u << 20));
-  app.add_option("--out", out, "probe file (default: next to the level, <level>.probes.json)");
-  app.add_flag("--force", force, "bake even when the file holds a bake of the same content");
-  app.add_flag("--no-progress", no_progress, "no progress bar");
+  CLI::App app{"halogen_bake: bake a level's SH light probes and box lightmaps (path-traced, cached by content hash)"};
+  Options o;
+  app.add_option("level", o.level, "level or scene file (JSON)")->required()->check(CLI::ExistingFile);
+  app.add_option("--samples", o.probes.samples, "sphere rays per probe")->check(CLI::Range(1u, 1u << 20));
+  app.add_option("--bounces", o.probes.bounces, "surface bounces after the first hit (probes and lightmaps)")->check(CLI::Range(0u, 16u));
+  app.add_option("--spacing", o.spacing, "automatic grid: metres between probes")->check(CLI::Range(0.25f, 100.0f));
+  app.add_option("--max-probes", o.max_probes, "automatic grid: at most this many (the spacing widens)")->check(CLI::Range(1u, 1u << 20));
+  app.add_option("--texels-per-metre", o.lightmaps.texels_per_metre, "lightmap density")->check(CLI::Range(0.25f, 64.0f));
+  app.add_option("--lightmap-samples", o.lightmaps.samples, "indirect paths per lightmap texel")->check(CLI::Range(0u, 1u << 16));
+  app.add_flag("--no-lightmaps", o.no_lightmaps, "probes only");
+  app.add_option("--out", o.out, "probe file (default: next to the level, <level>.probes.json)");
+  app.add_flag("--force", o.force, "bake even when the files hold a bake of the same content");
+  app.add_flag("--no-progress", o.no_progress, "no progress bar");
   CLI11_PARSE(app, argc, argv);
+  o.lightmaps.bounces = o.probes.bounces;
   try {
-    const bake::LevelBake level_bake = bake::prepare_level_bake(level, settings, spacing, max_probes);
-    const std::vector<glm::vec3>& positions = level_bake.positions;
-    const bake::StaticLights& lights = level_bake.lights;
-    const render::LoadedScene& scene = level_bake.scene;
-    const uint64_t hash = level_bake.content_hash;
-    if (out.empty()) out = level_bake.probe_file;
-    if (level_bake.listed)
-      std::printf("halogen_bake: %zu probes listed in %s\n", positions.size(), level.c_str());
-    else
-      std::printf("halogen_bake: %s lists no probes: an automatic grid of %zu over its geometry's bounds (%.2f m apart at most)\n",
-                  level.c_str(), positions.size(), spacing);
-    if (positions.empty()) {
-      std::fprintf(stderr, "halogen_bake: %s: nothing to bake: no probes listed and no geometry to place a grid in\n", level.c_str());
+    const bake::LevelBake lb = bake::prepare_level_bake(o.level, o.probes, o.spacing, o.max_probes);
+    if (lb.positions.empty()) {
+      std::fprintf(stderr, "halogen_bake: %s: nothing to bake: no probes listed and no geometry to place a grid in\n", o.level.c_str());
       return 1;
     }
-    if (!force) {
-      try {
-        if (const auto existing = bake::read_probe_file(out); existing && existing->content_hash == hash) {
-          std::printf("halogen_bake: %s is up to date (content %s); not rebaked (--force bakes anyway)\n", out.c_str(),
-                      bake::hash_hex(hash).c_str());
-          return 0;
-        }
-      } catch (const bake::Error& e) {
-        std::printf("halogen_bake: rebaking over an unreadable file: %s\n", e.what());
-      }
-    }
-    const bake::TraceScene traced(scene.asset, bake::TraceScene::instance_parts(scene.asset));
+    const bake::TraceScene traced(lb.scene.asset, bake::TraceScene::instance_parts(lb.scene.asset));
     for (const std::string& w : traced.warnings()) std::printf("halogen_bake: warning: %s\n", w.c_str());
+    std::printf("halogen_bake: %s: %llu triangles, %zu lights, %zu suns\n", o.level.c_str(),
+                static_cast<unsigned long long>(traced.triangle_count()), lb.lights.lights.size(), lb.lights.suns.size());
     jobs::JobScheduler jobs(jobs::SchedulerConfig{});
-    bake::ProgressBar bar("baking " + std::to_string(positions.size()) + " probes", bake::probe_work_items(positions.size(), settings),
-                          !no_progress && bake::ProgressBar::stderr_is_terminal());
-    bake::RunControl control;
-    control.cancel = &g_cancel;
-    control.progress = &bar;
     std::signal(SIGINT, on_interrupt);
-    const bake::ProbeBake result = bake::bake_probes(jobs, traced, lights, positions, settings, control);
-    bar.finish();
-    if (!result.complete) {
-      std::fprintf(stderr, "halogen_bake: cancelled; %s not written\n", out.c_str());
-      return 130;
-    }
-    bake::ProbeFile file;
-    file.content_hash = hash;
-    file.settings = settings;
-    file.seconds = result.seconds;
-    file.positions = positions;
-    file.probes = result.probes;
-    bake::write_probe_file(out, file);
-    std::printf("halogen_bake: baked %zu probes (%u samples, %u bounces, %llu triangles) in %.2f s with %u workers, %.1f Mrays: %s\n",
-                positions.size(), settings.samples, settings.bounces, static_cast<unsigned long long>(traced.triangle_count()),
-                result.seconds, jobs.worker_count(), double(result.rays) * 1e-6, out.c_str());
+    if (const int status = bake_probes(o, lb, traced, jobs); status != 0) return status;
+    if (!o.no_lightmaps)
+      if (const int status = bake_lightmaps(o, lb, traced, jobs); status != 0) return status;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "halogen_bake: error: %s\n", e.what());
     return 1;

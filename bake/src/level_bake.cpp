@@ -7,6 +7,7 @@
 
 #include "halogen/bake/error.h"
 #include "halogen/bake/probe_file.h"
+#include "halogen/bake/trace_scene.h"
 
 namespace halogen::bake {
 namespace {
@@ -41,6 +42,15 @@ LevelBake prepare_level_bake(const std::string& level, const ProbeBakeSettings& 
   b.content_hash = probe_content_hash(b.scene.asset, b.lights, b.positions, settings);
   const std::string stem = level.size() > 5 && level.ends_with(".json") ? level.substr(0, level.size() - 5) : level;
   b.probe_file = stem + ".probes.json";
+  b.lightmap_stem = stem;
+  std::vector<bool> is_box(b.scene.asset.instances.size(), false);
+  for (const render::SceneObject& o : b.scene.objects)
+    if (o.kind == render::SceneObject::Kind::box)
+      for (uint32_t i = o.first; i < o.first + o.count && i < is_box.size(); ++i) is_box[i] = true;
+  std::vector<uint32_t> instance_of_part;
+  TraceScene::instance_parts(b.scene.asset, &instance_of_part);
+  for (uint32_t p = 0; p < instance_of_part.size(); ++p)
+    if (is_box[instance_of_part[p]]) b.box_parts.push_back(p);
   return b;
 }
 

@@ -108,7 +108,12 @@ LightmapLayout layout_lightmap(const TraceScene& scene, const LightmapSettings& 
       2 * settings.padding + 2 > settings.page_size)
     throw Error("lightmap: texels_per_metre must be > 0, page_size in 16..8192 and padding below half a page");
   std::vector<ChartBuild> charts;
-  for (uint32_t part = 0; part < scene.part_count(); ++part) {
+  std::vector<uint32_t> parts = settings.parts;
+  if (parts.empty())
+    for (uint32_t part = 0; part < scene.part_count(); ++part) parts.push_back(part);
+  for (uint32_t part : parts) {
+    if (part >= scene.part_count())
+      throw Error("lightmap: part " + std::to_string(part) + " of " + std::to_string(scene.part_count()));
     std::vector<ChartBuild> c = part_charts(scene, part, settings);
     for (ChartBuild& b : c) charts.push_back(std::move(b));
   }

@@ -8,9 +8,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <glm/gtc/packing.hpp>
 #include <nlohmann/json.hpp>
 
 #include "halogen/bake/error.h"
+#include "halogen/render/host_image.h"
 
 namespace halogen::bake {
 namespace {
@@ -33,12 +35,7 @@ class Hasher {
   XXH3_state_t* state_;
 };
 
-}  // namespace
-
-uint64_t probe_content_hash(const render::SceneAsset& asset, const StaticLights& lights, std::span<const glm::vec3> positions,
-                            const ProbeBakeSettings& settings) {
-  Hasher h;
-  h.pod(kProbeFileVersion);
+void hash_scene(Hasher& h, const render::SceneAsset& asset, const StaticLights& lights) {
   for (const render::Vertex& v : asset.vertices) h.vec(v.position), h.vec(v.normal), h.vec(v.tangent), h.pod(v.uv.x), h.pod(v.uv.y);
   h.bytes(asset.indices.data(), asset.indices.size() * sizeof(uint32_t));
   for (const render::MeshAsset& m : asset.meshes)
@@ -62,6 +59,15 @@ uint64_t probe_content_hash(const render::SceneAsset& asset, const StaticLights&
   }
   for (const render::DirectionalLight& s : lights.suns) h.vec(s.direction), h.vec(s.color), h.pod(s.intensity);
   h.pod(lights.sky.enabled), h.vec(lights.sky.zenith), h.vec(lights.sky.horizon), h.vec(lights.sky.ground), h.vec(lights.background);
+}
+
+}  // namespace
+
+uint64_t probe_content_hash(const render::SceneAsset& asset, const StaticLights& lights, std::span<const glm::vec3> positions,
+                            const ProbeBakeSettings& settings) {
+  Hasher h;
+  h.pod(kProbeFileVersion);
+  hash_scene(h, asset, lights);
   for (const glm::vec3& p : positions) h.vec(p);
   h.pod(settings.samples), h.pod(settings.bounces), h.pod(settings.seed);
   return h.digest();
@@ -140,6 +146,84 @@ std::optional<ProbeFile> read_probe_file(const std::string& path) {
   } catch (const std::exception& e) {
     throw Error("probe file " + path + ": " + e.what());
   }
+}
+
+uint64_t lightmap_content_hash(const render::SceneAsset& asset, const StaticLights& lights, const LightmapSettings& settings) {
+  Hasher h;
+  h.pod(kLightmapFileVersion);
+  hash_scene(h, asset, lights);
+  h.pod(settings.texels_per_metre), h.pod(settings.page_size), h.pod(settings.padding), h.pod(settings.samples);
+  h.pod(settings.bounces), h.pod(settings.sun_samples), h.pod(settings.sun_disc), h.pod(settings.seed);
+  h.bytes(settings.parts.data(), settings.parts.size() * sizeof(uint32_t));
+  return h.digest();
+}
+
+void write_lightmap_files(const std::string& stem, const Lightmap& map, uint64_t content_hash, const LightmapSettings& settings) {
+  if (!map.complete) throw Error("lightmap for " + stem + " is incomplete (cancelled); nothing written");
+  nlohmann::json pages = nlohmann::json::array();
+  for (std::size_t p = 0; p < map.pages.size(); ++p) {
+    const std::string path = stem + ".lightmap_" + std::to_string(p) + ".exr";
+    const std::string partial = stem + ".lightmap_" + std::to_string(p) + ".partial.exr";
+    // Half floats: the light's range and precision are those of the renderer's RGBA16F targets.
+    render::HostImage half = map.pages[p];
+    half.type = render::PixelType::f16;
+    half.pixels.resize(map.pages[p].pixels.size() / 2);
+    const auto* f = reinterpret_cast<const float*>(map.pages[p].pixels.data());
+    auto* h = reinterpret_cast<uint16_t*>(half.pixels.data());
+    for (std::size_t i = 0; i < half.pixels.size() / 2; ++i) h[i] = glm::packHalf1x16(f[i]);
+    try {
+      render::write_image(half, partial);
+      std::filesystem::rename(partial, path);
+    } catch (const std::exception& e) {
+      std::error_code ignored;
+      std::filesystem::remove(partial, ignored);
+      throw Error("writing " + path + ": " + e.what());
+    }
+    pages.push_back(std::filesystem::path(path).filename().string());
+  }
+  std::string charts = "[";
+  for (std::size_t c = 0; c < map.layout.charts.size(); ++c) {
+    const Chart& chart = map.layout.charts[c];
+    nlohmann::json tris = nlohmann::json::array();
+    uint32_t part = 0;
+    for (uint32_t t = chart.first_triangle; t < chart.first_triangle + chart.triangle_count; ++t) {
+      const ChartTriangle& ct = map.layout.triangles[t];
+      part = ct.part;
+      tris.push_back({ct.triangle, ct.uv[0].x, ct.uv[0].y, ct.uv[1].x, ct.uv[1].y, ct.uv[2].x, ct.uv[2].y});
+    }
+    charts += (c ? ",\n  " : "\n  ") + nlohmann::json{{"part", part}, {"page", chart.page}, {"origin", {chart.origin.x, chart.origin.y}},
+                                                     {"size", {chart.size.x, chart.size.y}}, {"triangles", tris}}
+                                               .dump();
+  }
+  charts += "\n ]";
+  nlohmann::json header = {{"format", "halogen-lightmap"}, {"version", kLightmapFileVersion},
+                           {"content_hash", hash_hex(content_hash)}, {"texels_per_metre", settings.texels_per_metre},
+                           {"page_size", map.layout.page_size}, {"samples", settings.samples}, {"bounces", settings.bounces},
+                           {"sun_samples", settings.sun_samples}, {"seconds", map.seconds}, {"pages", pages},
+                           {"channels", "RGB: light reaching the surface (local lights, sky, bounces), A: sun occlusion"},
+                           {"triangles", "per chart: [triangle of the part, u0, v0, u1, v1, u2, v2] in texels of its page"}};
+  std::string text = header.dump(1);
+  text.erase(text.find_last_not_of("\n}") + 1);
+  text += ",\n \"charts\": " + charts + "\n}\n";
+  const std::string path = stem + ".lightmap.json", partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out) throw Error("writing " + path + ": the write to " + partial + " failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec) throw Error("writing " + path + ": renaming " + partial + " failed: " + ec.message());
+}
+
+std::optional<uint64_t> read_lightmap_hash(const std::string& stem) {
+  std::ifstream in(stem + ".lightmap.json", std::ios::binary);
+  if (!in) return std::nullopt;
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || j.value("format", "") != "halogen-lightmap" ||
+      j.value("version", 0) != kLightmapFileVersion || !j.contains("content_hash") || !j["content_hash"].is_string())
+    return std::nullopt;
+  return std::stoull(j["content_hash"].get<std::string>(), nullptr, 16);
 }
 
 }  // namespace halogen::bake

@@ -222,7 +222,7 @@ TraceScene TraceScene::of_frame(const render::SceneAsset& asset, const render::F
   return TraceScene(asset, frame.opaque, frame.skinned_vertices);
 }
 
-std::vector<render::DrawPart> TraceScene::instance_parts(const render::SceneAsset& asset) {
+std::vector<render::DrawPart> TraceScene::instance_parts(const render::SceneAsset& asset, std::vector<uint32_t>* instance_of_part) {
   std::vector<uint32_t> first;  // per mesh, its first primitive in GpuScene order
   uint32_t count = 0;
   for (const render::MeshAsset& mesh : asset.meshes) {
@@ -230,7 +230,9 @@ std::vector<render::DrawPart> TraceScene::instance_parts(const render::SceneAsse
     count += static_cast<uint32_t>(mesh.primitives.size());
   }
   std::vector<render::DrawPart> out;
-  for (const render::InstanceAsset& inst : asset.instances) {
+  if (instance_of_part) instance_of_part->clear();
+  for (uint32_t i = 0; i < asset.instances.size(); ++i) {
+    const render::InstanceAsset& inst = asset.instances[i];
     if (inst.skin >= 0 || inst.mesh >= asset.meshes.size()) continue;  // baking traces static, rigid geometry
     const render::MeshAsset& mesh = asset.meshes[inst.mesh];
     for (uint32_t p = 0; p < mesh.primitives.size(); ++p) {
@@ -242,6 +244,7 @@ std::vector<render::DrawPart> TraceScene::instance_parts(const render::SceneAsse
         part.flags |= render::kDrawDoubleSided;
       part.world = part.prev_world = inst.world;
       out.push_back(part);
+      if (instance_of_part) instance_of_part->push_back(i);
     }
   }
   return out;

@@ -382,7 +382,9 @@ int main(int argc, char** argv) {
   bool no_ground_truth = false;
   std::string ground_truth_dir;
   app.add_flag("--no-ground-truth", no_ground_truth, "skip the ray-traced ground truth and its columns");
-  app.add_option("--ground-truth-dir", ground_truth_dir, "write each ground truth there as <scene>_<W>x<H>.exr/.png");
+  app.add_option("--ground-truth-dir", ground_truth_dir,
+                 "write each ground truth there as <scene>_<W>x<H>.exr/.png, with the default's and the reference's "
+                 "frames and FLIP maps against it");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto sizes = bench::parse_sizes(sizes_arg, true);
@@ -471,6 +473,11 @@ int main(int argc, char** argv) {
             row["gt_flip_p99"] = gf.p99;
             row["gt_psnr"] = std::isinf(gp) ? 999.0 : gp;
             row["gt_max_diff"] = gm;
+            if (!ground_truth_dir.empty() && (knob == "default" || knob == "reference")) {  // for a person to compare
+              const std::string stem = ground_truth_dir + "/" + s.name + "_" + std::to_string(w) + "x" + std::to_string(h) + "_" + knob;
+              render::write_image(comparable, stem + ".png");
+              render::write_image(render::flip_heat_map(gf), stem + "_flip.png");
+            }
           }
           std::printf("\n");
           std::fflush(stdout);

@@ -1,6 +1,7 @@
 // halogen_bake (tools/bake_level.cpp) end to end: a scene without probes gets the automatic grid
-// and its file, a second run finds it up to date, a changed light rebakes, listed probes are
-// used, bad probe lists are named; and the default level's committed probe file is current.
+// and its file, its boxes their lightmaps, a second run finds both up to date, a changed light
+// rebakes both, listed probes are used, bad probe lists are named; and the default level's
+// committed probe file is current.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -49,7 +50,7 @@ TEST(BakeTool, BakesAGridForASceneWithoutProbesThenFindsItUpToDateAndRebakesWhen
   fs::create_directories(dir);
   const fs::path scene = dir / "small.json";
   write_file(scene, kScene);
-  const std::string args = scene.string() + " --samples 64 --bounces 1 --spacing 2";
+  const std::string args = scene.string() + " --samples 64 --bounces 1 --spacing 2 --lightmap-samples 4 --texels-per-metre 2";
   const ToolRun first = run_tool(args);
   ASSERT_EQ(first.status, 0) << first.output;
   EXPECT_NE(first.output.find("lists no probes: an automatic grid of"), std::string::npos) << first.output;
@@ -57,10 +58,16 @@ TEST(BakeTool, BakesAGridForASceneWithoutProbesThenFindsItUpToDateAndRebakesWhen
   ASSERT_TRUE(file.has_value());
   EXPECT_GT(file->probes.size(), 4u);
   EXPECT_FALSE(fs::exists(dir / "small.probes.json.partial"));
+  EXPECT_NE(first.output.find("baked 12 charts"), std::string::npos) << "two boxes, six faces each: " << first.output;
+  EXPECT_TRUE(fs::exists(dir / "small.lightmap.json"));
+  EXPECT_TRUE(fs::exists(dir / "small.lightmap_0.exr"));
+  const auto lightmap_hash = read_lightmap_hash((dir / "small").string());
+  ASSERT_TRUE(lightmap_hash.has_value());
 
   const ToolRun second = run_tool(args);
   ASSERT_EQ(second.status, 0) << second.output;
-  EXPECT_NE(second.output.find("is up to date"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("small.probes.json is up to date"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("small.lightmap.json is up to date"), std::string::npos) << second.output;
 
   std::string brighter = kScene;
   brighter.replace(brighter.find("\"intensity\": 2"), 14, "\"intensity\": 3");
@@ -69,6 +76,7 @@ TEST(BakeTool, BakesAGridForASceneWithoutProbesThenFindsItUpToDateAndRebakesWhen
   ASSERT_EQ(third.status, 0) << third.output;
   EXPECT_NE(third.output.find("baked"), std::string::npos) << third.output;
   EXPECT_NE(read_probe_file((dir / "small.probes.json").string())->content_hash, file->content_hash);
+  EXPECT_NE(read_lightmap_hash((dir / "small").string()), lightmap_hash) << "the lightmaps were not rebaked";
 }
 
 TEST(BakeTool, UsesTheListedProbesAndNamesABadEntry) {
@@ -77,7 +85,7 @@ TEST(BakeTool, UsesTheListedProbesAndNamesABadEntry) {
   std::string listed = kScene;
   listed.insert(listed.rfind('}'), R"(, "probes": [[0, 1, 0], [1, 2, 2]])");
   write_file(dir / "listed.json", listed);
-  const ToolRun ok = run_tool((dir / "listed.json").string() + " --samples 16 --force");
+  const ToolRun ok = run_tool((dir / "listed.json").string() + " --samples 16 --force --no-lightmaps");
   ASSERT_EQ(ok.status, 0) << ok.output;
   EXPECT_NE(ok.output.find("2 probes listed"), std::string::npos) << ok.output;
   EXPECT_EQ(read_probe_file((dir / "listed.probes.json").string())->probes.size(), 2u);

@@ -46,6 +46,9 @@ struct LightmapSettings {
   uint32_t sun_samples = 16;  // shadow rays per texel towards the sun's disc
   float sun_disc = 0.0087f;   // the disc's angular radius, radians (soft shadow edges)
   uint32_t seed = 1;
+  // The parts that get charts (indices into the TraceScene's parts); empty: every part. The
+  // rest still cast shadows and bounce light.
+  std::vector<uint32_t> parts;
 };
 
 struct ChartTriangle {

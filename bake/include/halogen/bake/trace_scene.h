@@ -67,7 +67,9 @@ class TraceScene {
   // The frame's opaque parts (skinned ones through the frame's skinned vertices).
   static TraceScene of_frame(const render::SceneAsset& asset, const render::FrameDescription& frame);
   // The asset's rigid instances as DrawParts (what GpuScene::append_draws makes), for baking.
-  static std::vector<render::DrawPart> instance_parts(const render::SceneAsset& asset);
+  // `instance_of_part`, when given, receives each part's instance index.
+  static std::vector<render::DrawPart> instance_parts(const render::SceneAsset& asset,
+                                                      std::vector<uint32_t>* instance_of_part = nullptr);
 
   // Closest accepted hit. `camera`: the ray is a primary one (back faces of single-sided parts
   // are not seen).
