@@ -44,7 +44,7 @@ endforeach()
 # The game side never sees Vulkan: gameplay and scripts link the renderer's CPU side
 # (halogen::render_data), not its backend.
 include(HalogenLinkCheck)
-foreach(lib halogen_gameplay halogen_scripts)
+foreach(lib halogen_gameplay halogen_scripts halogen_bake_lib)
   halogen_forbid_links(${lib} FORBIDDEN halogen_render Vulkan::Vulkan glfw)
 endforeach()
 # Asset generators (tools/make_decal_textures.cpp); built with the libraries, run by hand.

@@ -1,8 +1,7 @@
 # bake/: the CPU ray tracer (Embree 3) on the fiber job system: ground-truth frames for
 # error_bench, and the baker of static light. Reads render's CPU-side data (SceneAsset,
-# FrameDescription, HostImage, the shared encoding header) and never touches Vulkan. Links
-# halogen::render for that data until it lives in halogen::render_data (issue 18). The library is
-# halogen_bake_lib: halogen_bake is the bake command (tools/).
+# FrameDescription, HostImage, the shared encoding header: halogen::render_data) and never
+# touches Vulkan. The library is halogen_bake_lib: halogen_bake is the bake command (tools/).
 find_package(embree 3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -23,4 +22,4 @@ add_library(halogen_bake_lib
 )
 add_library(halogen::bake ALIAS halogen_bake_lib)
 target_include_directories(halogen_bake_lib PUBLIC include)
-target_link_libraries(halogen_bake_lib PUBLIC halogen::render halogen::spu_jobs glm::glm PRIVATE embree nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+target_link_libraries(halogen_bake_lib PUBLIC halogen::render_data halogen::spu_jobs glm::glm PRIVATE embree nlohmann_json::nlohmann_json PkgConfig::XXHASH)

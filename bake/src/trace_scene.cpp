@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "halogen/bake/error.h"
+#include "halogen/render/draw_tree.h"
 
 namespace halogen::bake {
 namespace {
@@ -223,12 +224,7 @@ TraceScene TraceScene::of_frame(const render::SceneAsset& asset, const render::F
 }
 
 std::vector<render::DrawPart> TraceScene::instance_parts(const render::SceneAsset& asset, std::vector<uint32_t>* instance_of_part) {
-  std::vector<uint32_t> first;  // per mesh, its first primitive in GpuScene order
-  uint32_t count = 0;
-  for (const render::MeshAsset& mesh : asset.meshes) {
-    first.push_back(count);
-    count += static_cast<uint32_t>(mesh.primitives.size());
-  }
+  const std::vector<uint32_t> first = render::primitive_offsets(asset);  // GpuScene order
   std::vector<render::DrawPart> out;
   if (instance_of_part) instance_of_part->clear();
   for (uint32_t i = 0; i < asset.instances.size(); ++i) {
@@ -242,6 +238,8 @@ std::vector<render::DrawPart> TraceScene::instance_parts(const render::SceneAsse
       part.flags = render::kDrawShadowCaster;
       if (part.material < asset.materials.size() && asset.materials[part.material].double_sided)
         part.flags |= render::kDrawDoubleSided;
+      if (part.material < asset.materials.size() && asset.materials[part.material].alpha_mask)
+        part.flags |= render::kDrawAlphaMask;
       part.world = part.prev_world = inst.world;
       out.push_back(part);
       if (instance_of_part) instance_of_part->push_back(i);

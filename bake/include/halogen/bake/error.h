@@ -1,5 +1,5 @@
 // bake::Error: the one exception type of the bake library (bad input named with its problem,
-// Embree failures). Its own type rather than render::Error so that bake includes no Vulkan header.
+// Embree failures). Its own type, so a caller tells a bake failure from render_data's render::Error.
 #pragma once
 
 #include <stdexcept>

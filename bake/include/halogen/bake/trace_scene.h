@@ -66,7 +66,8 @@ class TraceScene {
 
   // The frame's opaque parts (skinned ones through the frame's skinned vertices).
   static TraceScene of_frame(const render::SceneAsset& asset, const render::FrameDescription& frame);
-  // The asset's rigid instances as DrawParts (what GpuScene::append_draws makes), for baking.
+  // The asset's rigid instances as DrawParts (render::append_asset_draws without the skinned
+  // ones), for baking.
   // `instance_of_part`, when given, receives each part's instance index.
   static std::vector<render::DrawPart> instance_parts(const render::SceneAsset& asset,
                                                       std::vector<uint32_t>* instance_of_part = nullptr);
