@@ -101,6 +101,93 @@ bool inside(const std::array<glm::vec2, 3>& t, glm::vec2 p, glm::vec2& uv) {
   return uv.x >= kEps && uv.y >= kEps && uv.x + uv.y <= 1.0f - kEps;
 }
 
+// What one texel stores: RGB light (local lights with shadow rays + indirect paths), A sun
+// occlusion, at barycentrics `bary` of chart triangle `ct`.
+struct TexelContext {
+  const TraceScene& scene;
+  const LightmapSettings& settings;
+  const detail::DirectLights& direct;
+  const detail::PathTracer& tracer;
+  bool sun = false;
+  glm::vec3 to_sun{0.0f, 1.0f, 0.0f};
+};
+
+glm::vec4 shade_texel(const TexelContext& ctx, const ChartTriangle& ct, glm::vec2 bary, uint64_t texel_id, uint64_t& chart_rays) {
+  const TraceScene& scene = ctx.scene;
+  const LightmapSettings& settings = ctx.settings;
+  const bool sun = ctx.sun;
+  const glm::vec3 to_sun = ctx.to_sun;
+  TraceHit hit;
+  hit.part = ct.part;
+  hit.triangle = ct.triangle;
+  hit.barycentric = bary;
+  const auto p = scene.triangle_positions(ct.part, ct.triangle);
+  const glm::vec3 ng = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+  HitPoint hp = scene.hit_point(hit, -ng);  // seen from the side it faces
+  if (!hp.inputs.front_facing) hp = scene.hit_point(hit, ng);  // a mirroring part
+  const Surface s = evaluate_surface(scene.asset(), *hp.material, hp.inputs);
+  const glm::vec3 origin = TraceScene::offset_origin(hp.position, hp.geometric_normal);
+  glm::vec3 light(0.0f);
+  ctx.direct.gather(scene, hp.position, origin, s.normal, 1.0f, chart_rays,
+                    [&](const glm::vec3& l, const glm::vec3& e) { light += e * std::max(glm::dot(s.normal, l), 0.0f); });
+  glm::vec3 indirect(0.0f);
+  for (uint32_t i = 0; i < settings.samples; ++i) {
+    uint32_t rng = sample_seed(texel_id ^ (uint64_t(settings.seed) << 40), i, 3);
+    const glm::vec3 d = detail::cosine_direction(s.normal, next_uniform(rng), next_uniform(rng));
+    indirect += ctx.tracer.radiance(origin, d, settings.bounces, rng, chart_rays);
+  }
+  if (settings.samples > 0) light += indirect / float(settings.samples);
+  float visible = 1.0f;  // no sun (or no rays for it): nothing to occlude
+  if (sun && settings.sun_samples > 0) {
+    visible = 0.0f;
+    for (uint32_t i = 0; i < settings.sun_samples; ++i) {
+      uint32_t rng = sample_seed(texel_id ^ (uint64_t(settings.seed) << 40), i, 4);
+      // Uniform over the disc's cone.
+      const float cos_max = std::cos(settings.sun_disc);
+      const float cos_t = 1.0f - next_uniform(rng) * (1.0f - cos_max);
+      const float sin_t = std::sqrt(std::max(0.0f, 1.0f - cos_t * cos_t)), phi = 2.0f * detail::kPi * next_uniform(rng);
+      const glm::vec3 a = glm::normalize(glm::cross(to_sun, std::abs(to_sun.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0)));
+      const glm::vec3 b = glm::cross(to_sun, a);
+      const glm::vec3 d = cos_t * to_sun + sin_t * (std::cos(phi) * a + std::sin(phi) * b);
+      chart_rays += 1;
+      visible += scene.occluded({origin, d}) ? 0.0f : 1.0f;
+    }
+    visible /= float(settings.sun_samples);
+  }
+  return {light, visible};
+}
+
+// Fills the chart's uncovered texels from covered neighbours, `rings` rings deep (filled texels
+// are marked 2 and feed the next ring).
+void fill_uncovered(const Chart& chart, uint32_t size, uint32_t rings, float* out, uint8_t* covered) {
+  for (uint32_t pass = 0; pass < rings; ++pass) {
+    std::vector<std::pair<std::size_t, glm::vec4>> fills;
+    for (uint32_t y = chart.origin.y; y < chart.origin.y + chart.size.y; ++y)
+      for (uint32_t x = chart.origin.x; x < chart.origin.x + chart.size.x; ++x) {
+        const std::size_t i = std::size_t(y) * size + x;
+        if (covered[i]) continue;
+        glm::vec4 sum(0.0f);
+        int n = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = int(x) + dx, ny = int(y) + dy;
+            if (nx < int(chart.origin.x) || ny < int(chart.origin.y) || nx >= int(chart.origin.x + chart.size.x) ||
+                ny >= int(chart.origin.y + chart.size.y))
+              continue;
+            const std::size_t j = std::size_t(ny) * size + std::size_t(nx);
+            if (covered[j] == 0) continue;
+            sum += glm::vec4(out[4 * j], out[4 * j + 1], out[4 * j + 2], out[4 * j + 3]);
+            n += 1;
+          }
+        if (n > 0) fills.push_back({i, sum / float(n)});
+      }
+    for (const auto& [i, v] : fills) {
+      out[4 * i] = v.r, out[4 * i + 1] = v.g, out[4 * i + 2] = v.b, out[4 * i + 3] = v.a;
+      covered[i] = 2;  // filled, not covered
+    }
+  }
+}
+
 }  // namespace
 
 LightmapLayout layout_lightmap(const TraceScene& scene, const LightmapSettings& settings) {
@@ -190,6 +277,7 @@ Lightmap bake_lightmap(jobs::JobScheduler& jobs, const TraceScene& scene, const 
   const bool sun = !statics.suns.empty() && detail::finite(statics.suns[0].direction) &&
                    glm::length(statics.suns[0].direction) > 0.0f;
   const glm::vec3 to_sun = sun ? -glm::normalize(statics.suns[0].direction) : glm::vec3(0, 1, 0);
+  const TexelContext ctx{scene, settings, direct, tracer, sun, to_sun};
   std::atomic<uint64_t> rays{0};
   map.complete = run_items(
       jobs, map.layout.charts.size(),
@@ -205,78 +293,14 @@ Lightmap bake_lightmap(jobs::JobScheduler& jobs, const TraceScene& scene, const 
               const ChartTriangle& ct = map.layout.triangles[t];
               glm::vec2 bary;
               if (!inside(ct.uv, centre, bary)) continue;
-              const auto p = scene.triangle_positions(ct.part, ct.triangle);
-              const glm::vec3 ng = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
-              TraceHit hit;
-              hit.part = ct.part;
-              hit.triangle = ct.triangle;
-              hit.barycentric = bary;
-              HitPoint hp = scene.hit_point(hit, -ng);  // seen from the side it faces
-              if (!hp.inputs.front_facing) hp = scene.hit_point(hit, ng);  // a mirroring part
-              const Surface s = evaluate_surface(scene.asset(), *hp.material, hp.inputs);
-              const glm::vec3 origin = TraceScene::offset_origin(hp.position, hp.geometric_normal);
-              const uint64_t texel_id = std::size_t(chart.page) * texels + std::size_t(y) * size + x;
-              glm::vec3 light(0.0f);
-              direct.gather(scene, hp.position, origin, s.normal, 1.0f, chart_rays,
-                            [&](const glm::vec3& l, const glm::vec3& e) { light += e * std::max(glm::dot(s.normal, l), 0.0f); });
-              glm::vec3 indirect(0.0f);
-              for (uint32_t i = 0; i < settings.samples; ++i) {
-                uint32_t rng = sample_seed(texel_id ^ (uint64_t(settings.seed) << 40), i, 3);
-                const glm::vec3 d = detail::cosine_direction(s.normal, next_uniform(rng), next_uniform(rng));
-                indirect += tracer.radiance(origin, d, settings.bounces, rng, chart_rays);
-              }
-              if (settings.samples > 0) light += indirect / float(settings.samples);
-              float visible = 0.0f;
-              if (sun && settings.sun_samples > 0) {
-                for (uint32_t i = 0; i < settings.sun_samples; ++i) {
-                  uint32_t rng = sample_seed(texel_id ^ (uint64_t(settings.seed) << 40), i, 4);
-                  // Uniform over the disc's cone.
-                  const float cos_max = std::cos(settings.sun_disc);
-                  const float cos_t = 1.0f - next_uniform(rng) * (1.0f - cos_max);
-                  const float sin_t = std::sqrt(std::max(0.0f, 1.0f - cos_t * cos_t)), phi = 2.0f * detail::kPi * next_uniform(rng);
-                  const glm::vec3 a = glm::normalize(glm::cross(to_sun, std::abs(to_sun.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0)));
-                  const glm::vec3 b = glm::cross(to_sun, a);
-                  const glm::vec3 d = cos_t * to_sun + sin_t * (std::cos(phi) * a + std::sin(phi) * b);
-                  chart_rays += 1;
-                  visible += scene.occluded({origin, d}) ? 0.0f : 1.0f;
-                }
-                visible /= float(settings.sun_samples);
-              } else if (!sun) {
-                visible = 1.0f;
-              }
+              const glm::vec4 v = shade_texel(ctx, ct, bary, std::size_t(chart.page) * texels + std::size_t(y) * size + x, chart_rays);
               float* o = out + (std::size_t(y) * size + x) * 4;
-              o[0] = light.r, o[1] = light.g, o[2] = light.b, o[3] = visible;
+              o[0] = v.r, o[1] = v.g, o[2] = v.b, o[3] = v.a;
               covered[std::size_t(y) * size + x] = 1;
               break;
             }
           }
-        // Fill the chart's uncovered texels from covered neighbours, ring by ring.
-        for (uint32_t pass = 0; pass < settings.padding + 1; ++pass) {
-          std::vector<std::pair<std::size_t, glm::vec4>> fills;
-          for (uint32_t y = chart.origin.y; y < chart.origin.y + chart.size.y; ++y)
-            for (uint32_t x = chart.origin.x; x < chart.origin.x + chart.size.x; ++x) {
-              const std::size_t i = std::size_t(y) * size + x;
-              if (covered[i]) continue;
-              glm::vec4 sum(0.0f);
-              int n = 0;
-              for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                  const int nx = int(x) + dx, ny = int(y) + dy;
-                  if (nx < int(chart.origin.x) || ny < int(chart.origin.y) || nx >= int(chart.origin.x + chart.size.x) ||
-                      ny >= int(chart.origin.y + chart.size.y))
-                    continue;
-                  const std::size_t j = std::size_t(ny) * size + std::size_t(nx);
-                  if (covered[j] == 0) continue;
-                  sum += glm::vec4(out[4 * j], out[4 * j + 1], out[4 * j + 2], out[4 * j + 3]);
-                  n += 1;
-                }
-              if (n > 0) fills.push_back({i, sum / float(n)});
-            }
-          for (const auto& [i, v] : fills) {
-            out[4 * i] = v.r, out[4 * i + 1] = v.g, out[4 * i + 2] = v.b, out[4 * i + 3] = v.a;
-            covered[i] = 2;  // filled, not covered
-          }
-        }
+        fill_uncovered(chart, size, settings.padding + 1, out, covered);
         rays.fetch_add(chart_rays, std::memory_order_relaxed);
       },
       control);
