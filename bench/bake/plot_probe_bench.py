@@ -22,7 +22,7 @@ def main():
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot([r["seconds"] for r in pts], [100.0 * r["error"] for r in pts], marker="o")
     for r in pts:
-        ax.annotate(f'{r["samples"]} spp', (r["seconds"], 100.0 * r["error"]), fontsize=7, xytext=(4, 3), textcoords="offset points")
+        ax.annotate(f'{r["samples"]} samples', (r["seconds"], 100.0 * r["error"]), fontsize=7, xytext=(4, 3), textcoords="offset points")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(f"bake time, s ({pts[0]['probes']} probes, {workers} workers, median)")
