@@ -7,7 +7,7 @@
 //   + per sun:   colour * intensity * V * phong(...)                           (sun.glsl)
 //   + per point/spot light: colour * intensity * attenuation * V * phong(...)  (local_light.frag)
 // with phong, light_attenuation and spot_falloff from the shared encoding header
-// (render/include/halogen/render/shared/gbuffer_encoding.h), and V a shadow ray's 0 or 1 instead
+// (render/data/include/halogen/render/shared/gbuffer_encoding.h), and V a shadow ray's 0 or 1 instead
 // of a shadow-map lookup. Pixels no surface covers get the sky (sky.frag) or the background.
 // Not traced: decals, the weapon view-model, transparent (forward) geometry; indirect light
 // (direct light only, as the renderer: its ambient is the same constant). docs/BAKING.md.
