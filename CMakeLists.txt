@@ -36,7 +36,7 @@ include(HalogenShaders)
 find_package(Threads REQUIRED)
 
 # Libraries, in dependency order. A folder joins the build once it holds its CMakeLists.txt.
-foreach(lib spu_jobs ecs render gameplay scripts sandbox)
+foreach(lib spu_jobs ecs render bake gameplay scripts sandbox)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
     add_subdirectory(${lib})
   endif()
@@ -44,7 +44,7 @@ endforeach()
 # The game side never sees Vulkan: gameplay and scripts link the renderer's CPU side
 # (halogen::render_data), not its backend.
 include(HalogenLinkCheck)
-foreach(lib halogen_gameplay halogen_scripts)
+foreach(lib halogen_gameplay halogen_scripts halogen_bake_lib)
   halogen_forbid_links(${lib} FORBIDDEN halogen_render Vulkan::Vulkan glfw)
 endforeach()
 # Asset generators (tools/make_decal_textures.cpp); built with the libraries, run by hand.
