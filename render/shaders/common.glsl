@@ -3,8 +3,9 @@
 #define HALOGEN_COMMON_GLSL
 #include "halogen/render/shared/gbuffer_encoding.h"
 #include "halogen/render/shared/shader_interface.h"
+#include "halogen/render/shared/bindings.h"
 
-layout(set = 0, binding = 0, std140) uniform ViewBlock { ViewData u_view; };
+layout(set = HALOGEN_SET_FRAME, binding = HALOGEN_BINDING_VIEW, std140) uniform ViewBlock { ViewData u_view; };
 
 // The renderer's precision (RendererDesc::precision), fixed per pipeline: false the talk's
 // packing, true the reference mode's (gbuffer_encoding.h). Shaders go through the functions
@@ -40,5 +41,5 @@ vec3 view_position_from_depth(vec2 uv, float stored) {
 }
 
 // set 0, binding 2 (the tiled and forward lighting methods): every local light of the frame.
-layout(set = 0, binding = 2, std430) readonly buffer LocalLightBlock { LocalLightData u_local_lights[]; };
+layout(set = HALOGEN_SET_FRAME, binding = HALOGEN_BINDING_LOCAL_LIGHTS, std430) readonly buffer LocalLightBlock { LocalLightData u_local_lights[]; };
 #endif

@@ -12,10 +12,10 @@
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
-layout(set = 1, binding = 0) uniform sampler2D u_depth;
-layout(set = 1, binding = 1) uniform sampler2DArray u_decal_albedo;
-layout(set = 1, binding = 2) uniform sampler2DArray u_decal_normal;
-layout(set = 1, binding = 3, std430) readonly buffer DecalBlock { DecalData u_decals[]; };
+layout(set = HALOGEN_SET_DECAL, binding = HALOGEN_BINDING_DECAL_DEPTH) uniform sampler2D u_depth;
+layout(set = HALOGEN_SET_DECAL, binding = HALOGEN_BINDING_DECAL_ALBEDO) uniform sampler2DArray u_decal_albedo;
+layout(set = HALOGEN_SET_DECAL, binding = HALOGEN_BINDING_DECAL_NORMAL) uniform sampler2DArray u_decal_normal;
+layout(set = HALOGEN_SET_DECAL, binding = HALOGEN_BINDING_DECALS, std430) readonly buffer DecalBlock { DecalData u_decals[]; };
 
 // Depth and stencil are only tested, never written: test them before the shader (lavapipe
 // otherwise runs it on every covered pixel, receivers or not, because of the discards).

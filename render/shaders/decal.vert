@@ -4,7 +4,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
-layout(set = 1, binding = 3, std430) readonly buffer DecalBlock { DecalData u_decals[]; };
+layout(set = HALOGEN_SET_DECAL, binding = HALOGEN_BINDING_DECALS, std430) readonly buffer DecalBlock { DecalData u_decals[]; };
 
 layout(location = 0) in vec3 in_position;
 layout(location = 0) flat out uint v_decal;

@@ -10,7 +10,7 @@
 layout(constant_id = 1) const bool kForwardLights = false;
 // Per draw d: [2d] the first entry of its light list, [2d + 1] its length; the lists follow,
 // indices into u_local_lights.
-layout(set = 0, binding = 3, std430) readonly buffer ForwardListBlock { uint u_forward_lists[]; };
+layout(set = HALOGEN_SET_FRAME, binding = HALOGEN_BINDING_FORWARD_LISTS, std430) readonly buffer ForwardListBlock { uint u_forward_lists[]; };
 
 layout(location = 0) out vec4 out_accumulation;  // RT0
 layout(location = 1) out vec2 out_normal;        // RT1

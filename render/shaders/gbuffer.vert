@@ -4,7 +4,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
-layout(set = 0, binding = 1, std430) readonly buffer DrawBlock { DrawData u_draws[]; };
+layout(set = HALOGEN_SET_FRAME, binding = HALOGEN_BINDING_DRAWS, std430) readonly buffer DrawBlock { DrawData u_draws[]; };
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;

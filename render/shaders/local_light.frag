@@ -4,12 +4,9 @@
 #extension GL_GOOGLE_include_directive : require
 #include "local_light.glsl"
 
-layout(set = 1, binding = 0) uniform sampler2D u_normal;       // RT1
-layout(set = 1, binding = 1) uniform sampler2D u_motion_spec;  // RT2
-layout(set = 1, binding = 2) uniform sampler2D u_albedo;       // RT3
-layout(set = 1, binding = 3) uniform sampler2D u_depth;
-layout(set = 1, binding = 4) uniform sampler2DShadow u_shadow_map;  // hardware depth compare
-layout(set = 1, binding = 5, std430) readonly buffer ShadowBlock { ShadowData u_shadows[]; };
+#include "gbuffer_set.glsl"
+layout(set = HALOGEN_SET_LIGHTING, binding = HALOGEN_BINDING_SHADOW_MAP) uniform sampler2DShadow u_shadow_map;  // hardware depth compare
+layout(set = HALOGEN_SET_LIGHTING, binding = HALOGEN_BINDING_SHADOW_DATA, std430) readonly buffer ShadowBlock { ShadowData u_shadows[]; };
 
 // Depth and stencil are only tested here, never written: testing them before the shader keeps
 // lavapipe's early rejection despite the discards below (without it every rasterized pixel runs

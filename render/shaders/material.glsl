@@ -5,9 +5,9 @@
 #define HALOGEN_MATERIAL_GLSL
 #include "common.glsl"
 
-layout(set = 1, binding = 0, std140) uniform MaterialBlock { MaterialData u_material; };
+layout(set = HALOGEN_SET_MATERIAL, binding = HALOGEN_BINDING_MATERIAL, std140) uniform MaterialBlock { MaterialData u_material; };
 // 0 base colour (sRGB), 1 normal, 2 metallic-roughness (G, B), 3 occlusion (R), 4 emissive (sRGB)
-layout(set = 1, binding = 1) uniform sampler2D u_textures[5];
+layout(set = HALOGEN_SET_MATERIAL, binding = HALOGEN_BINDING_MATERIAL_TEXTURES) uniform sampler2D u_textures[5];
 
 layout(location = 0) in vec3 v_normal;
 layout(location = 1) in vec4 v_tangent;

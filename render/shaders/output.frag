@@ -5,12 +5,9 @@
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
-layout(set = 1, binding = 0) uniform sampler2D u_normal;       // RT1
-layout(set = 1, binding = 1) uniform sampler2D u_motion_spec;  // RT2
-layout(set = 1, binding = 2) uniform sampler2D u_albedo;       // RT3
-layout(set = 1, binding = 3) uniform sampler2D u_depth;
-layout(set = 1, binding = 7, std140) uniform SunShadowBlock { SunShadowData u_sun_shadow; };
-layout(set = 2, binding = 0) uniform sampler2D u_accumulation;  // RT0
+#include "gbuffer_set.glsl"
+layout(set = HALOGEN_SET_LIGHTING, binding = HALOGEN_BINDING_SUN_SHADOW, std140) uniform SunShadowBlock { SunShadowData u_sun_shadow; };
+layout(set = HALOGEN_SET_OUTPUT, binding = HALOGEN_BINDING_ACCUMULATION) uniform sampler2D u_accumulation;  // RT0
 
 layout(push_constant) uniform OutputBlock { uint u_view_mode; };  // GBufferView
 
@@ -21,21 +18,21 @@ void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   vec4 accum = texelFetch(u_accumulation, p, 0);
   vec3 c;
-  switch (u_view_mode) {
-    case 1u: c = texelFetch(u_albedo, p, 0).rgb; break;
-    case 2u: c = gbuffer_decode_normal(texelFetch(u_normal, p, 0).xy) * 0.5 + 0.5; break;
-    case 3u: c = vec3(texelFetch(u_motion_spec, p, 0).b); break;
-    case 4u: c = vec3(texelFetch(u_motion_spec, p, 0).a); break;
-    case 5u: c = vec3(texelFetch(u_motion_spec, p, 0).rg, 0.5); break;
-    case 6u: {
+  switch (int(u_view_mode)) {
+    case HALOGEN_VIEW_ALBEDO: c = texelFetch(u_albedo, p, 0).rgb; break;
+    case HALOGEN_VIEW_NORMALS: c = gbuffer_decode_normal(texelFetch(u_normal, p, 0).xy) * 0.5 + 0.5; break;
+    case HALOGEN_VIEW_SPEC_POWER: c = vec3(texelFetch(u_motion_spec, p, 0).b); break;
+    case HALOGEN_VIEW_SPEC_INTENSITY: c = vec3(texelFetch(u_motion_spec, p, 0).a); break;
+    case HALOGEN_VIEW_MOTION: c = vec3(texelFetch(u_motion_spec, p, 0).rg, 0.5); break;
+    case HALOGEN_VIEW_DEPTH: {
       float d = texelFetch(u_depth, p, 0).r;
       float z = -view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, d).z;
       c = vec3(is_background_depth(d) ? 1.0 : clamp(log2(1.0 + z) / 8.0, 0.0, 1.0));
       break;
     }
-    case 7u: c = vec3(texelFetch(u_albedo, p, 0).a); break;
-    case 8u: c = vec3(accum.a); break;
-    case 9u: {  // the cascade the sun shader picks (same rule: first split beyond the depth)
+    case HALOGEN_VIEW_SUN_OCCLUSION: c = vec3(texelFetch(u_albedo, p, 0).a); break;
+    case HALOGEN_VIEW_INTENSITY: c = vec3(accum.a); break;
+    case HALOGEN_VIEW_CASCADES: {  // the cascade the sun shader picks (same rule: first split beyond the depth)
       float d = texelFetch(u_depth, p, 0).r;
       float z = -view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, d).z;
       int cascade = 0;
@@ -45,7 +42,8 @@ void main() {
       c = is_background_depth(d) ? vec3(0.0) : texelFetch(u_albedo, p, 0).rgb * tint[cascade < count ? cascade : 4];
       break;
     }
-    default: c = min(gbuffer_decode_accumulation(accum), vec3(1.0)); break;
+    default:  // HALOGEN_VIEW_FINAL
+      c = min(gbuffer_decode_accumulation(accum), vec3(1.0)); break;
   }
   out_color = vec4(c, 1.0);
 }

@@ -4,12 +4,9 @@
 // both sides of a uniform branch, and the cascade lookup would cost every unshadowed sun.
 #include "common.glsl"
 
-layout(set = 1, binding = 0) uniform sampler2D u_normal;      // RT1
-layout(set = 1, binding = 1) uniform sampler2D u_motion_spec; // RT2
-layout(set = 1, binding = 2) uniform sampler2D u_albedo;      // RT3
-layout(set = 1, binding = 3) uniform sampler2D u_depth;
-layout(set = 1, binding = 6) uniform sampler2DShadow u_cascades;  // 2x2 tiles of 512x512
-layout(set = 1, binding = 7, std140) uniform SunShadowBlock { SunShadowData u_sun_shadow; };
+#include "gbuffer_set.glsl"
+layout(set = HALOGEN_SET_LIGHTING, binding = HALOGEN_BINDING_CASCADE_MAP) uniform sampler2DShadow u_cascades;  // 2x2 tiles of 512x512
+layout(set = HALOGEN_SET_LIGHTING, binding = HALOGEN_BINDING_SUN_SHADOW, std140) uniform SunShadowBlock { SunShadowData u_sun_shadow; };
 
 layout(push_constant) uniform SunBlock { SunLightData u_sun; };
 

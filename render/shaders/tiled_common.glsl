@@ -6,12 +6,9 @@
 
 const int kTileSize = 16;  // pixels; the renderer's kTileSize
 
-layout(set = 1, binding = 0) uniform sampler2D u_normal;       // RT1
-layout(set = 1, binding = 1) uniform sampler2D u_motion_spec;  // RT2
-layout(set = 1, binding = 2) uniform sampler2D u_albedo;       // RT3
-layout(set = 1, binding = 3) uniform sampler2D u_depth;
+#include "gbuffer_set.glsl"
 // Per tile (row-major), mask_words words: bit i set where light i may reach the tile.
-layout(set = 1, binding = 5, std430) buffer TileMaskBlock { uint u_tile_masks[]; };
+layout(set = HALOGEN_SET_TILED, binding = HALOGEN_BINDING_TILE_MASKS, std430) buffer TileMaskBlock { uint u_tile_masks[]; };
 
 layout(push_constant) uniform TiledBlock {
   uint light_count;

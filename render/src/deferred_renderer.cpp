@@ -60,6 +60,16 @@ const char* lighting_method_name(LightingMethod method) {
   return i < std::size(kNames) ? kNames[i] : "unknown";
 }
 
+// output.frag switches on the same numbers (shared/bindings.h).
+static_assert(uint32_t(GBufferView::final_image) == HALOGEN_VIEW_FINAL && uint32_t(GBufferView::albedo) == HALOGEN_VIEW_ALBEDO &&
+              uint32_t(GBufferView::normals) == HALOGEN_VIEW_NORMALS &&
+              uint32_t(GBufferView::spec_power) == HALOGEN_VIEW_SPEC_POWER &&
+              uint32_t(GBufferView::spec_intensity) == HALOGEN_VIEW_SPEC_INTENSITY &&
+              uint32_t(GBufferView::motion) == HALOGEN_VIEW_MOTION && uint32_t(GBufferView::depth) == HALOGEN_VIEW_DEPTH &&
+              uint32_t(GBufferView::sun_occlusion) == HALOGEN_VIEW_SUN_OCCLUSION &&
+              uint32_t(GBufferView::intensity) == HALOGEN_VIEW_INTENSITY &&
+              uint32_t(GBufferView::cascades) == HALOGEN_VIEW_CASCADES && uint32_t(GBufferView::count) == HALOGEN_VIEW_COUNT);
+
 const char* gbuffer_view_name(GBufferView view) {
   static constexpr const char* names[] = {"final",  "albedo", "normals",       "spec_power", "spec_intensity",
                                           "motion", "depth",  "sun_occlusion", "intensity",  "cascades"};

@@ -141,20 +141,25 @@ Core::Core(const Context& c, const PipelineCache& pc, const RendererDesc& d)
   constexpr VkShaderStageFlags vf = kVertexFragment;
   constexpr VkShaderStageFlags fs = VK_SHADER_STAGE_FRAGMENT_BIT;
   constexpr VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
-  frame_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, vf | cs, nullptr},
-                                       {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
-                                       {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs | cs, nullptr},
-                                       {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs, nullptr}});
-  material_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, fs, nullptr},
-                                          {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 5, fs, nullptr}});
-  gbuffer_layout = make_set_layout(ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                         {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                         {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                         {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                         {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                         {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, fs, nullptr},
-                                         {6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                         {7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, fs, nullptr}});
+  constexpr VkDescriptorType ubo = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, ssbo = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                             tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  frame_layout = make_set_layout(ctx, {{HALOGEN_BINDING_VIEW, ubo, 1, vf | cs, nullptr},
+                                       {HALOGEN_BINDING_DRAWS, ssbo, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+                                       {HALOGEN_BINDING_LOCAL_LIGHTS, ssbo, 1, fs | cs, nullptr},
+                                       {HALOGEN_BINDING_FORWARD_LISTS, ssbo, 1, fs, nullptr}});
+  material_layout = make_set_layout(ctx, {{HALOGEN_BINDING_MATERIAL, ubo, 1, fs, nullptr},
+                                          {HALOGEN_BINDING_MATERIAL_TEXTURES, tex, 5, fs, nullptr}});
+  gbuffer_layout = make_set_layout(ctx, {{HALOGEN_BINDING_GBUFFER_NORMAL, tex, 1, fs, nullptr},
+                                         {HALOGEN_BINDING_GBUFFER_MOTION_SPEC, tex, 1, fs, nullptr},
+                                         {HALOGEN_BINDING_GBUFFER_ALBEDO, tex, 1, fs, nullptr},
+                                         {HALOGEN_BINDING_GBUFFER_DEPTH, tex, 1, fs, nullptr},
+                                         {HALOGEN_BINDING_SHADOW_MAP, tex, 1, fs, nullptr},
+                                         {HALOGEN_BINDING_SHADOW_DATA, ssbo, 1, fs, nullptr},
+                                         {HALOGEN_BINDING_CASCADE_MAP, tex, 1, fs, nullptr},
+                                         {HALOGEN_BINDING_SUN_SHADOW, ubo, 1, fs, nullptr}});
+  // Set numbers are positions in the pipeline layouts: frame first, then the pass's own.
+  static_assert(HALOGEN_SET_FRAME == 0 && HALOGEN_SET_MATERIAL == 1 && HALOGEN_SET_LIGHTING == 1 &&
+                HALOGEN_SET_OUTPUT == 2 && HALOGEN_SET_DECAL == 1 && HALOGEN_SET_TILED == 1);
   geometry_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, 0);
   static_assert(sizeof(shader::LocalLightData) <= 128 && sizeof(shader::SunLightData) <= 128 &&
                 sizeof(shader::SkyData) <= 128);
@@ -223,8 +228,9 @@ void Core::write_image_descriptor(VkDescriptorSet set, uint32_t binding, VkDescr
 }
 
 void Core::write_frame_set(VkDescriptorSet set, const Buffer& per_draw) const {
-  write_buffer_descriptor(set, 0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, view_buffer, sizeof(shader::ViewData));
-  write_buffer_descriptor(set, 1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, per_draw, VK_WHOLE_SIZE);
+  write_buffer_descriptor(set, HALOGEN_BINDING_VIEW, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, view_buffer,
+                          sizeof(shader::ViewData));
+  write_buffer_descriptor(set, HALOGEN_BINDING_DRAWS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, per_draw, VK_WHOLE_SIZE);
 }
 
 void Core::grow_storage_buffer(Buffer& buffer, VkDeviceSize& capacity, VkDeviceSize bytes, bool host_visible,
@@ -237,7 +243,7 @@ void Core::grow_storage_buffer(Buffer& buffer, VkDeviceSize& capacity, VkDeviceS
 
 void Core::ensure_local_light_capacity(std::size_t lights) {
   grow_storage_buffer(local_light_buffer, local_light_capacity, lights * sizeof(shader::LocalLightData), true,
-                      frame_set, 2);
+                      frame_set, HALOGEN_BINDING_LOCAL_LIGHTS);
 }
 
 void Core::create_targets(uint32_t w, uint32_t h) {
@@ -270,8 +276,10 @@ void Core::create_targets(uint32_t w, uint32_t h) {
 void Core::write_target_descriptors() {
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   for (uint32_t i = 1; i < kGBufferTargets; ++i)
-    write_image_descriptor(gbuffer_set, i - 1, t, point_sampler, gbuffer[i].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-  write_image_descriptor(gbuffer_set, 3, t, point_sampler, depth.depth_view(), kLightingDepthLayout);
+    write_image_descriptor(gbuffer_set, HALOGEN_BINDING_GBUFFER_NORMAL + i - 1, t, point_sampler, gbuffer[i].view(),
+                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  write_image_descriptor(gbuffer_set, HALOGEN_BINDING_GBUFFER_DEPTH, t, point_sampler, depth.depth_view(),
+                         kLightingDepthLayout);
 }
 
 void Core::write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h, const RendererSettings& settings) {
@@ -364,7 +372,7 @@ void Core::bind_draw(VkCommandBuffer cmd, DrawBindings& bound, VkPipeline pso, V
   }
   if (material != bound.material) {
     VkDescriptorSet set = scene.material_set(material);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &set, 0, nullptr);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, HALOGEN_SET_MATERIAL, 1, &set, 0, nullptr);
     bound.material = material;
   }
 }

@@ -23,6 +23,7 @@
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/pipelines.h"
 #include "halogen/render/render_pass.h"
+#include "halogen/render/shared/bindings.h"
 #include "halogen/render/shared/shader_interface.h"
 
 namespace halogen::render {

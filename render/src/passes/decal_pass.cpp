@@ -16,10 +16,11 @@ constexpr VkFormat kDecalNormalFormat = VK_FORMAT_R8G8B8A8_UNORM;
 
 DecalPass::DecalPass(Core& core) : core_(core) {
   constexpr VkShaderStageFlags fs = VK_SHADER_STAGE_FRAGMENT_BIT;
-  layout_ = make_set_layout(core_.ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                        {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                        {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, fs, nullptr},
-                                        {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, kVertexFragment, nullptr}});
+  constexpr VkDescriptorType tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  layout_ = make_set_layout(core_.ctx, {{HALOGEN_BINDING_DECAL_DEPTH, tex, 1, fs, nullptr},
+                                        {HALOGEN_BINDING_DECAL_ALBEDO, tex, 1, fs, nullptr},
+                                        {HALOGEN_BINDING_DECAL_NORMAL, tex, 1, fs, nullptr},
+                                        {HALOGEN_BINDING_DECALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, kVertexFragment, nullptr}});
   pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, layout_}, 0);
   set_ = core_.allocate_set(layout_);
   GraphicsPipelineDesc dp;
@@ -76,7 +77,7 @@ DecalPass::DecalPass(Core& core) : core_(core) {
   cube_indices_ = upload_buffer(core_.ctx, std::as_bytes(std::span(indices)), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
   capacity_ = 64;
   buffer_ = Buffer(core_.ctx, capacity_ * sizeof(shader::DecalData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-  core_.write_buffer_descriptor(set_, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer_, VK_WHOLE_SIZE);
+  core_.write_buffer_descriptor(set_, HALOGEN_BINDING_DECALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer_, VK_WHOLE_SIZE);
   DecalSet placeholder;
   placeholder.size = 1;
   placeholder.kinds.resize(1);
@@ -134,7 +135,8 @@ void DecalPass::upload(const DecalSet& set) {
   for (uint32_t i = 0; i < 2; ++i) {
     w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     w[i].dstSet = set_;
-    w[i].dstBinding = 1 + i;
+    static_assert(HALOGEN_BINDING_DECAL_NORMAL == HALOGEN_BINDING_DECAL_ALBEDO + 1);
+    w[i].dstBinding = HALOGEN_BINDING_DECAL_ALBEDO + i;  // then HALOGEN_BINDING_DECAL_NORMAL
     w[i].descriptorCount = 1;
     w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     w[i].pImageInfo = &infos[i];
@@ -147,7 +149,7 @@ void DecalPass::write_decals(const FrameDescription& frame) {
   if (frame.decals.size() > capacity_) {
     capacity_ = std::max(frame.decals.size(), capacity_ * 2);
     buffer_ = Buffer(core_.ctx, capacity_ * sizeof(shader::DecalData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    core_.write_buffer_descriptor(set_, 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer_, VK_WHOLE_SIZE);
+    core_.write_buffer_descriptor(set_, HALOGEN_BINDING_DECALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer_, VK_WHOLE_SIZE);
   }
   auto* decals = static_cast<shader::DecalData*>(buffer_.mapped());
   const glm::mat4 view_proj = frame.view.proj * frame.view.view;
@@ -166,7 +168,7 @@ void DecalPass::write_decals(const FrameDescription& frame) {
 }
 
 void DecalPass::write_target_descriptors() {
-  core_.write_image_descriptor(set_, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.point_sampler,
+  core_.write_image_descriptor(set_, HALOGEN_BINDING_DECAL_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.point_sampler,
                                core_.depth.depth_view(), kLightingDepthLayout);
 }
 

@@ -8,7 +8,8 @@ namespace halogen::render {
 
 ForwardLists::ForwardLists(Core& core) : core_(core) {
   // Bound in every frame (set 0, binding 3), used or not: valid from the start.
-  core_.grow_storage_buffer(buffer_, capacity_, 1024 * sizeof(uint32_t), true, core_.frame_set, 3);
+  core_.grow_storage_buffer(buffer_, capacity_, 1024 * sizeof(uint32_t), true, core_.frame_set,
+                            HALOGEN_BINDING_FORWARD_LISTS);
 }
 
 uint32_t ForwardLists::build() {
@@ -57,7 +58,8 @@ uint32_t ForwardLists::build() {
   for (std::size_t d = 0; d < draws; ++d)
     for (uint32_t k = 0; k < lists_[2 * d + 1]; ++k)
       light_draw_list_[per_light_[lists_[lists_[2 * d] + k]]++] = static_cast<uint32_t>(d);
-  core_.grow_storage_buffer(buffer_, capacity_, lists_.size() * sizeof(uint32_t), true, core_.frame_set, 3);
+  core_.grow_storage_buffer(buffer_, capacity_, lists_.size() * sizeof(uint32_t), true, core_.frame_set,
+                            HALOGEN_BINDING_FORWARD_LISTS);
   std::memcpy(buffer_.mapped(), lists_.data(), lists_.size() * sizeof(uint32_t));
   return static_cast<uint32_t>(light_draw_list_.size());
 }

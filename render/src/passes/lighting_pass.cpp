@@ -29,7 +29,8 @@ void LightingPass::add(PassContext& pc) {
 }
 
 OutputPass::OutputPass(Core& core) : core_(core) {
-  layout_ = make_set_layout(core_.ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
+  layout_ = make_set_layout(core_.ctx, {{HALOGEN_BINDING_ACCUMULATION, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                                         VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
   pipeline_layout_ =
       make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.gbuffer_layout, layout_}, sizeof(uint32_t));
   set_ = core_.allocate_set(layout_);
@@ -47,7 +48,7 @@ OutputPass::OutputPass(Core& core) : core_(core) {
 }
 
 void OutputPass::write_target_descriptors() {
-  core_.write_image_descriptor(set_, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.point_sampler,
+  core_.write_image_descriptor(set_, HALOGEN_BINDING_ACCUMULATION, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.point_sampler,
                                core_.gbuffer[0].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
 

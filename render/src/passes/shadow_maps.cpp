@@ -23,7 +23,7 @@ ShadowMaps::ShadowMaps(Core& core) : core_(core) {
   pipeline_ = core_.make_pipeline(shadow);
   frame_set_ = core_.allocate_set(core_.frame_layout);
   map_ = make_map(size_, 0);
-  core_.write_image_descriptor(core_.gbuffer_set, 4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.shadow_sampler,
+  core_.write_image_descriptor(core_.gbuffer_set, HALOGEN_BINDING_SHADOW_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.shadow_sampler,
                                map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   ensure_capacity(64, 4);
 }
@@ -48,7 +48,7 @@ void ShadowMaps::ensure_size(const RendererSettings& settings) {
   if (size == size_) return;
   map_ = make_map(size, 0);
   size_ = size;
-  core_.write_image_descriptor(core_.gbuffer_set, 4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.shadow_sampler,
+  core_.write_image_descriptor(core_.gbuffer_set, HALOGEN_BINDING_SHADOW_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.shadow_sampler,
                                map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
 
@@ -62,7 +62,7 @@ void ShadowMaps::ensure_capacity(std::size_t draws, std::size_t lists) {
     data_capacity_ = std::max(lists, data_capacity_ * 2);
     data_buffer_ =
         Buffer(core_.ctx, data_capacity_ * sizeof(shader::ShadowData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    core_.write_buffer_descriptor(core_.gbuffer_set, 5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, data_buffer_, VK_WHOLE_SIZE);
+    core_.write_buffer_descriptor(core_.gbuffer_set, HALOGEN_BINDING_SHADOW_DATA, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, data_buffer_, VK_WHOLE_SIZE);
   }
 }
 

@@ -60,10 +60,10 @@ Sun::Sun(Core& core, ShadowMaps& shadows) : core_(core), shadows_(shadows) {
     predicate_ = Buffer(core_.ctx, sizeof(uint32_t),
                         VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT, false);
   cascade_map_ = shadows_.make_map(kShadowSize, VK_IMAGE_USAGE_TRANSFER_SRC_BIT);  // read_cascade_map()
-  core_.write_image_descriptor(core_.gbuffer_set, 6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.shadow_sampler,
+  core_.write_image_descriptor(core_.gbuffer_set, HALOGEN_BINDING_CASCADE_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.shadow_sampler,
                                cascade_map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   shadow_buffer_ = Buffer(core_.ctx, sizeof(shader::SunShadowData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-  core_.write_buffer_descriptor(core_.gbuffer_set, 7, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, shadow_buffer_,
+  core_.write_buffer_descriptor(core_.gbuffer_set, HALOGEN_BINDING_SUN_SHADOW, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, shadow_buffer_,
                                 sizeof(shader::SunShadowData));
 }
 

@@ -18,15 +18,16 @@ TiledPush tiled_push(uint32_t w, uint32_t h, uint32_t light_count) {
 
 TiledLights::TiledLights(Core& core) : core_(core) {
   constexpr VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
-  layout_ = make_set_layout(core_.ctx, {{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
-                                        {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
-                                        {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
-                                        {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, nullptr},
-                                        {4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
-                                        {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}});
+  constexpr VkDescriptorType tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  layout_ = make_set_layout(core_.ctx, {{HALOGEN_BINDING_GBUFFER_NORMAL, tex, 1, cs, nullptr},
+                                        {HALOGEN_BINDING_GBUFFER_MOTION_SPEC, tex, 1, cs, nullptr},
+                                        {HALOGEN_BINDING_GBUFFER_ALBEDO, tex, 1, cs, nullptr},
+                                        {HALOGEN_BINDING_GBUFFER_DEPTH, tex, 1, cs, nullptr},
+                                        {HALOGEN_BINDING_TILED_ACCUMULATION, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
+                                        {HALOGEN_BINDING_TILE_MASKS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}});
   pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, layout_}, sizeof(TiledPush), cs);
   set_ = core_.allocate_set(layout_);
-  core_.grow_storage_buffer(tile_masks_, tile_mask_capacity_, 4096, false, set_, 5);
+  core_.grow_storage_buffer(tile_masks_, tile_mask_capacity_, 4096, false, set_, HALOGEN_BINDING_TILE_MASKS);
 }
 
 void TiledLights::ensure_pipelines() {
@@ -40,10 +41,11 @@ void TiledLights::ensure_pipelines() {
 void TiledLights::write_target_descriptors() {
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   for (uint32_t i = 1; i < kGBufferTargets; ++i)
-    core_.write_image_descriptor(set_, i - 1, t, core_.point_sampler, core_.gbuffer[i].view(),
+    core_.write_image_descriptor(set_, HALOGEN_BINDING_GBUFFER_NORMAL + i - 1, t, core_.point_sampler, core_.gbuffer[i].view(),
                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-  core_.write_image_descriptor(set_, 3, t, core_.point_sampler, core_.depth.depth_view(), kLightingDepthLayout);
-  core_.write_image_descriptor(set_, 4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_NULL_HANDLE,
+  core_.write_image_descriptor(set_, HALOGEN_BINDING_GBUFFER_DEPTH, t, core_.point_sampler, core_.depth.depth_view(),
+                               kLightingDepthLayout);
+  core_.write_image_descriptor(set_, HALOGEN_BINDING_TILED_ACCUMULATION, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_NULL_HANDLE,
                                core_.gbuffer[0].storage_view(), VK_IMAGE_LAYOUT_GENERAL);
 }
 
@@ -56,7 +58,7 @@ void TiledLights::prepare() {
   const TiledPush grid = tiled_push(f.w, f.h, static_cast<uint32_t>(f.lights.size()));
   core_.grow_storage_buffer(tile_masks_, tile_mask_capacity_,
                             VkDeviceSize(grid.tiles_x) * grid.tiles_y * grid.mask_words * sizeof(uint32_t), false, set_,
-                            5);
+                            HALOGEN_BINDING_TILE_MASKS);
 }
 
 void TiledLights::Pass::add(PassContext& pc) {

@@ -1,0 +1,61 @@
+// Descriptor set and binding numbers, and the values shaders switch on: the one definition of
+// the shader interface, compiled by GLSL (every shader through common.glsl) and by C++ (the pass
+// modules' set layouts and descriptor writes, render/src/passes/). No number below is written
+// anywhere else.
+#ifndef HALOGEN_BINDINGS_H
+#define HALOGEN_BINDINGS_H
+
+// Set 0, bound by every pass: the view and what draws and lights index.
+#define HALOGEN_SET_FRAME 0
+#define HALOGEN_BINDING_VIEW 0           // ViewData (uniform)
+#define HALOGEN_BINDING_DRAWS 1          // DrawData[] (shadow passes: mat4[] object -> light clip)
+#define HALOGEN_BINDING_LOCAL_LIGHTS 2   // LocalLightData[]: the tiled and forward methods
+#define HALOGEN_BINDING_FORWARD_LISTS 3  // per draw, its lights: forward_single_pass
+
+// Set 1 of the geometry passes: the material.
+#define HALOGEN_SET_MATERIAL 1
+#define HALOGEN_BINDING_MATERIAL 0           // MaterialData (uniform)
+#define HALOGEN_BINDING_MATERIAL_TEXTURES 1  // 5 textures: base colour, normal, metal-rough, occlusion, emissive
+
+// Set 1 of the light passes and the output: the G-buffer and the shadows (the lighting set).
+#define HALOGEN_SET_LIGHTING 1
+#define HALOGEN_BINDING_GBUFFER_NORMAL 0       // RT1
+#define HALOGEN_BINDING_GBUFFER_MOTION_SPEC 1  // RT2
+#define HALOGEN_BINDING_GBUFFER_ALBEDO 2       // RT3
+#define HALOGEN_BINDING_GBUFFER_DEPTH 3        // depth (the lighting layout)
+#define HALOGEN_BINDING_SHADOW_MAP 4           // the local lights' D16 map (depth compare)
+#define HALOGEN_BINDING_SHADOW_DATA 5          // ShadowData[] per shadow list
+#define HALOGEN_BINDING_CASCADE_MAP 6          // the sun's cascades (depth compare)
+#define HALOGEN_BINDING_SUN_SHADOW 7           // SunShadowData (uniform)
+
+// Set 2 of the output pass: the accumulation.
+#define HALOGEN_SET_OUTPUT 2
+#define HALOGEN_BINDING_ACCUMULATION 0  // RT0
+
+// Set 1 of the decal pass.
+#define HALOGEN_SET_DECAL 1
+#define HALOGEN_BINDING_DECAL_DEPTH 0
+#define HALOGEN_BINDING_DECAL_ALBEDO 1  // the kinds' albedo, one array layer each
+#define HALOGEN_BINDING_DECAL_NORMAL 2
+#define HALOGEN_BINDING_DECALS 3        // DecalData[] per decal
+
+// Set 1 of the tiled method's compute shaders: the G-buffer as in the lighting set (bindings 0..3),
+// then RT0 as a storage image and the tiles' light masks.
+#define HALOGEN_SET_TILED 1
+#define HALOGEN_BINDING_TILED_ACCUMULATION 4
+#define HALOGEN_BINDING_TILE_MASKS 5
+
+// What the output pass shows (render::GBufferView, its push constant).
+#define HALOGEN_VIEW_FINAL 0
+#define HALOGEN_VIEW_ALBEDO 1
+#define HALOGEN_VIEW_NORMALS 2
+#define HALOGEN_VIEW_SPEC_POWER 3
+#define HALOGEN_VIEW_SPEC_INTENSITY 4
+#define HALOGEN_VIEW_MOTION 5
+#define HALOGEN_VIEW_DEPTH 6
+#define HALOGEN_VIEW_SUN_OCCLUSION 7
+#define HALOGEN_VIEW_INTENSITY 8
+#define HALOGEN_VIEW_CASCADES 9
+#define HALOGEN_VIEW_COUNT 10
+
+#endif
