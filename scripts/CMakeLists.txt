@@ -2,12 +2,15 @@
 # one ECS system (ScriptHost) on one job. Depends on gameplay (components, events) and ecs.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+find_package(Threads REQUIRED)  # the deadline watchdog
 
 add_library(halogen_scripts
   src/lua_api.cpp
+  src/lua_limits.cpp
   src/lua_state.cpp
-  src/script_host.cpp)
+  src/script_host.cpp
+  src/watchdog.cpp)
 add_library(halogen::scripts ALIAS halogen_scripts)
 target_include_directories(halogen_scripts PUBLIC include)
 # Lua stays private: no public header includes lua.h.
-target_link_libraries(halogen_scripts PUBLIC halogen::ecs halogen::gameplay PRIVATE PkgConfig::LUA)
+target_link_libraries(halogen_scripts PUBLIC halogen::ecs halogen::gameplay PRIVATE PkgConfig::LUA Threads::Threads)

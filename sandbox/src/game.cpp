@@ -128,10 +128,12 @@ void Game::place_held_items() {
   // Composed in double, like the eye: at 100 km a float would round their offsets from the
   // camera to 8 mm, and the view-model would shake.
   const glm::dmat4 eye = player_.eye_transform();
-  r.write<gameplay::Transform>(flashlight_) =
-      gameplay::transform_from(eye * glm::translate(glm::dmat4(1.0), {0.15, -0.12, -0.1}));
-  r.write<gameplay::Transform>(weapon_) =
-      gameplay::transform_from(eye * glm::translate(glm::dmat4(1.0), {0.15, -0.14, -0.46}));
+  // try_write: scripts cannot destroy these (scripts::ScriptDestroyable), but the engine never
+  // dies because an entity it refers to is gone.
+  if (gameplay::Transform* t = r.try_write<gameplay::Transform>(flashlight_))
+    *t = gameplay::transform_from(eye * glm::translate(glm::dmat4(1.0), {0.15, -0.12, -0.1}));
+  if (gameplay::Transform* t = r.try_write<gameplay::Transform>(weapon_))
+    *t = gameplay::transform_from(eye * glm::translate(glm::dmat4(1.0), {0.15, -0.14, -0.46}));
 }
 
 void Game::place_player(const glm::vec3& feet, float yaw, float pitch) {
@@ -160,7 +162,9 @@ void Game::tick(const gameplay::PlayerInput& input) {
     r.emplace<gameplay::Transform>(e, d.transform);
     r.emplace<gameplay::DecalComponent>(e, d.decal);
   }
-  if (result.flashlight_toggled) r.write<gameplay::LightComponent>(flashlight_).enabled = player_.state().flashlight_on;
+  if (result.flashlight_toggled)
+    if (gameplay::LightComponent* l = r.try_write<gameplay::LightComponent>(flashlight_))
+      l->enabled = player_.state().flashlight_on;
   if (level_.player.enabled) place_held_items();
   systems_.run_frame(*level_.registry, executor_);
   level_.registry->advance_frame();

@@ -25,6 +25,7 @@ namespace {
 using gameplay::DecalComponent;
 using gameplay::LightComponent;
 using gameplay::Transform;
+namespace limits = render::limits;
 
 ScriptHost::State& host_of(lua_State* L) { return *script_of(L).host; }
 
@@ -169,9 +170,23 @@ void push_quat(lua_State* L, glm::quat q) {
 glm::quat quat_from_euler(glm::vec3 degrees) { return glm::quat(glm::radians(degrees)); }
 glm::vec3 euler_from_quat(glm::quat q) { return glm::degrees(glm::eulerAngles(q)); }
 
+// A scale: one number or {x, y, z}, each in [kMinScale, kMaxScale] (a zero, negative or NaN
+// scale makes the world matrix singular or mirrored).
 glm::vec3 check_scale(lua_State* L, int idx, const char* fn, glm::vec3 current) {
-  if (lua_type(L, idx) == LUA_TNUMBER) return glm::vec3(static_cast<float>(lua_tonumber(L, idx)));
-  return check_vec3(L, idx, fn, "scale", current);
+  glm::vec3 s = current;
+  if (lua_type(L, idx) == LUA_TNUMBER)
+    s = glm::vec3(static_cast<float>(lua_tonumber(L, idx)));
+  else
+    s = check_vec3(L, idx, fn, "scale", current);
+  for (int i = 0; i < 3; ++i)
+    if (!(s[i] >= render::limits::kMinScale && s[i] <= render::limits::kMaxScale)) {
+      char range[96];  // lua_pushfstring has no %g
+      std::snprintf(range, sizeof range, "%g; expected %g to %g", double(s[i]), double(render::limits::kMinScale),
+                    double(render::limits::kMaxScale));
+      luaL_error(L, "halogen.%s: scale%s is out of range (%s)", fn,
+                 lua_type(L, idx) == LUA_TNUMBER ? "" : (i == 0 ? ".x" : i == 1 ? ".y" : ".z"), range);
+    }
+  return s;
 }
 
 bool is_field(const char* key, const char* name) { return std::strcmp(key, name) == 0; }
@@ -191,6 +206,17 @@ float check_number_field(lua_State* L, const char* fn, const char* key) {
   if (lua_type(L, -1) != LUA_TNUMBER) luaL_error(L, "halogen.%s: %s must be a number (got %s)", fn, key, luaL_typename(L, -1));
   const float v = static_cast<float>(lua_tonumber(L, -1));
   if (!std::isfinite(v)) luaL_error(L, "halogen.%s: %s is not a finite number (%f)", fn, key, lua_tonumber(L, -1));
+  return v;
+}
+
+// A number field within [low, high] (the scene loader's ranges, render::limits).
+float check_number_in(lua_State* L, const char* fn, const char* key, float low, float high) {
+  const float v = check_number_field(L, fn, key);
+  if (!(v >= low && v <= high)) {
+    char range[96];  // lua_pushfstring has no %g
+    std::snprintf(range, sizeof range, "%g; expected %g to %g", lua_tonumber(L, -1), double(low), double(high));
+    luaL_error(L, "halogen.%s: %s is out of range (%s)", fn, key, range);
+  }
   return v;
 }
 
@@ -244,13 +270,14 @@ void apply_light_fields(lua_State* L, int idx, LightComponent& l, const char* fn
     } else if (is_field(key, "color")) {
       read_vec(L, -1, &light.color.x, 3, fn, "color", true);
     } else if (is_field(key, "intensity")) {
-      light.intensity = check_number_field(L, fn, key);
+      light.intensity = check_number_in(L, fn, key, limits::kMinLightIntensity, limits::kMaxLightIntensity);
     } else if (is_field(key, "radius")) {
-      light.radius = check_number_field(L, fn, key);
+      light.radius = check_number_in(L, fn, key, limits::kMinLightRadius, limits::kMaxLightRadius);
     } else if (is_field(key, "inner_angle")) {
-      light.inner_angle = glm::radians(check_number_field(L, fn, key));
+      light.inner_angle = glm::radians(check_number_in(L, fn, key, 0.0f, limits::kMaxSpotOuterDegrees));
     } else if (is_field(key, "outer_angle")) {
-      light.outer_angle = glm::radians(check_number_field(L, fn, key));
+      light.outer_angle =
+          glm::radians(check_number_in(L, fn, key, limits::kMinSpotOuterDegrees, limits::kMaxSpotOuterDegrees));
     } else if (is_field(key, "cast_shadows")) {
       light.cast_shadows = check_bool_field(L, fn, key);
     } else if (is_field(key, "enabled")) {
@@ -260,6 +287,10 @@ void apply_light_fields(lua_State* L, int idx, LightComponent& l, const char* fn
     }
     lua_pop(L, 1);
   }
+  // As the scene loader: the inner cone inside the outer one (each checked above).
+  if (l.light.inner_angle > l.light.outer_angle)
+    luaL_error(L, "halogen.%s: inner_angle (%f) is wider than outer_angle (%f)", fn,
+               double(glm::degrees(l.light.inner_angle)), double(glm::degrees(l.light.outer_angle)));
 }
 
 void push_light(lua_State* L, const LightComponent& l) {
@@ -372,7 +403,13 @@ int l_spawn(lua_State* L) {
 }
 
 int l_destroy(lua_State* L) {
-  host_of(L).destroy(check_entity(L, 1, "destroy"));
+  const ecs::Entity e = check_entity(L, 1, "destroy");
+  if (!host_of(L).destroyable(e))
+    return luaL_error(L,
+                      "halogen.destroy: %s belongs to the engine or the level (scripts destroy only what scripts "
+                      "spawned, or what the level marks \"destroyable\": true)",
+                      describe(e).text);
+  host_of(L).destroy(e);
   return 0;
 }
 

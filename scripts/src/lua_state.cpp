@@ -2,6 +2,7 @@
 #include "lua_state.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include <lua.hpp>
 
 #include "lua_api.h"
+#include "lua_limits.h"
 
 namespace halogen::scripts {
 namespace {
@@ -92,14 +94,22 @@ void* allocate(void* ud, void* ptr, std::size_t osize, std::size_t nsize) {
   return p;
 }
 
-// --- instruction budget ------------------------------------------------------------------
+// --- instruction budget and deadline -----------------------------------------------------
+
+bool past_deadline(const Script& s) { return s.has_deadline && std::chrono::steady_clock::now() >= s.deadline; }
+
+long long deadline_ms(const Script& s) { return static_cast<long long>(s.host->config.call_deadline.count()); }
 
 void count_hook(lua_State* L, lua_Debug* ar) {
   Script& s = script_of(L);
-  if (!s.over_budget && !s.memory.refused) {
-    s.instructions += s.budget_step;
-    if (s.instructions < s.budget) return;
-    s.over_budget = true;
+  if (!s.over_budget && !s.memory.refused && !s.over_deadline) {
+    if (past_deadline(s)) {
+      s.over_deadline = true;
+    } else {
+      s.instructions += s.budget_step;
+      if (s.instructions < s.budget) return;
+      s.over_budget = true;
+    }
   }
   // From now on every instruction of this thread fails: a pcall inside the script catches the
   // error once, and the next instruction raises it again.
@@ -108,6 +118,9 @@ void count_hook(lua_State* L, lua_Debug* ar) {
   if (s.memory.refused)
     lua_pushfstring(L, "%s:%d: memory cap of %I bytes reached", ar->short_src, ar->currentline,
                     static_cast<lua_Integer>(s.memory.limit));
+  else if (s.over_deadline)
+    lua_pushfstring(L, "%s:%d: deadline of %I ms exceeded", ar->short_src, ar->currentline,
+                    static_cast<lua_Integer>(deadline_ms(s)));
   else
     lua_pushfstring(L, "%s:%d: instruction budget of %I exceeded", ar->short_src, ar->currentline,
                     static_cast<lua_Integer>(s.budget));
@@ -158,6 +171,8 @@ CallResult failure(Script& s, int status, std::string_view text) {
                 (s.memory.where.empty() ? std::string() : " at " + s.memory.where) + " (" + r.message + ")";
     if (s.memory.where_line != 0) r.line = s.memory.where_line;
     if (r.traceback.empty()) r.traceback = s.memory.traceback;
+  } else if (s.over_deadline) {
+    r.kind = ErrorKind::deadline;
   } else if (s.over_budget) {
     r.kind = ErrorKind::budget;
   } else if (status == LUA_ERRERR) {
@@ -174,9 +189,17 @@ CallResult call_function(Script& s, int nargs) {
   lua_insert(L, base);
   s.instructions = 0;
   s.over_budget = false;
+  s.over_deadline = false;
   s.error_line = 0;
   lua_sethook(L, count_hook, LUA_MASKCOUNT, static_cast<int>(s.budget_step));
+  const std::chrono::milliseconds limit = s.host->config.call_deadline;
+  s.has_deadline = limit.count() > 0;
+  if (s.has_deadline) {
+    s.deadline = std::chrono::steady_clock::now() + limit;
+    s.host->watchdog.arm(L, count_hook, s.deadline);
+  }
   const int status = lua_pcall(L, nargs, 0, base);
+  if (s.has_deadline) s.host->watchdog.disarm();
   if (status == LUA_OK && !s.memory.refused) {
     lua_settop(L, base - 1);
     return {};
@@ -276,6 +299,7 @@ int ordered_next(lua_State* L) {
 }
 
 int ordered_pairs(lua_State* L) {
+  check_deadline(L);  // before the vector below exists: the previous calls' cost is charged here
   luaL_checkany(L, 1);
   if (luaL_getmetafield(L, 1, "__pairs") != LUA_TNIL) {
     lua_pushvalue(L, 1);
@@ -345,6 +369,7 @@ int setup(lua_State* L) {
   lua_pushcfunction(L, randomseed);
   lua_setfield(L, -2, "randomseed");
   lua_pop(L, 1);
+  install_limits(L);
   install_api(L);
   return 0;
 }
@@ -352,6 +377,14 @@ int setup(lua_State* L) {
 }  // namespace
 
 Script& script_of(lua_State* L) { return **static_cast<Script**>(lua_getextraspace(L)); }
+
+void check_deadline(lua_State* L) {
+  Script& s = script_of(L);
+  if (!s.over_deadline && !past_deadline(s)) return;
+  s.over_deadline = true;
+  lua_sethook(L, count_hook, LUA_MASKCOUNT, 1);  // every later instruction fails too
+  luaL_error(L, "deadline of %I ms exceeded", static_cast<lua_Integer>(deadline_ms(s)));
+}
 
 int line_of_message(std::string_view message) {
   // "source:LINE: ..."; the source may itself contain ':' (never followed by digits and ':').

@@ -1,5 +1,6 @@
-// The sandbox around one script's lua_State: the capped allocator, the instruction-count hook,
-// the message handler that records line and traceback, the libraries a script may use, and
+// The sandbox around one script's lua_State: the capped allocator, the instruction-count hook
+// and the wall-clock deadline, the message handler that records line and traceback, the
+// libraries a script may use (with the bounds of lua_limits.h), and
 // the protected calls through which the host does everything it does in a state (so that no
 // Lua error, not even running out of memory, can happen outside lua_pcall and abort).
 #pragma once
@@ -36,6 +37,11 @@ using Body = int (*)(lua_State* L);
 CallResult invoke(Script& s, Body body, const void* data);
 
 Script& script_of(lua_State* L);
+
+// Raises the deadline error when the current call is past ScriptConfig::call_deadline (and
+// arms the hook so that every later instruction fails too). The bounded C functions call it
+// (lua_limits.cpp): a loop of costly C calls is stopped within one of them.
+void check_deadline(lua_State* L);
 
 // Line number in a message "source:LINE: text" (0 if there is none).
 int line_of_message(std::string_view message);

@@ -220,6 +220,7 @@ const char* to_string(ErrorKind kind) {
     case ErrorKind::runtime: return "runtime";
     case ErrorKind::budget: return "budget";
     case ErrorKind::memory: return "memory";
+    case ErrorKind::deadline: return "deadline";
   }
   return "?";
 }
@@ -287,6 +288,10 @@ ecs::Entity ScriptHost::State::spawn(const Transform& t) {
   return e;
 }
 
+bool ScriptHost::State::destroyable(ecs::Entity e) {
+  return spawned_this_tick(e) != nullptr || ctx->try_get<ScriptDestroyable>(e) != nullptr;
+}
+
 void ScriptHost::State::destroy(ecs::Entity e) {
   destroyed.push_back(e);
   if (Spawned* sp = spawned_this_tick(e)) sp->destroyed = true;
@@ -338,7 +343,8 @@ ecs::Access ScriptHost::access() {
       .read<DecalComponent>()
       .read<NameComponent>()
       .read<ScriptComponent>()
-      .read<SpawnReserve>();
+      .read<SpawnReserve>()
+      .read<ScriptDestroyable>();
 }
 
 void ScriptHost::run(ecs::SystemContext& ctx) {
@@ -408,6 +414,7 @@ void ScriptHost::run(ecs::SystemContext& ctx) {
     const glm::dmat4 world = gameplay::to_matrix(sp.transform);
     commands.emplace<Transform>(sp.entity, sp.transform);
     commands.emplace<gameplay::WorldTransform>(sp.entity, gameplay::WorldTransform{world, world, 0});
+    commands.emplace<ScriptDestroyable>(sp.entity);
     if (sp.name) commands.emplace<NameComponent>(sp.entity, std::move(*sp.name));
     if (sp.light) commands.emplace<LightComponent>(sp.entity, *sp.light);
     if (sp.decal) commands.emplace<DecalComponent>(sp.entity, *sp.decal);

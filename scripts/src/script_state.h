@@ -3,6 +3,7 @@
 // (lua_api.cpp) reach through the running script. Private to scripts/src.
 #pragma once
 
+#include <chrono>
 #include <compare>
 #include <cstdint>
 #include <map>
@@ -16,6 +17,7 @@
 #include "halogen/gameplay/events.h"
 #include "halogen/scripts/script_host.h"
 #include "halogen/scripts/random.h"
+#include "watchdog.h"
 
 struct lua_State;
 
@@ -73,6 +75,11 @@ struct Script {
   std::uint64_t budget_step = 0;  // instructions between two count-hook calls
   std::uint64_t instructions = 0;  // in the current hook call
   bool over_budget = false;
+  // The wall-clock deadline of the current call (ScriptConfig::call_deadline); sticky like
+  // over_budget once passed.
+  bool has_deadline = false;
+  std::chrono::steady_clock::time_point deadline{};
+  bool over_deadline = false;
   Rng rng;
   std::vector<Timer> timers;
   std::uint32_t next_timer = 1;
@@ -104,6 +111,7 @@ struct ScriptHost::State {
 
   ScriptConfig config;
   gameplay::EventQueue& events;
+  Watchdog watchdog;  // one thread per host: the deadline of the call in flight
   std::map<ScriptKey, std::unique_ptr<Script>> scripts;
   std::vector<ScriptError> errors;
   std::uint32_t next_level_id = 0;
@@ -137,6 +145,8 @@ struct ScriptHost::State {
   std::vector<ecs::Entity> found;
   // A reserved entity with a Transform; null when the reserve of this tick is used up.
   ecs::Entity spawn(const gameplay::Transform& t);
+  // Spawned by a script (this tick or before) or marked ScriptDestroyable by the level.
+  bool destroyable(ecs::Entity e);
   void destroy(ecs::Entity e);
   void log(const Script& s, std::string_view line) const;
 };

@@ -5,7 +5,12 @@ add_executable(scripts_tests
   sandbox_test.cpp
   reload_test.cpp
   timer_test.cpp
-  examples_test.cpp)
+  examples_test.cpp
+  hostile_test.cpp)
 target_link_libraries(scripts_tests PRIVATE halogen::scripts halogen::gameplay GTest::gtest GTest::gtest_main)
 target_compile_definitions(scripts_tests PRIVATE HALOGEN_SCRIPTS_LUA_DIR="${PROJECT_SOURCE_DIR}/scripts/lua")
-gtest_discover_tests(scripts_tests TEST_PREFIX "scripts." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scripts)
+# Suites named Hostile* (issue 25) also carry the label `hostile`.
+gtest_discover_tests(scripts_tests TEST_PREFIX "scripts." TEST_FILTER "-Hostile*" DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 120 LABELS scripts)
+gtest_discover_tests(scripts_tests TEST_PREFIX "scripts." TEST_FILTER "Hostile*" DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 120 LABELS "scripts;hostile")

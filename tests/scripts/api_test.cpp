@@ -120,6 +120,7 @@ TEST(ScriptApi, DestroyRemovesTheEntityAtTheEndOfTheTickAndItIsStaleAtOnce) {
   TempDir dir;
   ScriptWorld w;
   const ecs::Entity crate = w.entity("crate");
+  w.registry.emplace<ScriptDestroyable>(crate);  // the level's mark: scripts may destroy it
   w.host().add_level_script(dir.write("destroy.lua", R"(
     function on_spawn()
       local crate = halogen.find("crate")

@@ -1,6 +1,7 @@
 // The components of the scripting layer: ScriptComponent attaches a Lua script to an entity
 // (level files and game code emplace it; ScriptHost loads the script the first tick it sees
-// it), SpawnReserve marks the empty entities ScriptHost keeps ready for halogen.spawn.
+// it), SpawnReserve marks the empty entities ScriptHost keeps ready for halogen.spawn,
+// ScriptDestroyable marks what halogen.destroy may remove.
 #pragma once
 
 #include <map>
@@ -20,5 +21,10 @@ struct ScriptComponent {
 // during a tick (the ECS has no id reservation, and structural changes inside a system are
 // recorded, not applied: docs/scripts.md, "Spawning"). Nothing else should use or remove it.
 struct SpawnReserve {};
+
+// An entity scripts may destroy: every entity a script spawned, and those the level marks
+// ("destroyable": true in an object's extras). Everything else (the player, the flashlight,
+// the weapon, level geometry) belongs to the engine, and halogen.destroy refuses it.
+struct ScriptDestroyable {};
 
 }  // namespace halogen::scripts

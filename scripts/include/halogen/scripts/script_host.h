@@ -6,6 +6,7 @@
 // set_step() when its simulation step changes. API, sandbox and hot reload: docs/scripts.md.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -33,6 +34,11 @@ struct ScriptConfig {
   std::uint64_t instruction_budget = 1'000'000;
   // Bytes one script's lua_State may hold (everything its allocator hands out).
   std::size_t memory_limit = std::size_t{8} << 20;
+  // Wall-clock time one hook call may take, C functions and garbage collection included
+  // (docs/scripts.md, "Deadline"); 0: none. Enforced by the count hook and by a watchdog
+  // thread. A deadline error is not deterministic by nature: well-behaved scripts take
+  // microseconds, so it only stops what is already broken.
+  std::chrono::milliseconds call_deadline{100};
   // Ticks between two checks of the script files' modification times; 0: never reload.
   std::uint32_t reload_check_interval = 30;
   // Entities kept ready for halogen.spawn: the most one tick can spawn, all scripts together.
@@ -54,6 +60,7 @@ enum class ErrorKind : std::uint8_t {
   runtime,  // a Lua error (including calls to missing API functions and stale entities)
   budget,   // the instruction budget of one hook call ran out
   memory,   // the state's memory cap was reached
+  deadline, // the call ran past ScriptConfig::call_deadline (wall clock)
 };
 const char* to_string(ErrorKind kind);
 

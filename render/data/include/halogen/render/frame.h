@@ -135,6 +135,20 @@ struct LocalLight {
   int32_t shadow_list = -1;  // index into FrameDescription::shadow_lists, set by extraction
 };
 
+// The ranges a light's and a placement's values must lie in, wherever they come from (scene
+// files, level extras, scripts): outside them a frame is wrong, not just odd (a radius of 1e38
+// or a NaN scale turns it black). Inclusive bounds; angles are a spot's half-angles in degrees.
+namespace limits {
+inline constexpr float kMinLightRadius = 1e-4f;
+inline constexpr float kMaxLightRadius = 1e6f;
+inline constexpr float kMinLightIntensity = 0.0f;
+inline constexpr float kMaxLightIntensity = 1e6f;
+inline constexpr float kMinSpotOuterDegrees = 0.1f;
+inline constexpr float kMaxSpotOuterDegrees = 89.0f;
+inline constexpr float kMinScale = 1e-6f;
+inline constexpr float kMaxScale = 1e6f;
+}  // namespace limits
+
 // What one shadow-casting light draws into the shadow map: its projection and the DrawParts
 // its own culling jobs kept (the light's frustum; small objects skipped).
 struct ShadowList {
