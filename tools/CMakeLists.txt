@@ -16,3 +16,6 @@ target_link_libraries(halogen_flip PRIVATE halogen::render_data CLI11::CLI11)
 # halogen_bake: a level's SH light probes, cached next to it by content hash (docs/BAKING.md).
 add_executable(halogen_bake bake_level.cpp)
 target_link_libraries(halogen_bake PRIVATE halogen::bake CLI11::CLI11)
+# halogen_gltf_check: would Halogen load these glTF files, and if not, why (one line each).
+add_executable(halogen_gltf_check gltf_check.cpp)
+target_link_libraries(halogen_gltf_check PRIVATE halogen::render_data)

@@ -17,6 +17,7 @@
 #include "halogen/gameplay/transform_system.h"
 #include "halogen/render/procedural.h"
 #include "halogen/render/vk_check.h"
+#include "halogen/scripts/script_component.h"
 
 namespace halogen::sandbox {
 namespace {
@@ -149,7 +150,13 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
       for (const auto& [key, value] : extras["params"].items())
         params[key] = value.is_string() ? value.get<std::string>() : value.dump();
     }
+    bool destroyable = false;  // halogen.destroy may remove it (scripts::ScriptDestroyable)
+    if (extras.contains("destroyable")) {
+      if (!extras["destroyable"].is_boolean()) reader.fail("extras.destroyable: expected true or false");
+      destroyable = extras["destroyable"].get<bool>();
+    }
     for (auto& [e, m] : entities) {
+      if (destroyable) r.emplace<scripts::ScriptDestroyable>(e);
       if (!script.empty()) level.scripts.push_back({e, script, params});
       if (!clip.empty()) level.animations.push_back({e, clip});
     }
@@ -262,8 +269,8 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   return level;
 }
 
-Level load_level(const std::string& path, float aspect) {
-  render::LoadedScene scene = render::load_scene_file(path);
+Level load_level(const std::string& path, float aspect, const render::GltfOptions& gltf) {
+  render::LoadedScene scene = render::load_scene_file(path, gltf);
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();

@@ -45,6 +45,7 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 
 struct Options {
   bool headless = false;
+  bool lenient = false;  // glTF: load what can be loaded instead of refusing invalid files
   std::string out_dir = "out";
   std::string device;
   std::string scene;
@@ -122,9 +123,11 @@ int run(const Options& opt) {
   const bool is_description = scene_path.size() > 5 && scene_path.ends_with(".json");
   const float start_aspect = float(rd.width) / float(rd.height);
   halogen::sandbox::Level level =
-      is_description ? halogen::sandbox::load_level(scene_path, start_aspect)
+      is_description ? halogen::sandbox::load_level(scene_path, start_aspect, halogen::render::GltfOptions{opt.lenient})
                      : halogen::sandbox::make_level(
-                           halogen::render::smoke_scene(halogen::render::load_gltf(scene_path), start_aspect),
+                           halogen::render::smoke_scene(
+                               halogen::render::load_gltf(scene_path, halogen::render::GltfOptions{opt.lenient}),
+                               start_aspect),
                            start_aspect);
   // Inputs: a replay, the autopilot, or (window mode) the keyboard and mouse. A replay must
   // have been recorded in this level, as it is now, with this build's simulation settings.
@@ -391,6 +394,8 @@ int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"Halogen sandbox: plays the industrial level in a window, or its demo replay headless"};
   app.add_flag("--headless", opt.headless, "render offscreen even when a display is present");
+  app.add_flag("--lenient", opt.lenient,
+               "glTF: load what can be loaded, with a warning per dropped part (default: invalid files are refused)");
   app.add_option("--out", opt.out_dir, "folder for frames and stats (headless)");
   app.add_option("--device", opt.device, "Vulkan device name substring (also HALOGEN_DEVICE)");
   app.add_option("--scene", opt.scene, "scene description (.json, docs/SCENES.md) or glTF file to show");

@@ -52,3 +52,9 @@ add_test(NAME Render.GoldensAreCleanUnderSynchronizationValidation
          COMMAND render_tests --gtest_filter=*Golden*:*FrameGraph*:*CameraInsideALightVolume*:*LightingMethod*)
 set_tests_properties(Render.GoldensAreCleanUnderSynchronizationValidation PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")
+# Hostile glTF files (issue 25): strict refusals and lenient loads, CPU only (no device).
+add_executable(gltf_hostile_tests gltf_hostile_test.cpp)
+target_link_libraries(gltf_hostile_tests PRIVATE halogen::render_data nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(gltf_hostile_tests PRIVATE HALOGEN_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(gltf_hostile_tests TEST_PREFIX "render." PROPERTIES LABELS "render;hostile")
+

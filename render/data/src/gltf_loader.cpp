@@ -1,10 +1,15 @@
-// load_gltf(): tinygltf parses, this file validates and flattens. Images are decoded through
-// OpenImageIO (our image callback), not tinygltf's stb path, so every texture takes one route.
+// load_gltf(): the file is read once, its GLB container split and its JSON validated
+// (gltf_validate.cpp: strict by default, every problem a warning with GltfOptions::lenient);
+// tinygltf parses, this file flattens. External files are read through our callbacks, inside
+// the model's folder only. Images are decoded through OpenImageIO (our image callback), not
+// tinygltf's stb path, so every texture takes one route.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -15,6 +20,7 @@
 #include "halogen/render/log.h"
 #include "halogen/render/scene_asset.h"
 #include "halogen/render/error.h"
+#include "gltf_validate.h"
 
 namespace halogen::render {
 namespace {
@@ -22,11 +28,44 @@ namespace {
 struct LoadContext {
   std::string file;
   std::vector<std::string>* warnings;
+  bool lenient = false;
   void warn(const std::string& what) const {
     warnings->push_back(file + ": " + what);
     HALOGEN_LOG_WARN("%s: %s", file.c_str(), what.c_str());
   }
+  // What the glTF-Validator calls an error: refused in strict mode, a warning (and the part
+  // dropped by the caller) in lenient mode.
+  void invalid(const std::string& pointer, const std::string& what) const {
+    if (!lenient) throw Error("glTF '" + file + "': " + pointer + ": " + what);
+    warn(pointer + ": " + what);
+  }
 };
+
+// tinygltf's file callbacks, confined to the model's folder: a path outside it (after
+// normalising, symlinks included) does not exist, and nothing is read from the working
+// directory (tinygltf tries "." after the model's folder).
+struct Folder {
+  std::filesystem::path dir;
+};
+bool file_exists_inside(const std::string& path, void* user) {
+  const Folder& f = *static_cast<const Folder*>(user);
+  std::error_code ec;
+  return gltf::inside_folder(f.dir, path) && std::filesystem::is_regular_file(path, ec);
+}
+std::string expand_nothing(const std::string& path, void*) { return path; }
+bool read_file_inside(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  if (!file_exists_inside(path, user)) {
+    if (err) *err += "'" + path + "' is outside the model's folder or missing\n";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return !in.bad();
+}
+bool write_nothing(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "writing is not supported\n";
+  return false;
+}
 
 // tinygltf image callback: decode through OIIO into RGBA8. A texture that cannot be decoded
 // is left empty; the material then falls back to a checkerboard (see build_textures()).
@@ -120,11 +159,18 @@ const unsigned char* accessor_data(const tinygltf::Model& model, int index, std:
     return nullptr;
   }
   stride = view.byteStride ? view.byteStride : elem;
-  const std::size_t start = view.byteOffset + a.byteOffset;
-  const std::size_t need = a.count == 0 ? 0 : a.byteOffset + stride * (a.count - 1) + elem;
-  if (need > view.byteLength || view.byteOffset + view.byteLength > buffer.data.size()) {
-    why = "accessor " + std::to_string(index) + " reads past the end of its buffer (" + std::to_string(start + need) +
-          " > " + std::to_string(buffer.data.size()) + " bytes)";
+  // Overflow-safe: a byteOffset near 2^64 must fail the check, not wrap around it.
+  std::size_t start = 0, need = 0, view_end = 0;
+  const bool wraps = __builtin_add_overflow(view.byteOffset, a.byteOffset, &start) ||
+                     (a.count != 0 && (__builtin_mul_overflow(stride, a.count - 1, &need) ||
+                                       __builtin_add_overflow(need, elem, &need) ||
+                                       __builtin_add_overflow(need, a.byteOffset, &need))) ||
+                     __builtin_add_overflow(view.byteOffset, view.byteLength, &view_end);
+  if (wraps || need > view.byteLength || view_end > buffer.data.size()) {
+    why = "accessor " + std::to_string(index) + " reads past the end of its buffer (offset " +
+          std::to_string(a.byteOffset) + ", " + std::to_string(a.count) + " elements of stride " +
+          std::to_string(stride) + "; bufferView " + std::to_string(a.bufferView) + " of " +
+          std::to_string(view.byteLength) + " bytes in a buffer of " + std::to_string(buffer.data.size()) + ")";
     return nullptr;
   }
   return buffer.data.data() + start;
@@ -723,19 +769,54 @@ Bounds SceneAsset::world_bounds() const {
   return b;
 }
 
-SceneAsset load_gltf(const std::string& path) {
+SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
   SceneAsset scene;
   scene.source = path;
-  LoadContext lc{path, &scene.warnings};
+  LoadContext lc{path, &scene.warnings, options.lenient};
   if (!std::filesystem::exists(path)) throw Error("glTF '" + path + "' does not exist");
+
+  std::vector<unsigned char> bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) throw Error("glTF '" + path + "' could not be read");
+  }
+  const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  std::string json_text;
+  std::optional<std::size_t> bin;
+  if (binary) {
+    gltf::GlbChunks chunks = gltf::split_glb(bytes, path);
+    json_text = std::move(chunks.json);
+    if (chunks.has_bin) bin = chunks.bin_size;
+  } else {
+    json_text.assign(bytes.begin(), bytes.end());
+  }
+  Folder folder{std::filesystem::path(path).parent_path()};
+  {
+    nlohmann::json doc;
+    try {
+      doc = nlohmann::json::parse(json_text);
+    } catch (const nlohmann::json::exception& e) {
+      throw Error("glTF '" + path + "': not valid JSON (" + e.what() + ")");
+    }
+    const std::vector<gltf::Problem> problems = gltf::validate(doc, folder.dir, bin);
+    if (!problems.empty() && !options.lenient)
+      throw Error("glTF '" + path + "': " + problems[0].pointer + ": " + problems[0].what +
+                  (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) + " more; --lenient loads what it can)"
+                                       : std::string(" (--lenient loads what it can)")));
+    for (const gltf::Problem& p : problems) lc.warn(p.pointer + ": " + p.what);
+  }
 
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(decode_with_oiio, nullptr);
+  loader.SetFsCallbacks(tinygltf::FsCallbacks{file_exists_inside, expand_nothing, read_file_inside, write_nothing, &folder});
   std::string err, warn;
-  const bool binary = path.size() >= 4 && path.compare(path.size() - 4, 4, ".glb") == 0;
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  const std::string base_dir = folder.dir.empty() ? std::string(".") : folder.dir.string();
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                                       static_cast<unsigned int>(bytes.size()), base_dir)
+                         : loader.LoadASCIIFromString(&model, &err, &warn, json_text.data(),
+                                                      static_cast<unsigned int>(json_text.size()), base_dir);
   auto trim = [](std::string s) {
     while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
     std::replace(s.begin(), s.end(), '\n', ';');
@@ -818,14 +899,19 @@ SceneAsset load_gltf(const std::string& path) {
       std::vector<glm::vec3> pos, nrm;
       std::vector<glm::vec4> tng;
       std::vector<glm::vec2> uv;
-      if (attr("POSITION") < 0 || !read_floats<3>(model, attr("POSITION"), pos, why)) {
-        lc.warn(label + " skipped: " + (why.empty() ? "no POSITION" : why));
+      const std::string ptr = "/meshes/" + std::to_string(mi) + "/primitives/" + std::to_string(pi);
+      if (attr("POSITION") < 0) {
+        lc.warn(label + " skipped: no POSITION");
+        continue;
+      }
+      if (!read_floats<3>(model, attr("POSITION"), pos, why)) {
+        lc.invalid(ptr + "/attributes/POSITION", why + " (" + label + " skipped)");
         continue;
       }
       std::vector<uint32_t> idx;
       if (prim.indices >= 0) {
         if (!read_indices(model, prim.indices, idx, why)) {
-          lc.warn(label + " skipped: " + why);
+          lc.invalid(ptr + "/indices", why + " (" + label + " skipped)");
           continue;
         }
       } else {
@@ -833,7 +919,8 @@ SceneAsset load_gltf(const std::string& path) {
         for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<uint32_t>(i);
       }
       if (std::any_of(idx.begin(), idx.end(), [&](uint32_t i) { return i >= pos.size(); })) {
-        lc.warn(label + " skipped: an index is out of range of its " + std::to_string(pos.size()) + " vertices");
+        lc.invalid(ptr + "/indices", "an index is out of range of the " + std::to_string(pos.size()) + " vertices (" +
+                                         label + " skipped)");
         continue;
       }
       idx.resize(idx.size() - idx.size() % 3);
@@ -935,11 +1022,25 @@ SceneAsset load_gltf(const std::string& path) {
     for (std::size_t i = 0; i < model.nodes.size(); ++i)
       if (!is_child[i]) roots.push_back(static_cast<int>(i));
   }
+  // Lenient mode reaches here with whatever graph the file has: each node is placed once (a
+  // second parent, a cycle or a repeated child is skipped), down to kMaxNodeDepth.
+  std::vector<uint8_t> placed(model.nodes.size(), 0);
   std::function<void(int, const glm::mat4&, int)> visit = [&](int ni, const glm::mat4& parent, int level) {
-    if (ni < 0 || ni >= static_cast<int>(model.nodes.size()) || level > 256 /* a cycle in a broken file */) {
-      lc.warn("node " + std::to_string(ni) + " is invalid or the hierarchy is cyclic; skipped");
+    if (ni < 0 || ni >= static_cast<int>(model.nodes.size())) {
+      lc.warn("node " + std::to_string(ni) + " does not exist; skipped");
       return;
     }
+    if (placed[ni]) {
+      lc.warn("/nodes/" + std::to_string(ni) + ": node " + std::to_string(ni) +
+              " is reached a second time (two parents or a cycle); placed once");
+      return;
+    }
+    if (level > gltf::kMaxNodeDepth) {
+      lc.warn("/nodes/" + std::to_string(ni) + ": node " + std::to_string(ni) + " is deeper than " +
+              std::to_string(gltf::kMaxNodeDepth) + " levels; skipped with its subtree");
+      return;
+    }
+    placed[ni] = 1;
     const tinygltf::Node& node = model.nodes[ni];
     const glm::mat4 world = parent * local_matrix(node);
     if (node.mesh >= 0 && node.mesh < static_cast<int>(scene.meshes.size())) {

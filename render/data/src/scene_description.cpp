@@ -46,7 +46,7 @@ glm::mat4 placement(const Reader& r, const json& j, const std::string& where) {
   glm::mat4 m = glm::translate(glm::mat4(1.0f), r.vec3(Reader::at(j, "position"), where + ".position", glm::vec3(0)));
   m = glm::rotate(m, glm::radians(r.number(Reader::at(j, "rotation_y_degrees"), where + ".rotation_y_degrees", 0)),
                   glm::vec3(0, 1, 0));
-  const float s = r.number(Reader::at(j, "scale"), where + ".scale", 1.0f, 1e-6f, 1e6f);
+  const float s = r.number(Reader::at(j, "scale"), where + ".scale", 1.0f, limits::kMinScale, limits::kMaxScale);
   return glm::scale(m, glm::vec3(s));
 }
 
@@ -145,7 +145,7 @@ void append_asset(SceneAsset& dst, const SceneAsset& src, const glm::mat4& trans
   dst.warnings.insert(dst.warnings.end(), src.warnings.begin(), src.warnings.end());
 }
 
-LoadedScene load_scene_file(const std::string& path) {
+LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_options) {
   Reader r{path};
   std::ifstream in(path);
   if (!in) throw Error("scene '" + path + "' does not exist or cannot be read");
@@ -179,7 +179,11 @@ LoadedScene load_scene_file(const std::string& path) {
     const json gltf = Reader::at(models[i], "gltf");
     if (!gltf.is_string()) r.fail(where + ".gltf", "expected a path (relative to the scene file)");
     const std::filesystem::path model = dir / gltf.get<std::string>();
-    const SceneAsset loaded = load_gltf(model.string());
+    GltfOptions options = gltf_options;
+    const json lenient = Reader::at(models[i], "lenient");
+    if (!lenient.is_null() && !lenient.is_boolean()) r.fail(where + ".lenient", "expected true or false");
+    if (lenient.is_boolean()) options.lenient = options.lenient || lenient.get<bool>();
+    const SceneAsset loaded = load_gltf(model.string(), options);
     const glm::mat4 place = placement(r, models[i], where);
     const std::vector<glm::vec3> offsets = repeat_offsets(r, models[i], where);
     for (std::size_t k = 0; k < offsets.size(); ++k) {
@@ -225,12 +229,15 @@ LoadedScene load_scene_file(const std::string& path) {
     if (!type.is_string() || (type != "point" && type != "spot")) r.fail(where + ".type", "expected \"point\" or \"spot\"");
     l.type = type == "spot" ? LocalLightType::spot : LocalLightType::point;
     l.position = r.vec3(Reader::at(j, "position"), where + ".position", l.position);
-    l.radius = r.number(Reader::at(j, "radius"), where + ".radius", l.radius, 1e-4f, 1e6f);
+    l.radius = r.number(Reader::at(j, "radius"), where + ".radius", l.radius, limits::kMinLightRadius,
+                       limits::kMaxLightRadius);
     l.color = r.vec3(Reader::at(j, "color"), where + ".color", l.color);
-    l.intensity = r.number(Reader::at(j, "intensity"), where + ".intensity", l.intensity, 0.0f, 1e6f);
+    l.intensity = r.number(Reader::at(j, "intensity"), where + ".intensity", l.intensity,
+                          limits::kMinLightIntensity, limits::kMaxLightIntensity);
     l.direction = r.vec3(Reader::at(j, "direction"), where + ".direction", l.direction);
     if (l.type == LocalLightType::spot && glm::length(l.direction) < 1e-6f) r.fail(where + ".direction", "must not be zero");
-    l.outer_angle = glm::radians(r.number(Reader::at(j, "outer_degrees"), where + ".outer_degrees", 30.0f, 0.1f, 89.0f));
+    l.outer_angle = glm::radians(r.number(Reader::at(j, "outer_degrees"), where + ".outer_degrees", 30.0f,
+                                             limits::kMinSpotOuterDegrees, limits::kMaxSpotOuterDegrees));
     l.inner_angle = glm::radians(r.number(Reader::at(j, "inner_degrees"), where + ".inner_degrees", 20.0f, 0.0f,
                                           glm::degrees(l.outer_angle)));
     const json shadows = Reader::at(j, "cast_shadows");

@@ -65,6 +65,6 @@ struct Level {
 Level make_level(const render::LoadedScene& scene, float aspect, const std::string& level_json = "");
 
 // load_scene_file + make_level, reading the gameplay keys from the same file.
-Level load_level(const std::string& path, float aspect);
+Level load_level(const std::string& path, float aspect, const render::GltfOptions& gltf = {});
 
 }  // namespace halogen::sandbox

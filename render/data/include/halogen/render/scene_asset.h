@@ -181,16 +181,26 @@ struct SceneAsset {
   Bounds world_bounds() const;
 };
 
-// Loads a .gltf or .glb. Unrecoverable problems (missing file, broken JSON, missing buffers)
-// throw render::Error naming the file. Recoverable ones (missing or undecodable textures,
-// out-of-range accessors in one primitive, non-finite positions, missing normals/tangents,
-// no materials) are fixed with a documented fallback and recorded in `warnings` (also logged).
+// Loads a .gltf or .glb. Unrecoverable problems (missing file, broken JSON or GLB container,
+// missing buffers, a URI outside the model's folder) throw render::Error naming the file; so,
+// in strict mode (the default), does every structural error of the document (references,
+// offsets, bounds, a node graph that is not a forest, versions, required extensions: see
+// gltf_validate.h) and an out-of-range accessor of a primitive. Recoverable ones (missing or
+// undecodable textures, in lenient mode out-of-range accessors in one primitive, non-finite
+// positions, missing normals/tangents, no materials) are fixed with a documented fallback and
+// recorded in `warnings` (also logged).
 // Skins and animations never make a file fail: broken skin data (joint or node indices out of
 // range, mismatched counts, non-finite matrices or weights) and broken animation data
 // (non-increasing or non-finite times, mismatched key counts, NaN values, unknown targets) are
 // dropped or repaired with a warning naming the file and the problem (docs/animation.md lists
 // each fallback).
-SceneAsset load_gltf(const std::string& path);
+struct GltfOptions {
+  // false (strict, the default): a file with what the Khronos glTF-Validator calls an error is
+  // refused with one line naming the file, the JSON pointer and the problem (docs/SECURITY.md).
+  // true: what can be loaded is, with a warning per dropped or repaired part.
+  bool lenient = false;
+};
+SceneAsset load_gltf(const std::string& path, const GltfOptions& options = {});
 
 // translate(t) * rotate(r) * scale(s): a node's local matrix from its TRS, as glTF composes it.
 glm::mat4 trs_matrix(const glm::vec3& translation, const glm::quat& rotation, const glm::vec3& scale);

@@ -45,7 +45,8 @@ struct LoadedScene {
 
 // Throws render::Error naming the file and the JSON path of the problem (e.g.
 // "scene 'x.json': lights[2].radius: expected a finite number > 0").
-LoadedScene load_scene_file(const std::string& path);
+// `gltf` applies to every model; a model entry's "lenient": true loads that model leniently.
+LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf = {});
 
 // Appends `src` to `dst` with every instance placed by `transform` (materials, textures and
 // meshes re-indexed).
