@@ -27,8 +27,25 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# Node.js runs the Khronos glTF-Validator, the oracle of the differential glTF test
+# (tests/render/gltf_oracle.py). Checked by command: a machine may have Node.js from elsewhere.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  missing+=(nodejs npm)
+fi
+
+# The validator itself, from the npm registry, pinned by tools/gltf-validator/package-lock.json.
+install_validator() {
+  local dir
+  dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/gltf-validator
+  if [ ! -f "$dir/node_modules/gltf-validator/package.json" ]; then
+    echo "install-deps: npm ci in tools/gltf-validator"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
+  install_validator
   exit 0
 fi
 
@@ -41,4 +58,5 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_validator
 echo "install-deps: done"

@@ -58,3 +58,15 @@ target_link_libraries(gltf_hostile_tests PRIVATE halogen::render_data nlohmann_j
 target_compile_definitions(gltf_hostile_tests PRIVATE HALOGEN_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(gltf_hostile_tests TEST_PREFIX "render." PROPERTIES LABELS "render;hostile")
 
+
+# The Khronos glTF-Validator as oracle: mutants of the sample assets that it calls an error are
+# refused by strict mode (tests/render/gltf_oracle.py; the validator is installed into
+# tools/gltf-validator by tools/install-deps.sh).
+find_program(NODE_EXECUTABLE node REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Gltf.StrictModeRefusesEveryMutantTheKhronosValidatorCallsAnError
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/gltf_oracle.py $<TARGET_FILE:halogen_gltf_check>
+                 ${PROJECT_SOURCE_DIR}/tools/gltf-validator ${PROJECT_SOURCE_DIR}/assets
+                 ${CMAKE_BINARY_DIR}/test-output/gltf-oracle)
+set_tests_properties(Gltf.StrictModeRefusesEveryMutantTheKhronosValidatorCallsAnError PROPERTIES
+                     LABELS "render;hostile" TIMEOUT 600)

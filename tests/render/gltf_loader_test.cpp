@@ -18,6 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+// These files are broken on purpose to pin the lenient fallbacks; strict mode refuses them
+// (tests/render/gltf_hostile_test.cpp).
+const GltfOptions kLenient{true};
 
 const std::string kHelmet = "gltf/FlightHelmet/FlightHelmet.gltf";
 
@@ -106,7 +109,7 @@ TEST(GltfLoader, MissingBufferIsAnError) {
 TEST(GltfLoader, MissingTextureFallsBackToCheckerboardWithWarning) {
   json doc = helmet_json();
   doc["images"][0]["uri"] = "does-not-exist.png";
-  const SceneAsset s = load_gltf(write_helmet_variant("missing-texture", doc));
+  const SceneAsset s = load_gltf(write_helmet_variant("missing-texture", doc), kLenient);
   EXPECT_TRUE(any_warning_contains(s, "does-not-exist.png")) << (s.warnings.empty() ? "" : s.warnings[0]);
   EXPECT_EQ(s.textures[0].image.width, 8u);  // the checkerboard
   EXPECT_EQ(s.meshes.size(), 6u);            // everything else still loads
@@ -116,7 +119,7 @@ TEST(GltfLoader, OutOfRangeAccessorSkipsOnlyThatPrimitive) {
   json doc = helmet_json();
   const int position = doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
   doc["accessors"][position]["count"] = 100000000;
-  const SceneAsset s = load_gltf(write_helmet_variant("bad-accessor", doc));
+  const SceneAsset s = load_gltf(write_helmet_variant("bad-accessor", doc), kLenient);
   EXPECT_TRUE(any_warning_contains(s, "reads past the end")) << (s.warnings.empty() ? "" : s.warnings[0]);
   EXPECT_TRUE(s.meshes[0].primitives.empty());
   for (std::size_t m = 1; m < s.meshes.size(); ++m) EXPECT_EQ(s.meshes[m].primitives.size(), 1u);
@@ -127,7 +130,7 @@ TEST(GltfLoader, NoMaterialsGetsADefaultMaterial) {
   doc.erase("materials");
   for (auto& mesh : doc["meshes"])
     for (auto& prim : mesh["primitives"]) prim.erase("material");
-  const SceneAsset s = load_gltf(write_helmet_variant("no-materials", doc));
+  const SceneAsset s = load_gltf(write_helmet_variant("no-materials", doc), kLenient);
   EXPECT_TRUE(any_warning_contains(s, "no materials"));
   ASSERT_EQ(s.materials.size(), 1u);
   for (const MeshAsset& m : s.meshes)
@@ -161,14 +164,14 @@ std::string triangle_gltf(const std::string& name, const float (&positions)[9]) 
 
 TEST(GltfLoader, TriangleWithoutNormalsGetsGeneratedOnes) {
   const float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  const SceneAsset s = load_gltf(triangle_gltf("triangle", p));
+  const SceneAsset s = load_gltf(triangle_gltf("triangle", p), kLenient);
   ASSERT_EQ(s.vertices.size(), 3u);
   for (const Vertex& v : s.vertices) EXPECT_NEAR(v.normal.z, 1.0f, 1e-6f);
 }
 
 TEST(GltfLoader, NonFinitePositionsAreReplacedWithWarning) {
   const float p[9] = {0, 0, 0, NAN, 0, 0, 0, INFINITY, 0};
-  const SceneAsset s = load_gltf(triangle_gltf("non-finite", p));
+  const SceneAsset s = load_gltf(triangle_gltf("non-finite", p), kLenient);
   EXPECT_TRUE(any_warning_contains(s, "non-finite"));
   for (const Vertex& v : s.vertices) {
     EXPECT_TRUE(std::isfinite(v.position.x) && std::isfinite(v.position.y) && std::isfinite(v.position.z));

@@ -20,6 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+// These files are broken on purpose to pin the lenient fallbacks; strict mode refuses them
+// (tests/render/gltf_hostile_test.cpp).
+const GltfOptions kLenient{true};
 
 const std::string kSimpleSkin = "gltf/SimpleSkin/SimpleSkin.gltf";
 const std::string kFox = "gltf/Fox/Fox.glb";
@@ -216,7 +219,7 @@ TEST(GltfSkin, UnnormalisedIntegerAndEightInfluenceWeightsKeepTheFourLargestSumm
       {{"bufferView", 6}, {"componentType", 5121}, {"normalized", true}, {"count", 10}, {"type", "VEC4"}});
   doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_1"] = 7;
   doc["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_1"] = 8;
-  const SceneAsset s = load_gltf(m.write("weights"));
+  const SceneAsset s = load_gltf(m.write("weights"), kLenient);
   EXPECT_TRUE(only_material_warning(s)) << all_warnings(s);
   expect_unit_weights(s);
   // Vertex 0 (file order): 0.2 on joint 0 and 0.2 on joint 1 (JOINTS_0 is 0, 1) plus 1.0 on
@@ -231,7 +234,7 @@ TEST(GltfSkin, AllZeroWeightsBindTheVertexToJointZeroWithAWarning) {
   SimpleSkin m;
   for (int c = 0; c < 4; ++c) m.set<float>(1, kWeights + 16 * 9 + 4 * c, 0.0f);  // vertex 9
   m.set<float>(1, kWeights + 16 * 8, std::numeric_limits<float>::quiet_NaN());  // vertex 8: NaN and 1
-  const SceneAsset s = load_gltf(m.write("zero_weights"));
+  const SceneAsset s = load_gltf(m.write("zero_weights"), kLenient);
   EXPECT_TRUE(warned(s, "1 skinned vertices have no weight; bound to joint 0")) << all_warnings(s);
   expect_unit_weights(s);
   EXPECT_EQ(s.skin_vertices[9].joints[0], 0);
@@ -243,7 +246,7 @@ TEST(GltfSkin, AllZeroWeightsBindTheVertexToJointZeroWithAWarning) {
 TEST(GltfSkin, VertexJointBeyondTheSkinIsDroppedAndTheRestRenormalised) {
   SimpleSkin m;
   m.set<uint16_t>(1, 16 * 4 + 2, 7);  // vertex 4 (weights 0.5 / 0.5): its second joint becomes 7 of 2
-  const SceneAsset s = load_gltf(m.write("joint_range"));
+  const SceneAsset s = load_gltf(m.write("joint_range"), kLenient);
   EXPECT_TRUE(warned(s, "1 vertices name joints beyond the 2 of skin")) << all_warnings(s);
   expect_unit_weights(s);
   EXPECT_EQ(s.skin_vertices[4].joints[0], 0);
@@ -253,7 +256,7 @@ TEST(GltfSkin, VertexJointBeyondTheSkinIsDroppedAndTheRestRenormalised) {
 TEST(GltfSkin, SkinNamingAMissingNodeIsDroppedAndTheMeshDrawnRigid) {
   SimpleSkin m;
   m.doc["skins"][0]["joints"] = {1, 99};
-  const SceneAsset s = load_gltf(m.write("skin_node"));
+  const SceneAsset s = load_gltf(m.write("skin_node"), kLenient);
   EXPECT_TRUE(warned(s, "skin 0 joint 1 names node 99 of 3")) << all_warnings(s);
   EXPECT_TRUE(s.skins.empty());
   ASSERT_EQ(s.instances.size(), 1u);
@@ -264,7 +267,7 @@ TEST(GltfSkin, CyclicSkeletonIsDropped) {
   SimpleSkin m;
   m.doc["nodes"][0].erase("children");
   m.doc["nodes"][2]["children"] = {1};  // 1 -> 2 -> 1
-  const SceneAsset s = load_gltf(m.write("cycle"));
+  const SceneAsset s = load_gltf(m.write("cycle"), kLenient);
   EXPECT_TRUE(warned(s, "cyclic hierarchy; skin dropped")) << all_warnings(s);
   EXPECT_TRUE(s.skins.empty());
   EXPECT_EQ(s.instances.at(0).skin, -1);
@@ -273,7 +276,7 @@ TEST(GltfSkin, CyclicSkeletonIsDropped) {
 TEST(GltfSkin, MismatchedInfluenceCountDrawsThePrimitiveUnskinned) {
   SimpleSkin m;
   m.doc["accessors"][3]["count"] = 5;  // WEIGHTS_0 for 5 of 10 vertices
-  const SceneAsset s = load_gltf(m.write("weight_count"));
+  const SceneAsset s = load_gltf(m.write("weight_count"), kLenient);
   EXPECT_TRUE(warned(s, "skin influences unusable (joints/weights have 10/5 entries for 10 vertices)"))
       << all_warnings(s);
   EXPECT_TRUE(warned(s, "no usable JOINTS_0/WEIGHTS_0; drawn unskinned")) << all_warnings(s);
@@ -284,7 +287,7 @@ TEST(GltfSkin, MismatchedInfluenceCountDrawsThePrimitiveUnskinned) {
 TEST(GltfSkin, FloatJointsAreRefused) {
   SimpleSkin m;
   m.doc["accessors"][2]["componentType"] = 5126;  // JOINTS_0 as float (not allowed)
-  const SceneAsset s = load_gltf(m.write("float_joints"));
+  const SceneAsset s = load_gltf(m.write("float_joints"), kLenient);
   EXPECT_TRUE(warned(s, "is not unsigned byte or short")) << all_warnings(s);
   EXPECT_EQ(s.instances.at(0).skin, -1);
 }
@@ -292,7 +295,7 @@ TEST(GltfSkin, FloatJointsAreRefused) {
 TEST(GltfSkin, InverseBindMatricesOfTheWrongCountAreRebuiltFromTheRestPose) {
   SimpleSkin m;
   m.doc["accessors"][4]["count"] = 1;
-  const SceneAsset s = load_gltf(m.write("ibm_count"));
+  const SceneAsset s = load_gltf(m.write("ibm_count"), kLenient);
   EXPECT_TRUE(warned(s, "1 inverse bind matrices for 2 joints")) << all_warnings(s);
   ASSERT_EQ(s.skins.size(), 1u);
   // Rebuilt: the rest pose binds every joint at identity, so the strip stays where its POSITIONs are.
@@ -304,7 +307,7 @@ TEST(GltfSkin, InverseBindMatricesOfTheWrongCountAreRebuiltFromTheRestPose) {
 TEST(GltfSkin, NonFiniteInverseBindMatrixIsRebuilt) {
   SimpleSkin m;
   m.set<float>(2, 64 + 12 * 4, std::numeric_limits<float>::infinity());  // joint 1, translation x
-  const SceneAsset s = load_gltf(m.write("ibm_nan"));
+  const SceneAsset s = load_gltf(m.write("ibm_nan"), kLenient);
   EXPECT_TRUE(warned(s, "1 inverse bind matrices are not finite or singular")) << all_warnings(s);
   EXPECT_TRUE(std::isfinite(s.skins.at(0).inverse_bind[1][3].x));
 }
@@ -312,7 +315,7 @@ TEST(GltfSkin, NonFiniteInverseBindMatrixIsRebuilt) {
 TEST(GltfSkin, NonIncreasingKeyTimesDropTheSampler) {
   SimpleSkin m;
   m.set<float>(3, 4 * 5, 1.0f);  // key 5 at 1.0 s, after key 4 at 2.0 s
-  const SceneAsset s = load_gltf(m.write("times"));
+  const SceneAsset s = load_gltf(m.write("times"), kLenient);
   EXPECT_TRUE(warned(s, "sampler 0 dropped: key times are not strictly increasing (key 5")) << all_warnings(s);
   ASSERT_EQ(s.animations.size(), 1u);  // the clip stays (indices match the file), empty
   EXPECT_TRUE(s.animations[0].channels.empty());
@@ -322,11 +325,11 @@ TEST(GltfSkin, NonIncreasingKeyTimesDropTheSampler) {
 TEST(GltfSkin, NanKeyTimeAndNanValueDropTheSampler) {
   SimpleSkin t;
   t.set<float>(3, 4 * 3, std::numeric_limits<float>::quiet_NaN());
-  const SceneAsset a = load_gltf(t.write("nan_time"));
+  const SceneAsset a = load_gltf(t.write("nan_time"), kLenient);
   EXPECT_TRUE(warned(a, "key time 3 is not finite")) << all_warnings(a);
   SimpleSkin v;
   v.set<float>(3, kRotations + 16 * 2 + 8, std::numeric_limits<float>::quiet_NaN());
-  const SceneAsset b = load_gltf(v.write("nan_value"));
+  const SceneAsset b = load_gltf(v.write("nan_value"), kLenient);
   EXPECT_TRUE(warned(b, "output value 2 is not finite")) << all_warnings(b);
   EXPECT_TRUE(b.animations.at(0).channels.empty());
 }
@@ -334,7 +337,7 @@ TEST(GltfSkin, NanKeyTimeAndNanValueDropTheSampler) {
 TEST(GltfSkin, CubicSplineNeedsThreeValuesPerKey) {
   SimpleSkin m;
   m.doc["animations"][0]["samplers"][0]["interpolation"] = "CUBICSPLINE";
-  const SceneAsset s = load_gltf(m.write("cubic_count"));
+  const SceneAsset s = load_gltf(m.write("cubic_count"), kLenient);
   EXPECT_TRUE(warned(s, "12 output values for 12 keys (CUBICSPLINE needs 3 per key)")) << all_warnings(s);
 }
 
@@ -345,7 +348,7 @@ TEST(GltfSkin, BrokenChannelsAreDroppedOneByOne) {
   anim["channels"].push_back({{"sampler", 5}, {"target", {{"node", 2}, {"path", "rotation"}}}});
   anim["channels"].push_back({{"sampler", 0}, {"target", {{"node", 2}, {"path", "translation"}}}});
   anim["samplers"].push_back({{"input", 5}, {"output", 6}, {"interpolation", "SMOOTH"}});
-  const SceneAsset s = load_gltf(m.write("channels"));
+  const SceneAsset s = load_gltf(m.write("channels"), kLenient);
   EXPECT_TRUE(warned(s, "channel 1 dropped: target node 42 of 3")) << all_warnings(s);
   EXPECT_TRUE(warned(s, "channel 2 dropped: sampler 5 of 2")) << all_warnings(s);
   EXPECT_TRUE(warned(s, "channel 3 dropped: translation needs VEC3 values")) << all_warnings(s);
@@ -357,7 +360,7 @@ TEST(GltfSkin, AccessorsOutOfRangeNeverCrash) {
   SimpleSkin m;
   m.doc["accessors"][5]["count"] = 1000;  // key times read past their buffer
   m.doc["skins"][0]["inverseBindMatrices"] = 77;
-  const SceneAsset s = load_gltf(m.write("accessors"));
+  const SceneAsset s = load_gltf(m.write("accessors"), kLenient);
   EXPECT_TRUE(warned(s, "sampler 0 dropped: accessor 5 reads past the end")) << all_warnings(s);
   EXPECT_TRUE(warned(s, "inverse bind matrices unusable (accessor 77 does not exist)")) << all_warnings(s);
 }
@@ -369,7 +372,7 @@ TEST(GltfSkin, FoxWithAShortenedSkinLoadsWithWarningsAndInRangeJoints) {
     json& joints = doc["skins"][0]["joints"];
     joints.erase(joints.begin() + 20, joints.end());
   });
-  const SceneAsset s = load_gltf(path);
+  const SceneAsset s = load_gltf(path, kLenient);
   EXPECT_TRUE(warned(s, "24 inverse bind matrices for 20 joints")) << all_warnings(s);
   EXPECT_TRUE(warned(s, "name joints beyond the 20 of skin")) << all_warnings(s);
   expect_unit_weights(s);
@@ -381,7 +384,7 @@ TEST(GltfSkin, FoxAnimationTargetingAMeshNodeIsIgnoredWithAWarning) {
   const std::string path = write_fox_variant("mesh_node_channel", [](json& doc) {
     doc["animations"][1]["channels"][0]["target"]["node"] = 1;  // the mesh node, not a joint
   });
-  const SceneAsset s = load_gltf(path);
+  const SceneAsset s = load_gltf(path, kLenient);
   EXPECT_TRUE(warned(s, "animation 'Walk': 1 channels animate nodes outside every skeleton")) << all_warnings(s);
   EXPECT_EQ(s.animations.at(1).channels.size(), 20u);
 }

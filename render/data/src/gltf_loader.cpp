@@ -143,6 +143,13 @@ const unsigned char* accessor_data(const tinygltf::Model& model, int index, std:
     why = "accessor " + std::to_string(index) + " is sparse (unsupported)";
     return nullptr;
   }
+  const std::size_t elem = component_size(a.componentType) * tinygltf::GetNumComponentsInType(a.type);
+  if (a.bufferView < 0 && elem != 0) {
+    // glTF: an accessor without a bufferView is all zeros. Stride 0 reads one zero element.
+    static const unsigned char zeros[64] = {};
+    stride = 0;
+    return zeros;
+  }
   if (a.bufferView < 0 || a.bufferView >= static_cast<int>(model.bufferViews.size())) {
     why = "accessor " + std::to_string(index) + " has no valid bufferView";
     return nullptr;
@@ -153,7 +160,6 @@ const unsigned char* accessor_data(const tinygltf::Model& model, int index, std:
     return nullptr;
   }
   const tinygltf::Buffer& buffer = model.buffers[view.buffer];
-  const std::size_t elem = component_size(a.componentType) * tinygltf::GetNumComponentsInType(a.type);
   if (elem == 0) {
     why = "accessor " + std::to_string(index) + " has an unknown component type";
     return nullptr;
@@ -687,6 +693,75 @@ void load_animations(const tinygltf::Model& model, SceneAsset& scene, const Load
   }
 }
 
+// What the glTF-Validator checks in the vertex data Halogen reads (ACCESSOR_INVALID_FLOAT,
+// ACCESSOR_VECTOR3_NON_UNIT, ACCESSOR_INVALID_SIGN): refused in strict mode; in lenient mode
+// the loader's fallbacks apply (non-finite positions to the origin, normals renormalised).
+void check_vertex_data(const LoadContext& lc, const std::string& ptr, const std::vector<glm::vec3>& pos, const std::vector<glm::vec3>& nrm,
+                       const std::vector<glm::vec2>& uv, const std::vector<glm::vec4>& tng, bool has_normals,
+                       bool has_uv, bool has_tangents) {
+  auto first = [](const auto& values, auto bad) -> std::ptrdiff_t {
+    for (std::size_t i = 0; i < values.size(); ++i)
+      if (bad(values[i])) return static_cast<std::ptrdiff_t>(i);
+    return -1;
+  };
+  auto non_finite = [](const auto& v) {
+    for (int c = 0; c < v.length(); ++c)
+      if (!std::isfinite(v[c])) return true;
+    return false;
+  };
+  // The glTF-Validator's tolerance for unit length.
+  auto non_unit = [](float len) { return !(std::abs(len - 1.0f) <= gltf::kUnitLengthTolerance); };
+  std::ptrdiff_t i = first(pos, non_finite);
+  if (i >= 0) lc.invalid(ptr + "/attributes/POSITION", "element " + std::to_string(i) + " is not finite");
+  if (has_normals && (i = first(nrm, [&](const glm::vec3& n) { return non_finite(n) || non_unit(glm::length(n)); })) >= 0)
+    lc.invalid(ptr + "/attributes/NORMAL", "element " + std::to_string(i) + " is not a finite unit vector");
+  if (has_uv && (i = first(uv, non_finite)) >= 0)
+    lc.invalid(ptr + "/attributes/TEXCOORD_0", "element " + std::to_string(i) + " is not finite");
+  if (has_tangents && (i = first(tng, [&](const glm::vec4& t) {
+                         return non_finite(t) || non_unit(glm::length(glm::vec3(t))) || (t.w != 1.0f && t.w != -1.0f);
+                       })) >= 0)
+    lc.invalid(ptr + "/attributes/TANGENT", "element " + std::to_string(i) + " is not a unit xyz with w = +-1");
+}
+
+// Strict mode, before anything is built: the accessor data checks of the glTF-Validator that
+// concern every accessor, not only vertex attributes: floats must be finite
+// (ACCESSOR_INVALID_FLOAT), inverse bind matrices affine (ACCESSOR_INVALID_IBM), rotation keys
+// unit quaternions (ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION).
+void check_accessor_data(const LoadContext& lc, const tinygltf::Model& model) {
+  std::vector<uint8_t> ibm(model.accessors.size(), 0), rotation(model.accessors.size(), 0);
+  for (const tinygltf::Skin& skin : model.skins)
+    if (skin.inverseBindMatrices >= 0 && skin.inverseBindMatrices < static_cast<int>(ibm.size()))
+      ibm[skin.inverseBindMatrices] = 1;
+  for (const tinygltf::Animation& anim : model.animations)
+    for (const tinygltf::AnimationChannel& ch : anim.channels)
+      if (ch.target_path == "rotation" && ch.sampler >= 0 && ch.sampler < static_cast<int>(anim.samplers.size())) {
+        const int out = anim.samplers[ch.sampler].output;
+        if (out >= 0 && out < static_cast<int>(rotation.size()) && anim.samplers[ch.sampler].interpolation != "CUBICSPLINE")
+          rotation[out] = 1;
+      }
+  for (std::size_t i = 0; i < model.accessors.size(); ++i) {
+    const tinygltf::Accessor& a = model.accessors[i];
+    if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) continue;
+    std::size_t stride = 0;
+    std::string why;
+    const unsigned char* data = accessor_data(model, static_cast<int>(i), stride, why);
+    if (data == nullptr) continue;  // reported where it is used
+    const int n = tinygltf::GetNumComponentsInType(a.type);
+    const std::string ptr = "/accessors/" + std::to_string(i);
+    for (std::size_t e = 0; e < a.count; ++e) {
+      float v[16];
+      std::memcpy(v, data + e * stride, sizeof(float) * static_cast<std::size_t>(std::min(n, 16)));
+      for (int c = 0; c < n && c < 16; ++c)
+        if (!std::isfinite(v[c])) lc.invalid(ptr, "element " + std::to_string(e) + " is not finite");
+      if (ibm[i] && n == 16 && (v[3] != 0.0f || v[7] != 0.0f || v[11] != 0.0f || v[15] != 1.0f))
+        lc.invalid(ptr, "inverse bind matrix " + std::to_string(e) + " is not affine (its last row is not 0 0 0 1)");
+      if (rotation[i] && n == 4 &&
+          !(std::abs(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]) - 1.0f) <= gltf::kUnitLengthTolerance))
+        lc.invalid(ptr, "rotation key " + std::to_string(e) + " is not a unit quaternion");
+    }
+  }
+}
+
 // World matrices of the skeleton nodes in their rest pose (parents come first).
 std::vector<glm::mat4> rest_world(const std::vector<NodeAsset>& nodes) {
   std::vector<glm::mat4> world(nodes.size());
@@ -735,8 +810,9 @@ void finish_skinned_instances(SceneAsset& scene, const LoadContext& lc) {
       }
       if (p.vertex_count == 0) p.bounds = Bounds{};
       if (bad)
-        lc.warn("mesh '" + scene.meshes[inst.mesh].name + "': " + std::to_string(bad) + " vertices name joints beyond the " +
-                std::to_string(palette.size()) + " of skin '" + skin.name + "'; those influences were dropped");
+        lc.invalid("/meshes/" + std::to_string(inst.mesh),
+                   "mesh '" + scene.meshes[inst.mesh].name + "': " + std::to_string(bad) + " vertices name joints beyond the " +
+                       std::to_string(palette.size()) + " of skin '" + skin.name + "'; those influences were dropped");
     }
   }
 }
@@ -824,6 +900,7 @@ SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
   };
   if (!ok) throw Error("glTF '" + path + "' could not be loaded: " + trim(err.empty() ? warn : err));
   if (!warn.empty()) lc.warn(trim(warn));
+  if (!options.lenient) check_accessor_data(lc, model);
 
   // Textures: one per glTF image, sRGB-ness from the material slot that uses it.
   scene.textures.resize(model.images.size());
@@ -958,6 +1035,10 @@ SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
         v.normal = std::isfinite(len) && len > 1e-12f ? v.normal / len : glm::vec3(0.0f, 0.0f, 1.0f);
       }
       if (!has_tangents) generate_tangents(verts, idx);
+      // An accessor without a bufferView is zeros, which the validator does not check either.
+      auto stored = [&](const char* name) { return model.accessors[attr(name)].bufferView >= 0; };
+      check_vertex_data(lc, ptr, pos, nrm, uv, tng, has_normals && stored("NORMAL"), has_uv,
+                        has_tangents && stored("TANGENT"));
 
       // Skin influences (JOINTS_0/WEIGHTS_0, and _1): a stream parallel to the vertices.
       if (attr("JOINTS_0") >= 0 || attr("WEIGHTS_0") >= 0) {

@@ -171,7 +171,7 @@ struct Checker {
   }
 
   // Sizes of buffers and bufferViews (0 where unknown or invalid), for the accessor bounds.
-  std::vector<std::uint64_t> view_length, view_stride;
+  std::vector<std::uint64_t> view_length, view_offset, view_stride;
   std::vector<bool> view_ok;
 
   void buffers_and_views() {
@@ -213,6 +213,7 @@ struct Checker {
           }
         }
         view_length.push_back(length.value_or(0));
+        view_offset.push_back(offset.value_or(0));
         view_stride.push_back(stride.value_or(0));
         view_ok.push_back(ok);
       }
@@ -262,6 +263,9 @@ struct Checker {
       if (!view || !count || !ctype || csize == 0 || n == 0 || !view_ok[*view]) continue;
       if (offset && *offset % csize != 0)
         fail(ptr + "/byteOffset", "must be a multiple of the component size " + std::to_string(csize));
+      else if ((view_offset[*view] + offset.value_or(0)) % csize != 0)
+        fail(ptr, "the total byteOffset " + std::to_string(view_offset[*view] + offset.value_or(0)) +
+                      " (bufferView's and accessor's) is not a multiple of the component size " + std::to_string(csize));
       // byteOffset + stride * (count - 1) + element size <= the view's length, overflow-safe.
       const std::uint64_t element = csize * n;
       const std::uint64_t stride = view_stride[*view] ? view_stride[*view] : element;
@@ -587,6 +591,7 @@ std::vector<Problem> validate(const json& doc, const std::filesystem::path& dir,
   c.meshes_materials_textures();
   c.skins_animations_cameras();
   c.nodes_and_scenes();
+  if (c.problems.empty()) check_semantics(doc, c.problems);  // it trusts the references
   return c.problems;
 }
 

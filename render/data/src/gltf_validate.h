@@ -17,6 +17,8 @@ namespace halogen::render::gltf {
 
 // Deepest node hierarchy accepted (a root has depth 0): deeper is a validation error.
 inline constexpr int kMaxNodeDepth = 256;
+// How far from 1 the length of a normal, a tangent or a rotation may be (the glTF-Validator's).
+inline constexpr float kUnitLengthTolerance = 0.00769f;
 
 struct Problem {
   std::string pointer;  // JSON pointer into the document, e.g. /meshes/0/primitives/1/indices
@@ -45,5 +47,9 @@ bool inside_folder(const std::filesystem::path& dir, const std::filesystem::path
 // buffers' sizes); `glb_bin` the size of the GLB BIN chunk when there is one.
 std::vector<Problem> validate(const nlohmann::json& doc, const std::filesystem::path& dir,
                               std::optional<std::size_t> glb_bin);
+
+// The semantic rules (gltf_semantics.cpp): formats per use, usage conflicts, array lengths and
+// ranges, declared extensions. Appends to `problems`; references must already be in range.
+void check_semantics(const nlohmann::json& doc, std::vector<Problem>& problems);
 
 }  // namespace halogen::render::gltf
