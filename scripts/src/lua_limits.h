@@ -14,7 +14,7 @@ namespace halogen::scripts {
 // The most steps Lua's backtracking pattern matcher may be asked for by one call of
 // string.find, match, gmatch or gsub (an upper bound computed from the pattern and the
 // subject's length before the call, pattern_steps_log10).
-inline constexpr double kMaxPatternStepsLog10 = 8.0;
+inline constexpr double kMaxPatternStepsLog10 = 7.0;
 
 // log10 of an upper bound on the matcher's steps for `pattern` on a subject of n bytes: every
 // start position (unless anchored) times, for each variable-length item (x*, x+, x-, %bxy, a

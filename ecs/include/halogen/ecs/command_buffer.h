@@ -23,6 +23,7 @@
 
 #include "halogen/ecs/byte_arena.h"
 #include "halogen/ecs/entity.h"
+#include "halogen/ecs/pool.h"  // make_component
 
 namespace halogen::ecs {
 
@@ -50,7 +51,7 @@ class CommandBuffer {
   void emplace(Entity e, Args&&... args) {
     static_assert(std::is_move_constructible_v<T>, "recorded components are moved at apply");
     void* storage = arena_.allocate(sizeof(T), alignof(T));
-    T* payload = ::new (storage) T(std::forward<Args>(args)...);
+    T* payload = ::new (storage) T(make_component<T>(std::forward<Args>(args)...));
     commands_.push_back(Command{Op::kEmplace, e, payload, &emplace_thunk<T>, &destroy_thunk<T>});
   }
 

@@ -3,12 +3,24 @@
 #pragma once
 
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "halogen/ecs/sparse_set.h"
 
 namespace halogen::ecs {
+
+// A T from `args`: T(args...) where that names a constructor, T{args...} for an aggregate.
+// C++20 allows parentheses for aggregates too, but clang 14 (the sanitizer and fuzzing build,
+// tools/sanitize.sh) does not implement that yet.
+template <class T, class... Args>
+T make_component(Args&&... args) {
+  if constexpr (std::is_constructible_v<T, Args&&...>)
+    return T(std::forward<Args>(args)...);
+  else
+    return T{std::forward<Args>(args)...};
+}
 
 template <class T>
 class Pool final : public SparseSet {
@@ -22,7 +34,10 @@ class Pool final : public SparseSet {
   // Precondition: !contains(e) (Registry checks it).
   template <class... Args>
   T& emplace(Entity e, std::uint32_t tick, Args&&... args) {
-    data_.emplace_back(std::forward<Args>(args)...);
+    if constexpr (std::is_constructible_v<T, Args&&...>)
+      data_.emplace_back(std::forward<Args>(args)...);
+    else
+      data_.push_back(make_component<T>(std::forward<Args>(args)...));
     try {
       push_entity(e, tick);
     } catch (...) {

@@ -88,7 +88,7 @@ class Registry {
     HALOGEN_ECS_CHECK(valid(e), describe("emplace_or_replace", component_name<T>(), e, "is dead or stale"));
     const std::uint32_t i = p.index_of(e);
     if (i == SparseSet::kNull) return emplace<T>(e, std::forward<Args>(args)...);
-    p.data()[i] = T(std::forward<Args>(args)...);
+    p.data()[i] = make_component<T>(std::forward<Args>(args)...);
     p.mark_changed(i, tick_);
     return p.data()[i];
   }
