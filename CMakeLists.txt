@@ -14,7 +14,8 @@ endif()
 option(HALOGEN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(HALOGEN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HALOGEN_BUILD_BENCH "Build the Google Benchmark targets" ON)
-set(HALOGEN_SANITIZE "" CACHE STRING "Sanitizer build: address, thread or undefined (empty: none)")
+set(HALOGEN_SANITIZE "" CACHE STRING "Sanitizer build: address, thread, undefined or a comma list (empty: none)")
+option(HALOGEN_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # Vulkan structs are written `VkFooInfo info{VK_STRUCTURE_TYPE_FOO_INFO};`: the remaining members
@@ -26,8 +27,20 @@ endif()
 if(HALOGEN_SANITIZE)
   add_compile_options(-fsanitize=${HALOGEN_SANITIZE} -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${HALOGEN_SANITIZE})
-  # Lets spu_jobs annotate fiber switches for the sanitizer in use.
-  add_compile_definitions(HALOGEN_SANITIZE_$<UPPER_CASE:${HALOGEN_SANITIZE}>=1)
+  if(HALOGEN_SANITIZE MATCHES "undefined")
+    # A UBSan report fails the test instead of scrolling by.
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+  # Lets spu_jobs annotate fiber switches for the sanitizers in use.
+  string(REPLACE "," ";" halogen_sanitizers "${HALOGEN_SANITIZE}")
+  foreach(s IN LISTS halogen_sanitizers)
+    string(TOUPPER "${s}" s)
+    add_compile_definitions(HALOGEN_SANITIZE_${s}=1)
+  endforeach()
+endif()
+if(HALOGEN_FUZZ)
+  # Coverage for libFuzzer in every library; the harnesses link the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

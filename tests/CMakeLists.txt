@@ -7,3 +7,7 @@ foreach(dir support spu_jobs ecs render bake gameplay scripts sandbox replays st
     add_subdirectory(${dir})
   endif()
 endforeach()
+# libFuzzer harnesses: only in a clang build configured with -DHALOGEN_FUZZ=ON (tools/sanitize.sh).
+if(HALOGEN_FUZZ)
+  add_subdirectory(fuzz)
+endif()

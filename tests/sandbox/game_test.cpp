@@ -205,3 +205,36 @@ TEST(Game, FrameBeforeTheFirstTickShowsTheLevelAsPlaced) {
 
 }  // namespace
 }  // namespace halogen::sandbox
+
+// Issue 25: a level script tries to destroy what the engine owns, every tick; it is refused,
+// and the game goes on (the flashlight still toggles).
+TEST(HostileGame, AScriptCannotDestroyThePlayerTheFlashlightOrTheWeapon) {
+  jobs::JobScheduler jobs(jobs::SchedulerConfig{});
+  Game game(load_level(asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
+  const std::filesystem::path script = std::filesystem::path(testing::test_output_dir()) / "destroy_engine.lua";
+  std::filesystem::create_directories(script.parent_path());
+  std::ofstream(script) << R"lua(
+function on_update()
+  for _, name in ipairs({ "player", "flashlight", "weapon" }) do
+    local ok, err = pcall(halogen.destroy, halogen.find(name))
+    if ok then error("destroyed " .. name) end
+    if not err:find("belongs to the engine or the level") then error(err) end
+  end
+end)lua";
+  game.scripts().add_level_script(script.string());
+  ecs::Registry& r = *game.level().registry;
+  ASSERT_TRUE(jobs.run_main([&] {
+                    for (int i = 0; i < 10; ++i) {
+                      gameplay::PlayerInput in;
+                      in.flashlight_toggle = i == 3;
+                      game.tick(in);
+                    }
+                  }).ok());
+  for (const auto& e : game.scripts().errors()) ADD_FAILURE() << e.message;
+  EXPECT_TRUE(r.valid(game.player_entity()));
+  EXPECT_TRUE(r.valid(game.flashlight()));
+  EXPECT_TRUE(r.get<gameplay::LightComponent>(game.flashlight()).enabled);
+  int weapons = 0;
+  r.view<const gameplay::NameComponent>().each([&](const gameplay::NameComponent& n) { weapons += n.name == "weapon"; });
+  EXPECT_EQ(weapons, 1);
+}
