@@ -6,7 +6,7 @@ set(fuzz_seconds 60 CACHE STRING "Seconds each fuzzer runs under ctest")
 set(assets ${PROJECT_SOURCE_DIR}/assets)
 
 add_executable(gltf_fuzz gltf_fuzz.cpp)
-target_link_libraries(gltf_fuzz PRIVATE halogen::render)
+target_link_libraries(gltf_fuzz PRIVATE halogen::render_data)
 add_executable(scene_fuzz scene_fuzz.cpp)
 target_link_libraries(scene_fuzz PRIVATE halogen_sandbox_lib)
 target_compile_definitions(scene_fuzz PRIVATE HALOGEN_ASSET_DIR="${assets}")

@@ -9,7 +9,7 @@
 #include "fuzz_support.h"
 #include "halogen/render/log.h"
 #include "halogen/render/scene_asset.h"
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const char* const names[] = {"model.gltf", "a.bin", "b.png", "c.bin"};

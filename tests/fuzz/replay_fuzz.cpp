@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 #include "halogen/sandbox/replay.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

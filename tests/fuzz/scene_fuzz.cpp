@@ -9,7 +9,7 @@
 
 #include "fuzz_support.h"
 #include "halogen/render/log.h"
-#include "halogen/render/vk_check.h"
+#include "halogen/render/error.h"
 #include "halogen/sandbox/level.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -210,7 +210,7 @@ TEST(Game, FrameBeforeTheFirstTickShowsTheLevelAsPlaced) {
 // and the game goes on (the flashlight still toggles).
 TEST(HostileGame, AScriptCannotDestroyThePlayerTheFlashlightOrTheWeapon) {
   jobs::JobScheduler jobs(jobs::SchedulerConfig{});
-  Game game(load_level(asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
+  Game game(load_level(render::asset_path("levels/industrial.json"), 16.0f / 9.0f), jobs);
   const std::filesystem::path script = std::filesystem::path(testing::test_output_dir()) / "destroy_engine.lua";
   std::filesystem::create_directories(script.parent_path());
   std::ofstream(script) << R"lua(
