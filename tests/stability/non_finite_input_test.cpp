@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "fox_scene.h"
+#include "halogen/render/error.h"
 #include "halogen/render/image_error.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/sandbox/game.h"
@@ -46,7 +47,10 @@ TEST_F(NonFiniteInput, NaNAndInfinitePositionsInAGltfAccessorAreReplacedAndTheFr
     return p;
   });
   const render::SceneAsset original = with_floor(render::load_gltf(render::asset_path("gltf/Fox/Fox.glb")));
-  const render::SceneAsset broken = with_floor(render::load_gltf(file.string()));
+  // Strict mode (the default) refuses the file (the glTF-Validator's ACCESSOR_INVALID_FLOAT);
+  // lenient mode repairs it, which is what this test pins.
+  EXPECT_THROW(render::load_gltf(file.string()), render::Error);
+  const render::SceneAsset broken = with_floor(render::load_gltf(file.string(), render::GltfOptions{true}));
   EXPECT_TRUE(any_contains(broken.warnings, file.string(), "non-finite vertex positions replaced"))
       << "the warning must name the file";
   for (const render::Vertex& v : broken.vertices) ASSERT_TRUE(std::isfinite(v.position.x + v.position.y + v.position.z));
