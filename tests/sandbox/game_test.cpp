@@ -203,9 +203,6 @@ TEST(Game, FrameBeforeTheFirstTickShowsTheLevelAsPlaced) {
   EXPECT_EQ(before.opaque.size() + posed, after.opaque.size());
 }
 
-}  // namespace
-}  // namespace halogen::sandbox
-
 // Issue 25: a level script tries to destroy what the engine owns, every tick; it is refused,
 // and the game goes on (the flashlight still toggles).
 TEST(HostileGame, AScriptCannotDestroyThePlayerTheFlashlightOrTheWeapon) {
@@ -238,3 +235,6 @@ end)lua";
   r.view<const gameplay::NameComponent>().each([&](const gameplay::NameComponent& n) { weapons += n.name == "weapon"; });
   EXPECT_EQ(weapons, 1);
 }
+
+}  // namespace
+}  // namespace halogen::sandbox
