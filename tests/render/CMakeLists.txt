@@ -56,7 +56,7 @@ set_tests_properties(Render.GoldensAreCleanUnderSynchronizationValidation PROPER
 add_executable(gltf_hostile_tests gltf_hostile_test.cpp)
 target_link_libraries(gltf_hostile_tests PRIVATE halogen::render_data nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(gltf_hostile_tests PRIVATE HALOGEN_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
-gtest_discover_tests(gltf_hostile_tests TEST_PREFIX "render." PROPERTIES LABELS "render;hostile")
+gtest_discover_tests(gltf_hostile_tests TEST_PREFIX "render." PROPERTIES LABELS render_hostile)
 
 
 # The Khronos glTF-Validator as oracle: mutants of the sample assets that it calls an error are

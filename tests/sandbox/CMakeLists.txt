@@ -80,9 +80,9 @@ add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
 add_executable(sandbox_tests game_test.cpp replay_test.cpp)
 target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing GTest::gtest_main)
 target_compile_definitions(sandbox_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
-# Suites named Hostile* (issue 25) also carry the label `hostile`.
+# Suites named Hostile* (issue 25) carry the label sandbox_hostile (`-L hostile`, `-L sandbox`).
 gtest_discover_tests(sandbox_tests TEST_FILTER "-Hostile*" PROPERTIES LABELS sandbox)
-gtest_discover_tests(sandbox_tests TEST_FILTER "Hostile*" PROPERTIES LABELS "sandbox;hostile")
+gtest_discover_tests(sandbox_tests TEST_FILTER "Hostile*" PROPERTIES LABELS sandbox_hostile)
 
 # A replay played in a window drives the same simulation as headless: after 60 frames at 30 fps
 # (118 ticks) its state hash has matched the recording at every tick.

@@ -9,8 +9,9 @@ add_executable(scripts_tests
   hostile_test.cpp)
 target_link_libraries(scripts_tests PRIVATE halogen::scripts halogen::gameplay GTest::gtest GTest::gtest_main)
 target_compile_definitions(scripts_tests PRIVATE HALOGEN_SCRIPTS_LUA_DIR="${PROJECT_SOURCE_DIR}/scripts/lua")
-# Suites named Hostile* (issue 25) also carry the label `hostile`.
+# Suites named Hostile* (issue 25) carry the label scripts_hostile: `ctest -L hostile` and
+# `ctest -L scripts` both select them (a list of labels does not survive gtest discovery).
 gtest_discover_tests(scripts_tests TEST_PREFIX "scripts." TEST_FILTER "-Hostile*" DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 120 LABELS scripts)
 gtest_discover_tests(scripts_tests TEST_PREFIX "scripts." TEST_FILTER "Hostile*" DISCOVERY_TIMEOUT 30
-                     PROPERTIES TIMEOUT 120 LABELS "scripts;hostile")
+                     PROPERTIES TIMEOUT 120 LABELS scripts_hostile)
