@@ -1,7 +1,9 @@
 # tests/fuzz: libFuzzer harnesses (configure with clang and -DHALOGEN_FUZZ=ON, as tools/sanitize.sh
 # does): the glTF loader, scene and level files, replay files and the Lua API. Each is seeded
 # from the project's assets and tests; under ctest (label `fuzz`) each runs 60 s, then replays
-# its regression inputs (tests/fuzz/regressions/<name>/: what fuzzing found, now fixed).
+# its regression inputs (tests/fuzz/regressions/<name>/: what fuzzing found, now fixed). The
+# harness's own stderr is closed (-close_fd_mask=2: every refused input logs a line); libFuzzer
+# keeps its own, so crashes and sanitizer reports still show.
 set(fuzz_seconds 60 CACHE STRING "Seconds each fuzzer runs under ctest")
 set(assets ${PROJECT_SOURCE_DIR}/assets)
 
@@ -37,7 +39,7 @@ foreach(name gltf scene replay lua)
   endif()
   add_test(NAME Fuzz.${name}
            COMMAND ${name}_fuzz -max_total_time=${fuzz_seconds} -max_len=${max_len_${name}} -timeout=10
-                   -rss_limit_mb=2048 -print_final_stats=1 ${dict} ${corpus})
+                   -rss_limit_mb=2048 -close_fd_mask=2 -print_final_stats=1 ${dict} ${corpus})
   set_tests_properties(Fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 300)
   file(GLOB regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name}/*)
   if(regressions)
