@@ -5,6 +5,7 @@
 // tinygltf's stb path, so every texture takes one route.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -857,6 +858,8 @@ SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
     bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     if (in.bad()) throw Error("glTF '" + path + "' could not be read");
   }
+  if (bytes.size() > UINT32_MAX)  // GLB lengths are 32-bit, and so are tinygltf's sizes
+    throw Error("glTF '" + path + "' is " + std::to_string(bytes.size()) + " bytes, over the 4 GiB glTF allows");
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   std::string json_text;
   std::optional<std::size_t> bin;
