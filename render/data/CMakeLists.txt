@@ -11,6 +11,7 @@ add_library(halogen_render_data
   src/frame.cpp
   src/frame_json.cpp
   src/gltf_loader.cpp
+  src/gltf_skins.cpp
   src/gltf_semantics.cpp
   src/gltf_validate.cpp
   src/host_image.cpp
