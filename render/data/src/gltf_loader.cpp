@@ -311,12 +311,12 @@ Bounds SceneAsset::world_bounds() const {
   return b;
 }
 
-SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
-  SceneAsset scene;
-  scene.source = path;
-  LoadContext lc{path, &scene.warnings, options.lenient};
-  if (!std::filesystem::exists(path)) throw Error("glTF '" + path + "' does not exist");
+namespace {
 
+// The file read once, its GLB container split, its JSON validated (strict: the first problem
+// refused), then parsed by tinygltf through the folder-confined callbacks into `model`.
+void read_model(const std::string& path, const GltfOptions& options, LoadContext& lc, tinygltf::Model& model) {
+  if (!std::filesystem::exists(path)) throw Error("glTF '" + path + "' does not exist");
   std::vector<unsigned char> bytes;
   {
     std::ifstream in(path, std::ios::binary);
@@ -351,7 +351,6 @@ SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
     for (const gltf::Problem& p : problems) lc.warn(p.pointer + ": " + p.what);
   }
 
-  tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(decode_with_oiio, nullptr);
   loader.SetFsCallbacks(tinygltf::FsCallbacks{file_exists_inside, expand_nothing, read_file_inside, write_nothing, &folder});
@@ -369,8 +368,11 @@ SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
   if (!ok) throw Error("glTF '" + path + "' could not be loaded: " + trim(err.empty() ? warn : err));
   if (!warn.empty()) lc.warn(trim(warn));
   if (!options.lenient) check_accessor_data(lc, model);
+}
 
-  // Textures: one per glTF image, sRGB-ness from the material slot that uses it.
+// Textures: one per glTF image (a checkerboard for one that is missing); then the materials,
+// which mark the textures they use as colour sRGB.
+void load_textures_and_materials(const tinygltf::Model& model, SceneAsset& scene, const LoadContext& lc) {
   scene.textures.resize(model.images.size());
   for (std::size_t i = 0; i < model.images.size(); ++i) {
     const tinygltf::Image& src = model.images[i];
@@ -411,154 +413,224 @@ SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
       if (t != kNoTexture) scene.textures[t].srgb = true;
     scene.materials.push_back(mat);
   }
-  const auto default_material = [&]() -> uint32_t {
-    static constexpr const char* kName = "halogen-default";
-    for (std::size_t i = 0; i < scene.materials.size(); ++i)
-      if (scene.materials[i].name == kName) return static_cast<uint32_t>(i);
-    MaterialAsset mat;
-    mat.name = kName;
-    mat.metallic = 0.0f;
-    mat.roughness = 0.8f;
-    scene.materials.push_back(mat);
-    return static_cast<uint32_t>(scene.materials.size() - 1);
-  };
+}
 
+// The material "halogen-default" (added on first use): for primitives without a usable one.
+uint32_t default_material(SceneAsset& scene) {
+  static constexpr const char* kName = "halogen-default";
+  for (std::size_t i = 0; i < scene.materials.size(); ++i)
+    if (scene.materials[i].name == kName) return static_cast<uint32_t>(i);
+  MaterialAsset mat;
+  mat.name = kName;
+  mat.metallic = 0.0f;
+  mat.roughness = 0.8f;
+  scene.materials.push_back(mat);
+  return static_cast<uint32_t>(scene.materials.size() - 1);
+}
+
+// What the primitives of a file add up to, for one warning each after the meshes.
+struct MeshTally {
   std::size_t non_finite = 0;
   InfluenceStats influences;
+};
+
+// A primitive's skin influences (JOINTS_0/WEIGHTS_0, and _1) into scene.skin_vertices, a stream
+// parallel to its vertices; p.skin_first set when usable.
+template <class Attr>
+void load_influences(const tinygltf::Model& model, const Attr& attr, std::size_t vertices, const std::string& label,
+                     SceneAsset& scene, PrimitiveAsset& p, MeshTally& tally, const LoadContext& lc) {
+  if (attr("JOINTS_0") < 0 && attr("WEIGHTS_0") < 0) return;
+  std::string why;
+  std::vector<glm::vec4> j0, w0, j1, w1;
+  const bool set0 = read_influence_set(model, attr("JOINTS_0"), attr("WEIGHTS_0"), vertices, j0, w0, why);
+  bool set1 = false;
+  if (!set0) {
+    lc.warn(label + ": skin influences unusable (" + why + "); drawn unskinned");
+    return;
+  }
+  if (attr("JOINTS_1") >= 0 || attr("WEIGHTS_1") >= 0) {
+    set1 = read_influence_set(model, attr("JOINTS_1"), attr("WEIGHTS_1"), vertices, j1, w1, why);
+    if (!set1) lc.warn(label + ": JOINTS_1/WEIGHTS_1 unusable (" + why + "); the first four influences are used");
+  }
+  p.skin_first = static_cast<int32_t>(scene.skin_vertices.size());
+  for (std::size_t i = 0; i < vertices; ++i) {
+    float js[8], ws[8];
+    for (int k = 0; k < 4; ++k) {
+      js[k] = j0[i][k];
+      ws[k] = w0[i][k];
+      if (set1) {
+        js[4 + k] = j1[i][k];
+        ws[4 + k] = w1[i][k];
+      }
+    }
+    scene.skin_vertices.push_back(make_skin_vertex(js, ws, set1 ? 8 : 4, tally.influences));
+  }
+}
+
+// Primitive `pi` of mesh `mi` into the scene's vertex and index arrays and `out`; a primitive
+// that cannot be drawn is skipped with a warning (or refused, strict, where the validator would).
+void load_primitive(const tinygltf::Model& model, std::size_t mi, std::size_t pi, MeshAsset& out, SceneAsset& scene,
+                    MeshTally& tally, const LoadContext& lc) {
+  const tinygltf::Primitive& prim = model.meshes[mi].primitives[pi];
+  const std::string label = "mesh '" + out.name + "' primitive " + std::to_string(pi);
+  if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
+    lc.warn(label + " is not a triangle list (mode " + std::to_string(prim.mode) + "); skipped");
+    return;
+  }
+  auto attr = [&](const char* name) {
+    auto it = prim.attributes.find(name);
+    return it == prim.attributes.end() ? -1 : it->second;
+  };
+  std::string why;
+  std::vector<glm::vec3> pos, nrm;
+  std::vector<glm::vec4> tng;
+  std::vector<glm::vec2> uv;
+  const std::string ptr = "/meshes/" + std::to_string(mi) + "/primitives/" + std::to_string(pi);
+  if (attr("POSITION") < 0) {
+    lc.warn(label + " skipped: no POSITION");
+    return;
+  }
+  if (!read_floats<3>(model, attr("POSITION"), pos, why)) {
+    lc.invalid(ptr + "/attributes/POSITION", why + " (" + label + " skipped)");
+    return;
+  }
+  std::vector<uint32_t> idx;
+  if (prim.indices >= 0) {
+    if (!read_indices(model, prim.indices, idx, why)) {
+      lc.invalid(ptr + "/indices", why + " (" + label + " skipped)");
+      return;
+    }
+  } else {
+    idx.resize(pos.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<uint32_t>(i);
+  }
+  if (std::any_of(idx.begin(), idx.end(), [&](uint32_t i) { return i >= pos.size(); })) {
+    lc.invalid(ptr + "/indices", "an index is out of range of the " + std::to_string(pos.size()) + " vertices (" +
+                                     label + " skipped)");
+    return;
+  }
+  idx.resize(idx.size() - idx.size() % 3);
+  // Reorder triangles for the post-transform vertex cache (large on lavapipe, which
+  // re-shades vertices that fall out of its small batch cache).
+  meshopt_optimizeVertexCache(idx.data(), idx.data(), idx.size(), pos.size());
+  const bool has_normals = attr("NORMAL") >= 0 && read_floats<3>(model, attr("NORMAL"), nrm, why) &&
+                           nrm.size() == pos.size();
+  if (attr("NORMAL") >= 0 && !has_normals) lc.warn(label + ": normals unusable (" + why + "); regenerated");
+  const bool has_uv = attr("TEXCOORD_0") >= 0 && read_floats<2>(model, attr("TEXCOORD_0"), uv, why) &&
+                      uv.size() == pos.size();
+  const bool has_tangents = attr("TANGENT") >= 0 && read_floats<4>(model, attr("TANGENT"), tng, why) &&
+                            tng.size() == pos.size();
+
+  std::vector<Vertex> verts(pos.size());
+  PrimitiveAsset p;
+  p.bounds = {glm::vec3(INFINITY), glm::vec3(-INFINITY)};
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    glm::vec3 x = pos[i];
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z)) {
+      x = glm::vec3(0.0f);
+      ++tally.non_finite;
+    }
+    verts[i].position = x;
+    verts[i].uv = has_uv ? uv[i] : glm::vec2(0.0f);
+    verts[i].normal = has_normals ? nrm[i] : glm::vec3(0.0f, 0.0f, 1.0f);
+    verts[i].tangent = has_tangents ? tng[i] : glm::vec4(1.0f, 0.0f, 0.0f, 1.0f);
+    p.bounds.min = glm::min(p.bounds.min, x);
+    p.bounds.max = glm::max(p.bounds.max, x);
+  }
+  if (pos.empty()) p.bounds = Bounds{};
+  if (!has_normals) generate_normals(verts, idx);
+  for (Vertex& v : verts) {  // collapsed or non-finite normals would poison lighting
+    const float len = glm::length(v.normal);
+    v.normal = std::isfinite(len) && len > 1e-12f ? v.normal / len : glm::vec3(0.0f, 0.0f, 1.0f);
+  }
+  if (!has_tangents) generate_tangents(verts, idx);
+  // An accessor without a bufferView is zeros, which the validator does not check either.
+  auto stored = [&](const char* name) { return model.accessors[attr(name)].bufferView >= 0; };
+  check_vertex_data(lc, ptr, pos, nrm, uv, tng, has_normals && stored("NORMAL"), has_uv,
+                    has_tangents && stored("TANGENT"));
+  load_influences(model, attr, pos.size(), label, scene, p, tally, lc);
+
+  p.first_index = static_cast<uint32_t>(scene.indices.size());
+  p.index_count = static_cast<uint32_t>(idx.size());
+  p.vertex_offset = static_cast<int32_t>(scene.vertices.size());
+  p.vertex_count = static_cast<uint32_t>(verts.size());
+  p.material = prim.material >= 0 && prim.material < static_cast<int>(scene.materials.size())
+                   ? static_cast<uint32_t>(prim.material)
+                   : default_material(scene);
+  scene.vertices.insert(scene.vertices.end(), verts.begin(), verts.end());
+  scene.indices.insert(scene.indices.end(), idx.begin(), idx.end());
+  out.primitives.push_back(p);
+}
+
+void load_meshes(const tinygltf::Model& model, SceneAsset& scene, const LoadContext& lc) {
+  MeshTally tally;
   for (std::size_t mi = 0; mi < model.meshes.size(); ++mi) {
     const tinygltf::Mesh& mesh = model.meshes[mi];
     MeshAsset out;
     out.name = mesh.name.empty() ? "mesh" + std::to_string(mi) : mesh.name;
-    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-      const tinygltf::Primitive& prim = mesh.primitives[pi];
-      const std::string label = "mesh '" + out.name + "' primitive " + std::to_string(pi);
-      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
-        lc.warn(label + " is not a triangle list (mode " + std::to_string(prim.mode) + "); skipped");
-        continue;
-      }
-      auto attr = [&](const char* name) {
-        auto it = prim.attributes.find(name);
-        return it == prim.attributes.end() ? -1 : it->second;
-      };
-      std::string why;
-      std::vector<glm::vec3> pos, nrm;
-      std::vector<glm::vec4> tng;
-      std::vector<glm::vec2> uv;
-      const std::string ptr = "/meshes/" + std::to_string(mi) + "/primitives/" + std::to_string(pi);
-      if (attr("POSITION") < 0) {
-        lc.warn(label + " skipped: no POSITION");
-        continue;
-      }
-      if (!read_floats<3>(model, attr("POSITION"), pos, why)) {
-        lc.invalid(ptr + "/attributes/POSITION", why + " (" + label + " skipped)");
-        continue;
-      }
-      std::vector<uint32_t> idx;
-      if (prim.indices >= 0) {
-        if (!read_indices(model, prim.indices, idx, why)) {
-          lc.invalid(ptr + "/indices", why + " (" + label + " skipped)");
-          continue;
-        }
-      } else {
-        idx.resize(pos.size());
-        for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<uint32_t>(i);
-      }
-      if (std::any_of(idx.begin(), idx.end(), [&](uint32_t i) { return i >= pos.size(); })) {
-        lc.invalid(ptr + "/indices", "an index is out of range of the " + std::to_string(pos.size()) + " vertices (" +
-                                         label + " skipped)");
-        continue;
-      }
-      idx.resize(idx.size() - idx.size() % 3);
-      // Reorder triangles for the post-transform vertex cache (large on lavapipe, which
-      // re-shades vertices that fall out of its small batch cache).
-      meshopt_optimizeVertexCache(idx.data(), idx.data(), idx.size(), pos.size());
-      const bool has_normals = attr("NORMAL") >= 0 && read_floats<3>(model, attr("NORMAL"), nrm, why) &&
-                               nrm.size() == pos.size();
-      if (attr("NORMAL") >= 0 && !has_normals) lc.warn(label + ": normals unusable (" + why + "); regenerated");
-      const bool has_uv = attr("TEXCOORD_0") >= 0 && read_floats<2>(model, attr("TEXCOORD_0"), uv, why) &&
-                          uv.size() == pos.size();
-      const bool has_tangents = attr("TANGENT") >= 0 && read_floats<4>(model, attr("TANGENT"), tng, why) &&
-                                tng.size() == pos.size();
-
-      std::vector<Vertex> verts(pos.size());
-      PrimitiveAsset p;
-      p.bounds = {glm::vec3(INFINITY), glm::vec3(-INFINITY)};
-      for (std::size_t i = 0; i < pos.size(); ++i) {
-        glm::vec3 x = pos[i];
-        if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z)) {
-          x = glm::vec3(0.0f);
-          ++non_finite;
-        }
-        verts[i].position = x;
-        verts[i].uv = has_uv ? uv[i] : glm::vec2(0.0f);
-        verts[i].normal = has_normals ? nrm[i] : glm::vec3(0.0f, 0.0f, 1.0f);
-        verts[i].tangent = has_tangents ? tng[i] : glm::vec4(1.0f, 0.0f, 0.0f, 1.0f);
-        p.bounds.min = glm::min(p.bounds.min, x);
-        p.bounds.max = glm::max(p.bounds.max, x);
-      }
-      if (pos.empty()) p.bounds = Bounds{};
-      if (!has_normals) generate_normals(verts, idx);
-      for (Vertex& v : verts) {  // collapsed or non-finite normals would poison lighting
-        const float len = glm::length(v.normal);
-        v.normal = std::isfinite(len) && len > 1e-12f ? v.normal / len : glm::vec3(0.0f, 0.0f, 1.0f);
-      }
-      if (!has_tangents) generate_tangents(verts, idx);
-      // An accessor without a bufferView is zeros, which the validator does not check either.
-      auto stored = [&](const char* name) { return model.accessors[attr(name)].bufferView >= 0; };
-      check_vertex_data(lc, ptr, pos, nrm, uv, tng, has_normals && stored("NORMAL"), has_uv,
-                        has_tangents && stored("TANGENT"));
-
-      // Skin influences (JOINTS_0/WEIGHTS_0, and _1): a stream parallel to the vertices.
-      if (attr("JOINTS_0") >= 0 || attr("WEIGHTS_0") >= 0) {
-        std::vector<glm::vec4> j0, w0, j1, w1;
-        const bool set0 = read_influence_set(model, attr("JOINTS_0"), attr("WEIGHTS_0"), pos.size(), j0, w0, why);
-        bool set1 = false;
-        if (!set0) {
-          lc.warn(label + ": skin influences unusable (" + why + "); drawn unskinned");
-        } else if (attr("JOINTS_1") >= 0 || attr("WEIGHTS_1") >= 0) {
-          set1 = read_influence_set(model, attr("JOINTS_1"), attr("WEIGHTS_1"), pos.size(), j1, w1, why);
-          if (!set1) lc.warn(label + ": JOINTS_1/WEIGHTS_1 unusable (" + why + "); the first four influences are used");
-        }
-        if (set0) {
-          p.skin_first = static_cast<int32_t>(scene.skin_vertices.size());
-          for (std::size_t i = 0; i < pos.size(); ++i) {
-            float js[8], ws[8];
-            for (int k = 0; k < 4; ++k) {
-              js[k] = j0[i][k];
-              ws[k] = w0[i][k];
-              if (set1) {
-                js[4 + k] = j1[i][k];
-                ws[4 + k] = w1[i][k];
-              }
-            }
-            scene.skin_vertices.push_back(make_skin_vertex(js, ws, set1 ? 8 : 4, influences));
-          }
-        }
-      }
-
-      p.first_index = static_cast<uint32_t>(scene.indices.size());
-      p.index_count = static_cast<uint32_t>(idx.size());
-      p.vertex_offset = static_cast<int32_t>(scene.vertices.size());
-      p.vertex_count = static_cast<uint32_t>(verts.size());
-      p.material = prim.material >= 0 && prim.material < static_cast<int>(scene.materials.size())
-                       ? static_cast<uint32_t>(prim.material)
-                       : default_material();
-      scene.vertices.insert(scene.vertices.end(), verts.begin(), verts.end());
-      scene.indices.insert(scene.indices.end(), idx.begin(), idx.end());
-      out.primitives.push_back(p);
-    }
+    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) load_primitive(model, mi, pi, out, scene, tally, lc);
     scene.meshes.push_back(std::move(out));
   }
-  if (non_finite) lc.warn(std::to_string(non_finite) + " non-finite vertex positions replaced by the origin");
+  if (tally.non_finite) lc.warn(std::to_string(tally.non_finite) + " non-finite vertex positions replaced by the origin");
   if (model.materials.empty()) lc.warn("no materials; using a default grey material");
-  if (influences.zero_weight)
-    lc.warn(std::to_string(influences.zero_weight) + " skinned vertices have no weight; bound to joint 0");
-  if (influences.over_four)
-    lc.warn(std::to_string(influences.over_four) + " skinned vertices have more than 4 influences; the 4 largest kept");
-  const std::vector<int32_t> skin_map = load_skins(model, scene, lc);
-  load_animations(model, scene, lc);
+  if (tally.influences.zero_weight)
+    lc.warn(std::to_string(tally.influences.zero_weight) + " skinned vertices have no weight; bound to joint 0");
+  if (tally.influences.over_four)
+    lc.warn(std::to_string(tally.influences.over_four) +
+            " skinned vertices have more than 4 influences; the 4 largest kept");
+}
 
-  // Flatten the node hierarchy of the default scene (or every root when there is none).
+// What node `ni` (placed at `world`) holds: its mesh instance, camera and KHR_lights_punctual light.
+void place_node(const tinygltf::Model& model, int ni, const glm::mat4& world, const std::vector<int32_t>& skin_map,
+                SceneAsset& scene, const LoadContext& lc) {
+  const tinygltf::Node& node = model.nodes[ni];
+  if (node.mesh >= 0 && node.mesh < static_cast<int>(scene.meshes.size())) {
+    // A skinned mesh is placed by its joints alone: glTF ignores its node's transform.
+    int32_t skin = node.skin >= 0 && node.skin < static_cast<int>(skin_map.size()) ? skin_map[node.skin] : -1;
+    if (node.skin >= static_cast<int>(skin_map.size()))
+      lc.warn("node " + std::to_string(ni) + " names skin " + std::to_string(node.skin) + " of " +
+              std::to_string(skin_map.size()) + "; drawn unskinned");
+    const auto& prims = scene.meshes[node.mesh].primitives;
+    if (skin >= 0 && std::none_of(prims.begin(), prims.end(), [](const PrimitiveAsset& p) { return p.skin_first >= 0; })) {
+      lc.warn("node " + std::to_string(ni) + " is skinned but its mesh has no usable JOINTS_0/WEIGHTS_0; drawn unskinned");
+      skin = -1;
+    }
+    scene.instances.push_back({static_cast<uint32_t>(node.mesh), skin >= 0 ? glm::mat4(1.0f) : world, skin});
+  }
+  if (node.camera >= 0 && node.camera < static_cast<int>(model.cameras.size())) {
+    const tinygltf::Camera& c = model.cameras[node.camera];
+    CameraAsset cam;
+    cam.name = c.name;
+    cam.world = world;
+    if (c.type == "perspective") {
+      cam.yfov = static_cast<float>(c.perspective.yfov);
+      cam.znear = static_cast<float>(c.perspective.znear);
+      cam.zfar = c.perspective.zfar > 0.0 ? static_cast<float>(c.perspective.zfar) : cam.znear * 1000.0f;
+    }
+    scene.cameras.push_back(cam);
+  }
+  auto ext = node.extensions.find("KHR_lights_punctual");
+  if (ext == node.extensions.end() || !ext->second.Has("light")) return;
+  const int li = ext->second.Get("light").GetNumberAsInt();
+  if (li < 0 || li >= static_cast<int>(model.lights.size())) return;
+  const tinygltf::Light& l = model.lights[li];
+  LightAsset light;
+  light.name = l.name;
+  light.type = l.type == "directional" ? LightType::directional
+               : l.type == "spot"      ? LightType::spot
+                                       : LightType::point;
+  if (l.color.size() == 3) light.color = glm::vec3(l.color[0], l.color[1], l.color[2]);
+  light.intensity = static_cast<float>(l.intensity);
+  light.range = static_cast<float>(l.range);
+  light.inner_cone = static_cast<float>(l.spot.innerConeAngle);
+  light.outer_cone = static_cast<float>(l.spot.outerConeAngle);
+  light.world = world;
+  scene.lights.push_back(light);
+}
+
+// Flattens the node hierarchy of the default scene (or every root when there is none).
+void place_nodes(const tinygltf::Model& model, const std::vector<int32_t>& skin_map, SceneAsset& scene,
+                 const LoadContext& lc) {
   std::vector<int> roots;
   const int scene_index = model.defaultScene >= 0 ? model.defaultScene : 0;
   if (scene_index < static_cast<int>(model.scenes.size())) {
@@ -590,55 +662,26 @@ SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
       return;
     }
     placed[ni] = 1;
-    const tinygltf::Node& node = model.nodes[ni];
-    const glm::mat4 world = parent * local_matrix(node);
-    if (node.mesh >= 0 && node.mesh < static_cast<int>(scene.meshes.size())) {
-      // A skinned mesh is placed by its joints alone: glTF ignores its node's transform.
-      int32_t skin = node.skin >= 0 && node.skin < static_cast<int>(skin_map.size()) ? skin_map[node.skin] : -1;
-      if (node.skin >= static_cast<int>(skin_map.size()))
-        lc.warn("node " + std::to_string(ni) + " names skin " + std::to_string(node.skin) + " of " +
-                std::to_string(skin_map.size()) + "; drawn unskinned");
-      const auto& prims = scene.meshes[node.mesh].primitives;
-      if (skin >= 0 && std::none_of(prims.begin(), prims.end(), [](const PrimitiveAsset& p) { return p.skin_first >= 0; })) {
-        lc.warn("node " + std::to_string(ni) + " is skinned but its mesh has no usable JOINTS_0/WEIGHTS_0; drawn unskinned");
-        skin = -1;
-      }
-      scene.instances.push_back({static_cast<uint32_t>(node.mesh), skin >= 0 ? glm::mat4(1.0f) : world, skin});
-    }
-    if (node.camera >= 0 && node.camera < static_cast<int>(model.cameras.size())) {
-      const tinygltf::Camera& c = model.cameras[node.camera];
-      CameraAsset cam;
-      cam.name = c.name;
-      cam.world = world;
-      if (c.type == "perspective") {
-        cam.yfov = static_cast<float>(c.perspective.yfov);
-        cam.znear = static_cast<float>(c.perspective.znear);
-        cam.zfar = c.perspective.zfar > 0.0 ? static_cast<float>(c.perspective.zfar) : cam.znear * 1000.0f;
-      }
-      scene.cameras.push_back(cam);
-    }
-    auto ext = node.extensions.find("KHR_lights_punctual");
-    if (ext != node.extensions.end() && ext->second.Has("light")) {
-      const int li = ext->second.Get("light").GetNumberAsInt();
-      if (li >= 0 && li < static_cast<int>(model.lights.size())) {
-        const tinygltf::Light& l = model.lights[li];
-        LightAsset light;
-        light.name = l.name;
-        light.type = l.type == "directional" ? LightType::directional
-                     : l.type == "spot"      ? LightType::spot
-                                             : LightType::point;
-        if (l.color.size() == 3) light.color = glm::vec3(l.color[0], l.color[1], l.color[2]);
-        light.intensity = static_cast<float>(l.intensity);
-        light.range = static_cast<float>(l.range);
-        light.inner_cone = static_cast<float>(l.spot.innerConeAngle);
-        light.outer_cone = static_cast<float>(l.spot.outerConeAngle);
-        light.world = world;
-        scene.lights.push_back(light);
-      }
-    }
-    for (int c : node.children) visit(c, world, level + 1);
+    const glm::mat4 world = parent * local_matrix(model.nodes[ni]);
+    place_node(model, ni, world, skin_map, scene, lc);
+    for (int c : model.nodes[ni].children) visit(c, world, level + 1);
   };
   for (int r : roots) visit(r, glm::mat4(1.0f), 0);
+}
+
+}  // namespace
+
+SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
+  SceneAsset scene;
+  scene.source = path;
+  LoadContext lc{path, &scene.warnings, options.lenient};
+  tinygltf::Model model;
+  read_model(path, options, lc, model);
+  load_textures_and_materials(model, scene, lc);
+  load_meshes(model, scene, lc);
+  const std::vector<int32_t> skin_map = load_skins(model, scene, lc);
+  load_animations(model, scene, lc);
+  place_nodes(model, skin_map, scene, lc);
   finish_skinned_instances(scene, lc);
   return scene;
 }

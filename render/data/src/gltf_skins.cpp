@@ -117,6 +117,47 @@ bool finite_matrix(const glm::mat4& m) {
 }
 
 // Skeletons: SceneAsset::nodes (every joint and its ancestors, parents first) and skins.
+// A skin's inverse bind matrices from `accessor`. Missing ones are identities (glTF); unusable
+// ones are rebuilt from the rest pose, i.e. the mesh is taken as bound in the pose the file's
+// nodes describe.
+static std::vector<glm::mat4> inverse_bind_matrices(const tinygltf::Model& model, int accessor,
+                                                    const std::vector<uint32_t>& joints,
+                                                    const std::vector<glm::mat4>& rest_world,
+                                                    const std::string& label, const LoadContext& lc) {
+  std::vector<glm::mat4> out;
+  out.assign(joints.size(), glm::mat4(1.0f));
+  if (accessor >= 0) {
+    std::string why;
+    std::size_t stride = 0;
+    const unsigned char* data = accessor_data(model, accessor, stride, why);
+    const tinygltf::Accessor* a = data ? &model.accessors[accessor] : nullptr;
+    if (a && (a->type != TINYGLTF_TYPE_MAT4 || a->componentType != TINYGLTF_COMPONENT_TYPE_FLOAT))
+      why = "accessor " + std::to_string(accessor) + " is not a float MAT4";
+    else if (a && a->count != joints.size())
+      why = std::to_string(a->count) + " inverse bind matrices for " + std::to_string(joints.size()) +
+            " joints";
+    if (!why.empty()) {
+      lc.warn(label + ": inverse bind matrices unusable (" + why + "); rebuilt from the rest pose");
+      for (std::size_t j = 0; j < joints.size(); ++j) out[j] = glm::inverse(rest_world[joints[j]]);
+    } else {
+      std::size_t bad = 0;
+      for (std::size_t j = 0; j < joints.size(); ++j) {
+        glm::mat4 m;
+        std::memcpy(glm::value_ptr(m), data + j * stride, sizeof m);
+        if (!finite_matrix(m) || std::abs(glm::determinant(m)) < 1e-30f) {
+          m = glm::inverse(rest_world[joints[j]]);
+          ++bad;
+        }
+        out[j] = m;
+      }
+      if (bad)
+        lc.warn(label + ": " + std::to_string(bad) +
+                " inverse bind matrices are not finite or singular; rebuilt from the rest pose");
+    }
+  }
+  return out;
+}
+
 // Returns, per glTF skin, its index in scene.skins or -1 when it was dropped.
 std::vector<int32_t> load_skins(const tinygltf::Model& model, SceneAsset& scene, const LoadContext& lc) {
   const int node_count = static_cast<int>(model.nodes.size());
@@ -205,38 +246,7 @@ std::vector<int32_t> load_skins(const tinygltf::Model& model, SceneAsset& scene,
     SkinAsset skin;
     skin.name = src.name.empty() ? "skin" + std::to_string(si) : src.name;
     for (int n : src.joints) skin.joints.push_back(static_cast<uint32_t>(node_map[n]));
-    // Missing inverse bind matrices are identities (glTF); unusable ones are rebuilt from the
-    // rest pose, i.e. the mesh is taken as bound in the pose the file's nodes describe.
-    skin.inverse_bind.assign(skin.joints.size(), glm::mat4(1.0f));
-    if (src.inverseBindMatrices >= 0) {
-      std::string why;
-      std::size_t stride = 0;
-      const unsigned char* data = accessor_data(model, src.inverseBindMatrices, stride, why);
-      const tinygltf::Accessor* a = data ? &model.accessors[src.inverseBindMatrices] : nullptr;
-      if (a && (a->type != TINYGLTF_TYPE_MAT4 || a->componentType != TINYGLTF_COMPONENT_TYPE_FLOAT))
-        why = "accessor " + std::to_string(src.inverseBindMatrices) + " is not a float MAT4";
-      else if (a && a->count != skin.joints.size())
-        why = std::to_string(a->count) + " inverse bind matrices for " + std::to_string(skin.joints.size()) +
-              " joints";
-      if (!why.empty()) {
-        lc.warn(label + ": inverse bind matrices unusable (" + why + "); rebuilt from the rest pose");
-        for (std::size_t j = 0; j < skin.joints.size(); ++j) skin.inverse_bind[j] = glm::inverse(rest_world[skin.joints[j]]);
-      } else {
-        std::size_t bad = 0;
-        for (std::size_t j = 0; j < skin.joints.size(); ++j) {
-          glm::mat4 m;
-          std::memcpy(glm::value_ptr(m), data + j * stride, sizeof m);
-          if (!finite_matrix(m) || std::abs(glm::determinant(m)) < 1e-30f) {
-            m = glm::inverse(rest_world[skin.joints[j]]);
-            ++bad;
-          }
-          skin.inverse_bind[j] = m;
-        }
-        if (bad)
-          lc.warn(label + ": " + std::to_string(bad) +
-                  " inverse bind matrices are not finite or singular; rebuilt from the rest pose");
-      }
-    }
+    skin.inverse_bind = inverse_bind_matrices(model, src.inverseBindMatrices, skin.joints, rest_world, label, lc);
     skin_map[si] = static_cast<int32_t>(scene.skins.size());
     scene.skins.push_back(std::move(skin));
   }

@@ -145,24 +145,9 @@ void append_asset(SceneAsset& dst, const SceneAsset& src, const glm::mat4& trans
   dst.warnings.insert(dst.warnings.end(), src.warnings.begin(), src.warnings.end());
 }
 
-LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_options) {
-  Reader r{path};
-  std::ifstream in(path);
-  if (!in) throw Error("scene '" + path + "' does not exist or cannot be read");
-  json doc;
-  try {
-    doc = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw Error("scene '" + path + "' is not valid JSON: " + e.what());
-  }
-  if (!doc.is_object()) r.fail("(top level)", "expected an object");
-  for (const char* list : {"models", "boxes", "lights", "suns"})
-    if (doc.contains(list) && !doc[list].is_array()) r.fail(list, "expected an array");
+namespace {
 
-  LoadedScene scene;
-  scene.source = path;
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-
+void read_camera(Reader& r, const json& doc, LoadedScene& scene) {
   const json cam = Reader::at(doc, "camera");
   scene.camera.position = r.vec3(Reader::at(cam, "position"), "camera.position", scene.camera.position);
   scene.camera.target = r.vec3(Reader::at(cam, "target"), "camera.target", scene.camera.target);
@@ -173,6 +158,11 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
   scene.ambient = r.vec3(Reader::at(doc, "ambient"), "ambient", scene.ambient);
   scene.background = r.vec3(Reader::at(doc, "background"), "background", scene.background);
 
+}
+
+// Each model's glTF loaded once and placed at every repeat offset.
+void read_models(Reader& r, const json& doc, const std::filesystem::path& dir, const GltfOptions& gltf_options,
+                 LoadedScene& scene) {
   const json models = Reader::at(doc, "models");
   for (std::size_t i = 0; i < models.size(); ++i) {
     const std::string where = "models[" + std::to_string(i) + "]";
@@ -195,6 +185,9 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
     }
   }
 
+}
+
+void read_boxes(Reader& r, const json& doc, LoadedScene& scene) {
   const json boxes = Reader::at(doc, "boxes");
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const std::string where = "boxes[" + std::to_string(i) + "]";
@@ -220,6 +213,9 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
     }
   }
 
+}
+
+void read_lights(Reader& r, const json& doc, LoadedScene& scene) {
   const json lights = Reader::at(doc, "lights");
   for (std::size_t i = 0; i < lights.size(); ++i) {
     const std::string where = "lights[" + std::to_string(i) + "]";
@@ -255,6 +251,33 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
     }
   }
 
+}
+
+void read_cascades(Reader& r, const json& cascades, const std::string& cw, CascadeSettings& c) {
+  if (cascades.is_null()) return;
+  if (!cascades.is_object()) r.fail(cw, "expected an object");
+  c.count = static_cast<uint32_t>(r.number(Reader::at(cascades, "count"), cw + ".count", float(c.count), 1.0f,
+                                           float(kMaxCascades)));
+  c.shadow_distance =
+      r.number(Reader::at(cascades, "shadow_distance"), cw + ".shadow_distance", c.shadow_distance, 1e-3f, 1e7f);
+  c.split_lambda = r.number(Reader::at(cascades, "split_lambda"), cw + ".split_lambda", c.split_lambda, 0.0f, 1.0f);
+  const json stabilize = Reader::at(cascades, "stabilize");
+  if (!stabilize.is_null() && !stabilize.is_boolean()) r.fail(cw + ".stabilize", "expected true or false");
+  if (stabilize.is_boolean()) c.stabilize = stabilize.get<bool>();
+  const json splits = Reader::at(cascades, "splits");
+  if (!splits.is_null()) {
+    if (!splits.is_array() || splits.size() != c.count)
+      r.fail(cw + ".splits", "expected an array of " + std::to_string(c.count) + " increasing distances");
+    float previous = 0.0f;
+    for (uint32_t k = 0; k < c.count; ++k) {
+      c.splits[k] = r.number(splits[k], cw + ".splits[" + std::to_string(k) + "]", 0.0f, 1e-3f, 1e7f);
+      if (c.splits[k] <= previous) r.fail(cw + ".splits", "distances must increase");
+      previous = c.splits[k];
+    }
+  }
+}
+
+void read_suns(Reader& r, const json& doc, LoadedScene& scene) {
   const json suns = Reader::at(doc, "suns");
   for (std::size_t i = 0; i < suns.size(); ++i) {
     const std::string where = "suns[" + std::to_string(i) + "]";
@@ -267,34 +290,13 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
     const json shadows = Reader::at(suns[i], "cast_shadows");
     if (!shadows.is_null() && !shadows.is_boolean()) r.fail(where + ".cast_shadows", "expected true or false");
     s.cast_shadows = shadows.is_boolean() && shadows.get<bool>();
-    const json cascades = Reader::at(suns[i], "cascades");
-    if (!cascades.is_null()) {
-      const std::string cw = where + ".cascades";
-      if (!cascades.is_object()) r.fail(cw, "expected an object");
-      CascadeSettings& c = s.cascades;
-      c.count = static_cast<uint32_t>(r.number(Reader::at(cascades, "count"), cw + ".count", float(c.count), 1.0f,
-                                               float(kMaxCascades)));
-      c.shadow_distance =
-          r.number(Reader::at(cascades, "shadow_distance"), cw + ".shadow_distance", c.shadow_distance, 1e-3f, 1e7f);
-      c.split_lambda = r.number(Reader::at(cascades, "split_lambda"), cw + ".split_lambda", c.split_lambda, 0.0f, 1.0f);
-      const json stabilize = Reader::at(cascades, "stabilize");
-      if (!stabilize.is_null() && !stabilize.is_boolean()) r.fail(cw + ".stabilize", "expected true or false");
-      if (stabilize.is_boolean()) c.stabilize = stabilize.get<bool>();
-      const json splits = Reader::at(cascades, "splits");
-      if (!splits.is_null()) {
-        if (!splits.is_array() || splits.size() != c.count)
-          r.fail(cw + ".splits", "expected an array of " + std::to_string(c.count) + " increasing distances");
-        float previous = 0.0f;
-        for (uint32_t k = 0; k < c.count; ++k) {
-          c.splits[k] = r.number(splits[k], cw + ".splits[" + std::to_string(k) + "]", 0.0f, 1e-3f, 1e7f);
-          if (c.splits[k] <= previous) r.fail(cw + ".splits", "distances must increase");
-          previous = c.splits[k];
-        }
-      }
-    }
+    read_cascades(r, Reader::at(suns[i], "cascades"), where + ".cascades", s.cascades);
     scene.suns.push_back(s);
   }
 
+}
+
+void read_sky(Reader& r, const json& doc, LoadedScene& scene) {
   const json sky = Reader::at(doc, "sky");
   if (!sky.is_null()) {
     if (!sky.is_object()) r.fail("sky", "expected an object");
@@ -305,6 +307,34 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
     scene.sky.sun_disc = glm::radians(r.number(Reader::at(sky, "sun_disc_degrees"), "sky.sun_disc_degrees",
                                                glm::degrees(scene.sky.sun_disc), 0.0f, 20.0f));
   }
+}
+
+}  // namespace
+
+LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_options) {
+  Reader r{path};
+  std::ifstream in(path);
+  if (!in) throw Error("scene '" + path + "' does not exist or cannot be read");
+  json doc;
+  try {
+    doc = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw Error("scene '" + path + "' is not valid JSON: " + e.what());
+  }
+  if (!doc.is_object()) r.fail("(top level)", "expected an object");
+  for (const char* list : {"models", "boxes", "lights", "suns"})
+    if (doc.contains(list) && !doc[list].is_array()) r.fail(list, "expected an array");
+
+  LoadedScene scene;
+  scene.source = path;
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+
+  read_camera(r, doc, scene);
+  read_models(r, doc, dir, gltf_options, scene);
+  read_boxes(r, doc, scene);
+  read_lights(r, doc, scene);
+  read_suns(r, doc, scene);
+  read_sky(r, doc, scene);
   return scene;
 }
 
