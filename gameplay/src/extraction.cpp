@@ -229,12 +229,11 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
 
   // 4. shadow lists, in light order
   frame.shadow_lists.clear();
-  const float near_margin = render::near_plane_corner_distance(frame.view.proj);
+  // The shadow's fade is decided here, once: the renderer takes it from the light.
   for (render::LocalLight& light : frame.lights) {
     light.shadow_list = -1;
-    if (!light.cast_shadows) continue;
-    const render::LightVolume v = render::light_volume(light, draw_ctx.eye, near_margin);
-    if (render::shadow_strength(light, v.angular_size) <= 0.0f) continue;  // faded out: non-casting
+    light.shadow_strength = render::shadow_strength(light, render::light_angular_size(light, draw_ctx.eye));
+    if (light.shadow_strength <= 0.0f) continue;  // not casting, or faded out
     build_shadow_list(scheduler, trees, draw_ctx, light, frame, stats);
   }
 

@@ -64,7 +64,8 @@ std::string frame_to_json(const FrameDescription& f) {
                       {"inner_angle", l.inner_angle},
                       {"outer_angle", l.outer_angle},
                       {"cast_shadows", l.cast_shadows},
-                      {"shadow_list", l.shadow_list}});
+                      {"shadow_list", l.shadow_list},
+                      {"shadow_strength", l.shadow_strength}});
   j["lights"] = lights;
   json shadow_lists = json::array();
   for (const ShadowList& l : f.shadow_lists) {

@@ -119,11 +119,17 @@ float near_plane_corner_distance(const glm::mat4& proj) {
   return std::abs(znear) * std::sqrt(1.0f + tx * tx + ty * ty);
 }
 
+float light_angular_size(const LocalLight& light, const glm::vec3& eye) {
+  const float radius = std::max(light.radius, 1e-4f);
+  const float distance = glm::length(eye - light.position);
+  return distance > radius ? 2.0f * std::asin(radius / distance) : 3.14159265f;
+}
+
 LightVolume light_volume(const LocalLight& light, const glm::vec3& eye, float near_margin) {
   LightVolume v;
   const float radius = std::max(light.radius, 1e-4f);
   const float distance = glm::length(eye - light.position);
-  v.angular_size = distance > radius ? 2.0f * std::asin(radius / distance) : 3.14159265f;
+  v.angular_size = light_angular_size(light, eye);
   v.cone = light.type == LocalLightType::spot && light.outer_angle <= kMaxConeVolumeAngle;
   if (v.cone) {
     const glm::vec3 dir = glm::length(light.direction) > 1e-6f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);

@@ -90,7 +90,10 @@ void LightList::prepare(Core& core, bool shadow_maps, bool volumes) {
     // not faded out. A list without casters would render an empty map that shadows nothing:
     // the light is shaded unshadowed instead, the same image without the pass.
     // The reference shadows every casting light at full strength, whatever its size on screen.
-    ld.shadow_strength = shadow_strength(light, reference ? std::numeric_limits<float>::infinity() : v.angular_size);
+    // Extraction's fade when it set one (light.shadow_strength), else computed here.
+    ld.shadow_strength = reference ? shadow_strength(light, std::numeric_limits<float>::infinity())
+                         : light.shadow_strength >= 0.0f ? std::min(light.shadow_strength, 1.0f)
+                                                         : shadow_strength(light, v.angular_size);
     if (ld.shadow_strength > 0.0f && light.shadow_list >= 0 &&
         light.shadow_list < static_cast<int32_t>(frame.shadow_lists.size()) &&
         !frame.shadow_lists[light.shadow_list].parts.empty()) {

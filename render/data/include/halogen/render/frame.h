@@ -133,6 +133,10 @@ struct LocalLight {
   float shadow_fade_start = 0.35f;  // radians on screen
   float shadow_off_size = 0.15f;
   int32_t shadow_list = -1;  // index into FrameDescription::shadow_lists, set by extraction
+  // The shadow's fade (shadow_strength() at the light's angular size from the eye), set by
+  // extraction when it decides whether the light gets a shadow list, so the renderer does not
+  // compute it again; < 0: not set, the renderer computes it (frames built without extraction).
+  float shadow_strength = -1.0f;
 };
 
 // The ranges a light's and a placement's values must lie in, wherever they come from (scene

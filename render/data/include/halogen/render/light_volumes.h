@@ -36,6 +36,9 @@ struct LightVolume {
   bool marked = true;            // false: "very small" light, no stencil marking
 };
 
+// The light's approximate size on screen from `eye`: 2 asin(r / d) radians (pi inside it).
+float light_angular_size(const LocalLight& light, const glm::vec3& eye);
+
 // `camera_world_position` and `near_margin` (distance from the eye to the near plane's corner)
 // decide whether the volume may be clipped by the near plane.
 LightVolume light_volume(const LocalLight& light, const glm::vec3& camera_world_position, float near_margin);
