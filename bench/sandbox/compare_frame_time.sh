@@ -4,7 +4,11 @@
 # new, ...) over the demo replay, headless, at each size (default 640x360 1280x720), and prints
 # each run's median frame time and per-pass GPU medians from its summary.json, then the median
 # over runs and the ratio new / base. Alternating keeps the machine's load shift (this machine
-# is shared) from landing on one build only. Used for docs/BENCHMARKS.md "Frame graph".
+# is shared) from landing on one build only. Used for docs/BENCHMARKS.md "Frame graph" and
+# "Frames in flight". BASE_ARGS and NEW_ARGS (environment) add arguments to each side's runs, so
+# one build can be compared with itself: BASE_ARGS="--frames-in-flight 1" NEW_ARGS="--frames-in-flight 2".
+# METRIC (environment) picks the summary.json figure: frame_ms_median (default: submit to fence,
+# per frame) or frame_interval_ms_median (wall time between frames finishing: throughput).
 set -euo pipefail
 base=$1
 new=$2
@@ -21,10 +25,12 @@ for size in "${sizes[@]}"; do
   for r in $(seq 1 "$runs"); do
     for which in base new; do
       bin=$base
-      [ "$which" = new ] && bin=$new
-      "$bin" --headless --width "$w" --height "$h" --frames "$frames" --out "$out/$which-$size-$r" >/dev/null
-      python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(sys.argv[2], sys.argv[3], sys.argv[4], round(s['frame_ms_median'],2))" \
-        "$out/$which-$size-$r/summary.json" "$size" "$which" "$r"
+      args=${BASE_ARGS:-}
+      [ "$which" = new ] && bin=$new && args=${NEW_ARGS:-}
+      # shellcheck disable=SC2086  # the extra arguments split into words on purpose
+      "$bin" --headless --width "$w" --height "$h" --frames "$frames" --out "$out/$which-$size-$r" $args >/dev/null
+      python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(sys.argv[2], sys.argv[3], sys.argv[4], round(s[sys.argv[5]],2))" \
+        "$out/$which-$size-$r/summary.json" "$size" "$which" "$r" "${METRIC:-frame_ms_median}"
     done
   done
 done | tee "$out/runs.txt"

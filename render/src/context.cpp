@@ -320,6 +320,8 @@ void Context::create_device(const ContextDesc& desc) {
   enable.features.shaderStorageImageWriteWithoutFormat = features.features.shaderStorageImageWriteWithoutFormat;
   info_.depth_clamp = features.features.depthClamp;
   info_.precise_occlusion = features.features.occlusionQueryPrecise;
+  enable.features.pipelineStatisticsQuery = features.features.pipelineStatisticsQuery;
+  info_.pipeline_statistics = features.features.pipelineStatisticsQuery;
   enable12.hostQueryReset = v12.hostQueryReset;
   enable12.scalarBlockLayout = v12.scalarBlockLayout;
   enable13.dynamicRendering = VK_TRUE;

@@ -1,19 +1,23 @@
 // See deferred_renderer.h. The renderer owns the shared frame resources (passes/core.h) and the
 // pass modules (passes/*.h); each frame it prepares the CPU data, adds every module's pass to the
 // frame graph in the talk's order (build_graph: the frame on one screen), lets the graph cull and
-// synchronise them, records, submits and waits, then reads the timestamps and queries back.
+// synchronise them, records and submits; up to frames_in_flight frames run on the device while
+// the CPU prepares the next, each in its own slot (command buffer, fence, buffers, sets,
+// queries), and a frame's timestamps, queries and captures are read once its fence signals.
 #include "halogen/render/deferred_renderer.h"
 
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <deque>
 
 #include "halogen/render/context.h"
 #include "halogen/render/frame_graph.h"
 #include "halogen/render/log.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/vk_check.h"
+#include "passes/capture_pass.h"
 #include "passes/core.h"
 #include "passes/decal_pass.h"
 #include "passes/geometry_pass.h"
@@ -104,33 +108,49 @@ struct DeferredRenderer::Impl {
   ForwardMultiPass forward_multi{core, geometry, forward_lists};
   LightingPass lighting{core, sun};
   OutputPass output{core};
+  CapturePass capture{core};
   OverlayPass overlay{core};
   std::vector<std::unique_ptr<PassModule>> extra_passes;  // DeferredRenderer::add_pass, before the output
 
   FrameGraph graph;
-  OwnedCommandPool command_pool;
-  VkCommandBuffer cmd = VK_NULL_HANDLE;
-  OwnedFence fence;
-  OwnedQueryPool timestamps;
+  // One per frame in flight: its commands, its fence, its timestamps and what it has become.
+  struct InFlight {
+    OwnedCommandPool command_pool;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    OwnedFence fence;
+    OwnedQueryPool timestamps;
+    uint64_t serial = 0;   // the frame last submitted from this slot
+    bool pending = false;  // submitted, its results not collected yet
+    FrameStats stats;      // the CPU's part at submit; the device's added by collect()
+    std::chrono::steady_clock::time_point start;
+  };
+  PerFrame<InFlight> in_flight{core.slot};
+  uint64_t next_serial = 1;
+  std::deque<FrameResult> unclaimed;  // collected before finish() asked (oldest first)
+  // retire(): objects kept until the frame with this serial has finished.
+  std::vector<std::pair<uint64_t, std::shared_ptr<const void>>> retired;
   FrameDescription reversed_frame;  // reversed Z: the frame with its projections flipped (capacity kept)
 
   Impl(const Context& ctx, const PipelineCache& cache, const RendererDesc& desc) : core(ctx, cache, desc) {
-    VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    cp.queueFamilyIndex = ctx.queue_family();
-    VkCommandPool pool;
-    HALOGEN_VK(vkCreateCommandPool(ctx.device(), &cp, nullptr, &pool));
-    command_pool = OwnedCommandPool(ctx.device(), pool);
-    VkCommandBufferAllocateInfo ca{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    ca.commandPool = command_pool;
-    ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    ca.commandBufferCount = 1;
-    HALOGEN_VK(vkAllocateCommandBuffers(ctx.device(), &ca, &cmd));
-    VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VkFence f;
-    HALOGEN_VK(vkCreateFence(ctx.device(), &fi, nullptr, &f));
-    fence = OwnedFence(ctx.device(), f);
-    if (ctx.info().timestamps) timestamps = core.make_query_pool(VK_QUERY_TYPE_TIMESTAMP, 2 * kMaxPasses);
+    core.for_each_slot([&] {
+      InFlight& fl = *in_flight;
+      VkCommandPoolCreateInfo cp{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+      cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+      cp.queueFamilyIndex = ctx.queue_family();
+      VkCommandPool pool;
+      HALOGEN_VK(vkCreateCommandPool(ctx.device(), &cp, nullptr, &pool));
+      fl.command_pool = OwnedCommandPool(ctx.device(), pool);
+      VkCommandBufferAllocateInfo ca{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+      ca.commandPool = fl.command_pool;
+      ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+      ca.commandBufferCount = 1;
+      HALOGEN_VK(vkAllocateCommandBuffers(ctx.device(), &ca, &fl.cmd));
+      VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+      VkFence f;
+      HALOGEN_VK(vkCreateFence(ctx.device(), &fi, nullptr, &f));
+      fl.fence = OwnedFence(ctx.device(), f);
+      if (ctx.info().timestamps) fl.timestamps = core.make_query_pool(VK_QUERY_TYPE_TIMESTAMP, 2 * kMaxPasses);
+    });
   }
 
   LocalLighting& method(LightingMethod m) {
@@ -143,11 +163,14 @@ struct DeferredRenderer::Impl {
     }
   }
 
+  // The size-dependent targets, named in every slot's sets (the caller waited for the device).
   void create_targets(uint32_t w, uint32_t h) {
     core.create_targets(w, h);
-    core.write_target_descriptors();
-    decals.write_target_descriptors();
-    tiled.write_target_descriptors();
+    core.for_each_slot([&] {
+      core.write_target_descriptors();
+      decals.write_target_descriptors();
+      tiled.write_target_descriptors();
+    });
     output.write_target_descriptors();
   }
 
@@ -165,6 +188,7 @@ struct DeferredRenderer::Impl {
     for (auto& pass : extra_passes) pass->add(pc);
     output.add(pc);               // RT0 to the display image
     overlay.add(pc);              // the debug UI, windowed
+    capture.add(pc);              // readbacks the caller asked for
   }
 
   // The G-buffer, depth, cascade map and predicates as graph resources, with the states they
@@ -188,8 +212,11 @@ struct DeferredRenderer::Impl {
     const ResourceUse idle{VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE};
     f.predicates = graph.import_buffer("light predicates", stencil_volumes.predicates(), idle);
     f.sun_predicate = graph.import_buffer("sun predicate", sun.predicate(), idle);
-    // The display image arrives after the swapchain's semaphore (or the last readback), contents unneeded.
-    const ResourceUse arrive{VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE};
+    // The display image arrives after the swapchain's semaphore, or after the previous frame's
+    // copies out of it (the offscreen output: any stage of the frames before), contents unneeded.
+    const ResourceUse arrive{VK_IMAGE_LAYOUT_UNDEFINED,
+                             f.offscreen ? VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT : VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                             VK_ACCESS_2_NONE};
     f.display = pc.display = graph.import_image("display", display, VK_IMAGE_ASPECT_COLOR_BIT, arrive);
   }
 
@@ -236,35 +263,72 @@ struct DeferredRenderer::Impl {
     sun.write(frame, settings);
   }
 
-  FrameStats run(const FrameDescription& input, const GpuScene& scene, uint32_t w, uint32_t h, VkImage target,
-                 VkImageView target_view, VkImageLayout target_final, bool offscreen, VkSemaphore wait,
-                 VkSemaphore signal, const RendererSettings& settings,
-                 const std::function<void(VkCommandBuffer)>* overlay_fn) {
+  // A frame target: the offscreen output or the caller's image.
+  struct Target {
+    VkImage image;
+    VkImageView view;
+    VkImageLayout final_layout;
+    bool offscreen;
+    VkSemaphore wait, signal;
+    const std::function<void(VkCommandBuffer)>* overlay;
+  };
+
+  FrameTicket submit(const FrameDescription& input, const GpuScene& scene, uint32_t w, uint32_t h, const Target& t,
+                     const RendererSettings& settings, const Capture& wanted) {
     validate(input, scene);
+    core.slot = static_cast<uint32_t>((next_serial - 1) % core.frames_in_flight);
+    InFlight& fl = *in_flight;
+    if (fl.pending) keep_unclaimed(collect());  // the slot's previous frame
     const FrameDescription& frame = with_depth_convention(input);
-    FrameStats stats;
-    const auto t0 = std::chrono::steady_clock::now();
-    prepare(frame, scene, settings, w, h, stats);
+    fl.stats = FrameStats{};
+    fl.start = std::chrono::steady_clock::now();
+    prepare(frame, scene, settings, w, h, fl.stats);
     FrameState& f = core.frame;
-    f.display_view = target_view;
-    f.offscreen = offscreen;
-    f.overlay = overlay_fn;
+    f.display_view = t.view;
+    f.offscreen = t.offscreen;
+    f.overlay = t.overlay;
+    capture.request(wanted);
 
     graph.reset();
-    PassContext pc{core.ctx, core.cache, frame, settings, stats, graph, w, h};
-    import_resources(pc, target);
-    graph.keep(f.display, offscreen ? ResourceUse{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                                  VK_ACCESS_2_TRANSFER_READ_BIT}
-                                    : ResourceUse{target_final, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                                  VK_ACCESS_2_MEMORY_READ_BIT});
+    PassContext pc{core.ctx, core.cache, frame, settings, fl.stats, graph, w, h};
+    pc.frame_slot = core.slot;
+    pc.frames_in_flight = core.frames_in_flight;
+    import_resources(pc, t.image);
+    graph.keep(f.display, t.offscreen ? use::transfer_read
+                                      : ResourceUse{t.final_layout, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                                    VK_ACCESS_2_MEMORY_READ_BIT});
     build_graph(pc);
     graph.compile();
     if (graph.passes().size() > kMaxPasses) throw Error("frame graph: more than 32 passes");
+    record(fl);
+    note_passes(fl.stats);
+    fl.stats.cpu_record_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fl.start).count();
 
+    VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    VkSubmitInfo info{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    info.commandBufferCount = 1;
+    info.pCommandBuffers = &fl.cmd;
+    info.waitSemaphoreCount = t.wait ? 1 : 0;
+    info.pWaitSemaphores = &t.wait;
+    info.pWaitDstStageMask = &wait_stage;
+    info.signalSemaphoreCount = t.signal ? 1 : 0;
+    info.pSignalSemaphores = &t.signal;
+    VkFence fence = fl.fence;
+    HALOGEN_VK(vkResetFences(core.ctx.device(), 1, &fence));
+    HALOGEN_VK(vkQueueSubmit(core.ctx.queue(), 1, &info, fence));
+    f.desc = nullptr;  // the caller's frame is not read after this
+    fl.serial = next_serial++;
+    fl.pending = true;
+    return FrameTicket{fl.serial};
+  }
+
+  void record(InFlight& fl) {
+    const VkCommandBuffer cmd = fl.cmd;
     HALOGEN_VK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     HALOGEN_VK(vkBeginCommandBuffer(cmd, &begin));
+    const VkQueryPool timestamps = fl.timestamps;
     if (timestamps) vkCmdResetQueryPool(cmd, timestamps, 0, 2 * kMaxPasses);
     stencil_volumes.reset_queries(cmd);
     sun.reset_queries(cmd);
@@ -273,52 +337,83 @@ struct DeferredRenderer::Impl {
     };
     graph.execute(cmd, [&](PassId p) { stamp(2 * p); }, [&](PassId p) { stamp(2 * p + 1); });
     HALOGEN_VK(vkEndCommandBuffer(cmd));
-    const auto t1 = std::chrono::steady_clock::now();
-
-    VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &cmd;
-    submit.waitSemaphoreCount = wait ? 1 : 0;
-    submit.pWaitSemaphores = &wait;
-    submit.pWaitDstStageMask = &wait_stage;
-    submit.signalSemaphoreCount = signal ? 1 : 0;
-    submit.pSignalSemaphores = &signal;
-    VkFence fe = fence;
-    HALOGEN_VK(vkResetFences(core.ctx.device(), 1, &fe));
-    HALOGEN_VK(vkQueueSubmit(core.ctx.queue(), 1, &submit, fence));
-    HALOGEN_VK(vkWaitForFences(core.ctx.device(), 1, &fe, VK_TRUE, UINT64_MAX));
-    const auto t2 = std::chrono::steady_clock::now();
-    stats.cpu_record_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    stats.frame_ms = std::chrono::duration<double, std::milli>(t2 - t0).count();
-    read_results(stats);
-    return stats;
   }
 
-  // After the fence: the passes with their GPU times, the sun's and the lights' queries.
-  void read_results(FrameStats& stats) {
-    const std::vector<GraphPass>& passes = graph.passes();
-    for (uint32_t p = 0; p < passes.size(); ++p) {
+  // At submit: what ran and what was culled, and what the frame asked of its lights.
+  void note_passes(FrameStats& stats) const {
+    for (const GraphPass& pass : graph.passes()) {
       PassStats ps;
-      ps.name = passes[p].name;
-      ps.recorded = !passes[p].culled;
-      ps.culled = passes[p].cull_reason;
-      uint64_t ticks[2]{};
-      if (ps.recorded && timestamps &&
-          vkGetQueryPoolResults(core.ctx.device(), timestamps, 2 * p, 2, sizeof ticks, ticks, sizeof(uint64_t),
-                                VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT) == VK_SUCCESS)
-        ps.gpu_ms = double(ticks[1] - ticks[0]) * core.ctx.info().timestamp_period_ns * 1e-6;
+      ps.name = pass.name;
+      ps.recorded = !pass.culled;
+      ps.culled = pass.cull_reason;
       stats.passes.push_back(ps);
     }
-    sun.read_results(stats);
     stats.lights_submitted = static_cast<uint32_t>(core.frame.desc->lights.size());
-    stencil_volumes.read_results(stats);
-    if (stats.lights.empty()) stats.lights.resize(core.frame.desc->lights.size());  // not queried: nothing known per light
+    if (stats.lights.empty()) stats.lights.resize(stats.lights_submitted);  // not queried: nothing known per light
   }
 
-  // Copies `image` (in `layout`, left so) into a host buffer of `bytes`.
+  // Waits for the current slot's frame and adds what the device measured: the passes' GPU
+  // times, the sun's and the lights' queries, the captures.
+  FrameResult collect() {
+    InFlight& fl = *in_flight;
+    VkFence fence = fl.fence;
+    HALOGEN_VK(vkWaitForFences(core.ctx.device(), 1, &fence, VK_TRUE, UINT64_MAX));
+    fl.pending = false;
+    FrameResult result;
+    result.serial = fl.serial;
+    result.stats = std::move(fl.stats);
+    FrameStats& stats = result.stats;
+    stats.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fl.start).count();
+    for (uint32_t p = 0; p < stats.passes.size(); ++p) {
+      uint64_t ticks[2]{};
+      if (stats.passes[p].recorded && fl.timestamps &&
+          vkGetQueryPoolResults(core.ctx.device(), fl.timestamps, 2 * p, 2, sizeof ticks, ticks, sizeof(uint64_t),
+                                VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT) == VK_SUCCESS)
+        stats.passes[p].gpu_ms = double(ticks[1] - ticks[0]) * core.ctx.info().timestamp_period_ns * 1e-6;
+    }
+    sun.read_results(stats);
+    stencil_volumes.read_results(stats);
+    capture.read(result);
+    std::erase_if(retired, [&](const auto& r) { return r.first <= fl.serial; });
+    return result;
+  }
+
+  void keep_unclaimed(FrameResult result) {
+    unclaimed.push_back(std::move(result));
+    if (unclaimed.size() > kMaxUnclaimedResults) unclaimed.pop_front();
+  }
+
+  FrameResult finish(FrameTicket ticket) {
+    for (auto it = unclaimed.begin(); it != unclaimed.end(); ++it) {
+      if (it->serial != ticket.serial) continue;
+      FrameResult result = std::move(*it);
+      unclaimed.erase(it);
+      return result;
+    }
+    for (uint32_t s = 0; s < core.frames_in_flight; ++s) {
+      if (!in_flight[s].pending || in_flight[s].serial != ticket.serial) continue;
+      core.slot = s;
+      return collect();
+    }
+    throw Error("finish: frame " + std::to_string(ticket.serial) +
+                (ticket.serial == 0 || ticket.serial >= next_serial ? " was never submitted"
+                                                                     : " was already finished (or its result dropped)"));
+  }
+
+  void wait_idle() {
+    for (uint32_t s = 0; s < core.frames_in_flight; ++s) {
+      if (!in_flight[s].pending) continue;
+      core.slot = s;
+      keep_unclaimed(collect());
+    }
+    std::sort(unclaimed.begin(), unclaimed.end(), [](const FrameResult& a, const FrameResult& b) { return a.serial < b.serial; });
+    retired.clear();
+  }
+
+  // Copies `image` (in `layout`, left so) into a host buffer of `bytes`, after every frame.
   Buffer read_image(VkImage image, VkImageAspectFlags aspect, VkImageLayout layout, uint32_t w, uint32_t h,
-                    VkDeviceSize bytes) const {
+                    VkDeviceSize bytes) {
+    wait_idle();
     Buffer readback(core.ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     core.ctx.submit_and_wait([&](VkCommandBuffer c) {
       const bool move = layout != VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
@@ -394,6 +489,9 @@ DeferredRenderer::DeferredRenderer(const Context& ctx, const PipelineCache& cach
   if (desc.width == 0 || desc.height == 0 || desc.width > 16384 || desc.height > 16384)
     throw Error("renderer size " + std::to_string(desc.width) + "x" + std::to_string(desc.height) +
                 " is outside 1..16384");
+  if (desc.frames_in_flight == 0 || desc.frames_in_flight > kMaxFramesInFlight)
+    throw Error("renderer: " + std::to_string(desc.frames_in_flight) + " frames in flight, outside 1.." +
+                std::to_string(kMaxFramesInFlight));
   impl_ = std::make_unique<Impl>(ctx, cache, desc);
   impl_->create_targets(width_, height_);
 }
@@ -406,17 +504,40 @@ std::unique_ptr<GpuScene> DeferredRenderer::upload(const SceneAsset& asset) cons
   return std::make_unique<GpuScene>(impl_->core.ctx, asset, impl_->core.material_layout, impl_->core.material_sampler);
 }
 
+FrameTicket DeferredRenderer::submit(const FrameDescription& frame, const GpuScene& scene, const Capture& capture) {
+  const Impl::Target t{impl_->core.output.handle(), impl_->core.output.view(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                       true, VK_NULL_HANDLE, VK_NULL_HANDLE, nullptr};
+  return impl_->submit(frame, scene, width_, height_, t, settings_, capture);
+}
+
+FrameTicket DeferredRenderer::submit_to(const FrameDescription& frame, const GpuScene& scene,
+                                        const ExternalTarget& target) {
+  if (!impl_->output.external_pipeline())
+    throw Error("render_to() needs RendererDesc::external_format set when the renderer is made");
+  const Impl::Target t{target.image, target.view, target.final_layout, false, target.wait, target.signal,
+                       &target.overlay};
+  return impl_->submit(frame, scene, width_, height_, t, settings_, Capture{});
+}
+
+FrameResult DeferredRenderer::finish(FrameTicket ticket) { return impl_->finish(ticket); }
+
+void DeferredRenderer::wait_idle() { impl_->wait_idle(); }
+
+void DeferredRenderer::retire(std::shared_ptr<const void> object) {
+  bool pending = false;
+  for (uint32_t s = 0; s < impl_->core.frames_in_flight; ++s) pending |= impl_->in_flight[s].pending;
+  if (pending) impl_->retired.emplace_back(impl_->next_serial - 1, std::move(object));
+}
+
+uint32_t DeferredRenderer::frames_in_flight() const { return impl_->core.frames_in_flight; }
+
 FrameStats DeferredRenderer::render(const FrameDescription& frame, const GpuScene& scene) {
-  return impl_->run(frame, scene, width_, height_, impl_->core.output.handle(), impl_->core.output.view(),
-                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, true, VK_NULL_HANDLE, VK_NULL_HANDLE, settings_, nullptr);
+  return finish(submit(frame, scene)).stats;
 }
 
 FrameStats DeferredRenderer::render_to(const FrameDescription& frame, const GpuScene& scene,
                                        const ExternalTarget& target) {
-  if (!impl_->output.external_pipeline())
-    throw Error("render_to() needs RendererDesc::external_format set when the renderer is made");
-  return impl_->run(frame, scene, width_, height_, target.image, target.view, target.final_layout, false, target.wait,
-                    target.signal, settings_, &target.overlay);
+  return finish(submit_to(frame, scene, target)).stats;
 }
 
 void DeferredRenderer::add_pass(std::unique_ptr<PassModule> pass) { impl_->extra_passes.push_back(std::move(pass)); }
@@ -486,7 +607,7 @@ void DeferredRenderer::set_decals(const DecalSet& set) {
 
 void DeferredRenderer::resize(uint32_t width, uint32_t height) {
   if (width == 0 || height == 0 || (width == width_ && height == height_)) return;
-  vkDeviceWaitIdle(impl_->core.ctx.device());
+  impl_->wait_idle();  // the frames in flight use the old targets
   width_ = width;
   height_ = height;
   impl_->create_targets(width, height);

@@ -65,17 +65,22 @@ Window::Window(const Context& ctx, const char* title, uint32_t width, uint32_t h
     glfwDestroyWindow(window_);
     throw Error("device '" + ctx.info().name + "' cannot present to this window");
   }
+  // One acquire semaphore per frame that may be in flight, and one more: an acquire may reuse a
+  // semaphore only once the submission that waited on it has run, and the renderer lets at most
+  // kMaxFramesInFlight frames run ahead.
   VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-  VkSemaphore s;
-  HALOGEN_VK(vkCreateSemaphore(ctx.device(), &si, nullptr, &s));
-  acquired_ = OwnedSemaphore(ctx.device(), s);
+  for (uint32_t i = 0; i <= kMaxFramesInFlight; ++i) {
+    VkSemaphore s;
+    HALOGEN_VK(vkCreateSemaphore(ctx.device(), &si, nullptr, &s));
+    acquired_.emplace_back(ctx.device(), s);
+  }
   create_swapchain();
 }
 
 Window::~Window() {
   vkDeviceWaitIdle(ctx_.device());
   destroy_swapchain();
-  acquired_.reset();
+  acquired_.clear();
   if (surface_) vkDestroySurfaceKHR(ctx_.instance(), surface_, nullptr);
   if (window_) glfwDestroyWindow(window_);
 }
@@ -179,21 +184,23 @@ bool Window::draw(const std::function<void(const ExternalTarget&, uint32_t, uint
     if (!swapchain_) return false;
   }
   uint32_t index = 0;
-  VkResult r = vkAcquireNextImageKHR(ctx_.device(), swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
+  const VkSemaphore acquired = acquired_[next_acquire_];
+  VkResult r = vkAcquireNextImageKHR(ctx_.device(), swapchain_, UINT64_MAX, acquired, VK_NULL_HANDLE, &index);
   if (r == VK_ERROR_OUT_OF_DATE_KHR) {
     resized_ = true;
     return false;
   }
   if (r != VK_SUBOPTIMAL_KHR) HALOGEN_VK(r);
+  next_acquire_ = (next_acquire_ + 1) % static_cast<uint32_t>(acquired_.size());
 
   ExternalTarget target;
   target.image = images_[index];
   target.view = views_[index];
   target.final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-  target.wait = acquired_;
+  target.wait = acquired;
   target.signal = render_done_[index];
   render(target, extent_.width, extent_.height);
-  if (capture_ && capture_supported_) {  // render() waited for the GPU: the image is finished
+  if (capture_ && capture_supported_) {  // queued after the frame: its copy runs when the frame is done
     capture_ = false;
     const VkDeviceSize size = VkDeviceSize(extent_.width) * extent_.height * 4;
     Buffer readback(ctx_, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);

@@ -55,6 +55,7 @@ struct Options {
   bool frames_given = false;
   double fps = 30.0;
   uint32_t window_frames = 0;  // 0: until closed
+  uint32_t frames_in_flight = 2;
   uint32_t frame_every = 0;    // headless: write every Nth frame to <out>/frames (0: only the last)
   std::string screenshot;
   bool no_overlay = false;
@@ -101,6 +102,7 @@ int run(const Options& opt) {
   const auto t_pipelines = Clock::now();
   std::unique_ptr<halogen::render::Window> window;
   halogen::render::RendererDesc rd{opt.width, opt.height};
+  rd.frames_in_flight = opt.frames_in_flight;
   if (windowed) {
     window = std::make_unique<halogen::render::Window>(ctx, "Halogen sandbox", opt.width, opt.height);
     rd.external_format = window->format();
@@ -229,6 +231,7 @@ int run(const Options& opt) {
     };
     auto last = Clock::now();
     double frame_ms = 0.0;
+    halogen::render::FrameTicket in_flight;  // the frame the device may still be rendering
     for (uint32_t drawn = 0; !window->should_close();) {
       window->poll();
       if (glfwGetKey(window->glfw(), GLFW_KEY_ESCAPE) == GLFW_PRESS) window->request_close();
@@ -293,7 +296,10 @@ int run(const Options& opt) {
           renderer.resize(w, h);
           halogen::render::ExternalTarget t = target;
           if (overlay) t.overlay = overlay->recorder(target.view, w, h);
-          stats = renderer.render_to(frame, *gpu_scene, t);
+          const halogen::render::FrameTicket ticket = renderer.submit_to(frame, *gpu_scene, t);
+          // The overlay shows the newest finished frame: the one before, while this one renders.
+          if (in_flight.serial) stats = renderer.finish(in_flight).stats;
+          in_flight = ticket;
         });
       });
       if (drew) ++drawn;
@@ -305,6 +311,7 @@ int run(const Options& opt) {
         break;
       }
     }
+    renderer.wait_idle();
     save_recording();
     report_replay();
     std::printf("window closed after %llu ticks (%ux%u)\n", static_cast<unsigned long long>(game.ticks()),
@@ -324,23 +331,46 @@ int run(const Options& opt) {
   const uint32_t frames = opt.frames_given || scripted_ticks == 0
                               ? opt.frames
                               : static_cast<uint32_t>(std::ceil(double(scripted_ticks) / ticks_per_frame)) + 1;
-  for (uint32_t i = 0; i < std::max(frames, 1u); ++i) {
+  // Frames in flight: frame i is simulated, extracted, recorded and submitted while the device
+  // still renders frame i - 1, whose result (statistics, GPU times, its image when one is kept)
+  // is taken after.
+  const uint32_t total = std::max(frames, 1u);
+  std::vector<double> intervals;  // wall time between frames finishing: what a player sees
+  halogen::render::HostImage final_image;
+  auto take = [&](halogen::render::FrameResult result, uint32_t index) {
+    times.push_back(result.stats.frame_ms);
+    pass_ms.resize(result.stats.passes.size());
+    for (std::size_t p = 0; p < result.stats.passes.size(); ++p) pass_ms[p].push_back(result.stats.passes[p].gpu_ms);
+    if (opt.frame_every > 0 && index % opt.frame_every == 0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05u.png", index);
+      halogen::render::write_image(result.output, (out / "frames" / name).string());
+      ++frames_written;
+    }
+    if (index + 1 == total) final_image = std::move(result.output);
+    last = std::move(result.stats);
+  };
+  std::optional<std::pair<halogen::render::FrameTicket, uint32_t>> previous;
+  auto last_done = Clock::now();
+  for (uint32_t i = 0; i < total; ++i) {
+    halogen::render::Capture capture;
+    capture.output = (opt.frame_every > 0 && i % opt.frame_every == 0) || i + 1 == total;
+    halogen::render::FrameTicket ticket;
     run_frame_jobs([&] {
       // Headless: a fixed frame time, so the run is the same on every machine.
       if (i > 0) game.advance(1.0 / opt.fps, [&](uint64_t tick) { return input_at(tick, idle_input); });
       game.extract(float(opt.width) / float(opt.height), frame);
-      last = renderer.render(frame, *gpu_scene);
+      ticket = renderer.submit(frame, *gpu_scene, capture);
+      if (previous) take(renderer.finish(previous->first), previous->second);
     });
-    times.push_back(last.frame_ms);
-    pass_ms.resize(last.passes.size());
-    for (std::size_t p = 0; p < last.passes.size(); ++p) pass_ms[p].push_back(last.passes[p].gpu_ms);
-    if (opt.frame_every > 0 && i % opt.frame_every == 0) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05u.png", i);
-      halogen::render::write_image(renderer.read_output(), (out / "frames" / name).string());
-      ++frames_written;
+    if (previous) {
+      intervals.push_back(std::chrono::duration<double, std::milli>(Clock::now() - last_done).count());
+      last_done = Clock::now();
     }
+    previous = {ticket, i};
   }
+  run_frame_jobs([&] { take(renderer.finish(previous->first), previous->second); });
+  intervals.push_back(std::chrono::duration<double, std::milli>(Clock::now() - last_done).count());
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
@@ -348,11 +378,13 @@ int run(const Options& opt) {
   save_recording();
   report_replay();
   const std::string png = (out / "frame.png").string();
-  halogen::render::write_image(renderer.read_output(), png);
+  halogen::render::write_image(final_image, png);
   {
     std::ofstream summary(out / "summary.json");
     summary << "{\"frames\": " << times.size() << ", \"ticks\": " << game.ticks() << ", \"width\": " << opt.width
-            << ", \"height\": " << opt.height << ", \"frame_ms_median\": " << median(times) << ", \"pass_gpu_ms_median\": {";
+            << ", \"height\": " << opt.height << ", \"frames_in_flight\": " << renderer.frames_in_flight()
+            << ", \"frame_ms_median\": " << median(times) << ", \"frame_interval_ms_median\": " << median(intervals)
+            << ", \"pass_gpu_ms_median\": {";
     for (std::size_t p = 0; p < last.passes.size(); ++p)
       summary << (p ? ", " : "") << "\"" << last.passes[p].name << "\": " << median(pass_ms[p]);
     summary << "}}\n";
@@ -406,6 +438,9 @@ int main(int argc, char** argv) {
           ->check(CLI::Range(1u, 100000u));
   app.add_option("--fps", opt.fps, "headless: simulated frames per second (the simulation ticks at 60 Hz)")
       ->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--frames-in-flight", opt.frames_in_flight,
+                 "frames the CPU prepares while the device renders earlier ones (1: none)")
+      ->check(CLI::Range(1u, halogen::render::kMaxFramesInFlight));
   app.add_option("--frame-every", opt.frame_every, "headless: also write every Nth frame to <out>/frames (0: off)");
   app.add_option("--window-frames", opt.window_frames,
                  "window mode: close after this many frames, each advancing 1/fps (tests); 0 runs until closed");

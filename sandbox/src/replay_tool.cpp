@@ -104,6 +104,7 @@ CheckSettings load_check_settings(const fs::path& dir) {
 
 struct RunOptions {
   uint32_t workers = 0;
+  uint32_t frames_in_flight = 2;
   bool validation = false;
   std::string device;
 };
@@ -146,8 +147,9 @@ RunResult run(const std::string& replay_path, const CheckSettings& settings, con
     cd.device_name = opt.device;
     ctx = std::make_unique<halogen::render::Context>(cd);
     cache = std::make_unique<halogen::render::PipelineCache>(*ctx, halogen::render::PipelineCache::default_folder());
-    renderer = std::make_unique<halogen::render::DeferredRenderer>(
-        *ctx, *cache, halogen::render::RendererDesc{settings.width, settings.height});
+    halogen::render::RendererDesc rd{settings.width, settings.height};
+    rd.frames_in_flight = opt.frames_in_flight;
+    renderer = std::make_unique<halogen::render::DeferredRenderer>(*ctx, *cache, rd);
     cache->save();
     scene = renderer->upload(level.asset);
     if (!level.decals.kinds.empty()) renderer->set_decals(level.decals);
@@ -160,6 +162,16 @@ RunResult run(const std::string& replay_path, const CheckSettings& settings, con
   halogen::sandbox::Game game(std::move(level), jobs, replay.tick_seconds);
   halogen::render::FrameDescription frame;
   const auto start = Clock::now();
+  // A marker's frame is submitted and the simulation goes on while the device renders it; its
+  // image is taken at the next marker (or the end), through the frame's own capture.
+  std::optional<std::pair<halogen::render::FrameTicket, std::string>> in_flight;
+  auto take_frame = [&] {
+    if (!in_flight) return;
+    const auto t0 = Clock::now();
+    result.frames[in_flight->second] = renderer->finish(in_flight->first).output;
+    result.render_seconds += seconds_since(t0);
+    in_flight.reset();
+  };
   const halogen::jobs::JobStatus status = jobs.run_main([&] {
     std::size_t next = 0;
     result.run = halogen::sandbox::run_replay(game, replay, [&](uint64_t tick) {
@@ -168,11 +180,15 @@ RunResult run(const std::string& replay_path, const CheckSettings& settings, con
         if (!(m.checks & halogen::sandbox::kCheckFrame)) continue;
         const auto t0 = Clock::now();
         game.extract_tick(aspect, frame);
-        renderer->render(frame, *scene);
-        result.frames[marker_key(m)] = renderer->read_output();
+        halogen::render::Capture capture;
+        capture.output = true;
+        const halogen::render::FrameTicket ticket = renderer->submit(frame, *scene, capture);
         result.render_seconds += seconds_since(t0);
+        take_frame();
+        in_flight = {ticket, marker_key(m)};
       }
     });
+    take_frame();
   });
   result.simulate_seconds = seconds_since(start);
   if (!status.ok()) throw std::runtime_error(std::string("replay job failed: ") + status.message);
@@ -455,6 +471,8 @@ int main(int argc, char** argv) {
   std::string replay_path, goldens, report, frames_out, hashes_out, autopilot, out;
   auto add_run_options = [&](CLI::App* c) {
     c->add_option("--workers", opt.workers, "job system threads (0: one per hardware thread)")->check(CLI::Range(0u, 256u));
+    c->add_option("--frames-in-flight", opt.frames_in_flight, "frames submitted before the oldest must finish")
+        ->check(CLI::Range(1u, halogen::render::kMaxFramesInFlight));
     c->add_flag("--validation", opt.validation, "enable the Vulkan validation layer (also HALOGEN_VALIDATION=1)");
     c->add_option("--device", opt.device, "Vulkan device name substring (also HALOGEN_DEVICE)");
   };

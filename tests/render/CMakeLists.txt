@@ -9,6 +9,7 @@ add_executable(render_tests
   draw_tree_test.cpp
   encoding_test.cpp
   frame_graph_test.cpp
+  frames_in_flight_test.cpp
   image_error_test.cpp
   lights_test.cpp
   lighting_methods_test.cpp
@@ -49,7 +50,7 @@ set_tests_properties(Render.GoldensHoldWithOneLavapipeThread PROPERTIES
 # Synchronization validation (the layer's hazard tracking; the barriers are the frame graph's):
 # the goldens and the frame graph's own tests, every hazard an error that fails the test.
 add_test(NAME Render.GoldensAreCleanUnderSynchronizationValidation
-         COMMAND render_tests --gtest_filter=*Golden*:*FrameGraph*:*CameraInsideALightVolume*:*LightingMethod*)
+         COMMAND render_tests --gtest_filter=*Golden*:*FrameGraph*:*FramesInFlight*:*CameraInsideALightVolume*:*LightingMethod*)
 set_tests_properties(Render.GoldensAreCleanUnderSynchronizationValidation PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")
 # Hostile glTF files (issue 25): strict refusals and lenient loads, CPU only (no device).

@@ -3,8 +3,9 @@
 #   Replay.NAME: halogen_replay check, under the validation layer: every tick's state hash
 #     against the recording, every frame marker against its golden; the HTML report of a
 #     failure is in <build>/test-output/replays/NAME/index.html.
-#   Replay.NAME.Determinism: the same replay with 1 worker and LP_NUM_THREADS=1, then with 3
-#     workers and LP_NUM_THREADS=2: the same hash at every tick and byte-identical frames.
+#   Replay.NAME.Determinism: the same replay with 1 worker, LP_NUM_THREADS=1 and 1 frame in
+#     flight, then with 3 workers, LP_NUM_THREADS=2 and 2 frames in flight: the same hash at
+#     every tick and byte-identical frames.
 # Refresh after a deliberate change: tools/update-goldens.sh (runs halogen_replay update).
 file(GLOB replays CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hreplay)
 set(tool $<TARGET_FILE:halogen_replay>)

@@ -165,25 +165,30 @@ Core::Core(const Context& c, const PipelineCache& pc, const RendererDesc& d)
                 sizeof(shader::SkyData) <= 128);
   light_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout}, sizeof(shader::LocalLightData));
 
-  // One pool for every module's sets (each allocates its own through allocate_set).
-  VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 4},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 12},
-                                  {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2}};
+  // One pool for every module's sets, each set once per frame in flight (allocate_set).
+  frames_in_flight = d.frames_in_flight;
+  const uint32_t n = frames_in_flight;
+  VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 4 * n},
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 12 * n},
+                                  {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16 * n},
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2 * n}};
   VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pool_info.maxSets = 8;
+  pool_info.maxSets = 8 * n;
   pool_info.poolSizeCount = 4;
   pool_info.pPoolSizes = sizes;
   VkDescriptorPool p;
   HALOGEN_VK(vkCreateDescriptorPool(ctx.device(), &pool_info, nullptr, &p));
   pool = OwnedDescriptorPool(ctx.device(), p);
-  frame_set = allocate_set(frame_layout);
-  gbuffer_set = allocate_set(gbuffer_layout);
-  view_buffer = Buffer(ctx, sizeof(shader::ViewData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-  draw_capacity = 256;
-  draw_buffer = Buffer(ctx, draw_capacity * sizeof(shader::DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-  write_frame_set(frame_set, draw_buffer);
-  ensure_local_light_capacity(64);
+  for_each_slot([&] {
+    PerFrameData& pf = *per_frame;
+    pf.frame_set = allocate_set(frame_layout);
+    pf.gbuffer_set = allocate_set(gbuffer_layout);
+    pf.view_buffer = Buffer(ctx, sizeof(shader::ViewData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+    pf.draw_capacity = 256;
+    pf.draw_buffer = Buffer(ctx, pf.draw_capacity * sizeof(shader::DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    write_frame_set(pf.frame_set, pf.draw_buffer);
+    ensure_local_light_capacity(64);
+  });
 }
 
 OwnedPipeline Core::make_pipeline(GraphicsPipelineDesc d) const {
@@ -228,7 +233,7 @@ void Core::write_image_descriptor(VkDescriptorSet set, uint32_t binding, VkDescr
 }
 
 void Core::write_frame_set(VkDescriptorSet set, const Buffer& per_draw) const {
-  write_buffer_descriptor(set, HALOGEN_BINDING_VIEW, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, view_buffer,
+  write_buffer_descriptor(set, HALOGEN_BINDING_VIEW, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, per_frame->view_buffer,
                           sizeof(shader::ViewData));
   write_buffer_descriptor(set, HALOGEN_BINDING_DRAWS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, per_draw, VK_WHOLE_SIZE);
 }
@@ -242,8 +247,9 @@ void Core::grow_storage_buffer(Buffer& buffer, VkDeviceSize& capacity, VkDeviceS
 }
 
 void Core::ensure_local_light_capacity(std::size_t lights) {
-  grow_storage_buffer(local_light_buffer, local_light_capacity, lights * sizeof(shader::LocalLightData), true,
-                      frame_set, HALOGEN_BINDING_LOCAL_LIGHTS);
+  PerFrameData& pf = *per_frame;
+  grow_storage_buffer(pf.local_light_buffer, pf.local_light_capacity, lights * sizeof(shader::LocalLightData), true,
+                      pf.frame_set, HALOGEN_BINDING_LOCAL_LIGHTS);
 }
 
 void Core::create_targets(uint32_t w, uint32_t h) {
@@ -276,9 +282,9 @@ void Core::create_targets(uint32_t w, uint32_t h) {
 void Core::write_target_descriptors() {
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   for (uint32_t i = 1; i < kGBufferTargets; ++i)
-    write_image_descriptor(gbuffer_set, HALOGEN_BINDING_GBUFFER_NORMAL + i - 1, t, point_sampler, gbuffer[i].view(),
+    write_image_descriptor(gbuffer_set(), HALOGEN_BINDING_GBUFFER_NORMAL + i - 1, t, point_sampler, gbuffer[i].view(),
                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-  write_image_descriptor(gbuffer_set, HALOGEN_BINDING_GBUFFER_DEPTH, t, point_sampler, depth.depth_view(),
+  write_image_descriptor(gbuffer_set(), HALOGEN_BINDING_GBUFFER_DEPTH, t, point_sampler, depth.depth_view(),
                          kLightingDepthLayout);
 }
 
@@ -292,16 +298,17 @@ void Core::write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t 
   vd.ambient = glm::vec4(frame.ambient, 0.0f);
   // The PCF kernel: the reference takes the largest, 4x4.
   vd.options = glm::vec4(reference ? 4.0f : float(shadow_kernel_width(settings.shadow_filter_taps)), 0.0f, 0.0f, 0.0f);
-  std::memcpy(view_buffer.mapped(), &vd, sizeof vd);
+  PerFrameData& pf = *per_frame;
+  std::memcpy(pf.view_buffer.mapped(), &vd, sizeof vd);
 
   // Per draw: the world's parts, then the weapon's (its own projection, this and last frame).
   const std::size_t draws = frame.opaque.size() + frame.weapon.size();
-  if (draws > draw_capacity) {
-    draw_capacity = std::max<std::size_t>(draws, draw_capacity * 2);
-    draw_buffer = Buffer(ctx, draw_capacity * sizeof(shader::DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    write_frame_set(frame_set, draw_buffer);
+  if (draws > pf.draw_capacity) {
+    pf.draw_capacity = std::max<std::size_t>(draws, pf.draw_capacity * 2);
+    pf.draw_buffer = Buffer(ctx, pf.draw_capacity * sizeof(shader::DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    write_frame_set(pf.frame_set, pf.draw_buffer);
   }
-  auto* out = static_cast<shader::DrawData*>(draw_buffer.mapped());
+  auto* out = static_cast<shader::DrawData*>(pf.draw_buffer.mapped());
   auto write_draws = [&](const std::vector<DrawPart>& parts, const glm::mat4& proj, const glm::mat4& prev_view_proj,
                          shader::DrawData* o) {
     const glm::mat4 view_proj = proj * frame.view.view;
@@ -317,20 +324,21 @@ void Core::write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t 
 }
 
 // The frame's skinned vertices, then their previous positions (this frame's when the frame has
-// none), into the host-visible per-frame vertex buffer, grown as needed. The previous frame's
-// commands have finished (run() waits on its fence), so the buffer is free.
+// none), into the slot's host-visible vertex buffer, grown as needed. The slot's previous frame
+// has finished (DeferredRenderer waits on its fence first), so the buffer is free.
 void Core::write_skinned_vertices(const FrameDescription& frame) {
   const std::size_t n = frame.skinned_vertices.size();
   if (n == 0) return;
+  PerFrameData& pf = *per_frame;
   const VkDeviceSize bytes = VkDeviceSize(n) * (sizeof(Vertex) + sizeof(glm::vec3));
-  if (bytes > skinned_capacity) {
-    skinned_capacity = std::max(bytes, skinned_capacity * 2);
-    skinned_buffer = Buffer(ctx, skinned_capacity, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
+  if (bytes > pf.skinned_capacity) {
+    pf.skinned_capacity = std::max(bytes, pf.skinned_capacity * 2);
+    pf.skinned_buffer = Buffer(ctx, pf.skinned_capacity, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, true);
   }
-  skinned_prev_offset = VkDeviceSize(n) * sizeof(Vertex);
-  auto* base = static_cast<std::byte*>(skinned_buffer.mapped());
+  pf.skinned_prev_offset = VkDeviceSize(n) * sizeof(Vertex);
+  auto* base = static_cast<std::byte*>(pf.skinned_buffer.mapped());
   std::memcpy(base, frame.skinned_vertices.data(), n * sizeof(Vertex));
-  auto* prev = reinterpret_cast<glm::vec3*>(base + skinned_prev_offset);
+  auto* prev = reinterpret_cast<glm::vec3*>(base + pf.skinned_prev_offset);
   if (frame.skinned_prev_positions.size() == n) {
     std::memcpy(prev, frame.skinned_prev_positions.data(), n * sizeof(glm::vec3));
   } else {
@@ -350,9 +358,9 @@ int32_t Core::bind_part_vertices(VkCommandBuffer cmd, const GpuScene& scene, con
                                  const GpuPrimitive& prim, bool with_prev, int& bound) const {
   const int source = part.skinned_vertex_offset >= 0 ? 1 : 0;
   if (source != bound) {
-    const VkBuffer skinned = skinned_buffer.handle();
+    const VkBuffer skinned = per_frame->skinned_buffer.handle();
     const VkBuffer buffers[2] = {source ? skinned : scene.vertices().handle(), skinned};
-    const VkDeviceSize offsets[2] = {0, skinned_prev_offset};
+    const VkDeviceSize offsets[2] = {0, per_frame->skinned_prev_offset};
     vkCmdBindVertexBuffers(cmd, 0, source && with_prev ? 2 : 1, buffers, offsets);
     bound = source;
   }
@@ -378,7 +386,7 @@ void Core::bind_draw(VkCommandBuffer cmd, DrawBindings& bound, VkPipeline pso, V
 }
 
 void Core::bind_lighting_sets(VkCommandBuffer cmd) const {
-  VkDescriptorSet sets[] = {frame_set, gbuffer_set};
+  VkDescriptorSet sets[] = {frame_set(), gbuffer_set()};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, light_pipeline_layout, 0, 2, sets, 0, nullptr);
 }
 

@@ -54,6 +54,26 @@ inline uint32_t stencil_ref(std::size_t light) { return static_cast<uint32_t>(li
 // Depth is read (tested and sampled) while stencil is written during the light passes.
 constexpr VkImageLayout kLightingDepthLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_STENCIL_ATTACHMENT_OPTIMAL;
 
+// One T per frame in flight: what a frame writes on the CPU, or the device writes for the CPU
+// to read back, while that frame may still run (host-visible buffers, the descriptor sets that
+// name them, query pools, predicates). `*` and `->` give the slot of the frame being recorded
+// (Core::slot); a slot is written again only after its previous frame's fence (DeferredRenderer
+// waits for it before preparing the next frame in that slot).
+template <class T>
+class PerFrame {
+ public:
+  explicit PerFrame(const uint32_t& slot) : slot_(slot) {}
+  T& operator*() { return items_[slot_]; }
+  const T& operator*() const { return items_[slot_]; }
+  T* operator->() { return &items_[slot_]; }
+  const T* operator->() const { return &items_[slot_]; }
+  T& operator[](uint32_t slot) { return items_[slot]; }
+
+ private:
+  const uint32_t& slot_;
+  std::array<T, kMaxFramesInFlight> items_{};
+};
+
 // How a light's volume is drawn, decided per light on the CPU.
 enum class VolumeMode { marked, unmarked, inside };
 
@@ -148,22 +168,42 @@ class Core {
   OwnedPipelineLayout geometry_pipeline_layout;
   OwnedPipelineLayout light_pipeline_layout;  // sky, sun, local lights: LocalLightData push constants
   OwnedDescriptorPool pool;
-  VkDescriptorSet frame_set = VK_NULL_HANDLE;
-  VkDescriptorSet gbuffer_set = VK_NULL_HANDLE;
 
   std::array<Image, kGBufferTargets> gbuffer;
   Image depth;
   Image output;
 
-  Buffer view_buffer;
-  Buffer draw_buffer;
-  std::size_t draw_capacity = 0;
-  Buffer local_light_buffer;  // LocalLightData per light (set 0, binding 2): tiled and forward
-  VkDeviceSize local_light_capacity = 0;
-  // Skinned DrawParts: the frame's skinned vertices, then their previous positions.
-  Buffer skinned_buffer;
-  VkDeviceSize skinned_capacity = 0;
-  VkDeviceSize skinned_prev_offset = 0;
+  // Frames in flight (RendererDesc::frames_in_flight) and the slot of the frame being recorded.
+  uint32_t frames_in_flight = 1;
+  uint32_t slot = 0;
+  // Runs `fn` once per frame slot with `slot` set to it (module constructors, descriptor writes
+  // after the targets change); `slot` is restored after.
+  template <class F>
+  void for_each_slot(F&& fn) {
+    const uint32_t current = slot;
+    for (slot = 0; slot < frames_in_flight; ++slot) fn();
+    slot = current;
+  }
+
+  // What each frame in flight writes: the view block, the per-draw matrices, the local lights'
+  // data, the skinned vertices, and the two sets that name them.
+  struct PerFrameData {
+    VkDescriptorSet frame_set = VK_NULL_HANDLE;
+    VkDescriptorSet gbuffer_set = VK_NULL_HANDLE;
+    Buffer view_buffer;
+    Buffer draw_buffer;
+    std::size_t draw_capacity = 0;
+    Buffer local_light_buffer;  // LocalLightData per light (set 0, binding 2): tiled and forward
+    VkDeviceSize local_light_capacity = 0;
+    // Skinned DrawParts: the frame's skinned vertices, then their previous positions.
+    Buffer skinned_buffer;
+    VkDeviceSize skinned_capacity = 0;
+    VkDeviceSize skinned_prev_offset = 0;
+  };
+  PerFrame<PerFrameData> per_frame{slot};
+  VkDescriptorSet frame_set() const { return per_frame->frame_set; }      // set 0 of every pass
+  VkDescriptorSet gbuffer_set() const { return per_frame->gbuffer_set; }  // set 1 of the light passes
+  const Buffer& local_light_buffer() const { return per_frame->local_light_buffer; }
 
   FrameState frame;  // the frame being recorded
 
@@ -176,7 +216,7 @@ class Core {
                                VkDeviceSize range) const;
   void write_image_descriptor(VkDescriptorSet set, uint32_t binding, VkDescriptorType type, VkSampler sampler,
                               VkImageView view, VkImageLayout layout) const;
-  // A set of the frame layout: binding 0 the view, binding 1 the per-draw array `per_draw`.
+  // A set of the frame layout: binding 0 the slot's view, binding 1 the per-draw array `per_draw`.
   void write_frame_set(VkDescriptorSet set, const Buffer& per_draw) const;
   // Grows the storage buffer bound at (set, binding) to at least `bytes` (doubling, so a growing
   // frame reallocates rarely) and points the descriptor at the new one.
@@ -184,7 +224,7 @@ class Core {
                            VkDescriptorSet set, uint32_t binding);
   void ensure_local_light_capacity(std::size_t lights);
   void create_targets(uint32_t w, uint32_t h);
-  // Points the G-buffer bindings of the lighting set at the current targets.
+  // Points the G-buffer bindings of the slot's lighting set at the current targets.
   void write_target_descriptors();
 
   // Per frame: the view block and per-draw matrices, and the skinned vertices.

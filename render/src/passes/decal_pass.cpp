@@ -6,6 +6,7 @@
 
 #include "halogen/render/error.h"
 #include "halogen/render/shared/gbuffer_encoding.h"
+#include "halogen/render/vk_check.h"
 
 namespace halogen::render {
 namespace {
@@ -22,7 +23,6 @@ DecalPass::DecalPass(Core& core) : core_(core) {
                                         {HALOGEN_BINDING_DECAL_NORMAL, tex, 1, fs, nullptr},
                                         {HALOGEN_BINDING_DECALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, kVertexFragment, nullptr}});
   pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, layout_}, 0);
-  set_ = core_.allocate_set(layout_);
   GraphicsPipelineDesc dp;
   dp.layout = pipeline_layout_;
   dp.vertex_shader = "decal.vert";
@@ -75,9 +75,14 @@ DecalPass::DecalPass(Core& core) : core_(core) {
     }
   cube_vertices_ = upload_buffer(core_.ctx, std::as_bytes(std::span(corners)), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
   cube_indices_ = upload_buffer(core_.ctx, std::as_bytes(std::span(indices)), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-  capacity_ = 64;
-  buffer_ = Buffer(core_.ctx, capacity_ * sizeof(shader::DecalData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-  core_.write_buffer_descriptor(set_, HALOGEN_BINDING_DECALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer_, VK_WHOLE_SIZE);
+  core_.for_each_slot([&] {
+    PerFrameData& pf = *per_frame_;
+    pf.set = core_.allocate_set(layout_);
+    pf.capacity = 64;
+    pf.buffer = Buffer(core_.ctx, pf.capacity * sizeof(shader::DecalData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    core_.write_buffer_descriptor(pf.set, HALOGEN_BINDING_DECALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pf.buffer,
+                                  VK_WHOLE_SIZE);
+  });
   DecalSet placeholder;
   placeholder.size = 1;
   placeholder.kinds.resize(1);
@@ -116,7 +121,8 @@ void DecalPass::upload(const DecalSet& set) {
                            kind.writes_specular ? 1.0f : 0.0f, 0.0f);
     params.push_back(p);
   }
-  vkDeviceWaitIdle(core_.ctx.device());  // the old textures may still be named by a recorded frame
+  // The old textures may still be named by a frame in flight.
+  HALOGEN_VK(vkDeviceWaitIdle(core_.ctx.device()));
   for (auto [image, format, texels] : {std::tuple{&albedo_, kDecalAlbedoFormat, &albedo},
                                        std::tuple{&normal_, kDecalNormalFormat, &normal}}) {
     ImageDesc d;
@@ -134,24 +140,29 @@ void DecalPass::upload(const DecalSet& set) {
   VkWriteDescriptorSet w[2]{};
   for (uint32_t i = 0; i < 2; ++i) {
     w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w[i].dstSet = set_;
+    w[i].dstSet = VK_NULL_HANDLE;  // each slot's, below
     static_assert(HALOGEN_BINDING_DECAL_NORMAL == HALOGEN_BINDING_DECAL_ALBEDO + 1);
     w[i].dstBinding = HALOGEN_BINDING_DECAL_ALBEDO + i;  // then HALOGEN_BINDING_DECAL_NORMAL
     w[i].descriptorCount = 1;
     w[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     w[i].pImageInfo = &infos[i];
   }
-  vkUpdateDescriptorSets(core_.ctx.device(), 2, w, 0, nullptr);
+  core_.for_each_slot([&] {
+    w[0].dstSet = w[1].dstSet = per_frame_->set;
+    vkUpdateDescriptorSets(core_.ctx.device(), 2, w, 0, nullptr);
+  });
   kinds_ = std::move(params);
 }
 
 void DecalPass::write_decals(const FrameDescription& frame) {
-  if (frame.decals.size() > capacity_) {
-    capacity_ = std::max(frame.decals.size(), capacity_ * 2);
-    buffer_ = Buffer(core_.ctx, capacity_ * sizeof(shader::DecalData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    core_.write_buffer_descriptor(set_, HALOGEN_BINDING_DECALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer_, VK_WHOLE_SIZE);
+  PerFrameData& pf = *per_frame_;
+  if (frame.decals.size() > pf.capacity) {
+    pf.capacity = std::max(frame.decals.size(), pf.capacity * 2);
+    pf.buffer = Buffer(core_.ctx, pf.capacity * sizeof(shader::DecalData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    core_.write_buffer_descriptor(pf.set, HALOGEN_BINDING_DECALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pf.buffer,
+                                  VK_WHOLE_SIZE);
   }
-  auto* decals = static_cast<shader::DecalData*>(buffer_.mapped());
+  auto* decals = static_cast<shader::DecalData*>(pf.buffer.mapped());
   const glm::mat4 view_proj = frame.view.proj * frame.view.view;
   for (std::size_t i = 0; i < frame.decals.size(); ++i) {
     const Decal& decal = frame.decals[i];
@@ -168,7 +179,7 @@ void DecalPass::write_decals(const FrameDescription& frame) {
 }
 
 void DecalPass::write_target_descriptors() {
-  core_.write_image_descriptor(set_, HALOGEN_BINDING_DECAL_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.point_sampler,
+  core_.write_image_descriptor(per_frame_->set, HALOGEN_BINDING_DECAL_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.point_sampler,
                                core_.depth.depth_view(), kLightingDepthLayout);
 }
 
@@ -192,7 +203,7 @@ void DecalPass::record(VkCommandBuffer cmd) {
   core_.begin_gbuffer_load(cmd, core_.depth_read());
   set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
-  VkDescriptorSet sets[] = {core_.frame_set, set_};
+  VkDescriptorSet sets[] = {core_.frame_set(), per_frame_->set};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 2, sets, 0, nullptr);
   const VkDeviceSize zero = 0;
   const VkBuffer cube = cube_vertices_.handle();

@@ -20,7 +20,7 @@ class DecalPass : public PassModule {
   std::size_t kind_count() const { return kinds_.size(); }
   // Per frame, before recording: DecalData for each of the frame's decals.
   void write_decals(const FrameDescription& frame);
-  // The depth binding, after the targets are made again.
+  // The depth binding of the slot's set, after the targets are made again.
   void write_target_descriptors();
 
  private:
@@ -33,14 +33,17 @@ class DecalPass : public PassModule {
   OwnedDescriptorSetLayout layout_;  // depth, the kinds' albedo and normal arrays, DecalData per decal
   OwnedPipelineLayout pipeline_layout_;
   OwnedPipeline pipeline_;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
   Buffer cube_vertices_;
   Buffer cube_indices_;
   Image albedo_;  // one layer per kind (a 1x1 placeholder until set_decals)
   Image normal_;
   std::vector<KindParams> kinds_;
-  Buffer buffer_;  // DecalData per decal of the frame
-  std::size_t capacity_ = 0;
+  struct PerFrameData {
+    VkDescriptorSet set = VK_NULL_HANDLE;  // set 1: depth, the kinds' textures, the frame's decals
+    Buffer buffer;  // DecalData per decal of the frame
+    std::size_t capacity = 0;
+  };
+  PerFrame<PerFrameData> per_frame_{core_.slot};
 };
 
 }  // namespace halogen::render

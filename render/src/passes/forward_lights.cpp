@@ -8,8 +8,10 @@ namespace halogen::render {
 
 ForwardLists::ForwardLists(Core& core) : core_(core) {
   // Bound in every frame (set 0, binding 3), used or not: valid from the start.
-  core_.grow_storage_buffer(buffer_, capacity_, 1024 * sizeof(uint32_t), true, core_.frame_set,
-                            HALOGEN_BINDING_FORWARD_LISTS);
+  core_.for_each_slot([&] {
+    core_.grow_storage_buffer(per_frame_->buffer, per_frame_->capacity, 1024 * sizeof(uint32_t), true,
+                              core_.frame_set(), HALOGEN_BINDING_FORWARD_LISTS);
+  });
 }
 
 uint32_t ForwardLists::build() {
@@ -58,9 +60,9 @@ uint32_t ForwardLists::build() {
   for (std::size_t d = 0; d < draws; ++d)
     for (uint32_t k = 0; k < lists_[2 * d + 1]; ++k)
       light_draw_list_[per_light_[lists_[lists_[2 * d] + k]]++] = static_cast<uint32_t>(d);
-  core_.grow_storage_buffer(buffer_, capacity_, lists_.size() * sizeof(uint32_t), true, core_.frame_set,
-                            HALOGEN_BINDING_FORWARD_LISTS);
-  std::memcpy(buffer_.mapped(), lists_.data(), lists_.size() * sizeof(uint32_t));
+  core_.grow_storage_buffer(per_frame_->buffer, per_frame_->capacity, lists_.size() * sizeof(uint32_t), true,
+                            core_.frame_set(), HALOGEN_BINDING_FORWARD_LISTS);
+  std::memcpy(per_frame_->buffer.mapped(), lists_.data(), lists_.size() * sizeof(uint32_t));
   return static_cast<uint32_t>(light_draw_list_.size());
 }
 
@@ -68,7 +70,7 @@ uint32_t ForwardLists::build() {
 static uint32_t prepare_forward(Core& core, ForwardLists& lists) {
   const FrameState& f = core.frame;
   core.ensure_local_light_capacity(f.lights.size());
-  auto* out = static_cast<shader::LocalLightData*>(core.local_light_buffer.mapped());
+  auto* out = static_cast<shader::LocalLightData*>(core.local_light_buffer().mapped());
   for (std::size_t i = 0; i < f.lights.size(); ++i) out[i] = f.lights[i].push;
   return f.light_count > 0 ? lists.build() : lists.clear();
 }
@@ -135,7 +137,7 @@ void ForwardMultiPass::record(VkCommandBuffer cmd) {
   const GpuScene& scene = *f.scene;
   const VkRenderingAttachmentInfo depth_read = core_.depth_read();
   core_.begin_rt0_pass(cmd, &depth_read);
-  core_.bind_scene(cmd, scene, layout_, core_.frame_set);
+  core_.bind_scene(cmd, scene, layout_, core_.frame_set());
   const auto world_draws = static_cast<uint32_t>(frame.opaque.size());
   DrawBindings bound;
   int bound_range = -1;  // 0 world, 1 weapon

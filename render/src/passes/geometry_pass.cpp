@@ -59,7 +59,7 @@ void GeometryPass::draw_parts(VkCommandBuffer cmd, const std::vector<DrawPart>& 
   const FrameState& f = core_.frame;
   const GpuScene& scene = *f.scene;
   FrameStats& stats = *f.stats;
-  core_.bind_scene(cmd, scene, core_.geometry_pipeline_layout, core_.frame_set);
+  core_.bind_scene(cmd, scene, core_.geometry_pipeline_layout, core_.frame_set());
   DrawBindings bound;
   uint32_t bound_stencil = UINT32_MAX;
   for (uint32_t i = 0; i < parts.size(); ++i) {

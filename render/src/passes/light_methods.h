@@ -51,7 +51,7 @@ class StencilVolumes : public LocalLighting {
   // Resets the occlusion queries (outside any render pass, before the frame's passes).
   void reset_queries(VkCommandBuffer cmd) const;
   PassModule& query_pass() { return query_pass_; }
-  VkBuffer predicates() const { return predicates_.handle(); }
+  VkBuffer predicates() const { return per_frame_->predicates.handle(); }
 
  private:
   class QueryPass : public PassModule {
@@ -75,10 +75,14 @@ class StencilVolumes : public LocalLighting {
   OwnedPipeline mark_in_lighting_;  // in the lighting pass (RT0 attached, not written)
   OwnedPipeline query_[3];          // [VolumeMode]
   OwnedPipeline shade_[3];
-  OwnedQueryPool occlusion_;
-  uint32_t capacity_ = 0;
-  Buffer predicates_;  // one uint32 per light: its query result, read by conditional rendering
-  bool ran_query_ = false;
+  struct PerFrameData {
+    OwnedQueryPool occlusion;  // one query per light
+    uint32_t capacity = 0;
+    Buffer predicates;  // one uint32 per light: its query result, read by conditional rendering
+    bool ran_query = false;
+    bool conditional = false;  // the shading was predicated on the queries
+  };
+  PerFrame<PerFrameData> per_frame_{core_.slot};
 };
 
 // The baseline the talk beats: per light a full-screen pass (no volume, stencil, query or
@@ -130,9 +134,12 @@ class TiledLights : public LocalLighting {
   OwnedPipelineLayout pipeline_layout_;
   OwnedPipeline cull_;   // per tile: its lights' bit mask
   OwnedPipeline shade_;  // per pixel: shade the tile's lights
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
-  Buffer tile_masks_;
-  VkDeviceSize tile_mask_capacity_ = 0;
+  struct PerFrameData {
+    VkDescriptorSet set = VK_NULL_HANDLE;  // set 1
+    Buffer tile_masks;
+    VkDeviceSize tile_mask_capacity = 0;
+  };
+  PerFrame<PerFrameData> per_frame_{core_.slot};
 };
 
 // The forward methods' light lists: which lights reach each draw (the world's parts, then the
@@ -155,8 +162,11 @@ class ForwardLists {
 
  private:
   Core& core_;
-  Buffer buffer_;
-  VkDeviceSize capacity_ = 0;  // bytes
+  struct PerFrameData {
+    Buffer buffer;  // the per-draw lists (set 0, binding 3)
+    VkDeviceSize capacity = 0;  // bytes
+  };
+  PerFrame<PerFrameData> per_frame_{core_.slot};
   // Per draw: [2d] first entry, [2d + 1] count; the lists follow.
   std::vector<uint32_t> lists_;
   std::vector<uint32_t> per_light_;  // each light's pair count, then its first pair

@@ -88,7 +88,7 @@ void OutputPass::record(VkCommandBuffer cmd) {
   if (!background_only) {
     set_viewport(cmd, f.w, f.h);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, f.offscreen ? pipeline_.get() : external_pipeline_.get());
-    VkDescriptorSet sets[] = {core_.frame_set, core_.gbuffer_set, set_};
+    VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), set_};
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets, 0, nullptr);
     const auto view_mode = static_cast<uint32_t>(f.settings->view);
     vkCmdPushConstants(cmd, pipeline_layout_, kVertexFragment, 0, sizeof view_mode, &view_mode);

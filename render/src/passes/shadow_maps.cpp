@@ -21,11 +21,17 @@ ShadowMaps::ShadowMaps(Core& core) : core_(core) {
   shadow.depth_clamp = true;  // casters behind the light's near plane still cast
   shadow.depth_bias = true;
   pipeline_ = core_.make_pipeline(shadow);
-  frame_set_ = core_.allocate_set(core_.frame_layout);
   map_ = make_map(size_, 0);
-  core_.write_image_descriptor(core_.gbuffer_set, HALOGEN_BINDING_SHADOW_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.shadow_sampler,
-                               map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-  ensure_capacity(64, 4);
+  core_.for_each_slot([&] {
+    per_frame_->frame_set = core_.allocate_set(core_.frame_layout);
+    write_map_descriptor();
+    ensure_capacity(64, 4);
+  });
+}
+
+void ShadowMaps::write_map_descriptor() const {
+  core_.write_image_descriptor(core_.gbuffer_set(), HALOGEN_BINDING_SHADOW_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                               core_.shadow_sampler, map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
 
 Image ShadowMaps::make_map(uint32_t size, VkImageUsageFlags extra_usage) const {
@@ -46,23 +52,25 @@ void ShadowMaps::ensure_size(const RendererSettings& settings) {
   uint32_t size = shadow_map_size_of(settings.shadow_map_size);
   if (core_.reference) size = std::max(size, kReferenceShadowMapSize);
   if (size == size_) return;
+  HALOGEN_VK(vkDeviceWaitIdle(core_.ctx.device()));  // every slot's set names the old map
   map_ = make_map(size, 0);
   size_ = size;
-  core_.write_image_descriptor(core_.gbuffer_set, HALOGEN_BINDING_SHADOW_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.shadow_sampler,
-                               map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  core_.for_each_slot([&] { write_map_descriptor(); });
 }
 
 void ShadowMaps::ensure_capacity(std::size_t draws, std::size_t lists) {
-  if (draws > draw_capacity_) {
-    draw_capacity_ = std::max(draws, draw_capacity_ * 2);
-    draw_buffer_ = Buffer(core_.ctx, draw_capacity_ * sizeof(glm::mat4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    core_.write_frame_set(frame_set_, draw_buffer_);
+  PerFrameData& pf = *per_frame_;
+  if (draws > pf.draw_capacity) {
+    pf.draw_capacity = std::max(draws, pf.draw_capacity * 2);
+    pf.draw_buffer = Buffer(core_.ctx, pf.draw_capacity * sizeof(glm::mat4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    core_.write_frame_set(pf.frame_set, pf.draw_buffer);
   }
-  if (lists > data_capacity_) {
-    data_capacity_ = std::max(lists, data_capacity_ * 2);
-    data_buffer_ =
-        Buffer(core_.ctx, data_capacity_ * sizeof(shader::ShadowData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    core_.write_buffer_descriptor(core_.gbuffer_set, HALOGEN_BINDING_SHADOW_DATA, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, data_buffer_, VK_WHOLE_SIZE);
+  if (lists > pf.data_capacity) {
+    pf.data_capacity = std::max(lists, pf.data_capacity * 2);
+    pf.data_buffer =
+        Buffer(core_.ctx, pf.data_capacity * sizeof(shader::ShadowData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
+    core_.write_buffer_descriptor(core_.gbuffer_set(), HALOGEN_BINDING_SHADOW_DATA, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                  pf.data_buffer, VK_WHOLE_SIZE);
   }
 }
 
@@ -80,8 +88,8 @@ void ShadowMaps::write(const FrameDescription& frame, const RendererSettings& se
   }
   ensure_capacity(std::max<std::size_t>(draws, 1), std::max<std::size_t>(frame.shadow_lists.size(), 1));
   // Per list: face-major entries (face f, part p at first + f * parts + p).
-  auto* mvp = static_cast<glm::mat4*>(draw_buffer_.mapped());
-  auto* data = static_cast<shader::ShadowData*>(data_buffer_.mapped());
+  auto* mvp = static_cast<glm::mat4*>(per_frame_->draw_buffer.mapped());
+  auto* data = static_cast<shader::ShadowData*>(per_frame_->data_buffer.mapped());
   const glm::mat4 inv_view = glm::inverse(frame.view.view);
   for (std::size_t l = 0; l < frame.shadow_lists.size(); ++l) {
     const ShadowList& list = frame.shadow_lists[l];
@@ -122,7 +130,7 @@ void ShadowMaps::begin_pass(VkCommandBuffer cmd, const Image& map) const {
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
   const RendererSettings& settings = *core_.frame.settings;
   vkCmdSetDepthBias(cmd, settings.shadow_bias_constant, 0.0f, settings.shadow_bias_slope);
-  core_.bind_scene(cmd, *core_.frame.scene, core_.geometry_pipeline_layout, frame_set_);
+  core_.bind_scene(cmd, *core_.frame.scene, core_.geometry_pipeline_layout, per_frame_->frame_set);
 }
 
 void ShadowMaps::draw(VkCommandBuffer cmd, const std::vector<DrawPart>& parts, uint32_t first_draw, int& bound) const {

@@ -13,7 +13,8 @@ class ShadowMaps {
  public:
   explicit ShadowMaps(Core& core);
 
-  // The local map at the size the settings ask for (the previous frame has finished).
+  // The local map at the size the settings ask for (a new size waits for the device: the
+  // frames in flight sample the old map).
   void ensure_size(const RendererSettings& settings);
   // Per frame: every shadow draw's matrix (lists, then cascades), each list's ShadowData (fade
   // strength and normal offset of its light, from core.frame.lights).
@@ -40,16 +41,20 @@ class ShadowMaps {
  private:
   Core& core_;
   OwnedPipeline pipeline_;
-  VkDescriptorSet frame_set_ = VK_NULL_HANDLE;  // set 0 of the shadow pass: the draw matrices
   Image map_;
   uint32_t size_ = kShadowSize;
-  Buffer draw_buffer_;  // mat4 object -> light clip per shadow draw
-  std::size_t draw_capacity_ = 0;
-  Buffer data_buffer_;  // ShadowData per shadow list (the lighting set's binding 5)
-  std::size_t data_capacity_ = 0;
+  struct PerFrameData {
+    VkDescriptorSet frame_set = VK_NULL_HANDLE;  // set 0 of the shadow pass: the draw matrices
+    Buffer draw_buffer;  // mat4 object -> light clip per shadow draw
+    std::size_t draw_capacity = 0;
+    Buffer data_buffer;  // ShadowData per shadow list (the lighting set's binding 5)
+    std::size_t data_capacity = 0;
+  };
+  PerFrame<PerFrameData> per_frame_{core_.slot};
   std::vector<uint32_t> list_first_draw_;
   std::array<uint32_t, kMaxCascades> cascade_first_draw_{};
   void ensure_capacity(std::size_t draws, std::size_t lists);
+  void write_map_descriptor() const;  // into the slot's lighting set
 };
 
 }  // namespace halogen::render

@@ -54,17 +54,20 @@ Sun::Sun(Core& core, ShadowMaps& shadows) : core_(core), shadows_(shadows) {
   sky.depth_compare = VK_COMPARE_OP_EQUAL;
   sky_ = core_.make_pipeline(sky);
 
-  mark_query_ = core_.make_query_pool(VK_QUERY_TYPE_OCCLUSION, 1);
-  reach_query_ = core_.make_query_pool(VK_QUERY_TYPE_OCCLUSION, 1);
-  if (core_.ctx.info().conditional_rendering)
-    predicate_ = Buffer(core_.ctx, sizeof(uint32_t),
-                        VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT, false);
   cascade_map_ = shadows_.make_map(kShadowSize, VK_IMAGE_USAGE_TRANSFER_SRC_BIT);  // read_cascade_map()
-  core_.write_image_descriptor(core_.gbuffer_set, HALOGEN_BINDING_CASCADE_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.shadow_sampler,
-                               cascade_map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-  shadow_buffer_ = Buffer(core_.ctx, sizeof(shader::SunShadowData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-  core_.write_buffer_descriptor(core_.gbuffer_set, HALOGEN_BINDING_SUN_SHADOW, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, shadow_buffer_,
-                                sizeof(shader::SunShadowData));
+  core_.for_each_slot([&] {
+    PerFrameData& pf = *per_frame_;
+    pf.mark_query = core_.make_query_pool(VK_QUERY_TYPE_OCCLUSION, 1);
+    pf.reach_query = core_.make_query_pool(VK_QUERY_TYPE_OCCLUSION, 1);
+    if (core_.ctx.info().conditional_rendering)
+      pf.predicate = Buffer(core_.ctx, sizeof(uint32_t),
+                            VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT, false);
+    core_.write_image_descriptor(core_.gbuffer_set(), HALOGEN_BINDING_CASCADE_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                 core_.shadow_sampler, cascade_map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    pf.shadow_buffer = Buffer(core_.ctx, sizeof(shader::SunShadowData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+    core_.write_buffer_descriptor(core_.gbuffer_set(), HALOGEN_BINDING_SUN_SHADOW, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                                  pf.shadow_buffer, sizeof(shader::SunShadowData));
+  });
 }
 
 bool Sun::has_casters(const SunShadow& sun) {
@@ -93,8 +96,8 @@ void Sun::write(const FrameDescription& frame, const RendererSettings& settings)
     const float end = sun.split_far[sun.count - 1];
     sd.params = glm::vec4(float(sun.count), 0.9f * end, 1.0f / std::max(0.1f * end, 1e-4f), 1.0f / float(kCascadeSize));
   }
-  std::memcpy(shadow_buffer_.mapped(), &sd, sizeof sd);
-  ran_reach_ = ran_mark_ = false;
+  std::memcpy(per_frame_->shadow_buffer.mapped(), &sd, sizeof sd);
+  per_frame_->ran_reach = per_frame_->ran_mark = false;
 }
 
 void Sun::add_passes(PassContext& pc) {
@@ -121,8 +124,8 @@ void Sun::add_passes(PassContext& pc) {
 }
 
 void Sun::reset_queries(VkCommandBuffer cmd) const {
-  vkCmdResetQueryPool(cmd, mark_query_, 0, 1);
-  vkCmdResetQueryPool(cmd, reach_query_, 0, 1);
+  vkCmdResetQueryPool(cmd, per_frame_->mark_query, 0, 1);
+  vkCmdResetQueryPool(cmd, per_frame_->reach_query, 0, 1);
 }
 
 void Sun::record_reach(VkCommandBuffer cmd) {
@@ -131,12 +134,13 @@ void Sun::record_reach(VkCommandBuffer cmd) {
   set_viewport(cmd, core_.frame.w, core_.frame.h);
   core_.bind_lighting_sets(cmd);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, reach_);
-  vkCmdBeginQuery(cmd, reach_query_, 0, 0);
+  PerFrameData& pf = *per_frame_;
+  vkCmdBeginQuery(cmd, pf.reach_query, 0, 0);
   vkCmdDraw(cmd, 3, 1, 0, 0);
-  vkCmdEndQuery(cmd, reach_query_, 0);
+  vkCmdEndQuery(cmd, pf.reach_query, 0);
   vkCmdEndRendering(cmd);
-  core_.copy_queries(cmd, reach_query_, 0, 1, predicate_.handle());  // the graph orders it before sun_shadow
-  ran_reach_ = true;
+  core_.copy_queries(cmd, pf.reach_query, 0, 1, pf.predicate.handle());  // the graph orders it before sun_shadow
+  pf.ran_reach = true;
 }
 
 void Sun::record_cascades(VkCommandBuffer cmd) {
@@ -144,7 +148,7 @@ void Sun::record_cascades(VkCommandBuffer cmd) {
   FrameStats& stats = *core_.frame.stats;
   const bool predicated = conditional();
   shadows_.begin_pass(cmd, cascade_map_);
-  if (predicated) core_.begin_conditional(cmd, predicate_.handle(), 0);  // the map is still cleared: all lit
+  if (predicated) core_.begin_conditional(cmd, per_frame_->predicate.handle(), 0);  // the map is still cleared: all lit
   int bound = 0;
   for (uint32_t c = 0; c < sun.count; ++c) {
     VkViewport vp{float((c % 2) * kCascadeSize), float((c / 2) * kCascadeSize), float(kCascadeSize),
@@ -180,10 +184,11 @@ void Sun::record_lighting(VkCommandBuffer cmd) {
   vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, kSunStencilRef);
   if (settings.sun_stencil) {  // "Stencil mark potentially lit pixels, use only sun occlusion"
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mark_);
-    vkCmdBeginQuery(cmd, mark_query_, 0, core_.ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0);
+    PerFrameData& pf = *per_frame_;
+    vkCmdBeginQuery(cmd, pf.mark_query, 0, core_.ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0);
     vkCmdDraw(cmd, 3, 1, 0, 0);
-    vkCmdEndQuery(cmd, mark_query_, 0);
-    ran_mark_ = true;
+    vkCmdEndQuery(cmd, pf.mark_query, 0);
+    pf.ran_mark = true;
   }
   const bool sun_shadowed = shadowed();
   for (std::size_t s = 0; s < frame.suns.size(); ++s) {
@@ -202,14 +207,15 @@ void Sun::record_lighting(VkCommandBuffer cmd) {
 
 void Sun::read_results(FrameStats& stats) const {
   const VkDevice device = core_.ctx.device();
-  if (ran_reach_) {
+  const PerFrameData& pf = *per_frame_;
+  if (pf.ran_reach) {
     uint64_t reach = 0;
-    HALOGEN_VK(vkGetQueryPoolResults(device, reach_query_, 0, 1, sizeof(uint64_t), &reach, sizeof(uint64_t),
+    HALOGEN_VK(vkGetQueryPoolResults(device, pf.reach_query, 0, 1, sizeof(uint64_t), &reach, sizeof(uint64_t),
                                      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
     stats.cascades_skipped = reach == 0;
   }
-  if (ran_mark_) {
-    HALOGEN_VK(vkGetQueryPoolResults(device, mark_query_, 0, 1, sizeof(uint64_t), &stats.sun_marked_pixels,
+  if (pf.ran_mark) {
+    HALOGEN_VK(vkGetQueryPoolResults(device, pf.mark_query, 0, 1, sizeof(uint64_t), &stats.sun_marked_pixels,
                                      sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
     stats.sun_stencil = true;
   }

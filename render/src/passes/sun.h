@@ -33,7 +33,7 @@ class Sun {
   void read_results(FrameStats& stats) const;
 
   const Image& cascade_map() const { return cascade_map_; }
-  VkBuffer predicate() const { return predicate_.handle(); }
+  VkBuffer predicate() const { return per_frame_->predicate.handle(); }
   // Cascades with nothing to draw would shadow nothing: without a caster in any of them the sun
   // is shaded by its G-buffer occlusion alone and no cascade pass is recorded.
   static bool has_casters(const SunShadow& sun);
@@ -51,12 +51,15 @@ class Sun {
   OwnedPipeline mark_;           // pre-pass: stencil-mark pixels with sun occlusion > 0
   OwnedPipeline reach_;          // the same test before the cascades, only counted
   OwnedPipeline sky_;            // the background, on pixels at the far plane
-  OwnedQueryPool mark_query_;    // pixels the pre-pass marked
-  OwnedQueryPool reach_query_;   // pixels the sun can reach, before the cascades
-  Buffer predicate_;             // reach_query_'s result, for conditional rendering (FrameState::sun_predicate)
   Image cascade_map_;            // the cascades, 2x2 tiles of kCascadeSize
-  Buffer shadow_buffer_;         // SunShadowData (uniform, lighting set binding 7)
-  bool ran_reach_ = false, ran_mark_ = false;
+  struct PerFrameData {
+    OwnedQueryPool mark_query;   // pixels the pre-pass marked
+    OwnedQueryPool reach_query;  // pixels the sun can reach, before the cascades
+    Buffer predicate;            // reach_query's result, for conditional rendering (FrameState::sun_predicate)
+    Buffer shadow_buffer;        // SunShadowData (uniform, lighting set binding 7)
+    bool ran_reach = false, ran_mark = false;
+  };
+  PerFrame<PerFrameData> per_frame_{core_.slot};
 };
 
 }  // namespace halogen::render

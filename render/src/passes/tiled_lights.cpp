@@ -26,8 +26,11 @@ TiledLights::TiledLights(Core& core) : core_(core) {
                                         {HALOGEN_BINDING_TILED_ACCUMULATION, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
                                         {HALOGEN_BINDING_TILE_MASKS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}});
   pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, layout_}, sizeof(TiledPush), cs);
-  set_ = core_.allocate_set(layout_);
-  core_.grow_storage_buffer(tile_masks_, tile_mask_capacity_, 4096, false, set_, HALOGEN_BINDING_TILE_MASKS);
+  core_.for_each_slot([&] {
+    PerFrameData& pf = *per_frame_;
+    pf.set = core_.allocate_set(layout_);
+    core_.grow_storage_buffer(pf.tile_masks, pf.tile_mask_capacity, 4096, false, pf.set, HALOGEN_BINDING_TILE_MASKS);
+  });
 }
 
 void TiledLights::ensure_pipelines() {
@@ -40,6 +43,7 @@ void TiledLights::ensure_pipelines() {
 
 void TiledLights::write_target_descriptors() {
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  const VkDescriptorSet set_ = per_frame_->set;
   for (uint32_t i = 1; i < kGBufferTargets; ++i)
     core_.write_image_descriptor(set_, HALOGEN_BINDING_GBUFFER_NORMAL + i - 1, t, core_.point_sampler, core_.gbuffer[i].view(),
                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
@@ -53,11 +57,12 @@ void TiledLights::write_target_descriptors() {
 void TiledLights::prepare() {
   const FrameState& f = core_.frame;
   core_.ensure_local_light_capacity(f.lights.size());
-  auto* out = static_cast<shader::LocalLightData*>(core_.local_light_buffer.mapped());
+  auto* out = static_cast<shader::LocalLightData*>(core_.local_light_buffer().mapped());
   for (std::size_t i = 0; i < f.lights.size(); ++i) out[i] = f.lights[i].push;
   const TiledPush grid = tiled_push(f.w, f.h, static_cast<uint32_t>(f.lights.size()));
-  core_.grow_storage_buffer(tile_masks_, tile_mask_capacity_,
-                            VkDeviceSize(grid.tiles_x) * grid.tiles_y * grid.mask_words * sizeof(uint32_t), false, set_,
+  PerFrameData& pf = *per_frame_;
+  core_.grow_storage_buffer(pf.tile_masks, pf.tile_mask_capacity,
+                            VkDeviceSize(grid.tiles_x) * grid.tiles_y * grid.mask_words * sizeof(uint32_t), false, pf.set,
                             HALOGEN_BINDING_TILE_MASKS);
 }
 
@@ -78,7 +83,7 @@ void TiledLights::Pass::add(PassContext& pc) {
 void TiledLights::record(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
   const TiledPush push = tiled_push(f.w, f.h, f.light_count);
-  VkDescriptorSet sets[] = {core_.frame_set, set_};
+  VkDescriptorSet sets[] = {core_.frame_set(), per_frame_->set};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 2, sets, 0, nullptr);
   vkCmdPushConstants(cmd, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
   const uint32_t tiles = push.tiles_x * push.tiles_y;

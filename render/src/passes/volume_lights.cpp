@@ -104,19 +104,20 @@ StencilVolumes::StencilVolumes(Core& core, LightList& list, ShadowMaps& shadows,
 
 void StencilVolumes::prepare() {
   const auto lights = static_cast<uint32_t>(core_.frame.desc->lights.size());
-  if (lights > capacity_ || !occlusion_) {
-    capacity_ = std::max({lights, capacity_ * 2, 64u});
-    occlusion_ = core_.make_query_pool(VK_QUERY_TYPE_OCCLUSION, capacity_);
+  PerFrameData& pf = *per_frame_;
+  if (lights > pf.capacity || !pf.occlusion) {
+    pf.capacity = std::max({lights, pf.capacity * 2, 64u});
+    pf.occlusion = core_.make_query_pool(VK_QUERY_TYPE_OCCLUSION, pf.capacity);
     VkBufferUsageFlags usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     if (core_.ctx.info().conditional_rendering) usage |= VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT;
-    predicates_ = Buffer(core_.ctx, sizeof(uint32_t) * capacity_, usage, false);
+    pf.predicates = Buffer(core_.ctx, sizeof(uint32_t) * pf.capacity, usage, false);
   }
-  ran_query_ = false;
+  pf.ran_query = false;
 }
 
 void StencilVolumes::reset_queries(VkCommandBuffer cmd) const {
   const auto lights = static_cast<uint32_t>(core_.frame.desc->lights.size());
-  if (lights > 0) vkCmdResetQueryPool(cmd, occlusion_, 0, lights);
+  if (lights > 0) vkCmdResetQueryPool(cmd, per_frame_->occlusion, 0, lights);
 }
 
 bool StencilVolumes::conditional() const {
@@ -151,6 +152,7 @@ void StencilVolumes::record_query(VkCommandBuffer cmd) {
   set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
   volumes_.bind(cmd);
   const VkQueryControlFlags precise = core_.ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0;
+  PerFrameData& pf = *per_frame_;
   for (uint32_t i = 0; i < f.light_count; ++i) {
     const LightDraw& ld = f.lights[i];
     clear_stencil_on_wrap(cmd, i, f.w, f.h);
@@ -161,15 +163,29 @@ void StencilVolumes::record_query(VkCommandBuffer cmd) {
     }
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, query_[int(ld.mode)]);
     vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
-    vkCmdBeginQuery(cmd, occlusion_, i, precise);
+    vkCmdBeginQuery(cmd, pf.occlusion, i, precise);
     volumes_.draw(cmd, ld);
-    vkCmdEndQuery(cmd, occlusion_, i);
+    vkCmdEndQuery(cmd, pf.occlusion, i);
   }
   vkCmdEndRendering(cmd);
   // The query results become the predicates of conditional rendering (the graph orders the copy
   // before the lighting pass reads them).
-  core_.copy_queries(cmd, occlusion_, 0, f.light_count, predicates_.handle());
-  ran_query_ = true;
+  core_.copy_queries(cmd, pf.occlusion, 0, f.light_count, pf.predicates.handle());
+  pf.ran_query = true;
+  // What the CPU decided per light; read_results() adds what the queries counted, once the
+  // frame has finished (the frame description may be gone by then).
+  FrameStats& stats = *f.stats;
+  stats.lights.clear();
+  for (uint32_t i = 0; i < f.light_count; ++i) {
+    LightStats ls;
+    ls.queried = true;
+    ls.marked = f.lights[i].mode == VolumeMode::marked;
+    ls.camera_inside = f.lights[i].mode == VolumeMode::inside;
+    ls.shadowed = f.lights[i].shadow >= 0;
+    ls.shadow_strength = f.lights[i].shadow_strength;
+    stats.lights.push_back(ls);
+  }
+  pf.conditional = conditional();
 }
 
 void StencilVolumes::declare_lighting(PassBuilder& b) {
@@ -185,7 +201,7 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
   for (uint32_t i = 0; i < f.light_count; ++i) {
     const LightDraw& ld = f.lights[i];
     VkConditionalRenderingBeginInfoEXT predicate{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
-    predicate.buffer = predicates_.handle();
+    predicate.buffer = per_frame_->predicates.handle();
     predicate.offset = sizeof(uint32_t) * i;
     if (ld.shadow >= 0) {  // "If light contributes to screen: render shadow map", then shade
       vkCmdEndRendering(cmd);
@@ -219,27 +235,19 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
 }
 
 void StencilVolumes::read_results(FrameStats& stats) {
-  const FrameState& f = core_.frame;
-  if (!ran_query_) return;
-  std::vector<uint64_t> samples(f.desc->lights.size());
-  HALOGEN_VK(vkGetQueryPoolResults(core_.ctx.device(), occlusion_, 0, static_cast<uint32_t>(samples.size()),
+  const PerFrameData& pf = *per_frame_;
+  if (!pf.ran_query) return;
+  std::vector<uint64_t> samples(stats.lights.size());
+  HALOGEN_VK(vkGetQueryPoolResults(core_.ctx.device(), pf.occlusion, 0, static_cast<uint32_t>(samples.size()),
                                    samples.size() * sizeof(uint64_t), samples.data(), sizeof(uint64_t),
                                    VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-  const bool predicated = conditional();
-  stats.lights.clear();
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    LightStats ls;
-    ls.queried = true;
+    LightStats& ls = stats.lights[i];
     ls.lit_pixels = samples[i];
-    ls.marked = f.lights[i].mode == VolumeMode::marked;
-    ls.camera_inside = f.lights[i].mode == VolumeMode::inside;
-    ls.shading_skipped = predicated && samples[i] == 0;
-    ls.shadowed = f.lights[i].shadow >= 0;
-    ls.shadow_strength = f.lights[i].shadow_strength;
+    ls.shading_skipped = pf.conditional && samples[i] == 0;
     if (ls.shadowed && ls.shading_skipped) stats.shadow_maps_skipped += 1;
     stats.lights_lit_nothing += samples[i] == 0 ? 1 : 0;
     stats.pixels_shaded += samples[i];
-    stats.lights.push_back(ls);
   }
 }
 

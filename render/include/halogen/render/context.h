@@ -54,6 +54,9 @@ struct DeviceInfo {
   bool conditional_rendering = false;  // VK_EXT_conditional_rendering
   bool depth_clamp = false;
   bool precise_occlusion = false;  // occlusion queries count samples exactly
+  // Pipeline statistics queries: what the device ran (vertex and fragment shader invocations),
+  // FrameStats' observed counts.
+  bool pipeline_statistics = false;
 };
 
 // Counts of debug-messenger callbacks, by severity. Atomic because the layer may call back

@@ -25,6 +25,7 @@
 //   overlay       render_to()'s callback (the debug UI)
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -126,12 +127,20 @@ uint32_t shadow_kernel_width(uint32_t taps);
 uint32_t shadow_map_size_of(uint32_t requested);
 constexpr uint32_t kReferenceShadowMapSize = 2048;
 
+// Frames the CPU may run ahead of the device (RendererDesc::frames_in_flight is 1..this).
+constexpr uint32_t kMaxFramesInFlight = 3;
+
 struct RendererDesc {
   uint32_t width = 1280;
   uint32_t height = 720;
   // Format of images passed to render_to(); the offscreen output always uses R8G8B8A8_SRGB.
   VkFormat external_format = VK_FORMAT_UNDEFINED;
   GBufferPrecision precision = GBufferPrecision::talk;
+  // Frames recorded and submitted before the first of them must have finished: while the
+  // device renders frame N, the CPU simulates, extracts and records frame N + 1 (submit()). Each
+  // has its own command buffer, fence, host-written buffers, descriptor sets and query pools.
+  // 1 waits for every frame before the next is prepared.
+  uint32_t frames_in_flight = 2;
 };
 
 // The image render_to() writes into, with the layouts it arrives in and must leave in.
@@ -146,6 +155,29 @@ struct ExternalTarget {
   std::function<void(VkCommandBuffer)> overlay;
 };
 
+// What a submitted frame copies out for the caller as its last pass (the capture helper: a
+// readback waits only for the frame it reads, and the frames after it keep running).
+struct Capture {
+  bool output = false;  // the final image (offscreen frames: submit(), not submit_to())
+  std::array<bool, 4> gbuffer{};  // raw G-buffer targets, as read_gbuffer() gives them
+  bool depth = false;             // as read_depth() gives it
+  bool any() const { return output || depth || gbuffer[0] || gbuffer[1] || gbuffer[2] || gbuffer[3]; }
+};
+
+// A frame on its way through the device (DeferredRenderer::submit); finish() redeems it.
+struct FrameTicket {
+  uint64_t serial = 0;  // frames count from 1 per renderer; 0 is no frame
+};
+
+// A finished frame: its statistics, GPU times and query results included, and what it captured.
+struct FrameResult {
+  uint64_t serial = 0;
+  FrameStats stats;
+  HostImage output;                   // Capture::output
+  std::array<HostImage, 4> gbuffer;   // Capture::gbuffer
+  std::vector<float> depth;           // Capture::depth
+};
+
 class DeferredRenderer {
  public:
   DeferredRenderer(const Context& ctx, const PipelineCache& cache, const RendererDesc& desc);
@@ -155,11 +187,33 @@ class DeferredRenderer {
 
   std::unique_ptr<GpuScene> upload(const SceneAsset& asset) const;
 
-  // Renders into the offscreen output and waits for the GPU.
+  // Frames in flight. submit() prepares, records and submits a frame into the offscreen output
+  // and returns without waiting for the device: only when every slot is busy (frames_in_flight
+  // frames submitted and not finished) does it first wait for the oldest. Neither `frame` nor
+  // anything it points to is read after it returns; `scene` must stay alive until the frames
+  // that draw it have finished (retire() keeps one alive for as long as that).
+  FrameTicket submit(const FrameDescription& frame, const GpuScene& scene, const Capture& capture = {});
+  // The same into `target` (same size as the renderer): a swapchain image (Window::draw).
+  FrameTicket submit_to(const FrameDescription& frame, const GpuScene& scene, const ExternalTarget& target);
+  // Waits for that frame (only that one) and returns its result. Each ticket is redeemed once;
+  // results of frames not yet redeemed are kept for the last kMaxUnclaimedResults frames.
+  // Throws render::Error for a ticket never issued, already redeemed or dropped.
+  FrameResult finish(FrameTicket ticket);
+  static constexpr std::size_t kMaxUnclaimedResults = 8;
+  // Waits until the device has finished every submitted frame.
+  void wait_idle();
+  // Keeps `object` (a GpuScene being replaced, say) alive until every frame submitted so far
+  // has finished, then destroys it.
+  void retire(std::shared_ptr<const void> object);
+  uint32_t frames_in_flight() const;
+
+  // Renders into the offscreen output and waits for it: finish(submit(frame, scene)).stats.
   FrameStats render(const FrameDescription& frame, const GpuScene& scene);
-  // Renders into `target` (same size as the renderer) and waits for the GPU.
+  // Renders into `target` (same size as the renderer) and waits for it.
   FrameStats render_to(const FrameDescription& frame, const GpuScene& scene, const ExternalTarget& target);
 
+  // The readbacks below wait for every submitted frame, then copy what the last one left (for a
+  // frame among others in flight, ask submit() for a Capture instead).
   // The last offscreen frame, as sRGB-encoded RGBA8.
   HostImage read_output() const;
   // The readbacks below need a frame rendered at the current size (after resize(), render first).

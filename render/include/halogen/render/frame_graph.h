@@ -53,7 +53,9 @@ extern const ResourceUse depth_sampled;
 extern const ResourceUse storage_compute;
 // A depth-only attachment (shadow maps), cleared and written.
 extern const ResourceUse shadow_write;
-// Buffers: written by a transfer (query results), read as a conditional-rendering predicate.
+// An image copied out (a readback: the capture pass).
+extern const ResourceUse transfer_read;
+// Buffers: written by a transfer (query results, readbacks), read as a conditional-rendering predicate.
 extern const ResourceUse transfer_write;
 extern const ResourceUse predicate;
 }  // namespace use

@@ -40,6 +40,10 @@ struct PassContext {
   ResourceId depth = 0;
   // The image the output pass writes (the offscreen output or the caller's).
   ResourceId display = 0;
+  // Frames in flight: a pass that writes buffers or descriptor sets on the CPU keeps one per
+  // slot (frames_in_flight of them) and uses frame_slot's; the slot's previous frame has finished.
+  uint32_t frame_slot = 0;
+  uint32_t frames_in_flight = 1;
 };
 
 class PassModule {

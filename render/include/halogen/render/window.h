@@ -69,7 +69,8 @@ class Window {
   std::vector<VkImage> images_;
   std::vector<OwnedImageView> views_;
   std::vector<OwnedSemaphore> render_done_;  // one per swapchain image
-  OwnedSemaphore acquired_;
+  std::vector<OwnedSemaphore> acquired_;  // a ring: kMaxFramesInFlight + 1
+  uint32_t next_acquire_ = 0;
   bool resized_ = false;
   bool capture_ = false;
   bool capture_supported_ = false;
