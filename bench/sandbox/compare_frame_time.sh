@@ -8,7 +8,9 @@
 # "Frames in flight". BASE_ARGS and NEW_ARGS (environment) add arguments to each side's runs, so
 # one build can be compared with itself: BASE_ARGS="--frames-in-flight 1" NEW_ARGS="--frames-in-flight 2".
 # METRIC (environment) picks the summary.json figure: frame_ms_median (default: submit to fence,
-# per frame) or frame_interval_ms_median (wall time between frames finishing: throughput).
+# per frame), frame_interval_ms_median (wall time between frames finishing: throughput; builds
+# with frames in flight only) or wall_ms_per_frame (the whole process's wall time over the frame
+# count, start-up and loading included: comparable across any two builds).
 set -euo pipefail
 base=$1
 new=$2
@@ -27,10 +29,16 @@ for size in "${sizes[@]}"; do
       bin=$base
       args=${BASE_ARGS:-}
       [ "$which" = new ] && bin=$new && args=${NEW_ARGS:-}
+      start=$(date +%s.%N)
       # shellcheck disable=SC2086  # the extra arguments split into words on purpose
       "$bin" --headless --width "$w" --height "$h" --frames "$frames" --out "$out/$which-$size-$r" $args >/dev/null
-      python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(sys.argv[2], sys.argv[3], sys.argv[4], round(s[sys.argv[5]],2))" \
-        "$out/$which-$size-$r/summary.json" "$size" "$which" "$r" "${METRIC:-frame_ms_median}"
+      end=$(date +%s.%N)
+      python3 -c "
+import json, sys
+s = json.load(open(sys.argv[1]))
+s['wall_ms_per_frame'] = 1000.0 * (float(sys.argv[7]) - float(sys.argv[6])) / int(sys.argv[8])
+print(sys.argv[2], sys.argv[3], sys.argv[4], round(s[sys.argv[5]], 2))" \
+        "$out/$which-$size-$r/summary.json" "$size" "$which" "$r" "${METRIC:-frame_ms_median}" "$start" "$end" "$frames"
     done
   done
 done | tee "$out/runs.txt"

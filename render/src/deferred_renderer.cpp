@@ -364,12 +364,16 @@ struct DeferredRenderer::Impl {
     result.stats = std::move(fl.stats);
     FrameStats& stats = result.stats;
     stats.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fl.start).count();
-    for (uint32_t p = 0; p < stats.passes.size(); ++p) {
-      uint64_t ticks[2]{};
-      if (stats.passes[p].recorded && fl.timestamps &&
-          vkGetQueryPoolResults(core.ctx.device(), fl.timestamps, 2 * p, 2, sizeof ticks, ticks, sizeof(uint64_t),
-                                VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT) == VK_SUCCESS)
-        stats.passes[p].gpu_ms = double(ticks[1] - ticks[0]) * core.ctx.info().timestamp_period_ns * 1e-6;
+    // Every pass's timestamps, asked without waiting (the fence has signalled): those the
+    // device wrote are available, a culled pass's never are.
+    for (uint32_t p = 0; p < stats.passes.size() && fl.timestamps; ++p) {
+      uint64_t ticks[4]{};  // value, availability; twice
+      const VkResult r = vkGetQueryPoolResults(core.ctx.device(), fl.timestamps, 2 * p, 2, sizeof ticks, ticks,
+                                               2 * sizeof(uint64_t),
+                                               VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WITH_AVAILABILITY_BIT);
+      if ((r != VK_SUCCESS && r != VK_NOT_READY) || !ticks[1] || !ticks[3]) continue;
+      stats.passes[p].timed = true;
+      stats.passes[p].gpu_ms = double(ticks[2] - ticks[0]) * core.ctx.info().timestamp_period_ns * 1e-6;
     }
     sun.read_results(stats);
     stencil_volumes.read_results(stats);

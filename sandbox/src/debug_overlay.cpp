@@ -133,7 +133,7 @@ void DebugOverlay::build(render::RendererSettings& settings, const OverlayModel&
     const render::FrameStats& s = *model.stats;
     ImGui::Text("local lights %u, lit nothing %u, pixels shaded %llu", s.lights_submitted, s.lights_lit_nothing,
                 static_cast<unsigned long long>(s.pixels_shaded));
-    ImGui::Text("shadow maps %u (skipped by the GPU %u), shadow draws %u", s.shadow_maps, s.shadow_maps_skipped,
+    ImGui::Text("shadow maps %u (light lit nothing %u), shadow draws %u", s.shadow_maps, s.shadow_maps_lit_nothing,
                 s.shadow_draws);
     ImGui::Text("sun cascades %u, cascade draws %u, sun-marked pixels %llu", s.cascades, s.cascade_draws,
                 static_cast<unsigned long long>(s.sun_marked_pixels));

@@ -54,15 +54,19 @@ struct Scene {
 
 using FramesInFlight = testing::VulkanTest;
 
-// Renders kFrames frames through submit(), redeeming each ticket only after the next frame was
-// submitted (the sandbox's loop), and returns every frame's result.
-std::vector<FrameResult> run_sequence(const Context& ctx, const PipelineCache& cache, uint32_t in_flight) {
-  constexpr uint32_t kFrames = 6;
+RendererDesc small(uint32_t in_flight = 2) {
   RendererDesc desc;
   desc.width = kW;
   desc.height = kH;
   desc.frames_in_flight = in_flight;
-  DeferredRenderer renderer(ctx, cache, desc);
+  return desc;
+}
+
+// Renders kFrames frames through submit(), redeeming each ticket only after the next frame was
+// submitted (the sandbox's loop), and returns every frame's result.
+std::vector<FrameResult> run_sequence(const Context& ctx, const PipelineCache& cache, uint32_t in_flight) {
+  constexpr uint32_t kFrames = 6;
+  DeferredRenderer renderer(ctx, cache, small(in_flight));
   const Scene scene;
   const auto gpu = renderer.upload(scene.asset);
   Capture capture;
@@ -109,13 +113,23 @@ TEST_F(FramesInFlight, OneTwoAndThreeFramesInFlightGiveTheSameImagesAndStatistic
     for (const LightStats& l : r.stats.lights) EXPECT_GT(l.lit_pixels, 0u);
 }
 
+// What the stats call recorded is what the device ran: a recorded pass's timestamps were
+// written, a culled pass's were not (its queries stay unavailable).
+TEST_F(FramesInFlight, CulledPassesLeaveNoTimestampsOnTheDevice) {
+  if (!context().info().timestamps) GTEST_SKIP() << "no timestamps on this device";
+  PipelineCache cache(context(), "");
+  const std::vector<FrameResult> frames = run_sequence(context(), cache, 2);
+  uint32_t culled = 0;
+  for (const PassStats& p : frames.back().stats.passes) {
+    EXPECT_EQ(p.timed, p.recorded) << p.name << " (" << p.culled << ")";
+    culled += p.recorded ? 0 : 1;
+  }
+  EXPECT_GT(culled, 0u);  // the frame has no decals, weapon or tiled lights: some passes were culled
+}
+
 TEST_F(FramesInFlight, AFramesCaptureIsItsOwnWhenLaterFramesWereSubmittedFirst) {
   PipelineCache cache(context(), "");
-  RendererDesc desc;
-  desc.width = kW;
-  desc.height = kH;
-  desc.frames_in_flight = 3;
-  DeferredRenderer renderer(context(), cache, desc);
+  DeferredRenderer renderer(context(), cache, small(3));
   const Scene scene;
   const auto gpu = renderer.upload(scene.asset);
   Capture capture;
@@ -137,10 +151,7 @@ TEST_F(FramesInFlight, AFramesCaptureIsItsOwnWhenLaterFramesWereSubmittedFirst) 
 
 TEST_F(FramesInFlight, ATicketIsRedeemedOnceAndUnknownOnesAreRefused) {
   PipelineCache cache(context(), "");
-  RendererDesc desc;
-  desc.width = kW;
-  desc.height = kH;
-  DeferredRenderer renderer(context(), cache, desc);
+  DeferredRenderer renderer(context(), cache, small());
   const Scene scene;
   const auto gpu = renderer.upload(scene.asset);
   const FrameTicket t = renderer.submit(scene.frame(0), *gpu);
@@ -159,10 +170,7 @@ TEST_F(FramesInFlight, ATicketIsRedeemedOnceAndUnknownOnesAreRefused) {
 
 TEST_F(FramesInFlight, RetireKeepsAnObjectUntilTheFramesBeforeItFinish) {
   PipelineCache cache(context(), "");
-  RendererDesc desc;
-  desc.width = kW;
-  desc.height = kH;
-  DeferredRenderer renderer(context(), cache, desc);
+  DeferredRenderer renderer(context(), cache, small());
   const Scene scene;
   auto gpu = std::shared_ptr<GpuScene>(renderer.upload(scene.asset));
   std::weak_ptr<GpuScene> watch = gpu;
@@ -175,13 +183,9 @@ TEST_F(FramesInFlight, RetireKeepsAnObjectUntilTheFramesBeforeItFinish) {
 
 TEST_F(FramesInFlight, AnAbsurdCountIsRefusedByName) {
   PipelineCache cache(context(), "");
-  RendererDesc desc;
-  desc.width = kW;
-  desc.height = kH;
   for (uint32_t n : {0u, kMaxFramesInFlight + 1}) {
-    desc.frames_in_flight = n;
     try {
-      DeferredRenderer renderer(context(), cache, desc);
+      DeferredRenderer renderer(context(), cache, small(n));
       ADD_FAILURE() << n << " frames in flight accepted";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find("frames in flight"), std::string::npos) << e.what();

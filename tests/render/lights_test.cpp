@@ -195,8 +195,16 @@ TEST_F(VulkanTest, LightBehindAWallLightsNothingAndItsShadingIsSkipped) {
   EXPECT_GT(stats.lights[1].lit_pixels, 0u);
   EXPECT_EQ(stats.lights_lit_nothing, 1u);
   if (context().info().conditional_rendering) {
-    EXPECT_TRUE(stats.lights[0].shading_skipped);
-    EXPECT_FALSE(stats.lights[1].shading_skipped);
+    EXPECT_TRUE(stats.lights[0].lit_nothing);
+    EXPECT_FALSE(stats.lights[1].lit_nothing);
+  }
+  // What the device ran (pipeline statistics): nothing for the hidden light, whose draws are
+  // predicated on its query; the visible one's volume and pixels.
+  if (stats.observed && context().info().conditional_rendering) {
+    EXPECT_EQ(stats.lights[0].shading_vertices, 0u);
+    EXPECT_EQ(stats.lights[0].shading_fragments, 0u);
+    EXPECT_GT(stats.lights[1].shading_vertices, 0u);
+    EXPECT_GT(stats.lights[1].shading_fragments, 100u);
   }
   // The hidden light adds nothing: the image equals the one without it.
   const HostImage with_hidden = fx.renderer.read_output();
@@ -221,7 +229,10 @@ TEST_F(VulkanTest, LightBehindTheCameraLightsNothingAndItsShadingIsSkipped) {
   EXPECT_EQ(stats.lights_lit_nothing, 1u);
   EXPECT_EQ(stats.pixels_shaded, 0u);
   if (context().info().conditional_rendering) {
-    EXPECT_TRUE(stats.lights[0].shading_skipped);
+    EXPECT_TRUE(stats.lights[0].lit_nothing);
+    if (stats.observed) {  // the device ran none of its draws
+      EXPECT_EQ(stats.lights[0].shading_vertices, 0u);
+    }
   }
   const HostImage with_light = fx.renderer.read_output();
   f.lights.clear();

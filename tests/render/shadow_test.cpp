@@ -153,7 +153,20 @@ TEST_F(VulkanTest, HiddenShadowCastingLightRendersNoShadowMap) {
   EXPECT_EQ(stats.lights[0].lit_pixels, 0u);
   EXPECT_EQ(stats.shadow_maps, 1u);  // recorded...
   if (context().info().conditional_rendering) {
-    EXPECT_EQ(stats.shadow_maps_skipped, 1u);  // ...and skipped by the GPU
+    EXPECT_EQ(stats.shadow_maps_lit_nothing, 1u);  // ...predicated on a query that found nothing...
+    // ...and the device ran none of its draws (pipeline statistics), nor the light's shading.
+    if (stats.observed) {
+      EXPECT_EQ(stats.lights[0].shadow_vertices, 0u);
+      EXPECT_EQ(stats.lights[0].shading_vertices, 0u);
+    }
+  }
+  // The same light in view: its shadow map's draws do run.
+  const LocalLight seen = shadow_spot({0.0f, 2.0f, 1.0f}, {0.0f, 0.0f, 0.0f});
+  const FrameStats visible =
+      renderer.render(frame_with_shadow(s.asset, *scene, seen, {0.0f, 2.0f, 6.0f}, {0.0f, 1.0f, 0.0f}), *scene);
+  EXPECT_GT(visible.lights[0].lit_pixels, 0u);
+  if (visible.observed) {
+    EXPECT_GT(visible.lights[0].shadow_vertices, 0u);
   }
 }
 

@@ -435,7 +435,8 @@ TEST_F(VulkanTest, ASunWithoutCastersRendersNoCascadesAndTheSameImage) {
 }
 
 // An interior view: every visible surface has sun occlusion 0, so no pixel can receive the
-// sun. The sun's reach query finds none and the GPU skips the cascades' draws; the image is the
+// sun. The sun's reach query finds none and the device runs none of the cascades' draws (its
+// pipeline statistics say so); the image is the
 // one without the sun's shadows. Outdoors the same query lets them run.
 TEST_F(VulkanTest, CascadesAreSkippedWhenNoPixelCanReceiveTheSun) {
   PipelineCache cache(context(), "");
@@ -447,12 +448,18 @@ TEST_F(VulkanTest, CascadesAreSkippedWhenNoPixelCanReceiveTheSun) {
   const auto in_scene = renderer.upload(indoors);
   const FrameStats outside = renderer.render(field_frame(outdoors.asset, *out_scene, kFieldView, field_sun()), *out_scene);
   EXPECT_EQ(outside.cascades, 4u);
-  EXPECT_FALSE(outside.cascades_skipped);
+  EXPECT_FALSE(outside.cascades_lit_nothing);
+  if (outside.observed) {  // the device ran the cascades' draws
+    EXPECT_GT(outside.cascade_vertices, 0u);
+  }
   FrameDescription f = field_frame(indoors, *in_scene, kFieldView, field_sun());
   const FrameStats inside = renderer.render(f, *in_scene);
   EXPECT_EQ(inside.sun_marked_pixels, 0u);
   if (context().info().conditional_rendering) {
-    EXPECT_TRUE(inside.cascades_skipped);
+    EXPECT_TRUE(inside.cascades_lit_nothing);
+    if (inside.observed) {  // and ran none of them
+      EXPECT_EQ(inside.cascade_vertices, 0u);
+    }
   }
   const HostImage image = renderer.read_output();
   f.suns[0].cast_shadows = false;

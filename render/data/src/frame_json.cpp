@@ -85,7 +85,7 @@ std::string frame_to_json(const FrameDescription& f) {
 std::string stats_to_json(const FrameStats& s) {
   json j;
   json passes = json::array();
-  for (const PassStats& p : s.passes) passes.push_back({{"name", p.name}, {"recorded", p.recorded}, {"culled", p.culled}, {"gpu_ms", p.gpu_ms}});
+  for (const PassStats& p : s.passes) passes.push_back({{"name", p.name}, {"recorded", p.recorded}, {"culled", p.culled}, {"gpu_ms", p.gpu_ms}, {"timed", p.timed}});
   j["passes"] = passes;
   json lights = json::array();
   for (const LightStats& l : s.lights)
@@ -93,19 +93,24 @@ std::string stats_to_json(const FrameStats& s) {
                       {"lit_pixels", l.lit_pixels},
                       {"marked", l.marked},
                       {"camera_inside", l.camera_inside},
-                      {"shading_skipped", l.shading_skipped},
+                      {"lit_nothing", l.lit_nothing},
                       {"shadowed", l.shadowed},
-                      {"shadow_strength", l.shadow_strength}});
+                      {"shadow_strength", l.shadow_strength},
+                      {"shading_vertices", l.shading_vertices},
+                      {"shading_fragments", l.shading_fragments},
+                      {"shadow_vertices", l.shadow_vertices}});
   j["lights"] = lights;
   j["lights_submitted"] = s.lights_submitted;
   j["lights_lit_nothing"] = s.lights_lit_nothing;
   j["pixels_shaded"] = s.pixels_shaded;
   j["shadow_maps"] = s.shadow_maps;
-  j["shadow_maps_skipped"] = s.shadow_maps_skipped;
+  j["shadow_maps_lit_nothing"] = s.shadow_maps_lit_nothing;
   j["shadow_draws"] = s.shadow_draws;
   j["cascades"] = s.cascades;
-  j["cascades_skipped"] = s.cascades_skipped;
+  j["cascades_lit_nothing"] = s.cascades_lit_nothing;
   j["cascade_draws"] = s.cascade_draws;
+  j["cascade_vertices"] = s.cascade_vertices;
+  j["observed"] = s.observed;
   j["sun_stencil"] = s.sun_stencil;
   j["sun_marked_pixels"] = s.sun_marked_pixels;
   j["draws"] = s.draws;

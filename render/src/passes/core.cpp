@@ -55,17 +55,13 @@ VkRenderingAttachmentInfo color_attachment(VkImageView view, VkAttachmentLoadOp 
 }
 
 void attachment_barrier(VkCommandBuffer cmd) {
-  VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  b.srcStageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                   VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-  b.srcAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-  b.dstStageMask = b.srcStageMask;
-  b.dstAccessMask = VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
-                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-  VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  dep.memoryBarrierCount = 1;
-  dep.pMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(cmd, &dep);
+  constexpr VkPipelineStageFlags2 stages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
+                                           VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                           VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+  memory_barrier(cmd, stages, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                 stages,
+                 VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+                     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
 }
 
 // A depth (or depth-stencil) attachment cleared to `clear_depth` (the far plane: 1, or 0 with
@@ -453,10 +449,19 @@ void Core::copy_queries(VkCommandBuffer cmd, VkQueryPool pool_, uint32_t first, 
   vkCmdCopyQueryPoolResults(cmd, pool_, first, count, buffer, 0, sizeof(uint32_t), VK_QUERY_RESULT_WAIT_BIT);
 }
 
-OwnedQueryPool Core::make_query_pool(VkQueryType type, uint32_t count) const {
+std::vector<std::array<uint64_t, 2>> Core::read_statistics(VkQueryPool pool_, uint32_t first, uint32_t count) const {
+  std::vector<std::array<uint64_t, 2>> out(count);
+  if (count > 0)
+    HALOGEN_VK(vkGetQueryPoolResults(ctx.device(), pool_, first, count, out.size() * sizeof out[0], out.data(),
+                                     sizeof out[0], VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  return out;
+}
+
+OwnedQueryPool Core::make_query_pool(VkQueryType type, uint32_t count, VkQueryPipelineStatisticFlags statistics) const {
   VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
   qi.queryType = type;
   qi.queryCount = count;
+  qi.pipelineStatistics = statistics;
   VkQueryPool q;
   HALOGEN_VK(vkCreateQueryPool(ctx.device(), &qi, nullptr, &q));
   return OwnedQueryPool(ctx.device(), q);

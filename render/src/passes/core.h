@@ -267,7 +267,13 @@ class Core {
   // Copies queries [first, first + count) of `pool` into `buffer`, one uint32 each, for
   // conditional rendering (the graph orders the copy before the predicates are read).
   void copy_queries(VkCommandBuffer cmd, VkQueryPool pool, uint32_t first, uint32_t count, VkBuffer buffer) const;
-  OwnedQueryPool make_query_pool(VkQueryType type, uint32_t count) const;
+  OwnedQueryPool make_query_pool(VkQueryType type, uint32_t count, VkQueryPipelineStatisticFlags statistics = 0) const;
+  // Pipeline statistics queries count these two (in this order in a result: vertex, fragment).
+  static constexpr VkQueryPipelineStatisticFlags kObservedStatistics =
+      VK_QUERY_PIPELINE_STATISTIC_VERTEX_SHADER_INVOCATIONS_BIT | VK_QUERY_PIPELINE_STATISTIC_FRAGMENT_SHADER_INVOCATIONS_BIT;
+  bool observes() const { return ctx.info().pipeline_statistics; }
+  // Results [first, first + count) of a kObservedStatistics pool: {vertex, fragment} invocations each.
+  std::vector<std::array<uint64_t, 2>> read_statistics(VkQueryPool pool, uint32_t first, uint32_t count) const;
 };
 
 }  // namespace halogen::render

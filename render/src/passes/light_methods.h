@@ -33,7 +33,8 @@ class VolumeMeshes {
 // The talk's method. Pass 1 (light_query), "determine lit pixels": per light, mark the stencil
 // with its back faces (depth GREATER), then count the pixels inside the volume with an
 // occlusion query over its front faces. Pass 2 (inside lighting), "shade lit pixels": per light
-// under conditional rendering (lights whose query found nothing are skipped by the GPU): its
+// under conditional rendering (the device skips the draws of lights whose query found nothing;
+// LightStats' pipeline-statistics counts show what it ran): its
 // shadow map if it casts ("if light contributes to screen: render shadow map"), re-mark, shade
 // the marked pixels only; a light reaching the weapon again over the weapon's pixels.
 class StencilVolumes : public LocalLighting {
@@ -81,6 +82,8 @@ class StencilVolumes : public LocalLighting {
     Buffer predicates;  // one uint32 per light: its query result, read by conditional rendering
     bool ran_query = false;
     bool conditional = false;  // the shading was predicated on the queries
+    OwnedQueryPool statistics;  // pipeline statistics: [2i] light i's shading, [2i + 1] its shadow map
+    bool observed = false;      // the lighting pass recorded them this frame
   };
   PerFrame<PerFrameData> per_frame_{core_.slot};
 };

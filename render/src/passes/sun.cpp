@@ -58,6 +58,8 @@ Sun::Sun(Core& core, ShadowMaps& shadows) : core_(core), shadows_(shadows) {
   core_.for_each_slot([&] {
     PerFrameData& pf = *per_frame_;
     pf.mark_query = core_.make_query_pool(VK_QUERY_TYPE_OCCLUSION, 1);
+    if (core_.observes())
+      pf.cascade_statistics = core_.make_query_pool(VK_QUERY_TYPE_PIPELINE_STATISTICS, 1, Core::kObservedStatistics);
     pf.reach_query = core_.make_query_pool(VK_QUERY_TYPE_OCCLUSION, 1);
     if (core_.ctx.info().conditional_rendering)
       pf.predicate = Buffer(core_.ctx, sizeof(uint32_t),
@@ -97,7 +99,7 @@ void Sun::write(const FrameDescription& frame, const RendererSettings& settings)
     sd.params = glm::vec4(float(sun.count), 0.9f * end, 1.0f / std::max(0.1f * end, 1e-4f), 1.0f / float(kCascadeSize));
   }
   std::memcpy(per_frame_->shadow_buffer.mapped(), &sd, sizeof sd);
-  per_frame_->ran_reach = per_frame_->ran_mark = false;
+  per_frame_->ran_reach = per_frame_->ran_mark = per_frame_->ran_cascades = false;
 }
 
 void Sun::add_passes(PassContext& pc) {
@@ -126,6 +128,7 @@ void Sun::add_passes(PassContext& pc) {
 void Sun::reset_queries(VkCommandBuffer cmd) const {
   vkCmdResetQueryPool(cmd, per_frame_->mark_query, 0, 1);
   vkCmdResetQueryPool(cmd, per_frame_->reach_query, 0, 1);
+  if (per_frame_->cascade_statistics) vkCmdResetQueryPool(cmd, per_frame_->cascade_statistics, 0, 1);
 }
 
 void Sun::record_reach(VkCommandBuffer cmd) {
@@ -147,6 +150,9 @@ void Sun::record_cascades(VkCommandBuffer cmd) {
   const SunShadow& sun = core_.frame.desc->sun_shadow;
   FrameStats& stats = *core_.frame.stats;
   const bool predicated = conditional();
+  PerFrameData& pf = *per_frame_;
+  if (pf.cascade_statistics) vkCmdBeginQuery(cmd, pf.cascade_statistics, 0, 0);  // what the device runs
+  pf.ran_cascades = true;
   shadows_.begin_pass(cmd, cascade_map_);
   if (predicated) core_.begin_conditional(cmd, per_frame_->predicate.handle(), 0);  // the map is still cleared: all lit
   int bound = 0;
@@ -162,6 +168,7 @@ void Sun::record_cascades(VkCommandBuffer cmd) {
   stats.cascades = sun.count;
   if (predicated) core_.ctx.cmd_end_conditional_rendering(cmd);
   ShadowMaps::end_pass(cmd);
+  if (pf.cascade_statistics) vkCmdEndQuery(cmd, pf.cascade_statistics, 0);
 }
 
 bool Sun::lights_frame() const {
@@ -212,7 +219,11 @@ void Sun::read_results(FrameStats& stats) const {
     uint64_t reach = 0;
     HALOGEN_VK(vkGetQueryPoolResults(device, pf.reach_query, 0, 1, sizeof(uint64_t), &reach, sizeof(uint64_t),
                                      VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-    stats.cascades_skipped = reach == 0;
+    stats.cascades_lit_nothing = reach == 0;
+  }
+  if (pf.ran_cascades && pf.cascade_statistics) {
+    stats.cascade_vertices = core_.read_statistics(pf.cascade_statistics, 0, 1)[0][0];
+    stats.observed = true;
   }
   if (pf.ran_mark) {
     HALOGEN_VK(vkGetQueryPoolResults(device, pf.mark_query, 0, 1, sizeof(uint64_t), &stats.sun_marked_pixels,

@@ -57,7 +57,8 @@ class Sun {
     OwnedQueryPool reach_query;  // pixels the sun can reach, before the cascades
     Buffer predicate;            // reach_query's result, for conditional rendering (FrameState::sun_predicate)
     Buffer shadow_buffer;        // SunShadowData (uniform, lighting set binding 7)
-    bool ran_reach = false, ran_mark = false;
+    OwnedQueryPool cascade_statistics;  // pipeline statistics around the cascades' draws
+    bool ran_reach = false, ran_mark = false, ran_cascades = false;
   };
   PerFrame<PerFrameData> per_frame_{core_.slot};
 };

@@ -90,14 +90,8 @@ void TiledLights::record(VkCommandBuffer cmd) {
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_);
   vkCmdDispatch(cmd, (tiles + 63) / 64, 1, 1);
   // The masks, written by the first dispatch, read by the second (inside this pass).
-  VkMemoryBarrier2 masks{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  masks.srcStageMask = masks.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  masks.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  masks.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT;
-  VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  dep.memoryBarrierCount = 1;
-  dep.pMemoryBarriers = &masks;
-  vkCmdPipelineBarrier2(cmd, &dep);
+  memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade_);
   vkCmdDispatch(cmd, (f.w + 7) / 8, (f.h + 7) / 8, 1);
   f.stats->tiles = tiles;

@@ -111,13 +111,19 @@ void StencilVolumes::prepare() {
     VkBufferUsageFlags usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     if (core_.ctx.info().conditional_rendering) usage |= VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT;
     pf.predicates = Buffer(core_.ctx, sizeof(uint32_t) * pf.capacity, usage, false);
+    // Per light: its shading draws' invocations, then its shadow map's.
+    if (core_.observes())
+      pf.statistics = core_.make_query_pool(VK_QUERY_TYPE_PIPELINE_STATISTICS, 2 * pf.capacity, Core::kObservedStatistics);
   }
   pf.ran_query = false;
+  pf.observed = false;
 }
 
 void StencilVolumes::reset_queries(VkCommandBuffer cmd) const {
   const auto lights = static_cast<uint32_t>(core_.frame.desc->lights.size());
-  if (lights > 0) vkCmdResetQueryPool(cmd, per_frame_->occlusion, 0, lights);
+  if (lights == 0) return;
+  vkCmdResetQueryPool(cmd, per_frame_->occlusion, 0, lights);
+  if (per_frame_->statistics) vkCmdResetQueryPool(cmd, per_frame_->statistics, 0, 2 * lights);
 }
 
 bool StencilVolumes::conditional() const {
@@ -196,6 +202,8 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
   FrameStats& stats = *f.stats;
   const bool predicated = conditional();
+  const VkQueryPool statistics = per_frame_->statistics;
+  per_frame_->observed = statistics != VK_NULL_HANDLE;
   volumes_.bind(cmd);
   set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
   for (uint32_t i = 0; i < f.light_count; ++i) {
@@ -205,7 +213,9 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
     predicate.offset = sizeof(uint32_t) * i;
     if (ld.shadow >= 0) {  // "If light contributes to screen: render shadow map", then shade
       vkCmdEndRendering(cmd);
+      if (statistics) vkCmdBeginQuery(cmd, statistics, 2 * i + 1, 0);
       shadows_.render_list(cmd, ld.shadow, predicated ? &predicate : nullptr);
+      if (statistics) vkCmdEndQuery(cmd, statistics, 2 * i + 1);
       attachment_barrier(cmd);  // RT0 and stencil stored before the shadow map, loaded now
       core_.begin_lighting(cmd, false);
       set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
@@ -213,6 +223,7 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
       stats.shadow_maps += 1;
     }
     clear_stencil_on_wrap(cmd, i, f.w, f.h);
+    if (statistics) vkCmdBeginQuery(cmd, statistics, 2 * i, 0);
     if (predicated) core_.ctx.cmd_begin_conditional_rendering(cmd, &predicate);
     vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
     if (ld.mode == VolumeMode::marked) {
@@ -222,6 +233,7 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shade_[int(ld.mode)]);
     volumes_.draw(cmd, ld);
     if (predicated) core_.ctx.cmd_end_conditional_rendering(cmd);
+    if (statistics) vkCmdEndQuery(cmd, statistics, 2 * i);
     if (const int32_t wl = list_.weapon_index[i]; wl >= 0) {  // the same light over the weapon
       const LightDraw& wd = list_.weapon_draws[wl];
       set_viewport(cmd, f.w, f.h, DepthRange::weapon, core_.reversed_z);
@@ -244,10 +256,21 @@ void StencilVolumes::read_results(FrameStats& stats) {
   for (std::size_t i = 0; i < samples.size(); ++i) {
     LightStats& ls = stats.lights[i];
     ls.lit_pixels = samples[i];
-    ls.shading_skipped = pf.conditional && samples[i] == 0;
-    if (ls.shadowed && ls.shading_skipped) stats.shadow_maps_skipped += 1;
+    ls.lit_nothing = pf.conditional && samples[i] == 0;
+    if (ls.shadowed && ls.lit_nothing) stats.shadow_maps_lit_nothing += 1;
     stats.lights_lit_nothing += samples[i] == 0 ? 1 : 0;
     stats.pixels_shaded += samples[i];
+  }
+  if (!pf.observed) return;
+  // What the device ran: each light's shading, and its shadow map where it has one.
+  stats.observed = true;
+  // (One at a time: a light without a shadow map never began its second query.)
+  for (uint32_t i = 0; i < stats.lights.size(); ++i) {
+    LightStats& ls = stats.lights[i];
+    const std::array<uint64_t, 2> shading = core_.read_statistics(pf.statistics, 2 * i, 1)[0];
+    ls.shading_vertices = shading[0];
+    ls.shading_fragments = shading[1];
+    if (ls.shadowed) ls.shadow_vertices = core_.read_statistics(pf.statistics, 2 * i + 1, 1)[0][0];
   }
 }
 

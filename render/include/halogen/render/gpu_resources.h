@@ -81,6 +81,10 @@ bool is_depth_format(VkFormat format);
 void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
                    VkImageLayout to, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
+// A global memory barrier (no layout, no resource): writes of `src_access` in `src_stage`
+// made visible to `dst_access` in `dst_stage`.
+void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
 
 // Uploads tightly packed texels into mip 0 of every layer of `image` (layer after layer), then
 // builds the rest of the mip chain with linear blits, leaving the image in

@@ -208,6 +208,9 @@ struct PassStats {
   // Not recorded: why ("no work: no decals", "no consumer": nothing read what it writes).
   std::string culled;
   double gpu_ms = 0.0;  // timestamp queries around the pass, where the device has them
+  // Observed: the device wrote the pass's two timestamps, so its commands were in the frame's
+  // command buffer (a culled pass leaves its queries unavailable). false without timestamps.
+  bool timed = false;
 };
 
 // What happened to each LocalLight of the frame (same order as FrameDescription::lights).
@@ -216,9 +219,19 @@ struct LightStats {
   uint64_t lit_pixels = 0;     // occlusion query: pixels inside the volume (samples)
   bool marked = false;         // stencil-marked (false: small light, or camera inside)
   bool camera_inside = false;  // drawn with back faces, depth GREATER_EQUAL
-  bool shading_skipped = false;  // the query found no pixel, conditional rendering skipped it
+  // Inferred on the CPU from the occlusion query, under conditional rendering: the query found
+  // no pixel, so the light's shading and shadow map, predicated on it, are the device's to
+  // skip. What the device did is the observed counts below.
+  bool lit_nothing = false;
   bool shadowed = false;         // a shadow map was recorded for it (under its predicate)
   float shadow_strength = 0.0f;  // 1 full shadow, fading to 0 with the light's size on screen
+  // Observed on the device (pipeline statistics queries; FrameStats::observed says whether the
+  // device has them): the vertex and fragment shader invocations its shading draws ran (stencil
+  // re-mark and shade, the weapon's second draw excluded), and the vertex shader invocations of
+  // its shadow map's draws (0 without one). A light skipped by conditional rendering ran none.
+  uint64_t shading_vertices = 0;
+  uint64_t shading_fragments = 0;
+  uint64_t shadow_vertices = 0;
 };
 
 struct FrameStats {
@@ -236,13 +249,20 @@ struct FrameStats {
   uint32_t forward_light_pairs = 0;
   uint32_t tiles = 0;  // tiled: the compute workgroups (16x16 pixel tiles) dispatched
   uint32_t shadow_maps = 0;          // shadow passes recorded
-  uint32_t shadow_maps_skipped = 0;  // of those, skipped by the GPU (their light lit nothing)
+  // Of those, the ones whose light lit nothing (inferred, like LightStats::lit_nothing: left to
+  // conditional rendering to skip; LightStats::shadow_vertices is what the device ran).
+  uint32_t shadow_maps_lit_nothing = 0;
   uint32_t shadow_draws = 0;
   uint32_t cascades = 0;            // sun shadow cascades rendered
-  // Their draws were skipped by the GPU: no pixel of the frame can receive the sun (its
-  // G-buffer occlusion is 0 everywhere: an interior view), counted before the cascades.
-  bool cascades_skipped = false;
-  uint32_t cascade_draws = 0;       // their draws, all cascades
+  // Inferred on the CPU: the sun-reach query counted no pixel that can receive the sun (its
+  // G-buffer occlusion is 0 everywhere: an interior view), so the cascades' draws, predicated
+  // on it, are the device's to skip; cascade_vertices is what it ran.
+  bool cascades_lit_nothing = false;
+  uint32_t cascade_draws = 0;       // their draws, all cascades, as recorded
+  uint64_t cascade_vertices = 0;    // observed: vertex shader invocations of the cascades' draws
+  // The device counted shader invocations (pipeline statistics queries): the observed counts
+  // above are what it did. false: they stay 0.
+  bool observed = false;
   uint64_t pixels_shaded = 0;      // sum of lit pixels over local lights
   bool sun_stencil = false;        // the sun pre-pass ran
   uint64_t sun_marked_pixels = 0;  // pixels it marked (shaded by the sun); the rest were skipped
