@@ -27,7 +27,7 @@ target_include_directories(halogen_sandbox_lib PUBLIC include)
 target_link_libraries(halogen_sandbox_lib PUBLIC halogen::render halogen::gameplay halogen::scripts
                       PRIVATE nlohmann_json::nlohmann_json halogen_imgui_backends PkgConfig::XXHASH)
 
-add_executable(halogen_sandbox src/main.cpp)
+add_executable(halogen_sandbox src/main.cpp src/app.cpp)
 target_link_libraries(halogen_sandbox PRIVATE halogen_sandbox_lib CLI11::CLI11 glfw)
 
 # halogen_replay: record, inspect and check replays (docs/REPLAYS.md); tests/replays runs it.

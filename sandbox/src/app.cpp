@@ -1,0 +1,505 @@
+// See app.h. SandboxApp's constructor sets everything up (device, renderer, level, inputs,
+// replay checks); run_windowed() and run_headless() are the two frame loops; every frame's
+// simulation, extraction and renderer calls run inside jobs, and the main thread orchestrates.
+#include "app.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include <unistd.h>
+
+#include <GLFW/glfw3.h>
+
+#include "halogen/gameplay/components.h"
+#include "halogen/render/context.h"
+#include "halogen/render/error.h"
+#include "halogen/render/frame_json.h"
+#include "halogen/render/host_image.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/smoke_scene.h"
+#include "halogen/render/vk_owned.h"
+#include "halogen/render/window.h"
+#include "halogen/sandbox/autopilot.h"
+#include "halogen/sandbox/debug_overlay.h"
+#include "halogen/sandbox/game.h"
+#include "halogen/sandbox/level.h"
+#include "halogen/sandbox/replay.h"
+#include "halogen/spu_jobs/scheduler.h"
+
+namespace halogen::sandbox {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// Fails early, before any rendering, when the output folder cannot be created or written.
+void check_output_folder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string probe = dir + "/.halogen-write-test";
+  FILE* f = ec ? nullptr : std::fopen(probe.c_str(), "wb");
+  if (!f) throw render::Error("cannot write to output folder '" + dir + "'" + (ec ? ": " + ec.message() : ""));
+  std::fclose(f);
+  std::filesystem::remove(probe, ec);
+}
+
+// Resident memory of this process in MiB (/proc/self/statm), 0 where unreadable.
+double resident_mib() {
+  std::ifstream statm("/proc/self/statm");
+  uint64_t size = 0, resident = 0;
+  if (!(statm >> size >> resident)) return 0.0;
+  return double(resident) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+// One soak sample after `frame` frames: resident memory, live Vulkan objects by kind, and the
+// median frame time over the last `window` frames.
+std::string soak_sample(uint32_t frame, const std::vector<double>& times, uint32_t window) {
+  const std::vector<double> recent(times.end() - std::min<std::size_t>(window, times.size()), times.end());
+  const render::VulkanObjectCounts v = render::live_vulkan_objects();
+  char line[768];
+  std::snprintf(line, sizeof line,
+                "{\"frame\": %u, \"rss_mib\": %.2f, \"frame_ms_median\": %.3f, \"vulkan_objects\": {\"total\": %lld, "
+                "\"buffers\": %lld, \"images\": %lld, \"image_views\": %lld, \"memory\": %lld, \"samplers\": %lld, "
+                "\"pipelines\": %lld, \"pipeline_layouts\": %lld, \"descriptor_set_layouts\": %lld, "
+                "\"descriptor_pools\": %lld, \"command_pools\": %lld, \"fences\": %lld, \"semaphores\": %lld, "
+                "\"query_pools\": %lld}}",
+                frame, resident_mib(), median(recent), (long long)v.total(), (long long)v.buffers, (long long)v.images,
+                (long long)v.image_views, (long long)v.memory, (long long)v.samplers, (long long)v.pipelines,
+                (long long)v.pipeline_layouts, (long long)v.descriptor_set_layouts, (long long)v.descriptor_pools,
+                (long long)v.command_pools, (long long)v.fences, (long long)v.semaphores, (long long)v.query_pools);
+  return line;
+}
+
+// The device's description; a headless run first checks that it can write its outputs.
+render::ContextDesc context_desc(const Options& opt, bool windowed) {
+  if (!windowed) check_output_folder(opt.out_dir);
+  render::ContextDesc cd;
+  cd.validation = opt.validation;
+  cd.device_name = opt.device;
+  if (windowed) {
+    cd.instance_extensions = render::Window::required_instance_extensions();
+    cd.swapchain = true;
+  }
+  return cd;
+}
+
+// What a headless run measured, frame by frame, for summary.json and the last lines it prints.
+struct HeadlessRecord {
+  std::vector<double> times;                 // frame_ms per frame
+  std::vector<std::vector<double>> pass_ms;  // per pass, per frame
+  std::vector<double> intervals;             // wall time between frames finishing: what a player sees
+  std::vector<std::string> soak;             // --soak-every: one JSON object per sample
+  render::FrameStats last;
+  render::HostImage final_image;
+  uint32_t frames_written = 0;
+};
+
+class SandboxApp {
+ public:
+  explicit SandboxApp(const Options& opt);
+  int run() { return window_ ? run_windowed() : run_headless(); }
+
+ private:
+  gameplay::PlayerInput input_at(uint64_t tick, const std::function<gameplay::PlayerInput(uint64_t)>& live);
+  void save_recording();
+  void after_tick();
+  void report_replay();
+  void run_frame_jobs(const std::function<void()>& body);
+  int run_windowed();
+  int run_headless();
+  uint32_t headless_frames() const;
+  void write_outputs(const std::filesystem::path& out, const HeadlessRecord& rec);
+
+  const Options& opt_;
+  const bool windowed_;
+  const Clock::time_point start_ = Clock::now();
+  render::Context ctx_;
+  const double context_ms_ = ms_since(start_);
+  render::PipelineCache cache_;
+  std::unique_ptr<render::Window> window_;
+  std::unique_ptr<render::GpuScene> gpu_scene_;  // destroyed after the renderer, which waits for its frames
+  std::unique_ptr<render::DeferredRenderer> renderer_;
+  Replay replay_;  // the inputs played, and the hashes compared
+  std::string replay_path_;
+  Replay recording_;  // --record
+  std::optional<Divergence> divergence_;
+  uint64_t ticks_compared_ = 0;
+  jobs::JobScheduler jobs_{jobs::SchedulerConfig{}};
+  std::unique_ptr<Game> game_;
+  render::FrameDescription frame_;
+};
+
+SandboxApp::SandboxApp(const Options& opt)
+    : opt_(opt),
+      windowed_(!opt.headless && render::display_available()),
+      ctx_(context_desc(opt, windowed_)),
+      cache_(ctx_, opt.no_pipeline_cache ? "" : render::PipelineCache::default_folder()) {
+  const auto t_pipelines = Clock::now();
+  render::RendererDesc rd{opt.width, opt.height};
+  rd.frames_in_flight = opt.frames_in_flight;
+  if (windowed_) {
+    window_ = std::make_unique<render::Window>(ctx_, "Halogen sandbox", opt.width, opt.height);
+    rd.external_format = window_->format();
+    rd.width = window_->width();
+    rd.height = window_->height();
+  }
+  renderer_ = std::make_unique<render::DeferredRenderer>(ctx_, cache_, rd);
+  for (uint32_t v = 0; v < static_cast<uint32_t>(render::GBufferView::count); ++v)
+    if (opt.view == render::gbuffer_view_name(static_cast<render::GBufferView>(v)))
+      renderer_->settings().view = static_cast<render::GBufferView>(v);
+  renderer_->settings().lighting = opt.lighting;
+  cache_.save();
+  const double t_pipeline_ms = ms_since(t_pipelines);
+
+  const auto t_load = Clock::now();
+  // A .json level or scene description (default: the industrial level), or a glTF framed and lit
+  // as the smoke scene.
+  const std::string default_level = render::asset_path("levels/industrial.json");
+  const std::string scene_path = opt.scene.empty() ? default_level : opt.scene;
+  const bool is_description = scene_path.size() > 5 && scene_path.ends_with(".json");
+  const float start_aspect = float(rd.width) / float(rd.height);
+  Level level = is_description
+                    ? load_level(scene_path, start_aspect, render::GltfOptions{opt.lenient})
+                    : make_level(render::smoke_scene(render::load_gltf(scene_path, render::GltfOptions{opt.lenient}),
+                                                     start_aspect),
+                                 start_aspect);
+  // Inputs: a replay, the autopilot, or (window mode) the keyboard and mouse. A replay must
+  // have been recorded in this level, as it is now, with this build's simulation settings.
+  const std::string level_name = opt.scene.empty() ? "levels/industrial.json" : opt.scene;
+  const uint64_t level_hash = level_content_hash(level);
+  replay_path_ = opt.replay;
+  if (replay_path_.empty() && !windowed_ && !opt.autopilot && opt.scene.empty())
+    replay_path_ = render::asset_path("replays/demo.hreplay");
+  if (!replay_path_.empty()) {
+    replay_ = load_replay(replay_path_);
+    check_compatible(replay_, replay_path_, level_name, level_hash, simulation_settings(replay_.tick_seconds));
+    level.seed = replay_.seed;
+  }
+  recording_.level = level_name;
+  recording_.level_hash = level_hash;
+  recording_.seed = level.seed;
+  recording_.settings = simulation_settings(recording_.tick_seconds);
+  gpu_scene_ = renderer_->upload(level.asset);
+  if (!level.decals.kinds.empty()) renderer_->set_decals(level.decals);
+  std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms\n", context_ms_,
+              t_pipeline_ms, opt.no_pipeline_cache ? "off" : cache_.path().c_str(), cache_.loaded_bytes(),
+              ms_since(t_load));
+  game_ = std::make_unique<Game>(std::move(level), jobs_);
+  game_->set_after_tick([this] { after_tick(); });
+}
+
+// Each tick's input: the replay's while it lasts (again from its start with --loop-replay), else
+// the autopilot's or the live source's; recorded when asked.
+gameplay::PlayerInput SandboxApp::input_at(uint64_t tick,
+                                           const std::function<gameplay::PlayerInput(uint64_t)>& live) {
+  const std::vector<gameplay::PlayerInput>& inputs = replay_.inputs;
+  const bool looped = opt_.loop_replay && !inputs.empty();
+  const gameplay::PlayerInput in = looped                  ? inputs[tick % inputs.size()]
+                                   : tick < inputs.size()  ? inputs[tick]
+                                   : opt_.autopilot        ? demo_autopilot(tick)
+                                                           : live(tick);
+  if (!opt_.record.empty()) recording_.inputs.push_back(in);
+  return in;
+}
+
+void SandboxApp::save_recording() {
+  if (opt_.record.empty()) return;
+  save_replay(recording_, opt_.record);
+  std::printf("recorded %zu ticks into %s\n", recording_.inputs.size(), opt_.record.c_str());
+}
+
+// After every tick: the state hash, recorded and compared with the replay's.
+void SandboxApp::after_tick() {
+  const StateHash h = game_->state_hash();
+  if (!opt_.record.empty()) recording_.hashes.push_back(h);
+  const uint64_t t = game_->ticks();
+  if (t == 0 || t > replay_.hashes.size()) return;
+  ++ticks_compared_;
+  if (divergence_) return;
+  divergence_ = compare_to_recording(replay_, t, h);
+  if (divergence_) std::printf("warning: replay '%s' %s\n", replay_path_.c_str(), divergence_->describe().c_str());
+}
+
+void SandboxApp::report_replay() {
+  if (ticks_compared_ && !divergence_)
+    std::printf("replay '%s': the state matched the recording at all %llu ticks\n", replay_path_.c_str(),
+                static_cast<unsigned long long>(ticks_compared_));
+}
+
+void SandboxApp::run_frame_jobs(const std::function<void()>& body) {
+  const jobs::JobStatus status = jobs_.run_main(body);
+  if (!status.ok()) throw std::runtime_error(std::string("frame job failed: ") + status.message);
+}
+
+// The keyboard and mouse, the overlay (F1) and the captured cursor (Tab), for the window loop.
+class WindowInput {
+ public:
+  WindowInput(GLFWwindow* glfw, bool captured) : glfw_(glfw), captured_(captured) {
+    if (captured_) glfwSetInputMode(glfw_, GLFW_CURSOR, GLFW_CURSOR_DISABLED);
+    glfwGetCursorPos(glfw_, &mouse_x_, &mouse_y_);
+  }
+  // Once per frame, after polling: toggles, and the mouse motion since the last frame.
+  void update(DebugOverlay* overlay) {
+    const bool f1 = key(GLFW_KEY_F1);
+    if (overlay && f1 && !f1_was_down_) overlay->set_visible(!overlay->visible());
+    f1_was_down_ = f1;
+    const bool tab = key(GLFW_KEY_TAB);
+    if (tab && !tab_was_down_) {
+      captured_ = !captured_;
+      glfwSetInputMode(glfw_, GLFW_CURSOR, captured_ ? GLFW_CURSOR_DISABLED : GLFW_CURSOR_NORMAL);
+    }
+    tab_was_down_ = tab;
+    double mx = 0.0, my = 0.0;
+    glfwGetCursorPos(glfw_, &mx, &my);
+    if (captured_) look_ += glm::vec2(float(mx - mouse_x_), float(mouse_y_ - my)) * 0.0025f;
+    mouse_x_ = mx;
+    mouse_y_ = my;
+  }
+  // A tick's input; the frame's mouse motion goes to its first tick.
+  gameplay::PlayerInput tick_input() {
+    gameplay::PlayerInput in;
+    if (!captured_) return in;
+    in.move = {float(key(GLFW_KEY_D)) - float(key(GLFW_KEY_A)), float(key(GLFW_KEY_W)) - float(key(GLFW_KEY_S))};
+    in.look_delta = look_;
+    look_ = glm::vec2(0.0f);
+    in.jump = key(GLFW_KEY_SPACE);
+    in.crouch = key(GLFW_KEY_LEFT_CONTROL) || key(GLFW_KEY_C);
+    in.fire = glfwGetMouseButton(glfw_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+    in.use = key(GLFW_KEY_E);
+    in.flashlight_toggle = key(GLFW_KEY_F);
+    return in;
+  }
+  bool key(int k) const { return glfwGetKey(glfw_, k) == GLFW_PRESS; }
+
+ private:
+  GLFWwindow* glfw_;
+  bool captured_;  // the mouse looks around; Tab frees it for the overlay
+  bool f1_was_down_ = false, tab_was_down_ = false;
+  double mouse_x_ = 0.0, mouse_y_ = 0.0;
+  glm::vec2 look_{0.0f};
+};
+
+int SandboxApp::run_windowed() {
+  render::Window& window = *window_;
+  render::DeferredRenderer& renderer = *renderer_;
+  std::unique_ptr<DebugOverlay> overlay;
+  if (!opt_.no_overlay)
+    overlay = std::make_unique<DebugOverlay>(ctx_, window.glfw(), window.format(), window.image_count());
+  WindowInput input(window.glfw(), opt_.window_frames == 0);
+  render::FrameStats stats;
+  auto last = Clock::now();
+  double frame_ms = 0.0;
+  render::FrameTicket in_flight;  // the frame the device may still be rendering
+  for (uint32_t drawn = 0; !window.should_close();) {
+    window.poll();
+    if (input.key(GLFW_KEY_ESCAPE)) window.request_close();
+    input.update(overlay.get());
+    if (window.minimized()) {
+      window.wait_events();
+      last = Clock::now();
+      continue;
+    }
+    const auto now = Clock::now();
+    const double frame_seconds =
+        opt_.speed * (opt_.window_frames ? 1.0 / opt_.fps : std::chrono::duration<double>(now - last).count());
+    frame_ms = std::chrono::duration<double, std::milli>(now - last).count();
+    last = now;
+    // --resize-test: grow the window a third of the way through, restore it at two thirds (the
+    // swapchain, the renderer's targets and the overlay's framebuffers are rebuilt twice).
+    if (opt_.resize_test && opt_.window_frames >= 3) {
+      const uint32_t big_w = opt_.width * 3 / 2, big_h = opt_.height * 3 / 2;
+      if (drawn == opt_.window_frames / 3 && window.width() == opt_.width) {
+        window.set_size(big_w, big_h);
+        std::printf("resized to %ux%u\n", big_w, big_h);
+      }
+      if (drawn == 2 * opt_.window_frames / 3 && window.width() != opt_.width) {
+        window.set_size(opt_.width, opt_.height);
+        std::printf("resized back to %ux%u\n", opt_.width, opt_.height);
+      }
+    }
+    const bool final_frame = opt_.window_frames && drawn + 1 >= opt_.window_frames;
+    if (final_frame && !opt_.screenshot.empty()) window.capture_next();
+    bool drew = false;
+    run_frame_jobs([&] {
+      if (drawn > 0)
+        game_->advance(frame_seconds, [&](uint64_t tick) { return input_at(tick, [&](uint64_t) { return input.tick_input(); }); });
+      game_->extract(float(window.width()) / float(window.height()), frame_);
+      if (overlay) {
+        OverlayModel model;
+        model.stats = &stats;
+        model.extraction = &game_->extraction_stats();
+        model.frame_ms = frame_ms;
+        model.ticks = game_->ticks();
+        // The first sun's shadow toggles (used at once: the pointers do not outlive the call).
+        game_->level().registry->view<gameplay::SunComponent>().each([&](gameplay::SunComponent& sun) {
+          if (model.sun_shadows) return;
+          model.sun_shadows = &sun.sun.cast_shadows;
+          model.stabilize_cascades = &sun.sun.cascades.stabilize;
+        });
+        overlay->build(renderer.settings(), model);
+      }
+      drew = window.draw([&](const render::ExternalTarget& target, uint32_t w, uint32_t h) {
+        renderer.resize(w, h);
+        render::ExternalTarget t = target;
+        if (overlay) t.overlay = overlay->recorder(target.view, w, h);
+        const render::FrameTicket ticket = renderer.submit_to(frame_, *gpu_scene_, t);
+        // The overlay shows the newest finished frame: the one before, while this one renders.
+        if (in_flight.serial) stats = renderer.finish(in_flight).stats;
+        in_flight = ticket;
+      });
+    });
+    if (drew) ++drawn;
+    if (final_frame && drew) {
+      if (!opt_.screenshot.empty()) {
+        render::write_image(window.last_capture(), opt_.screenshot);
+        std::printf("wrote %s (window %ux%u)\n", opt_.screenshot.c_str(), window.width(), window.height());
+      }
+      break;
+    }
+  }
+  renderer.wait_idle();
+  save_recording();
+  report_replay();
+  std::printf("window closed after %llu ticks (%ux%u)\n", static_cast<unsigned long long>(game_->ticks()),
+              window.width(), window.height());
+  return 0;
+}
+
+// With a replay (or the autopilot) and no --frames, the run covers all of it.
+uint32_t SandboxApp::headless_frames() const {
+  const uint64_t scripted_ticks = !replay_.inputs.empty() ? replay_.inputs.size() : opt_.autopilot ? kDemoTicks : 0;
+  const double ticks_per_frame = (1.0 / opt_.fps) / game_->tick_seconds();
+  const uint32_t frames = opt_.frames_given || scripted_ticks == 0
+                              ? opt_.frames
+                              : static_cast<uint32_t>(std::ceil(double(scripted_ticks) / ticks_per_frame)) + 1;
+  return std::max(frames, 1u);
+}
+
+// Frames in flight: frame i is simulated, extracted, recorded and submitted while the device
+// still renders frame i - 1, whose result (statistics, GPU times, its image when one is kept)
+// is taken after.
+int SandboxApp::run_headless() {
+  const std::filesystem::path out = std::filesystem::absolute(opt_.out_dir);
+  if (opt_.frame_every > 0) std::filesystem::create_directories(out / "frames");
+  render::DeferredRenderer& renderer = *renderer_;
+  const uint32_t total = headless_frames();
+  HeadlessRecord rec;
+  auto take = [&](render::FrameResult result, uint32_t index) {
+    rec.times.push_back(result.stats.frame_ms);
+    rec.pass_ms.resize(result.stats.passes.size());
+    for (std::size_t p = 0; p < result.stats.passes.size(); ++p) rec.pass_ms[p].push_back(result.stats.passes[p].gpu_ms);
+    if (opt_.frame_every > 0 && index % opt_.frame_every == 0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05u.png", index);
+      render::write_image(result.output, (out / "frames" / name).string());
+      ++rec.frames_written;
+    }
+    if (index + 1 == total) rec.final_image = std::move(result.output);
+    rec.last = std::move(result.stats);
+    if (opt_.soak_every > 0 && (index + 1) % opt_.soak_every == 0)
+      rec.soak.push_back(soak_sample(index + 1, rec.times, opt_.soak_every));
+  };
+  auto idle_input = [](uint64_t) { return gameplay::PlayerInput{}; };
+  std::optional<std::pair<render::FrameTicket, uint32_t>> previous;
+  auto last_done = Clock::now();
+  for (uint32_t i = 0; i < total; ++i) {
+    render::Capture capture;
+    // A soak captures every frame, so each slot's readback buffer exists from the start (the
+    // last frame's capture would otherwise show as one new buffer at the end).
+    capture.output = (opt_.frame_every > 0 && i % opt_.frame_every == 0) || i + 1 == total || opt_.soak_every > 0;
+    render::FrameTicket ticket;
+    run_frame_jobs([&] {
+      // Headless: a fixed frame time, so the run is the same on every machine.
+      if (i > 0) game_->advance(1.0 / opt_.fps, [&](uint64_t tick) { return input_at(tick, idle_input); });
+      game_->extract(float(opt_.width) / float(opt_.height), frame_);
+      ticket = renderer.submit(frame_, *gpu_scene_, capture);
+      if (previous) take(renderer.finish(previous->first), previous->second);
+    });
+    if (previous) {
+      rec.intervals.push_back(ms_since(last_done));
+      last_done = Clock::now();
+    }
+    previous = {ticket, i};
+  }
+  run_frame_jobs([&] { take(renderer.finish(previous->first), previous->second); });
+  rec.intervals.push_back(ms_since(last_done));
+  save_recording();
+  report_replay();
+  write_outputs(out, rec);
+  return 0;
+}
+
+// frame.png, summary.json, stats.json, frame.json, soak.json and the pass graph; then the lines
+// the run prints.
+void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessRecord& rec) {
+  const render::FrameStats& last = rec.last;
+  const std::string png = (out / "frame.png").string();
+  render::write_image(rec.final_image, png);
+  {
+    std::ofstream summary(out / "summary.json");
+    summary << "{\"frames\": " << rec.times.size() << ", \"ticks\": " << game_->ticks() << ", \"width\": " << opt_.width
+            << ", \"height\": " << opt_.height << ", \"frames_in_flight\": " << renderer_->frames_in_flight()
+            << ", \"frame_ms_median\": " << median(rec.times)
+            << ", \"frame_interval_ms_median\": " << median(rec.intervals) << ", \"pass_gpu_ms_median\": {";
+    for (std::size_t p = 0; p < last.passes.size(); ++p)
+      summary << (p ? ", " : "") << "\"" << last.passes[p].name << "\": " << median(rec.pass_ms[p]);
+    summary << "}}\n";
+  }
+  const gameplay::ExtractionStats& extraction = game_->extraction_stats();
+  std::ofstream(out / "stats.json") << "{\"ticks\": " << game_->ticks() << ", \"extraction\": {\"objects\": " << extraction.objects
+                                    << ", \"objects_culled\": " << extraction.objects_culled
+                                    << ", \"draw_parts\": " << extraction.draw_parts
+                                    << ", \"lights\": " << extraction.lights
+                                    << ", \"lights_culled\": " << extraction.lights_culled
+                                    << ", \"suns\": " << extraction.suns
+                                    << ", \"shadow_lists\": " << extraction.shadow_lists
+                                    << ", \"shadow_parts\": " << extraction.shadow_parts
+                                    << ", \"shadow_objects_culled\": " << extraction.shadow_objects_culled
+                                    << ", \"shadow_objects_small\": " << extraction.shadow_objects_small
+                                    << ", \"cascade_parts\": " << extraction.cascade_parts
+                                    << ", \"cascade_objects_culled\": " << extraction.cascade_objects_culled
+                                    << ", \"cascade_objects_small\": " << extraction.cascade_objects_small
+                                    << "},\n\"render\": " << render::stats_to_json(last) << "}\n";
+  std::ofstream(out / "frame.json") << render::frame_to_json(frame_);
+  if (opt_.soak_every > 0) {
+    std::ofstream file(out / "soak.json");
+    file << "{\"every\": " << opt_.soak_every << ", \"width\": " << opt_.width << ", \"height\": " << opt_.height
+         << ", \"samples\": [\n";
+    for (std::size_t i = 0; i < rec.soak.size(); ++i) file << (i ? ",\n" : "") << rec.soak[i];
+    file << "\n]}\n";
+  }
+  // The last frame's pass graph (Graphviz: `dot -Tsvg frame_graph.dot`), and where asked.
+  std::ofstream(out / "frame_graph.dot") << renderer_->frame_graph_dot();
+  if (!opt_.dump_graph.empty()) std::ofstream(opt_.dump_graph) << renderer_->frame_graph_dot();
+  std::printf("wrote %s, %u frames in %s (statistics: %s, summary: %s)\n", png.c_str(), rec.frames_written,
+              (out / "frames").c_str(), (out / "stats.json").c_str(), (out / "summary.json").c_str());
+  std::printf("objects %u (culled %u), lights %u (culled %u, lit nothing %u)\n", extraction.objects,
+              extraction.objects_culled, extraction.lights, extraction.lights_culled, last.lights_lit_nothing);
+  std::printf("frame time: median %.2f ms over %zu frames at %ux%u (GPU medians: ", median(rec.times), rec.times.size(),
+              opt_.width, opt_.height);
+  for (std::size_t i = 0; i < last.passes.size(); ++i)
+    std::printf("%s%s %.2f ms", i ? ", " : "", last.passes[i].name.c_str(), median(rec.pass_ms[i]));
+  std::printf("; %u draws, %llu triangles)\n", last.draws, static_cast<unsigned long long>(last.triangles));
+}
+
+}  // namespace
+
+int run_sandbox(const Options& opt) {
+  SandboxApp app(opt);
+  return app.run();
+}
+
+}  // namespace halogen::sandbox

@@ -1,0 +1,46 @@
+// The sandbox application behind halogen_sandbox (main.cpp parses the command line into
+// Options): the device, the renderer, the level and its inputs, then the frame loop in a window
+// or headless. Private to the executable.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "halogen/render/deferred_renderer.h"
+
+namespace halogen::sandbox {
+
+struct Options {
+  bool headless = false;
+  bool lenient = false;  // glTF: load what can be loaded instead of refusing invalid files
+  std::string out_dir = "out";
+  std::string device;
+  std::string scene;
+  uint32_t width = 1280;
+  uint32_t height = 720;
+  uint32_t frames = 5;
+  bool frames_given = false;
+  double fps = 30.0;
+  uint32_t window_frames = 0;  // 0: until closed
+  uint32_t frames_in_flight = 2;
+  bool loop_replay = false;  // start the replay's inputs again when they run out
+  uint32_t soak_every = 0;   // headless: sample memory, Vulkan objects and frame time every N frames
+  uint32_t frame_every = 0;    // headless: write every Nth frame to <out>/frames (0: only the last)
+  std::string screenshot;
+  bool no_overlay = false;
+  bool resize_test = false;
+  std::string replay;   // play this replay's inputs
+  std::string record;   // write the run's inputs here
+  bool autopilot = false;  // inputs from the demo autopilot (records the demo replay)
+  bool no_pipeline_cache = false;
+  bool validation = false;
+  std::string dump_graph;  // headless: the last frame's graph as Graphviz text
+  std::string view = "final";
+  render::LightingMethod lighting = render::LightingMethod::stencil_volumes;
+  double speed = 1.0;  // window mode: simulated seconds per real second
+};
+
+// Runs the sandbox; returns the process's exit code. Throws on errors the caller prints.
+int run_sandbox(const Options& opt);
+
+}  // namespace halogen::sandbox
