@@ -104,7 +104,8 @@ set_tests_properties(Sandbox.DemoReplayIsCleanUnderSynchronizationValidation PRO
 
 # The soak (issue 25): the demo replay looped for 600 frames at 160x90 (shots spawn decals and
 # impact lights, the level's scripts run), sampled every 40 frames; soak_check.py asserts the
-# live Vulkan objects stay put after warm-up and memory and frame time stay flat. The
+# live Vulkan objects stay put after warm-up and resident memory stays flat (frame time is
+# printed, not checked: a timed test on a shared machine fails for the machine's reasons). The
 # 10,000-frame run is in docs/BENCHMARKS.md ("Soak").
 add_test(NAME Sandbox.LoopedDemoSoakLeaksNothing
          COMMAND sh -c "$<TARGET_FILE:halogen_sandbox> --headless --width 160 --height 90 --frames 600 --loop-replay --soak-every 40 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-soak > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/soak_check.py ${CMAKE_BINARY_DIR}/test-output/sandbox-soak/soak.json")

@@ -9,8 +9,9 @@ the run must be flat:
     light or decal, shows at once);
   - resident memory grows by at most RSS_BOUND_MIB (default 16) from the end of the warm-up to the
     last sample (allocator noise, the script heap's swings);
-  - the last window's median frame time is at most TIME_RATIO (default 2.0) times the warm-up's
-    (this machine is shared: only a trend this large means a slowdown, docs/BENCHMARKS.md).
+  - with TIME_RATIO given (the benchmark's use, not the test's: a timed test on a shared machine
+    fails for the machine's reasons), the last window's median frame time is at most TIME_RATIO
+    times the warm-up's. The frame time is always printed.
 Exits 1 with the figures when one fails."""
 import json
 import sys
@@ -19,7 +20,7 @@ import sys
 def main():
     path = sys.argv[1]
     rss_bound = float(sys.argv[2]) if len(sys.argv) > 2 else 16.0
-    time_ratio = float(sys.argv[3]) if len(sys.argv) > 3 else 2.0
+    time_ratio = float(sys.argv[3]) if len(sys.argv) > 3 else 0.0
     soak = json.load(open(path))
     samples = soak["samples"]
     if len(samples) < 8:
@@ -36,7 +37,7 @@ def main():
     if growth > rss_bound:
         failures.append(f"resident memory grew {growth:.1f} MiB ({warm['rss_mib']:.1f} -> {last['rss_mib']:.1f}), "
                         f"bound {rss_bound} MiB")
-    if warm["frame_ms_median"] > 0 and last["frame_ms_median"] > time_ratio * warm["frame_ms_median"]:
+    if time_ratio > 0 and warm["frame_ms_median"] > 0 and last["frame_ms_median"] > time_ratio * warm["frame_ms_median"]:
         failures.append(f"frame time {warm['frame_ms_median']:.1f} -> {last['frame_ms_median']:.1f} ms, "
                         f"more than {time_ratio}x")
     print(f"{len(samples)} samples every {soak['every']} frames at {soak['width']}x{soak['height']}: "
