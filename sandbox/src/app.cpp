@@ -122,6 +122,7 @@ class SandboxApp {
   int run_headless();
   uint32_t headless_frames() const;
   void write_outputs(const std::filesystem::path& out, const HeadlessRecord& rec);
+  void write_soak(const std::filesystem::path& out, const HeadlessRecord& rec) const;
 
   const Options& opt_;
   const bool windowed_;
@@ -409,8 +410,10 @@ int SandboxApp::run_headless() {
     }
     if (index + 1 == total) rec.final_image = std::move(result.output);
     rec.last = std::move(result.stats);
-    if (opt_.soak_every > 0 && (index + 1) % opt_.soak_every == 0)
+    if (opt_.soak_every > 0 && (index + 1) % opt_.soak_every == 0) {
       rec.soak.push_back(soak_sample(index + 1, rec.times, opt_.soak_every));
+      write_soak(out, rec);  // after every sample: a long run that is stopped keeps what it measured
+    }
   };
   auto idle_input = [](uint64_t) { return gameplay::PlayerInput{}; };
   std::optional<std::pair<render::FrameTicket, uint32_t>> previous;
@@ -442,8 +445,16 @@ int SandboxApp::run_headless() {
   return 0;
 }
 
-// frame.png, summary.json, stats.json, frame.json, soak.json and the pass graph; then the lines
-// the run prints.
+void SandboxApp::write_soak(const std::filesystem::path& out, const HeadlessRecord& rec) const {
+  std::ofstream file(out / "soak.json");
+  file << "{\"every\": " << opt_.soak_every << ", \"width\": " << opt_.width << ", \"height\": " << opt_.height
+       << ", \"samples\": [\n";
+  for (std::size_t i = 0; i < rec.soak.size(); ++i) file << (i ? ",\n" : "") << rec.soak[i];
+  file << "\n]}\n";
+}
+
+// frame.png, summary.json, stats.json, frame.json and the pass graph; then the lines the run
+// prints.
 void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessRecord& rec) {
   const render::FrameStats& last = rec.last;
   const std::string png = (out / "frame.png").string();
@@ -474,13 +485,6 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
                                     << ", \"cascade_objects_small\": " << extraction.cascade_objects_small
                                     << "},\n\"render\": " << render::stats_to_json(last) << "}\n";
   std::ofstream(out / "frame.json") << render::frame_to_json(frame_);
-  if (opt_.soak_every > 0) {
-    std::ofstream file(out / "soak.json");
-    file << "{\"every\": " << opt_.soak_every << ", \"width\": " << opt_.width << ", \"height\": " << opt_.height
-         << ", \"samples\": [\n";
-    for (std::size_t i = 0; i < rec.soak.size(); ++i) file << (i ? ",\n" : "") << rec.soak[i];
-    file << "\n]}\n";
-  }
   // The last frame's pass graph (Graphviz: `dot -Tsvg frame_graph.dot`), and where asked.
   std::ofstream(out / "frame_graph.dot") << renderer_->frame_graph_dot();
   if (!opt_.dump_graph.empty()) std::ofstream(opt_.dump_graph) << renderer_->frame_graph_dot();
