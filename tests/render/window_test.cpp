@@ -17,16 +17,30 @@
 namespace halogen::render {
 namespace {
 
+// A context with a swapchain and the validation layer, a window and a renderer for it.
+struct WindowRig {
+  static ContextDesc desc() {
+    ContextDesc d;
+    d.validation = true;
+    d.instance_extensions = Window::required_instance_extensions();
+    d.swapchain = true;
+    return d;
+  }
+  WindowRig(const char* title, uint32_t w, uint32_t h)
+      : ctx(desc()), cache(ctx, ""), window(ctx, title, w, h),
+        renderer(ctx, cache, {window.width(), window.height(), window.format()}) {}
+  Context ctx;
+  PipelineCache cache;
+  Window window;
+  DeferredRenderer renderer;
+};
+
 TEST(Window, DrawsResizesMinimisesAndCloses) {
   if (!display_available()) GTEST_SKIP() << "no display (run under xvfb-run)";
-  ContextDesc desc;
-  desc.validation = true;
-  desc.instance_extensions = Window::required_instance_extensions();
-  desc.swapchain = true;
-  Context ctx(desc);
-  PipelineCache cache(ctx, "");
-  Window window(ctx, "halogen window test", 320, 240);
-  DeferredRenderer renderer(ctx, cache, {window.width(), window.height(), window.format()});
+  WindowRig rig("halogen window test", 320, 240);
+  Context& ctx = rig.ctx;
+  Window& window = rig.window;
+  DeferredRenderer& renderer = rig.renderer;
   const SceneAsset asset = load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
   const auto scene = renderer.upload(asset);
 
@@ -65,14 +79,10 @@ TEST(Window, DrawsResizesMinimisesAndCloses) {
 // prints how many frames were minimised: 0 there); with one, minimised frames draw nothing.
 TEST(Window, AThousandFramesOfResizingAndMinimisingLeakNothing) {
   if (!display_available()) GTEST_SKIP() << "no display (run under xvfb-run)";
-  ContextDesc desc;
-  desc.validation = true;
-  desc.instance_extensions = Window::required_instance_extensions();
-  desc.swapchain = true;
-  Context ctx(desc);
-  PipelineCache cache(ctx, "");
-  Window window(ctx, "halogen window soak", 160, 120);
-  DeferredRenderer renderer(ctx, cache, {window.width(), window.height(), window.format()});
+  WindowRig rig("halogen window soak", 160, 120);
+  Context& ctx = rig.ctx;
+  Window& window = rig.window;
+  DeferredRenderer& renderer = rig.renderer;
   SceneAsset asset;
   MaterialAsset grey;
   add_box(asset, glm::vec3(0.5f), glm::mat4(1.0f), add_material(asset, grey));
