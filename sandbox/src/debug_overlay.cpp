@@ -137,6 +137,20 @@ void DebugOverlay::build(render::RendererSettings& settings, const OverlayModel&
                 s.shadow_draws);
     ImGui::Text("sun cascades %u, cascade draws %u, sun-marked pixels %llu", s.cascades, s.cascade_draws,
                 static_cast<unsigned long long>(s.sun_marked_pixels));
+    if (s.observed) {  // what the device ran (pipeline statistics), beside what was recorded
+      uint64_t vertices = 0, fragments = 0, shadow_vertices = 0;
+      uint32_t ran_nothing = 0;
+      for (const render::LightStats& l : s.lights) {
+        vertices += l.shading_vertices;
+        fragments += l.shading_fragments;
+        shadow_vertices += l.shadow_vertices;
+        ran_nothing += l.queried && l.shading_vertices == 0 ? 1 : 0;
+      }
+      ImGui::Text("device ran: light shading %llu vertices, %llu fragments; %u lights none", (unsigned long long)vertices,
+                  (unsigned long long)fragments, ran_nothing);
+      ImGui::Text("device ran: shadow maps %llu vertices, cascades %llu vertices", (unsigned long long)shadow_vertices,
+                  (unsigned long long)s.cascade_vertices);
+    }
   }
   if (model.extraction && ImGui::CollapsingHeader("Culling", ImGuiTreeNodeFlags_DefaultOpen)) {
     const gameplay::ExtractionStats& e = *model.extraction;
