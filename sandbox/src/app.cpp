@@ -208,6 +208,10 @@ gameplay::PlayerInput SandboxApp::input_at(uint64_t tick,
                                            const std::function<gameplay::PlayerInput(uint64_t)>& live) {
   const std::vector<gameplay::PlayerInput>& inputs = replay_.inputs;
   const bool looped = opt_.loop_replay && !inputs.empty();
+  // Each loop starts where the replay did: the player back at the level's start (the rest of
+  // the level, its decals, lights and scripts, runs on).
+  const PlayerStart& start = game_->level().player;
+  if (looped && tick > 0 && tick % inputs.size() == 0 && start.enabled) game_->place_player(start.position, start.yaw, 0.0f);
   const gameplay::PlayerInput in = looped                  ? inputs[tick % inputs.size()]
                                    : tick < inputs.size()  ? inputs[tick]
                                    : opt_.autopilot        ? demo_autopilot(tick)

@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
   app.add_option("--frames-in-flight", opt.frames_in_flight,
                  "frames the CPU prepares while the device renders earlier ones (1: none)")
       ->check(CLI::Range(1u, halogen::render::kMaxFramesInFlight));
-  app.add_flag("--loop-replay", opt.loop_replay, "play the replay's inputs again from the start when they run out");
+  app.add_flag("--loop-replay", opt.loop_replay,
+               "play the replay's inputs again from the start when they run out, the player back at the level's start");
   app.add_option("--soak-every", opt.soak_every,
                  "headless: every N frames sample resident memory, live Vulkan objects and frame time into "
                  "<out>/soak.json (the soak test)");
