@@ -106,8 +106,16 @@ void count_hook(lua_State* L, lua_Debug* ar) {
     if (past_deadline(s)) {
       s.over_deadline = true;
     } else {
-      s.instructions += s.budget_step;
-      if (s.instructions < s.budget) return;
+      // The hook runs before instruction number `instructions` of the call (counted over the
+      // running thread's steps). It may run while that number is within the budget; near the
+      // end the step shrinks so that the last call lands on instruction budget + 1 exactly.
+      s.instructions += static_cast<std::uint64_t>(lua_gethookcount(L));
+      if (s.instructions <= s.budget) {
+        const std::uint64_t next = std::min(s.budget_step, s.budget - s.instructions + 1);
+        if (next != static_cast<std::uint64_t>(lua_gethookcount(L)))
+          lua_sethook(L, count_hook, LUA_MASKCOUNT, static_cast<int>(next));
+        return;
+      }
       s.over_budget = true;
     }
   }
@@ -401,7 +409,7 @@ CallResult open_state(Script& s) {
   s.memory = Memory{};
   s.memory.limit = s.host->config.memory_limit;
   s.budget = std::max<std::uint64_t>(s.host->config.instruction_budget, 1);
-  s.budget_step = std::min<std::uint64_t>(s.budget, 1000);
+  s.budget_step = s.host->config.count_every_instruction ? 1 : std::min<std::uint64_t>(s.budget, 1000);
   s.rng.seed(s.seed);
   s.timers.clear();
   s.next_timer = 1;

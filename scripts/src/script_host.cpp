@@ -429,7 +429,9 @@ void ScriptHost::clear_errors() { state_->errors.clear(); }
 
 std::vector<ScriptStatus> ScriptHost::scripts() const {
   std::vector<ScriptStatus> out;
-  for (const auto& [key, s] : state_->scripts) out.push_back(ScriptStatus{s->path, s->entity, s->enabled, s->loads});
+  for (const auto& [key, s] : state_->scripts)
+    out.push_back(ScriptStatus{s->path, s->entity, s->enabled, s->loads, s->instructions,
+                               s->L != nullptr ? s->memory.used : 0});
   return out;
 }
 

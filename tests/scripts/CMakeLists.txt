@@ -6,7 +6,8 @@ add_executable(scripts_tests
   reload_test.cpp
   timer_test.cpp
   examples_test.cpp
-  hostile_test.cpp)
+  hostile_test.cpp
+  limits_test.cpp)
 target_link_libraries(scripts_tests PRIVATE halogen::scripts halogen::gameplay GTest::gtest GTest::gtest_main)
 target_compile_definitions(scripts_tests PRIVATE HALOGEN_SCRIPTS_LUA_DIR="${PROJECT_SOURCE_DIR}/scripts/lua")
 # Suites named Hostile* (issue 25) carry the label scripts_hostile: `ctest -L hostile` and

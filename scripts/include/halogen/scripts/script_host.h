@@ -32,6 +32,10 @@ struct ScriptConfig {
   // Lua VM instructions one hook call (chunk, on_spawn, on_update, one on_event, one timer
   // callback) may run; counted in steps of min(1000, budget), across the script's coroutines.
   std::uint64_t instruction_budget = 1'000'000;
+  // Count every instruction (the count hook fires on each one) instead of in steps: the budget
+  // then holds to the instruction and ScriptStatus::instructions is exact. Several times slower;
+  // for tests and measurements (tests/scripts/limits_test.cpp calibrates scripts with it).
+  bool count_every_instruction = false;
   // Bytes one script's lua_State may hold (everything its allocator hands out).
   std::size_t memory_limit = std::size_t{8} << 20;
   // Wall-clock time one hook call may take, C functions and garbage collection included
@@ -80,6 +84,11 @@ struct ScriptStatus {
   ecs::Entity entity = ecs::null_entity;
   bool enabled = false;
   std::uint32_t loads = 0;  // successful loads (first load and reloads)
+  // Lua VM instructions the script's last hook call ran, as the budget counted them: in whole
+  // steps of min(1000, budget) (so up to one step short), exact with count_every_instruction.
+  std::uint64_t instructions = 0;
+  // Bytes its lua_State holds now, as the memory cap counts them (0 while disabled).
+  std::size_t memory_used = 0;
 };
 
 class ScriptHost {
