@@ -30,7 +30,23 @@ halogen_add_shaders(render_test_shaders OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders
 add_dependencies(render_tests render_test_shaders)
 # decal_set_test.cpp checks assets/decals/ against the generator's image code.
 target_link_libraries(render_tests PRIVATE halogen::decal_textures)
-gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS render)
+gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0" LABELS render)
+# The tests that compare against tests/golden (label `golden`, see tests/CMakeLists.txt).
+halogen_golden_tests(render_tests LABELS render TESTS
+  VulkanTest.GridOf64SmallPointLightsOverAFloorMatchesGolden
+  VulkanTest.GridOf64SmallPointLightsAt1280x720MatchesGolden
+  VulkanTest.FlightHelmetUnderPointSpotAndSunMatchesGolden
+  VulkanTest.CornellBoxLitByPointSpotAndSunMatchesGolden
+  VulkanTest.CameraInsideALightVolumeStillLightsTheScene
+  VulkanTest.FlightHelmetLitBySunMatchesGolden
+  VulkanTest.SpotLightCastsABoxShadowOntoTheFloorMatchingGolden
+  VulkanTest.ShadowFadesWithDistanceAtThreeDistancesMatchingGoldens
+  VulkanTest.CornellBoxSpotAndPointShadowsMatchGolden
+  VulkanTest.PointLightCastsCubeShadowsInTheSameMapMatchingGolden
+  VulkanTest.SunOverABoxFieldWithFourCascadesMatchesGoldens
+  VulkanTest.EachDecalKindOnAWallUnderAMovingLightMatchesGoldens
+  VulkanTest.WeaponPressedIntoAWallLitByFlashlightAndPointLightMatchesGolden)
 
 # Window mode needs a display: under ctest it runs inside xvfb-run (package xvfb).
 find_package(glfw3 REQUIRED)
@@ -41,11 +57,8 @@ add_test(NAME Window.DrawsResizesMinimisesAndCloses
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:window_test>)
 set_tests_properties(Window.DrawsResizesMinimisesAndCloses PROPERTIES LABELS render FAIL_REGULAR_EXPRESSION "SKIPPED|vulkan validation")
 
-# Frames must not depend on lavapipe's thread count: the light goldens again, single-threaded.
-add_test(NAME Render.GoldensHoldWithOneLavapipeThread
-         COMMAND render_tests --gtest_filter=*Golden*)
-set_tests_properties(Render.GoldensHoldWithOneLavapipeThread PROPERTIES
-  ENVIRONMENT "HALOGEN_VALIDATION=1;LP_NUM_THREADS=1" LABELS render)
+# Frames must not depend on lavapipe's thread count: Goldens.HoldWithOneLavapipeThread
+# (tests/CMakeLists.txt) reruns every test labelled `golden` with LP_NUM_THREADS=1.
 
 # Synchronization validation (the layer's hazard tracking; the barriers are the frame graph's):
 # the goldens and the frame graph's own tests, every hazard an error that fails the test.

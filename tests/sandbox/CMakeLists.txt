@@ -38,7 +38,7 @@ add_test(NAME Sandbox.EcsFrameLoopMatchesTheSmokeGolden
                  ${CMAKE_BINARY_DIR}/test-output/sandbox-ecs ${sandbox} --headless --frames 2 --width 640 --height 360
                  --scene ${PROJECT_SOURCE_DIR}/assets/gltf/FlightHelmet/FlightHelmet.gltf)
 set_tests_properties(Sandbox.EcsFrameLoopMatchesTheSmokeGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
-                     FAIL_REGULAR_EXPRESSION "vulkan validation")
+                     FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS golden RESOURCE_LOCK sandbox_golden_outputs)
 add_test(NAME Sandbox.UnknownDeviceInHalogenDeviceEnvIsAClearError
          COMMAND ${CMAKE_COMMAND} -E env HALOGEN_DEVICE=no-such-gpu
                  ${expect} "error: no Vulkan 1.3 device .*matches the name 'no-such-gpu'" ${sandbox} --headless)
@@ -62,7 +62,7 @@ add_test(NAME Sandbox.IndustrialLevelHeadlessMatchesGolden
                  ${CMAKE_BINARY_DIR}/test-output/sandbox-industrial ${sandbox} --headless --frames 10 --width 320 --height 180
                  --scene ${level})
 set_tests_properties(Sandbox.IndustrialLevelHeadlessMatchesGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
-                     FAIL_REGULAR_EXPRESSION "vulkan validation")
+                     FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS golden RESOURCE_LOCK sandbox_golden_outputs)
 # The same frames in a real window under Xvfb (overlay off so the image is comparable), resized
 # up and back on the way: the window's last image must match the headless golden; the window
 # then closes cleanly. A second run
@@ -72,6 +72,8 @@ add_test(NAME Sandbox.WindowModeDrawsTheHeadlessFramesAndClosesCleanly
                  ${PROJECT_SOURCE_DIR}/tests/golden/sandbox_industrial_320x180.png
                  ${CMAKE_BINARY_DIR}/test-output/sandbox-window.png ${sandbox} --validation --no-overlay
                  --window-frames 10 --resize-test --width 320 --height 180 --scene ${level})
+set_tests_properties(Sandbox.WindowModeDrawsTheHeadlessFramesAndClosesCleanly PROPERTIES
+                     LABELS golden RESOURCE_LOCK sandbox_golden_outputs)
 add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "window closed"
                  ${sandbox} --validation --window-frames 6 --resize-test --width 640 --height 360 --scene ${level})

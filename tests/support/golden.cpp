@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include <gtest/gtest.h>
+
 #include "halogen/render/vk_check.h"
 
 namespace halogen::testing {
@@ -27,6 +29,13 @@ std::string test_output_dir() { return HALOGEN_TEST_OUTPUT_DIR; }
 
 CompareReport check_golden(const std::string& name, const render::HostImage& rendered, const GoldenThresholds& t) {
   const std::string path = golden_dir() + "/" + name + ".png";
+  // ctest runs the binary's tests with HALOGEN_GOLDEN_LABEL=0 and the ones carrying the label
+  // `golden` with 1 (tests/CMakeLists.txt): a golden test without the label would be missed by
+  // the one-lavapipe-thread rerun and by tools/update-goldens.sh.
+  if (const char* label = std::getenv("HALOGEN_GOLDEN_LABEL"); label && std::string(label) == "0")
+    ADD_FAILURE() << "this test compares against the golden '" << name
+                  << "' but ctest did not label it `golden`: add its name to the halogen_golden_tests call of its "
+                     "binary (tests/<folder>/CMakeLists.txt)";
   if (update_requested()) {
     CompareReport r;
     std::string before = "new golden";
