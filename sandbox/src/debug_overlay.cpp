@@ -116,10 +116,17 @@ void DebugOverlay::build(render::RendererSettings& settings, const OverlayModel&
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
   impl_->built = true;
-  if (!visible_) {
-    ImGui::Render();
-    return;
-  }
+  if (visible_) build_overlay_window(settings, model);
+  ImGui::Render();
+}
+
+void build_overlay_window(render::RendererSettings& settings, const OverlayModel& model,
+                          std::map<std::string, OverlayItemRect>* where) {
+  auto note = [where](const char* label) {
+    if (!where) return;
+    const ImVec2 min = ImGui::GetItemRectMin(), max = ImGui::GetItemRectMax();
+    (*where)[label] = OverlayItemRect{min.x, min.y, max.x, max.y};
+  };
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowBgAlpha(0.8f);
   ImGui::Begin("Halogen (F1 hides)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
@@ -163,22 +170,29 @@ void DebugOverlay::build(render::RendererSettings& settings, const OverlayModel&
     int view = static_cast<int>(settings.view);
     for (int v = 0; v < static_cast<int>(render::GBufferView::count); ++v) {
       if (v % 4) ImGui::SameLine();
-      ImGui::RadioButton(render::gbuffer_view_name(static_cast<render::GBufferView>(v)), &view, v);
+      const char* label = render::gbuffer_view_name(static_cast<render::GBufferView>(v));
+      ImGui::RadioButton(label, &view, v);
+      note(label);
     }
     settings.view = static_cast<render::GBufferView>(view);
     int method = static_cast<int>(settings.lighting);
     for (int m = 0; m < static_cast<int>(render::LightingMethod::count); ++m) {
       if (m % 3) ImGui::SameLine();
-      ImGui::RadioButton(render::lighting_method_name(static_cast<render::LightingMethod>(m)), &method, m);
+      const char* label = render::lighting_method_name(static_cast<render::LightingMethod>(m));
+      ImGui::RadioButton(label, &method, m);
+      note(label);
     }
     settings.lighting = static_cast<render::LightingMethod>(method);
-    ImGui::Checkbox("conditional rendering (occlusion-query predicates)", &settings.conditional_rendering);
-    ImGui::Checkbox("sun stencil pre-pass", &settings.sun_stencil);
-    if (model.sun_shadows) ImGui::Checkbox("sun cascaded shadows", model.sun_shadows);
-    if (model.stabilize_cascades) ImGui::Checkbox("stabilised cascades", model.stabilize_cascades);
+    auto checkbox = [&](const char* label, bool* value) {
+      ImGui::Checkbox(label, value);
+      note(label);
+    };
+    checkbox("conditional rendering (occlusion-query predicates)", &settings.conditional_rendering);
+    checkbox("sun stencil pre-pass", &settings.sun_stencil);
+    if (model.sun_shadows) checkbox("sun cascaded shadows", model.sun_shadows);
+    if (model.stabilize_cascades) checkbox("stabilised cascades", model.stabilize_cascades);
   }
   ImGui::End();
-  ImGui::Render();
 }
 
 std::function<void(VkCommandBuffer)> DebugOverlay::recorder(VkImageView view, uint32_t w, uint32_t h) {

@@ -79,8 +79,11 @@ add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
                  ${sandbox} --validation --window-frames 6 --resize-test --width 640 --height 360 --scene ${level})
 
 # The game without rendering: the demo replay, determinism, replay files.
-add_executable(sandbox_tests game_test.cpp replay_test.cpp)
-target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing GTest::gtest_main)
+# overlay_test.cpp drives the debug overlay's window in a headless Dear ImGui context.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+add_executable(sandbox_tests game_test.cpp replay_test.cpp overlay_test.cpp)
+target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing PkgConfig::IMGUI GTest::gtest_main)
 target_compile_definitions(sandbox_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 # Suites named Hostile* (issue 25) carry the label sandbox_hostile (`-L hostile`, `-L sandbox`).
 gtest_discover_tests(sandbox_tests TEST_FILTER "-Hostile*" PROPERTIES LABELS sandbox)
@@ -112,3 +115,12 @@ set_tests_properties(Sandbox.DemoReplayIsCleanUnderSynchronizationValidation PRO
 add_test(NAME Sandbox.LoopedDemoSoakLeaksNothing
          COMMAND sh -c "$<TARGET_FILE:halogen_sandbox> --headless --width 160 --height 90 --frames 600 --loop-replay --soak-every 40 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-soak > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/soak_check.py ${CMAKE_BINARY_DIR}/test-output/sandbox-soak/soak.json")
 set_tests_properties(Sandbox.LoopedDemoSoakLeaksNothing PROPERTIES LABELS "sandbox;hostile" TIMEOUT 1200)
+
+# README's headless outputs: frame.json, stats.json, summary.json and frame.png of a run on the
+# helmet room, checked against each other and against the scene file (headless_outputs.py).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Sandbox.HeadlessOutputsDescribeTheFrameTheRunRendered
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/headless_outputs.py ${sandbox}
+                 ${PROJECT_SOURCE_DIR}/assets/scenes/helmet_room.json ${CMAKE_BINARY_DIR}/test-output/sandbox-outputs)
+set_tests_properties(Sandbox.HeadlessOutputsDescribeTheFrameTheRunRendered PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS sandbox)

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
+#include <string>
 
 #include "halogen/gameplay/extraction.h"
 #include "halogen/render/deferred_renderer.h"
@@ -28,6 +30,20 @@ struct OverlayModel {
   bool* stabilize_cascades = nullptr;  // the sun's CascadeSettings::stabilize
   bool* sun_shadows = nullptr;         // the sun's cast_shadows
 };
+
+// Where a toggle of the overlay's window was drawn, in ImGui's screen coordinates.
+struct OverlayItemRect {
+  float min_x = 0, min_y = 0, max_x = 0, max_y = 0;
+};
+
+// The overlay's window (statistics and every toggle), built with Dear ImGui into the current
+// ImGui context, between the caller's ImGui::NewFrame() and ImGui::Render(); the toggles write
+// `settings` and the model's pointers. DebugOverlay::build calls it with the GLFW window's
+// input; it needs no window or device, so tests drive it in a headless ImGui context with
+// input they make (tests/sandbox/overlay_test.cpp). `where`, when given, receives the rectangle
+// of each radio button and checkbox by its label.
+void build_overlay_window(render::RendererSettings& settings, const OverlayModel& model,
+                          std::map<std::string, OverlayItemRect>* where = nullptr);
 
 class DebugOverlay {
  public:
