@@ -7,7 +7,8 @@ add_executable(gameplay_tests
   skinned_extraction_test.cpp
   skinned_render_test.cpp
   skinning_test.cpp)
-target_link_libraries(gameplay_tests PRIVATE halogen::gameplay halogen::sandbox halogen::testing GTest::gtest_main)
+target_link_libraries(gameplay_tests PRIVATE halogen::gameplay halogen::sandbox halogen::testing halogen::testing_process
+                                             GTest::gtest_main)
 gtest_discover_tests(gameplay_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0" LABELS gameplay)
 halogen_golden_tests(gameplay_tests LABELS gameplay TESTS

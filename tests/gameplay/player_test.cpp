@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "halogen/gameplay/player.h"
+#include "halogen/testing/second_process.h"
 
 namespace halogen::gameplay {
 namespace {
@@ -114,7 +115,7 @@ TEST(Player, WalkingIntoWallsAtAnyAngleNeverEntersThemAndSlidesAlong) {
   add_aabb(w, {-20, 0, -5.2f}, {20, 3, -5}, 2);  // a wall across -Z, its face at z = -5
   w.build();
   for (int deg = 0; deg <= 85; deg += 5) {
-    SCOPED_TRACE(testing::Message() << deg << " degrees from the wall's normal");
+    SCOPED_TRACE(::testing::Message() << deg << " degrees from the wall's normal");
     PlayerController p;
     const float yaw = -static_cast<float>(deg) * kPi / 180.0f;  // turned right
     p.spawn({0.0f, 0.0f, -4.0f}, yaw);  // 0.65 m from touching the wall
@@ -465,19 +466,28 @@ uint64_t run_replay(const Replay& level, std::vector<PlayerState>* states, Repla
   return h;
 }
 
-TEST(Player, TwoRunsOfTheSameInputsAreBitIdentical) {
-  const Replay a, b;
-  ASSERT_EQ(a.world.bvh_hash(), b.world.bvh_hash());
-  std::vector<PlayerState> sa, sb;
+// The run again in a second process (another address-space layout and heap): the BVH, every
+// tick's position and velocity and the hash are the same to the bit.
+TEST(Player, TheSameInputsGiveBitIdenticalRunsInASecondProcess) {
+  const Replay a;
+  std::vector<PlayerState> sa;
   ReplayCounts counts;
   const uint64_t ha = run_replay(a, &sa, &counts);
-  const uint64_t hb = run_replay(b, &sb);
-  ASSERT_EQ(sa.size(), sb.size());
-  for (std::size_t i = 0; i < sa.size(); ++i) {
-    ASSERT_EQ(std::memcmp(&sa[i].position, &sb[i].position, sizeof(glm::vec3)), 0) << "tick " << i;
-    ASSERT_EQ(std::memcmp(&sa[i].velocity, &sb[i].velocity, sizeof(glm::vec3)), 0) << "tick " << i;
+  std::string bits;
+  auto append = [&bits](const void* p, std::size_t n) { bits.append(static_cast<const char*>(p), n); };
+  const uint64_t bvh = a.world.bvh_hash();
+  append(&bvh, sizeof bvh);
+  append(&ha, sizeof ha);
+  for (const PlayerState& s : sa) {
+    append(&s.position, sizeof s.position);
+    append(&s.velocity, sizeof s.velocity);
   }
-  EXPECT_EQ(ha, hb);
+  const std::string other = halogen::testing::result_of_a_second_process(bits);
+  ASSERT_EQ(other.size(), bits.size());
+  constexpr std::size_t kHead = 2 * sizeof(uint64_t), kTick = 2 * sizeof(glm::vec3);
+  EXPECT_EQ(other.substr(0, kHead), bits.substr(0, kHead)) << "the BVH or the hash differs";
+  for (std::size_t i = 0; i < sa.size(); ++i)
+    ASSERT_EQ(other.compare(kHead + i * kTick, kTick, bits, kHead + i * kTick, kTick), 0) << "tick " << i;
   // The walk went somewhere and did things: not stuck at the spawn.
   EXPECT_GE(counts.step_ups, 2);
   EXPECT_GE(counts.jumps, 10);

@@ -83,7 +83,8 @@ add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 add_executable(sandbox_tests game_test.cpp replay_test.cpp overlay_test.cpp)
-target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing PkgConfig::IMGUI GTest::gtest_main)
+target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing halogen::testing_process PkgConfig::IMGUI
+                                            GTest::gtest_main)
 target_compile_definitions(sandbox_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 # Suites named Hostile* (issue 25) carry the label sandbox_hostile (`-L hostile`, `-L sandbox`).
 gtest_discover_tests(sandbox_tests TEST_FILTER "-Hostile*" PROPERTIES LABELS sandbox)

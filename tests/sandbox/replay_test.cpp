@@ -14,6 +14,7 @@
 #include "halogen/sandbox/autopilot.h"
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/replay.h"
+#include "halogen/testing/second_process.h"
 #include "halogen/sandbox/replay_runner.h"
 #include "halogen/render/smoke_scene.h"
 #include "halogen/testing/golden.h"
@@ -237,8 +238,9 @@ TEST(ReplayDivergence, AnotherSeedDivergesAtTheFirstTickInTheLightsOnly) {
   EXPECT_EQ(run.hashes.back().parts[std::size_t(StatePart::player)], replay.hashes.back().parts[std::size_t(StatePart::player)]);
 }
 
-// Recording an autopilot twice gives the same bytes (the recorder is deterministic too).
-TEST(ReplayRecording, RecordingTheSameAutopilotTwiceGivesTheSameFile) {
+// Recording an autopilot with 1 worker, with 2, and with 2 in a second process gives the same
+// bytes (the recorder is deterministic too).
+TEST(ReplayRecording, RecordingTheSameAutopilotWithOneOrTwoWorkersOrInASecondProcessGivesTheSameFile) {
   const Autopilot* pilot = find_autopilot("stress");
   ASSERT_NE(pilot, nullptr);
   Autopilot shorter = *pilot;
@@ -246,10 +248,13 @@ TEST(ReplayRecording, RecordingTheSameAutopilotTwiceGivesTheSameFile) {
   shorter.markers.clear();
   std::string a, b;
   for (std::string* out : {&a, &b}) {
-    jobs::JobScheduler jobs(jobs::SchedulerConfig{});
+    jobs::SchedulerConfig config;
+    config.threads = out == &a ? 1 : 2;
+    jobs::JobScheduler jobs(config);
     ASSERT_TRUE(jobs.run_main([&] { *out = serialize_replay(record_autopilot(shorter, jobs)); }).ok());
   }
-  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, b) << "1 against 2 workers";
+  EXPECT_EQ(halogen::testing::result_of_a_second_process(b), b) << "a second process";
   const Replay r = parse_replay(a, "stress");
   EXPECT_EQ(r.inputs.size(), 240u);
   EXPECT_EQ(r.hashes.size(), 240u);

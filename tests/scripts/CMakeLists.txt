@@ -8,7 +8,8 @@ add_executable(scripts_tests
   examples_test.cpp
   hostile_test.cpp
   limits_test.cpp)
-target_link_libraries(scripts_tests PRIVATE halogen::scripts halogen::gameplay GTest::gtest GTest::gtest_main)
+target_link_libraries(scripts_tests PRIVATE halogen::scripts halogen::gameplay halogen::testing_process GTest::gtest
+                                            GTest::gtest_main)
 target_compile_definitions(scripts_tests PRIVATE HALOGEN_SCRIPTS_LUA_DIR="${PROJECT_SOURCE_DIR}/scripts/lua")
 # Suites named Hostile* (issue 25) carry the label scripts_hostile: `ctest -L hostile` and
 # `ctest -L scripts` both select them (a list of labels does not survive gtest discovery).

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "halogen/testing/second_process.h"
 #include "script_world.h"
 
 namespace halogen::scripts {
@@ -123,12 +124,14 @@ std::vector<float> flicker_trace(std::uint64_t seed, int ticks) {
   return trace;
 }
 
-TEST(ScriptDeterminism, TwoRunsWithTheSameSeedGiveIdenticalLightValues) {
+// The same seed in a second process (another address-space layout, clock and heap: what Lua
+// seeds its string hashes from) gives the same light values to the bit.
+TEST(ScriptDeterminism, TheSameSeedGivesIdenticalLightValuesInASecondProcess) {
   const std::vector<float> a = flicker_trace(42, 200);
-  const std::vector<float> b = flicker_trace(42, 200);
+  const std::string bits(reinterpret_cast<const char*>(a.data()), a.size() * sizeof(float));
+  EXPECT_EQ(halogen::testing::result_of_a_second_process(bits), bits) << "the trace differs in a second process";
   const std::vector<float> other = flicker_trace(43, 200);
   ASSERT_EQ(a.size(), 200u * 16u);
-  EXPECT_EQ(a, b);
   EXPECT_NE(a, other);
   // Each light has its own sequence (the seed mixes in the entity).
   std::vector<float> first, second;

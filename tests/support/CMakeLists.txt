@@ -13,3 +13,10 @@ target_compile_definitions(halogen_testing PRIVATE
 add_executable(golden_compare_test golden_compare_test.cpp)
 target_link_libraries(golden_compare_test PRIVATE halogen::testing GTest::gtest_main)
 gtest_discover_tests(golden_compare_test)
+
+# Determinism across processes (second_process.h): CPU only, so the script and gameplay suites
+# can link it without Vulkan.
+add_library(halogen_testing_process second_process.cpp)
+add_library(halogen::testing_process ALIAS halogen_testing_process)
+target_include_directories(halogen_testing_process PUBLIC include)
+target_link_libraries(halogen_testing_process PUBLIC GTest::gtest)
