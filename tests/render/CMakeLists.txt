@@ -12,6 +12,7 @@ add_executable(render_tests
   frames_in_flight_test.cpp
   image_error_test.cpp
   lights_test.cpp
+  light_claims_test.cpp
   lighting_methods_test.cpp
   scene_description_test.cpp
   shadow_test.cpp
