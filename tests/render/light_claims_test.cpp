@@ -7,7 +7,11 @@
 //   straddling the far plane lights the floor in front of the plane exactly as a full-screen
 //   pass per light does (no volume, no stencil);
 // - lights that light nothing add nothing: a light floating in front of a wall, touching no
-//   surface, and one behind the wall leave every pixel as it was without them.
+//   surface, and one behind the wall leave every pixel as it was without them;
+// - the sun ("The shadow fades out over the last tenth of the shadow distance"): the fraction of
+//   the sun a long wall's shadow lets through, pixel by pixel along the shadow, is 0 before
+//   0.9 x the shadow distance, rises linearly to 1 at it, and is 1 beyond.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -16,6 +20,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include "halogen/render/cascades.h"
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
@@ -160,6 +165,63 @@ TEST_F(VulkanTest, LightsThatTouchNoVisibleSurfaceLeaveEveryPixelAsItWas) {
   const HostImage with = fx.renderer.read_output();
   const auto r = testing::compare_images(with, without, {0.0f, 0.0f, 0.0f});
   EXPECT_TRUE(r.passed) << r.message;
+}
+
+// A wall 6 m high along the view's depth throws a 6 m wide shadow band on the floor, seen from
+// above so that view depths 29 to 49 m cross the image; the shadow distance is 40 m.
+TEST_F(VulkanTest, TheSunsShadowFadesOutOverTheLastTenthOfTheShadowDistance) {
+  Fixture fx(context());
+  SceneAsset asset;
+  MaterialAsset grey;
+  grey.base_color = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
+  grey.roughness = 0.9f;
+  const uint32_t m = add_material(asset, grey);
+  add_plane(asset, 160.0f, glm::mat4(1.0f), m);
+  add_box(asset, {0.1f, 3.0f, 60.0f}, glm::translate(glm::mat4(1.0f), {0.0f, 3.0f, -40.0f}), m);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_for(asset, *scene, {-3.0f, 30.0f, -20.0f}, {-3.0f, 0.0f, -45.0f}, 120.0f);
+  DirectionalLight sun;
+  sun.direction = glm::normalize(glm::vec3(-1.0f, -1.0f, 0.0f));  // shadow towards -x, as wide as the wall is high
+  sun.intensity = 1.0f;
+  sun.cascades.shadow_distance = 40.0f;
+  f.suns.push_back(sun);
+  fx.renderer.render(f, *scene);
+  const HostImage unshadowed = fx.renderer.read_gbuffer(0);
+  f.suns[0].cast_shadows = true;
+  f.sun_shadow = compute_sun_shadow(f.view, f.suns[0], 0, glm::dvec3(0.0));
+  for (uint32_t c = 0; c < f.sun_shadow.count; ++c) f.sun_shadow.parts[c] = f.opaque;
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  ASSERT_EQ(stats.cascades, 4u);
+  const float end = f.sun_shadow.split_far[f.sun_shadow.count - 1];
+  EXPECT_FLOAT_EQ(end, 40.0f);
+  const HostImage shadowed = fx.renderer.read_gbuffer(0);
+  const std::vector<float> depth = fx.renderer.read_depth();
+  int before = 0, ramp = 0, beyond = 0;
+  for (uint32_t y = 0; y < kH; ++y)
+    for (uint32_t x = 0; x < kW; ++x) {
+      const auto p = world_at(depth, f.view, x, y);
+      if (!p || p->y > 0.01f || p->x < -5.0f || p->x > -1.0f) continue;  // the floor inside the band
+      const std::size_t i = (std::size_t(y) * kW + x) * 4 + 3;             // RT0 A: the irradiance
+      const double lit = std::to_integer<int>(unshadowed.pixels[i]), got = std::to_integer<int>(shadowed.pixels[i]);
+      ASSERT_GT(lit, 50.0);
+      const double through = got / lit;
+      const double v = -(f.view.view * glm::vec4(*p, 1.0f)).z;
+      const double documented = std::clamp((v - 0.9 * end) / (0.1 * end), 0.0, 1.0);
+      if (v < 0.9 * end - 1.0) {
+        ++before;
+        ASSERT_LT(through, 0.03) << "view depth " << v << " m: the shadow already fades";
+      } else if (v > 0.9 * end + 0.3 && v < end - 0.3) {
+        ++ramp;
+        ASSERT_NEAR(through, documented, 0.08) << "view depth " << v << " m";
+      } else if (v > end + 0.5) {
+        ++beyond;
+        ASSERT_GT(through, 0.97) << "view depth " << v << " m: shadow beyond the shadow distance";
+      }
+    }
+  std::printf("band pixels: %d before the fade, %d in it, %d beyond the shadow distance\n", before, ramp, beyond);
+  EXPECT_GT(before, 500);
+  EXPECT_GT(ramp, 200);
+  EXPECT_GT(beyond, 500);
 }
 
 }  // namespace
