@@ -79,16 +79,21 @@ add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
                  ${sandbox} --validation --window-frames 6 --resize-test --width 640 --height 360 --scene ${level})
 
 # The game without rendering: the demo replay, determinism, replay files.
-# overlay_test.cpp drives the debug overlay's window in a headless Dear ImGui context.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-add_executable(sandbox_tests game_test.cpp replay_test.cpp overlay_test.cpp)
-target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing halogen::testing_process PkgConfig::IMGUI
-                                            GTest::gtest_main)
+add_executable(sandbox_tests game_test.cpp replay_test.cpp)
+target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing halogen::testing_process GTest::gtest_main)
 target_compile_definitions(sandbox_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 # Suites named Hostile* (issue 25) carry the label sandbox_hostile (`-L hostile`, `-L sandbox`).
 gtest_discover_tests(sandbox_tests TEST_FILTER "-Hostile*" PROPERTIES LABELS sandbox)
 gtest_discover_tests(sandbox_tests TEST_FILTER "Hostile*" PROPERTIES LABELS sandbox_hostile)
+
+# The debug overlay's toggles, driven in a headless Dear ImGui context, change what the next
+# frame records (overlay_test.cpp). A binary of its own: it renders on the device, and
+# tools/sanitize.sh runs sandbox_tests under LeakSanitizer, which lavapipe's module fails.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+add_executable(sandbox_overlay_tests overlay_test.cpp)
+target_link_libraries(sandbox_overlay_tests PRIVATE halogen::sandbox halogen::testing PkgConfig::IMGUI GTest::gtest_main)
+gtest_discover_tests(sandbox_overlay_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS sandbox)
 
 # A replay played in a window drives the same simulation as headless: after 60 frames at 30 fps
 # (118 ticks) its state hash has matched the recording at every tick.
