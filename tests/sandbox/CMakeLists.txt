@@ -38,7 +38,7 @@ add_test(NAME Sandbox.EcsFrameLoopMatchesTheSmokeGolden
                  ${CMAKE_BINARY_DIR}/test-output/sandbox-ecs ${sandbox} --headless --frames 2 --width 640 --height 360
                  --scene ${PROJECT_SOURCE_DIR}/assets/gltf/FlightHelmet/FlightHelmet.gltf)
 set_tests_properties(Sandbox.EcsFrameLoopMatchesTheSmokeGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
-                     FAIL_REGULAR_EXPRESSION "vulkan validation")
+                     FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS golden RESOURCE_LOCK sandbox_golden_outputs)
 add_test(NAME Sandbox.UnknownDeviceInHalogenDeviceEnvIsAClearError
          COMMAND ${CMAKE_COMMAND} -E env HALOGEN_DEVICE=no-such-gpu
                  ${expect} "error: no Vulkan 1.3 device .*matches the name 'no-such-gpu'" ${sandbox} --headless)
@@ -62,7 +62,7 @@ add_test(NAME Sandbox.IndustrialLevelHeadlessMatchesGolden
                  ${CMAKE_BINARY_DIR}/test-output/sandbox-industrial ${sandbox} --headless --frames 10 --width 320 --height 180
                  --scene ${level})
 set_tests_properties(Sandbox.IndustrialLevelHeadlessMatchesGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
-                     FAIL_REGULAR_EXPRESSION "vulkan validation")
+                     FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS golden RESOURCE_LOCK sandbox_golden_outputs)
 # The same frames in a real window under Xvfb (overlay off so the image is comparable), resized
 # up and back on the way: the window's last image must match the headless golden; the window
 # then closes cleanly. A second run
@@ -72,17 +72,28 @@ add_test(NAME Sandbox.WindowModeDrawsTheHeadlessFramesAndClosesCleanly
                  ${PROJECT_SOURCE_DIR}/tests/golden/sandbox_industrial_320x180.png
                  ${CMAKE_BINARY_DIR}/test-output/sandbox-window.png ${sandbox} --validation --no-overlay
                  --window-frames 10 --resize-test --width 320 --height 180 --scene ${level})
+set_tests_properties(Sandbox.WindowModeDrawsTheHeadlessFramesAndClosesCleanly PROPERTIES
+                     LABELS golden RESOURCE_LOCK sandbox_golden_outputs)
 add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "window closed"
                  ${sandbox} --validation --window-frames 6 --resize-test --width 640 --height 360 --scene ${level})
 
 # The game without rendering: the demo replay, determinism, replay files.
 add_executable(sandbox_tests game_test.cpp replay_test.cpp)
-target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing GTest::gtest_main)
+target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing halogen::testing_process GTest::gtest_main)
 target_compile_definitions(sandbox_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 # Suites named Hostile* (issue 25) carry the label sandbox_hostile (`-L hostile`, `-L sandbox`).
 gtest_discover_tests(sandbox_tests TEST_FILTER "-Hostile*" PROPERTIES LABELS sandbox)
 gtest_discover_tests(sandbox_tests TEST_FILTER "Hostile*" PROPERTIES LABELS sandbox_hostile)
+
+# The debug overlay's toggles, driven in a headless Dear ImGui context, change what the next
+# frame records (overlay_test.cpp). A binary of its own: it renders on the device, and
+# tools/sanitize.sh runs sandbox_tests under LeakSanitizer, which lavapipe's module fails.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+add_executable(sandbox_overlay_tests overlay_test.cpp)
+target_link_libraries(sandbox_overlay_tests PRIVATE halogen::sandbox halogen::testing PkgConfig::IMGUI GTest::gtest_main)
+gtest_discover_tests(sandbox_overlay_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS sandbox)
 
 # A replay played in a window drives the same simulation as headless: after 60 frames at 30 fps
 # (118 ticks) its state hash has matched the recording at every tick.
@@ -110,3 +121,12 @@ set_tests_properties(Sandbox.DemoReplayIsCleanUnderSynchronizationValidation PRO
 add_test(NAME Sandbox.LoopedDemoSoakLeaksNothing
          COMMAND sh -c "$<TARGET_FILE:halogen_sandbox> --headless --width 160 --height 90 --frames 600 --loop-replay --soak-every 40 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-soak > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/soak_check.py ${CMAKE_BINARY_DIR}/test-output/sandbox-soak/soak.json")
 set_tests_properties(Sandbox.LoopedDemoSoakLeaksNothing PROPERTIES LABELS "sandbox;hostile" TIMEOUT 1200)
+
+# README's headless outputs: frame.json, stats.json, summary.json and frame.png of a run on the
+# helmet room, checked against each other and against the scene file (headless_outputs.py).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Sandbox.HeadlessOutputsDescribeTheFrameTheRunRendered
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/headless_outputs.py ${sandbox}
+                 ${PROJECT_SOURCE_DIR}/assets/scenes/helmet_room.json ${CMAKE_BINARY_DIR}/test-output/sandbox-outputs)
+set_tests_properties(Sandbox.HeadlessOutputsDescribeTheFrameTheRunRendered PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS sandbox)
