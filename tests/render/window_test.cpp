@@ -38,9 +38,7 @@ struct WindowRig {
 TEST(Window, DrawsResizesMinimisesAndCloses) {
   if (!display_available()) GTEST_SKIP() << "no display (run under xvfb-run)";
   WindowRig rig("halogen window test", 320, 240);
-  Context& ctx = rig.ctx;
-  Window& window = rig.window;
-  DeferredRenderer& renderer = rig.renderer;
+  auto& [ctx, cache, window, renderer] = rig;
   const SceneAsset asset = load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
   const auto scene = renderer.upload(asset);
 
@@ -80,9 +78,7 @@ TEST(Window, DrawsResizesMinimisesAndCloses) {
 TEST(Window, AThousandFramesOfResizingAndMinimisingLeakNothing) {
   if (!display_available()) GTEST_SKIP() << "no display (run under xvfb-run)";
   WindowRig rig("halogen window soak", 160, 120);
-  Context& ctx = rig.ctx;
-  Window& window = rig.window;
-  DeferredRenderer& renderer = rig.renderer;
+  auto& [ctx, cache, window, renderer] = rig;
   SceneAsset asset;
   MaterialAsset grey;
   add_box(asset, glm::vec3(0.5f), glm::mat4(1.0f), add_material(asset, grey));
