@@ -82,7 +82,7 @@ class StencilVolumes : public LocalLighting {
     Buffer predicates;  // one uint32 per light: its query result, read by conditional rendering
     bool ran_query = false;
     bool conditional = false;  // the shading was predicated on the queries
-    OwnedQueryPool statistics;  // pipeline statistics: [2i] light i's shading, [2i + 1] its shadow map
+    OwnedQueryPool statistics;  // pipeline statistics: [i] light i's shading, [capacity + i] its shadow map
     bool observed = false;      // the lighting pass recorded them this frame
   };
   PerFrame<PerFrameData> per_frame_{core_.slot};

@@ -111,7 +111,8 @@ void StencilVolumes::prepare() {
     VkBufferUsageFlags usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     if (core_.ctx.info().conditional_rendering) usage |= VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT;
     pf.predicates = Buffer(core_.ctx, sizeof(uint32_t) * pf.capacity, usage, false);
-    // Per light: its shading draws' invocations, then its shadow map's.
+    // Light i's shading draws' invocations at [i], its shadow map's at [capacity + i]: the
+    // shading counts, every light's, read back in one call.
     if (core_.observes())
       pf.statistics = core_.make_query_pool(VK_QUERY_TYPE_PIPELINE_STATISTICS, 2 * pf.capacity, Core::kObservedStatistics);
   }
@@ -123,7 +124,10 @@ void StencilVolumes::reset_queries(VkCommandBuffer cmd) const {
   const auto lights = static_cast<uint32_t>(core_.frame.desc->lights.size());
   if (lights == 0) return;
   vkCmdResetQueryPool(cmd, per_frame_->occlusion, 0, lights);
-  if (per_frame_->statistics) vkCmdResetQueryPool(cmd, per_frame_->statistics, 0, 2 * lights);
+  if (per_frame_->statistics) {
+    vkCmdResetQueryPool(cmd, per_frame_->statistics, 0, lights);
+    vkCmdResetQueryPool(cmd, per_frame_->statistics, per_frame_->capacity, lights);
+  }
 }
 
 bool StencilVolumes::conditional() const {
@@ -213,9 +217,9 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
     predicate.offset = sizeof(uint32_t) * i;
     if (ld.shadow >= 0) {  // "If light contributes to screen: render shadow map", then shade
       vkCmdEndRendering(cmd);
-      if (statistics) vkCmdBeginQuery(cmd, statistics, 2 * i + 1, 0);
+      if (statistics) vkCmdBeginQuery(cmd, statistics, per_frame_->capacity + i, 0);
       shadows_.render_list(cmd, ld.shadow, predicated ? &predicate : nullptr);
-      if (statistics) vkCmdEndQuery(cmd, statistics, 2 * i + 1);
+      if (statistics) vkCmdEndQuery(cmd, statistics, per_frame_->capacity + i);
       attachment_barrier(cmd);  // RT0 and stencil stored before the shadow map, loaded now
       core_.begin_lighting(cmd, false);
       set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
@@ -223,7 +227,7 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
       stats.shadow_maps += 1;
     }
     clear_stencil_on_wrap(cmd, i, f.w, f.h);
-    if (statistics) vkCmdBeginQuery(cmd, statistics, 2 * i, 0);
+    if (statistics) vkCmdBeginQuery(cmd, statistics, i, 0);
     if (predicated) core_.ctx.cmd_begin_conditional_rendering(cmd, &predicate);
     vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
     if (ld.mode == VolumeMode::marked) {
@@ -233,7 +237,7 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shade_[int(ld.mode)]);
     volumes_.draw(cmd, ld);
     if (predicated) core_.ctx.cmd_end_conditional_rendering(cmd);
-    if (statistics) vkCmdEndQuery(cmd, statistics, 2 * i);
+    if (statistics) vkCmdEndQuery(cmd, statistics, i);
     if (const int32_t wl = list_.weapon_index[i]; wl >= 0) {  // the same light over the weapon
       const LightDraw& wd = list_.weapon_draws[wl];
       set_viewport(cmd, f.w, f.h, DepthRange::weapon, core_.reversed_z);
@@ -264,13 +268,14 @@ void StencilVolumes::read_results(FrameStats& stats) {
   if (!pf.observed) return;
   // What the device ran: each light's shading, and its shadow map where it has one.
   stats.observed = true;
-  // (One at a time: a light without a shadow map never began its second query.)
-  for (uint32_t i = 0; i < stats.lights.size(); ++i) {
+  const auto n = static_cast<uint32_t>(stats.lights.size());
+  const std::vector<std::array<uint64_t, 2>> shading = core_.read_statistics(pf.statistics, 0, n);
+  for (uint32_t i = 0; i < n; ++i) {
     LightStats& ls = stats.lights[i];
-    const std::array<uint64_t, 2> shading = core_.read_statistics(pf.statistics, 2 * i, 1)[0];
-    ls.shading_vertices = shading[0];
-    ls.shading_fragments = shading[1];
-    if (ls.shadowed) ls.shadow_vertices = core_.read_statistics(pf.statistics, 2 * i + 1, 1)[0][0];
+    ls.shading_vertices = shading[i][0];
+    ls.shading_fragments = shading[i][1];
+    // One at a time: a light without a shadow map never began its query.
+    if (ls.shadowed) ls.shadow_vertices = core_.read_statistics(pf.statistics, pf.capacity + i, 1)[0][0];
   }
 }
 
