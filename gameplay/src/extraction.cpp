@@ -97,6 +97,8 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   draw_ctx.eye = glm::vec3(camera_world[3]);
   draw_ctx.proj_scale_y = std::abs(frame.view.proj[1][1]);
   draw_ctx.pass = render::kDrawPassMain;
+  draw_ctx.lod_bias =
+      settings_.lod_bias * (camera.pixel_height > 0.0f ? camera.pixel_height / render::kLodReferenceHeight : 1.0f);
 
   // 1. gather (the weapon view-model apart: it has its own pass)
   objects_.clear();
@@ -204,9 +206,12 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   // 3. build the display list, one chunk per job, concatenated in chunk order
   frame.opaque.clear();
   uint32_t unused_culled = 0, unused_small = 0;  // objects_culled is counted from object_visible_
+  lod_main_.resize(n);
   build_display_list(
       scheduler, trees, draw_ctx, [&](std::size_t i) { return object_visible_[i] ? kDrawn : kCulled; },
-      /*casters_only=*/false, frame.opaque, unused_culled, unused_small, "display list");
+      /*casters_only=*/false, frame.opaque, unused_culled, unused_small, "display list",
+      camera.lod_hysteresis ? lod_main_.data() : nullptr);
+  for (std::size_t i = 0; i < n; ++i) stats.lod_coarser_objects += object_visible_[i] && lod_main_[i] > 1 ? 1 : 0;
   frame.lights.clear();
   for (std::size_t i = 0; i < lights_.size(); ++i)
     if (light_visible_[i]) frame.lights.push_back(lights_[i]);
@@ -270,7 +275,7 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   for (std::size_t s = 0; s < frame.suns.size(); ++s) {
     if (!frame.suns[s].cast_shadows) continue;
     frame.sun_shadow = render::compute_sun_shadow(frame.view, frame.suns[s], static_cast<uint32_t>(s), origin);
-    for (uint32_t c = 0; c < frame.sun_shadow.count; ++c) build_cascade_list(scheduler, trees, draw_ctx, c, frame, stats);
+    for (uint32_t c = 0; c < frame.sun_shadow.count; ++c) build_cascade_list(scheduler, trees, draw_ctx, c, camera.lod_hysteresis, frame, stats);
     break;
   }
 
@@ -291,7 +296,7 @@ template <class Classify>
 void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                                         const render::DrawContext& lod_ctx, const Classify& classify,
                                         bool casters_only, std::vector<render::DrawPart>& out, uint32_t& culled,
-                                        uint32_t& small, const char* step) {
+                                        uint32_t& small, const char* step, uint8_t* lod_memory) {
   const std::size_t n = objects_.size();
   keep_.resize(n);
   const std::size_t chunks = jobs::chunk_count(0, n, settings_.grain);
@@ -306,7 +311,8 @@ void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span
                                if (keep != kDrawn) continue;
                                const std::size_t first = chunk.size();
                                render::evaluate_draw_tree(trees[objects_[i].tree], placed_[2 * i],
-                                                          placed_[2 * i + 1], lod_ctx, chunk);
+                                                          placed_[2 * i + 1], lod_ctx, chunk,
+                                                          lod_memory ? lod_memory + i : nullptr);
                                use_skinned_vertices(objects_[i], chunk, first);
                                for (std::size_t p = first; p < chunk.size(); ++p) chunk[p].flags |= objects_[i].flags;
                                if (!casters_only) continue;
@@ -342,6 +348,7 @@ void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<
   shadow_ctx.eye = light.position;
   shadow_ctx.proj_scale_y = 1.0f / std::tan(0.5f * (cube ? render::point_shadow_fov() : render::spot_shadow_fov(light)));
   shadow_ctx.pass = render::kDrawPassShadow;
+  shadow_ctx.lod_bias = settings_.lod_bias;
   const float min_size = settings_.shadow_min_object_size;
 
   build_display_list(
@@ -362,16 +369,22 @@ void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<
 }
 
 void FrameExtractor::build_cascade_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
-                                        const render::DrawContext& screen, uint32_t cascade,
+                                        const render::DrawContext& screen, uint32_t cascade, bool hysteresis,
                                         render::FrameDescription& frame, ExtractionStats& stats) {
   render::SunShadow& sun = frame.sun_shadow;
   const glm::mat4& view_proj = sun.view_proj[cascade];
   const float map_size = sun.texel_world[cascade] * float(render::kCascadeSize);  // world units across
-  render::DrawContext lod_ctx = screen;  // LODs as on screen, parts for the shadow pass
+  // LODs by the cascade's own texels: a level is good where its error spans at most the pixel
+  // error in texels, as a screen's pixels (the thresholds assume kLodReferenceHeight of them).
+  render::DrawContext lod_ctx = screen;
   lod_ctx.pass = render::kDrawPassShadow;
+  lod_ctx.ortho_extent = map_size;
+  lod_ctx.lod_bias = settings_.lod_bias * float(render::kCascadeSize) / render::kLodReferenceHeight;
   const float min_size = settings_.shadow_min_object_size;
   std::vector<render::DrawPart>& parts = sun.parts[cascade];
   parts.clear();
+  std::vector<uint8_t>& memory = lod_cascade_[cascade];
+  memory.resize(objects_.size());
   build_display_list(
       scheduler, trees, lod_ctx,
       [&](std::size_t i) {
@@ -380,7 +393,9 @@ void FrameExtractor::build_cascade_list(jobs::JobScheduler& scheduler, std::span
         const bool small = 2.0f * s.w / map_size < min_size && render::screen_size(s, screen) < min_size;
         return small ? kSmall : kDrawn;
       },
-      /*casters_only=*/true, parts, stats.cascade_objects_culled, stats.cascade_objects_small, "cascade culling");
+      /*casters_only=*/true, parts, stats.cascade_objects_culled, stats.cascade_objects_small, "cascade culling",
+      hysteresis ? memory.data() : nullptr);
+  for (std::size_t i = 0; i < memory.size(); ++i) stats.cascade_lod_coarser_objects += keep_[i] == kDrawn && memory[i] > 1 ? 1 : 0;
   stats.cascade_parts += static_cast<uint32_t>(parts.size());
 }
 

@@ -195,10 +195,16 @@ SandboxApp::SandboxApp(const Options& opt)
   recording_.settings = simulation_settings(recording_.tick_seconds);
   gpu_scene_ = renderer_->upload(level.asset);
   if (!level.decals.kinds.empty()) renderer_->set_decals(level.decals);
-  std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms\n", context_ms_,
-              t_pipeline_ms, opt.no_pipeline_cache ? "off" : cache_.path().c_str(), cache_.loaded_bytes(),
-              ms_since(t_load));
+  std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms (of it LODs "
+              "%.0f ms)\n",
+              context_ms_, t_pipeline_ms, opt.no_pipeline_cache ? "off" : cache_.path().c_str(), cache_.loaded_bytes(),
+              ms_since(t_load), level.lod_build_ms);
   game_ = std::make_unique<Game>(std::move(level), jobs_);
+  {
+    gameplay::ExtractionSettings extraction;
+    extraction.lod_bias = opt.lod_bias;
+    game_->set_extraction_settings(extraction);
+  }
   game_->set_after_tick([this] { after_tick(); });
 }
 
@@ -341,7 +347,7 @@ int SandboxApp::run_windowed() {
     run_frame_jobs([&] {
       if (drawn > 0)
         game_->advance(frame_seconds, [&](uint64_t tick) { return input_at(tick, [&](uint64_t) { return input.tick_input(); }); });
-      game_->extract(float(window.width()) / float(window.height()), frame_);
+      game_->extract(float(window.width()) / float(window.height()), frame_, float(window.height()));
       if (overlay) {
         OverlayModel model;
         model.stats = &stats;
@@ -431,7 +437,7 @@ int SandboxApp::run_headless() {
     run_frame_jobs([&] {
       // Headless: a fixed frame time, so the run is the same on every machine.
       if (i > 0) game_->advance(1.0 / opt_.fps, [&](uint64_t tick) { return input_at(tick, idle_input); });
-      game_->extract(float(opt_.width) / float(opt_.height), frame_);
+      game_->extract(float(opt_.width) / float(opt_.height), frame_, float(opt_.height));
       ticket = renderer.submit(frame_, *gpu_scene_, capture);
       if (previous) take(renderer.finish(previous->first), previous->second);
     });
@@ -471,6 +477,21 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
             << ", \"frame_interval_ms_median\": " << median(rec.intervals) << ", \"pass_gpu_ms_median\": {";
     for (std::size_t p = 0; p < last.passes.size(); ++p)
       summary << (p ? ", " : "") << "\"" << last.passes[p].name << "\": " << median(rec.pass_ms[p]);
+    // Per frame, in order (the frame benchmark's percentiles and its plot over the replay).
+    auto list = [&](const std::vector<double>& v) {
+      summary << "[";
+      for (std::size_t i = 0; i < v.size(); ++i) summary << (i ? ", " : "") << v[i];
+      summary << "]";
+    };
+    summary << "}, \"lod_bias\": " << opt_.lod_bias << ", \"frame_ms\": ";
+    list(rec.times);
+    summary << ", \"frame_interval_ms\": ";
+    list(rec.intervals);
+    summary << ", \"pass_gpu_ms\": {";
+    for (std::size_t p = 0; p < last.passes.size(); ++p) {
+      summary << (p ? ", " : "") << "\"" << last.passes[p].name << "\": ";
+      list(rec.pass_ms[p]);
+    }
     summary << "}}\n";
   }
   const gameplay::ExtractionStats& extraction = game_->extraction_stats();
@@ -487,6 +508,8 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
                                     << ", \"cascade_parts\": " << extraction.cascade_parts
                                     << ", \"cascade_objects_culled\": " << extraction.cascade_objects_culled
                                     << ", \"cascade_objects_small\": " << extraction.cascade_objects_small
+                                    << ", \"lod_coarser_objects\": " << extraction.lod_coarser_objects
+                                    << ", \"cascade_lod_coarser_objects\": " << extraction.cascade_lod_coarser_objects
                                     << "},\n\"render\": " << render::stats_to_json(last) << "}\n";
   std::ofstream(out / "frame.json") << render::frame_to_json(frame_);
   // The last frame's pass graph (Graphviz: `dot -Tsvg frame_graph.dot`), and where asked.

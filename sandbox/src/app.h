@@ -38,6 +38,10 @@ struct Options {
   std::string view = "final";
   render::LightingMethod lighting = render::LightingMethod::stencil_volumes;
   double speed = 1.0;  // window mode: simulated seconds per real second
+  // Multiplies every view's LOD bias (gameplay::ExtractionSettings::lod_bias): 1 draws each mesh
+  // at the coarsest level within a pixel of the full one; a huge bias (1e6) draws every mesh at
+  // full detail, as before LODs (the frame benchmark's baseline).
+  float lod_bias = 1.0f;
 };
 
 // Runs the sandbox; returns the process's exit code. Throws on errors the caller prints.

@@ -172,8 +172,9 @@ void Game::tick(const gameplay::PlayerInput& input) {
   if (after_tick_) after_tick_();
 }
 
-void Game::extract(float aspect, render::FrameDescription& frame) {
+void Game::extract(float aspect, render::FrameDescription& frame, float pixel_height) {
   gameplay::CameraView camera = level_.camera;
+  camera.pixel_height = pixel_height;
   if (level_.player.enabled)
     camera.world = gameplay::interpolate_eye_transform(player_.previous_state(), player_.state(), clock_.alpha());
   camera.aspect = aspect;
@@ -184,8 +185,10 @@ void Game::extract(float aspect, render::FrameDescription& frame) {
   extract_from(camera, frame);
 }
 
-void Game::extract_tick(float aspect, render::FrameDescription& frame) {
+void Game::extract_tick(float aspect, render::FrameDescription& frame, float pixel_height) {
   gameplay::CameraView camera = level_.camera;
+  camera.pixel_height = pixel_height;
+  camera.lod_hysteresis = false;  // the frame depends on its tick alone
   camera.aspect = aspect;
   camera.tick_alpha = 1.0f;
   if (level_.player.enabled) {

@@ -2,6 +2,7 @@
 #include "halogen/sandbox/level.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
@@ -89,7 +90,10 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   Level level;
   level.source = scene.source;
   level.asset = scene.asset;
-  for (uint32_t m = 0; m < level.asset.meshes.size(); ++m) level.trees.push_back(render::single_mesh_tree(level.asset, m));
+  // Tree m draws mesh m (MeshRenderer::draw_tree = the instance's mesh); LOD levels are added at
+  // the end, once the authored geometry is complete.
+  const uint32_t loaded_meshes = static_cast<uint32_t>(level.asset.meshes.size());
+  for (uint32_t m = 0; m < loaded_meshes; ++m) level.trees.push_back(render::single_mesh_tree(level.asset, m));
   ecs::Registry& r = *level.registry;
   const std::filesystem::path dir = std::filesystem::path(scene.source).parent_path();
   level.script_root = dir.string();
@@ -174,6 +178,12 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     level.weapon_tree = static_cast<uint32_t>(level.trees.size());
     level.trees.push_back(render::single_mesh_tree(level.asset, mesh));
   }
+  // glTF meshes get LOD levels (meshes of their own, appended to the asset); boxes are below
+  // build_lod_tree's triangle minimum and stay single.
+  level.authored_indices = level.asset.indices.size();
+  const auto lod_start = std::chrono::steady_clock::now();
+  for (uint32_t m = 0; m < loaded_meshes; ++m) level.trees[m] = render::build_lod_tree(level.asset, m);
+  level.lod_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - lod_start).count();
   for (const render::DirectionalLight& sun : scene.suns)
     r.emplace<gameplay::SunComponent>(r.create(), gameplay::SunComponent{sun, true});
   if (scene.sky.enabled) r.emplace<gameplay::SkyComponent>(r.create(), gameplay::SkyComponent{scene.sky, true});

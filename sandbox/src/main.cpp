@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
                  "window mode: simulated time per real time (a replay at 0.25 is slow motion; the simulation "
                  "still runs at most 8 ticks per frame)")
       ->check(CLI::Range(0.01, 100.0));
+  app.add_option("--lod-bias", opt.lod_bias,
+                 "multiplies the LOD bias of every view: 1 (default) draws each mesh at the coarsest level within a "
+                 "pixel of the full one, 1e6 draws every mesh at full detail")
+      ->check(CLI::Range(0.01f, 1e9f));
   using halogen::render::LightingMethod;
   std::map<std::string, LightingMethod> methods;
   for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m)

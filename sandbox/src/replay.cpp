@@ -390,7 +390,9 @@ uint64_t level_content_hash(const Level& level) {
   for (const std::string& s : scripts) file(level.script_root.empty() || s.starts_with("/") ? s : level.script_root + "/" + s);
   const render::SceneAsset& a = level.asset;
   for (const render::Vertex& v : a.vertices) XXH3_64bits_update(&state, &v.position, sizeof v.position);
-  XXH3_64bits_update(&state, a.indices.data(), a.indices.size() * sizeof(uint32_t));
+  // The authored geometry only: LOD levels are derived from it (and may change with the LOD
+  // settings without changing what a replay simulates).
+  XXH3_64bits_update(&state, a.indices.data(), std::min(a.indices.size(), level.authored_indices) * sizeof(uint32_t));
   for (const render::InstanceAsset& i : a.instances) {
     XXH3_64bits_update(&state, &i.mesh, sizeof i.mesh);
     XXH3_64bits_update(&state, &i.world, sizeof i.world);

@@ -179,7 +179,7 @@ RunResult run(const std::string& replay_path, const CheckSettings& settings, con
         const ReplayMarker& m = replay.markers[next];
         if (!(m.checks & halogen::sandbox::kCheckFrame)) continue;
         const auto t0 = Clock::now();
-        game.extract_tick(aspect, frame);
+        game.extract_tick(aspect, frame, float(settings.height));
         halogen::render::Capture capture;
         capture.output = true;
         const halogen::render::FrameTicket ticket = renderer->submit(frame, *scene, capture);

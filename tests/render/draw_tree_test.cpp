@@ -1,4 +1,6 @@
 // Culling kernels and DrawTree evaluation (LOD by screen size, pass filters).
+#include <algorithm>
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
@@ -62,6 +64,131 @@ TEST(DrawTree, LodNodePicksCoarserLevelsAsTheObjectShrinksOnScreen) {
   EXPECT_LT(far, mid);
   EXPECT_GT(far, 0u);
   EXPECT_EQ(triangles_at(500.0f), 0u);  // below the last threshold: not drawn at all
+}
+
+// The FlightHelmet's mesh with the most triangles, loaded once.
+SceneAsset helmet(uint32_t& mesh) {
+  SceneAsset asset = load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  mesh = 0;
+  for (uint32_t m = 0; m < asset.meshes.size(); ++m)
+    if (asset.meshes[m].primitives[0].index_count > asset.meshes[mesh].primitives[0].index_count) mesh = m;
+  return asset;
+}
+
+uint32_t triangles_of(const SceneAsset& asset, const std::vector<DrawPart>& parts) {
+  const std::vector<uint32_t> offsets = primitive_offsets(asset);
+  uint32_t tris = 0;
+  for (const DrawPart& p : parts)
+    for (uint32_t m = 0; m + 1 < offsets.size(); ++m)
+      if (p.primitive >= offsets[m] && p.primitive < offsets[m + 1])
+        tris += asset.meshes[m].primitives[p.primitive - offsets[m]].index_count / 3;
+  return tris;
+}
+
+TEST(BuildLodTree, LevelsHalveTheTrianglesAndTheirThresholdsFollowFromTheirErrors) {
+  uint32_t mesh = 0;
+  SceneAsset asset = helmet(mesh);
+  std::vector<LodLevel> levels;
+  const LodSettings settings;
+  const DrawTree tree = build_lod_tree(asset, mesh, settings, &levels);
+  ASSERT_GE(levels.size(), 3u);
+  ASSERT_EQ(tree.lod_min_screen.size(), levels.size());
+  const float radius = 0.5f * glm::length(tree.bounds_max - tree.bounds_min);
+  for (std::size_t i = 1; i < levels.size(); ++i) {
+    EXPECT_LE(float(levels[i].triangles), 0.85f * float(levels[i - 1].triangles)) << "level " << i;
+    EXPECT_GE(levels[i].error, levels[i - 1].error) << "level " << i;
+    EXPECT_GT(levels[i].error, 0.0f) << "level " << i;
+    // Drawn from min_screen[i - 1] down: there its error spans pixel_error pixels of the view.
+    const float pixels = levels[i].error * levels[i - 1].min_screen * kLodReferenceHeight / (2.0f * radius);
+    EXPECT_NEAR(pixels, settings.pixel_error, 1e-3f) << "level " << i;
+    EXPECT_LT(tree.lod_min_screen[i], tree.lod_min_screen[i - 1]) << "level " << i;
+  }
+  EXPECT_EQ(tree.lod_min_screen.back(), 0.0f);  // the coarsest level is drawn at any size
+}
+
+TEST(BuildLodTree, NoDrawnLevelMovesASurfaceByMoreThanThePixelErrorAtAnyDistance) {
+  uint32_t mesh = 0;
+  SceneAsset asset = helmet(mesh);
+  std::vector<LodLevel> levels;
+  const DrawTree tree = build_lod_tree(asset, mesh, {}, &levels);
+  const float proj_scale_y = 1.0f / std::tan(0.5f);
+  uint32_t last = UINT32_MAX, coarser_seen = 0;
+  for (float d = 0.5f; d < 200.0f; d *= 1.1f) {
+    DrawContext ctx;
+    ctx.eye = glm::vec3(0.0f, 0.0f, d) + 0.5f * (tree.bounds_min + tree.bounds_max);
+    ctx.proj_scale_y = proj_scale_y;
+    std::vector<DrawPart> parts;
+    evaluate_draw_tree(tree, glm::mat4(1.0f), glm::mat4(1.0f), ctx, parts);
+    const uint32_t tris = triangles_of(asset, parts);
+    EXPECT_LE(tris, last) << "farther, never more triangles (d = " << d << ")";
+    last = tris;
+    const auto level = std::find_if(levels.begin(), levels.end(), [&](const LodLevel& l) { return l.triangles == tris; });
+    ASSERT_NE(level, levels.end()) << "d = " << d;
+    // The error's projection on a kLodReferenceHeight-pixel view, from the geometry alone.
+    const float pixels = level->error * proj_scale_y * kLodReferenceHeight / (2.0f * d);
+    EXPECT_LE(pixels, LodSettings{}.pixel_error * 1.001f) << "d = " << d;
+    coarser_seen += level != levels.begin() ? 1 : 0;
+  }
+  EXPECT_EQ(last, levels.back().triangles);  // far away: the coarsest
+  EXPECT_GT(coarser_seen, 0u);
+}
+
+TEST(BuildLodTree, HysteresisKeepsALevelNearItsThresholdAndLetsGoBeyondTheBand) {
+  uint32_t mesh = 0;
+  SceneAsset asset = helmet(mesh);
+  std::vector<LodLevel> levels;
+  const DrawTree tree = build_lod_tree(asset, mesh, {}, &levels);
+  ASSERT_GE(tree.lod_min_screen.size(), 3u);
+  // Level 1 spans [min_screen[1], min_screen[0]): wide enough for the band to be tested inside it.
+  ASSERT_LT(tree.lod_min_screen[1], 0.8f * tree.lod_min_screen[0]);
+  const glm::vec3 centre = 0.5f * (tree.bounds_min + tree.bounds_max);
+  const float radius = 0.5f * glm::length(tree.bounds_max - tree.bounds_min);
+  const float t = tree.lod_min_screen[0];  // level 0 above it, level 1 below
+  DrawContext ctx;
+  ctx.proj_scale_y = 100.0f * t;  // a narrow view: the eye stays outside the bounds
+  // The distance at which the object's screen size is `size` (screen_size = r * scale / d).
+  auto pick_at = [&](float size, uint8_t* memory) {
+    ctx.eye = centre + glm::vec3(0.0f, 0.0f, radius * ctx.proj_scale_y / size);
+    std::vector<DrawPart> parts;
+    evaluate_draw_tree(tree, glm::mat4(1.0f), glm::mat4(1.0f), ctx, parts, memory);
+    return triangles_of(asset, parts);
+  };
+  const uint32_t fine = levels[0].triangles, coarse = levels[1].triangles;
+  EXPECT_EQ(pick_at(1.05f * t, nullptr), fine);
+  EXPECT_EQ(pick_at(0.95f * t, nullptr), coarse) << "without a memory: no hysteresis";
+  uint8_t memory = 0;
+  EXPECT_EQ(pick_at(1.05f * t, &memory), fine);
+  EXPECT_EQ(memory, 1);
+  EXPECT_EQ(pick_at(0.95f * t, &memory), fine) << "inside the band: kept";
+  EXPECT_EQ(pick_at(0.85f * t, &memory), coarse) << "beyond the band: let go";
+  EXPECT_EQ(memory, 2);
+  EXPECT_EQ(pick_at(1.05f * t, &memory), coarse) << "inside the band from below: kept";
+  EXPECT_EQ(pick_at(1.15f * t, &memory), fine);
+}
+
+TEST(BuildLodTree, SmallAndSkinnedMeshesGetOneLevel) {
+  SceneAsset boxes;
+  const uint32_t box = add_box(boxes, glm::vec3(1.0f), glm::mat4(1.0f), add_material(boxes, MaterialAsset{}));
+  std::vector<LodLevel> levels;
+  EXPECT_EQ(build_lod_tree(boxes, box, {}, &levels).nodes.size(), 2u);  // the lod node and one level
+  EXPECT_EQ(levels.size(), 1u);
+  SceneAsset fox = load_gltf(render::asset_path("gltf/Fox/Fox.glb"));
+  LodSettings any_size;
+  any_size.min_triangles = 1;
+  const std::size_t meshes = fox.meshes.size();
+  build_lod_tree(fox, 0, any_size, &levels);
+  EXPECT_EQ(levels.size(), 1u);
+  EXPECT_EQ(fox.meshes.size(), meshes);
+}
+
+TEST(DrawTree, AnOrthographicViewSizesObjectsByItsExtentWhateverTheDistance) {
+  DrawContext ctx;
+  ctx.ortho_extent = 20.0f;
+  ctx.eye = glm::vec3(0.0f, 0.0f, 5.0f);
+  const float near_size = screen_size(glm::vec4(0.0f, 0.0f, 0.0f, 1.0f), ctx);
+  ctx.eye = glm::vec3(0.0f, 0.0f, 500.0f);
+  EXPECT_FLOAT_EQ(screen_size(glm::vec4(0.0f, 0.0f, 0.0f, 1.0f), ctx), near_size);
+  EXPECT_FLOAT_EQ(near_size, 0.1f);  // a 2 m diameter over 20 m
 }
 
 TEST(DrawTree, PassFilterDrawsAProxyOnlyInShadowPasses) {

@@ -31,14 +31,24 @@ add_test(NAME Sandbox.MissingSceneFileIsAClearError
                  --scene /nonexistent.gltf)
 
 # The sandbox's frame loop (ECS systems -> extraction jobs -> renderer) must draw exactly what
-# the hand-built smoke frame draws.
+# the hand-built smoke frame draws: at full detail (--lod-bias 1e6), as the smoke frame is.
 find_program(IDIFF idiff REQUIRED)
 add_test(NAME Sandbox.EcsFrameLoopMatchesTheSmokeGolden
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/matches_golden.sh ${PROJECT_SOURCE_DIR}/tests/golden/flighthelmet_sun.png
                  ${CMAKE_BINARY_DIR}/test-output/sandbox-ecs ${sandbox} --headless --frames 2 --width 640 --height 360
-                 --scene ${PROJECT_SOURCE_DIR}/assets/gltf/FlightHelmet/FlightHelmet.gltf)
+                 --scene ${PROJECT_SOURCE_DIR}/assets/gltf/FlightHelmet/FlightHelmet.gltf --lod-bias 1e6)
 set_tests_properties(Sandbox.EcsFrameLoopMatchesTheSmokeGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS golden RESOURCE_LOCK sandbox_golden_outputs)
+# With its LODs (the default), the FlightHelmet filling most of the view: fewer triangles, and
+# the image within a mean FLIP of 0.003 of full detail (docs/BENCHMARKS.md "LODs": 0.0014
+# measured; 1-pixel LODs were 0.015).
+add_test(NAME Sandbox.LodsDrawFewerTrianglesAndKeepTheSmokeSceneWithinAFlipBound
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lod_within_flip.sh $<TARGET_FILE:halogen_flip>
+                 ${PROJECT_SOURCE_DIR}/tests/golden/flighthelmet_sun.png 0.003 ${CMAKE_BINARY_DIR}/test-output/sandbox-lods
+                 ${sandbox} --headless --frames 2 --width 640 --height 360
+                 --scene ${PROJECT_SOURCE_DIR}/assets/gltf/FlightHelmet/FlightHelmet.gltf)
+set_tests_properties(Sandbox.LodsDrawFewerTrianglesAndKeepTheSmokeSceneWithinAFlipBound PROPERTIES
+                     ENVIRONMENT "HALOGEN_VALIDATION=1" FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS "sandbox;lod")
 add_test(NAME Sandbox.UnknownDeviceInHalogenDeviceEnvIsAClearError
          COMMAND ${CMAKE_COMMAND} -E env HALOGEN_DEVICE=no-such-gpu
                  ${expect} "error: no Vulkan 1.3 device .*matches the name 'no-such-gpu'" ${sandbox} --headless)

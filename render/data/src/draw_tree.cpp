@@ -12,13 +12,14 @@
 namespace halogen::render {
 
 float screen_size(const glm::vec4& sphere, const DrawContext& ctx) {
+  if (ctx.ortho_extent > 0.0f) return 2.0f * sphere.w / ctx.ortho_extent;
   const float d = glm::length(glm::vec3(sphere) - ctx.eye);
   if (d <= sphere.w) return 1e9f;  // the eye is inside the bounds
   return sphere.w * ctx.proj_scale_y / d;  // diameter / screen height = r * cot(fov/2) / d
 }
 
 void evaluate_draw_tree(const DrawTree& tree, const glm::mat4& world, const glm::mat4& prev_world,
-                        const DrawContext& ctx, std::vector<DrawPart>& out) {
+                        const DrawContext& ctx, std::vector<DrawPart>& out, uint8_t* lod_memory) {
   if (tree.nodes.empty()) return;
   float size = -1.0f;  // computed on the first lod node
   uint32_t stack[32];
@@ -35,12 +36,26 @@ void evaluate_draw_tree(const DrawTree& tree, const glm::mat4& world, const glm:
         break;
       case DrawNodeKind::lod: {
         if (size < 0.0f) size = screen_size(bounding_sphere(tree.bounds_min, tree.bounds_max, world), ctx) * ctx.lod_bias;
-        for (uint32_t c = node.first; c < node.first + node.count; ++c) {
-          if (size >= tree.lod_min_screen[c]) {
-            if (depth < 32) stack[depth++] = tree.children[c];
+        uint32_t pick = node.count;  // none: smaller than the last threshold
+        for (uint32_t c = 0; c < node.count; ++c) {
+          if (size >= tree.lod_min_screen[node.first + c]) {
+            pick = c;
             break;
           }
         }
+        if (lod_memory) {
+          // Last frame's level stays while the size is within the hysteresis band around its
+          // own range [min_screen[prev], min_screen[prev - 1]).
+          const uint32_t prev = uint32_t(*lod_memory) - 1u;
+          if (*lod_memory != 0 && prev < node.count) {
+            const float lo = tree.lod_min_screen[node.first + prev] * (1.0f - ctx.lod_hysteresis);
+            const float hi = prev == 0 ? INFINITY : tree.lod_min_screen[node.first + prev - 1] * (1.0f + ctx.lod_hysteresis);
+            if (size >= lo && size < hi) pick = prev;
+          }
+          *lod_memory = pick < node.count && pick < 255 ? uint8_t(pick + 1) : 0;
+          lod_memory = nullptr;  // the first lod node's pick only
+        }
+        if (pick < node.count && depth < 32) stack[depth++] = tree.children[node.first + pick];
         break;
       }
       case DrawNodeKind::pass_filter:
@@ -119,34 +134,34 @@ DrawTree single_mesh_tree(const SceneAsset& asset, uint32_t mesh) {
   return tree;
 }
 
-DrawTree make_lod_tree(SceneAsset& asset, uint32_t mesh, const std::vector<float>& ratios,
-                       const std::vector<float>& min_screen) {
-  if (min_screen.size() != ratios.size() + 1)
-    throw Error("make_lod_tree: one screen-size threshold per level (original + " + std::to_string(ratios.size()) +
-                ") is required");
-  std::vector<uint32_t> levels = {mesh};
-  for (float ratio : ratios) {
-    MeshAsset lod;
-    lod.name = asset.meshes.at(mesh).name + ".lod" + std::to_string(levels.size());
-    for (const PrimitiveAsset& p : asset.meshes.at(mesh).primitives) {
-      // meshoptimizer works on the primitive's own vertex range.
-      const Vertex* verts = asset.vertices.data() + p.vertex_offset;
-      uint32_t max_index = 0;
-      for (uint32_t i = 0; i < p.index_count; ++i) max_index = std::max(max_index, asset.indices[p.first_index + i]);
-      const std::size_t vertex_count = p.index_count ? max_index + 1 : 0;
-      std::vector<uint32_t> simplified(p.index_count);
-      const std::size_t target = std::max<std::size_t>(3, std::size_t(float(p.index_count) * ratio) / 3 * 3);
-      const std::size_t n = meshopt_simplify(simplified.data(), asset.indices.data() + p.first_index, p.index_count,
-                                             &verts->position.x, vertex_count, sizeof(Vertex), target, 0.05f, 0, nullptr);
-      PrimitiveAsset q = p;
-      q.first_index = static_cast<uint32_t>(asset.indices.size());
-      q.index_count = static_cast<uint32_t>(n);
-      asset.indices.insert(asset.indices.end(), simplified.begin(), simplified.begin() + static_cast<std::ptrdiff_t>(n));
-      lod.primitives.push_back(q);
-    }
-    asset.meshes.push_back(std::move(lod));
-    levels.push_back(static_cast<uint32_t>(asset.meshes.size() - 1));
-  }
+namespace {
+
+// A copy of `p` whose indices are meshoptimizer's simplification of its own, aiming at
+// `target_index_count` without moving any surface by more than `max_relative_error` of the
+// primitive's extent; `abs_error` receives the error reached, in object space.
+PrimitiveAsset simplify_primitive(SceneAsset& asset, const PrimitiveAsset& p, std::size_t target_index_count,
+                                  float max_relative_error, float& abs_error) {
+  // meshoptimizer works on the primitive's own vertex range.
+  const Vertex* verts = asset.vertices.data() + p.vertex_offset;
+  uint32_t max_index = 0;
+  for (uint32_t i = 0; i < p.index_count; ++i) max_index = std::max(max_index, asset.indices[p.first_index + i]);
+  const std::size_t vertex_count = p.index_count ? max_index + 1 : 0;
+  std::vector<uint32_t> simplified(p.index_count);
+  float relative = 0.0f;
+  const std::size_t n = meshopt_simplify(simplified.data(), asset.indices.data() + p.first_index, p.index_count,
+                                         &verts->position.x, vertex_count, sizeof(Vertex), target_index_count,
+                                         max_relative_error, 0, &relative);
+  abs_error = vertex_count ? relative * meshopt_simplifyScale(&verts->position.x, vertex_count, sizeof(Vertex)) : 0.0f;
+  PrimitiveAsset q = p;
+  q.first_index = static_cast<uint32_t>(asset.indices.size());
+  q.index_count = static_cast<uint32_t>(n);
+  asset.indices.insert(asset.indices.end(), simplified.begin(), simplified.begin() + static_cast<std::ptrdiff_t>(n));
+  return q;
+}
+
+// The tree over `levels` (meshes, finest first), level i drawn from screen size min_screen[i].
+DrawTree lod_tree(const SceneAsset& asset, uint32_t mesh, const std::vector<uint32_t>& levels,
+                  const std::vector<float>& min_screen) {
   const std::vector<uint32_t> offsets = primitive_offsets(asset);
   DrawTree tree;
   tree.nodes.push_back({DrawNodeKind::lod, 0, static_cast<uint32_t>(levels.size()), kDrawPassMain | kDrawPassShadow});
@@ -157,6 +172,83 @@ DrawTree make_lod_tree(SceneAsset& asset, uint32_t mesh, const std::vector<float
   }
   set_bounds(asset, mesh, tree);
   return tree;
+}
+
+uint32_t triangle_count(const MeshAsset& mesh) {
+  uint32_t n = 0;
+  for (const PrimitiveAsset& p : mesh.primitives) n += p.index_count / 3;
+  return n;
+}
+
+}  // namespace
+
+DrawTree make_lod_tree(SceneAsset& asset, uint32_t mesh, const std::vector<float>& ratios,
+                       const std::vector<float>& min_screen) {
+  if (min_screen.size() != ratios.size() + 1)
+    throw Error("make_lod_tree: one screen-size threshold per level (original + " + std::to_string(ratios.size()) +
+                ") is required");
+  std::vector<uint32_t> levels = {mesh};
+  for (float ratio : ratios) {
+    MeshAsset lod;
+    lod.name = asset.meshes.at(mesh).name + ".lod" + std::to_string(levels.size());
+    for (const PrimitiveAsset& p : asset.meshes.at(mesh).primitives) {
+      const std::size_t target = std::max<std::size_t>(3, std::size_t(float(p.index_count) * ratio) / 3 * 3);
+      float error = 0.0f;
+      lod.primitives.push_back(simplify_primitive(asset, p, target, 0.05f, error));
+    }
+    asset.meshes.push_back(std::move(lod));
+    levels.push_back(static_cast<uint32_t>(asset.meshes.size() - 1));
+  }
+  return lod_tree(asset, mesh, levels, min_screen);
+}
+
+DrawTree build_lod_tree(SceneAsset& asset, uint32_t mesh, const LodSettings& settings, std::vector<LodLevel>* report) {
+  for (const PrimitiveAsset& p : asset.meshes.at(mesh).primitives) {
+    if (p.skin_first < 0) continue;
+    // A skinned mesh's DrawParts are pointed at its own primitives' skinned vertices
+    // (gameplay's use_skinned_vertices): a LOD mesh would need the same mapping. Not yet.
+    if (report) *report = {{triangle_count(asset.meshes[mesh]), 0.0f, 0.0f}};
+    return single_mesh_tree(asset, mesh);
+  }
+  std::vector<uint32_t> levels = {mesh};
+  std::vector<LodLevel> made = {{triangle_count(asset.meshes.at(mesh)), 0.0f, 0.0f}};
+  const float ratio = std::clamp(settings.ratio, 0.05f, 0.95f);
+  float share = 1.0f;
+  while (levels.size() < settings.max_levels && made.back().triangles >= settings.min_triangles) {
+    share *= ratio;
+    MeshAsset lod;
+    lod.name = asset.meshes.at(mesh).name + ".lod" + std::to_string(levels.size());
+    LodLevel level{0, made.back().error, 0.0f};  // errors never decrease from level to level
+    for (const PrimitiveAsset& p : asset.meshes.at(mesh).primitives) {
+      const std::size_t target = std::max<std::size_t>(3, std::size_t(float(p.index_count) * share) / 3 * 3);
+      float error = 0.0f;
+      lod.primitives.push_back(simplify_primitive(asset, p, target, settings.max_relative_error, error));
+      level.triangles += lod.primitives.back().index_count / 3;
+      level.error = std::max(level.error, error);
+    }
+    // Stop where meshoptimizer no longer gets near the aim (the error bound holds it back): a
+    // level barely smaller than the last costs a threshold and memory for nothing. Its indices
+    // stay in the asset's index array, unreferenced.
+    if (float(level.triangles) > 0.85f * float(made.back().triangles)) break;
+    asset.meshes.push_back(std::move(lod));
+    levels.push_back(static_cast<uint32_t>(asset.meshes.size() - 1));
+    made.push_back(level);
+  }
+  // Level i is drawn while level i + 1 would move a surface by more than pixel_error pixels:
+  // an error e (object space) on an object of bounding radius r covering a share s of a view H
+  // pixels high spans e * s * H / (2 r) pixels, so level i + 1 is good below
+  // s = 2 r pixel_error / (e H).
+  DrawTree bounds;
+  set_bounds(asset, mesh, bounds);
+  const float radius = 0.5f * glm::length(bounds.bounds_max - bounds.bounds_min);
+  std::vector<float> min_screen(levels.size(), 0.0f);
+  for (std::size_t i = 0; i + 1 < levels.size(); ++i) {
+    const float e = std::max(made[i + 1].error, 1e-6f * radius);
+    min_screen[i] = 2.0f * radius * settings.pixel_error / (e * kLodReferenceHeight);
+    made[i].min_screen = min_screen[i];
+  }
+  if (report) *report = made;
+  return lod_tree(asset, mesh, levels, min_screen);
 }
 
 }  // namespace halogen::render

@@ -21,6 +21,7 @@
 // Must run inside a job (JobScheduler::run_main).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -50,6 +51,12 @@ struct CameraView {
   // tick (WorldTransform::world), 0 the one before (prev_world). Moving objects and lights are
   // drawn at interpolate_ticks(prev_world, world, tick_alpha).
   float tick_alpha = 1.0f;
+  // The image's height in pixels, which sets how fine a LOD the view needs (DrawContext::lod_bias
+  // = pixel_height / render::kLodReferenceHeight); 0 means the reference height.
+  float pixel_height = 0.0f;
+  // false: LOD levels are picked from this frame alone, with no hysteresis and no memory kept
+  // (replay frame checks: a checked frame depends on its tick only).
+  bool lod_hysteresis = true;
 };
 
 // The display matrix between two ticks: a component-wise lerp. At 60 Hz a tick turns an object
@@ -77,6 +84,9 @@ struct ExtractionSettings {
   // the world's (positions far from it lose their low bits in float); kept as the measured
   // baseline of docs/STABILITY.md "Far from the origin".
   bool camera_relative = true;
+  // Multiplies every view's LOD bias (> 1: finer levels longer). The sun's cascades pick LODs by
+  // their own texels (a level's error within a cascade texel), not by the screen.
+  float lod_bias = 1.0f;
 };
 
 struct ExtractionStats {
@@ -96,6 +106,8 @@ struct ExtractionStats {
   uint32_t decals = 0;                  // in the frame
   uint32_t decals_culled = 0;           // outside the view, or faded out
   uint32_t weapon_parts = 0;            // DrawParts of the weapon view-model
+  uint32_t lod_coarser_objects = 0;     // drawn in the main view from a LOD below the finest
+  uint32_t cascade_lod_coarser_objects = 0;  // the same, summed over the cascades
 };
 
 class FrameExtractor {
@@ -132,13 +144,16 @@ class FrameExtractor {
   void build_shadow_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                          const render::DrawContext& screen, render::LocalLight& light, render::FrameDescription& frame,
                          ExtractionStats& stats);
+  // `lod_memory`: one byte per object, the last pick of each object's LOD in this view (null: no
+  // hysteresis).
   template <class Classify>
   void build_display_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                           const render::DrawContext& lod_ctx, const Classify& classify, bool casters_only,
-                          std::vector<render::DrawPart>& out, uint32_t& culled, uint32_t& small, const char* step);
+                          std::vector<render::DrawPart>& out, uint32_t& culled, uint32_t& small, const char* step,
+                          uint8_t* lod_memory = nullptr);
   void build_cascade_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
-                          const render::DrawContext& screen, uint32_t cascade, render::FrameDescription& frame,
-                          ExtractionStats& stats);
+                          const render::DrawContext& screen, uint32_t cascade, bool hysteresis,
+                          render::FrameDescription& frame, ExtractionStats& stats);
 
   ExtractionSettings settings_;
   std::vector<uint8_t> keep_;                                // per object, in build_display_list
@@ -156,6 +171,11 @@ class FrameExtractor {
   std::vector<uint32_t> skinned_objects_;
   std::vector<glm::vec4> object_spheres_;
   std::vector<uint8_t> object_visible_;
+  // Per object, the LOD level last drawn in the main view and in each cascade (their hysteresis).
+  // Indexed like objects_ (the ECS packed order): an entity added or removed shifts the later
+  // objects' memories, which costs at most one frame's hysteresis, never a wrong frame.
+  std::vector<uint8_t> lod_main_;
+  std::array<std::vector<uint8_t>, render::kMaxCascades> lod_cascade_;
   std::vector<std::vector<render::DrawPart>> chunk_parts_;  // per job, in build_display_list
   std::vector<render::LocalLight> lights_;
   std::vector<glm::vec4> light_spheres_;

@@ -40,13 +40,14 @@ class Game {
   // Exactly one simulation tick: the player moves on `input` (shots spawn decal requests and
   // "hit" events, "use" events, the flashlight), then the systems run. Must run inside a job.
   void tick(const gameplay::PlayerInput& input = {});
-  // The frame to draw now (interpolated), for a viewport of `aspect`. Must run inside a job.
-  void extract(float aspect, render::FrameDescription& frame);
+  // The frame to draw now (interpolated), for a viewport of `aspect`, `pixel_height` pixels high
+  // (which sets the LOD detail; 0: render::kLodReferenceHeight). Must run inside a job.
+  void extract(float aspect, render::FrameDescription& frame, float pixel_height = 0.0f);
 
   // The frame of the last tick exactly: no interpolation, and the previous view (motion vectors)
   // is the previous tick's. Replay frame checks draw this, so a checked frame depends on its
   // tick alone, never on which frames were drawn before it. Must run inside a job.
-  void extract_tick(float aspect, render::FrameDescription& frame);
+  void extract_tick(float aspect, render::FrameDescription& frame, float pixel_height = 0.0f);
   // How the frame is extracted (small-object skipping in shadow maps, job grain): the error
   // benchmark extracts reference frames with nothing skipped.
   void set_extraction_settings(const gameplay::ExtractionSettings& settings) { extractor_.set_settings(settings); }

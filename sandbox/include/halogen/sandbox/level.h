@@ -4,6 +4,7 @@
 // extraction jobs over it; the renderer only ever sees the FrameDescription they build.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -41,7 +42,11 @@ struct AnimationAttachment {
 struct Level {
   std::string source;                     // the file it came from ("" when built in code)
   render::SceneAsset asset;               // geometry and materials (instances unused)
-  std::vector<render::DrawTree> trees;    // one per mesh
+  std::vector<render::DrawTree> trees;    // one per authored mesh (its LOD levels), then the weapon's
+  // asset.indices[0, authored_indices) are the level's own geometry; the LOD levels' indices
+  // (derived at load, render::build_lod_tree) follow. The content hash covers the first part.
+  std::size_t authored_indices = std::numeric_limits<std::size_t>::max();
+  double lod_build_ms = 0.0;  // building the LOD levels at load (wall clock)
   std::unique_ptr<ecs::Registry> registry = std::make_unique<ecs::Registry>();
   gameplay::CameraView camera;
   glm::vec3 ambient{0.03f};
