@@ -58,7 +58,7 @@ class OverlayPass : public PassModule {
 
 const char* lighting_method_name(LightingMethod method) {
   static constexpr const char* kNames[] = {"stencil_volumes", "full_screen", "tiled", "forward_single_pass",
-                                           "forward_multi_pass"};
+                                           "forward_multi_pass", "adaptive"};
   static_assert(std::size(kNames) == static_cast<std::size_t>(LightingMethod::count));
   const auto i = static_cast<std::size_t>(method);
   return i < std::size(kNames) ? kNames[i] : "unknown";
@@ -106,6 +106,7 @@ struct DeferredRenderer::Impl {
   TiledLights tiled{core};
   ForwardSinglePass forward_single{core, geometry, forward_lists};
   ForwardMultiPass forward_multi{core, geometry, forward_lists};
+  AdaptiveLighting adaptive{stencil_volumes, tiled};
   LightingPass lighting{core, sun};
   OutputPass output{core};
   CapturePass capture{core};
@@ -159,6 +160,7 @@ struct DeferredRenderer::Impl {
       case LightingMethod::tiled: return tiled;
       case LightingMethod::forward_single_pass: return forward_single;
       case LightingMethod::forward_multi_pass: return forward_multi;
+      case LightingMethod::adaptive: return adaptive;
       default: return stencil_volumes;
     }
   }
@@ -255,12 +257,35 @@ struct DeferredRenderer::Impl {
     f.method->ensure_pipelines();
     shadows.ensure_size(settings);
     light_list.prepare(core, f.method->shadow_maps(), f.method->weapon_lights());
+    route_lights(settings);
     stats.lights_unshadowed = light_list.unshadowed;
+    stats.lights_tiled = static_cast<uint32_t>(f.tiled_lights.size());
     stats.lights_non_finite = light_list.non_finite;
     stencil_volumes.prepare();  // its query pool and predicates are graph resources every frame
     if (f.method != &stencil_volumes) f.method->prepare();
     shadows.write(frame, settings);
     sun.write(frame, settings);
+  }
+
+  // Which lights go to the stencil volumes and which to the tiled pass (FrameState). The
+  // adaptive split: above the settings' count the unshadowed lights are shaded in the tiled
+  // pass, in every pixel's depth range, and not again over the weapon (the tiled pass shades the
+  // weapon's pixels with the rest).
+  void route_lights(const RendererSettings& settings) {
+    FrameState& f = core.frame;
+    f.volume_lights.clear();
+    f.tiled_lights.clear();
+    const LightingMethod m = f.method->kind();
+    for (uint32_t i = 0; i < f.light_count; ++i) {
+      const bool split = m == LightingMethod::adaptive && f.light_count > settings.adaptive_tiled_above;
+      if (m == LightingMethod::tiled || (split && f.lights[i].shadow < 0)) {
+        f.tiled_lights.push_back(i);
+        f.lights[i].push.params.w = 2.0f;  // every pixel's depth range (LightList)
+        light_list.weapon_index[i] = -1;
+      } else if (m == LightingMethod::stencil_volumes || m == LightingMethod::adaptive) {
+        f.volume_lights.push_back(i);
+      }
+    }
   }
 
   // A frame target: the offscreen output or the caller's image.
@@ -349,7 +374,11 @@ struct DeferredRenderer::Impl {
       stats.passes.push_back(ps);
     }
     stats.lights_submitted = static_cast<uint32_t>(core.frame.desc->lights.size());
-    if (stats.lights.empty()) stats.lights.resize(stats.lights_submitted);  // not queried: nothing known per light
+    if (stats.lights.empty()) {  // not queried: nothing known per light, but whether it was tiled
+      stats.lights.resize(stats.lights_submitted);
+      if (stats.lights_tiled == stats.lights_submitted)
+        for (LightStats& l : stats.lights) l.tiled = true;
+    }
   }
 
   // Waits for the current slot's frame and adds what the device measured: the passes' GPU

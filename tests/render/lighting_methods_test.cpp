@@ -1,6 +1,7 @@
-// The five lighting methods (RendererSettings::lighting) render the same frame description to
+// The lighting methods (RendererSettings::lighting) render the same frame description to
 // the same image within a small FLIP, in both precisions: the talk's stencil volumes, a
-// full-screen pass per light, tiled compute, forward single-pass and forward multi-pass. The
+// full-screen pass per light, tiled compute, forward single-pass, forward multi-pass and the
+// adaptive split of volumes and tiles. The
 // scene is the light grid of the comparison benchmark (bench/render/light_scaling_bench) with
 // a spot light and the weapon view-model added, at a small size. Each method records its own
 // passes and nothing else, and the methods without local shadow maps say which lights they
@@ -25,7 +26,7 @@ using testing::VulkanTest;
 constexpr uint32_t kW = 192, kH = 108;
 constexpr LightingMethod kMethods[] = {LightingMethod::stencil_volumes, LightingMethod::full_screen,
                                        LightingMethod::tiled, LightingMethod::forward_single_pass,
-                                       LightingMethod::forward_multi_pass};
+                                       LightingMethod::forward_multi_pass, LightingMethod::adaptive};
 
 struct Scene {
   LightGrid grid = make_light_grid(64, float(kW) / float(kH));
@@ -93,10 +94,13 @@ void expect_same_image_from_every_method(const Context& ctx, GBufferPrecision pr
     // Only the method's own light passes ran.
     for (const char* pass : {"light_query", "tiled_lights", "forward_lights"}) ASSERT_NE(stats.pass(pass), nullptr) << pass;
     EXPECT_EQ(stats.pass("light_query")->recorded, m == LightingMethod::stencil_volumes) << lighting_method_name(m);
-    EXPECT_EQ(stats.pass("tiled_lights")->recorded, m == LightingMethod::tiled) << lighting_method_name(m);
+    // adaptive: 66 lights, none shadowed: every one tiled.
+    const bool tiled = m == LightingMethod::tiled || m == LightingMethod::adaptive;
+    EXPECT_EQ(stats.pass("tiled_lights")->recorded, tiled) << lighting_method_name(m);
+    EXPECT_EQ(stats.lights_tiled, tiled ? f.lights.size() : 0u) << lighting_method_name(m);
     EXPECT_EQ(stats.pass("forward_lights")->recorded, m == LightingMethod::forward_multi_pass) << lighting_method_name(m);
     EXPECT_EQ(stats.weapon_lights, m == LightingMethod::stencil_volumes ? 1u : 0u) << lighting_method_name(m);
-    if (m == LightingMethod::tiled) {
+    if (tiled) {
       EXPECT_EQ(stats.tiles, ((kW + 15) / 16) * ((kH + 15) / 16));
     }
     if (m == LightingMethod::forward_single_pass || m == LightingMethod::forward_multi_pass) {
@@ -137,9 +141,68 @@ TEST_F(VulkanTest, TiledAndForwardMethodsCountTheShadowsTheyDoNotRender) {
   for (LightingMethod m : kMethods) {
     renderer.settings().lighting = m;
     const FrameStats stats = renderer.render(f, *scene);
-    const bool light_passes = m == LightingMethod::stencil_volumes || m == LightingMethod::full_screen;
+    const bool light_passes = m == LightingMethod::stencil_volumes || m == LightingMethod::full_screen ||
+                              m == LightingMethod::adaptive;  // its shadowed lights go through volumes
     EXPECT_EQ(stats.shadow_maps, light_passes ? 1u : 0u) << lighting_method_name(m);
     EXPECT_EQ(stats.lights_unshadowed, light_passes ? 0u : 1u) << lighting_method_name(m);
+  }
+}
+
+// The adaptive method: a few lights through the stencil volumes alone, the same image; many,
+// the shadowed one through a volume with its shadow map (run on the device) and the rest tiled,
+// the image within the methods' FLIP of the stencil volumes'.
+TEST_F(VulkanTest, AdaptiveLightingTakesVolumesForAFewLightsAndTilesTheRestKeepingShadows) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const Scene s;
+  const auto scene = renderer.upload(s.grid.asset);
+  FrameDescription f = s.frame(*scene);
+  auto render_with = [&](LightingMethod m, FrameStats* stats = nullptr) {
+    renderer.settings().lighting = m;
+    const FrameStats st = renderer.render(f, *scene);
+    if (stats) *stats = st;
+    return renderer.read_output();
+  };
+  // A few lights: at most adaptive_tiled_above.
+  const FrameDescription many = f;
+  f.lights.assign(many.lights.end() - 3, many.lights.end());
+  ASSERT_LE(f.lights.size(), renderer.settings().adaptive_tiled_above);
+  FrameStats few;
+  const HostImage volumes_few = render_with(LightingMethod::stencil_volumes);
+  EXPECT_EQ(max_channel_difference(volumes_few, render_with(LightingMethod::adaptive, &few)), 0);
+  EXPECT_EQ(few.lights_tiled, 0u);
+  EXPECT_TRUE(few.pass("light_query")->recorded);
+  EXPECT_FALSE(few.pass("tiled_lights")->recorded);
+  // Many lights, the spot shadowed by the whole scene.
+  f = many;
+  const std::size_t spot_index = f.lights.size() - 2;
+  LocalLight& spot = f.lights[spot_index];
+  spot.cast_shadows = true;
+  spot.shadow_list = 0;
+  spot.shadow_strength = 1.0f;  // not faded by its size on screen
+  ShadowList list;
+  list.view_proj[0] = spot_shadow_view_proj(spot);
+  list.parts = f.opaque;
+  f.shadow_lists.push_back(list);
+  FrameStats split;
+  const HostImage volumes = render_with(LightingMethod::stencil_volumes);
+  const HostImage adaptive = render_with(LightingMethod::adaptive, &split);
+  EXPECT_EQ(split.lights_tiled, f.lights.size() - 1);
+  EXPECT_EQ(split.shadow_maps, 1u);
+  EXPECT_EQ(split.lights_unshadowed, 0u);
+  EXPECT_TRUE(split.pass("light_query")->recorded);
+  EXPECT_TRUE(split.pass("tiled_lights")->recorded);
+  ASSERT_EQ(split.lights.size(), f.lights.size());
+  for (std::size_t i = 0; i < f.lights.size(); ++i) {
+    EXPECT_EQ(split.lights[i].queried, i == spot_index) << "light " << i;
+    EXPECT_EQ(split.lights[i].tiled, i != spot_index) << "light " << i;
+  }
+  EXPECT_TRUE(split.lights[spot_index].shadowed);
+  const FlipResult to_volumes = flip(volumes, adaptive);
+  EXPECT_LT(to_volumes.mean, 0.006);
+  // Its shadow map ran on the device (where it counts shader invocations).
+  if (split.observed) {
+    EXPECT_GT(split.lights[spot_index].shadow_vertices, 0u);
   }
 }
 

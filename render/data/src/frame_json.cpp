@@ -90,6 +90,7 @@ std::string stats_to_json(const FrameStats& s) {
   json lights = json::array();
   for (const LightStats& l : s.lights)
     lights.push_back({{"queried", l.queried},
+                      {"tiled", l.tiled},
                       {"lit_pixels", l.lit_pixels},
                       {"marked", l.marked},
                       {"camera_inside", l.camera_inside},
@@ -103,6 +104,9 @@ std::string stats_to_json(const FrameStats& s) {
   j["lights_submitted"] = s.lights_submitted;
   j["lights_lit_nothing"] = s.lights_lit_nothing;
   j["pixels_shaded"] = s.pixels_shaded;
+  j["lights_unshadowed"] = s.lights_unshadowed;
+  j["lights_tiled"] = s.lights_tiled;
+  j["tiles"] = s.tiles;
   j["shadow_maps"] = s.shadow_maps;
   j["shadow_maps_lit_nothing"] = s.shadow_maps_lit_nothing;
   j["shadow_draws"] = s.shadow_draws;

@@ -100,6 +100,10 @@ struct FrameState {
   bool has_geometry = false;
   uint32_t light_count = 0;  // the frame's local lights, 0 without geometry (nothing to light)
   std::vector<LightDraw> lights;  // per frame light, in order (LightList)
+  // Which lights (indices into `lights`) the stencil volumes shade and which the tiled pass
+  // shades this frame: all of them for those methods, the adaptive method's split, and empty
+  // for the others or without geometry.
+  std::vector<uint32_t> volume_lights, tiled_lights;
   // Graph resources of the frame.
   std::array<ResourceId, kGBufferTargets> gbuffer{};
   ResourceId depth = 0, display = 0, cascade_map = 0, predicates = 0, sun_predicate = 0;

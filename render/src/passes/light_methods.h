@@ -44,7 +44,7 @@ class StencilVolumes : public LocalLighting {
   bool shadow_maps() const override { return true; }
   bool weapon_lights() const override { return true; }
   void prepare() override;
-  bool shades_in_lighting_pass() const override { return core_.frame.light_count > 0; }
+  bool shades_in_lighting_pass() const override { return !core_.frame.volume_lights.empty(); }
   void declare_lighting(PassBuilder& b) override;
   void record_lighting(VkCommandBuffer cmd) override;
   void read_results(FrameStats& stats) override;
@@ -82,6 +82,7 @@ class StencilVolumes : public LocalLighting {
     Buffer predicates;  // one uint32 per light: its query result, read by conditional rendering
     bool ran_query = false;
     bool conditional = false;  // the shading was predicated on the queries
+    std::vector<uint32_t> lights;  // query k's light (FrameState::volume_lights when recorded)
     OwnedQueryPool statistics;  // pipeline statistics: [i] light i's shading, [capacity + i] its shadow map
     bool observed = false;      // the lighting pass recorded them this frame
   };
@@ -143,6 +144,28 @@ class TiledLights : public LocalLighting {
     VkDeviceSize tile_mask_capacity = 0;
   };
   PerFrame<PerFrameData> per_frame_{core_.slot};
+};
+
+// Per frame stencil volumes for every light, or (RendererSettings::adaptive_tiled_above) the
+// shadowed lights through volumes and the rest through the tiled pass: the renderer's
+// route_lights() makes the split (FrameState::volume_lights, tiled_lights), and this method runs
+// the two over their shares. The lighting pass's volumes keep the talk's per-light shadow maps;
+// the tiled pass sums the many small lights in float and writes RT0 once.
+class AdaptiveLighting : public LocalLighting {
+ public:
+  AdaptiveLighting(StencilVolumes& volumes, TiledLights& tiled) : volumes_(volumes), tiled_(tiled) {}
+  LightingMethod kind() const override { return LightingMethod::adaptive; }
+  void ensure_pipelines() override { tiled_.ensure_pipelines(); }
+  bool shadow_maps() const override { return true; }
+  bool weapon_lights() const override { return true; }
+  void prepare() override { tiled_.prepare(); }  // the volumes' prepare runs every frame anyway
+  bool shades_in_lighting_pass() const override { return volumes_.shades_in_lighting_pass(); }
+  void declare_lighting(PassBuilder& b) override { volumes_.declare_lighting(b); }
+  void record_lighting(VkCommandBuffer cmd) override { volumes_.record_lighting(cmd); }
+
+ private:
+  StencilVolumes& volumes_;
+  TiledLights& tiled_;
 };
 
 // The forward methods' light lists: which lights reach each draw (the world's parts, then the

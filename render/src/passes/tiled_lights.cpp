@@ -53,13 +53,15 @@ void TiledLights::write_target_descriptors() {
                                core_.gbuffer[0].storage_view(), VK_IMAGE_LAYOUT_GENERAL);
 }
 
-// Every light's LocalLightData (LightList made them) in frame order, and room for the masks.
+// The LocalLightData (LightList made them) of the lights this pass shades (FrameState::
+// tiled_lights: every light, or the adaptive method's share), in frame order, and room for the
+// masks.
 void TiledLights::prepare() {
   const FrameState& f = core_.frame;
-  core_.ensure_local_light_capacity(f.lights.size());
+  core_.ensure_local_light_capacity(f.tiled_lights.size());
   auto* out = static_cast<shader::LocalLightData*>(core_.local_light_buffer().mapped());
-  for (std::size_t i = 0; i < f.lights.size(); ++i) out[i] = f.lights[i].push;
-  const TiledPush grid = tiled_push(f.w, f.h, static_cast<uint32_t>(f.lights.size()));
+  for (std::size_t k = 0; k < f.tiled_lights.size(); ++k) out[k] = f.lights[f.tiled_lights[k]].push;
+  const TiledPush grid = tiled_push(f.w, f.h, static_cast<uint32_t>(f.tiled_lights.size()));
   PerFrameData& pf = *per_frame_;
   core_.grow_storage_buffer(pf.tile_masks, pf.tile_mask_capacity,
                             VkDeviceSize(grid.tiles_x) * grid.tiles_y * grid.mask_words * sizeof(uint32_t), false, pf.set,
@@ -68,21 +70,22 @@ void TiledLights::prepare() {
 
 void TiledLights::Pass::add(PassContext& pc) {
   const FrameState& f = m_.core_.frame;
-  const bool active = f.method == &m_;
+  const bool active = f.method == &m_ || f.method->kind() == LightingMethod::adaptive;
   pc.graph.add_pass(
       name(),
       [&](PassBuilder& b) {
         b.use(f.gbuffer[0], use::storage_compute);
         for (uint32_t i = 1; i < kGBufferTargets; ++i) b.use(f.gbuffer[i], use::sampled);
         b.use(f.depth, use::depth_sampled);
-        b.has_work(active && f.light_count > 0, idle_lights_reason(f, active));
+        b.has_work(active && !f.tiled_lights.empty(),
+                   active && f.light_count > 0 ? "no light tiled" : idle_lights_reason(f, active));
       },
       [this](VkCommandBuffer cmd) { m_.record(cmd); });
 }
 
 void TiledLights::record(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
-  const TiledPush push = tiled_push(f.w, f.h, f.light_count);
+  const TiledPush push = tiled_push(f.w, f.h, static_cast<uint32_t>(f.tiled_lights.size()));
   VkDescriptorSet sets[] = {core_.frame_set(), per_frame_->set};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 2, sets, 0, nullptr);
   vkCmdPushConstants(cmd, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);

@@ -136,13 +136,14 @@ bool StencilVolumes::conditional() const {
 
 void StencilVolumes::QueryPass::add(PassContext& pc) {
   const FrameState& f = m_.core_.frame;
-  const bool active = f.method == &m_;
+  const bool active = f.method == &m_ || f.method->kind() == LightingMethod::adaptive;
   pc.graph.add_pass(
       name(),
       [&](PassBuilder& b) {
         b.use(f.depth, use::depth_read_stencil_write);
         b.use(f.predicates, use::transfer_write);
-        b.has_work(active && f.light_count > 0, idle_lights_reason(f, active));
+        b.has_work(active && !f.volume_lights.empty(),
+                   active && f.light_count > 0 ? "every light tiled" : idle_lights_reason(f, active));
       },
       [this](VkCommandBuffer cmd) { m_.record_query(cmd); });
 }
@@ -163,37 +164,44 @@ void StencilVolumes::record_query(VkCommandBuffer cmd) {
   volumes_.bind(cmd);
   const VkQueryControlFlags precise = core_.ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0;
   PerFrameData& pf = *per_frame_;
-  for (uint32_t i = 0; i < f.light_count; ++i) {
-    const LightDraw& ld = f.lights[i];
-    clear_stencil_on_wrap(cmd, i, f.w, f.h);
+  // Query k, predicate k and stencil value k belong to the k-th light the volumes shade.
+  const auto count = static_cast<uint32_t>(f.volume_lights.size());
+  for (uint32_t k = 0; k < count; ++k) {
+    const LightDraw& ld = f.lights[f.volume_lights[k]];
+    clear_stencil_on_wrap(cmd, k, f.w, f.h);
     if (ld.mode == VolumeMode::marked) {
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mark_);
-      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
+      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(k));
       volumes_.draw(cmd, ld);
     }
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, query_[int(ld.mode)]);
-    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
-    vkCmdBeginQuery(cmd, pf.occlusion, i, precise);
+    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(k));
+    vkCmdBeginQuery(cmd, pf.occlusion, k, precise);
     volumes_.draw(cmd, ld);
-    vkCmdEndQuery(cmd, pf.occlusion, i);
+    vkCmdEndQuery(cmd, pf.occlusion, k);
   }
   vkCmdEndRendering(cmd);
   // The query results become the predicates of conditional rendering (the graph orders the copy
   // before the lighting pass reads them).
-  core_.copy_queries(cmd, pf.occlusion, 0, f.light_count, pf.predicates.handle());
+  core_.copy_queries(cmd, pf.occlusion, 0, count, pf.predicates.handle());
   pf.ran_query = true;
+  pf.lights = f.volume_lights;  // read_results() runs after the next frames' prepare
   // What the CPU decided per light; read_results() adds what the queries counted, once the
-  // frame has finished (the frame description may be gone by then).
+  // frame has finished (the frame description may be gone by then). Lights the tiled pass
+  // shades (adaptive) keep queried false.
   FrameStats& stats = *f.stats;
-  stats.lights.clear();
+  stats.lights.assign(f.light_count, LightStats{});
   for (uint32_t i = 0; i < f.light_count; ++i) {
-    LightStats ls;
+    LightStats& ls = stats.lights[i];
+    ls.shadowed = f.lights[i].shadow >= 0;
+    ls.shadow_strength = f.lights[i].shadow_strength;
+  }
+  for (uint32_t i : f.tiled_lights) stats.lights[i].tiled = true;
+  for (uint32_t i : f.volume_lights) {
+    LightStats& ls = stats.lights[i];
     ls.queried = true;
     ls.marked = f.lights[i].mode == VolumeMode::marked;
     ls.camera_inside = f.lights[i].mode == VolumeMode::inside;
-    ls.shadowed = f.lights[i].shadow >= 0;
-    ls.shadow_strength = f.lights[i].shadow_strength;
-    stats.lights.push_back(ls);
   }
   pf.conditional = conditional();
 }
@@ -210,26 +218,27 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
   per_frame_->observed = statistics != VK_NULL_HANDLE;
   volumes_.bind(cmd);
   set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
-  for (uint32_t i = 0; i < f.light_count; ++i) {
+  for (uint32_t k = 0; k < f.volume_lights.size(); ++k) {
+    const uint32_t i = f.volume_lights[k];
     const LightDraw& ld = f.lights[i];
     VkConditionalRenderingBeginInfoEXT predicate{VK_STRUCTURE_TYPE_CONDITIONAL_RENDERING_BEGIN_INFO_EXT};
     predicate.buffer = per_frame_->predicates.handle();
-    predicate.offset = sizeof(uint32_t) * i;
+    predicate.offset = sizeof(uint32_t) * k;
     if (ld.shadow >= 0) {  // "If light contributes to screen: render shadow map", then shade
       vkCmdEndRendering(cmd);
-      if (statistics) vkCmdBeginQuery(cmd, statistics, per_frame_->capacity + i, 0);
+      if (statistics) vkCmdBeginQuery(cmd, statistics, per_frame_->capacity + k, 0);
       shadows_.render_list(cmd, ld.shadow, predicated ? &predicate : nullptr);
-      if (statistics) vkCmdEndQuery(cmd, statistics, per_frame_->capacity + i);
+      if (statistics) vkCmdEndQuery(cmd, statistics, per_frame_->capacity + k);
       attachment_barrier(cmd);  // RT0 and stencil stored before the shadow map, loaded now
       core_.begin_lighting(cmd, false);
       set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
       volumes_.bind(cmd);
       stats.shadow_maps += 1;
     }
-    clear_stencil_on_wrap(cmd, i, f.w, f.h);
-    if (statistics) vkCmdBeginQuery(cmd, statistics, i, 0);
+    clear_stencil_on_wrap(cmd, k, f.w, f.h);
+    if (statistics) vkCmdBeginQuery(cmd, statistics, k, 0);
     if (predicated) core_.ctx.cmd_begin_conditional_rendering(cmd, &predicate);
-    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(i));
+    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(k));
     if (ld.mode == VolumeMode::marked) {
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mark_in_lighting_);
       volumes_.draw(cmd, ld);
@@ -237,7 +246,7 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shade_[int(ld.mode)]);
     volumes_.draw(cmd, ld);
     if (predicated) core_.ctx.cmd_end_conditional_rendering(cmd);
-    if (statistics) vkCmdEndQuery(cmd, statistics, i);
+    if (statistics) vkCmdEndQuery(cmd, statistics, k);
     if (const int32_t wl = list_.weapon_index[i]; wl >= 0) {  // the same light over the weapon
       const LightDraw& wd = list_.weapon_draws[wl];
       set_viewport(cmd, f.w, f.h, DepthRange::weapon, core_.reversed_z);
@@ -253,29 +262,28 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
 void StencilVolumes::read_results(FrameStats& stats) {
   const PerFrameData& pf = *per_frame_;
   if (!pf.ran_query) return;
-  std::vector<uint64_t> samples(stats.lights.size());
-  HALOGEN_VK(vkGetQueryPoolResults(core_.ctx.device(), pf.occlusion, 0, static_cast<uint32_t>(samples.size()),
-                                   samples.size() * sizeof(uint64_t), samples.data(), sizeof(uint64_t),
-                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    LightStats& ls = stats.lights[i];
-    ls.lit_pixels = samples[i];
-    ls.lit_nothing = pf.conditional && samples[i] == 0;
+  const auto n = static_cast<uint32_t>(pf.lights.size());  // query k: light pf.lights[k]
+  std::vector<uint64_t> samples(n);
+  HALOGEN_VK(vkGetQueryPoolResults(core_.ctx.device(), pf.occlusion, 0, n, samples.size() * sizeof(uint64_t),
+                                   samples.data(), sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  for (uint32_t k = 0; k < n; ++k) {
+    LightStats& ls = stats.lights[pf.lights[k]];
+    ls.lit_pixels = samples[k];
+    ls.lit_nothing = pf.conditional && samples[k] == 0;
     if (ls.shadowed && ls.lit_nothing) stats.shadow_maps_lit_nothing += 1;
-    stats.lights_lit_nothing += samples[i] == 0 ? 1 : 0;
-    stats.pixels_shaded += samples[i];
+    stats.lights_lit_nothing += samples[k] == 0 ? 1 : 0;
+    stats.pixels_shaded += samples[k];
   }
   if (!pf.observed) return;
   // What the device ran: each light's shading, and its shadow map where it has one.
   stats.observed = true;
-  const auto n = static_cast<uint32_t>(stats.lights.size());
   const std::vector<std::array<uint64_t, 2>> shading = core_.read_statistics(pf.statistics, 0, n);
-  for (uint32_t i = 0; i < n; ++i) {
-    LightStats& ls = stats.lights[i];
-    ls.shading_vertices = shading[i][0];
-    ls.shading_fragments = shading[i][1];
+  for (uint32_t k = 0; k < n; ++k) {
+    LightStats& ls = stats.lights[pf.lights[k]];
+    ls.shading_vertices = shading[k][0];
+    ls.shading_fragments = shading[k][1];
     // One at a time: a light without a shadow map never began its query.
-    if (ls.shadowed) ls.shadow_vertices = core_.read_statistics(pf.statistics, pf.capacity + i, 1)[0][0];
+    if (ls.shadowed) ls.shadow_vertices = core_.read_statistics(pf.statistics, pf.capacity + k, 1)[0][0];
   }
 }
 

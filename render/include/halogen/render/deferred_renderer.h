@@ -81,6 +81,11 @@ enum class LightingMethod : uint8_t {
   // After the geometry pass, each object is drawn again per light that reaches it, depth
   // EQUAL, added into the accumulation.
   forward_multi_pass,
+  // Chosen per frame from the frame's own lights: with at most
+  // RendererSettings::adaptive_tiled_above of them, stencil_volumes; with more, the lights that
+  // render a shadow map this frame through stencil volumes (their shadow maps as the talk's) and
+  // every other light through the tiled compute pass. FrameStats::lights_tiled records the split.
+  adaptive,
   count
 };
 const char* lighting_method_name(LightingMethod method);
@@ -89,6 +94,9 @@ const char* lighting_method_name(LightingMethod method);
 // comparison point a benchmark needs.
 struct RendererSettings {
   LightingMethod lighting = LightingMethod::stencil_volumes;
+  // adaptive: the frame's light count above which the unshadowed lights go to the tiled pass
+  // (docs/BENCHMARKS.md "Adaptive lighting": where tiled overtakes volumes on lavapipe).
+  uint32_t adaptive_tiled_above = 8;
   // stencil_volumes, false: lights whose query found no pixel are still shaded (the stencil
   // only limits them).
   bool conditional_rendering = true;

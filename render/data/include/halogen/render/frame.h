@@ -215,7 +215,10 @@ struct PassStats {
 
 // What happened to each LocalLight of the frame (same order as FrameDescription::lights).
 struct LightStats {
-  bool queried = false;        // false: not the stencil_volumes lighting method (RendererSettings::lighting)
+  // false: not shaded through stencil volumes (RendererSettings::lighting: another method, or
+  // adaptive's tiled share, `tiled`).
+  bool queried = false;
+  bool tiled = false;          // shaded by the tiled compute pass (methods tiled and adaptive)
   uint64_t lit_pixels = 0;     // occlusion query: pixels inside the volume (samples)
   bool marked = false;         // stencil-marked (false: small light, or camera inside)
   bool camera_inside = false;  // drawn with back faces, depth GREATER_EQUAL
@@ -248,6 +251,9 @@ struct FrameStats {
   // forward_single_pass: the (object, light) pairs the geometry pass shaded.
   uint32_t forward_light_pairs = 0;
   uint32_t tiles = 0;  // tiled: the compute workgroups (16x16 pixel tiles) dispatched
+  // Lights the tiled compute pass shaded (all of them with the tiled method; with adaptive, the
+  // frame's choice: 0 when it took stencil volumes for every light).
+  uint32_t lights_tiled = 0;
   uint32_t shadow_maps = 0;          // shadow passes recorded
   // Of those, the ones whose light lit nothing (inferred, like LightStats::lit_nothing: left to
   // conditional rendering to skip; LightStats::shadow_vertices is what the device ran).
