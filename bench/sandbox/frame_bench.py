@@ -1,12 +1,15 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The frame benchmark (issue 19): two configurations of the sandbox side by side over the demo
 replay, headless, alternating runs (base, new, base, new, ...) so the machine's load shifts land on
 both. Per size: each run's per-frame times from its summary.json; over all runs of a side the
 median and p95 frame time, the median interval between finished frames and each pass's median
 GPU time; the ratio new / base. Writes the JSON and a plot of frame time over the replay.
 
-  bench/sandbox/frame_bench.py --sandbox build/sandbox/halogen_sandbox \
+  /usr/bin/python3 bench/sandbox/frame_bench.py --sandbox build/sandbox/halogen_sandbox \
       --base-args="--lod-bias 1e6" --new-args="" --runs 3 --out bench/sandbox/results/frame_bench
+  /usr/bin/python3 bench/sandbox/frame_bench.py --replot bench/sandbox/results/frame_bench
+
+(Debian's /usr/bin/python3 has python3-matplotlib for the plot.)
 
 Base and new may be two builds (--base-sandbox) or one build with two sets of arguments (the
 defaults before and after a change that has a switch). Used for docs/BENCHMARKS.md "Frame
@@ -86,15 +89,22 @@ def plot(result, path):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--sandbox", required=True, help="the new side's halogen_sandbox")
+    p.add_argument("--replot", metavar="OUT", help="only draw OUT.png again from OUT.json")
+    p.add_argument("--sandbox", help="the new side's halogen_sandbox")
     p.add_argument("--base-sandbox", help="the base side's build (default: the same binary)")
     p.add_argument("--base-args", default="")
     p.add_argument("--new-args", default="")
     p.add_argument("--runs", type=int, default=3)
     p.add_argument("--frames", type=int, default=0, help="frames per run (0: the whole replay)")
     p.add_argument("--sizes", nargs="+", default=["640x360", "1280x720"])
-    p.add_argument("--out", required=True, help="writes OUT.json and OUT.png")
+    p.add_argument("--out", help="writes OUT.json and OUT.png")
     a = p.parse_args()
+    if a.replot:
+        with open(a.replot + ".json") as f:
+            plot(json.load(f), a.replot + ".png")
+        return
+    if not a.sandbox or not a.out:
+        p.error("--sandbox and --out are required")
     result = {"runs": a.runs, "base_args": a.base_args, "new_args": a.new_args,
               "base_sandbox": a.base_sandbox or a.sandbox, "new_sandbox": a.sandbox, "sizes": {}}
     with tempfile.TemporaryDirectory() as tmp:
