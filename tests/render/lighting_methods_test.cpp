@@ -124,6 +124,21 @@ TEST_F(VulkanTest, EveryLightingMethodRendersTheSameImageInTheReferencePrecision
   expect_same_image_from_every_method(context(), GBufferPrecision::reference, 0.006, 0.05);
 }
 
+// Makes the frame's spot light (Scene::frame) cast a shadow of the whole scene, at full strength;
+// returns its index.
+std::size_t shadow_the_spot(FrameDescription& f) {
+  const std::size_t index = f.lights.size() - 2;
+  LocalLight& spot = f.lights[index];
+  spot.cast_shadows = true;
+  spot.shadow_list = 0;
+  spot.shadow_strength = 1.0f;  // not faded by its size on screen
+  ShadowList list;
+  list.view_proj[0] = spot_shadow_view_proj(spot);
+  list.parts = f.opaque;
+  f.shadow_lists.push_back(list);
+  return index;
+}
+
 // The methods without local shadow maps shade a shadowed light unshadowed, and say so.
 TEST_F(VulkanTest, TiledAndForwardMethodsCountTheShadowsTheyDoNotRender) {
   PipelineCache cache(context(), "");
@@ -131,13 +146,7 @@ TEST_F(VulkanTest, TiledAndForwardMethodsCountTheShadowsTheyDoNotRender) {
   const Scene s;
   const auto scene = renderer.upload(s.grid.asset);
   FrameDescription f = s.frame(*scene);
-  LocalLight& spot = f.lights[f.lights.size() - 2];
-  spot.cast_shadows = true;
-  spot.shadow_list = 0;
-  ShadowList list;
-  list.view_proj[0] = spot_shadow_view_proj(spot);
-  list.parts = f.opaque;
-  f.shadow_lists.push_back(list);
+  shadow_the_spot(f);
   for (LightingMethod m : kMethods) {
     renderer.settings().lighting = m;
     const FrameStats stats = renderer.render(f, *scene);
@@ -175,15 +184,7 @@ TEST_F(VulkanTest, AdaptiveLightingTakesVolumesForAFewLightsAndTilesTheRestKeepi
   EXPECT_FALSE(few.pass("tiled_lights")->recorded);
   // Many lights, the spot shadowed by the whole scene.
   f = many;
-  const std::size_t spot_index = f.lights.size() - 2;
-  LocalLight& spot = f.lights[spot_index];
-  spot.cast_shadows = true;
-  spot.shadow_list = 0;
-  spot.shadow_strength = 1.0f;  // not faded by its size on screen
-  ShadowList list;
-  list.view_proj[0] = spot_shadow_view_proj(spot);
-  list.parts = f.opaque;
-  f.shadow_lists.push_back(list);
+  const std::size_t spot_index = shadow_the_spot(f);
   FrameStats split;
   const HostImage volumes = render_with(LightingMethod::stencil_volumes);
   const HostImage adaptive = render_with(LightingMethod::adaptive, &split);
