@@ -18,3 +18,7 @@ target_compile_definitions(error_bench PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJEC
 # The talk's comparison: frame time against light count for the five lighting methods.
 add_executable(light_scaling_bench light_scaling_bench.cpp)
 target_link_libraries(light_scaling_bench PRIVATE halogen::render CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# Post-processing (issue 23): the colour LUT job's time and error per size, the post passes' GPU time.
+add_executable(post_bench post_bench.cpp)
+target_link_libraries(post_bench PRIVATE halogen::render halogen::gameplay benchmark::benchmark)

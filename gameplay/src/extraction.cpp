@@ -74,6 +74,24 @@ void FrameExtractor::use_skinned_vertices(const Object& object, std::vector<rend
   }
 }
 
+void bake_color_luts(jobs::JobScheduler& scheduler, render::ColorCorrection& c, std::size_t slices_per_job) {
+  const uint32_t n = c.lut_size;
+  const std::size_t texels = std::size_t(n) * n * n;
+  c.near_lut.resize(texels);
+  c.far_lut.resize(texels);
+  // Slices [0, n) are the near LUT's, [n, 2n) the far one's.
+  check(jobs::parallel_for(scheduler, 0, 2 * std::size_t(n), slices_per_job,
+                           [&](std::size_t a, std::size_t b) {
+                             for (std::size_t s = a; s < b; ++s) {
+                               const bool far = s >= n;
+                               const auto slice = static_cast<uint32_t>(far ? s - n : s);
+                               render::bake_color_lut(far ? c.far_grade : c.near_grade, n, slice, slice + 1,
+                                                      far ? c.far_lut.data() : c.near_lut.data());
+                             }
+                           }),
+        "colour LUT bake");
+}
+
 void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry,
                              std::span<const render::DrawTree> trees, const CameraView& camera,
                              render::FrameDescription& frame, ExtractionStats& stats) {
@@ -173,6 +191,25 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   registry.view<const SkyComponent>().each([&](const SkyComponent& s) {
     if (s.enabled) frame.sky = s.sky;
   });
+  // 7. post-processing: the first enabled component, its LUTs baked as jobs.
+  // The LUTs' storage is kept across frames (a steady frame allocates nothing).
+  std::vector<uint32_t> near_lut = std::move(frame.post.color.near_lut);
+  std::vector<uint32_t> far_lut = std::move(frame.post.color.far_lut);
+  const render::PostProcess* post = nullptr;
+  registry.view<const PostProcessComponent>().each([&](const PostProcessComponent& p) {
+    if (p.enabled && !post) post = &p.post;
+  });
+  frame.post = post ? *post : render::PostProcess{};
+  frame.post.color.near_lut = std::move(near_lut);
+  frame.post.color.far_lut = std::move(far_lut);
+  frame.post.frame_index = frames_extracted_++;
+  if (frame.post.color.enabled) {
+    render::validate_post(frame.post, "PostProcessComponent");
+    bake_color_luts(scheduler, frame.post.color);
+  } else {
+    frame.post.color.near_lut.clear();
+    frame.post.color.far_lut.clear();
+  }
 
   // 2. place (the frame's matrices) and cull (objects and lights in one parallel_for each)
   const std::size_t n = objects_.size();

@@ -19,6 +19,7 @@ add_library(halogen_render_data
   src/image_error.cpp
   src/light_volumes.cpp
   src/log.cpp
+  src/post.cpp
   src/procedural.cpp
   src/scene_description.cpp
   src/smoke_scene.cpp

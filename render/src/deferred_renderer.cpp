@@ -24,6 +24,7 @@
 #include "passes/light_list.h"
 #include "passes/light_methods.h"
 #include "passes/lighting_pass.h"
+#include "passes/post_pass.h"
 #include "passes/shadow_maps.h"
 #include "passes/sun.h"
 
@@ -108,6 +109,7 @@ struct DeferredRenderer::Impl {
   ForwardMultiPass forward_multi{core, geometry, forward_lists};
   AdaptiveLighting adaptive{stencil_volumes, tiled};
   LightingPass lighting{core, sun};
+  PostPass post{core};
   OutputPass output{core};
   CapturePass capture{core};
   OverlayPass overlay{core};
@@ -174,6 +176,7 @@ struct DeferredRenderer::Impl {
       tiled.write_target_descriptors();
     });
     output.write_target_descriptors();
+    post.create_targets(w, h);
   }
 
   // The frame, in the talk's order. Every module adds its pass; the graph culls those without
@@ -188,7 +191,8 @@ struct DeferredRenderer::Impl {
     lighting.add(pc);             // shade lit pixels: sky, sun, local lights (with their shadow maps)
     tiled.pass().add(pc);         // tiled: the compute alternative
     for (auto& pass : extra_passes) pass->add(pc);
-    output.add(pc);               // RT0 to the display image
+    post.add(pc);                 // post-processing: bloom, tone curve, colour correction, grain
+    output.add(pc);               // RT0 to the display image (when post-processing is off)
     overlay.add(pc);              // the debug UI, windowed
     capture.add(pc);              // readbacks the caller asked for
   }
@@ -312,6 +316,7 @@ struct DeferredRenderer::Impl {
     f.display_view = t.view;
     f.offscreen = t.offscreen;
     f.overlay = t.overlay;
+    post.prepare(frame, settings);
     capture.request(wanted);
 
     graph.reset();

@@ -84,9 +84,10 @@ uint32_t bytes_per_texel(VkFormat format) {
 Image::Image(const Context& ctx, const ImageDesc& desc) : desc_(desc), aspect_(aspect_of(desc.format)) {
   VkDevice dev = ctx.device();
   VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-  info.imageType = VK_IMAGE_TYPE_2D;
+  const bool volume = desc.depth > 1;
+  info.imageType = volume ? VK_IMAGE_TYPE_3D : VK_IMAGE_TYPE_2D;
   info.format = desc.format;
-  info.extent = {desc.width, desc.height, 1};
+  info.extent = {desc.width, desc.height, desc.depth};
   info.mipLevels = desc.mip_levels;
   info.arrayLayers = desc.layers;
   info.samples = desc.samples;
@@ -115,7 +116,9 @@ Image::Image(const Context& ctx, const ImageDesc& desc) : desc_(desc), aspect_(a
       v.pNext = &view_usage;
     }
     v.image = raw;
-    v.viewType = desc.layers > 1 || desc.array_view ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+    v.viewType = volume                                  ? VK_IMAGE_VIEW_TYPE_3D
+                 : desc.layers > 1 || desc.array_view ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
+                                                      : VK_IMAGE_VIEW_TYPE_2D;
     v.format = format != VK_FORMAT_UNDEFINED ? format : desc.format;
     v.subresourceRange = {aspect, 0, desc.mip_levels, 0, desc.layers};
     VkImageView view;

@@ -187,6 +187,10 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   for (const render::DirectionalLight& sun : scene.suns)
     r.emplace<gameplay::SunComponent>(r.create(), gameplay::SunComponent{sun, true});
   if (scene.sky.enabled) r.emplace<gameplay::SkyComponent>(r.create(), gameplay::SkyComponent{scene.sky, true});
+  // The level's post-processing: an entity only for a level that has a "post" (the others'
+  // entity numbering, and so their replays' state hashes, stay as they were).
+  if (render::post_active(scene.post))
+    r.emplace<gameplay::PostProcessComponent>(r.create(), gameplay::PostProcessComponent{scene.post, true});
   gameplay::update_path_followers(r, 0.0f);  // path entities start on their path
   gameplay::update_world_transforms(r);
 

@@ -85,3 +85,18 @@ add_test(NAME Gltf.StrictModeRefusesEveryMutantTheKhronosValidatorCallsAnError
                  ${CMAKE_BINARY_DIR}/test-output/gltf-oracle)
 set_tests_properties(Gltf.StrictModeRefusesEveryMutantTheKhronosValidatorCallsAnError PROPERTIES
                      LABELS "render;hostile" TIMEOUT 600)
+
+# Post-processing (issue 23): ctest label `post`. The CPU side (curves, LUTs, the LUT job, the
+# scene file's "post") and the device side (what the post passes write, their passes, goldens).
+add_executable(post_tests post_lut_test.cpp post_test.cpp)
+target_link_libraries(post_tests PRIVATE halogen::testing halogen::gameplay GTest::gtest_main)
+gtest_discover_tests(post_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0" LABELS "render;post")
+halogen_golden_tests(post_tests LABELS render post TESTS
+  PostGolden.ToneMappedSceneMatchesGolden
+  PostGolden.BloomedSceneMatchesGolden
+  PostGolden.DepthGradedSceneMatchesGolden
+  PostGolden.FilmGrainOfFrameSevenMatchesGolden)
+add_test(NAME Post.IsCleanUnderSynchronizationValidation COMMAND post_tests --gtest_filter=PostRender.*:PostGolden.*)
+set_tests_properties(Post.IsCleanUnderSynchronizationValidation PROPERTIES
+  ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;post;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")

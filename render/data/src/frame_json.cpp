@@ -53,6 +53,22 @@ std::string frame_to_json(const FrameDescription& f) {
               {"horizon", vec(f.sky.horizon)},
               {"ground", vec(f.sky.ground)},
               {"sun_disc", f.sky.sun_disc}};
+  const PostProcess& p = f.post;
+  auto grade = [&](const ColorGrade& g) {
+    return json{{"shadows", vec(g.shadows)}, {"midtones", vec(g.midtones)}, {"highlights", vec(g.highlights)},
+                {"contrast", g.contrast},    {"brightness", g.brightness}};
+  };
+  j["post"] = {{"active", post_active(p)},
+               {"exposure", p.exposure},
+               {"tone", tone_curve_name(p.tone)},
+               {"white", p.white},
+               {"bloom", {{"enabled", p.bloom.enabled}, {"threshold", p.bloom.threshold}, {"knee", p.bloom.knee},
+                          {"intensity", p.bloom.intensity}, {"levels", p.bloom.levels}}},
+               {"color", {{"enabled", p.color.enabled}, {"near", grade(p.color.near_grade)},
+                          {"far", grade(p.color.far_grade)}, {"near_depth", p.color.near_depth},
+                          {"far_depth", p.color.far_depth}, {"lut_size", p.color.lut_size}}},
+               {"grain", {{"enabled", p.grain.enabled}, {"intensity", p.grain.intensity}}},
+               {"frame_index", p.frame_index}};
   json lights = json::array();
   for (const LocalLight& l : f.lights)
     lights.push_back({{"type", l.type == LocalLightType::spot ? "spot" : "point"},

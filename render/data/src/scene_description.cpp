@@ -309,6 +309,66 @@ void read_sky(Reader& r, const json& doc, LoadedScene& scene) {
   }
 }
 
+void read_grade(Reader& r, const json& j, const std::string& where, ColorGrade& g) {
+  if (j.is_null()) return;
+  if (!j.is_object()) r.fail(where, "expected an object");
+  g.shadows = r.vec3(Reader::at(j, "shadows"), where + ".shadows", g.shadows);
+  g.midtones = r.vec3(Reader::at(j, "midtones"), where + ".midtones", g.midtones);
+  g.highlights = r.vec3(Reader::at(j, "highlights"), where + ".highlights", g.highlights);
+  g.contrast = r.number(Reader::at(j, "contrast"), where + ".contrast", g.contrast, 0.0f, 4.0f);
+  g.brightness = r.number(Reader::at(j, "brightness"), where + ".brightness", g.brightness, -1.0f, 1.0f);
+}
+
+bool flag(const Reader& r, const json& j, const std::string& where, bool fallback) {
+  if (j.is_null()) return fallback;
+  if (!j.is_boolean()) r.fail(where, "expected true or false");
+  return j.get<bool>();
+}
+
+// "post": post-processing (post.h). An effect's object present means it is on unless
+// "enabled": false says otherwise.
+void read_post(Reader& r, const json& doc, LoadedScene& scene) {
+  const json post = Reader::at(doc, "post");
+  if (post.is_null()) return;
+  if (!post.is_object()) r.fail("post", "expected an object");
+  PostProcess& p = scene.post;
+  p.exposure = r.number(Reader::at(post, "exposure"), "post.exposure", p.exposure, 0.0f, 1e4f);
+  const json tone = Reader::at(post, "tone");
+  if (!tone.is_null()) {
+    if (!tone.is_string()) r.fail("post.tone", "expected \"clamp\", \"reinhard\" or \"aces\"");
+    p.tone = parse_tone_curve(tone.get<std::string>(), "scene '" + r.file + "': post.tone");
+  }
+  p.white = r.number(Reader::at(post, "white"), "post.white", p.white, 0.01f, 1e4f);
+  if (const json b = Reader::at(post, "bloom"); !b.is_null()) {
+    if (!b.is_object()) r.fail("post.bloom", "expected an object");
+    p.bloom.enabled = flag(r, Reader::at(b, "enabled"), "post.bloom.enabled", true);
+    p.bloom.threshold = r.number(Reader::at(b, "threshold"), "post.bloom.threshold", p.bloom.threshold, 0.0f, 1e4f);
+    p.bloom.knee = r.number(Reader::at(b, "knee"), "post.bloom.knee", p.bloom.knee, 0.0f, 1e4f);
+    p.bloom.intensity = r.number(Reader::at(b, "intensity"), "post.bloom.intensity", p.bloom.intensity, 0.0f, 100.0f);
+    p.bloom.levels = static_cast<uint32_t>(
+        r.number(Reader::at(b, "levels"), "post.bloom.levels", float(p.bloom.levels), 1.0f, float(kMaxBloomLevels)));
+  }
+  if (const json c = Reader::at(post, "color"); !c.is_null()) {
+    if (!c.is_object()) r.fail("post.color", "expected an object");
+    ColorCorrection& cc = p.color;
+    cc.enabled = flag(r, Reader::at(c, "enabled"), "post.color.enabled", true);
+    read_grade(r, Reader::at(c, "near"), "post.color.near", cc.near_grade);
+    cc.far_grade = cc.near_grade;  // one set given: the same at every depth
+    read_grade(r, Reader::at(c, "far"), "post.color.far", cc.far_grade);
+    cc.near_depth = r.number(Reader::at(c, "near_depth"), "post.color.near_depth", cc.near_depth, 0.0f, 1e6f);
+    cc.far_depth = r.number(Reader::at(c, "far_depth"), "post.color.far_depth", cc.far_depth, 0.0f, 1e6f);
+    if (cc.far_depth <= cc.near_depth) r.fail("post.color.far_depth", "must be greater than near_depth");
+    cc.lut_size = static_cast<uint32_t>(r.number(Reader::at(c, "lut_size"), "post.color.lut_size", float(cc.lut_size),
+                                                 float(kMinLutSize), float(kMaxLutSize)));
+  }
+  if (const json g = Reader::at(post, "grain"); !g.is_null()) {
+    if (!g.is_object()) r.fail("post.grain", "expected an object");
+    p.grain.enabled = flag(r, Reader::at(g, "enabled"), "post.grain.enabled", true);
+    p.grain.intensity = r.number(Reader::at(g, "intensity"), "post.grain.intensity", p.grain.intensity, 0.0f, 0.5f);
+  }
+  validate_post(p, "scene '" + r.file + "'");  // the ranges of the curves' colours
+}
+
 }  // namespace
 
 LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_options) {
@@ -335,6 +395,7 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
   read_lights(r, doc, scene);
   read_suns(r, doc, scene);
   read_sky(r, doc, scene);
+  read_post(r, doc, scene);
   return scene;
 }
 
@@ -351,6 +412,8 @@ FrameDescription frame_for_scene(const LoadedScene& scene, float aspect) {
   f.ambient = scene.ambient;
   f.background = scene.background;
   f.sky = scene.sky;
+  f.post = scene.post;
+  if (f.post.color.enabled) bake_color_luts(f.post.color);
   return f;
 }
 

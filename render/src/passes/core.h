@@ -111,6 +111,7 @@ struct FrameState {
   VkImageView display_view = VK_NULL_HANDLE;
   VkPipeline output_pso = VK_NULL_HANDLE;
   bool offscreen = true;
+  bool post_writes_display = false;  // post-processing is on: the post pass writes the display, not the output pass
   const std::function<void(VkCommandBuffer)>* overlay = nullptr;
 };
 

@@ -62,6 +62,7 @@ void OutputPass::add(PassContext& pc) {
         b.use(f.depth, use::depth_sampled);
         b.use(f.display, use::color_write);
         b.side_effects();
+        b.has_work(!f.post_writes_display, "post-processing writes the display");
       },
       [this](VkCommandBuffer cmd) { record(cmd); });
 }

@@ -101,6 +101,13 @@ struct SkyComponent {
   bool enabled = true;
 };
 
+// The level's post-processing (render/post.h: exposure, tone curve, bloom, colour correction,
+// grain): the first enabled one is the frame's. Extraction copies it and bakes its LUTs.
+struct PostProcessComponent {
+  render::PostProcess post;
+  bool enabled = true;
+};
+
 // What scripts and level files find entities by (need not be unique: find returns the first).
 struct NameComponent {
   std::string name;

@@ -17,6 +17,10 @@
 //   5. decals  visible DecalComponents as projection boxes, oldest first, lifetime fade applied
 //   6. cascades the first shadow-casting sun: its stabilised cascades (render/cascades.h), and
 //               per cascade a culling job keeping casters inside it or between it and the sun
+//   7. post     the first enabled PostProcessComponent; with colour correction on, its near
+//               and far curves baked into the frame's LUTs by a parallel_for over the LUTs'
+//               slices (the talk's "per-frame LUT textures generated on SPU"); frame_index
+//               is the count of frames this extractor has made (the film grain's seed)
 // Scratch arrays persist across frames, so a steady frame allocates nothing new.
 // Must run inside a job (JobScheduler::run_main).
 #pragma once
@@ -110,6 +114,11 @@ struct ExtractionStats {
   uint32_t cascade_lod_coarser_objects = 0;  // the same, summed over the cascades
 };
 
+// Bakes `c`'s near and far LUTs (lut_size^3 each, render::bake_color_lut) as jobs: one
+// parallel_for over both LUTs' blue slices, `slices_per_job` each. Identical for any worker
+// count (each texel is written by one job, from the curves alone). Must run inside a job.
+void bake_color_luts(jobs::JobScheduler& scheduler, render::ColorCorrection& c, std::size_t slices_per_job = 4);
+
 class FrameExtractor {
  public:
   explicit FrameExtractor(ExtractionSettings settings = {}) : settings_(settings) {
@@ -158,6 +167,7 @@ class FrameExtractor {
   ExtractionSettings settings_;
   std::vector<uint8_t> keep_;                                // per object, in build_display_list
   std::vector<Object> objects_;
+  uint64_t frames_extracted_ = 0;  // the next frame's PostProcess::frame_index
   std::vector<Object> weapon_objects_;  // WeaponViewModel entities, drawn by the weapon pass
   struct DecalOrder {
     float age;

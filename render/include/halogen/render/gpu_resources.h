@@ -35,6 +35,7 @@ class Buffer {
 struct ImageDesc {
   uint32_t width = 1;
   uint32_t height = 1;
+  uint32_t depth = 1;  // above 1: a 3D image and view (one layer; the post pass's colour LUTs)
   uint32_t mip_levels = 1;
   uint32_t layers = 1;
   bool array_view = false;  // the view is a 2D array even with one layer (more layers: always)

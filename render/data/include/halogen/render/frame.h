@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "halogen/render/post.h"
 #include "halogen/render/scene_asset.h"
 
 namespace halogen::render {
@@ -198,6 +199,8 @@ struct FrameDescription {
   // Empty, or one per skinned vertex: its position last frame, for motion vectors (empty:
   // the skinned vertices move only with their DrawPart's world matrices).
   std::vector<glm::vec3> skinned_prev_positions;
+  // Post-processing (post.h): all off by default, which leaves the output pass's image as it was.
+  PostProcess post;
 };
 
 // Per-pass GPU time from timestamp queries, and what ran.

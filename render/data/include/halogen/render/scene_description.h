@@ -40,6 +40,7 @@ struct LoadedScene {
   glm::vec3 ambient{0.03f};
   glm::vec3 background{0.0f};
   Sky sky;  // enabled when the file has a "sky" object
+  PostProcess post;  // the file's "post" (all off without one)
   std::vector<SceneObject> objects;  // in file order
 };
 

@@ -32,6 +32,17 @@
 #define HALOGEN_SET_OUTPUT 2
 #define HALOGEN_BINDING_ACCUMULATION 0  // RT0
 
+// Set 2 of the post pass (post.frag; set 1 is the lighting set, for depth): the accumulation,
+// the bloom's first level, the near and far colour-correction LUTs (3D).
+#define HALOGEN_SET_POST 2
+#define HALOGEN_BINDING_POST_ACCUMULATION 0
+#define HALOGEN_BINDING_POST_BLOOM 1
+#define HALOGEN_BINDING_POST_LUT_NEAR 2
+#define HALOGEN_BINDING_POST_LUT_FAR 3
+// Set 1 of the bloom passes: the image a level is made from.
+#define HALOGEN_SET_BLOOM 1
+#define HALOGEN_BINDING_BLOOM_SOURCE 0
+
 // Set 1 of the decal pass.
 #define HALOGEN_SET_DECAL 1
 #define HALOGEN_BINDING_DECAL_DEPTH 0

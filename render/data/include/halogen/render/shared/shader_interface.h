@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 namespace halogen::shader {
 using glm::mat4;
+using glm::uvec4;
 using glm::vec4;
 #endif
 
@@ -91,6 +92,19 @@ struct ShadowData {
   vec4 params;                 // x: shadow strength (fade), y: shadow-map texel size (1/1024),
                                // z: normal offset in view units per unit of distance to the light,
                                // w: faces (1 spot, 6 point: 3x2 grid of kCubeTile-texel tiles)
+};
+
+// Push constants of the post pass (post.frag): PostProcess (post.h) for this frame.
+struct PostData {
+  vec4 tone;   // x: exposure, y: white (reinhard), z: bloom intensity / levels, w: grain intensity
+  vec4 color;  // x: near depth, y: far depth (view metres), z: LUT size, w: unused
+  uvec4 frame; // x: the frame index's low 32 bits (the grain's seed)
+};
+
+// Push constants of a bloom pass (post_bloom_down.frag, post_bloom_up.frag).
+struct BloomData {
+  vec4 source;  // xy: 1 / the source image's size, zw: unused
+  vec4 params;  // x: exposure, y: threshold, z: knee (the first down-sample only)
 };
 
 #ifdef __cplusplus

@@ -1,0 +1,303 @@
+// See post_pass.h. The pass order, what each declares to the graph, and how each records.
+#include "passes/post_pass.h"
+
+#include <cstring>
+#include <string>
+
+#include "halogen/render/error.h"
+#include "halogen/render/shared/post_encoding.h"
+#include "halogen/render/vk_check.h"
+
+namespace halogen::render {
+namespace {
+
+constexpr VkFormat kBloomFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kLutFormat = VK_FORMAT_R8G8B8A8_UNORM;
+// Between frames every post image stays sampled (the descriptor sets name them so); a frame's
+// first use waits for every earlier command of the queue (the previous frame's reads).
+const ResourceUse kKeptSampled{VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                               VK_ACCESS_2_NONE};
+const ResourceUse kCopyInto{VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                            VK_ACCESS_2_TRANSFER_WRITE_BIT};
+
+glm::uvec2 bloom_size(uint32_t w, uint32_t h, uint32_t level) {
+  return {std::max(1u, w >> (level + 1)), std::max(1u, h >> (level + 1))};
+}
+
+uint32_t post_key(const PostProcess& p, bool external) {
+  return uint32_t(p.tone) | (p.bloom.enabled ? 4u : 0u) | (p.color.enabled ? 8u : 0u) | (p.grain.enabled ? 16u : 0u) |
+         (external ? 32u : 0u);
+}
+
+void to_sampled(const Context& ctx, std::initializer_list<const Image*> images) {
+  ctx.submit_and_wait([&](VkCommandBuffer cmd) {
+    for (const Image* image : images)
+      image_barrier(cmd, image->handle(), VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
+  });
+}
+
+}  // namespace
+
+PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
+  constexpr uint32_t kSets = 2 * kMaxBloomLevels + kMaxFramesInFlight;
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxBloomLevels + 4 * kMaxFramesInFlight};
+  VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pi.maxSets = kSets;
+  pi.poolSizeCount = 1;
+  pi.pPoolSizes = &size;
+  VkDescriptorPool pool;
+  HALOGEN_VK(vkCreateDescriptorPool(core.ctx.device(), &pi, nullptr, &pool));
+  pool_ = OwnedDescriptorPool(core.ctx.device(), pool);
+  linear_sampler_ = make_sampler(core.ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, false);
+
+  constexpr VkDescriptorType kSampler = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  constexpr VkShaderStageFlags kFrag = VK_SHADER_STAGE_FRAGMENT_BIT;
+  post_layout_ = make_set_layout(core.ctx, {{HALOGEN_BINDING_POST_ACCUMULATION, kSampler, 1, kFrag, nullptr},
+                                            {HALOGEN_BINDING_POST_BLOOM, kSampler, 1, kFrag, nullptr},
+                                            {HALOGEN_BINDING_POST_LUT_NEAR, kSampler, 1, kFrag, nullptr},
+                                            {HALOGEN_BINDING_POST_LUT_FAR, kSampler, 1, kFrag, nullptr}});
+  bloom_layout_ = make_set_layout(core.ctx, {{HALOGEN_BINDING_BLOOM_SOURCE, kSampler, 1, kFrag, nullptr}});
+  post_pipeline_layout_ = make_pipeline_layout(core.ctx, {core.frame_layout, core.gbuffer_layout, post_layout_},
+                                               sizeof(shader::PostData));
+  bloom_pipeline_layout_ =
+      make_pipeline_layout(core.ctx, {core.frame_layout, bloom_layout_}, sizeof(shader::BloomData));
+
+  auto allocate = [&](VkDescriptorSetLayout layout) {
+    VkDescriptorSetAllocateInfo a{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    a.descriptorPool = pool_;
+    a.descriptorSetCount = 1;
+    a.pSetLayouts = &layout;
+    VkDescriptorSet set;
+    HALOGEN_VK(vkAllocateDescriptorSets(core.ctx.device(), &a, &set));
+    return set;
+  };
+  for (uint32_t i = 0; i < kMaxBloomLevels; ++i) {
+    down_sets_[i] = allocate(bloom_layout_);
+    up_sets_[i] = allocate(bloom_layout_);
+  }
+  core.for_each_slot([&] {
+    slots_->set = allocate(post_layout_);
+    make_luts(*slots_, kMinLutSize);  // every binding valid before the first frame asks for a size
+  });
+}
+
+void PostPass::make_luts(Slot& slot, uint32_t size) {
+  ImageDesc d;
+  d.width = d.height = d.depth = size;
+  d.format = kLutFormat;
+  d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  slot.near_lut = Image(core_.ctx, d);
+  slot.far_lut = Image(core_.ctx, d);
+  slot.staging = Buffer(core_.ctx, VkDeviceSize(2) * size * size * size * 4, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+  slot.lut_size = size;
+  to_sampled(core_.ctx, {&slot.near_lut, &slot.far_lut});
+  write_slot_set(slot);
+}
+
+void PostPass::write_slot_set(Slot& slot) {
+  constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  constexpr VkImageLayout read = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  if (core_.gbuffer[0])
+    core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_ACCUMULATION, t, core_.point_sampler,
+                                 core_.gbuffer[0].view(), read);
+  if (bloom_[0])
+    core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_BLOOM, t, linear_sampler_, bloom_[0].view(), read);
+  core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_LUT_NEAR, t, linear_sampler_, slot.near_lut.view(), read);
+  core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_LUT_FAR, t, linear_sampler_, slot.far_lut.view(), read);
+}
+
+void PostPass::create_targets(uint32_t w, uint32_t h) {
+  for (uint32_t i = 0; i < kMaxBloomLevels; ++i) {
+    const glm::uvec2 s = bloom_size(w, h, i);
+    ImageDesc d;
+    d.width = s.x;
+    d.height = s.y;
+    d.format = kBloomFormat;
+    d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+    bloom_[i] = Image(core_.ctx, d);
+  }
+  to_sampled(core_.ctx, {&bloom_[0], &bloom_[1], &bloom_[2], &bloom_[3], &bloom_[4], &bloom_[5]});
+  static_assert(kMaxBloomLevels == 6);
+  constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  constexpr VkImageLayout read = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  for (uint32_t i = 0; i < kMaxBloomLevels; ++i) {
+    const VkImageView source = i == 0 ? core_.gbuffer[0].view() : bloom_[i - 1].view();
+    core_.write_image_descriptor(down_sets_[i], HALOGEN_BINDING_BLOOM_SOURCE, t, linear_sampler_, source, read);
+    if (i + 1 < kMaxBloomLevels)
+      core_.write_image_descriptor(up_sets_[i], HALOGEN_BINDING_BLOOM_SOURCE, t, linear_sampler_, bloom_[i + 1].view(),
+                                   read);
+  }
+  core_.for_each_slot([&] { write_slot_set(*slots_); });
+}
+
+void PostPass::prepare(const FrameDescription& frame, const RendererSettings& settings) {
+  const PostProcess& p = frame.post;
+  validate_post(p, "frame description");
+  active_ = post_active(p) && settings.view == GBufferView::final_image;
+  core_.frame.post_writes_display = active_;
+  if (!active_) return;
+  key_ = post_key(p, !core_.frame.offscreen);
+  if (!p.color.enabled) return;
+  const ColorCorrection& c = p.color;
+  const std::size_t texels = std::size_t(c.lut_size) * c.lut_size * c.lut_size;
+  if (c.near_lut.size() != texels || c.far_lut.size() != texels)
+    throw Error("frame description: post.color has LUTs of " + std::to_string(c.near_lut.size()) + " and " +
+                std::to_string(c.far_lut.size()) + " texels, lut_size " + std::to_string(c.lut_size) + " needs " +
+                std::to_string(texels) + " each (bake_color_luts, or extraction's LUT job, fills them)");
+  Slot& slot = *slots_;
+  if (slot.lut_size != c.lut_size) make_luts(slot, c.lut_size);  // this slot's previous frame has finished
+  auto* staging = static_cast<uint32_t*>(slot.staging.mapped());
+  std::memcpy(staging, c.near_lut.data(), texels * 4);
+  std::memcpy(staging + texels, c.far_lut.data(), texels * 4);
+}
+
+VkPipeline PostPass::post_pipeline(bool external) {
+  OwnedPipeline& pso = post_pipelines_[key_];
+  if (pso) return pso;
+  GraphicsPipelineDesc d;
+  d.layout = post_pipeline_layout_;
+  d.vertex_shader = "fullscreen.vert";
+  d.fragment_shader = "post.frag";
+  d.color_formats = {external ? core_.desc.external_format : kOutputFormat};
+  d.cull = VK_CULL_MODE_NONE;
+  d.specialization = {0u, key_ & 3u, (key_ >> 2) & 1u, (key_ >> 3) & 1u, (key_ >> 4) & 1u};
+  pso = core_.make_pipeline(d);
+  return pso;
+}
+
+VkPipeline PostPass::bloom_pipeline(int kind) {
+  OwnedPipeline& pso = bloom_pipelines_[kind];
+  if (pso) return pso;
+  GraphicsPipelineDesc d;
+  d.layout = bloom_pipeline_layout_;
+  d.vertex_shader = "fullscreen.vert";
+  d.fragment_shader = kind == 2 ? "post_bloom_up.frag" : "post_bloom_down.frag";
+  d.color_formats = {kBloomFormat};
+  d.cull = VK_CULL_MODE_NONE;
+  d.specialization = {0u, kind == 0 ? 1u : 0u};
+  if (kind == 2) {  // added onto the level's own down-sample
+    VkPipelineColorBlendAttachmentState add{};
+    add.blendEnable = VK_TRUE;
+    add.srcColorBlendFactor = add.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
+    add.srcAlphaBlendFactor = add.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    add.colorBlendOp = add.alphaBlendOp = VK_BLEND_OP_ADD;
+    add.colorWriteMask = 0xF;
+    d.blend = {add};
+  }
+  pso = core_.make_pipeline(d);
+  return pso;
+}
+
+void PostPass::add(PassContext& pc) {
+  const FrameState& f = core_.frame;
+  const PostProcess& p = f.desc->post;
+  const bool grade = active_ && p.color.enabled;
+  const bool bloom = active_ && p.bloom.enabled;
+  const uint32_t levels = bloom ? p.bloom.levels : 0;
+  Slot& slot = *slots_;
+  ResourceId near_lut = 0, far_lut = 0;
+  if (grade) {
+    near_lut = pc.graph.import_image("post LUT near", slot.near_lut.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
+    far_lut = pc.graph.import_image("post LUT far", slot.far_lut.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
+    pc.graph.keep(near_lut, use::sampled);
+    pc.graph.keep(far_lut, use::sampled);
+    pc.graph.add_pass(
+        "post_lut", [&](PassBuilder& b) { b.use(near_lut, kCopyInto).use(far_lut, kCopyInto); },
+        [this, &slot](VkCommandBuffer cmd) {
+          const uint32_t n = slot.lut_size;
+          VkBufferImageCopy copy{};
+          copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+          copy.imageExtent = {n, n, n};
+          vkCmdCopyBufferToImage(cmd, slot.staging.handle(), slot.near_lut.handle(),
+                                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+          copy.bufferOffset = VkDeviceSize(n) * n * n * 4;
+          vkCmdCopyBufferToImage(cmd, slot.staging.handle(), slot.far_lut.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                 1, &copy);
+        });
+  }
+  std::array<ResourceId, kMaxBloomLevels> level{};
+  for (uint32_t i = 0; i < levels; ++i) {
+    level[i] = pc.graph.import_image("bloom " + std::to_string(i + 1), bloom_[i].handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+                                     kKeptSampled);
+    pc.graph.keep(level[i], use::sampled);
+  }
+  for (uint32_t i = 0; i < levels; ++i) {
+    const ResourceId source = i == 0 ? f.gbuffer[0] : level[i - 1];
+    const glm::uvec2 s = i == 0 ? glm::uvec2(f.w, f.h) : bloom_size(f.w, f.h, i - 1);
+    pc.graph.add_pass(
+        "bloom_down_" + std::to_string(i + 1),
+        [&](PassBuilder& b) { b.use(source, use::sampled).use(level[i], use::color_write); },
+        [this, i, s](VkCommandBuffer cmd) { record_bloom(cmd, i, down_sets_[i], glm::vec2(s), i == 0 ? 0 : 1); });
+  }
+  for (uint32_t i = levels; i-- > 1;) {  // level i into level i - 1
+    const glm::uvec2 s = bloom_size(f.w, f.h, i);
+    pc.graph.add_pass(
+        "bloom_up_" + std::to_string(i),
+        [&](PassBuilder& b) { b.use(level[i], use::sampled).use(level[i - 1], use::color_blend); },
+        [this, i, s](VkCommandBuffer cmd) { record_bloom(cmd, i - 1, up_sets_[i - 1], glm::vec2(s), 2); });
+  }
+  pc.graph.add_pass(
+      name(),
+      [&](PassBuilder& b) {
+        b.has_work(active_, "post-processing off");
+        if (!active_) return;
+        b.use(f.gbuffer[0], use::sampled);
+        if (grade) b.use(f.depth, use::depth_sampled).use(near_lut, use::sampled).use(far_lut, use::sampled);
+        if (bloom) b.use(level[0], use::sampled);
+        b.use(f.display, use::color_write);
+        b.side_effects();
+      },
+      [this](VkCommandBuffer cmd) { record_post(cmd); });
+}
+
+void PostPass::record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSet source, glm::vec2 source_size,
+                            int kind) {
+  const FrameState& f = core_.frame;
+  const PostProcess& p = f.desc->post;
+  const glm::uvec2 size = bloom_size(f.w, f.h, target);
+  VkRenderingAttachmentInfo a = color_attachment(
+      bloom_[target].view(), kind == 2 ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, {size.x, size.y}};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachments = &a;
+  vkCmdBeginRendering(cmd, &ri);
+  set_viewport(cmd, size.x, size.y);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bloom_pipeline(kind));
+  VkDescriptorSet sets[] = {core_.frame_set(), source};
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bloom_pipeline_layout_, 0, 2, sets, 0, nullptr);
+  shader::BloomData data{};
+  data.source = glm::vec4(1.0f / source_size, 0.0f, 0.0f);
+  data.params = glm::vec4(p.exposure, p.bloom.threshold, p.bloom.knee, 0.0f);
+  vkCmdPushConstants(cmd, bloom_pipeline_layout_, kVertexFragment, 0, sizeof data, &data);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdEndRendering(cmd);
+}
+
+void PostPass::record_post(VkCommandBuffer cmd) {
+  const FrameState& f = core_.frame;
+  const PostProcess& p = f.desc->post;
+  VkRenderingAttachmentInfo out = color_attachment(f.display_view, VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, {f.w, f.h}};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachments = &out;
+  vkCmdBeginRendering(cmd, &ri);
+  set_viewport(cmd, f.w, f.h);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline(!f.offscreen));
+  VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), slots_->set};
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline_layout_, 0, 3, sets, 0, nullptr);
+  shader::PostData data{};
+  data.tone = glm::vec4(p.exposure, p.white, p.bloom.intensity / float(std::max(1u, p.bloom.levels)), p.grain.intensity);
+  data.color = glm::vec4(p.color.near_depth, p.color.far_depth, float(p.color.lut_size), 0.0f);
+  data.frame = glm::uvec4(uint32_t(p.frame_index & 0xFFFFFFFFu), 0u, 0u, 0u);
+  vkCmdPushConstants(cmd, post_pipeline_layout_, kVertexFragment, 0, sizeof data, &data);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdEndRendering(cmd);
+}
+
+}  // namespace halogen::render

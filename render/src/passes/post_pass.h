@@ -1,0 +1,65 @@
+// Post-processing (issue 23; docs/RENDERING.md "Post-processing"): the passes between the
+// lighting and the display, from FrameDescription::post. In graph order:
+//   post_lut          the frame's colour-correction LUTs (baked on the CPU by a job) copied
+//                     from the slot's staging buffer into the slot's two 3D images
+//   bloom_down_1..N   RT0 above the threshold into half size, then each level into half of it
+//   bloom_up_N-1..1   each level's tent-filtered up-sample added onto the level above
+//   post              exposure, bloom, tone curve, the LUTs blended by depth, grain: RT0 to the
+//                     display image (the output pass then has no work)
+// Each is a graph pass with its own timestamps (FrameStats::passes); an effect that is off adds
+// no pass, and with nothing on "post" is culled and the output pass draws as before.
+// DeferredRenderer owns one (deferred_renderer.cpp: prepare, build_graph, create_targets).
+#pragma once
+
+#include <array>
+#include <map>
+
+#include "passes/core.h"
+
+namespace halogen::render {
+
+class PostPass : public PassModule {
+ public:
+  explicit PostPass(Core& core);
+  const char* name() const override { return "post"; }
+  // The bloom levels at the frame's size, and the sets naming RT0 (after Core::create_targets;
+  // the caller waited for the device).
+  void create_targets(uint32_t w, uint32_t h);
+  // The CPU side of the frame (its slot is free): validates the settings, writes the slot's
+  // LUTs into its staging buffer (re-making its images when the size changed), and tells the
+  // output pass whether the post pass writes the display instead.
+  void prepare(const FrameDescription& frame, const RendererSettings& settings);
+  void add(PassContext& pc) override;
+
+ private:
+  struct Slot {
+    uint32_t lut_size = 0;
+    Image near_lut, far_lut;
+    Buffer staging;  // near then far, lut_size^3 RGBA8 each
+    VkDescriptorSet set = VK_NULL_HANDLE;
+  };
+  void make_luts(Slot& slot, uint32_t size);
+  void write_slot_set(Slot& slot);
+  VkPipeline post_pipeline(bool external);
+  VkPipeline bloom_pipeline(int kind);  // 0 first down-sample, 1 down-sample, 2 up-sample
+  void record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSet source, glm::vec2 source_size, int kind);
+  void record_post(VkCommandBuffer cmd);
+
+  Core& core_;
+  OwnedDescriptorPool pool_;
+  OwnedSampler linear_sampler_;  // bilinear, clamped: bloom taps and the LUTs
+  OwnedDescriptorSetLayout post_layout_;   // set 2 of post.frag
+  OwnedDescriptorSetLayout bloom_layout_;  // set 1 of the bloom shaders
+  OwnedPipelineLayout post_pipeline_layout_;
+  OwnedPipelineLayout bloom_pipeline_layout_;
+  std::map<uint32_t, OwnedPipeline> post_pipelines_;  // by the specialization key
+  std::array<OwnedPipeline, 3> bloom_pipelines_;
+  std::array<Image, kMaxBloomLevels> bloom_;  // level i: (w, h) >> (i + 1), RGBA16F
+  std::array<VkDescriptorSet, kMaxBloomLevels> down_sets_{};  // level i's source: RT0, or level i - 1
+  std::array<VkDescriptorSet, kMaxBloomLevels> up_sets_{};    // level i's source: level i + 1
+  PerFrame<Slot> slots_;
+  uint32_t key_ = 0;  // this frame's post pipeline
+  bool active_ = false;
+};
+
+}  // namespace halogen::render
