@@ -54,7 +54,7 @@ void BM_LutBake(benchmark::State& state) {
   c.far_grade = strong_grade(true);
   for (auto _ : state) {
     const jobs::JobStatus status = scheduler.run_main([&] { gameplay::bake_color_luts(scheduler, c); });
-    if (!status.ok()) state.SkipWithError(status.message.c_str());
+    if (!status.ok()) state.SkipWithError(status.message);
     benchmark::DoNotOptimize(c.near_lut.data());
   }
   std::mt19937 rng(7);

@@ -88,7 +88,7 @@ set_tests_properties(Gltf.StrictModeRefusesEveryMutantTheKhronosValidatorCallsAn
 
 # Post-processing (issue 23): ctest label `post`. The CPU side (curves, LUTs, the LUT job, the
 # scene file's "post") and the device side (what the post passes write, their passes, goldens).
-add_executable(post_tests post_lut_test.cpp post_test.cpp)
+add_executable(post_tests post_lut_test.cpp post_test.cpp post_motion_test.cpp)
 target_link_libraries(post_tests PRIVATE halogen::testing halogen::gameplay GTest::gtest_main)
 gtest_discover_tests(post_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0" LABELS "render;post")
@@ -96,7 +96,8 @@ halogen_golden_tests(post_tests LABELS render post TESTS
   PostGolden.ToneMappedSceneMatchesGolden
   PostGolden.BloomedSceneMatchesGolden
   PostGolden.DepthGradedSceneMatchesGolden
-  PostGolden.FilmGrainOfFrameSevenMatchesGolden)
-add_test(NAME Post.IsCleanUnderSynchronizationValidation COMMAND post_tests --gtest_filter=PostRender.*:PostGolden.*)
+  PostGolden.FilmGrainOfFrameSevenMatchesGolden
+  PostMotion.CameraTurningPastAMovingBoxAndAStillGunMatchesGolden)
+add_test(NAME Post.IsCleanUnderSynchronizationValidation COMMAND post_tests --gtest_filter=PostRender.*:PostGolden.*:PostMotion.*)
 set_tests_properties(Post.IsCleanUnderSynchronizationValidation PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;post;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")

@@ -68,6 +68,8 @@ std::string frame_to_json(const FrameDescription& f) {
                           {"far", grade(p.color.far_grade)}, {"near_depth", p.color.near_depth},
                           {"far_depth", p.color.far_depth}, {"lut_size", p.color.lut_size}}},
                {"grain", {{"enabled", p.grain.enabled}, {"intensity", p.grain.intensity}}},
+               {"motion_blur", {{"enabled", p.motion_blur.enabled}, {"shutter", p.motion_blur.shutter},
+                                {"threshold_px", p.motion_blur.threshold_px}}},
                {"frame_index", p.frame_index}};
   json lights = json::array();
   for (const LocalLight& l : f.lights)

@@ -63,7 +63,8 @@ bool is_identity(const ColorGrade& g) {
 }
 
 bool post_active(const PostProcess& p) {
-  return p.exposure != 1.0f || p.tone != ToneCurve::clamp || p.bloom.enabled || p.color.enabled || p.grain.enabled;
+  return p.exposure != 1.0f || p.tone != ToneCurve::clamp || p.bloom.enabled || p.color.enabled || p.grain.enabled ||
+         p.motion_blur.enabled;
 }
 
 void validate_post(const PostProcess& p, const std::string& where) {

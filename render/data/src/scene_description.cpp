@@ -366,6 +366,14 @@ void read_post(Reader& r, const json& doc, LoadedScene& scene) {
     p.grain.enabled = flag(r, Reader::at(g, "enabled"), "post.grain.enabled", true);
     p.grain.intensity = r.number(Reader::at(g, "intensity"), "post.grain.intensity", p.grain.intensity, 0.0f, 0.5f);
   }
+  if (const json m = Reader::at(post, "motion_blur"); !m.is_null()) {
+    if (!m.is_object()) r.fail("post.motion_blur", "expected an object");
+    p.motion_blur.enabled = flag(r, Reader::at(m, "enabled"), "post.motion_blur.enabled", true);
+    p.motion_blur.shutter =
+        r.number(Reader::at(m, "shutter"), "post.motion_blur.shutter", p.motion_blur.shutter, 0.0f, 4.0f);
+    p.motion_blur.threshold_px =
+        r.number(Reader::at(m, "threshold_px"), "post.motion_blur.threshold_px", p.motion_blur.threshold_px, 0.0f, 1e4f);
+  }
   validate_post(p, "scene '" + r.file + "'");  // the ranges of the curves' colours
 }
 

@@ -24,9 +24,23 @@ glm::uvec2 bloom_size(uint32_t w, uint32_t h, uint32_t level) {
   return {std::max(1u, w >> (level + 1)), std::max(1u, h >> (level + 1))};
 }
 
-uint32_t post_key(const PostProcess& p, bool external) {
+uint32_t post_key(const PostProcess& p, bool blur, bool external) {
   return uint32_t(p.tone) | (p.bloom.enabled ? 4u : 0u) | (p.color.enabled ? 8u : 0u) | (p.grain.enabled ? 16u : 0u) |
-         (external ? 32u : 0u);
+         (blur ? 32u : 0u) | (external ? 64u : 0u);
+}
+
+// Whether anything in the frame has motion: the camera (or the weapon's projection) since last
+// frame, a draw's matrix, a skinned vertex. A frame without any has zero motion vectors.
+bool frame_moves(const FrameDescription& f) {
+  const View& v = f.view;
+  if (v.prev_view_proj != v.proj * v.view) return true;
+  if (!f.weapon.empty() && v.prev_weapon_view_proj != v.weapon_proj * v.view) return true;
+  for (const std::vector<DrawPart>* list : {&f.opaque, &f.weapon})
+    for (const DrawPart& part : *list)
+      if (part.prev_world != part.world) return true;
+  for (std::size_t i = 0; i < f.skinned_prev_positions.size(); ++i)
+    if (f.skinned_prev_positions[i] != f.skinned_vertices[i].position) return true;
+  return false;
 }
 
 void to_sampled(const Context& ctx, std::initializer_list<const Image*> images) {
@@ -41,8 +55,8 @@ void to_sampled(const Context& ctx, std::initializer_list<const Image*> images) 
 }  // namespace
 
 PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
-  constexpr uint32_t kSets = 2 * kMaxBloomLevels + kMaxFramesInFlight;
-  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxBloomLevels + 4 * kMaxFramesInFlight};
+  constexpr uint32_t kSets = 2 * kMaxBloomLevels + kMaxFramesInFlight + 1;
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxBloomLevels + 5 * kMaxFramesInFlight + 1};
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pi.maxSets = kSets;
   pi.poolSizeCount = 1;
@@ -57,12 +71,15 @@ PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
   post_layout_ = make_set_layout(core.ctx, {{HALOGEN_BINDING_POST_ACCUMULATION, kSampler, 1, kFrag, nullptr},
                                             {HALOGEN_BINDING_POST_BLOOM, kSampler, 1, kFrag, nullptr},
                                             {HALOGEN_BINDING_POST_LUT_NEAR, kSampler, 1, kFrag, nullptr},
-                                            {HALOGEN_BINDING_POST_LUT_FAR, kSampler, 1, kFrag, nullptr}});
+                                            {HALOGEN_BINDING_POST_LUT_FAR, kSampler, 1, kFrag, nullptr},
+                                            {HALOGEN_BINDING_POST_MOTION_TILES, kSampler, 1, kFrag, nullptr}});
   bloom_layout_ = make_set_layout(core.ctx, {{HALOGEN_BINDING_BLOOM_SOURCE, kSampler, 1, kFrag, nullptr}});
   post_pipeline_layout_ = make_pipeline_layout(core.ctx, {core.frame_layout, core.gbuffer_layout, post_layout_},
                                                sizeof(shader::PostData));
   bloom_pipeline_layout_ =
       make_pipeline_layout(core.ctx, {core.frame_layout, bloom_layout_}, sizeof(shader::BloomData));
+  motion_tiles_layout_ =
+      make_pipeline_layout(core.ctx, {core.frame_layout, core.gbuffer_layout}, sizeof(shader::BloomData));
 
   auto allocate = [&](VkDescriptorSetLayout layout) {
     VkDescriptorSetAllocateInfo a{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -77,6 +94,7 @@ PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
     down_sets_[i] = allocate(bloom_layout_);
     up_sets_[i] = allocate(bloom_layout_);
   }
+  neighbors_set_ = allocate(bloom_layout_);
   core.for_each_slot([&] {
     slots_->set = allocate(post_layout_);
     make_luts(*slots_, kMinLutSize);  // every binding valid before the first frame asks for a size
@@ -106,6 +124,9 @@ void PostPass::write_slot_set(Slot& slot) {
     core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_BLOOM, t, linear_sampler_, bloom_[0].view(), read);
   core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_LUT_NEAR, t, linear_sampler_, slot.near_lut.view(), read);
   core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_LUT_FAR, t, linear_sampler_, slot.far_lut.view(), read);
+  if (motion_neighbors_)
+    core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_MOTION_TILES, t, core_.point_sampler,
+                                 motion_neighbors_.view(), read);
 }
 
 void PostPass::create_targets(uint32_t w, uint32_t h) {
@@ -118,7 +139,15 @@ void PostPass::create_targets(uint32_t w, uint32_t h) {
     d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
     bloom_[i] = Image(core_.ctx, d);
   }
-  to_sampled(core_.ctx, {&bloom_[0], &bloom_[1], &bloom_[2], &bloom_[3], &bloom_[4], &bloom_[5]});
+  ImageDesc td;
+  td.width = (w + encoding::kMotionTile - 1) / encoding::kMotionTile;
+  td.height = (h + encoding::kMotionTile - 1) / encoding::kMotionTile;
+  td.format = VK_FORMAT_R16G16_SFLOAT;
+  td.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+  motion_tiles_ = Image(core_.ctx, td);
+  motion_neighbors_ = Image(core_.ctx, td);
+  to_sampled(core_.ctx, {&bloom_[0], &bloom_[1], &bloom_[2], &bloom_[3], &bloom_[4], &bloom_[5], &motion_tiles_,
+                         &motion_neighbors_});
   static_assert(kMaxBloomLevels == 6);
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   constexpr VkImageLayout read = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
@@ -129,16 +158,23 @@ void PostPass::create_targets(uint32_t w, uint32_t h) {
       core_.write_image_descriptor(up_sets_[i], HALOGEN_BINDING_BLOOM_SOURCE, t, linear_sampler_, bloom_[i + 1].view(),
                                    read);
   }
+  core_.write_image_descriptor(neighbors_set_, HALOGEN_BINDING_BLOOM_SOURCE, t, core_.point_sampler,
+                               motion_tiles_.view(), read);
   core_.for_each_slot([&] { write_slot_set(*slots_); });
 }
 
 void PostPass::prepare(const FrameDescription& frame, const RendererSettings& settings) {
   const PostProcess& p = frame.post;
   validate_post(p, "frame description");
-  active_ = post_active(p) && settings.view == GBufferView::final_image;
+  const bool final_image = settings.view == GBufferView::final_image;
+  blur_ = final_image && p.motion_blur.enabled && frame_moves(frame);
+  // Motion blur with nothing moving changes no pixel: without another effect the output pass draws.
+  const bool others = p.exposure != 1.0f || p.tone != ToneCurve::clamp || p.bloom.enabled || p.color.enabled ||
+                      p.grain.enabled;
+  active_ = final_image && (others || blur_);
   core_.frame.post_writes_display = active_;
   if (!active_) return;
-  key_ = post_key(p, !core_.frame.offscreen);
+  key_ = post_key(p, blur_, !core_.frame.offscreen);
   if (!p.color.enabled) return;
   const ColorCorrection& c = p.color;
   const std::size_t texels = std::size_t(c.lut_size) * c.lut_size * c.lut_size;
@@ -162,7 +198,7 @@ VkPipeline PostPass::post_pipeline(bool external) {
   d.fragment_shader = "post.frag";
   d.color_formats = {external ? core_.desc.external_format : kOutputFormat};
   d.cull = VK_CULL_MODE_NONE;
-  d.specialization = {0u, key_ & 3u, (key_ >> 2) & 1u, (key_ >> 3) & 1u, (key_ >> 4) & 1u};
+  d.specialization = {0u, key_ & 3u, (key_ >> 2) & 1u, (key_ >> 3) & 1u, (key_ >> 4) & 1u, (key_ >> 5) & 1u};
   pso = core_.make_pipeline(d);
   return pso;
 }
@@ -217,6 +253,20 @@ void PostPass::add(PassContext& pc) {
                                  1, &copy);
         });
   }
+  ResourceId tiles = 0, neighbors = 0;
+  if (blur_) {
+    tiles = pc.graph.import_image("motion tiles", motion_tiles_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
+    neighbors =
+        pc.graph.import_image("motion neighbours", motion_neighbors_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
+    pc.graph.keep(tiles, use::sampled);
+    pc.graph.keep(neighbors, use::sampled);
+    pc.graph.add_pass(
+        "motion_tiles", [&](PassBuilder& b) { b.use(f.gbuffer[2], use::sampled).use(tiles, use::color_write); },
+        [this](VkCommandBuffer cmd) { record_motion(cmd, false); });
+    pc.graph.add_pass(
+        "motion_neighbors", [&](PassBuilder& b) { b.use(tiles, use::sampled).use(neighbors, use::color_write); },
+        [this](VkCommandBuffer cmd) { record_motion(cmd, true); });
+  }
   std::array<ResourceId, kMaxBloomLevels> level{};
   for (uint32_t i = 0; i < levels; ++i) {
     level[i] = pc.graph.import_image("bloom " + std::to_string(i + 1), bloom_[i].handle(), VK_IMAGE_ASPECT_COLOR_BIT,
@@ -243,8 +293,12 @@ void PostPass::add(PassContext& pc) {
       [&](PassBuilder& b) {
         b.has_work(active_, "post-processing off");
         if (!active_) return;
-        b.use(f.gbuffer[0], use::sampled);
-        if (grade) b.use(f.depth, use::depth_sampled).use(near_lut, use::sampled).use(far_lut, use::sampled);
+        // Every G-buffer target and depth, as the output pass: the post pipelines name RT2 and
+        // depth in every variant, so they must be in their sampled layouts whatever ran before.
+        for (ResourceId rt : f.gbuffer) b.use(rt, use::sampled);
+        b.use(f.depth, use::depth_sampled);
+        if (grade) b.use(near_lut, use::sampled).use(far_lut, use::sampled);
+        if (blur_) b.use(neighbors, use::sampled);
         if (bloom) b.use(level[0], use::sampled);
         b.use(f.display, use::color_write);
         b.side_effects();
@@ -277,6 +331,39 @@ void PostPass::record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSe
   vkCmdEndRendering(cmd);
 }
 
+void PostPass::record_motion(VkCommandBuffer cmd, bool neighbors) {
+  const FrameState& f = core_.frame;
+  OwnedPipeline& pso = neighbors ? motion_neighbors_pipeline_ : motion_tiles_pipeline_;
+  if (!pso) {
+    GraphicsPipelineDesc d;
+    d.layout = neighbors ? bloom_pipeline_layout_.get() : motion_tiles_layout_.get();
+    d.vertex_shader = "fullscreen.vert";
+    d.fragment_shader = neighbors ? "post_motion_neighbors.frag" : "post_motion_tiles.frag";
+    d.color_formats = {VK_FORMAT_R16G16_SFLOAT};
+    d.cull = VK_CULL_MODE_NONE;
+    pso = core_.make_pipeline(d);
+  }
+  const Image& target = neighbors ? motion_neighbors_ : motion_tiles_;
+  const uint32_t w = target.desc().width, h = target.desc().height;
+  VkRenderingAttachmentInfo a = color_attachment(target.view(), VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, {w, h}};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachments = &a;
+  vkCmdBeginRendering(cmd, &ri);
+  set_viewport(cmd, w, h);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
+  const VkPipelineLayout layout = neighbors ? bloom_pipeline_layout_.get() : motion_tiles_layout_.get();
+  VkDescriptorSet sets[] = {core_.frame_set(), neighbors ? neighbors_set_ : core_.gbuffer_set()};
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 2, sets, 0, nullptr);
+  shader::BloomData data{};
+  data.params = glm::vec4(f.desc->post.motion_blur.shutter, 0.0f, 0.0f, 0.0f);
+  vkCmdPushConstants(cmd, layout, kVertexFragment, 0, sizeof data, &data);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdEndRendering(cmd);
+}
+
 void PostPass::record_post(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
   const PostProcess& p = f.desc->post;
@@ -295,6 +382,7 @@ void PostPass::record_post(VkCommandBuffer cmd) {
   data.tone = glm::vec4(p.exposure, p.white, p.bloom.intensity / float(std::max(1u, p.bloom.levels)), p.grain.intensity);
   data.color = glm::vec4(p.color.near_depth, p.color.far_depth, float(p.color.lut_size), 0.0f);
   data.frame = glm::uvec4(uint32_t(p.frame_index & 0xFFFFFFFFu), 0u, 0u, 0u);
+  data.motion = glm::vec4(p.motion_blur.shutter, p.motion_blur.threshold_px, 0.0f, 0.0f);
   vkCmdPushConstants(cmd, post_pipeline_layout_, kVertexFragment, 0, sizeof data, &data);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);

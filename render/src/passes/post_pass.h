@@ -1,11 +1,16 @@
 // Post-processing (issue 23; docs/RENDERING.md "Post-processing"): the passes between the
 // lighting and the display, from FrameDescription::post. In graph order:
+//   motion_tiles      motion blur: per 16x16 tile the longest motion in RT2 (McGuire's TileMax)
+//   motion_neighbors  per tile the longest of its 3x3 tiles' (NeighborMax)
 //   post_lut          the frame's colour-correction LUTs (baked on the CPU by a job) copied
 //                     from the slot's staging buffer into the slot's two 3D images
 //   bloom_down_1..N   RT0 above the threshold into half size, then each level into half of it
 //   bloom_up_N-1..1   each level's tent-filtered up-sample added onto the level above
-//   post              exposure, bloom, tone curve, the LUTs blended by depth, grain: RT0 to the
-//                     display image (the output pass then has no work)
+//   post              motion blur where a tile's neighbourhood moves, exposure, bloom, tone
+//                     curve, the LUTs blended by depth, grain: RT0 to the display image (the
+//                     output pass then has no work)
+// Motion blur's passes are recorded only when something in the frame moves (a camera, a draw's
+// matrix, a skinned vertex differs from last frame's): a still frame is the frame without it.
 // Each is a graph pass with its own timestamps (FrameStats::passes); an effect that is off adds
 // no pass, and with nothing on "post" is culled and the output pass draws as before.
 // DeferredRenderer owns one (deferred_renderer.cpp: prepare, build_graph, create_targets).
@@ -44,6 +49,7 @@ class PostPass : public PassModule {
   VkPipeline bloom_pipeline(int kind);  // 0 first down-sample, 1 down-sample, 2 up-sample
   void record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSet source, glm::vec2 source_size, int kind);
   void record_post(VkCommandBuffer cmd);
+  void record_motion(VkCommandBuffer cmd, bool neighbors);
 
   Core& core_;
   OwnedDescriptorPool pool_;
@@ -54,12 +60,17 @@ class PostPass : public PassModule {
   OwnedPipelineLayout bloom_pipeline_layout_;
   std::map<uint32_t, OwnedPipeline> post_pipelines_;  // by the specialization key
   std::array<OwnedPipeline, 3> bloom_pipelines_;
+  OwnedPipelineLayout motion_tiles_layout_;  // the frame and lighting sets (RT2), BloomData
+  OwnedPipeline motion_tiles_pipeline_, motion_neighbors_pipeline_;
+  Image motion_tiles_, motion_neighbors_;  // one texel per kMotionTile^2 pixels, RG16F half-velocities
+  VkDescriptorSet neighbors_set_ = VK_NULL_HANDLE;  // the neighbour pass's source: motion_tiles_
   std::array<Image, kMaxBloomLevels> bloom_;  // level i: (w, h) >> (i + 1), RGBA16F
   std::array<VkDescriptorSet, kMaxBloomLevels> down_sets_{};  // level i's source: RT0, or level i - 1
   std::array<VkDescriptorSet, kMaxBloomLevels> up_sets_{};    // level i's source: level i + 1
   PerFrame<Slot> slots_;
   uint32_t key_ = 0;  // this frame's post pipeline
   bool active_ = false;
+  bool blur_ = false;  // motion blur on and something moves
 };
 
 }  // namespace halogen::render

@@ -4,7 +4,8 @@
 // files fill it (scene_description.cpp, "post"), extraction copies it into the frame and runs
 // the LUT bake as a job (gameplay/extraction.cpp), the backend's post passes read it
 // (render/src/passes/post_pass.*). Everything off (the defaults) leaves the frame exactly as it
-// was: the output pass decodes RT0 and clamps at 1, and no post pass is recorded.
+// was: the output pass decodes RT0 and clamps at 1, and no post pass is recorded. Not built yet
+// (issue 23): depth of field and lens reflections.
 #pragma once
 
 #include <cstddef>
@@ -82,11 +83,13 @@ struct FilmGrain {
   float intensity = 0.03f;  // peak-to-peak in display units (0..0.5)
 };
 
-// Image-based motion blur from the G-buffer's motion vectors (not built yet: issue 23).
+// Image-based motion blur from the G-buffer's motion vectors (McGuire et al. 2012): per 16x16
+// tile the longest motion, per tile the longest of its 3x3 neighbours', and a depth-aware gather
+// along it where that exceeds `threshold_px`; a frame in which nothing moves records none of it.
 struct MotionBlur {
   bool enabled = false;
-  float shutter = 0.5f;       // fraction of the frame's motion blurred
-  float threshold_px = 0.5f;  // tiles whose largest motion is below this are not blurred
+  float shutter = 0.5f;       // fraction of the frame's motion blurred (the blur reaches half each way)
+  float threshold_px = 0.5f;  // half-velocity (pixels) below which a tile's neighbourhood is left sharp
 };
 
 struct PostProcess {

@@ -39,6 +39,7 @@
 #define HALOGEN_BINDING_POST_BLOOM 1
 #define HALOGEN_BINDING_POST_LUT_NEAR 2
 #define HALOGEN_BINDING_POST_LUT_FAR 3
+#define HALOGEN_BINDING_POST_MOTION_TILES 4  // the motion blur's neighbourhood maximum per tile
 // Set 1 of the bloom passes: the image a level is made from.
 #define HALOGEN_SET_BLOOM 1
 #define HALOGEN_BINDING_BLOOM_SOURCE 0

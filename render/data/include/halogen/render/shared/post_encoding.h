@@ -84,6 +84,27 @@ HG_FN float grain_noise(uint px, uint py, uint frame) {
   return float(h >> 8u) * (1.0f / 16777216.0f) - 0.5f;
 }
 
+// Motion blur (McGuire et al. 2012, "A Reconstruction Filter for Plausible Motion Blur"): the
+// screen is cut into kMotionTile-pixel tiles; a pixel's blur is its motion over the shutter,
+// halved (the paper's half-velocity: the blur reaches this far on each side), at most one tile.
+HG_CONST int kMotionTile = 16;
+HG_CONST int kMotionSamples = 12;          // gather taps along the neighbourhood's largest motion
+HG_CONST float kMotionSoftDepth = 0.25f;   // metres: the soft depth compare's extent
+HG_FN vec2 blur_half_velocity(vec2 motion_uv, vec2 viewport, float shutter) {
+  vec2 v = motion_uv * viewport * (0.5f * shutter);
+  float len = length(v);
+  return len > float(kMotionTile) ? v * (float(kMotionTile) / len) : v;
+}
+// 1 where the sample at depth `sample_depth` lies in front of (or at) `pixel_depth`, falling
+// to 0 over kMotionSoftDepth behind it (depths positive, metres from the eye).
+HG_FN float motion_in_front(float sample_depth, float pixel_depth) {
+  return clamp(1.0f - (sample_depth - pixel_depth) / kMotionSoftDepth, 0.0f, 1.0f);
+}
+HG_FN float motion_cone(float distance, float speed) { return clamp(1.0f - distance / speed, 0.0f, 1.0f); }
+HG_FN float motion_cylinder(float distance, float speed) {
+  return 1.0f - smoothstep(0.95f * speed, 1.05f * speed, distance);
+}
+
 #ifdef __cplusplus
 }  // namespace halogen::encoding
 #endif

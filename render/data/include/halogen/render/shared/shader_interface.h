@@ -99,12 +99,14 @@ struct PostData {
   vec4 tone;   // x: exposure, y: white (reinhard), z: bloom intensity / levels, w: grain intensity
   vec4 color;  // x: near depth, y: far depth (view metres), z: LUT size, w: unused
   uvec4 frame; // x: the frame index's low 32 bits (the grain's seed)
+  vec4 motion; // x: shutter, y: threshold (pixels: tiles whose neighbourhood moves less are not blurred)
 };
 
-// Push constants of a bloom pass (post_bloom_down.frag, post_bloom_up.frag).
+// Push constants of a bloom pass (post_bloom_down.frag, post_bloom_up.frag) and of the motion
+// blur's tile passes (post_motion_tiles.frag, post_motion_neighbors.frag).
 struct BloomData {
   vec4 source;  // xy: 1 / the source image's size, zw: unused
-  vec4 params;  // x: exposure, y: threshold, z: knee (the first down-sample only)
+  vec4 params;  // bloom: x exposure, y threshold, z knee (the first down-sample only); tiles: x shutter
 };
 
 #ifdef __cplusplus

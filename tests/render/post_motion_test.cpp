@@ -1,0 +1,217 @@
+// Motion blur on the device (issue 23, ctest label post): a still frame is the frame without it,
+// bit for bit; where only part of the frame moves, every pixel whose tile neighbourhood holds no
+// motion above the threshold is untouched; the camera turning blurs the world and not a gun held
+// still (the weapon's own vectors), and a swinging gun blurs while the still world does not.
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/testing/golden.h"
+#include "halogen/testing/vulkan_test.h"
+#include "post_rig.h"
+
+namespace halogen::render {
+namespace {
+
+using PostMotion = testing::VulkanTest;
+using namespace post_testing;
+
+constexpr uint32_t kW = 160, kH = 96;
+
+PostProcess blur_on(PostProcess p = {}) {
+  p.motion_blur.enabled = true;
+  p.motion_blur.shutter = 1.0f;
+  return p;
+}
+
+struct Rendered {
+  HostImage output, motion;
+  std::vector<float> depth;
+  FrameStats stats;
+};
+Rendered render(Rig& rig, const FrameDescription& base, const PostProcess& post) {
+  FrameDescription f = base;
+  f.post = post;
+  Capture c;
+  c.output = c.depth = true;
+  c.gbuffer[2] = true;
+  FrameResult r = rig.renderer.finish(rig.renderer.submit(f, *rig.gpu, c));
+  return {std::move(r.output), std::move(r.gbuffer[2]), std::move(r.depth), std::move(r.stats)};
+}
+
+// Per pixel: whether its 3x3 tile neighbourhood holds a half-velocity above the threshold (the
+// post pass's test, from the frame's own RT2).
+std::vector<uint8_t> moving_neighbourhoods(const HostImage& rt2, const PostProcess& post) {
+  const int tile = encoding::kMotionTile;
+  const int tw = (int(rt2.width) + tile - 1) / tile, th = (int(rt2.height) + tile - 1) / tile;
+  std::vector<float> tile_max(std::size_t(tw) * th, 0.0f);
+  for (int y = 0; y < int(rt2.height); ++y)
+    for (int x = 0; x < int(rt2.width); ++x) {
+      const std::size_t p = std::size_t(y) * rt2.width + x;
+      const glm::vec2 e(float(channel(rt2, p, 0)) / 255.0f, float(channel(rt2, p, 1)) / 255.0f);
+      const glm::vec2 v = encoding::blur_half_velocity(encoding::decode_motion(e), glm::vec2(rt2.width, rt2.height),
+                                                       post.motion_blur.shutter);
+      float& m = tile_max[std::size_t(y / tile) * tw + x / tile];
+      m = std::max(m, glm::length(v));
+    }
+  std::vector<uint8_t> moving(std::size_t(rt2.width) * rt2.height, 0);
+  for (int y = 0; y < int(rt2.height); ++y)
+    for (int x = 0; x < int(rt2.width); ++x) {
+      float m = 0.0f;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int tx = std::clamp(x / tile + dx, 0, tw - 1), ty = std::clamp(y / tile + dy, 0, th - 1);
+          m = std::max(m, tile_max[std::size_t(ty) * tw + tx]);
+        }
+      // A margin of a percent around the threshold: the device's f16 tiles round the length.
+      moving[std::size_t(y) * rt2.width + x] = m > post.motion_blur.threshold_px * 0.99f;
+    }
+  return moving;
+}
+
+int max_difference(const HostImage& a, const HostImage& b, std::size_t p) {
+  int d = 0;
+  for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(channel(a, p, c) - channel(b, p, c)));
+  return d;
+}
+
+TEST_F(PostMotion, AStillFrameWithMotionBlurOnIsBitIdenticalToItOff) {
+  Rig rig(context(), kW, kH);
+  PostProcess tone;
+  tone.tone = ToneCurve::reinhard;
+  const Rendered off = render(rig, rig.scene.frame, tone);
+  const Rendered on = render(rig, rig.scene.frame, blur_on(tone));
+  EXPECT_EQ(on.output.pixels, off.output.pixels);
+  // Nothing moves: the tile passes are not even added, the post pass is the one without blur.
+  EXPECT_EQ(on.stats.pass("motion_tiles"), nullptr);
+  EXPECT_EQ(on.stats.pass("motion_neighbors"), nullptr);
+  // Motion blur alone on a still frame: the output pass draws, as with everything off.
+  const Rendered plain = render(rig, rig.scene.frame, PostProcess{});
+  const Rendered alone = render(rig, rig.scene.frame, blur_on());
+  EXPECT_EQ(alone.output.pixels, plain.output.pixels);
+  EXPECT_FALSE(alone.stats.pass("post")->recorded);
+  EXPECT_TRUE(alone.stats.pass("output")->recorded);
+}
+
+TEST_F(PostMotion, OnlyTheTilesAroundAMovingBoxChangeAndTheTilePassesAreTimed) {
+  Rig rig(context(), kW, kH);
+  FrameDescription f = rig.scene.frame;
+  // The glowing box (the last part) moved 0.25 m to the left since last frame.
+  DrawPart& box = f.opaque.back();
+  box.prev_world = glm::translate(glm::mat4(1.0f), glm::vec3(0.25f, 0.0f, 0.0f)) * box.world;
+  PostProcess tone;
+  tone.tone = ToneCurve::reinhard;
+  const Rendered off = render(rig, f, tone);
+  const Rendered on = render(rig, f, blur_on(tone));
+  for (const char* pass : {"motion_tiles", "motion_neighbors"}) {
+    ASSERT_NE(on.stats.pass(pass), nullptr) << pass;
+    EXPECT_TRUE(on.stats.pass(pass)->recorded) << pass;
+    if (context().info().timestamps) {
+      EXPECT_TRUE(on.stats.pass(pass)->timed) << pass;
+    }
+  }
+  const std::vector<uint8_t> moving = moving_neighbourhoods(on.motion, blur_on());
+  std::size_t still = 0, moving_pixels = 0, changed = 0;
+  for (std::size_t p = 0; p < moving.size(); ++p) {
+    if (!moving[p]) {
+      ++still;
+      ASSERT_EQ(max_difference(on.output, off.output, p), 0) << "pixel " << p << " of a still neighbourhood changed";
+      continue;
+    }
+    ++moving_pixels;
+    changed += max_difference(on.output, off.output, p) > 2;
+  }
+  EXPECT_GT(still, moving.size() / 2);
+  EXPECT_GT(moving_pixels, 100u);
+  EXPECT_GT(changed, 20u);
+  std::printf("still pixels %zu (untouched), in moving neighbourhoods %zu, of which %zu changed by more than 2/255\n", still,
+              moving_pixels, changed);
+}
+
+// The weapon: a box 0.4 m in front of the camera, drawn with the weapon projection.
+void add_gun(Rig& rig, FrameDescription& f) {
+  const glm::mat4 camera_world = glm::inverse(f.view.view);
+  DrawPart gun = f.opaque.back();
+  gun.world = camera_world * glm::translate(glm::mat4(1.0f), glm::vec3(0.12f, -0.08f, -0.4f)) *
+              glm::scale(glm::mat4(1.0f), glm::vec3(0.15f, 0.15f, 0.6f));
+  gun.prev_world = gun.world;
+  gun.material = 0;  // grey
+  f.weapon.push_back(gun);
+  (void)rig;
+}
+
+TEST_F(PostMotion, TheCameraTurningBlursTheWorldButNotAGunHeldStill) {
+  Rig rig(context(), kW, kH);
+  FrameDescription f = rig.scene.frame;
+  add_gun(rig, f);
+  // Last frame the camera looked 5 degrees to the left (about 9 pixels here); the gun turned
+  // with it (its previous weapon view-projection is this frame's: its own vectors are zero).
+  f.view.prev_view_proj =
+      f.view.proj * glm::rotate(glm::mat4(1.0f), glm::radians(-5.0f), glm::vec3(0.0f, 1.0f, 0.0f)) * f.view.view;
+  f.view.prev_weapon_view_proj = f.view.weapon_proj * f.view.view;
+  const Rendered off = render(rig, f, PostProcess{});
+  const Rendered on = render(rig, f, blur_on());
+  std::size_t gun = 0, world_changed = 0;
+  int gun_worst = 0;
+  for (std::size_t p = 0; p < on.depth.size(); ++p) {
+    if (on.depth[p] < encoding::kWeaponDepthEnd) {
+      ++gun;
+      gun_worst = std::max(gun_worst, max_difference(on.output, off.output, p));
+    } else {
+      world_changed += max_difference(on.output, off.output, p) > 2;
+    }
+  }
+  EXPECT_GT(gun, 300u);
+  // The gun's pixels keep their own colour: no world pixel blurs over it (it is in front), and
+  // its own velocity is zero (only the gather's rounding is left).
+  EXPECT_LE(gun_worst, 1);
+  EXPECT_GT(world_changed, 400u);
+  std::printf("gun pixels %zu, worst change %d/255; world pixels changed by more than 2/255: %zu\n", gun, gun_worst,
+              world_changed);
+}
+
+TEST_F(PostMotion, ASwingingGunBlursWithItsOwnVectorsWhileTheStillWorldStaysSharp) {
+  Rig rig(context(), kW, kH);
+  FrameDescription f = rig.scene.frame;
+  add_gun(rig, f);
+  // The camera still, the gun 3 cm lower last frame (in its own projection).
+  f.view.prev_weapon_view_proj =
+      f.view.weapon_proj * glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -0.03f, 0.0f)) * f.view.view;
+  PostProcess tone;
+  tone.tone = ToneCurve::reinhard;
+  const Rendered off = render(rig, f, tone);
+  const Rendered on = render(rig, f, blur_on(tone));
+  const std::vector<uint8_t> moving = moving_neighbourhoods(on.motion, blur_on());
+  std::size_t gun_moving = 0, changed = 0, still = 0;
+  for (std::size_t p = 0; p < on.depth.size(); ++p) {
+    if (!moving[p]) {
+      ++still;
+      ASSERT_EQ(max_difference(on.output, off.output, p), 0) << p;
+    }
+    if (on.depth[p] < encoding::kWeaponDepthEnd) gun_moving += moving[p];
+    changed += max_difference(on.output, off.output, p) > 2;
+  }
+  EXPECT_GT(gun_moving, 300u);  // the gun's own vectors put its tiles in motion
+  EXPECT_GT(changed, 50u);
+  EXPECT_GT(still, on.depth.size() / 4);
+}
+
+TEST_F(PostMotion, CameraTurningPastAMovingBoxAndAStillGunMatchesGolden) {
+  Rig rig(context(), 320, 180);
+  FrameDescription f = rig.scene.frame;
+  add_gun(rig, f);
+  f.view.prev_view_proj =
+      f.view.proj * glm::rotate(glm::mat4(1.0f), glm::radians(-4.0f), glm::vec3(0.0f, 1.0f, 0.0f)) * f.view.view;
+  f.view.prev_weapon_view_proj = f.view.weapon_proj * f.view.view;
+  DrawPart& box = f.opaque.back();
+  box.prev_world = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -0.2f, 0.0f)) * box.world;
+  PostProcess post = blur_on();
+  post.tone = ToneCurve::reinhard;
+  post.frame_index = 3;  // the gather's jitter
+  const testing::CompareReport r = testing::check_golden("post_motion_blur", render(rig, f, post).output);
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+}  // namespace
+}  // namespace halogen::render
