@@ -790,6 +790,7 @@ void install_api(lua_State* L) {
       {nullptr, nullptr},
   };
   luaL_newlib(L, api);
+  install_post_api(L);
   lua_getglobal(L, LUA_MATHLIBNAME);  // halogen.random is math.random: one generator per script
   lua_getfield(L, -1, "random");
   lua_setfield(L, -3, "random");

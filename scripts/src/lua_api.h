@@ -15,6 +15,9 @@ namespace halogen::scripts {
 // protected setup call.
 void install_api(lua_State* L);
 
+// halogen.get_post and halogen.set_post into the table at the top of the stack (lua_post_api.cpp).
+void install_post_api(lua_State* L);
+
 // An entity as a Lua integer: generation in the high 32 bits, index in the low 32 (lossless;
 // never 0 for a live entity, since generation 0 is never handed out). Null is nil.
 void push_entity(lua_State* L, ecs::Entity e);

@@ -253,6 +253,20 @@ LightComponent* ScriptHost::State::write_light(ecs::Entity e) {
   if (Spawned* sp = spawned_this_tick(e)) return sp->light ? &*sp->light : nullptr;
   return ctx->try_write<LightComponent>(e);
 }
+const gameplay::PostProcessComponent* ScriptHost::State::post() {
+  const gameplay::PostProcessComponent* found = nullptr;
+  ctx->view<const gameplay::PostProcessComponent>().each([&](const gameplay::PostProcessComponent& p) {
+    if (p.enabled && !found) found = &p;
+  });
+  return found;
+}
+gameplay::PostProcessComponent* ScriptHost::State::write_post() {
+  ecs::Entity found = ecs::null_entity;
+  ctx->view<const gameplay::PostProcessComponent>().each([&](ecs::Entity e, const gameplay::PostProcessComponent& p) {
+    if (p.enabled && is_null(found)) found = e;
+  });
+  return is_null(found) ? nullptr : ctx->try_write<gameplay::PostProcessComponent>(found);
+}
 const DecalComponent* ScriptHost::State::decal(ecs::Entity e) {
   if (Spawned* sp = spawned_this_tick(e)) return sp->decal ? &*sp->decal : nullptr;
   return ctx->try_get<DecalComponent>(e);
@@ -340,6 +354,7 @@ ecs::Access ScriptHost::access() {
   return ecs::Access()
       .write<Transform>()
       .write<LightComponent>()
+      .write<gameplay::PostProcessComponent>()
       .read<DecalComponent>()
       .read<NameComponent>()
       .read<ScriptComponent>()

@@ -137,6 +137,9 @@ struct ScriptHost::State {
   const gameplay::LightComponent* light(ecs::Entity e);
   gameplay::LightComponent* write_light(ecs::Entity e);
   const gameplay::DecalComponent* decal(ecs::Entity e);
+  // The level's post-processing: its first enabled PostProcessComponent (null if none).
+  const gameplay::PostProcessComponent* post();
+  gameplay::PostProcessComponent* write_post();
   const gameplay::NameComponent* name(ecs::Entity e);
   // First entity with that name (registry packed order, then this tick's spawns); null if none.
   ecs::Entity find(std::string_view name);
