@@ -9,6 +9,10 @@
 //                                ACES, 1 + bloom with 5 levels, 2 + the depth-blended LUTs, 3 +
 //                                grain); manual time = the post passes' GPU time (post_lut,
 //                                bloom_*, post); counters: each of those passes' median
+//   BM_MotionBlur/moving:M       the same frame with motion blur only (shutter 0.5): M = 0 still
+//                                (nothing recorded: the output pass draws), M = 1 the camera
+//                                turned 2 degrees since last frame (motion_tiles,
+//                                motion_neighbors, post); manual time = those passes' GPU time
 // Run: build/bench/render/post_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //        --benchmark_out=post_bench.json --benchmark_out_format=json
 #include <algorithm>
@@ -142,6 +146,33 @@ void BM_PostPass(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PostPass)->ArgName("effect")->DenseRange(0, 3)->UseManualTime()->Iterations(5)->Unit(benchmark::kMillisecond);
+
+void BM_MotionBlur(benchmark::State& state) {
+  Frame& b = frame();
+  render::FrameDescription f = b.frame;
+  f.post.motion_blur.enabled = true;
+  if (state.range(0))
+    f.view.prev_view_proj =
+        f.view.proj * glm::rotate(glm::mat4(1.0f), glm::radians(-2.0f), glm::vec3(0.0f, 1.0f, 0.0f)) * f.view.view;
+  b.renderer.render(f, *b.scene);
+  std::map<std::string, std::vector<double>> per_pass;
+  for (auto _ : state) {
+    const render::FrameStats s = b.renderer.render(f, *b.scene);
+    double total = 0.0;
+    for (const render::PassStats& p : s.passes) {
+      const bool post = p.name == "post" || p.name.rfind("motion_", 0) == 0 || p.name == "output";
+      if (!post || !p.recorded) continue;
+      total += p.gpu_ms;
+      per_pass[p.name].push_back(p.gpu_ms);
+    }
+    state.SetIterationTime(total / 1000.0);
+  }
+  for (auto& [name, times] : per_pass) {
+    std::sort(times.begin(), times.end());
+    state.counters[name + "_ms"] = times[times.size() / 2];
+  }
+}
+BENCHMARK(BM_MotionBlur)->ArgName("moving")->DenseRange(0, 1)->UseManualTime()->Iterations(5)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace halogen

@@ -82,7 +82,10 @@ void main() {
     float d = texelFetch(u_depth, p, 0).r;
     float z = is_background_depth(d) ? 1e30 : -view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, d).z;
     float t = clamp((z - u_post.color.x) / (u_post.color.y - u_post.color.x), 0.0, 1.0);
-    e = mix(texture(u_lut_near, uvw).rgb, texture(u_lut_far, uvw).rgb, t);
+    // One LUT outside the blend band (most pixels): a 3D fetch is dear on lavapipe.
+    if (t <= 0.0) e = texture(u_lut_near, uvw).rgb;
+    else if (t >= 1.0) e = texture(u_lut_far, uvw).rgb;
+    else e = mix(texture(u_lut_near, uvw).rgb, texture(u_lut_far, uvw).rgb, t);
   }
   if (kGrain) e += grain_noise(uint(p.x), uint(p.y), u_post.frame.x) * u_post.tone.w;
   out_color = vec4(srgb_decode3(e), 1.0);
