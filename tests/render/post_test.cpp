@@ -109,8 +109,8 @@ TEST_F(PostRender, ColorCorrectionMatchesTheAnalyticCurvesWithinTheLutsBound) {
   const HostImage out = rig.render(post, &stats, &rt0);
   EXPECT_TRUE(stats.pass("post_lut")->recorded);
   const Difference d = compare_to_expected(out, rt0, post);
-  // The 32^3 LUT's own bound is 1.13/255 (post_lut_test), the device's filtering and the
-  // output's rounding add to it.
+  // The 32^3 LUT's own worst error is 1.97/255 for a stronger grade (post_lut_test), the
+  // device's filtering and the output's rounding add to it (measured: worst 2/255, mean 0.09).
   EXPECT_LE(d.worst, 3);
   EXPECT_LT(d.mean, 0.6);
   std::printf("graded output against the analytic curves: worst %d/255, mean %.3f/255\n", d.worst, d.mean);
