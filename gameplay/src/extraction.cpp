@@ -195,16 +195,17 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   // The LUTs' storage is kept across frames (a steady frame allocates nothing).
   std::vector<uint32_t> near_lut = std::move(frame.post.color.near_lut);
   std::vector<uint32_t> far_lut = std::move(frame.post.color.far_lut);
-  const render::PostProcess* post = nullptr;
-  registry.view<const PostProcessComponent>().each([&](const PostProcessComponent& p) {
-    if (p.enabled && !post) post = &p.post;
-  });
+  const render::PostProcess* post = post_override_ ? &*post_override_ : nullptr;
+  if (!post_override_)
+    registry.view<const PostProcessComponent>().each([&](const PostProcessComponent& p) {
+      if (p.enabled && !post) post = &p.post;
+    });
   frame.post = post ? *post : render::PostProcess{};
   frame.post.color.near_lut = std::move(near_lut);
   frame.post.color.far_lut = std::move(far_lut);
   frame.post.frame_index = frames_extracted_++;
   if (frame.post.color.enabled) {
-    render::validate_post(frame.post, "PostProcessComponent");
+    render::validate_post(frame.post, post_override_ ? "the post-processing override" : "PostProcessComponent");
     bake_color_luts(scheduler, frame.post.color);
   } else {
     frame.post.color.near_lut.clear();

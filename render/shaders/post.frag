@@ -1,6 +1,7 @@
 #version 460
 // The post pass (docs/RENDERING.md "Post-processing"): RT0's HDR light, motion-blurred where the
-// tile neighbourhood moves (McGuire et al. 2012's reconstruction), times the exposure, plus the
+// tile neighbourhood moves (McGuire et al. 2012's reconstruction), blended with the depth of
+// field's blur by the pixel's circle of confusion, times the exposure, plus the
 // bloom, through the tone curve into display light; with colour correction or grain, encoded to
 // sRGB, corrected by the near and far LUTs blended by depth, grain added, decoded again; written
 // to the display image (whose sRGB format encodes: the shader writes linear). Each effect is a specialization constant, so
@@ -15,12 +16,14 @@ layout(constant_id = 2) const bool kBloom = false;
 layout(constant_id = 3) const bool kGrade = false;
 layout(constant_id = 4) const bool kGrain = false;
 layout(constant_id = 5) const bool kMotionBlur = false;
+layout(constant_id = 6) const bool kDof = false;
 
 layout(set = HALOGEN_SET_POST, binding = HALOGEN_BINDING_POST_ACCUMULATION) uniform sampler2D u_accumulation;
 layout(set = HALOGEN_SET_POST, binding = HALOGEN_BINDING_POST_BLOOM) uniform sampler2D u_bloom;
 layout(set = HALOGEN_SET_POST, binding = HALOGEN_BINDING_POST_LUT_NEAR) uniform sampler3D u_lut_near;
 layout(set = HALOGEN_SET_POST, binding = HALOGEN_BINDING_POST_LUT_FAR) uniform sampler3D u_lut_far;
 layout(set = HALOGEN_SET_POST, binding = HALOGEN_BINDING_POST_MOTION_TILES) uniform sampler2D u_motion_tiles;
+layout(set = HALOGEN_SET_POST, binding = HALOGEN_BINDING_POST_DOF) uniform sampler2D u_dof;
 layout(push_constant) uniform PostBlock { PostData u_post; };
 
 layout(location = 0) in vec2 v_uv;
@@ -67,6 +70,12 @@ void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   vec3 hdr = hdr_at(p);
   if (kMotionBlur) hdr = motion_blurred(p, hdr);
+  if (kDof) {  // the half-size blur, by this pixel's own circle of confusion; in focus: untouched
+    float d = texelFetch(u_depth, p, 0).r;
+    float z = is_background_depth(d) ? u_post.view.x : -view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, d).z;
+    float t = dof_blend(dof_coc(z, u_post.dof.x, u_post.dof.y, u_post.dof.z, u_post.dof.w));
+    if (t > 0.0) hdr = mix(hdr, texture(u_dof, v_uv).rgb, t);
+  }
   hdr *= u_post.tone.x;
   if (kBloom) hdr += texture(u_bloom, v_uv).rgb * u_post.tone.z;  // the bloom is after exposure
   vec3 display = tone_map(hdr, kTone, u_post.tone.y);

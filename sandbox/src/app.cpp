@@ -23,6 +23,7 @@
 #include "halogen/render/context.h"
 #include "halogen/render/error.h"
 #include "halogen/render/frame_json.h"
+#include "halogen/render/scene_description.h"
 #include "halogen/render/host_image.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/smoke_scene.h"
@@ -205,6 +206,7 @@ SandboxApp::SandboxApp(const Options& opt)
     extraction.lod_bias = opt.lod_bias;
     game_->set_extraction_settings(extraction);
   }
+  if (!opt.post.empty()) game_->post_override() = render::load_scene_file(opt.post).post;
   game_->set_after_tick([this] { after_tick(); });
 }
 
@@ -360,7 +362,28 @@ int SandboxApp::run_windowed() {
           model.sun_shadows = &sun.sun.cast_shadows;
           model.stabilize_cascades = &sun.sun.cascades.stabilize;
         });
+        // The post toggles edit a copy of the frame's settings (without its LUTs); a change
+        // becomes the extractor's override from the next frame on.
+        const render::PostProcess& now = game_->post_override() ? *game_->post_override() : frame_.post;
+        render::PostProcess post;
+        post.exposure = now.exposure;
+        post.tone = now.tone;
+        post.white = now.white;
+        post.bloom = now.bloom;
+        post.color.enabled = now.color.enabled;
+        post.color.near_grade = now.color.near_grade;
+        post.color.far_grade = now.color.far_grade;
+        post.color.near_depth = now.color.near_depth;
+        post.color.far_depth = now.color.far_depth;
+        post.color.lut_size = now.color.lut_size;
+        post.grain = now.grain;
+        post.motion_blur = now.motion_blur;
+        post.dof = now.dof;
+        bool post_changed = false;
+        model.post = &post;
+        model.post_changed = &post_changed;
         overlay->build(renderer.settings(), model);
+        if (post_changed) game_->post_override() = std::move(post);
       }
       drew = window.draw([&](const render::ExternalTarget& target, uint32_t w, uint32_t h) {
         renderer.resize(w, h);

@@ -16,6 +16,7 @@ struct Options {
   std::string out_dir = "out";
   std::string device;
   std::string scene;
+  std::string post;  // a scene file whose "post" replaces the level's post-processing
   uint32_t width = 1280;
   uint32_t height = 720;
   uint32_t frames = 5;

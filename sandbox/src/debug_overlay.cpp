@@ -193,6 +193,45 @@ void build_overlay_window(render::RendererSettings& settings, const OverlayModel
     if (model.sun_shadows) checkbox("sun cascaded shadows", model.sun_shadows);
     if (model.stabilize_cascades) checkbox("stabilised cascades", model.stabilize_cascades);
   }
+  if (model.post && ImGui::CollapsingHeader("Post-processing", ImGuiTreeNodeFlags_DefaultOpen)) {
+    render::PostProcess& p = *model.post;
+    bool changed = false;
+    auto toggle = [&](const char* label, bool* value, bool same_line) {
+      if (same_line) ImGui::SameLine();
+      changed |= ImGui::Checkbox(label, value);
+      note(label);
+    };
+    toggle("bloom", &p.bloom.enabled, false);
+    toggle("colour correction", &p.color.enabled, true);
+    toggle("film grain", &p.grain.enabled, true);
+    toggle("motion blur", &p.motion_blur.enabled, true);
+    toggle("depth of field", &p.dof.enabled, true);
+    int tone = static_cast<int>(p.tone);
+    for (int c = 0; c < 3; ++c) {
+      if (c) ImGui::SameLine();
+      const char* label = render::tone_curve_name(static_cast<render::ToneCurve>(c));
+      changed |= ImGui::RadioButton(label, &tone, c);
+      note(label);
+    }
+    p.tone = static_cast<render::ToneCurve>(tone);
+    changed |= ImGui::SliderFloat("exposure", &p.exposure, 0.1f, 4.0f, "%.2f");
+    changed |= ImGui::SliderFloat("bloom intensity", &p.bloom.intensity, 0.0f, 2.0f, "%.2f");
+    changed |= ImGui::SliderFloat("grain intensity", &p.grain.intensity, 0.0f, 0.2f, "%.3f");
+    changed |= ImGui::SliderFloat("motion blur shutter", &p.motion_blur.shutter, 0.0f, 2.0f, "%.2f");
+    changed |= ImGui::SliderFloat("focus distance", &p.dof.focus_distance, 0.1f, 100.0f, "%.1f m");
+    // The colour correction's curves drawn: the grey ramp in, the graded luminance out.
+    float near_curve[32], far_curve[32];
+    for (int i = 0; i < 32; ++i) {
+      const glm::vec3 v(float(i) / 31.0f);
+      const glm::vec3 weights(0.2126f, 0.7152f, 0.0722f);
+      near_curve[i] = glm::dot(render::apply_color_grade(p.color.near_grade, v), weights);
+      far_curve[i] = glm::dot(render::apply_color_grade(p.color.far_grade, v), weights);
+    }
+    ImGui::PlotLines("near curve", near_curve, 32, 0, nullptr, 0.0f, 1.0f, ImVec2(120, 48));
+    ImGui::SameLine();
+    ImGui::PlotLines("far curve", far_curve, 32, 0, nullptr, 0.0f, 1.0f, ImVec2(120, 48));
+    if (changed && model.post_changed) *model.post_changed = true;
+  }
   ImGui::End();
 }
 

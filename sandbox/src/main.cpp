@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", opt.out_dir, "folder for frames and stats (headless)");
   app.add_option("--device", opt.device, "Vulkan device name substring (also HALOGEN_DEVICE)");
   app.add_option("--scene", opt.scene, "scene description (.json, docs/SCENES.md) or glTF file to show");
+  app.add_option("--post", opt.post,
+                 "post-processing from this scene file's \"post\" (docs/SCENES.md) instead of the level's, e.g. "
+                 "assets/levels/industrial.post.json (the simulation and replays are unaffected)");
   app.add_option("--width", opt.width, "width in pixels")->check(CLI::Range(16u, 8192u));
   app.add_option("--height", opt.height, "height in pixels")->check(CLI::Range(16u, 8192u));
   CLI::Option* frames_option =

@@ -31,11 +31,13 @@ struct Knobs {
   uint32_t lut_size;
   render::FilmGrain grain;
   render::MotionBlur motion_blur;
+  render::DepthOfField dof;
 };
 
 Knobs knobs_of(const render::PostProcess& p) {
   return {p.exposure,         p.tone,       p.white,           p.bloom,          p.color.enabled, p.color.near_grade,
-          p.color.far_grade,  p.color.near_depth, p.color.far_depth, p.color.lut_size, p.grain,         p.motion_blur};
+          p.color.far_grade,  p.color.near_depth, p.color.far_depth, p.color.lut_size, p.grain,         p.motion_blur,
+          p.dof};
 }
 
 void set_number(lua_State* L, const char* key, double v) {
@@ -101,6 +103,13 @@ int l_get_post(lua_State* L) {
   set_number(L, "shutter", p.motion_blur.shutter);
   set_number(L, "threshold_px", p.motion_blur.threshold_px);
   lua_setfield(L, -2, "motion_blur");
+  lua_createtable(L, 0, 5);
+  set_bool(L, "enabled", p.dof.enabled);
+  set_number(L, "focus_distance", p.dof.focus_distance);
+  set_number(L, "focus_range", p.dof.focus_range);
+  set_number(L, "transition", p.dof.transition);
+  set_number(L, "max_radius_px", p.dof.max_radius_px);
+  lua_setfield(L, -2, "dof");
   return 1;
 }
 
@@ -149,7 +158,8 @@ void read_grade(lua_State* L, const char* fn, const char* what, render::ColorGra
 }
 
 void read_knobs(lua_State* L, const char* fn, Knobs& k) {
-  static const char* const top[] = {"exposure", "tone", "white", "bloom", "color", "grain", "motion_blur", nullptr};
+  static const char* const top[] = {"exposure", "tone",        "white", "bloom", "color",
+                                    "grain",    "motion_blur", "dof",   nullptr};
   each_field(L, 1, fn, "argument 1", top, [&](int i, const char* key) {
     switch (i) {
       case 0: k.exposure = number(L, fn, key); break;
@@ -198,6 +208,18 @@ void read_knobs(lua_State* L, const char* fn, Knobs& k) {
         });
         break;
       }
+      case 7: {
+        static const char* const names[] = {"enabled", "focus_distance", "focus_range", "transition", "max_radius_px",
+                                            nullptr};
+        each_field(L, -1, fn, key, names, [&](int j, const char* f) {
+          if (j == 0) k.dof.enabled = boolean(L, fn, f);
+          if (j == 1) k.dof.focus_distance = number(L, fn, f);
+          if (j == 2) k.dof.focus_range = number(L, fn, f);
+          if (j == 3) k.dof.transition = number(L, fn, f);
+          if (j == 4) k.dof.max_radius_px = number(L, fn, f);
+        });
+        break;
+      }
       default: {
         static const char* const names[] = {"enabled", "shutter", "threshold_px", nullptr};
         each_field(L, -1, fn, key, names, [&](int j, const char* f) {
@@ -227,6 +249,7 @@ void apply(ScriptHost::State& host, const Knobs& k) {
   p.color.lut_size = k.lut_size;
   p.grain = k.grain;
   p.motion_blur = k.motion_blur;
+  p.dof = k.dof;
   render::validate_post(p, "halogen.set_post");  // throws: guarded makes it the Lua error
   target->post = std::move(p);
 }

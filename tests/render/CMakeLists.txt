@@ -97,7 +97,8 @@ halogen_golden_tests(post_tests LABELS render post TESTS
   PostGolden.BloomedSceneMatchesGolden
   PostGolden.DepthGradedSceneMatchesGolden
   PostGolden.FilmGrainOfFrameSevenMatchesGolden
-  PostMotion.CameraTurningPastAMovingBoxAndAStillGunMatchesGolden)
-add_test(NAME Post.IsCleanUnderSynchronizationValidation COMMAND post_tests --gtest_filter=PostRender.*:PostGolden.*:PostMotion.*)
+  PostMotion.CameraTurningPastAMovingBoxAndAStillGunMatchesGolden
+  PostDof.FocusOnTheNearBoxMatchesGolden)
+add_test(NAME Post.IsCleanUnderSynchronizationValidation COMMAND post_tests --gtest_filter=PostRender.*:PostGolden.*:PostMotion.*:PostDof.*)
 set_tests_properties(Post.IsCleanUnderSynchronizationValidation PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;post;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")

@@ -1,7 +1,9 @@
-// Motion blur on the device (issue 23, ctest label post): a still frame is the frame without it,
-// bit for bit; where only part of the frame moves, every pixel whose tile neighbourhood holds no
-// motion above the threshold is untouched; the camera turning blurs the world and not a gun held
-// still (the weapon's own vectors), and a swinging gun blurs while the still world does not.
+// Motion blur and depth of field on the device (issue 23, ctest label post): a still frame is
+// the frame without motion blur, bit for bit; where only part of the frame moves, every pixel
+// whose tile neighbourhood holds no motion above the threshold is untouched; the camera turning
+// blurs the world and not a gun held still (the weapon's own vectors), and a swinging gun blurs
+// while the still world does not. Depth of field: a band covering the visible depth records
+// nothing; pixels in focus are untouched while those far out of it blur.
 #include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -210,6 +212,72 @@ TEST_F(PostMotion, CameraTurningPastAMovingBoxAndAStillGunMatchesGolden) {
   post.tone = ToneCurve::reinhard;
   post.frame_index = 3;  // the gather's jitter
   const testing::CompareReport r = testing::check_golden("post_motion_blur", render(rig, f, post).output);
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+using PostDof = testing::VulkanTest;
+
+PostProcess dof_on(float focus, float range) {
+  PostProcess p;
+  p.tone = ToneCurve::reinhard;
+  p.dof.enabled = true;
+  p.dof.focus_distance = focus;
+  p.dof.focus_range = range;
+  p.dof.transition = 6.0f;
+  p.dof.max_radius_px = 8.0f;
+  return p;
+}
+
+TEST_F(PostDof, ABandCoveringTheVisibleDepthRecordsNothingAndChangesNoPixel) {
+  Rig rig(context(), kW, kH);
+  PostProcess off;
+  off.tone = ToneCurve::reinhard;
+  const Rendered plain = render(rig, rig.scene.frame, off);
+  const Rendered covered = render(rig, rig.scene.frame, dof_on(50.0f, 100.0f));  // 0 .. 100 m: near to far plane
+  EXPECT_EQ(covered.stats.pass("dof_prepare"), nullptr);
+  EXPECT_EQ(covered.output.pixels, plain.output.pixels);
+}
+
+TEST_F(PostDof, PixelsInFocusAreUntouchedAndThoseFarOutOfItBlur) {
+  Rig rig(context(), kW, kH);
+  PostProcess off;
+  off.tone = ToneCurve::reinhard;
+  const PostProcess post = dof_on(3.5f, 2.0f);  // sharp from 2.5 to 4.5 m, fully blurred 6 m beyond
+  const Rendered plain = render(rig, rig.scene.frame, off);
+  const Rendered dof = render(rig, rig.scene.frame, post);
+  for (const char* pass : {"dof_prepare", "dof_gather"}) {
+    ASSERT_NE(dof.stats.pass(pass), nullptr) << pass;
+    EXPECT_TRUE(dof.stats.pass(pass)->recorded) << pass;
+  }
+  const glm::mat4 inv_proj = glm::inverse(rig.scene.frame.view.proj);
+  std::size_t sharp = 0, blurred = 0, changed = 0;
+  for (uint32_t y = 0; y < kH; ++y)
+    for (uint32_t x = 0; x < kW; ++x) {
+      const std::size_t p = std::size_t(y) * kW + x;
+      float z = rig.scene.frame.view.zfar;
+      if (dof.depth[p] < 1.0f) {
+        const glm::vec2 uv((float(x) + 0.5f) / float(kW), (float(y) + 0.5f) / float(kH));
+        z = -encoding::view_position_from_depth(inv_proj, uv, encoding::world_depth_from_stored(dof.depth[p])).z;
+      }
+      const float coc = encoding::dof_coc(z, post.dof.focus_distance, post.dof.focus_range, post.dof.transition,
+                                          post.dof.max_radius_px);
+      if (std::abs(coc) < 0.4f) {  // in focus, with a margin for the device's arithmetic
+        ++sharp;
+        ASSERT_EQ(max_difference(dof.output, plain.output, p), 0) << "pixel " << p << " in focus changed";
+      } else if (std::abs(coc) >= post.dof.max_radius_px) {
+        ++blurred;
+        changed += max_difference(dof.output, plain.output, p) > 0;
+      }
+    }
+  EXPECT_GT(sharp, 500u);
+  EXPECT_GT(blurred, 2000u);
+  EXPECT_GT(changed, blurred / 10);
+  std::printf("in focus %zu (untouched), fully blurred %zu, of which %zu changed\n", sharp, blurred, changed);
+}
+
+TEST_F(PostDof, FocusOnTheNearBoxMatchesGolden) {
+  Rig rig(context(), 320, 180);
+  const testing::CompareReport r = testing::check_golden("post_dof", render(rig, rig.scene.frame, dof_on(3.5f, 2.0f)).output);
   EXPECT_TRUE(r.passed) << r.message;
 }
 

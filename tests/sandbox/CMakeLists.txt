@@ -73,6 +73,14 @@ add_test(NAME Sandbox.IndustrialLevelHeadlessMatchesGolden
                  --scene ${level})
 set_tests_properties(Sandbox.IndustrialLevelHeadlessMatchesGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS golden RESOURCE_LOCK sandbox_golden_outputs)
+# The same frames graded by the level's post-processing file (assets/levels/industrial.post.json:
+# exposure, Reinhard, bloom, depth-blended colour correction, grain, motion blur), issue 23.
+add_test(NAME Sandbox.IndustrialLevelGradedByItsPostFileMatchesGolden
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/matches_golden.sh ${PROJECT_SOURCE_DIR}/tests/golden/sandbox_industrial_graded_320x180.png
+                 ${CMAKE_BINARY_DIR}/test-output/sandbox-industrial-graded ${sandbox} --headless --frames 10 --width 320
+                 --height 180 --scene ${level} --post ${PROJECT_SOURCE_DIR}/assets/levels/industrial.post.json)
+set_tests_properties(Sandbox.IndustrialLevelGradedByItsPostFileMatchesGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS "golden;post" RESOURCE_LOCK sandbox_golden_outputs)
 # The same frames in a real window under Xvfb (overlay off so the image is comparable), resized
 # up and back on the way: the window's last image must match the headless golden; the window
 # then closes cleanly. A second run

@@ -161,5 +161,32 @@ TEST_F(OverlayToggles, TheSunShadowAndCascadeCheckboxesWriteTheModelsSunSettings
   EXPECT_EQ(imgui.items.count("tiled"), 1u);
 }
 
+TEST_F(OverlayToggles, ThePostToggleAndToneCurveWriteTheModelsPostSettingsAndTheNextFrameRecordsThePost) {
+  render::PostProcess post;
+  bool changed = false;
+  OverlayModel m = model();
+  m.post = &post;
+  m.post_changed = &changed;
+  imgui.click("bloom", renderer.settings(), m);
+  EXPECT_TRUE(post.bloom.enabled);
+  EXPECT_TRUE(changed);
+  imgui.click("aces", renderer.settings(), m);
+  EXPECT_EQ(post.tone, render::ToneCurve::aces);
+  changed = false;
+  imgui.click("bloom", renderer.settings(), m);
+  EXPECT_FALSE(post.bloom.enabled);
+  EXPECT_TRUE(changed);
+  imgui.click("bloom", renderer.settings(), m);
+  frame.post = post;
+  const render::FrameStats s = render_next();
+  EXPECT_TRUE(recorded(s, "post"));
+  EXPECT_TRUE(recorded(s, "bloom_down_1"));
+  EXPECT_FALSE(recorded(s, "output"));
+  // Without post settings in the model the toggles are not there.
+  imgui.items.clear();
+  imgui.frame(renderer.settings(), model(), -1.0f, -1.0f, false);
+  EXPECT_EQ(imgui.items.count("film grain"), 0u);
+}
+
 }  // namespace
 }  // namespace halogen::sandbox

@@ -70,6 +70,9 @@ std::string frame_to_json(const FrameDescription& f) {
                {"grain", {{"enabled", p.grain.enabled}, {"intensity", p.grain.intensity}}},
                {"motion_blur", {{"enabled", p.motion_blur.enabled}, {"shutter", p.motion_blur.shutter},
                                 {"threshold_px", p.motion_blur.threshold_px}}},
+               {"dof", {{"enabled", p.dof.enabled}, {"focus_distance", p.dof.focus_distance},
+                        {"focus_range", p.dof.focus_range}, {"transition", p.dof.transition},
+                        {"max_radius_px", p.dof.max_radius_px}}},
                {"frame_index", p.frame_index}};
   json lights = json::array();
   for (const LocalLight& l : f.lights)

@@ -64,7 +64,7 @@ bool is_identity(const ColorGrade& g) {
 
 bool post_active(const PostProcess& p) {
   return p.exposure != 1.0f || p.tone != ToneCurve::clamp || p.bloom.enabled || p.color.enabled || p.grain.enabled ||
-         p.motion_blur.enabled;
+         p.motion_blur.enabled || p.dof.enabled;
 }
 
 void validate_post(const PostProcess& p, const std::string& where) {
@@ -98,6 +98,15 @@ void validate_post(const PostProcess& p, const std::string& where) {
         "post.motion_blur.shutter", "expected a finite number in [0, 4]");
   check(std::isfinite(p.motion_blur.threshold_px) && p.motion_blur.threshold_px >= 0.0f, where,
         "post.motion_blur.threshold_px", "expected a finite number >= 0");
+  const DepthOfField& d = p.dof;
+  check(std::isfinite(d.focus_distance) && d.focus_distance >= 0.0f && d.focus_distance <= 1e6f, where,
+        "post.dof.focus_distance", "expected a finite number in [0, 1e6]");
+  check(std::isfinite(d.focus_range) && d.focus_range >= 0.0f && d.focus_range <= 1e6f, where, "post.dof.focus_range",
+        "expected a finite number in [0, 1e6]");
+  check(std::isfinite(d.transition) && d.transition >= 0.01f && d.transition <= 1e6f, where, "post.dof.transition",
+        "expected a finite number in [0.01, 1e6]");
+  check(std::isfinite(d.max_radius_px) && d.max_radius_px >= 1.0f && d.max_radius_px <= 32.0f, where,
+        "post.dof.max_radius_px", "expected a finite number in [1, 32]");
 }
 
 glm::vec3 apply_color_grade(const ColorGrade& g, glm::vec3 e) {

@@ -374,6 +374,15 @@ void read_post(Reader& r, const json& doc, LoadedScene& scene) {
     p.motion_blur.threshold_px =
         r.number(Reader::at(m, "threshold_px"), "post.motion_blur.threshold_px", p.motion_blur.threshold_px, 0.0f, 1e4f);
   }
+  if (const json d = Reader::at(post, "dof"); !d.is_null()) {
+    if (!d.is_object()) r.fail("post.dof", "expected an object");
+    DepthOfField& f = p.dof;
+    f.enabled = flag(r, Reader::at(d, "enabled"), "post.dof.enabled", true);
+    f.focus_distance = r.number(Reader::at(d, "focus_distance"), "post.dof.focus_distance", f.focus_distance, 0.0f, 1e6f);
+    f.focus_range = r.number(Reader::at(d, "focus_range"), "post.dof.focus_range", f.focus_range, 0.0f, 1e6f);
+    f.transition = r.number(Reader::at(d, "transition"), "post.dof.transition", f.transition, 0.01f, 1e6f);
+    f.max_radius_px = r.number(Reader::at(d, "max_radius_px"), "post.dof.max_radius_px", f.max_radius_px, 1.0f, 32.0f);
+  }
   validate_post(p, "scene '" + r.file + "'");  // the ranges of the curves' colours
 }
 

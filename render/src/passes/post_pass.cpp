@@ -24,9 +24,18 @@ glm::uvec2 bloom_size(uint32_t w, uint32_t h, uint32_t level) {
   return {std::max(1u, w >> (level + 1)), std::max(1u, h >> (level + 1))};
 }
 
-uint32_t post_key(const PostProcess& p, bool blur, bool external) {
+uint32_t post_key(const PostProcess& p, bool blur, bool dof, bool external) {
   return uint32_t(p.tone) | (p.bloom.enabled ? 4u : 0u) | (p.color.enabled ? 8u : 0u) | (p.grain.enabled ? 16u : 0u) |
-         (blur ? 32u : 0u) | (external ? 64u : 0u);
+         (blur ? 32u : 0u) | (dof ? 64u : 0u) | (external ? 128u : 0u);
+}
+
+// Whether depth of field's in-focus band leaves part of the frame's visible depth out: the
+// view's near plane (the weapon's, when one is drawn) to its far plane.
+bool dof_blurs(const FrameDescription& f) {
+  const DepthOfField& d = f.post.dof;
+  const float near_edge = d.focus_distance - 0.5f * d.focus_range, far_edge = d.focus_distance + 0.5f * d.focus_range;
+  const float visible_near = f.weapon.empty() ? f.view.znear : std::min(f.view.znear, kWeaponNear);
+  return near_edge > visible_near || far_edge < f.view.zfar;
 }
 
 // Whether anything in the frame has motion: the camera (or the weapon's projection) since last
@@ -55,8 +64,8 @@ void to_sampled(const Context& ctx, std::initializer_list<const Image*> images) 
 }  // namespace
 
 PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
-  constexpr uint32_t kSets = 2 * kMaxBloomLevels + kMaxFramesInFlight + 1;
-  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxBloomLevels + 5 * kMaxFramesInFlight + 1};
+  constexpr uint32_t kSets = 2 * kMaxBloomLevels + kMaxFramesInFlight + 2;
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxBloomLevels + 6 * kMaxFramesInFlight + 2};
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pi.maxSets = kSets;
   pi.poolSizeCount = 1;
@@ -72,7 +81,8 @@ PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
                                             {HALOGEN_BINDING_POST_BLOOM, kSampler, 1, kFrag, nullptr},
                                             {HALOGEN_BINDING_POST_LUT_NEAR, kSampler, 1, kFrag, nullptr},
                                             {HALOGEN_BINDING_POST_LUT_FAR, kSampler, 1, kFrag, nullptr},
-                                            {HALOGEN_BINDING_POST_MOTION_TILES, kSampler, 1, kFrag, nullptr}});
+                                            {HALOGEN_BINDING_POST_MOTION_TILES, kSampler, 1, kFrag, nullptr},
+                                            {HALOGEN_BINDING_POST_DOF, kSampler, 1, kFrag, nullptr}});
   bloom_layout_ = make_set_layout(core.ctx, {{HALOGEN_BINDING_BLOOM_SOURCE, kSampler, 1, kFrag, nullptr}});
   post_pipeline_layout_ = make_pipeline_layout(core.ctx, {core.frame_layout, core.gbuffer_layout, post_layout_},
                                                sizeof(shader::PostData));
@@ -80,6 +90,9 @@ PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
       make_pipeline_layout(core.ctx, {core.frame_layout, bloom_layout_}, sizeof(shader::BloomData));
   motion_tiles_layout_ =
       make_pipeline_layout(core.ctx, {core.frame_layout, core.gbuffer_layout}, sizeof(shader::BloomData));
+  static_assert(sizeof(shader::DofData) == sizeof(shader::BloomData));  // the gather uses the bloom's layout
+  dof_prepare_layout_ = make_pipeline_layout(core.ctx, {core.frame_layout, core.gbuffer_layout, bloom_layout_},
+                                             sizeof(shader::DofData));
 
   auto allocate = [&](VkDescriptorSetLayout layout) {
     VkDescriptorSetAllocateInfo a{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -95,6 +108,7 @@ PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
     up_sets_[i] = allocate(bloom_layout_);
   }
   neighbors_set_ = allocate(bloom_layout_);
+  dof_gather_set_ = allocate(bloom_layout_);
   core.for_each_slot([&] {
     slots_->set = allocate(post_layout_);
     make_luts(*slots_, kMinLutSize);  // every binding valid before the first frame asks for a size
@@ -127,6 +141,8 @@ void PostPass::write_slot_set(Slot& slot) {
   if (motion_neighbors_)
     core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_MOTION_TILES, t, core_.point_sampler,
                                  motion_neighbors_.view(), read);
+  if (dof_blur_)
+    core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_DOF, t, linear_sampler_, dof_blur_.view(), read);
 }
 
 void PostPass::create_targets(uint32_t w, uint32_t h) {
@@ -146,8 +162,11 @@ void PostPass::create_targets(uint32_t w, uint32_t h) {
   td.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
   motion_tiles_ = Image(core_.ctx, td);
   motion_neighbors_ = Image(core_.ctx, td);
+  ImageDesc hd = bloom_[0].desc();  // half size, RGBA16F, attachment and sampled
+  dof_half_ = Image(core_.ctx, hd);
+  dof_blur_ = Image(core_.ctx, hd);
   to_sampled(core_.ctx, {&bloom_[0], &bloom_[1], &bloom_[2], &bloom_[3], &bloom_[4], &bloom_[5], &motion_tiles_,
-                         &motion_neighbors_});
+                         &motion_neighbors_, &dof_half_, &dof_blur_});
   static_assert(kMaxBloomLevels == 6);
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   constexpr VkImageLayout read = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
@@ -160,6 +179,7 @@ void PostPass::create_targets(uint32_t w, uint32_t h) {
   }
   core_.write_image_descriptor(neighbors_set_, HALOGEN_BINDING_BLOOM_SOURCE, t, core_.point_sampler,
                                motion_tiles_.view(), read);
+  core_.write_image_descriptor(dof_gather_set_, HALOGEN_BINDING_BLOOM_SOURCE, t, linear_sampler_, dof_half_.view(), read);
   core_.for_each_slot([&] { write_slot_set(*slots_); });
 }
 
@@ -169,12 +189,15 @@ void PostPass::prepare(const FrameDescription& frame, const RendererSettings& se
   const bool final_image = settings.view == GBufferView::final_image;
   blur_ = final_image && p.motion_blur.enabled && frame_moves(frame);
   // Motion blur with nothing moving changes no pixel: without another effect the output pass draws.
+  dof_ = final_image && p.dof.enabled && dof_blurs(frame);
+  // Motion blur with nothing moving, or depth of field with everything in focus, changes no
+  // pixel: without another effect the output pass draws.
   const bool others = p.exposure != 1.0f || p.tone != ToneCurve::clamp || p.bloom.enabled || p.color.enabled ||
                       p.grain.enabled;
-  active_ = final_image && (others || blur_);
+  active_ = final_image && (others || blur_ || dof_);
   core_.frame.post_writes_display = active_;
   if (!active_) return;
-  key_ = post_key(p, blur_, !core_.frame.offscreen);
+  key_ = post_key(p, blur_, dof_, !core_.frame.offscreen);
   if (!p.color.enabled) return;
   const ColorCorrection& c = p.color;
   const std::size_t texels = std::size_t(c.lut_size) * c.lut_size * c.lut_size;
@@ -198,7 +221,8 @@ VkPipeline PostPass::post_pipeline(bool external) {
   d.fragment_shader = "post.frag";
   d.color_formats = {external ? core_.desc.external_format : kOutputFormat};
   d.cull = VK_CULL_MODE_NONE;
-  d.specialization = {0u, key_ & 3u, (key_ >> 2) & 1u, (key_ >> 3) & 1u, (key_ >> 4) & 1u, (key_ >> 5) & 1u};
+  d.specialization = {0u,           key_ & 3u,          (key_ >> 2) & 1u, (key_ >> 3) & 1u,
+                      (key_ >> 4) & 1u, (key_ >> 5) & 1u, (key_ >> 6) & 1u};
   pso = core_.make_pipeline(d);
   return pso;
 }
@@ -267,6 +291,22 @@ void PostPass::add(PassContext& pc) {
         "motion_neighbors", [&](PassBuilder& b) { b.use(tiles, use::sampled).use(neighbors, use::color_write); },
         [this](VkCommandBuffer cmd) { record_motion(cmd, true); });
   }
+  ResourceId dof_half = 0, dof_blur = 0;
+  if (dof_) {
+    dof_half = pc.graph.import_image("dof half", dof_half_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
+    dof_blur = pc.graph.import_image("dof blur", dof_blur_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
+    pc.graph.keep(dof_half, use::sampled);
+    pc.graph.keep(dof_blur, use::sampled);
+    pc.graph.add_pass(
+        "dof_prepare",
+        [&](PassBuilder& b) {
+          b.use(f.gbuffer[0], use::sampled).use(f.depth, use::depth_sampled).use(dof_half, use::color_write);
+        },
+        [this](VkCommandBuffer cmd) { record_dof(cmd, false); });
+    pc.graph.add_pass(
+        "dof_gather", [&](PassBuilder& b) { b.use(dof_half, use::sampled).use(dof_blur, use::color_write); },
+        [this](VkCommandBuffer cmd) { record_dof(cmd, true); });
+  }
   std::array<ResourceId, kMaxBloomLevels> level{};
   for (uint32_t i = 0; i < levels; ++i) {
     level[i] = pc.graph.import_image("bloom " + std::to_string(i + 1), bloom_[i].handle(), VK_IMAGE_ASPECT_COLOR_BIT,
@@ -299,6 +339,7 @@ void PostPass::add(PassContext& pc) {
         b.use(f.depth, use::depth_sampled);
         if (grade) b.use(near_lut, use::sampled).use(far_lut, use::sampled);
         if (blur_) b.use(neighbors, use::sampled);
+        if (dof_) b.use(dof_blur, use::sampled);
         if (bloom) b.use(level[0], use::sampled);
         b.use(f.display, use::color_write);
         b.side_effects();
@@ -364,6 +405,46 @@ void PostPass::record_motion(VkCommandBuffer cmd, bool neighbors) {
   vkCmdEndRendering(cmd);
 }
 
+void PostPass::record_dof(VkCommandBuffer cmd, bool gather) {
+  const FrameState& f = core_.frame;
+  const DepthOfField& d = f.desc->post.dof;
+  OwnedPipeline& pso = gather ? dof_gather_pipeline_ : dof_prepare_pipeline_;
+  const VkPipelineLayout layout = gather ? bloom_pipeline_layout_.get() : dof_prepare_layout_.get();
+  if (!pso) {
+    GraphicsPipelineDesc pd;
+    pd.layout = layout;
+    pd.vertex_shader = "fullscreen.vert";
+    pd.fragment_shader = gather ? "post_dof_gather.frag" : "post_dof_prepare.frag";
+    pd.color_formats = {kBloomFormat};
+    pd.cull = VK_CULL_MODE_NONE;
+    pso = core_.make_pipeline(pd);
+  }
+  const Image& target = gather ? dof_blur_ : dof_half_;
+  const uint32_t w = target.desc().width, h = target.desc().height;
+  VkRenderingAttachmentInfo a = color_attachment(target.view(), VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, {w, h}};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachments = &a;
+  vkCmdBeginRendering(cmd, &ri);
+  set_viewport(cmd, w, h);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
+  if (gather) {
+    VkDescriptorSet sets[] = {core_.frame_set(), dof_gather_set_};
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 2, sets, 0, nullptr);
+  } else {
+    VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), down_sets_[0]};  // down_sets_[0]: RT0, bilinear
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 3, sets, 0, nullptr);
+  }
+  shader::DofData data{};
+  data.focus = glm::vec4(d.focus_distance, d.focus_range, d.transition, d.max_radius_px);
+  data.params = glm::vec4(f.desc->view.zfar, 1.0f / float(w), 1.0f / float(h), 0.0f);
+  vkCmdPushConstants(cmd, layout, kVertexFragment, 0, sizeof data, &data);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdEndRendering(cmd);
+}
+
 void PostPass::record_post(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
   const PostProcess& p = f.desc->post;
@@ -383,6 +464,8 @@ void PostPass::record_post(VkCommandBuffer cmd) {
   data.color = glm::vec4(p.color.near_depth, p.color.far_depth, float(p.color.lut_size), 0.0f);
   data.frame = glm::uvec4(uint32_t(p.frame_index & 0xFFFFFFFFu), 0u, 0u, 0u);
   data.motion = glm::vec4(p.motion_blur.shutter, p.motion_blur.threshold_px, 0.0f, 0.0f);
+  data.dof = glm::vec4(p.dof.focus_distance, p.dof.focus_range, p.dof.transition, p.dof.max_radius_px);
+  data.view = glm::vec4(f.desc->view.zfar, 0.0f, 0.0f, 0.0f);
   vkCmdPushConstants(cmd, post_pipeline_layout_, kVertexFragment, 0, sizeof data, &data);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);

@@ -2,6 +2,8 @@
 // lighting and the display, from FrameDescription::post. In graph order:
 //   motion_tiles      motion blur: per 16x16 tile the longest motion in RT2 (McGuire's TileMax)
 //   motion_neighbors  per tile the longest of its 3x3 tiles' (NeighborMax)
+//   dof_prepare       depth of field: RT0 at half size with each pixel's circle of confusion
+//   dof_gather        the half-size image blurred by those circles (a 24-tap gather)
 //   post_lut          the frame's colour-correction LUTs (baked on the CPU by a job) copied
 //                     from the slot's staging buffer into the slot's two 3D images
 //   bloom_down_1..N   RT0 above the threshold into half size, then each level into half of it
@@ -9,6 +11,7 @@
 //   post              motion blur where a tile's neighbourhood moves, exposure, bloom, tone
 //                     curve, the LUTs blended by depth, grain: RT0 to the display image (the
 //                     output pass then has no work)
+// Depth of field's are recorded only when its in-focus band leaves part of the visible depth out.
 // Motion blur's passes are recorded only when something in the frame moves (a camera, a draw's
 // matrix, a skinned vertex differs from last frame's): a still frame is the frame without it.
 // Each is a graph pass with its own timestamps (FrameStats::passes); an effect that is off adds
@@ -50,6 +53,7 @@ class PostPass : public PassModule {
   void record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSet source, glm::vec2 source_size, int kind);
   void record_post(VkCommandBuffer cmd);
   void record_motion(VkCommandBuffer cmd, bool neighbors);
+  void record_dof(VkCommandBuffer cmd, bool gather);
 
   Core& core_;
   OwnedDescriptorPool pool_;
@@ -64,6 +68,10 @@ class PostPass : public PassModule {
   OwnedPipeline motion_tiles_pipeline_, motion_neighbors_pipeline_;
   Image motion_tiles_, motion_neighbors_;  // one texel per kMotionTile^2 pixels, RG16F half-velocities
   VkDescriptorSet neighbors_set_ = VK_NULL_HANDLE;  // the neighbour pass's source: motion_tiles_
+  OwnedPipelineLayout dof_prepare_layout_;  // the frame and lighting sets (depth), RT0 bilinear, DofData
+  OwnedPipeline dof_prepare_pipeline_, dof_gather_pipeline_;
+  Image dof_half_, dof_blur_;  // half size, RGBA16F: colour and signed CoC; blurred
+  VkDescriptorSet dof_gather_set_ = VK_NULL_HANDLE;  // the gather's source: dof_half_
   std::array<Image, kMaxBloomLevels> bloom_;  // level i: (w, h) >> (i + 1), RGBA16F
   std::array<VkDescriptorSet, kMaxBloomLevels> down_sets_{};  // level i's source: RT0, or level i - 1
   std::array<VkDescriptorSet, kMaxBloomLevels> up_sets_{};    // level i's source: level i + 1
@@ -71,6 +79,7 @@ class PostPass : public PassModule {
   uint32_t key_ = 0;  // this frame's post pipeline
   bool active_ = false;
   bool blur_ = false;  // motion blur on and something moves
+  bool dof_ = false;   // depth of field on and its band leaves some visible depth out
 };
 
 }  // namespace halogen::render

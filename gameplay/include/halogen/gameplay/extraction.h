@@ -17,7 +17,8 @@
 //   5. decals  visible DecalComponents as projection boxes, oldest first, lifetime fade applied
 //   6. cascades the first shadow-casting sun: its stabilised cascades (render/cascades.h), and
 //               per cascade a culling job keeping casters inside it or between it and the sun
-//   7. post     the first enabled PostProcessComponent; with colour correction on, its near
+//   7. post     the override (set_post_override), else the first enabled
+//               PostProcessComponent; with colour correction on, its near
 //               and far curves baked into the frame's LUTs by a parallel_for over the LUTs'
 //               slices (the talk's "per-frame LUT textures generated on SPU"); frame_index
 //               is the count of frames this extractor has made (the film grain's seed)
@@ -27,6 +28,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -131,6 +133,12 @@ class FrameExtractor {
     if (settings_.grain == 0) settings_.grain = 1;
   }
 
+  // Post-processing used instead of the ECS's PostProcessComponent (nullopt: the ECS's): the
+  // sandbox's --post and its overlay, which change the look without touching the simulation's
+  // state (replays and their state hashes stay valid).
+  void set_post_override(std::optional<render::PostProcess> post) { post_override_ = std::move(post); }
+  std::optional<render::PostProcess>& post_override() { return post_override_; }
+
   // `trees` is the level's DrawTree library that MeshRenderer::draw_tree indexes.
   void extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry, std::span<const render::DrawTree> trees,
                const CameraView& camera, render::FrameDescription& frame, ExtractionStats& stats);
@@ -168,6 +176,7 @@ class FrameExtractor {
   std::vector<uint8_t> keep_;                                // per object, in build_display_list
   std::vector<Object> objects_;
   uint64_t frames_extracted_ = 0;  // the next frame's PostProcess::frame_index
+  std::optional<render::PostProcess> post_override_;
   std::vector<Object> weapon_objects_;  // WeaponViewModel entities, drawn by the weapon pass
   struct DecalOrder {
     float age;

@@ -29,6 +29,10 @@ struct OverlayModel {
   uint64_t ticks = 0;
   bool* stabilize_cascades = nullptr;  // the sun's CascadeSettings::stabilize
   bool* sun_shadows = nullptr;         // the sun's cast_shadows
+  // Post-processing the toggles and sliders edit (the frame's, copied by the caller), and set
+  // to true when one of them changed it (the caller then makes it the extractor's override).
+  render::PostProcess* post = nullptr;
+  bool* post_changed = nullptr;
 };
 
 // Where a toggle of the overlay's window was drawn, in ImGui's screen coordinates.

@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "halogen/ecs/scheduler.h"
@@ -51,6 +52,8 @@ class Game {
   // How the frame is extracted (small-object skipping in shadow maps, job grain): the error
   // benchmark extracts reference frames with nothing skipped.
   void set_extraction_settings(const gameplay::ExtractionSettings& settings) { extractor_.set_settings(settings); }
+  // Post-processing over the level's (gameplay::FrameExtractor::set_post_override): --post, the overlay.
+  std::optional<render::PostProcess>& post_override() { return extractor_.post_override(); }
   // The simulation's state now, as a replay records it (state_hash.h).
   StateHash state_hash() const { return hash_state(*level_.registry, player_.state()); }
 

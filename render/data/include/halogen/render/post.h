@@ -5,7 +5,7 @@
 // the LUT bake as a job (gameplay/extraction.cpp), the backend's post passes read it
 // (render/src/passes/post_pass.*). Everything off (the defaults) leaves the frame exactly as it
 // was: the output pass decodes RT0 and clamps at 1, and no post pass is recorded. Not built yet
-// (issue 23): depth of field and lens reflections.
+// (issue 23): lens reflections.
 #pragma once
 
 #include <cstddef>
@@ -92,6 +92,19 @@ struct MotionBlur {
   float threshold_px = 0.5f;  // half-velocity (pixels) below which a tile's neighbourhood is left sharp
 };
 
+// Depth of field from depth: a pixel's circle of confusion grows from 0 at the edges of the
+// in-focus band [focus_distance - focus_range / 2, focus_distance + focus_range / 2] (view
+// metres) to max_radius_px over `transition` metres nearer or farther; a half-size gather blurs
+// by it and the post pass blends the blur in by the pixel's own CoC. A band covering the frame's
+// whole visible depth records nothing.
+struct DepthOfField {
+  bool enabled = false;
+  float focus_distance = 5.0f;
+  float focus_range = 2.0f;
+  float transition = 4.0f;
+  float max_radius_px = 8.0f;  // full-size pixels, 1..32
+};
+
 struct PostProcess {
   float exposure = 1.0f;  // multiplies the linear HDR light before bloom's threshold and the curve
   ToneCurve tone = ToneCurve::clamp;
@@ -100,6 +113,7 @@ struct PostProcess {
   ColorCorrection color;
   FilmGrain grain;
   MotionBlur motion_blur;
+  DepthOfField dof;
   // Which frame this is (the sandbox's display frame count): seeds the grain.
   uint64_t frame_index = 0;
 };

@@ -40,6 +40,9 @@
 #define HALOGEN_BINDING_POST_LUT_NEAR 2
 #define HALOGEN_BINDING_POST_LUT_FAR 3
 #define HALOGEN_BINDING_POST_MOTION_TILES 4  // the motion blur's neighbourhood maximum per tile
+#define HALOGEN_BINDING_POST_DOF 5           // the depth of field's half-size blurred image
+// Set 2 of the depth of field's prepare pass (set 1: the lighting set, for depth): RT0, bilinear.
+#define HALOGEN_SET_DOF_SOURCE 2
 // Set 1 of the bloom passes: the image a level is made from.
 #define HALOGEN_SET_BLOOM 1
 #define HALOGEN_BINDING_BLOOM_SOURCE 0

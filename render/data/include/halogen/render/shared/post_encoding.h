@@ -105,6 +105,21 @@ HG_FN float motion_cylinder(float distance, float speed) {
   return 1.0f - smoothstep(0.95f * speed, 1.05f * speed, distance);
 }
 
+// Depth of field (DepthOfField in post.h): the circle of confusion's radius in full-size
+// pixels at view depth `depth`, negative in front of the in-focus band, positive behind it,
+// 0 inside it; it reaches max_radius `transition` metres past the band's edge.
+HG_FN float dof_coc(float depth, float focus_distance, float focus_range, float transition, float max_radius) {
+  float near_edge = focus_distance - 0.5f * focus_range;
+  float far_edge = focus_distance + 0.5f * focus_range;
+  if (depth < near_edge) return -clamp((near_edge - depth) / transition, 0.0f, 1.0f) * max_radius;
+  if (depth > far_edge) return clamp((depth - far_edge) / transition, 0.0f, 1.0f) * max_radius;
+  return 0.0f;
+}
+// How much of the blurred image a pixel of CoC radius `coc` shows: none below half a pixel,
+// all from 1.5 pixels.
+HG_FN float dof_blend(float coc) { return clamp(abs(coc) - 0.5f, 0.0f, 1.0f); }
+HG_CONST int kDofTaps = 24;  // the gather's golden-angle spiral
+
 #ifdef __cplusplus
 }  // namespace halogen::encoding
 #endif

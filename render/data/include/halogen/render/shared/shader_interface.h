@@ -100,6 +100,14 @@ struct PostData {
   vec4 color;  // x: near depth, y: far depth (view metres), z: LUT size, w: unused
   uvec4 frame; // x: the frame index's low 32 bits (the grain's seed)
   vec4 motion; // x: shutter, y: threshold (pixels: tiles whose neighbourhood moves less are not blurred)
+  vec4 dof;    // x: focus distance, y: focus range, z: transition (view metres), w: max radius (pixels)
+  vec4 view;   // x: the far plane's view depth (the background's depth of field)
+};
+
+// Push constants of the depth of field's passes (post_dof_prepare.frag, post_dof_gather.frag).
+struct DofData {
+  vec4 focus;   // as PostData::dof
+  vec4 params;  // x: the far plane's view depth, yz: 1 / the half-size image's size
 };
 
 // Push constants of a bloom pass (post_bloom_down.frag, post_bloom_up.frag) and of the motion
