@@ -17,6 +17,7 @@ layout(constant_id = 3) const bool kGrade = false;
 layout(constant_id = 4) const bool kGrain = false;
 layout(constant_id = 5) const bool kMotionBlur = false;
 layout(constant_id = 6) const bool kDof = false;
+layout(constant_id = 7) const bool kLens = false;
 
 layout(set = HALOGEN_SET_POST, binding = HALOGEN_BINDING_POST_ACCUMULATION) uniform sampler2D u_accumulation;
 layout(set = HALOGEN_SET_POST, binding = HALOGEN_BINDING_POST_BLOOM) uniform sampler2D u_bloom;
@@ -66,6 +67,32 @@ vec3 motion_blurred(ivec2 p, vec3 centre) {
   return sum / weight;
 }
 
+// Internal lens reflections (after J. Chapman's pseudo lens flare): the bright, blurred first
+// bloom level seen mirrored through the screen's centre, `ghosts` times at steps along the line
+// to the centre, each fading towards the screen's edge and tinted from warm to cool, plus a halo
+// through a ring around the centre. The bright image only: lights, not surfaces, reflect.
+vec3 lens_reflections(vec2 uv) {
+  vec2 flipped = vec2(1.0) - uv;
+  vec2 to_centre = (vec2(0.5) - flipped) * u_post.lens.z;
+  int ghosts = int(u_post.lens.y);
+  vec3 sum = vec3(0.0);
+  for (int i = 0; i < ghosts; ++i) {
+    vec2 at = fract(flipped + to_centre * float(i));
+    float w = pow(max(1.0 - length(vec2(0.5) - at) / 0.70710678, 0.0), 10.0);
+    vec3 tint = mix(vec3(1.0, 0.75, 0.45), vec3(0.45, 0.7, 1.0), ghosts > 1 ? float(i) / float(ghosts - 1) : 0.0);
+    sum += texture(u_bloom, at).rgb * w * tint;
+  }
+  sum *= u_post.lens.x;
+  vec2 to_centre_screen = (vec2(0.5) - flipped) * vec2(u_post.lens.w, 1.0);  // in screen heights
+  float len = length(to_centre_screen);
+  if (len > 1e-6) {
+    vec2 halo_at = flipped + to_centre_screen / len * u_post.view.z * vec2(1.0 / u_post.lens.w, 1.0);
+    float w = pow(max(1.0 - length(vec2(0.5) - halo_at) / 0.70710678, 0.0), 5.0);
+    sum += texture(u_bloom, clamp(halo_at, vec2(0.0), vec2(1.0))).rgb * w * u_post.view.y;
+  }
+  return sum;
+}
+
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   vec3 hdr = hdr_at(p);
@@ -78,6 +105,7 @@ void main() {
   }
   hdr *= u_post.tone.x;
   if (kBloom) hdr += texture(u_bloom, v_uv).rgb * u_post.tone.z;  // the bloom is after exposure
+  if (kLens) hdr += lens_reflections(v_uv);
   vec3 display = tone_map(hdr, kTone, u_post.tone.y);
   if (!kGrade && !kGrain) {
     out_color = vec4(display, 1.0);

@@ -379,6 +379,7 @@ int SandboxApp::run_windowed() {
         post.grain = now.grain;
         post.motion_blur = now.motion_blur;
         post.dof = now.dof;
+        post.lens = now.lens;
         bool post_changed = false;
         model.post = &post;
         model.post_changed = &post_changed;

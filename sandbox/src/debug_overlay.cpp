@@ -206,6 +206,7 @@ void build_overlay_window(render::RendererSettings& settings, const OverlayModel
     toggle("film grain", &p.grain.enabled, true);
     toggle("motion blur", &p.motion_blur.enabled, true);
     toggle("depth of field", &p.dof.enabled, true);
+    toggle("lens reflections", &p.lens.enabled, false);
     int tone = static_cast<int>(p.tone);
     for (int c = 0; c < 3; ++c) {
       if (c) ImGui::SameLine();

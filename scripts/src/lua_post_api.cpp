@@ -32,12 +32,13 @@ struct Knobs {
   render::FilmGrain grain;
   render::MotionBlur motion_blur;
   render::DepthOfField dof;
+  render::LensReflections lens;
 };
 
 Knobs knobs_of(const render::PostProcess& p) {
   return {p.exposure,         p.tone,       p.white,           p.bloom,          p.color.enabled, p.color.near_grade,
           p.color.far_grade,  p.color.near_depth, p.color.far_depth, p.color.lut_size, p.grain,         p.motion_blur,
-          p.dof};
+          p.dof,              p.lens};
 }
 
 void set_number(lua_State* L, const char* key, double v) {
@@ -110,6 +111,15 @@ int l_get_post(lua_State* L) {
   set_number(L, "transition", p.dof.transition);
   set_number(L, "max_radius_px", p.dof.max_radius_px);
   lua_setfield(L, -2, "dof");
+  lua_createtable(L, 0, 6);
+  set_bool(L, "enabled", p.lens.enabled);
+  set_number(L, "intensity", p.lens.intensity);
+  lua_pushinteger(L, p.lens.ghosts);
+  lua_setfield(L, -2, "ghosts");
+  set_number(L, "ghost_spacing", p.lens.ghost_spacing);
+  set_number(L, "halo_radius", p.lens.halo_radius);
+  set_number(L, "halo_intensity", p.lens.halo_intensity);
+  lua_setfield(L, -2, "lens");
   return 1;
 }
 
@@ -159,7 +169,7 @@ void read_grade(lua_State* L, const char* fn, const char* what, render::ColorGra
 
 void read_knobs(lua_State* L, const char* fn, Knobs& k) {
   static const char* const top[] = {"exposure", "tone",        "white", "bloom", "color",
-                                    "grain",    "motion_blur", "dof",   nullptr};
+                                    "grain",    "motion_blur", "dof",   "lens",  nullptr};
   each_field(L, 1, fn, "argument 1", top, [&](int i, const char* key) {
     switch (i) {
       case 0: k.exposure = number(L, fn, key); break;
@@ -220,6 +230,24 @@ void read_knobs(lua_State* L, const char* fn, Knobs& k) {
         });
         break;
       }
+      case 8: {
+        static const char* const names[] = {"enabled",     "intensity",      "ghosts", "ghost_spacing",
+                                            "halo_radius", "halo_intensity", nullptr};
+        each_field(L, -1, fn, key, names, [&](int j, const char* f) {
+          if (j == 0) k.lens.enabled = boolean(L, fn, f);
+          if (j == 1) k.lens.intensity = number(L, fn, f);
+          if (j == 2) {
+            const float ghosts = number(L, fn, f);
+            if (!(ghosts >= 1.0f && ghosts <= 8.0f && ghosts == float(int(ghosts))))
+              luaL_error(L, "halogen.%s: lens.ghosts must be a whole number in 1..8", fn);
+            k.lens.ghosts = static_cast<uint32_t>(ghosts);
+          }
+          if (j == 3) k.lens.ghost_spacing = number(L, fn, f);
+          if (j == 4) k.lens.halo_radius = number(L, fn, f);
+          if (j == 5) k.lens.halo_intensity = number(L, fn, f);
+        });
+        break;
+      }
       default: {
         static const char* const names[] = {"enabled", "shutter", "threshold_px", nullptr};
         each_field(L, -1, fn, key, names, [&](int j, const char* f) {
@@ -250,6 +278,7 @@ void apply(ScriptHost::State& host, const Knobs& k) {
   p.grain = k.grain;
   p.motion_blur = k.motion_blur;
   p.dof = k.dof;
+  p.lens = k.lens;
   render::validate_post(p, "halogen.set_post");  // throws: guarded makes it the Lua error
   target->post = std::move(p);
 }

@@ -97,6 +97,7 @@ halogen_golden_tests(post_tests LABELS render post TESTS
   PostGolden.BloomedSceneMatchesGolden
   PostGolden.DepthGradedSceneMatchesGolden
   PostGolden.FilmGrainOfFrameSevenMatchesGolden
+  PostGolden.LensReflectionsOfTheGlowingBoxMatchGolden
   PostMotion.CameraTurningPastAMovingBoxAndAStillGunMatchesGolden
   PostDof.FocusOnTheNearBoxMatchesGolden)
 add_test(NAME Post.IsCleanUnderSynchronizationValidation COMMAND post_tests --gtest_filter=PostRender.*:PostGolden.*:PostMotion.*:PostDof.*)

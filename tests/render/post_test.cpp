@@ -320,6 +320,30 @@ TEST_F(PostRender, TheReferenceModesFloatRangeIsToneMappedBeyondTwo) {
   EXPECT_EQ(kept, above_two);
 }
 
+TEST_F(PostRender, LensReflectionsAddGhostsOfBrightPixelsAndNothingWithoutThem) {
+  Rig rig(context(), 160, 90);
+  PostProcess base;
+  base.tone = ToneCurve::reinhard;
+  PostProcess lens = base;
+  lens.lens.enabled = true;
+  lens.lens.intensity = 2.0f;
+  lens.lens.halo_intensity = 0.5f;
+  FrameStats stats;
+  const HostImage plain = rig.render(base);
+  const HostImage ghosts = rig.render(lens, &stats);
+  // The bloom's passes run for the reflections (bloom itself stays off: no halo round the box).
+  EXPECT_TRUE(stats.pass("bloom_down_1")->recorded);
+  std::size_t brighter = 0;
+  for (std::size_t p = 0; p < std::size_t(plain.width) * plain.height; ++p) {
+    for (int c = 0; c < 3; ++c) ASSERT_GE(channel(ghosts, p, c), channel(plain, p, c)) << p;
+    brighter += channel(ghosts, p, 2) > channel(plain, p, 2) + 2;
+  }
+  EXPECT_GT(brighter, 50u);
+  // Nothing above the threshold: the reflections add exact zeros.
+  lens.bloom.threshold = 100.0f;
+  EXPECT_EQ(rig.render(lens).pixels, plain.pixels);
+}
+
 // Goldens, one per effect at fixed settings (320x180).
 TEST_F(PostGolden, ToneMappedSceneMatchesGolden) {
   Rig rig(context(), 320, 180);
@@ -365,6 +389,19 @@ TEST_F(PostGolden, FilmGrainOfFrameSevenMatchesGolden) {
   post.grain.intensity = 0.06f;
   post.frame_index = 7;
   const testing::CompareReport r = testing::check_golden("post_grain", rig.render(post));
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST_F(PostGolden, LensReflectionsOfTheGlowingBoxMatchGolden) {
+  Rig rig(context(), 320, 180);
+  PostProcess post;
+  post.tone = ToneCurve::reinhard;
+  post.bloom.enabled = true;
+  post.bloom.intensity = 0.3f;
+  post.lens.enabled = true;
+  post.lens.intensity = 1.5f;
+  post.lens.halo_intensity = 0.4f;
+  const testing::CompareReport r = testing::check_golden("post_lens", rig.render(post));
   EXPECT_TRUE(r.passed) << r.message;
 }
 

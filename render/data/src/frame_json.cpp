@@ -73,6 +73,9 @@ std::string frame_to_json(const FrameDescription& f) {
                {"dof", {{"enabled", p.dof.enabled}, {"focus_distance", p.dof.focus_distance},
                         {"focus_range", p.dof.focus_range}, {"transition", p.dof.transition},
                         {"max_radius_px", p.dof.max_radius_px}}},
+               {"lens", {{"enabled", p.lens.enabled}, {"intensity", p.lens.intensity}, {"ghosts", p.lens.ghosts},
+                         {"ghost_spacing", p.lens.ghost_spacing}, {"halo_radius", p.lens.halo_radius},
+                         {"halo_intensity", p.lens.halo_intensity}}},
                {"frame_index", p.frame_index}};
   json lights = json::array();
   for (const LocalLight& l : f.lights)

@@ -64,7 +64,7 @@ bool is_identity(const ColorGrade& g) {
 
 bool post_active(const PostProcess& p) {
   return p.exposure != 1.0f || p.tone != ToneCurve::clamp || p.bloom.enabled || p.color.enabled || p.grain.enabled ||
-         p.motion_blur.enabled || p.dof.enabled;
+         p.motion_blur.enabled || p.dof.enabled || p.lens.enabled;
 }
 
 void validate_post(const PostProcess& p, const std::string& where) {
@@ -107,6 +107,16 @@ void validate_post(const PostProcess& p, const std::string& where) {
         "expected a finite number in [0.01, 1e6]");
   check(std::isfinite(d.max_radius_px) && d.max_radius_px >= 1.0f && d.max_radius_px <= 32.0f, where,
         "post.dof.max_radius_px", "expected a finite number in [1, 32]");
+  const LensReflections& l = p.lens;
+  check(std::isfinite(l.intensity) && l.intensity >= 0.0f && l.intensity <= 10.0f, where, "post.lens.intensity",
+        "expected a finite number in [0, 10]");
+  check(l.ghosts >= 1 && l.ghosts <= 8, where, "post.lens.ghosts", "expected 1..8, got " + std::to_string(l.ghosts));
+  check(std::isfinite(l.ghost_spacing) && l.ghost_spacing >= 0.0f && l.ghost_spacing <= 1.0f, where,
+        "post.lens.ghost_spacing", "expected a finite number in [0, 1]");
+  check(std::isfinite(l.halo_radius) && l.halo_radius >= 0.0f && l.halo_radius <= 1.0f, where, "post.lens.halo_radius",
+        "expected a finite number in [0, 1]");
+  check(std::isfinite(l.halo_intensity) && l.halo_intensity >= 0.0f && l.halo_intensity <= 10.0f, where,
+        "post.lens.halo_intensity", "expected a finite number in [0, 10]");
 }
 
 glm::vec3 apply_color_grade(const ColorGrade& g, glm::vec3 e) {

@@ -383,6 +383,17 @@ void read_post(Reader& r, const json& doc, LoadedScene& scene) {
     f.transition = r.number(Reader::at(d, "transition"), "post.dof.transition", f.transition, 0.01f, 1e6f);
     f.max_radius_px = r.number(Reader::at(d, "max_radius_px"), "post.dof.max_radius_px", f.max_radius_px, 1.0f, 32.0f);
   }
+  if (const json l = Reader::at(post, "lens"); !l.is_null()) {
+    if (!l.is_object()) r.fail("post.lens", "expected an object");
+    LensReflections& f = p.lens;
+    f.enabled = flag(r, Reader::at(l, "enabled"), "post.lens.enabled", true);
+    f.intensity = r.number(Reader::at(l, "intensity"), "post.lens.intensity", f.intensity, 0.0f, 10.0f);
+    f.ghosts = static_cast<uint32_t>(r.number(Reader::at(l, "ghosts"), "post.lens.ghosts", float(f.ghosts), 1.0f, 8.0f));
+    f.ghost_spacing = r.number(Reader::at(l, "ghost_spacing"), "post.lens.ghost_spacing", f.ghost_spacing, 0.0f, 1.0f);
+    f.halo_radius = r.number(Reader::at(l, "halo_radius"), "post.lens.halo_radius", f.halo_radius, 0.0f, 1.0f);
+    f.halo_intensity =
+        r.number(Reader::at(l, "halo_intensity"), "post.lens.halo_intensity", f.halo_intensity, 0.0f, 10.0f);
+  }
   validate_post(p, "scene '" + r.file + "'");  // the ranges of the curves' colours
 }
 

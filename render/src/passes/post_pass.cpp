@@ -26,7 +26,7 @@ glm::uvec2 bloom_size(uint32_t w, uint32_t h, uint32_t level) {
 
 uint32_t post_key(const PostProcess& p, bool blur, bool dof, bool external) {
   return uint32_t(p.tone) | (p.bloom.enabled ? 4u : 0u) | (p.color.enabled ? 8u : 0u) | (p.grain.enabled ? 16u : 0u) |
-         (blur ? 32u : 0u) | (dof ? 64u : 0u) | (external ? 128u : 0u);
+         (blur ? 32u : 0u) | (dof ? 64u : 0u) | (p.lens.enabled ? 128u : 0u) | (external ? 256u : 0u);
 }
 
 // Whether depth of field's in-focus band leaves part of the frame's visible depth out: the
@@ -193,7 +193,7 @@ void PostPass::prepare(const FrameDescription& frame, const RendererSettings& se
   // Motion blur with nothing moving, or depth of field with everything in focus, changes no
   // pixel: without another effect the output pass draws.
   const bool others = p.exposure != 1.0f || p.tone != ToneCurve::clamp || p.bloom.enabled || p.color.enabled ||
-                      p.grain.enabled;
+                      p.grain.enabled || p.lens.enabled;
   active_ = final_image && (others || blur_ || dof_);
   core_.frame.post_writes_display = active_;
   if (!active_) return;
@@ -222,7 +222,7 @@ VkPipeline PostPass::post_pipeline(bool external) {
   d.color_formats = {external ? core_.desc.external_format : kOutputFormat};
   d.cull = VK_CULL_MODE_NONE;
   d.specialization = {0u,           key_ & 3u,          (key_ >> 2) & 1u, (key_ >> 3) & 1u,
-                      (key_ >> 4) & 1u, (key_ >> 5) & 1u, (key_ >> 6) & 1u};
+                      (key_ >> 4) & 1u, (key_ >> 5) & 1u, (key_ >> 6) & 1u, (key_ >> 7) & 1u};
   pso = core_.make_pipeline(d);
   return pso;
 }
@@ -254,7 +254,7 @@ void PostPass::add(PassContext& pc) {
   const FrameState& f = core_.frame;
   const PostProcess& p = f.desc->post;
   const bool grade = active_ && p.color.enabled;
-  const bool bloom = active_ && p.bloom.enabled;
+  const bool bloom = active_ && (p.bloom.enabled || p.lens.enabled);  // the lens reflections read the bloom's levels
   const uint32_t levels = bloom ? p.bloom.levels : 0;
   Slot& slot = *slots_;
   ResourceId near_lut = 0, far_lut = 0;
@@ -465,7 +465,9 @@ void PostPass::record_post(VkCommandBuffer cmd) {
   data.frame = glm::uvec4(uint32_t(p.frame_index & 0xFFFFFFFFu), 0u, 0u, 0u);
   data.motion = glm::vec4(p.motion_blur.shutter, p.motion_blur.threshold_px, 0.0f, 0.0f);
   data.dof = glm::vec4(p.dof.focus_distance, p.dof.focus_range, p.dof.transition, p.dof.max_radius_px);
-  data.view = glm::vec4(f.desc->view.zfar, 0.0f, 0.0f, 0.0f);
+  data.view = glm::vec4(f.desc->view.zfar, p.lens.halo_intensity, p.lens.halo_radius, 0.0f);
+  data.lens = glm::vec4(p.lens.intensity / float(std::max(1u, p.bloom.levels)), float(p.lens.ghosts), p.lens.ghost_spacing,
+                        float(f.w) / float(f.h));
   vkCmdPushConstants(cmd, post_pipeline_layout_, kVertexFragment, 0, sizeof data, &data);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);

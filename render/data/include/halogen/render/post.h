@@ -4,8 +4,7 @@
 // files fill it (scene_description.cpp, "post"), extraction copies it into the frame and runs
 // the LUT bake as a job (gameplay/extraction.cpp), the backend's post passes read it
 // (render/src/passes/post_pass.*). Everything off (the defaults) leaves the frame exactly as it
-// was: the output pass decodes RT0 and clamps at 1, and no post pass is recorded. Not built yet
-// (issue 23): lens reflections.
+// was: the output pass decodes RT0 and clamps at 1, and no post pass is recorded.
 #pragma once
 
 #include <cstddef>
@@ -105,6 +104,19 @@ struct DepthOfField {
   float max_radius_px = 8.0f;  // full-size pixels, 1..32
 };
 
+// Internal lens reflections from bright pixels: `ghosts` images of the bloom's bright, blurred
+// first level mirrored through the screen's centre at `ghost_spacing` steps (fainter towards the
+// edges), and a halo: the bright image seen through a ring of `halo_radius` (screen heights)
+// around the centre. They run on the bloom's passes (recorded for either effect).
+struct LensReflections {
+  bool enabled = false;
+  float intensity = 0.05f;       // the ghosts' strength
+  uint32_t ghosts = 4;           // 1..8
+  float ghost_spacing = 0.35f;   // along the line through the centre, in screen fractions
+  float halo_radius = 0.45f;     // 0..1
+  float halo_intensity = 0.03f;
+};
+
 struct PostProcess {
   float exposure = 1.0f;  // multiplies the linear HDR light before bloom's threshold and the curve
   ToneCurve tone = ToneCurve::clamp;
@@ -114,6 +126,7 @@ struct PostProcess {
   FilmGrain grain;
   MotionBlur motion_blur;
   DepthOfField dof;
+  LensReflections lens;
   // Which frame this is (the sandbox's display frame count): seeds the grain.
   uint64_t frame_index = 0;
 };

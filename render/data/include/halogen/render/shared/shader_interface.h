@@ -101,7 +101,8 @@ struct PostData {
   uvec4 frame; // x: the frame index's low 32 bits (the grain's seed)
   vec4 motion; // x: shutter, y: threshold (pixels: tiles whose neighbourhood moves less are not blurred)
   vec4 dof;    // x: focus distance, y: focus range, z: transition (view metres), w: max radius (pixels)
-  vec4 view;   // x: the far plane's view depth (the background's depth of field)
+  vec4 view;   // x: the far plane's view depth (the background's depth of field), y: halo intensity, z: halo radius
+  vec4 lens;   // x: ghost intensity / bloom levels, y: ghosts, z: ghost spacing, w: width / height
 };
 
 // Push constants of the depth of field's passes (post_dof_prepare.frag, post_dof_gather.frag).
