@@ -7,7 +7,7 @@
 //                                over 20,000 random inputs, for a strong grade
 //   BM_PostPass/effect:E         a 1280x720 frame of a lit room with effect E on (0 exposure and
 //                                ACES, 1 + bloom with 5 levels, 2 + the depth-blended LUTs, 3 +
-//                                grain); manual time = the post passes' GPU time (post_lut,
+//                                grain, 4 + lens reflections, 5 + depth of field focused at 3.5 m); manual time = the post passes' GPU time (post_lut,
 //                                bloom_*, post); counters: each of those passes' median
 //   BM_MotionBlur/moving:M       the same frame with motion blur only (shutter 0.5): M = 0 still
 //                                (nothing recorded: the output pass draws), M = 1 the camera
@@ -127,13 +127,17 @@ void BM_PostPass(benchmark::State& state) {
     render::bake_color_luts(f.post.color);
   }
   f.post.grain.enabled = effect >= 3;
+  f.post.lens.enabled = effect >= 4;
+  f.post.dof.enabled = effect >= 5;
+  f.post.dof.focus_distance = 3.5f;
   b.renderer.render(f, *b.scene);  // pipelines made
   std::map<std::string, std::vector<double>> per_pass;
   for (auto _ : state) {
     const render::FrameStats s = b.renderer.render(f, *b.scene);
     double total = 0.0;
     for (const render::PassStats& p : s.passes) {
-      const bool post = p.name == "post" || p.name == "post_lut" || p.name.rfind("bloom_", 0) == 0;
+      const bool post = p.name == "post" || p.name == "post_lut" || p.name.rfind("bloom_", 0) == 0 ||
+                        p.name.rfind("dof_", 0) == 0;
       if (!post || !p.recorded) continue;
       total += p.gpu_ms;
       per_pass[p.name].push_back(p.gpu_ms);
@@ -145,7 +149,7 @@ void BM_PostPass(benchmark::State& state) {
     state.counters[name + "_ms"] = times[times.size() / 2];
   }
 }
-BENCHMARK(BM_PostPass)->ArgName("effect")->DenseRange(0, 3)->UseManualTime()->Iterations(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PostPass)->ArgName("effect")->DenseRange(0, 5)->UseManualTime()->Iterations(5)->Unit(benchmark::kMillisecond);
 
 void BM_MotionBlur(benchmark::State& state) {
   Frame& b = frame();

@@ -224,7 +224,9 @@ TEST(PostSettings, TheSceneFilesPostBlockFillsTheFramesSettingsAndBakesItsLuts) 
              "bloom": {"threshold": 0.9, "intensity": 0.5, "levels": 4},
              "color": {"near": {"shadows": [0.1, 0, 0], "contrast": 1.2}, "far": {"brightness": -0.1},
                        "near_depth": 3, "far_depth": 20, "lut_size": 16},
-             "grain": {"intensity": 0.05}}})"));
+             "grain": {"intensity": 0.05}, "motion_blur": {"shutter": 0.75},
+             "dof": {"focus_distance": 8, "focus_range": 3, "max_radius_px": 12},
+             "lens": {"ghosts": 6, "halo_radius": 0.3}}})"));
   const PostProcess& p = scene.post;
   EXPECT_EQ(p.exposure, 1.5f);
   EXPECT_EQ(p.tone, ToneCurve::reinhard);
@@ -237,7 +239,15 @@ TEST(PostSettings, TheSceneFilesPostBlockFillsTheFramesSettingsAndBakesItsLuts) 
   EXPECT_EQ(p.color.far_grade.contrast, 1.2f);  // "far" starts from "near"
   EXPECT_EQ(p.color.lut_size, 16u);
   EXPECT_TRUE(p.grain.enabled);
-  EXPECT_FALSE(p.motion_blur.enabled);
+  EXPECT_TRUE(p.motion_blur.enabled);
+  EXPECT_EQ(p.motion_blur.shutter, 0.75f);
+  EXPECT_TRUE(p.dof.enabled);
+  EXPECT_EQ(p.dof.focus_distance, 8.0f);
+  EXPECT_EQ(p.dof.focus_range, 3.0f);
+  EXPECT_EQ(p.dof.max_radius_px, 12.0f);
+  EXPECT_TRUE(p.lens.enabled);
+  EXPECT_EQ(p.lens.ghosts, 6u);
+  EXPECT_EQ(p.lens.halo_radius, 0.3f);
   const FrameDescription f = frame_for_scene(scene, 1.0f);
   EXPECT_EQ(f.post.color.near_lut.size(), 16u * 16u * 16u);
   EXPECT_EQ(f.post.color.far_lut.size(), 16u * 16u * 16u);
@@ -262,6 +272,10 @@ TEST(PostSettings, ABadPostBlockFailsTheLoadNamingTheFileAndTheKey) {
   EXPECT_NE(load_error(write_scene("b6.json", R"({"post": {"grain": {"enabled": 1}}})")).find("post.grain.enabled"),
             std::string::npos);
   EXPECT_NE(load_error(write_scene("b7.json", R"({"post": {"exposure": -1}})")).find("b7.json"), std::string::npos);
+  EXPECT_NE(load_error(write_scene("b8.json", R"({"post": {"dof": {"max_radius_px": 40}}})")).find("post.dof.max_radius_px"),
+            std::string::npos);
+  EXPECT_NE(load_error(write_scene("b9.json", R"({"post": {"lens": {"ghosts": 0}}})")).find("post.lens.ghosts"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -34,7 +34,8 @@ TEST(ScriptPost, AScriptAnimatesExposureAndTheCurvesAndExtractionBakesThemIntoTh
       local p = halogen.get_post()
       halogen.set_post({ exposure = p.exposure + 0.5, bloom = { enabled = true, intensity = 0.7 },
                          color = { far = { shadows = { r = 0, g = 0, b = 0.2 }, contrast = 1.1 }, far_depth = 30 },
-                         grain = { enabled = true }, motion_blur = { enabled = true, shutter = 0.25 } })
+                         grain = { enabled = true }, motion_blur = { enabled = true, shutter = 0.25 },
+                         dof = { enabled = true, focus_distance = 12 }, lens = { enabled = true, ghosts = 3 } })
       halogen.log("post", p.tone, p.exposure, p.color.enabled, p.color.near.contrast)
     end)"));
   w.tick(2);
@@ -50,6 +51,10 @@ TEST(ScriptPost, AScriptAnimatesExposureAndTheCurvesAndExtractionBakesThemIntoTh
   EXPECT_EQ(p.color.far_depth, 30.0f);
   EXPECT_TRUE(p.grain.enabled);
   EXPECT_EQ(p.motion_blur.shutter, 0.25f);
+  EXPECT_TRUE(p.dof.enabled);
+  EXPECT_EQ(p.dof.focus_distance, 12.0f);
+  EXPECT_TRUE(p.lens.enabled);
+  EXPECT_EQ(p.lens.ghosts, 3u);
   // The next frame's LUTs are the script's curves.
   jobs::JobScheduler scheduler;
   gameplay::FrameExtractor extractor;
