@@ -347,20 +347,37 @@ void PostPass::add(PassContext& pc) {
       [this](VkCommandBuffer cmd) { record_post(cmd); });
 }
 
+VkPipeline PostPass::fullscreen_pipeline(OwnedPipeline& pso, VkPipelineLayout layout, const char* fragment,
+                                         VkFormat format) {
+  if (pso) return pso;
+  GraphicsPipelineDesc d;
+  d.layout = layout;
+  d.vertex_shader = "fullscreen.vert";
+  d.fragment_shader = fragment;
+  d.color_formats = {format};
+  d.cull = VK_CULL_MODE_NONE;
+  pso = core_.make_pipeline(d);
+  return pso;
+}
+
+void PostPass::begin_target(VkCommandBuffer cmd, VkImageView view, uint32_t w, uint32_t h, VkAttachmentLoadOp load) {
+  VkRenderingAttachmentInfo a = color_attachment(view, load, {});
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, {w, h}};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachments = &a;
+  vkCmdBeginRendering(cmd, &ri);
+  set_viewport(cmd, w, h);
+}
+
 void PostPass::record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSet source, glm::vec2 source_size,
                             int kind) {
   const FrameState& f = core_.frame;
   const PostProcess& p = f.desc->post;
   const glm::uvec2 size = bloom_size(f.w, f.h, target);
-  VkRenderingAttachmentInfo a = color_attachment(
-      bloom_[target].view(), kind == 2 ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {size.x, size.y}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachments = &a;
-  vkCmdBeginRendering(cmd, &ri);
-  set_viewport(cmd, size.x, size.y);
+  begin_target(cmd, bloom_[target].view(), size.x, size.y,
+               kind == 2 ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bloom_pipeline(kind));
   VkDescriptorSet sets[] = {core_.frame_set(), source};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bloom_pipeline_layout_, 0, 2, sets, 0, nullptr);
@@ -374,28 +391,13 @@ void PostPass::record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSe
 
 void PostPass::record_motion(VkCommandBuffer cmd, bool neighbors) {
   const FrameState& f = core_.frame;
-  OwnedPipeline& pso = neighbors ? motion_neighbors_pipeline_ : motion_tiles_pipeline_;
-  if (!pso) {
-    GraphicsPipelineDesc d;
-    d.layout = neighbors ? bloom_pipeline_layout_.get() : motion_tiles_layout_.get();
-    d.vertex_shader = "fullscreen.vert";
-    d.fragment_shader = neighbors ? "post_motion_neighbors.frag" : "post_motion_tiles.frag";
-    d.color_formats = {VK_FORMAT_R16G16_SFLOAT};
-    d.cull = VK_CULL_MODE_NONE;
-    pso = core_.make_pipeline(d);
-  }
-  const Image& target = neighbors ? motion_neighbors_ : motion_tiles_;
-  const uint32_t w = target.desc().width, h = target.desc().height;
-  VkRenderingAttachmentInfo a = color_attachment(target.view(), VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachments = &a;
-  vkCmdBeginRendering(cmd, &ri);
-  set_viewport(cmd, w, h);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
   const VkPipelineLayout layout = neighbors ? bloom_pipeline_layout_.get() : motion_tiles_layout_.get();
+  const VkPipeline pso =
+      fullscreen_pipeline(neighbors ? motion_neighbors_pipeline_ : motion_tiles_pipeline_, layout,
+                          neighbors ? "post_motion_neighbors.frag" : "post_motion_tiles.frag", VK_FORMAT_R16G16_SFLOAT);
+  const Image& target = neighbors ? motion_neighbors_ : motion_tiles_;
+  begin_target(cmd, target.view(), target.desc().width, target.desc().height, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
   VkDescriptorSet sets[] = {core_.frame_set(), neighbors ? neighbors_set_ : core_.gbuffer_set()};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 2, sets, 0, nullptr);
   shader::BloomData data{};
@@ -408,27 +410,12 @@ void PostPass::record_motion(VkCommandBuffer cmd, bool neighbors) {
 void PostPass::record_dof(VkCommandBuffer cmd, bool gather) {
   const FrameState& f = core_.frame;
   const DepthOfField& d = f.desc->post.dof;
-  OwnedPipeline& pso = gather ? dof_gather_pipeline_ : dof_prepare_pipeline_;
   const VkPipelineLayout layout = gather ? bloom_pipeline_layout_.get() : dof_prepare_layout_.get();
-  if (!pso) {
-    GraphicsPipelineDesc pd;
-    pd.layout = layout;
-    pd.vertex_shader = "fullscreen.vert";
-    pd.fragment_shader = gather ? "post_dof_gather.frag" : "post_dof_prepare.frag";
-    pd.color_formats = {kBloomFormat};
-    pd.cull = VK_CULL_MODE_NONE;
-    pso = core_.make_pipeline(pd);
-  }
+  const VkPipeline pso = fullscreen_pipeline(gather ? dof_gather_pipeline_ : dof_prepare_pipeline_, layout,
+                                             gather ? "post_dof_gather.frag" : "post_dof_prepare.frag", kBloomFormat);
   const Image& target = gather ? dof_blur_ : dof_half_;
   const uint32_t w = target.desc().width, h = target.desc().height;
-  VkRenderingAttachmentInfo a = color_attachment(target.view(), VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachments = &a;
-  vkCmdBeginRendering(cmd, &ri);
-  set_viewport(cmd, w, h);
+  begin_target(cmd, target.view(), w, h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
   if (gather) {
     VkDescriptorSet sets[] = {core_.frame_set(), dof_gather_set_};
