@@ -280,8 +280,8 @@ struct DeferredRenderer::Impl {
     f.volume_lights.clear();
     f.tiled_lights.clear();
     const LightingMethod m = f.method->kind();
+    const bool split = m == LightingMethod::adaptive && f.light_count > settings.adaptive_tiled_above;
     for (uint32_t i = 0; i < f.light_count; ++i) {
-      const bool split = m == LightingMethod::adaptive && f.light_count > settings.adaptive_tiled_above;
       if (m == LightingMethod::tiled || (split && f.lights[i].shadow < 0)) {
         f.tiled_lights.push_back(i);
         f.lights[i].push.params.w = 2.0f;  // every pixel's depth range (LightList)
