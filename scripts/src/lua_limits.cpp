@@ -89,6 +89,51 @@ int l_move(lua_State* L) {
   return call_original(L);
 }
 
+// coroutine.resume(co, ...) and coroutine.close(co): the coroutine's first step is paid before
+// Lua's own function runs it (lua_state.h, before_coroutine_runs), and a limit it ran into is
+// raised in the caller too.
+int l_run_coroutine(lua_State* L) {
+  before_coroutine_runs(L, lua_tothread(L, 1));
+  const int nargs = lua_gettop(L);
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, nargs, LUA_MULTRET);
+  after_coroutine_ran(L);
+  return lua_gettop(L);
+}
+
+// The function coroutine.wrap returns, around Lua's own (upvalue 1, which resumes the thread in
+// upvalue 2). Lua's adds the caller's position to an error message; called from here it would
+// find this C function instead, so the position is added here, as Lua would.
+int l_wrapped(lua_State* L) {
+  before_coroutine_runs(L, lua_tothread(L, lua_upvalueindex(2)));
+  const int nargs = lua_gettop(L);
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  const int status = lua_pcall(L, nargs, LUA_MULTRET, 0);
+  after_coroutine_ran(L);
+  if (status != LUA_OK) {
+    if (status != LUA_ERRMEM && lua_type(L, -1) == LUA_TSTRING) {
+      luaL_where(L, 1);
+      lua_insert(L, -2);
+      lua_concat(L, 2);
+    }
+    return lua_error(L);
+  }
+  return lua_gettop(L);
+}
+
+// coroutine.wrap(f): Lua's wrapper function (whose one upvalue is the new thread), wrapped.
+int l_wrap(lua_State* L) {
+  lua_pushvalue(L, lua_upvalueindex(1));
+  lua_insert(L, 1);
+  lua_call(L, lua_gettop(L) - 1, 1);
+  if (lua_getupvalue(L, -1, 1) == nullptr || lua_type(L, -1) != LUA_TTHREAD)
+    return luaL_error(L, "coroutine.wrap: Lua's wrapper holds no thread (an unsupported Lua release)");
+  lua_pushcclosure(L, l_wrapped, 2);
+  return 1;
+}
+
 void wrap(lua_State* L, const char* lib, const char* name, lua_CFunction f, int extra = -1) {
   lua_getglobal(L, lib);
   lua_getfield(L, -1, name);
@@ -180,6 +225,9 @@ void install_limits(lua_State* L) {
   wrap(L, LUA_TABLIBNAME, "concat", call_original);
   wrap(L, LUA_TABLIBNAME, "sort", call_original);
   wrap(L, LUA_UTF8LIBNAME, "char", call_original);
+  wrap(L, LUA_COLIBNAME, "resume", l_run_coroutine);
+  wrap(L, LUA_COLIBNAME, "close", l_run_coroutine);
+  wrap(L, LUA_COLIBNAME, "wrap", l_wrap);
 }
 
 }  // namespace halogen::scripts

@@ -25,7 +25,9 @@ double pattern_steps_log10(std::size_t n, std::string_view pattern, bool may_anc
 // Replaces setmetatable (refuses __gc: Lua runs finalizers with hooks off, so neither the
 // budget nor the deadline could stop one), string.find/match/gmatch/gsub (pattern bound),
 // string.rep and table.move (sizes), and wraps table.concat, table.sort, string.format and
-// utf8.char with a deadline check. Runs inside the protected setup call.
+// utf8.char with a deadline check, and wraps coroutine.resume, close and wrap so that every
+// coroutine step is paid before it runs (lua_state.h, before_coroutine_runs). Runs inside the
+// protected setup call.
 void install_limits(lua_State* L);
 
 }  // namespace halogen::scripts

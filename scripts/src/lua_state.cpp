@@ -100,15 +100,50 @@ bool past_deadline(const Script& s) { return s.has_deadline && std::chrono::stea
 
 long long deadline_ms(const Script& s) { return static_cast<long long>(s.host->config.call_deadline.count()); }
 
+// Raises the error of the limit `s` is past, after `where` ("source:line: " or "").
+[[noreturn]] void raise_limit(lua_State* L, const Script& s, const char* where) {
+  if (s.memory.refused)
+    lua_pushfstring(L, "%smemory cap of %I bytes reached", where, static_cast<lua_Integer>(s.memory.limit));
+  else if (s.over_deadline)
+    lua_pushfstring(L, "%sdeadline of %I ms exceeded", where, static_cast<lua_Integer>(deadline_ms(s)));
+  else
+    lua_pushfstring(L, "%sinstruction budget of %I exceeded", where, static_cast<lua_Integer>(s.budget));
+  lua_error(L);
+  std::abort();  // lua_error does not return
+}
+
+// Pays for the next step of coroutine `co` (`wanted` instructions, or fewer) before it runs and
+// sets co's hook to fire when the step is used up; false (and over_budget) when the budget has
+// nothing left. Lua counts each thread's instructions on its own, and a count it has not reached
+// when the thread yields, ends or is closed is never reported, so a coroutine's steps are
+// charged when they begin, not when they end: what a coroutine runs never exceeds what it paid
+// (docs/scripts.md).
+// A resume's steps start at kCoroutineFirstStep and double up to the main thread's step, so a
+// short resume pays little more than it runs and a long one calls the hook as rarely as the main
+// thread does: a resume that runs r instructions pays at least r and at most 2r + 16.
+bool pay_coroutine_step(Script& s, lua_State* co, std::uint64_t wanted) {
+  if (s.instructions >= s.budget) {
+    s.over_budget = true;
+    return false;
+  }
+  const std::uint64_t step = std::min({wanted, s.budget_step, s.budget - s.instructions});
+  s.instructions += step;
+  lua_sethook(co, count_hook, LUA_MASKCOUNT, static_cast<int>(step));
+  return true;
+}
+
 void count_hook(lua_State* L, lua_Debug* ar) {
   Script& s = script_of(L);
   if (!s.over_budget && !s.memory.refused && !s.over_deadline) {
     if (past_deadline(s)) {
       s.over_deadline = true;
+    } else if (L != s.L) {  // a coroutine: the step that ended was paid when it began
+      if (pay_coroutine_step(s, L, 2 * static_cast<std::uint64_t>(lua_gethookcount(L)))) return;
     } else {
-      // The hook runs before instruction number `instructions` of the call (counted over the
-      // running thread's steps). It may run while that number is within the budget; near the
-      // end the step shrinks so that the last call lands on instruction budget + 1 exactly.
+      // The main thread is charged after its steps: the hook runs before instruction number
+      // `instructions` of the call (its own steps and what coroutines paid). It may run while
+      // that number is within the budget; near the end the step shrinks so that the last call
+      // lands on instruction budget + 1 exactly.
       s.instructions += static_cast<std::uint64_t>(lua_gethookcount(L));
       if (s.instructions <= s.budget) {
         const std::uint64_t next = std::min(s.budget_step, s.budget - s.instructions + 1);
@@ -123,16 +158,7 @@ void count_hook(lua_State* L, lua_Debug* ar) {
   // error once, and the next instruction raises it again.
   lua_sethook(L, count_hook, LUA_MASKCOUNT, 1);
   lua_getinfo(L, "Sl", ar);
-  if (s.memory.refused)
-    lua_pushfstring(L, "%s:%d: memory cap of %I bytes reached", ar->short_src, ar->currentline,
-                    static_cast<lua_Integer>(s.memory.limit));
-  else if (s.over_deadline)
-    lua_pushfstring(L, "%s:%d: deadline of %I ms exceeded", ar->short_src, ar->currentline,
-                    static_cast<lua_Integer>(deadline_ms(s)));
-  else
-    lua_pushfstring(L, "%s:%d: instruction budget of %I exceeded", ar->short_src, ar->currentline,
-                    static_cast<lua_Integer>(s.budget));
-  lua_error(L);
+  raise_limit(L, s, lua_pushfstring(L, "%s:%d: ", ar->short_src, ar->currentline));
 }
 
 // --- errors ----------------------------------------------------------------------------------
@@ -392,6 +418,27 @@ void check_deadline(lua_State* L) {
   s.over_deadline = true;
   lua_sethook(L, count_hook, LUA_MASKCOUNT, 1);  // every later instruction fails too
   luaL_error(L, "deadline of %I ms exceeded", static_cast<lua_Integer>(deadline_ms(s)));
+}
+
+void before_coroutine_runs(lua_State* L, lua_State* co) {
+  Script& s = script_of(L);
+  // The main thread is charged after its steps, so its count must not be reset (its partial step
+  // would go uncharged); resuming it fails anyway ("cannot resume non-suspended coroutine").
+  if (co == nullptr || co == s.L) return;
+  if (!s.over_budget && !s.memory.refused && !s.over_deadline && past_deadline(s)) s.over_deadline = true;
+  if (s.over_budget || s.memory.refused || s.over_deadline || !pay_coroutine_step(s, co, kCoroutineFirstStep))
+    fail_past_limit(L);
+}
+
+void after_coroutine_ran(lua_State* L) {
+  const Script& s = script_of(L);
+  if (s.over_budget || s.memory.refused || s.over_deadline) fail_past_limit(L);
+}
+
+void fail_past_limit(lua_State* L) {
+  lua_sethook(L, count_hook, LUA_MASKCOUNT, 1);  // sticky: every later instruction fails too
+  luaL_where(L, 1);
+  raise_limit(L, script_of(L), lua_tostring(L, -1));
 }
 
 int line_of_message(std::string_view message) {

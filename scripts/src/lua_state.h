@@ -5,6 +5,7 @@
 // Lua error, not even running out of memory, can happen outside lua_pcall and abort).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -42,6 +43,21 @@ Script& script_of(lua_State* L);
 // arms the hook so that every later instruction fails too). The bounded C functions call it
 // (lua_limits.cpp): a loop of costly C calls is stopped within one of them.
 void check_deadline(lua_State* L);
+
+// Coroutines and the budget (docs/scripts.md, "Instruction budget"). Lua counts each thread's
+// instructions on its own and never reports a count a thread has not reached when it yields,
+// ends or is closed; so the main thread is charged after each step it runs (budget_step), and a
+// coroutine before each step: every resume or close first pays kCoroutineFirstStep, and each
+// next step of the same resume is twice the last, up to budget_step. lua_limits.cpp wraps
+// coroutine.resume, close and wrap with these two calls around the original.
+inline constexpr std::uint64_t kCoroutineFirstStep = 16;
+// Before `co` runs code (resumed or closed from L): pays its first step and sets its hook; raises
+// the limit's error in L when the call is past the budget, the deadline or the memory cap.
+void before_coroutine_runs(lua_State* L, lua_State* co);
+// After: raises the limit's error in L (sticky) when the coroutine ran into one.
+void after_coroutine_ran(lua_State* L);
+// Raises in L the error of the limit the call is past (and makes every later instruction fail).
+[[noreturn]] void fail_past_limit(lua_State* L);
 
 // Line number in a message "source:LINE: text" (0 if there is none).
 int line_of_message(std::string_view message);

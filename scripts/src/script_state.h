@@ -72,8 +72,8 @@ struct Script {
   lua_State* L = nullptr;  // null while disabled
   Memory memory;
   std::uint64_t budget = 0;
-  std::uint64_t budget_step = 0;  // instructions between two count-hook calls
-  std::uint64_t instructions = 0;  // in the current hook call
+  std::uint64_t budget_step = 0;  // instructions between two count-hook calls of the main thread
+  std::uint64_t instructions = 0;  // charged in the current hook call, all threads together
   bool over_budget = false;
   // The wall-clock deadline of the current call (ScriptConfig::call_deadline); sticky like
   // over_budget once passed.

@@ -8,7 +8,8 @@ add_executable(scripts_tests
   examples_test.cpp
   hostile_test.cpp
   limits_test.cpp
-  post_api_test.cpp)
+  post_api_test.cpp
+  coroutine_budget_test.cpp)
 target_link_libraries(scripts_tests PRIVATE halogen::scripts halogen::gameplay halogen::testing_process GTest::gtest
                                             GTest::gtest_main)
 target_compile_definitions(scripts_tests PRIVATE HALOGEN_SCRIPTS_LUA_DIR="${PROJECT_SOURCE_DIR}/scripts/lua")

@@ -30,7 +30,9 @@ struct ScriptConfig {
   // Mixed with each script's path and entity into its random seed.
   std::uint64_t level_seed = 0;
   // Lua VM instructions one hook call (chunk, on_spawn, on_update, one on_event, one timer
-  // callback) may run; counted in steps of min(1000, budget), across the script's coroutines.
+  // callback) may run, all its threads together: the main thread counted in steps of
+  // min(1000, budget) after they run, coroutines in steps paid before they run (16 at each
+  // resume, then doubling; docs/scripts.md, "Instruction budget").
   std::uint64_t instruction_budget = 1'000'000;
   // Count every instruction (the count hook fires on each one) instead of in steps: the budget
   // then holds to the instruction and ScriptStatus::instructions is exact. Several times slower;
@@ -85,7 +87,9 @@ struct ScriptStatus {
   bool enabled = false;
   std::uint32_t loads = 0;  // successful loads (first load and reloads)
   // Lua VM instructions the script's last hook call ran, as the budget counted them: in whole
-  // steps of min(1000, budget) (so up to one step short), exact with count_every_instruction.
+  // steps of min(1000, budget) (so up to one step short), plus what coroutines paid ahead (a
+  // resume that runs r pays up to 2r + 16); exact with count_every_instruction but for one per
+  // resume.
   std::uint64_t instructions = 0;
   // Bytes its lua_State holds now, as the memory cap counts them (0 while disabled).
   std::size_t memory_used = 0;
