@@ -242,6 +242,28 @@ TEST(HostileGltf, AnAccessorOffsetNear2To64IsRefusedNotWrapped) {
   EXPECT_REFUSED(f.write("model/c.gltf", doc.dump()), "/accessors/0", "is past the end of bufferView 0");
 }
 
+// Found by the glTF fuzzer (tests/fuzz/regressions/gltf/signed-indices.glb): lenient mode cast
+// a SHORT index of -1 to an index (undefined behaviour, a wild vertex in Release).
+TEST(HostileGltf, SignedIndicesAreRefusedStrictlyAndDroppedLenientlyNeverCastToAnIndex) {
+  Folder f;
+  json doc = triangle();
+  std::vector<unsigned char> bytes = triangle_bytes();
+  const int16_t idx[3] = {0, -1, 2};
+  std::memcpy(bytes.data() + 36, idx, 6);
+  doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(bytes);
+  doc["accessors"][1]["componentType"] = 5122;  // SHORT
+  const std::string path = f.write("model/t.gltf", doc.dump());
+  EXPECT_REFUSED(path, "/meshes/0/primitives/0/indices", "indices must be SCALAR unsigned byte, short or int");
+  SceneAsset a;
+  seconds_to_load_leniently(path, &a);  // under UBSan: no float-to-unsigned overflow
+  ASSERT_EQ(a.meshes.size(), 1u);
+  EXPECT_TRUE(a.meshes[0].primitives.empty());
+  bool named = false;
+  for (const std::string& w : a.warnings)
+    named = named || w.find("index accessor 1 is not an unsigned integer scalar (component type 5122)") != std::string::npos;
+  EXPECT_TRUE(named) << (a.warnings.empty() ? std::string("no warning") : a.warnings[0]);
+}
+
 TEST(HostileGltf, WhatTheValidatorCallsAnErrorIsRefusedNamingThePointer) {
   Folder f;
   struct Case {

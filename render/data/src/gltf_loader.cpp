@@ -41,14 +41,24 @@ bool file_exists_inside(const std::string& path, void* user) {
   return gltf::inside_folder(f.dir, path) && std::filesystem::is_regular_file(path, ec);
 }
 std::string expand_nothing(const std::string& path, void*) { return path; }
+// The whole file in one read: a copy through istreambuf_iterator goes byte by byte (a third of
+// the glTF fuzzer's time went there). False if it cannot be opened, sized or read whole.
+bool read_whole_file(const std::string& path, std::vector<unsigned char>& out) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return false;
+  const std::streamoff size = in.tellg();
+  if (size < 0) return false;
+  out.resize(static_cast<std::size_t>(size));
+  in.seekg(0);
+  in.read(reinterpret_cast<char*>(out.data()), size);
+  return in.gcount() == size;
+}
 bool read_file_inside(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
   if (!file_exists_inside(path, user)) {
     if (err) *err += "'" + path + "' is outside the model's folder or missing\n";
     return false;
   }
-  std::ifstream in(path, std::ios::binary);
-  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return !in.bad();
+  return read_whole_file(path, *out);
 }
 bool write_nothing(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
   if (err) *err += "writing is not supported\n";
@@ -184,8 +194,13 @@ bool read_indices(const tinygltf::Model& model, int index, std::vector<uint32_t>
   const unsigned char* data = accessor_data(model, index, stride, why);
   if (!data) return false;
   const tinygltf::Accessor& a = model.accessors[index];
-  if (a.type != TINYGLTF_TYPE_SCALAR || a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
-    why = "index accessor " + std::to_string(index) + " is not an unsigned integer scalar";
+  // Only the unsigned types (glTF 2.0, 3.7.2.1): a signed one's negative value has no index.
+  const bool unsigned_type = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                             a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
+                             a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  if (a.type != TINYGLTF_TYPE_SCALAR || !unsigned_type) {
+    why = "index accessor " + std::to_string(index) + " is not an unsigned integer scalar (component type " +
+          std::to_string(a.componentType) + ")";
     return false;
   }
   out.resize(a.count);
@@ -318,11 +333,7 @@ namespace {
 void read_model(const std::string& path, const GltfOptions& options, LoadContext& lc, tinygltf::Model& model) {
   if (!std::filesystem::exists(path)) throw Error("glTF '" + path + "' does not exist");
   std::vector<unsigned char> bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) throw Error("glTF '" + path + "' could not be read");
-  }
+  if (!read_whole_file(path, bytes)) throw Error("glTF '" + path + "' could not be read");
   if (bytes.size() > UINT32_MAX)  // GLB lengths are 32-bit, and so are tinygltf's sizes
     throw Error("glTF '" + path + "' is " + std::to_string(bytes.size()) + " bytes, over the 4 GiB glTF allows");
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
