@@ -18,6 +18,8 @@ packages=(
   liblua5.4-dev libboost-context-dev libxxhash-dev libcli11-dev libconcurrentqueue-dev
   # tests, benchmarks, plots, window tests
   googletest libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib xvfb xauth
+  # a window manager inside Xvfb, so the window tests can minimise (tests/render/with_window_manager.sh)
+  openbox
   # the sanitizer and fuzzing build (tools/sanitize.sh): clang with libFuzzer
   clang-14 libfuzzer-14-dev
 )

@@ -49,13 +49,16 @@ halogen_golden_tests(render_tests LABELS render TESTS
   VulkanTest.EachDecalKindOnAWallUnderAMovingLightMatchesGoldens
   VulkanTest.WeaponPressedIntoAWallLitByFlashlightAndPointLightMatchesGolden)
 
-# Window mode needs a display: under ctest it runs inside xvfb-run (package xvfb).
+# Window mode needs a display: under ctest it runs inside xvfb-run (package xvfb), with openbox
+# managing it (with_window_manager.sh; package openbox) so that minimising really minimises, and
+# the test requires that it does.
 find_package(glfw3 REQUIRED)
 add_executable(window_test window_test.cpp)
 target_link_libraries(window_test PRIVATE halogen::testing glfw GTest::gtest_main)
 find_program(XVFB_RUN xvfb-run REQUIRED)
 add_test(NAME Window.DrawsResizesMinimisesAndCloses
-         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:window_test>)
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/with_window_manager.sh
+                 $<TARGET_FILE:window_test>)
 set_tests_properties(Window.DrawsResizesMinimisesAndCloses PROPERTIES LABELS render FAIL_REGULAR_EXPRESSION "SKIPPED|vulkan validation")
 
 # Frames must not depend on lavapipe's thread count: Goldens.HoldWithOneLavapipeThread
