@@ -140,10 +140,19 @@ end
 )";
 }
 
+// The default cap with the wall-clock deadline out of the way: copying and collecting 8 MiB takes
+// tens of milliseconds under ASan, and on a loaded machine the default 100 ms deadline then fired
+// first (seen once in the ASan suite while fuzzers and builds shared the cores).
+ScriptConfig default_cap_without_deadline() {
+  ScriptConfig config;
+  config.call_deadline = std::chrono::milliseconds(0);
+  return config;
+}
+
 TEST(ScriptLimits, AnAllocationThatFillsTheDefaultMemoryCapExactlySucceedsAndOneByteMoreFails) {
   TempDir dir;
   {
-    ScriptWorld w;  // the default cap
+    ScriptWorld w(default_cap_without_deadline());  // the default cap
     w.host().add_level_script(dir.write("at_cap.lua", cut_at_cap_script(kDocumentedMemoryLimit, 0)));
     w.tick();
     testing::expect_no_errors(w.host());
@@ -154,7 +163,7 @@ TEST(ScriptLimits, AnAllocationThatFillsTheDefaultMemoryCapExactlySucceedsAndOne
     EXPECT_EQ(s.memory_used, kDocumentedMemoryLimit);
   }
   {
-    ScriptWorld w;
+    ScriptWorld w(default_cap_without_deadline());
     const std::string path = dir.write("past_cap.lua", cut_at_cap_script(kDocumentedMemoryLimit, 1));
     w.host().add_level_script(path);
     w.tick();
@@ -170,7 +179,7 @@ TEST(ScriptLimits, AnAllocationThatFillsTheDefaultMemoryCapExactlySucceedsAndOne
 
 TEST(ScriptLimits, AConfiguredMemoryCapHoldsToTheByte) {
   TempDir dir;
-  ScriptConfig config;
+  ScriptConfig config = default_cap_without_deadline();
   config.memory_limit = 3'000'001;  // odd, and no power of two
   for (long over : {-1L, 0L, 1L, 2L}) {
     SCOPED_TRACE("bytes past the cap: " + std::to_string(over));
