@@ -264,6 +264,23 @@ TEST(HostileGltf, SignedIndicesAreRefusedStrictlyAndDroppedLenientlyNeverCastToA
   EXPECT_TRUE(named) << (a.warnings.empty() ? std::string("no warning") : a.warnings[0]);
 }
 
+// Found by the glTF fuzzer (tests/fuzz/regressions/gltf/short-data-uri.gltf): a comma before
+// index 7 made the base64 check throw std::out_of_range past the loader, in both modes.
+TEST(HostileGltf, ADataUriTooShortToSayBase64IsRefusedNotThrownPastTheLoader) {
+  Folder f;
+  for (const char* uri : {"data:4,AAAA", "data:,", "data:;base64"}) {
+    SCOPED_TRACE(uri);
+    json doc = triangle();
+    doc["buffers"][0]["uri"] = uri;
+    const std::string path = f.write("model/t.gltf", doc.dump());
+    EXPECT_REFUSED(path, "/buffers/0/uri", "data URI is not base64");
+    try {
+      load_gltf(path, GltfOptions{true});  // lenient: the buffer is dropped or the file refused
+    } catch (const Error&) {
+    }
+  }
+}
+
 TEST(HostileGltf, WhatTheValidatorCallsAnErrorIsRefusedNamingThePointer) {
   Folder f;
   struct Case {

@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <functional>
+#include <string_view>
 #include <system_error>
 
 #include "halogen/render/error.h"
@@ -146,7 +147,9 @@ struct Checker {
     const std::string u = uri->get<std::string>();
     if (u.rfind("data:", 0) == 0) {
       const std::size_t comma = u.find(',');
-      if (comma == std::string::npos || u.compare(comma - 7, 7, ";base64") != 0) {
+      // "data:4,...": the comma before index 7 once made compare() throw std::out_of_range
+      // (found by the glTF fuzzer).
+      if (comma == std::string::npos || !std::string_view(u).substr(0, comma).ends_with(";base64")) {
         fail(ptr + "/uri", "data URI is not base64");
         return std::nullopt;
       }
