@@ -18,6 +18,7 @@ add_library(halogen_render_data
   src/image_compare.cpp
   src/image_error.cpp
   src/light_volumes.cpp
+  src/model_cache.cpp
   src/log.cpp
   src/post.cpp
   src/procedural.cpp

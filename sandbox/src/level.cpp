@@ -283,8 +283,8 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   return level;
 }
 
-Level load_level(const std::string& path, float aspect, const render::GltfOptions& gltf) {
-  render::LoadedScene scene = render::load_scene_file(path, gltf);
+Level load_level(const std::string& path, float aspect, const render::GltfOptions& gltf, render::ModelCache* models) {
+  render::LoadedScene scene = render::load_scene_file(path, gltf, models);
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();

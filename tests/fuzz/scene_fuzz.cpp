@@ -2,7 +2,8 @@
 // scratch tree whose gltf/ and decals/ link to the project's assets (so "../gltf/Fox/Fox.glb"
 // resolves), then loaded as a level (render::load_scene_file + sandbox::make_level). It may
 // refuse with render::Error; nothing else may happen (an ecs::Error would be the engine
-// dying on bad input).
+// dying on bad input). Models come from one render::ModelCache for the whole run: decoding the
+// same Fox for every input was half the harness's time, and the glTF loader has its own fuzzer.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -16,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::filesystem::path file = halogen::fuzz::scratch() / "levels" / "fuzz.json";
   halogen::fuzz::write_file(file, std::string_view(reinterpret_cast<const char*>(data), size));
   try {
-    halogen::sandbox::load_level(file.string(), 16.0f / 9.0f);
+    static halogen::render::ModelCache models;
+    halogen::sandbox::load_level(file.string(), 16.0f / 9.0f, {}, &models);
   } catch (const halogen::render::Error&) {
   }
   return 0;

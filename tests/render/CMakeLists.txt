@@ -15,6 +15,7 @@ add_executable(render_tests
   light_claims_test.cpp
   lighting_methods_test.cpp
   scene_description_test.cpp
+  model_cache_test.cpp
   shadow_test.cpp
   sun_shadow_test.cpp
   gltf_loader_test.cpp

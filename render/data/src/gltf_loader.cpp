@@ -34,6 +34,7 @@ using namespace gltf_detail;
 // directory (tinygltf tries "." after the model's folder).
 struct Folder {
   std::filesystem::path dir;
+  std::vector<std::string>* files_read = nullptr;  // SceneAsset::files_read
 };
 bool file_exists_inside(const std::string& path, void* user) {
   const Folder& f = *static_cast<const Folder*>(user);
@@ -58,6 +59,8 @@ bool read_file_inside(std::vector<unsigned char>* out, std::string* err, const s
     if (err) *err += "'" + path + "' is outside the model's folder or missing\n";
     return false;
   }
+  Folder& f = *static_cast<Folder*>(user);
+  if (f.files_read) f.files_read->push_back(path);
   return read_whole_file(path, *out);
 }
 bool write_nothing(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
@@ -330,7 +333,8 @@ namespace {
 
 // The file read once, its GLB container split, its JSON validated (strict: the first problem
 // refused), then parsed by tinygltf through the folder-confined callbacks into `model`.
-void read_model(const std::string& path, const GltfOptions& options, LoadContext& lc, tinygltf::Model& model) {
+void read_model(const std::string& path, const GltfOptions& options, LoadContext& lc, tinygltf::Model& model,
+                std::vector<std::string>& files_read) {
   if (!std::filesystem::exists(path)) throw Error("glTF '" + path + "' does not exist");
   std::vector<unsigned char> bytes;
   if (!read_whole_file(path, bytes)) throw Error("glTF '" + path + "' could not be read");
@@ -346,7 +350,8 @@ void read_model(const std::string& path, const GltfOptions& options, LoadContext
   } else {
     json_text.assign(bytes.begin(), bytes.end());
   }
-  Folder folder{std::filesystem::path(path).parent_path()};
+  files_read.push_back(path);
+  Folder folder{std::filesystem::path(path).parent_path(), &files_read};
   {
     nlohmann::json doc;
     try {
@@ -687,7 +692,7 @@ SceneAsset load_gltf(const std::string& path, const GltfOptions& options) {
   scene.source = path;
   LoadContext lc{path, &scene.warnings, options.lenient};
   tinygltf::Model model;
-  read_model(path, options, lc, model);
+  read_model(path, options, lc, model, scene.files_read);
   load_textures_and_materials(model, scene, lc);
   load_meshes(model, scene, lc);
   const std::vector<int32_t> skin_map = load_skins(model, scene, lc);

@@ -143,6 +143,7 @@ void append_asset(SceneAsset& dst, const SceneAsset& src, const glm::mat4& trans
   for (const InstanceAsset& i : src.instances)
     dst.instances.push_back({i.mesh + mesh_base, transform * i.world, i.skin >= 0 ? i.skin + skin_base : -1});
   dst.warnings.insert(dst.warnings.end(), src.warnings.begin(), src.warnings.end());
+  dst.files_read.insert(dst.files_read.end(), src.files_read.begin(), src.files_read.end());
 }
 
 namespace {
@@ -162,7 +163,7 @@ void read_camera(Reader& r, const json& doc, LoadedScene& scene) {
 
 // Each model's glTF loaded once and placed at every repeat offset.
 void read_models(Reader& r, const json& doc, const std::filesystem::path& dir, const GltfOptions& gltf_options,
-                 LoadedScene& scene) {
+                 ModelCache* cache, LoadedScene& scene) {
   const json models = Reader::at(doc, "models");
   for (std::size_t i = 0; i < models.size(); ++i) {
     const std::string where = "models[" + std::to_string(i) + "]";
@@ -173,7 +174,9 @@ void read_models(Reader& r, const json& doc, const std::filesystem::path& dir, c
     const json lenient = Reader::at(models[i], "lenient");
     if (!lenient.is_null() && !lenient.is_boolean()) r.fail(where + ".lenient", "expected true or false");
     if (lenient.is_boolean()) options.lenient = options.lenient || lenient.get<bool>();
-    const SceneAsset loaded = load_gltf(model.string(), options);
+    const std::shared_ptr<const SceneAsset> kept = cache ? cache->load(model.string(), options) : nullptr;
+    const SceneAsset fresh = kept ? SceneAsset{} : load_gltf(model.string(), options);
+    const SceneAsset& loaded = kept ? *kept : fresh;
     const glm::mat4 place = placement(r, models[i], where);
     const std::vector<glm::vec3> offsets = repeat_offsets(r, models[i], where);
     for (std::size_t k = 0; k < offsets.size(); ++k) {
@@ -399,7 +402,7 @@ void read_post(Reader& r, const json& doc, LoadedScene& scene) {
 
 }  // namespace
 
-LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_options) {
+LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_options, ModelCache* cache) {
   Reader r{path};
   std::ifstream in(path);
   if (!in) throw Error("scene '" + path + "' does not exist or cannot be read");
@@ -418,7 +421,7 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
 
   read_camera(r, doc, scene);
-  read_models(r, doc, dir, gltf_options, scene);
+  read_models(r, doc, dir, gltf_options, cache, scene);
   read_boxes(r, doc, scene);
   read_lights(r, doc, scene);
   read_suns(r, doc, scene);

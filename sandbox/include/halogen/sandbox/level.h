@@ -69,7 +69,9 @@ struct Level {
 // Throws render::Error naming the file and the entry on malformed extras.
 Level make_level(const render::LoadedScene& scene, float aspect, const std::string& level_json = "");
 
-// load_scene_file + make_level, reading the gameplay keys from the same file.
-Level load_level(const std::string& path, float aspect, const render::GltfOptions& gltf = {});
+// load_scene_file + make_level, reading the gameplay keys from the same file; models come from
+// `models` when given (see render::ModelCache).
+Level load_level(const std::string& path, float aspect, const render::GltfOptions& gltf = {},
+                 render::ModelCache* models = nullptr);
 
 }  // namespace halogen::sandbox

@@ -163,6 +163,7 @@ struct LightAsset {
 
 struct SceneAsset {
   std::string source;  // the file it came from
+  std::vector<std::string> files_read;  // the model file, then each external buffer and image it read
   std::vector<Vertex> vertices;
   std::vector<uint32_t> indices;
   std::vector<MeshAsset> meshes;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "halogen/render/frame.h"
+#include "halogen/render/model_cache.h"
 #include "halogen/render/scene_asset.h"
 
 namespace halogen::render {
@@ -47,7 +48,8 @@ struct LoadedScene {
 // Throws render::Error naming the file and the JSON path of the problem (e.g.
 // "scene 'x.json': lights[2].radius: expected a finite number > 0").
 // `gltf` applies to every model; a model entry's "lenient": true loads that model leniently.
-LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf = {});
+// With a `cache`, each model comes from it (loaded once while its files are unchanged).
+LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf = {}, ModelCache* cache = nullptr);
 
 // Appends `src` to `dst` with every instance placed by `transform` (materials, textures and
 // meshes re-indexed).
