@@ -1,7 +1,6 @@
 #version 460
 // Output: the light accumulation decoded from [0..2] into the display image, or one G-buffer
-// channel for the debug view. Colour correction, motion blur and the rest of post-processing
-// will take the final-image path's place.
+// channel for the debug view. With post-processing on, the post pass writes the display instead.
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
@@ -9,7 +8,8 @@
 layout(set = HALOGEN_SET_LIGHTING, binding = HALOGEN_BINDING_SUN_SHADOW, std140) uniform SunShadowBlock { SunShadowData u_sun_shadow; };
 layout(set = HALOGEN_SET_OUTPUT, binding = HALOGEN_BINDING_ACCUMULATION) uniform sampler2D u_accumulation;  // RT0
 
-layout(push_constant) uniform OutputBlock { uint u_view_mode; };  // GBufferView
+// GBufferView: one pipeline per view (OutputPass::pipeline), so the switch folds to one case.
+layout(constant_id = 1) const uint kViewMode = HALOGEN_VIEW_FINAL;  // id 0: kReferencePrecision
 
 layout(location = 0) in vec2 v_uv;
 layout(location = 0) out vec4 out_color;
@@ -18,7 +18,7 @@ void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
   vec4 accum = texelFetch(u_accumulation, p, 0);
   vec3 c;
-  switch (int(u_view_mode)) {
+  switch (kViewMode) {
     case HALOGEN_VIEW_ALBEDO: c = texelFetch(u_albedo, p, 0).rgb; break;
     case HALOGEN_VIEW_NORMALS: c = gbuffer_decode_normal(texelFetch(u_normal, p, 0).xy) * 0.5 + 0.5; break;
     case HALOGEN_VIEW_SPEC_POWER: c = vec3(texelFetch(u_motion_spec, p, 0).b); break;

@@ -550,7 +550,7 @@ FrameTicket DeferredRenderer::submit(const FrameDescription& frame, const GpuSce
 
 FrameTicket DeferredRenderer::submit_to(const FrameDescription& frame, const GpuScene& scene,
                                         const ExternalTarget& target) {
-  if (!impl_->output.external_pipeline())
+  if (!impl_->output.has_external_format())
     throw Error("render_to() needs RendererDesc::external_format set when the renderer is made");
   const Impl::Target t{target.image, target.view, target.final_layout, false, target.wait, target.signal,
                        &target.overlay};

@@ -107,9 +107,8 @@ struct FrameState {
   // Graph resources of the frame.
   std::array<ResourceId, kGBufferTargets> gbuffer{};
   ResourceId depth = 0, display = 0, cascade_map = 0, predicates = 0, sun_predicate = 0;
-  // The display image: the offscreen output or the caller's, and the output pipeline for it.
+  // The display image: the offscreen output or the caller's.
   VkImageView display_view = VK_NULL_HANDLE;
-  VkPipeline output_pso = VK_NULL_HANDLE;
   bool offscreen = true;
   bool post_writes_display = false;  // post-processing is on: the post pass writes the display, not the output pass
   const std::function<void(VkCommandBuffer)>* overlay = nullptr;

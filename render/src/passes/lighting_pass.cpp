@@ -31,20 +31,24 @@ void LightingPass::add(PassContext& pc) {
 OutputPass::OutputPass(Core& core) : core_(core) {
   layout_ = make_set_layout(core_.ctx, {{HALOGEN_BINDING_ACCUMULATION, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
                                          VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
-  pipeline_layout_ =
-      make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.gbuffer_layout, layout_}, sizeof(uint32_t));
+  pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.gbuffer_layout, layout_}, 0);
   set_ = core_.allocate_set(layout_);
+  pipeline(GBufferView::final_image, true);
+  if (has_external_format()) pipeline(GBufferView::final_image, false);
+}
+
+VkPipeline OutputPass::pipeline(GBufferView view, bool offscreen) {
+  OwnedPipeline& pso = pipelines_[offscreen ? 1 : 0][static_cast<std::size_t>(view)];
+  if (pso) return pso;
   GraphicsPipelineDesc out;
   out.layout = pipeline_layout_;
   out.vertex_shader = "fullscreen.vert";
   out.fragment_shader = "output.frag";
-  out.color_formats = {kOutputFormat};
+  out.specialization = {0, static_cast<uint32_t>(view)};  // [0]: the precision, set by make_pipeline
+  out.color_formats = {offscreen ? kOutputFormat : core_.desc.external_format};
   out.cull = VK_CULL_MODE_NONE;
-  pipeline_ = core_.make_pipeline(out);
-  if (core_.desc.external_format != VK_FORMAT_UNDEFINED) {
-    out.color_formats = {core_.desc.external_format};
-    external_pipeline_ = core_.make_pipeline(out);
-  }
+  pso = core_.make_pipeline(out);
+  return pso;
 }
 
 void OutputPass::write_target_descriptors() {
@@ -88,11 +92,9 @@ void OutputPass::record(VkCommandBuffer cmd) {
   vkCmdBeginRendering(cmd, &oi);
   if (!background_only) {
     set_viewport(cmd, f.w, f.h);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, f.offscreen ? pipeline_.get() : external_pipeline_.get());
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline(f.settings->view, f.offscreen));
     VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), set_};
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets, 0, nullptr);
-    const auto view_mode = static_cast<uint32_t>(f.settings->view);
-    vkCmdPushConstants(cmd, pipeline_layout_, kVertexFragment, 0, sizeof view_mode, &view_mode);
     vkCmdDraw(cmd, 3, 1, 0, 0);
   }
   vkCmdEndRendering(cmd);

@@ -27,16 +27,20 @@ class OutputPass : public PassModule {
   void add(PassContext& pc) override;
   // The RT0 binding, after the targets are made again.
   void write_target_descriptors();
-  VkPipeline offscreen_pipeline() const { return pipeline_; }
-  VkPipeline external_pipeline() const { return external_pipeline_; }
+  bool has_external_format() const { return core_.desc.external_format != VK_FORMAT_UNDEFINED; }
 
  private:
   void record(VkCommandBuffer cmd);
+  // The pipeline of one view into the offscreen (kOutputFormat) or the caller's image
+  // (RendererDesc::external_format). The view is a specialization constant, not a push
+  // constant: lavapipe ran every case of output.frag's switch for every pixel (152 ms at
+  // 1280x720 against 28 ms for the same decode in the post pass). The final image's two are
+  // made with the pass; a debug view's the first time it is shown.
+  VkPipeline pipeline(GBufferView view, bool offscreen);
   Core& core_;
   OwnedDescriptorSetLayout layout_;  // set 2: RT0
   OwnedPipelineLayout pipeline_layout_;
-  OwnedPipeline pipeline_;           // into kOutputFormat
-  OwnedPipeline external_pipeline_;  // into RendererDesc::external_format
+  std::array<std::array<OwnedPipeline, static_cast<std::size_t>(GBufferView::count)>, 2> pipelines_;  // [offscreen]
   VkDescriptorSet set_ = VK_NULL_HANDLE;
 };
 
