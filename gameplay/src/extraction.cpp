@@ -12,6 +12,7 @@
 #include "halogen/render/cascades.h"
 #include "halogen/render/culling.h"
 #include "halogen/render/light_volumes.h"
+#include "halogen/render/transparent.h"
 #include "halogen/spu_jobs/parallel_for.h"
 
 namespace halogen::gameplay {
@@ -248,11 +249,12 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   build_display_list(
       scheduler, trees, draw_ctx, [&](std::size_t i) { return object_visible_[i] ? kDrawn : kCulled; },
       /*casters_only=*/false, frame.opaque, unused_culled, unused_small, "display list",
-      camera.lod_hysteresis ? lod_main_.data() : nullptr);
+      camera.lod_hysteresis ? lod_main_.data() : nullptr, &part_objects_);
   for (std::size_t i = 0; i < n; ++i) stats.lod_coarser_objects += object_visible_[i] && lod_main_[i] > 1 ? 1 : 0;
   frame.lights.clear();
   for (std::size_t i = 0; i < lights_.size(); ++i)
     if (light_visible_[i]) frame.lights.push_back(lights_[i]);
+  extract_transparents(scheduler, trees, frame, stats);
 
   // The weapon view-model: its own projection (last frame's view under it for its motion
   // vectors), every part drawn (it is always in view).
@@ -334,15 +336,18 @@ template <class Classify>
 void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                                         const render::DrawContext& lod_ctx, const Classify& classify,
                                         bool casters_only, std::vector<render::DrawPart>& out, uint32_t& culled,
-                                        uint32_t& small, const char* step, uint8_t* lod_memory) {
+                                        uint32_t& small, const char* step, uint8_t* lod_memory,
+                                        std::vector<uint32_t>* part_objects) {
   const std::size_t n = objects_.size();
   keep_.resize(n);
   const std::size_t chunks = jobs::chunk_count(0, n, settings_.grain);
   if (chunk_parts_.size() < chunks) chunk_parts_.resize(chunks);
+  if (part_objects && chunk_objects_.size() < chunks) chunk_objects_.resize(chunks);
   check(jobs::parallel_for(scheduler, 0, n, settings_.grain,
                            [&](std::size_t a, std::size_t b) {
                              std::vector<render::DrawPart>& chunk = chunk_parts_[a / settings_.grain];
                              chunk.clear();
+                             if (part_objects) chunk_objects_[a / settings_.grain].clear();
                              for (std::size_t i = a; i < b; ++i) {
                                const uint8_t keep = classify(i);
                                keep_[i] = keep;
@@ -353,6 +358,8 @@ void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span
                                                           lod_memory ? lod_memory + i : nullptr);
                                use_skinned_vertices(objects_[i], chunk, first);
                                for (std::size_t p = first; p < chunk.size(); ++p) chunk[p].flags |= objects_[i].flags;
+                               if (part_objects)
+                                 chunk_objects_[a / settings_.grain].resize(chunk.size(), static_cast<uint32_t>(i));
                                if (!casters_only) continue;
                                std::size_t kept = first;
                                for (std::size_t p = first; p < chunk.size(); ++p)
@@ -362,6 +369,11 @@ void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span
                            }),
         step);
   for (std::size_t c = 0; c < chunks; ++c) out.insert(out.end(), chunk_parts_[c].begin(), chunk_parts_[c].end());
+  if (part_objects) {
+    part_objects->clear();
+    for (std::size_t c = 0; c < chunks; ++c)
+      part_objects->insert(part_objects->end(), chunk_objects_[c].begin(), chunk_objects_[c].end());
+  }
   for (uint8_t k : keep_) {
     culled += k == kCulled ? 1 : 0;
     small += k == kSmall ? 1 : 0;
@@ -435,6 +447,41 @@ void FrameExtractor::build_cascade_list(jobs::JobScheduler& scheduler, std::span
       hysteresis ? memory.data() : nullptr);
   for (std::size_t i = 0; i < memory.size(); ++i) stats.cascade_lod_coarser_objects += keep_[i] == kDrawn && memory[i] > 1 ? 1 : 0;
   stats.cascade_parts += static_cast<uint32_t>(parts.size());
+}
+
+void FrameExtractor::extract_transparents(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
+                                          render::FrameDescription& frame, ExtractionStats& stats) {
+  frame.transparent.clear();
+  transparent_objects_.clear();
+  std::size_t kept = 0;
+  for (std::size_t p = 0; p < frame.opaque.size(); ++p) {
+    if (frame.opaque[p].flags & render::kDrawTransparent) {
+      frame.transparent.push_back({frame.opaque[p]});
+      transparent_objects_.push_back(part_objects_[p]);
+    } else {
+      frame.opaque[kept++] = frame.opaque[p];
+    }
+  }
+  frame.opaque.resize(kept);
+  // Per part, its object's bounds in the frame's space: the lights that matter most there and
+  // the depth it sorts by. Parts of one object share both, so they keep their list order.
+  check(jobs::parallel_for(scheduler, 0, frame.transparent.size(), settings_.grain,
+                           [&](std::size_t a, std::size_t b) {
+                             for (std::size_t k = a; k < b; ++k) {
+                               const std::size_t i = transparent_objects_[k];
+                               const render::DrawTree& t = trees[objects_[i].tree];
+                               const SkinnedMesh* skin = objects_[i].skinned;
+                               const render::Bounds local = skin ? skin->bounds : render::Bounds{t.bounds_min, t.bounds_max};
+                               const render::Bounds world = render::transform_bounds(local, placed_[2 * i]);
+                               render::TransparentPart& part = frame.transparent[k];
+                               part.lights = render::pick_transparent_lights(frame.lights, world);
+                               part.view_depth =
+                                   -(frame.view.view * glm::vec4(0.5f * (world.min + world.max), 1.0f)).z;
+                             }
+                           }),
+        "transparent lights");
+  render::sort_back_to_front(frame.transparent);
+  stats.transparent_parts = static_cast<uint32_t>(frame.transparent.size());
 }
 
 }  // namespace halogen::gameplay

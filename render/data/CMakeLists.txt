@@ -24,6 +24,7 @@ add_library(halogen_render_data
   src/procedural.cpp
   src/scene_description.cpp
   src/smoke_scene.cpp
+  src/transparent.cpp
 )
 add_library(halogen::render_data ALIAS halogen_render_data)
 target_include_directories(halogen_render_data PUBLIC include)

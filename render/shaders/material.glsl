@@ -23,6 +23,7 @@ struct Surface {
   float spec_power;
   float occlusion;
   vec3 emissive;
+  float alpha;  // base colour alpha: coverage (the forward transparent pass blends with it)
 };
 
 // False where the alpha mask cuts the fragment away.
@@ -51,6 +52,7 @@ bool evaluate_surface(out Surface s) {
   s.albedo = material_albedo(base.rgb, metallic);
   s.spec_intensity = material_spec_intensity(base.rgb, metallic);
   s.spec_power = material_spec_power(roughness);
+  s.alpha = base.a;
   return !(u_material.flags.x > 0.0 && base.a < u_material.flags.x);
 }
 

@@ -27,6 +27,7 @@
 #include "passes/post_pass.h"
 #include "passes/shadow_maps.h"
 #include "passes/sun.h"
+#include "passes/transparent_pass.h"
 
 namespace halogen::render {
 namespace {
@@ -109,6 +110,7 @@ struct DeferredRenderer::Impl {
   ForwardMultiPass forward_multi{core, geometry, forward_lists};
   AdaptiveLighting adaptive{stencil_volumes, tiled};
   LightingPass lighting{core, sun};
+  TransparentPass transparent{core, geometry};
   PostPass post{core};
   OutputPass output{core};
   CapturePass capture{core};
@@ -190,6 +192,7 @@ struct DeferredRenderer::Impl {
     sun.add_passes(pc);           // the sun's reach, then its cascaded shadow maps
     lighting.add(pc);             // shade lit pixels: sky, sun, local lights (with their shadow maps)
     tiled.pass().add(pc);         // tiled: the compute alternative
+    transparent.add(pc);          // alpha-blended parts, back to front, forward-lit
     for (auto& pass : extra_passes) pass->add(pc);
     post.add(pc);                 // post-processing: bloom, tone curve, colour correction, grain
     output.add(pc);               // RT0 to the display image (when post-processing is off)
@@ -269,6 +272,7 @@ struct DeferredRenderer::Impl {
     if (f.method != &stencil_volumes) f.method->prepare();
     shadows.write(frame, settings);
     sun.write(frame, settings);
+    transparent.write_lights();
   }
 
   // Which lights go to the stencil volumes and which to the tiled pass (FrameState). The
@@ -488,6 +492,7 @@ void DeferredRenderer::Impl::validate(const FrameDescription& frame, const GpuSc
   };
   for (const DrawPart& part : frame.opaque) check(part, "opaque");
   for (const DrawPart& part : frame.weapon) check(part, "weapon");
+  for (const TransparentPart& t : frame.transparent) check(t.part, "transparent");
   const std::size_t kinds = decals.kind_count();
   for (std::size_t i = 0; i < frame.decals.size(); ++i) {
     const Decal& decal = frame.decals[i];

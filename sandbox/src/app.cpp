@@ -534,6 +534,7 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
                                     << ", \"cascade_objects_small\": " << extraction.cascade_objects_small
                                     << ", \"lod_coarser_objects\": " << extraction.lod_coarser_objects
                                     << ", \"cascade_lod_coarser_objects\": " << extraction.cascade_lod_coarser_objects
+                                    << ", \"transparent_parts\": " << extraction.transparent_parts
                                     << "},\n\"render\": " << render::stats_to_json(last) << "}\n";
   std::ofstream(out / "frame.json") << render::frame_to_json(frame_);
   // The last frame's pass graph (Graphviz: `dot -Tsvg frame_graph.dot`), and where asked.

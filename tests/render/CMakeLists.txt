@@ -107,3 +107,17 @@ halogen_golden_tests(post_tests LABELS render post TESTS
 add_test(NAME Post.IsCleanUnderSynchronizationValidation COMMAND post_tests --gtest_filter=PostRender.*:PostGolden.*:PostMotion.*:PostDof.*)
 set_tests_properties(Post.IsCleanUnderSynchronizationValidation PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;post;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")
+
+# The forward transparent pass (issue 22): ctest label `transparent`. The light pick and the
+# order on the CPU, the scene file's "opacity", extraction's transparent list, and the pass on
+# the device (goldens).
+add_executable(transparent_tests transparent_test.cpp transparent_extraction_test.cpp)
+target_link_libraries(transparent_tests PRIVATE halogen::testing halogen::gameplay GTest::gtest_main)
+gtest_discover_tests(transparent_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0" LABELS "render;transparent")
+halogen_golden_tests(transparent_tests LABELS render transparent TESTS
+  VulkanTest.GlassInFrontOfALitWallTintsWhatIsBehindItAndMatchesGolden
+  VulkanTest.ThreeOverlappingPanesAreSortedRightFromBothSides)
+add_test(NAME Transparent.IsCleanUnderSynchronizationValidation COMMAND transparent_tests --gtest_filter=VulkanTest.*)
+set_tests_properties(Transparent.IsCleanUnderSynchronizationValidation PROPERTIES
+  ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;transparent;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")

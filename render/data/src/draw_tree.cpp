@@ -77,6 +77,13 @@ std::vector<uint32_t> primitive_offsets(const SceneAsset& asset) {
   return offsets;
 }
 
+uint32_t material_draw_flags(const MaterialAsset& material) {
+  uint32_t flags = material.alpha_blend ? kDrawTransparent : kDrawShadowCaster;
+  if (material.double_sided) flags |= kDrawDoubleSided;
+  if (material.alpha_mask) flags |= kDrawAlphaMask;
+  return flags;
+}
+
 void append_asset_draws(const SceneAsset& asset, const glm::mat4& transform, std::vector<DrawPart>& out) {
   const std::vector<uint32_t> first = primitive_offsets(asset);
   for (const InstanceAsset& inst : asset.instances) {
@@ -86,9 +93,7 @@ void append_asset_draws(const SceneAsset& asset, const glm::mat4& transform, std
       DrawPart part;
       part.primitive = first[inst.mesh] + i;
       part.material = mesh.primitives[i].material;
-      part.flags = kDrawShadowCaster;
-      if (asset.materials[part.material].double_sided) part.flags |= kDrawDoubleSided;
-      if (asset.materials[part.material].alpha_mask) part.flags |= kDrawAlphaMask;
+      part.flags = material_draw_flags(asset.materials[part.material]);
       part.world = world;
       part.prev_world = world;
       out.push_back(part);
@@ -105,10 +110,7 @@ void append_parts_node(const SceneAsset& asset, uint32_t mesh, const std::vector
   const MeshAsset& m = asset.meshes.at(mesh);
   for (uint32_t p = 0; p < m.primitives.size(); ++p) {
     const MaterialAsset& mat = asset.materials.at(m.primitives[p].material);
-    uint32_t flags = kDrawShadowCaster;
-    if (mat.double_sided) flags |= kDrawDoubleSided;
-    if (mat.alpha_mask) flags |= kDrawAlphaMask;
-    tree.parts.push_back({offsets[mesh] + p, m.primitives[p].material, flags});
+    tree.parts.push_back({offsets[mesh] + p, m.primitives[p].material, material_draw_flags(mat)});
   }
   node.count = static_cast<uint32_t>(tree.parts.size()) - node.first;
   tree.nodes.push_back(node);

@@ -28,6 +28,15 @@ std::string frame_to_json(const FrameDescription& f) {
     if (d.skinned_vertex_offset >= 0) draws.back()["skinned_vertex_offset"] = d.skinned_vertex_offset;
   }
   j["opaque"] = draws;
+  json transparent = json::array();
+  for (const TransparentPart& t : f.transparent) {
+    json lights = json::array();
+    for (uint32_t l : t.lights)
+      if (l != kNoLight) lights.push_back(l);
+    transparent.push_back({{"primitive", t.part.primitive}, {"material", t.part.material}, {"flags", t.part.flags},
+                           {"world", mat(t.part.world)}, {"lights", lights}, {"view_depth", t.view_depth}});
+  }
+  j["transparent"] = transparent;
   j["skinned_vertices"] = f.skinned_vertices.size();
   json suns = json::array();
   for (const DirectionalLight& s : f.suns)
@@ -131,6 +140,7 @@ std::string stats_to_json(const FrameStats& s) {
   j["lights_unshadowed"] = s.lights_unshadowed;
   j["lights_tiled"] = s.lights_tiled;
   j["tiles"] = s.tiles;
+  j["transparent_draws"] = s.transparent_draws;
   j["shadow_maps"] = s.shadow_maps;
   j["shadow_maps_lit_nothing"] = s.shadow_maps_lit_nothing;
   j["shadow_draws"] = s.shadow_draws;

@@ -424,6 +424,7 @@ void load_textures_and_materials(const tinygltf::Model& model, SceneAsset& scene
     mat.emissive_texture = texture_image(model, m.emissiveTexture.index);
     mat.double_sided = m.doubleSided;
     mat.alpha_mask = m.alphaMode == "MASK";
+    mat.alpha_blend = m.alphaMode == "BLEND";
     mat.alpha_cutoff = static_cast<float>(m.alphaCutoff);
     for (int t : {mat.base_color_texture, mat.emissive_texture})
       if (t != kNoTexture) scene.textures[t].srgb = true;

@@ -12,6 +12,7 @@
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/error.h"
 #include "halogen/render/procedural.h"
+#include "halogen/render/transparent.h"
 
 namespace halogen::render {
 namespace {
@@ -202,6 +203,9 @@ void read_boxes(Reader& r, const json& doc, LoadedScene& scene) {
     m.roughness = r.number(Reader::at(b, "roughness"), where + ".roughness", 0.7f, 0.0f, 1.0f);
     m.emissive = r.vec3(Reader::at(b, "emissive"), where + ".emissive", glm::vec3(0.0f));
     m.sun_occlusion = r.number(Reader::at(b, "sun_occlusion"), where + ".sun_occlusion", 1.0f, 0.0f, 1.0f);
+    // Below 1: an alpha-blended box (glass), drawn in the forward transparent pass.
+    m.base_color.a = r.number(Reader::at(b, "opacity"), where + ".opacity", 1.0f, 0.0f, 1.0f);
+    m.alpha_blend = m.base_color.a < 1.0f;
     const glm::vec3 half = r.vec3(Reader::at(b, "half_extents"), where + ".half_extents", glm::vec3(0.5f));
     if (glm::min(half.x, glm::min(half.y, half.z)) <= 0.0f) r.fail(where + ".half_extents", "every extent must be > 0");
     const uint32_t material = add_material(scene.asset, m);
@@ -444,6 +448,7 @@ FrameDescription frame_for_scene(const LoadedScene& scene, float aspect) {
   f.background = scene.background;
   f.sky = scene.sky;
   f.post = scene.post;
+  move_transparents(f, scene.asset);
   if (f.post.color.enabled) bake_color_luts(f.post.color);
   return f;
 }

@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "halogen/render/draw_tree.h"
+#include "halogen/render/transparent.h"
 
 #ifndef HALOGEN_DEFAULT_ASSET_DIR
 #error "render/data/CMakeLists.txt defines HALOGEN_DEFAULT_ASSET_DIR"
@@ -41,6 +42,7 @@ FrameDescription smoke_frame(const SceneAsset& asset, float aspect) {
   frame.suns.push_back(smoke_sun());
   frame.ambient = kSmokeAmbient;
   frame.background = kSmokeBackground;
+  move_transparents(frame, asset);
   return frame;
 }
 

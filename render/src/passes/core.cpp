@@ -297,8 +297,9 @@ void Core::write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t 
   PerFrameData& pf = *per_frame;
   std::memcpy(pf.view_buffer.mapped(), &vd, sizeof vd);
 
-  // Per draw: the world's parts, then the weapon's (its own projection, this and last frame).
-  const std::size_t draws = frame.opaque.size() + frame.weapon.size();
+  // Per draw: the world's parts, then the weapon's (its own projection, this and last frame),
+  // then the transparents'.
+  const std::size_t draws = frame.opaque.size() + frame.weapon.size() + frame.transparent.size();
   if (draws > pf.draw_capacity) {
     pf.draw_capacity = std::max<std::size_t>(draws, pf.draw_capacity * 2);
     pf.draw_buffer = Buffer(ctx, pf.draw_capacity * sizeof(shader::DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
@@ -317,6 +318,15 @@ void Core::write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t 
   };
   write_draws(frame.opaque, frame.view.proj, frame.view.prev_view_proj, out);
   write_draws(frame.weapon, frame.view.weapon_proj, frame.view.prev_weapon_view_proj, out + frame.opaque.size());
+  shader::DrawData* t = out + frame.opaque.size() + frame.weapon.size();
+  const glm::mat4 view_proj = frame.view.proj * frame.view.view;
+  for (const TransparentPart& part : frame.transparent) {
+    t->world_view = frame.view.view * part.part.world;
+    t->world_view_proj = view_proj * part.part.world;
+    t->prev_world_view_proj = frame.view.prev_view_proj * part.part.prev_world;
+    t->normal_matrix = glm::inverseTranspose(t->world_view);
+    ++t;
+  }
 }
 
 // The frame's skinned vertices, then their previous positions (this frame's when the frame has

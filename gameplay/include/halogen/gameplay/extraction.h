@@ -112,6 +112,7 @@ struct ExtractionStats {
   uint32_t decals = 0;                  // in the frame
   uint32_t decals_culled = 0;           // outside the view, or faded out
   uint32_t weapon_parts = 0;            // DrawParts of the weapon view-model
+  uint32_t transparent_parts = 0;       // alpha-blended DrawParts in view (FrameDescription::transparent)
   uint32_t lod_coarser_objects = 0;     // drawn in the main view from a LOD below the finest
   uint32_t cascade_lod_coarser_objects = 0;  // the same, summed over the cascades
 };
@@ -163,11 +164,16 @@ class FrameExtractor {
                          ExtractionStats& stats);
   // `lod_memory`: one byte per object, the last pick of each object's LOD in this view (null: no
   // hysteresis).
+  // `part_objects`: when given, the object of each part appended to `out`.
   template <class Classify>
   void build_display_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                           const render::DrawContext& lod_ctx, const Classify& classify, bool casters_only,
                           std::vector<render::DrawPart>& out, uint32_t& culled, uint32_t& small, const char* step,
-                          uint8_t* lod_memory = nullptr);
+                          uint8_t* lod_memory = nullptr, std::vector<uint32_t>* part_objects = nullptr);
+  // Moves the main list's kDrawTransparent parts into frame.transparent: per part, jobs pick its
+  // four lights at its object's bounds and its view depth; then back to front.
+  void extract_transparents(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
+                            render::FrameDescription& frame, ExtractionStats& stats);
   void build_cascade_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                           const render::DrawContext& screen, uint32_t cascade, bool hysteresis,
                           render::FrameDescription& frame, ExtractionStats& stats);
@@ -196,6 +202,9 @@ class FrameExtractor {
   std::vector<uint8_t> lod_main_;
   std::array<std::vector<uint8_t>, render::kMaxCascades> lod_cascade_;
   std::vector<std::vector<render::DrawPart>> chunk_parts_;  // per job, in build_display_list
+  std::vector<std::vector<uint32_t>> chunk_objects_;        // per job: the object of each part
+  std::vector<uint32_t> part_objects_;                      // the main list's parts' objects
+  std::vector<uint32_t> transparent_objects_;               // frame.transparent's parts' objects
   std::vector<render::LocalLight> lights_;
   std::vector<glm::vec4> light_spheres_;
   std::vector<uint8_t> light_visible_;

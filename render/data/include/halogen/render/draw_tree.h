@@ -76,6 +76,10 @@ void evaluate_draw_tree(const DrawTree& tree, const glm::mat4& world, const glm:
 // primitives), plus a final entry with the total.
 std::vector<uint32_t> primitive_offsets(const SceneAsset& asset);
 
+// A part's DrawFlags from its material: double-sided, alpha-masked, and either a shadow caster
+// (opaque) or transparent (alpha-blended: the forward pass, no shadow).
+uint32_t material_draw_flags(const MaterialAsset& material);
+
 // Appends one DrawPart per primitive of every instance in `asset`, placed by `transform`, in the
 // GpuScene numbering (shadow casters; double-sided and alpha-masked from their materials).
 void append_asset_draws(const SceneAsset& asset, const glm::mat4& transform, std::vector<DrawPart>& out);

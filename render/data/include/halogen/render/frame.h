@@ -40,6 +40,10 @@ enum DrawFlags : uint32_t {
   // Moving objects: decals never land on them (the geometry pass leaves their stencil 0, the
   // decal pass draws only where it is kDecalReceiverStencil). The weapon never receives decals.
   kDrawNoDecals = 1u << 3,
+  // An alpha-blended material (MaterialAsset::alpha_blend): drawn in the forward transparent
+  // pass, never into the G-buffer or a shadow map. Extraction moves these parts out of the
+  // display list into FrameDescription::transparent.
+  kDrawTransparent = 1u << 4,
 };
 
 constexpr int32_t kSceneVertices = -1;
@@ -56,6 +60,17 @@ struct DrawPart {
   // vertices, FrameDescription::skinned_vertices[offset, offset + the primitive's vertex
   // count), indexed by the primitive's own (scene) indices.
   int32_t skinned_vertex_offset = kSceneVertices;
+};
+
+// A transparent DrawPart and what the forward pass needs for it: the talk's "four uberlights"
+// (indices into FrameDescription::lights, the most important first, kNoLight where there are
+// fewer; render::pick_transparent_lights) and its sort key.
+constexpr uint32_t kTransparentLights = 4;
+constexpr uint32_t kNoLight = 0xFFFFFFFFu;
+struct TransparentPart {
+  DrawPart part;
+  std::array<uint32_t, kTransparentLights> lights{kNoLight, kNoLight, kNoLight, kNoLight};
+  float view_depth = 0.0f;  // of the object's bounds' centre: the list is drawn largest first
 };
 
 constexpr uint32_t kMaxCascades = 4;
@@ -189,6 +204,10 @@ struct FrameDescription {
   // The weapon view-model: drawn with View::weapon_proj into the first kWeaponDepthEnd of the
   // depth range, after the world and its decals; lit like the world (it casts no shadows).
   std::vector<DrawPart> weapon;
+  // Alpha-blended parts, back to front (render::sort_back_to_front): drawn after the lighting in
+  // the forward transparent pass, lit by their four lights, the first sun (unshadowed) and the
+  // ambient term; they cast no shadows and receive no decals.
+  std::vector<TransparentPart> transparent;
   SunShadow sun_shadow;
   Sky sky;
   glm::vec3 ambient{0.03f};
@@ -279,6 +298,7 @@ struct FrameStats {
   uint32_t decal_draws = 0;      // instanced draws they took (runs sharing a blend constant)
   uint32_t weapon_draws = 0;     // view-model parts drawn (also counted in draws)
   uint32_t weapon_lights = 0;    // local lights shaded a second time in the weapon's depth range
+  uint32_t transparent_draws = 0;  // the forward transparent pass's draws (not counted in draws)
   uint32_t draws = 0;
   uint32_t skinned_draws = 0;  // of the geometry pass's draws, those reading skinned vertices
   uint64_t triangles = 0;

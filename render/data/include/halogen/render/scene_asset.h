@@ -82,6 +82,9 @@ struct MaterialAsset {
   float sun_occlusion = 1.0f;  // pre-baked sun visibility until baking exists (0 = never sunlit)
   bool double_sided = false;
   bool alpha_mask = false;
+  // glTF alphaMode BLEND (or a scene box's "opacity" below 1): base colour alpha is coverage;
+  // drawn in the forward transparent pass, not into the G-buffer, casting no shadow.
+  bool alpha_blend = false;
   float alpha_cutoff = 0.5f;
 };
 

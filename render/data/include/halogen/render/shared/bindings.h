@@ -60,6 +60,11 @@
 #define HALOGEN_BINDING_TILED_ACCUMULATION 4
 #define HALOGEN_BINDING_TILE_MASKS 5
 
+// The forward transparent pass (transparent.frag): set 0 the frame, set 1 the material.
+#define HALOGEN_SET_TRANSPARENT 2
+#define HALOGEN_BINDING_TRANSPARENT_LIGHTS 0  // LocalLightData[] of the frame's lights, in frame order
+#define HALOGEN_NO_LIGHT 0xFFFFFFFFu           // render::kNoLight
+
 // What the output pass shows (render::GBufferView, its push constant).
 #define HALOGEN_VIEW_FINAL 0
 #define HALOGEN_VIEW_ALBEDO 1

@@ -75,6 +75,13 @@ struct SkyData {
   vec4 sun_color;      // rgb * intensity of the disc
 };
 
+// Push constants of a transparent part (transparent.frag): the first sun and its four lights.
+struct TransparentData {
+  vec4 sun_direction;  // view space, towards the light; w: 1 with a sun, 0 without
+  vec4 sun_color;      // rgb * intensity
+  uvec4 lights;        // indices into the set's lights, HALOGEN_NO_LIGHT past the last
+};
+
 // Push constants of the local light passes (volume marking, query and shading): 128 bytes,
 // the minimum every device guarantees.
 struct LocalLightData {

@@ -1,0 +1,112 @@
+// See transparent_pass.h.
+#include "passes/transparent_pass.h"
+
+#include <cstring>
+
+namespace halogen::render {
+namespace {
+
+// Premultiplied alpha into RT0's colour:  rgb' = src + rgb * (1 - src.a); RT0's alpha (the
+// intensity the decals read) is kept.
+VkPipelineColorBlendAttachmentState premultiplied_blend() {
+  VkPipelineColorBlendAttachmentState b{};
+  b.blendEnable = VK_TRUE;
+  b.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
+  b.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+  b.colorBlendOp = VK_BLEND_OP_ADD;
+  b.srcAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
+  b.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+  b.alphaBlendOp = VK_BLEND_OP_ADD;
+  b.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  return b;
+}
+
+}  // namespace
+
+TransparentPass::TransparentPass(Core& core, GeometryPass& geometry) : core_(core), geometry_(geometry) {
+  layout_ = make_set_layout(core_.ctx, {{HALOGEN_BINDING_TRANSPARENT_LIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                                         VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
+  pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.material_layout, layout_},
+                                          sizeof(shader::TransparentData));
+  core_.for_each_slot([&] {
+    PerFrameData& pf = *per_frame_;
+    pf.set = core_.allocate_set(layout_);
+    core_.grow_storage_buffer(pf.lights, pf.capacity, 16 * sizeof(shader::LocalLightData), true, pf.set,
+                              HALOGEN_BINDING_TRANSPARENT_LIGHTS);
+  });
+}
+
+void TransparentPass::write_lights() {
+  const FrameState& f = core_.frame;
+  if (f.desc->transparent.empty() || f.lights.empty()) return;
+  PerFrameData& pf = *per_frame_;
+  core_.grow_storage_buffer(pf.lights, pf.capacity, f.lights.size() * sizeof(shader::LocalLightData), true, pf.set,
+                            HALOGEN_BINDING_TRANSPARENT_LIGHTS);
+  auto* out = static_cast<shader::LocalLightData*>(pf.lights.mapped());
+  for (std::size_t i = 0; i < f.lights.size(); ++i) out[i] = f.lights[i].push;
+}
+
+void TransparentPass::add(PassContext& pc) {
+  const FrameState& f = core_.frame;
+  pc.graph.add_pass(
+      name(),
+      [&](PassBuilder& b) {
+        b.use(f.gbuffer[0], use::color_blend);
+        b.use(f.depth, use::depth_read_stencil_write);
+        b.has_work(!f.desc->transparent.empty(), "no transparent parts");
+      },
+      [this](VkCommandBuffer cmd) { record(cmd); });
+}
+
+void TransparentPass::record(VkCommandBuffer cmd) {
+  const FrameState& f = core_.frame;
+  const FrameDescription& frame = *f.desc;
+  const GpuScene& scene = *f.scene;
+  if (!pipelines_[0][0])
+    for (int skinned = 0; skinned < 2; ++skinned)
+      for (int double_sided = 0; double_sided < 2; ++double_sided) {
+        GraphicsPipelineDesc g = geometry_.pipeline_desc(skinned, double_sided);
+        g.layout = pipeline_layout_;
+        g.fragment_shader = "transparent.frag";
+        g.color_formats = {core_.accumulation_format};
+        g.blend = {premultiplied_blend()};
+        g.depth_write = false;
+        g.stencil_test = false;
+        pipelines_[skinned][double_sided] = core_.make_pipeline(g);
+      }
+
+  shader::TransparentData push{};
+  if (!frame.suns.empty()) {  // the first sun, unshadowed
+    const DirectionalLight& sun = frame.suns.front();
+    push.sun_direction = glm::vec4(-glm::normalize(glm::mat3(frame.view.view) * sun.direction), 1.0f);
+    push.sun_color = glm::vec4(sun.color * sun.intensity, 0.0f);
+  }
+  const VkRenderingAttachmentInfo depth_read = core_.depth_read();
+  core_.begin_rt0_pass(cmd, &depth_read);
+  set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
+  core_.bind_scene(cmd, scene, pipeline_layout_, core_.frame_set());
+  const VkDescriptorSet set = per_frame_->set;
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, HALOGEN_SET_TRANSPARENT, 1, &set, 0,
+                          nullptr);
+  const auto first_draw = static_cast<uint32_t>(frame.opaque.size() + frame.weapon.size());
+  const auto lights = static_cast<uint32_t>(f.lights.size());
+  DrawBindings bound;
+  for (uint32_t i = 0; i < frame.transparent.size(); ++i) {
+    const TransparentPart& t = frame.transparent[i];
+    const DrawPart& part = t.part;
+    const GpuPrimitive& prim = scene.primitives()[part.primitive];  // validated
+    const bool skinned = part.skinned_vertex_offset >= 0;
+    core_.bind_draw(cmd, bound, pipelines_[skinned][(part.flags & kDrawDoubleSided) != 0], pipeline_layout_, scene,
+                    part.material, part.world);
+    for (uint32_t k = 0; k < kTransparentLights; ++k)  // a light the renderer has no data for is none
+      push.lights[k] = t.lights[k] < lights ? t.lights[k] : HALOGEN_NO_LIGHT;
+    vkCmdPushConstants(cmd, pipeline_layout_, kVertexFragment, 0, sizeof push, &push);
+    const int32_t base = core_.bind_part_vertices(cmd, scene, part, prim, true, bound.vertices);
+    vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, first_draw + i);
+    f.stats->transparent_draws += 1;
+    f.stats->triangles += prim.index_count / 3;
+  }
+  vkCmdEndRendering(cmd);
+}
+
+}  // namespace halogen::render

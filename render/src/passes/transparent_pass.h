@@ -1,0 +1,38 @@
+// The forward pass for transparents (the talk: "single pass solution, shader has four
+// uberlights, no shadows"): FrameDescription::transparent, back to front as extraction sorted
+// it, over RT0 after the lighting, depth tested against the opaque world and the weapon and
+// never written. Each part is lit by its four lights (TransparentPart::lights), the frame's
+// first sun unshadowed and the ambient term (transparent.frag). A frame without transparents
+// records nothing.
+#pragma once
+
+#include "passes/core.h"
+#include "passes/geometry_pass.h"
+
+namespace halogen::render {
+
+class TransparentPass : public PassModule {
+ public:
+  TransparentPass(Core& core, GeometryPass& geometry);
+  const char* name() const override { return "transparent"; }
+  void add(PassContext& pc) override;
+  // Per frame, before recording: the frame's lights (LightList's LocalLightData, frame order)
+  // into the slot's buffer.
+  void write_lights();
+
+ private:
+  void record(VkCommandBuffer cmd);
+  Core& core_;
+  GeometryPass& geometry_;
+  OwnedDescriptorSetLayout layout_;  // set 2: LocalLightData of the frame's lights
+  OwnedPipelineLayout pipeline_layout_;
+  OwnedPipeline pipelines_[2][2];  // [skinned][double-sided]
+  struct PerFrameData {
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    Buffer lights;
+    VkDeviceSize capacity = 0;
+  };
+  PerFrame<PerFrameData> per_frame_{core_.slot};
+};
+
+}  // namespace halogen::render
