@@ -21,7 +21,10 @@ TEST_F(VulkanTest, FlightHelmetLitBySunMatchesGolden) {
   const auto scene = renderer.upload(asset);
   const FrameDescription frame = render::smoke_frame(asset, 640.0f / 360.0f);
   const FrameStats stats = renderer.render(frame, *scene);
-  EXPECT_EQ(stats.draws, 6u);
+  // Five opaque parts into the G-buffer; the lenses (LensesMat, alphaMode BLEND) in the forward
+  // transparent pass.
+  EXPECT_EQ(stats.draws, 5u);
+  EXPECT_EQ(stats.transparent_draws, 1u);
   EXPECT_GT(stats.triangles, 90000u);
   const testing::CompareReport r = testing::check_golden("flighthelmet_sun", renderer.read_output());
   EXPECT_TRUE(r.passed) << r.message;
