@@ -514,17 +514,15 @@ int l_set_light(lua_State* L) {
 
 // --- decals ----------------------------------------------------------------------------------
 
-// spawn_decal{position=, normal=, size=number|{x, y}, depth=, material=, lifetime=, name=}:
-// an entity with Transform (at position) and DecalComponent. Its age and death are gameplay's.
-int l_spawn_decal(lua_State* L) {
-  const char* fn = "spawn_decal";
-  luaL_checktype(L, 1, LUA_TTABLE);
-  Transform t;
-  DecalComponent d;
-  const char* name = nullptr;
-  size_t name_len = 0;
+// The fields of the table at `index` into `t` (position) and `d` (normal, size, depth,
+// material, lifetime) and, where `name` is given, the name; the normal is checked and
+// normalised and the material checked against the level's kinds. Raises a Lua error naming `fn`
+// and the field on anything wrong (the caller applies `t` and `d` only after it returns).
+void apply_decal_fields(lua_State* L, int index, const char* fn, Transform& t, DecalComponent& d, const char** name,
+                        size_t* name_len) {
+  luaL_checktype(L, index, LUA_TTABLE);
   lua_pushnil(L);
-  while (lua_next(L, 1) != 0) {
+  while (lua_next(L, index) != 0) {
     const char* key = field_key(L, fn);
     if (is_field(key, "position")) {
       t.position = check_position(L, -1, fn, t.position);
@@ -538,26 +536,38 @@ int l_spawn_decal(lua_State* L) {
     } else if (is_field(key, "depth")) {
       d.depth = check_number_field(L, fn, key);
     } else if (is_field(key, "material")) {
-      if (!lua_isinteger(L, -1) || lua_tointeger(L, -1) < 0) luaL_error(L, "halogen.spawn_decal: material must be an integer >= 0");
+      if (!lua_isinteger(L, -1) || lua_tointeger(L, -1) < 0) luaL_error(L, "halogen.%s: material must be an integer >= 0", fn);
       d.material = static_cast<std::uint32_t>(lua_tointeger(L, -1));
     } else if (is_field(key, "lifetime")) {
       d.lifetime = check_number_field(L, fn, key);
-      if (!(d.lifetime >= 0.0f)) luaL_error(L, "halogen.spawn_decal: lifetime must be >= 0 (0: forever)");
-    } else if (is_field(key, "name")) {
-      if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "halogen.spawn_decal: name must be a string");
-      name = lua_tolstring(L, -1, &name_len);
+      if (!(d.lifetime >= 0.0f)) luaL_error(L, "halogen.%s: lifetime must be >= 0 (0: forever)", fn);
+    } else if (is_field(key, "name") && name != nullptr) {
+      if (lua_type(L, -1) != LUA_TSTRING) luaL_error(L, "halogen.%s: name must be a string", fn);
+      *name = lua_tolstring(L, -1, name_len);
     } else {
       unknown_field(L, fn, key);
     }
     lua_pop(L, 1);
   }
   const float len = glm::length(d.normal);
-  if (!(len > 1e-6f) || !std::isfinite(len)) return luaL_error(L, "halogen.spawn_decal: normal must be a non-zero vector");
+  if (!(len > 1e-6f) || !std::isfinite(len)) luaL_error(L, "halogen.%s: normal must be a non-zero vector", fn);
   d.normal /= len;
-  ScriptHost::State& host = host_of(L);
+  const ScriptHost::State& host = host_of(L);
   if (d.material >= host.config.decal_kinds)
-    return luaL_error(L, "halogen.spawn_decal: material %d, and the level has %d decal kinds", int(d.material),
-                      int(host.config.decal_kinds));
+    luaL_error(L, "halogen.%s: material %d, and the level has %d decal kinds", fn, int(d.material),
+               int(host.config.decal_kinds));
+}
+
+// spawn_decal{position=, normal=, size=number|{x, y}, depth=, material=, lifetime=, name=}:
+// an entity with Transform (at position) and DecalComponent. Its age and death are gameplay's.
+int l_spawn_decal(lua_State* L) {
+  const char* fn = "spawn_decal";
+  Transform t;
+  DecalComponent d;
+  const char* name = nullptr;
+  size_t name_len = 0;
+  apply_decal_fields(L, 1, fn, t, d, &name, &name_len);
+  ScriptHost::State& host = host_of(L);
   const ecs::Entity e = host.spawn(t);
   if (is_null(e))
     return luaL_error(L, "halogen.spawn_decal: more than %d spawns in one tick (ScriptConfig::spawn_reserve)",
@@ -567,6 +577,26 @@ int l_spawn_decal(lua_State* L) {
   if (name != nullptr) set_spawned_name(sp, name, name_len);
   push_entity(L, e);
   return 1;
+}
+
+// set_decal(e, {position=, normal=, size=, depth=, material=, lifetime=}): changes a decal a
+// script spawned (or the level marked destroyable), applied whole or not at all; its age goes on.
+// Removing one is destroy(e).
+int l_set_decal(lua_State* L) {
+  const char* fn = "set_decal";
+  const ecs::Entity e = check_entity(L, 1, fn);
+  ScriptHost::State& host = host_of(L);
+  const DecalComponent* current = host.decal(e);
+  if (current == nullptr) return luaL_error(L, "halogen.set_decal: %s has no decal", describe(e).text);
+  if (!host.destroyable(e))
+    return luaL_error(L, "halogen.set_decal: %s is the level's (scripts change only the decals they spawned)",
+                      describe(e).text);
+  Transform t = *host.transform(e);
+  DecalComponent d = *current;
+  apply_decal_fields(L, 2, fn, t, d, nullptr, nullptr);
+  *host.write_transform(e) = t;
+  *host.write_decal(e) = d;
+  return 0;
 }
 
 int l_get_decal(lua_State* L) {
@@ -780,6 +810,7 @@ void install_api(lua_State* L) {
       {"set_light", guarded<l_set_light>},
       {"spawn_decal", guarded<l_spawn_decal>},
       {"get_decal", guarded<l_get_decal>},
+      {"set_decal", guarded<l_set_decal>},
       {"after", guarded<l_after>},
       {"every", guarded<l_every>},
       {"cancel", guarded<l_cancel>},

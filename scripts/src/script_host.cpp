@@ -271,6 +271,10 @@ const DecalComponent* ScriptHost::State::decal(ecs::Entity e) {
   if (Spawned* sp = spawned_this_tick(e)) return sp->decal ? &*sp->decal : nullptr;
   return ctx->try_get<DecalComponent>(e);
 }
+DecalComponent* ScriptHost::State::write_decal(ecs::Entity e) {
+  if (Spawned* sp = spawned_this_tick(e)) return sp->decal ? &*sp->decal : nullptr;
+  return ctx->try_write<DecalComponent>(e);
+}
 const NameComponent* ScriptHost::State::name(ecs::Entity e) {
   if (Spawned* sp = spawned_this_tick(e)) return sp->name ? &*sp->name : nullptr;
   return ctx->try_get<NameComponent>(e);
@@ -355,7 +359,7 @@ ecs::Access ScriptHost::access() {
       .write<Transform>()
       .write<LightComponent>()
       .write<gameplay::PostProcessComponent>()
-      .read<DecalComponent>()
+      .write<DecalComponent>()
       .read<NameComponent>()
       .read<ScriptComponent>()
       .read<SpawnReserve>()

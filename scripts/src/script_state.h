@@ -137,6 +137,7 @@ struct ScriptHost::State {
   const gameplay::LightComponent* light(ecs::Entity e);
   gameplay::LightComponent* write_light(ecs::Entity e);
   const gameplay::DecalComponent* decal(ecs::Entity e);
+  gameplay::DecalComponent* write_decal(ecs::Entity e);
   // The level's post-processing: its first enabled PostProcessComponent (null if none).
   const gameplay::PostProcessComponent* post();
   gameplay::PostProcessComponent* write_post();

@@ -95,7 +95,8 @@ set_tests_properties(Gltf.StrictModeRefusesEveryMutantTheKhronosValidatorCallsAn
 add_executable(post_tests post_lut_test.cpp post_test.cpp post_motion_test.cpp)
 target_link_libraries(post_tests PRIVATE halogen::testing halogen::gameplay GTest::gtest_main)
 gtest_discover_tests(post_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
-                     ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0" LABELS "render;post")
+                     ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0")
+halogen_discovered_labels(post_tests LABELS render post)
 halogen_golden_tests(post_tests LABELS render post TESTS
   PostGolden.ToneMappedSceneMatchesGolden
   PostGolden.BloomedSceneMatchesGolden
@@ -114,7 +115,8 @@ set_tests_properties(Post.IsCleanUnderSynchronizationValidation PROPERTIES
 add_executable(transparent_tests transparent_test.cpp transparent_extraction_test.cpp)
 target_link_libraries(transparent_tests PRIVATE halogen::testing halogen::gameplay GTest::gtest_main)
 gtest_discover_tests(transparent_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
-                     ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0" LABELS "render;transparent")
+                     ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0")
+halogen_discovered_labels(transparent_tests LABELS render transparent)
 halogen_golden_tests(transparent_tests LABELS render transparent TESTS
   VulkanTest.GlassInFrontOfALitWallTintsWhatIsBehindItAndMatchesGolden
   VulkanTest.ThreeOverlappingPanesAreSortedRightFromBothSides)

@@ -330,6 +330,52 @@ TEST(ScriptApi, SpawnDecalCreatesTransformAndDecalComponentWithLifetime) {
       });
 }
 
+TEST(ScriptApi, SetDecalChangesASpawnedDecalWholeOrNotAtAllAndDestroyRemovesIt) {
+  TempDir dir;
+  ScriptWorld w;
+  const ecs::Entity painted = w.entity("painted");  // the level's decal: scripts leave it alone
+  w.registry.emplace<DecalComponent>(painted);
+  w.host().add_level_script(dir.write("decal.lua", R"(
+    function on_spawn()
+      d = halogen.spawn_decal({ position = { 1, 2, 3 }, size = 0.5, material = 1, lifetime = 10 })
+    end
+    function on_update(dt)
+      if halogen.tick() == 2 then
+        halogen.set_decal(d, { position = { 4, 5, 6 }, size = { 2, 1 }, material = 2, normal = { 1, 0, 0 } })
+        local ok, err = pcall(halogen.set_decal, d, { size = 3, normal = { 0, 0, 0 } })
+        halogen.log("zero", ok, err)
+        ok, err = pcall(halogen.set_decal, halogen.find("painted"), { size = 3 })
+        halogen.log("level", ok, err)
+        local g = halogen.get_decal(d)
+        halogen.log("now", g.size.x, g.size.y, g.material, g.normal.x, g.lifetime)
+      elseif halogen.tick() == 3 then
+        halogen.destroy(d)
+      end
+    end)"));
+  w.tick();
+  w.tick();
+  expect_no_errors(w.host());
+  EXPECT_EQ(w.logged("now 2.0 1.0 2 1.0 10.0").size(), 1u) << (w.log.empty() ? "" : w.log.back());
+  EXPECT_EQ(w.logged("zero false halogen.set_decal: normal must be a non-zero vector").size(), 1u);
+  const std::string painted_text = "entity(" + std::to_string(painted.index) + "v" + std::to_string(painted.generation) + ")";
+  EXPECT_EQ(w.logged("level false halogen.set_decal: " + painted_text +
+                     " is the level's (scripts change only the decals they spawned)").size(), 1u)
+      << (w.logged("level").empty() ? "" : w.logged("level")[0]);
+  std::size_t spawned = 0;
+  w.registry.view<const DecalComponent, const Transform>().each([&](ecs::Entity e, const DecalComponent& d, const Transform& t) {
+    if (e == painted) return;
+    ++spawned;
+    EXPECT_EQ(t.position, glm::dvec3(4, 5, 6));
+    EXPECT_EQ(d.size, glm::vec2(2.0f, 1.0f));  // the failed call changed nothing
+    EXPECT_EQ(d.material, 2u);
+  });
+  EXPECT_EQ(spawned, 1u);
+  EXPECT_EQ(w.registry.get<DecalComponent>(painted).size, glm::vec2(0.5f));
+  w.tick();
+  w.tick();
+  EXPECT_EQ(w.registry.size<DecalComponent>(), 1u);  // the spawned one destroyed, the level's kept
+}
+
 TEST(ScriptApi, RaisedEventsReachEveryOnEventNextTickWithAllFields) {
   TempDir dir;
   ScriptWorld w;
