@@ -10,6 +10,7 @@ add_library(halogen_gameplay
   src/decals.cpp
   src/extraction.cpp
   src/job_executor.cpp
+  src/particles.cpp
   src/path_follower.cpp
   src/player.cpp
   src/skinning.cpp
@@ -19,4 +20,4 @@ target_include_directories(halogen_gameplay PUBLIC include)
 target_link_libraries(halogen_gameplay PUBLIC halogen::ecs halogen::spu_jobs halogen::render_data)
 # Replays must reproduce every bit of collision and player movement on any machine: no fused
 # multiply-add contraction (it differs between targets that have FMA and those that do not).
-set_source_files_properties(src/collision.cpp src/player.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(src/collision.cpp src/player.cpp src/particles.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -1,7 +1,7 @@
 # Google Benchmark of gameplay/: skeletal animation and skinning jobs (the Fox instanced to
 # ~110k vertices), one worker against every worker; the collision world and the player on a
 # ~50k-triangle level (ray casts, sweeps, BVH build, one player tick); the extraction jobs on a
-# 10k-object field. Commands and figures:
+# 10k-object field; the particle system at 10k and 100k live particles. Commands and figures:
 # docs/BENCHMARKS.md.
 add_executable(skinning_bench skinning_bench.cpp)
 target_link_libraries(skinning_bench PRIVATE halogen::gameplay halogen::sandbox benchmark::benchmark)
@@ -9,3 +9,5 @@ add_executable(collision_bench collision_bench.cpp)
 target_link_libraries(collision_bench PRIVATE halogen::gameplay benchmark::benchmark)
 add_executable(extraction_bench extraction_bench.cpp)
 target_link_libraries(extraction_bench PRIVATE halogen::gameplay benchmark::benchmark)
+add_executable(particle_bench particle_bench.cpp)
+target_link_libraries(particle_bench PRIVATE halogen::gameplay benchmark::benchmark)

@@ -14,3 +14,9 @@ gtest_discover_tests(gameplay_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1
 halogen_golden_tests(gameplay_tests LABELS gameplay TESTS
   VulkanTest.ExtractedFrameRendersTheLevel
   SkinnedRender.FoxMidWalkMatchesGoldenAndDiffersFromTheRestPose)
+
+# The particle system (issue 22): ctest label `particles`. CPU only.
+add_executable(particles_tests particles_test.cpp)
+target_link_libraries(particles_tests PRIVATE halogen::gameplay GTest::gtest_main)
+gtest_discover_tests(particles_tests)
+halogen_discovered_labels(particles_tests LABELS gameplay particles)

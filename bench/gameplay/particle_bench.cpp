@@ -1,0 +1,76 @@
+// Particle simulation cost (issue 22's figure): 100 emitters holding 10k or 100k live
+// particles in all (each at its cap, rate balancing lifetime, so the count stays put), one tick
+// of ParticleSystem::update per iteration.
+//   BM_ParticleSystem/particles:P/threads:T   P = 10000 and 100000; T = 1 and T = 2 in one run
+// Counters: ns_per_particle (real time per tick / live particles), live. Timed with
+// steady_clock inside the loop (fibers make Google Benchmark's CPU time meaningless).
+// Run: build/bench/gameplay/particle_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//        --benchmark_out=bench/gameplay/results/particle_bench.json --benchmark_out_format=json
+#include <chrono>
+
+#include <benchmark/benchmark.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "halogen/ecs/registry.h"
+#include "halogen/gameplay/components.h"
+#include "halogen/gameplay/particles.h"
+#include "halogen/spu_jobs/scheduler.h"
+
+namespace halogen::gameplay {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr uint32_t kEmitters = 100;
+constexpr float kTick = 1.0f / 60.0f;
+
+void BM_ParticleSystem(benchmark::State& state) {
+  const auto total = static_cast<uint32_t>(state.range(0));
+  const uint32_t per_emitter = total / kEmitters;
+  ecs::Registry registry;
+  for (uint32_t i = 0; i < kEmitters; ++i) {
+    const ecs::Entity e = registry.create();
+    WorldTransform w;
+    w.world = glm::translate(glm::dmat4(1.0), glm::dvec3(double(i % 10), 0.0, double(i / 10)));
+    registry.emplace<WorldTransform>(e, w);
+    ParticleEmitterComponent c;
+    c.settings.seed = i + 1;
+    c.settings.lifetime = 2.0f;
+    c.settings.max_particles = per_emitter;
+    c.settings.burst = per_emitter;  // full from the first tick
+    c.settings.rate = float(per_emitter) / c.settings.lifetime;
+    c.settings.spread = 0.6f;
+    c.settings.drag = 0.3f;
+    registry.emplace<ParticleEmitterComponent>(e, c);
+  }
+  jobs::SchedulerConfig config;
+  config.threads = static_cast<uint32_t>(state.range(1));
+  jobs::JobScheduler scheduler(config);
+  ParticleSettings settings;
+  settings.max_total = total;
+  settings.emitters_per_job = 4;
+  ParticleSystem system(settings);
+  double ns = 0;
+  uint64_t live = 0;
+  (void)scheduler.run_main([&] {
+    for (int t = 0; t < 10; ++t) system.update(scheduler, registry, kTick);  // warm: storage grown
+    for (auto _ : state) {
+      const auto t0 = Clock::now();
+      system.update(scheduler, registry, kTick);
+      benchmark::ClobberMemory();
+      ns += std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+      live += system.stats().live;
+    }
+  });
+  state.counters["ns_per_particle"] = ns / double(live);
+  state.counters["live"] = double(live) / double(state.iterations());
+}
+BENCHMARK(BM_ParticleSystem)
+    ->ArgsProduct({{10000, 100000}, {1, 2}})
+    ->ArgNames({"particles", "threads"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace halogen::gameplay
+
+BENCHMARK_MAIN();

@@ -1,0 +1,117 @@
+// Particles (issue 22): ParticleEmitterComponent in the ECS and the system that simulates every
+// emitter on the fiber job system, as the design card has it.
+//   1. budget  (serial, entity order) each emitter's spawns this tick: its burst when it starts,
+//              the rate's due (fractions carried to the next tick), capped by its
+//              max_particles and by ParticleSettings::max_total over all emitters; what a cap
+//              refuses is counted in `dropped`
+//   2. step    parallel_for over emitters (ParticleSettings::emitters_per_job each): age and
+//              remove, integrate gravity and drag (semi-implicit Euler at the fixed tick), spawn
+//              the budget, bounds
+// Every particle's randomness comes from a hash of the emitter's seed and the particle's index
+// (splitmix64), never from a shared generator or the worker that ran it, so a tick's result is
+// bit-identical for any worker count and a replay reproduces it. Must run inside a job.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "halogen/ecs/registry.h"
+#include "halogen/ecs/scheduler.h"
+#include "halogen/spu_jobs/scheduler.h"
+
+namespace halogen::gameplay {
+
+enum class ParticleBlend : uint8_t { alpha, additive };
+
+// The limits every emitter's settings are checked against (validate_emitter).
+inline constexpr uint32_t kMaxParticlesPerEmitter = 100000;
+inline constexpr float kMaxParticleRate = 1e6f;        // per second
+inline constexpr float kMaxParticleLifetime = 600.0f;  // seconds
+inline constexpr float kMaxParticleSpeed = 1e4f;       // m/s, |velocity| and |gravity|
+
+struct ParticleEmitterSettings {
+  float rate = 20.0f;      // particles per second while emitting, 0..kMaxParticleRate
+  uint32_t burst = 0;      // emitted at once in the tick the emitter starts (at most max_particles)
+  float lifetime = 1.5f;   // seconds, in (0, kMaxParticleLifetime]
+  float lifetime_jitter = 0.0f;  // 0..1: a particle lives lifetime * (1 - jitter * u), u in [0, 1)
+  glm::vec3 velocity{0.0f, 1.0f, 0.0f};  // emitter space (its WorldTransform's rotation), m/s
+  float spread = 0.3f;        // radians, 0..pi: the half-angle of the cone around `velocity`
+  float speed_jitter = 0.0f;  // 0..1: a particle's speed is |velocity| * (1 - jitter * u)
+  glm::vec3 gravity{0.0f, -9.81f, 0.0f};  // world, m/s^2
+  float drag = 0.0f;                      // 1/s, >= 0: dv/dt = gravity - drag * v
+  float size_start = 0.1f, size_end = 0.1f;  // metres (the side of its quad), over its life
+  glm::vec4 color_start{1.0f}, color_end{1.0f, 1.0f, 1.0f, 0.0f};  // linear rgb and alpha, over its life
+  ParticleBlend blend = ParticleBlend::alpha;
+  uint32_t max_particles = 1000;  // alive at once, 1..kMaxParticlesPerEmitter
+  uint32_t seed = 1;
+};
+
+// Throws std::invalid_argument naming `where` and the field, with its value and range, for a
+// non-finite or out-of-range setting (zero or negative lifetime, a request for ten million
+// particles, a NaN velocity, ...).
+void validate_emitter(const ParticleEmitterSettings& s, const std::string& where);
+
+struct Particle {
+  glm::dvec3 position{0.0};  // world, metres
+  glm::vec3 velocity{0.0f};
+  float age = 0.0f;
+  float lifetime = 1.0f;
+};
+
+// An emitter at its entity's WorldTransform. `settings` are the artist's (validated where they
+// enter: the level file, scripts); the rest is the simulation's state.
+struct ParticleEmitterComponent {
+  ParticleEmitterSettings settings;
+  bool emitting = true;   // false: no new particles; the live ones run out
+  bool started = false;   // its burst is spent (set by the system)
+  double pending = 0.0;   // the rate's fraction of a particle carried to the next tick
+  uint64_t emitted = 0;   // particles spawned so far: the index that seeds the next one
+  uint64_t dropped = 0;   // spawns a cap refused
+  std::vector<Particle> particles;  // alive, oldest first
+  glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // of the live particles' positions (equal when none)
+};
+
+struct ParticleSettings {
+  uint32_t max_total = 200000;       // live particles over all emitters
+  std::size_t emitters_per_job = 1;  // emitters per simulation job
+};
+
+struct ParticleStats {
+  uint32_t emitters = 0;
+  uint64_t live = 0;
+  uint64_t spawned = 0;  // this tick
+  uint64_t dropped = 0;  // this tick, by either cap
+};
+
+class ParticleSystem {
+ public:
+  explicit ParticleSystem(ParticleSettings settings = {});
+
+  // One tick of `dt` seconds for every emitter (callable directly: tests, benchmarks). Throws
+  // std::invalid_argument for an emitter whose settings fail validate_emitter (naming it), and
+  // std::runtime_error if a job failed.
+  void update(jobs::JobScheduler& scheduler, ecs::Registry& registry, float dt);
+  // Registers the system ("particles": writes ParticleEmitterComponent, reads WorldTransform),
+  // stepping `tick_seconds` each frame. The system and `scheduler` must outlive `systems`' frames.
+  void add_to(ecs::Scheduler& systems, jobs::JobScheduler& scheduler, float tick_seconds);
+
+  const ParticleStats& stats() const { return stats_; }
+
+ private:
+  template <class World>
+  void run(jobs::JobScheduler& scheduler, World& world, float dt);
+  struct Entry {
+    ParticleEmitterComponent* emitter;
+    glm::dmat4 world;
+    uint32_t spawn;  // this tick's budget
+  };
+  ParticleSettings settings_;
+  ParticleStats stats_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace halogen::gameplay

@@ -1,0 +1,185 @@
+// See particles.h.
+#include "halogen/gameplay/particles.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "halogen/ecs/system_context.h"
+#include "halogen/gameplay/components.h"
+#include "halogen/spu_jobs/parallel_for.h"
+
+namespace halogen::gameplay {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+// splitmix64: the particle's own stream, from the emitter's seed and the particle's index.
+struct ParticleRandom {
+  uint64_t state;
+  ParticleRandom(uint32_t seed, uint64_t index) : state(uint64_t(seed) * 0x9E3779B97F4A7C15ull ^ (index + 1) * 0xBF58476D1CE4E5B9ull) {}
+  uint64_t next() {
+    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  float unit() { return float(next() >> 40) * (1.0f / 16777216.0f); }  // [0, 1), 24 bits
+};
+
+void check_range(const std::string& where, const char* field, float v, float lo, float hi) {
+  if (!(v >= lo && v <= hi))  // NaN fails too
+    throw std::invalid_argument(where + ": " + field + " is " + std::to_string(v) + ", outside " + std::to_string(lo) +
+                                ".." + std::to_string(hi));
+}
+
+void check_vec(const std::string& where, const char* field, glm::vec3 v, float max_length) {
+  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || glm::length(v) > max_length)
+    throw std::invalid_argument(where + ": " + field + " (" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " +
+                                std::to_string(v.z) + ") is not finite or longer than " + std::to_string(max_length));
+}
+
+Particle spawn(const ParticleEmitterSettings& s, const glm::dmat4& world, uint64_t index) {
+  ParticleRandom r(s.seed, index);
+  const float u_cone = r.unit(), u_phi = r.unit(), u_speed = r.unit(), u_life = r.unit();
+  const float speed = glm::length(s.velocity) * (1.0f - s.speed_jitter * u_speed);
+  glm::vec3 dir(0.0f, 1.0f, 0.0f);
+  if (speed > 0.0f) {
+    const glm::vec3 axis = glm::normalize(s.velocity);
+    const glm::vec3 t = glm::normalize(glm::cross(axis, std::abs(axis.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+    const glm::vec3 b = glm::cross(axis, t);
+    const float cos_t = 1.0f - u_cone * (1.0f - std::cos(s.spread));
+    const float sin_t = std::sqrt(std::max(0.0f, 1.0f - cos_t * cos_t));
+    const float phi = 2.0f * kPi * u_phi;
+    const glm::vec3 local = axis * cos_t + (t * std::cos(phi) + b * std::sin(phi)) * sin_t;
+    const glm::vec3 w = glm::vec3(glm::dmat3(world) * glm::dvec3(local));
+    const float len = glm::length(w);
+    if (len > 0.0f && std::isfinite(len)) dir = w / len;
+  }
+  Particle p;
+  p.position = glm::dvec3(world[3]);
+  p.velocity = dir * speed;
+  p.lifetime = s.lifetime * (1.0f - s.lifetime_jitter * u_life);
+  return p;
+}
+
+// Ages, removes and moves the live particles, then spawns `count`.
+void step(ParticleEmitterComponent& e, const glm::dmat4& world, uint32_t count, float dt) {
+  const ParticleEmitterSettings& s = e.settings;
+  std::size_t kept = 0;
+  for (Particle p : e.particles) {
+    p.age += dt;
+    if (p.age >= p.lifetime) continue;
+    p.velocity += (s.gravity - s.drag * p.velocity) * dt;
+    p.position += glm::dvec3(p.velocity) * double(dt);
+    e.particles[kept++] = p;
+  }
+  e.particles.resize(kept);
+  for (uint32_t k = 0; k < count; ++k) e.particles.push_back(spawn(s, world, e.emitted + k));
+  e.emitted += count;
+  if (e.particles.empty()) {
+    e.bounds_min = e.bounds_max = glm::dvec3(world[3]);
+    return;
+  }
+  e.bounds_min = e.bounds_max = e.particles.front().position;
+  for (const Particle& p : e.particles) {
+    e.bounds_min = glm::min(e.bounds_min, p.position);
+    e.bounds_max = glm::max(e.bounds_max, p.position);
+  }
+}
+
+}  // namespace
+
+void validate_emitter(const ParticleEmitterSettings& s, const std::string& where) {
+  check_range(where, "rate", s.rate, 0.0f, kMaxParticleRate);
+  check_range(where, "lifetime", s.lifetime, 1e-4f, kMaxParticleLifetime);
+  check_range(where, "lifetime_jitter", s.lifetime_jitter, 0.0f, 1.0f);
+  check_vec(where, "velocity", s.velocity, kMaxParticleSpeed);
+  check_range(where, "spread", s.spread, 0.0f, kPi);
+  check_range(where, "speed_jitter", s.speed_jitter, 0.0f, 1.0f);
+  check_vec(where, "gravity", s.gravity, kMaxParticleSpeed);
+  check_range(where, "drag", s.drag, 0.0f, 1e3f);
+  check_range(where, "size_start", s.size_start, 0.0f, 1e3f);
+  check_range(where, "size_end", s.size_end, 0.0f, 1e3f);
+  for (int c = 0; c < 4; ++c) {
+    check_range(where, "color_start", s.color_start[c], 0.0f, 1e3f);
+    check_range(where, "color_end", s.color_end[c], 0.0f, 1e3f);
+  }
+  if (s.max_particles < 1 || s.max_particles > kMaxParticlesPerEmitter)
+    throw std::invalid_argument(where + ": max_particles is " + std::to_string(s.max_particles) + ", outside 1.." +
+                                std::to_string(kMaxParticlesPerEmitter));
+  if (s.burst > s.max_particles)
+    throw std::invalid_argument(where + ": burst is " + std::to_string(s.burst) + ", more than max_particles (" +
+                                std::to_string(s.max_particles) + ")");
+}
+
+ParticleSystem::ParticleSystem(ParticleSettings settings) : settings_(settings) {
+  if (settings_.emitters_per_job == 0) settings_.emitters_per_job = 1;
+}
+
+void ParticleSystem::update(jobs::JobScheduler& scheduler, ecs::Registry& registry, float dt) {
+  run(scheduler, registry, dt);
+}
+
+void ParticleSystem::add_to(ecs::Scheduler& systems, jobs::JobScheduler& scheduler, float tick_seconds) {
+  systems.add_system("particles", ecs::Access().write<ParticleEmitterComponent>().read<WorldTransform>(),
+                     [this, &scheduler, tick_seconds](ecs::SystemContext& ctx) { run(scheduler, ctx, tick_seconds); });
+}
+
+template <class World>
+void ParticleSystem::run(jobs::JobScheduler& scheduler, World& world, float dt) {
+  if (!(dt >= 0.0f) || !std::isfinite(dt)) throw std::invalid_argument("particles: tick of " + std::to_string(dt) + " s");
+  stats_ = ParticleStats{};
+  // 1. budget, serially in the registry's order, so the total cap falls the same way every run.
+  // Both caps count the particles alive at the start of the tick (those that die in it free
+  // their places next tick).
+  entries_.clear();
+  uint64_t total = 0;
+  world.template view<ParticleEmitterComponent>().each([&](ecs::Entity e, ParticleEmitterComponent& em) {
+    validate_emitter(em.settings, "ParticleEmitterComponent of entity " + std::to_string(e.index) + "v" +
+                                      std::to_string(e.generation));
+    total += em.particles.size();
+    const WorldTransform* w = world.template try_get<WorldTransform>(e);
+    entries_.push_back({&em, w ? w->world : glm::dmat4(1.0), 0});
+  });
+  uint64_t room = total < settings_.max_total ? settings_.max_total - total : 0;
+  for (Entry& entry : entries_) {
+    ParticleEmitterComponent& em = *entry.emitter;
+    uint64_t want = 0;
+    if (em.emitting) {
+      if (!em.started) want += em.settings.burst;
+      em.started = true;
+      const double due = em.pending + double(em.settings.rate) * double(dt);
+      want += static_cast<uint64_t>(due);
+      em.pending = due - std::floor(due);
+    } else {
+      em.pending = 0.0;
+    }
+    const uint64_t live = em.particles.size();
+    const uint64_t own_room = live < em.settings.max_particles ? em.settings.max_particles - live : 0;
+    const uint64_t spawn = std::min({want, own_room, room});
+    room -= spawn;
+    entry.spawn = static_cast<uint32_t>(spawn);
+    em.dropped += want - spawn;
+    stats_.dropped += want - spawn;
+    stats_.spawned += spawn;
+  }
+  // 2. step, one job per emitters_per_job emitters
+  jobs::Counter counter;
+  const jobs::JobStatus status = jobs::parallel_for(scheduler, counter, 0, entries_.size(), settings_.emitters_per_job,
+                                                    [&](std::size_t a, std::size_t b) {
+                                                      for (std::size_t i = a; i < b; ++i)
+                                                        step(*entries_[i].emitter, entries_[i].world, entries_[i].spawn, dt);
+                                                    });
+  if (!status.ok())
+    throw std::runtime_error(std::string("particles: a simulation job failed: ") +
+                             (counter.failed() ? counter.error_message() : status.message));
+  stats_.emitters = static_cast<uint32_t>(entries_.size());
+  for (const Entry& e : entries_) stats_.live += e.emitter->particles.size();
+}
+
+template void ParticleSystem::run<ecs::Registry>(jobs::JobScheduler&, ecs::Registry&, float);
+template void ParticleSystem::run<ecs::SystemContext>(jobs::JobScheduler&, ecs::SystemContext&, float);
+
+}  // namespace halogen::gameplay
