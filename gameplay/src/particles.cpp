@@ -137,8 +137,12 @@ void ParticleSystem::run(jobs::JobScheduler& scheduler, World& world, float dt) 
   entries_.clear();
   uint64_t total = 0;
   world.template view<ParticleEmitterComponent>().each([&](ecs::Entity e, ParticleEmitterComponent& em) {
-    validate_emitter(em.settings, "ParticleEmitterComponent of entity " + std::to_string(e.index) + "v" +
-                                      std::to_string(e.generation));
+    try {  // the entity named only on failure: no string is built for a valid emitter
+      validate_emitter(em.settings, "emitter");
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument(std::string(error.what()) + " (the ParticleEmitterComponent of entity " +
+                                  std::to_string(e.index) + "v" + std::to_string(e.generation) + ")");
+    }
     total += em.particles.size();
     const WorldTransform* w = world.template try_get<WorldTransform>(e);
     entries_.push_back({&em, w ? w->world : glm::dmat4(1.0), 0});
