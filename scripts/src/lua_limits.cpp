@@ -12,14 +12,20 @@
 namespace halogen::scripts {
 namespace {
 
-// Calls upvalue 1 with every argument and returns all it returns, then checks the deadline.
-int call_original(lua_State* L) {
+// Calls upvalue 1 with every argument on the stack; returns how many results it left there.
+int call_upvalue_with_arguments(lua_State* L) {
   const int nargs = lua_gettop(L);
   lua_pushvalue(L, lua_upvalueindex(1));
   lua_insert(L, 1);
   lua_call(L, nargs, LUA_MULTRET);
-  check_deadline(L);
   return lua_gettop(L);
+}
+
+// Calls upvalue 1 with every argument and returns all it returns, then checks the deadline.
+int call_original(lua_State* L) {
+  const int results = call_upvalue_with_arguments(L);
+  check_deadline(L);
+  return results;
 }
 
 // setmetatable(t, mt) without __gc in mt. A metatable given __gc later does not make t
@@ -94,12 +100,9 @@ int l_move(lua_State* L) {
 // raised in the caller too.
 int l_run_coroutine(lua_State* L) {
   before_coroutine_runs(L, lua_tothread(L, 1));
-  const int nargs = lua_gettop(L);
-  lua_pushvalue(L, lua_upvalueindex(1));
-  lua_insert(L, 1);
-  lua_call(L, nargs, LUA_MULTRET);
+  const int results = call_upvalue_with_arguments(L);
   after_coroutine_ran(L);
-  return lua_gettop(L);
+  return results;
 }
 
 // The function coroutine.wrap returns, around Lua's own (upvalue 1, which resumes the thread in

@@ -80,12 +80,9 @@ ForwardSinglePass::ForwardSinglePass(Core& core, GeometryPass& geometry, Forward
 
 void ForwardSinglePass::ensure_pipelines() {
   if (pipelines_[0][0]) return;
-  for (int skinned = 0; skinned < 2; ++skinned)
-    for (int double_sided = 0; double_sided < 2; ++double_sided) {
-      GraphicsPipelineDesc g = geometry_.pipeline_desc(skinned, double_sided);
-      g.specialization = {0u, 1u};  // [1]: kForwardLights ([0], the precision, make_pipeline sets)
-      pipelines_[skinned][double_sided] = core_.make_pipeline(g);
-    }
+  geometry_.make_variants(pipelines_, [](GraphicsPipelineDesc& g) {
+    g.specialization = {0u, 1u};  // [1]: kForwardLights ([0], the precision, make_pipeline sets)
+  });
 }
 
 void ForwardSinglePass::prepare() { core_.frame.stats->forward_light_pairs = prepare_forward(core_, lists_); }
@@ -101,18 +98,15 @@ ForwardMultiPass::ForwardMultiPass(Core& core, GeometryPass& geometry, ForwardLi
 
 void ForwardMultiPass::ensure_pipelines() {
   if (pipelines_[0][0]) return;
-  for (int skinned = 0; skinned < 2; ++skinned)
-    for (int double_sided = 0; double_sided < 2; ++double_sided) {
-      GraphicsPipelineDesc g = geometry_.pipeline_desc(skinned, double_sided);
-      g.layout = layout_;
-      g.fragment_shader = "forward_light.frag";
-      g.color_formats = {core_.accumulation_format};
-      g.blend = {additive_blend()};
-      g.depth_write = false;
-      g.depth_compare = VK_COMPARE_OP_EQUAL;  // the surface the geometry pass kept, no other
-      g.stencil_test = false;
-      pipelines_[skinned][double_sided] = core_.make_pipeline(g);
-    }
+  geometry_.make_variants(pipelines_, [this](GraphicsPipelineDesc& g) {
+    g.layout = layout_;
+    g.fragment_shader = "forward_light.frag";
+    g.color_formats = {core_.accumulation_format};
+    g.blend = {additive_blend()};
+    g.depth_write = false;
+    g.depth_compare = VK_COMPARE_OP_EQUAL;  // the surface the geometry pass kept, no other
+    g.stencil_test = false;
+  });
 }
 
 void ForwardMultiPass::prepare() { core_.frame.stats->forward_light_pairs = prepare_forward(core_, lists_); }

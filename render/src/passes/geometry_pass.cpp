@@ -44,6 +44,16 @@ GraphicsPipelineDesc GeometryPass::pipeline_desc(bool skinned, bool double_sided
   return g;
 }
 
+void GeometryPass::make_variants(OwnedPipeline (&out)[2][2],
+                                 const std::function<void(GraphicsPipelineDesc&)>& edit) const {
+  for (int skinned = 0; skinned < 2; ++skinned)
+    for (int double_sided = 0; double_sided < 2; ++double_sided) {
+      GraphicsPipelineDesc g = pipeline_desc(skinned, double_sided);
+      edit(g);
+      out[skinned][double_sided] = core_.make_pipeline(g);
+    }
+}
+
 void GeometryPass::add(PassContext& pc) {
   pc.graph.add_pass(
       name(),

@@ -5,6 +5,8 @@
 // geometry pipelines, which this module owns.
 #pragma once
 
+#include <functional>
+
 #include "passes/core.h"
 
 namespace halogen::render {
@@ -18,6 +20,9 @@ class GeometryPass : public PassModule {
   // The geometry pass's pipeline description for a kind of part (static or skinned, single- or
   // double-sided); the forward methods derive theirs from it.
   GraphicsPipelineDesc pipeline_desc(bool skinned, bool double_sided) const;
+  // The four kinds' pipelines (out[skinned][double-sided]) from pipeline_desc, each first changed
+  // by `edit`: how the forward methods and the transparent pass make theirs.
+  void make_variants(OwnedPipeline (&out)[2][2], const std::function<void(GraphicsPipelineDesc&)>& edit) const;
   // Draws `parts` (their DrawData from `first_draw` on) with the geometry pipelines, or the
   // lighting method's (forward single pass); each writes the stencil: kDecalReceiverStencil
   // unless `receivers` is false or it opts out.

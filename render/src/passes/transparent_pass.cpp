@@ -63,17 +63,14 @@ void TransparentPass::record(VkCommandBuffer cmd) {
   const FrameDescription& frame = *f.desc;
   const GpuScene& scene = *f.scene;
   if (!pipelines_[0][0])
-    for (int skinned = 0; skinned < 2; ++skinned)
-      for (int double_sided = 0; double_sided < 2; ++double_sided) {
-        GraphicsPipelineDesc g = geometry_.pipeline_desc(skinned, double_sided);
-        g.layout = pipeline_layout_;
-        g.fragment_shader = "transparent.frag";
-        g.color_formats = {core_.accumulation_format};
-        g.blend = {premultiplied_blend()};
-        g.depth_write = false;
-        g.stencil_test = false;
-        pipelines_[skinned][double_sided] = core_.make_pipeline(g);
-      }
+    geometry_.make_variants(pipelines_, [this](GraphicsPipelineDesc& g) {
+      g.layout = pipeline_layout_;
+      g.fragment_shader = "transparent.frag";
+      g.color_formats = {core_.accumulation_format};
+      g.blend = {premultiplied_blend()};
+      g.depth_write = false;
+      g.stencil_test = false;
+    });
 
   shader::TransparentData push{};
   if (!frame.suns.empty()) {  // the first sun, unshadowed
