@@ -33,8 +33,12 @@ if [ "$status" -ne 0 ]; then
   failed=1
 fi
 replays=0
-for replay in "$root"/tests/replays/*.hreplay; do
-  name=$(basename "$replay" .hreplay)
+# Each replay's goldens (tests/replays/NAME), and the goldens of the same replay seen through a
+# post file (tests/replays/NAME_graded, whose checks.json names it).
+for goldens in "$root"/tests/replays/*/; do
+  name=$(basename "$goldens")
+  replay=$root/tests/replays/${name%_graded}.hreplay
+  if [ ! -f "$replay" ]; then continue; fi
   if [ -n "${1:-}" ] && ! grep -Eq "$1" <<<"Replay.$name"; then continue; fi
   replays=$((replays + 1))
   rc=0

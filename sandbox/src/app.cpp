@@ -139,16 +139,23 @@ class SandboxApp {
   Replay recording_;  // --record
   std::optional<Divergence> divergence_;
   uint64_t ticks_compared_ = 0;
-  jobs::JobScheduler jobs_{jobs::SchedulerConfig{}};
+  jobs::JobScheduler jobs_;
   std::unique_ptr<Game> game_;
   render::FrameDescription frame_;
 };
+
+jobs::SchedulerConfig scheduler_config(const Options& opt) {
+  jobs::SchedulerConfig c;
+  c.threads = opt.workers;
+  return c;
+}
 
 SandboxApp::SandboxApp(const Options& opt)
     : opt_(opt),
       windowed_(!opt.headless && render::display_available()),
       ctx_(context_desc(opt, windowed_)),
-      cache_(ctx_, opt.no_pipeline_cache ? "" : render::PipelineCache::default_folder()) {
+      cache_(ctx_, opt.no_pipeline_cache ? "" : render::PipelineCache::default_folder()),
+      jobs_(scheduler_config(opt)) {
   const auto t_pipelines = Clock::now();
   render::RendererDesc rd{opt.width, opt.height};
   rd.frames_in_flight = opt.frames_in_flight;

@@ -31,6 +31,7 @@
 #include "halogen/render/host_image.h"
 #include "halogen/render/image_compare.h"
 #include "halogen/render/pipeline_cache.h"
+#include "halogen/render/scene_description.h"
 #include "halogen/render/vk_check.h"
 #include "halogen/sandbox/autopilot.h"
 #include "halogen/sandbox/game.h"
@@ -62,6 +63,10 @@ struct CheckSettings {
   uint32_t height = 180;
   halogen::render::ImageThresholds thresholds;
   std::string why;
+  // A scene file (relative to DIR) whose "post" post-processes the marker frames, replacing the
+  // level's (the simulation, and so the state hashes, are unaffected): a goldens folder of the
+  // same replay seen through a graded look, grain included (tests/replays/stress_graded).
+  std::string post;
 };
 
 CheckSettings load_check_settings(const fs::path& dir) {
@@ -95,8 +100,12 @@ CheckSettings load_check_settings(const fs::path& dir) {
     } else if (key == "why") {
       if (!value.is_string()) fail("why: expected a string");
       s.why = value.get<std::string>();
+    } else if (key == "post") {
+      if (!value.is_string() || value.get<std::string>().empty()) fail("post: expected a scene file's path");
+      s.post = (dir / value.get<std::string>()).string();
+      if (!fs::exists(s.post)) fail("post: '" + s.post + "' does not exist");
     } else {
-      fail(key + ": unknown key (width, height, thresholds, why)");
+      fail(key + ": unknown key (width, height, thresholds, why, post)");
     }
   }
   return s;
@@ -160,6 +169,7 @@ RunResult run(const std::string& replay_path, const CheckSettings& settings, con
   halogen::jobs::JobScheduler jobs(jc);
   result.workers = jobs.worker_count();
   halogen::sandbox::Game game(std::move(level), jobs, replay.tick_seconds);
+  if (!settings.post.empty()) game.post_override() = halogen::render::load_scene_file(settings.post).post;
   halogen::render::FrameDescription frame;
   const auto start = Clock::now();
   // A marker's frame is submitted and the simulation goes on while the device renders it; its

@@ -21,6 +21,20 @@ foreach(replay ${replays})
   set_tests_properties(Replay.${name}.Determinism PROPERTIES LABELS replay)
 endforeach()
 
+# The stress replay's frames through a graded look with strong film grain and motion blur
+# (stress_graded/checks.json names its post file; issue 23): the grain, seeded by the frame
+# index, matches goldens recorded in another process, and is byte-identical across the
+# determinism matrix. Label `post` too.
+add_test(NAME Replay.stress_graded
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../sandbox/expect_success.sh "^passed$" ${tool} check
+                 ${CMAKE_CURRENT_SOURCE_DIR}/stress.hreplay --goldens ${CMAKE_CURRENT_SOURCE_DIR}/stress_graded
+                 --report ${CMAKE_BINARY_DIR}/test-output/replays/stress_graded)
+set_tests_properties(Replay.stress_graded PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS "replay;post")
+add_test(NAME Replay.stress_graded.Determinism
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/determinism.sh ${tool} ${CMAKE_CURRENT_SOURCE_DIR}/stress.hreplay
+                 ${CMAKE_CURRENT_SOURCE_DIR}/stress_graded ${CMAKE_BINARY_DIR}/test-output/replays/stress_graded-determinism)
+set_tests_properties(Replay.stress_graded.Determinism PROPERTIES LABELS "replay;post")
+
 # The check can fail: a golden with a red block painted in is caught, with its report.
 add_test(NAME Replay.AWrongGoldenFailsTheCheckWithAReport
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/catches_a_wrong_golden.sh ${tool} ${CMAKE_CURRENT_SOURCE_DIR}/stress.hreplay

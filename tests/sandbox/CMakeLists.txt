@@ -81,6 +81,15 @@ add_test(NAME Sandbox.IndustrialLevelGradedByItsPostFileMatchesGolden
                  --height 180 --scene ${level} --post ${PROJECT_SOURCE_DIR}/assets/levels/industrial.post.json)
 set_tests_properties(Sandbox.IndustrialLevelGradedByItsPostFileMatchesGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS "golden;post" RESOURCE_LOCK sandbox_golden_outputs)
+# Film grain reproduces bit for bit in separate processes (issue 23): the level graded by its
+# post file, every frame written, with 1 worker / LP_NUM_THREADS=1 / 1 frame in flight against 3
+# workers / LP_NUM_THREADS=3 / 2 frames in flight, and differing from the same run without grain.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Sandbox.FilmGrainReproducesAcrossProcessesWorkerCountsAndLavapipeThreads
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/grain_reproduces.py ${sandbox} ${level}
+                 ${PROJECT_SOURCE_DIR}/assets/levels/industrial.post.json ${CMAKE_BINARY_DIR}/test-output/sandbox-grain)
+set_tests_properties(Sandbox.FilmGrainReproducesAcrossProcessesWorkerCountsAndLavapipeThreads PROPERTIES
+                     ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS "sandbox;post")
 # The same frames in a real window under Xvfb (overlay off so the image is comparable), resized
 # up and back on the way: the window's last image must match the headless golden; the window
 # then closes cleanly. A second run
@@ -142,7 +151,6 @@ set_tests_properties(Sandbox.LoopedDemoSoakLeaksNothing PROPERTIES LABELS "sandb
 
 # README's headless outputs: frame.json, stats.json, summary.json and frame.png of a run on the
 # helmet room, checked against each other and against the scene file (headless_outputs.py).
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Sandbox.HeadlessOutputsDescribeTheFrameTheRunRendered
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/headless_outputs.py ${sandbox}
                  ${PROJECT_SOURCE_DIR}/assets/scenes/helmet_room.json ${CMAKE_BINARY_DIR}/test-output/sandbox-outputs)
