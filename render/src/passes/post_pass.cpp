@@ -24,9 +24,19 @@ glm::uvec2 bloom_size(uint32_t w, uint32_t h, uint32_t level) {
   return {std::max(1u, w >> (level + 1)), std::max(1u, h >> (level + 1))};
 }
 
-uint32_t post_key(const PostProcess& p, bool blur, bool dof, bool external) {
+uint32_t post_key(const PostProcess& p, bool blur, bool dof, bool dof_near, bool external) {
   return uint32_t(p.tone) | (p.bloom.enabled ? 4u : 0u) | (p.color.enabled ? 8u : 0u) | (p.grain.enabled ? 16u : 0u) |
-         (blur ? 32u : 0u) | (dof ? 64u : 0u) | (p.lens.enabled ? 128u : 0u) | (external ? 256u : 0u);
+         (blur ? 32u : 0u) | (dof ? 64u : 0u) | (p.lens.enabled ? 128u : 0u) | (external ? 256u : 0u) |
+         (dof_near ? 512u : 0u);
+}
+
+ImageDesc tile_desc(uint32_t w, uint32_t h, uint32_t tile) {
+  ImageDesc d;
+  d.width = (w + tile - 1) / tile;
+  d.height = (h + tile - 1) / tile;
+  d.format = VK_FORMAT_R16G16_SFLOAT;
+  d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+  return d;
 }
 
 // Whether depth of field's in-focus band leaves part of the frame's visible depth out: the
@@ -64,8 +74,10 @@ void to_sampled(const Context& ctx, std::initializer_list<const Image*> images) 
 }  // namespace
 
 PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
-  constexpr uint32_t kSets = 2 * kMaxBloomLevels + kMaxFramesInFlight + 2;
-  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxBloomLevels + 6 * kMaxFramesInFlight + 2};
+  // Sets: the bloom's down and up sources, one post set per slot (7 images), the neighbour
+  // tiles', the motion blur's (2), the blurred image's, and the DoF gather's, tiles' and dilated tiles'.
+  constexpr uint32_t kSets = 2 * kMaxBloomLevels + kMaxFramesInFlight + 6;
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxBloomLevels + 7 * kMaxFramesInFlight + 7};
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pi.maxSets = kSets;
   pi.poolSizeCount = 1;
@@ -81,8 +93,11 @@ PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
                                             {HALOGEN_BINDING_POST_BLOOM, kSampler, 1, kFrag, nullptr},
                                             {HALOGEN_BINDING_POST_LUT_NEAR, kSampler, 1, kFrag, nullptr},
                                             {HALOGEN_BINDING_POST_LUT_FAR, kSampler, 1, kFrag, nullptr},
-                                            {HALOGEN_BINDING_POST_MOTION_TILES, kSampler, 1, kFrag, nullptr},
-                                            {HALOGEN_BINDING_POST_DOF, kSampler, 1, kFrag, nullptr}});
+                                            {HALOGEN_BINDING_POST_BLURRED, kSampler, 1, kFrag, nullptr},
+                                            {HALOGEN_BINDING_POST_DOF, kSampler, 1, kFrag, nullptr},
+                                            {HALOGEN_BINDING_POST_DOF_NEAR, kSampler, 1, kFrag, nullptr}});
+  motion_blur_set_layout_ = make_set_layout(core.ctx, {{HALOGEN_BINDING_MOTION_BLUR_SOURCE, kSampler, 1, kFrag, nullptr},
+                                                       {HALOGEN_BINDING_MOTION_BLUR_TILES, kSampler, 1, kFrag, nullptr}});
   bloom_layout_ = make_set_layout(core.ctx, {{HALOGEN_BINDING_BLOOM_SOURCE, kSampler, 1, kFrag, nullptr}});
   post_pipeline_layout_ = make_pipeline_layout(core.ctx, {core.frame_layout, core.gbuffer_layout, post_layout_},
                                                sizeof(shader::PostData));
@@ -93,6 +108,10 @@ PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
   static_assert(sizeof(shader::DofData) == sizeof(shader::BloomData));  // the gather uses the bloom's layout
   dof_prepare_layout_ = make_pipeline_layout(core.ctx, {core.frame_layout, core.gbuffer_layout, bloom_layout_},
                                              sizeof(shader::DofData));
+  dof_gather_layout_ =
+      make_pipeline_layout(core.ctx, {core.frame_layout, bloom_layout_, bloom_layout_}, sizeof(shader::DofData));
+  motion_blur_layout_ = make_pipeline_layout(core.ctx, {core.frame_layout, core.gbuffer_layout, motion_blur_set_layout_},
+                                             sizeof(shader::MotionBlurData));
 
   auto allocate = [&](VkDescriptorSetLayout layout) {
     VkDescriptorSetAllocateInfo a{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -109,6 +128,10 @@ PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
   }
   neighbors_set_ = allocate(bloom_layout_);
   dof_gather_set_ = allocate(bloom_layout_);
+  motion_blur_set_ = allocate(motion_blur_set_layout_);
+  blurred_set_ = allocate(bloom_layout_);
+  dof_tiles_set_ = allocate(bloom_layout_);
+  dof_dilated_set_ = allocate(bloom_layout_);
   core.for_each_slot([&] {
     slots_->set = allocate(post_layout_);
     make_luts(*slots_, kMinLutSize);  // every binding valid before the first frame asks for a size
@@ -138,11 +161,12 @@ void PostPass::write_slot_set(Slot& slot) {
     core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_BLOOM, t, linear_sampler_, bloom_[0].view(), read);
   core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_LUT_NEAR, t, linear_sampler_, slot.near_lut.view(), read);
   core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_LUT_FAR, t, linear_sampler_, slot.far_lut.view(), read);
-  if (motion_neighbors_)
-    core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_MOTION_TILES, t, core_.point_sampler,
-                                 motion_neighbors_.view(), read);
+  if (blurred_)
+    core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_BLURRED, t, core_.point_sampler, blurred_.view(), read);
   if (dof_blur_)
     core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_DOF, t, linear_sampler_, dof_blur_.view(), read);
+  if (dof_near_)
+    core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_DOF_NEAR, t, linear_sampler_, dof_near_.view(), read);
 }
 
 void PostPass::create_targets(uint32_t w, uint32_t h) {
@@ -155,18 +179,22 @@ void PostPass::create_targets(uint32_t w, uint32_t h) {
     d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
     bloom_[i] = Image(core_.ctx, d);
   }
-  ImageDesc td;
-  td.width = (w + encoding::kMotionTile - 1) / encoding::kMotionTile;
-  td.height = (h + encoding::kMotionTile - 1) / encoding::kMotionTile;
-  td.format = VK_FORMAT_R16G16_SFLOAT;
-  td.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+  const ImageDesc td = tile_desc(w, h, encoding::kMotionTile);
   motion_tiles_ = Image(core_.ctx, td);
   motion_neighbors_ = Image(core_.ctx, td);
-  ImageDesc hd = bloom_[0].desc();  // half size, RGBA16F, attachment and sampled
+  ImageDesc fd = bloom_[0].desc();  // RGBA16F, attachment and sampled
+  fd.width = w;
+  fd.height = h;
+  blurred_ = Image(core_.ctx, fd);
+  ImageDesc hd = bloom_[0].desc();  // half size
   dof_half_ = Image(core_.ctx, hd);
   dof_blur_ = Image(core_.ctx, hd);
+  dof_near_ = Image(core_.ctx, hd);
+  const ImageDesc dd = tile_desc(hd.width, hd.height, encoding::kDofTile);
+  dof_tiles_ = Image(core_.ctx, dd);
+  dof_dilated_ = Image(core_.ctx, dd);
   to_sampled(core_.ctx, {&bloom_[0], &bloom_[1], &bloom_[2], &bloom_[3], &bloom_[4], &bloom_[5], &motion_tiles_,
-                         &motion_neighbors_, &dof_half_, &dof_blur_});
+                         &motion_neighbors_, &blurred_, &dof_half_, &dof_blur_, &dof_near_, &dof_tiles_, &dof_dilated_});
   static_assert(kMaxBloomLevels == 6);
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   constexpr VkImageLayout read = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
@@ -180,16 +208,33 @@ void PostPass::create_targets(uint32_t w, uint32_t h) {
   core_.write_image_descriptor(neighbors_set_, HALOGEN_BINDING_BLOOM_SOURCE, t, core_.point_sampler,
                                motion_tiles_.view(), read);
   core_.write_image_descriptor(dof_gather_set_, HALOGEN_BINDING_BLOOM_SOURCE, t, linear_sampler_, dof_half_.view(), read);
+  core_.write_image_descriptor(motion_blur_set_, HALOGEN_BINDING_MOTION_BLUR_SOURCE, t, core_.point_sampler,
+                               core_.gbuffer[0].view(), read);
+  core_.write_image_descriptor(motion_blur_set_, HALOGEN_BINDING_MOTION_BLUR_TILES, t, core_.point_sampler,
+                               motion_neighbors_.view(), read);
+  core_.write_image_descriptor(blurred_set_, HALOGEN_BINDING_BLOOM_SOURCE, t, linear_sampler_, blurred_.view(), read);
+  core_.write_image_descriptor(dof_tiles_set_, HALOGEN_BINDING_BLOOM_SOURCE, t, core_.point_sampler, dof_tiles_.view(),
+                               read);
+  core_.write_image_descriptor(dof_dilated_set_, HALOGEN_BINDING_BLOOM_SOURCE, t, core_.point_sampler,
+                               dof_dilated_.view(), read);
   core_.for_each_slot([&] { write_slot_set(*slots_); });
 }
 
 void PostPass::prepare(const FrameDescription& frame, const RendererSettings& settings) {
   const PostProcess& p = frame.post;
   validate_post(p, "frame description");
+  if (settings.motion_blur_samples < 1 || settings.motion_blur_samples > 64)
+    throw Error("renderer settings: motion_blur_samples is " + std::to_string(settings.motion_blur_samples) +
+                ", expected 1..64");
+  if (settings.dof_taps < 1 || settings.dof_taps > 128)
+    throw Error("renderer settings: dof_taps is " + std::to_string(settings.dof_taps) + ", expected 1..128");
+  motion_samples_ = settings.motion_blur_samples;
+  dof_taps_ = settings.dof_taps;
   const bool final_image = settings.view == GBufferView::final_image;
   blur_ = final_image && p.motion_blur.enabled && frame_moves(frame);
   // Motion blur with nothing moving changes no pixel: without another effect the output pass draws.
   dof_ = final_image && p.dof.enabled && dof_blurs(frame);
+  near_field_ = dof_ && settings.dof_near_field;
   // Motion blur with nothing moving, or depth of field with everything in focus, changes no
   // pixel: without another effect the output pass draws.
   const bool others = p.exposure != 1.0f || p.tone != ToneCurve::clamp || p.bloom.enabled || p.color.enabled ||
@@ -197,7 +242,7 @@ void PostPass::prepare(const FrameDescription& frame, const RendererSettings& se
   active_ = final_image && (others || blur_ || dof_);
   core_.frame.post_writes_display = active_;
   if (!active_) return;
-  key_ = post_key(p, blur_, dof_, !core_.frame.offscreen);
+  key_ = post_key(p, blur_, dof_, near_field_, !core_.frame.offscreen);
   if (!p.color.enabled) return;
   const ColorCorrection& c = p.color;
   const std::size_t texels = std::size_t(c.lut_size) * c.lut_size * c.lut_size;
@@ -221,8 +266,8 @@ VkPipeline PostPass::post_pipeline(bool external) {
   d.fragment_shader = "post.frag";
   d.color_formats = {external ? core_.desc.external_format : kOutputFormat};
   d.cull = VK_CULL_MODE_NONE;
-  d.specialization = {0u,           key_ & 3u,          (key_ >> 2) & 1u, (key_ >> 3) & 1u,
-                      (key_ >> 4) & 1u, (key_ >> 5) & 1u, (key_ >> 6) & 1u, (key_ >> 7) & 1u};
+  d.specialization = {0u,           key_ & 3u,          (key_ >> 2) & 1u, (key_ >> 3) & 1u, (key_ >> 4) & 1u,
+                      (key_ >> 5) & 1u, (key_ >> 6) & 1u, (key_ >> 7) & 1u, (key_ >> 9) & 1u};
   pso = core_.make_pipeline(d);
   return pso;
 }
@@ -277,34 +322,61 @@ void PostPass::add(PassContext& pc) {
                                  1, &copy);
         });
   }
+  // An image of this pass module's, sampled between frames.
+  auto kept = [&](const char* label, const Image& image) {
+    const ResourceId id = pc.graph.import_image(label, image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
+    pc.graph.keep(id, use::sampled);
+    return id;
+  };
+  // What the passes after the motion blur read as the frame's light: RT0, or its blurred image.
+  ResourceId source = f.gbuffer[0];
   ResourceId tiles = 0, neighbors = 0;
   if (blur_) {
-    tiles = pc.graph.import_image("motion tiles", motion_tiles_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
-    neighbors =
-        pc.graph.import_image("motion neighbours", motion_neighbors_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
-    pc.graph.keep(tiles, use::sampled);
-    pc.graph.keep(neighbors, use::sampled);
+    tiles = kept("motion tiles", motion_tiles_);
+    neighbors = kept("motion neighbours", motion_neighbors_);
+    const ResourceId blurred = kept("motion blurred", blurred_);
     pc.graph.add_pass(
         "motion_tiles", [&](PassBuilder& b) { b.use(f.gbuffer[2], use::sampled).use(tiles, use::color_write); },
         [this](VkCommandBuffer cmd) { record_motion(cmd, false); });
     pc.graph.add_pass(
         "motion_neighbors", [&](PassBuilder& b) { b.use(tiles, use::sampled).use(neighbors, use::color_write); },
         [this](VkCommandBuffer cmd) { record_motion(cmd, true); });
+    pc.graph.add_pass(
+        "motion_blur",
+        [&](PassBuilder& b) {
+          // The lighting set names every G-buffer target and depth: all in their sampled layouts.
+          for (ResourceId rt : f.gbuffer) b.use(rt, use::sampled);
+          b.use(f.depth, use::depth_sampled).use(neighbors, use::sampled).use(blurred, use::color_write);
+        },
+        [this](VkCommandBuffer cmd) { record_motion_blur(cmd); });
+    source = blurred;
   }
-  ResourceId dof_half = 0, dof_blur = 0;
+  ResourceId dof_half = 0, dof_blur = 0, dof_near = 0;
   if (dof_) {
-    dof_half = pc.graph.import_image("dof half", dof_half_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
-    dof_blur = pc.graph.import_image("dof blur", dof_blur_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
-    pc.graph.keep(dof_half, use::sampled);
-    pc.graph.keep(dof_blur, use::sampled);
+    dof_half = kept("dof half", dof_half_);
+    dof_blur = kept("dof blur", dof_blur_);
+    dof_near = kept("dof near", dof_near_);
     pc.graph.add_pass(
         "dof_prepare",
-        [&](PassBuilder& b) {
-          b.use(f.gbuffer[0], use::sampled).use(f.depth, use::depth_sampled).use(dof_half, use::color_write);
-        },
+        [&](PassBuilder& b) { b.use(source, use::sampled).use(f.depth, use::depth_sampled).use(dof_half, use::color_write); },
         [this](VkCommandBuffer cmd) { record_dof(cmd, false); });
+    ResourceId dilated = 0;
+    if (near_field_) {
+      const ResourceId near_tiles = kept("dof near tiles", dof_tiles_);
+      dilated = kept("dof near dilated", dof_dilated_);
+      pc.graph.add_pass(
+          "dof_near_tiles", [&](PassBuilder& b) { b.use(dof_half, use::sampled).use(near_tiles, use::color_write); },
+          [this](VkCommandBuffer cmd) { record_dof_tiles(cmd, false); });
+      pc.graph.add_pass(
+          "dof_near_dilate", [&](PassBuilder& b) { b.use(near_tiles, use::sampled).use(dilated, use::color_write); },
+          [this](VkCommandBuffer cmd) { record_dof_tiles(cmd, true); });
+    }
     pc.graph.add_pass(
-        "dof_gather", [&](PassBuilder& b) { b.use(dof_half, use::sampled).use(dof_blur, use::color_write); },
+        "dof_gather",
+        [&](PassBuilder& b) {
+          b.use(dof_half, use::sampled).use(dof_blur, use::color_write).use(dof_near, use::color_write);
+          if (dilated) b.use(dilated, use::sampled);
+        },
         [this](VkCommandBuffer cmd) { record_dof(cmd, true); });
   }
   std::array<ResourceId, kMaxBloomLevels> level{};
@@ -314,12 +386,14 @@ void PostPass::add(PassContext& pc) {
     pc.graph.keep(level[i], use::sampled);
   }
   for (uint32_t i = 0; i < levels; ++i) {
-    const ResourceId source = i == 0 ? f.gbuffer[0] : level[i - 1];
+    const ResourceId from = i == 0 ? source : level[i - 1];
     const glm::uvec2 s = i == 0 ? glm::uvec2(f.w, f.h) : bloom_size(f.w, f.h, i - 1);
     pc.graph.add_pass(
         "bloom_down_" + std::to_string(i + 1),
-        [&](PassBuilder& b) { b.use(source, use::sampled).use(level[i], use::color_write); },
-        [this, i, s](VkCommandBuffer cmd) { record_bloom(cmd, i, down_sets_[i], glm::vec2(s), i == 0 ? 0 : 1); });
+        [&](PassBuilder& b) { b.use(from, use::sampled).use(level[i], use::color_write); },
+        [this, i, s](VkCommandBuffer cmd) {
+          record_bloom(cmd, i, i == 0 ? frame_source_set() : down_sets_[i], glm::vec2(s), i == 0 ? 0 : 1);
+        });
   }
   for (uint32_t i = levels; i-- > 1;) {  // level i into level i - 1
     const glm::uvec2 s = bloom_size(f.w, f.h, i);
@@ -338,8 +412,8 @@ void PostPass::add(PassContext& pc) {
         for (ResourceId rt : f.gbuffer) b.use(rt, use::sampled);
         b.use(f.depth, use::depth_sampled);
         if (grade) b.use(near_lut, use::sampled).use(far_lut, use::sampled);
-        if (blur_) b.use(neighbors, use::sampled);
-        if (dof_) b.use(dof_blur, use::sampled);
+        if (blur_) b.use(source, use::sampled);
+        if (dof_) b.use(dof_blur, use::sampled).use(dof_near, use::sampled);
         if (bloom) b.use(level[0], use::sampled);
         b.use(f.display, use::color_write);
         b.side_effects();
@@ -407,26 +481,81 @@ void PostPass::record_motion(VkCommandBuffer cmd, bool neighbors) {
   vkCmdEndRendering(cmd);
 }
 
+void PostPass::record_motion_blur(VkCommandBuffer cmd) {
+  const FrameState& f = core_.frame;
+  const VkPipeline pso =
+      fullscreen_pipeline(motion_blur_pipeline_, motion_blur_layout_, "post_motion_blur.frag", kBloomFormat);
+  begin_target(cmd, blurred_.view(), f.w, f.h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
+  VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), motion_blur_set_};
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, motion_blur_layout_, 0, 3, sets, 0, nullptr);
+  const PostProcess& p = f.desc->post;
+  shader::MotionBlurData data{};
+  data.params = glm::vec4(p.motion_blur.shutter, p.motion_blur.threshold_px, float(motion_samples_), 0.0f);
+  data.frame = glm::uvec4(uint32_t(p.frame_index & 0xFFFFFFFFu), 0u, 0u, 0u);
+  vkCmdPushConstants(cmd, motion_blur_layout_, kVertexFragment, 0, sizeof data, &data);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdEndRendering(cmd);
+}
+
+void PostPass::record_dof_tiles(VkCommandBuffer cmd, bool dilate) {
+  const VkPipeline pso = fullscreen_pipeline(dilate ? dof_dilate_pipeline_ : dof_tiles_pipeline_, bloom_pipeline_layout_,
+                                             dilate ? "post_dof_dilate.frag" : "post_dof_tiles.frag",
+                                             VK_FORMAT_R16G16_SFLOAT);
+  const Image& target = dilate ? dof_dilated_ : dof_tiles_;
+  begin_target(cmd, target.view(), target.desc().width, target.desc().height, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
+  VkDescriptorSet sets[] = {core_.frame_set(), dilate ? dof_tiles_set_ : dof_gather_set_};
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bloom_pipeline_layout_, 0, 2, sets, 0, nullptr);
+  shader::BloomData data{};
+  vkCmdPushConstants(cmd, bloom_pipeline_layout_, kVertexFragment, 0, sizeof data, &data);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdEndRendering(cmd);
+}
+
+VkPipeline PostPass::dof_gather_pipeline() {
+  OwnedPipeline& pso = dof_gather_pipelines_[near_field_ ? 1 : 0];
+  if (pso) return pso;
+  GraphicsPipelineDesc d;
+  d.layout = dof_gather_layout_;
+  d.vertex_shader = "fullscreen.vert";
+  d.fragment_shader = "post_dof_gather.frag";
+  d.color_formats = {kBloomFormat, kBloomFormat};  // the blur, the near field
+  d.cull = VK_CULL_MODE_NONE;
+  d.specialization = {0u, near_field_ ? 1u : 0u};
+  pso = core_.make_pipeline(d);
+  return pso;
+}
+
 void PostPass::record_dof(VkCommandBuffer cmd, bool gather) {
   const FrameState& f = core_.frame;
   const DepthOfField& d = f.desc->post.dof;
-  const VkPipelineLayout layout = gather ? bloom_pipeline_layout_.get() : dof_prepare_layout_.get();
-  const VkPipeline pso = fullscreen_pipeline(gather ? dof_gather_pipeline_ : dof_prepare_pipeline_, layout,
-                                             gather ? "post_dof_gather.frag" : "post_dof_prepare.frag", kBloomFormat);
-  const Image& target = gather ? dof_blur_ : dof_half_;
-  const uint32_t w = target.desc().width, h = target.desc().height;
-  begin_target(cmd, target.view(), w, h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
+  const VkPipelineLayout layout = gather ? dof_gather_layout_.get() : dof_prepare_layout_.get();
+  const uint32_t w = dof_half_.desc().width, h = dof_half_.desc().height;
   if (gather) {
-    VkDescriptorSet sets[] = {core_.frame_set(), dof_gather_set_};
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 2, sets, 0, nullptr);
+    const std::array<VkRenderingAttachmentInfo, 2> a = {color_attachment(dof_blur_.view(), VK_ATTACHMENT_LOAD_OP_DONT_CARE, {}),
+                                                        color_attachment(dof_near_.view(), VK_ATTACHMENT_LOAD_OP_DONT_CARE, {})};
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {w, h}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = uint32_t(a.size());
+    ri.pColorAttachments = a.data();
+    vkCmdBeginRendering(cmd, &ri);
+    set_viewport(cmd, w, h);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, dof_gather_pipeline());
+    // Without the near field the tiles are not made; the set only has to be valid.
+    VkDescriptorSet sets[] = {core_.frame_set(), dof_gather_set_, dof_dilated_set_};
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 3, sets, 0, nullptr);
   } else {
-    VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), down_sets_[0]};  // down_sets_[0]: RT0, bilinear
+    begin_target(cmd, dof_half_.view(), w, h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                      fullscreen_pipeline(dof_prepare_pipeline_, layout, "post_dof_prepare.frag", kBloomFormat));
+    VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), frame_source_set()};  // bilinear
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 3, sets, 0, nullptr);
   }
   shader::DofData data{};
   data.focus = glm::vec4(d.focus_distance, d.focus_range, d.transition, d.max_radius_px);
-  data.params = glm::vec4(f.desc->view.zfar, 1.0f / float(w), 1.0f / float(h), 0.0f);
+  data.params = glm::vec4(f.desc->view.zfar, 1.0f / float(w), 1.0f / float(h), float(dof_taps_));
   vkCmdPushConstants(cmd, layout, kVertexFragment, 0, sizeof data, &data);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);
@@ -450,7 +579,6 @@ void PostPass::record_post(VkCommandBuffer cmd) {
   data.tone = glm::vec4(p.exposure, p.white, p.bloom.intensity / float(std::max(1u, p.bloom.levels)), p.grain.intensity);
   data.color = glm::vec4(p.color.near_depth, p.color.far_depth, float(p.color.lut_size), 0.0f);
   data.frame = glm::uvec4(uint32_t(p.frame_index & 0xFFFFFFFFu), 0u, 0u, 0u);
-  data.motion = glm::vec4(p.motion_blur.shutter, p.motion_blur.threshold_px, 0.0f, 0.0f);
   data.dof = glm::vec4(p.dof.focus_distance, p.dof.focus_range, p.dof.transition, p.dof.max_radius_px);
   data.view = glm::vec4(f.desc->view.zfar, p.lens.halo_intensity, p.lens.halo_radius, 0.0f);
   data.lens = glm::vec4(p.lens.intensity / float(std::max(1u, p.bloom.levels)), float(p.lens.ghosts), p.lens.ghost_spacing,

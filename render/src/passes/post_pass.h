@@ -2,15 +2,20 @@
 // lighting and the display, from FrameDescription::post. In graph order:
 //   motion_tiles      motion blur: per 16x16 tile the longest motion in RT2 (McGuire's TileMax)
 //   motion_neighbors  per tile the longest of its 3x3 tiles' (NeighborMax)
-//   dof_prepare       depth of field: RT0 at half size with each pixel's circle of confusion
-//   dof_gather        the half-size image blurred by those circles (a 24-tap gather)
+//   motion_blur       RT0 blurred along those (the reconstruction) into an RGBA16F image that
+//                     every pass below reads instead of RT0 (the bloom of a moving light streaks)
+//   dof_prepare       depth of field: the frame at half size with each pixel's circle of confusion
+//   dof_near_tiles    per 16x16 tile the largest near CoC (RendererSettings::dof_near_field)
+//   dof_near_dilate   per tile the largest of those that reach it
+//   dof_gather        the half-size image blurred by those circles, and its near field spread
+//                     over what is behind it (RendererSettings::dof_taps taps each)
 //   post_lut          the frame's colour-correction LUTs (baked on the CPU by a job) copied
 //                     from the slot's staging buffer into the slot's two 3D images
-//   bloom_down_1..N   RT0 above the threshold into half size, then each level into half of it
+//   bloom_down_1..N   the frame above the threshold into half size, then each level into half of it
 //   bloom_up_N-1..1   each level's tent-filtered up-sample added onto the level above
-//   post              motion blur where a tile's neighbourhood moves, exposure, bloom, tone
-//                     curve, the LUTs blended by depth, grain: RT0 to the display image (the
-//                     output pass then has no work)
+//   post              the depth of field's blend, exposure, bloom, tone curve, the LUTs blended
+//                     by depth, grain: the frame to the display image (the output pass then has
+//                     no work)
 // Depth of field's are recorded only when its in-focus band leaves part of the visible depth out.
 // Motion blur's passes are recorded only when something in the frame moves (a camera, a draw's
 // matrix, a skinned vertex differs from last frame's): a still frame is the frame without it.
@@ -58,7 +63,12 @@ class PostPass : public PassModule {
   void record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSet source, glm::vec2 source_size, int kind);
   void record_post(VkCommandBuffer cmd);
   void record_motion(VkCommandBuffer cmd, bool neighbors);
+  void record_motion_blur(VkCommandBuffer cmd);
+  VkPipeline dof_gather_pipeline();  // with or without the near field, as this frame asks
   void record_dof(VkCommandBuffer cmd, bool gather);
+  void record_dof_tiles(VkCommandBuffer cmd, bool dilate);
+  // The sets that read the frame's HDR light bilinearly: RT0, or the motion blur's image.
+  VkDescriptorSet frame_source_set() const { return blur_ ? blurred_set_ : down_sets_[0]; }
 
   Core& core_;
   OwnedDescriptorPool pool_;
@@ -73,10 +83,22 @@ class PostPass : public PassModule {
   OwnedPipeline motion_tiles_pipeline_, motion_neighbors_pipeline_;
   Image motion_tiles_, motion_neighbors_;  // one texel per kMotionTile^2 pixels, RG16F half-velocities
   VkDescriptorSet neighbors_set_ = VK_NULL_HANDLE;  // the neighbour pass's source: motion_tiles_
+  OwnedDescriptorSetLayout motion_blur_set_layout_;  // set 2 of post_motion_blur.frag: RT0, the neighbour tiles
+  OwnedPipelineLayout motion_blur_layout_;
+  OwnedPipeline motion_blur_pipeline_;
+  Image blurred_;  // full size, RGBA16F: RT0 motion-blurred, stored as RT0 stores it
+  VkDescriptorSet motion_blur_set_ = VK_NULL_HANDLE;  // its sources
+  VkDescriptorSet blurred_set_ = VK_NULL_HANDLE;      // blurred_, bilinear: the passes after it
   OwnedPipelineLayout dof_prepare_layout_;  // the frame and lighting sets (depth), RT0 bilinear, DofData
-  OwnedPipeline dof_prepare_pipeline_, dof_gather_pipeline_;
-  Image dof_half_, dof_blur_;  // half size, RGBA16F: colour and signed CoC; blurred
+  OwnedPipeline dof_prepare_pipeline_;
+  std::array<OwnedPipeline, 2> dof_gather_pipelines_;  // without, with the near field
+  OwnedPipeline dof_tiles_pipeline_, dof_dilate_pipeline_;
+  OwnedPipelineLayout dof_gather_layout_;  // the frame set, the half-size image, the dilated tiles
+  Image dof_half_, dof_blur_, dof_near_;  // half size, RGBA16F: colour and signed CoC; blurred; near field
+  Image dof_tiles_, dof_dilated_;          // one texel per kDofTile^2 half-size pixels, R16G16F
   VkDescriptorSet dof_gather_set_ = VK_NULL_HANDLE;  // the gather's source: dof_half_
+  VkDescriptorSet dof_tiles_set_ = VK_NULL_HANDLE;   // the dilation's source: dof_tiles_
+  VkDescriptorSet dof_dilated_set_ = VK_NULL_HANDLE; // the gather's search radii: dof_dilated_
   std::array<Image, kMaxBloomLevels> bloom_;  // level i: (w, h) >> (i + 1), RGBA16F
   std::array<VkDescriptorSet, kMaxBloomLevels> down_sets_{};  // level i's source: RT0, or level i - 1
   std::array<VkDescriptorSet, kMaxBloomLevels> up_sets_{};    // level i's source: level i + 1
@@ -85,6 +107,8 @@ class PostPass : public PassModule {
   bool active_ = false;
   bool blur_ = false;  // motion blur on and something moves
   bool dof_ = false;   // depth of field on and its band leaves some visible depth out
+  bool near_field_ = false;  // and its near field spreads (RendererSettings::dof_near_field)
+  uint32_t motion_samples_ = 12, dof_taps_ = 24;  // RendererSettings'
 };
 
 }  // namespace halogen::render

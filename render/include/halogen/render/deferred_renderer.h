@@ -118,6 +118,14 @@ struct RendererSettings {
   // power of two in [256, 4096] (shadow_map_size_of). The reference mode takes at least
   // kReferenceShadowMapSize. The sun's cascade map stays 1024 (2x2 tiles of kCascadeSize).
   uint32_t shadow_map_size = 1024;
+  // Post-processing's quality knobs (the look is FrameDescription::post; docs/BENCHMARKS.md
+  // "Post-processing against references"): the motion blur's gather taps along a pixel's
+  // neighbourhood motion (1..64), the depth of field's golden-angle taps (1..128), and whether
+  // a blurred near field spreads over the in-focus pixels around it (a second gather bounded by
+  // the near CoC's dilated tile maximum). Out of range: render() throws naming the setting.
+  uint32_t motion_blur_samples = 12;
+  uint32_t dof_taps = 24;
+  bool dof_near_field = true;
   GBufferView view = GBufferView::final_image;
 };
 

@@ -39,10 +39,19 @@
 #define HALOGEN_BINDING_POST_BLOOM 1
 #define HALOGEN_BINDING_POST_LUT_NEAR 2
 #define HALOGEN_BINDING_POST_LUT_FAR 3
-#define HALOGEN_BINDING_POST_MOTION_TILES 4  // the motion blur's neighbourhood maximum per tile
-#define HALOGEN_BINDING_POST_DOF 5           // the depth of field's half-size blurred image
-// Set 2 of the depth of field's prepare pass (set 1: the lighting set, for depth): RT0, bilinear.
+#define HALOGEN_BINDING_POST_BLURRED 4  // the motion-blurred accumulation (as RT0 stores it, RGBA16F)
+#define HALOGEN_BINDING_POST_DOF 5      // the depth of field's half-size blurred image
+#define HALOGEN_BINDING_POST_DOF_NEAR 6 // its near field, premultiplied by its coverage
+// Set 2 of the depth of field's prepare pass (set 1: the lighting set, for depth): RT0 or the
+// motion-blurred accumulation, bilinear.
 #define HALOGEN_SET_DOF_SOURCE 2
+// Set 2 of the depth of field's gather: the near CoC's dilated tile maxima (binding
+// HALOGEN_BINDING_BLOOM_SOURCE; set 1 is the half-size image).
+#define HALOGEN_SET_DOF_TILES 2
+// Set 2 of the motion blur's gather (set 1: the lighting set, for RT2 and depth).
+#define HALOGEN_SET_MOTION_BLUR 2
+#define HALOGEN_BINDING_MOTION_BLUR_SOURCE 0  // RT0
+#define HALOGEN_BINDING_MOTION_BLUR_TILES 1   // the neighbourhood maximum per tile
 // Set 1 of the bloom passes: the image a level is made from.
 #define HALOGEN_SET_BLOOM 1
 #define HALOGEN_BINDING_BLOOM_SOURCE 0

@@ -88,7 +88,6 @@ HG_FN float grain_noise(uint px, uint py, uint frame) {
 // screen is cut into kMotionTile-pixel tiles; a pixel's blur is its motion over the shutter,
 // halved (the paper's half-velocity: the blur reaches this far on each side), at most one tile.
 HG_CONST int kMotionTile = 16;
-HG_CONST int kMotionSamples = 12;          // gather taps along the neighbourhood's largest motion
 HG_CONST float kMotionSoftDepth = 0.25f;   // metres: the soft depth compare's extent
 HG_FN vec2 blur_half_velocity(vec2 motion_uv, vec2 viewport, float shutter) {
   vec2 v = motion_uv * viewport * (0.5f * shutter);
@@ -118,7 +117,12 @@ HG_FN float dof_coc(float depth, float focus_distance, float focus_range, float 
 // How much of the blurred image a pixel of CoC radius `coc` shows: none below half a pixel,
 // all from 1.5 pixels.
 HG_FN float dof_blend(float coc) { return clamp(abs(coc) - 0.5f, 0.0f, 1.0f); }
-HG_CONST int kDofTaps = 24;  // the gather's golden-angle spiral
+// The near field's tiles (kDofTile half-size pixels, kMotionTile full-size ones, a side): per
+// tile the largest near CoC, then per tile the largest of those within reach of it (a tile
+// dx, dy tiles away is kMotionTile * (max(|dx|, |dy|) - 1) pixels away at least), out to
+// kDofTileReach tiles (32 pixels, DepthOfField::max_radius_px's top).
+HG_CONST int kDofTile = 8;
+HG_CONST int kDofTileReach = 2;
 
 #ifdef __cplusplus
 }  // namespace halogen::encoding

@@ -106,7 +106,7 @@ struct PostData {
   vec4 tone;   // x: exposure, y: white (reinhard), z: bloom intensity / levels, w: grain intensity
   vec4 color;  // x: near depth, y: far depth (view metres), z: LUT size, w: unused
   uvec4 frame; // x: the frame index's low 32 bits (the grain's seed)
-  vec4 motion; // x: shutter, y: threshold (pixels: tiles whose neighbourhood moves less are not blurred)
+  vec4 motion; // unused (the motion blur has its own pass: MotionBlurData)
   vec4 dof;    // x: focus distance, y: focus range, z: transition (view metres), w: max radius (pixels)
   vec4 view;   // x: the far plane's view depth (the background's depth of field), y: halo intensity, z: halo radius
   vec4 lens;   // x: ghost intensity / bloom levels, y: ghosts, z: ghost spacing, w: width / height
@@ -115,7 +115,13 @@ struct PostData {
 // Push constants of the depth of field's passes (post_dof_prepare.frag, post_dof_gather.frag).
 struct DofData {
   vec4 focus;   // as PostData::dof
-  vec4 params;  // x: the far plane's view depth, yz: 1 / the half-size image's size
+  vec4 params;  // x: the far plane's view depth, yz: 1 / the half-size image's size, w: taps (gather)
+};
+
+// Push constants of the motion blur's gather (post_motion_blur.frag).
+struct MotionBlurData {
+  vec4 params;  // x: shutter, y: threshold (pixels: tiles whose neighbourhood moves less are copied), z: taps
+  uvec4 frame;  // x: the frame index's low 32 bits (the taps' jitter)
 };
 
 // Push constants of a bloom pass (post_bloom_down.frag, post_bloom_up.frag) and of the motion
