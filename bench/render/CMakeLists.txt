@@ -11,7 +11,7 @@ target_link_libraries(decal_bench PRIVATE halogen::render halogen::sandbox bench
 # Benchmark: each setting is one measurement with its own FLIP; JSON rows of its own).
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-add_executable(error_bench error_bench.cpp)
+add_executable(error_bench error_bench.cpp error_post.cpp)
 target_link_libraries(error_bench PRIVATE halogen::render halogen::sandbox halogen::bake CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(error_bench PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 

@@ -18,8 +18,12 @@
 // wall, tick 240; the corridor walk at the hall door, tick 200), FlightHelmet (the smoke
 // frame), and a grid of 64 small point lights over a floor.
 //
+// Post-processing (error_post.cpp): the motion blur against many sub-frames averaged in time, the
+// depth of field against a brute-force scatter; --post-only runs only those, --no-post skips them.
+//
 // Run: build/bench/render/error_bench [--frames 5] [--sizes 1280x720,640x360] [--scenes a,b]
 //        [--out bench/render/results/error_bench.json] [--no-ground-truth] [--ground-truth-dir DIR]
+//        [--post-only | --no-post] [--subframes 64] [--post-images DIR]
 // Plot: python3 bench/render/plot_error.py bench/render/results/error_bench.json docs/images
 #include <algorithm>
 #include <chrono>
@@ -38,6 +42,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_common.h"
+#include "error_post.h"
 #include "halogen/bake/ground_truth.h"
 #include "halogen/bake/trace_scene.h"
 #include "halogen/render/cascades.h"
@@ -385,13 +390,22 @@ int main(int argc, char** argv) {
   app.add_option("--ground-truth-dir", ground_truth_dir,
                  "write each ground truth there as <scene>_<W>x<H>.exr/.png, with the default's and the reference's "
                  "frames and FLIP maps against it");
+  bool post_only = false, no_post = false;
+  bench::PostKnobOptions post;
+  app.add_flag("--post-only", post_only, "only the post-processing knobs (motion blur, depth of field)");
+  app.add_flag("--no-post", no_post, "skip the post-processing knobs");
+  app.add_option("--subframes", post.subframes, "the motion blur reference's sub-frames")->check(CLI::Range(2, 1024));
+  app.add_option("--post-images", post.image_dir, "write the post knobs' reference, default and off images here");
   CLI11_PARSE(app, argc, argv);
+  post.frames = frames;
   try {
     const auto sizes = bench::parse_sizes(sizes_arg, true);
     render::Context ctx(render::ContextDesc{});
     render::PipelineCache cache(ctx, render::PipelineCache::default_folder());
     std::vector<Scene> scenes;
-    auto wanted = [&](const std::string& name) { return scenes_arg.empty() || scenes_arg.find(name) != std::string::npos; };
+    auto wanted = [&](const std::string& name) {
+      return !post_only && (scenes_arg.empty() || scenes_arg.find(name) != std::string::npos);
+    };
     if (wanted("sandbox_courtyard")) scenes.push_back(sandbox_scene("sandbox_courtyard", "courtyard_fight.hreplay", 240));
     if (wanted("sandbox_hall")) scenes.push_back(sandbox_scene("sandbox_hall", "corridor_walk.hreplay", 200));
     if (wanted("flighthelmet")) scenes.push_back(helmet_scene());
@@ -400,9 +414,12 @@ int main(int argc, char** argv) {
 
     nlohmann::json rows = nlohmann::json::array();
     jobs::JobScheduler trace_jobs(jobs::SchedulerConfig{});
-    std::printf("%-18s %-9s %-27s %-9s %8s %8s %8s %7s %6s %4s %7s %8s %6s %4s\n", "scene", "size", "knob", "value", "gpu ms",
+    if (!post_only)
+      std::printf("%-18s %-9s %-27s %-9s %8s %8s %8s %7s %6s %4s %7s %8s %6s %4s\n", "scene", "size", "knob", "value", "gpu ms",
                 "wall ms", "FLIP", "p99", "PSNR", "max", "x floor", "GT FLIP", "PSNR", "max");
     for (const auto& [w, h] : sizes) {
+      if (!no_post) bench::run_post_knobs(ctx, cache, w, h, post, rows);
+      if (post_only) continue;
       const Floor floor = measure_floor(ctx, cache, w, h, frames);
       std::printf("floor %ux%u: clear %.2f ms, fill %.2f ns/px, one full-screen light %.2f ns/px\n", w, h, floor.clear_ms,
                   floor.fill_ms_per_px * 1e6, floor.shade_ms_per_px * 1e6);

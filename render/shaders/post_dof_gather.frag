@@ -41,8 +41,10 @@ vec4 near_field(int taps, float centre_coc) {
     vec3 tap = spiral(i, taps, search);
     vec4 s = texture(u_half, v_uv + tap.xy * u_dof.params.yz);
     if (s.a >= 0.0 || s.a > min(centre_coc, 0.0) + 1.0) continue;  // near, and not behind this pixel
+    // Its circle reaching this pixel, as much as the post pass shows that pixel blurred: a near
+    // pixel barely out of focus is drawn sharp and spreads nothing.
     float r = max(-s.a * 0.5, 0.5);
-    float w = clamp(r - tap.z + 1.0, 0.0, 1.0);
+    float w = clamp(r - tap.z + 0.5, 0.0, 1.0) * dof_blend(s.a);
     sum += w * s.rgb;
     weight += w;
     coverage += w * (search * search) / (r * r);
