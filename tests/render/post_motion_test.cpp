@@ -3,7 +3,8 @@
 // whose tile neighbourhood holds no motion above the threshold is untouched; the camera turning
 // blurs the world and not a gun held still (the weapon's own vectors), and a swinging gun blurs
 // while the still world does not. Depth of field: a band covering the visible depth records
-// nothing; pixels in focus are untouched while those far out of it blur.
+// nothing; pixels in focus are untouched while those far out of it blur; a blurred near object
+// spreads over the in-focus wall beside it (the near field), fading with the distance.
 #include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -279,6 +280,98 @@ TEST_F(PostDof, FocusOnTheNearBoxMatchesGolden) {
   Rig rig(context(), 320, 180);
   const testing::CompareReport r = testing::check_golden("post_dof", render(rig, rig.scene.frame, dof_on(3.5f, 2.0f)).output);
   EXPECT_TRUE(r.passed) << r.message;
+}
+
+// A white box 1 m from the eye before a dark wall 4 m away (the test's band keeps the wall in
+// focus and blurs the box by the full 8 pixels); without motion.
+struct NearBoxScene {
+  SceneAsset asset;
+  FrameDescription frame;
+  NearBoxScene() {
+    MaterialAsset dark, white;
+    dark.base_color = glm::vec4(0.1f, 0.1f, 0.1f, 1.0f);
+    white.base_color = glm::vec4(0.9f, 0.9f, 0.9f, 1.0f);
+    dark.metallic = white.metallic = 0.0f;
+    dark.roughness = white.roughness = 0.9f;
+    const uint32_t d = add_material(asset, dark), w = add_material(asset, white);
+    add_plane(asset, 20.0f, glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, -4.0f)), glm::radians(90.0f),
+                                        glm::vec3(1.0f, 0.0f, 0.0f)), d);
+    add_box(asset, glm::vec3(0.08f), glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, -1.0f)), w);
+    frame.view = make_view(glm::mat4(1.0f), 0.9f, float(kW) / float(kH), 0.1f, 100.0f);
+    append_asset_draws(asset, glm::mat4(1.0f), frame.opaque);
+    frame.ambient = glm::vec3(0.8f);
+  }
+};
+
+TEST_F(PostDof, ABlurredNearObjectSpreadsOverTheInFocusBackgroundBehindItsEdge) {
+  Rig rig(context(), kW, kH);
+  const NearBoxScene scene;
+  const auto gpu = rig.renderer.upload(scene.asset);
+  auto draw = [&](const PostProcess& post, bool near_field) {
+    rig.renderer.settings().dof_near_field = near_field;
+    FrameDescription f = scene.frame;
+    f.post = post;
+    Capture c;
+    c.output = c.depth = true;
+    FrameResult r = rig.renderer.finish(rig.renderer.submit(f, *gpu, c));
+    return Rendered{std::move(r.output), {}, std::move(r.depth), std::move(r.stats)};
+  };
+  PostProcess off;
+  off.tone = ToneCurve::reinhard;
+  PostProcess post = dof_on(4.0f, 1.0f);  // the wall in focus, the box 2.5 m before the band
+  post.dof.transition = 2.0f;             // so the box's circle is the full 8 pixels
+  const Rendered plain = draw(off, true), spread = draw(post, true), gathered = draw(post, false);
+  ASSERT_NE(spread.stats.pass("dof_near_dilate"), nullptr);
+  EXPECT_TRUE(spread.stats.pass("dof_near_dilate")->recorded);
+  EXPECT_EQ(gathered.stats.pass("dof_near_tiles"), nullptr);
+  // View depths: the box is nearer than 2 m, the wall 4 m away.
+  const glm::mat4 inv_proj = glm::inverse(scene.frame.view.proj);
+  std::vector<float> z(std::size_t(kW) * kH);
+  for (uint32_t y = 0; y < kH; ++y)
+    for (uint32_t x = 0; x < kW; ++x) {
+      const std::size_t p = std::size_t(y) * kW + x;
+      const glm::vec2 uv((float(x) + 0.5f) / float(kW), (float(y) + 0.5f) / float(kH));
+      z[p] = -encoding::view_position_from_depth(inv_proj, uv, encoding::world_depth_from_stored(plain.depth[p])).z;
+    }
+  double near_edge_gain = 0.0, outer_gain = 0.0;
+  std::size_t near_edge = 0, outer = 0, beyond = 0, box = 0;
+  for (int y = 0; y < int(kH); ++y)
+    for (int x = 0; x < int(kW); ++x) {
+      const std::size_t p = std::size_t(y) * kW + x;
+      if (z[p] < 2.0f) {
+        ++box;
+        continue;
+      }
+      // A wall pixel: in focus, so the gather by its own circle leaves it as it is.
+      ASSERT_EQ(max_difference(gathered.output, plain.output, p), 0) << "wall pixel " << p << " changed without the near field";
+      float d2 = 1e9f;
+      for (int qy = std::max(0, y - 14); qy <= std::min(int(kH) - 1, y + 14); ++qy)
+        for (int qx = std::max(0, x - 14); qx <= std::min(int(kW) - 1, x + 14); ++qx)
+          if (z[std::size_t(qy) * kW + qx] < 2.0f) d2 = std::min(d2, float((qx - x) * (qx - x) + (qy - y) * (qy - y)));
+      const float d = std::sqrt(d2);
+      const double gain = double(channel(spread.output, p, 1)) - double(channel(plain.output, p, 1));
+      if (d <= 3.0f) {
+        near_edge_gain += gain;
+        ++near_edge;
+      } else if (d >= 6.0f && d <= 9.0f) {
+        outer_gain += gain;
+        ++outer;
+      } else if (d > 13.0f) {
+        ++beyond;
+        ASSERT_EQ(max_difference(spread.output, plain.output, p), 0) << "wall pixel " << p << " beyond the box's circles changed";
+      }
+    }
+  ASSERT_GT(box, 20u);
+  ASSERT_GT(near_edge, 20u);
+  ASSERT_GT(outer, 20u);
+  EXPECT_GT(beyond, 1000u);
+  near_edge_gain /= double(near_edge);
+  outer_gain /= double(outer);
+  std::printf("box %zu px; wall brightened by %.1f/255 within 3 px of its edge, %.1f/255 6..9 px out; %zu px beyond 13 px "
+              "untouched\n", box, near_edge_gain, outer_gain, beyond);
+  EXPECT_GT(near_edge_gain, 20.0);              // the white box's blur covers the wall next to it
+  EXPECT_GT(near_edge_gain, 3.0 * outer_gain);  // fading with the distance from the edge
+  EXPECT_GT(outer_gain, 1.0);                   // and reaching out to the circle's 8 pixels
 }
 
 }  // namespace
