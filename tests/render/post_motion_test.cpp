@@ -4,7 +4,8 @@
 // blurs the world and not a gun held still (the weapon's own vectors), and a swinging gun blurs
 // while the still world does not. Depth of field: a band covering the visible depth records
 // nothing; pixels in focus are untouched while those far out of it blur; a blurred near object
-// spreads over the in-focus wall beside it (the near field), fading with the distance.
+// spreads over the in-focus wall beside it (the near field), fading with the distance. The
+// bloom of a moving glowing box is taken from the blurred image: it streaks.
 #include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -198,6 +199,62 @@ TEST_F(PostMotion, ASwingingGunBlursWithItsOwnVectorsWhileTheStillWorldStaysShar
   EXPECT_GT(gun_moving, 300u);  // the gun's own vectors put its tiles in motion
   EXPECT_GT(changed, 50u);
   EXPECT_GT(still, on.depth.size() / 4);
+}
+
+double linear_green(const HostImage& image, std::size_t p) { return encoding::srgb_decode(float(channel(image, p, 1)) / 255.0f); }
+
+// With a threshold of 0 the bloom is linear in its source, so what it adds to the moving frame
+// minus what it adds to the still one is the bloom of (blurred - unblurred): zero if the bloom
+// read RT0 (the frame before the blur), the streak's bloom when it reads the blurred image. The
+// reference precision and a low exposure keep every pixel below the display's clamp.
+TEST_F(PostMotion, TheBloomOfAMovingGlowingBoxIsTakenFromTheBlurredImage) {
+  Rig rig(context(), kW, kH, 2, GBufferPrecision::reference);
+  PostProcess bloom;
+  bloom.exposure = 0.15f;
+  bloom.bloom.enabled = true;
+  bloom.bloom.threshold = 0.0f;
+  bloom.bloom.knee = 0.0f;
+  bloom.bloom.levels = 2;
+  bloom.bloom.intensity = 2.0f;
+  PostProcess plain;
+  plain.exposure = bloom.exposure;
+  const FrameDescription still = rig.scene.frame;
+  FrameDescription moving = still;
+  DrawPart& box = moving.opaque.back();  // the glowing box, 1 m to the right since last frame
+  box.prev_world = glm::translate(glm::mat4(1.0f), glm::vec3(-1.0f, 0.0f, 0.0f)) * box.world;
+  const Rendered a = render(rig, moving, blur_on(bloom)), b = render(rig, moving, blur_on(plain));
+  const Rendered c = render(rig, still, bloom), d = render(rig, still, plain);
+  std::size_t streak = 0, saturated = 0;
+  double in_streak = 0.0, elsewhere = 0.0;
+  for (std::size_t p = 0; p < std::size_t(kW) * kH; ++p) {
+    for (const Rendered* r : {&a, &b, &c, &d}) saturated += channel(r->output, p, 1) == 255;
+    const double delta = std::abs((linear_green(a.output, p) - linear_green(b.output, p)) -
+                                  (linear_green(c.output, p) - linear_green(d.output, p)));
+    // The streak: where the blur changed the frame.
+    if (channel(b.output, p, 1) != channel(d.output, p, 1)) {
+      ++streak;
+      in_streak += delta;
+    } else {
+      elsewhere += delta;
+    }
+  }
+  ASSERT_EQ(saturated, 0u);
+  ASSERT_GT(streak, 50u);
+  in_streak /= double(streak);
+  elsewhere /= double(std::size_t(kW) * kH - streak);
+  std::printf("bloom of (blurred - unblurred): mean %.5f over the %zu streak pixels, %.5f elsewhere (linear)\n", in_streak,
+              streak, elsewhere);
+  // The streak's own bloom: 0.046 measured; with the bloom reading RT0 (tried by hand) the
+  // rounding of the four images leaves 0.0021 there, and nothing elsewhere.
+  EXPECT_GT(in_streak, 0.01);
+  EXPECT_GT(in_streak, 4.0 * elsewhere);
+  std::size_t blur_at = 0, bloom_at = 0;
+  for (std::size_t i = 0; i < a.stats.passes.size(); ++i) {
+    if (a.stats.passes[i].name == "motion_blur") blur_at = i + 1;
+    if (a.stats.passes[i].name == "bloom_down_1") bloom_at = i + 1;
+  }
+  EXPECT_GT(blur_at, 0u);
+  EXPECT_GT(bloom_at, blur_at);
 }
 
 TEST_F(PostMotion, CameraTurningPastAMovingBoxAndAStillGunMatchesGolden) {
