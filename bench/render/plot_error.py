@@ -29,7 +29,8 @@ def pareto(points, key):
 
 def main():
     rows = [r for r in json.load(open(sys.argv[1]))
-            if not r.get("floor") and not r.get("empty_frame") and not r.get("ground_truth")]
+            if not r.get("floor") and not r.get("empty_frame") and not r.get("ground_truth")
+            and r.get("gpu_ms", 0) > 0]  # the post rows' reference-convergence row has no time
     out = sys.argv[2] if len(sys.argv) > 2 else "docs/images"
     plot(rows, "flip_mean", "reference", f"{out}/error_vs_time.png")
     if any("gt_flip_mean" in r for r in rows):

@@ -8,11 +8,12 @@
 //   BM_PostPass/effect:E         a 1280x720 frame of a lit room with effect E on (0 exposure and
 //                                ACES, 1 + bloom with 5 levels, 2 + the depth-blended LUTs, 3 +
 //                                grain, 4 + lens reflections, 5 + depth of field focused at 3.5 m); manual time = the post passes' GPU time (post_lut,
-//                                bloom_*, post); counters: each of those passes' median
+//                                bloom_*, dof_*, post); counters: each of those passes' median
 //   BM_MotionBlur/moving:M       the same frame with motion blur only (shutter 0.5): M = 0 still
 //                                (nothing recorded: the output pass draws), M = 1 the camera
 //                                turned 2 degrees since last frame (motion_tiles,
-//                                motion_neighbors, post); manual time = those passes' GPU time
+//                                motion_neighbors, motion_blur, post); manual time = those
+//                                passes' GPU time
 // Run: build/bench/render/post_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //        --benchmark_out=post_bench.json --benchmark_out_format=json
 #include <algorithm>
