@@ -221,6 +221,14 @@ void build_overlay_window(render::RendererSettings& settings, const OverlayModel
     changed |= ImGui::SliderFloat("grain intensity", &p.grain.intensity, 0.0f, 0.2f, "%.3f");
     changed |= ImGui::SliderFloat("motion blur shutter", &p.motion_blur.shutter, 0.0f, 2.0f, "%.2f");
     changed |= ImGui::SliderFloat("focus distance", &p.dof.focus_distance, 0.1f, 100.0f, "%.1f m");
+    // The renderer's quality knobs for them (not the look: docs/BENCHMARKS.md "Post-processing
+    // against references" has their time against error).
+    ImGui::Checkbox("DoF near field", &settings.dof_near_field);
+    note("DoF near field");
+    int taps = static_cast<int>(settings.motion_blur_samples);
+    if (ImGui::SliderInt("motion blur taps", &taps, 1, 64)) settings.motion_blur_samples = static_cast<uint32_t>(taps);
+    taps = static_cast<int>(settings.dof_taps);
+    if (ImGui::SliderInt("DoF taps", &taps, 1, 128)) settings.dof_taps = static_cast<uint32_t>(taps);
     // The colour correction's curves drawn: the grey ramp in, the graded luminance out.
     float near_curve[32], far_curve[32];
     for (int i = 0; i < 32; ++i) {

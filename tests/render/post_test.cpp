@@ -293,6 +293,28 @@ TEST_F(PostRender, AFrameWhoseLutsWereNotBakedIsRefusedSayingSo) {
   EXPECT_THROW(rig.renderer.render(f, *rig.gpu), Error);
 }
 
+TEST_F(PostRender, QualityKnobsOutOfRangeAreRefusedNamingTheSettingAndTheNextFrameRenders) {
+  Rig rig(context(), 64, 36);
+  FrameDescription f = rig.scene.frame;
+  f.post.dof.enabled = true;
+  for (auto [knob, bad] : {std::pair<uint32_t RendererSettings::*, uint32_t>{&RendererSettings::motion_blur_samples, 0u},
+                           {&RendererSettings::motion_blur_samples, 65u},
+                           {&RendererSettings::dof_taps, 0u},
+                           {&RendererSettings::dof_taps, 129u}}) {
+    rig.renderer.settings() = RendererSettings{};
+    rig.renderer.settings().*knob = bad;
+    const std::string name = knob == &RendererSettings::dof_taps ? "dof_taps" : "motion_blur_samples";
+    try {
+      rig.renderer.render(f, *rig.gpu);
+      ADD_FAILURE() << "rendered with " << name << " " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(name + " is " + std::to_string(bad)), std::string::npos) << e.what();
+    }
+  }
+  rig.renderer.settings() = RendererSettings{};
+  EXPECT_NO_THROW(rig.renderer.render(f, *rig.gpu));
+}
+
 TEST_F(PostRender, TheReferenceModesFloatRangeIsToneMappedBeyondTwo) {
   Rig rig(context(), 160, 90, 2, GBufferPrecision::reference);
   rig.scene.frame.lights[0].intensity = 12.0f;  // light far above the talk's [0..2]

@@ -30,7 +30,7 @@ class HeadlessImGui {
   HeadlessImGui() : context_(ImGui::CreateContext()) {
     ImGuiIO& io = ImGui::GetIO();
     io.IniFilename = nullptr;
-    io.DisplaySize = ImVec2(1280.0f, 720.0f);
+    io.DisplaySize = ImVec2(1280.0f, 2000.0f);  // tall: the whole auto-sized window is on screen, every toggle clickable
     io.DeltaTime = 1.0f / 60.0f;
     unsigned char* pixels = nullptr;
     int w = 0, h = 0;
@@ -186,6 +186,25 @@ TEST_F(OverlayToggles, ThePostToggleAndToneCurveWriteTheModelsPostSettingsAndThe
   imgui.items.clear();
   imgui.frame(renderer.settings(), model(), -1.0f, -1.0f, false);
   EXPECT_EQ(imgui.items.count("film grain"), 0u);
+}
+
+TEST_F(OverlayToggles, TheNearFieldToggleTurnsTheDepthOfFieldsNearFieldPassesOff) {
+  render::PostProcess post;
+  post.dof.enabled = true;
+  post.dof.focus_distance = 4.0f;  // a 1 m band: most of the view is out of focus
+  post.dof.focus_range = 1.0f;
+  bool changed = false;
+  OverlayModel m = model();
+  m.post = &post;
+  m.post_changed = &changed;
+  frame.post = post;
+  EXPECT_TRUE(recorded(render_next(), "dof_near_tiles"));
+  EXPECT_TRUE(renderer.settings().dof_near_field);
+  imgui.click("DoF near field", renderer.settings(), m);
+  EXPECT_FALSE(renderer.settings().dof_near_field);
+  const render::FrameStats s = render_next();
+  EXPECT_FALSE(recorded(s, "dof_near_tiles"));
+  EXPECT_TRUE(recorded(s, "dof_gather"));
 }
 
 }  // namespace
