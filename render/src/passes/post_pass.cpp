@@ -3,6 +3,8 @@
 
 #include <cstring>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "halogen/render/error.h"
 #include "halogen/render/shared/post_encoding.h"
@@ -295,6 +297,64 @@ VkPipeline PostPass::bloom_pipeline(int kind) {
   return pso;
 }
 
+ResourceId PostPass::keep_image(PassContext& pc, const char* label, const Image& image) {
+  const ResourceId id = pc.graph.import_image(label, image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
+  pc.graph.keep(id, use::sampled);
+  return id;
+}
+
+ResourceId PostPass::add_motion_blur(PassContext& pc) {
+  const FrameState& f = core_.frame;
+  const ResourceId tiles = keep_image(pc, "motion tiles", motion_tiles_);
+  const ResourceId neighbors = keep_image(pc, "motion neighbours", motion_neighbors_);
+  const ResourceId blurred = keep_image(pc, "motion blurred", blurred_);
+  pc.graph.add_pass(
+      "motion_tiles", [&](PassBuilder& b) { b.use(f.gbuffer[2], use::sampled).use(tiles, use::color_write); },
+      [this](VkCommandBuffer cmd) { record_motion(cmd, false); });
+  pc.graph.add_pass(
+      "motion_neighbors", [&](PassBuilder& b) { b.use(tiles, use::sampled).use(neighbors, use::color_write); },
+      [this](VkCommandBuffer cmd) { record_motion(cmd, true); });
+  pc.graph.add_pass(
+      "motion_blur",
+      [&](PassBuilder& b) {
+        // The lighting set names every G-buffer target and depth: all in their sampled layouts.
+        for (ResourceId rt : f.gbuffer) b.use(rt, use::sampled);
+        b.use(f.depth, use::depth_sampled).use(neighbors, use::sampled).use(blurred, use::color_write);
+      },
+      [this](VkCommandBuffer cmd) { record_motion_blur(cmd); });
+  return blurred;
+}
+
+std::pair<ResourceId, ResourceId> PostPass::add_dof(PassContext& pc, ResourceId source) {
+  const FrameState& f = core_.frame;
+  const ResourceId dof_half = keep_image(pc, "dof half", dof_half_);
+  const ResourceId dof_blur = keep_image(pc, "dof blur", dof_blur_);
+  const ResourceId dof_near = keep_image(pc, "dof near", dof_near_);
+  pc.graph.add_pass(
+      "dof_prepare",
+      [&](PassBuilder& b) { b.use(source, use::sampled).use(f.depth, use::depth_sampled).use(dof_half, use::color_write); },
+      [this](VkCommandBuffer cmd) { record_dof(cmd, false); });
+  ResourceId dilated = 0;
+  if (near_field_) {
+    const ResourceId near_tiles = keep_image(pc, "dof near tiles", dof_tiles_);
+    dilated = keep_image(pc, "dof near dilated", dof_dilated_);
+    pc.graph.add_pass(
+        "dof_near_tiles", [&](PassBuilder& b) { b.use(dof_half, use::sampled).use(near_tiles, use::color_write); },
+        [this](VkCommandBuffer cmd) { record_dof_tiles(cmd, false); });
+    pc.graph.add_pass(
+        "dof_near_dilate", [&](PassBuilder& b) { b.use(near_tiles, use::sampled).use(dilated, use::color_write); },
+        [this](VkCommandBuffer cmd) { record_dof_tiles(cmd, true); });
+  }
+  pc.graph.add_pass(
+      "dof_gather",
+      [&](PassBuilder& b) {
+        b.use(dof_half, use::sampled).use(dof_blur, use::color_write).use(dof_near, use::color_write);
+        if (dilated) b.use(dilated, use::sampled);
+      },
+      [this](VkCommandBuffer cmd) { record_dof(cmd, true); });
+  return {dof_blur, dof_near};
+}
+
 void PostPass::add(PassContext& pc) {
   const FrameState& f = core_.frame;
   const PostProcess& p = f.desc->post;
@@ -322,63 +382,10 @@ void PostPass::add(PassContext& pc) {
                                  1, &copy);
         });
   }
-  // An image of this pass module's, sampled between frames.
-  auto kept = [&](const char* label, const Image& image) {
-    const ResourceId id = pc.graph.import_image(label, image.handle(), VK_IMAGE_ASPECT_COLOR_BIT, kKeptSampled);
-    pc.graph.keep(id, use::sampled);
-    return id;
-  };
   // What the passes after the motion blur read as the frame's light: RT0, or its blurred image.
-  ResourceId source = f.gbuffer[0];
-  ResourceId tiles = 0, neighbors = 0;
-  if (blur_) {
-    tiles = kept("motion tiles", motion_tiles_);
-    neighbors = kept("motion neighbours", motion_neighbors_);
-    const ResourceId blurred = kept("motion blurred", blurred_);
-    pc.graph.add_pass(
-        "motion_tiles", [&](PassBuilder& b) { b.use(f.gbuffer[2], use::sampled).use(tiles, use::color_write); },
-        [this](VkCommandBuffer cmd) { record_motion(cmd, false); });
-    pc.graph.add_pass(
-        "motion_neighbors", [&](PassBuilder& b) { b.use(tiles, use::sampled).use(neighbors, use::color_write); },
-        [this](VkCommandBuffer cmd) { record_motion(cmd, true); });
-    pc.graph.add_pass(
-        "motion_blur",
-        [&](PassBuilder& b) {
-          // The lighting set names every G-buffer target and depth: all in their sampled layouts.
-          for (ResourceId rt : f.gbuffer) b.use(rt, use::sampled);
-          b.use(f.depth, use::depth_sampled).use(neighbors, use::sampled).use(blurred, use::color_write);
-        },
-        [this](VkCommandBuffer cmd) { record_motion_blur(cmd); });
-    source = blurred;
-  }
-  ResourceId dof_half = 0, dof_blur = 0, dof_near = 0;
-  if (dof_) {
-    dof_half = kept("dof half", dof_half_);
-    dof_blur = kept("dof blur", dof_blur_);
-    dof_near = kept("dof near", dof_near_);
-    pc.graph.add_pass(
-        "dof_prepare",
-        [&](PassBuilder& b) { b.use(source, use::sampled).use(f.depth, use::depth_sampled).use(dof_half, use::color_write); },
-        [this](VkCommandBuffer cmd) { record_dof(cmd, false); });
-    ResourceId dilated = 0;
-    if (near_field_) {
-      const ResourceId near_tiles = kept("dof near tiles", dof_tiles_);
-      dilated = kept("dof near dilated", dof_dilated_);
-      pc.graph.add_pass(
-          "dof_near_tiles", [&](PassBuilder& b) { b.use(dof_half, use::sampled).use(near_tiles, use::color_write); },
-          [this](VkCommandBuffer cmd) { record_dof_tiles(cmd, false); });
-      pc.graph.add_pass(
-          "dof_near_dilate", [&](PassBuilder& b) { b.use(near_tiles, use::sampled).use(dilated, use::color_write); },
-          [this](VkCommandBuffer cmd) { record_dof_tiles(cmd, true); });
-    }
-    pc.graph.add_pass(
-        "dof_gather",
-        [&](PassBuilder& b) {
-          b.use(dof_half, use::sampled).use(dof_blur, use::color_write).use(dof_near, use::color_write);
-          if (dilated) b.use(dilated, use::sampled);
-        },
-        [this](VkCommandBuffer cmd) { record_dof(cmd, true); });
-  }
+  const ResourceId source = blur_ ? add_motion_blur(pc) : f.gbuffer[0];
+  ResourceId dof_blur = 0, dof_near = 0;
+  if (dof_) std::tie(dof_blur, dof_near) = add_dof(pc, source);
   std::array<ResourceId, kMaxBloomLevels> level{};
   for (uint32_t i = 0; i < levels; ++i) {
     level[i] = pc.graph.import_image("bloom " + std::to_string(i + 1), bloom_[i].handle(), VK_IMAGE_ASPECT_COLOR_BIT,

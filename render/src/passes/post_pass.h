@@ -26,6 +26,7 @@
 
 #include <array>
 #include <map>
+#include <utility>
 
 #include "passes/core.h"
 
@@ -62,6 +63,12 @@ class PostPass : public PassModule {
   static void begin_target(VkCommandBuffer cmd, VkImageView view, uint32_t w, uint32_t h, VkAttachmentLoadOp load);
   void record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSet source, glm::vec2 source_size, int kind);
   void record_post(VkCommandBuffer cmd);
+  // An image of this module's in the graph, kept sampled between frames.
+  static ResourceId keep_image(PassContext& pc, const char* label, const Image& image);
+  // The motion blur's three passes; returns its image (what the passes after it read).
+  ResourceId add_motion_blur(PassContext& pc);
+  // The depth of field's passes over `source`; returns its blur and its near field.
+  std::pair<ResourceId, ResourceId> add_dof(PassContext& pc, ResourceId source);
   void record_motion(VkCommandBuffer cmd, bool neighbors);
   void record_motion_blur(VkCommandBuffer cmd);
   VkPipeline dof_gather_pipeline();  // with or without the near field, as this frame asks
