@@ -27,7 +27,7 @@ void main() {
   if (u_draw.sun_direction.w > 0.5) {  // scaled by the material's sun occlusion, as the G-buffer's is
     vec3 l = u_draw.sun_direction.xyz;
     vec3 e = u_draw.sun_color.rgb * u_material.flags.y;
-    diffuse += e * phong(s.albedo, 0.0, s.spec_power, s.normal, l, v);
+    diffuse += e * s.albedo * max(dot(s.normal, l), 0.0);
     specular += e * phong(vec3(0.0), s.spec_intensity, s.spec_power, s.normal, l, v);
   }
   for (int i = 0; i < 4; ++i) {
@@ -38,7 +38,7 @@ void main() {
     float attenuation = local_light_attenuation(u_lights[index], position, l, distance);
     if (attenuation <= 0.0) continue;
     vec3 e = u_lights[index].color.rgb * attenuation;
-    diffuse += e * phong(s.albedo, 0.0, s.spec_power, s.normal, l, v);
+    diffuse += e * s.albedo * max(dot(s.normal, l), 0.0);
     specular += e * phong(vec3(0.0), s.spec_intensity, s.spec_power, s.normal, l, v);
   }
   float a = clamp(s.alpha, 0.0, 1.0);

@@ -34,4 +34,16 @@ glm::vec4 bounding_sphere(const glm::vec3& box_min, const glm::vec3& box_max, co
   return glm::vec4(centre, local_radius * scale);
 }
 
+Bounds transform_bounds(const Bounds& local, const glm::mat4& world) {
+  Bounds b{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 corner(c & 1 ? local.max.x : local.min.x, c & 2 ? local.max.y : local.min.y,
+                           c & 4 ? local.max.z : local.min.z);
+    const glm::vec3 p = glm::vec3(world * glm::vec4(corner, 1.0f));
+    b.min = glm::min(b.min, p);
+    b.max = glm::max(b.max, p);
+  }
+  return b;
+}
+
 }  // namespace halogen::render

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "halogen/render/culling.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/shared/gbuffer_encoding.h"
 
@@ -57,18 +58,6 @@ std::array<uint32_t, kTransparentLights> pick_transparent_lights(std::span<const
 void sort_back_to_front(std::vector<TransparentPart>& parts) {
   std::stable_sort(parts.begin(), parts.end(),
                    [](const TransparentPart& a, const TransparentPart& b) { return a.view_depth > b.view_depth; });
-}
-
-Bounds transform_bounds(const Bounds& local, const glm::mat4& world) {
-  Bounds b{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
-  for (int c = 0; c < 8; ++c) {
-    const glm::vec3 corner(c & 1 ? local.max.x : local.min.x, c & 2 ? local.max.y : local.min.y,
-                           c & 4 ? local.max.z : local.min.z);
-    const glm::vec3 p = glm::vec3(world * glm::vec4(corner, 1.0f));
-    b.min = glm::min(b.min, p);
-    b.max = glm::max(b.max, p);
-  }
-  return b;
 }
 
 void move_transparents(FrameDescription& frame, const SceneAsset& asset) {

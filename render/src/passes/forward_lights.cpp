@@ -2,6 +2,7 @@
 #include <cstring>
 #include <limits>
 
+#include "halogen/render/culling.h"
 #include "passes/light_methods.h"
 
 namespace halogen::render {
@@ -33,14 +34,8 @@ uint32_t ForwardLists::build() {
         local.max = glm::max(local.max, p);
       }
     }
-    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-    for (int c = 0; c < 8; ++c) {
-      const glm::vec3 corner(c & 1 ? local.max.x : local.min.x, c & 2 ? local.max.y : local.min.y,
-                             c & 4 ? local.max.z : local.min.z);
-      const glm::vec3 p = glm::vec3(part.world * glm::vec4(corner, 1.0f));
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
+    const Bounds world = transform_bounds(local, part.world);
+    const glm::vec3 lo = world.min, hi = world.max;
     lists_[2 * d] = static_cast<uint32_t>(lists_.size());
     for (std::size_t l = 0; l < lights; ++l) {
       const LocalLight& light = frame.lights[l];

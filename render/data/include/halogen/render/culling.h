@@ -8,6 +8,8 @@
 
 #include <glm/glm.hpp>
 
+#include "halogen/render/scene_asset.h"
+
 namespace halogen::render {
 
 // Six planes (xyz = inward normal, w = distance) of a view-projection with depth 0..1.
@@ -28,5 +30,9 @@ void cull_spheres(std::span<const glm::vec4> spheres, const Frustum& frustum, st
 
 // World-space bounding sphere of an object-space box under `world` (handles scale).
 glm::vec4 bounding_sphere(const glm::vec3& box_min, const glm::vec3& box_max, const glm::mat4& world);
+
+// World-space axis-aligned box around an object-space box `local` under `world` (its eight
+// corners transformed).
+Bounds transform_bounds(const Bounds& local, const glm::mat4& world);
 
 }  // namespace halogen::render

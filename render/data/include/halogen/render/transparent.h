@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "halogen/render/culling.h"
 #include "halogen/render/frame.h"
 
 namespace halogen::render {
@@ -28,9 +29,6 @@ std::array<uint32_t, kTransparentLights> pick_transparent_lights(std::span<const
 // Back to front: the largest view depth first; equal depths keep their order (a stable sort,
 // so the order of the display list decides and replays reproduce).
 void sort_back_to_front(std::vector<TransparentPart>& parts);
-
-// World bounds of a box `local` placed by `world`.
-Bounds transform_bounds(const Bounds& local, const glm::mat4& world);
 
 // For frames built without extraction (scene files, the smoke scene, tests): moves the
 // kDrawTransparent parts of frame.opaque into frame.transparent, each with its lights picked
