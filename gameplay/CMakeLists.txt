@@ -9,6 +9,7 @@ add_library(halogen_gameplay
   src/components.cpp
   src/decals.cpp
   src/extraction.cpp
+  src/extraction_particles.cpp
   src/job_executor.cpp
   src/particles.cpp
   src/path_follower.cpp

@@ -255,6 +255,7 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   for (std::size_t i = 0; i < lights_.size(); ++i)
     if (light_visible_[i]) frame.lights.push_back(lights_[i]);
   extract_transparents(scheduler, trees, frame, stats);
+  extract_particles(scheduler, registry, frustum, alpha, origin, frame, stats);
 
   // The weapon view-model: its own projection (last frame's view under it for its motion
   // vectors), every part drawn (it is always in view).

@@ -67,6 +67,7 @@ Particle spawn(const ParticleEmitterSettings& s, const glm::dmat4& world, uint64
 // Ages, removes and moves the live particles, then spawns `count`.
 void step(ParticleEmitterComponent& e, const glm::dmat4& world, uint32_t count, float dt) {
   const ParticleEmitterSettings& s = e.settings;
+  e.step_seconds = dt;
   std::size_t kept = 0;
   for (Particle p : e.particles) {
     p.age += dt;
@@ -106,6 +107,12 @@ void validate_emitter(const ParticleEmitterSettings& s, const std::string& where
     check_range(where, "color_start", s.color_start[c], 0.0f, 1e3f);
     check_range(where, "color_end", s.color_end[c], 0.0f, 1e3f);
   }
+  const auto sprite = static_cast<uint32_t>(s.sprite);
+  if (sprite >= render::kParticleSprites || s.sprite_frames < 1 || sprite + s.sprite_frames > render::kParticleSprites)
+    throw std::invalid_argument(where + ": sprite " + std::to_string(sprite) + " with " + std::to_string(s.sprite_frames) +
+                                " frames is outside the atlas' " + std::to_string(render::kParticleSprites) + " frames");
+  check_range(where, "sun_exposure", s.sun_exposure, 0.0f, 1.0f);
+  check_range(where, "softness", s.softness, 0.0f, 100.0f);
   if (s.max_particles < 1 || s.max_particles > kMaxParticlesPerEmitter)
     throw std::invalid_argument(where + ": max_particles is " + std::to_string(s.max_particles) + ", outside 1.." +
                                 std::to_string(kMaxParticlesPerEmitter));

@@ -19,6 +19,7 @@ add_library(halogen_render_data
   src/image_error.cpp
   src/light_volumes.cpp
   src/model_cache.cpp
+  src/particles.cpp
   src/log.cpp
   src/post.cpp
   src/procedural.cpp

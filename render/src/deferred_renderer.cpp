@@ -27,6 +27,7 @@
 #include "passes/post_pass.h"
 #include "passes/shadow_maps.h"
 #include "passes/sun.h"
+#include "passes/particle_pass.h"
 #include "passes/transparent_pass.h"
 
 namespace halogen::render {
@@ -111,6 +112,7 @@ struct DeferredRenderer::Impl {
   AdaptiveLighting adaptive{stencil_volumes, tiled};
   LightingPass lighting{core, sun};
   TransparentPass transparent{core, geometry};
+  ParticlePass particles{core};
   PostPass post{core};
   OutputPass output{core};
   CapturePass capture{core};
@@ -179,6 +181,7 @@ struct DeferredRenderer::Impl {
     });
     output.write_target_descriptors();
     post.create_targets(w, h);
+    particles.drop_targets();
   }
 
   // The frame, in the talk's order. Every module adds its pass; the graph culls those without
@@ -193,6 +196,7 @@ struct DeferredRenderer::Impl {
     lighting.add(pc);             // shade lit pixels: sky, sun, local lights (with their shadow maps)
     tiled.pass().add(pc);         // tiled: the compute alternative
     transparent.add(pc);          // alpha-blended parts, back to front, forward-lit
+    particles.add(pc);            // particles, lit per vertex by extraction, at full or low resolution
     for (auto& pass : extra_passes) pass->add(pc);
     post.add(pc);                 // post-processing: bloom, tone curve, colour correction, grain
     output.add(pc);               // RT0 to the display image (when post-processing is off)
@@ -273,6 +277,7 @@ struct DeferredRenderer::Impl {
     shadows.write(frame, settings);
     sun.write(frame, settings);
     transparent.write_lights();
+    particles.prepare(frame, settings);
   }
 
   // Which lights go to the stencil volumes and which to the tiled pass (FrameState). The
@@ -493,6 +498,18 @@ void DeferredRenderer::Impl::validate(const FrameDescription& frame, const GpuSc
   for (const DrawPart& part : frame.opaque) check(part, "opaque");
   for (const DrawPart& part : frame.weapon) check(part, "weapon");
   for (const TransparentPart& t : frame.transparent) check(t.part, "transparent");
+  if (frame.particle_vertices.size() % 4 != 0)
+    throw Error("frame description: " + std::to_string(frame.particle_vertices.size()) +
+                " particle vertices, not four per quad");
+  const uint64_t quads = frame.particle_vertices.size() / 4;
+  for (std::size_t i = 0; i < frame.particles.size(); ++i) {
+    const ParticleBatch& b = frame.particles[i];
+    if (uint64_t(b.first_quad) + b.quad_count > quads || !std::isfinite(b.softness) || b.softness < 0.0f)
+      throw Error("frame description: particle batch " + std::to_string(i) + " draws quads " +
+                  std::to_string(b.first_quad) + ".." + std::to_string(uint64_t(b.first_quad) + b.quad_count) + " of " +
+                  std::to_string(quads) + " with softness " + std::to_string(b.softness) +
+                  " (it must be finite and at least 0)");
+  }
   const std::size_t kinds = decals.kind_count();
   for (std::size_t i = 0; i < frame.decals.size(); ++i) {
     const Decal& decal = frame.decals[i];

@@ -123,3 +123,17 @@ halogen_golden_tests(transparent_tests LABELS render transparent TESTS
 add_test(NAME Transparent.IsCleanUnderSynchronizationValidation COMMAND transparent_tests --gtest_filter=VulkanTest.*)
 set_tests_properties(Transparent.IsCleanUnderSynchronizationValidation PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;transparent;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")
+
+# Particles drawn (issue 22): ctest label `particles`. The per-vertex light, the atlas and the
+# quads on the CPU; extraction's batches and their order, the same for 1 and 4 workers; the
+# particle passes on the device (goldens at three times, low resolution within a FLIP bound).
+add_executable(particle_render_tests particle_test.cpp)
+target_link_libraries(particle_render_tests PRIVATE halogen::testing halogen::gameplay GTest::gtest_main)
+gtest_discover_tests(particle_render_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0")
+halogen_discovered_labels(particle_render_tests LABELS render particles)
+halogen_golden_tests(particle_render_tests LABELS render particles TESTS
+  VulkanTest.AnEmitterAtAFixedSeedMatchesItsGoldenAtThreeTimes)
+add_test(NAME Particles.IsCleanUnderSynchronizationValidation COMMAND particle_render_tests --gtest_filter=VulkanTest.*)
+set_tests_properties(Particles.IsCleanUnderSynchronizationValidation PROPERTIES
+  ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;particles;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")

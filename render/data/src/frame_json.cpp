@@ -141,6 +141,9 @@ std::string stats_to_json(const FrameStats& s) {
   j["lights_tiled"] = s.lights_tiled;
   j["tiles"] = s.tiles;
   j["transparent_draws"] = s.transparent_draws;
+  j["particle_draws"] = s.particle_draws;
+  j["particle_quads"] = s.particle_quads;
+  j["particle_scale"] = s.particle_scale;
   j["shadow_maps"] = s.shadow_maps;
   j["shadow_maps_lit_nothing"] = s.shadow_maps_lit_nothing;
   j["shadow_draws"] = s.shadow_draws;

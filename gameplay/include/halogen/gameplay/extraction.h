@@ -34,13 +34,15 @@
 
 #include "halogen/ecs/registry.h"
 #include "halogen/gameplay/components.h"
+#include "halogen/render/culling.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/frame.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::gameplay {
 
-struct SkinnedMesh;  // components.h
+struct SkinnedMesh;               // components.h
+struct ParticleEmitterComponent;  // particles.h
 
 struct CameraView {
   glm::dmat4 world{1.0};  // camera -> world (looks down its local -Z)
@@ -113,6 +115,9 @@ struct ExtractionStats {
   uint32_t decals_culled = 0;           // outside the view, or faded out
   uint32_t weapon_parts = 0;            // DrawParts of the weapon view-model
   uint32_t transparent_parts = 0;       // alpha-blended DrawParts in view (FrameDescription::transparent)
+  uint32_t particle_emitters = 0;       // emitters with live particles in view (one ParticleBatch each)
+  uint32_t particle_emitters_culled = 0;  // emitters with live particles outside the view
+  uint32_t particles = 0;               // quads generated (FrameDescription::particle_vertices / 4)
   uint32_t lod_coarser_objects = 0;     // drawn in the main view from a LOD below the finest
   uint32_t cascade_lod_coarser_objects = 0;  // the same, summed over the cascades
 };
@@ -174,6 +179,13 @@ class FrameExtractor {
   // four lights at its object's bounds and its view depth; then back to front.
   void extract_transparents(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                             render::FrameDescription& frame, ExtractionStats& stats);
+  // Particles (extraction_particles.cpp): every visible emitter's live particles as lit,
+  // camera-facing quads, in batches back to front; jobs per emitter (display positions, lights,
+  // the back-to-front order of an alpha-blended emitter) and per chunk of quads (corners, their
+  // lighting).
+  void extract_particles(jobs::JobScheduler& scheduler, const ecs::Registry& registry, const render::Frustum& frustum,
+                         double alpha, const glm::dvec3& origin, render::FrameDescription& frame,
+                         ExtractionStats& stats);
   void build_cascade_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                           const render::DrawContext& screen, uint32_t cascade, bool hysteresis,
                           render::FrameDescription& frame, ExtractionStats& stats);
@@ -208,6 +220,20 @@ class FrameExtractor {
   std::vector<render::LocalLight> lights_;
   std::vector<glm::vec4> light_spheres_;
   std::vector<uint8_t> light_visible_;
+  // extract_particles: the visible emitters, and per quad (emitters in registry order, each's
+  // particles in its own order) the particle's display position and view depth, and which of its
+  // emitter's quads draws it.
+  struct VisibleEmitter {
+    const ParticleEmitterComponent* emitter;
+    uint32_t first_quad;
+    std::array<uint32_t, render::kTransparentLights> lights;
+    float view_depth;
+  };
+  std::vector<VisibleEmitter> particle_emitters_;
+  std::vector<uint32_t> emitter_first_quads_;  // particle_emitters_[i].first_quad, for the quads' jobs
+  std::vector<glm::vec3> particle_positions_;
+  std::vector<float> particle_depths_;
+  std::vector<uint32_t> particle_order_;
 };
 
 }  // namespace halogen::gameplay

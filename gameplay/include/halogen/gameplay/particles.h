@@ -21,6 +21,7 @@
 
 #include "halogen/ecs/registry.h"
 #include "halogen/ecs/scheduler.h"
+#include "halogen/render/particles.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::gameplay {
@@ -46,6 +47,16 @@ struct ParticleEmitterSettings {
   float size_start = 0.1f, size_end = 0.1f;  // metres (the side of its quad), over its life
   glm::vec4 color_start{1.0f}, color_end{1.0f, 1.0f, 1.0f, 0.0f};  // linear rgb and alpha, over its life
   ParticleBlend blend = ParticleBlend::alpha;
+  // How it is drawn (render/particles.h): the atlas frame, or the first of `sprite_frames`
+  // played over a particle's life; lit (the emitter's four lights picked at its bounds, the
+  // first sun times `sun_exposure`, the ambient term, at every corner) or, unlit, its colour is
+  // the light it emits (sparks, flashes); and the depth over which it fades into the surface
+  // behind it.
+  render::ParticleSprite sprite = render::ParticleSprite::soft;
+  uint32_t sprite_frames = 1;  // 1..kParticleSprites - sprite
+  bool lit = true;
+  float sun_exposure = 1.0f;  // 0..1: 0 indoors, where the sun does not reach
+  float softness = 0.2f;      // metres, 0..100
   uint32_t max_particles = 1000;  // alive at once, 1..kMaxParticlesPerEmitter
   uint32_t seed = 1;
 };
@@ -71,6 +82,7 @@ struct ParticleEmitterComponent {
   double pending = 0.0;   // the rate's fraction of a particle carried to the next tick
   uint64_t emitted = 0;   // particles spawned so far: the index that seeds the next one
   uint64_t dropped = 0;   // spawns a cap refused
+  float step_seconds = 0.0f;  // the last tick's length: a particle was at position - velocity x this before it
   std::vector<Particle> particles;  // alive, oldest first
   glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // of the live particles' positions (equal when none)
 };

@@ -126,6 +126,12 @@ struct RendererSettings {
   uint32_t motion_blur_samples = 12;
   uint32_t dof_taps = 24;
   bool dof_near_field = true;
+  // The particles' target (the talk: "lower resolution rendering available for fill-rate
+  // intensive effects, half and quarter screen size"): 1 draws them into RT0 at full size; 2 or
+  // 4 into a target of 1/2 or 1/4 the width and height, depth tested against the depth's
+  // farthest value per block in their shader, then composited over RT0 by a nearest-depth
+  // upsample (docs/RENDERING.md "Particles"). Other values: render() throws naming the setting.
+  uint32_t particle_resolution = 1;
   GBufferView view = GBufferView::final_image;
 };
 

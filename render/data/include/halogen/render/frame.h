@@ -73,6 +73,29 @@ struct TransparentPart {
   float view_depth = 0.0f;  // of the object's bounds' centre: the list is drawn largest first
 };
 
+// Particles (particles.h): one corner of a particle's quad, as the particle pass's vertex input reads it (24 bytes:
+// 100k particles are 9.6 MB a frame).
+struct ParticleVertex {
+  glm::vec3 position{0.0f};  // frame space
+  uint32_t uv = 0;           // unorm16 x 2: the atlas coordinates
+  // half x 4: the premultiplied light (rgb: colour x light x coverage) and the coverage (a),
+  // which is 0 for an additive particle (it adds light and hides nothing).
+  std::array<uint32_t, 2> color{};
+};
+static_assert(sizeof(ParticleVertex) == 24);
+
+// One emitter's visible particles: quads [first_quad, first_quad + quad_count) of
+// FrameDescription::particle_vertices (four vertices each), back to front within it when it
+// blends by alpha.
+struct ParticleBatch {
+  uint32_t first_quad = 0;
+  uint32_t quad_count = 0;
+  float view_depth = 0.0f;  // of its bounds' centre: batches are drawn largest first
+  // Metres: a particle fades out over this distance in front of the surface behind it, instead
+  // of cutting a hard line where it meets it (0: the hard line).
+  float softness = 0.0f;
+};
+
 constexpr uint32_t kMaxCascades = 4;
 constexpr uint32_t kCascadeSize = 512;  // texels; cascade c is tile (c % 2, c / 2) of one 1024x1024 D16 map
 
@@ -208,6 +231,11 @@ struct FrameDescription {
   // the forward transparent pass, lit by their four lights, the first sun (unshadowed) and the
   // ambient term; they cast no shadows and receive no decals.
   std::vector<TransparentPart> transparent;
+  // Particles (particles.h): every visible particle's quad, lit per vertex by extraction, in
+  // batches back to front; drawn after the transparent parts (at RendererSettings'
+  // particle_resolution), depth tested, faded at the surface behind them.
+  std::vector<ParticleVertex> particle_vertices;
+  std::vector<ParticleBatch> particles;
   SunShadow sun_shadow;
   Sky sky;
   glm::vec3 ambient{0.03f};
@@ -299,6 +327,9 @@ struct FrameStats {
   uint32_t weapon_draws = 0;     // view-model parts drawn (also counted in draws)
   uint32_t weapon_lights = 0;    // local lights shaded a second time in the weapon's depth range
   uint32_t transparent_draws = 0;  // the forward transparent pass's draws (not counted in draws)
+  uint32_t particle_draws = 0;     // the particle pass's draws, one per batch (not counted in draws)
+  uint32_t particle_quads = 0;     // particles it drew
+  uint32_t particle_scale = 0;     // their target's size divisor: 1 full, 2 half, 4 quarter (0: none drawn)
   uint32_t draws = 0;
   uint32_t skinned_draws = 0;  // of the geometry pass's draws, those reading skinned vertices
   uint64_t triangles = 0;

@@ -74,6 +74,12 @@
 #define HALOGEN_BINDING_TRANSPARENT_LIGHTS 0  // LocalLightData[] of the frame's lights, in frame order
 #define HALOGEN_NO_LIGHT 0xFFFFFFFFu           // render::kNoLight
 
+// Set 2 of the particle passes (set 1 is the lighting set, for depth).
+#define HALOGEN_SET_PARTICLES 2
+#define HALOGEN_BINDING_PARTICLE_ATLAS 0      // the sprites (render::make_particle_atlas)
+#define HALOGEN_BINDING_PARTICLE_DEPTH 1      // the low-resolution target's view depth (R32F, farthest per block)
+#define HALOGEN_BINDING_PARTICLE_LIGHT 2      // the low-resolution target (RGBA16F: light, transmittance)
+
 // What the output pass shows (render::GBufferView, its push constant).
 #define HALOGEN_VIEW_FINAL 0
 #define HALOGEN_VIEW_ALBEDO 1

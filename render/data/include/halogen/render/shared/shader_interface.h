@@ -82,6 +82,13 @@ struct TransparentData {
   uvec4 lights;        // indices into the set's lights, HALOGEN_NO_LIGHT past the last
 };
 
+// Push constants of the particle passes (particle*.frag, particle_depth.frag,
+// particle_composite.frag).
+struct ParticleData {
+  vec4 params;  // x: the batch's softness in metres (0: a hard edge), y: the low-resolution
+                // target's divisor (1, 2, 4), z: the upsample's relative depth tolerance, w: unused
+};
+
 // Push constants of the local light passes (volume marking, query and shading): 128 bytes,
 // the minimum every device guarantees.
 struct LocalLightData {

@@ -1,0 +1,150 @@
+// FrameExtractor::extract_particles (extraction.h): the particle emitters' live particles as
+// the renderer's lit quads (render/particles.h).
+//   1. gather  (serial, registry order) emitters with live particles whose bounds, grown by
+//              their largest particle, meet the view; each gets its run of quads
+//   2. emitter parallel_for over the visible emitters: the display position of each particle
+//              (between the last two ticks), its view depth, the four lights at the emitter's
+//              bounds, and, alpha-blended, its particles' back-to-front order
+//   3. quads   parallel_for over chunks of quads: size, colour and atlas frame over life, the
+//              four corners facing the camera, each lit (particle_light) unless unlit
+//   4. batches one per visible emitter, sorted back to front (stable: registry order on ties)
+// Every value comes from the particle and its emitter alone, and each job writes only its own
+// range, so the frame is the same for any worker count.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "halogen/gameplay/extraction.h"
+#include "halogen/gameplay/particles.h"
+#include "halogen/render/particles.h"
+#include "halogen/render/transparent.h"
+#include "halogen/spu_jobs/parallel_for.h"
+
+namespace halogen::gameplay {
+namespace {
+
+constexpr std::size_t kQuadsPerJob = 1024;
+
+void check(jobs::JobStatus status, const char* step) {
+  if (!status.ok()) throw std::runtime_error(std::string("extraction ") + step + " failed: " + status.message);
+}
+
+}  // namespace
+
+void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs::Registry& registry,
+                                       const render::Frustum& frustum, double alpha, const glm::dvec3& origin,
+                                       render::FrameDescription& frame, ExtractionStats& stats) {
+  frame.particles.clear();
+  frame.particle_vertices.clear();
+  particle_emitters_.clear();
+  emitter_first_quads_.clear();
+  // 1. gather
+  uint32_t quads = 0;
+  registry.view<const ParticleEmitterComponent>().each([&](ecs::Entity, const ParticleEmitterComponent& e) {
+    if (e.particles.empty()) return;
+    const float grow = 0.5f * std::max(e.settings.size_start, e.settings.size_end);
+    const glm::vec3 lo(e.bounds_min - origin), hi(e.bounds_max - origin);
+    const glm::vec3 centre = 0.5f * (lo + hi);
+    // The display positions lie up to one tick's motion behind the latest; the step's
+    // velocities are bounded by the emitter's validated speeds.
+    const float lag = e.step_seconds * (glm::length(e.settings.velocity) + glm::length(e.settings.gravity) * e.step_seconds);
+    if (!render::sphere_visible(frustum, centre, 0.5f * glm::length(hi - lo) + grow + lag)) {
+      ++stats.particle_emitters_culled;
+      return;
+    }
+    const float view_depth = -(frame.view.view * glm::vec4(centre, 1.0f)).z;
+    particle_emitters_.push_back({&e, quads, {}, view_depth});
+    emitter_first_quads_.push_back(quads);
+    quads += static_cast<uint32_t>(e.particles.size());
+  });
+  stats.particle_emitters = static_cast<uint32_t>(particle_emitters_.size());
+  stats.particles = quads;
+  if (quads == 0) return;
+
+  // 2. per emitter: display positions and depths, its lights, its order
+  particle_positions_.resize(quads);
+  particle_depths_.resize(quads);
+  particle_order_.resize(quads);
+  const glm::mat4& view = frame.view.view;
+  const auto view_row = glm::vec4(view[0][2], view[1][2], view[2][2], view[3][2]);  // view-space z of a point
+  check(jobs::parallel_for(scheduler, 0, particle_emitters_.size(), 1,
+                           [&](std::size_t a, std::size_t b) {
+                             for (std::size_t i = a; i < b; ++i) {
+                               VisibleEmitter& v = particle_emitters_[i];
+                               const ParticleEmitterComponent& e = *v.emitter;
+                               const double back = double(e.step_seconds) * (1.0 - alpha);
+                               render::Bounds bounds{glm::vec3(e.bounds_min - origin), glm::vec3(e.bounds_max - origin)};
+                               v.lights = e.settings.lit ? render::pick_transparent_lights(frame.lights, bounds)
+                                                         : std::array<uint32_t, render::kTransparentLights>{
+                                                               render::kNoLight, render::kNoLight, render::kNoLight,
+                                                               render::kNoLight};
+                               const auto n = static_cast<uint32_t>(e.particles.size());
+                               for (uint32_t k = 0; k < n; ++k) {
+                                 const Particle& p = e.particles[k];
+                                 // Spawned this tick (age 0): it starts where it is shown.
+                                 const glm::dvec3 shown =
+                                     p.age > 0.0f ? p.position - glm::dvec3(p.velocity) * back : p.position;
+                                 const glm::vec3 pos(shown - origin);
+                                 particle_positions_[v.first_quad + k] = pos;
+                                 particle_depths_[v.first_quad + k] = -glm::dot(view_row, glm::vec4(pos, 1.0f));
+                                 particle_order_[v.first_quad + k] = k;
+                               }
+                               if (e.settings.blend == ParticleBlend::alpha) {
+                                 const float* depth = particle_depths_.data() + v.first_quad;
+                                 std::stable_sort(particle_order_.begin() + v.first_quad,
+                                                  particle_order_.begin() + v.first_quad + n,
+                                                  [depth](uint32_t x, uint32_t y) { return depth[x] > depth[y]; });
+                               }
+                             }
+                           }),
+        "particle emitters");
+
+  // 3. the quads, corners lit
+  frame.particle_vertices.resize(4 * std::size_t(quads));
+  const glm::vec3 right(view[0][0], view[1][0], view[2][0]), up(view[0][1], view[1][1], view[2][1]);
+  glm::vec3 sun(0.0f);
+  if (!frame.suns.empty()) sun = frame.suns.front().color * frame.suns.front().intensity;
+  check(jobs::parallel_for(
+            scheduler, 0, quads, kQuadsPerJob,
+            [&](std::size_t a, std::size_t b) {
+              std::size_t i = std::upper_bound(emitter_first_quads_.begin(), emitter_first_quads_.end(), uint32_t(a)) -
+                              emitter_first_quads_.begin() - 1;
+              for (std::size_t q = a; q < b; ++q) {
+                while (i + 1 < particle_emitters_.size() && particle_emitters_[i + 1].first_quad <= q) ++i;
+                const VisibleEmitter& v = particle_emitters_[i];
+                const ParticleEmitterSettings& s = v.emitter->settings;
+                const uint32_t k = particle_order_[q];
+                const Particle& p = v.emitter->particles[k];
+                const float t = std::clamp(p.age / p.lifetime, 0.0f, 1.0f);
+                const float size = s.size_start + (s.size_end - s.size_start) * t;
+                const glm::vec4 colour = glm::mix(s.color_start, s.color_end, t);
+                const auto frame_index = std::min(s.sprite_frames - 1, static_cast<uint32_t>(t * float(s.sprite_frames)));
+                const uint32_t sprite = static_cast<uint32_t>(s.sprite) + frame_index;
+                const glm::vec3 centre = particle_positions_[v.first_quad + k];
+                const float coverage = s.blend == ParticleBlend::alpha ? colour.a : 0.0f;
+                const glm::vec3 premultiplied = glm::vec3(colour) * colour.a;
+                std::array<glm::vec4, 4> corners;
+                for (int c = 0; c < 4; ++c) corners[c] = glm::vec4(premultiplied, coverage);
+                render::ParticleVertex* out = &frame.particle_vertices[4 * q];
+                render::write_particle_quad(out, centre, size, right, up, sprite, corners);
+                if (!s.lit) continue;
+                const glm::vec3 base = frame.ambient + sun * s.sun_exposure;
+                for (int c = 0; c < 4; ++c)
+                  out[c].color = render::pack_particle_color(glm::vec4(
+                      premultiplied * render::particle_light(frame.lights, v.lights, base, out[c].position), coverage));
+              }
+            }),
+        "particle quads");
+
+  // 4. batches, back to front
+  frame.particles.reserve(particle_emitters_.size());
+  for (const VisibleEmitter& v : particle_emitters_)
+    frame.particles.push_back({v.first_quad, static_cast<uint32_t>(v.emitter->particles.size()), v.view_depth,
+                               v.emitter->settings.softness});
+  std::stable_sort(frame.particles.begin(), frame.particles.end(),
+                   [](const render::ParticleBatch& x, const render::ParticleBatch& y) { return x.view_depth > y.view_depth; });
+}
+
+}  // namespace halogen::gameplay

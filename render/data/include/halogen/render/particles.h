@@ -1,0 +1,58 @@
+// Particles as the renderer draws them (issue 22): camera-facing quads whose four vertices the
+// extraction jobs generated and lit, as plain data in FrameDescription. The talk's forward pass
+// has "a per-vertex lighting version for particles": every corner is lit here, on the CPU, by
+// its emitter's four lights (pick_transparent_lights at the emitter's bounds), the first sun
+// unshadowed and the ambient term, so the particle pass's shaders only sample the atlas, fade
+// against the depth behind (soft edges) and blend. Extraction's jobs call these per particle;
+// tests call them directly.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "halogen/render/frame.h"
+#include "halogen/render/host_image.h"
+
+namespace halogen::render {
+
+// ParticleVertex and ParticleBatch, what FrameDescription holds, are in frame.h.
+
+// The particle atlas (make_particle_atlas): kParticleSprites square frames in one row.
+enum class ParticleSprite : uint8_t {
+  soft,   // a round puff, smooth to its edge
+  smoke,  // a puff broken up by noise
+  spark,  // a small, hot core
+  flash,  // a core with six rays (muzzle flashes)
+};
+constexpr uint32_t kParticleSprites = 4;
+constexpr uint32_t kParticleSpriteSize = 64;  // texels per side of one frame
+
+// What a lit particle receives at `p` (frame space): `base` (the ambient term plus the sun's
+// light, unshadowed, times the emitter's exposure to it) and each of `picked` (indices into
+// `lights`, kNoLight ending the list) with its attenuation and spot cone as the lighting passes
+// compute them, without a cosine term: a particle is lit as a small volume, alike from every
+// side.
+glm::vec3 particle_light(std::span<const LocalLight> lights, const std::array<uint32_t, kTransparentLights>& picked,
+                         const glm::vec3& base, const glm::vec3& p);
+
+// The four corners of one particle: the square of side `size` around `centre`, spanned by the
+// view's unit `right` and `up` (frame space), in the order (-,-) (+,-) (-,+) (+,+), with the
+// atlas frame `sprite`'s corners as their uv and `premultiplied[k]` (half-packed) as corner k's
+// colour.
+void write_particle_quad(ParticleVertex* out, const glm::vec3& centre, float size, const glm::vec3& right,
+                         const glm::vec3& up, uint32_t sprite, const std::array<glm::vec4, 4>& premultiplied);
+// ParticleVertex::color of a premultiplied colour and coverage.
+std::array<uint32_t, 2> pack_particle_color(const glm::vec4& premultiplied);
+// The index pattern of `quads` quads (two triangles each, counter-clockwise from the front).
+void append_particle_indices(std::vector<uint32_t>& out, uint32_t first_quad, uint32_t quads);
+
+// The atlas: kParticleSprites frames of kParticleSpriteSize^2 texels in a row, RGBA8 (rgb the
+// tint, white but for the flash's warm core; a the coverage), each zero on its border so its
+// mip levels never bleed into a neighbour. Procedural and deterministic.
+HostImage make_particle_atlas();
+
+}  // namespace halogen::render
