@@ -12,6 +12,7 @@ add_library(halogen_gameplay
   src/extraction_particles.cpp
   src/job_executor.cpp
   src/particles.cpp
+  src/particle_presets.cpp
   src/path_follower.cpp
   src/player.cpp
   src/skinning.cpp

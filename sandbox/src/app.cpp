@@ -170,6 +170,7 @@ SandboxApp::SandboxApp(const Options& opt)
     if (opt.view == render::gbuffer_view_name(static_cast<render::GBufferView>(v)))
       renderer_->settings().view = static_cast<render::GBufferView>(v);
   renderer_->settings().lighting = opt.lighting;
+  renderer_->settings().particle_resolution = opt.particle_resolution;
   cache_.save();
   const double t_pipeline_ms = ms_since(t_pipelines);
 
@@ -542,6 +543,9 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
                                     << ", \"lod_coarser_objects\": " << extraction.lod_coarser_objects
                                     << ", \"cascade_lod_coarser_objects\": " << extraction.cascade_lod_coarser_objects
                                     << ", \"transparent_parts\": " << extraction.transparent_parts
+                                    << ", \"particle_emitters\": " << extraction.particle_emitters
+                                    << ", \"particle_emitters_culled\": " << extraction.particle_emitters_culled
+                                    << ", \"particles\": " << extraction.particles
                                     << "},\n\"render\": " << render::stats_to_json(last) << "}\n";
   std::ofstream(out / "frame.json") << render::frame_to_json(frame_);
   // The last frame's pass graph (Graphviz: `dot -Tsvg frame_graph.dot`), and where asked.

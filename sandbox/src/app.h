@@ -44,6 +44,8 @@ struct Options {
   // at the coarsest level within a pixel of the full one; a huge bias (1e6) draws every mesh at
   // full detail, as before LODs (the frame benchmark's baseline).
   float lod_bias = 1.0f;
+  // The particles' target: 1 full size, 2 half, 4 quarter (render::RendererSettings).
+  uint32_t particle_resolution = 1;
 };
 
 // Runs the sandbox; returns the process's exit code. Throws on errors the caller prints.

@@ -167,6 +167,8 @@ void build_overlay_window(render::RendererSettings& settings, const OverlayModel
     ImGui::Text("cascade parts %u, small skipped %u", e.cascade_parts, e.cascade_objects_small);
     ImGui::Text("coarser LODs: %u on screen, %u in cascades", e.lod_coarser_objects, e.cascade_lod_coarser_objects);
     ImGui::Text("transparent parts %u (forward pass, back to front)", e.transparent_parts);
+    ImGui::Text("particles %u in %u emitters (%u emitters culled)", e.particles, e.particle_emitters,
+                e.particle_emitters_culled);
   }
   if (ImGui::CollapsingHeader("View and optimisations", ImGuiTreeNodeFlags_DefaultOpen)) {
     int view = static_cast<int>(settings.view);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtx/quaternion.hpp>
 
 #include "halogen/ecs/system_context.h"
 #include "halogen/gameplay/components.h"
@@ -40,6 +41,7 @@ Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
   animation_->add_to(systems_, jobs_, sim_time_);
   gameplay::add_decal_system(systems_, dt);
   gameplay::add_transform_system(systems_);
+  particles_.add_to(systems_, jobs_, dt);  // after the transforms: emitters move with this tick's
   // The held items were placed after the level's transforms were composed: compose them now, so
   // a frame drawn before the first tick shows them where the player holds them.
   gameplay::update_world_transforms(*level_.registry);
@@ -162,14 +164,51 @@ void Game::tick(const gameplay::PlayerInput& input) {
     r.emplace<gameplay::Transform>(e, d.transform);
     r.emplace<gameplay::DecalComponent>(e, d.decal);
   }
+  if (result.fired) spawn_shot_particles(result);
   if (result.flashlight_toggled)
     if (gameplay::LightComponent* l = r.try_write<gameplay::LightComponent>(flashlight_))
       l->enabled = player_.state().flashlight_on;
   if (level_.player.enabled) place_held_items();
   systems_.run_frame(*level_.registry, executor_);
+  remove_spent_emitters();
   level_.registry->advance_frame();
   ++ticks_;
   if (after_tick_) after_tick_();
+}
+
+void Game::spawn_shot_particles(const gameplay::PlayerTickResult& result) {
+  ecs::Registry& r = *level_.registry;
+  // Seeded by the tick and the kind: a new pattern every shot, the same in every replay of it.
+  auto spawn = [&](const char* preset, const glm::dmat4& at, uint32_t kind) {
+    const ecs::Entity e = r.create();
+    r.emplace<gameplay::Transform>(e, gameplay::transform_from(at));
+    gameplay::WorldTransform w;
+    w.world = w.prev_world = at;
+    r.emplace<gameplay::WorldTransform>(e, w);
+    gameplay::ParticleEmitterComponent emitter;
+    emitter.settings = gameplay::emitter_preset(preset, "the shot's particles");
+    emitter.settings.seed = static_cast<uint32_t>(ticks_ * 2 + kind);
+    emitter.expires = true;
+    r.emplace<gameplay::ParticleEmitterComponent>(e, emitter);
+  };
+  // Just past the barrel of the held weapon (its view-model is drawn in front of everything).
+  if (level_.player.enabled)
+    spawn("muzzle_flash", player_.eye_transform() * glm::translate(glm::dmat4(1.0), {0.15, -0.11, -0.95}), 0);
+  if (result.fire_hit) {
+    const glm::vec3 n = result.fire_hit->normal;
+    const glm::dmat4 at = glm::translate(glm::dmat4(1.0), glm::dvec3(result.fire_hit->point + 0.02f * n)) *
+                          glm::dmat4(glm::mat4_cast(glm::rotation(glm::vec3(0.0f, 0.0f, 1.0f), n)));
+    spawn("sparks", at, 1);
+  }
+}
+
+void Game::remove_spent_emitters() {
+  ecs::Registry& r = *level_.registry;
+  std::vector<ecs::Entity> spent;
+  r.view<const gameplay::ParticleEmitterComponent>().each([&](ecs::Entity e, const gameplay::ParticleEmitterComponent& p) {
+    if (p.expires && p.started && p.particles.empty() && (!p.emitting || p.settings.rate <= 0.0f)) spent.push_back(e);
+  });
+  for (const ecs::Entity e : spent) r.destroy(e);
 }
 
 void Game::extract(float aspect, render::FrameDescription& frame, float pixel_height) {

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "halogen/gameplay/components.h"
+#include "halogen/gameplay/particles.h"
 #include "halogen/gameplay/path_follower.h"
 #include "halogen/gameplay/transform_system.h"
 #include "halogen/render/procedural.h"
@@ -79,6 +80,63 @@ struct ExtrasReader {
     return extras[key].get<std::string>();
   }
 };
+
+// "emitters": [{"preset"?, "position", "emitting"?, <any particle setting>...}]: a particle
+// emitter entity each (docs/LEVELS.md), its settings the preset's (or the defaults) with the
+// entry's fields over them, validated whole.
+void add_emitters(Level& level, const json& list, const std::string& file) {
+  if (!list.is_array()) ExtrasReader{file, "emitters"}.fail("expected an array of emitters");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string where = "emitters[" + std::to_string(i) + "]";
+    const ExtrasReader er{file, where};
+    const json& entry = list[i];
+    if (!entry.is_object()) er.fail("expected an object");
+    gameplay::ParticleEmitterComponent emitter;
+    try {
+      if (entry.contains("preset")) {
+        if (!entry["preset"].is_string()) er.fail("preset: expected a name");
+        emitter.settings = gameplay::emitter_preset(entry["preset"].get<std::string>(), where + ": preset");
+      }
+      for (const auto& [key, value] : entry.items()) {
+        if (key == "preset" || key == "position" || key == "emitting") continue;
+        std::vector<double> numbers;
+        std::string text;
+        if (value.is_number()) {
+          numbers.push_back(value.get<double>());
+        } else if (value.is_array()) {
+          for (const json& v : value) {
+            if (!v.is_number()) er.fail(key + ": expected numbers");
+            numbers.push_back(v.get<double>());
+          }
+        } else if (value.is_string()) {
+          text = value.get<std::string>();
+        } else if (value.is_boolean()) {
+          text = value.get<bool>() ? "true" : "false";
+        } else {
+          er.fail(key + ": expected a number, an array of numbers, a name or true/false");
+        }
+        if (gameplay::emitter_field_is_text(key) != numbers.empty())
+          er.fail(key + (numbers.empty() ? ": expected a number or numbers" : ": expected a name or true/false"));
+        gameplay::set_emitter_field(emitter.settings, key, numbers, text, where);
+      }
+      gameplay::validate_emitter(emitter.settings, where);
+    } catch (const std::invalid_argument& e) {  // it names the entry and the field
+      throw render::Error("level '" + file + "': " + e.what());
+    }
+    if (!entry.contains("position")) er.fail("position: missing");
+    const glm::vec3 position = er.vec3(entry["position"], "position");
+    const json emitting = entry.value("emitting", json(true));
+    if (!emitting.is_boolean()) er.fail("emitting: expected true or false");
+    emitter.emitting = emitting.get<bool>();
+    ecs::Registry& r = *level.registry;
+    const ecs::Entity e = r.create();
+    r.emplace<gameplay::Transform>(e, gameplay::Transform{glm::dvec3(position)});
+    gameplay::WorldTransform w;
+    w.world = w.prev_world = glm::translate(glm::dmat4(1.0), glm::dvec3(position));
+    r.emplace<gameplay::WorldTransform>(e, w);
+    r.emplace<gameplay::ParticleEmitterComponent>(e, std::move(emitter));
+  }
+}
 
 std::string kind_name(render::SceneObject::Kind k) {
   return k == render::SceneObject::Kind::model ? "model" : k == render::SceneObject::Kind::box ? "box" : "light";
@@ -271,6 +329,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
         r.emplace<gameplay::DecalComponent>(e, decal);  // lifetime 0: forever
       }
     }
+    if (doc.contains("emitters")) add_emitters(level, doc["emitters"], scene.source);
     if (doc.contains("scripts")) {
       const json& s = doc["scripts"];
       if (!s.is_array()) ExtrasReader{scene.source, "scripts"}.fail("expected an array of paths");

@@ -66,6 +66,10 @@ int main(int argc, char** argv) {
                  "multiplies the LOD bias of every view: 1 (default) draws each mesh at the coarsest level within a "
                  "pixel of the full one, 1e6 draws every mesh at full detail")
       ->check(CLI::Range(0.01f, 1e9f));
+  app.add_option("--particle-resolution", opt.particle_resolution,
+                 "particles at full size (1), half (2) or quarter (4) resolution, composited by a depth-aware "
+                 "upsample (docs/RENDERING.md, \"Particles\")")
+      ->check(CLI::IsMember({1u, 2u, 4u}));
   using halogen::render::LightingMethod;
   std::map<std::string, LightingMethod> methods;
   for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m)

@@ -8,6 +8,7 @@
 #include <xxhash.h>
 
 #include "halogen/gameplay/components.h"
+#include "halogen/gameplay/particles.h"
 #include "halogen/gameplay/path_follower.h"
 #include "halogen/scripts/script_component.h"
 
@@ -98,6 +99,7 @@ const char* state_part_name(StatePart part) {
     case StatePart::skinned_pose: return "SkinnedMesh";
     case StatePart::mesh_renderer: return "MeshRenderer";
     case StatePart::script: return "ScriptComponent";
+    case StatePart::particles: return "ParticleEmitterComponent";
     case StatePart::count: break;
   }
   return "?";
@@ -161,6 +163,18 @@ StateHash hash_state(const ecs::Registry& r, const gameplay::PlayerState& p) {
         h.str(s.path);
         h.u64(s.params.size());
         for (const auto& [key, value] : s.params) h.str(key), h.str(value);  // std::map: sorted
+      }));
+  set(StatePart::particles, hash_pool<ParticleEmitterComponent>(r, [](Hasher& h, const ParticleEmitterComponent& e) {
+        const ParticleEmitterSettings& s = e.settings;
+        h.f32(s.rate), h.u32(s.burst), h.f32(s.lifetime), h.f32(s.lifetime_jitter), h.vec(s.velocity), h.f32(s.spread);
+        h.f32(s.speed_jitter), h.vec(s.gravity), h.f32(s.drag), h.f32(s.size_start), h.f32(s.size_end);
+        h.vec(s.color_start), h.vec(s.color_end), h.u32(uint32_t(s.blend)), h.u32(uint32_t(s.sprite));
+        h.u32(s.sprite_frames), h.boolean(s.lit), h.f32(s.sun_exposure), h.f32(s.softness), h.u32(s.max_particles);
+        h.u32(s.seed);
+        h.boolean(e.emitting), h.boolean(e.started), h.f64(e.pending), h.u64(e.emitted), h.u64(e.dropped);
+        h.boolean(e.expires), h.f32(e.step_seconds);
+        h.u64(e.particles.size());
+        for (const Particle& p : e.particles) h.vec(p.position), h.vec(p.velocity), h.f32(p.age), h.f32(p.lifetime);
       }));
 
   StateHash out;

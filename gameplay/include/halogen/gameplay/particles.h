@@ -14,6 +14,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -66,6 +68,20 @@ struct ParticleEmitterSettings {
 // particles, a NaN velocity, ...).
 void validate_emitter(const ParticleEmitterSettings& s, const std::string& where);
 
+// The settings by field name, for the level file and scripts (particle_presets.cpp; the fields
+// are the members above, "blend" is "alpha" or "additive", "sprite" a ParticleSprite's name,
+// "lit" a boolean). `values` holds the numbers given: one for a scalar, three for a vector, four
+// for a colour; `text` a name or "true"/"false". Throws std::invalid_argument naming `where` and
+// the key for an unknown key, a wrong count, a fraction where a whole number belongs or an
+// unknown name; ranges are validate_emitter's to check, after every field is set.
+void set_emitter_field(ParticleEmitterSettings& s, std::string_view key, std::span<const double> values,
+                       std::string_view text, const std::string& where);
+// Whether `key` is a field set_emitter_field takes a name (text) for, not numbers.
+bool emitter_field_is_text(std::string_view key);
+// The kinds the game spawns and a level names ("preset"): "steam", "smoke", "dust", "sparks",
+// "muzzle_flash". Throws std::invalid_argument naming `where` for another name.
+ParticleEmitterSettings emitter_preset(std::string_view name, const std::string& where);
+
 struct Particle {
   glm::dvec3 position{0.0};  // world, metres
   glm::vec3 velocity{0.0f};
@@ -82,6 +98,9 @@ struct ParticleEmitterComponent {
   double pending = 0.0;   // the rate's fraction of a particle carried to the next tick
   uint64_t emitted = 0;   // particles spawned so far: the index that seeds the next one
   uint64_t dropped = 0;   // spawns a cap refused
+  // A one-shot (a shot's flash and sparks): the game destroys its entity once it has started,
+  // stopped emitting and its last particle has died.
+  bool expires = false;
   float step_seconds = 0.0f;  // the last tick's length: a particle was at position - velocity x this before it
   std::vector<Particle> particles;  // alive, oldest first
   glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // of the live particles' positions (equal when none)

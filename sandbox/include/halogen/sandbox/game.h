@@ -19,6 +19,7 @@
 #include "halogen/gameplay/extraction.h"
 #include "halogen/gameplay/collision.h"
 #include "halogen/gameplay/job_executor.h"
+#include "halogen/gameplay/particles.h"
 #include "halogen/gameplay/player.h"
 #include "halogen/gameplay/simulation.h"
 #include "halogen/render/frame.h"
@@ -66,6 +67,7 @@ class Game {
   ecs::Entity player_entity() const { return player_entity_; }
   ecs::Entity flashlight() const { return flashlight_; }
   const gameplay::ExtractionStats& extraction_stats() const { return extraction_stats_; }
+  const gameplay::ParticleStats& particle_stats() const { return particles_.stats(); }
   gameplay::EventQueue& events() { return events_; }
   scripts::ScriptHost& scripts() { return *scripts_; }
   uint64_t ticks() const { return ticks_; }
@@ -77,6 +79,10 @@ class Game {
   void build_collision();
   void spawn_player();
   void place_held_items();
+  // A shot's particles: the muzzle flash at the barrel and, where it hit, sparks off the surface
+  // (one-shot emitters, destroyed when their particles are gone: remove_spent_emitters).
+  void spawn_shot_particles(const gameplay::PlayerTickResult& result);
+  void remove_spent_emitters();
   // Both extracts end here: the jobs, the level's ambient and background, the view kept as the
   // next frame's previous one.
   void extract_from(const gameplay::CameraView& camera, render::FrameDescription& frame);
@@ -89,6 +95,7 @@ class Game {
   ecs::Scheduler systems_;
   gameplay::JobExecutor executor_;
   gameplay::FixedTimestep clock_;
+  gameplay::ParticleSystem particles_;
   gameplay::FrameExtractor extractor_;
   gameplay::ExtractionStats extraction_stats_;
   gameplay::EventQueue events_;

@@ -32,6 +32,7 @@ enum class StatePart : uint8_t {
   skinned_pose,     // gameplay::SkinnedMesh: the joint palette and the skinned positions
   mesh_renderer,    // gameplay::MeshRenderer
   script,           // scripts::ScriptComponent (path and params)
+  particles,        // gameplay::ParticleEmitterComponent: settings, state and every live particle
   count
 };
 constexpr std::size_t kStatePartCount = static_cast<std::size_t>(StatePart::count);
