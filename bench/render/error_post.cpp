@@ -237,7 +237,10 @@ void run_post_knobs(const render::Context& ctx, render::PipelineCache& cache, ui
     const float shutter = blur.motion_blur.shutter;
     // The reference: `subframes` sharp frames across the shutter, averaged in linear light (and
     // the first of each pair alone: half as many, for how far from converged it is).
-    std::vector<double> sum(std::size_t(w) * h * 3, 0.0), half(sum.size(), 0.0);
+    // (Two declarations: GCC 12 warns falsely, -Wfree-nonheap-object, on the pair in one.)
+    const std::size_t values = std::size_t(w) * h * 3;
+    std::vector<double> sum(values, 0.0);
+    std::vector<double> half(values, 0.0);
     for (int k = 0; k < opt.subframes; ++k) {
       const float t = shutter * ((float(k) + 0.5f) / float(opt.subframes) - 0.5f);
       r.render(frame_at(asset, *gpu, aspect, t, t), *gpu);
