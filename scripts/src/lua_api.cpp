@@ -27,26 +27,13 @@ using gameplay::LightComponent;
 using gameplay::Transform;
 namespace limits = render::limits;
 
-ScriptHost::State& host_of(lua_State* L) { return *script_of(L).host; }
+}  // namespace
 
-template <lua_CFunction F>
-int guarded(lua_State* L) {
-  char what[256];
-  try {
-    return F(L);
-  } catch (const std::exception& e) {
-    std::snprintf(what, sizeof what, "%s", e.what());
-  } catch (...) {
-    std::snprintf(what, sizeof what, "unknown C++ exception");
-  }
-  return luaL_error(L, "%s", what);
-}
+// The helpers lua_api.h shares with the other binding files.
+ScriptHost::State& host_of(lua_State* L) { return *script_of(L).host; }
 
 // --- entities ------------------------------------------------------------------------------
 
-struct EntityText {
-  char text[40];
-};
 EntityText describe(ecs::Entity e) {
   EntityText t;
   std::snprintf(t.text, sizeof t.text, "entity(%uv%u)", e.index, e.generation);
@@ -62,6 +49,10 @@ ecs::Entity check_entity(lua_State* L, int arg, const char* fn) {
   if (!host_of(L).alive(e)) luaL_error(L, "halogen.%s: %s is stale (destroyed, or never existed)", fn, describe(e).text);
   return e;
 }
+
+
+namespace {
+
 
 // For event fields: any handle, alive or not (an event may be about something now gone).
 ecs::Entity opt_entity_field(lua_State* L, int table, const char* field, const char* fn, ecs::Entity fallback) {
@@ -114,11 +105,14 @@ glm::vec3 check_vec3(lua_State* L, int idx, const char* fn, const char* what, gl
   return v;
 }
 
+}  // namespace
 // A world position: doubles (Transform::position), at most kMaxWorldCoordinate from the origin.
 glm::dvec3 check_position(lua_State* L, int idx, const char* fn, glm::dvec3 v) {
   read_vec(L, idx, &v.x, 3, fn, "position", false, gameplay::kMaxWorldCoordinate);
   return v;
 }
+
+namespace {
 
 template <class T>
 void push_vec3(lua_State* L, glm::vec<3, T> v, bool colour = false) {
@@ -189,6 +183,7 @@ glm::vec3 check_scale(lua_State* L, int idx, const char* fn, glm::vec3 current) 
   return s;
 }
 
+}  // namespace
 bool is_field(const char* key, const char* name) { return std::strcmp(key, name) == 0; }
 
 // The string key of the lua_next pair on top (value at -1, key at -2), or an error.
@@ -201,6 +196,8 @@ const char* field_key(lua_State* L, const char* fn) {
   luaL_error(L, "halogen.%s: unknown field '%s' (docs/scripts.md lists them)", fn, key);
   std::abort();  // luaL_error does not return
 }
+
+namespace {
 
 float check_number_field(lua_State* L, const char* fn, const char* key) {
   if (lua_type(L, -1) != LUA_TNUMBER) luaL_error(L, "halogen.%s: %s must be a number (got %s)", fn, key, luaL_typename(L, -1));
@@ -822,6 +819,7 @@ void install_api(lua_State* L) {
   };
   luaL_newlib(L, api);
   install_post_api(L);
+  install_particle_api(L);
   lua_getglobal(L, LUA_MATHLIBNAME);  // halogen.random is math.random: one generator per script
   lua_getfield(L, -1, "random");
   lua_setfield(L, -3, "random");

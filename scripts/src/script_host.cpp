@@ -275,6 +275,26 @@ DecalComponent* ScriptHost::State::write_decal(ecs::Entity e) {
   if (Spawned* sp = spawned_this_tick(e)) return sp->decal ? &*sp->decal : nullptr;
   return ctx->try_write<DecalComponent>(e);
 }
+const gameplay::ParticleEmitterComponent* ScriptHost::State::emitter(ecs::Entity e) {
+  if (Spawned* sp = spawned_this_tick(e)) return sp->emitter ? &*sp->emitter : nullptr;
+  return ctx->try_get<gameplay::ParticleEmitterComponent>(e);
+}
+gameplay::ParticleEmitterComponent* ScriptHost::State::write_emitter(ecs::Entity e) {
+  if (Spawned* sp = spawned_this_tick(e)) return sp->emitter ? &*sp->emitter : nullptr;
+  return ctx->try_write<gameplay::ParticleEmitterComponent>(e);
+}
+void ScriptHost::State::script_emitters(std::uint32_t& count, std::uint64_t& max_particles) {
+  count = 0;
+  max_particles = 0;
+  ctx->view<const gameplay::ParticleEmitterComponent, const ScriptDestroyable>().each(
+      [&](ecs::Entity e, const gameplay::ParticleEmitterComponent& p, const ScriptDestroyable&) {
+        if (!alive(e)) return;
+        ++count;
+        max_particles += p.settings.max_particles;
+      });
+  for (const Spawned& sp : spawned)
+    if (!sp.destroyed && sp.emitter) ++count, max_particles += sp.emitter->settings.max_particles;
+}
 const NameComponent* ScriptHost::State::name(ecs::Entity e) {
   if (Spawned* sp = spawned_this_tick(e)) return sp->name ? &*sp->name : nullptr;
   return ctx->try_get<NameComponent>(e);
@@ -360,6 +380,7 @@ ecs::Access ScriptHost::access() {
       .write<LightComponent>()
       .write<gameplay::PostProcessComponent>()
       .write<DecalComponent>()
+      .write<gameplay::ParticleEmitterComponent>()
       .read<NameComponent>()
       .read<ScriptComponent>()
       .read<SpawnReserve>()
@@ -437,6 +458,7 @@ void ScriptHost::run(ecs::SystemContext& ctx) {
     if (sp.name) commands.emplace<NameComponent>(sp.entity, std::move(*sp.name));
     if (sp.light) commands.emplace<LightComponent>(sp.entity, *sp.light);
     if (sp.decal) commands.emplace<DecalComponent>(sp.entity, *sp.decal);
+    if (sp.emitter) commands.emplace<gameplay::ParticleEmitterComponent>(sp.entity, std::move(*sp.emitter));
   }
   for (std::size_t left = st.reserve.size() - st.reserve_used; left < st.config.spawn_reserve; ++left)
     commands.emplace<SpawnReserve>(commands.create());

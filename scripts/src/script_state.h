@@ -15,6 +15,7 @@
 #include "halogen/ecs/system_context.h"
 #include "halogen/gameplay/components.h"
 #include "halogen/gameplay/events.h"
+#include "halogen/gameplay/particles.h"
 #include "halogen/scripts/script_host.h"
 #include "halogen/scripts/random.h"
 #include "watchdog.h"
@@ -103,6 +104,7 @@ struct Spawned {
   std::optional<gameplay::NameComponent> name;
   std::optional<gameplay::LightComponent> light;
   std::optional<gameplay::DecalComponent> decal;
+  std::optional<gameplay::ParticleEmitterComponent> emitter;
   bool destroyed = false;
 };
 
@@ -138,6 +140,11 @@ struct ScriptHost::State {
   gameplay::LightComponent* write_light(ecs::Entity e);
   const gameplay::DecalComponent* decal(ecs::Entity e);
   gameplay::DecalComponent* write_decal(ecs::Entity e);
+  const gameplay::ParticleEmitterComponent* emitter(ecs::Entity e);
+  gameplay::ParticleEmitterComponent* write_emitter(ecs::Entity e);
+  // The emitters scripts spawned that are alive (this tick's too), and the sum of their
+  // max_particles: what ScriptConfig's emitter caps are checked against.
+  void script_emitters(std::uint32_t& count, std::uint64_t& max_particles);
   // The level's post-processing: its first enabled PostProcessComponent (null if none).
   const gameplay::PostProcessComponent* post();
   gameplay::PostProcessComponent* write_post();

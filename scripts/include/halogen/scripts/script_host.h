@@ -56,6 +56,12 @@ struct ScriptConfig {
   // The decal kinds of the level's set: halogen.spawn_decal with material >= this is the
   // script's error (the renderer never sees a kind it lacks).
   std::uint32_t decal_kinds = UINT32_MAX;
+  // halogen.spawn_emitter's caps (docs/scripts.md "Particles"): emitters scripts spawned alive
+  // at once, one emitter's max_particles, and the sum of max_particles over those emitters.
+  // Past any of them the call is the script's error; the level's emitters do not count.
+  std::uint32_t max_emitters = 64;
+  std::uint32_t max_emitter_particles = 5000;
+  std::uint64_t max_script_particles = 20000;
   // Where halogen.log and print go, one line each, prefixed "[script path] "; empty: stderr.
   std::function<void(std::string_view)> log;
 };
