@@ -1,8 +1,12 @@
-// Particle simulation cost (issue 22's figure): 100 emitters holding 10k or 100k live
-// particles in all (each at its cap, rate balancing lifetime, so the count stays put), one tick
-// of ParticleSystem::update per iteration.
-//   BM_ParticleSystem/particles:P/threads:T   P = 10000 and 100000; T = 1 and T = 2 in one run
-// Counters: ns_per_particle (real time per tick / live particles), live. Timed with
+// Particle costs (issue 22's figures): 100 emitters holding 10k or 100k live particles in all
+// (each at its cap, rate balancing lifetime, so the count stays put), in front of a camera with
+// eight point lights among them.
+//   BM_ParticleSystem/particles:P/threads:T    one tick of ParticleSystem::update
+//   BM_ParticleVertices/particles:P/threads:T  one FrameExtractor::extract of them (the
+//                                              particles' jobs: display positions, light picks,
+//                                              back-to-front sorts, four lit corners each)
+// P = 10000 and 100000; T = 1 and T = 2 in one run.
+// Counters: ns_per_particle (real time per iteration / live particles), live. Timed with
 // steady_clock inside the loop (fibers make Google Benchmark's CPU time meaningless).
 // Run: build/bench/gameplay/particle_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //        --benchmark_out=bench/gameplay/results/particle_bench.json --benchmark_out_format=json
@@ -13,6 +17,7 @@
 
 #include "halogen/ecs/registry.h"
 #include "halogen/gameplay/components.h"
+#include "halogen/gameplay/extraction.h"
 #include "halogen/gameplay/particles.h"
 #include "halogen/spu_jobs/scheduler.h"
 
@@ -23,10 +28,9 @@ using Clock = std::chrono::steady_clock;
 constexpr uint32_t kEmitters = 100;
 constexpr float kTick = 1.0f / 60.0f;
 
-void BM_ParticleSystem(benchmark::State& state) {
-  const auto total = static_cast<uint32_t>(state.range(0));
+// 100 alpha-blended, lit emitters on a 10 x 10 grid 1 m apart, and eight point lights over them.
+void make_field(ecs::Registry& registry, uint32_t total) {
   const uint32_t per_emitter = total / kEmitters;
-  ecs::Registry registry;
   for (uint32_t i = 0; i < kEmitters; ++i) {
     const ecs::Entity e = registry.create();
     WorldTransform w;
@@ -42,6 +46,22 @@ void BM_ParticleSystem(benchmark::State& state) {
     c.settings.drag = 0.3f;
     registry.emplace<ParticleEmitterComponent>(e, c);
   }
+  for (uint32_t i = 0; i < 8; ++i) {
+    const ecs::Entity e = registry.create();
+    WorldTransform w;
+    w.world = glm::translate(glm::dmat4(1.0), glm::dvec3(double(i % 4) * 3.0, 1.5, double(i / 4) * 6.0));
+    registry.emplace<WorldTransform>(e, w);
+    LightComponent l;
+    l.light.position = glm::vec3(w.world[3]);
+    l.light.radius = 4.0f;
+    registry.emplace<LightComponent>(e, l);
+  }
+}
+
+void BM_ParticleSystem(benchmark::State& state) {
+  const auto total = static_cast<uint32_t>(state.range(0));
+  ecs::Registry registry;
+  make_field(registry, total);
   jobs::SchedulerConfig config;
   config.threads = static_cast<uint32_t>(state.range(1));
   jobs::JobScheduler scheduler(config);
@@ -65,6 +85,45 @@ void BM_ParticleSystem(benchmark::State& state) {
   state.counters["live"] = double(live) / double(state.iterations());
 }
 BENCHMARK(BM_ParticleSystem)
+    ->ArgsProduct({{10000, 100000}, {1, 2}})
+    ->ArgNames({"particles", "threads"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_ParticleVertices(benchmark::State& state) {
+  const auto total = static_cast<uint32_t>(state.range(0));
+  ecs::Registry registry;
+  make_field(registry, total);
+  jobs::SchedulerConfig config;
+  config.threads = static_cast<uint32_t>(state.range(1));
+  jobs::JobScheduler scheduler(config);
+  ParticleSettings settings;
+  settings.max_total = total;
+  ParticleSystem system(settings);
+  FrameExtractor extractor;
+  CameraView camera;  // above and behind the field, looking over all of it
+  camera.world = glm::inverse(glm::lookAt(glm::dvec3(4.5, 6.0, 18.0), glm::dvec3(4.5, 0.0, 4.5), glm::dvec3(0, 1, 0)));
+  camera.zfar = 100.0f;
+  render::FrameDescription frame;
+  ExtractionStats stats;
+  double ns = 0;
+  uint64_t quads = 0;
+  (void)scheduler.run_main([&] {
+    for (int t = 0; t < 10; ++t) system.update(scheduler, registry, kTick);
+    extractor.extract(scheduler, registry, {}, camera, frame, stats);  // warm: storage grown
+    for (auto _ : state) {
+      stats = ExtractionStats{};
+      const auto t0 = Clock::now();
+      extractor.extract(scheduler, registry, {}, camera, frame, stats);
+      benchmark::ClobberMemory();
+      ns += std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+      quads += stats.particles;
+    }
+  });
+  state.counters["ns_per_particle"] = ns / double(quads);
+  state.counters["live"] = double(quads) / double(state.iterations());
+}
+BENCHMARK(BM_ParticleVertices)
     ->ArgsProduct({{10000, 100000}, {1, 2}})
     ->ArgNames({"particles", "threads"})
     ->UseRealTime()

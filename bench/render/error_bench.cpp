@@ -282,6 +282,11 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
                        recascade([distance](render::CascadeSettings& c) { c.shadow_distance = distance; })});
     }
   }
+  // The talk's low-resolution particles (issue 22): time and error against full size (1).
+  if (!f.particles.empty())
+    for (uint32_t r : {2u, 4u})
+      out.push_back({"particle_resolution", std::to_string(r),
+                     [r](FrameDescription&, render::RendererSettings& s) { s.particle_resolution = r; }});
   for (float scale : {0.75f, 0.5f})
     out.push_back({"resolution_scale", std::to_string(scale), [](FrameDescription&, render::RendererSettings&) {}, scale});
   return out;

@@ -145,8 +145,8 @@ ParticleEmitterSettings emitter_preset(std::string_view name, const std::string&
     s.velocity = glm::vec3(0.0f, 0.0f, -0.5f);  // along the weapon's aim (-Z)
     s.spread = 0.2f;
     s.gravity = glm::vec3(0.0f);
-    s.size_start = 0.22f;
-    s.size_end = 0.32f;
+    s.size_start = 0.12f;  // at 0.8 m from the eye (the game places it there)
+    s.size_end = 0.18f;
     s.color_start = glm::vec4(5.0f, 3.6f, 1.8f, 1.0f);
     s.color_end = glm::vec4(2.5f, 1.2f, 0.4f, 1.0f);
     s.blend = ParticleBlend::additive;

@@ -1,6 +1,7 @@
 // See game.h.
 #include "halogen/sandbox/game.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -191,9 +192,18 @@ void Game::spawn_shot_particles(const gameplay::PlayerTickResult& result) {
     emitter.expires = true;
     r.emplace<gameplay::ParticleEmitterComponent>(e, emitter);
   };
-  // Just past the barrel of the held weapon (its view-model is drawn in front of everything).
-  if (level_.player.enabled)
-    spawn("muzzle_flash", player_.eye_transform() * glm::translate(glm::dmat4(1.0), {0.15, -0.11, -0.95}), 0);
+  // Just past the barrel of the held weapon, on screen: the view-model is drawn with its own
+  // field of view, so the flash goes on the world's ray through the point past its barrel's tip
+  // (place_held_items: the barrel ends 0.59 m ahead of the eye), 0.8 m out. The view-model is
+  // drawn in front of every particle and hides the flash's part over it.
+  if (level_.player.enabled) {
+    const gameplay::WeaponViewModel* w = level_.registry->try_get<gameplay::WeaponViewModel>(weapon_);
+    const double world_fov = level_.camera.yfov, weapon_fov = w && w->yfov > 0.0f ? w->yfov : world_fov;
+    const double k = std::tan(0.5 * world_fov) / std::tan(0.5 * weapon_fov), depth = 0.8;
+    const glm::dvec3 past_tip(0.15, -0.14, -0.65);  // in the weapon's view space
+    const glm::dvec3 at(past_tip.x / -past_tip.z * k * depth, past_tip.y / -past_tip.z * k * depth, -depth);
+    spawn("muzzle_flash", player_.eye_transform() * glm::translate(glm::dmat4(1.0), at), 0);
+  }
   if (result.fire_hit) {
     const glm::vec3 n = result.fire_hit->normal;
     const glm::dmat4 at = glm::translate(glm::dmat4(1.0), glm::dvec3(result.fire_hit->point + 0.02f * n)) *

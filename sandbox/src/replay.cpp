@@ -173,7 +173,7 @@ std::string serialize_replay(const Replay& replay) {
   return w.out;
 }
 
-Replay parse_replay(const std::string& data, const std::string& name) {
+Replay parse_replay(const std::string& data, const std::string& name, ForeignHashes foreign) {
   if (data.size() < sizeof kMagic || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
     Reader(name, data, data.size()).fail("not a Halogen replay (bad magic)");
   if (data.size() < sizeof kMagic + sizeof(uint32_t))
@@ -258,15 +258,24 @@ Replay parse_replay(const std::string& data, const std::string& name) {
   if (parts > 64) r.fail(std::to_string(parts) + " state parts (limit 64)");
   std::vector<std::string> part_names;
   for (uint32_t p = 0; p < parts; ++p) part_names.push_back(r.str("a state part's name"));
-  const auto hashes = r.get<uint64_t>("the state hash count");
+  auto hashes = r.get<uint64_t>("the state hash count");
   if (hashes != 0 && hashes != ticks)
     r.fail(std::to_string(hashes) + " state hashes for " + std::to_string(ticks) + " ticks");
-  if (hashes) {
-    bool same_parts = parts == kStatePartCount;
-    for (uint32_t p = 0; same_parts && p < parts; ++p) same_parts = part_names[p] == state_part_name(static_cast<StatePart>(p));
-    if (!same_parts)
+  bool same_parts = parts == kStatePartCount;
+  for (uint32_t p = 0; same_parts && p < parts; ++p) same_parts = part_names[p] == state_part_name(static_cast<StatePart>(p));
+  if (hashes && !same_parts) {
+    if (foreign == ForeignHashes::refuse)
       r.fail("its state hashes cover other parts than this build's (recorded by another version: refresh them with "
              "'halogen_replay update')");
+    r.need(hashes * (sizeof(uint64_t) + uint64_t(parts) * sizeof(uint32_t)), "the state hashes");
+    for (uint64_t i = 0; i < hashes; ++i) {  // skipped over, to be recorded again
+      (void)r.get<uint64_t>("the state hashes");
+      for (uint32_t p = 0; p < parts; ++p) (void)r.get<uint32_t>("the state hashes");
+    }
+    replay.warnings.push_back("replay '" + name + "': its state hashes cover other parts than this build's; dropped");
+    hashes = 0;
+  }
+  if (hashes) {
     r.need(hashes * (sizeof(uint64_t) + kStatePartCount * sizeof(uint32_t)), "the state hashes");
     replay.hashes.resize(hashes);
     for (StateHash& h : replay.hashes) {
@@ -301,11 +310,11 @@ void save_replay(const Replay& replay, const std::string& path) {
     throw render::Error("replay '" + path + "': cannot be written");
 }
 
-Replay load_replay(const std::string& path) {
+Replay load_replay(const std::string& path, ForeignHashes foreign) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw render::Error("replay '" + path + "' does not exist or cannot be read");
   const std::string data((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  Replay replay = parse_replay(data, path);
+  Replay replay = parse_replay(data, path, foreign);
   for (const std::string& w : replay.warnings) HALOGEN_LOG_WARN("%s", w.c_str());
   return replay;
 }

@@ -135,7 +135,9 @@ std::string marker_key(const ReplayMarker& m) { return std::to_string(m.tick) + 
 RunResult run(const std::string& replay_path, const CheckSettings& settings, const RunOptions& opt,
               bool check_level = true) {
   RunResult result;
-  result.replay = halogen::sandbox::load_replay(replay_path);
+  // update (check_level false) records the hashes again: ones over other parts are dropped.
+  result.replay = halogen::sandbox::load_replay(
+      replay_path, check_level ? halogen::sandbox::ForeignHashes::refuse : halogen::sandbox::ForeignHashes::drop);
   const Replay& replay = result.replay;
   const float aspect = float(settings.width) / float(settings.height);
   halogen::sandbox::Level level =

@@ -61,9 +61,12 @@ struct Replay {
 };
 
 void save_replay(const Replay& replay, const std::string& path);
-Replay load_replay(const std::string& path);
+// State hashes recorded over other parts than this build's (StatePart) are an error, or, for
+// `halogen_replay update` (which records them again), dropped with a warning.
+enum class ForeignHashes : uint8_t { refuse, drop };
+Replay load_replay(const std::string& path, ForeignHashes foreign = ForeignHashes::refuse);
 // The same, from bytes (`name` names them in errors): the fuzz tests use it.
-Replay parse_replay(const std::string& bytes, const std::string& name);
+Replay parse_replay(const std::string& bytes, const std::string& name, ForeignHashes foreign = ForeignHashes::refuse);
 std::string serialize_replay(const Replay& replay);
 // The trailing checksum of a file whose bytes before it are `body` (XXH3-64).
 uint64_t replay_checksum(std::string_view body);
