@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)  # the deadline watchdog
 add_library(halogen_scripts
   src/lua_api.cpp
   src/lua_limits.cpp
+  src/lua_hierarchy_api.cpp
   src/lua_particle_api.cpp
   src/lua_post_api.cpp
   src/lua_state.cpp

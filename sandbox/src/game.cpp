@@ -15,6 +15,13 @@
 #include "halogen/gameplay/transform_system.h"
 
 namespace halogen::sandbox {
+namespace {
+
+// Where the player holds the flashlight and the weapon, in the eye's space (metres).
+constexpr glm::dvec3 kFlashlightOffset{0.15, -0.12, -0.1};
+constexpr glm::dvec3 kWeaponOffset{0.15, -0.14, -0.46};
+
+}  // namespace
 
 Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
     : level_(std::move(level)), jobs_(jobs), executor_(jobs), clock_(tick_seconds) {
@@ -38,6 +45,9 @@ Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
   // Registration order is the order of conflicting systems: scripts and movers before
   // transforms.
   scripts::add_script_system(systems_, *scripts_);
+  // The scripts' spawns, destroys and links (halogen.attach) land before anything else runs, so
+  // the transforms compose them in the same tick.
+  systems_.add_sync_point();
   gameplay::add_path_follower_system(systems_, dt);
   animation_->add_to(systems_, jobs_, sim_time_);
   gameplay::add_decal_system(systems_, dt);
@@ -97,11 +107,22 @@ void Game::spawn_player() {
   player_.spawn(level_.player.position, level_.player.yaw);
   player_entity_ = r.create();
   r.emplace<gameplay::NameComponent>(player_entity_, gameplay::NameComponent{"player"});
-  // The flashlight: a shadowed spot at the eye, off until toggled.
-  flashlight_ = r.create();
-  r.emplace<gameplay::NameComponent>(flashlight_, gameplay::NameComponent{"flashlight"});
-  r.emplace<gameplay::Transform>(flashlight_);
-  r.emplace<gameplay::WorldTransform>(flashlight_);
+  // The eye: the camera's placement each tick; what the player holds hangs under it
+  // (gameplay::Parent), so the transform system carries it along in the same tick.
+  eye_ = r.create();
+  r.emplace<gameplay::NameComponent>(eye_, gameplay::NameComponent{"eye"});
+  r.emplace<gameplay::Transform>(eye_);
+  r.emplace<gameplay::WorldTransform>(eye_);
+  auto held = [&](const char* name, const glm::dvec3& offset) {
+    const ecs::Entity e = r.create();
+    r.emplace<gameplay::NameComponent>(e, gameplay::NameComponent{name});
+    r.emplace<gameplay::Transform>(e, gameplay::Transform{offset});
+    r.emplace<gameplay::WorldTransform>(e);
+    r.emplace<gameplay::Parent>(e, gameplay::Parent{eye_});
+    return e;
+  };
+  // The flashlight: a shadowed spot a little below and right of the eye, off until toggled.
+  flashlight_ = held("flashlight", kFlashlightOffset);
   gameplay::LightComponent light;
   light.light.type = render::LocalLightType::spot;
   light.light.radius = 18.0f;
@@ -113,10 +134,8 @@ void Game::spawn_player() {
   light.light.min_marked_angular_size = 0.0f;
   light.enabled = false;
   r.emplace<gameplay::LightComponent>(flashlight_, light);
-  weapon_ = r.create();
-  r.emplace<gameplay::NameComponent>(weapon_, gameplay::NameComponent{"weapon"});
-  r.emplace<gameplay::Transform>(weapon_);
-  r.emplace<gameplay::WorldTransform>(weapon_);
+  // The weapon, held low on the right.
+  weapon_ = held("weapon", kWeaponOffset);
   if (level_.player.enabled) {
     r.emplace<gameplay::MeshRenderer>(weapon_, gameplay::MeshRenderer{level_.weapon_tree, false});
     r.emplace<gameplay::WeaponViewModel>(weapon_, gameplay::WeaponViewModel{0.9f});  // its own, narrower FOV
@@ -124,19 +143,19 @@ void Game::spawn_player() {
   place_held_items();
 }
 
-// The flashlight and the weapon follow the eye: the light a little below and right of it,
-// the weapon held low on the right.
+// The eye follows the player; the held items follow the eye (their Parent).
 void Game::place_held_items() {
+  // Composed in double, like the eye: at 100 km a float would round the held items' offsets
+  // from the camera to 8 mm, and the view-model would shake. try_write: scripts cannot destroy
+  // the eye (scripts::ScriptDestroyable), but the engine never dies because an entity it refers
+  // to is gone.
   ecs::Registry& r = *level_.registry;
-  // Composed in double, like the eye: at 100 km a float would round their offsets from the
-  // camera to 8 mm, and the view-model would shake.
-  const glm::dmat4 eye = player_.eye_transform();
-  // try_write: scripts cannot destroy these (scripts::ScriptDestroyable), but the engine never
-  // dies because an entity it refers to is gone.
-  if (gameplay::Transform* t = r.try_write<gameplay::Transform>(flashlight_))
-    *t = gameplay::transform_from(eye * glm::translate(glm::dmat4(1.0), {0.15, -0.12, -0.1}));
-  if (gameplay::Transform* t = r.try_write<gameplay::Transform>(weapon_))
-    *t = gameplay::transform_from(eye * glm::translate(glm::dmat4(1.0), {0.15, -0.14, -0.46}));
+  if (gameplay::Transform* t = r.try_write<gameplay::Transform>(eye_)) *t = gameplay::transform_from(player_.eye_transform());
+  // Where the game holds them, whatever a script wrote into their Transforms.
+  for (auto [e, offset] : {std::pair{flashlight_, kFlashlightOffset}, std::pair{weapon_, kWeaponOffset}})
+    if (const gameplay::Transform* t = r.try_get<gameplay::Transform>(e);
+        t && (t->position != offset || t->rotation != glm::quat(1.0f, 0.0f, 0.0f, 0.0f) || t->scale != glm::vec3(1.0f)))
+      r.write<gameplay::Transform>(e) = gameplay::Transform{offset};
 }
 
 void Game::place_player(const glm::vec3& feet, float yaw, float pitch) {
@@ -180,12 +199,14 @@ void Game::tick(const gameplay::PlayerInput& input) {
 void Game::spawn_shot_particles(const gameplay::PlayerTickResult& result) {
   ecs::Registry& r = *level_.registry;
   // Seeded by the tick and the kind: a new pattern every shot, the same in every replay of it.
-  auto spawn = [&](const char* preset, const glm::dmat4& at, uint32_t kind) {
+  // `at` is relative to `parent` (null: the world's).
+  auto spawn = [&](const char* preset, const glm::dmat4& at, uint32_t kind, ecs::Entity parent = ecs::null_entity) {
     const ecs::Entity e = r.create();
     r.emplace<gameplay::Transform>(e, gameplay::transform_from(at));
     gameplay::WorldTransform w;
-    w.world = w.prev_world = at;
+    w.world = w.prev_world = parent == eye_ ? player_.eye_transform() * at : at;
     r.emplace<gameplay::WorldTransform>(e, w);
+    if (!ecs::is_null(parent)) r.emplace<gameplay::Parent>(e, gameplay::Parent{parent});
     gameplay::ParticleEmitterComponent emitter;
     emitter.settings = gameplay::emitter_preset(preset, "the shot's particles");
     emitter.settings.seed = static_cast<uint32_t>(ticks_ * 2 + kind);
@@ -194,7 +215,8 @@ void Game::spawn_shot_particles(const gameplay::PlayerTickResult& result) {
   };
   // Just past the barrel of the held weapon, on screen: the view-model is drawn with its own
   // field of view, so the flash goes on the world's ray through the point past its barrel's tip
-  // (place_held_items: the barrel ends 0.59 m ahead of the eye), 0.8 m out. The view-model is
+  // (kWeaponOffset and the placeholder's half length: the barrel ends 0.59 m ahead of the
+  // eye), 0.8 m out. The view-model is
   // drawn in front of every particle and hides the flash's part over it.
   if (level_.player.enabled) {
     const gameplay::WeaponViewModel* w = level_.registry->try_get<gameplay::WeaponViewModel>(weapon_);
@@ -202,7 +224,7 @@ void Game::spawn_shot_particles(const gameplay::PlayerTickResult& result) {
     const double k = std::tan(0.5 * world_fov) / std::tan(0.5 * weapon_fov), depth = 0.8;
     const glm::dvec3 past_tip(0.15, -0.14, -0.65);  // in the weapon's view space
     const glm::dvec3 at(past_tip.x / -past_tip.z * k * depth, past_tip.y / -past_tip.z * k * depth, -depth);
-    spawn("muzzle_flash", player_.eye_transform() * glm::translate(glm::dmat4(1.0), at), 0);
+    spawn("muzzle_flash", glm::translate(glm::dmat4(1.0), at), 0, eye_);  // it follows the eye
   }
   if (result.fire_hit) {
     const glm::vec3 n = result.fire_hit->normal;

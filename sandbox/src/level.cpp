@@ -84,7 +84,42 @@ struct ExtrasReader {
 // "emitters": [{"preset"?, "position", "emitting"?, <any particle setting>...}]: a particle
 // emitter entity each (docs/LEVELS.md), its settings the preset's (or the defaults) with the
 // entry's fields over them, validated whole.
-void add_emitters(Level& level, const json& list, const std::string& file) {
+// An entry's "parent": the name of the entity it follows (docs/LEVELS.md).
+struct PendingParent {
+  ecs::Entity child;
+  std::string parent;
+  std::string where;
+};
+
+// The world placement `e` has now: its Transform under its parents' (the file places every
+// entry in the world).
+glm::dmat4 world_now(const ecs::Registry& r, ecs::Entity e) {
+  glm::dmat4 m = gameplay::to_matrix(r.get<gameplay::Transform>(e));
+  for (const gameplay::Parent* p = r.try_get<gameplay::Parent>(e); p != nullptr; p = r.try_get<gameplay::Parent>(p->entity))
+    m = gameplay::to_matrix(r.get<gameplay::Transform>(p->entity)) * m;
+  return m;
+}
+
+// Links each child to the first entity of its parent's name, keeping where the file put it: its
+// Transform becomes relative to the parent's placement. A missing name or a loop is an error
+// naming the entry.
+void link_parents(Level& level, const std::vector<PendingParent>& pending, const std::string& file) {
+  ecs::Registry& r = *level.registry;
+  for (const PendingParent& p : pending) {
+    const ExtrasReader reader{file, p.where};
+    ecs::Entity parent = ecs::null_entity;
+    r.view<const gameplay::NameComponent>().each([&](ecs::Entity e, const gameplay::NameComponent& n) {
+      if (ecs::is_null(parent) && n.name == p.parent && r.has<gameplay::Transform>(e)) parent = e;
+    });
+    if (ecs::is_null(parent)) reader.fail("parent: no entity is named '" + p.parent + "'");
+    if (gameplay::would_cycle(r, p.child, parent)) reader.fail("parent: '" + p.parent + "' would make a loop");
+    const glm::dmat4 world = world_now(r, p.child);
+    r.emplace<gameplay::Parent>(p.child, gameplay::Parent{parent});
+    r.write<gameplay::Transform>(p.child) = gameplay::transform_from(glm::inverse(world_now(r, parent)) * world);
+  }
+}
+
+void add_emitters(Level& level, const json& list, const std::string& file, std::vector<PendingParent>& parents) {
   if (!list.is_array()) ExtrasReader{file, "emitters"}.fail("expected an array of emitters");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string where = "emitters[" + std::to_string(i) + "]";
@@ -98,7 +133,7 @@ void add_emitters(Level& level, const json& list, const std::string& file) {
         emitter.settings = gameplay::emitter_preset(entry["preset"].get<std::string>(), where + ": preset");
       }
       for (const auto& [key, value] : entry.items()) {
-        if (key == "preset" || key == "position" || key == "emitting") continue;
+        if (key == "preset" || key == "position" || key == "emitting" || key == "parent") continue;
         std::vector<double> numbers;
         std::string text;
         if (value.is_number()) {
@@ -135,6 +170,10 @@ void add_emitters(Level& level, const json& list, const std::string& file) {
     w.world = w.prev_world = glm::translate(glm::dmat4(1.0), glm::dvec3(position));
     r.emplace<gameplay::WorldTransform>(e, w);
     r.emplace<gameplay::ParticleEmitterComponent>(e, std::move(emitter));
+    if (entry.contains("parent")) {
+      if (!entry["parent"].is_string()) er.fail("parent: expected a name");
+      parents.push_back({e, entry["parent"].get<std::string>(), where});
+    }
   }
 }
 
@@ -156,6 +195,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   const std::filesystem::path dir = std::filesystem::path(scene.source).parent_path();
   level.script_root = dir.string();
 
+  std::vector<PendingParent> parents;  // extras "parent": linked once every entity exists
   // Entities of instances and lights, in file order; extras applied per object.
   std::vector<ecs::Entity> instance_entity(scene.asset.instances.size(), ecs::null_entity);
   std::vector<ecs::Entity> light_entity(scene.lights.size(), ecs::null_entity);
@@ -217,6 +257,8 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
       if (!extras["destroyable"].is_boolean()) reader.fail("extras.destroyable: expected true or false");
       destroyable = extras["destroyable"].get<bool>();
     }
+    if (const std::string parent = reader.string(extras, "parent"); !parent.empty())
+      for (auto& [e, m] : entities) parents.push_back({e, parent, reader.where});
     for (auto& [e, m] : entities) {
       if (destroyable) r.emplace<scripts::ScriptDestroyable>(e);
       if (!script.empty()) level.scripts.push_back({e, script, params});
@@ -329,7 +371,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
         r.emplace<gameplay::DecalComponent>(e, decal);  // lifetime 0: forever
       }
     }
-    if (doc.contains("emitters")) add_emitters(level, doc["emitters"], scene.source);
+    if (doc.contains("emitters")) add_emitters(level, doc["emitters"], scene.source, parents);
     if (doc.contains("scripts")) {
       const json& s = doc["scripts"];
       if (!s.is_array()) ExtrasReader{scene.source, "scripts"}.fail("expected an array of paths");
@@ -339,6 +381,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
       }
     }
   }
+  link_parents(level, parents, scene.source);
   return level;
 }
 

@@ -100,6 +100,7 @@ const char* state_part_name(StatePart part) {
     case StatePart::mesh_renderer: return "MeshRenderer";
     case StatePart::script: return "ScriptComponent";
     case StatePart::particles: return "ParticleEmitterComponent";
+    case StatePart::parent: return "Parent";
     case StatePart::count: break;
   }
   return "?";
@@ -176,6 +177,7 @@ StateHash hash_state(const ecs::Registry& r, const gameplay::PlayerState& p) {
         h.u64(e.particles.size());
         for (const Particle& p : e.particles) h.vec(p.position), h.vec(p.velocity), h.f32(p.age), h.f32(p.lifetime);
       }));
+  set(StatePart::parent, hash_pool<Parent>(r, [](Hasher& h, const Parent& p) { h.entity(p.entity); }));
 
   StateHash out;
   out.total = XXH3_64bits(parts.data(), sizeof parts);

@@ -820,6 +820,7 @@ void install_api(lua_State* L) {
   luaL_newlib(L, api);
   install_post_api(L);
   install_particle_api(L);
+  install_hierarchy_api(L);
   lua_getglobal(L, LUA_MATHLIBNAME);  // halogen.random is math.random: one generator per script
   lua_getfield(L, -1, "random");
   lua_setfield(L, -3, "random");

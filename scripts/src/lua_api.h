@@ -27,6 +27,10 @@ void install_post_api(lua_State* L);
 // at the top of the stack (lua_particle_api.cpp).
 void install_particle_api(lua_State* L);
 
+// halogen.attach, detach and get_parent into the table at the top of the stack
+// (lua_hierarchy_api.cpp).
+void install_hierarchy_api(lua_State* L);
+
 // --- what the binding files share (lua_api.cpp) ------------------------------------------------
 
 // The host of the script whose state L is.

@@ -381,6 +381,7 @@ ecs::Access ScriptHost::access() {
       .write<gameplay::PostProcessComponent>()
       .write<DecalComponent>()
       .write<gameplay::ParticleEmitterComponent>()
+      .read<gameplay::Parent>()
       .read<NameComponent>()
       .read<ScriptComponent>()
       .read<SpawnReserve>()
@@ -403,6 +404,7 @@ void ScriptHost::run(ecs::SystemContext& ctx) {
   st.reserve_used = 0;
   st.spawned.clear();
   st.destroyed.clear();
+  st.relinked.clear();
   ctx.view<const SpawnReserve>().each([&](ecs::Entity e, const SpawnReserve&) { st.reserve.push_back(e); });
 
   // 2. Entity scripts follow their components.
@@ -463,6 +465,7 @@ void ScriptHost::run(ecs::SystemContext& ctx) {
   for (std::size_t left = st.reserve.size() - st.reserve_used; left < st.config.spawn_reserve; ++left)
     commands.emplace<SpawnReserve>(commands.create());
   st.spawned.clear();
+  st.relinked.clear();
 }
 
 std::span<const ScriptError> ScriptHost::errors() const { return state_->errors; }

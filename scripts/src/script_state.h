@@ -129,6 +129,9 @@ struct ScriptHost::State {
   std::size_t reserve_used = 0;
   std::vector<Spawned> spawned;
   std::vector<ecs::Entity> destroyed;
+  // halogen.attach and detach of this tick, in order (child, parent; null: detached): what the
+  // scripts see until the Parent components arrive at the end of the system.
+  std::vector<std::pair<ecs::Entity, ecs::Entity>> relinked;
 
   // --- what the bindings use (script_host.cpp) ------------------------------------------------
   // Valid, and not destroyed by a script this tick.

@@ -2,6 +2,7 @@ add_executable(gameplay_tests
   animation_test.cpp
   collision_test.cpp
   extraction_test.cpp
+  hierarchy_test.cpp
   player_test.cpp
   simulation_test.cpp
   skinned_extraction_test.cpp

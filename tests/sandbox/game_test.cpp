@@ -9,6 +9,7 @@
 
 #include "halogen/ecs/view.h"
 #include "halogen/gameplay/components.h"
+#include "halogen/gameplay/particles.h"
 #include "halogen/render/vk_check.h"
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
@@ -173,6 +174,69 @@ TEST(Level, DecalsKeyLoadsTheSetAndPlacesDecals) {
                "unknown key 'sise'");
   expect_error(R"({"decals": {)" + set + R"(, "placed": [{"kind": "stain", "position": [0, 1e40, 0], "normal": [0, 1, 0]}]}})",
                "decals.placed[0]: position: 1e+40 is out of range (the limit is 1e9)");
+}
+
+TEST(Level, EmittersAndParentsLoadFromTheFileAndBadOnesNameTheEntryAndField) {
+  // A pipe on a moving platform, and emitters following the pipe.
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "halogen_level_emitters.json";
+  std::ofstream(file) << R"({"boxes": [
+      {"name": "platform", "half_extents": [1, 0.1, 1], "position": [0, 1, 0], "extras": {"path": {"points": [[0, 1, 0], [5, 1, 0]], "speed": 1}}},
+      {"name": "steam_pipe", "half_extents": [0.1, 0.5, 0.1], "position": [0, 1.6, 0], "extras": {"parent": "platform"}}]})";
+  const render::LoadedScene scene = render::load_scene_file(file.string());
+  const Level ok = make_level(scene, 1.0f, R"({"emitters": [
+      {"preset": "steam", "position": [1, 0, 2], "rate": 5, "sun_exposure": 0},
+      {"position": [0, 3, 0], "velocity": [0, 2, 0], "color_start": [1, 0.5, 0.2, 1], "blend": "additive",
+       "lit": false, "emitting": false, "parent": "steam_pipe"},
+      {"preset": "dust", "position": [4, 1, 0], "parent": "steam_pipe"}]})");
+  std::vector<const gameplay::ParticleEmitterComponent*> emitters;
+  ok.registry->view<const gameplay::ParticleEmitterComponent>().each(
+      [&](const gameplay::ParticleEmitterComponent& p) { emitters.push_back(&p); });
+  ASSERT_EQ(emitters.size(), 3u);
+  EXPECT_EQ(emitters[0]->settings.rate, 5.0f);
+  EXPECT_EQ(emitters[0]->settings.lifetime, gameplay::emitter_preset("steam", "test").lifetime);
+  EXPECT_EQ(emitters[1]->settings.blend, gameplay::ParticleBlend::additive);
+  EXPECT_FALSE(emitters[1]->emitting);
+  // The pipe follows the platform, the emitters the pipe: each keeps where the file put it.
+  jobs::JobScheduler jobs(jobs::SchedulerConfig{});
+  const jobs::JobStatus status = jobs.run_main([&] {
+    Level level = make_level(scene, 1.0f, R"({"emitters": [{"position": [0, 2.2, 0], "parent": "steam_pipe"}]})");
+    ecs::Registry& r = *level.registry;
+    Game game(std::move(level), jobs);
+    ecs::Entity pipe = ecs::null_entity, emitter = ecs::null_entity;
+    r.view<const gameplay::NameComponent>().each([&](ecs::Entity e, const gameplay::NameComponent& n) {
+      if (n.name == "steam_pipe") pipe = e;
+    });
+    r.view<const gameplay::ParticleEmitterComponent>().each([&](ecs::Entity e, const gameplay::ParticleEmitterComponent&) { emitter = e; });
+    ASSERT_FALSE(ecs::is_null(pipe));
+    ASSERT_NE(r.try_get<gameplay::Parent>(pipe), nullptr);
+    EXPECT_EQ(r.get<gameplay::Parent>(emitter).entity, pipe);
+    const glm::dvec3 pipe_start(r.get<gameplay::WorldTransform>(pipe).world[3]);
+    const glm::dvec3 emitter_start(r.get<gameplay::WorldTransform>(emitter).world[3]);
+    EXPECT_NEAR(glm::distance(emitter_start, glm::dvec3(0, 2.2, 0)), 0.0, 1e-5);
+    for (int t = 0; t < 60; ++t) game.tick();  // one second along the path at 1 m/s
+    const glm::dvec3 pipe_moved = glm::dvec3(r.get<gameplay::WorldTransform>(pipe).world[3]) - pipe_start;
+    const glm::dvec3 emitter_moved = glm::dvec3(r.get<gameplay::WorldTransform>(emitter).world[3]) - emitter_start;
+    EXPECT_NEAR(pipe_moved.x, 1.0, 0.05);
+    EXPECT_NEAR(glm::distance(pipe_moved, emitter_moved), 0.0, 1e-6);
+  });
+  ASSERT_TRUE(status.ok()) << status.message;
+  auto expect_error = [&](const std::string& level_json, const std::string& needle) {
+    try {
+      make_level(scene, 1.0f, level_json);
+      ADD_FAILURE() << "accepted: " << level_json;
+    } catch (const render::Error& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("halogen_level_emitters.json"), std::string::npos) << message;
+      EXPECT_NE(message.find(needle), std::string::npos) << "'" << needle << "' not in: " << message;
+    }
+  };
+  expect_error(R"({"emitters": [{"position": [0, 0, 0], "lifetime": 0}]})", "emitters[0]: lifetime is 0");
+  expect_error(R"({"emitters": [{}, {"position": [0, 0, 0], "max_particles": 10000000}]})", "emitters[0]: position: missing");
+  expect_error(R"({"emitters": [{"position": [0, 0, 0], "velocity": [0, 1]}]})", "emitters[0]: velocity: expected 3 numbers");
+  expect_error(R"({"emitters": [{"position": [0, 0, 0], "colour": [1, 1, 1, 1]}]})", "colour: not a particle emitter setting");
+  expect_error(R"({"emitters": [{"preset": "fog", "position": [0, 0, 0]}]})", "no particle preset \"fog\"");
+  expect_error(R"({"emitters": [{"position": [0, 0, 0], "parent": "nobody"}]})", "emitters[0]: parent: no entity is named 'nobody'");
+  std::filesystem::remove(file);
 }
 
 // A frame drawn before the first tick: the held weapon is where the player holds it (its

@@ -191,10 +191,12 @@ TEST(ScriptSystem, RunsThroughTheSchedulerOnTheFiberJobSystemOrderedBeforeTheTra
   ScriptWorld w;
   const ecs::Entity beacon = w.light("beacon", render::LocalLightType::spot);
   w.attach(beacon, example("alarm.lua"));
-  // The graph: scripts write Transform, update_world_transforms reads it, so it waits for them.
+  // The graph: update_world_transforms waits for the scripts, in a stage after theirs (the sync
+  // point that lands their spawns and links first, as in the sandbox's Game).
   const ecs::FrameGraph& graph = w.scheduler.graph();
   ASSERT_EQ(graph.nodes.size(), 2u);
-  EXPECT_EQ(graph.nodes[1].predecessors, (std::vector<std::uint32_t>{0}));
+  EXPECT_EQ(graph.nodes[0].stage, 0u);
+  EXPECT_EQ(graph.nodes[1].stage, 1u);
 
   jobs::JobScheduler jobs(jobs::SchedulerConfig{.threads = 2});
   gameplay::JobExecutor executor(jobs);

@@ -65,6 +65,7 @@ class ScriptWorld {
     config.log = [this](std::string_view line) { log.emplace_back(line); };
     host_ = std::make_unique<ScriptHost>(registry, events, std::move(config));
     add_script_system(scheduler, *host_);
+    scheduler.add_sync_point();  // as the sandbox's Game: the scripts' structural changes first
     gameplay::add_transform_system(scheduler);
   }
 

@@ -56,6 +56,13 @@ class SystemContext {
     return registry_.has<T>(e);
   }
 
+  // Whether e's T was written in the current frame (Registry::changed).
+  template <class T>
+  bool changed(Entity e) const {
+    require<const T>();
+    return registry_.changed<T>(e);
+  }
+
   bool valid(Entity e) const noexcept { return registry_.valid(e); }
   std::uint32_t tick() const noexcept { return registry_.tick(); }
   std::string_view system_name() const noexcept { return system_; }

@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "halogen/ecs/entity.h"
 #include "halogen/render/frame.h"
 
 namespace halogen::gameplay {
@@ -18,7 +19,8 @@ namespace halogen::gameplay {
 // than this on any axis: 1e9 m still has 0.1 micrometre steps in double.
 constexpr double kMaxWorldCoordinate = 1e9;
 
-// Where an entity is, as authored (no hierarchy yet: local = world). The position is a double:
+// Where an entity is, as authored: relative to its Parent's world transform when it has one,
+// else the world's (docs/gameplay.md "Transform hierarchy"). The position is a double:
 // a float holds a metre to 0.06 mm at 1 km but only to 6 cm at 1000 km from the origin, and the
 // renderer draws everything relative to the camera (docs/STABILITY.md "Far from the origin").
 struct Transform {
@@ -26,6 +28,29 @@ struct Transform {
   glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
   glm::vec3 scale{1.0f};
 };
+
+// The transform hierarchy: the entity's Transform is relative to `entity`'s world transform.
+// update_world_transforms composes parent.world x local in double, parents before children, so
+// whatever follows something (the held weapon the eye, an emitter a moving platform) moves with
+// it in the same tick. A parent that does not exist (destroyed) leaves its children as roots:
+// their Transform is then their world transform. Cycles are refused where links are made
+// (the level file, scripts: would_cycle) and, met anyway, cut at the link that closes them.
+struct Parent {
+  ecs::Entity entity = ecs::null_entity;
+};
+
+// Whether making `parent` the parent of `child` would close a loop (child is parent, or one of
+// its ancestors).
+template <class World>
+bool would_cycle(const World& world, ecs::Entity child, ecs::Entity parent) {
+  for (int depth = 0; depth < 256 && !ecs::is_null(parent); ++depth) {
+    if (parent == child) return true;
+    const Parent* up = world.template try_get<Parent>(parent);
+    if (up == nullptr) return false;
+    parent = up->entity;
+  }
+  return true;  // deeper than any hierarchy is: treat as a loop
+}
 
 // The matrices the renderer needs, derived from Transform by update_world_transforms():
 // this frame's and last frame's (for motion vectors). Double, like the position: extraction

@@ -103,6 +103,7 @@ class Game {
   gameplay::CollisionWorld collision_;
   gameplay::PlayerController player_;
   ecs::Entity player_entity_ = ecs::null_entity;
+  ecs::Entity eye_ = ecs::null_entity;  // the camera's placement: the held items' parent
   ecs::Entity flashlight_ = ecs::null_entity;
   ecs::Entity weapon_ = ecs::null_entity;
   uint64_t ticks_ = 0;

@@ -33,6 +33,7 @@ enum class StatePart : uint8_t {
   mesh_renderer,    // gameplay::MeshRenderer
   script,           // scripts::ScriptComponent (path and params)
   particles,        // gameplay::ParticleEmitterComponent: settings, state and every live particle
+  parent,           // gameplay::Parent: the transform hierarchy's links
   count
 };
 constexpr std::size_t kStatePartCount = static_cast<std::size_t>(StatePart::count);
