@@ -282,6 +282,10 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
                        recascade([distance](render::CascadeSettings& c) { c.shadow_distance = distance; })});
     }
   }
+  // The sun's shadow on transparents (issue 22; the talk's forward pass has none).
+  if (!f.transparent.empty() && f.sun_shadow.count > 0)
+    out.push_back({"transparent_sun_shadow", "on",
+                   [](FrameDescription&, render::RendererSettings& s) { s.transparent_sun_shadow = true; }});
   // The talk's low-resolution particles (issue 22): time and error against full size (1).
   if (!f.particles.empty())
     for (uint32_t r : {2u, 4u})

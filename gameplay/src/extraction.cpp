@@ -464,17 +464,23 @@ void FrameExtractor::extract_transparents(jobs::JobScheduler& scheduler, std::sp
     }
   }
   frame.opaque.resize(kept);
-  // Per part, its object's bounds in the frame's space: the lights that matter most there and
-  // the depth it sorts by. Parts of one object share both, so they keep their list order.
+  // Per part, its object's bounds in the frame's space (or its primitive's, with
+  // transparent_per_primitive): the lights that matter most there and the depth it sorts by.
+  // Parts of one object share both, so they keep their list order.
   check(jobs::parallel_for(scheduler, 0, frame.transparent.size(), settings_.grain,
                            [&](std::size_t a, std::size_t b) {
                              for (std::size_t k = a; k < b; ++k) {
                                const std::size_t i = transparent_objects_[k];
                                const render::DrawTree& t = trees[objects_[i].tree];
                                const SkinnedMesh* skin = objects_[i].skinned;
-                               const render::Bounds local = skin ? skin->bounds : render::Bounds{t.bounds_min, t.bounds_max};
-                               const render::Bounds world = render::transform_bounds(local, placed_[2 * i]);
                                render::TransparentPart& part = frame.transparent[k];
+                               const bool own = settings_.transparent_per_primitive && !skin &&
+                                                part.part.primitive < primitive_bounds_.size();
+                               const render::Bounds local = own    ? primitive_bounds_[part.part.primitive]
+                                                            : skin ? skin->bounds
+                                                                   : render::Bounds{t.bounds_min, t.bounds_max};
+                               const render::Bounds world =
+                                   render::transform_bounds(local, own ? part.part.world : placed_[2 * i]);
                                part.lights = render::pick_transparent_lights(frame.lights, world);
                                part.view_depth =
                                    -(frame.view.view * glm::vec4(0.5f * (world.min + world.max), 1.0f)).z;

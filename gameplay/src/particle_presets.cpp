@@ -30,7 +30,9 @@ const char* const kSprites[render::kParticleSprites] = {"soft", "smoke", "spark"
 
 }  // namespace
 
-bool emitter_field_is_text(std::string_view key) { return key == "blend" || key == "sprite" || key == "lit"; }
+bool emitter_field_is_text(std::string_view key) {
+  return key == "blend" || key == "sprite" || key == "lit" || key == "collide";
+}
 
 void set_emitter_field(ParticleEmitterSettings& s, std::string_view key, std::span<const double> v, std::string_view text,
                        const std::string& where) {
@@ -62,6 +64,8 @@ void set_emitter_field(ParticleEmitterSettings& s, std::string_view key, std::sp
   if (key == "sprite_frames") return void(s.sprite_frames = whole(where, key, v, render::kParticleSprites));
   if (key == "sun_exposure") return scalar(s.sun_exposure);
   if (key == "softness") return scalar(s.softness);
+  if (key == "bounce") return scalar(s.bounce);
+  if (key == "friction") return scalar(s.friction);
   if (key == "max_particles") return void(s.max_particles = whole(where, key, v, 1e9));
   if (key == "seed") return void(s.seed = whole(where, key, v, 4294967295.0));
   if (key == "blend") {
@@ -74,9 +78,10 @@ void set_emitter_field(ParticleEmitterSettings& s, std::string_view key, std::sp
       if (text == kSprites[i]) return void(s.sprite = static_cast<render::ParticleSprite>(i));
     fail(where, key, "expected soft, smoke, spark or flash, got \"" + std::string(text) + "\"");
   }
-  if (key == "lit") {
-    if (text == "true" || text == "false") return void(s.lit = text == "true");
-    fail(where, key, "expected true or false, got \"" + std::string(text) + "\"");
+  if (key == "lit" || key == "collide") {
+    if (text != "true" && text != "false") fail(where, key, "expected true or false, got \"" + std::string(text) + "\"");
+    (key == "lit" ? s.lit : s.collide) = text == "true";
+    return;
   }
   fail(where, key, "not a particle emitter setting");
 }
@@ -127,6 +132,9 @@ ParticleEmitterSettings emitter_preset(std::string_view name, const std::string&
     s.spread = 1.1f;
     s.speed_jitter = 0.7f;
     s.drag = 1.5f;
+    s.collide = true;  // they bounce off the floor and the walls
+    s.bounce = 0.35f;
+    s.friction = 0.4f;
     s.size_start = 0.05f;
     s.size_end = 0.02f;
     s.color_start = glm::vec4(6.0f, 3.5f, 1.2f, 1.0f);

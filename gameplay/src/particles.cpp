@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "halogen/ecs/system_context.h"
+#include "halogen/gameplay/collision.h"
 #include "halogen/gameplay/components.h"
 #include "halogen/spu_jobs/parallel_for.h"
 
@@ -64,16 +66,37 @@ Particle spawn(const ParticleEmitterSettings& s, const glm::dmat4& world, uint64
   return p;
 }
 
-// Ages, removes and moves the live particles, then spawns `count`.
-void step(ParticleEmitterComponent& e, const glm::dmat4& world, uint32_t count, float dt) {
+// A step from `from` that crossed the collision world: the particle stops just off the surface
+// and bounces.
+void collide(Particle& p, const glm::dvec3& from, const CollisionWorld& world, const ParticleEmitterSettings& s,
+             uint32_t& collisions) {
+  const glm::vec3 d(p.position - from);
+  const float length = glm::length(d);
+  if (!(length > 0.0f)) return;
+  const std::optional<RayHit> hit = world.raycast(glm::vec3(from), d, length);
+  if (!hit) return;
+  const glm::vec3 n = hit->normal;  // facing where the particle came from
+  p.position = glm::dvec3(hit->point) + glm::dvec3(n) * 1e-3;
+  const glm::vec3 along_normal = glm::dot(p.velocity, n) * n;
+  p.velocity = (p.velocity - along_normal) * (1.0f - s.friction) - along_normal * s.bounce;
+  ++collisions;
+}
+
+// Ages, removes and moves the live particles (stopping colliding ones at the collision world),
+// then spawns `count`.
+void step(ParticleEmitterComponent& e, const glm::dmat4& world, uint32_t count, float dt, const CollisionWorld* collision) {
   const ParticleEmitterSettings& s = e.settings;
   e.step_seconds = dt;
+  e.collisions = 0;
+  const CollisionWorld* against = s.collide ? collision : nullptr;
   std::size_t kept = 0;
   for (Particle p : e.particles) {
     p.age += dt;
     if (p.age >= p.lifetime) continue;
+    const glm::dvec3 from = p.position;
     p.velocity += (s.gravity - s.drag * p.velocity) * dt;
     p.position += glm::dvec3(p.velocity) * double(dt);
+    if (against) collide(p, from, *against, s, e.collisions);
     e.particles[kept++] = p;
   }
   e.particles.resize(kept);
@@ -113,6 +136,8 @@ void validate_emitter(const ParticleEmitterSettings& s, const std::string& where
                                 " frames is outside the atlas' " + std::to_string(render::kParticleSprites) + " frames");
   check_range(where, "sun_exposure", s.sun_exposure, 0.0f, 1.0f);
   check_range(where, "softness", s.softness, 0.0f, 100.0f);
+  check_range(where, "bounce", s.bounce, 0.0f, 1.0f);
+  check_range(where, "friction", s.friction, 0.0f, 1.0f);
   if (s.max_particles < 1 || s.max_particles > kMaxParticlesPerEmitter)
     throw std::invalid_argument(where + ": max_particles is " + std::to_string(s.max_particles) + ", outside 1.." +
                                 std::to_string(kMaxParticlesPerEmitter));
@@ -181,13 +206,17 @@ void ParticleSystem::run(jobs::JobScheduler& scheduler, World& world, float dt) 
   const jobs::JobStatus status = jobs::parallel_for(scheduler, counter, 0, entries_.size(), settings_.emitters_per_job,
                                                     [&](std::size_t a, std::size_t b) {
                                                       for (std::size_t i = a; i < b; ++i)
-                                                        step(*entries_[i].emitter, entries_[i].world, entries_[i].spawn, dt);
+                                                        step(*entries_[i].emitter, entries_[i].world, entries_[i].spawn, dt,
+                                                             settings_.collision);
                                                     });
   if (!status.ok())
     throw std::runtime_error(std::string("particles: a simulation job failed: ") +
                              (counter.failed() ? counter.error_message() : status.message));
   stats_.emitters = static_cast<uint32_t>(entries_.size());
-  for (const Entry& e : entries_) stats_.live += e.emitter->particles.size();
+  for (const Entry& e : entries_) {
+    stats_.live += e.emitter->particles.size();
+    stats_.collisions += e.emitter->collisions;
+  }
 }
 
 template void ParticleSystem::run<ecs::Registry>(jobs::JobScheduler&, ecs::Registry&, float);

@@ -1,12 +1,17 @@
 #version 460
 // The forward pass for transparents (TransparentPass), as in the talk: one pass, no shadows,
 // four "uber-lights" per object (chosen by extraction, TransparentPart::lights), plus the frame's
-// first sun unshadowed and the ambient term. Drawn back to front over the lit RT0 with
+// first sun (unshadowed, or with its cascades: kSunShadow) and the ambient term. Drawn back to front over the lit RT0 with
 // premultiplied alpha: the diffuse light is scaled by the surface's coverage, its specular
 // highlights and emission are not (a clear pane still shows a highlight).
 #extension GL_GOOGLE_include_directive : require
 #include "material.glsl"
 #include "local_light.glsl"
+// RendererSettings::transparent_sun_shadow: the first sun's cascades shadow the transparents
+// (set 3 is the lighting set, for the cascade map). A pipeline of its own, not a branch.
+layout(constant_id = 1) const bool kSunShadow = false;
+#define HALOGEN_SUN_SHADOW_SET 3
+#include "sun_shadow.glsl"
 
 // The frame's local lights in FrameDescription order (the pass's own copy: u_local_lights
 // holds what the lighting method needs).
@@ -26,7 +31,8 @@ void main() {
   vec3 specular = u_view.ambient.rgb * s.spec_intensity * s.occlusion + s.emissive;
   if (u_draw.sun_direction.w > 0.5) {  // scaled by the material's sun occlusion, as the G-buffer's is
     vec3 l = u_draw.sun_direction.xyz;
-    vec3 e = u_draw.sun_color.rgb * u_material.flags.y;
+    float shadow = kSunShadow && u_draw.sun_color.w > 0.5 ? sun_shadow(position, s.normal) : 1.0;
+    vec3 e = u_draw.sun_color.rgb * min(shadow, u_material.flags.y);
     diffuse += e * s.albedo * max(dot(s.normal, l), 0.0);
     specular += e * phong(vec3(0.0), s.spec_intensity, s.spec_power, s.normal, l, v);
   }

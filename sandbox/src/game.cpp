@@ -29,6 +29,8 @@ Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
   sim_time_.dt = dt;
   attach_skinned_models();
   build_collision();
+  particles_.set_collision(&collision_);  // sparks bounce off the level
+  extractor_.set_primitive_bounds(render::primitive_bounds(level_.asset));  // transparent_per_primitive
   spawn_player();
   scripts::ScriptConfig script_config;
   script_config.level_seed = level_.seed;

@@ -171,7 +171,7 @@ StateHash hash_state(const ecs::Registry& r, const gameplay::PlayerState& p) {
         h.f32(s.speed_jitter), h.vec(s.gravity), h.f32(s.drag), h.f32(s.size_start), h.f32(s.size_end);
         h.vec(s.color_start), h.vec(s.color_end), h.u32(uint32_t(s.blend)), h.u32(uint32_t(s.sprite));
         h.u32(s.sprite_frames), h.boolean(s.lit), h.f32(s.sun_exposure), h.f32(s.softness), h.u32(s.max_particles);
-        h.u32(s.seed);
+        h.u32(s.seed), h.boolean(s.collide), h.f32(s.bounce), h.f32(s.friction);
         h.boolean(e.emitting), h.boolean(e.started), h.f64(e.pending), h.u64(e.emitted), h.u64(e.dropped);
         h.boolean(e.expires), h.f32(e.step_seconds);
         h.u64(e.particles.size());

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "halogen/ecs/registry.h"
+#include "halogen/gameplay/collision.h"
 #include "halogen/gameplay/components.h"
 #include "halogen/gameplay/particles.h"
 #include "halogen/spu_jobs/scheduler.h"
@@ -231,6 +232,38 @@ TEST(Particles, EveryParticleIsBitIdenticalForOneAndFourWorkers) {
     }
   }
   EXPECT_GT(particles, 1000u);
+}
+
+TEST(Particles, CollidingSparksBounceOffTheFloorAndNeverFallThroughIt) {
+  // A 20 m floor at y = 0 as the collision world; sparks thrown up and out from 1 m above it.
+  CollisionWorld floor;
+  const std::vector<glm::vec3> corners = {{-10, 0, -10}, {10, 0, -10}, {10, 0, 10}, {-10, 0, 10}};
+  const std::vector<uint32_t> indices = {0, 2, 1, 0, 3, 2};
+  floor.add_triangles(corners, indices, glm::mat4(1.0f));
+  floor.build();
+  ParticleEmitterSettings s = emitter_preset("sparks", "test");
+  s.velocity = glm::vec3(0.0f, 4.0f, 0.0f);
+  s.lifetime = 2.0f;  // long enough to land
+  World w, through;
+  const ecs::Entity e = w.emitter(s, {0.0, 1.0, 0.0});
+  ParticleEmitterSettings off = s;
+  off.collide = false;
+  const ecs::Entity f = through.emitter(off, {0.0, 1.0, 0.0});
+  ParticleSettings settings;
+  settings.collision = &floor;
+  uint64_t collisions = 0;
+  for (int t = 0; t < 90; ++t) {
+    collisions += run(w, 1, 1, settings).collisions;
+    for (const Particle& p : w.of(e).particles) ASSERT_GE(p.position.y, 0.0) << "tick " << t;
+  }
+  run(through, 1, 90, settings);
+  EXPECT_GT(collisions, 10u);
+  // Without collide the same sparks fall through the floor.
+  bool below = false;
+  for (const Particle& p : through.of(f).particles) below = below || p.position.y < -0.5;
+  EXPECT_TRUE(below);
+  s.bounce = 1.5f;
+  EXPECT_THROW(validate_emitter(s, "test"), std::invalid_argument);
 }
 
 }  // namespace

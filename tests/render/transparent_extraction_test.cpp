@@ -122,5 +122,41 @@ TEST(TransparentExtraction, TheListIsTheSameForOneAndFourWorkers) {
   }
 }
 
+TEST(TransparentExtraction, PerPrimitiveSortingOrdersThePartsOfOneObject) {
+  // One object of two glass parts, the near one first in its tree: by the object's bounds both
+  // sort at one depth and keep that order (near drawn first, wrong); by their own primitives'
+  // bounds the far part is drawn first.
+  ecs::Registry registry;
+  render::DrawTree tree;
+  tree.nodes.push_back({render::DrawNodeKind::parts, 0, 2});
+  tree.parts = {{0, 0, render::kDrawTransparent}, {1, 0, render::kDrawTransparent}};
+  tree.bounds_min = glm::vec3(-1.0f, -1.0f, -3.5f);
+  tree.bounds_max = glm::vec3(1.0f, 1.0f, 1.5f);
+  const std::vector<render::DrawTree> trees = {tree};
+  const ecs::Entity e = registry.create();
+  registry.emplace<Transform>(e, Transform{glm::dvec3(0.0, 1.0, -2.0)});
+  registry.emplace<WorldTransform>(e);
+  registry.emplace<MeshRenderer>(e, MeshRenderer{0});
+  update_world_transforms(registry);
+  const std::vector<render::Bounds> primitives = {{glm::vec3(-1.0f, -1.0f, 0.5f), glm::vec3(1.0f, 1.0f, 1.5f)},     // near
+                                                  {glm::vec3(-1.0f, -1.0f, -3.5f), glm::vec3(1.0f, 1.0f, -2.5f)}};  // far
+  jobs::JobScheduler scheduler(jobs::SchedulerConfig{.threads = 2});
+  CameraView c;
+  c.world = glm::inverse(glm::lookAt(glm::vec3(0.0f, 1.0f, 6.0f), glm::vec3(0.0f, 1.0f, -4.0f), glm::vec3(0, 1, 0)));
+  for (bool per_primitive : {false, true}) {
+    ExtractionSettings settings;
+    settings.transparent_per_primitive = per_primitive;
+    FrameExtractor extractor(settings);
+    extractor.set_primitive_bounds(primitives);
+    render::FrameDescription frame;
+    ExtractionStats stats;
+    ASSERT_TRUE(scheduler.run_main([&] { extractor.extract(scheduler, registry, trees, c, frame, stats); }).ok());
+    ASSERT_EQ(frame.transparent.size(), 2u);
+    EXPECT_EQ(frame.transparent[0].part.primitive, per_primitive ? 1u : 0u) << per_primitive;
+    if (per_primitive) EXPECT_GT(frame.transparent[0].view_depth, frame.transparent[1].view_depth + 3.0f);
+    else EXPECT_EQ(frame.transparent[0].view_depth, frame.transparent[1].view_depth);
+  }
+}
+
 }  // namespace
 }  // namespace halogen::gameplay

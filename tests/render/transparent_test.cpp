@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include "halogen/render/cascades.h"
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/error.h"
@@ -241,6 +242,46 @@ TEST_F(VulkanTest, ThreeOverlappingPanesAreSortedRightFromBothSides) {
     const auto r = testing::check_golden(side.golden, img);
     EXPECT_TRUE(r.passed) << r.message;
   }
+}
+
+// A pane of glass standing in the sun, half of it in the shadow of a slab: the talk's
+// forward pass leaves the pane evenly lit; with transparent_sun_shadow the shadowed half darkens
+// and the lit half does not change.
+TEST_F(VulkanTest, TheSunsShadowFallsOnGlassOnlyWhenAskedFor) {
+  Fixture fx(context());
+  SceneAsset asset;
+  const uint32_t floor = add_material(asset, matte(glm::vec3(0.3f)));
+  add_plane(asset, 20.0f, glm::mat4(1.0f), floor);
+  MaterialAsset glass = matte(glm::vec3(0.9f, 0.9f, 0.9f), 0.5f, 0.6f);
+  glass.double_sided = true;
+  add_box(asset, {1.5f, 1.0f, 0.02f}, glm::translate(glm::mat4(1.0f), {0.0f, 1.2f, 0.0f}), add_material(asset, glass));
+  // The slab: high above and in front of the pane's left half, out of view; the sun comes from
+  // behind the camera at 45 degrees, so the slab's shadow covers that half of the pane.
+  add_box(asset, {0.75f, 0.05f, 1.0f}, glm::translate(glm::mat4(1.0f), {-0.75f, 4.0f, 2.8f}), floor);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f = frame_looking(asset, *scene, {0.0f, 1.2f, 4.0f}, {0.0f, 1.2f, 0.0f});
+  DirectionalLight sun;
+  sun.direction = glm::normalize(glm::vec3(0.0f, -1.0f, -1.0f));
+  sun.intensity = 1.5f;
+  sun.cast_shadows = true;
+  f.suns.push_back(sun);
+  move_transparents(f, asset);
+  ASSERT_EQ(f.transparent.size(), 1u);
+  f.sun_shadow = compute_sun_shadow(f.view, sun, 0, f.origin);
+  for (uint32_t c = 0; c < f.sun_shadow.count; ++c) f.sun_shadow.parts[c] = f.opaque;
+  HostImage images[2];
+  for (int on = 0; on < 2; ++on) {
+    fx.renderer.settings().transparent_sun_shadow = on;
+    fx.renderer.render(f, *scene);
+    images[on] = fx.renderer.read_output();
+  }
+  fx.renderer.settings().transparent_sun_shadow = false;
+  // The pane spans about x 100..220 of 320 at this distance; its halves at y = 90.
+  const glm::vec3 left_off = pixel(images[0], 130, 90), left_on = pixel(images[1], 130, 90);
+  const glm::vec3 right_off = pixel(images[0], 190, 90), right_on = pixel(images[1], 190, 90);
+  EXPECT_NEAR(left_off.g, right_off.g, 0.02f) << "unshadowed, the pane is lit evenly";
+  EXPECT_LT(left_on.g, left_off.g - 0.03f) << "the slab's shadow on the glass";
+  EXPECT_NEAR(right_on.g, right_off.g, 0.01f) << "the lit half is unchanged";
 }
 
 }  // namespace

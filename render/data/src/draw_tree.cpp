@@ -77,6 +77,13 @@ std::vector<uint32_t> primitive_offsets(const SceneAsset& asset) {
   return offsets;
 }
 
+std::vector<Bounds> primitive_bounds(const SceneAsset& asset) {
+  std::vector<Bounds> out;
+  for (const MeshAsset& m : asset.meshes)
+    for (const PrimitiveAsset& p : m.primitives) out.push_back(p.bounds);
+  return out;
+}
+
 uint32_t material_draw_flags(const MaterialAsset& material) {
   uint32_t flags = material.alpha_blend ? kDrawTransparent : kDrawShadowCaster;
   if (material.double_sided) flags |= kDrawDoubleSided;

@@ -1,6 +1,7 @@
 // See transparent_pass.h.
 #include "passes/transparent_pass.h"
 
+#include <array>
 #include <cstring>
 
 namespace halogen::render {
@@ -26,14 +27,19 @@ VkPipelineColorBlendAttachmentState premultiplied_blend() {
 TransparentPass::TransparentPass(Core& core, GeometryPass& geometry) : core_(core), geometry_(geometry) {
   layout_ = make_set_layout(core_.ctx, {{HALOGEN_BINDING_TRANSPARENT_LIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                                          VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
-  pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.material_layout, layout_},
-                                          sizeof(shader::TransparentData));
+  pipeline_layout_ = make_pipeline_layout(
+      core_.ctx, {core_.frame_layout, core_.material_layout, layout_, core_.gbuffer_layout}, sizeof(shader::TransparentData));
   core_.for_each_slot([&] {
     PerFrameData& pf = *per_frame_;
     pf.set = core_.allocate_set(layout_);
     core_.grow_storage_buffer(pf.lights, pf.capacity, 16 * sizeof(shader::LocalLightData), true, pf.set,
                               HALOGEN_BINDING_TRANSPARENT_LIGHTS);
   });
+}
+
+bool TransparentPass::sun_shadowed() const {
+  const FrameState& f = core_.frame;
+  return f.settings->transparent_sun_shadow && f.desc->sun_shadow.count > 0 && f.desc->sun_shadow.sun == 0;
 }
 
 void TransparentPass::write_lights() {
@@ -53,6 +59,7 @@ void TransparentPass::add(PassContext& pc) {
       [&](PassBuilder& b) {
         b.use(f.gbuffer[0], use::color_blend);
         b.use(f.depth, use::depth_read_stencil_write);
+        if (sun_shadowed()) b.use(f.cascade_map, use::sampled);
         b.has_work(!f.desc->transparent.empty(), "no transparent parts");
       },
       [this](VkCommandBuffer cmd) { record(cmd); });
@@ -62,29 +69,32 @@ void TransparentPass::record(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
   const FrameDescription& frame = *f.desc;
   const GpuScene& scene = *f.scene;
-  if (!pipelines_[0][0])
-    geometry_.make_variants(pipelines_, [this](GraphicsPipelineDesc& g) {
+  const bool shadowed = sun_shadowed();
+  auto& pipelines = pipelines_[shadowed];
+  if (!pipelines[0][0])
+    geometry_.make_variants(pipelines, [this, shadowed](GraphicsPipelineDesc& g) {
       g.layout = pipeline_layout_;
       g.fragment_shader = "transparent.frag";
       g.color_formats = {core_.accumulation_format};
       g.blend = {premultiplied_blend()};
       g.depth_write = false;
       g.stencil_test = false;
+      g.specialization = {0u, shadowed ? 1u : 0u};
     });
 
   shader::TransparentData push{};
   if (!frame.suns.empty()) {  // the first sun, unshadowed
     const DirectionalLight& sun = frame.suns.front();
     push.sun_direction = glm::vec4(-glm::normalize(glm::mat3(frame.view.view) * sun.direction), 1.0f);
-    push.sun_color = glm::vec4(sun.color * sun.intensity, 0.0f);
+    push.sun_color = glm::vec4(sun.color * sun.intensity, shadowed ? 1.0f : 0.0f);
   }
   const VkRenderingAttachmentInfo depth_read = core_.depth_read();
   core_.begin_rt0_pass(cmd, &depth_read);
   set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
   core_.bind_scene(cmd, scene, pipeline_layout_, core_.frame_set());
-  const VkDescriptorSet set = per_frame_->set;
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, HALOGEN_SET_TRANSPARENT, 1, &set, 0,
-                          nullptr);
+  const std::array<VkDescriptorSet, 2> sets = {per_frame_->set, core_.gbuffer_set()};  // sets 2 and 3
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, HALOGEN_SET_TRANSPARENT, 2, sets.data(),
+                          0, nullptr);
   const auto first_draw = static_cast<uint32_t>(frame.opaque.size() + frame.weapon.size());
   const auto lights = static_cast<uint32_t>(f.lights.size());
   DrawBindings bound;
@@ -93,7 +103,7 @@ void TransparentPass::record(VkCommandBuffer cmd) {
     const DrawPart& part = t.part;
     const GpuPrimitive& prim = scene.primitives()[part.primitive];  // validated
     const bool skinned = part.skinned_vertex_offset >= 0;
-    core_.bind_draw(cmd, bound, pipelines_[skinned][(part.flags & kDrawDoubleSided) != 0], pipeline_layout_, scene,
+    core_.bind_draw(cmd, bound, pipelines[skinned][(part.flags & kDrawDoubleSided) != 0], pipeline_layout_, scene,
                     part.material, part.world);
     for (uint32_t k = 0; k < kTransparentLights; ++k)  // a light the renderer has no data for is none
       push.lights[k] = t.lights[k] < lights ? t.lights[k] : HALOGEN_NO_LIGHT;

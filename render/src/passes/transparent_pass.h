@@ -2,8 +2,9 @@
 // uberlights, no shadows"): FrameDescription::transparent, back to front as extraction sorted
 // it, over RT0 after the lighting, depth tested against the opaque world and the weapon and
 // never written. Each part is lit by its four lights (TransparentPart::lights), the frame's
-// first sun unshadowed and the ambient term (transparent.frag). A frame without transparents
-// records nothing.
+// first sun (unshadowed as in the talk, or with its cascades where RendererSettings::
+// transparent_sun_shadow asks: set 3 is then the lighting set) and the ambient term
+// (transparent.frag). A frame without transparents records nothing.
 #pragma once
 
 #include "passes/core.h"
@@ -22,11 +23,13 @@ class TransparentPass : public PassModule {
 
  private:
   void record(VkCommandBuffer cmd);
+  // The settings ask for the sun's shadow and the frame's first sun has cascades.
+  bool sun_shadowed() const;
   Core& core_;
   GeometryPass& geometry_;
   OwnedDescriptorSetLayout layout_;  // set 2: LocalLightData of the frame's lights
   OwnedPipelineLayout pipeline_layout_;
-  OwnedPipeline pipelines_[2][2];  // [skinned][double-sided]
+  OwnedPipeline pipelines_[2][2][2];  // [sun shadow][skinned][double-sided]
   struct PerFrameData {
     VkDescriptorSet set = VK_NULL_HANDLE;
     Buffer lights;

@@ -95,6 +95,11 @@ struct ExtractionSettings {
   // Multiplies every view's LOD bias (> 1: finer levels longer). The sun's cascades pick LODs by
   // their own texels (a level's error within a cascade texel), not by the screen.
   float lod_bias = 1.0f;
+  // Transparents sort, and pick their four lights, by each part's own primitive bounds
+  // (FrameExtractor::set_primitive_bounds) instead of its object's: the pieces of one model
+  // (a helmet's visor and lenses) then blend in the right order, at one bounds transform per
+  // part. Skinned parts keep their object's bounds.
+  bool transparent_per_primitive = false;
 };
 
 struct ExtractionStats {
@@ -144,6 +149,9 @@ class FrameExtractor {
   // state (replays and their state hashes stay valid).
   void set_post_override(std::optional<render::PostProcess> post) { post_override_ = std::move(post); }
   std::optional<render::PostProcess>& post_override() { return post_override_; }
+  // Each DrawPart primitive's object-space bounds (render::primitive_bounds of the level's
+  // asset), for ExtractionSettings::transparent_per_primitive.
+  void set_primitive_bounds(std::vector<render::Bounds> bounds) { primitive_bounds_ = std::move(bounds); }
 
   // `trees` is the level's DrawTree library that MeshRenderer::draw_tree indexes.
   void extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry, std::span<const render::DrawTree> trees,
@@ -217,6 +225,7 @@ class FrameExtractor {
   std::vector<std::vector<uint32_t>> chunk_objects_;        // per job: the object of each part
   std::vector<uint32_t> part_objects_;                      // the main list's parts' objects
   std::vector<uint32_t> transparent_objects_;               // frame.transparent's parts' objects
+  std::vector<render::Bounds> primitive_bounds_;            // set_primitive_bounds
   std::vector<render::LocalLight> lights_;
   std::vector<glm::vec4> light_spheres_;
   std::vector<uint8_t> light_visible_;

@@ -28,6 +28,8 @@
 
 namespace halogen::gameplay {
 
+class CollisionWorld;  // collision.h
+
 enum class ParticleBlend : uint8_t { alpha, additive };
 
 // The limits every emitter's settings are checked against (validate_emitter).
@@ -59,6 +61,12 @@ struct ParticleEmitterSettings {
   bool lit = true;
   float sun_exposure = 1.0f;  // 0..1: 0 indoors, where the sun does not reach
   float softness = 0.2f;      // metres, 0..100
+  // Collision with the level's static geometry (ParticleSettings::collision): a particle whose
+  // step crosses a triangle stops on it and bounces, its speed along the normal times `bounce`
+  // and along the surface times 1 - `friction` (both 0..1).
+  bool collide = false;
+  float bounce = 0.3f;
+  float friction = 0.3f;
   uint32_t max_particles = 1000;  // alive at once, 1..kMaxParticlesPerEmitter
   uint32_t seed = 1;
 };
@@ -101,7 +109,8 @@ struct ParticleEmitterComponent {
   // A one-shot (a shot's flash and sparks): the game destroys its entity once it has started,
   // stopped emitting and its last particle has died.
   bool expires = false;
-  float step_seconds = 0.0f;  // the last tick's length: a particle was at position - velocity x this before it
+  float step_seconds = 0.0f;
+  uint32_t collisions = 0;  // particles the collision world stopped in the last tick  // the last tick's length: a particle was at position - velocity x this before it
   std::vector<Particle> particles;  // alive, oldest first
   glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // of the live particles' positions (equal when none)
 };
@@ -109,6 +118,9 @@ struct ParticleEmitterComponent {
 struct ParticleSettings {
   uint32_t max_total = 200000;       // live particles over all emitters
   std::size_t emitters_per_job = 1;  // emitters per simulation job
+  // What colliding emitters collide with (built, and unchanged while the system runs; read by
+  // every simulation job at once); null: nothing, their particles fly through.
+  const CollisionWorld* collision = nullptr;
 };
 
 struct ParticleStats {
@@ -116,11 +128,14 @@ struct ParticleStats {
   uint64_t live = 0;
   uint64_t spawned = 0;  // this tick
   uint64_t dropped = 0;  // this tick, by either cap
+  uint64_t collisions = 0;  // this tick: particles stopped by the collision world
 };
 
 class ParticleSystem {
  public:
   explicit ParticleSystem(ParticleSettings settings = {});
+  // The world colliding emitters collide with (ParticleSettings::collision).
+  void set_collision(const CollisionWorld* world) { settings_.collision = world; }
 
   // One tick of `dt` seconds for every emitter (callable directly: tests, benchmarks). Throws
   // std::invalid_argument for an emitter whose settings fail validate_emitter (naming it), and

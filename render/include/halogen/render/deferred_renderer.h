@@ -132,6 +132,9 @@ struct RendererSettings {
   // farthest value per block in their shader, then composited over RT0 by a nearest-depth
   // upsample (docs/RENDERING.md "Particles"). Other values: render() throws naming the setting.
   uint32_t particle_resolution = 1;
+  // The forward transparent pass: the talk's has no shadows (false); true shadows the
+  // transparents with the first sun's cascades (docs/BENCHMARKS.md "Transparents": its cost).
+  bool transparent_sun_shadow = false;
   GBufferView view = GBufferView::final_image;
 };
 

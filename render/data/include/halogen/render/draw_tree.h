@@ -75,6 +75,8 @@ void evaluate_draw_tree(const DrawTree& tree, const glm::mat4& world, const glm:
 // Index of each mesh's first primitive in the GpuScene numbering (meshes in order, then their
 // primitives), plus a final entry with the total.
 std::vector<uint32_t> primitive_offsets(const SceneAsset& asset);
+// Each primitive's object-space bounds, in the same numbering (DrawPart::primitive).
+std::vector<Bounds> primitive_bounds(const SceneAsset& asset);
 
 // A part's DrawFlags from its material: double-sided, alpha-masked, and either a shadow caster
 // (opaque) or transparent (alpha-blended: the forward pass, no shadow).
