@@ -11,6 +11,7 @@
 // Every value comes from the particle and its emitter alone, and each job writes only its own
 // range, so the frame is the same for any worker count.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -36,8 +37,7 @@ void check(jobs::JobStatus status, const char* step) {
 void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs::Registry& registry,
                                        const render::Frustum& frustum, double alpha, const glm::dvec3& origin,
                                        render::FrameDescription& frame, ExtractionStats& stats) {
-  frame.particles.clear();
-  frame.particle_vertices.clear();
+  frame.particles.clear();  // (the vertices are resized below: a steady frame re-initialises nothing)
   particle_emitters_.clear();
   emitter_first_quads_.clear();
   // 1. gather
@@ -55,18 +55,22 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
       return;
     }
     const float view_depth = -(frame.view.view * glm::vec4(centre, 1.0f)).z;
-    particle_emitters_.push_back({&e, quads, {}, view_depth});
+    particle_emitters_.push_back({&e, quads, view_depth, {}});
     emitter_first_quads_.push_back(quads);
     quads += static_cast<uint32_t>(e.particles.size());
   });
   stats.particle_emitters = static_cast<uint32_t>(particle_emitters_.size());
   stats.particles = quads;
+  frame.particle_vertices.resize(4 * std::size_t(quads));
   if (quads == 0) return;
 
   // 2. per emitter: display positions and depths, its lights, its order
   particle_positions_.resize(quads);
   particle_depths_.resize(quads);
   particle_order_.resize(quads);
+  particle_keys_.resize(quads);
+  glm::vec3 sun(0.0f);
+  if (!frame.suns.empty()) sun = frame.suns.front().color * frame.suns.front().intensity;
   const glm::mat4& view = frame.view.view;
   const auto view_row = glm::vec4(view[0][2], view[1][2], view[2][2], view[3][2]);  // view-space z of a point
   check(jobs::parallel_for(scheduler, 0, particle_emitters_.size(), 1,
@@ -76,10 +80,10 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
                                const ParticleEmitterComponent& e = *v.emitter;
                                const double back = double(e.step_seconds) * (1.0 - alpha);
                                render::Bounds bounds{glm::vec3(e.bounds_min - origin), glm::vec3(e.bounds_max - origin)};
-                               v.lights = e.settings.lit ? render::pick_transparent_lights(frame.lights, bounds)
-                                                         : std::array<uint32_t, render::kTransparentLights>{
-                                                               render::kNoLight, render::kNoLight, render::kNoLight,
-                                                               render::kNoLight};
+                               if (e.settings.lit)
+                                 v.lights = render::prepare_particle_lights(
+                                     frame.lights, render::pick_transparent_lights(frame.lights, bounds),
+                                     frame.ambient + sun * e.settings.sun_exposure);
                                const auto n = static_cast<uint32_t>(e.particles.size());
                                for (uint32_t k = 0; k < n; ++k) {
                                  const Particle& p = e.particles[k];
@@ -92,20 +96,23 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
                                  particle_order_[v.first_quad + k] = k;
                                }
                                if (e.settings.blend == ParticleBlend::alpha) {
-                                 const float* depth = particle_depths_.data() + v.first_quad;
-                                 std::stable_sort(particle_order_.begin() + v.first_quad,
-                                                  particle_order_.begin() + v.first_quad + n,
-                                                  [depth](uint32_t x, uint32_t y) { return depth[x] > depth[y]; });
+                                 // One key each: the depth's bits made to sort descending (far
+                                 // first), then the particle's index, so ties keep its order.
+                                 uint64_t* keys = particle_keys_.data() + v.first_quad;
+                                 for (uint32_t k = 0; k < n; ++k) {
+                                   const uint32_t bits = std::bit_cast<uint32_t>(particle_depths_[v.first_quad + k]);
+                                   const uint32_t ascending = bits & 0x80000000u ? ~bits : bits | 0x80000000u;
+                                   keys[k] = uint64_t(~ascending) << 32 | k;
+                                 }
+                                 std::sort(keys, keys + n);
+                                 for (uint32_t k = 0; k < n; ++k) particle_order_[v.first_quad + k] = uint32_t(keys[k]);
                                }
                              }
                            }),
         "particle emitters");
 
   // 3. the quads, corners lit
-  frame.particle_vertices.resize(4 * std::size_t(quads));
   const glm::vec3 right(view[0][0], view[1][0], view[2][0]), up(view[0][1], view[1][1], view[2][1]);
-  glm::vec3 sun(0.0f);
-  if (!frame.suns.empty()) sun = frame.suns.front().color * frame.suns.front().intensity;
   check(jobs::parallel_for(
             scheduler, 0, quads, kQuadsPerJob,
             [&](std::size_t a, std::size_t b) {
@@ -126,14 +133,12 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
                 const float coverage = s.blend == ParticleBlend::alpha ? colour.a : 0.0f;
                 const glm::vec3 premultiplied = glm::vec3(colour) * colour.a;
                 std::array<glm::vec4, 4> corners;
-                for (int c = 0; c < 4; ++c) corners[c] = glm::vec4(premultiplied, coverage);
-                render::ParticleVertex* out = &frame.particle_vertices[4 * q];
-                render::write_particle_quad(out, centre, size, right, up, sprite, corners);
-                if (!s.lit) continue;
-                const glm::vec3 base = frame.ambient + sun * s.sun_exposure;
-                for (int c = 0; c < 4; ++c)
-                  out[c].color = render::pack_particle_color(glm::vec4(
-                      premultiplied * render::particle_light(frame.lights, v.lights, base, out[c].position), coverage));
+                const float h = 0.5f * size;
+                for (int c = 0; c < 4; ++c) {
+                  const glm::vec3 at = centre + ((c & 1) ? h : -h) * right + ((c & 2) ? h : -h) * up;  // as write_particle_quad
+                  corners[c] = glm::vec4(s.lit ? premultiplied * render::particle_light(v.lights, at) : premultiplied, coverage);
+                }
+                render::write_particle_quad(&frame.particle_vertices[4 * q], centre, size, right, up, sprite, corners);
               }
             }),
         "particle quads");

@@ -2,6 +2,7 @@
 #include "halogen/render/particles.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -13,22 +14,23 @@
 namespace halogen::render {
 namespace {
 
-// The light's values as the lighting passes take them (LightList): radius at least 1e-4, a
-// spot's axis normalised (straight down when it has none), its inner angle within its outer.
-glm::vec3 local_light_at(const LocalLight& light, const glm::vec3& p) {
-  const glm::vec3 to_light = light.position - p;
-  const float distance = glm::length(to_light);
-  float attenuation = encoding::light_attenuation(distance, std::max(light.radius, 1e-4f));
-  if (!(attenuation > 0.0f)) return glm::vec3(0.0f);
-  if (light.type == LocalLightType::spot) {
-    const glm::vec3 l = to_light / std::max(distance, 1e-6f);
-    const glm::vec3 axis =
-        glm::length(light.direction) > 1e-6f ? glm::normalize(light.direction) : glm::vec3(0.0f, -1.0f, 0.0f);
-    const float outer = std::clamp(light.outer_angle, 0.0f, 3.14159f);
-    attenuation *= encoding::spot_falloff(glm::dot(-l, axis), std::cos(outer),
-                                          std::cos(std::clamp(light.inner_angle, 0.0f, outer)));
+// An IEEE half from a float, rounded to nearest even (F. Giesen's float_to_half_fast3_rtne):
+// glm::packHalf2x16's generic conversion cost more than the lighting of a corner.
+uint16_t to_half(float f) {
+  uint32_t x = std::bit_cast<uint32_t>(f);
+  const uint32_t sign = (x >> 16) & 0x8000u;
+  x &= 0x7fffffffu;
+  uint32_t h;
+  if (x >= 0x47800000u) {  // beyond the largest half: infinity (NaN stays NaN)
+    h = x > 0x7f800000u ? 0x7e00u : 0x7c00u;
+  } else if (x < 0x38800000u) {  // a half subnormal or zero: let the FPU round it into place
+    h = std::bit_cast<uint32_t>(std::bit_cast<float>(x) + 0.5f) - 0x3f000000u;
+  } else {
+    const uint32_t odd = (x >> 13) & 1u;
+    x += 0xc8000fffu + odd;  // the exponent rebiased (-112 << 23), rounded to nearest even
+    h = x >> 13;
   }
-  return light.color * light.intensity * attenuation;
+  return static_cast<uint16_t>(h | sign);
 }
 
 float sprite_coverage(uint32_t sprite, float x, float y, uint32_t tx, uint32_t ty) {
@@ -71,14 +73,50 @@ float sprite_coverage(uint32_t sprite, float x, float y, uint32_t tx, uint32_t t
 
 }  // namespace
 
-glm::vec3 particle_light(std::span<const LocalLight> lights, const std::array<uint32_t, kTransparentLights>& picked,
-                         const glm::vec3& base, const glm::vec3& p) {
-  glm::vec3 light = base;
+ParticleLights prepare_particle_lights(std::span<const LocalLight> lights,
+                                       const std::array<uint32_t, kTransparentLights>& picked, const glm::vec3& base) {
+  ParticleLights out;
+  out.base = base;
   for (uint32_t index : picked) {
     if (index >= lights.size()) break;  // kNoLight ends the list
-    light += local_light_at(lights[index], p);
+    // The light's values as the lighting passes take them (LightList).
+    const LocalLight& l = lights[index];
+    const uint32_t i = out.count++;
+    const float radius = std::max(l.radius, 1e-4f);
+    out.position[i] = l.position;
+    out.color[i] = l.color * l.intensity;
+    out.inv_radius2[i] = 1.0f / (radius * radius);
+    out.spot[i] = l.type == LocalLightType::spot;
+    out.axis[i] = glm::length(l.direction) > 1e-6f ? glm::normalize(l.direction) : glm::vec3(0.0f, -1.0f, 0.0f);
+    const float outer = std::clamp(l.outer_angle, 0.0f, 3.14159f);
+    out.cos_outer[i] = std::cos(outer);
+    out.cos_inner[i] = std::cos(std::clamp(l.inner_angle, 0.0f, outer));
+  }
+  return out;
+}
+
+glm::vec3 particle_light(const ParticleLights& lights, const glm::vec3& p) {
+  glm::vec3 light = lights.base;
+  for (uint32_t i = 0; i < lights.count; ++i) {
+    const glm::vec3 to_light = lights.position[i] - p;
+    const float d2 = glm::dot(to_light, to_light);
+    // encoding::light_attenuation from the squared distance: (1 - d^2 / r^2)^2, 0 beyond.
+    const float x = std::clamp(1.0f - d2 * lights.inv_radius2[i], 0.0f, 1.0f);
+    float attenuation = x * x;
+    if (!(attenuation > 0.0f)) continue;
+    if (lights.spot[i]) {
+      const float d = std::sqrt(d2);
+      const float cos_angle = -glm::dot(to_light, lights.axis[i]) / std::max(d, 1e-6f);
+      attenuation *= encoding::spot_falloff(cos_angle, lights.cos_outer[i], lights.cos_inner[i]);
+    }
+    light += lights.color[i] * attenuation;
   }
   return light;
+}
+
+glm::vec3 particle_light(std::span<const LocalLight> lights, const std::array<uint32_t, kTransparentLights>& picked,
+                         const glm::vec3& base, const glm::vec3& p) {
+  return particle_light(prepare_particle_lights(lights, picked, base), p);
 }
 
 void write_particle_quad(ParticleVertex* out, const glm::vec3& centre, float size, const glm::vec3& right,
@@ -96,7 +134,7 @@ void write_particle_quad(ParticleVertex* out, const glm::vec3& centre, float siz
 }
 
 std::array<uint32_t, 2> pack_particle_color(const glm::vec4& c) {
-  return {glm::packHalf2x16(glm::vec2(c.r, c.g)), glm::packHalf2x16(glm::vec2(c.b, c.a))};
+  return {uint32_t(to_half(c.r)) | uint32_t(to_half(c.g)) << 16, uint32_t(to_half(c.b)) | uint32_t(to_half(c.a)) << 16};
 }
 
 void append_particle_indices(std::vector<uint32_t>& out, uint32_t first_quad, uint32_t quads) {

@@ -37,6 +37,7 @@
 #include "halogen/render/culling.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/frame.h"
+#include "halogen/render/particles.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::gameplay {
@@ -235,14 +236,15 @@ class FrameExtractor {
   struct VisibleEmitter {
     const ParticleEmitterComponent* emitter;
     uint32_t first_quad;
-    std::array<uint32_t, render::kTransparentLights> lights;
     float view_depth;
+    render::ParticleLights lights;  // its four, prepared for its corners
   };
   std::vector<VisibleEmitter> particle_emitters_;
   std::vector<uint32_t> emitter_first_quads_;  // particle_emitters_[i].first_quad, for the quads' jobs
   std::vector<glm::vec3> particle_positions_;
   std::vector<float> particle_depths_;
   std::vector<uint32_t> particle_order_;
+  std::vector<uint64_t> particle_keys_;  // an alpha emitter's sort: far first, then particle order
 };
 
 }  // namespace halogen::gameplay

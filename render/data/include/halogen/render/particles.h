@@ -39,6 +39,20 @@ constexpr uint32_t kParticleSpriteSize = 64;  // texels per side of one frame
 glm::vec3 particle_light(std::span<const LocalLight> lights, const std::array<uint32_t, kTransparentLights>& picked,
                          const glm::vec3& base, const glm::vec3& p);
 
+// The same light, prepared once per emitter for its corners: the picked lights' values as the
+// lighting passes take them (radius at least 1e-4, a spot's axis normalised, its cosines).
+struct ParticleLights {
+  glm::vec3 base{0.0f};
+  uint32_t count = 0;
+  std::array<glm::vec3, kTransparentLights> position{}, color{}, axis{};
+  std::array<float, kTransparentLights> inv_radius2{}, cos_outer{}, cos_inner{};
+  std::array<bool, kTransparentLights> spot{};
+};
+ParticleLights prepare_particle_lights(std::span<const LocalLight> lights,
+                                       const std::array<uint32_t, kTransparentLights>& picked, const glm::vec3& base);
+// particle_light at `p` from prepared lights (the same value, without the per-call set-up).
+glm::vec3 particle_light(const ParticleLights& lights, const glm::vec3& p);
+
 // The four corners of one particle: the square of side `size` around `centre`, spanned by the
 // view's unit `right` and `up` (frame space), in the order (-,-) (+,-) (-,+) (+,+), with the
 // atlas frame `sprite`'s corners as their uv and `premultiplied[k]` (half-packed) as corner k's
