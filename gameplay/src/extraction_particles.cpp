@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -47,15 +48,14 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
     const float grow = 0.5f * std::max(e.settings.size_start, e.settings.size_end);
     const glm::vec3 lo(e.bounds_min - origin), hi(e.bounds_max - origin);
     const glm::vec3 centre = 0.5f * (lo + hi);
-    // The display positions lie up to one tick's motion behind the latest; the step's
-    // velocities are bounded by the emitter's validated speeds.
-    const float lag = e.step_seconds * (glm::length(e.settings.velocity) + glm::length(e.settings.gravity) * e.step_seconds);
+    // The display positions lie up to one tick's motion behind the latest.
+    const float lag = e.step_seconds * e.max_speed;
     if (!render::sphere_visible(frustum, centre, 0.5f * glm::length(hi - lo) + grow + lag)) {
       ++stats.particle_emitters_culled;
       return;
     }
     const float view_depth = -(frame.view.view * glm::vec4(centre, 1.0f)).z;
-    particle_emitters_.push_back({&e, quads, view_depth, {}});
+    particle_emitters_.push_back({&e, quads, view_depth, {}, glm::vec3(0.0f), glm::vec3(0.0f)});
     emitter_first_quads_.push_back(quads);
     quads += static_cast<uint32_t>(e.particles.size());
   });
@@ -85,6 +85,7 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
                                      frame.lights, render::pick_transparent_lights(frame.lights, bounds),
                                      frame.ambient + sun * e.settings.sun_exposure);
                                const auto n = static_cast<uint32_t>(e.particles.size());
+                               glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
                                for (uint32_t k = 0; k < n; ++k) {
                                  const Particle& p = e.particles[k];
                                  // Spawned this tick (age 0): it starts where it is shown.
@@ -92,9 +93,15 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
                                      p.age > 0.0f ? p.position - glm::dvec3(p.velocity) * back : p.position;
                                  const glm::vec3 pos(shown - origin);
                                  particle_positions_[v.first_quad + k] = pos;
+                                 lo = glm::min(lo, pos);
+                                 hi = glm::max(hi, pos);
                                  particle_depths_[v.first_quad + k] = -glm::dot(view_row, glm::vec4(pos, 1.0f));
                                  particle_order_[v.first_quad + k] = k;
                                }
+                               // Every corner inside: a quad reaches sqrt(2) half-sides from its centre.
+                               const float reach = 0.7072f * std::max(e.settings.size_start, e.settings.size_end);
+                               v.bounds_min = lo - glm::vec3(reach);
+                               v.bounds_max = hi + glm::vec3(reach);
                                if (e.settings.blend == ParticleBlend::alpha) {
                                  // One key each: the depth's bits made to sort descending (far
                                  // first), then the particle's index, so ties keep its order.
@@ -147,7 +154,7 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
   frame.particles.reserve(particle_emitters_.size());
   for (const VisibleEmitter& v : particle_emitters_)
     frame.particles.push_back({v.first_quad, static_cast<uint32_t>(v.emitter->particles.size()), v.view_depth,
-                               v.emitter->settings.softness});
+                               v.emitter->settings.softness, v.bounds_min, v.bounds_max});
   std::stable_sort(frame.particles.begin(), frame.particles.end(),
                    [](const render::ParticleBatch& x, const render::ParticleBatch& y) { return x.view_depth > y.view_depth; });
 }

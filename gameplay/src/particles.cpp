@@ -103,14 +103,18 @@ void step(ParticleEmitterComponent& e, const glm::dmat4& world, uint32_t count, 
   for (uint32_t k = 0; k < count; ++k) e.particles.push_back(spawn(s, world, e.emitted + k));
   e.emitted += count;
   if (e.particles.empty()) {
+    e.max_speed = 0.0f;
     e.bounds_min = e.bounds_max = glm::dvec3(world[3]);
     return;
   }
   e.bounds_min = e.bounds_max = e.particles.front().position;
+  float max_speed2 = 0.0f;
   for (const Particle& p : e.particles) {
     e.bounds_min = glm::min(e.bounds_min, p.position);
     e.bounds_max = glm::max(e.bounds_max, p.position);
+    max_speed2 = std::max(max_speed2, glm::dot(p.velocity, p.velocity));
   }
+  e.max_speed = std::sqrt(max_speed2);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "passes/particle_pass.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -41,16 +42,44 @@ const VkPipelineColorBlendAttachmentState kIntoLowRes = blend(VK_BLEND_FACTOR_ON
 const VkPipelineColorBlendAttachmentState kComposite =
     blend(VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_SRC_ALPHA, VK_BLEND_FACTOR_ZERO, VK_BLEND_FACTOR_ONE);
 
-void begin_color(VkCommandBuffer cmd, VkImageView view, uint32_t w, uint32_t h, VkAttachmentLoadOp load,
-                 VkClearColorValue clear = {}) {
+// Rendering into `view` (w x h) inside `area` only: its render area and scissor.
+void begin_color(VkCommandBuffer cmd, VkImageView view, uint32_t w, uint32_t h, const VkRect2D& area,
+                 VkAttachmentLoadOp load, VkClearColorValue clear = {}) {
   const VkRenderingAttachmentInfo a = color_attachment(view, load, clear);
   VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
+  ri.renderArea = area;
   ri.layerCount = 1;
   ri.colorAttachmentCount = 1;
   ri.pColorAttachments = &a;
   vkCmdBeginRendering(cmd, &ri);
   set_viewport(cmd, w, h);
+  vkCmdSetScissor(cmd, 0, 1, &area);
+}
+
+// The screen rectangle (pixels of a w x h target) that holds every batch's bounds, padded by
+// `pad` pixels; the whole target when a batch has no bounds or reaches behind the eye.
+VkRect2D particle_rect(const FrameDescription& frame, uint32_t w, uint32_t h, int pad) {
+  const VkRect2D whole{{0, 0}, {w, h}};
+  const glm::mat4 view_proj = frame.view.proj * frame.view.view;
+  glm::vec2 lo(1e30f), hi(-1e30f);
+  for (const ParticleBatch& b : frame.particles) {
+    if (!(b.bounds_min.x <= b.bounds_max.x)) return whole;
+    for (int c = 0; c < 8; ++c) {
+      const glm::vec3 corner((c & 1) ? b.bounds_max.x : b.bounds_min.x, (c & 2) ? b.bounds_max.y : b.bounds_min.y,
+                             (c & 4) ? b.bounds_max.z : b.bounds_min.z);
+      const glm::vec4 clip = view_proj * glm::vec4(corner, 1.0f);
+      if (!(clip.w > 1e-4f)) return whole;
+      const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+      lo = glm::min(lo, ndc);
+      hi = glm::max(hi, ndc);
+    }
+  }
+  const auto x0 = std::clamp(int(std::floor((lo.x * 0.5f + 0.5f) * float(w))) - pad, 0, int(w));
+  const auto y0 = std::clamp(int(std::floor((lo.y * 0.5f + 0.5f) * float(h))) - pad, 0, int(h));
+  const auto x1 = std::clamp(int(std::ceil((hi.x * 0.5f + 0.5f) * float(w))) + pad, 0, int(w));
+  const auto y1 = std::clamp(int(std::ceil((hi.y * 0.5f + 0.5f) * float(h))) + pad, 0, int(h));
+  if (x1 <= x0 || y1 <= y0) return VkRect2D{{0, 0}, {1, 1}};  // off screen: one pixel, nothing drawn there
+  return VkRect2D{{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
 }
 
 }  // namespace
@@ -125,6 +154,11 @@ void ParticlePass::prepare(const FrameDescription& frame, const RendererSettings
     std::memcpy(pf.indices.mapped(), indices.data(), indices.size() * sizeof(uint32_t));
   }
   if (scale_ > 1 && !low(scale_).depth) make_low_res(low(scale_), scale_);
+  if (scale_ > 1) {  // the low-resolution passes work inside the particles' rectangle only
+    rect_ = particle_rect(frame, core_.frame.w, core_.frame.h, 2);
+    const LowRes& l = low(scale_);
+    low_rect_ = particle_rect(frame, l.w, l.h, 2);
+  }
 }
 
 void ParticlePass::make_low_res(LowRes& l, uint32_t scale) {
@@ -243,7 +277,7 @@ void ParticlePass::record(VkCommandBuffer cmd, uint32_t scale) {
     set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
   } else {
     const LowRes& l = low(scale);
-    begin_color(cmd, l.light.view(), l.w, l.h, VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 1.0f}});
+    begin_color(cmd, l.light.view(), l.w, l.h, low_rect_, VK_ATTACHMENT_LOAD_OP_CLEAR, {{0.0f, 0.0f, 0.0f, 1.0f}});
     set2 = l.set;
   }
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
@@ -269,7 +303,7 @@ void ParticlePass::record(VkCommandBuffer cmd, uint32_t scale) {
 void ParticlePass::record_depth(VkCommandBuffer cmd, uint32_t scale) {
   const LowRes& l = low(scale);
   const VkPipeline pso = fullscreen(depth_pipeline_, "particle_depth.frag", kParticleDepthFormat, nullptr);
-  begin_color(cmd, l.depth.view(), l.w, l.h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+  begin_color(cmd, l.depth.view(), l.w, l.h, low_rect_, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
   const std::array<VkDescriptorSet, 3> sets = {core_.frame_set(), core_.gbuffer_set(), l.set};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets.data(), 0, nullptr);
@@ -284,7 +318,7 @@ void ParticlePass::record_composite(VkCommandBuffer cmd, uint32_t scale) {
   const FrameState& f = core_.frame;
   const LowRes& l = low(scale);
   const VkPipeline pso = fullscreen(composite_pipeline_, "particle_composite.frag", core_.accumulation_format, &kComposite);
-  begin_color(cmd, core_.gbuffer[0].view(), f.w, f.h, VK_ATTACHMENT_LOAD_OP_LOAD);
+  begin_color(cmd, core_.gbuffer[0].view(), f.w, f.h, rect_, VK_ATTACHMENT_LOAD_OP_LOAD);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
   const std::array<VkDescriptorSet, 3> sets = {core_.frame_set(), core_.gbuffer_set(), l.set};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets.data(), 0, nullptr);

@@ -11,8 +11,9 @@
 //          "particle_composite"  over RT0 at full size: per pixel the four low-resolution
 //                                texels around it, bilinear where their depths agree with the
 //                                pixel's, else the one nearest in depth (a depth-aware upsample)
-// A frame without particles records none of these, and the low-resolution targets are made the
-// first time a frame asks for that size.
+// The low-resolution passes draw only inside the screen rectangle that holds every batch's
+// bounds (ParticleBatch::bounds_min/max). A frame without particles records none of these, and
+// the low-resolution targets are made the first time a frame asks for that size.
 #pragma once
 
 #include <array>
@@ -51,6 +52,8 @@ class ParticlePass : public PassModule {
 
   Core& core_;
   uint32_t scale_ = 1;  // this frame's particle_resolution
+  // The low-resolution passes' rectangles: the batches' screen bounds at full and low size.
+  VkRect2D rect_{}, low_rect_{};
   OwnedDescriptorSetLayout layout_;  // set 2: atlas, low-resolution depth and light
   OwnedDescriptorPool pool_;
   OwnedPipelineLayout pipeline_layout_;  // frame, lighting (depth), particle sets; ParticleData

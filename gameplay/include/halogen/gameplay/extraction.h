@@ -238,6 +238,7 @@ class FrameExtractor {
     uint32_t first_quad;
     float view_depth;
     render::ParticleLights lights;  // its four, prepared for its corners
+    glm::vec3 bounds_min, bounds_max;  // frame space, the quads' corners inside (ParticleBatch)
   };
   std::vector<VisibleEmitter> particle_emitters_;
   std::vector<uint32_t> emitter_first_quads_;  // particle_emitters_[i].first_quad, for the quads' jobs

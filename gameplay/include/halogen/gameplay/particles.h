@@ -113,6 +113,7 @@ struct ParticleEmitterComponent {
   uint32_t collisions = 0;  // particles the collision world stopped in the last tick  // the last tick's length: a particle was at position - velocity x this before it
   std::vector<Particle> particles;  // alive, oldest first
   glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // of the live particles' positions (equal when none)
+  float max_speed = 0.0f;  // of the live particles: how far one tick's step can have moved any
 };
 
 struct ParticleSettings {

@@ -94,6 +94,10 @@ struct ParticleBatch {
   // Metres: a particle fades out over this distance in front of the surface behind it, instead
   // of cutting a hard line where it meets it (0: the hard line).
   float softness = 0.0f;
+  // Frame space, every quad's corners inside (extraction: the emitter's particle bounds grown
+  // by its largest particle and one tick's motion). The low-resolution passes draw only inside
+  // the batches' screen rectangle. Empty (min > max): unknown, the whole screen.
+  glm::vec3 bounds_min{1.0f}, bounds_max{-1.0f};
 };
 
 constexpr uint32_t kMaxCascades = 4;
