@@ -22,3 +22,7 @@ target_link_libraries(light_scaling_bench PRIVATE halogen::render CLI11::CLI11 n
 # Post-processing (issue 23): the colour LUT job's time and error per size, the post passes' GPU time.
 add_executable(post_bench post_bench.cpp)
 target_link_libraries(post_bench PRIVATE halogen::render halogen::gameplay benchmark::benchmark)
+
+# The particle passes at full, half and quarter resolution (issue 22): GPU time and FLIP.
+add_executable(particle_render_bench particle_render_bench.cpp)
+target_link_libraries(particle_render_bench PRIVATE halogen::render halogen::gameplay CLI11::CLI11 nlohmann_json::nlohmann_json)
