@@ -302,25 +302,20 @@ void ParticlePass::record(VkCommandBuffer cmd, uint32_t scale) {
 
 void ParticlePass::record_depth(VkCommandBuffer cmd, uint32_t scale) {
   const LowRes& l = low(scale);
-  const VkPipeline pso = fullscreen(depth_pipeline_, "particle_depth.frag", kParticleDepthFormat, nullptr);
   begin_color(cmd, l.depth.view(), l.w, l.h, low_rect_, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
-  const std::array<VkDescriptorSet, 3> sets = {core_.frame_set(), core_.gbuffer_set(), l.set};
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets.data(), 0, nullptr);
-  shader::ParticleData push{};
-  push.params = glm::vec4(0.0f, float(scale), kUpsampleDepthTolerance, 0.0f);
-  vkCmdPushConstants(cmd, pipeline_layout_, kVertexFragment, 0, sizeof push, &push);
-  vkCmdDraw(cmd, 3, 1, 0, 0);
-  vkCmdEndRendering(cmd);
+  draw_fullscreen(cmd, fullscreen(depth_pipeline_, "particle_depth.frag", kParticleDepthFormat, nullptr), scale);
 }
 
 void ParticlePass::record_composite(VkCommandBuffer cmd, uint32_t scale) {
   const FrameState& f = core_.frame;
-  const LowRes& l = low(scale);
-  const VkPipeline pso = fullscreen(composite_pipeline_, "particle_composite.frag", core_.accumulation_format, &kComposite);
   begin_color(cmd, core_.gbuffer[0].view(), f.w, f.h, rect_, VK_ATTACHMENT_LOAD_OP_LOAD);
+  draw_fullscreen(cmd, fullscreen(composite_pipeline_, "particle_composite.frag", core_.accumulation_format, &kComposite),
+                  scale);
+}
+
+void ParticlePass::draw_fullscreen(VkCommandBuffer cmd, VkPipeline pso, uint32_t scale) {
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
-  const std::array<VkDescriptorSet, 3> sets = {core_.frame_set(), core_.gbuffer_set(), l.set};
+  const std::array<VkDescriptorSet, 3> sets = {core_.frame_set(), core_.gbuffer_set(), low(scale).set};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets.data(), 0, nullptr);
   shader::ParticleData push{};
   push.params = glm::vec4(0.0f, float(scale), kUpsampleDepthTolerance, 0.0f);

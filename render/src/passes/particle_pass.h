@@ -47,6 +47,9 @@ class ParticlePass : public PassModule {
   void record(VkCommandBuffer cmd, uint32_t scale);
   void record_depth(VkCommandBuffer cmd, uint32_t scale);
   void record_composite(VkCommandBuffer cmd, uint32_t scale);
+  // A full-screen triangle with `pso`, the low-resolution set and the scale, ending the render
+  // pass instance the caller began.
+  void draw_fullscreen(VkCommandBuffer cmd, VkPipeline pso, uint32_t scale);
   VkPipeline fullscreen(OwnedPipeline& pso, const char* fragment, VkFormat format,
                         const VkPipelineColorBlendAttachmentState* blend);
 
