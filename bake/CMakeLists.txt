@@ -9,6 +9,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 add_library(halogen_bake_lib
+  src/baked_level.cpp
   src/ground_truth.cpp
   src/level_bake.cpp
   src/lightmap.cpp

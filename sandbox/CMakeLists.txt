@@ -25,7 +25,7 @@ add_library(halogen_sandbox_lib src/autopilot.cpp src/debug_overlay.cpp src/game
 add_library(halogen::sandbox ALIAS halogen_sandbox_lib)
 target_include_directories(halogen_sandbox_lib PUBLIC include)
 target_link_libraries(halogen_sandbox_lib PUBLIC halogen::render halogen::gameplay halogen::scripts
-                      PRIVATE nlohmann_json::nlohmann_json halogen_imgui_backends PkgConfig::XXHASH)
+                      PRIVATE halogen::bake nlohmann_json::nlohmann_json halogen_imgui_backends PkgConfig::XXHASH)
 
 add_executable(halogen_sandbox src/main.cpp src/app.cpp)
 target_link_libraries(halogen_sandbox PRIVATE halogen_sandbox_lib CLI11::CLI11 glfw)

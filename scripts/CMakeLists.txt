@@ -10,6 +10,7 @@ add_library(halogen_scripts
   src/lua_hierarchy_api.cpp
   src/lua_particle_api.cpp
   src/lua_post_api.cpp
+  src/lua_probe_api.cpp
   src/lua_state.cpp
   src/script_host.cpp
   src/watchdog.cpp)

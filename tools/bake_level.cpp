@@ -4,7 +4,8 @@
 //   - SH light probes (bake/probes.h) into <level>.probes.json. Positions come from the file's
 //     top-level "probes" list ([[x, y, z], ...]); a file without one gets an automatic grid over
 //     its geometry's bounds;
-//   - lightmaps with per-texel sun occlusion (bake/lightmap.h) for the file's boxes, into
+//   - lightmaps with per-texel sun occlusion (bake/lightmap.h) for the file's boxes and the
+//     primitives of its models that have TEXCOORD_1 (their UVs), into
 //     <level>.lightmap.json and <level>.lightmap_<page>.exr.
 // Ctrl-C stops the bake and writes nothing more (every file goes through a rename).
 //
@@ -92,12 +93,12 @@ int bake_probes(const Options& o, const bake::LevelBake& lb, const bake::TraceSc
 }
 
 int bake_lightmaps(const Options& o, const bake::LevelBake& lb, const bake::TraceScene& traced, jobs::JobScheduler& jobs) {
-  if (lb.box_parts.empty()) {
-    std::printf("halogen_bake: %s has no boxes: no lightmaps\n", o.level.c_str());
+  if (lb.lightmap_parts.empty()) {
+    std::printf("halogen_bake: %s has no boxes and no models with TEXCOORD_1: no lightmaps\n", o.level.c_str());
     return 0;
   }
   bake::LightmapSettings settings = o.lightmaps;
-  settings.parts = lb.box_parts;
+  settings.parts = lb.lightmap_parts;
   const uint64_t hash = bake::lightmap_content_hash(lb.scene.asset, lb.lights, settings);
   if (!o.force && bake::read_lightmap_hash(lb.lightmap_stem) == hash) {
     std::printf("halogen_bake: %s.lightmap.json is up to date (content %s); not rebaked\n", lb.lightmap_stem.c_str(),
@@ -105,7 +106,8 @@ int bake_lightmaps(const Options& o, const bake::LevelBake& lb, const bake::Trac
     return 0;
   }
   const bake::LightmapLayout layout = bake::layout_lightmap(traced, settings);
-  bake::ProgressBar bar("baking lightmaps of " + std::to_string(lb.box_parts.size()) + " box parts", layout.charts.size(),
+  for (const std::string& w : layout.warnings) std::printf("halogen_bake: warning: %s\n", w.c_str());
+  bake::ProgressBar bar("baking lightmaps of " + std::to_string(lb.lightmap_parts.size()) + " parts", layout.charts.size(),
                         !o.no_progress && bake::ProgressBar::stderr_is_terminal());
   const bake::Lightmap map = bake::bake_lightmap(jobs, traced, lb.lights, settings, control_for(bar));
   bar.finish();

@@ -52,7 +52,9 @@ class DirectLights {
   }
 
   // Calls fn(l, e) for every light that reaches `p`: l the unit vector towards it, e its colour
-  // times attenuation times visibility (a sun's visibility min'd with `sun_occlusion`). Shadow
+  // times attenuation times visibility (a sun's visibility min'd with `sun_occlusion`); the
+  // visibility is the shadow ray's transmittance: 0 or 1, or what transparent surfaces let
+  // through. Shadow
   // rays leave from `origin` (p pushed off its surface). With `n` non-zero, lights behind it
   // are skipped without a ray (they add nothing to a surface facing n).
   template <class Fn>
@@ -61,13 +63,13 @@ class DirectLights {
     const bool surface = n != glm::vec3(0.0f);
     for (const Sun& sun : suns_) {
       if (surface && glm::dot(n, sun.to_light) <= 0.0f) continue;
-      float v = 1.0f;
+      glm::vec3 v(1.0f);
       if (sun.shadowed) {
         rays += 1;
-        v = scene.occluded({origin, sun.to_light}) ? 0.0f : 1.0f;
+        v = scene.transmittance({origin, sun.to_light});
       }
-      v = std::min(v, sun_occlusion);
-      if (v > 0.0f) fn(sun.to_light, sun.color * v);
+      v = glm::min(v, glm::vec3(sun_occlusion));
+      if (std::max({v.r, v.g, v.b}) > 0.0f) fn(sun.to_light, sun.color * v);
     }
     for (const Light& l : lights_) {
       const glm::vec3 to_light = l.position - p;
@@ -76,11 +78,13 @@ class DirectLights {
       float attenuation = encoding::light_attenuation(distance, l.radius);
       if (l.spot) attenuation *= encoding::spot_falloff(glm::dot(-dir, l.direction), l.cos_outer, l.cos_inner);
       if (attenuation <= 0.0f || (surface && glm::dot(n, dir) <= 0.0f)) continue;
+      glm::vec3 v(1.0f);
       if (l.shadowed) {
         rays += 1;
-        if (scene.occluded({origin, l.position - origin, 0.0f, 1.0f})) continue;
+        v = scene.transmittance({origin, l.position - origin, 0.0f, 1.0f});
+        if (std::max({v.r, v.g, v.b}) <= 0.0f) continue;
       }
-      fn(dir, l.color * attenuation);
+      fn(dir, l.color * attenuation * v);
     }
   }
 
@@ -127,7 +131,9 @@ inline glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2) {
   return glm::normalize(r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::max(0.0f, 1.0f - u1)) * n);
 }
 
-// The probes' and lightmaps' estimator (probes.h describes it).
+// The probes' and lightmaps' estimator (probes.h describes it). Paths go on through
+// transparent surfaces (at most kMaxPanes), attenuated by their transmission.
+constexpr uint32_t kMaxPanes = 16;
 struct PathTracer {
   const TraceScene& scene;
   const StaticLights& statics;
@@ -143,11 +149,22 @@ struct PathTracer {
   // Radiance arriving at `origin` from unit direction `d`.
   glm::vec3 radiance(glm::vec3 origin, glm::vec3 d, uint32_t bounces, uint32_t& rng, uint64_t& rays) const {
     glm::vec3 sum(0.0f), throughput(1.0f);
+    uint32_t passes = 0;  // transparent surfaces crossed
     for (uint32_t depth = 0;; ++depth) {
       rays += 1;
       const std::optional<TraceHit> hit = scene.intersect({origin, d}, false);
       if (!hit) return sum + throughput * escaped(d);
       const HitPoint hp = scene.hit_point(*hit, d);
+      if (scene.transparent(hit->part) && passes < kMaxPanes) {
+        // Through a transparent surface, attenuated, without a bounce (what the shadow rays'
+        // transmittance does); its own reflection is left out.
+        ++passes;
+        throughput *= scene.transmission(*hit, d);
+        if (std::max({throughput.r, throughput.g, throughput.b}) <= 0.0f) return sum;
+        origin = TraceScene::offset_origin(hp.position, -hp.geometric_normal);
+        --depth;  // the loop's ++depth: crossing is no bounce
+        continue;
+      }
       const Surface s = evaluate_surface(scene.asset(), *hp.material, hp.inputs);
       const glm::vec3 out = TraceScene::offset_origin(hp.position, hp.geometric_normal);
       glm::vec3 direct(0.0f);

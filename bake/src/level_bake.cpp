@@ -1,7 +1,9 @@
 // See level_bake.h.
 #include "halogen/bake/level_bake.h"
 
+#include <cmath>
 #include <fstream>
+#include <iterator>
 
 #include <nlohmann/json.hpp>
 
@@ -12,10 +14,10 @@
 namespace halogen::bake {
 namespace {
 
-// The file's "probes": false when it has none; throws naming the entry that is not [x, y, z].
-bool listed_probes(const std::string& path, std::vector<glm::vec3>& out) {
-  std::ifstream in(path);
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false, true);
+}  // namespace
+
+bool listed_probe_positions(const std::string& path, const std::string& level_json, std::vector<glm::vec3>& out) {
+  const nlohmann::json j = nlohmann::json::parse(level_json, nullptr, false, true);
   if (j.is_discarded() || !j.is_object() || !j.contains("probes")) return false;
   const nlohmann::json& list = j["probes"];
   if (!list.is_array()) throw Error("'" + path + "': probes: expected an array of [x, y, z]");
@@ -30,27 +32,41 @@ bool listed_probes(const std::string& path, std::vector<glm::vec3>& out) {
   return true;
 }
 
-}  // namespace
+std::vector<uint32_t> lightmap_parts(const render::LoadedScene& scene) {
+  std::vector<bool> is_box(scene.asset.instances.size(), false);
+  for (const render::SceneObject& o : scene.objects)
+    if (o.kind == render::SceneObject::Kind::box)
+      for (uint32_t i = o.first; i < o.first + o.count && i < is_box.size(); ++i) is_box[i] = true;
+  std::vector<uint32_t> instance_of_part, out;
+  const std::vector<render::DrawPart> parts = TraceScene::instance_parts(scene.asset, &instance_of_part);
+  std::vector<const render::PrimitiveAsset*> primitives;  // GpuScene order, as DrawPart::primitive
+  for (const render::MeshAsset& mesh : scene.asset.meshes)
+    for (const render::PrimitiveAsset& p : mesh.primitives) primitives.push_back(&p);
+  for (uint32_t p = 0; p < instance_of_part.size(); ++p) {
+    const render::PrimitiveAsset& prim = *primitives.at(parts[p].primitive);
+    if (is_box[instance_of_part[p]] || (!prim.uv1.empty() && prim.uv1.size() == prim.vertex_count)) out.push_back(p);
+  }
+  return out;
+}
+
+std::string bake_stem(const std::string& level) {
+  return level.size() > 5 && level.ends_with(".json") ? level.substr(0, level.size() - 5) : level;
+}
 
 LevelBake prepare_level_bake(const std::string& level, const ProbeBakeSettings& settings, float spacing, uint32_t max_probes) {
   LevelBake b;
   b.scene = render::load_scene_file(level);
-  b.listed = listed_probes(level, b.positions);
+  std::ifstream in(level);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  b.listed = listed_probe_positions(level, text, b.positions);
   if (!b.listed) b.positions = probe_grid(b.scene.asset.world_bounds(), spacing, 0.5f, max_probes);
   b.lights = {b.scene.lights, b.scene.suns, b.scene.sky, b.scene.background};
   b.settings = settings;
   b.content_hash = probe_content_hash(b.scene.asset, b.lights, b.positions, settings);
-  const std::string stem = level.size() > 5 && level.ends_with(".json") ? level.substr(0, level.size() - 5) : level;
+  const std::string stem = bake_stem(level);
   b.probe_file = stem + ".probes.json";
   b.lightmap_stem = stem;
-  std::vector<bool> is_box(b.scene.asset.instances.size(), false);
-  for (const render::SceneObject& o : b.scene.objects)
-    if (o.kind == render::SceneObject::Kind::box)
-      for (uint32_t i = o.first; i < o.first + o.count && i < is_box.size(); ++i) is_box[i] = true;
-  std::vector<uint32_t> instance_of_part;
-  TraceScene::instance_parts(b.scene.asset, &instance_of_part);
-  for (uint32_t p = 0; p < instance_of_part.size(); ++p)
-    if (is_box[instance_of_part[p]]) b.box_parts.push_back(p);
+  b.lightmap_parts = lightmap_parts(b.scene);
   return b;
 }
 

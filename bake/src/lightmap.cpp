@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
+#include <string>
 
 #include "direct_light.h"
 #include "halogen/bake/error.h"
@@ -29,8 +31,55 @@ struct ChartBuild {
   glm::uvec2 size{0};
 };
 
+// A part with TEXCOORD_1 (a glTF model's lightmap UVs): one chart holding all of it, the UV
+// square scaled so that its triangles get `texels_per_metre` on average (the world area over
+// the UV area), or less where that would not fit a page. Nothing (a warning instead) when the
+// UVs leave [0, 1] or cover no area: the caller falls back to charts of its own.
+std::optional<ChartBuild> texcoord1_chart(const TraceScene& scene, uint32_t part, const std::vector<glm::vec2>& uv1,
+                                          const LightmapSettings& settings, std::vector<std::string>& warnings) {
+  const uint32_t n = scene.part_triangles(part);
+  const std::string name = "lightmap: part " + std::to_string(part) + "'s TEXCOORD_1 ";
+  for (const glm::vec2& uv : uv1)
+    if (!(uv.x >= 0.0f && uv.x <= 1.0f && uv.y >= 0.0f && uv.y <= 1.0f)) {
+      char text[96];
+      std::snprintf(text, sizeof text, "leaves [0, 1] (%g, %g)", double(uv.x), double(uv.y));
+      warnings.push_back(name + text + "; charted from its triangles instead");
+      return std::nullopt;
+    }
+  ChartBuild c;
+  c.part = part;
+  double world_area = 0.0, uv_area = 0.0;
+  for (uint32_t t = 0; t < n; ++t) {
+    const auto p = scene.triangle_positions(part, t);
+    const float area = 0.5f * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
+    if (!std::isfinite(area) || !(area > 1e-12f)) continue;  // never hit: no texels
+    const auto idx = scene.triangle_indices(part, t);
+    const glm::vec2 a = uv1[idx[0]], b = uv1[idx[1]], d = uv1[idx[2]];
+    world_area += area;
+    uv_area += 0.5 * std::abs(double((b - a).x) * (d - a).y - double((b - a).y) * (d - a).x);
+    c.triangles.push_back(t);
+  }
+  if (!(uv_area > 1e-12)) {
+    warnings.push_back(name + "covers no area; charted from its triangles instead");
+    return std::nullopt;
+  }
+  const float limit = float(settings.page_size - 2 * settings.padding - 1);
+  const float side = std::clamp(float(std::sqrt(world_area / uv_area)) * settings.texels_per_metre, 1.0f, limit);
+  c.size = glm::uvec2(uint32_t(std::ceil(side)) + 2 * settings.padding + 1);
+  for (uint32_t t : c.triangles) {
+    const auto idx = scene.triangle_indices(part, t);
+    std::array<glm::vec2, 3> uv;
+    for (int k = 0; k < 3; ++k) uv[k] = uv1[idx[k]] * side + glm::vec2(float(settings.padding) + 0.5f);
+    c.uv.push_back(uv);
+  }
+  return c;
+}
+
 // A part's planar charts: edge-connected triangles whose normals agree.
-std::vector<ChartBuild> part_charts(const TraceScene& scene, uint32_t part, const LightmapSettings& settings) {
+std::vector<ChartBuild> part_charts(const TraceScene& scene, uint32_t part, const LightmapSettings& settings,
+                                    std::vector<std::string>& warnings) {
+  if (const std::vector<glm::vec2>* uv1 = scene.lightmap_uvs(part))
+    if (std::optional<ChartBuild> c = texcoord1_chart(scene, part, *uv1, settings, warnings)) return {std::move(*c)};
   const uint32_t n = scene.part_triangles(part);
   std::vector<glm::vec3> normals(n);
   std::vector<bool> usable(n);
@@ -150,7 +199,8 @@ glm::vec4 shade_texel(const TexelContext& ctx, const ChartTriangle& ct, glm::vec
       const glm::vec3 b = glm::cross(to_sun, a);
       const glm::vec3 d = cos_t * to_sun + sin_t * (std::cos(phi) * a + std::sin(phi) * b);
       chart_rays += 1;
-      visible += scene.occluded({origin, d}) ? 0.0f : 1.0f;
+      const glm::vec3 through = scene.transmittance({origin, d});  // glass lets part of it through
+      visible += (through.r + through.g + through.b) / 3.0f;
     }
     visible /= float(settings.sun_samples);
   }
@@ -195,19 +245,21 @@ LightmapLayout layout_lightmap(const TraceScene& scene, const LightmapSettings& 
       2 * settings.padding + 2 > settings.page_size)
     throw Error("lightmap: texels_per_metre must be > 0, page_size in 16..8192 and padding below half a page");
   std::vector<ChartBuild> charts;
+  std::vector<std::string> warnings;
   std::vector<uint32_t> parts = settings.parts;
   if (parts.empty())
     for (uint32_t part = 0; part < scene.part_count(); ++part) parts.push_back(part);
   for (uint32_t part : parts) {
     if (part >= scene.part_count())
       throw Error("lightmap: part " + std::to_string(part) + " of " + std::to_string(scene.part_count()));
-    std::vector<ChartBuild> c = part_charts(scene, part, settings);
+    std::vector<ChartBuild> c = part_charts(scene, part, settings, warnings);
     for (ChartBuild& b : c) charts.push_back(std::move(b));
   }
   std::vector<uint32_t> order(charts.size());
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return charts[a].size.y > charts[b].size.y; });
   LightmapLayout layout;
+  layout.warnings = std::move(warnings);
   layout.page_size = settings.page_size;
   layout.charts.resize(charts.size());
   uint32_t page = 0, x = 0, y = 0, shelf = 0;

@@ -40,12 +40,16 @@ void hash_scene(Hasher& h, const render::SceneAsset& asset, const StaticLights& 
   h.bytes(asset.indices.data(), asset.indices.size() * sizeof(uint32_t));
   for (const render::MeshAsset& m : asset.meshes)
     for (const render::PrimitiveAsset& p : m.primitives)
+    {
       h.pod(p.first_index), h.pod(p.index_count), h.pod(p.vertex_offset), h.pod(p.vertex_count), h.pod(p.material), h.pod(p.skin_first);
+      h.pod(p.uv1.size());  // TEXCOORD_1: the lightmap UVs (version 2)
+      for (const glm::vec2& uv : p.uv1) h.pod(uv.x), h.pod(uv.y);
+    }
   for (const render::MaterialAsset& m : asset.materials) {
     h.vec(m.base_color), h.vec(m.emissive), h.pod(m.metallic), h.pod(m.roughness), h.pod(m.normal_scale);
     h.pod(m.occlusion_strength), h.pod(m.base_color_texture), h.pod(m.normal_texture), h.pod(m.metallic_roughness_texture);
     h.pod(m.occlusion_texture), h.pod(m.emissive_texture), h.pod(m.sun_occlusion), h.pod(m.double_sided), h.pod(m.alpha_mask);
-    h.pod(m.alpha_cutoff);
+    h.pod(m.alpha_cutoff), h.pod(m.alpha_blend);  // transparent surfaces let light through (version 2)
   }
   for (const render::TextureAsset& t : asset.textures)
     h.pod(t.image.width), h.pod(t.image.height), h.pod(t.srgb), h.bytes(t.image.pixels.data(), t.image.pixels.size());
@@ -199,7 +203,8 @@ void write_lightmap_files(const std::string& stem, const Lightmap& map, uint64_t
   nlohmann::json header = {{"format", "halogen-lightmap"}, {"version", kLightmapFileVersion},
                            {"content_hash", hash_hex(content_hash)}, {"texels_per_metre", settings.texels_per_metre},
                            {"page_size", map.layout.page_size}, {"samples", settings.samples}, {"bounces", settings.bounces},
-                           {"sun_samples", settings.sun_samples}, {"seconds", map.seconds}, {"pages", pages},
+                           {"sun_samples", settings.sun_samples}, {"padding", settings.padding},
+                           {"sun_disc", settings.sun_disc}, {"seed", settings.seed}, {"seconds", map.seconds}, {"pages", pages},
                            {"channels", "RGB: light reaching the surface (local lights, sky, bounces), A: sun occlusion"},
                            {"triangles", "per chart: [triangle of the part, u0, v0, u1, v1, u2, v2] in texels of its page"}};
   std::string text = header.dump(1);

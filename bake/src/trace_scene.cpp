@@ -4,6 +4,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <mutex>
@@ -30,6 +31,7 @@ struct PartData {
   glm::mat4 world{1.0f};
   glm::mat3 normal_matrix{1.0f};
   const render::Vertex* vertices = nullptr;  // the primitive's vertex 0 (scene or skinned)
+  const render::PrimitiveAsset* primitive = nullptr;
   std::vector<uint32_t> indices;             // 3 per triangle, relative to `vertices`
   std::vector<float> positions;              // world xyz per vertex, + 1 float of Embree padding
 
@@ -46,10 +48,28 @@ struct PartData {
   }
 };
 
+// What one transparent surface lets through where a ray crosses it: (1 - opacity) x tint, the
+// opacity being the base colour's alpha (texture included) and the tint its colour.
+glm::vec3 pane_transmission(const PartData& part, uint32_t triangle, float u, float v) {
+  const render::MaterialAsset& m = *part.material;
+  const glm::vec4 base = m.base_color * sample_texture(*part.asset, m.base_color_texture, part.uv(triangle, u, v), glm::vec4(1.0f));
+  const float opacity = std::clamp(base.a, 0.0f, 1.0f);
+  return (1.0f - opacity) * glm::clamp(glm::vec3(base), glm::vec3(0.0f), glm::vec3(1.0f));
+}
+
+// The transparent surfaces one transmittance query has crossed, so that a surface Embree
+// reports twice (a triangle referenced from two BVH leaves, or a ray through the edge two
+// triangles of one face share) attenuates once.
+constexpr uint32_t kMaxPanes = 16;
+
 // Embree's context, extended with what the filters need to know about the ray.
 struct Context {
   RTCIntersectContext base;
   bool camera = false;
+  // Occlusion queries: transparent surfaces multiply `transmittance` instead of stopping the ray.
+  glm::vec3 transmittance{1.0f};
+  uint32_t panes = 0;
+  std::array<std::pair<uint32_t, float>, kMaxPanes> crossed{};  // (part, t)
 };
 
 void intersect_filter(const RTCFilterFunctionNArguments* args) {
@@ -73,14 +93,40 @@ void intersect_filter(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+// Shadow rays: an alpha mask's cut-away texels let the ray pass; a transparent (alpha-blended)
+// surface lets it pass attenuated by its transmission, on the faces the forward pass draws
+// (both for a double-sided material, else the front: a single-sided pane seen from behind is
+// not there for the rasteriser either). A ray through more than kMaxPanes of them, or whose
+// transmittance reaches zero, is stopped.
 void occluded_filter(const RTCFilterFunctionNArguments* args) {
   const auto* part = static_cast<const PartData*>(args->geometryUserPtr);
+  auto* context = reinterpret_cast<Context*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
     const uint32_t triangle = RTCHitN_primID(args->hit, args->N, i);
-    if (alpha_cut(*part->asset, *part->material,
-                  part->uv(triangle, RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i))))
+    const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+    if (alpha_cut(*part->asset, *part->material, part->uv(triangle, u, v))) {
       args->valid[i] = 0;
+      continue;
+    }
+    if (!part->material->alpha_blend) continue;
+    const glm::vec3 dir(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                        RTCRayN_dir_z(args->ray, args->N, i));
+    args->valid[i] = 0;  // passes, unless it stops the ray below
+    if (!part->double_sided && glm::dot(part->front_normal(triangle), dir) >= 0.0f) continue;  // not drawn
+    const uint32_t id = RTCHitN_geomID(args->hit, args->N, i);
+    const float t = RTCRayN_tfar(args->ray, args->N, i);
+    bool seen = false;
+    for (uint32_t k = 0; k < context->panes; ++k)
+      seen = seen || (context->crossed[k].first == id && std::abs(context->crossed[k].second - t) <= 1e-4f * std::max(t, 1.0f));
+    if (seen) continue;
+    if (context->panes == kMaxPanes) {
+      args->valid[i] = -1;
+      continue;
+    }
+    context->crossed[context->panes++] = {id, t};
+    context->transmittance *= pane_transmission(*part, triangle, u, v);
+    if (std::max({context->transmittance.r, context->transmittance.g, context->transmittance.b}) <= 0.0f) args->valid[i] = -1;
   }
 }
 
@@ -183,6 +229,7 @@ TraceScene::TraceScene(const render::SceneAsset& asset, std::span<const render::
     data->normal_matrix = glm::transpose(glm::inverse(glm::mat3(part.world)));
     data->winding = glm::determinant(glm::mat3(part.world)) < 0.0f ? -1.0f : 1.0f;
     data->vertices = vertices;
+    data->primitive = &prim;
     data->indices.assign(asset.indices.begin() + prim.first_index, asset.indices.begin() + prim.first_index + prim.index_count);
     for (uint32_t index : data->indices)
       if (index >= prim.vertex_count)
@@ -204,7 +251,7 @@ TraceScene::TraceScene(const render::SceneAsset& asset, std::span<const render::
                                3 * sizeof(uint32_t), triangles);
     rtcSetGeometryUserData(geom, data.get());
     if (!data->double_sided || data->material->alpha_mask) rtcSetGeometryIntersectFilterFunction(geom, intersect_filter);
-    if (data->material->alpha_mask) rtcSetGeometryOccludedFilterFunction(geom, occluded_filter);
+    if (data->material->alpha_mask || data->material->alpha_blend) rtcSetGeometryOccludedFilterFunction(geom, occluded_filter);
     rtcCommitGeometry(geom);
     rtcAttachGeometryByID(im.scene, geom, static_cast<unsigned>(i));
     rtcReleaseGeometry(geom);
@@ -266,12 +313,26 @@ std::optional<TraceHit> TraceScene::intersect(const Ray& ray, bool camera) const
   return hit;
 }
 
-bool TraceScene::occluded(const Ray& ray) const {
+bool TraceScene::occluded(const Ray& ray) const { return transmittance(ray) == glm::vec3(0.0f); }
+
+glm::vec3 TraceScene::transmittance(const Ray& ray) const {
   Context context;
   rtcInitIntersectContext(&context.base);
   RTCRay r = to_embree(ray);
   rtcOccluded1(impl_->scene, &context.base, &r);
-  return r.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
+  return r.tfar < 0.0f ? glm::vec3(0.0f) : context.transmittance;  // Embree sets tfar to -inf on a hit
+}
+
+bool TraceScene::transparent(std::size_t part) const {
+  const auto& p = impl_->parts.at(part);
+  return p && p->material->alpha_blend;
+}
+
+glm::vec3 TraceScene::transmission(const TraceHit& hit, const glm::vec3& ray_direction) const {
+  const PartData& part = *impl_->parts.at(hit.part);
+  if (!part.material->alpha_blend) return glm::vec3(0.0f);
+  if (!part.double_sided && glm::dot(part.front_normal(hit.triangle), ray_direction) >= 0.0f) return glm::vec3(1.0f);
+  return pane_transmission(part, hit.triangle, hit.barycentric.x, hit.barycentric.y);
 }
 
 HitPoint TraceScene::hit_point(const TraceHit& hit, const glm::vec3& ray_direction) const {
@@ -325,6 +386,11 @@ std::array<uint32_t, 3> TraceScene::triangle_indices(std::size_t part, uint32_t 
   const PartData& p = *impl_->parts.at(part);
   const uint32_t* t = &p.indices.at(3 * std::size_t(triangle));
   return {t[0], t[1], t[2]};
+}
+
+const std::vector<glm::vec2>* TraceScene::lightmap_uvs(std::size_t part) const {
+  const auto& p = impl_->parts.at(part);
+  return p && !p->primitive->uv1.empty() && p->primitive->uv1.size() == p->primitive->vertex_count ? &p->primitive->uv1 : nullptr;
 }
 
 const render::SceneAsset& TraceScene::asset() const { return *impl_->asset; }

@@ -18,6 +18,7 @@ add_library(halogen_render_data
   src/image_compare.cpp
   src/image_error.cpp
   src/light_volumes.cpp
+  src/lightmap_set.cpp
   src/model_cache.cpp
   src/particles.cpp
   src/log.cpp

@@ -364,6 +364,12 @@ int SandboxApp::run_windowed() {
         model.extraction = &game_->extraction_stats();
         model.frame_ms = frame_ms;
         model.ticks = game_->ticks();
+        const ProbeCounts probes = count_probes(*game_->level().registry);
+        model.probes = probes.probes;
+        model.probes_baked = probes.baked;
+        model.probe_state = game_->level().probe_bake.state.empty() ? nullptr : game_->level().probe_bake.state.c_str();
+        model.lightmap_state = game_->level().lightmap_bake.state.c_str();
+        model.lightmap_pages = static_cast<uint32_t>(game_->level().lightmaps.pages.size());
         // The first sun's shadow toggles (used at once: the pointers do not outlive the call).
         game_->level().registry->view<gameplay::SunComponent>().each([&](gameplay::SunComponent& sun) {
           if (model.sun_shadows) return;
@@ -527,6 +533,7 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
     summary << "}}\n";
   }
   const gameplay::ExtractionStats& extraction = game_->extraction_stats();
+  const ProbeCounts probes = count_probes(*game_->level().registry);
   std::ofstream(out / "stats.json") << "{\"ticks\": " << game_->ticks() << ", \"extraction\": {\"objects\": " << extraction.objects
                                     << ", \"objects_culled\": " << extraction.objects_culled
                                     << ", \"draw_parts\": " << extraction.draw_parts
@@ -546,6 +553,10 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
                                     << ", \"particle_emitters\": " << extraction.particle_emitters
                                     << ", \"particle_emitters_culled\": " << extraction.particle_emitters_culled
                                     << ", \"particles\": " << extraction.particles
+                                    << "},\n\"probes\": {\"count\": " << probes.probes << ", \"baked\": " << probes.baked
+                                    << ", \"state\": \"" << game_->level().probe_bake.state << "\", \"lightmaps\": \""
+                                    << game_->level().lightmap_bake.state << "\", \"lightmap_pages\": "
+                                    << game_->level().lightmaps.pages.size()
                                     << "},\n\"render\": " << render::stats_to_json(last) << "}\n";
   std::ofstream(out / "frame.json") << render::frame_to_json(frame_);
   // The last frame's pass graph (Graphviz: `dot -Tsvg frame_graph.dot`), and where asked.
@@ -553,8 +564,9 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
   if (!opt_.dump_graph.empty()) std::ofstream(opt_.dump_graph) << renderer_->frame_graph_dot();
   std::printf("wrote %s, %u frames in %s (statistics: %s, summary: %s)\n", png.c_str(), rec.frames_written,
               (out / "frames").c_str(), (out / "stats.json").c_str(), (out / "summary.json").c_str());
-  std::printf("objects %u (culled %u), lights %u (culled %u, lit nothing %u)\n", extraction.objects,
-              extraction.objects_culled, extraction.lights, extraction.lights_culled, last.lights_lit_nothing);
+  std::printf("objects %u (culled %u), lights %u (culled %u, lit nothing %u), probes %u (baked %u)\n", extraction.objects,
+              extraction.objects_culled, extraction.lights, extraction.lights_culled, last.lights_lit_nothing, probes.probes,
+              probes.baked);
   std::printf("frame time: median %.2f ms over %zu frames at %ux%u (GPU medians: ", median(rec.times), rec.times.size(),
               opt_.width, opt_.height);
   for (std::size_t i = 0; i < last.passes.size(); ++i)

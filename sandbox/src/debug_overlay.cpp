@@ -170,6 +170,10 @@ void build_overlay_window(render::RendererSettings& settings, const OverlayModel
     ImGui::Text("particles %u in %u emitters (%u emitters culled)", e.particles, e.particle_emitters,
                 e.particle_emitters_culled);
   }
+  if (model.probe_state && ImGui::CollapsingHeader("Pre-baked light", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::Text("probes %u, baked %u (%s)", model.probes, model.probes_baked, model.probe_state);
+    ImGui::Text("lightmaps: %s, %u pages", model.lightmap_state ? model.lightmap_state : "?", model.lightmap_pages);
+  }
   if (ImGui::CollapsingHeader("View and optimisations", ImGuiTreeNodeFlags_DefaultOpen)) {
     int view = static_cast<int>(settings.view);
     for (int v = 0; v < static_cast<int>(render::GBufferView::count); ++v) {

@@ -13,10 +13,13 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "halogen/bake/baked_level.h"
+#include "halogen/bake/error.h"
 #include "halogen/gameplay/components.h"
 #include "halogen/gameplay/particles.h"
 #include "halogen/gameplay/path_follower.h"
 #include "halogen/gameplay/transform_system.h"
+#include "halogen/render/log.h"
 #include "halogen/render/procedural.h"
 #include "halogen/render/vk_check.h"
 #include "halogen/scripts/script_component.h"
@@ -179,6 +182,32 @@ void add_emitters(Level& level, const json& list, const std::string& file, std::
 
 std::string kind_name(render::SceneObject::Kind k) {
   return k == render::SceneObject::Kind::model ? "model" : k == render::SceneObject::Kind::box ? "box" : "light";
+}
+
+// The level's probes as ProbeComponent entities (created last: every other entity keeps its
+// number) and its lightmaps; a bake that is missing, stale or corrupt is a warning naming the
+// file, and the probes stay unbaked (zero coefficients: the ambient stands in).
+void add_baked_light(Level& level, const render::LoadedScene& scene, const std::string& level_json) {
+  bake::LevelProbes probes;
+  try {
+    probes = bake::load_level_probes(scene, level_json);
+  } catch (const bake::Error& e) {
+    throw render::Error(std::string("level ") + e.what());  // a malformed "probes" or "probe_radius"
+  }
+  level.probe_bake = {probes.file, bake::bake_state_name(probes.state), probes.message};
+  if (!probes.message.empty()) HALOGEN_LOG_WARN("level '%s': probes: %s", scene.source.c_str(), probes.message.c_str());
+  for (std::size_t i = 0; i < probes.positions.size(); ++i) {
+    gameplay::ProbeComponent p;
+    p.position = glm::dvec3(probes.positions[i]);
+    p.radius = probes.radius;
+    p.baked = !probes.sh.empty();
+    if (p.baked) p.sh = probes.sh[i].c;
+    level.registry->emplace<gameplay::ProbeComponent>(level.registry->create(), p);
+  }
+  bake::LevelLightmaps maps = bake::load_level_lightmaps(scene);
+  level.lightmap_bake = {maps.file, bake::bake_state_name(maps.state), maps.message};
+  if (!maps.message.empty()) HALOGEN_LOG_WARN("level '%s': lightmaps: %s", scene.source.c_str(), maps.message.c_str());
+  level.lightmaps = std::move(maps.set);
 }
 
 }  // namespace
@@ -382,7 +411,15 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     }
   }
   link_parents(level, parents, scene.source);
+  if (scene.source.ends_with(".json")) add_baked_light(level, scene, level_json);
   return level;
+}
+
+ProbeCounts count_probes(const ecs::Registry& registry) {
+  ProbeCounts c;
+  if (const ecs::Pool<gameplay::ProbeComponent>* pool = registry.find_pool<gameplay::ProbeComponent>())
+    for (const gameplay::ProbeComponent& p : pool->data()) c.probes += 1, c.baked += p.baked ? 1 : 0;
+  return c;
 }
 
 Level load_level(const std::string& path, float aspect, const render::GltfOptions& gltf, render::ModelCache* models) {

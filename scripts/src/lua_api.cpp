@@ -821,6 +821,7 @@ void install_api(lua_State* L) {
   install_post_api(L);
   install_particle_api(L);
   install_hierarchy_api(L);
+  install_probe_api(L);
   lua_getglobal(L, LUA_MATHLIBNAME);  // halogen.random is math.random: one generator per script
   lua_getfield(L, -1, "random");
   lua_setfield(L, -3, "random");

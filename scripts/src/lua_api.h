@@ -22,6 +22,8 @@ void install_api(lua_State* L);
 
 // halogen.get_post and halogen.set_post into the table at the top of the stack (lua_post_api.cpp).
 void install_post_api(lua_State* L);
+// halogen.probes, get_probe and set_probe (lua_probe_api.cpp).
+void install_probe_api(lua_State* L);
 
 // halogen.spawn_emitter, set_emitter, start_emitter, stop_emitter, get_emitter into the table
 // at the top of the stack (lua_particle_api.cpp).

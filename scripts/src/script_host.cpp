@@ -382,6 +382,7 @@ ecs::Access ScriptHost::access() {
       .write<DecalComponent>()
       .write<gameplay::ParticleEmitterComponent>()
       .read<gameplay::Parent>()
+      .write<gameplay::ProbeComponent>()
       .read<NameComponent>()
       .read<ScriptComponent>()
       .read<SpawnReserve>()

@@ -1,6 +1,6 @@
 # tests/bake: the CPU ray tracer. ground_truth_test needs no GPU (answers worked out from the
 # geometry, determinism, bad input); raster_comparison_test runs the Vulkan renderer beside it.
-add_executable(bake_tests ground_truth_test.cpp lightmap_test.cpp probes_test.cpp)
+add_executable(bake_tests ground_truth_test.cpp lightmap_test.cpp probes_test.cpp transparency_test.cpp)
 target_link_libraries(bake_tests PRIVATE halogen::bake GTest::gtest_main)
 gtest_discover_tests(bake_tests PROPERTIES LABELS bake)
 

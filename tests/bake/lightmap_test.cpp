@@ -172,3 +172,71 @@ TEST(Lightmap, ThePagesAreTheSameBitForBitWithOneOrTwoWorkers) {
 
 }  // namespace
 }  // namespace halogen::bake
+
+namespace halogen::bake {
+namespace {
+
+// A 4 x 4 m floor whose TEXCOORD_1 maps it into the left half of the UV square (mirrored in v).
+render::SceneAsset lightmapped_floor(glm::vec2 scale = {0.5f, 1.0f}) {
+  render::SceneAsset asset;
+  render::add_plane(asset, 4.0f, glm::mat4(1.0f), render::add_material(asset, testing::matte(glm::vec3(0.5f))));
+  render::PrimitiveAsset& p = asset.meshes[0].primitives[0];
+  for (uint32_t v = 0; v < p.vertex_count; ++v) {
+    const glm::vec3 x = asset.vertices[p.vertex_offset + v].position;
+    p.uv1.push_back(glm::vec2((x.x + 2.0f) / 4.0f, 1.0f - (x.z + 2.0f) / 4.0f) * scale);
+  }
+  return asset;
+}
+
+TEST(Lightmap, APartWithTexCoord1IsOneChartLaidOutByThoseUvs) {
+  const render::SceneAsset asset = lightmapped_floor();
+  const TraceScene scene(asset, TraceScene::instance_parts(asset));
+  LightmapSettings settings;
+  const LightmapLayout layout = layout_lightmap(scene, settings);
+  EXPECT_TRUE(layout.warnings.empty());
+  ASSERT_EQ(layout.charts.size(), 1u);
+  ASSERT_EQ(layout.charts[0].triangle_count, 2u);
+  // 16 m2 over half the UV square: sqrt(32) m per UV unit, 4 texels per metre.
+  const float side = std::sqrt(32.0f) * settings.texels_per_metre;
+  EXPECT_EQ(layout.charts[0].size.x, uint32_t(std::ceil(side)) + 2 * settings.padding + 1);
+  const render::PrimitiveAsset& p = asset.meshes[0].primitives[0];
+  for (uint32_t t = 0; t < 2; ++t) {
+    const ChartTriangle& ct = layout.triangles[t];
+    const auto idx = scene.triangle_indices(0, ct.triangle);
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec2 want = glm::vec2(layout.charts[0].origin) + p.uv1[idx[k]] * side + glm::vec2(float(settings.padding) + 0.5f);
+      EXPECT_NEAR(ct.uv[k].x, want.x, 1e-4f);
+      EXPECT_NEAR(ct.uv[k].y, want.y, 1e-4f);
+    }
+  }
+  // Baked through those UVs, a point light's texels hold the exact irradiance.
+  StaticLights lights;
+  render::LocalLight l;
+  l.position = {0.3f, 1.0f, -0.4f};
+  l.radius = 3.0f;
+  lights.lights.push_back(l);
+  jobs::JobScheduler jobs(workers(2));
+  settings.samples = 0;
+  const Lightmap map = bake_lightmap(jobs, scene, lights, settings);
+  uint32_t n = 0;
+  for_each_texel(map, scene, 0, [&](glm::vec3 q, glm::vec4 texel) {
+    const glm::vec3 to = l.position - q;
+    const float d = glm::length(to), f = std::max(0.0f, 1.0f - d * d / (l.radius * l.radius));
+    EXPECT_NEAR(texel.r, l.intensity * f * f * to.y / d, 1e-4f) << q.x << ", " << q.z;
+    n += 1;
+  });
+  EXPECT_GT(n, 200u);
+}
+
+TEST(Lightmap, TexCoord1OutsideTheUnitSquareFallsBackToChartsOfOurOwnWithAWarning) {
+  const render::SceneAsset asset = lightmapped_floor({2.0f, 1.0f});
+  const TraceScene scene(asset, TraceScene::instance_parts(asset));
+  const LightmapLayout layout = layout_lightmap(scene, LightmapSettings{});
+  ASSERT_EQ(layout.warnings.size(), 1u);
+  EXPECT_NE(layout.warnings[0].find("part 0's TEXCOORD_1 leaves [0, 1] (2, "), std::string::npos) << layout.warnings[0];
+  ASSERT_EQ(layout.charts.size(), 1u) << "the floor's own planar chart";
+  EXPECT_EQ(layout.charts[0].size.x, 16u + 2 * 2 + 1);
+}
+
+}  // namespace
+}  // namespace halogen::bake

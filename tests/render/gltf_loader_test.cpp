@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -160,6 +161,76 @@ std::string triangle_gltf(const std::string& name, const float (&positions)[9]) 
   const fs::path file = scratch(name) / "triangle.gltf";
   std::ofstream(file) << doc.dump();
   return file.string();
+}
+
+// A 1 x 1 m quad with TEXCOORD_1 (4 vertices, 2 triangles), its buffer inline (base64); `edit`
+// changes the document before it is written (a broken attribute).
+std::string lightmapped_quad_gltf(const std::string& name, const std::function<void(json&)>& edit = {}) {
+  struct Data {
+    float positions[12] = {0, 0, 0, 1, 0, 0, 1, 0, -1, 0, 0, -1};
+    float uv1[8] = {0.25f, 0.5f, 0.75f, 0.5f, 0.75f, 0.0f, 0.25f, 0.0f};
+    uint16_t indices[6] = {0, 1, 2, 0, 2, 3};
+  } data;
+  static const char* b64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* bytes = reinterpret_cast<const unsigned char*>(&data);
+  const std::size_t size = sizeof data;
+  std::string enc;
+  for (std::size_t i = 0; i < size; i += 3) {
+    const uint32_t n = (bytes[i] << 16) | ((i + 1 < size ? bytes[i + 1] : 0) << 8) | (i + 2 < size ? bytes[i + 2] : 0);
+    enc += b64[(n >> 18) & 63];
+    enc += b64[(n >> 12) & 63];
+    enc += i + 1 < size ? b64[(n >> 6) & 63] : '=';
+    enc += i + 2 < size ? b64[n & 63] : '=';
+  }
+  json doc = {{"asset", {{"version", "2.0"}}},
+              {"scenes", {{{"nodes", {0}}}}},
+              {"nodes", {{{"mesh", 0}}}},
+              {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_1", 1}}}, {"indices", 2}}}}}}},
+              {"buffers", {{{"byteLength", size}, {"uri", "data:application/octet-stream;base64," + enc}}}},
+              {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
+                               {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 32}},
+                               {{"buffer", 0}, {"byteOffset", 80}, {"byteLength", 12}}}},
+              {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"},
+                              {"min", {0, 0, -1}}, {"max", {1, 0, 0}}},
+                             {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}},
+                             {{"bufferView", 2}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}}}};
+  if (edit) edit(doc);
+  const fs::path file = scratch(name) / "quad.gltf";
+  std::ofstream(file) << doc.dump();
+  return file.string();
+}
+
+TEST(GltfLoader, TexCoord1IsReadAsThePrimitivesLightmapUvs) {
+  const SceneAsset s = load_gltf(lightmapped_quad_gltf("uv1"));
+  ASSERT_EQ(s.meshes.size(), 1u);
+  const PrimitiveAsset& p = s.meshes[0].primitives.at(0);
+  ASSERT_EQ(p.uv1.size(), 4u);
+  EXPECT_EQ(p.uv1[0], glm::vec2(0.25f, 0.5f));
+  EXPECT_EQ(p.uv1[2], glm::vec2(0.75f, 0.0f));
+  const SceneAsset none = load_gltf(triangle_gltf("no-uv1", {0, 0, 0, 1, 0, 0, 0, 1, 0}), kLenient);
+  EXPECT_TRUE(none.meshes[0].primitives[0].uv1.empty());
+}
+
+TEST(GltfLoader, ABrokenTexCoord1IsAnErrorNamingItOrWithLeniencyNoLightmapUvs) {
+  const std::pair<const char*, std::function<void(json&)>> cases[] = {
+      {"accessor format VEC2/5125 is not valid for TEXCOORD_1", [](json& d) { d["accessors"][1]["componentType"] = 5125; }},
+      {"count 3 differs from the primitive's other attributes", [](json& d) { d["accessors"][1]["count"] = 3; }},
+      {"/accessors/1: byteOffset 1000", [](json& d) { d["accessors"][1]["byteOffset"] = 1000; }},
+  };
+  int n = 0;
+  for (const auto& [message, edit] : cases) {
+    const std::string file = lightmapped_quad_gltf("bad-uv1-" + std::to_string(n++), edit);
+    try {
+      load_gltf(file);
+      ADD_FAILURE() << "strict loading accepted: " << message;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+    const SceneAsset lenient = load_gltf(file, kLenient);
+    EXPECT_TRUE(any_warning_contains(lenient, "attributes/TEXCOORD_1")) << message;
+    ASSERT_EQ(lenient.meshes.size(), 1u) << message;
+    for (const PrimitiveAsset& p : lenient.meshes[0].primitives) EXPECT_TRUE(p.uv1.empty()) << message;
+  }
 }
 
 TEST(GltfLoader, TriangleWithoutNormalsGetsGeneratedOnes) {

@@ -106,8 +106,8 @@ add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
                  ${sandbox} --validation --window-frames 6 --resize-test --width 640 --height 360 --scene ${level})
 
 # The game without rendering: the demo replay, determinism, replay files.
-add_executable(sandbox_tests game_test.cpp replay_test.cpp)
-target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::testing halogen::testing_process GTest::gtest_main)
+add_executable(sandbox_tests game_test.cpp replay_test.cpp baked_light_test.cpp)
+target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::bake halogen::testing halogen::testing_process GTest::gtest_main)
 target_compile_definitions(sandbox_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 # Suites named Hostile* (issue 25) carry the label sandbox_hostile (`-L hostile`, `-L sandbox`).
 gtest_discover_tests(sandbox_tests TEST_FILTER "-Hostile*" PROPERTIES LABELS sandbox)

@@ -11,6 +11,7 @@ add_executable(scripts_tests
   post_api_test.cpp
   particle_api_test.cpp
   hierarchy_api_test.cpp
+  probe_api_test.cpp
   coroutine_budget_test.cpp)
 target_link_libraries(scripts_tests PRIVATE halogen::scripts halogen::gameplay halogen::testing_process GTest::gtest
                                             GTest::gtest_main)

@@ -537,6 +537,31 @@ void load_primitive(const tinygltf::Model& model, std::size_t mi, std::size_t pi
                       uv.size() == pos.size();
   const bool has_tangents = attr("TANGENT") >= 0 && read_floats<4>(model, attr("TANGENT"), tng, why) &&
                             tng.size() == pos.size();
+  // TEXCOORD_1: the lightmap UVs (the baker's). Unusable ones are refused like the other
+  // attributes' (strict), or dropped with a warning (lenient: the baker then charts its own).
+  std::vector<glm::vec2> uv1;
+  if (attr("TEXCOORD_1") >= 0) {
+    why.clear();
+    const int index = attr("TEXCOORD_1");
+    bool ok = index < static_cast<int>(model.accessors.size());
+    if (!ok) why = "accessor " + std::to_string(index) + " does not exist";
+    if (ok) {
+      const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
+      ok = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
+           (a.normalized && (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                             a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT));
+      if (!ok) why = "component type " + std::to_string(a.componentType) + " is not float or a normalized byte or short";
+    }
+    ok = ok && read_floats<2>(model, index, uv1, why);
+    if (ok && uv1.size() != pos.size())
+      ok = false, why = std::to_string(uv1.size()) + " elements for " + std::to_string(pos.size()) + " vertices";
+    for (std::size_t i = 0; ok && i < uv1.size(); ++i)
+      if (!std::isfinite(uv1[i].x) || !std::isfinite(uv1[i].y)) ok = false, why = "element " + std::to_string(i) + " is not finite";
+    if (!ok) {
+      lc.invalid(ptr + "/attributes/TEXCOORD_1", why + " (" + label + ": no lightmap UVs)");
+      uv1.clear();
+    }
+  }
 
   std::vector<Vertex> verts(pos.size());
   PrimitiveAsset p;
@@ -574,6 +599,7 @@ void load_primitive(const tinygltf::Model& model, std::size_t mi, std::size_t pi
   p.material = prim.material >= 0 && prim.material < static_cast<int>(scene.materials.size())
                    ? static_cast<uint32_t>(prim.material)
                    : default_material(scene);
+  p.uv1 = std::move(uv1);
   scene.vertices.insert(scene.vertices.end(), verts.begin(), verts.end());
   scene.indices.insert(scene.indices.end(), idx.begin(), idx.end());
   out.primitives.push_back(p);

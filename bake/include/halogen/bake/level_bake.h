@@ -1,6 +1,7 @@
 // What the bake command bakes for a level (or any scene file, docs/SCENES.md): the loaded
 // scene, its probe positions (the file's top-level "probes": [[x, y, z], ...], else the
-// automatic grid over its geometry's bounds), its boxes (the lightmapped geometry), its static lights, the content hash of all of it,
+// automatic grid over its geometry's bounds), its lightmapped parts (boxes, and models with
+// TEXCOORD_1), its static lights, the content hash of all of it,
 // and where the result lives (<level>.probes.json beside it). Shared by tools/bake_level.cpp
 // and the test that checks the committed probe file of the default level is current.
 #pragma once
@@ -26,9 +27,22 @@ struct LevelBake {
   std::string probe_file;  // <level without .json>.probes.json
   // Lightmaps: the TraceScene's parts (TraceScene::instance_parts order) of the file's boxes,
   // the only geometry charted; and the stem of the lightmap files (<level without .json>).
-  std::vector<uint32_t> box_parts;
+  std::vector<uint32_t> lightmap_parts;
   std::string lightmap_stem;
 };
+
+// The positions a level lists ("probes": [[x, y, z], ...] of `level_json`, the file's text;
+// `path` names it in errors) into `out`: false when it lists none. Throws bake::Error naming
+// an entry that is not [x, y, z] or not finite.
+bool listed_probe_positions(const std::string& path, const std::string& level_json, std::vector<glm::vec3>& out);
+
+// The TraceScene::instance_parts indices of the lightmapped geometry: the scene's boxes, and
+// the primitives of its models that have TEXCOORD_1 (models without it get no lightmap: the
+// probes light them, as they will light dynamic objects).
+std::vector<uint32_t> lightmap_parts(const render::LoadedScene& scene);
+
+// `level` without its .json: the stem of the bake files beside it.
+std::string bake_stem(const std::string& level);
 
 // Throws render::Error (the scene loader's, naming the file and field) or bake::Error (a
 // "probes" entry that is not [x, y, z], naming it).

@@ -1,7 +1,10 @@
-// Lightmaps and per-texel sun occlusion for static geometry: a chart layout of our own (no
-// TEXCOORD_1 is read yet) and a path-traced bake into it.
+// Lightmaps and per-texel sun occlusion for static geometry: a chart layout (a part's glTF
+// TEXCOORD_1 when it has one, else charts of our own) and a path-traced bake into it.
 //
-// Layout (layout_lightmap): per part, the triangles that share an edge (the same two vertex
+// Layout (layout_lightmap): a part whose primitive has TEXCOORD_1 (PrimitiveAsset::uv1) within
+// [0, 1] is one chart: its UV square scaled to `texels_per_metre` on average (its world area
+// over its UV area; less where that would not fit a page). Otherwise (no TEXCOORD_1, or one
+// outside [0, 1] or of no area: a warning in the layout), per part, the triangles that share an edge (the same two vertex
 // indices) and face the same way (normals within 0.8 degrees) form one planar chart: a box's
 // faces, a floor's quad. Each chart is projected onto its plane at `texels_per_metre`
 // (reduced for a chart wider than a page), given `padding` texels all round, and shelf-packed
@@ -19,12 +22,14 @@
 //        that escape (the talk's pre-baked sun visibility, G-buffer RT3.a).
 // Texels no triangle covers take the mean of covered neighbours (`padding` passes), so bilinear
 // lookups at chart edges do not reach black. Seeded per texel; charts write disjoint rectangles:
-// the same pages for any worker count. Called by the bake tests (the level's command and the
-// renderer's lightmap path do not exist yet: docs/BAKING.md).
+// the same pages for any worker count. Called by the bake command (tools/bake_level.cpp), the
+// bake tests and bench; the sandbox loads the result (baked_level.h), the renderer does not
+// draw it yet (issue 21).
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -67,6 +72,7 @@ struct LightmapLayout {
   uint32_t pages = 0;
   std::vector<Chart> charts;
   std::vector<ChartTriangle> triangles;  // grouped by chart
+  std::vector<std::string> warnings;     // parts whose TEXCOORD_1 could not be used, and why
 };
 
 LightmapLayout layout_lightmap(const TraceScene& scene, const LightmapSettings& settings);

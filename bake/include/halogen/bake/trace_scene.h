@@ -4,7 +4,8 @@
 // triangle geometry (geometry id = part index). Queries are thread-safe and take no lock, so any
 // number of jobs trace at once. Camera rays skip the back faces of single-sided parts (the
 // geometry pass culls them); every ray skips what an alpha mask cuts away; shadow rays are
-// stopped by both faces (the shadow pass draws both). Used by ground_truth.cpp and the baker.
+// stopped by both faces of opaque parts (the shadow pass draws both) and pass transparent
+// (alpha-blended) ones attenuated by their transmission (transmittance()). Used by ground_truth.cpp and the baker.
 //
 // Bad input: a part naming a primitive, material, index or skinned vertex that does not exist
 // throws bake::Error naming the part; a part with a non-finite matrix is left out with a
@@ -75,8 +76,19 @@ class TraceScene {
   // Closest accepted hit. `camera`: the ray is a primary one (back faces of single-sided parts
   // are not seen).
   std::optional<TraceHit> intersect(const Ray& ray, bool camera) const;
-  // Any accepted hit in (tnear, tfar).
+  // What a shadow ray lets through over (tnear, tfar): zero when an opaque surface stops it,
+  // else the product over the transparent (alpha-blended) surfaces it crosses of their
+  // transmission, (1 - opacity) x tint (the base colour's alpha and colour, textures
+  // included), each surface once, on the faces the forward pass draws (both for a
+  // double-sided material, else the front). More than 16 of them stop it.
+  glm::vec3 transmittance(const Ray& ray) const;
+  // transmittance(ray) == 0.
   bool occluded(const Ray& ray) const;
+  // Whether the part's material is transparent (alpha-blended); and what a ray crossing it at
+  // `hit` in `ray_direction` keeps (0 for an opaque part, 1 through the back of a single-sided
+  // pane), for path rays that go on through it.
+  bool transparent(std::size_t part) const;
+  glm::vec3 transmission(const TraceHit& hit, const glm::vec3& ray_direction) const;
   HitPoint hit_point(const TraceHit& hit, const glm::vec3& ray_direction) const;
 
   // A start point for rays leaving `p` on the side of `geometric_normal`: far enough out that
@@ -90,6 +102,9 @@ class TraceScene {
   std::array<glm::vec3, 3> triangle_positions(std::size_t part, uint32_t triangle) const;
   std::array<uint32_t, 3> triangle_indices(std::size_t part, uint32_t triangle) const;
 
+  // The part's primitive's TEXCOORD_1 (one per vertex, indexed as triangle_indices), or null
+  // when it has none (or the part was left out).
+  const std::vector<glm::vec2>* lightmap_uvs(std::size_t part) const;
   const render::SceneAsset& asset() const;
   std::size_t part_count() const;
   uint64_t triangle_count() const;

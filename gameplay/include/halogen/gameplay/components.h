@@ -3,6 +3,7 @@
 // (extraction.h) read them to build the renderer's FrameDescription.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -149,6 +150,21 @@ struct DecalComponent {
   uint32_t material = 0;
   float lifetime = 0.0f;
   float age = 0.0f;
+};
+
+// Render component "light probe" (issue 21): a point where the static light was baked as
+// spherical harmonics, bands 0 to 2 (bake/sh.h: 9 RGB coefficients of radiance, in the order
+// Y00, Y1-1, Y10, Y11, Y2-2, Y2-1, Y20, Y21, Y22). The sandbox's level loader makes one per
+// probe position of the level and fills `sh` from `<level>.probes.json` when its content hash
+// matches the level (docs/BAKING.md "In the sandbox"); `baked` false: no valid bake, the
+// coefficients are zero and the level's ambient stands in. Dynamic objects will blend the
+// nearest probes within their `radius` (issue 21's IBL job). Scripts read and move them
+// (halogen.get_probe / set_probe). The position is a double, as Transform's.
+struct ProbeComponent {
+  glm::dvec3 position{0.0};
+  float radius = 4.0f;  // metres of influence
+  std::array<glm::vec3, 9> sh{};
+  bool baked = false;
 };
 
 struct CameraComponent {

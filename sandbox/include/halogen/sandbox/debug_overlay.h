@@ -33,6 +33,12 @@ struct OverlayModel {
   // to true when one of them changed it (the caller then makes it the extractor's override).
   render::PostProcess* post = nullptr;
   bool* post_changed = nullptr;
+  // The level's pre-baked light: its probes (ProbeComponents, how many baked) and the state of
+  // its probe and lightmap files ("baked", "missing", "stale", "corrupt"); null: not shown.
+  uint32_t probes = 0, probes_baked = 0;
+  const char* probe_state = nullptr;
+  const char* lightmap_state = nullptr;
+  uint32_t lightmap_pages = 0;
 };
 
 // Where a toggle of the overlay's window was drawn, in ImGui's screen coordinates.

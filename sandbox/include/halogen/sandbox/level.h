@@ -14,6 +14,7 @@
 #include "halogen/gameplay/extraction.h"
 #include "halogen/render/decal_set.h"
 #include "halogen/render/draw_tree.h"
+#include "halogen/render/lightmap_set.h"
 #include "halogen/render/scene_description.h"
 
 namespace halogen::sandbox {
@@ -39,6 +40,14 @@ struct AnimationAttachment {
   std::string clip;
 };
 
+// What the level loader found of the level's bake (bake::load_level_probes and
+// load_level_lightmaps): the file, "baked", "missing", "stale" or "corrupt", and the warning.
+struct BakeStatus {
+  std::string file;
+  std::string state;
+  std::string message;  // empty when baked
+};
+
 struct Level {
   std::string source;                     // the file it came from ("" when built in code)
   render::SceneAsset asset;               // geometry and materials (instances unused)
@@ -61,6 +70,12 @@ struct Level {
   // The decal kinds ("decals": {"set": path}); empty: the level has none and spawns none.
   render::DecalSet decals;
   uint32_t impact_decal = 0;  // the kind a shot leaves (the set's "bullet_hole", else kind 0)
+  // The pre-baked light (docs/BAKING.md "In the sandbox"), for a level loaded from a .json file:
+  // one entity with a gameplay::ProbeComponent per probe position (the level's "probes", else
+  // the automatic grid), its coefficients from <level>.probes.json when that matches the level;
+  // the lightmaps of its boxes for the renderer (issue 21 draws them), empty unless baked.
+  BakeStatus probe_bake, lightmap_bake;
+  render::LightmapSet lightmaps;
 };
 
 // Brings a loaded scene into the ECS. Entries' extras (docs/LEVELS.md): "path" gives the
@@ -68,6 +83,14 @@ struct Level {
 // `level_json` is the file's text (top-level "player", "seed", "scripts", "decals"); "" for none.
 // Throws render::Error naming the file and the entry on malformed extras.
 Level make_level(const render::LoadedScene& scene, float aspect, const std::string& level_json = "");
+
+// The ProbeComponents in `registry`, and how many of them hold baked coefficients (the
+// overlay's and stats.json's "probes").
+struct ProbeCounts {
+  uint32_t probes = 0;
+  uint32_t baked = 0;
+};
+ProbeCounts count_probes(const ecs::Registry& registry);
 
 // load_scene_file + make_level, reading the gameplay keys from the same file; models come from
 // `models` when given (see render::ModelCache).

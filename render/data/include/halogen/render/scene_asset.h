@@ -55,6 +55,10 @@ struct PrimitiveAsset {
   // Skinned primitives: the first of vertex_count SkinVertex in SceneAsset::skin_vertices,
   // parallel to its vertices. -1: not skinned.
   int32_t skin_first = -1;
+  // glTF TEXCOORD_1, one per vertex when the primitive has it (else empty): the lightmap UVs
+  // the baker uses for the primitive (docs/BAKING.md). Not a vertex attribute the renderer
+  // uploads yet.
+  std::vector<glm::vec2> uv1;
 };
 
 struct MeshAsset {
