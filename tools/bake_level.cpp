@@ -107,7 +107,7 @@ int bake_lightmaps(const Options& o, const bake::LevelBake& lb, const bake::Trac
   }
   const bake::LightmapLayout layout = bake::layout_lightmap(traced, settings);
   for (const std::string& w : layout.warnings) std::printf("halogen_bake: warning: %s\n", w.c_str());
-  bake::ProgressBar bar("baking lightmaps of " + std::to_string(lb.lightmap_parts.size()) + " parts", layout.charts.size(),
+  bake::ProgressBar bar("baking lightmaps of " + std::to_string(lb.lightmap_parts.size()) + " parts", bake::lightmap_work_items(layout),
                         !o.no_progress && bake::ProgressBar::stderr_is_terminal());
   const bake::Lightmap map = bake::bake_lightmap(jobs, traced, lb.lights, settings, control_for(bar));
   bar.finish();

@@ -34,6 +34,30 @@ std::vector<std::pair<uint32_t, uint32_t>> part_primitives(const render::SceneAs
   return out;
 }
 
+// Fills lp.vertex_uv and vertex_page where every corner at a vertex agrees (else leaves them
+// empty); false when the primitive has an index beyond its vertices.
+bool vertex_uvs(const render::SceneAsset& asset, render::LightmapPart& lp) {
+  const render::InstanceAsset& inst = asset.instances[lp.instance];
+  const render::PrimitiveAsset& prim = asset.meshes[inst.mesh].primitives[lp.primitive];
+  std::vector<glm::vec2> uv(prim.vertex_count, glm::vec2(-1.0f));
+  std::vector<uint32_t> page(prim.vertex_count, render::LightmapPart::kNoPage);
+  for (uint32_t t = 0; t < lp.triangle_page.size(); ++t) {
+    if (lp.triangle_page[t] == render::LightmapPart::kNoPage) continue;
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t v = asset.indices[prim.first_index + 3 * t + c];
+      if (v >= prim.vertex_count) return false;
+      const glm::vec2 w = lp.corner_uv[3 * t + c];
+      if (page[v] == render::LightmapPart::kNoPage) {
+        page[v] = lp.triangle_page[t], uv[v] = w;
+      } else if (page[v] != lp.triangle_page[t] || glm::any(glm::greaterThan(glm::abs(uv[v] - w), glm::vec2(1e-6f)))) {
+        return true;  // a seam: corners only
+      }
+    }
+  }
+  lp.vertex_uv = std::move(uv), lp.vertex_page = std::move(page);
+  return true;
+}
+
 // The lightmap files named by out.file into `out` (state baked), or the reason they are not usable.
 void read_lightmaps(const render::LoadedScene& scene, LevelLightmaps& out) {
   std::ifstream in(out.file, std::ios::binary);
@@ -126,28 +150,8 @@ void read_lightmaps(const render::LoadedScene& scene, LevelLightmaps& out) {
       }
     }
     // Per-vertex UVs where every corner at a vertex agrees.
-    for (render::LightmapPart& lp : out.set.parts) {
-      const render::InstanceAsset& inst = scene.asset.instances[lp.instance];
-      const render::PrimitiveAsset& prim = scene.asset.meshes[inst.mesh].primitives[lp.primitive];
-      std::vector<glm::vec2> uv(prim.vertex_count, glm::vec2(-1.0f));
-      std::vector<uint32_t> page(prim.vertex_count, render::LightmapPart::kNoPage);
-      bool agree = true;
-      for (uint32_t t = 0; t < lp.triangle_page.size() && agree; ++t) {
-        if (lp.triangle_page[t] == render::LightmapPart::kNoPage) continue;
-        for (int c = 0; c < 3; ++c) {
-          const uint32_t v = scene.asset.indices[prim.first_index + 3 * t + c];
-          if (v >= prim.vertex_count) return corrupt("the level's part has an index beyond its vertices");
-          const glm::vec2 w = lp.corner_uv[3 * t + c];
-          if (page[v] == render::LightmapPart::kNoPage) {
-            page[v] = lp.triangle_page[t], uv[v] = w;
-          } else if (page[v] != lp.triangle_page[t] || glm::any(glm::greaterThan(glm::abs(uv[v] - w), glm::vec2(1e-6f)))) {
-            agree = false;
-            break;
-          }
-        }
-      }
-      if (agree) lp.vertex_uv = std::move(uv), lp.vertex_page = std::move(page);
-    }
+    for (render::LightmapPart& lp : out.set.parts)
+      if (!vertex_uvs(scene.asset, lp)) return corrupt("the level's part has an index beyond its vertices");
     out.state = BakeState::baked;
     out.message.clear();
   } catch (const std::exception& e) {  // a missing field, a wrong type, a bad hash string

@@ -240,6 +240,12 @@ void fill_uncovered(const Chart& chart, uint32_t size, uint32_t rings, float* ou
 
 }  // namespace
 
+uint64_t lightmap_work_items(const LightmapLayout& layout) {
+  uint64_t n = 0;
+  for (const Chart& c : layout.charts) n += (c.size.y + kBandRows - 1) / kBandRows;
+  return n;
+}
+
 LightmapLayout layout_lightmap(const TraceScene& scene, const LightmapSettings& settings) {
   if (!(settings.texels_per_metre > 0.0f) || settings.page_size < 16 || settings.page_size > 8192 ||
       2 * settings.padding + 2 > settings.page_size)
@@ -330,15 +336,27 @@ Lightmap bake_lightmap(jobs::JobScheduler& jobs, const TraceScene& scene, const 
                    glm::length(statics.suns[0].direction) > 0.0f;
   const glm::vec3 to_sun = sun ? -glm::normalize(statics.suns[0].direction) : glm::vec3(0, 1, 0);
   const TexelContext ctx{scene, settings, direct, tracer, sun, to_sun};
+  // Work items: bands of kBandRows rows of a chart (a floor's chart alone can be half the
+  // texels: one item per chart left one worker with it), then each chart's uncovered texels
+  // filled once all its bands are done.
+  struct Band {
+    uint32_t chart, y0, y1;
+  };
+  std::vector<Band> bands;
+  for (uint32_t c = 0; c < map.layout.charts.size(); ++c) {
+    const Chart& chart = map.layout.charts[c];
+    for (uint32_t y = chart.origin.y; y < chart.origin.y + chart.size.y; y += kBandRows)
+      bands.push_back({c, y, std::min(y + kBandRows, chart.origin.y + chart.size.y)});
+  }
   std::atomic<uint64_t> rays{0};
   map.complete = run_items(
-      jobs, map.layout.charts.size(),
-      [&](uint64_t c) {
-        const Chart& chart = map.layout.charts[c];
+      jobs, bands.size(),
+      [&](uint64_t b) {
+        const Chart& chart = map.layout.charts[bands[b].chart];
         auto* out = reinterpret_cast<float*>(map.pages[chart.page].pixels.data());
         uint8_t* covered = map.covered.data() + std::size_t(chart.page) * texels;
         uint64_t chart_rays = 0;
-        for (uint32_t y = chart.origin.y; y < chart.origin.y + chart.size.y; ++y)
+        for (uint32_t y = bands[b].y0; y < bands[b].y1; ++y)
           for (uint32_t x = chart.origin.x; x < chart.origin.x + chart.size.x; ++x) {
             const glm::vec2 centre(float(x) + 0.5f, float(y) + 0.5f);
             for (uint32_t t = chart.first_triangle; t < chart.first_triangle + chart.triangle_count; ++t) {
@@ -352,10 +370,15 @@ Lightmap bake_lightmap(jobs::JobScheduler& jobs, const TraceScene& scene, const 
               break;
             }
           }
-        fill_uncovered(chart, size, settings.padding + 1, out, covered);
         rays.fetch_add(chart_rays, std::memory_order_relaxed);
       },
       control);
+  if (map.complete)
+    map.complete = run_items(jobs, map.layout.charts.size(), [&](uint64_t c) {
+      const Chart& chart = map.layout.charts[c];
+      fill_uncovered(chart, size, settings.padding + 1, reinterpret_cast<float*>(map.pages[chart.page].pixels.data()),
+                     map.covered.data() + std::size_t(chart.page) * texels);
+    });
   for (uint8_t& c : map.covered) c = c == 1 ? 1 : 0;
   map.rays = rays.load();
   map.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

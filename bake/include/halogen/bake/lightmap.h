@@ -21,8 +21,9 @@
 //   A:   sun occlusion: the fraction of `sun_samples` shadow rays towards the first sun's disc
 //        that escape (the talk's pre-baked sun visibility, G-buffer RT3.a).
 // Texels no triangle covers take the mean of covered neighbours (`padding` passes), so bilinear
-// lookups at chart edges do not reach black. Seeded per texel; charts write disjoint rectangles:
-// the same pages for any worker count. Called by the bake command (tools/bake_level.cpp), the
+// lookups at chart edges do not reach black. Job items are bands of kBandRows rows of a chart
+// (then the fill, per chart); seeded per texel, each texel written by one item: the same pages
+// for any worker count. Called by the bake command (tools/bake_level.cpp), the
 // bake tests and bench; the sandbox loads the result (baked_level.h), the renderer does not
 // draw it yet (issue 21).
 #pragma once
@@ -86,6 +87,11 @@ struct Lightmap {
   uint64_t rays = 0;
   glm::vec4 texel(uint32_t page, uint32_t x, uint32_t y) const;
 };
+
+// Rows of a chart baked as one job item (and one progress step).
+constexpr uint32_t kBandRows = 8;
+// The job items (progress steps) bake_lightmap takes for `layout`: its charts' bands of rows.
+uint64_t lightmap_work_items(const LightmapLayout& layout);
 
 Lightmap bake_lightmap(jobs::JobScheduler& jobs, const TraceScene& scene, const StaticLights& lights,
                        const LightmapSettings& settings, const RunControl& control = {});
