@@ -19,7 +19,7 @@ namespace {
 StaticLights lights_of(const render::LoadedScene& scene) { return {scene.lights, scene.suns, scene.sky, scene.background}; }
 
 std::string rebake_hint(const render::LoadedScene& scene) {
-  return "; run `build/tools/halogen_bake " + scene.source + "` to bake it; the level runs with its ambient light only";
+  return "; run `build/tools/halogen_bake " + scene.source + "` to bake it; the level runs without it";
 }
 
 // The parts of the bake's TraceScene (instance_parts order) as (instance, primitive in its mesh).

@@ -3,8 +3,9 @@
 // and its pages, each taken only when its content hash matches the level as loaded now (the
 // same hash the bake command writes: level_bake.h, probe_file.h). Otherwise the state says why
 // (the file is missing, stale or corrupt) and `message` is a warning naming the file and the
-// command that rebakes it; the level then runs with its ambient only. Never throws for a bad
-// bake file: a corrupt one is a message, not an error.
+// command that rebakes it; the level then runs without it (unbaked probes, no lightmaps: the
+// ambient light only). Never throws for a bad bake file: a corrupt one is a message, not an
+// error.
 #pragma once
 
 #include <string>
