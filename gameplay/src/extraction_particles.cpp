@@ -139,13 +139,11 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
                 const glm::vec3 centre = particle_positions_[v.first_quad + k];
                 const float coverage = s.blend == ParticleBlend::alpha ? colour.a : 0.0f;
                 const glm::vec3 premultiplied = glm::vec3(colour) * colour.a;
-                std::array<glm::vec4, 4> corners;
-                const float h = 0.5f * size;
-                for (int c = 0; c < 4; ++c) {
-                  const glm::vec3 at = centre + ((c & 1) ? h : -h) * right + ((c & 2) ? h : -h) * up;  // as write_particle_quad
-                  corners[c] = glm::vec4(s.lit ? premultiplied * render::particle_light(v.lights, at) : premultiplied, coverage);
-                }
-                render::write_particle_quad(&frame.particle_vertices[4 * q], centre, size, right, up, sprite, corners);
+                const std::array<glm::vec3, 4> at = render::particle_corners(centre, size, right, up);
+                std::array<glm::vec4, 4> colors;
+                for (int c = 0; c < 4; ++c)
+                  colors[c] = glm::vec4(s.lit ? premultiplied * render::particle_light(v.lights, at[c]) : premultiplied, coverage);
+                render::write_particle_corners(&frame.particle_vertices[4 * q], at, sprite, colors);
               }
             }),
         "particle quads");

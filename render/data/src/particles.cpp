@@ -119,18 +119,25 @@ glm::vec3 particle_light(std::span<const LocalLight> lights, const std::array<ui
   return particle_light(prepare_particle_lights(lights, picked, base), p);
 }
 
+std::array<glm::vec3, 4> particle_corners(const glm::vec3& centre, float size, const glm::vec3& right, const glm::vec3& up) {
+  const float h = 0.5f * size;
+  return {centre - h * right - h * up, centre + h * right - h * up, centre - h * right + h * up,
+          centre + h * right + h * up};
+}
+
+void write_particle_corners(ParticleVertex* out, const std::array<glm::vec3, 4>& corners, uint32_t sprite,
+                            const std::array<glm::vec4, 4>& premultiplied) {
+  const float u0 = float(sprite) / kParticleSprites, u1 = float(sprite + 1) / kParticleSprites;
+  for (int k = 0; k < 4; ++k) {  // (-,-) (+,-) (-,+) (+,+); the image's top row is its first: +up is v = 0
+    out[k].position = corners[k];
+    out[k].uv = glm::packUnorm2x16(glm::vec2((k & 1) ? u1 : u0, (k & 2) ? 0.0f : 1.0f));
+    out[k].color = pack_particle_color(premultiplied[k]);
+  }
+}
+
 void write_particle_quad(ParticleVertex* out, const glm::vec3& centre, float size, const glm::vec3& right,
                          const glm::vec3& up, uint32_t sprite, const std::array<glm::vec4, 4>& premultiplied) {
-  const float h = 0.5f * size;
-  const float u0 = float(sprite) / kParticleSprites, u1 = float(sprite + 1) / kParticleSprites;
-  static constexpr float kSigns[4][2] = {{-1.0f, -1.0f}, {1.0f, -1.0f}, {-1.0f, 1.0f}, {1.0f, 1.0f}};
-  for (int k = 0; k < 4; ++k) {
-    ParticleVertex& v = out[k];
-    v.position = centre + (kSigns[k][0] * h) * right + (kSigns[k][1] * h) * up;
-    // The image's top row is its first: +up is v = 0.
-    v.uv = glm::packUnorm2x16(glm::vec2(kSigns[k][0] < 0.0f ? u0 : u1, kSigns[k][1] < 0.0f ? 1.0f : 0.0f));
-    v.color = pack_particle_color(premultiplied[k]);
-  }
+  write_particle_corners(out, particle_corners(centre, size, right, up), sprite, premultiplied);
 }
 
 std::array<uint32_t, 2> pack_particle_color(const glm::vec4& c) {

@@ -57,6 +57,11 @@ glm::vec3 particle_light(const ParticleLights& lights, const glm::vec3& p);
 // view's unit `right` and `up` (frame space), in the order (-,-) (+,-) (-,+) (+,+), with the
 // atlas frame `sprite`'s corners as their uv and `premultiplied[k]` (half-packed) as corner k's
 // colour.
+// The corners write_particle_quad places, in its order (extraction lights them first).
+std::array<glm::vec3, 4> particle_corners(const glm::vec3& centre, float size, const glm::vec3& right, const glm::vec3& up);
+// The four vertices of a quad whose corners are already placed (particle_corners).
+void write_particle_corners(ParticleVertex* out, const std::array<glm::vec3, 4>& corners, uint32_t sprite,
+                            const std::array<glm::vec4, 4>& premultiplied);
 void write_particle_quad(ParticleVertex* out, const glm::vec3& centre, float size, const glm::vec3& right,
                          const glm::vec3& up, uint32_t sprite, const std::array<glm::vec4, 4>& premultiplied);
 // ParticleVertex::color of a premultiplied colour and coverage.
