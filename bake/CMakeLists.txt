@@ -17,7 +17,6 @@ add_library(halogen_bake_lib
   src/probe_file.cpp
   src/probes.cpp
   src/progress.cpp
-  src/sh.cpp
   src/tiles.cpp
   src/trace_scene.cpp
 )

@@ -15,6 +15,7 @@ add_library(halogen_render_data
   src/gltf_semantics.cpp
   src/gltf_validate.cpp
   src/host_image.cpp
+  src/ibl.cpp
   src/image_compare.cpp
   src/image_error.cpp
   src/light_volumes.cpp
@@ -24,6 +25,7 @@ add_library(halogen_render_data
   src/log.cpp
   src/post.cpp
   src/procedural.cpp
+  src/sh.cpp
   src/scene_description.cpp
   src/smoke_scene.cpp
   src/transparent.cpp

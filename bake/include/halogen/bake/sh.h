@@ -1,46 +1,17 @@
-// Spherical harmonics, bands 0 to 2 (9 real coefficients per colour channel): what the talk's
-// light probes store, what the probe baker projects traced radiance onto, and what a renderer
-// evaluates the diffuse light from. Irradiance follows Ramamoorthi and Hanrahan 2001 ("An
-// Efficient Representation for Irradiance Environment Maps"): the clamped cosine convolved in
-// SH, A0 = pi, A1 = 2 pi / 3, A2 = pi / 4; bands 0 to 2 keep about 1 % average error.
-// Directions are world space, Y up (the basis below is the usual real SH in x, y, z).
+// The baker's spherical harmonics are the renderer's (render/sh.h: the one definition, which
+// the image-based lighting at run time evaluates): named here in namespace bake, where the
+// probe baker and its file format use them.
 #pragma once
 
-#include <array>
-
-#include <glm/glm.hpp>
+#include "halogen/render/sh.h"
 
 namespace halogen::bake {
 
-constexpr int kShCoefficients = 9;
-
-struct Sh9 {
-  std::array<glm::vec3, kShCoefficients> c{};  // RGB per coefficient
-
-  Sh9& operator+=(const Sh9& o) {
-    for (int i = 0; i < kShCoefficients; ++i) c[i] += o.c[i];
-    return *this;
-  }
-  Sh9& operator*=(float s) {
-    for (auto& v : c) v *= s;
-    return *this;
-  }
-};
-
-// The 9 basis functions at unit direction `d`.
-std::array<float, kShCoefficients> sh_basis(const glm::vec3& d);
-
-// Adds radiance `value` arriving from `d`, weighted by `weight` (the solid angle it stands for:
-// 4 pi / N for N uniform sphere samples).
-void sh_add(Sh9& sh, const glm::vec3& d, const glm::vec3& value, float weight);
-
-// The cosine-weighted mean radiance around normal `n`: irradiance / pi, which is what a surface
-// of albedo 1 sends back in the renderer's units (its lights' colour * n.l). Not clamped: a
-// ringing SH can go slightly negative far from its light.
-glm::vec3 sh_cosine_mean(const Sh9& sh, const glm::vec3& n);
-
-// A directional source (a sun seen from the probe, a point light at a distance) whose cosine
-// mean on a surface facing it is `color` * max(n.d, 0), projected exactly (its SH is the delta's).
-void sh_add_directional(Sh9& sh, const glm::vec3& d, const glm::vec3& color);
+using render::kShCoefficients;
+using render::Sh9;
+using render::sh_add;
+using render::sh_add_directional;
+using render::sh_basis;
+using render::sh_cosine_mean;
 
 }  // namespace halogen::bake
