@@ -10,6 +10,7 @@ add_library(halogen_gameplay
   src/decals.cpp
   src/extraction.cpp
   src/extraction_particles.cpp
+  src/extraction_ibl.cpp
   src/job_executor.cpp
   src/particles.cpp
   src/particle_presets.cpp

@@ -32,6 +32,7 @@ add_library(halogen_render
   src/passes/light_list.cpp
   src/passes/lighting_pass.cpp
   src/passes/post_pass.cpp
+  src/passes/prebaked_light.cpp
   src/passes/shadow_maps.cpp
   src/passes/sun.cpp
   src/passes/tiled_lights.cpp

@@ -10,7 +10,7 @@
 // Ctrl-C stops the bake and writes nothing more (every file goes through a rename).
 //
 //   halogen_bake assets/levels/industrial.json [--samples 1024] [--bounces 2] [--spacing 4]
-//                [--max-probes 4096] [--texels-per-metre 4] [--lightmap-samples 64]
+//                [--max-probes 4096] [--texels-per-metre 4] [--lightmap-samples 64] [--direct-lights]
 //                [--no-lightmaps] [--out PATH] [--force] [--no-progress]
 #include <atomic>
 #include <csignal>
@@ -38,8 +38,8 @@ void on_interrupt(int) { g_cancel.store(true); }
 
 struct Options {
   std::string level, out;
-  bake::ProbeBakeSettings probes;
-  bake::LightmapSettings lightmaps;
+  bake::ProbeBakeSettings probes = bake::level_probe_settings();
+  bake::LightmapSettings lightmaps = bake::level_lightmap_settings();
   float spacing = bake::kDefaultProbeSpacing;
   uint32_t max_probes = bake::kDefaultMaxProbes;
   bool no_lightmaps = false, force = false, no_progress = false;
@@ -138,11 +138,15 @@ int main(int argc, char** argv) {
   app.add_option("--texels-per-metre", o.lightmaps.texels_per_metre, "lightmap density")->check(CLI::Range(0.25f, 64.0f));
   app.add_option("--lightmap-samples", o.lightmaps.samples, "indirect paths per lightmap texel")->check(CLI::Range(0u, 1u << 16));
   app.add_flag("--no-lightmaps", o.no_lightmaps, "probes only");
+  bool direct = false;
+  app.add_flag("--direct-lights", direct,
+               "bake the lights' direct light too (the renderer adds it in real time: only for comparisons)");
   app.add_option("--out", o.out, "probe file (default: next to the level, <level>.probes.json)");
   app.add_flag("--force", o.force, "bake even when the files hold a bake of the same content");
   app.add_flag("--no-progress", o.no_progress, "no progress bar");
   CLI11_PARSE(app, argc, argv);
   o.lightmaps.bounces = o.probes.bounces;
+  o.probes.direct_lights = o.lightmaps.direct_lights = direct;
   try {
     const bake::LevelBake lb = bake::prepare_level_bake(o.level, o.probes, o.spacing, o.max_probes);
     if (lb.positions.empty()) {

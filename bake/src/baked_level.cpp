@@ -90,6 +90,7 @@ void read_lightmaps(const render::LoadedScene& scene, LevelLightmaps& out) {
     settings.padding = j.at("padding").get<uint32_t>();
     settings.sun_disc = j.at("sun_disc").get<float>();
     settings.seed = j.at("seed").get<uint32_t>();
+    settings.direct_lights = j.at("direct_lights").get<bool>();
     settings.parts = lightmap_parts(scene);
     const uint64_t file_hash = std::stoull(j.at("content_hash").get<std::string>(), nullptr, 16);
     const uint64_t hash = lightmap_content_hash(scene.asset, lights_of(scene), settings);

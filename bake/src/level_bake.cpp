@@ -53,6 +53,18 @@ std::string bake_stem(const std::string& level) {
   return level.size() > 5 && level.ends_with(".json") ? level.substr(0, level.size() - 5) : level;
 }
 
+ProbeBakeSettings level_probe_settings() {
+  ProbeBakeSettings s;
+  s.direct_lights = false;
+  return s;
+}
+
+LightmapSettings level_lightmap_settings() {
+  LightmapSettings s;
+  s.direct_lights = false;
+  return s;
+}
+
 LevelBake prepare_level_bake(const std::string& level, const ProbeBakeSettings& settings, float spacing, uint32_t max_probes) {
   LevelBake b;
   b.scene = render::load_scene_file(level);

@@ -177,7 +177,8 @@ glm::vec4 shade_texel(const TexelContext& ctx, const ChartTriangle& ct, glm::vec
   const Surface s = evaluate_surface(scene.asset(), *hp.material, hp.inputs);
   const glm::vec3 origin = TraceScene::offset_origin(hp.position, hp.geometric_normal);
   glm::vec3 light(0.0f);
-  ctx.direct.gather(scene, hp.position, origin, s.normal, 1.0f, chart_rays,
+  if (settings.direct_lights)
+    ctx.direct.gather(scene, hp.position, origin, s.normal, 1.0f, chart_rays,
                     [&](const glm::vec3& l, const glm::vec3& e) { light += e * std::max(glm::dot(s.normal, l), 0.0f); });
   glm::vec3 indirect(0.0f);
   for (uint32_t i = 0; i < settings.samples; ++i) {

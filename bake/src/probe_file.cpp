@@ -73,7 +73,7 @@ uint64_t probe_content_hash(const render::SceneAsset& asset, const StaticLights&
   h.pod(kProbeFileVersion);
   hash_scene(h, asset, lights);
   for (const glm::vec3& p : positions) h.vec(p);
-  h.pod(settings.samples), h.pod(settings.bounces), h.pod(settings.seed);
+  h.pod(settings.samples), h.pod(settings.bounces), h.pod(settings.seed), h.pod(settings.direct_lights);
   return h.digest();
 }
 
@@ -91,6 +91,7 @@ void write_probe_file(const std::string& path, const ProbeFile& file) {
                            {"samples", file.settings.samples},
                            {"bounces", file.settings.bounces},
                            {"seed", file.settings.seed},
+                           {"direct_lights", file.settings.direct_lights},
                            {"seconds", file.seconds},
                            {"sh_order", "bands 0-2: Y00, Y1-1 (y), Y10 (z), Y11 (x), Y2-2, Y2-1, Y20, Y21, Y22; RGB radiance"}};
   std::string text = header.dump(1);
@@ -136,6 +137,7 @@ std::optional<ProbeFile> read_probe_file(const std::string& path) {
     f.settings.samples = j.at("samples").get<uint32_t>();
     f.settings.bounces = j.at("bounces").get<uint32_t>();
     f.settings.seed = j.at("seed").get<uint32_t>();
+    f.settings.direct_lights = j.at("direct_lights").get<bool>();
     f.seconds = j.at("seconds").get<double>();
     for (const nlohmann::json& p : j.at("probes")) {
       const auto& pos = p.at("position");
@@ -158,6 +160,7 @@ uint64_t lightmap_content_hash(const render::SceneAsset& asset, const StaticLigh
   hash_scene(h, asset, lights);
   h.pod(settings.texels_per_metre), h.pod(settings.page_size), h.pod(settings.padding), h.pod(settings.samples);
   h.pod(settings.bounces), h.pod(settings.sun_samples), h.pod(settings.sun_disc), h.pod(settings.seed);
+  h.pod(settings.direct_lights);
   h.bytes(settings.parts.data(), settings.parts.size() * sizeof(uint32_t));
   return h.digest();
 }
@@ -204,8 +207,8 @@ void write_lightmap_files(const std::string& stem, const Lightmap& map, uint64_t
                            {"content_hash", hash_hex(content_hash)}, {"texels_per_metre", settings.texels_per_metre},
                            {"page_size", map.layout.page_size}, {"samples", settings.samples}, {"bounces", settings.bounces},
                            {"sun_samples", settings.sun_samples}, {"padding", settings.padding},
-                           {"sun_disc", settings.sun_disc}, {"seed", settings.seed}, {"seconds", map.seconds}, {"pages", pages},
-                           {"channels", "RGB: light reaching the surface (local lights, sky, bounces), A: sun occlusion"},
+                           {"sun_disc", settings.sun_disc}, {"seed", settings.seed}, {"direct_lights", settings.direct_lights}, {"seconds", map.seconds}, {"pages", pages},
+                           {"channels", "RGB: light reaching the surface (sky, bounces; the local lights' direct light with direct_lights), A: sun occlusion"},
                            {"triangles", "per chart: [triangle of the part, u0, v0, u1, v1, u2, v2] in texels of its page"}};
   std::string text = header.dump(1);
   text.erase(text.find_last_not_of("\n}") + 1);

@@ -60,7 +60,7 @@ ProbeBake bake_probes(jobs::JobScheduler& jobs, const TraceScene& scene, const S
           const glm::vec3 d = sphere_direction(u, v);
           sh_add(sh, d, tracer.radiance(p, d, settings.bounces, rng, rays), 4.0f * kPi / float(samples));
         }
-        if (block == 0) tracer.deltas(p, rays, [&](const glm::vec3& l, const glm::vec3& e) { sh_add_directional(sh, l, e); });
+        if (block == 0 && settings.direct_lights) tracer.deltas(p, rays, [&](const glm::vec3& l, const glm::vec3& e) { sh_add_directional(sh, l, e); });
         partial[item] = sh;
         block_rays[item] = rays;
       },

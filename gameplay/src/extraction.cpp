@@ -13,6 +13,7 @@
 #include "halogen/render/culling.h"
 #include "halogen/render/light_volumes.h"
 #include "halogen/render/transparent.h"
+#include "halogen/spu_jobs/counter.h"
 #include "halogen/spu_jobs/parallel_for.h"
 
 namespace halogen::gameplay {
@@ -134,7 +135,7 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
         if (const WeaponViewModel* vm = weapon_pool ? weapon_pool->try_get(e) : nullptr) {
           if (!weapon) weapon = vm;
           weapon_objects_.push_back(
-              {&w.world, &w.prev_world, m.draw_tree, nullptr, -1, render::kDrawNoDecals, w.world != w.prev_world});
+              {&w.world, &w.prev_world, m.draw_tree, nullptr, -1, render::kDrawNoDecals, w.world != w.prev_world, false});
           return;
         }
         const SkinnedMesh* s = skinned_pool ? skinned_pool->try_get(e) : nullptr;
@@ -148,7 +149,8 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
           return;
         if (s) skinned_objects_.push_back(static_cast<uint32_t>(objects_.size()));
         objects_.push_back(
-            {&w.world, &w.prev_world, m.draw_tree, s, s ? static_cast<int32_t>(skinned_vertices) : -1, flags, moved});
+            {&w.world, &w.prev_world, m.draw_tree, s, s ? static_cast<int32_t>(skinned_vertices) : -1, flags, moved,
+             m.lightmapped});
         if (s) skinned_vertices += s->vertices.size();
       });
   for (const std::vector<Object>* list : {&objects_, &weapon_objects_})
@@ -242,6 +244,23 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
                            }),
         "light culling");
 
+  // 8. image-based lighting: its own job, beside steps 3 to 6 until finish_ibl below. The guard
+  // waits for it on every way out of this function (the job reads this frame's arrays).
+  jobs::Counter ibl_done;
+  auto ibl_job = [&] { run_ibl(scheduler, frame); };
+  struct WaitOnExit {
+    jobs::JobScheduler& scheduler;
+    jobs::Counter& counter;
+    bool active = false;
+    ~WaitOnExit() {
+      if (active) (void)scheduler.wait(counter);
+    }
+  } ibl_guard{scheduler, ibl_done};
+  if (prepare_ibl(registry, trees, alpha, frame, stats)) {
+    scheduler.run(jobs::job_from(ibl_job, jobs::Priority::Normal, jobs::StackSize::Large), ibl_done);
+    ibl_guard.active = true;
+  }
+
   // 3. build the display list, one chunk per job, concatenated in chunk order
   frame.opaque.clear();
   uint32_t unused_culled = 0, unused_small = 0;  // objects_culled is counted from object_visible_
@@ -268,7 +287,10 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
       const std::size_t first = frame.weapon.size();
       render::evaluate_draw_tree(trees[weapon_objects_[i].tree], weapon_placed_[2 * i], weapon_placed_[2 * i + 1],
                                  draw_ctx, frame.weapon);
-      for (std::size_t p = first; p < frame.weapon.size(); ++p) frame.weapon[p].flags |= weapon_objects_[i].flags;
+      for (std::size_t p = first; p < frame.weapon.size(); ++p) {
+        frame.weapon[p].flags |= weapon_objects_[i].flags;
+        frame.weapon[p].ibl = weapon_ibl_[i];
+      }
     }
   }
   stats.weapon_parts = static_cast<uint32_t>(frame.weapon.size());
@@ -318,6 +340,12 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
     frame.sun_shadow = render::compute_sun_shadow(frame.view, frame.suns[s], static_cast<uint32_t>(s), origin);
     for (uint32_t c = 0; c < frame.sun_shadow.count; ++c) build_cascade_list(scheduler, trees, draw_ctx, c, camera.lod_hysteresis, frame, stats);
     break;
+  }
+
+  if (ibl_guard.active) {
+    ibl_guard.active = false;
+    check(scheduler.wait(ibl_done), "ibl");
+    finish_ibl(frame, stats);
   }
 
   stats.objects = static_cast<uint32_t>(n);
@@ -460,10 +488,12 @@ void FrameExtractor::extract_transparents(jobs::JobScheduler& scheduler, std::sp
       frame.transparent.push_back({frame.opaque[p]});
       transparent_objects_.push_back(part_objects_[p]);
     } else {
+      part_objects_[kept] = part_objects_[p];
       frame.opaque[kept++] = frame.opaque[p];
     }
   }
   frame.opaque.resize(kept);
+  part_objects_.resize(kept);
   // Per part, its object's bounds in the frame's space (or its primitive's, with
   // transparent_per_primitive): the lights that matter most there and the depth it sorts by.
   // Parts of one object share both, so they keep their list order.

@@ -1,42 +1,9 @@
 #version 460
-// Geometry pass fragment shader: writes the four render targets of the talk's G-buffer and
-// starts the light accumulation with the pre-baked terms (ambient, emissive). With the forward
-// single-pass method (specialization constant 1) it also shades every local light of the
-// draw's list here, the G-buffer still written for the sun, the decals and the debug views.
+// Geometry pass fragment shader, the ambient term as the pre-baked light (parts without IBL or
+// lightmap). The body: gbuffer_main.glsl.
 #extension GL_GOOGLE_include_directive : require
 #include "material.glsl"
-#include "local_light.glsl"
 
-layout(constant_id = 1) const bool kForwardLights = false;
-// Per draw d: [2d] the first entry of its light list, [2d + 1] its length; the lists follow,
-// indices into u_local_lights.
-layout(set = HALOGEN_SET_FRAME, binding = HALOGEN_BINDING_FORWARD_LISTS, std430) readonly buffer ForwardListBlock { uint u_forward_lists[]; };
+vec3 prebaked_light(Surface s) { return u_view.ambient.rgb; }
 
-layout(location = 0) out vec4 out_accumulation;  // RT0
-layout(location = 1) out vec2 out_normal;        // RT1
-layout(location = 2) out vec4 out_motion_spec;   // RT2
-layout(location = 3) out vec4 out_albedo;        // RT3
-
-void main() {
-  Surface s;
-  if (!evaluate_surface(s)) discard;
-  vec2 uv_now = v_clip.xy / v_clip.w * 0.5;
-  vec2 uv_prev = v_prev_clip.xy / v_prev_clip.w * 0.5;
-
-  // Pre-baked light: ambient on the diffuse albedo, a constant specular term, incandescence.
-  // Lightmaps (static) and IBL (dynamic) will add to `prebaked` here.
-  vec3 light = u_view.ambient.rgb * (s.albedo + vec3(s.spec_intensity)) * s.occlusion + s.emissive;
-  vec3 irradiance = u_view.ambient.rgb * s.occlusion;
-  if (kForwardLights) {
-    vec3 position = fragment_view_position();
-    uint first = u_forward_lists[2 * v_draw];
-    uint count = u_forward_lists[2 * v_draw + 1];
-    for (uint i = 0; i < count; ++i)
-      add_local_light(u_local_lights[u_forward_lists[first + i]], position, s.normal, s.albedo, s.spec_intensity,
-                      s.spec_power, light, irradiance);
-  }
-  out_accumulation = gbuffer_encode_accumulation(light, irradiance);
-  out_normal = gbuffer_encode_normal(s.normal);
-  out_motion_spec = vec4(encode_motion(uv_now - uv_prev), encode_spec_power(s.spec_power), s.spec_intensity);
-  out_albedo = vec4(s.albedo, u_material.flags.y);
-}
+#include "gbuffer_main.glsl"

@@ -25,6 +25,7 @@
 #include "passes/light_methods.h"
 #include "passes/lighting_pass.h"
 #include "passes/post_pass.h"
+#include "passes/prebaked_light.h"
 #include "passes/shadow_maps.h"
 #include "passes/sun.h"
 #include "passes/particle_pass.h"
@@ -96,7 +97,8 @@ uint32_t shadow_kernel_width(uint32_t taps) {
 
 struct DeferredRenderer::Impl {
   Core core;
-  GeometryPass geometry{core};
+  PrebakedLight prebaked{core};
+  GeometryPass geometry{core, prebaked};
   WeaponPass weapon{core, geometry};
   DecalPass decals{core};
   ShadowMaps shadows{core};
@@ -187,7 +189,8 @@ struct DeferredRenderer::Impl {
   // The frame, in the talk's order. Every module adds its pass; the graph culls those without
   // work (the stats say why) and derives the barriers between them.
   void build_graph(PassContext& pc) {
-    geometry.add(pc);             // fill the G-buffer; RT0 starts as ambient + emissive
+    prebaked.add(pc);             // the objects' IBL maps into this frame's atlas
+    geometry.add(pc);             // fill the G-buffer; RT0 starts with the pre-baked light
     weapon.add(pc);               // the view-model in the first 5% of the depth range
     forward_multi.pass().add(pc); // forward multi-pass: objects again per light
     decals.add(pc);               // a subset of the G-buffer under box volumes
@@ -278,6 +281,7 @@ struct DeferredRenderer::Impl {
     sun.write(frame, settings);
     transparent.write_lights();
     particles.prepare(frame, settings);
+    prebaked.prepare(frame, settings);
   }
 
   // Which lights go to the stencil volumes and which to the tiled pass (FrameState). The
@@ -495,6 +499,16 @@ void DeferredRenderer::Impl::validate(const FrameDescription& frame, const GpuSc
                   " from skinned vertices " + std::to_string(part.skinned_vertex_offset) + ".." + std::to_string(end) +
                   " of " + std::to_string(skinned));
   };
+  if (frame.ibl_sh.size() != frame.ibl_maps.size())
+    throw Error("frame description: " + std::to_string(frame.ibl_sh.size()) + " IBL coefficient sets for " +
+                std::to_string(frame.ibl_maps.size()) + " IBL maps (one each)");
+  auto check_ibl = [&](const DrawPart& part, const char* list) {
+    if (part.ibl != kNoIbl && (part.ibl < 0 || std::size_t(part.ibl) >= frame.ibl_maps.size()))
+      throw Error(std::string("frame description: ") + list + " part of primitive " + std::to_string(part.primitive) +
+                  " names IBL map " + std::to_string(part.ibl) + " of " + std::to_string(frame.ibl_maps.size()));
+  };
+  for (const DrawPart& part : frame.opaque) check_ibl(part, "opaque");
+  for (const DrawPart& part : frame.weapon) check_ibl(part, "weapon");
   for (const DrawPart& part : frame.opaque) check(part, "opaque");
   for (const DrawPart& part : frame.weapon) check(part, "weapon");
   for (const TransparentPart& t : frame.transparent) check(t.part, "transparent");

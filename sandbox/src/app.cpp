@@ -171,6 +171,7 @@ SandboxApp::SandboxApp(const Options& opt)
       renderer_->settings().view = static_cast<render::GBufferView>(v);
   renderer_->settings().lighting = opt.lighting;
   renderer_->settings().particle_resolution = opt.particle_resolution;
+  renderer_->settings().ibl_map = opt.ibl != "sh";
   cache_.save();
   const double t_pipeline_ms = ms_since(t_pipelines);
 
@@ -212,6 +213,7 @@ SandboxApp::SandboxApp(const Options& opt)
   {
     gameplay::ExtractionSettings extraction;
     extraction.lod_bias = opt.lod_bias;
+    extraction.ibl = opt.ibl != "off";
     game_->set_extraction_settings(extraction);
   }
   if (!opt.post.empty()) game_->post_override() = render::load_scene_file(opt.post).post;
@@ -553,6 +555,9 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
                                     << ", \"particle_emitters\": " << extraction.particle_emitters
                                     << ", \"particle_emitters_culled\": " << extraction.particle_emitters_culled
                                     << ", \"particles\": " << extraction.particles
+                                    << ", \"probes\": " << extraction.probes
+                                    << ", \"ibl_objects\": " << extraction.ibl_objects
+                                    << ", \"ibl_maps_reused\": " << extraction.ibl_maps_reused
                                     << "},\n\"probes\": {\"count\": " << probes.probes << ", \"baked\": " << probes.baked
                                     << ", \"state\": \"" << game_->level().probe_bake.state << "\", \"lightmaps\": \""
                                     << game_->level().lightmap_bake.state << "\", \"lightmap_pages\": "

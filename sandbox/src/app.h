@@ -46,6 +46,7 @@ struct Options {
   float lod_bias = 1.0f;
   // The particles' target: 1 full size, 2 half, 4 quarter (render::RendererSettings).
   uint32_t particle_resolution = 1;
+  std::string ibl = "map";  // map, sh or off
 };
 
 // Runs the sandbox; returns the process's exit code. Throws on errors the caller prints.

@@ -173,6 +173,9 @@ void build_overlay_window(render::RendererSettings& settings, const OverlayModel
   if (model.probe_state && ImGui::CollapsingHeader("Pre-baked light", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::Text("probes %u, baked %u (%s)", model.probes, model.probes_baked, model.probe_state);
     ImGui::Text("lightmaps: %s, %u pages", model.lightmap_state ? model.lightmap_state : "?", model.lightmap_pages);
+    if (model.extraction)
+      ImGui::Text("IBL: %u objects from the probes, %u maps kept from last frame", model.extraction->ibl_objects,
+                  model.extraction->ibl_maps_reused);
   }
   if (ImGui::CollapsingHeader("View and optimisations", ImGuiTreeNodeFlags_DefaultOpen)) {
     int view = static_cast<int>(settings.view);

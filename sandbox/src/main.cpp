@@ -70,6 +70,11 @@ int main(int argc, char** argv) {
                  "particles at full size (1), half (2) or quarter (4) resolution, composited by a depth-aware "
                  "upsample (docs/RENDERING.md, \"Particles\")")
       ->check(CLI::IsMember({1u, 2u, 4u}));
+  app.add_option("--ibl", opt.ibl,
+                 "dynamic objects' pre-baked light from the level's probes: map (the talk's 8x8 map per object, "
+                 "default), sh (the nine coefficients per pixel) or off (the ambient term; docs/RENDERING.md, "
+                 "\"Pre-baked light\")")
+      ->check(CLI::IsMember({"map", "sh", "off"}));
   using halogen::render::LightingMethod;
   std::map<std::string, LightingMethod> methods;
   for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m)

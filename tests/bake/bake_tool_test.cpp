@@ -101,7 +101,7 @@ TEST(BakeTool, UsesTheListedProbesAndNamesABadEntry) {
 
 TEST(BakeTool, TheDefaultLevelsCommittedProbeFileMatchesTheLevelsContent) {
   const std::string level = std::string(HALOGEN_ASSET_DIR) + "/levels/industrial.json";
-  const LevelBake b = prepare_level_bake(level, ProbeBakeSettings{});
+  const LevelBake b = prepare_level_bake(level, level_probe_settings());
   const auto file = read_probe_file(b.probe_file);
   ASSERT_TRUE(file.has_value()) << b.probe_file << " is missing: run build/tools/halogen_bake " << level;
   EXPECT_EQ(hash_hex(file->content_hash), hash_hex(b.content_hash))

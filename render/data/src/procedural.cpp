@@ -65,6 +65,32 @@ uint32_t add_box(SceneAsset& scene, const glm::vec3& h, const glm::mat4& world, 
   return finish_mesh(scene, first_vertex, first_index, material, world, "box");
 }
 
+uint32_t add_sphere(SceneAsset& scene, float radius, uint32_t rings, uint32_t segments, const glm::mat4& world,
+                    uint32_t material) {
+  rings = std::max(rings, 2u);
+  segments = std::max(segments, 3u);
+  const std::size_t first_vertex = scene.vertices.size(), first_index = scene.indices.size();
+  constexpr float kPi = 3.14159265358979f;
+  // (rings + 1) x (segments + 1) vertices: the seam and the poles keep vertices of their own,
+  // so every vertex has one UV.
+  for (uint32_t r = 0; r <= rings; ++r) {
+    const float theta = kPi * float(r) / float(rings);  // from +Y down
+    for (uint32_t s = 0; s <= segments; ++s) {
+      const float phi = 2.0f * kPi * float(s) / float(segments);
+      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+      const glm::vec3 t(-std::sin(phi), 0.0f, -std::cos(phi));  // along increasing phi
+      scene.vertices.push_back({n * radius, n, glm::vec4(t, 1.0f), glm::vec2(float(s) / float(segments), float(r) / float(rings))});
+    }
+  }
+  for (uint32_t r = 0; r < rings; ++r)
+    for (uint32_t s = 0; s < segments; ++s) {
+      const uint32_t a = r * (segments + 1) + s, b = a + segments + 1;
+      // Counter-clockwise seen from outside.
+      scene.indices.insert(scene.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+    }
+  return finish_mesh(scene, first_vertex, first_index, material, world, "sphere");
+}
+
 uint32_t add_plane(SceneAsset& scene, float size, const glm::mat4& world, uint32_t material) {
   const std::size_t first_vertex = scene.vertices.size(), first_index = scene.indices.size();
   const float s = size * 0.5f;

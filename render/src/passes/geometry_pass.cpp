@@ -6,7 +6,7 @@
 
 namespace halogen::render {
 
-GeometryPass::GeometryPass(Core& core) : core_(core) {
+GeometryPass::GeometryPass(Core& core, PrebakedLight& prebaked) : core_(core), prebaked_(prebaked) {
   for (int skinned = 0; skinned < 2; ++skinned)
     for (int double_sided = 0; double_sided < 2; ++double_sided)
       pipeline_[skinned][double_sided] = core_.make_pipeline(pipeline_desc(skinned, double_sided));
@@ -54,12 +54,26 @@ void GeometryPass::make_variants(OwnedPipeline (&out)[2][2],
     }
 }
 
+VkPipeline GeometryPass::ibl_pipeline(bool forward, bool skinned, bool double_sided) {
+  const bool sh = prebaked_.sh();
+  OwnedPipeline& pso = ibl_pipelines_[forward][sh][skinned][double_sided];
+  if (!pso) {
+    GraphicsPipelineDesc g = pipeline_desc(skinned, double_sided);
+    g.layout = prebaked_.pipeline_layout();
+    g.fragment_shader = "gbuffer_ibl.frag";
+    g.specialization = {0u, forward ? 1u : 0u, sh ? 1u : 0u};  // [0], the precision, make_pipeline sets
+    pso = core_.make_pipeline(g);
+  }
+  return pso;
+}
+
 void GeometryPass::add(PassContext& pc) {
   pc.graph.add_pass(
       name(),
       [&](PassBuilder& b) {
         for (ResourceId rt : core_.frame.gbuffer) b.use(rt, use::color_write);
         b.use(core_.frame.depth, use::depth_stencil_write);
+        if (prebaked_.atlas()) b.use(prebaked_.atlas(), use::sampled);
       },
       [this](VkCommandBuffer cmd) { record(cmd); });
 }
@@ -72,13 +86,18 @@ void GeometryPass::draw_parts(VkCommandBuffer cmd, const std::vector<DrawPart>& 
   core_.bind_scene(cmd, scene, core_.geometry_pipeline_layout, core_.frame_set());
   DrawBindings bound;
   uint32_t bound_stencil = UINT32_MAX;
+  bool prebaked_bound = false;
   for (uint32_t i = 0; i < parts.size(); ++i) {
     const DrawPart& part = parts[i];
     const GpuPrimitive& prim = scene.primitives()[part.primitive];  // validated
     const bool double_sided = (part.flags & kDrawDoubleSided) != 0;
     const bool skinned = part.skinned_vertex_offset >= 0;
-    VkPipeline pso = f.method->geometry_pipeline(skinned, double_sided);
-    if (!pso) pso = pipeline_[skinned][double_sided];
+    const VkPipeline forward = f.method->geometry_pipeline(skinned, double_sided);
+    VkPipeline pso = forward ? forward : pipeline_[skinned][double_sided].get();
+    if (part.ibl != kNoIbl && prebaked_.active()) {
+      pso = ibl_pipeline(forward != VK_NULL_HANDLE, skinned, double_sided);
+      if (!prebaked_bound) prebaked_.bind(cmd), prebaked_bound = true;
+    }
     core_.bind_draw(cmd, bound, pso, core_.geometry_pipeline_layout, scene, part.material, part.world);
     const uint32_t stencil = receivers && !(part.flags & kDrawNoDecals) ? kDecalReceiverStencil : 0;
     if (stencil != bound_stencil) {
@@ -126,6 +145,7 @@ void WeaponPass::add(PassContext& pc) {
       [&](PassBuilder& b) {
         for (ResourceId rt : core_.frame.gbuffer) b.use(rt, use::color_blend);
         b.use(core_.frame.depth, use::depth_stencil_write);
+        if (geometry_.prebaked().atlas()) b.use(geometry_.prebaked().atlas(), use::sampled);
         b.has_work(!frame.weapon.empty(), "no view-model");
       },
       [this, &frame](VkCommandBuffer cmd) {

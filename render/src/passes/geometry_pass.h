@@ -8,12 +8,13 @@
 #include <functional>
 
 #include "passes/core.h"
+#include "passes/prebaked_light.h"
 
 namespace halogen::render {
 
 class GeometryPass : public PassModule {
  public:
-  explicit GeometryPass(Core& core);
+  GeometryPass(Core& core, PrebakedLight& prebaked);
   const char* name() const override { return "geometry"; }
   void add(PassContext& pc) override;
 
@@ -24,14 +25,20 @@ class GeometryPass : public PassModule {
   // by `edit`: how the forward methods and the transparent pass make theirs.
   void make_variants(OwnedPipeline (&out)[2][2], const std::function<void(GraphicsPipelineDesc&)>& edit) const;
   // Draws `parts` (their DrawData from `first_draw` on) with the geometry pipelines, or the
-  // lighting method's (forward single pass); each writes the stencil: kDecalReceiverStencil
-  // unless `receivers` is false or it opts out.
+  // lighting method's (forward single pass); a part with IBL (DrawPart::ibl) with the IBL
+  // pipelines (gbuffer_ibl.frag, made the first time a frame needs them). Each writes the
+  // stencil: kDecalReceiverStencil unless `receivers` is false or it opts out.
   void draw_parts(VkCommandBuffer cmd, const std::vector<DrawPart>& parts, uint32_t first_draw, bool receivers);
+  const PrebakedLight& prebaked() const { return prebaked_; }
 
  private:
   void record(VkCommandBuffer cmd);
+  // The IBL pipeline of a kind of part, with or without the forward single-pass lights.
+  VkPipeline ibl_pipeline(bool forward, bool skinned, bool double_sided);
   Core& core_;
+  PrebakedLight& prebaked_;
   OwnedPipeline pipeline_[2][2];  // [skinned][double-sided]
+  OwnedPipeline ibl_pipelines_[2][2][2][2];  // [forward lights][SH][skinned][double-sided]
 };
 
 class WeaponPass : public PassModule {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "halogen/bake/lightmap.h"
 #include "halogen/bake/probes.h"
 #include "halogen/render/scene_description.h"
 
@@ -30,6 +31,12 @@ struct LevelBake {
   std::vector<uint32_t> lightmap_parts;
   std::string lightmap_stem;
 };
+
+// What halogen_bake bakes a level with unless told otherwise: the defaults, and no direct light
+// (the renderer adds every light's direct light in real time; the bake holds what arrives
+// through the scene: sky, emissive surfaces, bounces).
+ProbeBakeSettings level_probe_settings();
+LightmapSettings level_lightmap_settings();
 
 // The positions a level lists ("probes": [[x, y, z], ...] of `level_json`, the file's text;
 // `path` names it in errors) into `out`: false when it lists none. Throws bake::Error naming

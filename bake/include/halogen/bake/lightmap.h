@@ -52,6 +52,10 @@ struct LightmapSettings {
   uint32_t sun_samples = 16;  // shadow rays per texel towards the sun's disc
   float sun_disc = 0.0087f;   // the disc's angular radius, radians (soft shadow edges)
   uint32_t seed = 1;
+  // RGB includes the local lights' direct light (shadow rays). false: only the indirect paths,
+  // which is what the renderer's geometry pass wants, its light passes adding the direct light
+  // (the level bake).
+  bool direct_lights = true;
   // The parts that get charts (indices into the TraceScene's parts); empty: every part. The
   // rest still cast shadows and bounce light.
   std::vector<uint32_t> parts;

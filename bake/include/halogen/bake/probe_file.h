@@ -20,7 +20,7 @@
 namespace halogen::bake {
 
 // 2: transparent surfaces let light through with their transmission (1: they were opaque).
-constexpr int kProbeFileVersion = 2;
+constexpr int kProbeFileVersion = 3;
 
 struct ProbeFile {
   uint64_t content_hash = 0;
@@ -46,7 +46,7 @@ std::optional<ProbeFile> read_probe_file(const std::string& path);
 // RGBA half-float EXR per page, `<stem>.lightmap_<page>.exr` (RGB light, A sun occlusion). The
 // pages are written first and the JSON last, each through a rename: the JSON is only there
 // (with its hash) once every page it names is.
-constexpr int kLightmapFileVersion = 2;  // as kProbeFileVersion
+constexpr int kLightmapFileVersion = 3;  // as kProbeFileVersion
 
 uint64_t lightmap_content_hash(const render::SceneAsset& asset, const StaticLights& lights, const LightmapSettings& settings);
 void write_lightmap_files(const std::string& stem, const Lightmap& map, uint64_t content_hash, const LightmapSettings& settings);

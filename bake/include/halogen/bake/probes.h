@@ -38,6 +38,10 @@ struct ProbeBakeSettings {
   uint32_t samples = 1024;  // sphere rays per probe (rounded up to a square, for the strata)
   uint32_t bounces = 2;     // surface bounces after a ray's first hit
   uint32_t seed = 1;
+  // The lights seen directly from the probe (suns and local lights, as deltas). false: only the
+  // light arriving through the scene (sky, emissive surfaces, bounces of every light), which is
+  // what the renderer's IBL wants, its real-time passes adding the direct light (the level bake).
+  bool direct_lights = true;
 };
 
 struct ProbeBake {

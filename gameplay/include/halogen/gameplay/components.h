@@ -68,6 +68,9 @@ struct MeshRenderer {
   // false: decals never land on it (a moving object). Skinned objects, path followers and
   // anything that moved during the last tick never receive them either.
   bool receives_decals = true;
+  // Its parts draw the level's baked lightmaps (static geometry). false: when the level has
+  // probes, the extraction's IBL job lights it from them instead of the ambient term.
+  bool lightmapped = false;
 };
 
 // Render component "weapon view-model": an entity with this, a MeshRenderer and a

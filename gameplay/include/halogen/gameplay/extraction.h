@@ -17,6 +17,15 @@
 //   5. decals  visible DecalComponents as projection boxes, oldest first, lifetime fade applied
 //   6. cascades the first shadow-casting sun: its stabilised cascades (render/cascades.h), and
 //               per cascade a culling job keeping casters inside it or between it and the sun
+//   8. ibl      started after the cull as one job of its own, running beside steps 3 to 6 (the
+//               talk's "generated on SPUs in parallel to other rendering tasks"): per visible
+//               object without a lightmap (MeshRenderer::lightmapped false) and per weapon
+//               part, the four nearest ProbeComponents (render::ProbeIndex, rebuilt when the
+//               probes change) blended (render::blend_probes) with the ambient term, turned
+//               into view space and encoded as the 8x8 map (render/ibl.h), a parallel_for over
+//               the objects; an object whose lookup point, the view's rotation and the probes
+//               are all as last frame keeps last frame's map. Waited for at the end, when each
+//               DrawPart gets its map's index. No ProbeComponent: no job, no maps.
 //   7. post     the override (set_post_override), else the first enabled
 //               PostProcessComponent; with colour correction on, its near
 //               and far curves baked into the frame's LUTs by a parallel_for over the LUTs'
@@ -27,6 +36,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -37,6 +47,7 @@
 #include "halogen/render/culling.h"
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/frame.h"
+#include "halogen/render/ibl.h"
 #include "halogen/render/particles.h"
 #include "halogen/spu_jobs/scheduler.h"
 
@@ -101,6 +112,8 @@ struct ExtractionSettings {
   // (a helmet's visor and lenses) then blend in the right order, at one bounds transform per
   // part. Skinned parts keep their object's bounds.
   bool transparent_per_primitive = false;
+  // Step 8: objects without a lightmap lit by the level's probes (false: the ambient term).
+  bool ibl = true;
 };
 
 struct ExtractionStats {
@@ -124,6 +137,9 @@ struct ExtractionStats {
   uint32_t particle_emitters = 0;       // emitters with live particles in view (one ParticleBatch each)
   uint32_t particle_emitters_culled = 0;  // emitters with live particles outside the view
   uint32_t particles = 0;               // quads generated (FrameDescription::particle_vertices / 4)
+  uint32_t probes = 0;                  // ProbeComponents the IBL job looked in
+  uint32_t ibl_objects = 0;             // objects (and weapon parts' objects) given an IBL map
+  uint32_t ibl_maps_reused = 0;         // of those, maps kept from last frame (nothing changed)
   uint32_t lod_coarser_objects = 0;     // drawn in the main view from a LOD below the finest
   uint32_t cascade_lod_coarser_objects = 0;  // the same, summed over the cascades
 };
@@ -153,6 +169,10 @@ class FrameExtractor {
   // Each DrawPart primitive's object-space bounds (render::primitive_bounds of the level's
   // asset), for ExtractionSettings::transparent_per_primitive.
   void set_primitive_bounds(std::vector<render::Bounds> bounds) { primitive_bounds_ = std::move(bounds); }
+  // The level's ambient light, which the IBL blends toward where no probe reaches (and an
+  // unbaked probe stands for). The caller still sets FrameDescription::ambient, which lights
+  // everything without IBL.
+  void set_ambient(const glm::vec3& ambient) { ambient_ = ambient; }
 
   // `trees` is the level's DrawTree library that MeshRenderer::draw_tree indexes.
   void extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry, std::span<const render::DrawTree> trees,
@@ -167,6 +187,7 @@ class FrameExtractor {
     int32_t skinned_base;                // its first vertex in FrameDescription::skinned_vertices
     uint32_t flags;                      // OR-ed into its DrawParts (kDrawNoDecals)
     bool moved;                          // world != prev_world: it moved during the last tick
+    bool lightmapped;                    // MeshRenderer::lightmapped: no IBL
   };
   // Object i's display matrix (placed_[2 i]) and motion-vector origin (placed_[2 i + 1]) in the
   // frame's space: relative to the origin, between the ticks.
@@ -195,6 +216,14 @@ class FrameExtractor {
   void extract_particles(jobs::JobScheduler& scheduler, const ecs::Registry& registry, const render::Frustum& frustum,
                          double alpha, const glm::dvec3& origin, render::FrameDescription& frame,
                          ExtractionStats& stats);
+  // Step 8 (extraction_ibl.cpp): prepare_ibl gathers the probes (rebuilding the index when they
+  // changed) and picks the objects and their lookup points; false: nothing to do. run_ibl is
+  // the job's body (a parallel_for over the objects); finish_ibl points every DrawPart of those
+  // objects at its map.
+  bool prepare_ibl(const ecs::Registry& registry, std::span<const render::DrawTree> trees, double alpha,
+                   render::FrameDescription& frame, ExtractionStats& stats);
+  void run_ibl(jobs::JobScheduler& scheduler, render::FrameDescription& frame);
+  void finish_ibl(render::FrameDescription& frame, ExtractionStats& stats);
   void build_cascade_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                           const render::DrawContext& screen, uint32_t cascade, bool hysteresis,
                           render::FrameDescription& frame, ExtractionStats& stats);
@@ -246,6 +275,31 @@ class FrameExtractor {
   std::vector<float> particle_depths_;
   std::vector<uint32_t> particle_order_;
   std::vector<uint64_t> particle_keys_;  // an alpha emitter's sort: far first, then particle order
+  glm::vec3 ambient_{0.03f};
+  // Step 8: the probes as last gathered (sites and coefficients), their index, and a version
+  // counted up whenever they change; per IBL object its lookup point (world, double) and map
+  // slot, and per object index the cache of its last map (the inputs it was made from).
+  std::vector<render::ProbeSite> probe_sites_, probe_sites_next_;
+  std::vector<render::Sh9> probe_sh_, probe_sh_next_;
+  render::ProbeIndex probe_index_;
+  uint64_t probes_version_ = 0;
+  glm::vec3 probes_ambient_{0.0f};  // the ambient term the version's maps blended toward
+  struct IblObject {
+    glm::dvec3 point;
+    uint32_t cache;  // index into ibl_cache_ (objects, then the weapon's objects)
+  };
+  std::vector<IblObject> ibl_objects_;
+  std::vector<int32_t> object_ibl_, weapon_ibl_;  // per object: its map, or render::kNoIbl
+  struct IblCache {
+    glm::dvec3 point{0.0};
+    glm::mat3 rotation{0.0f};
+    uint64_t version = 0;  // 0: empty
+    render::Sh9 sh;
+    render::IblMap map{};
+  };
+  std::vector<IblCache> ibl_cache_;
+  glm::mat3 ibl_rotation_{1.0f};
+  std::atomic<uint32_t> ibl_reused_{0};
 };
 
 }  // namespace halogen::gameplay

@@ -135,6 +135,10 @@ struct RendererSettings {
   // The forward transparent pass: the talk's has no shadows (false); true shadows the
   // transparents with the first sun's cascades (docs/BENCHMARKS.md "Transparents": its cost).
   bool transparent_sun_shadow = false;
+  // Dynamic objects' image-based lighting (FrameDescription::ibl_maps): true the talk's 8x8 map
+  // per object, read from the IBL atlas; false its nine SH coefficients evaluated per pixel
+  // (docs/BENCHMARKS.md "Pre-baked light": the two compared).
+  bool ibl_map = true;
   GBufferView view = GBufferView::final_image;
 };
 

@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "halogen/render/ibl.h"
 #include "halogen/render/post.h"
 #include "halogen/render/scene_asset.h"
 
@@ -47,6 +48,7 @@ enum DrawFlags : uint32_t {
 };
 
 constexpr int32_t kSceneVertices = -1;
+constexpr int32_t kNoIbl = -1;
 
 // One DrawPart of the talk: geometry + material (shader and its inputs) + flags + constants.
 // `primitive` and `material` index the GpuScene the frame is rendered with.
@@ -60,6 +62,9 @@ struct DrawPart {
   // vertices, FrameDescription::skinned_vertices[offset, offset + the primitive's vertex
   // count), indexed by the primitive's own (scene) indices.
   int32_t skinned_vertex_offset = kSceneVertices;
+  // kNoIbl: the pre-baked light is the frame's ambient term. >= 0: the part's object is lit by
+  // the level's probes through FrameDescription::ibl_maps[ibl] (and ibl_sh[ibl]).
+  int32_t ibl = kNoIbl;
 };
 
 // A transparent DrawPart and what the forward pass needs for it: the talk's "four uberlights"
@@ -240,6 +245,12 @@ struct FrameDescription {
   // particle_resolution), depth tested, faded at the surface behind them.
   std::vector<ParticleVertex> particle_vertices;
   std::vector<ParticleBatch> particles;
+  // Image-based lighting (ibl.h): per object lit by the level's probes, its blend of the four
+  // nearest turned into view space, as the talk's 8x8 map (what the geometry pass samples) and
+  // as its nine coefficients (RendererSettings::ibl_map false: evaluated per pixel instead).
+  // Indexed by DrawPart::ibl; both empty when no part has IBL.
+  std::vector<IblMap> ibl_maps;
+  std::vector<Sh9> ibl_sh;
   SunShadow sun_shadow;
   Sky sky;
   glm::vec3 ambient{0.03f};

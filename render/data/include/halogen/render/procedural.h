@@ -20,6 +20,10 @@ uint32_t add_material(SceneAsset& scene, const MaterialAsset& material);
 uint32_t add_box(SceneAsset& scene, const glm::vec3& half_extents, const glm::mat4& world, uint32_t material);
 
 // A flat quad in the XZ plane facing +Y, size x size, one instance at `world`.
+// A UV sphere of `rings` bands from pole to pole and `segments` around, centred on the origin
+// under `world`, one mesh and instance.
+uint32_t add_sphere(SceneAsset& scene, float radius, uint32_t rings, uint32_t segments, const glm::mat4& world,
+                    uint32_t material);
 uint32_t add_plane(SceneAsset& scene, float size, const glm::mat4& world, uint32_t material);
 
 // The light-grid stress scene of the lighting-method comparison (bench/render/

@@ -17,6 +17,13 @@
 #define HALOGEN_BINDING_MATERIAL 0           // MaterialData (uniform)
 #define HALOGEN_BINDING_MATERIAL_TEXTURES 1  // 5 textures: base colour, normal, metal-rough, occlusion, emissive
 
+// Set 2 of the geometry pipelines that draw pre-baked light (gbuffer_ibl.frag): the IBL.
+#define HALOGEN_SET_PREBAKED 2
+#define HALOGEN_BINDING_IBL_ATLAS 0  // the objects' 8x8 maps (render/ibl.h), kIblAtlasTilesPerRow to a row
+#define HALOGEN_BINDING_IBL_SH 1     // per map its nine coefficients (vec4 each): RendererSettings::ibl_map false
+#define HALOGEN_BINDING_IBL_DRAWS 2  // per draw of the geometry and weapon passes, its map (DrawPart::ibl)
+#define HALOGEN_IBL_ATLAS_TILES_PER_ROW 32
+
 // Set 1 of the light passes and the output: the G-buffer and the shadows (the lighting set).
 #define HALOGEN_SET_LIGHTING 1
 #define HALOGEN_BINDING_GBUFFER_NORMAL 0       // RT1
