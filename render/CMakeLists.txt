@@ -6,6 +6,7 @@ find_package(glm REQUIRED)
 # its pkg-config file is correct, so use that.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(SQUISH REQUIRED IMPORTED_TARGET libsquish)  # BC3 lightmaps
 find_package(TinyGLTF REQUIRED)
 find_package(glfw3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -19,6 +20,7 @@ add_library(halogen_render
   src/frame_graph.cpp
   src/gpu_resources.cpp
   src/gpu_scene.cpp
+  src/gpu_lightmaps.cpp
   src/pipeline_cache.cpp
   src/pipelines.cpp
   src/vk_check.cpp

@@ -12,6 +12,8 @@ packages=(
   libglm-dev libglfw3-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libopenimageio-dev
   openimageio-tools  # idiff/oiiotool, handy for inspecting goldens and diffs
   libmeshoptimizer-dev libimgui-dev
+  # BC3 (S3TC5) compression of the lightmaps (render/data lightmap_texture)
+  libsquish-dev
   # CPU ray tracing: ground truth and baking (bake/)
   libembree-dev
   # engine: scripting, fibers, hashing, CLI, queues

@@ -11,3 +11,7 @@ add_executable(extraction_bench extraction_bench.cpp)
 target_link_libraries(extraction_bench PRIVATE halogen::gameplay benchmark::benchmark)
 add_executable(particle_bench particle_bench.cpp)
 target_link_libraries(particle_bench PRIVATE halogen::gameplay benchmark::benchmark)
+
+# The IBL job (issue 21): per object, with 1 and 2 workers; one object's map on one thread.
+add_executable(ibl_bench ibl_bench.cpp)
+target_link_libraries(ibl_bench PRIVATE halogen::gameplay benchmark::benchmark)

@@ -135,7 +135,8 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
         if (const WeaponViewModel* vm = weapon_pool ? weapon_pool->try_get(e) : nullptr) {
           if (!weapon) weapon = vm;
           weapon_objects_.push_back(
-              {&w.world, &w.prev_world, m.draw_tree, nullptr, -1, render::kDrawNoDecals, w.world != w.prev_world, false});
+              {&w.world, &w.prev_world, m.draw_tree, nullptr, -1, render::kDrawNoDecals, w.world != w.prev_world,
+               MeshRenderer::kNoLightmaps});
           return;
         }
         const SkinnedMesh* s = skinned_pool ? skinned_pool->try_get(e) : nullptr;
@@ -148,9 +149,11 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
         if (s && (s->skinned_frames == 0 || s->vertices.empty() || s->prev_positions.size() != s->vertices.size()))
           return;
         if (s) skinned_objects_.push_back(static_cast<uint32_t>(objects_.size()));
+        // A lightmapped object that moves or is skinned has no valid lightmap: it takes the IBL.
+        const bool lightmapped = m.lightmaps >= 0 && std::size_t(m.lightmaps) < lightmap_bindings_.size() && !s && !moving;
         objects_.push_back(
             {&w.world, &w.prev_world, m.draw_tree, s, s ? static_cast<int32_t>(skinned_vertices) : -1, flags, moved,
-             m.lightmapped});
+             lightmapped ? m.lightmaps : MeshRenderer::kNoLightmaps});
         if (s) skinned_vertices += s->vertices.size();
       });
   for (const std::vector<Object>* list : {&objects_, &weapon_objects_})
@@ -274,6 +277,14 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   for (std::size_t i = 0; i < lights_.size(); ++i)
     if (light_visible_[i]) frame.lights.push_back(lights_[i]);
   extract_transparents(scheduler, trees, frame, stats);
+  // Lightmapped objects' parts name their lightmap part (a part whose primitive has none, a
+  // coarser LOD say, keeps the ambient term).
+  for (std::size_t p = 0; p < frame.opaque.size(); ++p) {
+    const int32_t b = objects_[part_objects_[p]].lightmaps;
+    if (b < 0) continue;
+    for (const LightmapBinding& binding : lightmap_bindings_[std::size_t(b)])
+      if (binding.primitive == frame.opaque[p].primitive) frame.opaque[p].lightmap = binding.part;
+  }
   extract_particles(scheduler, registry, frustum, alpha, origin, frame, stats);
 
   // The weapon view-model: its own projection (last frame's view under it for its motion

@@ -72,7 +72,7 @@ bool FrameExtractor::prepare_ibl(const ecs::Registry& registry, std::span<const 
     ibl_objects_.push_back({point, static_cast<uint32_t>(cache)});
   };
   for (std::size_t i = 0; i < objects_.size(); ++i)
-    if (object_visible_[i] && !objects_[i].lightmapped) add(objects_[i], i, object_ibl_[i]);
+    if (object_visible_[i] && objects_[i].lightmaps < 0) add(objects_[i], i, object_ibl_[i]);
   for (std::size_t j = 0; j < weapon_objects_.size(); ++j) add(weapon_objects_[j], objects_.size() + j, weapon_ibl_[j]);
   if (ibl_objects_.empty()) return false;
   frame.ibl_maps.resize(ibl_objects_.size());

@@ -5,5 +5,6 @@
 #include "material.glsl"
 
 vec3 prebaked_light(Surface s) { return u_view.ambient.rgb; }
+float prebaked_sun_occlusion() { return u_material.flags.y; }
 
 #include "gbuffer_main.glsl"

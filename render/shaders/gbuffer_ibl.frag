@@ -10,7 +10,7 @@
 layout(constant_id = 2) const bool kIblSh = false;
 layout(set = HALOGEN_SET_PREBAKED, binding = HALOGEN_BINDING_IBL_ATLAS) uniform sampler2D u_ibl_atlas;
 layout(set = HALOGEN_SET_PREBAKED, binding = HALOGEN_BINDING_IBL_SH, std430) readonly buffer IblShBlock { vec4 u_ibl_sh[]; };
-layout(set = HALOGEN_SET_PREBAKED, binding = HALOGEN_BINDING_IBL_DRAWS, std430) readonly buffer IblDrawBlock { uint u_ibl_draws[]; };
+layout(set = HALOGEN_SET_PREBAKED, binding = HALOGEN_BINDING_PREBAKED_DRAWS, std430) readonly buffer PrebakedDrawBlock { uvec2 u_prebaked_draws[]; };
 
 // sh_cosine_mean (render/sh.cpp): the nine coefficients, band weights 1, 2/3, 1/4.
 vec3 ibl_sh_light(uint map, vec3 n) {
@@ -32,8 +32,10 @@ vec3 ibl_map_light(uint map, vec3 n) {
 }
 
 vec3 prebaked_light(Surface s) {
-  uint map = u_ibl_draws[v_draw];
+  uint map = u_prebaked_draws[v_draw].x;
   return kIblSh ? ibl_sh_light(map, s.normal) : ibl_map_light(map, s.normal);
 }
+
+float prebaked_sun_occlusion() { return u_material.flags.y; }
 
 #include "gbuffer_main.glsl"

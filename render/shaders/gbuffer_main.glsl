@@ -3,6 +3,8 @@
 // light accumulation with the pre-baked terms. The including shader defines
 //   vec3 prebaked_light(Surface s)   the light a surface of albedo 1 sends back without the
 //                                    real-time lights (what the ambient term stands for)
+//   float prebaked_sun_occlusion()   what the sun pass may use of the sun here (RT3.a): the
+//                                    lightmap's texel, or the material's constant
 // before including it. With the forward single-pass method (specialization constant 1) it also
 // shades every local light of the draw's list here, the G-buffer still written for the sun, the
 // decals and the debug views.
@@ -41,6 +43,6 @@ void main() {
   out_accumulation = gbuffer_encode_accumulation(light, irradiance);
   out_normal = gbuffer_encode_normal(s.normal);
   out_motion_spec = vec4(encode_motion(uv_now - uv_prev), encode_spec_power(s.spec_power), s.spec_intensity);
-  out_albedo = vec4(s.albedo, u_material.flags.y);
+  out_albedo = vec4(s.albedo, prebaked_sun_occlusion());
 }
 #endif

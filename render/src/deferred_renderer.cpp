@@ -281,7 +281,7 @@ struct DeferredRenderer::Impl {
     sun.write(frame, settings);
     transparent.write_lights();
     particles.prepare(frame, settings);
-    prebaked.prepare(frame, settings);
+    prebaked.prepare(frame, scene, settings);
   }
 
   // Which lights go to the stencil volumes and which to the tiled pass (FrameState). The
@@ -507,6 +507,20 @@ void DeferredRenderer::Impl::validate(const FrameDescription& frame, const GpuSc
       throw Error(std::string("frame description: ") + list + " part of primitive " + std::to_string(part.primitive) +
                   " names IBL map " + std::to_string(part.ibl) + " of " + std::to_string(frame.ibl_maps.size()));
   };
+  const GpuLightmaps* lightmaps = scene.lightmaps();
+  auto check_lightmap = [&](const DrawPart& part, const char* list) {
+    if (part.lightmap == kNoLightmap) return;
+    if (!lightmaps || part.lightmap < 0 || std::size_t(part.lightmap) >= lightmaps->part_first.size())
+      throw Error(std::string("frame description: ") + list + " part of primitive " + std::to_string(part.primitive) +
+                  " names lightmap part " + std::to_string(part.lightmap) + " of " +
+                  std::to_string(lightmaps ? lightmaps->part_first.size() : 0) + " (the scene's lightmaps)");
+    if (lightmaps->part_first[std::size_t(part.lightmap)] < 0 || part.skinned_vertex_offset != kSceneVertices)
+      throw Error(std::string("frame description: ") + list + " part of primitive " + std::to_string(part.primitive) +
+                  " cannot be drawn with lightmap part " + std::to_string(part.lightmap) +
+                  (part.skinned_vertex_offset != kSceneVertices ? ": it is skinned" : ": it has no per-vertex UVs"));
+  };
+  for (const DrawPart& part : frame.opaque) check_lightmap(part, "opaque");
+  for (const DrawPart& part : frame.weapon) check_lightmap(part, "weapon");
   for (const DrawPart& part : frame.opaque) check_ibl(part, "opaque");
   for (const DrawPart& part : frame.weapon) check_ibl(part, "weapon");
   for (const DrawPart& part : frame.opaque) check(part, "opaque");
@@ -574,8 +588,11 @@ DeferredRenderer::~DeferredRenderer() {
   if (impl_) vkDeviceWaitIdle(impl_->core.ctx.device());
 }
 
-std::unique_ptr<GpuScene> DeferredRenderer::upload(const SceneAsset& asset) const {
-  return std::make_unique<GpuScene>(impl_->core.ctx, asset, impl_->core.material_layout, impl_->core.material_sampler);
+std::unique_ptr<GpuScene> DeferredRenderer::upload(const SceneAsset& asset, const LightmapSet* lightmaps,
+                                                   LightmapFormat format) const {
+  auto scene = std::make_unique<GpuScene>(impl_->core.ctx, asset, impl_->core.material_layout, impl_->core.material_sampler);
+  if (lightmaps) scene->upload_lightmaps(impl_->core.ctx, *lightmaps, format);
+  return scene;
 }
 
 FrameTicket DeferredRenderer::submit(const FrameDescription& frame, const GpuScene& scene, const Capture& capture) {

@@ -203,7 +203,9 @@ SandboxApp::SandboxApp(const Options& opt)
   recording_.level_hash = level_hash;
   recording_.seed = level.seed;
   recording_.settings = simulation_settings(recording_.tick_seconds);
-  gpu_scene_ = renderer_->upload(level.asset);
+  if (opt.lightmaps == "off") level.lightmap_bindings.clear();  // every object takes the IBL
+  gpu_scene_ = renderer_->upload(level.asset, opt.lightmaps == "off" ? nullptr : &level.lightmaps,
+                                 opt.lightmaps == "half" ? render::LightmapFormat::half_float : render::LightmapFormat::yuv_bc3);
   if (!level.decals.kinds.empty()) renderer_->set_decals(level.decals);
   std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms (of it LODs "
               "%.0f ms)\n",

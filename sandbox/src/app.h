@@ -47,6 +47,7 @@ struct Options {
   // The particles' target: 1 full size, 2 half, 4 quarter (render::RendererSettings).
   uint32_t particle_resolution = 1;
   std::string ibl = "map";  // map, sh or off
+  std::string lightmaps = "bc3";  // bc3, half or off
 };
 
 // Runs the sandbox; returns the process's exit code. Throws on errors the caller prints.

@@ -32,6 +32,7 @@ Game::Game(Level level, jobs::JobScheduler& jobs, double tick_seconds)
   particles_.set_collision(&collision_);  // sparks bounce off the level
   extractor_.set_primitive_bounds(render::primitive_bounds(level_.asset));  // transparent_per_primitive
   extractor_.set_ambient(level_.ambient);  // what the IBL blends toward where no probe reaches
+  extractor_.set_lightmaps(level_.lightmap_bindings);
   spawn_player();
   scripts::ScriptConfig script_config;
   script_config.level_seed = level_.seed;

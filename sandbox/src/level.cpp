@@ -184,6 +184,33 @@ std::string kind_name(render::SceneObject::Kind k) {
   return k == render::SceneObject::Kind::model ? "model" : k == render::SceneObject::Kind::box ? "box" : "light";
 }
 
+// The lightmapped instances: one binding list per instance whose every primitive has a lightmap
+// part with per-vertex UVs (the renderer draws those lightmapped); its MeshRenderer names it.
+// Other instances (a model without TEXCOORD_1, a part whose charts split a vertex) take the IBL.
+void bind_lightmaps(Level& level) {
+  const render::SceneAsset& asset = level.asset;
+  std::vector<uint32_t> first_primitive(asset.meshes.size() + 1, 0);  // the GpuScene's numbering
+  for (std::size_t m = 0; m < asset.meshes.size(); ++m)
+    first_primitive[m + 1] = first_primitive[m] + static_cast<uint32_t>(asset.meshes[m].primitives.size());
+  std::vector<std::vector<gameplay::LightmapBinding>> per_instance(asset.instances.size());
+  for (std::size_t p = 0; p < level.lightmaps.parts.size(); ++p) {
+    const render::LightmapPart& part = level.lightmaps.parts[p];
+    if (part.instance >= asset.instances.size() || part.vertex_uv.empty()) continue;
+    const uint32_t mesh = asset.instances[part.instance].mesh;
+    if (part.primitive >= asset.meshes[mesh].primitives.size()) continue;
+    per_instance[part.instance].push_back({first_primitive[mesh] + part.primitive, static_cast<int32_t>(p)});
+  }
+  level.lightmap_bindings.clear();
+  for (std::size_t i = 0; i < per_instance.size() && i < level.instance_entities.size(); ++i) {
+    const uint32_t mesh = asset.instances[i].mesh;
+    if (per_instance[i].empty() || per_instance[i].size() != asset.meshes[mesh].primitives.size()) continue;
+    const ecs::Entity e = level.instance_entities[i];
+    if (!level.registry->valid(e) || !level.registry->try_get<gameplay::MeshRenderer>(e)) continue;
+    level.registry->write<gameplay::MeshRenderer>(e).lightmaps = static_cast<int32_t>(level.lightmap_bindings.size());
+    level.lightmap_bindings.push_back(std::move(per_instance[i]));
+  }
+}
+
 // The level's probes as ProbeComponent entities (created last: every other entity keeps its
 // number) and its lightmaps; a bake that is missing, stale or corrupt is a warning naming the
 // file, and the probes stay unbaked (zero coefficients: the ambient stands in).
@@ -208,6 +235,7 @@ void add_baked_light(Level& level, const render::LoadedScene& scene, const std::
   level.lightmap_bake = {maps.file, bake::bake_state_name(maps.state), maps.message};
   if (!maps.message.empty()) HALOGEN_LOG_WARN("level '%s': lightmaps: %s", scene.source.c_str(), maps.message.c_str());
   level.lightmaps = std::move(maps.set);
+  bind_lightmaps(level);
 }
 
 }  // namespace

@@ -75,6 +75,10 @@ int main(int argc, char** argv) {
                  "default), sh (the nine coefficients per pixel) or off (the ambient term; docs/RENDERING.md, "
                  "\"Pre-baked light\")")
       ->check(CLI::IsMember({"map", "sh", "off"}));
+  app.add_option("--lightmaps", opt.lightmaps,
+                 "static geometry's baked light: bc3 (the talk's YUV in BC3, default), half (half floats) or off "
+                 "(the probes light it too; docs/RENDERING.md, \"Lightmaps\")")
+      ->check(CLI::IsMember({"bc3", "half", "off"}));
   using halogen::render::LightingMethod;
   std::map<std::string, LightingMethod> methods;
   for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m)

@@ -162,7 +162,7 @@ RunResult run(const std::string& replay_path, const CheckSettings& settings, con
     rd.frames_in_flight = opt.frames_in_flight;
     renderer = std::make_unique<halogen::render::DeferredRenderer>(*ctx, *cache, rd);
     cache->save();
-    scene = renderer->upload(level.asset);
+    scene = renderer->upload(level.asset, &level.lightmaps);
     if (!level.decals.kinds.empty()) renderer->set_decals(level.decals);
   }
 

@@ -167,7 +167,7 @@ struct ProbeCorridor {
     walker = registry.create();
     registry.emplace<Transform>(walker, Transform{glm::dvec3(-5.0, 1.0, 0.0)});
     registry.emplace<WorldTransform>(walker);
-    registry.emplace<MeshRenderer>(walker, MeshRenderer{0, false});
+    registry.emplace<MeshRenderer>(walker, MeshRenderer{0, false});  // moves: no decals
     update_world_transforms(registry);
   }
   void walk_to(double x) {
@@ -266,11 +266,13 @@ TEST(IblExtraction, MapsAreTheSameForOneAndTwoWorkersAndKeptWhenNothingChanged) 
     EXPECT_EQ(stats.ibl_maps_reused, 0u);
     level.registry.write<ProbeComponent>(probe).radius -= 0.5f;
     // A lightmapped object gets no IBL, and with IBL off no object does.
-    level.registry.write<MeshRenderer>(level.walker).lightmapped = true;
+    extractor.set_lightmaps({{{frame.opaque[0].primitive, 7}}});
+    level.registry.write<MeshRenderer>(level.walker).lightmaps = 0;
     run();
     EXPECT_TRUE(frame.ibl_maps.empty());
     EXPECT_EQ(frame.opaque[0].ibl, render::kNoIbl);
-    level.registry.write<MeshRenderer>(level.walker).lightmapped = false;
+    EXPECT_EQ(frame.opaque[0].lightmap, 7);
+    level.registry.write<MeshRenderer>(level.walker).lightmaps = MeshRenderer::kNoLightmaps;
   }
   EXPECT_EQ(maps[0], maps[1]);
 }

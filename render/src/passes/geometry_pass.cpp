@@ -67,6 +67,20 @@ VkPipeline GeometryPass::ibl_pipeline(bool forward, bool skinned, bool double_si
   return pso;
 }
 
+VkPipeline GeometryPass::lightmap_pipeline(bool forward, bool double_sided) {
+  const bool yuv = prebaked_.lightmap_format() == LightmapFormat::yuv_bc3;
+  OwnedPipeline& pso = lightmap_pipelines_[forward][yuv][double_sided];
+  if (!pso) {
+    GraphicsPipelineDesc g = pipeline_desc(false, double_sided);
+    g.layout = prebaked_.pipeline_layout();
+    g.vertex_shader = "gbuffer_lightmap.vert";
+    g.fragment_shader = "gbuffer_lightmap.frag";
+    g.specialization = {0u, forward ? 1u : 0u, yuv ? 1u : 0u};
+    pso = core_.make_pipeline(g);
+  }
+  return pso;
+}
+
 void GeometryPass::add(PassContext& pc) {
   pc.graph.add_pass(
       name(),
@@ -94,7 +108,10 @@ void GeometryPass::draw_parts(VkCommandBuffer cmd, const std::vector<DrawPart>& 
     const bool skinned = part.skinned_vertex_offset >= 0;
     const VkPipeline forward = f.method->geometry_pipeline(skinned, double_sided);
     VkPipeline pso = forward ? forward : pipeline_[skinned][double_sided].get();
-    if (part.ibl != kNoIbl && prebaked_.active()) {
+    if (part.lightmap != kNoLightmap && prebaked_.lightmaps()) {  // validated: static, with per-vertex UVs
+      pso = lightmap_pipeline(forward != VK_NULL_HANDLE, double_sided);
+      if (!prebaked_bound) prebaked_.bind(cmd), prebaked_bound = true;
+    } else if (part.ibl != kNoIbl && prebaked_.active()) {
       pso = ibl_pipeline(forward != VK_NULL_HANDLE, skinned, double_sided);
       if (!prebaked_bound) prebaked_.bind(cmd), prebaked_bound = true;
     }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "halogen/render/error.h"
+#include "halogen/render/gpu_scene.h"
 #include "halogen/render/ibl.h"
 #include "halogen/render/vk_check.h"
 
@@ -30,12 +31,15 @@ PrebakedLight::PrebakedLight(Core& core) : core_(core) {
   constexpr VkShaderStageFlags fs = VK_SHADER_STAGE_FRAGMENT_BIT;
   constexpr VkDescriptorType ssbo = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   constexpr VkDescriptorType tex = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  constexpr VkShaderStageFlags vfs = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
   layout_ = make_set_layout(core_.ctx, {{HALOGEN_BINDING_IBL_ATLAS, tex, 1, fs, nullptr},
                                         {HALOGEN_BINDING_IBL_SH, ssbo, 1, fs, nullptr},
-                                        {HALOGEN_BINDING_IBL_DRAWS, ssbo, 1, fs, nullptr}});
+                                        {HALOGEN_BINDING_PREBAKED_DRAWS, ssbo, 1, vfs, nullptr},
+                                        {HALOGEN_BINDING_LIGHTMAP_PAGES, tex, 1, fs, nullptr},
+                                        {HALOGEN_BINDING_LIGHTMAP_UVS, ssbo, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}});
   pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.material_layout, layout_}, 0);
   const uint32_t n = kMaxFramesInFlight;
-  const VkDescriptorPoolSize sizes[] = {{tex, n}, {ssbo, 2 * n}};
+  const VkDescriptorPoolSize sizes[] = {{tex, 2 * n}, {ssbo, 3 * n}};
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pi.maxSets = n;
   pi.poolSizeCount = 2;
@@ -44,6 +48,23 @@ PrebakedLight::PrebakedLight(Core& core) : core_(core) {
   HALOGEN_VK(vkCreateDescriptorPool(core_.ctx.device(), &pi, nullptr, &pool));
   pool_ = OwnedDescriptorPool(core_.ctx.device(), pool);
   sampler_ = make_sampler(core_.ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, false);
+  ImageDesc d;
+  d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  d.array_view = true;
+  d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  no_pages_ = Image(core_.ctx, d);
+  upload_image(core_.ctx, no_pages_, std::vector<std::byte>(8, std::byte{0}));
+  const glm::vec4 no_uv(0.0f);
+  no_uvs_ = upload_buffer(core_.ctx, std::as_bytes(std::span(&no_uv, 1)), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+}
+
+void PrebakedLight::name_lightmaps(Slot& slot, const GpuLightmaps* lightmaps) {
+  core_.write_image_descriptor(slot.set, HALOGEN_BINDING_LIGHTMAP_PAGES, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                               sampler_, lightmaps ? lightmaps->pages.view() : no_pages_.view(),
+                               VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  core_.write_buffer_descriptor(slot.set, HALOGEN_BINDING_LIGHTMAP_UVS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                lightmaps ? lightmaps->uvs : no_uvs_, VK_WHOLE_SIZE);
+  slot.named = lightmaps;
 }
 
 void PrebakedLight::make_atlas(Slot& slot, uint32_t rows) {
@@ -64,12 +85,19 @@ void PrebakedLight::make_atlas(Slot& slot, uint32_t rows) {
                                slot.atlas.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
 
-void PrebakedLight::prepare(const FrameDescription& frame, const RendererSettings& settings) {
+void PrebakedLight::prepare(const FrameDescription& frame, const GpuScene& scene, const RendererSettings& settings) {
   maps_ = static_cast<uint32_t>(frame.ibl_maps.size());
   sh_ = !settings.ibl_map;
-  if (maps_ == 0) return;
+  const GpuLightmaps* lightmaps = scene.lightmaps();
+  lightmapped_ = false;
+  if (lightmaps) {
+    format_ = lightmaps->format;
+    for (const std::vector<DrawPart>* list : {&frame.opaque, &frame.weapon})
+      for (const DrawPart& p : *list) lightmapped_ = lightmapped_ || p.lightmap != kNoLightmap;
+  }
+  if (maps_ == 0 && !lightmapped_) return;
   Slot& slot = *slots_;
-  if (!slot.set) {  // the slot's first frame with IBL: its set, and every binding named
+  if (!slot.set) {  // the slot's first frame with the set: it, and every binding named
     VkDescriptorSetAllocateInfo a{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     a.descriptorPool = pool_;
     a.descriptorSetCount = 1;
@@ -77,25 +105,35 @@ void PrebakedLight::prepare(const FrameDescription& frame, const RendererSetting
     a.pSetLayouts = &l;
     HALOGEN_VK(vkAllocateDescriptorSets(core_.ctx.device(), &a, &slot.set));
     make_atlas(slot, 1);
+    name_lightmaps(slot, nullptr);
+    core_.grow_storage_buffer(slot.sh, slot.sh_capacity, kShCoefficients * sizeof(glm::vec4), true, slot.set,
+                              HALOGEN_BINDING_IBL_SH);
   }
+  if (slot.named != lightmaps) name_lightmaps(slot, lightmaps);  // this slot's last frame has finished
   const uint32_t rows = (maps_ + kTilesPerRow - 1) / kTilesPerRow;
   if (rows > kMaxRows)
     throw Error("frame description: " + std::to_string(maps_) + " IBL maps; the atlas holds at most " +
                 std::to_string(kMaxRows * kTilesPerRow));
   if (rows > slot.rows) make_atlas(slot, std::min(std::max(rows, 2 * slot.rows), kMaxRows));
   // The coefficients (both modes: the set names the buffer either way) and the draws' maps.
-  core_.grow_storage_buffer(slot.sh, slot.sh_capacity, VkDeviceSize(maps_) * kShCoefficients * sizeof(glm::vec4), true,
-                            slot.set, HALOGEN_BINDING_IBL_SH);
+  core_.grow_storage_buffer(slot.sh, slot.sh_capacity,
+                            VkDeviceSize(std::max(maps_, 1u)) * kShCoefficients * sizeof(glm::vec4), true, slot.set,
+                            HALOGEN_BINDING_IBL_SH);
   auto* sh = static_cast<glm::vec4*>(slot.sh.mapped());
   for (uint32_t m = 0; m < maps_; ++m)
     for (int i = 0; i < kShCoefficients; ++i) sh[m * kShCoefficients + i] = glm::vec4(frame.ibl_sh[m].c[i], 0.0f);
   const std::size_t draws = frame.opaque.size() + frame.weapon.size();
-  core_.grow_storage_buffer(slot.draws, slot.draws_capacity, std::max<std::size_t>(draws, 1) * sizeof(uint32_t), true,
-                            slot.set, HALOGEN_BINDING_IBL_DRAWS);
-  auto* index = static_cast<uint32_t*>(slot.draws.mapped());
-  for (const DrawPart& part : frame.opaque) *index++ = static_cast<uint32_t>(part.ibl);
-  for (const DrawPart& part : frame.weapon) *index++ = static_cast<uint32_t>(part.ibl);
-  if (sh_) return;
+  core_.grow_storage_buffer(slot.draws, slot.draws_capacity, std::max<std::size_t>(draws, 1) * sizeof(glm::uvec2), true,
+                            slot.set, HALOGEN_BINDING_PREBAKED_DRAWS);
+  auto* index = static_cast<glm::uvec2*>(slot.draws.mapped());
+  for (const std::vector<DrawPart>* list : {&frame.opaque, &frame.weapon})
+    for (const DrawPart& part : *list) {
+      int32_t uv = 0;
+      if (part.lightmap != kNoLightmap)  // validated: a scene part with per-vertex UVs
+        uv = lightmaps->part_first[std::size_t(part.lightmap)] - scene.primitives()[part.primitive].vertex_offset;
+      *index++ = glm::uvec2(static_cast<uint32_t>(part.ibl), static_cast<uint32_t>(uv));
+    }
+  if (sh_ || maps_ == 0) return;
   // Tile m at (m % kTilesPerRow, m / kTilesPerRow), its rows kAtlasWidth texels apart.
   auto* texels = static_cast<uint32_t*>(slot.staging.mapped());
   for (uint32_t m = 0; m < maps_; ++m) {

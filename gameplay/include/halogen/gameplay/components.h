@@ -68,9 +68,11 @@ struct MeshRenderer {
   // false: decals never land on it (a moving object). Skinned objects, path followers and
   // anything that moved during the last tick never receive them either.
   bool receives_decals = true;
-  // Its parts draw the level's baked lightmaps (static geometry). false: when the level has
-  // probes, the extraction's IBL job lights it from them instead of the ambient term.
-  bool lightmapped = false;
+  // Its parts draw the level's baked lightmaps (static geometry): an index into the extractor's
+  // lightmap bindings (FrameExtractor::set_lightmaps). kNoLightmaps: when the level has probes,
+  // the extraction's IBL job lights it from them instead of the ambient term.
+  static constexpr int32_t kNoLightmaps = -1;
+  int32_t lightmaps = kNoLightmaps;
 };
 
 // Render component "weapon view-model": an entity with this, a MeshRenderer and a

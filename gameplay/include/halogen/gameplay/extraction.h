@@ -19,7 +19,7 @@
 //               per cascade a culling job keeping casters inside it or between it and the sun
 //   8. ibl      started after the cull as one job of its own, running beside steps 3 to 6 (the
 //               talk's "generated on SPUs in parallel to other rendering tasks"): per visible
-//               object without a lightmap (MeshRenderer::lightmapped false) and per weapon
+//               object without lightmaps (MeshRenderer::lightmaps) and per weapon
 //               part, the four nearest ProbeComponents (render::ProbeIndex, rebuilt when the
 //               probes change) blended (render::blend_probes) with the ambient term, turned
 //               into view space and encoded as the 8x8 map (render/ibl.h), a parallel_for over
@@ -91,6 +91,13 @@ glm::mat4 decal_box(const glm::vec3& position, const DecalComponent& decal);
 // `world` relative to `origin` (its translation minus the origin, in double), as the renderer's
 // float matrix.
 glm::mat4 relative_to(const glm::dmat4& world, const glm::dvec3& origin);
+
+// A lightmapped object's parts (FrameExtractor::set_lightmaps): per primitive of its draw tree
+// (the GpuScene's primitive index), the part of the level's render::LightmapSet it draws.
+struct LightmapBinding {
+  uint32_t primitive = 0;
+  int32_t part = 0;
+};
 
 struct ExtractionSettings {
   std::size_t grain = 256;  // objects per job in the cull and build steps
@@ -173,6 +180,9 @@ class FrameExtractor {
   // unbaked probe stands for). The caller still sets FrameDescription::ambient, which lights
   // everything without IBL.
   void set_ambient(const glm::vec3& ambient) { ambient_ = ambient; }
+  // The level's lightmapped objects' bindings, indexed by MeshRenderer::lightmaps: their
+  // DrawParts name their lightmap part (DrawPart::lightmap) and get no IBL.
+  void set_lightmaps(std::vector<std::vector<LightmapBinding>> bindings) { lightmap_bindings_ = std::move(bindings); }
 
   // `trees` is the level's DrawTree library that MeshRenderer::draw_tree indexes.
   void extract(jobs::JobScheduler& scheduler, const ecs::Registry& registry, std::span<const render::DrawTree> trees,
@@ -187,7 +197,7 @@ class FrameExtractor {
     int32_t skinned_base;                // its first vertex in FrameDescription::skinned_vertices
     uint32_t flags;                      // OR-ed into its DrawParts (kDrawNoDecals)
     bool moved;                          // world != prev_world: it moved during the last tick
-    bool lightmapped;                    // MeshRenderer::lightmapped: no IBL
+    int32_t lightmaps;                   // MeshRenderer::lightmaps: no IBL when >= 0
   };
   // Object i's display matrix (placed_[2 i]) and motion-vector origin (placed_[2 i + 1]) in the
   // frame's space: relative to the origin, between the ticks.
@@ -276,6 +286,7 @@ class FrameExtractor {
   std::vector<uint32_t> particle_order_;
   std::vector<uint64_t> particle_keys_;  // an alpha emitter's sort: far first, then particle order
   glm::vec3 ambient_{0.03f};
+  std::vector<std::vector<LightmapBinding>> lightmap_bindings_;
   // Step 8: the probes as last gathered (sites and coefficients), their index, and a version
   // counted up whenever they change; per IBL object its lookup point (world, double) and map
   // slot, and per object index the cache of its last map (the inputs it was made from).

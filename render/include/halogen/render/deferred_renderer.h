@@ -214,7 +214,10 @@ class DeferredRenderer {
   DeferredRenderer(const DeferredRenderer&) = delete;
   DeferredRenderer& operator=(const DeferredRenderer&) = delete;
 
-  std::unique_ptr<GpuScene> upload(const SceneAsset& asset) const;
+  // `lightmaps`: the level's baked lightmaps, uploaded with it in `format` (DrawPart::lightmap
+  // indexes their parts); null: none.
+  std::unique_ptr<GpuScene> upload(const SceneAsset& asset, const LightmapSet* lightmaps = nullptr,
+                                   LightmapFormat format = LightmapFormat::yuv_bc3) const;
 
   // Frames in flight. submit() prepares, records and submits a frame into the offscreen output
   // and returns without waiting for the device: only when every slot is busy (frames_in_flight

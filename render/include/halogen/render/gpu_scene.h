@@ -9,6 +9,8 @@
 
 #include "halogen/render/frame.h"
 #include "halogen/render/gpu_resources.h"
+#include "halogen/render/lightmap_set.h"
+#include "halogen/render/lightmap_texture.h"
 #include "halogen/render/scene_asset.h"
 
 namespace halogen::render {
@@ -22,6 +24,20 @@ struct GpuPrimitive {
   uint32_t material = 0;
   Bounds bounds;
   uint32_t vertex_count = 0;  // what a skinned draw of it reads from the frame's skinned vertices
+};
+
+// A level's lightmaps on the device (GpuScene::lightmaps; docs/RENDERING.md "Lightmaps"): the
+// pages as one 2D array image in `format`, and every lightmapped part's per-vertex UVs (vec4: u,
+// v, page, 0) in one storage buffer, which the geometry pass's lightmap pipeline reads by
+// gl_VertexIndex (a part's UVs belong to an instance, not to its shared primitive).
+struct GpuLightmaps {
+  LightmapFormat format = LightmapFormat::yuv_bc3;
+  Image pages;
+  Buffer uvs;
+  // Per LightmapSet part: its first vertex in `uvs`, or -1 where it has no per-vertex UVs
+  // (LightmapPart::vertex_uv empty: such a part cannot be drawn lightmapped).
+  std::vector<int32_t> part_first;
+  std::size_t page_bytes = 0;  // on the device
 };
 
 class GpuScene {
@@ -38,6 +54,11 @@ class GpuScene {
   // `asset` must be the one this GpuScene was made from.
   void append_draws(const SceneAsset& asset, const glm::mat4& transform, std::vector<DrawPart>& out) const;
 
+  // The lightmaps (DrawPart::lightmap indexes their parts), or nullptr: uploaded with the scene
+  // (DeferredRenderer::upload) from the level's LightmapSet.
+  const GpuLightmaps* lightmaps() const { return lightmaps_.pages ? &lightmaps_ : nullptr; }
+  void upload_lightmaps(const Context& ctx, const LightmapSet& set, LightmapFormat format);
+
  private:
   Buffer vertices_;
   Buffer indices_;
@@ -47,6 +68,7 @@ class GpuScene {
   std::vector<uint32_t> mesh_first_primitive_;
   OwnedDescriptorPool pool_;
   std::vector<VkDescriptorSet> material_sets_;
+  GpuLightmaps lightmaps_;
 };
 
 }  // namespace halogen::render

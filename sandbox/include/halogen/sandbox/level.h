@@ -76,6 +76,9 @@ struct Level {
   // the lightmaps of its boxes for the renderer (issue 21 draws them), empty unless baked.
   BakeStatus probe_bake, lightmap_bake;
   render::LightmapSet lightmaps;
+  // The lightmapped instances' bindings (gameplay::FrameExtractor::set_lightmaps), indexed by
+  // their MeshRenderer::lightmaps; the renderer uploads `lightmaps` with the level's scene.
+  std::vector<std::vector<gameplay::LightmapBinding>> lightmap_bindings;
 };
 
 // Brings a loaded scene into the ECS. Entries' extras (docs/LEVELS.md): "path" gives the

@@ -49,6 +49,7 @@ enum DrawFlags : uint32_t {
 
 constexpr int32_t kSceneVertices = -1;
 constexpr int32_t kNoIbl = -1;
+constexpr int32_t kNoLightmap = -1;
 
 // One DrawPart of the talk: geometry + material (shader and its inputs) + flags + constants.
 // `primitive` and `material` index the GpuScene the frame is rendered with.
@@ -65,6 +66,10 @@ struct DrawPart {
   // kNoIbl: the pre-baked light is the frame's ambient term. >= 0: the part's object is lit by
   // the level's probes through FrameDescription::ibl_maps[ibl] (and ibl_sh[ibl]).
   int32_t ibl = kNoIbl;
+  // kNoLightmap, or the part of the GpuScene's lightmaps (LightmapSet::parts) it draws: its
+  // pre-baked light and sun occlusion per texel (static, unskinned parts). Takes precedence over
+  // `ibl`.
+  int32_t lightmap = kNoLightmap;
 };
 
 // A transparent DrawPart and what the forward pass needs for it: the talk's "four uberlights"

@@ -17,11 +17,16 @@
 #define HALOGEN_BINDING_MATERIAL 0           // MaterialData (uniform)
 #define HALOGEN_BINDING_MATERIAL_TEXTURES 1  // 5 textures: base colour, normal, metal-rough, occlusion, emissive
 
-// Set 2 of the geometry pipelines that draw pre-baked light (gbuffer_ibl.frag): the IBL.
+// Set 2 of the geometry pipelines that draw pre-baked light (gbuffer_ibl.frag, gbuffer_lightmap.*):
+// the IBL and the lightmaps.
 #define HALOGEN_SET_PREBAKED 2
 #define HALOGEN_BINDING_IBL_ATLAS 0  // the objects' 8x8 maps (render/ibl.h), kIblAtlasTilesPerRow to a row
 #define HALOGEN_BINDING_IBL_SH 1     // per map its nine coefficients (vec4 each): RendererSettings::ibl_map false
-#define HALOGEN_BINDING_IBL_DRAWS 2  // per draw of the geometry and weapon passes, its map (DrawPart::ibl)
+// Per draw of the geometry and weapon passes (uvec2): x its IBL map (DrawPart::ibl), y (as int)
+// its lightmap UVs' first entry minus its vertex offset, so entry y + gl_VertexIndex is its vertex's.
+#define HALOGEN_BINDING_PREBAKED_DRAWS 2
+#define HALOGEN_BINDING_LIGHTMAP_PAGES 3  // the lightmap pages (2D array; GpuLightmaps)
+#define HALOGEN_BINDING_LIGHTMAP_UVS 4    // vec4 per lightmapped vertex: u, v, page, 0
 #define HALOGEN_IBL_ATLAS_TILES_PER_ROW 32
 
 // Set 1 of the light passes and the output: the G-buffer and the shadows (the lighting set).

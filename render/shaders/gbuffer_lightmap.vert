@@ -1,0 +1,35 @@
+#version 460
+// Geometry pass vertex shader for lightmapped DrawParts (static, never skinned): gbuffer.vert,
+// and the vertex's lightmap UV and page from the scene's lightmap UVs (set 2), which belong to
+// the part's instance: entry u_prebaked_draws[draw].y + gl_VertexIndex.
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+
+layout(set = HALOGEN_SET_FRAME, binding = HALOGEN_BINDING_DRAWS, std430) readonly buffer DrawBlock { DrawData u_draws[]; };
+layout(set = HALOGEN_SET_PREBAKED, binding = HALOGEN_BINDING_PREBAKED_DRAWS, std430) readonly buffer PrebakedDrawBlock { uvec2 u_prebaked_draws[]; };
+layout(set = HALOGEN_SET_PREBAKED, binding = HALOGEN_BINDING_LIGHTMAP_UVS, std430) readonly buffer LightmapUvBlock { vec4 u_lightmap_uvs[]; };
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec4 in_tangent;
+layout(location = 3) in vec2 in_uv;
+
+layout(location = 0) out vec3 v_normal;   // view space
+layout(location = 1) out vec4 v_tangent;  // view space, w = bitangent sign
+layout(location = 2) out vec2 v_uv;
+layout(location = 3) out vec4 v_clip;
+layout(location = 4) out vec4 v_prev_clip;
+layout(location = 5) flat out uint v_draw;
+layout(location = 6) out vec3 v_lightmap;  // u, v, page
+
+void main() {
+  DrawData d = u_draws[gl_InstanceIndex];
+  v_normal = mat3(d.normal_matrix) * in_normal;
+  v_tangent = vec4(mat3(d.world_view) * in_tangent.xyz, in_tangent.w);
+  v_uv = in_uv;
+  v_clip = d.world_view_proj * vec4(in_position, 1.0);
+  v_prev_clip = d.prev_world_view_proj * vec4(in_position, 1.0);
+  v_draw = gl_InstanceIndex;
+  v_lightmap = u_lightmap_uvs[int(u_prebaked_draws[gl_InstanceIndex].y) + gl_VertexIndex].xyz;
+  gl_Position = v_clip;
+}
