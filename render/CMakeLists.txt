@@ -6,7 +6,9 @@ find_package(glm REQUIRED)
 # its pkg-config file is correct, so use that.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-pkg_check_modules(SQUISH REQUIRED IMPORTED_TARGET libsquish)  # BC3 lightmaps
+# BC3 lightmaps. Debian's libsquish.pc names an include folder that does not exist (/include):
+# the library and its header are in the default paths.
+find_library(SQUISH_LIBRARY squish REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(glfw3 REQUIRED)
 find_package(nlohmann_json REQUIRED)

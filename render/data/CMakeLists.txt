@@ -35,7 +35,7 @@ add_library(halogen::render_data ALIAS halogen_render_data)
 target_include_directories(halogen_render_data PUBLIC include)
 target_link_libraries(halogen_render_data
   PUBLIC glm::glm
-  PRIVATE PkgConfig::OIIO PkgConfig::SQUISH TinyGLTF::TinyGLTF stb nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
+  PRIVATE PkgConfig::OIIO ${SQUISH_LIBRARY} TinyGLTF::TinyGLTF stb nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 # Debian's tinygltf includes <stb_image.h> from /usr/include/stb.
 target_include_directories(halogen_render_data PRIVATE /usr/include/stb)
 target_compile_definitions(halogen_render_data PRIVATE HALOGEN_DEFAULT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -267,6 +267,7 @@ TEST(IblExtraction, MapsAreTheSameForOneAndTwoWorkersAndKeptWhenNothingChanged) 
     level.registry.write<ProbeComponent>(probe).radius -= 0.5f;
     // A lightmapped object gets no IBL, and with IBL off no object does.
     extractor.set_lightmaps({{{frame.opaque[0].primitive, 7}}});
+    update_world_transforms(level.registry);  // at rest: a moving object keeps the IBL whatever its lightmap
     level.registry.write<MeshRenderer>(level.walker).lightmaps = 0;
     run();
     EXPECT_TRUE(frame.ibl_maps.empty());
