@@ -23,12 +23,15 @@ struct Shader {
   const render::FrameDescription& frame;
   const GroundTruthSettings& settings;
   detail::DirectLights lights;
+  StaticLights statics;  // the frame's lights, for the indirect paths
+  detail::PathTracer tracer;
   glm::mat4 inv_view{1.0f}, inv_proj{1.0f};
 
   Shader(const TraceScene& s, const render::FrameDescription& f, const GroundTruthSettings& g)
       : scene(s), frame(f), settings(g), lights(f.lights, f.suns, [&g](const auto& light) {
           return g.visibility == Visibility::every_light || (g.visibility == Visibility::casting_lights && light.cast_shadows);
-        }) {
+        }),
+        statics{f.lights, f.suns, f.sky, f.background}, tracer(s, statics) {
     inv_view = glm::inverse(frame.view.view);
     inv_proj = glm::inverse(frame.view.proj);
   }
@@ -38,7 +41,18 @@ struct Shader {
   }
 
   // One camera ray through (px, py) in pixels: its light and irradiance; `rays` counts queries.
-  void shade(float px, float py, glm::vec3& light, glm::vec3& irradiance, uint64_t& rays) const {
+  // The indirect light reaching the hit around normal n (the lightmap texel's estimator).
+  glm::vec3 indirect(const HitPoint& hp, const glm::vec3& n, uint32_t& rng, uint64_t& rays) const {
+    const glm::vec3 origin = TraceScene::offset_origin(hp.position, hp.geometric_normal);
+    glm::vec3 sum(0.0f);
+    for (uint32_t i = 0; i < settings.indirect_samples; ++i) {
+      const glm::vec3 d = detail::cosine_direction(n, next_uniform(rng), next_uniform(rng));
+      sum += tracer.radiance(origin, d, settings.indirect_bounces, rng, rays);
+    }
+    return sum / float(settings.indirect_samples);
+  }
+
+  void shade(float px, float py, uint32_t seed, glm::vec3& light, glm::vec3& irradiance, uint64_t& rays) const {
     using namespace encoding;
     const glm::vec2 uv(px / float(settings.width), py / float(settings.height));
     const glm::vec3 near_view = view_position_from_depth(inv_proj, uv, 0.0f);
@@ -56,8 +70,16 @@ struct Shader {
     const HitPoint hp = scene.hit_point(*hit, camera.direction);
     const Surface s = evaluate_surface(scene.asset(), *hp.material, hp.inputs);
     const glm::vec3 v = hp.inputs.to_eye;
-    light = frame.ambient * (s.albedo + glm::vec3(s.spec_intensity)) * s.occlusion + s.emissive;
-    irradiance = frame.ambient * s.occlusion;
+    glm::vec3 prebaked = frame.ambient;
+    if (settings.indirect_samples > 0) {
+      uint32_t rng = seed;
+      // Around the shading normal on the side the camera sees (a back face's flipped one).
+      glm::vec3 n = s.normal;
+      if (glm::dot(n, hp.geometric_normal) < 0.0f) n = hp.geometric_normal;
+      prebaked = indirect(hp, n, rng, rays);
+    }
+    light = prebaked * (s.albedo + glm::vec3(s.spec_intensity)) * s.occlusion + s.emissive;
+    irradiance = prebaked * s.occlusion;
     const glm::vec3 origin = TraceScene::offset_origin(hp.position, hp.geometric_normal);
     const float sun_occlusion = settings.material_sun_occlusion ? s.sun_occlusion : 1.0f;
     lights.gather(scene, hp.position, origin, s.normal, sun_occlusion, rays, [&](const glm::vec3& l, const glm::vec3& e) {
@@ -137,7 +159,7 @@ GroundTruth render_ground_truth(jobs::JobScheduler& jobs, const TraceScene& scen
                 jy = next_uniform(state);
               }
               glm::vec3 l, e;
-              shader.shade(float(x) + jx, float(y) + jy, l, e, tile_rays);
+              shader.shade(float(x) + jx, float(y) + jy, sample_seed(pixel, s, 5), l, e, tile_rays);
               light += l;
               irradiance += e;
             }

@@ -2,3 +2,7 @@
 add_executable(replay_bench replay_bench.cpp)
 target_link_libraries(replay_bench PRIVATE halogen::sandbox benchmark::benchmark)
 target_compile_definitions(replay_bench PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
+
+# The pre-baked light on the device (issue 21): the geometry pass with and without lightmaps and IBL.
+add_executable(prebaked_bench prebaked_bench.cpp)
+target_link_libraries(prebaked_bench PRIVATE halogen::sandbox benchmark::benchmark)

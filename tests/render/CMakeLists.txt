@@ -140,14 +140,15 @@ set_tests_properties(Particles.IsCleanUnderSynchronizationValidation PROPERTIES
 
 # Pre-baked light at run time (issue 21): ctest label `ibl`. The SH rotation, the 8x8 map, the
 # probe index and blend on the CPU; extraction's IBL job; the geometry pass's IBL (golden).
-add_executable(ibl_tests ibl_test.cpp ibl_render_test.cpp lightmap_render_test.cpp)
-target_link_libraries(ibl_tests PRIVATE halogen::testing halogen::gameplay GTest::gtest_main)
+add_executable(ibl_tests ibl_test.cpp ibl_render_test.cpp lightmap_render_test.cpp lightmap_truth_test.cpp)
+target_link_libraries(ibl_tests PRIVATE halogen::testing halogen::gameplay halogen::bake GTest::gtest_main)
 gtest_discover_tests(ibl_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0")
 halogen_discovered_labels(ibl_tests LABELS render ibl)
 halogen_golden_tests(ibl_tests LABELS render ibl TESTS
   VulkanTest.ASphereLitByItsIblIsRedTowardsTheRedLightAndBlueTowardsTheBlueAndMatchesGolden
-  VulkanTest.AFloorDrawsItsLightmapAndTheSunReachesOnlyTheTexelsThatSeeItAndMatchesGolden)
+  VulkanTest.AFloorDrawsItsLightmapAndTheSunReachesOnlyTheTexelsThatSeeItAndMatchesGolden
+  VulkanTest.ALightmappedCornellBoxIsWithinAFlipBoundOfTheGroundTruthsIndirectLight)
 add_test(NAME Ibl.IsCleanUnderSynchronizationValidation COMMAND ibl_tests --gtest_filter=VulkanTest.*)
 set_tests_properties(Ibl.IsCleanUnderSynchronizationValidation PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;ibl;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")

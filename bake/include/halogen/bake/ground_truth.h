@@ -3,7 +3,8 @@
 // (shadow maps, PCF, cascades, biases, packing) cost. Per pixel: the camera ray through the pixel
 // centre (or jittered samples, seeded per pixel), the material of the closest surface
 // (material.h), then what the geometry and light passes add there:
-//   ambient * (albedo + spec intensity) * occlusion + emissive                 (gbuffer.frag)
+//   P * (albedo + spec intensity) * occlusion + emissive                       (gbuffer.frag)
+// (P the ambient term, or with GroundTruthSettings::indirect_samples the traced indirect light)
 //   + per sun:   colour * intensity * V * phong(...)                           (sun.glsl)
 //   + per point/spot light: colour * intensity * attenuation * V * phong(...)  (local_light.frag)
 // with phong, light_attenuation and spot_falloff from the shared encoding header
@@ -48,6 +49,13 @@ struct GroundTruthSettings {
   // The sun's light is min(V, the material's sun occlusion), as the renderer's
   // min(real-time shadow, G-buffer sun occlusion); false: V alone.
   bool material_sun_occlusion = true;
+  // Indirect light: 0 is the renderer's ambient term (the constant the frame gives). Above 0,
+  // the ambient is replaced by the light arriving through the scene, the mean of this many
+  // cosine-distributed paths per pixel sample (the probes' and lightmaps' estimator: sky,
+  // emissive surfaces, every light's bounces, `indirect_bounces` deep), seeded per pixel: the
+  // truth a lightmapped or IBL frame is compared against.
+  uint32_t indirect_samples = 0;
+  uint32_t indirect_bounces = 2;
   uint32_t tile_size = kDefaultTileSize;
 };
 

@@ -158,12 +158,13 @@ struct DecalComponent {
 };
 
 // Render component "light probe" (issue 21): a point where the static light was baked as
-// spherical harmonics, bands 0 to 2 (bake/sh.h: 9 RGB coefficients of radiance, in the order
+// spherical harmonics, bands 0 to 2 (render/sh.h: 9 RGB coefficients of radiance, in the order
 // Y00, Y1-1, Y10, Y11, Y2-2, Y2-1, Y20, Y21, Y22). The sandbox's level loader makes one per
 // probe position of the level and fills `sh` from `<level>.probes.json` when its content hash
 // matches the level (docs/BAKING.md "In the sandbox"); `baked` false: no valid bake, the
-// coefficients are zero and the level's ambient stands in. Dynamic objects will blend the
-// nearest probes within their `radius` (issue 21's IBL job). Scripts read and move them
+// coefficients are zero and the level's ambient stands in (the IBL job treats such a probe as
+// the ambient term). Objects without lightmaps blend the four nearest within their `radius`
+// (extraction's IBL job, render/ibl.h). Scripts read and move them
 // (halogen.get_probe / set_probe). The position is a double, as Transform's.
 struct ProbeComponent {
   glm::dvec3 position{0.0};

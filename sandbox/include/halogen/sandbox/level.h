@@ -73,7 +73,7 @@ struct Level {
   // The pre-baked light (docs/BAKING.md "In the sandbox"), for a level loaded from a .json file:
   // one entity with a gameplay::ProbeComponent per probe position (the level's "probes", else
   // the automatic grid), its coefficients from <level>.probes.json when that matches the level;
-  // the lightmaps of its boxes for the renderer (issue 21 draws them), empty unless baked.
+  // the lightmaps of its boxes for the renderer (the geometry pass draws them), empty unless baked.
   BakeStatus probe_bake, lightmap_bake;
   render::LightmapSet lightmaps;
   // The lightmapped instances' bindings (gameplay::FrameExtractor::set_lightmaps), indexed by
