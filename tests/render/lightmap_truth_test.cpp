@@ -1,6 +1,7 @@
 // A lightmapped Cornell box against the ground truth (issue 21, label `ibl`): a box room of
 // scene-file boxes (red left wall, green right, white floor, ceiling and back, two white blocks)
-// lit by one shadow-casting point light, baked as the bake command bakes a level (no direct
+// lit by one point light (unshadowed on screen, as the renderer draws a light without a shadow
+// list; the bake traces its bounces with shadows), baked as the bake command bakes a level (no direct
 // light: the renderer adds it), drawn with its lightmaps, and compared by FLIP with the CPU
 // ground truth whose indirect light is path-traced (bake/ground_truth.h, indirect_samples). The
 // same room with the ambient term in place of the lightmaps is much further from the truth.
@@ -43,7 +44,7 @@ const char* const kRoom = R"({
     { "name": "short", "half_extents": [0.28, 0.28, 0.28], "position": [0.38, 0.28, 0.25], "rotation_y_degrees": -17, "color": [0.75, 0.75, 0.72], "roughness": 1.0 }
   ],
   "lights": [
-    { "type": "point", "position": [0.0, 1.8, 0.1], "radius": 4.0, "color": [1.0, 0.92, 0.8], "intensity": 1.6, "cast_shadows": true }
+    { "type": "point", "position": [0.0, 1.8, 0.1], "radius": 4.0, "color": [1.0, 0.92, 0.8], "intensity": 1.6 }
   ]
 })";
 
@@ -111,8 +112,8 @@ TEST_F(VulkanTest, ALightmappedCornellBoxIsWithinAFlipBoundOfTheGroundTruthsIndi
   gs.width = kW;
   gs.height = kH;
   gs.visibility = bake::Visibility::casting_lights;
-  gs.samples_per_pixel = 2;
-  gs.indirect_samples = 64;
+  gs.samples_per_pixel = 1;  // the pixel centre, as the rasteriser samples
+  gs.indirect_samples = 512;
   gs.indirect_bounces = lm.bounces;
   const bake::GroundTruth truth = bake::render_ground_truth(jobs, traced, with, gs);
   ASSERT_TRUE(truth.complete);
@@ -123,8 +124,10 @@ TEST_F(VulkanTest, ALightmappedCornellBoxIsWithinAFlipBoundOfTheGroundTruthsIndi
   write_image(ambient, testing::test_output_dir() + "/cornell_boxes_ambient.png");
   std::printf("FLIP against the ground truth: lightmapped mean %.4f (p99 %.4f), ambient mean %.4f (p99 %.4f)\n",
               a.mean, a.p99, b.mean, b.p99);
+  // Measured: lightmapped 0.061 (p99 0.29), the ambient term 0.435: the lightmap's noise (128
+  // paths a texel) and its texels (12 a metre) against the truth's 512 paths a pixel.
   EXPECT_LT(a.mean, 0.08) << "lightmapped mean FLIP " << a.mean;
-  EXPECT_LT(a.mean, 0.5 * b.mean) << "lightmapped " << a.mean << " against ambient " << b.mean;
+  EXPECT_LT(a.mean, 0.25 * b.mean) << "lightmapped " << a.mean << " against ambient " << b.mean;
   const auto r = testing::check_golden("lightmap_cornell_boxes", lightmapped);
   EXPECT_TRUE(r.passed) << r.message;
 }
