@@ -11,11 +11,48 @@ namespace halogen::render {
 
 namespace {
 
+// Linear [0, 1] -> 8-bit sRGB rounded to nearest without a pow per channel (the map's encoding
+// is 192 of these per object): the code at the start of the value's cell of a 8192-cell grid,
+// then one step up if the value passes the next code's threshold (the linear value half-way
+// between two codes). Cells are narrower than the closest two thresholds (3e-4 apart, at
+// black), so one step is all a cell can hold: the same code as rounding the sRGB curve.
+struct SrgbTable {
+  static constexpr int kCells = 8192;
+  float threshold[256];  // [c]: where code c + 1 begins; [255] above every input
+  uint8_t start[kCells + 1];
+  SrgbTable() {
+    for (int c = 0; c < 255; ++c) {
+      const double s = (c + 0.5) / 255.0;
+      threshold[c] = float(s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4));
+    }
+    threshold[255] = 2.0f;
+    int code = 0;
+    for (int i = 0; i <= kCells; ++i) {
+      const float v = float(i) / float(kCells);
+      while (code < 255 && v >= threshold[code]) ++code;
+      start[i] = static_cast<uint8_t>(code);
+    }
+  }
+};
 uint8_t linear_to_srgb8(float c) {
+  static const SrgbTable table;
   c = std::clamp(c, 0.0f, 1.0f);
-  const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-  return static_cast<uint8_t>(std::lround(s * 255.0f));
+  const uint8_t code = table.start[int(c * float(SrgbTable::kCells))];
+  return static_cast<uint8_t>(code + (c >= table.threshold[code] ? 1 : 0));
 }
+
+// Per texel of the map, the basis at its centre's direction times the cosine lobe's band
+// weights (sh_cosine_mean's), so a texel is nine multiply-adds per channel.
+struct MapBasis {
+  std::array<std::array<float, kShCoefficients>, kIblMapTexels> w;
+  MapBasis() {
+    constexpr float kBand[kShCoefficients] = {1.0f, 2.0f / 3.0f, 2.0f / 3.0f, 2.0f / 3.0f, 0.25f, 0.25f, 0.25f, 0.25f, 0.25f};
+    for (uint32_t i = 0; i < kIblMapTexels; ++i) {
+      const auto y = sh_basis(ibl_map_direction(i % kIblMapSize, i / kIblMapSize));
+      for (int k = 0; k < kShCoefficients; ++k) w[i][k] = y[k] * kBand[k];
+    }
+  }
+};
 
 float srgb8_to_linear(uint32_t v) {
   const float c = float(v & 0xFFu) / 255.0f;
@@ -41,13 +78,15 @@ glm::vec3 ibl_map_direction(uint32_t x, uint32_t y) {
 }
 
 IblMap encode_ibl_map(const Sh9& view_sh) {
+  static const MapBasis basis;
   IblMap map{};
-  for (uint32_t y = 0; y < kIblMapSize; ++y)
-    for (uint32_t x = 0; x < kIblMapSize; ++x) {
-      const glm::vec3 v = glm::max(sh_cosine_mean(view_sh, ibl_map_direction(x, y)), glm::vec3(0.0f)) / kIblRange;
-      map[y * kIblMapSize + x] = uint32_t(linear_to_srgb8(v.r)) | uint32_t(linear_to_srgb8(v.g)) << 8 |
-                                 uint32_t(linear_to_srgb8(v.b)) << 16 | 0xFFu << 24;
-    }
+  for (uint32_t i = 0; i < kIblMapTexels; ++i) {
+    glm::vec3 v(0.0f);
+    for (int k = 0; k < kShCoefficients; ++k) v += view_sh.c[k] * basis.w[i][k];
+    v = glm::max(v, glm::vec3(0.0f)) / kIblRange;
+    map[i] = uint32_t(linear_to_srgb8(v.r)) | uint32_t(linear_to_srgb8(v.g)) << 8 | uint32_t(linear_to_srgb8(v.b)) << 16 |
+             0xFFu << 24;
+  }
   return map;
 }
 
