@@ -20,6 +20,7 @@
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/scene_description.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
 #include "halogen/spu_jobs/scheduler.h"
@@ -42,6 +43,7 @@ struct Rig {
     for (int lightmapped = 0; lightmapped < 2; ++lightmapped) {
       Level level = load_level(render::asset_path("levels/industrial.json"), float(kW) / float(kH));
       if (!lightmapped) {
+        if (!level.decals.kinds.empty()) renderer.set_decals(level.decals);
         level.lightmap_bindings.clear();  // every object takes the IBL
         scenes[0] = renderer.upload(level.asset);
       } else {
