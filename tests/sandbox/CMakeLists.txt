@@ -156,3 +156,8 @@ add_test(NAME Sandbox.HeadlessOutputsDescribeTheFrameTheRunRendered
                  ${PROJECT_SOURCE_DIR}/assets/scenes/helmet_room.json ${CMAKE_BINARY_DIR}/test-output/sandbox-outputs)
 set_tests_properties(Sandbox.HeadlessOutputsDescribeTheFrameTheRunRendered PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS sandbox)
+
+# A Fox walking from red into blue probe light (issue 21): label `ibl`.
+add_executable(sandbox_ibl_tests fox_ibl_test.cpp)
+target_link_libraries(sandbox_ibl_tests PRIVATE halogen::sandbox GTest::gtest_main)
+gtest_discover_tests(sandbox_ibl_tests PROPERTIES LABELS "sandbox;ibl")
