@@ -62,6 +62,7 @@ ProbeBakeSettings level_probe_settings() {
 LightmapSettings level_lightmap_settings() {
   LightmapSettings s;
   s.direct_lights = false;
+  s.bounces = ProbeBakeSettings{}.bounces;  // the command bakes both with --bounces (2)
   return s;
 }
 

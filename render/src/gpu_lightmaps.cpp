@@ -1,5 +1,6 @@
 // GpuScene::upload_lightmaps (gpu_scene.h): a level's lightmap pages in the chosen form and its
 // parts' per-vertex UVs on the device.
+#include <atomic>
 #include <stdexcept>
 #include <string>
 
@@ -39,6 +40,8 @@ void GpuScene::upload_lightmaps(const Context& ctx, const LightmapSet& set, Ligh
   }
   if (uvs.empty()) uvs.emplace_back(0.0f);  // a buffer of no size cannot be bound
   out.uvs = upload_buffer(ctx, std::as_bytes(std::span(uvs)), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  static std::atomic<uint64_t> uploads{0};
+  out.id = ++uploads;
   lightmaps_ = std::move(out);
 }
 

@@ -1,5 +1,5 @@
 // A lightmapped Cornell box against the ground truth (issue 21, label `ibl`): a box room of
-// scene-file boxes (red left wall, green right, white floor, ceiling and back, two white blocks)
+// scene-file boxes (assets/scenes/cornell_boxes.json) (red left wall, green right, white floor, ceiling and back, two white blocks)
 // lit by one point light (unshadowed on screen, as the renderer draws a light without a shadow
 // list; the bake traces its bounces with shadows), baked as the bake command bakes a level (no direct
 // light: the renderer adds it), drawn with its lightmaps, and compared by FLIP with the CPU
@@ -20,6 +20,7 @@
 #include "halogen/render/image_error.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/scene_description.h"
+#include "halogen/render/smoke_scene.h"
 #include "halogen/spu_jobs/scheduler.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
@@ -31,29 +32,14 @@ namespace fs = std::filesystem;
 using testing::VulkanTest;
 constexpr uint32_t kW = 160, kH = 120;
 
-const char* const kRoom = R"({
-  "camera": { "position": [0.0, 1.0, 3.3], "target": [0.0, 1.0, 0.0], "fov_y_degrees": 50, "near": 0.05, "far": 20 },
-  "ambient": [0.0, 0.0, 0.0],
-  "boxes": [
-    { "name": "floor", "half_extents": [1.1, 0.05, 1.1], "position": [0.0, -0.05, 0.0], "color": [0.75, 0.75, 0.72], "roughness": 1.0 },
-    { "name": "ceiling", "half_extents": [1.1, 0.05, 1.1], "position": [0.0, 2.05, 0.0], "color": [0.75, 0.75, 0.72], "roughness": 1.0 },
-    { "name": "back", "half_extents": [1.1, 1.0, 0.05], "position": [0.0, 1.0, -1.05], "color": [0.75, 0.75, 0.72], "roughness": 1.0 },
-    { "name": "left", "half_extents": [0.05, 1.0, 1.1], "position": [-1.05, 1.0, 0.0], "color": [0.7, 0.08, 0.06], "roughness": 1.0 },
-    { "name": "right", "half_extents": [0.05, 1.0, 1.1], "position": [1.05, 1.0, 0.0], "color": [0.1, 0.6, 0.1], "roughness": 1.0 },
-    { "name": "tall", "half_extents": [0.28, 0.6, 0.28], "position": [-0.35, 0.6, -0.35], "rotation_y_degrees": 18, "color": [0.75, 0.75, 0.72], "roughness": 1.0 },
-    { "name": "short", "half_extents": [0.28, 0.28, 0.28], "position": [0.38, 0.28, 0.25], "rotation_y_degrees": -17, "color": [0.75, 0.75, 0.72], "roughness": 1.0 }
-  ],
-  "lights": [
-    { "type": "point", "position": [0.0, 1.8, 0.1], "radius": 4.0, "color": [1.0, 0.92, 0.8], "intensity": 1.6 }
-  ]
-})";
+// The room (assets/scenes/cornell_boxes.json), copied where its bake files may be written.
 
 struct Room {
   fs::path dir = fs::temp_directory_path() / ("halogen_cornell_" + std::to_string(::getpid()));
   std::string file = (dir / "room.json").string();
   Room() {
     fs::create_directories(dir);
-    std::ofstream(file) << kRoom;
+    fs::copy_file(asset_path("scenes/cornell_boxes.json"), file, fs::copy_options::overwrite_existing);
   }
   ~Room() {
     std::error_code ec;
@@ -124,7 +110,7 @@ TEST_F(VulkanTest, ALightmappedCornellBoxIsWithinAFlipBoundOfTheGroundTruthsIndi
   write_image(ambient, testing::test_output_dir() + "/cornell_boxes_ambient.png");
   std::printf("FLIP against the ground truth: lightmapped mean %.4f (p99 %.4f), ambient mean %.4f (p99 %.4f)\n",
               a.mean, a.p99, b.mean, b.p99);
-  // Measured: lightmapped 0.061 (p99 0.29), the ambient term 0.435: the lightmap's noise (128
+  // Measured: lightmapped 0.064 (p99 0.31), the ambient term 0.470: the lightmap's noise (128
   // paths a texel) and its texels (12 a metre) against the truth's 512 paths a pixel.
   EXPECT_LT(a.mean, 0.08) << "lightmapped mean FLIP " << a.mean;
   EXPECT_LT(a.mean, 0.25 * b.mean) << "lightmapped " << a.mean << " against ambient " << b.mean;

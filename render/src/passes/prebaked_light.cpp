@@ -64,7 +64,7 @@ void PrebakedLight::name_lightmaps(Slot& slot, const GpuLightmaps* lightmaps) {
                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   core_.write_buffer_descriptor(slot.set, HALOGEN_BINDING_LIGHTMAP_UVS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                 lightmaps ? lightmaps->uvs : no_uvs_, VK_WHOLE_SIZE);
-  slot.named = lightmaps;
+  slot.named = lightmaps ? lightmaps->id : 0;
 }
 
 void PrebakedLight::make_atlas(Slot& slot, uint32_t rows) {
@@ -109,7 +109,7 @@ void PrebakedLight::prepare(const FrameDescription& frame, const GpuScene& scene
     core_.grow_storage_buffer(slot.sh, slot.sh_capacity, kShCoefficients * sizeof(glm::vec4), true, slot.set,
                               HALOGEN_BINDING_IBL_SH);
   }
-  if (slot.named != lightmaps) name_lightmaps(slot, lightmaps);  // this slot's last frame has finished
+  if (slot.named != (lightmaps ? lightmaps->id : 0)) name_lightmaps(slot, lightmaps);  // this slot's last frame has finished
   const uint32_t rows = (maps_ + kTilesPerRow - 1) / kTilesPerRow;
   if (rows > kMaxRows)
     throw Error("frame description: " + std::to_string(maps_) + " IBL maps; the atlas holds at most " +

@@ -47,7 +47,7 @@ class PrebakedLight : public PassModule {
     Buffer draws;       // uvec2 per draw
     VkDeviceSize draws_capacity = 0;
     VkDescriptorSet set = VK_NULL_HANDLE;
-    const GpuLightmaps* named = nullptr;  // the lightmaps the set's bindings 3 and 4 name
+    uint64_t named = 0;  // GpuLightmaps::id of what the set's bindings 3 and 4 name (0: the placeholders)
   };
   void make_atlas(Slot& slot, uint32_t rows);
   void name_lightmaps(Slot& slot, const GpuLightmaps* lightmaps);

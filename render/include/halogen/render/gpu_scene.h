@@ -38,6 +38,9 @@ struct GpuLightmaps {
   // (LightmapPart::vertex_uv empty: such a part cannot be drawn lightmapped).
   std::vector<int32_t> part_first;
   std::size_t page_bytes = 0;  // on the device
+  // Unique per upload in this process: what a descriptor set that names these records (an
+  // address could be a later upload's, once these are gone).
+  uint64_t id = 0;
 };
 
 class GpuScene {
