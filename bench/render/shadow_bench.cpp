@@ -116,7 +116,7 @@ BENCHMARK(BM_SpotShadow)->ArgName("mode")->Arg(0)->Arg(1)->Arg(2)->UseManualTime
 void BM_SunCascades(benchmark::State& state) {
   static sandbox::Level level = sandbox::make_level(
       render::load_scene_file(render::asset_path("scenes/sun_courtyard.json")), float(kW) / float(kH));
-  static const std::unique_ptr<render::GpuScene> scene = world().renderer.upload(level.asset);
+  static const std::unique_ptr<render::GpuScene> scene = world().renderer.upload(level.asset, &level.lightmaps);
   const auto count = static_cast<uint32_t>(state.range(0));
   level.registry->view<gameplay::SunComponent>().each([&](gameplay::SunComponent& s) {
     s.sun.cast_shadows = count > 0;

@@ -44,7 +44,7 @@ void play(benchmark::State& state, Renderer* r, Capture capture) {
     Level level = load_replay_level(replay, kReplay, float(kW) / float(kH));
     std::unique_ptr<render::GpuScene> scene;
     if (r) {
-      scene = r->renderer.upload(level.asset);
+      scene = r->renderer.upload(level.asset, &level.lightmaps);
       r->renderer.set_decals(level.decals);
     }
     Game game(std::move(level), jobs, replay.tick_seconds);

@@ -27,33 +27,7 @@ inline render::MaterialAsset matte(glm::vec3 color, float roughness = 0.7f, floa
 // at `centre`.
 inline uint32_t add_uv_sphere(render::SceneAsset& s, float radius, glm::vec3 centre, uint32_t material,
                               uint32_t segments = 64, uint32_t rings = 32) {
-  const auto first_vertex = static_cast<uint32_t>(s.vertices.size());
-  const auto first_index = static_cast<uint32_t>(s.indices.size());
-  constexpr float kPi = 3.14159265358979f;
-  for (uint32_t r = 0; r <= rings; ++r) {
-    const float theta = kPi * float(r) / float(rings);  // from +Y down
-    for (uint32_t k = 0; k <= segments; ++k) {
-      const float phi = 2.0f * kPi * float(k) / float(segments);
-      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
-      const glm::vec3 t(-std::sin(phi), 0.0f, -std::cos(phi));
-      s.vertices.push_back({radius * n, n, glm::vec4(t, 1.0f), {float(k) / float(segments), float(r) / float(rings)}});
-    }
-  }
-  for (uint32_t r = 0; r < rings; ++r)
-    for (uint32_t k = 0; k < segments; ++k) {
-      const uint32_t a = r * (segments + 1) + k, b = a + segments + 1;
-      s.indices.insert(s.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
-    }
-  render::PrimitiveAsset p;
-  p.first_index = first_index;
-  p.index_count = static_cast<uint32_t>(s.indices.size()) - first_index;
-  p.vertex_offset = static_cast<int32_t>(first_vertex);
-  p.vertex_count = static_cast<uint32_t>(s.vertices.size()) - first_vertex;
-  p.material = material;
-  p.bounds = {glm::vec3(-radius), glm::vec3(radius)};
-  s.meshes.push_back({"sphere", {p}});
-  s.instances.push_back({static_cast<uint32_t>(s.meshes.size() - 1), glm::translate(glm::mat4(1.0f), centre)});
-  return static_cast<uint32_t>(s.meshes.size() - 1);
+  return render::add_sphere(s, radius, rings, segments, glm::translate(glm::mat4(1.0f), centre), material);
 }
 
 inline render::View look_at(glm::vec3 eye, glm::vec3 target, float aspect, float yfov = 0.9f) {

@@ -24,11 +24,13 @@
 #include "halogen/spu_jobs/scheduler.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
+#include "ibl_test_helpers.h"
 
 namespace halogen::render {
 namespace {
 
 using testing::VulkanTest;
+using namespace ibl_test;
 constexpr uint32_t kW = 160, kH = 120;
 
 // Light from +x red, from -x blue, a little white from above.
@@ -40,25 +42,6 @@ Sh9 red_blue_environment() {
   return sh;
 }
 
-
-MaterialAsset matte(glm::vec3 color) {
-  MaterialAsset m;
-  m.base_color = glm::vec4(color, 1.0f);
-  m.metallic = 0.0f;
-  m.roughness = 0.9f;
-  return m;
-}
-
-glm::vec3 pixel(const HostImage& img, uint32_t x, uint32_t y) {
-  const std::byte* p = img.pixels.data() + (std::size_t(y) * img.width + x) * 4;
-  return glm::vec3(std::to_integer<int>(p[0]), std::to_integer<int>(p[1]), std::to_integer<int>(p[2])) / 255.0f;
-}
-
-struct Fixture {
-  PipelineCache cache;
-  DeferredRenderer renderer;
-  explicit Fixture(const Context& ctx) : cache(ctx, ""), renderer(ctx, cache, {kW, kH}) {}
-};
 
 // A sphere at the origin seen from +z, lit only by `sh` through its IBL (ambient zero).
 FrameDescription sphere_frame(const SceneAsset& asset, const GpuScene& scene, const Sh9& sh) {
@@ -81,7 +64,7 @@ SceneAsset sphere_asset() {
 }
 
 TEST_F(VulkanTest, ASphereLitByItsIblIsRedTowardsTheRedLightAndBlueTowardsTheBlueAndMatchesGolden) {
-  Fixture fx(context());
+  Fixture fx(context(), kW, kH);
   const SceneAsset asset = sphere_asset();
   const auto scene = fx.renderer.upload(asset);
   const FrameDescription f = sphere_frame(asset, *scene, red_blue_environment());
@@ -115,7 +98,7 @@ TEST_F(VulkanTest, ASphereLitByItsIblIsRedTowardsTheRedLightAndBlueTowardsTheBlu
 }
 
 TEST_F(VulkanTest, AFrameWithoutIblRecordsNoUploadAndPartsWithoutIblKeepTheAmbientTerm) {
-  Fixture fx(context());
+  Fixture fx(context(), kW, kH);
   const SceneAsset asset = sphere_asset();
   const auto scene = fx.renderer.upload(asset);
   FrameDescription f = sphere_frame(asset, *scene, red_blue_environment());

@@ -16,11 +16,13 @@
 #include "halogen/render/procedural.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
+#include "ibl_test_helpers.h"
 
 namespace halogen::render {
 namespace {
 
 using testing::VulkanTest;
+using namespace ibl_test;
 constexpr uint32_t kW = 160, kH = 120;
 constexpr uint32_t kPage = 64;
 
@@ -87,22 +89,9 @@ TEST(LightmapForms, HalfFloatsKeepThePageAndTheTalksYuvBc3KeepsItWithinItsSteps)
   EXPECT_FLOAT_EQ(lightmap_to_yuv(c, 0.5f).b, 0.5f);
 }
 
-MaterialAsset grey() {
-  MaterialAsset m;
-  m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
-  m.metallic = 0.0f;
-  m.roughness = 0.9f;
-  return m;
-}
-
-glm::vec3 pixel(const HostImage& img, uint32_t x, uint32_t y) {
-  const std::byte* p = img.pixels.data() + (std::size_t(y) * img.width + x) * 4;
-  return glm::vec3(std::to_integer<int>(p[0]), std::to_integer<int>(p[1]), std::to_integer<int>(p[2])) / 255.0f;
-}
-
 struct Floor {
   SceneAsset asset;
-  Floor() { add_plane(asset, 4.0f, glm::mat4(1.0f), add_material(asset, grey())); }
+  Floor() { add_plane(asset, 4.0f, glm::mat4(1.0f), add_material(asset, matte(glm::vec3(0.7f)))); }
   FrameDescription frame(const GpuScene& scene, bool lightmapped) const {
     FrameDescription f;
     // Straight down onto the floor, +x to the right of the image, -z up.
@@ -119,14 +108,8 @@ struct Floor {
   }
 };
 
-struct Fixture {
-  PipelineCache cache;
-  DeferredRenderer renderer;
-  explicit Fixture(const Context& ctx) : cache(ctx, ""), renderer(ctx, cache, {kW, kH}) {}
-};
-
 TEST_F(VulkanTest, AFloorDrawsItsLightmapAndTheSunReachesOnlyTheTexelsThatSeeItAndMatchesGolden) {
-  Fixture fx(context());
+  Fixture fx(context(), kW, kH);
   const Floor floor;
   const LightmapSet set = two_halves();
   HostImage images[2];

@@ -103,7 +103,7 @@ TEST_F(NonFiniteInput, AReplayLookingAndWalkingAbsurdlyFarIsClampedWithAWarningA
   render::RendererDesc desc{kFoxW, kFoxH};
   desc.precision = render::GBufferPrecision::reference;
   render::DeferredRenderer renderer(context(), cache, desc);
-  const auto scene = renderer.upload(level.asset);
+  const auto scene = renderer.upload(level.asset, &level.lightmaps);
   if (!level.decals.kinds.empty()) renderer.set_decals(level.decals);
   jobs::JobScheduler jobs(jobs::SchedulerConfig{.threads = 2});
   sandbox::Game game(std::move(level), jobs);

@@ -131,7 +131,7 @@ TEST_F(VulkanTest, RealFramesShowNormalsFacingAwayFromTheViewAxis) {
     sandbox::Level level = sandbox::load_replay_level(replay, path, 16.0f / 9.0f);
     level.camera.yfov = glm::radians(fov);
     const render::DecalSet decals = level.decals;
-    const auto scene = renderer.upload(level.asset);
+    const auto scene = renderer.upload(level.asset, &level.lightmaps);
     if (!decals.kinds.empty()) renderer.set_decals(decals);
     jobs::JobScheduler jobs(jobs::SchedulerConfig{});
     sandbox::Game game(std::move(level), jobs, replay.tick_seconds);
