@@ -261,5 +261,34 @@ TEST(IblExtraction, MapsAreTheSameForOneAndTwoWorkersAndKeptWhenNothingChanged) 
   EXPECT_EQ(maps[0], maps[1]);
 }
 
+TEST(IblExtraction, TheProbesLightStaysInTheWorldAsTheCameraTurns) {
+  // Every probe lit red from world +x: the view-space light towards the camera (+z in view) is
+  // red when the camera looks along -x (world +x behind it) and dark when it looks along +x.
+  ProbeCorridor level;
+  level.registry.view<ProbeComponent>().each([](ProbeComponent& p) {
+    render::Sh9 sh;
+    render::sh_add_directional(sh, glm::vec3(1, 0, 0), glm::vec3(0.9f, 0.1f, 0.1f));
+    p.sh = sh.c;
+  });
+  level.walk_to(0.5);
+  jobs::JobScheduler scheduler(jobs::SchedulerConfig{});
+  FrameExtractor extractor;
+  glm::vec3 towards_camera[2];
+  for (int side = 0; side < 2; ++side) {
+    CameraView c = corridor_camera();
+    const glm::dvec3 eye = side == 0 ? glm::dvec3(6.0, 1.0, 0.0) : glm::dvec3(-5.0, 1.0, 0.0);
+    c.world = glm::inverse(glm::lookAt(eye, glm::dvec3(0.5, 1.0, 0.0), glm::dvec3(0, 1, 0)));
+    render::FrameDescription frame;
+    ExtractionStats stats;
+    ASSERT_TRUE(scheduler.run_main([&] { extractor.extract(scheduler, level.registry, level.trees, c, frame, stats); }).ok());
+    ASSERT_EQ(frame.ibl_sh.size(), 1u);
+    towards_camera[side] = render::sh_cosine_mean(frame.ibl_sh[0], glm::vec3(0, 0, 1));
+  }
+  // From +x the camera sees the lit side; from -x the dark one (what is left there is the nine
+  // coefficients' ringing of a delta, 6 % of the lit side).
+  EXPECT_GT(towards_camera[0].r, 0.5f) << towards_camera[0].r;
+  EXPECT_LT(towards_camera[1].r, 0.1f * towards_camera[0].r) << towards_camera[1].r;
+}
+
 }  // namespace
 }  // namespace halogen::gameplay
