@@ -114,6 +114,9 @@ TEST(SceneDescription, BrokenFilesNameTheFileAndTheField) {
   EXPECT_NE(error_of("/nonexistent/scene.json").find("/nonexistent/scene.json"), std::string::npos);
   const std::string bad_json = write_scene("bad.json", "{ \"lights\": [ ");
   EXPECT_NE(error_of(bad_json).find("not valid JSON"), std::string::npos) << error_of(bad_json);
+  // A number beyond a double (the scene fuzzer's find: nlohmann's out_of_range, not a parse error).
+  const std::string huge = write_scene("huge.json", R"({"camera": {"position": [5, 5555e5555555, 1]}})");
+  EXPECT_NE(error_of(huge).find("not valid JSON"), std::string::npos) << error_of(huge);
   const std::string bad_radius =
       write_scene("radius.json", R"({"lights": [{"type": "point"}, {"type": "point", "radius": -1}]})");
   EXPECT_NE(error_of(bad_radius).find("lights[1].radius"), std::string::npos) << error_of(bad_radius);

@@ -413,7 +413,7 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
   json doc;
   try {
     doc = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number beyond a double (out_of_range)
     throw Error("scene '" + path + "' is not valid JSON: " + e.what());
   }
   if (!doc.is_object()) r.fail("(top level)", "expected an object");
