@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sanitizer and fuzzing part of tools/test.sh (docs/SECURITY.md, "Sanitizers and fuzzing"):
 #  1. build-asan (clang-14, ASan + UBSan, libFuzzer coverage): the CPU-side suites (jobs, ECS,
-#     scripts, hostile glTF, the sandbox game without rendering) run under the sanitizers, then
+#     scripts, hostile glTF, the sandbox game and its level loading and hot reload without
+#     rendering) run under the sanitizers, then
 #     every fuzzer for HALOGEN_FUZZ_SECONDS (default 60) and its regression inputs (label fuzz);
 #  2. build-tsan (TSan with fiber annotations, as docs/spu_jobs.md gives it): the spu_jobs suites.
 # HALOGEN_SANITIZERS=0 skips all of it (for quick local runs; CI runs it).
@@ -19,7 +20,7 @@ start=$(date +%s)
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DHALOGEN_SANITIZE=address,undefined -DHALOGEN_FUZZ=ON -DHALOGEN_BUILD_BENCH=OFF \
   -Dfuzz_seconds="${HALOGEN_FUZZ_SECONDS:-60}" >/dev/null
-suites=(spu_jobs_tests halogen_ecs_tests scripts_tests gltf_hostile_tests sandbox_tests)
+suites=(spu_jobs_tests halogen_ecs_tests scripts_tests gltf_hostile_tests sandbox_tests sandbox_level_tests)
 cmake --build "$asan" --parallel "$jobs" --target "${suites[@]}" gltf_fuzz scene_fuzz replay_fuzz lua_fuzz
 # Lavapipe (dlopen'ed by the loader) leaks a few bytes LeakSanitizer cannot attribute; the
 # CPU suites here never create a device, so leak checking stays on.

@@ -10,6 +10,8 @@ add_library(halogen_render_data
   src/draw_tree.cpp
   src/frame.cpp
   src/frame_json.cpp
+  src/gltf_level.cpp
+  src/gltf_lights_check.cpp
   src/gltf_loader.cpp
   src/gltf_skins.cpp
   src/gltf_semantics.cpp

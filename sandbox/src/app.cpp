@@ -33,6 +33,7 @@
 #include "halogen/sandbox/debug_overlay.h"
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
+#include "halogen/sandbox/level_reload.h"
 #include "halogen/sandbox/replay.h"
 #include "halogen/spu_jobs/scheduler.h"
 
@@ -124,6 +125,7 @@ class SandboxApp {
   uint32_t headless_frames() const;
   void write_outputs(const std::filesystem::path& out, const HeadlessRecord& rec);
   void write_soak(const std::filesystem::path& out, const HeadlessRecord& rec) const;
+  void poll_reload();
 
   const Options& opt_;
   const bool windowed_;
@@ -142,6 +144,9 @@ class SandboxApp {
   jobs::JobScheduler jobs_;
   std::unique_ptr<Game> game_;
   render::FrameDescription frame_;
+  std::unique_ptr<LevelReloader> reloader_;  // window mode with a level file, no replay or recording
+  std::string reload_notice_;
+  bool reload_failed_ = false;
 };
 
 jobs::SchedulerConfig scheduler_config(const Options& opt) {
@@ -219,6 +224,29 @@ SandboxApp::SandboxApp(const Options& opt)
     game_->set_extraction_settings(extraction);
   }
   if (!opt.post.empty()) game_->post_override() = render::load_scene_file(opt.post).post;
+  game_->set_after_tick([this] { after_tick(); });
+  if (windowed_ && is_description && opt.reload_every > 0 && replay_path_.empty() && opt.record.empty()) {
+    ReloadOptions ro;
+    ro.aspect = start_aspect;
+    ro.gltf = render::GltfOptions{opt.lenient};
+    ro.check_every = opt.reload_every;
+    reloader_ = std::make_unique<LevelReloader>(scene_path, *game_, ro);
+  }
+}
+
+// Window mode, between frames: a changed level on disk replaces the running one (its geometry
+// uploaded anew once the device is idle); a broken edit is printed and shown, the level kept.
+void SandboxApp::poll_reload() {
+  if (!reloader_) return;
+  const ReloadResult r = reloader_->poll(game_, jobs_);
+  if (r.status == ReloadResult::Status::unchanged) return;
+  reload_notice_ = r.message;
+  reload_failed_ = r.status == ReloadResult::Status::failed;
+  std::fprintf(reload_failed_ ? stderr : stdout, "%s%s\n", reload_failed_ ? "halogen: error: " : "", r.message.c_str());
+  if (reload_failed_) return;
+  renderer_->wait_idle();  // the old geometry may still be read by frames in flight
+  gpu_scene_ = renderer_->upload(game_->level().asset);
+  if (!game_->level().decals.kinds.empty()) renderer_->set_decals(game_->level().decals);
   game_->set_after_tick([this] { after_tick(); });
 }
 
@@ -355,6 +383,7 @@ int SandboxApp::run_windowed() {
         std::printf("resized back to %ux%u\n", opt_.width, opt_.height);
       }
     }
+    poll_reload();
     const bool final_frame = opt_.window_frames && drawn + 1 >= opt_.window_frames;
     if (final_frame && !opt_.screenshot.empty()) window.capture_next();
     bool drew = false;
@@ -374,6 +403,8 @@ int SandboxApp::run_windowed() {
         model.probe_state = game_->level().probe_bake.state.empty() ? nullptr : game_->level().probe_bake.state.c_str();
         model.lightmap_state = game_->level().lightmap_bake.state.c_str();
         model.lightmap_pages = static_cast<uint32_t>(game_->level().lightmaps.pages.size());
+        model.reload_notice = reload_notice_.empty() ? nullptr : reload_notice_.c_str();
+        model.reload_failed = reload_failed_;
         // The first sun's shadow toggles (used at once: the pointers do not outlive the call).
         game_->level().registry->view<gameplay::SunComponent>().each([&](gameplay::SunComponent& sun) {
           if (model.sun_shadows) return;

@@ -48,6 +48,9 @@ struct Options {
   uint32_t particle_resolution = 1;
   std::string ibl = "map";  // map, sh or off
   std::string lightmaps = "bc3";  // bc3, half or off
+  // Window mode: frames between two looks at the level's files for a hot reload (level_reload.h);
+  // 0: never. Never with a replay or a recording.
+  uint32_t reload_every = 30;
 };
 
 // Runs the sandbox; returns the process's exit code. Throws on errors the caller prints.

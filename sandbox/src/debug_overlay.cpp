@@ -131,6 +131,12 @@ void build_overlay_window(render::RendererSettings& settings, const OverlayModel
   ImGui::SetNextWindowBgAlpha(0.8f);
   ImGui::Begin("Halogen (F1 hides)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   ImGui::Text("frame %.2f ms   tick %llu", model.frame_ms, static_cast<unsigned long long>(model.ticks));
+  if (model.reload_notice) {  // a level hot reload's outcome: a broken edit in red, until the next
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40.0f);
+    ImGui::TextColored(model.reload_failed ? ImVec4(1.0f, 0.35f, 0.3f, 1.0f) : ImVec4(0.5f, 1.0f, 0.5f, 1.0f), "%s",
+                       model.reload_notice);
+    ImGui::PopTextWrapPos();
+  }
   if (model.stats && ImGui::CollapsingHeader("GPU time per pass", ImGuiTreeNodeFlags_DefaultOpen)) {
     for (const render::PassStats& p : model.stats->passes)
       ImGui::Text("%-12s %s %7.2f ms", p.name.c_str(), p.recorded ? "ran    " : "culled ", p.gpu_ms);

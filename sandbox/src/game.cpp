@@ -167,6 +167,15 @@ void Game::place_player(const glm::vec3& feet, float yaw, float pitch) {
   place_held_items();
 }
 
+void Game::resume_player(const gameplay::PlayerState& state) {
+  player_.spawn(state.position, state.yaw, state.pitch);
+  player_.set_velocity(state.velocity);
+  player_.set_flashlight(state.flashlight_on);
+  if (gameplay::LightComponent* l = level_.registry->try_write<gameplay::LightComponent>(flashlight_))
+    l->enabled = state.flashlight_on;
+  place_held_items();
+}
+
 uint32_t Game::advance(double frame_seconds, const std::function<gameplay::PlayerInput(uint64_t)>& input_for) {
   const uint32_t n = clock_.advance(frame_seconds);
   for (uint32_t i = 0; i < n; ++i) tick(input_for ? input_for(ticks_) : gameplay::PlayerInput{});

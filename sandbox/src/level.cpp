@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
@@ -88,10 +89,14 @@ struct ExtrasReader {
 // emitter entity each (docs/LEVELS.md), its settings the preset's (or the defaults) with the
 // entry's fields over them, validated whole.
 // An entry's "parent": the name of the entity it follows (docs/LEVELS.md).
+// A glTF level's node names its parent exactly (`parent_entity`), not by name, and keeps its
+// placement relative to it as the file gives it (`local`), wherever a path has moved the parent.
 struct PendingParent {
   ecs::Entity child;
   std::string parent;
   std::string where;
+  ecs::Entity parent_entity = ecs::null_entity;
+  glm::dmat4 local{1.0};
 };
 
 // The world placement `e` has now: its Transform under its parents' (the file places every
@@ -110,16 +115,64 @@ void link_parents(Level& level, const std::vector<PendingParent>& pending, const
   ecs::Registry& r = *level.registry;
   for (const PendingParent& p : pending) {
     const ExtrasReader reader{file, p.where};
-    ecs::Entity parent = ecs::null_entity;
-    r.view<const gameplay::NameComponent>().each([&](ecs::Entity e, const gameplay::NameComponent& n) {
-      if (ecs::is_null(parent) && n.name == p.parent && r.has<gameplay::Transform>(e)) parent = e;
-    });
+    ecs::Entity parent = p.parent_entity;
+    if (ecs::is_null(parent))
+      r.view<const gameplay::NameComponent>().each([&](ecs::Entity e, const gameplay::NameComponent& n) {
+        if (ecs::is_null(parent) && n.name == p.parent && r.has<gameplay::Transform>(e)) parent = e;
+      });
     if (ecs::is_null(parent)) reader.fail("parent: no entity is named '" + p.parent + "'");
     if (gameplay::would_cycle(r, p.child, parent)) reader.fail("parent: '" + p.parent + "' would make a loop");
     const glm::dmat4 world = world_now(r, p.child);
     r.emplace<gameplay::Parent>(p.child, gameplay::Parent{parent});
-    r.write<gameplay::Transform>(p.child) = gameplay::transform_from(glm::inverse(world_now(r, parent)) * world);
+    if (gameplay::PathFollower* f = r.try_write<gameplay::PathFollower>(p.child); f && !ecs::is_null(p.parent_entity))
+      f->local = glm::mat4(p.local);  // a path under a parent runs in the parent's space
+    else
+      r.write<gameplay::Transform>(p.child) = gameplay::transform_from(
+          ecs::is_null(p.parent_entity) ? glm::inverse(world_now(r, parent)) * world : p.local);
   }
+}
+
+// One emitter entry's settings (the preset's, then its fields) and "emitting", validated whole;
+// "position" and "parent" are the caller's. `where` names the entry in messages.
+gameplay::ParticleEmitterComponent read_emitter(const json& entry, const std::string& file, const std::string& where) {
+  const ExtrasReader er{file, where};
+  if (!entry.is_object()) er.fail("expected an object");
+  gameplay::ParticleEmitterComponent emitter;
+  try {
+    if (entry.contains("preset")) {
+      if (!entry["preset"].is_string()) er.fail("preset: expected a name");
+      emitter.settings = gameplay::emitter_preset(entry["preset"].get<std::string>(), where + ": preset");
+    }
+    for (const auto& [key, value] : entry.items()) {
+      if (key == "preset" || key == "position" || key == "emitting" || key == "parent") continue;
+      std::vector<double> numbers;
+      std::string text;
+      if (value.is_number()) {
+        numbers.push_back(value.get<double>());
+      } else if (value.is_array()) {
+        for (const json& v : value) {
+          if (!v.is_number()) er.fail(key + ": expected numbers");
+          numbers.push_back(v.get<double>());
+        }
+      } else if (value.is_string()) {
+        text = value.get<std::string>();
+      } else if (value.is_boolean()) {
+        text = value.get<bool>() ? "true" : "false";
+      } else {
+        er.fail(key + ": expected a number, an array of numbers, a name or true/false");
+      }
+      if (gameplay::emitter_field_is_text(key) != numbers.empty())
+        er.fail(key + (numbers.empty() ? ": expected a number or numbers" : ": expected a name or true/false"));
+      gameplay::set_emitter_field(emitter.settings, key, numbers, text, where);
+    }
+    gameplay::validate_emitter(emitter.settings, where);
+  } catch (const std::invalid_argument& e) {  // it names the entry and the field
+    throw render::Error("level '" + file + "': " + e.what());
+  }
+  const json emitting = entry.value("emitting", json(true));
+  if (!emitting.is_boolean()) er.fail("emitting: expected true or false");
+  emitter.emitting = emitting.get<bool>();
+  return emitter;
 }
 
 void add_emitters(Level& level, const json& list, const std::string& file, std::vector<PendingParent>& parents) {
@@ -128,44 +181,9 @@ void add_emitters(Level& level, const json& list, const std::string& file, std::
     const std::string where = "emitters[" + std::to_string(i) + "]";
     const ExtrasReader er{file, where};
     const json& entry = list[i];
-    if (!entry.is_object()) er.fail("expected an object");
-    gameplay::ParticleEmitterComponent emitter;
-    try {
-      if (entry.contains("preset")) {
-        if (!entry["preset"].is_string()) er.fail("preset: expected a name");
-        emitter.settings = gameplay::emitter_preset(entry["preset"].get<std::string>(), where + ": preset");
-      }
-      for (const auto& [key, value] : entry.items()) {
-        if (key == "preset" || key == "position" || key == "emitting" || key == "parent") continue;
-        std::vector<double> numbers;
-        std::string text;
-        if (value.is_number()) {
-          numbers.push_back(value.get<double>());
-        } else if (value.is_array()) {
-          for (const json& v : value) {
-            if (!v.is_number()) er.fail(key + ": expected numbers");
-            numbers.push_back(v.get<double>());
-          }
-        } else if (value.is_string()) {
-          text = value.get<std::string>();
-        } else if (value.is_boolean()) {
-          text = value.get<bool>() ? "true" : "false";
-        } else {
-          er.fail(key + ": expected a number, an array of numbers, a name or true/false");
-        }
-        if (gameplay::emitter_field_is_text(key) != numbers.empty())
-          er.fail(key + (numbers.empty() ? ": expected a number or numbers" : ": expected a name or true/false"));
-        gameplay::set_emitter_field(emitter.settings, key, numbers, text, where);
-      }
-      gameplay::validate_emitter(emitter.settings, where);
-    } catch (const std::invalid_argument& e) {  // it names the entry and the field
-      throw render::Error("level '" + file + "': " + e.what());
-    }
+    gameplay::ParticleEmitterComponent emitter = read_emitter(entry, file, where);
     if (!entry.contains("position")) er.fail("position: missing");
     const glm::vec3 position = er.vec3(entry["position"], "position");
-    const json emitting = entry.value("emitting", json(true));
-    if (!emitting.is_boolean()) er.fail("emitting: expected true or false");
-    emitter.emitting = emitting.get<bool>();
     ecs::Registry& r = *level.registry;
     const ecs::Entity e = r.create();
     r.emplace<gameplay::Transform>(e, gameplay::Transform{glm::dvec3(position)});
@@ -181,7 +199,38 @@ void add_emitters(Level& level, const json& list, const std::string& file, std::
 }
 
 std::string kind_name(render::SceneObject::Kind k) {
-  return k == render::SceneObject::Kind::model ? "model" : k == render::SceneObject::Kind::box ? "box" : "light";
+  return k == render::SceneObject::Kind::model ? "model"
+         : k == render::SceneObject::Kind::box ? "box"
+         : k == render::SceneObject::Kind::light ? "light"
+                                                 : "node";
+}
+
+// A glTF level node's extras (docs/LEVELS.md "A level from one glTF"): the keys a level file's
+// entry takes (read by make_level), plus what only a node says: "emitter" (an emitter entry
+// without position or parent: the node places it), "player_start" (the player starts at the
+// node, looking down its -Z), "cast_shadows" (a light's, read by render::append_gltf_level).
+// A content tool exports every custom property, so any other key is an error, not ignored.
+void apply_node_extras(Level& level, const ExtrasReader& reader, const json& extras, ecs::Entity e,
+                       const glm::mat4& world) {
+  ExtrasReader{reader.file, reader.where + ": extras"}.only_keys(
+      extras, {"path", "script", "params", "animation", "destroyable", "emitter", "player_start", "cast_shadows"});
+  if (extras.contains("emitter")) {
+    const json& entry = extras["emitter"];
+    for (const char* key : {"position", "parent"})
+      if (entry.is_object() && entry.contains(key))
+        reader.fail(std::string("extras.emitter.") + key + ": not for a node's emitter (the node places it)");
+    level.registry->emplace<gameplay::ParticleEmitterComponent>(e, read_emitter(entry, reader.file, reader.where + ": extras.emitter"));
+  }
+  if (extras.contains("player_start")) {
+    if (!extras["player_start"].is_boolean()) reader.fail("extras.player_start: expected true or false");
+    if (extras["player_start"].get<bool>()) {
+      if (level.player.enabled) reader.fail("extras.player_start: a second node marks the player's start");
+      const glm::vec3 forward = -glm::vec3(world[2]);
+      level.player.enabled = true;
+      level.player.position = reader.vec3(json::array({world[3].x, world[3].y, world[3].z}), "position");
+      level.player.yaw = std::atan2(-forward.x, -forward.z);  // 0 looks down -Z, > 0 turned left
+    }
+  }
 }
 
 // The lightmapped instances: one binding list per instance whose every primitive has a lightmap
@@ -273,16 +322,32 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     r.emplace<gameplay::LightComponent>(e, gameplay::LightComponent{scene.lights[i], true});
     light_entity[i] = e;
   }
+  std::vector<ecs::Entity> object_entity(scene.objects.size(), ecs::null_entity);  // each object's first
+  std::vector<glm::mat4> object_placement(scene.objects.size(), glm::mat4(1.0f));  // and where the file put it
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     const render::SceneObject& obj = scene.objects[o];
-    const ExtrasReader reader{scene.source, kind_name(obj.kind) + " '" + obj.name + "' (entry " + std::to_string(o) + ")"};
+    const ExtrasReader reader{scene.source, obj.origin.empty() ? kind_name(obj.kind) + " '" + obj.name + "' (entry " +
+                                                                     std::to_string(o) + ")"
+                                                               : obj.origin};
     const bool light = obj.kind == render::SceneObject::Kind::light;
     std::vector<std::pair<ecs::Entity, glm::mat4>> entities;  // with their placement
+    if (obj.kind == render::SceneObject::Kind::node) {  // a glTF level's empty: a place in the hierarchy
+      const ecs::Entity e = r.create();
+      r.emplace<gameplay::Transform>(e, gameplay::transform_from(obj.world));
+      r.emplace<gameplay::WorldTransform>(e);
+      entities.emplace_back(e, obj.world);
+    }
     for (uint32_t k = obj.first; k < obj.first + obj.count; ++k) {
       if (light)
         entities.emplace_back(light_entity.at(k), light_placement.at(k));
       else
         entities.emplace_back(instance_entity.at(k), scene.asset.instances.at(k).world);
+    }
+    if (!entities.empty()) object_entity[o] = entities.front().first, object_placement[o] = entities.front().second;
+    if (obj.parent >= 0 && !ecs::is_null(object_entity.at(static_cast<std::size_t>(obj.parent)))) {
+      const auto up = static_cast<std::size_t>(obj.parent);
+      for (auto& [e, m] : entities)
+        parents.push_back({e, "", reader.where, object_entity[up], glm::inverse(glm::dmat4(object_placement[up])) * glm::dmat4(m)});
     }
     if (!obj.name.empty())
       for (auto& [e, m] : entities) r.emplace<gameplay::NameComponent>(e, gameplay::NameComponent{obj.name});
@@ -293,6 +358,8 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     } catch (const json::exception& e) {
       reader.fail(std::string("extras: ") + e.what());
     }
+    if (!obj.origin.empty() && !extras.is_object()) reader.fail("extras: expected an object");
+    if (!obj.origin.empty() && !entities.empty()) apply_node_extras(level, reader, extras, entities.front().first, obj.world);
     if (extras.contains("path")) {
       const gameplay::PathFollower follower = reader.path(extras["path"]);
       for (auto& [e, m] : entities) {
@@ -360,7 +427,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   level.camera.zfar = scene.camera.zfar;
   level.ambient = scene.ambient;
   level.background = scene.background;
-  level.player.position = scene.camera.position;
+  if (!level.player.enabled) level.player.position = scene.camera.position;  // else a node's extras "player_start"
 
   if (!level_json.empty()) {
     const ExtrasReader reader{scene.source, "(top level)"};

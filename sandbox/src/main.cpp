@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
                  "static geometry's baked light: bc3 (the talk's YUV in BC3, default), half (half floats) or off "
                  "(the probes light it too; docs/RENDERING.md, \"Lightmaps\")")
       ->check(CLI::IsMember({"bc3", "half", "off"}));
+  app.add_option("--reload-every", opt.reload_every,
+                 "window mode: every N frames look whether the level file, its glTF files or scripts changed on disk, "
+                 "and reload the level, the player kept (0: never; off with --replay and --record; docs/LEVELS.md)");
   using halogen::render::LightingMethod;
   std::map<std::string, LightingMethod> methods;
   for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m)

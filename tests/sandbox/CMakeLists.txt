@@ -113,6 +113,27 @@ target_compile_definitions(sandbox_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJ
 gtest_discover_tests(sandbox_tests TEST_FILTER "-Hostile*" PROPERTIES LABELS sandbox)
 gtest_discover_tests(sandbox_tests TEST_FILTER "Hostile*" PROPERTIES LABELS sandbox_hostile)
 
+# Building a level (issue 22, ctest label `levels`): a level from one glTF (its hierarchy, lights
+# and extras; bad ones named) and hot reload driven headless (gltf_level_test.cpp,
+# level_reload_test.cpp); the example glTF level is its generator's output and valid for the
+# Khronos glTF-Validator; the sandbox renders it headless under the validation layer.
+find_package(nlohmann_json REQUIRED)
+add_executable(sandbox_level_tests gltf_level_test.cpp level_reload_test.cpp)
+target_link_libraries(sandbox_level_tests PRIVATE halogen::sandbox nlohmann_json::nlohmann_json GTest::gtest_main)
+gtest_discover_tests(sandbox_level_tests)
+halogen_discovered_labels(sandbox_level_tests LABELS sandbox levels)
+add_test(NAME Levels.ExampleGltfLevelIsItsGeneratorsOutputAndValid
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/example_gltf_level.py
+                 ${PROJECT_SOURCE_DIR}/tools/make_gltf_level.py ${PROJECT_SOURCE_DIR}/tools/gltf-validator
+                 ${PROJECT_SOURCE_DIR}/assets/levels ${CMAKE_BINARY_DIR}/test-output/gltf-level-generated)
+add_test(NAME Levels.SandboxRendersTheExampleGltfLevelHeadless
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "wrote .*frame\\.png" ${sandbox} --headless --frames 20
+                 --frame-every 10 --width 320 --height 180 --scene ${PROJECT_SOURCE_DIR}/assets/levels/blockout.json
+                 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-blockout)
+set_tests_properties(Levels.ExampleGltfLevelIsItsGeneratorsOutputAndValid PROPERTIES LABELS "levels")
+set_tests_properties(Levels.SandboxRendersTheExampleGltfLevelHeadless PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     LABELS "sandbox;levels")
+
 # The debug overlay's toggles, driven in a headless Dear ImGui context, change what the next
 # frame records (overlay_test.cpp). A binary of its own: it renders on the device, and
 # tools/sanitize.sh runs sandbox_tests under LeakSanitizer, which lavapipe's module fails.

@@ -369,6 +369,7 @@ void read_model(const std::string& path, const GltfOptions& options, LoadContext
 
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(decode_with_oiio, nullptr);
+  loader.SetStoreOriginalJSONForExtrasAndExtensions(true);  // nodes' extras as text: a glTF level's gameplay keys
   loader.SetFsCallbacks(tinygltf::FsCallbacks{file_exists_inside, expand_nothing, read_file_inside, write_nothing, &folder});
   std::string err, warn;
   const std::string base_dir = folder.dir.empty() ? std::string(".") : folder.dir.string();
@@ -624,9 +625,14 @@ void load_meshes(const tinygltf::Model& model, SceneAsset& scene, const LoadCont
 }
 
 // What node `ni` (placed at `world`) holds: its mesh instance, camera and KHR_lights_punctual light.
+// Records it in scene.scene_nodes (the hierarchy a glTF level keeps) under `parent`.
 void place_node(const tinygltf::Model& model, int ni, const glm::mat4& world, const std::vector<int32_t>& skin_map,
-                SceneAsset& scene, const LoadContext& lc) {
+                SceneAsset& scene, const LoadContext& lc, SceneNodeAsset& placed) {
   const tinygltf::Node& node = model.nodes[ni];
+  placed.name = node.name;
+  placed.gltf_node = ni;
+  placed.world = world;
+  placed.extras = node.extras_json_string;
   if (node.mesh >= 0 && node.mesh < static_cast<int>(scene.meshes.size())) {
     // A skinned mesh is placed by its joints alone: glTF ignores its node's transform.
     int32_t skin = node.skin >= 0 && node.skin < static_cast<int>(skin_map.size()) ? skin_map[node.skin] : -1;
@@ -638,6 +644,7 @@ void place_node(const tinygltf::Model& model, int ni, const glm::mat4& world, co
       lc.warn("node " + std::to_string(ni) + " is skinned but its mesh has no usable JOINTS_0/WEIGHTS_0; drawn unskinned");
       skin = -1;
     }
+    placed.instance = static_cast<int32_t>(scene.instances.size());
     scene.instances.push_back({static_cast<uint32_t>(node.mesh), skin >= 0 ? glm::mat4(1.0f) : world, skin});
   }
   if (node.camera >= 0 && node.camera < static_cast<int>(model.cameras.size())) {
@@ -668,6 +675,7 @@ void place_node(const tinygltf::Model& model, int ni, const glm::mat4& world, co
   light.inner_cone = static_cast<float>(l.spot.innerConeAngle);
   light.outer_cone = static_cast<float>(l.spot.outerConeAngle);
   light.world = world;
+  placed.light = static_cast<int32_t>(scene.lights.size());
   scene.lights.push_back(light);
 }
 
@@ -689,7 +697,8 @@ void place_nodes(const tinygltf::Model& model, const std::vector<int32_t>& skin_
   // Lenient mode reaches here with whatever graph the file has: each node is placed once (a
   // second parent, a cycle or a repeated child is skipped), down to kMaxNodeDepth.
   std::vector<uint8_t> placed(model.nodes.size(), 0);
-  std::function<void(int, const glm::mat4&, int)> visit = [&](int ni, const glm::mat4& parent, int level) {
+  std::function<void(int, const glm::mat4&, int, int32_t)> visit = [&](int ni, const glm::mat4& parent, int level,
+                                                                       int32_t parent_node) {
     if (ni < 0 || ni >= static_cast<int>(model.nodes.size())) {
       lc.warn("node " + std::to_string(ni) + " does not exist; skipped");
       return;
@@ -705,11 +714,18 @@ void place_nodes(const tinygltf::Model& model, const std::vector<int32_t>& skin_
       return;
     }
     placed[ni] = 1;
-    const glm::mat4 world = parent * local_matrix(model.nodes[ni]);
-    place_node(model, ni, world, skin_map, scene, lc);
-    for (int c : model.nodes[ni].children) visit(c, world, level + 1);
+    const glm::mat4 local = local_matrix(model.nodes[ni]);
+    const glm::mat4 world = parent * local;
+    SceneNodeAsset placed_node;
+    placed_node.parent = parent_node;
+    placed_node.local = local;
+    place_node(model, ni, world, skin_map, scene, lc, placed_node);
+    const auto self = static_cast<int32_t>(scene.scene_nodes.size());
+    scene.scene_nodes.push_back(std::move(placed_node));
+    for (int c : model.nodes[ni].children) visit(c, world, level + 1, self);
   };
-  for (int r : roots) visit(r, glm::mat4(1.0f), 0);
+  for (int r : roots) visit(r, glm::mat4(1.0f), 0, -1);
+  if (scene_index < static_cast<int>(model.scenes.size())) scene.scene_extras = model.scenes[scene_index].extras_json_string;
 }
 
 }  // namespace

@@ -595,6 +595,7 @@ std::vector<Problem> validate(const json& doc, const std::filesystem::path& dir,
   c.skins_animations_cameras();
   c.nodes_and_scenes();
   if (c.problems.empty()) check_semantics(doc, c.problems);  // it trusts the references
+  check_lights(doc, c.problems);
   return c.problems;
 }
 

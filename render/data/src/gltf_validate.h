@@ -52,4 +52,8 @@ std::vector<Problem> validate(const nlohmann::json& doc, const std::filesystem::
 // ranges, declared extensions. Appends to `problems`; references must already be in range.
 void check_semantics(const nlohmann::json& doc, std::vector<Problem>& problems);
 
+// KHR_lights_punctual (gltf_lights_check.cpp): each light's type, colour, intensity, range and
+// spot cone, and every node's reference to one; a light's problem names the nodes that use it.
+void check_lights(const nlohmann::json& doc, std::vector<Problem>& problems);
+
 }  // namespace halogen::render::gltf

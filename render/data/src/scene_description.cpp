@@ -11,6 +11,7 @@
 
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/error.h"
+#include "halogen/render/gltf_level.h"
 #include "halogen/render/procedural.h"
 #include "halogen/render/transparent.h"
 
@@ -260,6 +261,29 @@ void read_lights(Reader& r, const json& doc, LoadedScene& scene) {
 
 }
 
+// "gltf_level": "x.gltf", or {"file": "x.gltf", "lux_per_unit": 100, "cutoff_lux": 1}: the
+// glTF's node hierarchy as the level's objects (gltf_level.h); its camera when the file has none.
+void read_gltf_level(Reader& r, const json& doc, const std::filesystem::path& dir, const GltfOptions& gltf_options,
+                     ModelCache* cache, LoadedScene& scene) {
+  const json g = Reader::at(doc, "gltf_level");
+  if (g.is_null()) return;
+  const json file = g.is_object() ? Reader::at(g, "file") : g;
+  if (!file.is_string())
+    r.fail("gltf_level", "expected a glTF path (relative to the scene file) or {\"file\", \"lux_per_unit\", \"cutoff_lux\"}");
+  GltfLightUnits units;
+  if (g.is_object()) {
+    for (const auto& [key, value] : g.items())
+      if (key != "file" && key != "lux_per_unit" && key != "cutoff_lux")
+        r.fail("gltf_level." + key, "unknown key (file, lux_per_unit, cutoff_lux)");
+    units.lux_per_unit = r.number(Reader::at(g, "lux_per_unit"), "gltf_level.lux_per_unit", units.lux_per_unit, 1e-6f, 1e9f);
+    units.cutoff_lux = r.number(Reader::at(g, "cutoff_lux"), "gltf_level.cutoff_lux", units.cutoff_lux, 1e-9f, 1e9f);
+  }
+  const std::string model = (dir / file.get<std::string>()).lexically_normal().string();
+  const std::shared_ptr<const SceneAsset> kept = cache ? cache->load(model, gltf_options) : nullptr;
+  const SceneAsset fresh = kept ? SceneAsset{} : load_gltf(model, gltf_options);
+  append_gltf_level(scene, kept ? *kept : fresh, units, !doc.contains("camera"));
+}
+
 void read_cascades(Reader& r, const json& cascades, const std::string& cw, CascadeSettings& c) {
   if (cascades.is_null()) return;
   if (!cascades.is_object()) r.fail(cw, "expected an object");
@@ -429,6 +453,7 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
   read_boxes(r, doc, scene);
   read_lights(r, doc, scene);
   read_suns(r, doc, scene);
+  read_gltf_level(r, doc, dir, gltf_options, cache, scene);
   read_sky(r, doc, scene);
   read_post(r, doc, scene);
   return scene;

@@ -112,6 +112,8 @@ class PlayerController {
   // Places the feet at `feet`, standing, at rest; the next tick does not interpolate from the old state.
   void spawn(const glm::vec3& feet, float yaw = 0.0f, float pitch = 0.0f);
   void set_velocity(const glm::vec3& velocity);
+  // Turns the flashlight on or off without a toggle press (a level reload keeps it as it was).
+  void set_flashlight(bool on) { state_.flashlight_on = on; }
 
   // One fixed tick of `dt` seconds (<= 0 or NaN: nothing happens; more than max_dt: max_dt).
   PlayerTickResult update(const CollisionWorld& world, const PlayerInput& input, float dt);

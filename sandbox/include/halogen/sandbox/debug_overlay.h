@@ -39,6 +39,9 @@ struct OverlayModel {
   const char* probe_state = nullptr;
   const char* lightmap_state = nullptr;
   uint32_t lightmap_pages = 0;
+  // The last level hot reload's line (level_reload.h), and whether it failed; null: none yet.
+  const char* reload_notice = nullptr;
+  bool reload_failed = false;
 };
 
 // Where a toggle of the overlay's window was drawn, in ImGui's screen coordinates.

@@ -60,8 +60,13 @@ class Game {
 
   // Puts the player's feet at `feet` looking along (yaw, pitch), at rest (tests, tools).
   void place_player(const glm::vec3& feet, float yaw, float pitch);
+  // The player as `state` has them: where they stand and look, their velocity and flashlight
+  // (a level reload, level_reload.h, carries them into the new level).
+  void resume_player(const gameplay::PlayerState& state);
+  const gameplay::ExtractionSettings& extraction_settings() const { return extractor_.settings(); }
 
   Level& level() { return level_; }
+  const Level& level() const { return level_; }
   const gameplay::PlayerController& player() const { return player_; }
   const gameplay::CollisionWorld& collision() const { return collision_; }
   ecs::Entity player_entity() const { return player_entity_; }

@@ -168,6 +168,21 @@ struct LightAsset {
   glm::mat4 world{1.0f};  // light points down its local -Z
 };
 
+// A node of the glTF's default scene as load_gltf() placed it (parents before children): the
+// node hierarchy that a level built from one glTF keeps as its transform hierarchy
+// (render/gltf_level.h, docs/LEVELS.md "A level from one glTF"). append_asset() does not carry
+// these: they describe the file as loaded, not a merged asset.
+struct SceneNodeAsset {
+  std::string name;        // the node's name ("" when it has none)
+  int32_t parent = -1;     // index into SceneAsset::scene_nodes, always below this node's own
+  int32_t gltf_node = -1;  // the glTF node it came from (for messages)
+  glm::mat4 local{1.0f};   // relative to the parent
+  glm::mat4 world{1.0f};
+  int32_t instance = -1;   // the mesh instance it placed (into SceneAsset::instances), -1: none
+  int32_t light = -1;      // its KHR_lights_punctual light (into SceneAsset::lights), -1: none
+  std::string extras;      // its "extras" as JSON text, "" when it has none
+};
+
 struct SceneAsset {
   std::string source;  // the file it came from
   std::vector<std::string> files_read;  // the model file, then each external buffer and image it read
@@ -183,6 +198,8 @@ struct SceneAsset {
   std::vector<NodeAsset> nodes;           // the skeletons' nodes, parents before children
   std::vector<SkinAsset> skins;
   std::vector<AnimationAsset> animations;
+  std::vector<SceneNodeAsset> scene_nodes;  // the default scene's nodes as placed
+  std::string scene_extras;                 // the default scene's "extras" as JSON text ("" when none)
   std::vector<std::string> warnings;  // recoverable problems, each naming the file
 
   // World-space bounds of all instances.

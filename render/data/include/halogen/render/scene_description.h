@@ -20,16 +20,24 @@ struct SceneCamera {
   float zfar = 200.0f;
 };
 
-// One entry of the file's models, boxes or lights (a repeated entry gives one per copy): its
-// name, its "extras" (JSON text, for the layers above the renderer), and what it became:
-// instances [first, first + count) of the asset, or lights [first, first + count).
+// One entry of the file's models, boxes or lights (a repeated entry gives one per copy), or one
+// node of its "gltf_level" (render/gltf_level.h): its name, its "extras" (JSON text, for the
+// layers above the renderer), and what it became: instances [first, first + count) of the
+// asset, lights [first, first + count), or (Kind::node, a glTF node with no mesh and no local
+// light) nothing but a place in the hierarchy.
 struct SceneObject {
-  enum class Kind { model, box, light };
+  enum class Kind { model, box, light, node };
   Kind kind = Kind::box;
   std::string name;
   std::string extras;
   uint32_t first = 0;
   uint32_t count = 0;
+  // glTF level nodes: the object this one hangs under (index into LoadedScene::objects, always
+  // below this one's; -1: none), where it stands in the world (Kind::node's placement), and where
+  // it came from for messages ("glTF 'x.gltf' node 3"); "" for the file's own entries.
+  int32_t parent = -1;
+  glm::mat4 world{1.0f};
+  std::string origin;
 };
 
 struct LoadedScene {
@@ -42,9 +50,13 @@ struct LoadedScene {
   glm::vec3 background{0.0f};
   Sky sky;  // enabled when the file has a "sky" object
   PostProcess post;  // the file's "post" (all off without one)
-  std::vector<SceneObject> objects;  // in file order
+  std::vector<SceneObject> objects;  // in file order, then the "gltf_level" nodes (parents first)
+  std::string gltf_level;            // the "gltf_level" file, as resolved ("" when none)
+  std::string gltf_level_extras;     // its default scene's "extras" as JSON text (level-wide keys)
 };
 
+// A file's "gltf_level" (a path, or {"file", "lux_per_unit", "cutoff_lux"}) appends that glTF's
+// node hierarchy (render/gltf_level.h) after the file's own entries.
 // Throws render::Error naming the file and the JSON path of the problem (e.g.
 // "scene 'x.json': lights[2].radius: expected a finite number > 0").
 // `gltf` applies to every model; a model entry's "lenient": true loads that model leniently.
