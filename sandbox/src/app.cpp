@@ -231,6 +231,8 @@ SandboxApp::SandboxApp(const Options& opt)
     ro.gltf = render::GltfOptions{opt.lenient};
     ro.check_every = opt.reload_every;
     reloader_ = std::make_unique<LevelReloader>(scene_path, *game_, ro);
+    std::printf("hot reload: watching %zu files of '%s' every %u frames\n", reloader_->watched().size(),
+                scene_path.c_str(), ro.check_every);
   }
 }
 

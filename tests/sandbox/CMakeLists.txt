@@ -130,6 +130,12 @@ add_test(NAME Levels.SandboxRendersTheExampleGltfLevelHeadless
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh "wrote .*frame\\.png" ${sandbox} --headless --frames 20
                  --frame-every 10 --width 320 --height 180 --scene ${PROJECT_SOURCE_DIR}/assets/levels/blockout.json
                  --out ${CMAKE_BINARY_DIR}/test-output/sandbox-blockout)
+# Hot reload in a window: a broken save is reported and the level runs on, the fix goes in.
+add_test(NAME Levels.WindowModeReportsABrokenEditAndReloadsTheFix
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/window_hot_reload.sh
+                 ${PROJECT_SOURCE_DIR}/assets/levels ${CMAKE_BINARY_DIR}/test-output/window-hot-reload ${sandbox}
+                 --validation --window-frames 600 --reload-every 1 --width 160 --height 90)
+set_tests_properties(Levels.WindowModeReportsABrokenEditAndReloadsTheFix PROPERTIES LABELS "sandbox;levels" TIMEOUT 600)
 set_tests_properties(Levels.ExampleGltfLevelIsItsGeneratorsOutputAndValid PROPERTIES LABELS "levels")
 set_tests_properties(Levels.SandboxRendersTheExampleGltfLevelHeadless PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      LABELS "sandbox;levels")

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -203,6 +204,20 @@ void expect_refused(const std::string& name, const std::function<void(json&)>& e
     for (const std::string& needle : needles)
       EXPECT_NE(message.find(needle), std::string::npos) << name << ": '" << needle << "' not in: " << message;
   }
+}
+
+TEST(GltfLevel, TheGltfsCameraFramesALevelFileWithoutOne) {
+  const EditedLevel level("camera", [](json& d) {
+    d["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 0.9}, {"znear", 0.2}, {"zfar", 300.0}}}}});
+    d["nodes"].push_back({{"name", "view"}, {"camera", 0}, {"translation", {1.0, 2.0, 3.0}}});
+    d["scenes"][0]["nodes"].push_back(d["nodes"].size() - 1);
+  });
+  const render::LoadedScene scene = render::load_scene_file(level.level());
+  EXPECT_EQ(scene.camera.position, glm::vec3(1.0f, 2.0f, 3.0f));
+  EXPECT_EQ(scene.camera.target, glm::vec3(1.0f, 2.0f, 2.0f));  // down the node's -Z
+  EXPECT_FLOAT_EQ(scene.camera.yfov, 0.9f);
+  EXPECT_FLOAT_EQ(scene.camera.zfar, 300.0f);
+  EXPECT_EQ(scene.gltf_level, (level.dir / "blockout.gltf").lexically_normal().string());
 }
 
 TEST(GltfLevel, BadLightsAndExtrasNameTheFileTheNodeAndTheField) {

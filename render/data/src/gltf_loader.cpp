@@ -725,7 +725,6 @@ void place_nodes(const tinygltf::Model& model, const std::vector<int32_t>& skin_
     for (int c : model.nodes[ni].children) visit(c, world, level + 1, self);
   };
   for (int r : roots) visit(r, glm::mat4(1.0f), 0, -1);
-  if (scene_index < static_cast<int>(model.scenes.size())) scene.scene_extras = model.scenes[scene_index].extras_json_string;
 }
 
 }  // namespace

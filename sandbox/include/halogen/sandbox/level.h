@@ -83,6 +83,8 @@ struct Level {
 
 // Brings a loaded scene into the ECS. Entries' extras (docs/LEVELS.md): "path" gives the
 // entity a PathFollower, "script" and "animation" are collected for the layers that run them.
+// A "gltf_level"'s nodes (render/gltf_level.h) become entities under their glTF parents, their
+// extras checked strictly (unknown keys refused) and adding "emitter" and "player_start".
 // `level_json` is the file's text (top-level "player", "seed", "scripts", "decals"); "" for none.
 // Throws render::Error naming the file and the entry on malformed extras.
 Level make_level(const render::LoadedScene& scene, float aspect, const std::string& level_json = "");

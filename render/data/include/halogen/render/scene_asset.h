@@ -199,7 +199,6 @@ struct SceneAsset {
   std::vector<SkinAsset> skins;
   std::vector<AnimationAsset> animations;
   std::vector<SceneNodeAsset> scene_nodes;  // the default scene's nodes as placed
-  std::string scene_extras;                 // the default scene's "extras" as JSON text ("" when none)
   std::vector<std::string> warnings;  // recoverable problems, each naming the file
 
   // World-space bounds of all instances.
