@@ -233,6 +233,7 @@ SandboxApp::SandboxApp(const Options& opt)
     reloader_ = std::make_unique<LevelReloader>(scene_path, *game_, ro);
     std::printf("hot reload: watching %zu files of '%s' every %u frames\n", reloader_->watched().size(),
                 scene_path.c_str(), ro.check_every);
+    std::fflush(stdout);
   }
 }
 
@@ -245,6 +246,7 @@ void SandboxApp::poll_reload() {
   reload_notice_ = r.message;
   reload_failed_ = r.status == ReloadResult::Status::failed;
   std::fprintf(reload_failed_ ? stderr : stdout, "%s%s\n", reload_failed_ ? "halogen: error: " : "", r.message.c_str());
+  std::fflush(stdout);  // whoever follows the output sees it now, not at exit
   if (reload_failed_) return;
   renderer_->wait_idle();  // the old geometry may still be read by frames in flight
   gpu_scene_ = renderer_->upload(game_->level().asset);

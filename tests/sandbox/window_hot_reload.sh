@@ -11,7 +11,7 @@ rm -rf "$scratch"
 mkdir -p "$scratch"
 cp "$levels/blockout.json" "$levels/blockout.gltf" "$levels/blockout.bin" "$scratch/"
 log="$scratch/run.log"
-"$@" --scene "$scratch/blockout.json" >"$log" 2>&1 &
+stdbuf -oL "$@" --scene "$scratch/blockout.json" >"$log" 2>&1 &
 pid=$!
 wait_for() {  # wait_for REGEX WHAT
   for _ in $(seq 1200); do
