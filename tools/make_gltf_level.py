@@ -99,7 +99,7 @@ def main():
         {"name": "platform lamp", "type": "point", "color": [1.0, 0.78, 0.5], "intensity": 250.0, "range": 7.0},
         {"name": "pillar spot", "type": "spot", "color": [0.75, 0.85, 1.0], "intensity": 400.0,
          "spot": {"innerConeAngle": 0.35, "outerConeAngle": 0.6}},
-        {"name": "sun", "type": "directional", "color": [1.0, 0.95, 0.88], "intensity": 140.0},
+        {"name": "sun", "type": "directional", "color": [1.0, 0.95, 0.88], "intensity": 90.0},
     ]
 
     nodes = []
@@ -135,7 +135,7 @@ def main():
     spot_down = quat_x(-90.0)  # -Z turned to point down
     spot = node("pillar spot", t=[0.0, 1.4, 0.6], r=spot_down, light=1, extras={"cast_shadows": True})
     pillar_mesh = node("pillar body", "concrete", s=[0.5, 4.0, 0.5], t=[0.0, 2.0, 0.0])
-    pillar = node("pillar", t=[-4.0, 0.0, 2.0], children=[pillar_mesh, spot])
+    pillar = node("pillar", t=[-2.5, 0.0, 0.5], children=[pillar_mesh, spot])
     floor = node("floor", "concrete", t=[0.0, -0.1, 0.0], s=[14.0, 0.2, 14.0])
     wall = node("north wall", "brick", t=[0.0, 2.0, -7.0], s=[14.0, 4.0, 0.3])
     pane = node("window", "glass", t=[3.5, 1.5, 1.0], r=quat_y(90.0), s=[2.0, 2.0, 0.05])

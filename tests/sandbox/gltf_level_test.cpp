@@ -67,12 +67,12 @@ TEST(GltfLevel, ExampleLevelBecomesEntitiesWithTheFilesHierarchy) {
   EXPECT_EQ(meshes, 7u);
   EXPECT_FALSE(r.has<gameplay::MeshRenderer>(named.at("pillar")));
   // A child keeps its glTF local placement: the crate 0.6, 0.75, 0.2 from the platform (which
-  // stands on its path's first point), the spot 1.4 m up the pillar at (-4, 0, 2).
+  // stands on its path's first point), the spot 1.4 m up the pillar at (-2.5, 0, 0.5).
   const glm::dmat4 platform = r.get<gameplay::WorldTransform>(named.at("platform")).world;
   const glm::dvec3 crate_local = glm::dvec3(glm::inverse(platform) * r.get<gameplay::WorldTransform>(named.at("crate")).world[3]);
   EXPECT_NEAR(glm::distance(crate_local, glm::dvec3(0.6, 0.75, 0.2)), 0.0, 1e-5);
   EXPECT_NEAR(glm::distance(glm::dvec3(platform[3]), glm::dvec3(-3.0, 0.15, -3.0)), 0.0, 1e-5);
-  EXPECT_NEAR(glm::distance(world_position(r, named.at("pillar spot")), glm::dvec3(-4.0, 1.4, 2.6)), 0.0, 1e-5);
+  EXPECT_NEAR(glm::distance(world_position(r, named.at("pillar spot")), glm::dvec3(-2.5, 1.4, 1.1)), 0.0, 1e-5);
   EXPECT_NEAR(glm::distance(world_position(r, named.at("floor")), glm::dvec3(0.0, -0.1, 0.0)), 0.0, 1e-6);
   // The node extras: the platform's path, the vent's emitter, the player's start.
   ASSERT_TRUE(r.has<gameplay::PathFollower>(named.at("platform")));
@@ -110,11 +110,11 @@ TEST(GltfLevel, KhrLightsBecomeEngineLightsInTheirUnits) {
   EXPECT_TRUE(spot.light.cast_shadows);
   const glm::dmat4 spot_world = r.get<gameplay::WorldTransform>(named.at("pillar spot")).world;
   EXPECT_NEAR(glm::distance(-glm::normalize(glm::dvec3(spot_world[2])), glm::dvec3(0, -1, 0)), 0.0, 1e-5);
-  // The directional light: 140 lux is 1.4, a sun travelling down its node's -Z.
+  // The directional light: 90 lux is 0.9, a sun travelling down its node's -Z.
   std::vector<gameplay::SunComponent> suns;
   r.view<const gameplay::SunComponent>().each([&](const gameplay::SunComponent& s) { suns.push_back(s); });
   ASSERT_EQ(suns.size(), 1u);
-  EXPECT_FLOAT_EQ(suns[0].sun.intensity, 1.4f);
+  EXPECT_FLOAT_EQ(suns[0].sun.intensity, 0.9f);
   EXPECT_TRUE(suns[0].sun.cast_shadows);
   const glm::vec3 expected = glm::quat(glm::vec3(0.0f, glm::radians(-35.0f), 0.0f)) *
                              (glm::quat(glm::vec3(glm::radians(-50.0f), 0.0f, 0.0f)) * glm::vec3(0, 0, -1));
