@@ -287,41 +287,47 @@ void add_baked_light(Level& level, const render::LoadedScene& scene, const std::
   bind_lightmaps(level);
 }
 
-}  // namespace
-
-Level make_level(const render::LoadedScene& scene, float aspect, const std::string& level_json) {
-  Level level;
-  level.source = scene.source;
-  level.asset = scene.asset;
-  // Tree m draws mesh m (MeshRenderer::draw_tree = the instance's mesh); LOD levels are added at
-  // the end, once the authored geometry is complete.
-  const uint32_t loaded_meshes = static_cast<uint32_t>(level.asset.meshes.size());
-  for (uint32_t m = 0; m < loaded_meshes; ++m) level.trees.push_back(render::single_mesh_tree(level.asset, m));
+// An entry's extras keys that a level file's entries and a glTF level's nodes share (docs/LEVELS.md):
+// "path", "script" and "params", "animation", "destroyable", "parent", for each of its entities.
+void apply_entry_extras(Level& level, const ExtrasReader& reader, const json& extras,
+                        const std::vector<std::pair<ecs::Entity, glm::mat4>>& entities, std::vector<PendingParent>& parents) {
   ecs::Registry& r = *level.registry;
-  const std::filesystem::path dir = std::filesystem::path(scene.source).parent_path();
-  level.script_root = dir.string();
+  if (extras.contains("path")) {
+    const gameplay::PathFollower follower = reader.path(extras["path"]);
+    for (auto& [e, m] : entities) {
+      gameplay::PathFollower f = follower;
+      f.local = m;  // the entry's placement rides on the path frame
+      r.emplace<gameplay::PathFollower>(e, std::move(f));
+    }
+  }
+  const std::string script = reader.string(extras, "script");
+  const std::string clip = reader.string(extras, "animation");
+  std::map<std::string, std::string> params;
+  if (extras.contains("params")) {
+    if (!extras["params"].is_object()) reader.fail("extras.params: expected an object");
+    for (const auto& [key, value] : extras["params"].items())
+      params[key] = value.is_string() ? value.get<std::string>() : value.dump();
+  }
+  bool destroyable = false;  // halogen.destroy may remove it (scripts::ScriptDestroyable)
+  if (extras.contains("destroyable")) {
+    if (!extras["destroyable"].is_boolean()) reader.fail("extras.destroyable: expected true or false");
+    destroyable = extras["destroyable"].get<bool>();
+  }
+  if (const std::string parent = reader.string(extras, "parent"); !parent.empty())
+    for (auto& [e, m] : entities) parents.push_back({e, parent, reader.where});
+  for (auto& [e, m] : entities) {
+    if (destroyable) r.emplace<scripts::ScriptDestroyable>(e);
+    if (!script.empty()) level.scripts.push_back({e, script, params});
+    if (!clip.empty()) level.animations.push_back({e, clip});
+  }
+}
 
-  std::vector<PendingParent> parents;  // extras "parent": linked once every entity exists
-  // Entities of instances and lights, in file order; extras applied per object.
-  std::vector<ecs::Entity> instance_entity(scene.asset.instances.size(), ecs::null_entity);
-  std::vector<ecs::Entity> light_entity(scene.lights.size(), ecs::null_entity);
-  std::vector<glm::mat4> light_placement(scene.lights.size());
-  for (std::size_t i = 0; i < scene.asset.instances.size(); ++i) {
-    const render::InstanceAsset& inst = scene.asset.instances[i];
-    const ecs::Entity e = r.create();
-    r.emplace<gameplay::Transform>(e, gameplay::transform_from(inst.world));
-    r.emplace<gameplay::WorldTransform>(e);
-    r.emplace<gameplay::MeshRenderer>(e, gameplay::MeshRenderer{inst.mesh});
-    instance_entity[i] = e;
-  }
-  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
-    const ecs::Entity e = r.create();
-    light_placement[i] = light_matrix(scene.lights[i]);
-    r.emplace<gameplay::Transform>(e, gameplay::transform_from(light_placement[i]));
-    r.emplace<gameplay::WorldTransform>(e);
-    r.emplace<gameplay::LightComponent>(e, gameplay::LightComponent{scene.lights[i], true});
-    light_entity[i] = e;
-  }
+// One entity (or a repeated entry's several) per scene object, in file order: named, linked
+// under its glTF parent, its extras applied; the instances' and lights' entities exist already.
+void add_objects(Level& level, const render::LoadedScene& scene, const std::vector<ecs::Entity>& instance_entity,
+                 const std::vector<ecs::Entity>& light_entity, const std::vector<glm::mat4>& light_placement,
+                 std::vector<PendingParent>& parents) {
+  ecs::Registry& r = *level.registry;
   std::vector<ecs::Entity> object_entity(scene.objects.size(), ecs::null_entity);  // each object's first
   std::vector<glm::mat4> object_placement(scene.objects.size(), glm::mat4(1.0f));  // and where the file put it
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
@@ -360,35 +366,46 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     }
     if (!obj.origin.empty() && !extras.is_object()) reader.fail("extras: expected an object");
     if (!obj.origin.empty() && !entities.empty()) apply_node_extras(level, reader, extras, entities.front().first, obj.world);
-    if (extras.contains("path")) {
-      const gameplay::PathFollower follower = reader.path(extras["path"]);
-      for (auto& [e, m] : entities) {
-        gameplay::PathFollower f = follower;
-        f.local = m;  // the entry's placement rides on the path frame
-        r.emplace<gameplay::PathFollower>(e, std::move(f));
-      }
-    }
-    const std::string script = reader.string(extras, "script");
-    const std::string clip = reader.string(extras, "animation");
-    std::map<std::string, std::string> params;
-    if (extras.contains("params")) {
-      if (!extras["params"].is_object()) reader.fail("extras.params: expected an object");
-      for (const auto& [key, value] : extras["params"].items())
-        params[key] = value.is_string() ? value.get<std::string>() : value.dump();
-    }
-    bool destroyable = false;  // halogen.destroy may remove it (scripts::ScriptDestroyable)
-    if (extras.contains("destroyable")) {
-      if (!extras["destroyable"].is_boolean()) reader.fail("extras.destroyable: expected true or false");
-      destroyable = extras["destroyable"].get<bool>();
-    }
-    if (const std::string parent = reader.string(extras, "parent"); !parent.empty())
-      for (auto& [e, m] : entities) parents.push_back({e, parent, reader.where});
-    for (auto& [e, m] : entities) {
-      if (destroyable) r.emplace<scripts::ScriptDestroyable>(e);
-      if (!script.empty()) level.scripts.push_back({e, script, params});
-      if (!clip.empty()) level.animations.push_back({e, clip});
-    }
+    apply_entry_extras(level, reader, extras, entities, parents);
   }
+}
+
+}  // namespace
+
+Level make_level(const render::LoadedScene& scene, float aspect, const std::string& level_json) {
+  Level level;
+  level.source = scene.source;
+  level.asset = scene.asset;
+  // Tree m draws mesh m (MeshRenderer::draw_tree = the instance's mesh); LOD levels are added at
+  // the end, once the authored geometry is complete.
+  const uint32_t loaded_meshes = static_cast<uint32_t>(level.asset.meshes.size());
+  for (uint32_t m = 0; m < loaded_meshes; ++m) level.trees.push_back(render::single_mesh_tree(level.asset, m));
+  ecs::Registry& r = *level.registry;
+  const std::filesystem::path dir = std::filesystem::path(scene.source).parent_path();
+  level.script_root = dir.string();
+
+  std::vector<PendingParent> parents;  // extras "parent": linked once every entity exists
+  // Entities of instances and lights, in file order; extras applied per object.
+  std::vector<ecs::Entity> instance_entity(scene.asset.instances.size(), ecs::null_entity);
+  std::vector<ecs::Entity> light_entity(scene.lights.size(), ecs::null_entity);
+  std::vector<glm::mat4> light_placement(scene.lights.size());
+  for (std::size_t i = 0; i < scene.asset.instances.size(); ++i) {
+    const render::InstanceAsset& inst = scene.asset.instances[i];
+    const ecs::Entity e = r.create();
+    r.emplace<gameplay::Transform>(e, gameplay::transform_from(inst.world));
+    r.emplace<gameplay::WorldTransform>(e);
+    r.emplace<gameplay::MeshRenderer>(e, gameplay::MeshRenderer{inst.mesh});
+    instance_entity[i] = e;
+  }
+  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+    const ecs::Entity e = r.create();
+    light_placement[i] = light_matrix(scene.lights[i]);
+    r.emplace<gameplay::Transform>(e, gameplay::transform_from(light_placement[i]));
+    r.emplace<gameplay::WorldTransform>(e);
+    r.emplace<gameplay::LightComponent>(e, gameplay::LightComponent{scene.lights[i], true});
+    light_entity[i] = e;
+  }
+  add_objects(level, scene, instance_entity, light_entity, light_placement, parents);
   level.instance_entities = instance_entity;
   {  // The weapon held in view: a placeholder (receiver and barrel) until the weapon pass lands.
     render::MaterialAsset gunmetal;

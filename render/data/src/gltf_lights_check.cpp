@@ -39,12 +39,12 @@ std::string users(const json& doc, std::size_t index) {
 }
 
 struct LightChecker {
-  const json& doc;
   std::vector<Problem>& problems;
   std::string suffix;  // the nodes that use the light being checked
 
   void fail(const std::string& ptr, const std::string& what) { problems.push_back({ptr, what + suffix}); }
-  // A number within [lo, hi] (open ends where asked); nullopt-like NaN when absent or wrong.
+  // obj[key]: a number within [lo, hi] (lo excluded when open_lo); `fallback` when absent, or
+  // (with the problem recorded) when it is not.
   double number(const json& obj, const char* key, const std::string& ptr, double fallback, double lo, double hi,
                 bool open_lo, const char* range) {
     const auto it = obj.find(key);
@@ -106,7 +106,7 @@ void check_lights(const json& doc, std::vector<Problem>& problems) {
       } else {
         count = lights->size();
         for (std::size_t i = 0; i < lights->size(); ++i) {
-          LightChecker c{doc, problems, users(doc, i)};
+          LightChecker c{problems, users(doc, i)};
           c.light((*lights)[i], ptr + "/lights/" + std::to_string(i));
         }
       }
