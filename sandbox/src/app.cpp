@@ -126,6 +126,7 @@ class SandboxApp {
   void write_outputs(const std::filesystem::path& out, const HeadlessRecord& rec);
   void write_soak(const std::filesystem::path& out, const HeadlessRecord& rec) const;
   void poll_reload();
+  void upload_level(const Level& level);
 
   const Options& opt_;
   const bool windowed_;
@@ -209,9 +210,7 @@ SandboxApp::SandboxApp(const Options& opt)
   recording_.seed = level.seed;
   recording_.settings = simulation_settings(recording_.tick_seconds);
   if (opt.lightmaps == "off") level.lightmap_bindings.clear();  // every object takes the IBL
-  gpu_scene_ = renderer_->upload(level.asset, opt.lightmaps == "off" ? nullptr : &level.lightmaps,
-                                 opt.lightmaps == "half" ? render::LightmapFormat::half_float : render::LightmapFormat::yuv_bc3);
-  if (!level.decals.kinds.empty()) renderer_->set_decals(level.decals);
+  upload_level(level);
   std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms (of it LODs "
               "%.0f ms)\n",
               context_ms_, t_pipeline_ms, opt.no_pipeline_cache ? "off" : cache_.path().c_str(), cache_.loaded_bytes(),
@@ -230,11 +229,19 @@ SandboxApp::SandboxApp(const Options& opt)
     ro.aspect = start_aspect;
     ro.gltf = render::GltfOptions{opt.lenient};
     ro.check_every = opt.reload_every;
+    ro.lightmaps = opt.lightmaps != "off";
     reloader_ = std::make_unique<LevelReloader>(scene_path, *game_, ro);
     std::printf("hot reload: watching %zu files of '%s' every %u frames\n", reloader_->watched().size(),
                 scene_path.c_str(), ro.check_every);
     std::fflush(stdout);
   }
+}
+
+// The level's geometry, its lightmaps (unless --lightmaps off) and decal kinds on the device.
+void SandboxApp::upload_level(const Level& level) {
+  gpu_scene_ = renderer_->upload(level.asset, opt_.lightmaps == "off" ? nullptr : &level.lightmaps,
+                                 opt_.lightmaps == "half" ? render::LightmapFormat::half_float : render::LightmapFormat::yuv_bc3);
+  if (!level.decals.kinds.empty()) renderer_->set_decals(level.decals);
 }
 
 // Window mode, between frames: a changed level on disk replaces the running one (its geometry
@@ -249,8 +256,7 @@ void SandboxApp::poll_reload() {
   std::fflush(stdout);  // whoever follows the output sees it now, not at exit
   if (reload_failed_) return;
   renderer_->wait_idle();  // the old geometry may still be read by frames in flight
-  gpu_scene_ = renderer_->upload(game_->level().asset);
-  if (!game_->level().decals.kinds.empty()) renderer_->set_decals(game_->level().decals);
+  upload_level(game_->level());
   game_->set_after_tick([this] { after_tick(); });
 }
 

@@ -109,6 +109,7 @@ ReloadResult LevelReloader::reload(std::unique_ptr<Game>& game, jobs::JobSchedul
   std::string failure;
   try {
     Level level = load_level(path_, options_.aspect, options_.gltf, &models_);
+    if (!options_.lightmaps) level.lightmap_bindings.clear();  // every object takes the IBL, as at start
     fresh = std::make_unique<Game>(std::move(level), jobs, game ? game->tick_seconds() : gameplay::FixedTimestep::kDefaultTickSeconds);
     const jobs::JobStatus status = jobs.run_main([&] { fresh->tick(); });
     if (!status.ok()) failure = std::string("the first tick failed: ") + status.message;

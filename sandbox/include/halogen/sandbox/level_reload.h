@@ -51,6 +51,7 @@ struct ReloadOptions {
   float aspect = 16.0f / 9.0f;
   render::GltfOptions gltf;
   uint32_t check_every = 30;  // poll() compares the files' stamps on every Nth call
+  bool lightmaps = true;      // false (--lightmaps off): the new level's lightmap bindings dropped
 };
 
 class LevelReloader {
