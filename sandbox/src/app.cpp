@@ -33,6 +33,7 @@
 #include "halogen/sandbox/debug_overlay.h"
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
+#include "halogen/sandbox/level_reload.h"
 #include "halogen/sandbox/replay.h"
 #include "halogen/spu_jobs/scheduler.h"
 
@@ -124,6 +125,8 @@ class SandboxApp {
   uint32_t headless_frames() const;
   void write_outputs(const std::filesystem::path& out, const HeadlessRecord& rec);
   void write_soak(const std::filesystem::path& out, const HeadlessRecord& rec) const;
+  void poll_reload();
+  void upload_level(const Level& level);
 
   const Options& opt_;
   const bool windowed_;
@@ -142,6 +145,9 @@ class SandboxApp {
   jobs::JobScheduler jobs_;
   std::unique_ptr<Game> game_;
   render::FrameDescription frame_;
+  std::unique_ptr<LevelReloader> reloader_;  // window mode with a level file, no replay or recording
+  std::string reload_notice_;
+  bool reload_failed_ = false;
 };
 
 jobs::SchedulerConfig scheduler_config(const Options& opt) {
@@ -204,9 +210,7 @@ SandboxApp::SandboxApp(const Options& opt)
   recording_.seed = level.seed;
   recording_.settings = simulation_settings(recording_.tick_seconds);
   if (opt.lightmaps == "off") level.lightmap_bindings.clear();  // every object takes the IBL
-  gpu_scene_ = renderer_->upload(level.asset, opt.lightmaps == "off" ? nullptr : &level.lightmaps,
-                                 opt.lightmaps == "half" ? render::LightmapFormat::half_float : render::LightmapFormat::yuv_bc3);
-  if (!level.decals.kinds.empty()) renderer_->set_decals(level.decals);
+  upload_level(level);
   std::printf("start-up: context %.0f ms, pipelines %.0f ms (cache %s, %zu bytes loaded), scene %.0f ms (of it LODs "
               "%.0f ms)\n",
               context_ms_, t_pipeline_ms, opt.no_pipeline_cache ? "off" : cache_.path().c_str(), cache_.loaded_bytes(),
@@ -219,6 +223,40 @@ SandboxApp::SandboxApp(const Options& opt)
     game_->set_extraction_settings(extraction);
   }
   if (!opt.post.empty()) game_->post_override() = render::load_scene_file(opt.post).post;
+  game_->set_after_tick([this] { after_tick(); });
+  if (windowed_ && is_description && opt.reload_every > 0 && replay_path_.empty() && opt.record.empty()) {
+    ReloadOptions ro;
+    ro.aspect = start_aspect;
+    ro.gltf = render::GltfOptions{opt.lenient};
+    ro.check_every = opt.reload_every;
+    ro.lightmaps = opt.lightmaps != "off";
+    reloader_ = std::make_unique<LevelReloader>(scene_path, *game_, ro);
+    std::printf("hot reload: watching %zu files of '%s' every %u frames\n", reloader_->watched().size(),
+                scene_path.c_str(), ro.check_every);
+    std::fflush(stdout);
+  }
+}
+
+// The level's geometry, its lightmaps (unless --lightmaps off) and decal kinds on the device.
+void SandboxApp::upload_level(const Level& level) {
+  gpu_scene_ = renderer_->upload(level.asset, opt_.lightmaps == "off" ? nullptr : &level.lightmaps,
+                                 opt_.lightmaps == "half" ? render::LightmapFormat::half_float : render::LightmapFormat::yuv_bc3);
+  if (!level.decals.kinds.empty()) renderer_->set_decals(level.decals);
+}
+
+// Window mode, between frames: a changed level on disk replaces the running one (its geometry
+// uploaded anew once the device is idle); a broken edit is printed and shown, the level kept.
+void SandboxApp::poll_reload() {
+  if (!reloader_) return;
+  const ReloadResult r = reloader_->poll(game_, jobs_);
+  if (r.status == ReloadResult::Status::unchanged) return;
+  reload_notice_ = r.message;
+  reload_failed_ = r.status == ReloadResult::Status::failed;
+  std::fprintf(reload_failed_ ? stderr : stdout, "%s%s\n", reload_failed_ ? "halogen: error: " : "", r.message.c_str());
+  std::fflush(stdout);  // whoever follows the output sees it now, not at exit
+  if (reload_failed_) return;
+  renderer_->wait_idle();  // the old geometry may still be read by frames in flight
+  upload_level(game_->level());
   game_->set_after_tick([this] { after_tick(); });
 }
 
@@ -355,6 +393,7 @@ int SandboxApp::run_windowed() {
         std::printf("resized back to %ux%u\n", opt_.width, opt_.height);
       }
     }
+    poll_reload();
     const bool final_frame = opt_.window_frames && drawn + 1 >= opt_.window_frames;
     if (final_frame && !opt_.screenshot.empty()) window.capture_next();
     bool drew = false;
@@ -374,6 +413,8 @@ int SandboxApp::run_windowed() {
         model.probe_state = game_->level().probe_bake.state.empty() ? nullptr : game_->level().probe_bake.state.c_str();
         model.lightmap_state = game_->level().lightmap_bake.state.c_str();
         model.lightmap_pages = static_cast<uint32_t>(game_->level().lightmaps.pages.size());
+        model.reload_notice = reload_notice_.empty() ? nullptr : reload_notice_.c_str();
+        model.reload_failed = reload_failed_;
         // The first sun's shadow toggles (used at once: the pointers do not outlive the call).
         game_->level().registry->view<gameplay::SunComponent>().each([&](gameplay::SunComponent& sun) {
           if (model.sun_shadows) return;
