@@ -4,6 +4,8 @@
 // away from the relief.
 #include "decal_textures.h"
 
+#include "procedural_noise.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -30,50 +32,6 @@ struct Rgb {
 Rgb mix(Rgb a, Rgb b, float t) { return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t}; }
 Rgb scale(Rgb c, float s) { return {c.r * s, c.g * s, c.b * s}; }
 
-float clamp01(float v) { return std::clamp(v, 0.0f, 1.0f); }
-// Hermite step from e0 to e1; e0 > e1 gives the falling step.
-float smoothstep(float e0, float e1, float x) {
-  const float t = clamp01((x - e0) / (e1 - e0));
-  return t * t * (3.0f - 2.0f * t);
-}
-// 1 at 0, 0 from |t| >= 1, smooth at both ends: the profile of every bump and groove.
-float bump(float t) {
-  const float u = 1.0f - t * t;
-  return u > 0.0f ? u * u : 0.0f;
-}
-
-uint32_t hash(uint32_t a, uint32_t b, uint32_t seed) {
-  uint32_t h = seed * 0x9E3779B9u ^ (a * 0x85EBCA6Bu + 0x165667B1u) ^ (b * 0xC2B2AE35u + 0x27D4EB2Fu);
-  h ^= h >> 16;
-  h *= 0x7FEB352Du;
-  h ^= h >> 15;
-  h *= 0x846CA68Bu;
-  h ^= h >> 16;
-  return h;
-}
-float rand01(uint32_t a, uint32_t b, uint32_t seed) { return float(hash(a, b, seed) >> 8) * (1.0f / 16777216.0f); }
-
-// Value noise in [0, 1] on the integer lattice, smooth between lattice points.
-float value_noise(float x, float y, uint32_t seed) {
-  const float fx = std::floor(x), fy = std::floor(y);
-  const uint32_t ix = uint32_t(int32_t(fx)), iy = uint32_t(int32_t(fy));
-  const float tx = x - fx, ty = y - fy;
-  const float ux = tx * tx * (3.0f - 2.0f * tx), uy = ty * ty * (3.0f - 2.0f * ty);
-  const float a = rand01(ix, iy, seed), b = rand01(ix + 1, iy, seed);
-  const float c = rand01(ix, iy + 1, seed), d = rand01(ix + 1, iy + 1, seed);
-  return (a + (b - a) * ux) + ((c + (d - c) * ux) - (a + (b - a) * ux)) * uy;
-}
-float fbm(float x, float y, uint32_t seed, int octaves = 4) {
-  float sum = 0.0f, amp = 0.5f, norm = 0.0f;
-  for (int o = 0; o < octaves; ++o) {
-    sum += amp * value_noise(x, y, seed + uint32_t(o) * 101u);
-    norm += amp;
-    x *= 2.03f;
-    y *= 2.03f;
-    amp *= 0.5f;
-  }
-  return sum / norm;
-}
 // Noise around a circle (no seam at angle 0 / 2 pi): `freq` lattice cells per radian-ish.
 float angular_noise(float angle, float freq, uint32_t seed) {
   return fbm(10.0f + std::cos(angle) * freq, 10.0f + std::sin(angle) * freq, seed, 3);
@@ -85,16 +43,7 @@ float segment_distance(Vec2 p, Vec2 a, Vec2 b) {
   return length(p - (a + ab * t));
 }
 
-uint8_t to_byte(float v) { return uint8_t(std::lround(clamp01(v) * 255.0f)); }
-
-render::HostImage blank() {
-  render::HostImage image;
-  image.width = image.height = kDecalTextureSize;
-  image.channels = 4;
-  image.type = render::PixelType::u8;
-  image.pixels.resize(std::size_t(kN) * kN * 4);
-  return image;
-}
+render::HostImage blank() { return blank_rgba8(kDecalTextureSize, kDecalTextureSize); }
 
 struct Texel {
   Rgb colour;
@@ -116,33 +65,13 @@ render::HostImage albedo_image(const std::function<Texel(Vec2)>& shade) {
   return image;
 }
 
-// Height in texels -> tangent-space normal map (conventions in decal_textures.h). Central
-// differences, clamped at the border; a flat neighbourhood gives n = (0, 0, 1) exactly, which
-// encodes as (0.5 * 255 rounded, same, 255) = (128, 128, 255).
+// Height in texels -> tangent-space normal map (conventions in decal_textures.h), clamped at
+// the border: the decals do not tile.
 render::HostImage normal_image(const std::function<float(Vec2)>& height) {
   std::vector<float> h(std::size_t(kN) * kN);
   for (int y = 0; y < kN; ++y)
     for (int x = 0; x < kN; ++x) h[std::size_t(y) * kN + x] = height({float(x) + 0.5f, float(y) + 0.5f});
-  const auto at = [&](int x, int y) {
-    return h[std::size_t(std::clamp(y, 0, kN - 1)) * kN + std::size_t(std::clamp(x, 0, kN - 1))];
-  };
-  render::HostImage image = blank();
-  for (int y = 0; y < kN; ++y)
-    for (int x = 0; x < kN; ++x) {
-      const float dx = (at(x + 1, y) - at(x - 1, y)) * 0.5f;  // dh / dcolumn
-      const float dy = (at(x, y + 1) - at(x, y - 1)) * 0.5f;  // dh / drow = -dh / dup
-      float nx = -dx, ny = dy, nz = 1.0f;
-      const float len = std::sqrt(nx * nx + ny * ny + nz * nz);
-      nx /= len;
-      ny /= len;
-      nz /= len;
-      std::byte* p = image.pixels.data() + (std::size_t(y) * kN + x) * 4;
-      p[0] = std::byte{to_byte(nx * 0.5f + 0.5f)};
-      p[1] = std::byte{to_byte(ny * 0.5f + 0.5f)};
-      p[2] = std::byte{to_byte(nz * 0.5f + 0.5f)};
-      p[3] = std::byte{255};
-    }
-  return image;
+  return normal_map_from_height(h, kDecalTextureSize, kDecalTextureSize, false);
 }
 
 // Polylines with a half width per segment: cracks of the bullet hole and of the crack kind.

@@ -91,12 +91,6 @@ struct Shader {
 
 }  // namespace
 
-uint8_t linear_to_srgb8(float c) {
-  c = std::clamp(std::isnan(c) ? 0.0f : c, 0.0f, 1.0f);
-  const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-  return static_cast<uint8_t>(std::lround(s * 255.0f));
-}
-
 render::HostImage GroundTruth::light_image() const {
   render::HostImage img;
   img.width = width;

@@ -18,6 +18,7 @@ add_library(halogen_render_data
   src/gltf_validate.cpp
   src/host_image.cpp
   src/ibl.cpp
+  src/srgb.cpp
   src/image_compare.cpp
   src/image_error.cpp
   src/light_volumes.cpp

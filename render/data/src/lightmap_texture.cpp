@@ -3,41 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
 #include <squish.h>
 
+#include "halogen/render/half.h"
+
 namespace halogen::render {
 namespace {
-
-// IEEE half from float, round to nearest even (finite inputs in the lightmap's range).
-uint16_t to_half(float f) {
-  uint32_t x;
-  std::memcpy(&x, &f, 4);
-  const uint32_t sign = (x >> 16) & 0x8000u;
-  x &= 0x7FFFFFFFu;
-  if (x >= 0x47800000u) return uint16_t(sign | 0x7BFFu);  // clamp to the largest finite half
-  if (x < 0x38800000u) {                                   // subnormal or zero
-    const float a = std::abs(f) * 16777216.0f;              // 2^24: units of the smallest subnormal
-    return uint16_t(sign | uint32_t(std::nearbyint(a)));
-  }
-  const uint32_t rounded = x + 0x0FFFu + ((x >> 13) & 1u);
-  return uint16_t(sign | ((rounded - 0x38000000u) >> 13));
-}
-
-float from_half(uint16_t h) {
-  const uint32_t sign = uint32_t(h & 0x8000u) << 16, e = (h >> 10) & 0x1Fu, m = h & 0x3FFu;
-  float f;
-  if (e == 0) f = float(m) / 16777216.0f;
-  else if (e == 31) f = m ? NAN : INFINITY;
-  else {
-    const uint32_t bits = ((e + 112u) << 23) | (m << 13);
-    std::memcpy(&f, &bits, 4);
-  }
-  return sign ? -f : f;
-}
 
 uint8_t unorm8(float v) { return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
 
@@ -72,7 +46,7 @@ LightmapTexels encode_lightmaps(const LightmapSet& set, LightmapFormat format) {
     auto* dst = reinterpret_cast<uint16_t*>(out.bytes.data());
     for (const HostImage& page : set.pages) {
       const auto* src = reinterpret_cast<const float*>(page.pixels.data());
-      for (std::size_t i = 0; i < n * 4; ++i) *dst++ = to_half(src[i]);
+      for (std::size_t i = 0; i < n * 4; ++i) *dst++ = float_to_half(std::clamp(src[i], -65504.0f, 65504.0f));  // the largest finite half
     }
     return out;
   }
@@ -96,7 +70,7 @@ glm::vec4 decode_lightmap_texel(const LightmapTexels& t, uint32_t page, uint32_t
   if (page >= t.pages || x >= t.size || y >= t.size) return {0.0f, 0.0f, 0.0f, 1.0f};
   if (t.format == LightmapFormat::half_float) {
     const auto* h = reinterpret_cast<const uint16_t*>(t.bytes.data()) + ((std::size_t(page) * t.size + y) * t.size + x) * 4;
-    return {from_half(h[0]), from_half(h[1]), from_half(h[2]), from_half(h[3])};
+    return {half_to_float(h[0]), half_to_float(h[1]), half_to_float(h[2]), half_to_float(h[3])};
   }
   const std::size_t blocks = t.size / 4;
   const std::byte* block = t.bytes.data() + std::size_t(page) * blocks * blocks * 16 + ((y / 4) * blocks + x / 4) * 16;

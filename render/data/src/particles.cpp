@@ -2,36 +2,15 @@
 #include "halogen/render/particles.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <vector>
 
-#include <glm/gtc/packing.hpp>
-
+#include "halogen/render/half.h"
 #include "halogen/render/shared/gbuffer_encoding.h"
 
 namespace halogen::render {
 namespace {
-
-// An IEEE half from a float, rounded to nearest even (F. Giesen's float_to_half_fast3_rtne):
-// glm::packHalf2x16's generic conversion cost more than the lighting of a corner.
-uint16_t to_half(float f) {
-  uint32_t x = std::bit_cast<uint32_t>(f);
-  const uint32_t sign = (x >> 16) & 0x8000u;
-  x &= 0x7fffffffu;
-  uint32_t h;
-  if (x >= 0x47800000u) {  // beyond the largest half: infinity (NaN stays NaN)
-    h = x > 0x7f800000u ? 0x7e00u : 0x7c00u;
-  } else if (x < 0x38800000u) {  // a half subnormal or zero: let the FPU round it into place
-    h = std::bit_cast<uint32_t>(std::bit_cast<float>(x) + 0.5f) - 0x3f000000u;
-  } else {
-    const uint32_t odd = (x >> 13) & 1u;
-    x += 0xc8000fffu + odd;  // the exponent rebiased (-112 << 23), rounded to nearest even
-    h = x >> 13;
-  }
-  return static_cast<uint16_t>(h | sign);
-}
 
 float sprite_coverage(uint32_t sprite, float x, float y, uint32_t tx, uint32_t ty) {
   const float r2 = x * x + y * y;  // x, y in [-1, 1] over the frame
@@ -141,7 +120,7 @@ void write_particle_quad(ParticleVertex* out, const glm::vec3& centre, float siz
 }
 
 std::array<uint32_t, 2> pack_particle_color(const glm::vec4& c) {
-  return {uint32_t(to_half(c.r)) | uint32_t(to_half(c.g)) << 16, uint32_t(to_half(c.b)) | uint32_t(to_half(c.a)) << 16};
+  return {uint32_t(float_to_half(c.r)) | uint32_t(float_to_half(c.g)) << 16, uint32_t(float_to_half(c.b)) | uint32_t(float_to_half(c.a)) << 16};
 }
 
 void append_particle_indices(std::vector<uint32_t>& out, uint32_t first_quad, uint32_t quads) {

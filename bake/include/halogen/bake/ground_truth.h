@@ -26,6 +26,7 @@
 #include "halogen/bake/trace_scene.h"
 #include "halogen/render/frame.h"
 #include "halogen/render/host_image.h"
+#include "halogen/render/srgb.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::bake {
@@ -88,6 +89,6 @@ GroundTruth render_ground_truth(jobs::JobScheduler& jobs, const TraceScene& scen
 void write_ground_truth(const GroundTruth& gt, const std::string& stem);
 
 // Linear [0, 1] -> 8-bit sRGB, rounded to nearest (what a UNORM_SRGB attachment stores).
-uint8_t linear_to_srgb8(float linear);
+using render::linear_to_srgb8;
 
 }  // namespace halogen::bake
