@@ -43,11 +43,11 @@ struct Cell {
 };
 Cell grid_cell(float u, float v, uint32_t cols, uint32_t rows, float shift, float size) {
   const float y = v * float(rows), row = std::floor(y);
-  const uint32_t r = uint32_t(row);
+  const uint32_t r = uint32_t(int32_t(row) % int32_t(rows) + int32_t(rows)) % rows;
   const float x = u * float(cols) + (r % 2 ? shift : 0.0f), col = std::floor(x);
   const float du = std::min(x - col, col + 1.0f - x) * size / float(cols);
   const float dv = std::min(y - row, row + 1.0f - y) * size / float(rows);
-  return {std::min(du, dv), uint32_t(int32_t(col)) % cols, r};
+  return {std::min(du, dv), uint32_t(int32_t(col) % int32_t(cols) + int32_t(cols)) % cols, r};
 }
 
 // Cast concrete: large blotches, fine grain, pores, and the faint ridges of formwork boards.
@@ -69,8 +69,9 @@ Surface concrete(const LevelMaterialParams& p, float u, float v, float size) {
       const float d = std::hypot(u - px, v - py) * size;
       pore = std::max(pore, bump(d / radius));
     }
-  const Cell board = grid_cell(u, v, 1, p.rows, 0.0f, size);
-  const float ridge = bump(board.edge / 1.5f);
+  // The boards' joints run along u only: a ridge where one board meets the next.
+  const float board_v = v * float(p.rows), board_edge = std::abs(board_v - std::round(board_v)) * size / float(p.rows);
+  const float ridge = bump(board_edge / 1.5f);
   const float shade = 1.0f + p.variation * (2.0f * blotch - 1.0f) + 0.12f * (grain - 0.5f) - 0.35f * pore - 0.08f * ridge;
   return {scale(rgb(p.colour), shade), p.relief * (grain - 0.5f) - 2.0f * p.relief * pore + 0.6f * p.relief * ridge,
           p.roughness[0] + (p.roughness[1] - p.roughness[0]) * grain, p.metallic};
@@ -127,14 +128,15 @@ Surface plate(const LevelMaterialParams& p, float u, float v, float size) {
 // one butt joint per plank at a random place, nail heads either side of it.
 Surface planks(const LevelMaterialParams& p, float u, float v, float size) {
   const uint32_t rows = std::max(p.rows, 1u);
-  const uint32_t row = std::min(uint32_t(v * float(rows)), rows - 1);
+  const float plank = std::floor(v * float(rows));
+  const uint32_t row = uint32_t(int32_t(plank) % int32_t(rows) + int32_t(rows)) % rows;
   const float joint_u = rand01(row, 0, p.seed + 3);
   float du = u - joint_u;
   du -= std::round(du);  // wrapped distance to the joint, in tiles
-  const float y = v * float(rows) - float(row);
+  const float y = v * float(rows) - plank;
   const float edge = std::min({std::min(y, 1.0f - y) * size / float(rows), std::abs(du) * size});
   const float groove = 1.0f - smoothstep(0.5f, 1.8f, edge);
-  const float grain = tiling_fbm(u + 0.37f * float(row), v, 2, 8 * rows, p.seed + 1, 3);
+  const float grain = tiling_fbm(u + 0.37f * float(row), v, 2, 8 * rows, p.seed + 1, 3);  // wraps: row is periodic
   const float rings = 0.5f + 0.5f * std::sin(40.0f * grain);
   const float tone = 0.85f + 0.3f * rand01(row, 1, p.seed + 4);
   float nail = 0.0f;
@@ -149,15 +151,23 @@ Surface planks(const LevelMaterialParams& p, float u, float v, float size) {
   return {albedo, height, roughness, nail > 0.5f ? 0.8f : p.metallic};
 }
 
-Surface shade(const LevelMaterialParams& p, float u, float v, float size) {
-  switch (p.pattern) {
-    case TexturePattern::concrete: return concrete(p, u, v, size);
-    case TexturePattern::blocks: return blocks(p, u, v, size);
-    case TexturePattern::plate: return plate(p, u, v, size);
-    case TexturePattern::planks: return planks(p, u, v, size);
-  }
-  return concrete(p, u, v, size);
+}  // namespace
+
+LevelTexel sample_level_material(const LevelMaterialParams& p, float u, float v, uint32_t texels) {
+  const Surface s = [&] {
+    const float size = float(texels);
+    switch (p.pattern) {
+      case TexturePattern::concrete: return concrete(p, u, v, size);
+      case TexturePattern::blocks: return blocks(p, u, v, size);
+      case TexturePattern::plate: return plate(p, u, v, size);
+      case TexturePattern::planks: return planks(p, u, v, size);
+    }
+    return concrete(p, u, v, size);
+  }();
+  return {{s.albedo.r, s.albedo.g, s.albedo.b}, s.height, s.roughness, s.metallic};
 }
+
+namespace {
 
 // Occlusion: a texel below the mean height of the (wrapped) 9 x 9 texels round it is in a
 // cavity; 1 - 0.12 per texel of depth, never below 0.4.
@@ -276,21 +286,19 @@ std::vector<LevelTexture> make_level_textures(const LevelTextureParams& params) 
   const uint32_t n = params.size;
   const float size = float(n);
   for (const LevelMaterialParams& m : params.materials) {
-    std::vector<Surface> s(std::size_t(n) * n);
+    std::vector<LevelTexel> s(std::size_t(n) * n);
     std::vector<float> height(s.size());
     for (uint32_t y = 0; y < n; ++y)
       for (uint32_t x = 0; x < n; ++x) {
         const std::size_t i = std::size_t(y) * n + x;
-        s[i] = shade(m, (float(x) + 0.5f) / size, (float(y) + 0.5f) / size, size);
+        s[i] = sample_level_material(m, (float(x) + 0.5f) / size, (float(y) + 0.5f) / size, n);
         height[i] = s[i].height;
       }
     const std::vector<float> ao = occlusion(height, n);
     render::HostImage albedo = blank_rgba8(n, n), orm = blank_rgba8(n, n);
     for (std::size_t i = 0; i < s.size(); ++i) {
       std::byte* a = albedo.pixels.data() + 4 * i;
-      a[0] = std::byte{render::linear_to_srgb8(s[i].albedo.r)};
-      a[1] = std::byte{render::linear_to_srgb8(s[i].albedo.g)};
-      a[2] = std::byte{render::linear_to_srgb8(s[i].albedo.b)};
+      for (int c = 0; c < 3; ++c) a[c] = std::byte{render::linear_to_srgb8(s[i].albedo[std::size_t(c)])};
       a[3] = std::byte{255};
       std::byte* o = orm.pixels.data() + 4 * i;
       o[0] = std::byte{to_byte(ao[i])};

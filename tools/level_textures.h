@@ -48,6 +48,15 @@ struct LevelTextureParams {
 // the file and the field.
 LevelTextureParams read_level_texture_params(const std::string& path);
 
+// One texel of a material before it is written: linear albedo, height in texels, roughness,
+// metalness, at (u, v) in tiles of a `texels`-wide texture. Periodic: (u + 1, v) and (u, v + 1)
+// give the same texel, which is what makes the images tile.
+struct LevelTexel {
+  std::array<float, 3> albedo;
+  float height, roughness, metallic;
+};
+LevelTexel sample_level_material(const LevelMaterialParams& material, float u, float v, uint32_t texels);
+
 struct LevelTexture {
   std::string file;  // e.g. "concrete_albedo.png"
   render::HostImage image;

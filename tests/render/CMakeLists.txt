@@ -15,6 +15,8 @@ add_executable(render_tests
   light_claims_test.cpp
   lighting_methods_test.cpp
   scene_description_test.cpp
+  scene_materials_test.cpp
+  level_textures_test.cpp
   model_cache_test.cpp
   shadow_test.cpp
   sun_shadow_test.cpp
@@ -30,8 +32,9 @@ target_link_libraries(render_tests PRIVATE halogen::testing nlohmann_json::nlohm
 halogen_add_shaders(render_test_shaders OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/shaders/tint.frag)
 add_dependencies(render_tests render_test_shaders)
-# decal_set_test.cpp checks assets/decals/ against the generator's image code.
-target_link_libraries(render_tests PRIVATE halogen::decal_textures)
+# decal_set_test.cpp and level_textures_test.cpp check assets/decals/ and assets/textures/
+# against the generators' image code.
+target_link_libraries(render_tests PRIVATE halogen::decal_textures halogen::level_textures)
 gtest_discover_tests(render_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0" LABELS render)
 # The tests that compare against tests/golden (label `golden`, see tests/CMakeLists.txt).

@@ -15,15 +15,16 @@ uint32_t add_material(SceneAsset& scene, const MaterialAsset& material) {
 
 namespace {
 
-// Appends one quad (two triangles) given its corner, two edge vectors and the normal.
+// Appends one quad (two triangles) given its corner, two edge vectors and the normal, in the
+// mesh's space; `uv_origin` and `uv_scale` map the corner's (0, 0) and the edge lengths to UVs.
 void quad(std::vector<Vertex>& v, std::vector<uint32_t>& idx, uint32_t base, glm::vec3 origin, glm::vec3 u,
-          glm::vec3 w, glm::vec3 n) {
+          glm::vec3 w, glm::vec3 n, glm::vec2 uv_origin = glm::vec2(0.0f), glm::vec2 uv_scale = glm::vec2(1.0f)) {
   const float lu = glm::length(u), lw = glm::length(w);
   const glm::vec4 tangent(glm::normalize(u), glm::dot(glm::cross(n, glm::normalize(u)), glm::normalize(w)) < 0 ? -1.f : 1.f);
   const uint32_t first = static_cast<uint32_t>(v.size()) - base;
   const glm::vec3 corners[4] = {origin, origin + u, origin + u + w, origin + w};
   const glm::vec2 uvs[4] = {{0, 0}, {lu, 0}, {lu, lw}, {0, lw}};
-  for (int i = 0; i < 4; ++i) v.push_back({corners[i], n, tangent, uvs[i]});
+  for (int i = 0; i < 4; ++i) v.push_back({corners[i], n, tangent, uv_origin + uvs[i] * uv_scale});
   // Counter-clockwise seen from the side `n` points to.
   if (glm::dot(glm::cross(u, w), n) > 0)
     idx.insert(idx.end(), {first, first + 1, first + 2, first, first + 2, first + 3});
@@ -52,16 +53,26 @@ uint32_t finish_mesh(SceneAsset& scene, std::size_t first_vertex, std::size_t fi
 
 }  // namespace
 
-uint32_t add_box(SceneAsset& scene, const glm::vec3& h, const glm::mat4& world, uint32_t material) {
+uint32_t add_box(SceneAsset& scene, const glm::vec3& h, const glm::mat4& world, uint32_t material, const BoxUvs& uvs) {
   const std::size_t first_vertex = scene.vertices.size(), first_index = scene.indices.size();
   const auto base = static_cast<uint32_t>(first_vertex);
   const glm::vec3 x(2 * h.x, 0, 0), y(0, 2 * h.y, 0), z(0, 0, 2 * h.z);
-  quad(scene.vertices, scene.indices, base, {h.x, -h.y, h.z}, -z, y, {1, 0, 0});     // +X
-  quad(scene.vertices, scene.indices, base, {-h.x, -h.y, -h.z}, z, y, {-1, 0, 0});   // -X
-  quad(scene.vertices, scene.indices, base, {-h.x, h.y, h.z}, x, -z, {0, 1, 0});     // +Y
-  quad(scene.vertices, scene.indices, base, {-h.x, -h.y, -h.z}, x, z, {0, -1, 0});   // -Y
-  quad(scene.vertices, scene.indices, base, {-h.x, -h.y, h.z}, x, y, {0, 0, 1});     // +Z
-  quad(scene.vertices, scene.indices, base, {h.x, -h.y, -h.z}, -x, y, {0, 0, -1});   // -Z
+  const float per_metre = 1.0f / uvs.tile_metres;
+  auto face = [&](glm::vec3 origin, glm::vec3 u, glm::vec3 w, glm::vec3 n) {
+    if (!uvs.world_aligned) return quad(scene.vertices, scene.indices, base, origin, u, w, n, glm::vec2(0.0f), glm::vec2(per_metre));
+    // World metres along the face's edges as `world` places them, from the world origin.
+    const glm::vec3 wu = glm::mat3(world) * u, ww = glm::mat3(world) * w, corner = glm::vec3(world * glm::vec4(origin, 1.0f));
+    const glm::vec3 eu = glm::normalize(wu), ew = glm::normalize(ww);
+    const glm::vec2 scale(glm::length(wu) / glm::length(u), glm::length(ww) / glm::length(w));
+    quad(scene.vertices, scene.indices, base, origin, u, w, n, glm::vec2(glm::dot(corner, eu), glm::dot(corner, ew)) * per_metre,
+         scale * per_metre);
+  };
+  face({h.x, -h.y, h.z}, -z, y, {1, 0, 0});     // +X
+  face({-h.x, -h.y, -h.z}, z, y, {-1, 0, 0});   // -X
+  face({-h.x, h.y, h.z}, x, -z, {0, 1, 0});     // +Y
+  face({-h.x, -h.y, -h.z}, x, z, {0, -1, 0});   // -Y
+  face({-h.x, -h.y, h.z}, x, y, {0, 0, 1});     // +Z
+  face({h.x, -h.y, -h.z}, -x, y, {0, 0, -1});   // -Z
   return finish_mesh(scene, first_vertex, first_index, material, world, "box");
 }
 

@@ -2,9 +2,12 @@
 // the file name and the field, not deep inside the renderer.
 #include "halogen/render/scene_description.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -12,6 +15,7 @@
 #include "halogen/render/draw_tree.h"
 #include "halogen/render/error.h"
 #include "halogen/render/gltf_level.h"
+#include "halogen/render/host_image.h"
 #include "halogen/render/procedural.h"
 #include "halogen/render/transparent.h"
 
@@ -192,16 +196,101 @@ void read_models(Reader& r, const json& doc, const std::filesystem::path& dir, c
 
 }
 
-void read_boxes(Reader& r, const json& doc, LoadedScene& scene) {
+// A named material of the file's "materials" object: a MaterialAsset whose factors and
+// textures boxes take, and how many metres one texture repeat spans on them.
+struct NamedMaterial {
+  MaterialAsset material;
+  float tile_metres = 1.0f;
+};
+
+// Each texture file is read once per scene, however many materials name it.
+int32_t scene_texture(const Reader& r, const std::filesystem::path& dir, const json& j, const std::string& where, bool srgb,
+                      std::map<std::string, int32_t>& loaded, LoadedScene& scene) {
+  if (j.is_null()) return kNoTexture;
+  if (!j.is_string()) r.fail(where, "expected an image path (relative to the scene file)");
+  const std::string path = (dir / j.get<std::string>()).lexically_normal().string();
+  const std::string key = path + (srgb ? "#srgb" : "#linear");
+  if (const auto it = loaded.find(key); it != loaded.end()) return it->second;
+  TextureAsset t;
+  t.name = path;
+  t.srgb = srgb;
+  try {
+    t.image = read_image(path);
+  } catch (const Error& e) {
+    r.fail(where, e.what());
+  }
+  scene.asset.textures.push_back(std::move(t));
+  if (std::find(scene.asset.files_read.begin(), scene.asset.files_read.end(), path) == scene.asset.files_read.end())
+    scene.asset.files_read.push_back(path);
+  const auto index = static_cast<int32_t>(scene.asset.textures.size() - 1);
+  loaded.emplace(key, index);
+  return index;
+}
+
+// "materials": {"NAME": {"color", "metallic", "roughness", "normal_scale", "occlusion_strength",
+// "base_color_texture", "normal_texture", "metallic_roughness_texture", "occlusion_texture",
+// "tile_metres"}}: glTF's factors times textures (docs/SCENES.md).
+std::map<std::string, NamedMaterial> read_materials(const Reader& r, const json& doc, const std::filesystem::path& dir,
+                                                    LoadedScene& scene) {
+  std::map<std::string, NamedMaterial> out;
+  const json materials = Reader::at(doc, "materials");
+  if (materials.is_null()) return out;
+  if (!materials.is_object()) r.fail("materials", "expected an object of named materials");
+  static const std::set<std::string> kKeys = {"color", "metallic", "roughness", "normal_scale", "occlusion_strength",
+                                              "base_color_texture", "normal_texture", "metallic_roughness_texture",
+                                              "occlusion_texture", "tile_metres", "_comment"};
+  std::map<std::string, int32_t> loaded;
+  for (const auto& [name, j] : materials.items()) {
+    if (name == "_comment") continue;
+    const std::string where = "materials." + name;
+    if (!j.is_object()) r.fail(where, "expected an object");
+    for (const auto& [key, value] : j.items())
+      if (!kKeys.contains(key)) r.fail(where + "." + key, "unknown key");
+    NamedMaterial n;
+    MaterialAsset& m = n.material;
+    m.name = name;
+    m.base_color = glm::vec4(r.vec3(Reader::at(j, "color"), where + ".color", glm::vec3(1.0f)), 1.0f);
+    m.metallic = r.number(Reader::at(j, "metallic"), where + ".metallic", 1.0f, 0.0f, 1.0f);
+    m.roughness = r.number(Reader::at(j, "roughness"), where + ".roughness", 1.0f, 0.0f, 1.0f);
+    m.normal_scale = r.number(Reader::at(j, "normal_scale"), where + ".normal_scale", 1.0f, 0.0f, 10.0f);
+    m.occlusion_strength = r.number(Reader::at(j, "occlusion_strength"), where + ".occlusion_strength", 1.0f, 0.0f, 1.0f);
+    m.base_color_texture = scene_texture(r, dir, Reader::at(j, "base_color_texture"), where + ".base_color_texture", true, loaded, scene);
+    m.normal_texture = scene_texture(r, dir, Reader::at(j, "normal_texture"), where + ".normal_texture", false, loaded, scene);
+    m.metallic_roughness_texture = scene_texture(r, dir, Reader::at(j, "metallic_roughness_texture"),
+                                                 where + ".metallic_roughness_texture", false, loaded, scene);
+    m.occlusion_texture = scene_texture(r, dir, Reader::at(j, "occlusion_texture"), where + ".occlusion_texture", false, loaded, scene);
+    // Textureless, a material's metallic factor is its metalness: 0 unless said.
+    if (m.metallic_roughness_texture == kNoTexture && Reader::at(j, "metallic").is_null()) m.metallic = 0.0f;
+    n.tile_metres = r.number(Reader::at(j, "tile_metres"), where + ".tile_metres", 1.0f, 1e-3f, 1e4f);
+    out.emplace(name, std::move(n));
+  }
+  return out;
+}
+
+void read_boxes(Reader& r, const json& doc, const std::filesystem::path& dir, LoadedScene& scene) {
+  const std::map<std::string, NamedMaterial> materials = read_materials(r, doc, dir, scene);
   const json boxes = Reader::at(doc, "boxes");
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const std::string where = "boxes[" + std::to_string(i) + "]";
     const json& b = boxes[i];
+    // A box naming a material starts from it (its factors default to the material's); without
+    // one, from a flat grey dielectric.
     MaterialAsset m;
+    m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
+    m.metallic = 0.0f;
+    m.roughness = 0.7f;
+    BoxUvs uvs;
+    if (const json named = Reader::at(b, "material"); !named.is_null()) {
+      if (!named.is_string()) r.fail(where + ".material", "expected the name of an entry of \"materials\"");
+      const auto it = materials.find(named.get<std::string>());
+      if (it == materials.end()) r.fail(where + ".material", "no material named '" + named.get<std::string>() + "' in \"materials\"");
+      m = it->second.material;
+      uvs = {it->second.tile_metres, true};
+    }
     m.name = where;
-    m.base_color = glm::vec4(r.vec3(Reader::at(b, "color"), where + ".color", glm::vec3(0.7f)), 1.0f);
-    m.metallic = r.number(Reader::at(b, "metallic"), where + ".metallic", 0.0f, 0.0f, 1.0f);
-    m.roughness = r.number(Reader::at(b, "roughness"), where + ".roughness", 0.7f, 0.0f, 1.0f);
+    m.base_color = glm::vec4(r.vec3(Reader::at(b, "color"), where + ".color", glm::vec3(m.base_color)), 1.0f);
+    m.metallic = r.number(Reader::at(b, "metallic"), where + ".metallic", m.metallic, 0.0f, 1.0f);
+    m.roughness = r.number(Reader::at(b, "roughness"), where + ".roughness", m.roughness, 0.0f, 1.0f);
     m.emissive = r.vec3(Reader::at(b, "emissive"), where + ".emissive", glm::vec3(0.0f));
     m.sun_occlusion = r.number(Reader::at(b, "sun_occlusion"), where + ".sun_occlusion", 1.0f, 0.0f, 1.0f);
     // Below 1: an alpha-blended box (glass), drawn in the forward transparent pass.
@@ -215,7 +304,7 @@ void read_boxes(Reader& r, const json& doc, LoadedScene& scene) {
     for (std::size_t k = 0; k < offsets.size(); ++k) {
       SceneObject o = scene_object(r, b, where, SceneObject::Kind::box, k, offsets.size());
       o.first = static_cast<uint32_t>(scene.asset.instances.size());
-      add_box(scene.asset, half, glm::translate(glm::mat4(1.0f), offsets[k]) * place, material);
+      add_box(scene.asset, half, glm::translate(glm::mat4(1.0f), offsets[k]) * place, material, uvs);
       o.count = 1;
       scene.objects.push_back(std::move(o));
     }
@@ -450,7 +539,7 @@ LoadedScene load_scene_file(const std::string& path, const GltfOptions& gltf_opt
 
   read_camera(r, doc, scene);
   read_models(r, doc, dir, gltf_options, cache, scene);
-  read_boxes(r, doc, scene);
+  read_boxes(r, doc, dir, scene);
   read_lights(r, doc, scene);
   read_suns(r, doc, scene);
   read_gltf_level(r, doc, dir, gltf_options, cache, scene);

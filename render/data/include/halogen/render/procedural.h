@@ -14,10 +14,19 @@ namespace halogen::render {
 // Appends a material and returns its index.
 uint32_t add_material(SceneAsset& scene, const MaterialAsset& material);
 
+// How a box's faces are mapped to its material's textures.
+struct BoxUvs {
+  float tile_metres = 1.0f;    // one texture repeat spans this many metres
+  bool world_aligned = false;  // false: each face's UVs start at its corner, in the box's own
+                               // units; true: UVs are world metres along the face's edges from
+                               // the world origin, so neighbouring boxes' tiles line up
+};
+
 // Appends an axis-aligned box mesh of the given half extents (centred on the origin, 24
-// vertices with per-face normals, tangents and UVs in world units) and one instance of it
-// placed by `world`. Returns the mesh index.
-uint32_t add_box(SceneAsset& scene, const glm::vec3& half_extents, const glm::mat4& world, uint32_t material);
+// vertices with per-face normals, tangents and UVs) and one instance of it placed by `world`.
+// Returns the mesh index.
+uint32_t add_box(SceneAsset& scene, const glm::vec3& half_extents, const glm::mat4& world, uint32_t material,
+                 const BoxUvs& uvs = {});
 
 // A flat quad in the XZ plane facing +Y, size x size, one instance at `world`.
 // A UV sphere of `rings` bands from pole to pole and `segments` around, centred on the origin
