@@ -115,13 +115,16 @@ void PrebakedLight::prepare(const FrameDescription& frame, const GpuScene& scene
     throw Error("frame description: " + std::to_string(maps_) + " IBL maps; the atlas holds at most " +
                 std::to_string(kMaxRows * kTilesPerRow));
   if (rows > slot.rows) make_atlas(slot, std::min(std::max(rows, 2 * slot.rows), kMaxRows));
-  // The coefficients (both modes: the set names the buffer either way) and the draws' maps.
-  core_.grow_storage_buffer(slot.sh, slot.sh_capacity,
-                            VkDeviceSize(std::max(maps_, 1u)) * kShCoefficients * sizeof(glm::vec4), true, slot.set,
-                            HALOGEN_BINDING_IBL_SH);
-  auto* sh = static_cast<glm::vec4*>(slot.sh.mapped());
-  for (uint32_t m = 0; m < maps_; ++m)
-    for (int i = 0; i < kShCoefficients; ++i) sh[m * kShCoefficients + i] = glm::vec4(frame.ibl_sh[m].c[i], 0.0f);
+  // The coefficients only where the shader reads them (`ibl_map` off); the set names the
+  // buffer made with it either way. Then the draws' maps.
+  if (sh_) {
+    core_.grow_storage_buffer(slot.sh, slot.sh_capacity,
+                              VkDeviceSize(std::max(maps_, 1u)) * kShCoefficients * sizeof(glm::vec4), true, slot.set,
+                              HALOGEN_BINDING_IBL_SH);
+    auto* sh = static_cast<glm::vec4*>(slot.sh.mapped());
+    for (uint32_t m = 0; m < maps_; ++m)
+      for (int i = 0; i < kShCoefficients; ++i) sh[m * kShCoefficients + i] = glm::vec4(frame.ibl_sh[m].c[i], 0.0f);
+  }
   const std::size_t draws = frame.opaque.size() + frame.weapon.size();
   core_.grow_storage_buffer(slot.draws, slot.draws_capacity, std::max<std::size_t>(draws, 1) * sizeof(glm::uvec2), true,
                             slot.set, HALOGEN_BINDING_PREBAKED_DRAWS);
