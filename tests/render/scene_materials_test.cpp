@@ -101,6 +101,33 @@ TEST(SceneMaterials, TiledUvsAreWorldMetresPerTileSoNeighboursLineUp) {
   EXPECT_NEAR(c_right.x - c_left.x, 2.0f, 1e-5f);      // in metres
 }
 
+// glTF's tangent frame: the bitangent cross(n, t) * t.w points up the texture image (towards
+// decreasing v), where a normal map's green channel points; t along increasing u. Otherwise a
+// groove lit from above would shade as a ridge.
+TEST(SceneMaterials, BoxTangentFramesFollowGltfsConvention) {
+  const LoadedScene s = load_scene_file(write_scene("frames.json", std::string("{") + materials_json() + R"(,
+      "boxes": [{"material": "blocks", "half_extents": [1, 1.5, 0.5], "position": [1, 2, 3], "rotation_y_degrees": 30}]})"));
+  const InstanceAsset& inst = s.asset.instances[0];
+  const PrimitiveAsset& prim = s.asset.meshes[inst.mesh].primitives[0];
+  ASSERT_EQ(prim.vertex_count, 24u);
+  for (uint32_t face = 0; face < 6; ++face) {
+    SCOPED_TRACE("face " + std::to_string(face));
+    const Vertex* v = &s.asset.vertices[std::size_t(prim.vertex_offset) + 4 * face];
+    const glm::vec3 b = glm::cross(v[0].normal, glm::vec3(v[0].tangent)) * v[0].tangent.w;
+    for (int i = 1; i < 4; ++i) {
+      const glm::vec3 dp = v[i].position - v[0].position;
+      const glm::vec2 duv = v[i].uv - v[0].uv;
+      // Moving along the tangent raises u; along the bitangent lowers v.
+      if (std::abs(duv.x) > 1e-4f) {
+        EXPECT_GT(glm::dot(dp, glm::vec3(v[0].tangent)) * duv.x, 0.0f);
+      }
+      if (std::abs(duv.y) > 1e-4f) {
+        EXPECT_LT(glm::dot(dp, b) * duv.y, 0.0f);
+      }
+    }
+  }
+}
+
 std::string error_of(const std::string& name, const std::string& text) {
   try {
     load_scene_file(write_scene(name, text));

@@ -20,7 +20,9 @@ namespace {
 void quad(std::vector<Vertex>& v, std::vector<uint32_t>& idx, uint32_t base, glm::vec3 origin, glm::vec3 u,
           glm::vec3 w, glm::vec3 n, glm::vec2 uv_origin = glm::vec2(0.0f), glm::vec2 uv_scale = glm::vec2(1.0f)) {
   const float lu = glm::length(u), lw = glm::length(w);
-  const glm::vec4 tangent(glm::normalize(u), glm::dot(glm::cross(n, glm::normalize(u)), glm::normalize(w)) < 0 ? -1.f : 1.f);
+  // glTF's frame: the bitangent cross(n, t) * w points up the image, towards decreasing v (the
+  // normal map's +Y); v grows along `w`, so the bitangent points against it.
+  const glm::vec4 tangent(glm::normalize(u), glm::dot(glm::cross(n, glm::normalize(u)), glm::normalize(w)) < 0 ? 1.f : -1.f);
   const uint32_t first = static_cast<uint32_t>(v.size()) - base;
   const glm::vec3 corners[4] = {origin, origin + u, origin + u + w, origin + w};
   const glm::vec2 uvs[4] = {{0, 0}, {lu, 0}, {lu, lw}, {0, lw}};
