@@ -1,9 +1,8 @@
 #version 460
 // Tiled deferred lighting, step 1 of 2 (RendererSettings::lighting = tiled): one invocation
-// per 16x16 tile reduces the tile's pixels to their view-space bounding box and a mask of the
-// depths they occupy (from the depth buffer: the world's and the weapon's projections both) and
-// tests every light's sphere against both, writing the tile's lights as a bit mask. Step 2
-// (tiled_lights.glsl) shades.
+// per 16x16 tile reduces the tile's pixels to their view-space bounding box (from the depth
+// buffer: the world's and the weapon's projections both) and tests every light's sphere
+// against it, writing the tile's lights as a bit mask. Step 2 (tiled_lights.glsl) shades.
 //
 // No shared memory and no barriers: a tile's work is one invocation's, which keeps the result
 // free of any dependence on invocation order. A fused single-dispatch version (workgroup per
@@ -14,22 +13,14 @@
 
 layout(local_size_x = 64) in;
 
-// A light's depth slab [z0, z1] (view space) as the bins of the tile's range it covers.
-uint slab_bins(float z0, float z1, float lo, float scale) {
-  const int b0 = clamp(int(floor((z0 - lo) * scale)), 0, 31);
-  const int b1 = clamp(int(floor((z1 - lo) * scale)), 0, 31);
-  return (0xFFFFFFFFu >> uint(31 - b1)) & (0xFFFFFFFFu << uint(b0));
-}
-
 void main() {
   const uint tile = gl_GlobalInvocationID.x;
   if (tile >= u_tiled.tiles_x * u_tiled.tiles_y) return;
   const ivec2 origin = ivec2(tile % u_tiled.tiles_x, tile / u_tiled.tiles_x) * kTileSize;
   const ivec2 size = ivec2(u_view.viewport.xy);
-  const ivec2 end = min(origin + kTileSize, size);
   vec3 lo = vec3(3.0e38), hi = vec3(-3.0e38);
-  for (int y = origin.y; y < end.y; ++y)
-    for (int x = origin.x; x < end.x; ++x) {
+  for (int y = origin.y; y < min(origin.y + kTileSize, size.y); ++y)
+    for (int x = origin.x; x < min(origin.x + kTileSize, size.x); ++x) {
       const float depth = texelFetch(u_depth, ivec2(x, y), 0).r;
       if (is_background_depth(depth)) continue;
       const vec3 p = view_position_from_depth((vec2(x, y) + 0.5) * u_view.viewport.zw, depth);
@@ -37,18 +28,6 @@ void main() {
       hi = max(hi, p);
     }
   const bool empty = lo.x > hi.x;  // sky only: no light reaches it
-  // 2.5D culling (Harada, "A 2.5D culling for Forward+", 2012): the tile's depth range in 32
-  // bins, a bit for each bin that holds a pixel. A tile with a pillar in front of a far wall
-  // holds two clusters of bits, and a light between them (which its box test passes) misses both.
-  const float scale = 32.0 / max(hi.z - lo.z, 1e-6);
-  uint occupied = 0u;
-  for (int y = origin.y; !empty && y < end.y; ++y)
-    for (int x = origin.x; x < end.x; ++x) {
-      const float depth = texelFetch(u_depth, ivec2(x, y), 0).r;
-      if (is_background_depth(depth)) continue;
-      const float z = view_position_from_depth((vec2(x, y) + 0.5) * u_view.viewport.zw, depth).z;
-      occupied |= slab_bins(z, z, lo.z, scale);
-    }
   const uint base = tile * u_tiled.mask_words;
   for (uint w = 0; w < u_tiled.mask_words; ++w) {
     uint bits = 0u;
@@ -57,7 +36,7 @@ void main() {
       if (i >= u_tiled.light_count) break;
       const vec4 pr = u_local_lights[i].position_radius;
       const vec3 d = clamp(pr.xyz, lo, hi) - pr.xyz;  // the sphere against the tile's box
-      if (dot(d, d) < pr.w * pr.w && (slab_bins(pr.z - pr.w, pr.z + pr.w, lo.z, scale) & occupied) != 0u) bits |= 1u << b;
+      if (dot(d, d) < pr.w * pr.w) bits |= 1u << b;
     }
     u_tile_masks[base + w] = bits;
   }
