@@ -29,6 +29,7 @@ add_library(halogen_render
   src/window.cpp
   # The pass modules over their shared frame resources (src/passes/core.h).
   src/passes/capture_pass.cpp
+  src/passes/upscale_pass.cpp
   src/passes/core.cpp
   src/passes/decal_pass.cpp
   src/passes/forward_lights.cpp

@@ -20,7 +20,7 @@ target_link_libraries(halogen_imgui_backends PUBLIC PkgConfig::IMGUI glfw Vulkan
 target_compile_options(halogen_imgui_backends PRIVATE -w)
 
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
-add_library(halogen_sandbox_lib src/autopilot.cpp src/debug_overlay.cpp src/game.cpp src/level.cpp src/level_reload.cpp
+add_library(halogen_sandbox_lib src/autopilot.cpp src/debug_overlay.cpp src/game.cpp src/level.cpp src/level_reload.cpp src/dynamic_resolution.cpp
             src/replay.cpp
             src/replay_runner.cpp src/state_hash.cpp)
 add_library(halogen::sandbox ALIAS halogen_sandbox_lib)

@@ -30,6 +30,7 @@
 #include "passes/sun.h"
 #include "passes/particle_pass.h"
 #include "passes/transparent_pass.h"
+#include "passes/upscale_pass.h"
 
 namespace halogen::render {
 namespace {
@@ -47,7 +48,7 @@ class OverlayPass : public PassModule {
     pc.graph.add_pass(
         name(),
         [&](PassBuilder& b) {
-          b.use(f.display, use::color_blend);
+          b.use(f.present, use::color_blend);
           b.side_effects();
           b.has_work(any, "no overlay");
         },
@@ -119,6 +120,7 @@ struct DeferredRenderer::Impl {
   OutputPass output{core};
   CapturePass capture{core};
   OverlayPass overlay{core};
+  UpscalePass upscale{core};
   std::vector<std::unique_ptr<PassModule>> extra_passes;  // DeferredRenderer::add_pass, before the output
 
   FrameGraph graph;
@@ -203,7 +205,8 @@ struct DeferredRenderer::Impl {
     for (auto& pass : extra_passes) pass->add(pc);
     post.add(pc);                 // post-processing: bloom, tone curve, colour correction, grain
     output.add(pc);               // RT0 to the display image (when post-processing is off)
-    overlay.add(pc);              // the debug UI, windowed
+    upscale.add(pc);              // dynamic resolution: the display onto the larger window image
+    overlay.add(pc);              // the debug UI, windowed, at the window's size
     capture.add(pc);              // readbacks the caller asked for
   }
 
@@ -305,7 +308,8 @@ struct DeferredRenderer::Impl {
     }
   }
 
-  // A frame target: the offscreen output or the caller's image.
+  // A frame target: the offscreen output or the caller's image; with a `present` image (larger
+  // than the render: dynamic resolution) `image` is the upscale pass's display, blitted onto it.
   struct Target {
     VkImage image;
     VkImageView view;
@@ -313,6 +317,8 @@ struct DeferredRenderer::Impl {
     bool offscreen;
     VkSemaphore wait, signal;
     const std::function<void(VkCommandBuffer)>* overlay;
+    VkImage present = VK_NULL_HANDLE;
+    uint32_t present_w = 0, present_h = 0;
   };
 
   FrameTicket submit(const FrameDescription& input, const GpuScene& scene, uint32_t w, uint32_t h, const Target& t,
@@ -337,7 +343,15 @@ struct DeferredRenderer::Impl {
     pc.frame_slot = core.slot;
     pc.frames_in_flight = core.frames_in_flight;
     import_resources(pc, t.image);
-    graph.keep(f.display, t.offscreen ? use::transfer_read
+    f.present = f.display;
+    f.present_image = t.present;
+    f.present_w = t.present_w;
+    f.present_h = t.present_h;
+    if (t.present) {  // the window's image arrives after its semaphore; the blit is its first use
+      const ResourceUse arrive{VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_NONE};
+      f.present = graph.import_image("window image", t.present, VK_IMAGE_ASPECT_COLOR_BIT, arrive);
+    }
+    graph.keep(f.present, t.offscreen ? use::transfer_read
                                       : ResourceUse{t.final_layout, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                                                     VK_ACCESS_2_MEMORY_READ_BIT});
     build_graph(pc);
@@ -347,7 +361,8 @@ struct DeferredRenderer::Impl {
     note_passes(fl.stats);
     fl.stats.cpu_record_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fl.start).count();
 
-    VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    VkPipelineStageFlags wait_stage =
+        t.present ? VK_PIPELINE_STAGE_TRANSFER_BIT : VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
     VkSubmitInfo info{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     info.commandBufferCount = 1;
     info.pCommandBuffers = &fl.cmd;
@@ -605,8 +620,21 @@ FrameTicket DeferredRenderer::submit_to(const FrameDescription& frame, const Gpu
                                         const ExternalTarget& target) {
   if (!impl_->output.has_external_format())
     throw Error("render_to() needs RendererDesc::external_format set when the renderer is made");
-  const Impl::Target t{target.image, target.view, target.final_layout, false, target.wait, target.signal,
-                       &target.overlay};
+  Impl::Target t{target.image, target.view, target.final_layout, false, target.wait, target.signal, &target.overlay};
+  const uint32_t tw = target.width ? target.width : width_, th = target.height ? target.height : height_;
+  if (tw != width_ || th != height_) {  // dynamic resolution: render small, blit onto the target
+    if (tw < width_ || th < height_)
+      throw Error("submit_to: a " + std::to_string(tw) + "x" + std::to_string(th) + " target is smaller than the " +
+                  std::to_string(width_) + "x" + std::to_string(height_) + " render (resize() to it instead)");
+    if (!target.transfer_dst)
+      throw Error("submit_to: a target larger than the render needs transfer-destination usage (ExternalTarget::transfer_dst)");
+    const Image& display = impl_->upscale.display(width_, height_, impl_->core.desc.external_format);
+    t.image = display.handle();
+    t.view = display.view();
+    t.present = target.image;
+    t.present_w = tw;
+    t.present_h = th;
+  }
   return impl_->submit(frame, scene, width_, height_, t, settings_, Capture{});
 }
 
@@ -702,6 +730,7 @@ void DeferredRenderer::resize(uint32_t width, uint32_t height) {
   width_ = width;
   height_ = height;
   impl_->create_targets(width, height);
+  impl_->upscale.release();
 }
 
 std::size_t DeferredRenderer::gbuffer_bytes() const {

@@ -135,7 +135,10 @@ void Window::create_swapchain() {
   info.imageExtent = extent_;
   info.imageArrayLayers = 1;
   capture_supported_ = (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT) != 0;
-  info.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | (capture_supported_ ? VK_IMAGE_USAGE_TRANSFER_SRC_BIT : 0);
+  // A blit destination: dynamic resolution upscales a smaller render onto the image.
+  transfer_dst_ = (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_DST_BIT) != 0;
+  info.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | (capture_supported_ ? VK_IMAGE_USAGE_TRANSFER_SRC_BIT : 0) |
+                    (transfer_dst_ ? VK_IMAGE_USAGE_TRANSFER_DST_BIT : 0);
   info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
   info.preTransform = caps.currentTransform;
   info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
@@ -199,6 +202,9 @@ bool Window::draw(const std::function<void(const ExternalTarget&, uint32_t, uint
   target.final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
   target.wait = acquired;
   target.signal = render_done_[index];
+  target.width = extent_.width;
+  target.height = extent_.height;
+  target.transfer_dst = transfer_dst_;
   render(target, extent_.width, extent_.height);
   if (capture_ && capture_supported_) {  // queued after the frame: its copy runs when the frame is done
     capture_ = false;

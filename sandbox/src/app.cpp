@@ -31,6 +31,7 @@
 #include "halogen/render/window.h"
 #include "halogen/sandbox/autopilot.h"
 #include "halogen/sandbox/debug_overlay.h"
+#include "halogen/sandbox/dynamic_resolution.h"
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
 #include "halogen/sandbox/level_reload.h"
@@ -366,6 +367,10 @@ int SandboxApp::run_windowed() {
   auto last = Clock::now();
   double frame_ms = 0.0;
   render::FrameTicket in_flight;  // the frame the device may still be rendering
+  DynamicResolutionSettings dynamic_settings;
+  dynamic_settings.target_ms = opt_.target_frame_ms;
+  dynamic_settings.min_scale = std::min(opt_.min_render_scale, 1.0f);
+  DynamicResolution dynamic(dynamic_settings);
   for (uint32_t drawn = 0; !window.should_close();) {
     window.poll();
     if (input.key(GLFW_KEY_ESCAPE)) window.request_close();
@@ -380,6 +385,7 @@ int SandboxApp::run_windowed() {
         opt_.speed * (opt_.window_frames ? 1.0 / opt_.fps : std::chrono::duration<double>(now - last).count());
     frame_ms = std::chrono::duration<double, std::milli>(now - last).count();
     last = now;
+    if (drawn > 1) dynamic.update(frame_ms);  // the first frames carry the start-up
     // --resize-test: grow the window a third of the way through, restore it at two thirds (the
     // swapchain, the renderer's targets and the overlay's framebuffers are rebuilt twice).
     if (opt_.resize_test && opt_.window_frames >= 3) {
@@ -400,13 +406,17 @@ int SandboxApp::run_windowed() {
     run_frame_jobs([&] {
       if (drawn > 0)
         game_->advance(frame_seconds, [&](uint64_t tick) { return input_at(tick, [&](uint64_t) { return input.tick_input(); }); });
-      game_->extract(float(window.width()) / float(window.height()), frame_, float(window.height()));
+      game_->extract(float(window.width()) / float(window.height()), frame_, float(dynamic.scaled(window.height())));
       if (overlay) {
         OverlayModel model;
         model.stats = &stats;
         model.extraction = &game_->extraction_stats();
         model.frame_ms = frame_ms;
         model.ticks = game_->ticks();
+        model.render_width = dynamic.scaled(window.width());
+        model.render_height = dynamic.scaled(window.height());
+        model.render_scale = dynamic.scale();
+        model.target_frame_ms = opt_.target_frame_ms;
         const ProbeCounts probes = count_probes(*game_->level().registry);
         model.probes = probes.probes;
         model.probes_baked = probes.baked;
@@ -446,7 +456,7 @@ int SandboxApp::run_windowed() {
         if (post_changed) game_->post_override() = std::move(post);
       }
       drew = window.draw([&](const render::ExternalTarget& target, uint32_t w, uint32_t h) {
-        renderer.resize(w, h);
+        renderer.resize(dynamic.scaled(w), dynamic.scaled(h));  // the renderer blits it up to the window
         render::ExternalTarget t = target;
         if (overlay) t.overlay = overlay->recorder(target.view, w, h);
         const render::FrameTicket ticket = renderer.submit_to(frame_, *gpu_scene_, t);
@@ -467,6 +477,10 @@ int SandboxApp::run_windowed() {
   renderer.wait_idle();
   save_recording();
   report_replay();
+  if (opt_.target_frame_ms > 0.0)
+    std::printf("dynamic resolution: %u changes, last scale %.3f (render %ux%u), holding %.1f ms\n", dynamic.changes(),
+                double(dynamic.scale()), dynamic.scaled(window.width()), dynamic.scaled(window.height()),
+                opt_.target_frame_ms);
   std::printf("window closed after %llu ticks (%ux%u)\n", static_cast<unsigned long long>(game_->ticks()),
               window.width(), window.height());
   return 0;

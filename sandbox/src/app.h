@@ -51,6 +51,10 @@ struct Options {
   // Window mode: frames between two looks at the level's files for a hot reload (level_reload.h);
   // 0: never. Never with a replay or a recording.
   uint32_t reload_every = 30;
+  // Window mode: dynamic resolution holds this frame time (ms) by scaling the render within
+  // [min_render_scale, 1] of the window (dynamic_resolution.h); 0: the window's size always.
+  double target_frame_ms = 33.0;
+  float min_render_scale = 0.25f;
 };
 
 // Runs the sandbox; returns the process's exit code. Throws on errors the caller prints.

@@ -131,6 +131,10 @@ void build_overlay_window(render::RendererSettings& settings, const OverlayModel
   ImGui::SetNextWindowBgAlpha(0.8f);
   ImGui::Begin("Halogen (F1 hides)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   ImGui::Text("frame %.2f ms   tick %llu", model.frame_ms, static_cast<unsigned long long>(model.ticks));
+  if (model.render_width > 0)
+    ImGui::Text("render %ux%u (%.0f %% of the window)%s", model.render_width, model.render_height,
+                100.0 * model.render_scale, model.target_frame_ms > 0.0 ? "" : ", dynamic resolution off");
+  if (model.target_frame_ms > 0.0) ImGui::Text("dynamic resolution: holding %.0f ms", model.target_frame_ms);
   if (model.reload_notice) {  // a level hot reload's outcome: a broken edit in red, until the next
     ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40.0f);
     ImGui::TextColored(model.reload_failed ? ImVec4(1.0f, 0.35f, 0.3f, 1.0f) : ImVec4(0.5f, 1.0f, 0.5f, 1.0f), "%s",

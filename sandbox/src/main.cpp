@@ -82,6 +82,15 @@ int main(int argc, char** argv) {
   app.add_option("--reload-every", opt.reload_every,
                  "window mode: every N frames look whether the level file, its glTF files or scripts changed on disk, "
                  "and reload the level, the player kept (0: never; off with --replay and --record; docs/LEVELS.md)");
+  app.add_option("--target-frame-ms", opt.target_frame_ms,
+                 "window mode: dynamic resolution holds this frame time by rendering at a smaller size and "
+                 "upsampling to the window (default 33; 0: always the window's size; docs/RENDERING.md, "
+                 "\"Dynamic resolution\")")
+      ->check(CLI::Range(0.0, 10000.0));
+  app.add_option("--min-render-scale", opt.min_render_scale,
+                 "window mode: the smallest render dynamic resolution may use, as a fraction of the window's width "
+                 "and height (default 0.25)")
+      ->check(CLI::Range(0.05, 1.0));
   using halogen::render::LightingMethod;
   std::map<std::string, LightingMethod> methods;
   for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m)

@@ -98,7 +98,7 @@ add_test(NAME Sandbox.WindowModeDrawsTheHeadlessFramesAndClosesCleanly
          COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/window_matches_golden.sh
                  ${PROJECT_SOURCE_DIR}/tests/golden/sandbox_industrial_320x180.png
                  ${CMAKE_BINARY_DIR}/test-output/sandbox-window.png ${sandbox} --validation --no-overlay
-                 --window-frames 10 --resize-test --width 320 --height 180 --scene ${level})
+                 --window-frames 10 --resize-test --target-frame-ms 0 --width 320 --height 180 --scene ${level})
 set_tests_properties(Sandbox.WindowModeDrawsTheHeadlessFramesAndClosesCleanly PROPERTIES
                      LABELS golden RESOURCE_LOCK sandbox_golden_outputs)
 add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
@@ -106,7 +106,7 @@ add_test(NAME Sandbox.WindowModeWithTheDebugOverlayRunsCleanly
                  ${sandbox} --validation --window-frames 6 --resize-test --width 640 --height 360 --scene ${level})
 
 # The game without rendering: the demo replay, determinism, replay files.
-add_executable(sandbox_tests game_test.cpp replay_test.cpp baked_light_test.cpp)
+add_executable(sandbox_tests game_test.cpp replay_test.cpp baked_light_test.cpp dynamic_resolution_test.cpp)
 target_link_libraries(sandbox_tests PRIVATE halogen::sandbox halogen::bake halogen::testing halogen::testing_process GTest::gtest_main)
 target_compile_definitions(sandbox_tests PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 # Suites named Hostile* (issue 25) carry the label sandbox_hostile (`-L hostile`, `-L sandbox`).
@@ -148,6 +148,15 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 add_executable(sandbox_overlay_tests overlay_test.cpp)
 target_link_libraries(sandbox_overlay_tests PRIVATE halogen::sandbox halogen::testing PkgConfig::IMGUI GTest::gtest_main)
 gtest_discover_tests(sandbox_overlay_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS sandbox)
+
+# Dynamic resolution in a window (issue 19): a target no frame can meet scales the render down
+# (the upscale pass blits it onto the window, the overlay drawn at the window's size), under the
+# validation layer; the run reports the changes it made.
+add_test(NAME Sandbox.WindowModeDynamicResolutionScalesTheRenderDownCleanly
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh
+                 "dynamic resolution: [1-9][0-9]* changes, last scale 0\\.[0-9]+ \\(render [0-9]+x[0-9]+\\)"
+                 ${sandbox} --validation --window-frames 40 --target-frame-ms 0.5 --width 640 --height 360 --scene ${level})
+set_tests_properties(Sandbox.WindowModeDynamicResolutionScalesTheRenderDownCleanly PROPERTIES LABELS "sandbox;dynres")
 
 # A replay played in a window drives the same simulation as headless: after 60 frames at 30 fps
 # (118 ticks) its state hash has matched the recording at every tick.

@@ -107,7 +107,12 @@ struct FrameState {
   // Graph resources of the frame.
   std::array<ResourceId, kGBufferTargets> gbuffer{};
   ResourceId depth = 0, display = 0, cascade_map = 0, predicates = 0, sun_predicate = 0;
-  // The display image: the offscreen output or the caller's.
+  // The image the window shows: the display itself, or (dynamic resolution) the caller's
+  // larger image the upscale pass blits the display onto, and its size.
+  ResourceId present = 0;
+  VkImage present_image = VK_NULL_HANDLE;
+  uint32_t present_w = 0, present_h = 0;
+  // The display image: the offscreen output, the caller's, or the upscale pass's.
   VkImageView display_view = VK_NULL_HANDLE;
   bool offscreen = true;
   bool post_writes_display = false;  // post-processing is on: the post pass writes the display, not the output pass

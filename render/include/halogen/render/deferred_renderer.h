@@ -179,6 +179,11 @@ struct ExternalTarget {
   VkImageLayout final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
   VkSemaphore wait = VK_NULL_HANDLE;    // signalled when the image may be written
   VkSemaphore signal = VK_NULL_HANDLE;  // signalled when rendering finished
+  // The image's size, 0 for the renderer's. Larger than the renderer (dynamic resolution): the
+  // frame renders at the renderer's size and is blitted, filtered, onto the image before the
+  // overlay draws at the image's size; the image then needs transfer-destination usage.
+  uint32_t width = 0, height = 0;
+  bool transfer_dst = false;
   // Recorded after the output pass into the frame's command buffer, with the image in
   // COLOR_ATTACHMENT_OPTIMAL (and left so): the debug overlay draws here.
   std::function<void(VkCommandBuffer)> overlay;
@@ -225,7 +230,8 @@ class DeferredRenderer {
   // anything it points to is read after it returns; `scene` must stay alive until the frames
   // that draw it have finished (retire() keeps one alive for as long as that).
   FrameTicket submit(const FrameDescription& frame, const GpuScene& scene, const Capture& capture = {});
-  // The same into `target` (same size as the renderer): a swapchain image (Window::draw).
+  // The same into `target` (the renderer's size, or larger: ExternalTarget::width): a swapchain
+  // image (Window::draw).
   FrameTicket submit_to(const FrameDescription& frame, const GpuScene& scene, const ExternalTarget& target);
   // Waits for that frame (only that one) and returns its result. Each ticket is redeemed once;
   // results of frames not yet redeemed are kept for the last kMaxUnclaimedResults frames.

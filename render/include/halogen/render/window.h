@@ -72,6 +72,7 @@ class Window {
   std::vector<OwnedSemaphore> acquired_;  // a ring: kMaxFramesInFlight + 1
   uint32_t next_acquire_ = 0;
   bool resized_ = false;
+  bool transfer_dst_ = false;  // the swapchain's images can be blit destinations
   bool capture_ = false;
   bool capture_supported_ = false;
   HostImage capture_image_;

@@ -27,6 +27,11 @@ struct OverlayModel {
   const gameplay::ExtractionStats* extraction = nullptr;
   double frame_ms = 0.0;
   uint64_t ticks = 0;
+  // Dynamic resolution: the render's size and its scale of the window's; the frame time it
+  // holds (0: off). A render_width of 0 shows neither.
+  uint32_t render_width = 0, render_height = 0;
+  float render_scale = 1.0f;
+  double target_frame_ms = 0.0;
   bool* stabilize_cascades = nullptr;  // the sun's CascadeSettings::stabilize
   bool* sun_shadows = nullptr;         // the sun's cast_shadows
   // Post-processing the toggles and sliders edit (the frame's, copied by the caller), and set
