@@ -371,6 +371,7 @@ int SandboxApp::run_windowed() {
   dynamic_settings.target_ms = opt_.target_frame_ms;
   dynamic_settings.min_scale = std::min(opt_.min_render_scale, 1.0f);
   DynamicResolution dynamic(dynamic_settings);
+  std::vector<std::pair<double, float>> frame_log;  // --frame-log: each frame's interval and scale
   for (uint32_t drawn = 0; !window.should_close();) {
     window.poll();
     if (input.key(GLFW_KEY_ESCAPE)) window.request_close();
@@ -386,6 +387,7 @@ int SandboxApp::run_windowed() {
     frame_ms = std::chrono::duration<double, std::milli>(now - last).count();
     last = now;
     if (drawn > 1) dynamic.update(frame_ms);  // the first frames carry the start-up
+    if (drawn > 0 && !opt_.frame_log.empty()) frame_log.push_back({frame_ms, dynamic.scale()});
     // --resize-test: grow the window a third of the way through, restore it at two thirds (the
     // swapchain, the renderer's targets and the overlay's framebuffers are rebuilt twice).
     if (opt_.resize_test && opt_.window_frames >= 3) {
@@ -477,6 +479,15 @@ int SandboxApp::run_windowed() {
   renderer.wait_idle();
   save_recording();
   report_replay();
+  if (!opt_.frame_log.empty()) {
+    std::ofstream log(opt_.frame_log);
+    log << "{\"width\": " << window.width() << ", \"height\": " << window.height()
+        << ", \"target_frame_ms\": " << opt_.target_frame_ms << ", \"frames\": [";
+    for (std::size_t i = 0; i < frame_log.size(); ++i)
+      log << (i ? ", " : "") << "[" << frame_log[i].first << ", " << frame_log[i].second << "]";
+    log << "]}\n";
+    if (!log) throw render::Error("--frame-log '" + opt_.frame_log + "': cannot be written");
+  }
   if (opt_.target_frame_ms > 0.0)
     std::printf("dynamic resolution: %u changes, last scale %.3f (render %ux%u), holding %.1f ms\n", dynamic.changes(),
                 double(dynamic.scale()), dynamic.scaled(window.width()), dynamic.scaled(window.height()),

@@ -55,6 +55,9 @@ struct Options {
   // [min_render_scale, 1] of the window (dynamic_resolution.h); 0: the window's size always.
   double target_frame_ms = 33.0;
   float min_render_scale = 0.25f;
+  // Window mode: at the close, every frame's interval and render scale as JSON here (the dynamic
+  // resolution benchmark); empty: none.
+  std::string frame_log;
 };
 
 // Runs the sandbox; returns the process's exit code. Throws on errors the caller prints.

@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
                  "window mode: the smallest render dynamic resolution may use, as a fraction of the window's width "
                  "and height (default 0.25)")
       ->check(CLI::Range(0.05, 1.0));
+  app.add_option("--frame-log", opt.frame_log,
+                 "window mode: write every frame's interval (ms) and render scale here as JSON when the window closes");
   using halogen::render::LightingMethod;
   std::map<std::string, LightingMethod> methods;
   for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m)
