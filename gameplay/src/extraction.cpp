@@ -285,6 +285,7 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
     for (const LightmapBinding& binding : lightmap_bindings_[std::size_t(b)])
       if (binding.primitive == frame.opaque[p].primitive) frame.opaque[p].lightmap = binding.part;
   }
+  if (settings_.front_to_back) order_front_to_back(frame);
   extract_particles(scheduler, registry, frustum, alpha, origin, frame, stats);
 
   // The weapon view-model: its own projection (last frame's view under it for its motion
@@ -487,6 +488,19 @@ void FrameExtractor::build_cascade_list(jobs::JobScheduler& scheduler, std::span
       hysteresis ? memory.data() : nullptr);
   for (std::size_t i = 0; i < memory.size(); ++i) stats.cascade_lod_coarser_objects += keep_[i] == kDrawn && memory[i] > 1 ? 1 : 0;
   stats.cascade_parts += static_cast<uint32_t>(parts.size());
+}
+
+// The display list nearest first (render::front_to_back_order), its parts' objects with it.
+void FrameExtractor::order_front_to_back(render::FrameDescription& frame) {
+  render::front_to_back_order(frame.opaque, frame.view.view, primitive_bounds_, draw_order_);
+  sorted_parts_.clear();
+  sorted_objects_.clear();
+  for (const auto& [key, index] : draw_order_) {
+    sorted_parts_.push_back(frame.opaque[index]);
+    sorted_objects_.push_back(part_objects_[index]);
+  }
+  frame.opaque.swap(sorted_parts_);
+  part_objects_.swap(sorted_objects_);
 }
 
 void FrameExtractor::extract_transparents(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,

@@ -1,5 +1,6 @@
 // Culling kernels and DrawTree evaluation (LOD by screen size, pass filters).
 #include <algorithm>
+#include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -34,6 +35,34 @@ TEST(Culling, SpheresOutsideTheFrustumAreCulledAndStraddlingOnesKept) {
   std::vector<uint8_t> visible(spheres.size());
   cull_spheres(spheres, f, visible);
   EXPECT_EQ(visible, (std::vector<uint8_t>{1, 0, 0, 0, 0, 0, 0, 1, 1}));
+}
+
+// Nearest first by the distance to each part's bounds: a floor around the camera first, then
+// a near box, a far wall; equal keys in list order; a part with no bounds last.
+TEST(Culling, FrontToBackOrderDrawsTheNearestBoundsFirstAndKeepsTiesInOrder) {
+  const std::vector<Bounds> bounds = {{glm::vec3(-0.5f), glm::vec3(0.5f)}, {glm::vec3(-20, -0.1f, -20), glm::vec3(20, 0, 20)}};
+  auto part = [](uint32_t primitive, glm::vec3 at) {
+    DrawPart p;
+    p.primitive = primitive;
+    p.world = glm::translate(glm::mat4(1.0f), at);
+    return p;
+  };
+  // The camera at (0, 1.6, 0) looking down -z.
+  const glm::mat4 view = glm::lookAt(glm::vec3(0, 1.6f, 0), glm::vec3(0, 1.6f, -1), glm::vec3(0, 1, 0));
+  const std::vector<DrawPart> parts = {part(0, {0, 1, -30}),  // a far box
+                                       part(7, {0, 1, -2}),   // no bounds for primitive 7
+                                       part(0, {3, 1, -4}),   // a near box
+                                       part(1, {0, 1.65f, 0}),  // a floor slab the camera is inside
+                                       part(0, {-3, 1, -4})};  // the near box's mirror: the same key
+  std::vector<std::pair<float, uint32_t>> order;
+  front_to_back_order(parts, view, bounds, order);
+  ASSERT_EQ(order.size(), parts.size());
+  std::vector<uint32_t> got;
+  for (const auto& [key, index] : order) got.push_back(index);
+  EXPECT_EQ(got, (std::vector<uint32_t>{3, 2, 4, 0, 1}));
+  EXPECT_EQ(order[0].first, 0.0f);
+  EXPECT_EQ(order[1].first, order[2].first);
+  EXPECT_TRUE(std::isinf(order[4].first));
 }
 
 TEST(DrawTree, LodNodePicksCoarserLevelsAsTheObjectShrinksOnScreen) {

@@ -46,4 +46,20 @@ Bounds transform_bounds(const Bounds& local, const glm::mat4& world) {
   return b;
 }
 
+void front_to_back_order(std::span<const DrawPart> parts, const glm::mat4& view, std::span<const Bounds> primitive_bounds,
+                         std::vector<std::pair<float, uint32_t>>& order) {
+  order.resize(parts.size());
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const uint32_t prim = parts[i].primitive;
+    float key = INFINITY;
+    if (prim < primitive_bounds.size()) {
+      const Bounds b = transform_bounds(primitive_bounds[prim], view * parts[i].world);  // the camera at the origin
+      const glm::vec3 nearest = glm::clamp(glm::vec3(0.0f), b.min, b.max);
+      key = glm::dot(nearest, nearest);
+    }
+    order[i] = {std::isnan(key) ? INFINITY : key, static_cast<uint32_t>(i)};
+  }
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+}
+
 }  // namespace halogen::render

@@ -121,6 +121,10 @@ struct ExtractionSettings {
   bool transparent_per_primitive = false;
   // Step 8: objects without a lightmap lit by the level's probes (false: the ambient term).
   bool ibl = true;
+  // The display list drawn nearest first (render::front_to_back_order: less overdraw for the
+  // depth test to reject); false: in the objects' order (the measured baseline,
+  // docs/BENCHMARKS.md "Front to back").
+  bool front_to_back = true;
 };
 
 struct ExtractionStats {
@@ -215,6 +219,8 @@ class FrameExtractor {
                           const render::DrawContext& lod_ctx, const Classify& classify, bool casters_only,
                           std::vector<render::DrawPart>& out, uint32_t& culled, uint32_t& small, const char* step,
                           uint8_t* lod_memory = nullptr, std::vector<uint32_t>* part_objects = nullptr);
+  // The main list nearest first (settings_.front_to_back), part_objects_ with it.
+  void order_front_to_back(render::FrameDescription& frame);
   // Moves the main list's kDrawTransparent parts into frame.transparent: per part, jobs pick its
   // four lights at its object's bounds and its view depth; then back to front.
   void extract_transparents(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
@@ -264,6 +270,9 @@ class FrameExtractor {
   std::vector<std::vector<render::DrawPart>> chunk_parts_;  // per job, in build_display_list
   std::vector<std::vector<uint32_t>> chunk_objects_;        // per job: the object of each part
   std::vector<uint32_t> part_objects_;                      // the main list's parts' objects
+  std::vector<std::pair<float, uint32_t>> draw_order_;      // order_front_to_back's scratch
+  std::vector<render::DrawPart> sorted_parts_;
+  std::vector<uint32_t> sorted_objects_;
   std::vector<uint32_t> transparent_objects_;               // frame.transparent's parts' objects
   std::vector<render::Bounds> primitive_bounds_;            // set_primitive_bounds
   std::vector<render::LocalLight> lights_;

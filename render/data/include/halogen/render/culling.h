@@ -5,9 +5,12 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <utility>
+#include <vector>
 
 #include <glm/glm.hpp>
 
+#include "halogen/render/frame.h"
 #include "halogen/render/scene_asset.h"
 
 namespace halogen::render {
@@ -34,5 +37,15 @@ glm::vec4 bounding_sphere(const glm::vec3& box_min, const glm::vec3& box_max, co
 // World-space axis-aligned box around an object-space box `local` under `world` (its eight
 // corners transformed).
 Bounds transform_bounds(const Bounds& local, const glm::mat4& world);
+
+// The order that draws a display list nearest first, so that the depth test rejects the
+// fragments behind what was drawn before (lavapipe shades every fragment that passes: overdraw
+// is what the geometry pass pays). The key: the distance from the camera to the nearest point of
+// the part's primitive bounds under its world matrix, in view space (0 inside them: a floor one
+// stands on comes first); equal keys keep their order, so the result depends on the frame
+// alone. A part whose primitive has no entry in `primitive_bounds` goes last. `order` gets
+// (key, index into parts) nearest first.
+void front_to_back_order(std::span<const DrawPart> parts, const glm::mat4& view, std::span<const Bounds> primitive_bounds,
+                         std::vector<std::pair<float, uint32_t>>& order);
 
 }  // namespace halogen::render
