@@ -37,6 +37,7 @@ bool FrameExtractor::prepare_ibl(const ecs::Registry& registry, std::span<const 
   object_ibl_.assign(objects_.size(), render::kNoIbl);
   weapon_ibl_.assign(weapon_objects_.size(), render::kNoIbl);
   ibl_objects_.clear();
+  probes_ready_ = false;
   if (!settings_.ibl) return false;
   // The probes in registry order; the index is rebuilt (and the version counted up, which makes
   // every cached map stale) only when one of them changed.
@@ -60,8 +61,11 @@ bool FrameExtractor::prepare_ibl(const ecs::Registry& registry, std::span<const 
     probe_index_.build(probe_sites_);
     ++probes_version_;
   }
-  // The objects: visible ones without a lightmap, then the weapon's (always in view). Cache
-  // slots follow the same order: object i's is i, weapon object j's is objects + j.
+  probes_ready_ = true;  // blend_probes_at may run (the particles' lights)
+  // The objects: visible ones without a lightmap, or with transparent parts (the forward pass
+  // draws no lightmaps: its parts take the map, the opaque ones keep their lightmaps), then the
+  // weapon's (always in view). Cache slots follow the same order: object i's is i, weapon
+  // object j's is objects + j.
   ibl_cache_.resize(objects_.size() + weapon_objects_.size());
   auto add = [&](const Object& o, std::size_t cache, int32_t& slot) {
     const glm::dmat4 world = o.moved && alpha < 1.0 ? interpolate_ticks(*o.prev_world, *o.world, alpha) : *o.world;
@@ -71,8 +75,12 @@ bool FrameExtractor::prepare_ibl(const ecs::Registry& registry, std::span<const 
     slot = static_cast<int32_t>(ibl_objects_.size());
     ibl_objects_.push_back({point, static_cast<uint32_t>(cache)});
   };
+  tree_transparent_.assign(trees.size(), 0);
+  for (std::size_t t = 0; t < trees.size(); ++t)
+    for (const render::DrawPartRef& part : trees[t].parts) tree_transparent_[t] |= (part.flags & render::kDrawTransparent) ? 1 : 0;
   for (std::size_t i = 0; i < objects_.size(); ++i)
-    if (object_visible_[i] && objects_[i].lightmaps < 0) add(objects_[i], i, object_ibl_[i]);
+    if (object_visible_[i] && (objects_[i].lightmaps < 0 || tree_transparent_[objects_[i].tree]))
+      add(objects_[i], i, object_ibl_[i]);
   for (std::size_t j = 0; j < weapon_objects_.size(); ++j) add(weapon_objects_[j], objects_.size() + j, weapon_ibl_[j]);
   if (ibl_objects_.empty()) return false;
   frame.ibl_maps.resize(ibl_objects_.size());
@@ -80,6 +88,20 @@ bool FrameExtractor::prepare_ibl(const ecs::Registry& registry, std::span<const 
   ibl_rotation_ = glm::mat3(frame.view.view);
   ibl_reused_.store(0, std::memory_order_relaxed);
   return true;
+}
+
+render::Sh9 FrameExtractor::blend_probes_at(const glm::dvec3& point, const render::Sh9& ambient) const {
+  render::ProbeHit hits[render::kIblProbes + 1];
+  const uint32_t found = probe_index_.nearest(point, render::kIblProbes + 1, hits);
+  const render::ProbeBlend blend = render::blend_probes(std::span(hits, found), probe_index_);
+  render::Sh9 world = ambient;
+  world *= blend.ambient;
+  for (uint32_t p = 0; p < blend.count; ++p) {
+    render::Sh9 s = probe_sh_[blend.probe[p]];
+    s *= blend.weight[p];
+    world += s;
+  }
+  return world;
 }
 
 void FrameExtractor::run_ibl(jobs::JobScheduler& scheduler, render::FrameDescription& frame) {
@@ -92,16 +114,7 @@ void FrameExtractor::run_ibl(jobs::JobScheduler& scheduler, render::FrameDescrip
       if (cache.version == probes_version_ && cache.point == o.point && cache.rotation == ibl_rotation_) {
         ++reused;
       } else {
-        render::ProbeHit hits[render::kIblProbes + 1];
-        const uint32_t found = probe_index_.nearest(o.point, render::kIblProbes + 1, hits);
-        const render::ProbeBlend blend = render::blend_probes(std::span(hits, found), probe_index_);
-        render::Sh9 world = ambient;
-        world *= blend.ambient;
-        for (uint32_t p = 0; p < blend.count; ++p) {
-          render::Sh9 s = probe_sh_[blend.probe[p]];
-          s *= blend.weight[p];
-          world += s;
-        }
+        const render::Sh9 world = blend_probes_at(o.point, ambient);
         cache.point = o.point;
         cache.rotation = ibl_rotation_;
         cache.version = probes_version_;
@@ -117,7 +130,8 @@ void FrameExtractor::run_ibl(jobs::JobScheduler& scheduler, render::FrameDescrip
 }
 
 void FrameExtractor::finish_ibl(render::FrameDescription& frame, ExtractionStats& stats) {
-  for (std::size_t p = 0; p < frame.opaque.size(); ++p) frame.opaque[p].ibl = object_ibl_[part_objects_[p]];
+  for (std::size_t p = 0; p < frame.opaque.size(); ++p)  // a lightmapped object's opaque parts keep their lightmaps
+    if (objects_[part_objects_[p]].lightmaps < 0) frame.opaque[p].ibl = object_ibl_[part_objects_[p]];
   for (std::size_t p = 0; p < frame.transparent.size(); ++p)
     frame.transparent[p].part.ibl = object_ibl_[transparent_objects_[p]];
   stats.ibl_objects = static_cast<uint32_t>(ibl_objects_.size());

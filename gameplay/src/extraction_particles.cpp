@@ -4,7 +4,9 @@
 //              their largest particle, meet the view; each gets its run of quads
 //   2. emitter parallel_for over the visible emitters: the display position of each particle
 //              (between the last two ticks), its view depth, the four lights at the emitter's
-//              bounds, and, alpha-blended, its particles' back-to-front order
+//              bounds, with probes its IBL (the probes' blend at its bounds' centre, as an
+//              object's, at its quads' corners), and, alpha-blended, its particles'
+//              back-to-front order
 //   3. quads   parallel_for over chunks of quads: size, colour and atlas frame over life, the
 //              four corners facing the camera, each lit (particle_light) unless unlit
 //   4. batches one per visible emitter, sorted back to front (stable: registry order on ties)
@@ -55,7 +57,7 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
       return;
     }
     const float view_depth = -(frame.view.view * glm::vec4(centre, 1.0f)).z;
-    particle_emitters_.push_back({&e, quads, view_depth, {}, glm::vec3(0.0f), glm::vec3(0.0f)});
+    particle_emitters_.push_back({&e, quads, view_depth, {}, glm::vec3(0.0f), glm::vec3(0.0f), {}});
     emitter_first_quads_.push_back(quads);
     quads += static_cast<uint32_t>(e.particles.size());
   });
@@ -73,6 +75,8 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
   if (!frame.suns.empty()) sun = frame.suns.front().color * frame.suns.front().intensity;
   const glm::mat4& view = frame.view.view;
   const auto view_row = glm::vec4(view[0][2], view[1][2], view[2][2], view[3][2]);  // view-space z of a point
+  const glm::vec3 right(view[0][0], view[1][0], view[2][0]), up(view[0][1], view[1][1], view[2][1]);
+  const render::Sh9 ambient = render::sh_constant(ambient_);
   check(jobs::parallel_for(scheduler, 0, particle_emitters_.size(), 1,
                            [&](std::size_t a, std::size_t b) {
                              for (std::size_t i = a; i < b; ++i) {
@@ -80,10 +84,17 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
                                const ParticleEmitterComponent& e = *v.emitter;
                                const double back = double(e.step_seconds) * (1.0 - alpha);
                                render::Bounds bounds{glm::vec3(e.bounds_min - origin), glm::vec3(e.bounds_max - origin)};
-                               if (e.settings.lit)
+                               if (e.settings.lit) {
+                                 glm::vec3 base = sun * e.settings.sun_exposure;
+                                 v.prebaked = {};
+                                 if (probes_ready_)  // the probes' light at its centre stands for the ambient term
+                                   v.prebaked = render::particle_ibl_corners(
+                                       blend_probes_at(0.5 * (e.bounds_min + e.bounds_max), ambient), right, up);
+                                 else
+                                   base += frame.ambient;
                                  v.lights = render::prepare_particle_lights(
-                                     frame.lights, render::pick_transparent_lights(frame.lights, bounds),
-                                     frame.ambient + sun * e.settings.sun_exposure);
+                                     frame.lights, render::pick_transparent_lights(frame.lights, bounds), base);
+                               }
                                const auto n = static_cast<uint32_t>(e.particles.size());
                                glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
                                for (uint32_t k = 0; k < n; ++k) {
@@ -119,7 +130,6 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
         "particle emitters");
 
   // 3. the quads, corners lit
-  const glm::vec3 right(view[0][0], view[1][0], view[2][0]), up(view[0][1], view[1][1], view[2][1]);
   check(jobs::parallel_for(
             scheduler, 0, quads, kQuadsPerJob,
             [&](std::size_t a, std::size_t b) {
@@ -142,7 +152,9 @@ void FrameExtractor::extract_particles(jobs::JobScheduler& scheduler, const ecs:
                 const std::array<glm::vec3, 4> at = render::particle_corners(centre, size, right, up);
                 std::array<glm::vec4, 4> colors;
                 for (int c = 0; c < 4; ++c)
-                  colors[c] = glm::vec4(s.lit ? premultiplied * render::particle_light(v.lights, at[c]) : premultiplied, coverage);
+                  colors[c] = glm::vec4(
+                      s.lit ? premultiplied * (render::particle_light(v.lights, at[c]) + v.prebaked[c]) : premultiplied,
+                      coverage);
                 render::write_particle_corners(&frame.particle_vertices[4 * q], at, sprite, colors);
               }
             }),

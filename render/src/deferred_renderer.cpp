@@ -538,6 +538,7 @@ void DeferredRenderer::Impl::validate(const FrameDescription& frame, const GpuSc
   for (const DrawPart& part : frame.weapon) check_lightmap(part, "weapon");
   for (const DrawPart& part : frame.opaque) check_ibl(part, "opaque");
   for (const DrawPart& part : frame.weapon) check_ibl(part, "weapon");
+  for (const TransparentPart& t : frame.transparent) check_ibl(t.part, "transparent");
   for (const DrawPart& part : frame.opaque) check(part, "opaque");
   for (const DrawPart& part : frame.weapon) check(part, "weapon");
   for (const TransparentPart& t : frame.transparent) check(t.part, "transparent");

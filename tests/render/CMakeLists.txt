@@ -155,3 +155,17 @@ halogen_golden_tests(ibl_tests LABELS render ibl TESTS
 add_test(NAME Ibl.IsCleanUnderSynchronizationValidation COMMAND ibl_tests --gtest_filter=VulkanTest.*)
 set_tests_properties(Ibl.IsCleanUnderSynchronizationValidation PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;ibl;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")
+
+# Transparents and particles lit by the probes (issue 22 on issue 21's IBL): labels
+# `transparent`, `particles` and `ibl`. Extraction's maps for glass and per-emitter IBL for
+# particles on the CPU; the forward pass's IBL pipelines on the device (golden).
+add_executable(transparent_ibl_tests transparent_ibl_test.cpp)
+target_link_libraries(transparent_ibl_tests PRIVATE halogen::testing halogen::gameplay GTest::gtest_main)
+gtest_discover_tests(transparent_ibl_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0")
+halogen_discovered_labels(transparent_ibl_tests LABELS render transparent particles ibl)
+halogen_golden_tests(transparent_ibl_tests LABELS render transparent particles ibl TESTS
+  VulkanTest.AGlassPaneUnderRedProbesIsRedderThanUnderBlueOnesAndMatchesGolden)
+add_test(NAME TransparentIbl.IsCleanUnderSynchronizationValidation COMMAND transparent_ibl_tests --gtest_filter=VulkanTest.*)
+set_tests_properties(TransparentIbl.IsCleanUnderSynchronizationValidation PROPERTIES
+  ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;transparent;particles;ibl;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")

@@ -98,6 +98,19 @@ glm::vec3 particle_light(std::span<const LocalLight> lights, const std::array<ui
   return particle_light(prepare_particle_lights(lights, picked, base), p);
 }
 
+std::array<glm::vec3, 4> particle_ibl_corners(const Sh9& sh, const glm::vec3& right, const glm::vec3& up) {
+  Sh9 low = sh;  // bands 0 and 1: the corners' mean is then the constant term exactly
+  for (int i = 4; i < kShCoefficients; ++i) low.c[i] = glm::vec3(0.0f);
+  std::array<glm::vec3, 4> out;
+  for (int k = 0; k < 4; ++k) {  // (-,-) (+,-) (-,+) (+,+), as particle_corners
+    const glm::vec3 d = ((k & 1) ? right : -right) + ((k & 2) ? up : -up);
+    const float length = glm::length(d);
+    // Clamped as the IBL shaders clamp: a ringing SH can dip below zero far from its light.
+    out[k] = glm::max(sh_cosine_mean(low, length > 1e-6f ? d / length : glm::vec3(0.0f, 1.0f, 0.0f)), glm::vec3(0.0f));
+  }
+  return out;
+}
+
 std::array<glm::vec3, 4> particle_corners(const glm::vec3& centre, float size, const glm::vec3& right, const glm::vec3& up) {
   const float h = 0.5f * size;
   return {centre - h * right - h * up, centre + h * right - h * up, centre - h * right + h * up,

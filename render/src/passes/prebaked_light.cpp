@@ -125,7 +125,8 @@ void PrebakedLight::prepare(const FrameDescription& frame, const GpuScene& scene
     for (uint32_t m = 0; m < maps_; ++m)
       for (int i = 0; i < kShCoefficients; ++i) sh[m * kShCoefficients + i] = glm::vec4(frame.ibl_sh[m].c[i], 0.0f);
   }
-  const std::size_t draws = frame.opaque.size() + frame.weapon.size();
+  // Draw numbers as the passes count them: the opaque parts, the weapon's, the transparents'.
+  const std::size_t draws = frame.opaque.size() + frame.weapon.size() + frame.transparent.size();
   core_.grow_storage_buffer(slot.draws, slot.draws_capacity, std::max<std::size_t>(draws, 1) * sizeof(glm::uvec2), true,
                             slot.set, HALOGEN_BINDING_PREBAKED_DRAWS);
   auto* index = static_cast<glm::uvec2*>(slot.draws.mapped());
@@ -136,6 +137,8 @@ void PrebakedLight::prepare(const FrameDescription& frame, const GpuScene& scene
         uv = lightmaps->part_first[std::size_t(part.lightmap)] - scene.primitives()[part.primitive].vertex_offset;
       *index++ = glm::uvec2(static_cast<uint32_t>(part.ibl), static_cast<uint32_t>(uv));
     }
+  for (const TransparentPart& t : frame.transparent)  // the forward pass draws no lightmaps
+    *index++ = glm::uvec2(static_cast<uint32_t>(t.part.ibl), 0u);
   if (sh_ || maps_ == 0) return;
   // Tile m at (m % kTilesPerRow, m / kTilesPerRow), its rows kAtlasWidth texels apart.
   auto* texels = static_cast<uint32_t*>(slot.staging.mapped());
@@ -172,10 +175,11 @@ void PrebakedLight::add(PassContext& pc) {
       });
 }
 
-void PrebakedLight::bind(VkCommandBuffer cmd) const {
+void PrebakedLight::bind(VkCommandBuffer cmd) const { bind(cmd, pipeline_layout_, HALOGEN_SET_PREBAKED); }
+
+void PrebakedLight::bind(VkCommandBuffer cmd, VkPipelineLayout layout, uint32_t index) const {
   const VkDescriptorSet set = slots_->set;
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, HALOGEN_SET_PREBAKED, 1, &set, 0,
-                          nullptr);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, index, 1, &set, 0, nullptr);
 }
 
 }  // namespace halogen::render

@@ -5,8 +5,8 @@
 //     row, copied from the slot's staging buffer by the "ibl_upload" pass;
 //   - the maps' nine SH coefficients (FrameDescription::ibl_sh), for RendererSettings::ibl_map
 //     false, where the shader evaluates them per pixel and no atlas is uploaded;
-//   - per draw of the geometry and weapon passes, its map (DrawPart::ibl) and where its
-//     lightmap UVs start (DrawPart::lightmap);
+//   - per draw of the geometry, weapon and transparent passes, its map (DrawPart::ibl) and
+//     where its lightmap UVs start (DrawPart::lightmap);
 //   - the scene's lightmap pages and UVs (GpuScene::lightmaps), named by the set.
 // A frame without IBL or lightmapped parts records no upload and binds no set; a slot's atlas is
 // made the first time a frame needs the set and grows (by whole rows of tiles) when a frame needs
@@ -36,6 +36,10 @@ class PrebakedLight : public PassModule {
   VkPipelineLayout pipeline_layout() const { return pipeline_layout_; }
   // Binds the slot's set as set 2 of pipeline_layout().
   void bind(VkCommandBuffer cmd) const;
+  // The set's layout, and binding it as set `index` of another pass's layout that has it there
+  // (the transparent pass's IBL pipelines: HALOGEN_SET_TRANSPARENT_PREBAKED).
+  VkDescriptorSetLayout set_layout() const { return layout_; }
+  void bind(VkCommandBuffer cmd, VkPipelineLayout layout, uint32_t index) const;
 
  private:
   struct Slot {

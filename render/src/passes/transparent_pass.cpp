@@ -29,6 +29,11 @@ TransparentPass::TransparentPass(Core& core, GeometryPass& geometry) : core_(cor
                                          VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
   pipeline_layout_ = make_pipeline_layout(
       core_.ctx, {core_.frame_layout, core_.material_layout, layout_, core_.gbuffer_layout}, sizeof(shader::TransparentData));
+  static_assert(HALOGEN_SET_TRANSPARENT == 2 && HALOGEN_SET_TRANSPARENT_PREBAKED == 4);
+  ibl_pipeline_layout_ = make_pipeline_layout(
+      core_.ctx,
+      {core_.frame_layout, core_.material_layout, layout_, core_.gbuffer_layout, geometry_.prebaked().set_layout()},
+      sizeof(shader::TransparentData));
   core_.for_each_slot([&] {
     PerFrameData& pf = *per_frame_;
     pf.set = core_.allocate_set(layout_);
@@ -41,6 +46,8 @@ bool TransparentPass::sun_shadowed() const {
   const FrameState& f = core_.frame;
   return f.settings->transparent_sun_shadow && f.desc->sun_shadow.count > 0 && f.desc->sun_shadow.sun == 0;
 }
+
+bool TransparentPass::ibl() const { return geometry_.prebaked().active(); }
 
 void TransparentPass::write_lights() {
   const FrameState& f = core_.frame;
@@ -60,6 +67,7 @@ void TransparentPass::add(PassContext& pc) {
         b.use(f.gbuffer[0], use::color_blend);
         b.use(f.depth, use::depth_read_stencil_write);
         if (sun_shadowed()) b.use(f.cascade_map, use::sampled);
+        if (ibl() && geometry_.prebaked().atlas()) b.use(geometry_.prebaked().atlas(), use::sampled);
         b.has_work(!f.desc->transparent.empty(), "no transparent parts");
       },
       [this](VkCommandBuffer cmd) { record(cmd); });
@@ -70,17 +78,25 @@ void TransparentPass::record(VkCommandBuffer cmd) {
   const FrameDescription& frame = *f.desc;
   const GpuScene& scene = *f.scene;
   const bool shadowed = sun_shadowed();
-  auto& pipelines = pipelines_[shadowed];
-  if (!pipelines[0][0])
-    geometry_.make_variants(pipelines, [this, shadowed](GraphicsPipelineDesc& g) {
-      g.layout = pipeline_layout_;
-      g.fragment_shader = "transparent.frag";
-      g.color_formats = {core_.accumulation_format};
-      g.blend = {premultiplied_blend()};
-      g.depth_write = false;
-      g.stencil_test = false;
-      g.specialization = {0u, shadowed ? 1u : 0u};
-    });
+  const PrebakedLight& prebaked = geometry_.prebaked();
+  const bool ibl = this->ibl();
+  // The pre-baked light's kind for a part: 0 the ambient term, 1 its IBL map, 2 its coefficients.
+  const int ibl_kind = ibl ? (prebaked.sh() ? 2 : 1) : 0;
+  auto pipelines_for = [&](int kind) -> OwnedPipeline(&)[2][2] {
+    auto& pipelines = pipelines_[kind][shadowed];
+    if (!pipelines[0][0])
+      geometry_.make_variants(pipelines, [this, shadowed, kind](GraphicsPipelineDesc& g) {
+        g.layout = kind ? ibl_pipeline_layout_ : pipeline_layout_;
+        g.fragment_shader = kind ? "transparent_ibl.frag" : "transparent.frag";
+        g.color_formats = {core_.accumulation_format};
+        g.blend = {premultiplied_blend()};
+        g.depth_write = false;
+        g.stencil_test = false;
+        g.specialization = {0u, shadowed ? 1u : 0u};
+        if (kind) g.specialization.push_back(kind == 2 ? 1u : 0u);
+      });
+    return pipelines;
+  };
 
   shader::TransparentData push{};
   if (!frame.suns.empty()) {  // the first sun, unshadowed
@@ -91,6 +107,8 @@ void TransparentPass::record(VkCommandBuffer cmd) {
   const VkRenderingAttachmentInfo depth_read = core_.depth_read();
   core_.begin_rt0_pass(cmd, &depth_read);
   set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
+  // Both layouts share sets 0 to 3 (compatible for them), so the sets bound through the first
+  // stay bound under the second; set 4 is bound once, before the first IBL draw.
   core_.bind_scene(cmd, scene, pipeline_layout_, core_.frame_set());
   const std::array<VkDescriptorSet, 2> sets = {per_frame_->set, core_.gbuffer_set()};  // sets 2 and 3
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, HALOGEN_SET_TRANSPARENT, 2, sets.data(),
@@ -98,16 +116,20 @@ void TransparentPass::record(VkCommandBuffer cmd) {
   const auto first_draw = static_cast<uint32_t>(frame.opaque.size() + frame.weapon.size());
   const auto lights = static_cast<uint32_t>(f.lights.size());
   DrawBindings bound;
+  bool prebaked_bound = false;
   for (uint32_t i = 0; i < frame.transparent.size(); ++i) {
     const TransparentPart& t = frame.transparent[i];
     const DrawPart& part = t.part;
     const GpuPrimitive& prim = scene.primitives()[part.primitive];  // validated
     const bool skinned = part.skinned_vertex_offset >= 0;
-    core_.bind_draw(cmd, bound, pipelines[skinned][(part.flags & kDrawDoubleSided) != 0], pipeline_layout_, scene,
+    const int kind = part.ibl != kNoIbl ? ibl_kind : 0;  // validated: a map of the frame's
+    const VkPipelineLayout layout = kind ? ibl_pipeline_layout_ : pipeline_layout_;
+    if (kind && !prebaked_bound) prebaked.bind(cmd, ibl_pipeline_layout_, HALOGEN_SET_TRANSPARENT_PREBAKED), prebaked_bound = true;
+    core_.bind_draw(cmd, bound, pipelines_for(kind)[skinned][(part.flags & kDrawDoubleSided) != 0], layout, scene,
                     part.material, part.world);
     for (uint32_t k = 0; k < kTransparentLights; ++k)  // a light the renderer has no data for is none
       push.lights[k] = t.lights[k] < lights ? t.lights[k] : HALOGEN_NO_LIGHT;
-    vkCmdPushConstants(cmd, pipeline_layout_, kVertexFragment, 0, sizeof push, &push);
+    vkCmdPushConstants(cmd, layout, kVertexFragment, 0, sizeof push, &push);
     const int32_t base = core_.bind_part_vertices(cmd, scene, part, prim, true, bound.vertices);
     vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, first_draw + i);
     f.stats->transparent_draws += 1;

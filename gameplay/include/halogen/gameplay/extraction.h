@@ -19,8 +19,8 @@
 //               per cascade a culling job keeping casters inside it or between it and the sun
 //   8. ibl      started after the cull as one job of its own, running beside steps 3 to 6 (the
 //               talk's "generated on SPUs in parallel to other rendering tasks"): per visible
-//               object without lightmaps (MeshRenderer::lightmaps) and per weapon
-//               part, the four nearest ProbeComponents (render::ProbeIndex, rebuilt when the
+//               object without lightmaps (MeshRenderer::lightmaps) or with transparent parts
+//               (the forward pass draws no lightmaps) and per weapon part, the four nearest ProbeComponents (render::ProbeIndex, rebuilt when the
 //               probes change) blended (render::blend_probes) with the ambient term, turned
 //               into view space and encoded as the 8x8 map (render/ibl.h), a parallel_for over
 //               the objects; an object whose lookup point, the view's rotation and the probes
@@ -233,6 +233,11 @@ class FrameExtractor {
   bool prepare_ibl(const ecs::Registry& registry, std::span<const render::DrawTree> trees, double alpha,
                    render::FrameDescription& frame, ExtractionStats& stats);
   void run_ibl(jobs::JobScheduler& scheduler, render::FrameDescription& frame);
+  // The world-space SH of the probes' blend at `point` (with `ambient`, sh_constant of the
+  // level's ambient, where no probe reaches): an IBL object's, and a lit particle emitter's.
+  // Only while probes_ready_ (prepare_ibl has indexed this frame's probes); read-only, so the
+  // IBL job and the particles' jobs call it side by side.
+  render::Sh9 blend_probes_at(const glm::dvec3& point, const render::Sh9& ambient) const;
   void finish_ibl(render::FrameDescription& frame, ExtractionStats& stats);
   void build_cascade_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
                           const render::DrawContext& screen, uint32_t cascade, bool hysteresis,
@@ -278,6 +283,9 @@ class FrameExtractor {
     float view_depth;
     render::ParticleLights lights;  // its four, prepared for its corners
     glm::vec3 bounds_min, bounds_max;  // frame space, the quads' corners inside (ParticleBatch)
+    // With probes, its IBL at each corner of its quads (render::particle_ibl_corners), added to
+    // lights.base (then the sun alone); zero without (lights.base holds the ambient term).
+    std::array<glm::vec3, 4> prebaked;
   };
   std::vector<VisibleEmitter> particle_emitters_;
   std::vector<uint32_t> emitter_first_quads_;  // particle_emitters_[i].first_quad, for the quads' jobs
@@ -300,6 +308,8 @@ class FrameExtractor {
     uint32_t cache;  // index into ibl_cache_ (objects, then the weapon's objects)
   };
   std::vector<IblObject> ibl_objects_;
+  bool probes_ready_ = false;              // this frame's probes indexed (prepare_ibl)
+  std::vector<uint8_t> tree_transparent_;  // per DrawTree: it has a kDrawTransparent part
   std::vector<int32_t> object_ibl_, weapon_ibl_;  // per object: its map, or render::kNoIbl
   struct IblCache {
     glm::dvec3 point{0.0};

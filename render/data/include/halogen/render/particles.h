@@ -2,7 +2,7 @@
 // extraction jobs generated and lit, as plain data in FrameDescription. The talk's forward pass
 // has "a per-vertex lighting version for particles": every corner is lit here, on the CPU, by
 // its emitter's four lights (pick_transparent_lights at the emitter's bounds), the first sun
-// unshadowed and the ambient term, so the particle pass's shaders only sample the atlas, fade
+// unshadowed and the ambient term (with probes, the emitter's IBL: particle_ibl_corners), so the particle pass's shaders only sample the atlas, fade
 // against the depth behind (soft edges) and blend. Extraction's jobs call these per particle;
 // tests call them directly.
 #pragma once
@@ -16,6 +16,7 @@
 
 #include "halogen/render/frame.h"
 #include "halogen/render/host_image.h"
+#include "halogen/render/sh.h"
 
 namespace halogen::render {
 
@@ -52,6 +53,16 @@ ParticleLights prepare_particle_lights(std::span<const LocalLight> lights,
                                        const std::array<uint32_t, kTransparentLights>& picked, const glm::vec3& base);
 // particle_light at `p` from prepared lights (the same value, without the per-call set-up).
 glm::vec3 particle_light(const ParticleLights& lights, const glm::vec3& p);
+
+// A lit emitter's image-based light (issue 21's probes) at its quads' corners, in
+// particle_corners' order: of the probes' world-space blend `sh` at the emitter, its constant and
+// linear bands, per corner their cosine-weighted mean (sh_cosine_mean) around the outward
+// direction of the corner from the quad's centre (normalised +-right +-up). That is the light
+// on a sphere's silhouette there, so the quad shades from floor bounce to sky like a puff of
+// smoke, while its centre (the corners' mean) takes the constant term, the light's mean over
+// all directions: a small volume lit alike from every side, as the local lights are. A
+// constant environment (sh_constant(c)) gives c at every corner, the ambient term it stands for.
+std::array<glm::vec3, 4> particle_ibl_corners(const Sh9& sh, const glm::vec3& right, const glm::vec3& up);
 
 // The four corners of one particle: the square of side `size` around `centre`, spanned by the
 // view's unit `right` and `up` (frame space), in the order (-,-) (+,-) (-,+) (+,+), with the

@@ -22,7 +22,7 @@
 #define HALOGEN_SET_PREBAKED 2
 #define HALOGEN_BINDING_IBL_ATLAS 0  // the objects' 8x8 maps (render/ibl.h), kIblAtlasTilesPerRow to a row
 #define HALOGEN_BINDING_IBL_SH 1     // per map its nine coefficients (vec4 each): RendererSettings::ibl_map false
-// Per draw of the geometry and weapon passes (uvec2): x its IBL map (DrawPart::ibl), y (as int)
+// Per draw of the geometry, weapon and transparent passes (uvec2): x its IBL map (DrawPart::ibl), y (as int)
 // its lightmap UVs' first entry minus its vertex offset, so entry y + gl_VertexIndex is its vertex's.
 #define HALOGEN_BINDING_PREBAKED_DRAWS 2
 #define HALOGEN_BINDING_LIGHTMAP_PAGES 3  // the lightmap pages (2D array; GpuLightmaps)
@@ -81,9 +81,12 @@
 #define HALOGEN_BINDING_TILED_ACCUMULATION 4
 #define HALOGEN_BINDING_TILE_MASKS 5
 
-// The forward transparent pass (transparent.frag): set 0 the frame, set 1 the material.
+// The forward transparent pass (transparent*.frag): set 0 the frame, set 1 the material, set 3
+// the lighting set (the sun's cascades), set 4 with IBL (transparent_ibl.frag) PrebakedLight's
+// set (the HALOGEN_BINDING_IBL_* and PREBAKED_DRAWS bindings above).
 #define HALOGEN_SET_TRANSPARENT 2
 #define HALOGEN_BINDING_TRANSPARENT_LIGHTS 0  // LocalLightData[] of the frame's lights, in frame order
+#define HALOGEN_SET_TRANSPARENT_PREBAKED 4
 #define HALOGEN_NO_LIGHT 0xFFFFFFFFu           // render::kNoLight
 
 // Set 2 of the particle passes (set 1 is the lighting set, for depth).
