@@ -27,6 +27,11 @@ target_link_libraries(post_bench PRIVATE halogen::render halogen::gameplay bench
 add_executable(particle_render_bench particle_render_bench.cpp)
 target_link_libraries(particle_render_bench PRIVATE halogen::render halogen::gameplay CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# The forward transparent pass under a large pane (issue 22): the sun's shadow on glass and the
+# glass's IBL against the ambient term, GPU time and FLIP.
+add_executable(transparent_bench transparent_bench.cpp)
+target_link_libraries(transparent_bench PRIVATE halogen::render CLI11::CLI11 nlohmann_json::nlohmann_json)
+
 # The pre-baked light against the ground truth (issue 21): lightmap texel density and form, probe spacing.
 add_executable(prebaked_error_bench prebaked_error_bench.cpp)
 target_link_libraries(prebaked_error_bench PRIVATE halogen::render halogen::bake CLI11::CLI11 nlohmann_json::nlohmann_json)
