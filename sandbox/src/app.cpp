@@ -270,7 +270,7 @@ gameplay::PlayerInput SandboxApp::input_at(uint64_t tick,
   // Each loop starts where the replay did: the player back at the level's start (the rest of
   // the level, its decals, lights and scripts, runs on).
   const PlayerStart& start = game_->level().player;
-  if (looped && tick > 0 && tick % inputs.size() == 0 && start.enabled) game_->place_player(start.position, start.yaw, 0.0f);
+  if (looped && tick > 0 && tick % inputs.size() == 0 && start.enabled) game_->place_player(start.position, start.yaw, start.pitch);
   const gameplay::PlayerInput in = looped                  ? inputs[tick % inputs.size()]
                                    : tick < inputs.size()  ? inputs[tick]
                                    : opt_.autopilot        ? demo_autopilot(tick)

@@ -108,7 +108,7 @@ void Game::build_collision() {
 
 void Game::spawn_player() {
   ecs::Registry& r = *level_.registry;
-  player_.spawn(level_.player.position, level_.player.yaw);
+  player_.spawn(level_.player.position, level_.player.yaw, level_.player.pitch);
   player_entity_ = r.create();
   r.emplace<gameplay::NameComponent>(player_entity_, gameplay::NameComponent{"player"});
   // The eye: the camera's placement each tick; what the player holds hangs under it

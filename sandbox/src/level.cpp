@@ -198,6 +198,38 @@ void add_emitters(Level& level, const json& list, const std::string& file, std::
   }
 }
 
+// A glTF level's default scene's own extras (docs/LEVELS.md "A level from one glTF"): the
+// level-wide keys a content tool can carry there instead of the wrapping level file, "seed"
+// and "scripts" (level scripts, paths relative to the level file). A key given in both places
+// is an error (which one was meant is not for the loader to guess), as is any other key.
+void apply_scene_extras(Level& level, const render::LoadedScene& scene, const json& level_doc) {
+  if (scene.gltf_level_extras.empty()) return;
+  const ExtrasReader reader{scene.source, "glTF '" + scene.gltf_level + "' scene"};
+  json extras;
+  try {
+    extras = json::parse(scene.gltf_level_extras);
+  } catch (const json::exception& e) {
+    reader.fail(std::string("extras: ") + e.what());
+  }
+  if (!extras.is_object()) reader.fail("extras: expected an object");
+  ExtrasReader{reader.file, reader.where + ": extras"}.only_keys(extras, {"seed", "scripts"});
+  for (const auto& [key, value] : extras.items())
+    if (level_doc.is_object() && level_doc.contains(key))
+      reader.fail("extras." + key + ": also given by the level file; give it in one place");
+  if (extras.contains("seed")) {
+    if (!extras["seed"].is_number_unsigned()) reader.fail("extras.seed: expected a whole number >= 0");
+    level.seed = extras["seed"].get<uint64_t>();
+  }
+  if (extras.contains("scripts")) {
+    const json& s = extras["scripts"];
+    if (!s.is_array()) reader.fail("extras.scripts: expected an array of paths");
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (!s[i].is_string()) reader.fail("extras.scripts[" + std::to_string(i) + "]: expected a path");
+      level.scripts.push_back({ecs::null_entity, s[i].get<std::string>(), {}});
+    }
+  }
+}
+
 std::string kind_name(render::SceneObject::Kind k) {
   return k == render::SceneObject::Kind::model ? "model"
          : k == render::SceneObject::Kind::box ? "box"
@@ -226,9 +258,11 @@ void apply_node_extras(Level& level, const ExtrasReader& reader, const json& ext
     if (extras["player_start"].get<bool>()) {
       if (level.player.enabled) reader.fail("extras.player_start: a second node marks the player's start");
       const glm::vec3 forward = -glm::vec3(world[2]);
+      if (!(glm::length(forward) > 1e-6f)) reader.fail("extras.player_start: the node is scaled to nothing (no direction to look in)");
       level.player.enabled = true;
       level.player.position = reader.vec3(json::array({world[3].x, world[3].y, world[3].z}), "position");
       level.player.yaw = std::atan2(-forward.x, -forward.z);  // 0 looks down -Z, > 0 turned left
+      level.player.pitch = std::asin(std::clamp(glm::normalize(forward).y, -1.0f, 1.0f));  // > 0 looks up
     }
   }
 }
@@ -446,9 +480,9 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
   level.background = scene.background;
   if (!level.player.enabled) level.player.position = scene.camera.position;  // else a node's extras "player_start"
 
+  json doc;  // the level file's
   if (!level_json.empty()) {
     const ExtrasReader reader{scene.source, "(top level)"};
-    json doc;
     try {
       doc = json::parse(level_json);
     } catch (const json::exception& e) {
@@ -459,10 +493,11 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
       if (!p.is_object()) ExtrasReader{scene.source, "player"}.fail("expected an object");
       level.player.enabled = true;
       if (p.contains("position")) level.player.position = ExtrasReader{scene.source, "player"}.vec3(p["position"], "position");
-      if (p.contains("yaw_degrees")) {
-        if (!p["yaw_degrees"].is_number()) ExtrasReader{scene.source, "player"}.fail("yaw_degrees: expected a number");
-        level.player.yaw = glm::radians(p["yaw_degrees"].get<float>());
-      }
+      for (const char* key : {"yaw_degrees", "pitch_degrees"})
+        if (p.contains(key) && !(p[key].is_number() && std::isfinite(p[key].get<double>())))
+          ExtrasReader{scene.source, "player"}.fail(std::string(key) + ": expected a number");
+      if (p.contains("yaw_degrees")) level.player.yaw = glm::radians(p["yaw_degrees"].get<float>());
+      if (p.contains("pitch_degrees")) level.player.pitch = glm::radians(p["pitch_degrees"].get<float>());
     }
     if (doc.contains("seed")) {
       if (!doc["seed"].is_number_unsigned()) ExtrasReader{scene.source, "seed"}.fail("expected a whole number >= 0");
@@ -522,6 +557,7 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
       }
     }
   }
+  apply_scene_extras(level, scene, doc);
   link_parents(level, parents, scene.source);
   if (scene.source.ends_with(".json")) add_baked_light(level, scene, level_json);
   return level;

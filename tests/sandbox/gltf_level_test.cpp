@@ -16,6 +16,7 @@
 #include "halogen/gameplay/components.h"
 #include "halogen/gameplay/particles.h"
 #include "halogen/gameplay/path_follower.h"
+#include "halogen/gameplay/player.h"
 #include "halogen/gameplay/transform_system.h"
 #include "halogen/render/error.h"
 #include "halogen/render/gltf_level.h"
@@ -218,6 +219,53 @@ TEST(GltfLevel, TheGltfsCameraFramesALevelFileWithoutOne) {
   EXPECT_FLOAT_EQ(scene.camera.yfov, 0.9f);
   EXPECT_FLOAT_EQ(scene.camera.zfar, 300.0f);
   EXPECT_EQ(scene.gltf_level, (level.dir / "blockout.gltf").lexically_normal().string());
+}
+
+TEST(GltfLevel, TheScenesOwnExtrasCarryTheSeedAndTheLevelScripts) {
+  const EditedLevel edited("scene_extras", [](json& d) {
+    d["scenes"][0]["extras"] = {{"seed", 4242}, {"scripts", {"scripts/a.lua", "scripts/b.lua"}}};
+  });
+  const Level level = load_level(edited.level(), 1.0f);
+  EXPECT_EQ(level.seed, 4242u);
+  std::vector<std::string> scripts;
+  for (const ScriptAttachment& s : level.scripts)
+    if (ecs::is_null(s.entity)) scripts.push_back(s.path);
+  EXPECT_EQ(scripts, (std::vector<std::string>{"scripts/a.lua", "scripts/b.lua"}));
+}
+
+TEST(GltfLevel, ThePlayerStartsLookingWhereItsNodeLooksPitchIncluded) {
+  // Turned 90 degrees left, then tilted 20 degrees down: glTF's rotation is [x, y, z, w].
+  const glm::quat q = glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 1, 0)) *
+                      glm::angleAxis(glm::radians(-20.0f), glm::vec3(1, 0, 0));
+  const EditedLevel edited("player_pitch", [&](json& d) { node_named(d, "player start")["rotation"] = {q.x, q.y, q.z, q.w}; });
+  const Level level = load_level(edited.level(), 1.0f);
+  ASSERT_TRUE(level.player.enabled);
+  EXPECT_NEAR(glm::degrees(level.player.yaw), 90.0f, 1e-3f);
+  EXPECT_NEAR(glm::degrees(level.player.pitch), -20.0f, 1e-3f);
+  // The game spawns the player so: their view looks down the node's -Z.
+  jobs::JobScheduler jobs(jobs::SchedulerConfig{});
+  Game game(load_level(edited.level(), 1.0f), jobs);
+  const gameplay::PlayerState& st = game.player().state();
+  const glm::vec3 look = gameplay::view_direction(st.yaw, st.pitch);
+  EXPECT_NEAR(glm::distance(look, q * glm::vec3(0, 0, -1)), 0.0f, 1e-4f);
+}
+
+TEST(GltfLevel, BadSceneExtrasNameTheFileTheSceneAndTheField) {
+  expect_refused("scene_unknown", [](json& d) { d["scenes"][0]["extras"] = {{"gravity", 9.8}}; },
+                 {"scene", "extras: unknown key 'gravity'", "seed, scripts"});
+  expect_refused("scene_seed", [](json& d) { d["scenes"][0]["extras"] = {{"seed", -1}}; },
+                 {"scene", "extras.seed: expected a whole number >= 0"});
+  expect_refused("scene_scripts", [](json& d) { d["scenes"][0]["extras"] = {{"scripts", {"a.lua", 3}}}; },
+                 {"scene", "extras.scripts[1]: expected a path"});
+  // A key in both the level file and the scene: which one was meant is not guessed.
+  const EditedLevel both("scene_and_file", [](json& d) { d["scenes"][0]["extras"] = {{"seed", 1}}; });
+  std::ofstream(both.dir / "level.json") << R"({"gltf_level": "blockout.gltf", "seed": 2})";
+  try {
+    load_level(both.level(), 1.0f);
+    ADD_FAILURE() << "a seed in both places was accepted";
+  } catch (const render::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("extras.seed: also given by the level file"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GltfLevel, BadLightsAndExtrasNameTheFileTheNodeAndTheField) {

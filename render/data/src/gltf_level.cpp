@@ -66,6 +66,7 @@ void append_gltf_level(LoadedScene& scene, const SceneAsset& gltf, const GltfLig
   const auto instance_base = static_cast<uint32_t>(scene.asset.instances.size());
   append_asset(scene.asset, gltf, glm::mat4(1.0f));
   scene.gltf_level = gltf.source;
+  scene.gltf_level_extras = gltf.scene_extras;
   std::vector<int32_t> object_of(gltf.scene_nodes.size(), -1);
   for (std::size_t i = 0; i < gltf.scene_nodes.size(); ++i) {
     const SceneNodeAsset& n = gltf.scene_nodes[i];

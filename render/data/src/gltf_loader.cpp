@@ -686,6 +686,7 @@ void place_nodes(const tinygltf::Model& model, const std::vector<int32_t>& skin_
   const int scene_index = model.defaultScene >= 0 ? model.defaultScene : 0;
   if (scene_index < static_cast<int>(model.scenes.size())) {
     roots = model.scenes[scene_index].nodes;
+    scene.scene_extras = model.scenes[scene_index].extras_json_string;
   } else {
     std::vector<bool> is_child(model.nodes.size(), false);
     for (const auto& n : model.nodes)

@@ -19,11 +19,13 @@
 
 namespace halogen::sandbox {
 
-// Where the player starts (level files: "player": {"position", "yaw_degrees"}).
+// Where the player starts (level files: "player": {"position", "yaw_degrees", "pitch_degrees"};
+// a glTF level: the node whose extras say "player_start", looking down its -Z).
 struct PlayerStart {
   bool enabled = false;  // a level without "player" is seen from its fixed camera
   glm::vec3 position{0.0f};
-  float yaw = 0.0f;  // radians; 0 looks down -Z
+  float yaw = 0.0f;    // radians; 0 looks down -Z
+  float pitch = 0.0f;  // radians; > 0 looks up (the player clamps it to its max_pitch)
 };
 
 // A script the level attaches (an entry's extras "script", or the file's "scripts" list with no

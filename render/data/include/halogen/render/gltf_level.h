@@ -39,6 +39,7 @@ DirectionalLight sun_from_gltf(const LightAsset& light, const GltfLightUnits& un
 // node a Kind::node object; a node with both a mesh and a light also gets a light object under
 // its model object. Directional lights become scene.suns. A light node's extras "cast_shadows"
 // (true or false) is the light's; the other extras keys are left for the level (make_level).
+// The default scene's own extras (level-wide keys: seed, scripts) go to scene.gltf_level_extras.
 // `use_camera`: the file's first camera becomes scene.camera. Throws render::Error naming the
 // file and the node on a malformed "cast_shadows".
 void append_gltf_level(LoadedScene& scene, const SceneAsset& gltf, const GltfLightUnits& units, bool use_camera);

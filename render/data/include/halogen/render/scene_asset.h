@@ -199,6 +199,7 @@ struct SceneAsset {
   std::vector<SkinAsset> skins;
   std::vector<AnimationAsset> animations;
   std::vector<SceneNodeAsset> scene_nodes;  // the default scene's nodes as placed
+  std::string scene_extras;  // the default scene's own "extras" as JSON text ("" when none): a glTF level's level-wide keys
   std::vector<std::string> warnings;  // recoverable problems, each naming the file
 
   // World-space bounds of all instances.

@@ -52,6 +52,7 @@ struct LoadedScene {
   PostProcess post;  // the file's "post" (all off without one)
   std::vector<SceneObject> objects;  // in file order, then the "gltf_level" nodes (parents first)
   std::string gltf_level;            // the "gltf_level" file, as resolved ("" when none)
+  std::string gltf_level_extras;     // its default scene's "extras" (JSON text, "" when none): level-wide keys
 };
 
 // A file's "gltf_level" (a path, or {"file", "lux_per_unit", "cutoff_lux"}) appends that glTF's
