@@ -163,10 +163,12 @@ TEST_F(VulkanTest, RealFramesShowNormalsFacingAwayFromTheViewAxis) {
     const double share = double(behind) / geometry;
     std::printf("  %5.0f        %.4f             %.2f                            %.3f\n", fov, share,
                 on_behind.average(), frame.average());
-    // Measured: 0.16 to 0.51 % of the pixels, 6.6 to 7.0 degrees wrong on average (the mirror
-    // image of a grazing normal), 0.07 to 0.12 degrees over the frame.
+    // Measured before the level's normal maps: 0.16 to 0.51 % of the pixels, 6.6 to 7.0 degrees
+    // wrong on average (the mirror image of a grazing normal), 0.07 to 0.12 degrees over the
+    // frame. With them (session 13: the tiling materials tilt every box's normals): 1.9 % at 60
+    // degrees to 3.6 % at 110, 3.7 to 6.4 degrees on them, 0.11 to 0.29 over the frame.
     EXPECT_GT(share, 0.0005) << fov;
-    EXPECT_LT(share, 0.02) << fov;
+    EXPECT_LT(share, 0.08) << fov;
     EXPECT_GT(on_behind.average(), 2.0) << fov;
     EXPECT_LT(frame.average(), 0.5) << fov;
   }
