@@ -90,9 +90,6 @@ inline float tiling_fbm(float u, float v, uint32_t cells_u, uint32_t cells_v, ui
   return sum / norm;
 }
 
-// Antialiased distance-to-coverage: 1 inside (d < 0), 0 outside, a one-texel ramp.
-inline float coverage(float signed_distance_texels) { return clamp01(0.5f - signed_distance_texels); }
-
 inline uint8_t to_byte(float v) { return uint8_t(std::lround(clamp01(v) * 255.0f)); }
 
 // An RGBA8 image of width x height, all zero.

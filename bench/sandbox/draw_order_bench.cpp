@@ -17,6 +17,7 @@
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
 #include "halogen/spu_jobs/scheduler.h"
+#include "geometry_timing.h"
 
 namespace halogen::sandbox {
 namespace {
@@ -63,16 +64,9 @@ void run(benchmark::State& state) {
   Rig& r = rig();
   const int sorted = int(state.range(0)), view = int(state.range(1));
   const render::FrameDescription& frame = r.frames[view][sorted];
-  double frame_ms = 0.0;
-  r.renderer.render(frame, *r.scene);  // warm: pipelines made
-  for (auto _ : state) {
-    const render::FrameStats stats = r.renderer.render(frame, *r.scene);
-    const render::PassStats* geometry = stats.pass("geometry");
-    state.SetIterationTime(geometry && geometry->timed ? geometry->gpu_ms * 1e-3 : 0.0);
-    frame_ms += stats.frame_ms;
-  }
+  const double frame_ms = time_geometry_pass(state, r.renderer, frame, *r.scene);
   state.SetLabel(std::string(sorted ? "front_to_back " : "object_order ") + kViewNames[view]);
-  state.counters["frame_ms"] = frame_ms / double(state.iterations());
+  state.counters["frame_ms"] = frame_ms;
   state.counters["parts"] = double(frame.opaque.size());
 }
 BENCHMARK(run)

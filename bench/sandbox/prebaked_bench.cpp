@@ -24,6 +24,7 @@
 #include "halogen/sandbox/game.h"
 #include "halogen/sandbox/level.h"
 #include "halogen/spu_jobs/scheduler.h"
+#include "geometry_timing.h"
 
 namespace halogen::sandbox {
 namespace {
@@ -80,16 +81,9 @@ void run(benchmark::State& state) {
   }
   const render::GpuScene& scene = *r.scenes[config == kLightmapBc3 ? 1 : config == kLightmapHalf ? 2 : 0];
   r.renderer.settings().ibl_map = config != kIblSh;
-  double frame_ms = 0.0;
-  r.renderer.render(frame, scene);  // warm: pipelines made
-  for (auto _ : state) {
-    const render::FrameStats stats = r.renderer.render(frame, scene);
-    const render::PassStats* geometry = stats.pass("geometry");
-    state.SetIterationTime(geometry && geometry->timed ? geometry->gpu_ms * 1e-3 : 0.0);
-    frame_ms += stats.frame_ms;
-  }
+  const double frame_ms = time_geometry_pass(state, r.renderer, frame, scene);
   state.SetLabel(std::string(kNames[config]) + (view == 0 ? " yard" : " hall"));
-  state.counters["frame_ms"] = frame_ms / double(state.iterations());
+  state.counters["frame_ms"] = frame_ms;
   state.counters["ibl_maps"] = double(frame.ibl_maps.size());
   state.counters["lightmap_bytes"] =
       scene.lightmaps() ? double(scene.lightmaps()->page_bytes) : 0.0;

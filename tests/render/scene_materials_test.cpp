@@ -37,7 +37,7 @@ std::string materials_json() {
     })";
 }
 
-// The UV of the vertex of mesh `mesh` at world position `p` (within 1e-4) on a face with normal `n`.
+// The UV of instance `instance`'s vertex at world position `p` (within 1e-4) on a face with normal `n`.
 glm::vec2 uv_at(const LoadedScene& s, uint32_t instance, glm::vec3 p, glm::vec3 n) {
   const InstanceAsset& inst = s.asset.instances[instance];
   const PrimitiveAsset& prim = s.asset.meshes[inst.mesh].primitives[0];

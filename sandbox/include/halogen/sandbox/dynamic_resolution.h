@@ -38,7 +38,7 @@ class DynamicResolution {
   bool update(double frame_ms);
   float scale() const { return scale_; }
   uint32_t changes() const { return changes_; }
-  // The render's size for a window of `width` x `height`: scale() times each, at least 16.
+  // The render's size along one axis for a window `size` pixels long: scale() times it, at least 16.
   uint32_t scaled(uint32_t size) const;
   const DynamicResolutionSettings& settings() const { return settings_; }
 
