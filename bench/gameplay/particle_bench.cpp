@@ -5,11 +5,17 @@
 //   BM_ParticleVertices/particles:P/threads:T  one FrameExtractor::extract of them (the
 //                                              particles' jobs: display positions, light picks,
 //                                              back-to-front sorts, four lit corners each)
-// P = 10000 and 100000; T = 1 and T = 2 in one run.
+//   BM_TwoCoreCeiling/threads:T                 the machine's own ceiling, in the same run: pure
+//                                              arithmetic (no memory traffic) of about the 10k
+//                                              simulation's length, split the same way; where
+//                                              its 2-against-1 ratio falls well below 2, the
+//                                              second core was not free while the run was made
+// P = 10000 and 100000; T = 1 and T = 2 in one run (best with --benchmark_enable_random_interleaving).
 // Counters: ns_per_particle (real time per iteration / live particles), live. Timed with
 // steady_clock inside the loop (fibers make Google Benchmark's CPU time meaningless).
 // Run: build/bench/gameplay/particle_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //        --benchmark_out=bench/gameplay/results/particle_bench.json --benchmark_out_format=json
+#include <array>
 #include <chrono>
 
 #include <benchmark/benchmark.h>
@@ -19,6 +25,7 @@
 #include "halogen/gameplay/components.h"
 #include "halogen/gameplay/extraction.h"
 #include "halogen/gameplay/particles.h"
+#include "halogen/spu_jobs/parallel_for.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::gameplay {
@@ -128,6 +135,32 @@ BENCHMARK(BM_ParticleVertices)
     ->ArgNames({"particles", "threads"})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
+
+void BM_TwoCoreCeiling(benchmark::State& state) {
+  jobs::SchedulerConfig config;
+  config.threads = static_cast<uint32_t>(state.range(0));
+  jobs::JobScheduler scheduler(config);
+  constexpr std::size_t kChunks = 25;          // the 10k simulation's jobs of four emitters
+  constexpr int kStepsPerChunk = 2000;         // about 4 us of dependent multiply-adds
+  std::array<double, kChunks> sums{};
+  double ns = 0;
+  (void)scheduler.run_main([&] {
+    for (auto _ : state) {
+      const auto t0 = Clock::now();
+      (void)jobs::parallel_for(scheduler, 0, kChunks, 1, [&](std::size_t a, std::size_t b) {
+        for (std::size_t c = a; c < b; ++c) {
+          double x = double(c) + 1.0;
+          for (int k = 0; k < kStepsPerChunk; ++k) x = x * 1.0000001 + 1e-7;
+          sums[c] = x;
+        }
+      });
+      benchmark::DoNotOptimize(sums);
+      ns += std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+    }
+  });
+  state.counters["ns_per_chunk"] = ns / double(state.iterations() * kChunks);
+}
+BENCHMARK(BM_TwoCoreCeiling)->ArgsProduct({{1, 2}})->ArgNames({"threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace halogen::gameplay

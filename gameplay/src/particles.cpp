@@ -30,16 +30,27 @@ struct ParticleRandom {
   float unit() { return float(next() >> 40) * (1.0f / 16777216.0f); }  // [0, 1), 24 bits
 };
 
-void check_range(const std::string& where, const char* field, float v, float lo, float hi) {
-  if (!(v >= lo && v <= hi))  // NaN fails too
-    throw std::invalid_argument(where + ": " + field + " is " + std::to_string(v) + ", outside " + std::to_string(lo) +
-                                ".." + std::to_string(hi));
+// The checks run for every emitter every tick, in the tick's serial part: the test is inline,
+// the message built out of line only on failure.
+[[noreturn]] [[gnu::noinline]] void range_error(const std::string& where, const char* field, float v, float lo, float hi) {
+  throw std::invalid_argument(where + ": " + field + " is " + std::to_string(v) + ", outside " + std::to_string(lo) + ".." +
+                              std::to_string(hi));
 }
 
-void check_vec(const std::string& where, const char* field, glm::vec3 v, float max_length) {
-  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || glm::length(v) > max_length)
-    throw std::invalid_argument(where + ": " + field + " (" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " +
-                                std::to_string(v.z) + ") is not finite or longer than " + std::to_string(max_length));
+[[noreturn]] [[gnu::noinline]] void vec_error(const std::string& where, const char* field, glm::vec3 v, float max_length) {
+  throw std::invalid_argument(where + ": " + field + " (" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " +
+                              std::to_string(v.z) + ") is not finite or longer than " + std::to_string(max_length));
+}
+
+inline void check_range(const std::string& where, const char* field, float v, float lo, float hi) {
+  if (!(v >= lo && v <= hi)) [[unlikely]]  // NaN fails too
+    range_error(where, field, v, lo, hi);
+}
+
+inline void check_vec(const std::string& where, const char* field, glm::vec3 v, float max_length) {
+  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || glm::dot(v, v) > max_length * max_length)
+      [[unlikely]]
+    vec_error(where, field, v, max_length);
 }
 
 Particle spawn(const ParticleEmitterSettings& s, const glm::dmat4& world, uint64_t index) {

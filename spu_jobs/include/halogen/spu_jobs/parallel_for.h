@@ -1,6 +1,12 @@
-// parallel_for: splits [begin, end) into grain-sized chunks handed out from one atomic cursor
-// to at most worker_count() jobs, the calling job among them. Called from inside jobs; fn is
-// fn(std::size_t first, std::size_t last) over a half-open sub-range. Allocates nothing.
+// parallel_for: splits [begin, end) into grain-sized chunks run by at most worker_count() jobs,
+// the calling job among them. Called from inside jobs; fn is fn(std::size_t first, std::size_t
+// last) over a half-open sub-range. Allocates nothing.
+//
+// The calling job takes chunks from the front, the helpers from the back, until they meet: a
+// call made every frame over the same data mostly gives each core the same part of it again
+// (its cache still holds it), and the load still balances. When its own chunks are done the
+// caller spins briefly for the helpers' last chunks before it parks: a park and a resume cost
+// a cross-core hand-off each, and the resume may move the caller to the other core.
 #pragma once
 
 #include <algorithm>
@@ -10,15 +16,25 @@
 #include <exception>
 #include <type_traits>
 
+#include "halogen/spu_jobs/detail/spin_lock.h"
 #include "halogen/spu_jobs/scheduler.h"
 
 namespace halogen::jobs {
 
 namespace detail {
 
+// Spins at the join before parking: about the length of a small chunk (cpu_relax is tens of
+// cycles), far below a time slice, so a helper that has not even started costs little.
+inline constexpr int kJoinSpins = 256;
+
 template <class F>
 struct ForState {
-  std::atomic<std::size_t> next_chunk{0};
+  // A chunk is claimed by counting it in `claimed` (at most chunk_count succeed), then numbered
+  // from the front (the caller) or the back (helpers): front + back claims never exceed the
+  // count, so the two ends never hand out one chunk twice. Each cursor on its own line.
+  alignas(64) std::atomic<std::size_t> claimed{0};
+  alignas(64) std::atomic<std::size_t> front{0};
+  alignas(64) std::atomic<std::size_t> back{0};
   std::size_t begin = 0;
   std::size_t end = 0;
   std::size_t grain = 1;
@@ -27,24 +43,25 @@ struct ForState {
 };
 
 template <class F>
-void run_for_chunks(ForState<F>& state) {
+void run_for_chunks(ForState<F>& state, bool from_front) {
   try {
     for (;;) {
-      const std::size_t chunk = state.next_chunk.fetch_add(1, std::memory_order_relaxed);
-      if (chunk >= state.chunk_count) return;
+      if (state.claimed.fetch_add(1, std::memory_order_relaxed) >= state.chunk_count) return;
+      const std::size_t chunk = from_front ? state.front.fetch_add(1, std::memory_order_relaxed)
+                                           : state.chunk_count - 1 - state.back.fetch_add(1, std::memory_order_relaxed);
       const std::size_t first = state.begin + chunk * state.grain;
       (*state.fn)(first, std::min(first + state.grain, state.end));
     }
   } catch (...) {
     // Stop handing out chunks: the range is failed anyway, finish fast.
-    state.next_chunk.store(state.chunk_count, std::memory_order_relaxed);
+    state.claimed.store(state.chunk_count, std::memory_order_relaxed);
     throw;
   }
 }
 
 template <class F>
 void for_helper_job(void* data) {
-  run_for_chunks(*static_cast<ForState<F>*>(data));
+  run_for_chunks(*static_cast<ForState<F>*>(data), false);
 }
 
 }  // namespace detail
@@ -88,12 +105,13 @@ JobStatus parallel_for(JobScheduler& scheduler, Counter& counter, std::size_t be
     queued += n;
   }
   try {
-    detail::run_for_chunks(state);
+    detail::run_for_chunks(state, true);
   } catch (const std::exception& e) {
     counter.fail(e.what());
   } catch (...) {
     counter.fail("parallel_for body threw a non-std exception");
   }
+  for (int spin = 0; spin < detail::kJoinSpins && counter.value() != 0; ++spin) detail::cpu_relax();
   return scheduler.wait(counter);
 }
 
