@@ -5,7 +5,7 @@
 #include "material.glsl"
 #include "local_light.glsl"
 
-layout(push_constant) uniform ForwardLightBlock { uint u_light_index; };
+layout(push_constant) uniform ForwardLightBlock { layout(offset = 4) uint u_light_index; };  // after the draw index
 layout(location = 0) out vec4 out_light;
 
 void main() {

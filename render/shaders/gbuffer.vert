@@ -1,8 +1,9 @@
 #version 460
 // Geometry pass vertex shader: object -> view space for the G-buffer, clip positions of this
-// and the last frame for motion vectors. Per-draw data is indexed by the draw's firstInstance.
+// and the last frame for motion vectors. Per-draw data is indexed by the pushed draw index.
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
+#include "draw_index.glsl"
 
 layout(set = HALOGEN_SET_FRAME, binding = HALOGEN_BINDING_DRAWS, std430) readonly buffer DrawBlock { DrawData u_draws[]; };
 
@@ -22,12 +23,12 @@ layout(location = 5) flat out uint v_draw;  // forward lighting: the draw's ligh
 // would say so, but glslang decorates a struct member with it, which SPIR-V rejects.)
 
 void main() {
-  DrawData d = u_draws[gl_InstanceIndex];
+  DrawData d = u_draws[u_draw_index];
   v_normal = mat3(d.normal_matrix) * in_normal;
   v_tangent = vec4(mat3(d.world_view) * in_tangent.xyz, in_tangent.w);
   v_uv = in_uv;
   v_clip = d.world_view_proj * vec4(in_position, 1.0);
   v_prev_clip = d.prev_world_view_proj * vec4(in_position, 1.0);
-  v_draw = gl_InstanceIndex;
+  v_draw = u_draw_index;
   gl_Position = v_clip;
 }

@@ -5,6 +5,8 @@
 // its nine SH coefficients evaluated here (the comparison: RendererSettings::ibl_map false).
 // The lookups: ibl.glsl; the body: gbuffer_main.glsl.
 #extension GL_GOOGLE_include_directive : require
+#include "draw_index.glsl"
+#define HALOGEN_FRAGMENT_DRAW u_draw_index
 #include "material.glsl"
 
 layout(constant_id = 2) const bool kIblSh = false;

@@ -5,6 +5,8 @@
 // ratios to Y in R and G, sun occlusion in B) or as half floats (RGB light, A sun occlusion).
 // The body: gbuffer_main.glsl.
 #extension GL_GOOGLE_include_directive : require
+#include "draw_index.glsl"
+#define HALOGEN_FRAGMENT_DRAW u_draw_index
 #include "material.glsl"
 
 layout(constant_id = 2) const bool kLightmapYuv = true;

@@ -4,6 +4,7 @@
 // the part's instance: entry u_prebaked_draws[draw].y + gl_VertexIndex.
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
+#include "draw_index.glsl"
 
 layout(set = HALOGEN_SET_FRAME, binding = HALOGEN_BINDING_DRAWS, std430) readonly buffer DrawBlock { DrawData u_draws[]; };
 layout(set = HALOGEN_SET_PREBAKED, binding = HALOGEN_BINDING_PREBAKED_DRAWS, std430) readonly buffer PrebakedDrawBlock { uvec2 u_prebaked_draws[]; };
@@ -23,13 +24,13 @@ layout(location = 5) flat out uint v_draw;
 layout(location = 6) out vec3 v_lightmap;  // u, v, page
 
 void main() {
-  DrawData d = u_draws[gl_InstanceIndex];
+  DrawData d = u_draws[u_draw_index];
   v_normal = mat3(d.normal_matrix) * in_normal;
   v_tangent = vec4(mat3(d.world_view) * in_tangent.xyz, in_tangent.w);
   v_uv = in_uv;
   v_clip = d.world_view_proj * vec4(in_position, 1.0);
   v_prev_clip = d.prev_world_view_proj * vec4(in_position, 1.0);
-  v_draw = gl_InstanceIndex;
-  v_lightmap = u_lightmap_uvs[int(u_prebaked_draws[gl_InstanceIndex].y) + gl_VertexIndex].xyz;
+  v_draw = u_draw_index;
+  v_lightmap = u_lightmap_uvs[int(u_prebaked_draws[u_draw_index].y) + gl_VertexIndex].xyz;
   gl_Position = v_clip;
 }

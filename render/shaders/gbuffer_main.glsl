@@ -34,8 +34,8 @@ void main() {
   vec3 irradiance = prebaked * s.occlusion;
   if (kForwardLights) {
     vec3 position = fragment_view_position();
-    uint first = u_forward_lists[2 * v_draw];
-    uint count = u_forward_lists[2 * v_draw + 1];
+    uint first = u_forward_lists[2 * HALOGEN_FRAGMENT_DRAW];
+    uint count = u_forward_lists[2 * HALOGEN_FRAGMENT_DRAW + 1];
     for (uint i = 0; i < count; ++i)
       add_local_light(u_local_lights[u_forward_lists[first + i]], position, s.normal, s.albedo, s.spec_intensity,
                       s.spec_power, light, irradiance);

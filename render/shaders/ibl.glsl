@@ -31,7 +31,7 @@ vec3 ibl_map_light(uint map, vec3 n) {
 
 // The draw's map (DrawPart::ibl, per draw in the set) at view-space normal n.
 vec3 ibl_light(vec3 n) {
-  uint map = u_prebaked_draws[v_draw].x;
+  uint map = u_prebaked_draws[HALOGEN_FRAGMENT_DRAW].x;
   return kIblSh ? ibl_sh_light(map, n) : ibl_map_light(map, n);
 }
 #endif

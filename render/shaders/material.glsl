@@ -15,6 +15,12 @@ layout(location = 2) in vec2 v_uv;
 layout(location = 3) in vec4 v_clip;
 layout(location = 4) in vec4 v_prev_clip;
 layout(location = 5) flat in uint v_draw;
+// The draw's index as the fragment shader reads it: the geometry pass's shaders include
+// draw_index.glsl and define this to u_draw_index (uniform for lavapipe, see there) before
+// including this file; shaders with a push block of their own use the flat varying.
+#ifndef HALOGEN_FRAGMENT_DRAW
+#define HALOGEN_FRAGMENT_DRAW v_draw
+#endif
 
 struct Surface {
   vec3 normal;  // view space

@@ -15,5 +15,6 @@ layout(push_constant) uniform TiledBlock {
   uint tiles_x;
   uint tiles_y;
   uint mask_words;  // ceil(light_count / 32)
+  uint first_word;  // the shading dispatch's window: lights 32 * first_word onwards (tiled_lights.glsl)
 } u_tiled;
 #endif

@@ -4,12 +4,17 @@
 //
 // One invocation per pixel: it reads the G-buffer once, shades the lights of its tile's mask
 // (tiled_cull.comp) in index order, and adds the sum into RT0 the way the light passes'
-// additive blend would.
+// additive blend would. A dispatch shades one window of HALOGEN_LIGHT_WINDOW lights, read from
+// a uniform buffer (bindings.h says why not the storage buffer); more lights, more dispatches.
 #include "tiled_common.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = HALOGEN_SET_TILED, binding = HALOGEN_BINDING_TILED_ACCUMULATION, TILED_RT0_FORMAT) uniform image2D u_accumulation;  // RT0
+// Lights 32 * u_tiled.first_word onwards.
+layout(set = HALOGEN_SET_TILED, binding = HALOGEN_BINDING_TILED_LIGHTS, std140) uniform TiledLightBlock {
+  LocalLightData u_window_lights[HALOGEN_LIGHT_WINDOW];
+};
 
 vec3 srgb_to_linear(vec3 c) { return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045))); }
 vec3 linear_to_srgb(vec3 c) {
@@ -22,8 +27,9 @@ void main() {
   // A tile no light reaches (or all sky) costs one look at its mask.
   const uvec2 tile = uvec2(pixel) / uint(kTileSize);
   const uint base = (tile.y * u_tiled.tiles_x + tile.x) * u_tiled.mask_words;
+  const uint first = u_tiled.first_word, last = min(first + uint(HALOGEN_LIGHT_WINDOW) / 32u, u_tiled.mask_words);
   uint any_light = 0u;
-  for (uint w = 0; w < u_tiled.mask_words; ++w) any_light |= u_tile_masks[base + w];
+  for (uint w = first; w < last; ++w) any_light |= u_tile_masks[base + w];
   if (any_light == 0u) return;
   const float depth = texelFetch(u_depth, pixel, 0).r;
   if (is_background_depth(depth)) return;
@@ -35,12 +41,12 @@ void main() {
 
   vec3 light = vec3(0.0);
   vec3 irradiance = vec3(0.0);
-  for (uint w = 0; w < u_tiled.mask_words; ++w) {
+  for (uint w = first; w < last; ++w) {
     uint bits = u_tile_masks[base + w];
     while (bits != 0u) {
       const int b = findLSB(bits);
       bits &= bits - 1u;
-      add_local_light(u_local_lights[w * 32u + uint(b)], position, n, albedo, ms.w, spec_power, light, irradiance);
+      add_local_light(u_window_lights[(w - first) * 32u + uint(b)], position, n, albedo, ms.w, spec_power, light, irradiance);
     }
   }
   if (light == vec3(0.0) && irradiance == vec3(0.0)) return;

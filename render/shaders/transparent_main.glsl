@@ -22,7 +22,7 @@ layout(constant_id = 1) const bool kSunShadow = false;
 layout(set = HALOGEN_SET_TRANSPARENT, binding = HALOGEN_BINDING_TRANSPARENT_LIGHTS, std430) readonly buffer TransparentLightBlock {
   LocalLightData u_lights[];
 };
-layout(push_constant) uniform TransparentBlock { TransparentData u_draw; };
+layout(push_constant) uniform TransparentBlock { layout(offset = 16) TransparentData u_draw; };  // after the draw index
 
 layout(location = 0) out vec4 out_light;
 

@@ -156,7 +156,7 @@ Core::Core(const Context& c, const PipelineCache& pc, const RendererDesc& d)
   // Set numbers are positions in the pipeline layouts: frame first, then the pass's own.
   static_assert(HALOGEN_SET_FRAME == 0 && HALOGEN_SET_MATERIAL == 1 && HALOGEN_SET_LIGHTING == 1 &&
                 HALOGEN_SET_OUTPUT == 2 && HALOGEN_SET_DECAL == 1 && HALOGEN_SET_TILED == 1);
-  geometry_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, 0);
+  geometry_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, material_layout}, kDrawIndexPushBytes);
   static_assert(sizeof(shader::LocalLightData) <= 128 && sizeof(shader::SunLightData) <= 128 &&
                 sizeof(shader::SkyData) <= 128);
   light_pipeline_layout = make_pipeline_layout(ctx, {frame_layout, gbuffer_layout}, sizeof(shader::LocalLightData));
@@ -167,10 +167,11 @@ Core::Core(const Context& c, const PipelineCache& pc, const RendererDesc& d)
   VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 4 * n},
                                   {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 12 * n},
                                   {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16 * n},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2 * n}};
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2 * n},
+                                  {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1 * n}};
   VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pool_info.maxSets = 8 * n;
-  pool_info.poolSizeCount = 4;
+  pool_info.poolSizeCount = 5;
   pool_info.pPoolSizes = sizes;
   VkDescriptorPool p;
   HALOGEN_VK(vkCreateDescriptorPool(ctx.device(), &pool_info, nullptr, &p));
@@ -235,17 +236,19 @@ void Core::write_frame_set(VkDescriptorSet set, const Buffer& per_draw) const {
 }
 
 void Core::grow_storage_buffer(Buffer& buffer, VkDeviceSize& capacity, VkDeviceSize bytes, bool host_visible,
-                               VkDescriptorSet set, uint32_t binding) {
+                               VkDescriptorSet set, uint32_t binding, VkBufferUsageFlags extra_usage) {
   if (bytes <= capacity) return;
   capacity = std::max(bytes, capacity * 2);
-  buffer = Buffer(ctx, capacity, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, host_visible);
+  buffer = Buffer(ctx, capacity, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | extra_usage, host_visible);
   write_buffer_descriptor(set, binding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, buffer, VK_WHOLE_SIZE);
 }
 
 void Core::ensure_local_light_capacity(std::size_t lights) {
   PerFrameData& pf = *per_frame;
-  grow_storage_buffer(pf.local_light_buffer, pf.local_light_capacity, lights * sizeof(shader::LocalLightData), true,
-                      pf.frame_set, HALOGEN_BINDING_LOCAL_LIGHTS);
+  // Whole windows of kLightWindow lights: the tiled method binds one at a time as a uniform buffer.
+  const std::size_t windows = std::max<std::size_t>(1, (lights + kLightWindow - 1) / kLightWindow);
+  grow_storage_buffer(pf.local_light_buffer, pf.local_light_capacity, windows * kLightWindowBytes, true, pf.frame_set,
+                      HALOGEN_BINDING_LOCAL_LIGHTS, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
 }
 
 void Core::create_targets(uint32_t w, uint32_t h) {

@@ -51,6 +51,20 @@ constexpr uint32_t kDecalReceiverStencil = 1;
 constexpr uint32_t kSunStencilRef = 1;
 constexpr uint32_t kStencilRefs = 254;
 inline uint32_t stencil_ref(std::size_t light) { return static_cast<uint32_t>(light % kStencilRefs) + 2; }
+// Every pipeline on the geometry pass's vertex shaders (geometry, shadow, forward multi-pass,
+// transparent) reads the draw's index from push constant offset 0 (draw_index.glsl says why);
+// a pass's own push constants follow it.
+constexpr uint32_t kDrawIndexPushBytes = sizeof(uint32_t);
+inline void push_draw_index(VkCommandBuffer cmd, VkPipelineLayout layout, uint32_t draw) {
+  vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof draw, &draw);
+}
+
+// The local light buffer in windows of this many lights, each bound as a uniform buffer by the
+// tiled method (bindings.h HALOGEN_LIGHT_WINDOW).
+constexpr std::size_t kLightWindow = HALOGEN_LIGHT_WINDOW;
+constexpr VkDeviceSize kLightWindowBytes = kLightWindow * sizeof(shader::LocalLightData);
+static_assert(kLightWindowBytes == 16384 && kLightWindow % 32 == 0);  // the minimum maxUniformBufferRange; whole mask words
+
 // Depth is read (tested and sampled) while stencil is written during the light passes.
 constexpr VkImageLayout kLightingDepthLayout = VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_STENCIL_ATTACHMENT_OPTIMAL;
 
@@ -229,8 +243,10 @@ class Core {
   void write_frame_set(VkDescriptorSet set, const Buffer& per_draw) const;
   // Grows the storage buffer bound at (set, binding) to at least `bytes` (doubling, so a growing
   // frame reallocates rarely) and points the descriptor at the new one.
+  // `extra_usage`: other VkBufferUsageFlags beside STORAGE (the local lights are also read as
+  // uniform-buffer windows).
   void grow_storage_buffer(Buffer& buffer, VkDeviceSize& capacity, VkDeviceSize bytes, bool host_visible,
-                           VkDescriptorSet set, uint32_t binding);
+                           VkDescriptorSet set, uint32_t binding, VkBufferUsageFlags extra_usage = 0);
   void ensure_local_light_capacity(std::size_t lights);
   void create_targets(uint32_t w, uint32_t h);
   // Points the G-buffer bindings of the slot's lighting set at the current targets.

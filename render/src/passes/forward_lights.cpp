@@ -88,7 +88,7 @@ VkPipeline ForwardSinglePass::geometry_pipeline(bool skinned, bool double_sided)
 
 ForwardMultiPass::ForwardMultiPass(Core& core, GeometryPass& geometry, ForwardLists& lists)
     : core_(core), geometry_(geometry), lists_(lists) {
-  layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.material_layout}, sizeof(uint32_t));
+  layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.material_layout}, kDrawIndexPushBytes + sizeof(uint32_t));
 }
 
 void ForwardMultiPass::ensure_pipelines() {
@@ -132,7 +132,7 @@ void ForwardMultiPass::record(VkCommandBuffer cmd) {
   int bound_range = -1;  // 0 world, 1 weapon
   for (uint32_t l = 0; l < f.light_count; ++l) {
     if (lists_.first(l) == lists_.first(l + 1)) continue;  // it reaches no object
-    vkCmdPushConstants(cmd, layout_, kVertexFragment, 0, sizeof l, &l);
+    vkCmdPushConstants(cmd, layout_, kVertexFragment, kDrawIndexPushBytes, sizeof l, &l);  // after the draw index
     for (uint32_t k = lists_.first(l); k < lists_.first(l + 1); ++k) {
       const uint32_t d = lists_.draws()[k];
       const DrawPart& part = d < world_draws ? frame.opaque[d] : frame.weapon[d - world_draws];
@@ -146,6 +146,7 @@ void ForwardMultiPass::record(VkCommandBuffer cmd) {
       core_.bind_draw(cmd, bound, pipelines_[skinned][(part.flags & kDrawDoubleSided) != 0], layout_, scene,
                       part.material, part.world);
       const int32_t base = core_.bind_part_vertices(cmd, scene, part, prim, true, bound.vertices);
+      push_draw_index(cmd, layout_, d);
       vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, d);
     }
   }

@@ -122,6 +122,7 @@ void GeometryPass::draw_parts(VkCommandBuffer cmd, const std::vector<DrawPart>& 
       bound_stencil = stencil;
     }
     const int32_t base = core_.bind_part_vertices(cmd, scene, part, prim, true, bound.vertices);
+    push_draw_index(cmd, core_.geometry_pipeline_layout, first_draw + i);  // (identical push range in both layouts)
     vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, first_draw + i);
     stats.draws += 1;
     stats.skinned_draws += skinned ? 1 : 0;

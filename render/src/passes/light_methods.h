@@ -134,7 +134,7 @@ class TiledLights : public LocalLighting {
 
   Core& core_;
   Pass pass_{*this};
-  OwnedDescriptorSetLayout layout_;  // RT1, RT2, RT3, depth, RT0 as storage, tile masks
+  OwnedDescriptorSetLayout layout_;  // RT1, RT2, RT3, depth, RT0 as storage, tile masks, a light window
   OwnedPipelineLayout pipeline_layout_;
   OwnedPipeline cull_;   // per tile: its lights' bit mask
   OwnedPipeline shade_;  // per pixel: shade the tile's lights
@@ -142,6 +142,7 @@ class TiledLights : public LocalLighting {
     VkDescriptorSet set = VK_NULL_HANDLE;  // set 1
     Buffer tile_masks;
     VkDeviceSize tile_mask_capacity = 0;
+    VkBuffer light_window_of = VK_NULL_HANDLE;  // the local light buffer its window binding names
   };
   PerFrame<PerFrameData> per_frame_{core_.slot};
 };

@@ -37,7 +37,8 @@ PrebakedLight::PrebakedLight(Core& core) : core_(core) {
                                         {HALOGEN_BINDING_PREBAKED_DRAWS, ssbo, 1, vfs, nullptr},
                                         {HALOGEN_BINDING_LIGHTMAP_PAGES, tex, 1, fs, nullptr},
                                         {HALOGEN_BINDING_LIGHTMAP_UVS, ssbo, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}});
-  pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.material_layout, layout_}, 0);
+  // The geometry pass's push constants: its layout and this one stay compatible for sets 0 and 1.
+  pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.material_layout, layout_}, kDrawIndexPushBytes);
   const uint32_t n = kMaxFramesInFlight;
   const VkDescriptorPoolSize sizes[] = {{tex, 2 * n}, {ssbo, 3 * n}};
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};

@@ -138,6 +138,7 @@ void ShadowMaps::draw(VkCommandBuffer cmd, const std::vector<DrawPart>& parts, u
   for (uint32_t p = 0; p < parts.size(); ++p) {
     const GpuPrimitive& prim = scene.primitives()[parts[p].primitive];  // validated
     const int32_t base = core_.bind_part_vertices(cmd, scene, parts[p], prim, false, bound);
+    push_draw_index(cmd, core_.geometry_pipeline_layout, first_draw + p);
     vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, first_draw + p);
   }
 }

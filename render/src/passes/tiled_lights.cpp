@@ -6,12 +6,13 @@ namespace {
 
 constexpr uint32_t kTileSize = 16;  // tiled_common.glsl's
 
-// The tiled method's push constants (tiled_common.glsl), for a w x h frame and its lights.
+// The tiled method's push constants (tiled_common.glsl), for a w x h frame and its lights;
+// first_word: the shading dispatch's window of lights starts at light 32 * first_word.
 struct TiledPush {
-  uint32_t light_count, tiles_x, tiles_y, mask_words;
+  uint32_t light_count, tiles_x, tiles_y, mask_words, first_word;
 };
 TiledPush tiled_push(uint32_t w, uint32_t h, uint32_t light_count) {
-  return {light_count, (w + kTileSize - 1) / kTileSize, (h + kTileSize - 1) / kTileSize, (light_count + 31) / 32};
+  return {light_count, (w + kTileSize - 1) / kTileSize, (h + kTileSize - 1) / kTileSize, (light_count + 31) / 32, 0};
 }
 
 }  // namespace
@@ -24,7 +25,8 @@ TiledLights::TiledLights(Core& core) : core_(core) {
                                         {HALOGEN_BINDING_GBUFFER_ALBEDO, tex, 1, cs, nullptr},
                                         {HALOGEN_BINDING_GBUFFER_DEPTH, tex, 1, cs, nullptr},
                                         {HALOGEN_BINDING_TILED_ACCUMULATION, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
-                                        {HALOGEN_BINDING_TILE_MASKS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}});
+                                        {HALOGEN_BINDING_TILE_MASKS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
+                                        {HALOGEN_BINDING_TILED_LIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1, cs, nullptr}});
   pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, layout_}, sizeof(TiledPush), cs);
   core_.for_each_slot([&] {
     PerFrameData& pf = *per_frame_;
@@ -61,8 +63,13 @@ void TiledLights::prepare() {
   core_.ensure_local_light_capacity(f.tiled_lights.size());
   auto* out = static_cast<shader::LocalLightData*>(core_.local_light_buffer().mapped());
   for (std::size_t k = 0; k < f.tiled_lights.size(); ++k) out[k] = f.lights[f.tiled_lights[k]].push;
-  const TiledPush grid = tiled_push(f.w, f.h, static_cast<uint32_t>(f.tiled_lights.size()));
   PerFrameData& pf = *per_frame_;
+  if (pf.light_window_of != core_.local_light_buffer().handle()) {  // grown: a new buffer
+    pf.light_window_of = core_.local_light_buffer().handle();
+    core_.write_buffer_descriptor(pf.set, HALOGEN_BINDING_TILED_LIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC,
+                                  core_.local_light_buffer(), kLightWindowBytes);
+  }
+  const TiledPush grid = tiled_push(f.w, f.h, static_cast<uint32_t>(f.tiled_lights.size()));
   core_.grow_storage_buffer(pf.tile_masks, pf.tile_mask_capacity,
                             VkDeviceSize(grid.tiles_x) * grid.tiles_y * grid.mask_words * sizeof(uint32_t), false, pf.set,
                             HALOGEN_BINDING_TILE_MASKS);
@@ -85,9 +92,13 @@ void TiledLights::Pass::add(PassContext& pc) {
 
 void TiledLights::record(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
-  const TiledPush push = tiled_push(f.w, f.h, static_cast<uint32_t>(f.tiled_lights.size()));
+  TiledPush push = tiled_push(f.w, f.h, static_cast<uint32_t>(f.tiled_lights.size()));
   VkDescriptorSet sets[] = {core_.frame_set(), per_frame_->set};
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 2, sets, 0, nullptr);
+  const auto bind = [&](uint32_t window) {
+    const uint32_t offset = static_cast<uint32_t>(window * kLightWindowBytes);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 2, sets, 1, &offset);
+  };
+  bind(0);
   vkCmdPushConstants(cmd, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
   const uint32_t tiles = push.tiles_x * push.tiles_y;
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_);
@@ -96,7 +107,20 @@ void TiledLights::record(VkCommandBuffer cmd) {
   memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade_);
-  vkCmdDispatch(cmd, (f.w + 7) / 8, (f.h + 7) / 8, 1);
+  // One dispatch per window of kLightWindow lights (one for up to 128), each adding its sum
+  // into RT0; a later window's read of RT0 waits for the earlier one's write.
+  const auto windows = static_cast<uint32_t>((f.tiled_lights.size() + kLightWindow - 1) / kLightWindow);
+  for (uint32_t window = 0; window < windows; ++window) {
+    if (window > 0) {
+      memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                     VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+      bind(window);
+      push.first_word = window * static_cast<uint32_t>(kLightWindow / 32);
+      vkCmdPushConstants(cmd, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+    }
+    vkCmdDispatch(cmd, (f.w + 7) / 8, (f.h + 7) / 8, 1);
+  }
   f.stats->tiles = tiles;
 }
 

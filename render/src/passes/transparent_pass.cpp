@@ -2,6 +2,7 @@
 #include "passes/transparent_pass.h"
 
 #include <array>
+#include <cstddef>
 #include <cstring>
 
 namespace halogen::render {
@@ -22,18 +23,27 @@ VkPipelineColorBlendAttachmentState premultiplied_blend() {
   return b;
 }
 
+// The push constants: the draw index every gbuffer*.vert reads at offset 0, then the part's
+// TransparentData at 16 (transparent_main.glsl).
+struct TransparentPush {
+  uint32_t draw = 0;
+  uint32_t pad[3] = {};
+  shader::TransparentData part{};
+};
+static_assert(offsetof(TransparentPush, part) == 16 && sizeof(TransparentPush) <= 128);
+
 }  // namespace
 
 TransparentPass::TransparentPass(Core& core, GeometryPass& geometry) : core_(core), geometry_(geometry) {
   layout_ = make_set_layout(core_.ctx, {{HALOGEN_BINDING_TRANSPARENT_LIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                                          VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
   pipeline_layout_ = make_pipeline_layout(
-      core_.ctx, {core_.frame_layout, core_.material_layout, layout_, core_.gbuffer_layout}, sizeof(shader::TransparentData));
+      core_.ctx, {core_.frame_layout, core_.material_layout, layout_, core_.gbuffer_layout}, sizeof(TransparentPush));
   static_assert(HALOGEN_SET_TRANSPARENT == 2 && HALOGEN_SET_TRANSPARENT_PREBAKED == 4);
   ibl_pipeline_layout_ = make_pipeline_layout(
       core_.ctx,
       {core_.frame_layout, core_.material_layout, layout_, core_.gbuffer_layout, geometry_.prebaked().set_layout()},
-      sizeof(shader::TransparentData));
+      sizeof(TransparentPush));
   core_.for_each_slot([&] {
     PerFrameData& pf = *per_frame_;
     pf.set = core_.allocate_set(layout_);
@@ -98,11 +108,11 @@ void TransparentPass::record(VkCommandBuffer cmd) {
     return pipelines;
   };
 
-  shader::TransparentData push{};
+  TransparentPush push{};
   if (!frame.suns.empty()) {  // the first sun, unshadowed
     const DirectionalLight& sun = frame.suns.front();
-    push.sun_direction = glm::vec4(-glm::normalize(glm::mat3(frame.view.view) * sun.direction), 1.0f);
-    push.sun_color = glm::vec4(sun.color * sun.intensity, shadowed ? 1.0f : 0.0f);
+    push.part.sun_direction = glm::vec4(-glm::normalize(glm::mat3(frame.view.view) * sun.direction), 1.0f);
+    push.part.sun_color = glm::vec4(sun.color * sun.intensity, shadowed ? 1.0f : 0.0f);
   }
   const VkRenderingAttachmentInfo depth_read = core_.depth_read();
   core_.begin_rt0_pass(cmd, &depth_read);
@@ -128,7 +138,8 @@ void TransparentPass::record(VkCommandBuffer cmd) {
     core_.bind_draw(cmd, bound, pipelines_for(kind)[skinned][(part.flags & kDrawDoubleSided) != 0], layout, scene,
                     part.material, part.world);
     for (uint32_t k = 0; k < kTransparentLights; ++k)  // a light the renderer has no data for is none
-      push.lights[k] = t.lights[k] < lights ? t.lights[k] : HALOGEN_NO_LIGHT;
+      push.part.lights[k] = t.lights[k] < lights ? t.lights[k] : HALOGEN_NO_LIGHT;
+    push.draw = first_draw + i;
     vkCmdPushConstants(cmd, layout, kVertexFragment, 0, sizeof push, &push);
     const int32_t base = core_.bind_part_vertices(cmd, scene, part, prim, true, bound.vertices);
     vkCmdDrawIndexed(cmd, prim.index_count, 1, prim.first_index, base, first_draw + i);

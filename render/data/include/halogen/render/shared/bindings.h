@@ -76,10 +76,17 @@
 #define HALOGEN_BINDING_DECALS 3        // DecalData[] per decal
 
 // Set 1 of the tiled method's compute shaders: the G-buffer as in the lighting set (bindings 0..3),
-// then RT0 as a storage image and the tiles' light masks.
+// then RT0 as a storage image, the tiles' light masks and a window of HALOGEN_LIGHT_WINDOW of the
+// frame's LocalLightData as a uniform buffer (dynamic offset: one window per shading dispatch).
+// A window is 16 KiB, the uniform-buffer range every device allows. The per-pixel loop indexes
+// the lights with its tile's mask bits; lavapipe gathers such a uniform-buffer load in one
+// vector instruction per component, while a storage-buffer load it cannot prove uniform
+// becomes a branchy scalar load per lane and component (docs/RENDERING.md "Tiled lighting").
 #define HALOGEN_SET_TILED 1
 #define HALOGEN_BINDING_TILED_ACCUMULATION 4
 #define HALOGEN_BINDING_TILE_MASKS 5
+#define HALOGEN_BINDING_TILED_LIGHTS 6
+#define HALOGEN_LIGHT_WINDOW 128  // lights per window: 16384 bytes / sizeof(LocalLightData)
 
 // The forward transparent pass (transparent*.frag): set 0 the frame, set 1 the material, set 3
 // the lighting set (the sun's cascades), set 4 with IBL (transparent_ibl.frag) PrebakedLight's
