@@ -15,6 +15,11 @@ layout(push_constant) uniform TiledBlock {
   uint tiles_x;
   uint tiles_y;
   uint mask_words;  // ceil(light_count / 32)
-  uint first_word;  // the shading dispatch's window: lights 32 * first_word onwards (tiled_lights.glsl)
+  uint first_word;  // this dispatch's window of lights: 32 * first_word onwards
 } u_tiled;
+
+// The window: lights 32 * u_tiled.first_word onwards (bindings.h: why a uniform buffer).
+layout(set = HALOGEN_SET_TILED, binding = HALOGEN_BINDING_TILED_LIGHTS, std140) uniform TiledLightBlock {
+  LocalLightData u_window_lights[HALOGEN_LIGHT_WINDOW];
+};
 #endif

@@ -2,7 +2,8 @@
 // Tiled deferred lighting, step 1 of 2 (RendererSettings::lighting = tiled): one invocation
 // per 16x16 tile reduces the tile's pixels to their view-space bounding box (from the depth
 // buffer: the world's and the weapon's projections both) and tests every light's sphere
-// against it, writing the tile's lights as a bit mask. Step 2 (tiled_lights.glsl) shades.
+// against it, writing the tile's lights as a bit mask: a dispatch per window of lights (its
+// mask words). Step 2 (tiled_lights.glsl) shades.
 //
 // No shared memory and no barriers: a tile's work is one invocation's, which keeps the result
 // free of any dependence on invocation order. A fused single-dispatch version (workgroup per
@@ -29,12 +30,13 @@ void main() {
     }
   const bool empty = lo.x > hi.x;  // sky only: no light reaches it
   const uint base = tile * u_tiled.mask_words;
-  for (uint w = 0; w < u_tiled.mask_words; ++w) {
+  const uint first = u_tiled.first_word, last = min(first + uint(HALOGEN_LIGHT_WINDOW) / 32u, u_tiled.mask_words);
+  for (uint w = first; w < last; ++w) {
     uint bits = 0u;
     for (uint b = 0; !empty && b < 32u; ++b) {
       const uint i = w * 32u + b;
       if (i >= u_tiled.light_count) break;
-      const vec4 pr = u_local_lights[i].position_radius;
+      const vec4 pr = u_window_lights[i - 32u * first].position_radius;
       const vec3 d = clamp(pr.xyz, lo, hi) - pr.xyz;  // the sphere against the tile's box
       if (dot(d, d) < pr.w * pr.w) bits |= 1u << b;
     }

@@ -11,10 +11,6 @@
 layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(set = HALOGEN_SET_TILED, binding = HALOGEN_BINDING_TILED_ACCUMULATION, TILED_RT0_FORMAT) uniform image2D u_accumulation;  // RT0
-// Lights 32 * u_tiled.first_word onwards.
-layout(set = HALOGEN_SET_TILED, binding = HALOGEN_BINDING_TILED_LIGHTS, std140) uniform TiledLightBlock {
-  LocalLightData u_window_lights[HALOGEN_LIGHT_WINDOW];
-};
 
 vec3 srgb_to_linear(vec3 c) { return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045))); }
 vec3 linear_to_srgb(vec3 c) {

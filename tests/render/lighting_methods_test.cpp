@@ -16,6 +16,7 @@
 #include "halogen/render/light_volumes.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
+#include "halogen/render/shared/bindings.h"
 #include "halogen/testing/vulkan_test.h"
 
 namespace halogen::render {
@@ -122,6 +123,42 @@ TEST_F(VulkanTest, EveryLightingMethodRendersTheSameImageInTheTalksPrecision) {
 
 TEST_F(VulkanTest, EveryLightingMethodRendersTheSameImageInTheReferencePrecision) {
   expect_same_image_from_every_method(context(), GBufferPrecision::reference, 0.006, 0.05);
+}
+
+// Past one uniform-buffer window of lights (HALOGEN_LIGHT_WINDOW, 128) the tiled method culls
+// and shades window by window, each adding its sum into RT0: 400 lights (four windows) give the
+// stencil volumes' image in the reference precision, within the rounding of the RGBA16F
+// target's four adds against the volumes' 400 (measured: mean FLIP 0.00115, at most 1/255; a
+// window left out would darken the floor by a quarter).
+TEST_F(VulkanTest, TiledLightingPastOneWindowOfLightsRendersTheVolumesImage) {
+  PipelineCache cache(context(), "");
+  RendererDesc desc{kW, kH};
+  desc.precision = GBufferPrecision::reference;
+  DeferredRenderer renderer(context(), cache, desc);
+  const LightGrid grid = make_light_grid(400, float(kW) / float(kH));
+  const auto scene = renderer.upload(grid.asset);
+  FrameDescription f;
+  f.view = grid.view;
+  f.ambient = glm::vec3(0.02f);
+  scene->append_draws(grid.asset, glm::mat4(1.0f), f.opaque);
+  f.lights = grid.lights;
+  ASSERT_GT(f.lights.size(), 3u * HALOGEN_LIGHT_WINDOW);
+  renderer.render(f, *scene);
+  const HostImage volumes = renderer.read_output();
+  renderer.settings().lighting = LightingMethod::tiled;
+  const FrameStats stats = renderer.render(f, *scene);
+  const HostImage tiled = renderer.read_output();
+  EXPECT_EQ(stats.lights_tiled, f.lights.size());
+  const FlipResult e = flip(volumes, tiled);
+  std::printf("%zu lights tiled in %zu windows vs stencil volumes: mean FLIP %.5f, p99 %.5f, max difference %d/255\n",
+              f.lights.size(), (f.lights.size() + HALOGEN_LIGHT_WINDOW - 1) / HALOGEN_LIGHT_WINDOW, e.mean, e.p99,
+              max_channel_difference(volumes, tiled));
+  EXPECT_LT(e.mean, 0.003);
+  EXPECT_LT(max_channel_difference(volumes, tiled), 3);
+  // Lit at all: the window bookkeeping could drop lights and still match a dark image.
+  double sum = 0.0;
+  for (std::byte v : tiled.pixels) sum += double(std::to_integer<int>(v));
+  EXPECT_GT(sum / double(tiled.pixels.size()), 20.0);
 }
 
 // Makes the frame's spot light (Scene::frame) cast a shadow of the whole scene, at full strength;

@@ -98,27 +98,21 @@ void TiledLights::record(VkCommandBuffer cmd) {
     const uint32_t offset = static_cast<uint32_t>(window * kLightWindowBytes);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 2, sets, 1, &offset);
   };
-  bind(0);
-  vkCmdPushConstants(cmd, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
   const uint32_t tiles = push.tiles_x * push.tiles_y;
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_);
-  vkCmdDispatch(cmd, (tiles + 63) / 64, 1, 1);
-  // The masks, written by the first dispatch, read by the second (inside this pass).
-  memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade_);
-  // One dispatch per window of kLightWindow lights (one for up to 128), each adding its sum
-  // into RT0; a later window's read of RT0 waits for the earlier one's write.
+  // Per window of kLightWindow lights (one window up to 128): the cull writes the window's mask
+  // words, the shading adds the window's sum into RT0. Each window's shading waits for its masks
+  // and for the previous window's RT0 writes.
   const auto windows = static_cast<uint32_t>((f.tiled_lights.size() + kLightWindow - 1) / kLightWindow);
   for (uint32_t window = 0; window < windows; ++window) {
-    if (window > 0) {
-      memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                     VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-      bind(window);
-      push.first_word = window * static_cast<uint32_t>(kLightWindow / 32);
-      vkCmdPushConstants(cmd, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
-    }
+    bind(window);
+    push.first_word = window * static_cast<uint32_t>(kLightWindow / 32);
+    vkCmdPushConstants(cmd, pipeline_layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, cull_);
+    vkCmdDispatch(cmd, (tiles + 63) / 64, 1, 1);
+    memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                   VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                   VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade_);
     vkCmdDispatch(cmd, (f.w + 7) / 8, (f.h + 7) / 8, 1);
   }
   f.stats->tiles = tiles;
