@@ -78,6 +78,7 @@ struct Scene {
   FrameDescription frame;
   std::function<void(const Scene&, const render::GpuScene&, FrameDescription&)> complete;
   render::DecalSet decals;
+  render::LightmapSet lightmaps;  // the sandbox level's, which its frame's lightmapped parts name
   std::map<float, FrameDescription> by_shadow_min_size;
   // Scenes with LOD trees: the frame with other LOD biases (the reference's: the finest level
   // everywhere; the default's is `frame`).
@@ -96,6 +97,7 @@ Scene sandbox_scene(const std::string& name, const std::string& replay_file, uin
   s.name = name;
   s.asset = level.asset;
   s.decals = level.decals;
+  s.lightmaps = level.lightmaps;
   jobs::JobScheduler jobs(jobs::SchedulerConfig{});
   sandbox::Game game(std::move(level), jobs, replay.tick_seconds);
   const jobs::JobStatus status = jobs.run_main([&] {
@@ -243,10 +245,12 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
       for (float n : {0.0f, 0.75f, 3.0f})
         out.push_back({"shadow_normal_offset_texels", std::to_string(n),
                        [n](FrameDescription&, render::RendererSettings& s) { s.shadow_normal_offset_texels = n; }});
-    for (auto m : {render::LightingMethod::full_screen, render::LightingMethod::tiled,
-                   render::LightingMethod::forward_single_pass, render::LightingMethod::forward_multi_pass})
-      out.push_back({"lighting", render::lighting_method_name(m),
-                     [m](FrameDescription&, render::RendererSettings& s) { s.lighting = m; }});
+    for (auto m : {render::LightingMethod::stencil_volumes, render::LightingMethod::full_screen,
+                   render::LightingMethod::tiled, render::LightingMethod::forward_single_pass,
+                   render::LightingMethod::forward_multi_pass, render::LightingMethod::adaptive})
+      if (m != render::RendererSettings{}.lighting)  // the default is the row every knob starts from
+        out.push_back({"lighting", render::lighting_method_name(m),
+                       [m](FrameDescription&, render::RendererSettings& s) { s.lighting = m; }});
     out.push_back({"conditional_rendering", "off",
                    [](FrameDescription&, render::RendererSettings& s) { s.conditional_rendering = false; }});
   }
@@ -450,8 +454,8 @@ int main(int argc, char** argv) {
         render::RendererDesc ref_desc{w, h};
         ref_desc.precision = render::GBufferPrecision::reference;
         render::DeferredRenderer reference(ctx, cache, ref_desc), talk(ctx, cache, {w, h});
-        const auto ref_scene = reference.upload(s.asset);
-        const auto talk_scene = talk.upload(s.asset);
+        const auto ref_scene = reference.upload(s.asset, &s.lightmaps);
+        const auto talk_scene = talk.upload(s.asset, &s.lightmaps);
         if (!s.decals.kinds.empty()) {
           reference.set_decals(s.decals);
           talk.set_decals(s.decals);
@@ -524,7 +528,7 @@ int main(int argc, char** argv) {
           if (setting.scale < 1.0f) {
             const uint32_t sw = std::max(16u, uint32_t(float(w) * setting.scale)), sh = std::max(16u, uint32_t(float(h) * setting.scale));
             render::DeferredRenderer small(ctx, cache, {sw, sh});
-            const auto small_scene = small.upload(s.asset);
+            const auto small_scene = small.upload(s.asset, &s.lightmaps);
             if (!s.decals.kinds.empty()) small.set_decals(s.decals);
             const Timed t = time_frames(small, f, *small_scene, frames);
             const std::size_t covered = std::size_t(double(covered_pixels(small)) / (setting.scale * setting.scale));

@@ -38,7 +38,7 @@ struct Options {
   bool validation = false;
   std::string dump_graph;  // headless: the last frame's graph as Graphviz text
   std::string view = "final";
-  render::LightingMethod lighting = render::LightingMethod::stencil_volumes;
+  render::LightingMethod lighting = render::RendererSettings{}.lighting;  // adaptive
   double speed = 1.0;  // window mode: simulated seconds per real second
   // Multiplies every view's LOD bias (gameplay::ExtractionSettings::lod_bias): 1 draws each mesh
   // at the coarsest level within a pixel of the full one; a huge bias (1e6) draws every mesh at

@@ -98,7 +98,8 @@ int main(int argc, char** argv) {
   for (int m = 0; m < static_cast<int>(LightingMethod::count); ++m)
     methods[halogen::render::lighting_method_name(static_cast<LightingMethod>(m))] = static_cast<LightingMethod>(m);
   app.add_option("--lighting", opt.lighting,
-                 "how local lights are shaded: stencil_volumes (the talk's, default), full_screen, tiled, "
+                 "how local lights are shaded: adaptive (default: stencil volumes for a few lights and for the "
+                 "shadowed ones, tiled for the rest), stencil_volumes (the talk's), full_screen, tiled, "
                  "forward_single_pass, forward_multi_pass (docs/RENDERING.md, \"Lighting methods\")")
       ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case));
   CLI11_PARSE(app, argc, argv);

@@ -78,6 +78,7 @@ void expect_same_image_from_every_method(const Context& ctx, GBufferPrecision pr
   const Scene s;
   const auto scene = renderer.upload(s.grid.asset);
   const FrameDescription f = s.frame(*scene);
+  renderer.settings().lighting = LightingMethod::stencil_volumes;
   renderer.render(f, *scene);
   const HostImage talk = renderer.read_output();
   for (LightingMethod m : kMethods) {
@@ -143,6 +144,7 @@ TEST_F(VulkanTest, TiledLightingPastOneWindowOfLightsRendersTheVolumesImage) {
   scene->append_draws(grid.asset, glm::mat4(1.0f), f.opaque);
   f.lights = grid.lights;
   ASSERT_GT(f.lights.size(), 3u * HALOGEN_LIGHT_WINDOW);
+  renderer.settings().lighting = LightingMethod::stencil_volumes;
   renderer.render(f, *scene);
   const HostImage volumes = renderer.read_output();
   renderer.settings().lighting = LightingMethod::tiled;

@@ -66,8 +66,11 @@ struct Fixture {
   Fixture(const Context& ctx, uint32_t w = kW, uint32_t h = kH) : cache(ctx, ""), renderer(ctx, cache, {w, h}) {}
 };
 
+// The talk's stencil volumes (not the adaptive default, which tiles these 64): every light's
+// occlusion query counts the pixels it lit.
 void light_grid_test(const Context& ctx, uint32_t w, uint32_t h, const char* golden) {
   Fixture fx(ctx, w, h);
+  fx.renderer.settings().lighting = LightingMethod::stencil_volumes;
   const SceneAsset asset = floor_scene(false);
   const auto scene = fx.renderer.upload(asset);
   FrameDescription f = frame_for(asset, *scene, {0.0f, 9.0f, 12.0f}, {0.0f, 0.0f, 0.5f});

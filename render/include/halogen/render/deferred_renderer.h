@@ -90,10 +90,12 @@ enum class LightingMethod : uint8_t {
 };
 const char* lighting_method_name(LightingMethod method);
 
-// Optimisation switches. The defaults are the talk's method; turning one off gives the
-// comparison point a benchmark needs.
+// Optimisation switches. The defaults are the talk's method but for the local lights' method
+// (adaptive: the talk's volumes for a few lights and for every shadowed one, the tiled pass for
+// the rest, docs/BENCHMARKS.md "Adaptive lighting"); turning one off gives the comparison point
+// a benchmark needs.
 struct RendererSettings {
-  LightingMethod lighting = LightingMethod::stencil_volumes;
+  LightingMethod lighting = LightingMethod::adaptive;
   // adaptive: the frame's light count above which the unshadowed lights go to the tiled pass
   // (docs/BENCHMARKS.md "Adaptive lighting": where tiled overtakes volumes on lavapipe).
   uint32_t adaptive_tiled_above = 8;
