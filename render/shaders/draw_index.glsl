@@ -7,7 +7,7 @@
 // at an index it cannot prove uniform one lane and one component at a time, behind a branch
 // each (a DrawData is 64 such loads per batch of 8 vertices), while an index from a push
 // constant is provably uniform and costs one scalar load per component (docs/RENDERING.md
-// "Per-draw data on lavapipe").
+// "Loads lavapipe cannot prove uniform").
 #ifndef HALOGEN_DRAW_INDEX_GLSL
 #define HALOGEN_DRAW_INDEX_GLSL
 layout(push_constant) uniform DrawIndexBlock { uint u_draw_index; };

@@ -13,6 +13,10 @@
 #include "local_light.glsl"
 
 layout(constant_id = 1) const bool kForwardLights = false;
+// False for materials without an alpha mask (GeometryPass): the shader then has no discard, and
+// lavapipe runs the depth test before it rather than after (a shader that may discard while the
+// pass writes stencil gets the late test: every hidden fragment shaded).
+layout(constant_id = 3) const bool kAlphaMask = true;
 // Per draw d: [2d] the first entry of its light list, [2d + 1] its length; the lists follow,
 // indices into u_local_lights.
 layout(set = HALOGEN_SET_FRAME, binding = HALOGEN_BINDING_FORWARD_LISTS, std430) readonly buffer ForwardListBlock { uint u_forward_lists[]; };
@@ -24,7 +28,7 @@ layout(location = 3) out vec4 out_albedo;        // RT3
 
 void main() {
   Surface s;
-  if (!evaluate_surface(s)) discard;
+  if (!evaluate_surface(s) && kAlphaMask) discard;
   vec2 uv_now = v_clip.xy / v_clip.w * 0.5;
   vec2 uv_prev = v_prev_clip.xy / v_prev_clip.w * 0.5;
 

@@ -56,8 +56,10 @@ GpuScene::GpuScene(const Context& ctx, const SceneAsset& asset, VkDescriptorSetL
   const std::size_t slot = (sizeof(shader::MaterialData) + align - 1) / align * align;
   const uint32_t count = static_cast<uint32_t>(asset.materials.size());
   std::vector<std::byte> data(slot * std::max<uint32_t>(count, 1));
+  alpha_masked_.assign(count, 0);
   for (uint32_t i = 0; i < count; ++i) {
     const MaterialAsset& m = asset.materials[i];
+    alpha_masked_[i] = m.alpha_mask ? 1 : 0;
     shader::MaterialData md{};
     md.base_color = m.base_color;
     md.emissive = glm::vec4(m.emissive, 0.0f);

@@ -5,11 +5,24 @@
 #include "passes/local_lighting.h"
 
 namespace halogen::render {
+namespace {
+
+// gbuffer_main.glsl's kAlphaMask (constant 3): whether the fragment shader may discard.
+void set_alpha_mask(GraphicsPipelineDesc& g, bool masked) {
+  if (g.specialization.size() < 4) g.specialization.resize(4, 0u);
+  g.specialization[3] = masked ? 1u : 0u;
+}
+
+}  // namespace
 
 GeometryPass::GeometryPass(Core& core, PrebakedLight& prebaked) : core_(core), prebaked_(prebaked) {
-  for (int skinned = 0; skinned < 2; ++skinned)
-    for (int double_sided = 0; double_sided < 2; ++double_sided)
-      pipeline_[skinned][double_sided] = core_.make_pipeline(pipeline_desc(skinned, double_sided));
+  for (int masked = 0; masked < 2; ++masked)
+    for (int skinned = 0; skinned < 2; ++skinned)
+      for (int double_sided = 0; double_sided < 2; ++double_sided) {
+        GraphicsPipelineDesc g = pipeline_desc(skinned, double_sided);
+        set_alpha_mask(g, masked);
+        pipeline_[masked][skinned][double_sided] = core_.make_pipeline(g);
+      }
 }
 
 GraphicsPipelineDesc GeometryPass::pipeline_desc(bool skinned, bool double_sided) const {
@@ -54,28 +67,30 @@ void GeometryPass::make_variants(OwnedPipeline (&out)[2][2],
     }
 }
 
-VkPipeline GeometryPass::ibl_pipeline(bool forward, bool skinned, bool double_sided) {
+VkPipeline GeometryPass::ibl_pipeline(bool masked, bool forward, bool skinned, bool double_sided) {
   const bool sh = prebaked_.sh();
-  OwnedPipeline& pso = ibl_pipelines_[forward][sh][skinned][double_sided];
+  OwnedPipeline& pso = ibl_pipelines_[masked][forward][sh][skinned][double_sided];
   if (!pso) {
     GraphicsPipelineDesc g = pipeline_desc(skinned, double_sided);
     g.layout = prebaked_.pipeline_layout();
     g.fragment_shader = "gbuffer_ibl.frag";
     g.specialization = {0u, forward ? 1u : 0u, sh ? 1u : 0u};  // [0], the precision, make_pipeline sets
+    set_alpha_mask(g, masked);
     pso = core_.make_pipeline(g);
   }
   return pso;
 }
 
-VkPipeline GeometryPass::lightmap_pipeline(bool forward, bool double_sided) {
+VkPipeline GeometryPass::lightmap_pipeline(bool masked, bool forward, bool double_sided) {
   const bool yuv = prebaked_.lightmap_format() == LightmapFormat::yuv_bc3;
-  OwnedPipeline& pso = lightmap_pipelines_[forward][yuv][double_sided];
+  OwnedPipeline& pso = lightmap_pipelines_[masked][forward][yuv][double_sided];
   if (!pso) {
     GraphicsPipelineDesc g = pipeline_desc(false, double_sided);
     g.layout = prebaked_.pipeline_layout();
     g.vertex_shader = "gbuffer_lightmap.vert";
     g.fragment_shader = "gbuffer_lightmap.frag";
     g.specialization = {0u, forward ? 1u : 0u, yuv ? 1u : 0u};
+    set_alpha_mask(g, masked);
     pso = core_.make_pipeline(g);
   }
   return pso;
@@ -107,12 +122,14 @@ void GeometryPass::draw_parts(VkCommandBuffer cmd, const std::vector<DrawPart>& 
     const bool double_sided = (part.flags & kDrawDoubleSided) != 0;
     const bool skinned = part.skinned_vertex_offset >= 0;
     const VkPipeline forward = f.method->geometry_pipeline(skinned, double_sided);
-    VkPipeline pso = forward ? forward : pipeline_[skinned][double_sided].get();
+    // The forward single-pass method's own pipelines keep the discard.
+    const bool masked = forward || scene.material_alpha_masked(part.material);
+    VkPipeline pso = forward ? forward : pipeline_[masked][skinned][double_sided].get();
     if (part.lightmap != kNoLightmap && prebaked_.lightmaps()) {  // validated: static, with per-vertex UVs
-      pso = lightmap_pipeline(forward != VK_NULL_HANDLE, double_sided);
+      pso = lightmap_pipeline(masked, forward != VK_NULL_HANDLE, double_sided);
       if (!prebaked_bound) prebaked_.bind(cmd), prebaked_bound = true;
     } else if (part.ibl != kNoIbl && prebaked_.active()) {
-      pso = ibl_pipeline(forward != VK_NULL_HANDLE, skinned, double_sided);
+      pso = ibl_pipeline(masked, forward != VK_NULL_HANDLE, skinned, double_sided);
       if (!prebaked_bound) prebaked_.bind(cmd), prebaked_bound = true;
     }
     core_.bind_draw(cmd, bound, pso, core_.geometry_pipeline_layout, scene, part.material, part.world);

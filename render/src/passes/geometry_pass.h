@@ -34,14 +34,15 @@ class GeometryPass : public PassModule {
  private:
   void record(VkCommandBuffer cmd);
   // The IBL pipeline of a kind of part, with or without the forward single-pass lights.
-  VkPipeline ibl_pipeline(bool forward, bool skinned, bool double_sided);
+  VkPipeline ibl_pipeline(bool masked, bool forward, bool skinned, bool double_sided);
   // The lightmap pipeline of a static part (gbuffer_lightmap.*), in the scene's lightmap form.
-  VkPipeline lightmap_pipeline(bool forward, bool double_sided);
+  VkPipeline lightmap_pipeline(bool masked, bool forward, bool double_sided);
   Core& core_;
   PrebakedLight& prebaked_;
-  OwnedPipeline pipeline_[2][2];  // [skinned][double-sided]
-  OwnedPipeline ibl_pipelines_[2][2][2][2];  // [forward lights][SH][skinned][double-sided]
-  OwnedPipeline lightmap_pipelines_[2][2][2];  // [forward lights][YUV BC3][double-sided]
+  // [alpha-masked material]: only those pipelines can discard (gbuffer_main.glsl kAlphaMask).
+  OwnedPipeline pipeline_[2][2][2];  // [masked][skinned][double-sided]
+  OwnedPipeline ibl_pipelines_[2][2][2][2][2];  // [masked][forward lights][SH][skinned][double-sided]
+  OwnedPipeline lightmap_pipelines_[2][2][2][2];  // [masked][forward lights][YUV BC3][double-sided]
 };
 
 class WeaponPass : public PassModule {

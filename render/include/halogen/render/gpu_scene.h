@@ -52,6 +52,9 @@ class GpuScene {
   const std::vector<GpuPrimitive>& primitives() const { return primitives_; }
   VkDescriptorSet material_set(uint32_t material) const { return material_sets_.at(material); }
   uint32_t material_count() const { return static_cast<uint32_t>(material_sets_.size()); }
+  // glTF alphaMode MASK: its fragments below the cutoff are discarded (the geometry pass draws
+  // the other materials with pipelines that cannot discard, so their depth test runs early).
+  bool material_alpha_masked(uint32_t material) const { return alpha_masked_.at(material) != 0; }
 
   // Appends one DrawPart per primitive of every instance in `asset`, placed by `transform`.
   // `asset` must be the one this GpuScene was made from.
@@ -71,6 +74,7 @@ class GpuScene {
   std::vector<uint32_t> mesh_first_primitive_;
   OwnedDescriptorPool pool_;
   std::vector<VkDescriptorSet> material_sets_;
+  std::vector<uint8_t> alpha_masked_;  // per material
   GpuLightmaps lightmaps_;
 };
 

@@ -81,7 +81,8 @@
 // A window is 16 KiB, the uniform-buffer range every device allows. The per-pixel loop indexes
 // the lights with its tile's mask bits; lavapipe gathers such a uniform-buffer load in one
 // vector instruction per component, while a storage-buffer load it cannot prove uniform
-// becomes a branchy scalar load per lane and component (docs/RENDERING.md "Tiled lighting").
+// becomes a branchy scalar load per lane and component (docs/RENDERING.md "Loads lavapipe
+// cannot prove uniform").
 #define HALOGEN_SET_TILED 1
 #define HALOGEN_BINDING_TILED_ACCUMULATION 4
 #define HALOGEN_BINDING_TILE_MASKS 5
