@@ -472,5 +472,40 @@ TEST_F(VulkanTest, LightCrossingTheFarPlaneLeavesTheSkyAlone) {
   EXPECT_EQ(changed, 0) << "the light added to sky pixels";
 }
 
+// glTF alphaMode MASK: the geometry pass discards a masked material's fragments below the cutoff
+// (its pipelines can discard), while every other material goes through pipelines that cannot
+// (so lavapipe tests depth before the shader) and draws whatever its alpha. A green pane of
+// alpha 0.3 in front of a red wall, both emissive so no light is needed: masked, the wall shows
+// through; opaque, the pane covers it.
+TEST_F(VulkanTest, AlphaMaskedMaterialsAreCutAwayBelowTheirCutoffAndOpaqueOnesAreNot) {
+  for (const bool masked : {true, false}) {
+    Fixture fx(context());
+    SceneAsset asset = floor_scene(false);
+    MaterialAsset wall = matte(glm::vec3(0.0f));
+    wall.emissive = {1.0f, 0.0f, 0.0f};
+    add_box(asset, {6.0f, 3.0f, 0.2f}, glm::translate(glm::mat4(1.0f), {0.0f, 1.5f, -2.0f}), add_material(asset, wall));
+    MaterialAsset pane = matte(glm::vec3(0.0f));
+    pane.base_color.a = 0.3f;
+    pane.emissive = {0.0f, 1.0f, 0.0f};
+    pane.alpha_mask = masked;
+    pane.alpha_cutoff = 0.5f;
+    add_box(asset, {3.0f, 3.0f, 0.05f}, glm::translate(glm::mat4(1.0f), {0.0f, 1.5f, 2.0f}), add_material(asset, pane));
+    const auto scene = fx.renderer.upload(asset);
+    ASSERT_EQ(scene->material_alpha_masked(2), masked);
+    const FrameDescription f = frame_for(asset, *scene, {0.0f, 1.5f, 6.0f}, {0.0f, 1.5f, 0.0f});
+    fx.renderer.render(f, *scene);
+    const HostImage out = fx.renderer.read_output();
+    const std::byte* centre = out.pixels.data() + ((kH / 2) * kW + kW / 2) * out.bytes_per_pixel();
+    const int red = std::to_integer<int>(centre[0]), green = std::to_integer<int>(centre[1]);
+    if (masked) {
+      EXPECT_GT(red, 200) << "the wall behind the cut-away pane";
+      EXPECT_LT(green, 20);
+    } else {
+      EXPECT_GT(green, 200) << "the opaque pane";
+      EXPECT_LT(red, 20);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace halogen::render
