@@ -18,7 +18,15 @@ float sun_shadow(vec3 position, vec3 n) {
   while (c < count && view_depth > u_sun_shadow.split_far[c]) ++c;
   if (c >= count) return 1.0;
   vec3 p = position + n * u_sun_shadow.normal_offset[c];
-  vec3 ndc = (u_sun_shadow.view_to_cascade_clip[c] * vec4(p, 1.0)).xyz;
+  // The cascade's matrix picked from the four by constant index, not u_sun_shadow.
+  // view_to_cascade_clip[c]: lavapipe loads a constant index once per batch and would gather a
+  // per-pixel one, component by component (docs/RENDERING.md "Loads lavapipe cannot prove
+  // uniform"). The same matrix, so the same bits.
+  mat4 to_clip = u_sun_shadow.view_to_cascade_clip[0];
+  if (c == 1) to_clip = u_sun_shadow.view_to_cascade_clip[1];
+  if (c == 2) to_clip = u_sun_shadow.view_to_cascade_clip[2];
+  if (c == 3) to_clip = u_sun_shadow.view_to_cascade_clip[3];
+  vec3 ndc = (to_clip * vec4(p, 1.0)).xyz;
   float texel = u_sun_shadow.params.w;  // one texel of a cascade tile
   vec2 uv = clamp(ndc.xy * 0.5 + 0.5, vec2(2.0 * texel), vec2(1.0 - 2.0 * texel));
   uv = (vec2(c % 2, c / 2) + uv) * 0.5;
