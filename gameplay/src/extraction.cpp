@@ -314,7 +314,7 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
     light.shadow_list = -1;
     light.shadow_strength = render::shadow_strength(light, render::light_angular_size(light, draw_ctx.eye));
     if (light.shadow_strength <= 0.0f) continue;  // not casting, or faded out
-    build_shadow_list(scheduler, trees, draw_ctx, light, frame, stats);
+    build_shadow_list(scheduler, trees, draw_ctx, origin, light, frame, stats);
   }
 
   // 5. decals: the visible projection boxes, oldest first, faded over the last fifth of their
@@ -421,9 +421,36 @@ void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span
   }
 }
 
+uint64_t FrameExtractor::shadow_cache_key(const render::LocalLight& light, const glm::dvec3& origin,
+                                          const render::ShadowList& list) const {
+  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a over the bytes of each value
+  const auto add = [&h](const auto& v) {
+    const auto* b = reinterpret_cast<const unsigned char*>(&v);
+    for (std::size_t i = 0; i < sizeof v; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+  };
+  // The light in world space: its frame-space position is camera-relative, so back to the world
+  // and onto a 1/1024 m grid (a static light's float position differs by the camera's rounding).
+  const glm::dvec3 world = glm::dvec3(light.position) + origin;
+  for (int c = 0; c < 3; ++c) add(std::llround(world[c] * 1024.0));
+  add(light.type);
+  add(light.radius);
+  add(light.direction);
+  add(light.outer_angle);
+  add(list.faces);
+  for (std::size_t p = 0; p < list.parts.size(); ++p) {
+    const render::DrawPart& part = list.parts[p];
+    const Object& object = objects_[shadow_part_objects_[p]];
+    if (part.skinned_vertex_offset >= 0 || object.moved) return 0;  // drawn anew every frame
+    add(part.primitive);
+    add(*object.world);  // the ECS's, in double: the same bits while it stays put
+  }
+  return h == 0 ? 1 : h;
+}
+
 void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
-                                       const render::DrawContext& screen, render::LocalLight& light,
-                                       render::FrameDescription& frame, ExtractionStats& stats) {
+                                       const render::DrawContext& screen, const glm::dvec3& origin,
+                                       render::LocalLight& light, render::FrameDescription& frame,
+                                       ExtractionStats& stats) {
   render::ShadowList list;
   const bool cube = light.type == render::LocalLightType::point;
   list.faces = cube ? 6 : 1;
@@ -453,7 +480,9 @@ void FrameExtractor::build_shadow_list(jobs::JobScheduler& scheduler, std::span<
             render::screen_size(s, shadow_ctx) < min_size && render::screen_size(s, screen) < min_size;
         return small ? kSmall : kDrawn;
       },
-      /*casters_only=*/true, list.parts, stats.shadow_objects_culled, stats.shadow_objects_small, "shadow culling");
+      /*casters_only=*/true, list.parts, stats.shadow_objects_culled, stats.shadow_objects_small, "shadow culling",
+      nullptr, &shadow_part_objects_);
+  list.cache_key = shadow_cache_key(light, origin, list);
   stats.shadow_parts += static_cast<uint32_t>(list.parts.size());
   light.shadow_list = static_cast<int32_t>(frame.shadow_lists.size());
   frame.shadow_lists.push_back(std::move(list));

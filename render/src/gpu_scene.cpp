@@ -1,6 +1,7 @@
 // See gpu_scene.h.
 #include "halogen/render/gpu_scene.h"
 
+#include <atomic>
 #include <cstring>
 
 #include "halogen/render/context.h"
@@ -36,6 +37,8 @@ HostImage solid(uint8_t r, uint8_t g, uint8_t b) {
 
 GpuScene::GpuScene(const Context& ctx, const SceneAsset& asset, VkDescriptorSetLayout material_layout,
                    VkSampler sampler) {
+  static std::atomic<uint64_t> uploads{0};
+  id_ = ++uploads;
   vertices_ = upload_buffer(ctx, std::as_bytes(std::span(asset.vertices)), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
   indices_ = upload_buffer(ctx, std::as_bytes(std::span(asset.indices)), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
 

@@ -333,6 +333,47 @@ TEST(Extraction, PointLightShadowListsCullBySphereAndHaveSixFaces) {
   EXPECT_GT(expected, 4u);
 }
 
+// ShadowList::cache_key (the renderer keeps a map while it holds): the same while only the
+// camera moves (the frame's matrices all change with it), 0 in the tick a caster moved, and a
+// new one once it rests somewhere else.
+TEST(Extraction, ShadowCacheKeysStayWhileTheCameraMovesAndChangeWhenACasterDoes) {
+  Level level;
+  const ecs::Entity point = level.registry.create();
+  level.registry.emplace<Transform>(point, Transform{glm::vec3(0.0f, 1.5f, -2.0f)});
+  level.registry.emplace<WorldTransform>(point);
+  LightComponent l;
+  l.light.radius = 3.0f;
+  l.light.cast_shadows = true;
+  level.registry.emplace<LightComponent>(point, l);
+  update_world_transforms(level.registry);
+  update_world_transforms(level.registry);  // nothing moving
+  auto key_from = [&](const CameraView& view) {
+    ExtractionStats stats;
+    const render::FrameDescription frame = extract_with(2, level, stats, 16, true, &view);
+    EXPECT_EQ(frame.shadow_lists.size(), 1u);
+    return frame.shadow_lists.empty() ? uint64_t(0) : frame.shadow_lists[0].cache_key;
+  };
+  const uint64_t still = key_from(camera());
+  EXPECT_NE(still, 0u);
+  CameraView moved_camera = camera();
+  moved_camera.world[3] += glm::dvec4(0.37, 0.11, 0.53, 0.0);
+  EXPECT_EQ(key_from(moved_camera), still);
+  // A box next to the light moves in this tick, then rests.
+  ecs::Entity box{};
+  int found = 0;
+  level.registry.view<const Transform, const MeshRenderer>().each([&](ecs::Entity e, const Transform& t, const MeshRenderer&) {
+    if (glm::length(glm::vec3(t.position) - glm::vec3(1.0f, 0.4f, -1.0f)) < 0.01f) box = e, ++found;
+  });
+  ASSERT_EQ(found, 1);
+  level.registry.write<Transform>(box).position += glm::dvec3(0.0, 0.0, -0.25);
+  update_world_transforms(level.registry);
+  EXPECT_EQ(key_from(camera()), 0u) << "a caster that moved this tick";
+  update_world_transforms(level.registry);
+  const uint64_t rested = key_from(camera());
+  EXPECT_NE(rested, 0u);
+  EXPECT_NE(rested, still);
+}
+
 TEST(Extraction, SunCascadesGetTheirOwnCullingAndSkipSmallObjects) {
   Level level;
   level.registry.view<SunComponent>().each([](SunComponent& s) {

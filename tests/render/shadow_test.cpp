@@ -201,6 +201,55 @@ TEST_F(VulkanTest, ShadowCastingLightWithoutCastersRendersNoShadowMapAndTheSameI
   EXPECT_EQ(render_unshadowed(renderer, *scene, f).pixels, image.pixels);
 }
 
+// Kept shadow maps (RendererSettings::shadow_cache): two shadowed spots share the one local
+// map, each list with its extraction's cache key. The second frame copies both from the kept
+// maps (no shadow draw) and gives the first frame's image exactly; a list with a new key is
+// rendered again and, its caster moved, gives the image the cache-less renderer gives; with the
+// cache off nothing is reused.
+TEST_F(VulkanTest, KeptShadowMapsAreCopiedForAnEqualKeyAndRenderedAgainForANewOne) {
+  PipelineCache cache(context(), "");
+  DeferredRenderer renderer(context(), cache, {kW, kH});
+  const ShadowScene s(false);
+  const auto scene = renderer.upload(s.asset);
+  FrameDescription f =
+      frame_with_shadow(s.asset, *scene, shadow_spot({-2.5f, 4.0f, 1.5f}, {0.0f, 0.0f, 0.0f}), {1.0f, 4.0f, 6.0f}, {0.5f, 0.0f, -0.5f});
+  add_shadowed_light(f, shadow_spot({2.5f, 4.0f, 1.0f}, {0.0f, 0.0f, 0.0f}));
+  f.shadow_lists[0].cache_key = 1001;
+  f.shadow_lists[1].cache_key = 1002;
+  const FrameStats first = renderer.render(f, *scene);
+  EXPECT_EQ(first.shadow_maps, 2u);
+  EXPECT_EQ(first.shadow_maps_reused, 0u);
+  EXPECT_GT(first.shadow_draws, 0u);
+  const HostImage rendered = renderer.read_output();
+  const FrameStats second = renderer.render(f, *scene);
+  EXPECT_EQ(second.shadow_maps, 2u);
+  EXPECT_EQ(second.shadow_maps_reused, 2u);
+  EXPECT_EQ(second.shadow_draws, 0u);
+  EXPECT_EQ(renderer.read_output().pixels, rendered.pixels);
+
+  // The box moves: its list says so with a new key (the other light's list keeps its key).
+  for (ShadowList& l : f.shadow_lists)
+    for (DrawPart& part : l.parts)
+      if (part.primitive == s.box_mesh) part.world = glm::translate(glm::mat4(1.0f), {0.8f, 0.0f, 0.3f}) * part.world;
+  for (DrawPart& part : f.opaque)
+    if (part.primitive == s.box_mesh) part.world = glm::translate(glm::mat4(1.0f), {0.8f, 0.0f, 0.3f}) * part.world;
+  f.shadow_lists[0].cache_key = 1003;
+  f.shadow_lists[1].cache_key = 1004;
+  const FrameStats moved = renderer.render(f, *scene);
+  EXPECT_EQ(moved.shadow_maps_reused, 0u);
+  const HostImage moved_image = renderer.read_output();
+  EXPECT_NE(moved_image.pixels, rendered.pixels);
+  renderer.settings().shadow_cache = false;
+  const FrameStats uncached = renderer.render(f, *scene);
+  EXPECT_EQ(uncached.shadow_maps_reused, 0u);
+  EXPECT_EQ(renderer.read_output().pixels, moved_image.pixels);
+  EXPECT_EQ(renderer.render(f, *scene).shadow_maps_reused, 0u);
+  // Back on: the moved frame's maps were kept, the cache-less frames did not disturb them.
+  renderer.settings().shadow_cache = true;
+  EXPECT_EQ(renderer.render(f, *scene).shadow_maps_reused, 2u);
+  EXPECT_EQ(renderer.read_output().pixels, moved_image.pixels);
+}
+
 // The full-screen baseline (RendererSettings::lighting full_screen) renders each shadowed light's
 // map before its pass too: the same shadow as the stencil-volume path (found by the error
 // benchmark, where the full-screen baseline sampled a stale map).

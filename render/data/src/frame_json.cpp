@@ -146,6 +146,7 @@ std::string stats_to_json(const FrameStats& s) {
   j["particle_scale"] = s.particle_scale;
   j["shadow_maps"] = s.shadow_maps;
   j["shadow_maps_lit_nothing"] = s.shadow_maps_lit_nothing;
+  j["shadow_maps_reused"] = s.shadow_maps_reused;
   j["shadow_draws"] = s.shadow_draws;
   j["cascades"] = s.cascades;
   j["cascades_lit_nothing"] = s.cascades_lit_nothing;

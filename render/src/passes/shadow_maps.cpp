@@ -6,6 +6,24 @@
 #include "halogen/render/vk_check.h"
 
 namespace halogen::render {
+namespace {
+
+constexpr VkImageUsageFlags kCopyUsage = VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+
+// FNV-1a, 64 bits, over the bytes of each value added.
+struct KeyHash {
+  uint64_t h = 0xcbf29ce484222325ull;
+  void bytes(const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+  }
+  template <class T>
+  void add(const T& v) {
+    bytes(&v, sizeof v);
+  }
+};
+
+}  // namespace
 
 ShadowMaps::ShadowMaps(Core& core) : core_(core) {
   GraphicsPipelineDesc shadow;
@@ -21,7 +39,8 @@ ShadowMaps::ShadowMaps(Core& core) : core_(core) {
   shadow.depth_clamp = true;  // casters behind the light's near plane still cast
   shadow.depth_bias = true;
   pipeline_ = core_.make_pipeline(shadow);
-  map_ = make_map(size_, 0);
+  map_ = make_map(size_, kCopyUsage);
+  for (KeptMap& k : kept_) k.image = make_map(size_, kCopyUsage);  // all up front: a steady count of objects
   core_.for_each_slot([&] {
     per_frame_->frame_set = core_.allocate_set(core_.frame_layout);
     write_map_descriptor();
@@ -53,8 +72,9 @@ void ShadowMaps::ensure_size(const RendererSettings& settings) {
   if (core_.reference) size = std::max(size, kReferenceShadowMapSize);
   if (size == size_) return;
   HALOGEN_VK(vkDeviceWaitIdle(core_.ctx.device()));  // every slot's set names the old map
-  map_ = make_map(size, 0);
+  map_ = make_map(size, kCopyUsage);
   size_ = size;
+  for (KeptMap& k : kept_) k = KeptMap{make_map(size, kCopyUsage)};  // at the new size, empty
   core_.for_each_slot([&] { write_map_descriptor(); });
 }
 
@@ -143,7 +163,67 @@ void ShadowMaps::draw(VkCommandBuffer cmd, const std::vector<DrawPart>& parts, u
   }
 }
 
+uint64_t ShadowMaps::list_key(int32_t list) const {
+  const FrameState& f = core_.frame;
+  const ShadowList& sl = f.desc->shadow_lists[list];
+  if (sl.cache_key == 0) return 0;
+  KeyHash k;  // the frame's promise, and what the renderer adds to the map
+  k.add(sl.cache_key);
+  k.add(f.scene->id());
+  k.add(size_);
+  k.add(f.settings->shadow_bias_constant);
+  k.add(f.settings->shadow_bias_slope);
+  return k.h == 0 ? 1 : k.h;
+}
+
+void ShadowMaps::copy_map(VkCommandBuffer cmd, const Image& from, const Image& to) {
+  // Both rest in SHADER_READ_ONLY: sampled by the lighting (map_), or copied (a kept map).
+  constexpr VkPipelineStageFlags2 kUsers = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
+  constexpr VkAccessFlags2 kReads = VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT;
+  image_barrier(cmd, from.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kUsers, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_READ_BIT);
+  image_barrier(cmd, to.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kUsers, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  VkImageCopy region{};
+  region.srcSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+  region.dstSubresource = region.srcSubresource;
+  region.extent = {size_, size_, 1};
+  vkCmdCopyImage(cmd, from.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, to.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                 &region);
+  image_barrier(cmd, from.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_NONE, kUsers,
+                kReads);
+  image_barrier(cmd, to.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_WRITE_BIT, kUsers, kReads);
+}
+
 void ShadowMaps::render_list(VkCommandBuffer cmd, int32_t list, const VkConditionalRenderingBeginInfoEXT* predicate) {
+  const uint64_t key = core_.frame.settings->shadow_cache ? list_key(list) : 0;
+  if (key == 0) {
+    render_into_map(cmd, list, predicate);
+    return;
+  }
+  ++clock_;
+  for (KeptMap& kept : kept_)
+    if (kept.key == key) {
+      copy_map(cmd, kept.image, map_);
+      kept.used = clock_;
+      core_.frame.stats->shadow_maps_reused += 1;
+      return;
+    }
+  // Not kept: rendered whatever the predicate would say (a kept map must hold its list), then
+  // kept in place of the least recently used.
+  render_into_map(cmd, list, nullptr);
+  KeptMap& slot = *std::min_element(kept_.begin(), kept_.end(), [](const KeptMap& a, const KeptMap& b) { return a.used < b.used; });
+  copy_map(cmd, map_, slot.image);
+  slot.key = key;
+  slot.used = clock_;
+}
+
+void ShadowMaps::render_into_map(VkCommandBuffer cmd, int32_t list, const VkConditionalRenderingBeginInfoEXT* predicate) {
   image_barrier(cmd, map_.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,

@@ -29,7 +29,8 @@ class ShadowMaps {
   // Renders shadow list `list` into the local map, whose layout it changes and restores
   // (SHADER_READ_ONLY before and after: it interrupts the lighting pass), under `predicate`
   // (conditional rendering, null: unconditionally) so that a light that lit nothing costs no
-  // shadow draws.
+  // shadow draws. With RendererSettings::shadow_cache a list whose map is kept (list_key) is
+  // copied from it instead; one that is not is rendered unconditionally and kept.
   void render_list(VkCommandBuffer cmd, int32_t list, const VkConditionalRenderingBeginInfoEXT* predicate);
   // A size x size D16 map, left in SHADER_READ_ONLY (so the lighting set is valid in frames
   // without shadows).
@@ -38,11 +39,32 @@ class ShadowMaps {
   uint32_t cascade_first_draw(uint32_t cascade) const { return cascade_first_draw_[cascade]; }
   const Image& map() const { return map_; }
 
+  // Kept local maps (RendererSettings::shadow_cache).
+  static constexpr std::size_t kShadowCacheSlots = 4;
+
  private:
+  // What a shadow list's map depends on, hashed: the list's ShadowList::cache_key (its light and
+  // casters), the scene, the map's size and bias. 0: not to be kept (the key is 0).
+  uint64_t list_key(int32_t list) const;
+  // Renders list `list` into map_ (render_list without the cache).
+  void render_into_map(VkCommandBuffer cmd, int32_t list, const VkConditionalRenderingBeginInfoEXT* predicate);
+  // Copies between map_ and a kept map, map_ left in SHADER_READ_ONLY.
+  void copy_map(VkCommandBuffer cmd, const Image& from, const Image& to);
+
   Core& core_;
   OwnedPipeline pipeline_;
   Image map_;
   uint32_t size_ = kShadowSize;
+  // Kept maps, each in TRANSFER_SRC_OPTIMAL: the least recently used is replaced. Shared by the
+  // frames in flight: a kept map is written only on a miss, after every earlier frame's reads
+  // in queue order (the copies' barriers).
+  struct KeptMap {
+    Image image;
+    uint64_t key = 0;  // 0: empty
+    uint64_t used = 0;
+  };
+  std::array<KeptMap, kShadowCacheSlots> kept_;
+  uint64_t clock_ = 0;
   struct PerFrameData {
     VkDescriptorSet frame_set = VK_NULL_HANDLE;  // set 0 of the shadow pass: the draw matrices
     Buffer draw_buffer;  // mat4 object -> light clip per shadow draw

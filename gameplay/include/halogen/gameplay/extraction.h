@@ -209,8 +209,12 @@ class FrameExtractor {
   // Points the DrawParts [first, end) of `object` at its skinned vertices.
   static void use_skinned_vertices(const Object& object, std::vector<render::DrawPart>& parts, std::size_t first);
   void build_shadow_list(jobs::JobScheduler& scheduler, std::span<const render::DrawTree> trees,
-                         const render::DrawContext& screen, render::LocalLight& light, render::FrameDescription& frame,
-                         ExtractionStats& stats);
+                         const render::DrawContext& screen, const glm::dvec3& origin, render::LocalLight& light,
+                         render::FrameDescription& frame, ExtractionStats& stats);
+  // ShadowList::cache_key of `list` (its parts' objects in shadow_part_objects_): the light in
+  // world space and each caster's primitive and ECS world transform; 0 if a caster moved during
+  // the last tick or is skinned.
+  uint64_t shadow_cache_key(const render::LocalLight& light, const glm::dvec3& origin, const render::ShadowList& list) const;
   // `lod_memory`: one byte per object, the last pick of each object's LOD in this view (null: no
   // hysteresis).
   // `part_objects`: when given, the object of each part appended to `out`.
@@ -275,6 +279,7 @@ class FrameExtractor {
   std::vector<std::vector<render::DrawPart>> chunk_parts_;  // per job, in build_display_list
   std::vector<std::vector<uint32_t>> chunk_objects_;        // per job: the object of each part
   std::vector<uint32_t> part_objects_;                      // the main list's parts' objects
+  std::vector<uint32_t> shadow_part_objects_;               // the shadow list being built's
   std::vector<std::pair<float, uint32_t>> draw_order_;      // order_front_to_back's scratch
   std::vector<render::DrawPart> sorted_parts_;
   std::vector<uint32_t> sorted_objects_;

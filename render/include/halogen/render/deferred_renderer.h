@@ -120,6 +120,11 @@ struct RendererSettings {
   // power of two in [256, 4096] (shadow_map_size_of). The reference mode takes at least
   // kReferenceShadowMapSize. The sun's cascade map stays 1024 (2x2 tiles of kCascadeSize).
   uint32_t shadow_map_size = 1024;
+  // Local shadow maps kept between frames (ShadowMaps, kShadowCacheSlots of them): a light whose
+  // map would come out the same (its projection, its casters and their places, the map's size
+  // and bias, the scene) is copied from the kept map instead of rendered again;
+  // FrameStats::shadow_maps_reused counts them. Lists with skinned casters are always rendered.
+  bool shadow_cache = true;
   // Post-processing's quality knobs (the look is FrameDescription::post; docs/BENCHMARKS.md
   // "Post-processing against references"): the motion blur's gather taps along a pixel's
   // neighbourhood motion (1..64), the depth of field's golden-angle taps (1..128), and whether

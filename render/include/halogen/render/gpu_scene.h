@@ -52,6 +52,8 @@ class GpuScene {
   const std::vector<GpuPrimitive>& primitives() const { return primitives_; }
   VkDescriptorSet material_set(uint32_t material) const { return material_sets_.at(material); }
   uint32_t material_count() const { return static_cast<uint32_t>(material_sets_.size()); }
+  // Unique per upload in this process (an address could be a later upload's).
+  uint64_t id() const { return id_; }
   // glTF alphaMode MASK: its fragments below the cutoff are discarded (the geometry pass draws
   // the other materials with pipelines that cannot discard, so their depth test runs early).
   bool material_alpha_masked(uint32_t material) const { return alpha_masked_.at(material) != 0; }
@@ -75,6 +77,7 @@ class GpuScene {
   OwnedDescriptorPool pool_;
   std::vector<VkDescriptorSet> material_sets_;
   std::vector<uint8_t> alpha_masked_;  // per material
+  uint64_t id_ = 0;
   GpuLightmaps lightmaps_;
 };
 

@@ -214,6 +214,11 @@ struct ShadowList {
   uint32_t faces = 1;
   std::array<glm::mat4, 6> view_proj{};  // world -> light clip space, per face
   std::vector<DrawPart> parts;           // drawn into every face
+  // Not 0: equal keys in two frames promise the same map (the same light and casters at the
+  // same world places), so the renderer may keep it (RendererSettings::shadow_cache). The
+  // frame's matrices cannot say so: they are camera-relative and change whenever the camera
+  // moves. Extraction sets it (gameplay::FrameExtractor), 0 where a caster moves or is skinned.
+  uint64_t cache_key = 0;
 };
 
 // A box-projected decal for the decal pass: the unit cube [-0.5, 0.5]^3 under `box` is the
@@ -328,6 +333,8 @@ struct FrameStats {
   // Of those, the ones whose light lit nothing (inferred, like LightStats::lit_nothing: left to
   // conditional rendering to skip; LightStats::shadow_vertices is what the device ran).
   uint32_t shadow_maps_lit_nothing = 0;
+  // Of those, the ones copied from a map kept from an earlier frame (RendererSettings::shadow_cache).
+  uint32_t shadow_maps_reused = 0;
   uint32_t shadow_draws = 0;
   uint32_t cascades = 0;            // sun shadow cascades rendered
   // Inferred on the CPU: the sun-reach query counted no pixel that can receive the sun (its
