@@ -309,8 +309,8 @@ TEST(Extraction, ShadowListsComeFromTheLightsOwnCullingAndSkipSmallObjects) {
 }
 
 
-TEST(Extraction, PointLightShadowListsCullBySphereAndHaveSixFaces) {
-  Level level;
+// A shadow-casting point light of radius 3 at (0, 1.5, -2), among the field's boxes.
+void add_shadowed_point(Level& level) {
   const ecs::Entity point = level.registry.create();
   level.registry.emplace<Transform>(point, Transform{glm::vec3(0.0f, 1.5f, -2.0f)});
   level.registry.emplace<WorldTransform>(point);
@@ -319,6 +319,11 @@ TEST(Extraction, PointLightShadowListsCullBySphereAndHaveSixFaces) {
   l.light.cast_shadows = true;
   level.registry.emplace<LightComponent>(point, l);
   update_world_transforms(level.registry);
+}
+
+TEST(Extraction, PointLightShadowListsCullBySphereAndHaveSixFaces) {
+  Level level;
+  add_shadowed_point(level);
   ExtractionStats stats;
   const render::FrameDescription frame = extract_with(2, level, stats);
   ASSERT_EQ(frame.shadow_lists.size(), 1u);
@@ -338,14 +343,7 @@ TEST(Extraction, PointLightShadowListsCullBySphereAndHaveSixFaces) {
 // new one once it rests somewhere else.
 TEST(Extraction, ShadowCacheKeysStayWhileTheCameraMovesAndChangeWhenACasterDoes) {
   Level level;
-  const ecs::Entity point = level.registry.create();
-  level.registry.emplace<Transform>(point, Transform{glm::vec3(0.0f, 1.5f, -2.0f)});
-  level.registry.emplace<WorldTransform>(point);
-  LightComponent l;
-  l.light.radius = 3.0f;
-  l.light.cast_shadows = true;
-  level.registry.emplace<LightComponent>(point, l);
-  update_world_transforms(level.registry);
+  add_shadowed_point(level);
   update_world_transforms(level.registry);  // nothing moving
   auto key_from = [&](const CameraView& view) {
     ExtractionStats stats;
