@@ -399,13 +399,15 @@ void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span
                                                           lod_memory ? lod_memory + i : nullptr);
                                use_skinned_vertices(objects_[i], chunk, first);
                                for (std::size_t p = first; p < chunk.size(); ++p) chunk[p].flags |= objects_[i].flags;
+                               if (casters_only) {
+                                 std::size_t kept = first;
+                                 for (std::size_t p = first; p < chunk.size(); ++p)
+                                   if (chunk[p].flags & render::kDrawShadowCaster) chunk[kept++] = chunk[p];
+                                 chunk.resize(kept);
+                               }
+                               // After the filter: one entry per part kept.
                                if (part_objects)
                                  chunk_objects_[a / settings_.grain].resize(chunk.size(), static_cast<uint32_t>(i));
-                               if (!casters_only) continue;
-                               std::size_t kept = first;
-                               for (std::size_t p = first; p < chunk.size(); ++p)
-                                 if (chunk[p].flags & render::kDrawShadowCaster) chunk[kept++] = chunk[p];
-                               chunk.resize(kept);
                              }
                            }),
         step);

@@ -340,9 +340,20 @@ TEST(Extraction, PointLightShadowListsCullBySphereAndHaveSixFaces) {
 
 // ShadowList::cache_key (the renderer keeps a map while it holds): the same while only the
 // camera moves (the frame's matrices all change with it), 0 in the tick a caster moved, and a
-// new one once it rests somewhere else.
+// new one once it rests somewhere else. The box just before the moving one is glass (no
+// caster, dropped from the list): the key must still name the mover's own transform.
 TEST(Extraction, ShadowCacheKeysStayWhileTheCameraMovesAndChangeWhenACasterDoes) {
   Level level;
+  render::MaterialAsset glass;
+  glass.alpha_blend = true;
+  glass.base_color.a = 0.4f;
+  const uint32_t glass_box = render::add_box(level.asset, glm::vec3(0.4f), glm::mat4(1.0f), render::add_material(level.asset, glass));
+  level.asset.instances.clear();
+  level.trees.push_back(render::single_mesh_tree(level.asset, glass_box));
+  level.registry.view<const Transform, MeshRenderer>().each([&](const Transform& t, MeshRenderer& m) {
+    if (glm::length(glm::vec3(t.position) - glm::vec3(-1.0f, 0.4f, -1.0f)) < 0.01f)
+      m.draw_tree = static_cast<uint32_t>(level.trees.size() - 1);
+  });
   add_shadowed_point(level);
   update_world_transforms(level.registry);  // nothing moving
   auto key_from = [&](const CameraView& view) {
