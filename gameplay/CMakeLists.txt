@@ -21,6 +21,9 @@ add_library(halogen_gameplay
 add_library(halogen::gameplay ALIAS halogen_gameplay)
 target_include_directories(halogen_gameplay PUBLIC include)
 target_link_libraries(halogen_gameplay PUBLIC halogen::ecs halogen::spu_jobs halogen::render_data)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+target_link_libraries(halogen_gameplay PRIVATE PkgConfig::XXHASH)  # the shadow lists' cache keys
 # Replays must reproduce every bit of collision and player movement on any machine: no fused
 # multiply-add contraction (it differs between targets that have FMA and those that do not).
 set_source_files_properties(src/collision.cpp src/player.cpp src/particles.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -5,6 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#define XXH_STATIC_LINKING_ONLY  // XXH3_state_t on the stack
+#include <xxhash.h>
+
 #include "halogen/ecs/view.h"
 #include "halogen/gameplay/components.h"
 #include "halogen/gameplay/path_follower.h"
@@ -425,11 +428,9 @@ void FrameExtractor::build_display_list(jobs::JobScheduler& scheduler, std::span
 
 uint64_t FrameExtractor::shadow_cache_key(const render::LocalLight& light, const glm::dvec3& origin,
                                           const render::ShadowList& list) const {
-  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a over the bytes of each value
-  const auto add = [&h](const auto& v) {
-    const auto* b = reinterpret_cast<const unsigned char*>(&v);
-    for (std::size_t i = 0; i < sizeof v; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
-  };
+  XXH3_state_t state;  // XXH3-64 over the values' bytes, as the replays' state hashes
+  XXH3_64bits_reset(&state);
+  const auto add = [&state](const auto& v) { XXH3_64bits_update(&state, &v, sizeof v); };
   // The light in world space: its frame-space position is camera-relative, so back to the world
   // and onto a 1/1024 m grid (a static light's float position differs by the camera's rounding).
   const glm::dvec3 world = glm::dvec3(light.position) + origin;
@@ -446,6 +447,7 @@ uint64_t FrameExtractor::shadow_cache_key(const render::LocalLight& light, const
     add(part.primitive);
     add(*object.world);  // the ECS's, in double: the same bits while it stays put
   }
+  const uint64_t h = XXH3_64bits_digest(&state);
   return h == 0 ? 1 : h;
 }
 

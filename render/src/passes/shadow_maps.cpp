@@ -10,19 +10,6 @@ namespace {
 
 constexpr VkImageUsageFlags kCopyUsage = VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
 
-// FNV-1a, 64 bits, over the bytes of each value added.
-struct KeyHash {
-  uint64_t h = 0xcbf29ce484222325ull;
-  void bytes(const void* data, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
-  }
-  template <class T>
-  void add(const T& v) {
-    bytes(&v, sizeof v);
-  }
-};
-
 }  // namespace
 
 ShadowMaps::ShadowMaps(Core& core) : core_(core) {
@@ -163,17 +150,10 @@ void ShadowMaps::draw(VkCommandBuffer cmd, const std::vector<DrawPart>& parts, u
   }
 }
 
-uint64_t ShadowMaps::list_key(int32_t list) const {
+ShadowMaps::MapKey ShadowMaps::list_key(int32_t list) const {
   const FrameState& f = core_.frame;
-  const ShadowList& sl = f.desc->shadow_lists[list];
-  if (sl.cache_key == 0) return 0;
-  KeyHash k;  // the frame's promise, and what the renderer adds to the map
-  k.add(sl.cache_key);
-  k.add(f.scene->id());
-  k.add(size_);
-  k.add(f.settings->shadow_bias_constant);
-  k.add(f.settings->shadow_bias_slope);
-  return k.h == 0 ? 1 : k.h;
+  return {f.desc->shadow_lists[list].cache_key, f.scene->id(), f.settings->shadow_bias_constant,
+          f.settings->shadow_bias_slope};
 }
 
 void ShadowMaps::copy_map(VkCommandBuffer cmd, const Image& from, const Image& to) {
@@ -201,8 +181,8 @@ void ShadowMaps::copy_map(VkCommandBuffer cmd, const Image& from, const Image& t
 }
 
 void ShadowMaps::render_list(VkCommandBuffer cmd, int32_t list, const VkConditionalRenderingBeginInfoEXT* predicate) {
-  const uint64_t key = core_.frame.settings->shadow_cache ? list_key(list) : 0;
-  if (key == 0) {
+  const MapKey key = list_key(list);
+  if (!core_.frame.settings->shadow_cache || key.list == 0) {
     render_into_map(cmd, list, predicate);
     return;
   }

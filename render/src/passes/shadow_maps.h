@@ -43,24 +43,31 @@ class ShadowMaps {
   static constexpr std::size_t kShadowCacheSlots = 4;
 
  private:
-  // What a shadow list's map depends on, hashed: the list's ShadowList::cache_key (its light and
-  // casters), the scene, the map's size and bias. 0: not to be kept (the key is 0).
-  uint64_t list_key(int32_t list) const;
+  // What a shadow list's map depends on: the list's ShadowList::cache_key (its light and
+  // casters; 0: not to be kept), the scene and the bias. (A new map size empties kept_.)
+  struct MapKey {
+    uint64_t list = 0;
+    uint64_t scene = 0;
+    float bias_constant = 0.0f;
+    float bias_slope = 0.0f;
+    bool operator==(const MapKey&) const = default;
+  };
+  MapKey list_key(int32_t list) const;
   // Renders list `list` into map_ (render_list without the cache).
   void render_into_map(VkCommandBuffer cmd, int32_t list, const VkConditionalRenderingBeginInfoEXT* predicate);
-  // Copies between map_ and a kept map, map_ left in SHADER_READ_ONLY.
+  // Copies between map_ and a kept map; both rest in SHADER_READ_ONLY before and after.
   void copy_map(VkCommandBuffer cmd, const Image& from, const Image& to);
 
   Core& core_;
   OwnedPipeline pipeline_;
   Image map_;
   uint32_t size_ = kShadowSize;
-  // Kept maps, each in TRANSFER_SRC_OPTIMAL: the least recently used is replaced. Shared by the
-  // frames in flight: a kept map is written only on a miss, after every earlier frame's reads
-  // in queue order (the copies' barriers).
+  // Kept maps (made up front, at the map's size): the least recently used is replaced. Shared by
+  // the frames in flight: a kept map is written only on a miss, after every earlier frame's
+  // reads in queue order (the copies' barriers).
   struct KeptMap {
     Image image;
-    uint64_t key = 0;  // 0: empty
+    MapKey key;  // key.list 0: empty
     uint64_t used = 0;
   };
   std::array<KeptMap, kShadowCacheSlots> kept_;
