@@ -2,7 +2,8 @@
 // writes it next to the level, unless what is there already holds a bake of the same content
 // (bake/probe_file.h: content hashes):
 //   - SH light probes (bake/probes.h) into <level>.probes.json. Positions come from the file's
-//     top-level "probes" list ([[x, y, z], ...]); a file without one gets an automatic grid over
+//     top-level "probes" list ([[x, y, z], ...]) and its glTF level's nodes marked "probe": true
+//     (docs/LEVELS.md); a file with neither gets an automatic grid over
 //     its geometry's bounds;
 //   - lightmaps with per-texel sun occlusion (bake/lightmap.h) for the file's boxes and the
 //     primitives of its models that have TEXCOORD_1 (their UVs), into

@@ -132,6 +132,9 @@ def main():
                     extras={"path": {"points": [[-3.0, 0.15, -3.0], [3.0, 0.15, -3.0]], "speed": 0.8, "loop": False}})
     deck = node("deck", "steel", s=[3.0, 0.3, 2.0])  # the platform's slab, under the platform node
     nodes[platform]["children"].insert(0, deck)
+    # A stain on the deck (a decal looks down its node's -Z: the node turned to face up) rides with it.
+    stain = node("deck stain", t=[0.8, 0.15, -0.3], r=quat_x(-90.0), extras={"decal": {"kind": "stain", "size": [1.0, 0.8]}})
+    nodes[platform]["children"].append(stain)
     spot_down = quat_x(-90.0)  # -Z turned to point down
     spot = node("pillar spot", t=[0.0, 1.4, 0.6], r=spot_down, light=1, extras={"cast_shadows": True})
     pillar_mesh = node("pillar body", "concrete", s=[0.5, 4.0, 0.5], t=[0.0, 2.0, 0.0])
@@ -142,7 +145,12 @@ def main():
     vent = node("vent", t=[4.0, 0.05, -5.5], extras={"emitter": {"preset": "steam", "seed": 7, "rate": 30}})
     sun = node("sun", r=quat_mul(quat_y(-35.0), quat_x(-50.0)), light=2, extras={"cast_shadows": True})
     start = node("player start", t=[0.0, 0.0, 5.0], r=quat_y(0.0), extras={"player_start": True})
-    level = node("blockout", children=[floor, wall, platform, pillar, pane, vent, sun, start])
+    poster = node("poster", t=[-1.5, 2.2, -6.85], extras={"decal": {"kind": "poster", "size": [1.2, 1.6], "depth": 0.3}})
+    # The light probes: empties marked "probe" (3 x 3 at head height), under one empty.
+    probe_nodes = [node(f"probe {i}", t=[-4.5 + 4.5 * (i % 3), 1.5, -4.5 + 4.5 * (i // 3)], extras={"probe": True})
+                   for i in range(9)]
+    probes = node("probes", children=probe_nodes)
+    level = node("blockout", children=[floor, wall, platform, pillar, pane, vent, sun, start, poster, probes])
 
     gltf = {
         "asset": {"version": "2.0", "generator": "halogen tools/make_gltf_level.py"},

@@ -175,7 +175,7 @@ const char* bake_state_name(BakeState state) {
 LevelProbes load_level_probes(const render::LoadedScene& scene, const std::string& level_json) {
   LevelProbes out;
   out.file = bake_stem(scene.source) + ".probes.json";
-  const bool listed = listed_probe_positions(scene.source, level_json, out.positions);
+  const bool listed = listed_probe_positions(scene, level_json, out.positions);
   if (!listed) out.positions = probe_grid(scene.asset.world_bounds(), kDefaultProbeSpacing, 0.5f, kDefaultMaxProbes);
   out.radius = kDefaultProbeSpacing;
   const nlohmann::json doc = nlohmann::json::parse(level_json, nullptr, false, true);

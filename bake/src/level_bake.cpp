@@ -16,20 +16,37 @@ namespace {
 
 }  // namespace
 
-bool listed_probe_positions(const std::string& path, const std::string& level_json, std::vector<glm::vec3>& out) {
+bool listed_probe_positions(const render::LoadedScene& scene, const std::string& level_json, std::vector<glm::vec3>& out) {
+  const std::string& path = scene.source;
+  bool listed = false;
   const nlohmann::json j = nlohmann::json::parse(level_json, nullptr, false, true);
-  if (j.is_discarded() || !j.is_object() || !j.contains("probes")) return false;
-  const nlohmann::json& list = j["probes"];
-  if (!list.is_array()) throw Error("'" + path + "': probes: expected an array of [x, y, z]");
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const nlohmann::json& p = list[i];
-    if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
-      throw Error("'" + path + "': probes[" + std::to_string(i) + "]: expected [x, y, z]");
-    out.push_back({p[0].get<float>(), p[1].get<float>(), p[2].get<float>()});
-    if (!std::isfinite(out.back().x) || !std::isfinite(out.back().y) || !std::isfinite(out.back().z))
-      throw Error("'" + path + "': probes[" + std::to_string(i) + "]: not finite");
+  if (!j.is_discarded() && j.is_object() && j.contains("probes")) {
+    listed = true;
+    const nlohmann::json& list = j["probes"];
+    if (!list.is_array()) throw Error("'" + path + "': probes: expected an array of [x, y, z]");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const nlohmann::json& p = list[i];
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+        throw Error("'" + path + "': probes[" + std::to_string(i) + "]: expected [x, y, z]");
+      out.push_back({p[0].get<float>(), p[1].get<float>(), p[2].get<float>()});
+      if (!std::isfinite(out.back().x) || !std::isfinite(out.back().y) || !std::isfinite(out.back().z))
+        throw Error("'" + path + "': probes[" + std::to_string(i) + "]: not finite");
+    }
   }
-  return true;
+  // A glTF level's nodes marked "probe": true (a content tool's empties), where they stand.
+  for (const render::SceneObject& o : scene.objects) {
+    if (o.origin.empty() || o.extras.empty()) continue;
+    const nlohmann::json extras = nlohmann::json::parse(o.extras, nullptr, false);
+    if (extras.is_discarded() || !extras.is_object() || !extras.contains("probe")) continue;
+    if (!extras["probe"].is_boolean()) throw Error("'" + path + "': " + o.origin + ": extras.probe: expected true or false");
+    if (!extras["probe"].get<bool>()) continue;
+    const glm::vec3 at(o.world[3]);
+    if (!std::isfinite(at.x) || !std::isfinite(at.y) || !std::isfinite(at.z))
+      throw Error("'" + path + "': " + o.origin + ": extras.probe: the node's position is not finite");
+    out.push_back(at);
+    listed = true;
+  }
+  return listed;
 }
 
 std::vector<uint32_t> lightmap_parts(const render::LoadedScene& scene) {
@@ -71,7 +88,7 @@ LevelBake prepare_level_bake(const std::string& level, const ProbeBakeSettings& 
   b.scene = render::load_scene_file(level);
   std::ifstream in(level);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  b.listed = listed_probe_positions(level, text, b.positions);
+  b.listed = listed_probe_positions(b.scene, text, b.positions);
   if (!b.listed) b.positions = probe_grid(b.scene.asset.world_bounds(), spacing, 0.5f, max_probes);
   b.lights = {b.scene.lights, b.scene.suns, b.scene.sky, b.scene.background};
   b.settings = settings;

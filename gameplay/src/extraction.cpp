@@ -327,8 +327,16 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   registry.view<const Transform, const DecalComponent>().each(
       [&](ecs::Entity e, const Transform& t, const DecalComponent& d) {
         render::Decal decal;
-        const glm::vec3 position(t.position - origin);
-        decal.box = decal_box(position, d);
+        glm::vec3 position(t.position - origin);
+        DecalComponent placed = d;
+        if (const WorldTransform* w = registry.try_get<WorldTransform>(e)) {
+          // Placed by the hierarchy (a decal under a parent follows it, a glTF node's decal is
+          // the node's): the normal is in the entity's own frame, turned by its world rotation.
+          const glm::dmat4 world = alpha < 1.0 ? interpolate_ticks(w->prev_world, w->world, alpha) : w->world;
+          position = glm::vec3(glm::dvec3(world[3]) - origin);
+          placed.normal = glm::vec3(glm::dmat3(world) * glm::dvec3(d.normal));
+        }
+        decal.box = decal_box(position, placed);
         decal.material = d.material;
         decal.opacity = d.lifetime > 0.0f ? std::clamp((d.lifetime - d.age) / (0.2f * d.lifetime), 0.0f, 1.0f) : 1.0f;
         const float radius = 0.5f * glm::length(glm::vec3(d.size, d.depth));

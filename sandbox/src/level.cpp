@@ -230,6 +230,41 @@ void apply_scene_extras(Level& level, const render::LoadedScene& scene, const js
   }
 }
 
+// A decal's "size" ([width, height], default 0.5 m each) and "depth" (default 0.2 m) from `p`
+// (the file's decals.placed[i], a node's extras.decal; `prefix` names the field in errors).
+void read_decal_shape(const ExtrasReader& reader, const json& p, const std::string& prefix, gameplay::DecalComponent& decal) {
+  const json size = p.value("size", json::array({0.5, 0.5}));
+  if (!size.is_array() || size.size() != 2 || !size[0].is_number() || !size[1].is_number() ||
+      !(size[0].get<float>() > 0.0f && size[0].get<float>() <= 100.0f) ||
+      !(size[1].get<float>() > 0.0f && size[1].get<float>() <= 100.0f))
+    reader.fail(prefix + "size: expected [width, height] in metres, each in (0, 100]");
+  decal.size = {size[0].get<float>(), size[1].get<float>()};
+  const json depth = p.value("depth", json(0.2));
+  if (!depth.is_number() || !(depth.get<float>() > 0.0f && depth.get<float>() <= 100.0f))
+    reader.fail(prefix + "depth: expected metres in (0, 100]");
+  decal.depth = depth.get<float>();
+}
+
+// The kind `p["kind"]` names in the level's decal set (loaded from the file's "decals").
+uint32_t decal_kind(const Level& level, const ExtrasReader& reader, const json& p, const std::string& prefix) {
+  if (!p.contains("kind") || !p["kind"].is_string()) reader.fail(prefix + "kind: expected the name of a kind of the set");
+  if (level.decals.kinds.empty())
+    reader.fail(prefix + "kind: the level has no decal set (the level file's \"decals\": {\"set\": path})");
+  const int kind = level.decals.find(p["kind"].get<std::string>());
+  if (kind < 0) reader.fail(prefix + "kind: the set has no kind '" + p["kind"].get<std::string>() + "'");
+  return static_cast<uint32_t>(kind);
+}
+
+// A glTF node's extras "decal" ({"kind", "size", "depth"}): a decal at the node, facing down its
+// -Z (the DecalComponent's normal is the node's +Z, in its own frame: the extraction turns it
+// with the node's world transform, so a decal under a moving parent moves with it). Its kind is
+// looked up once the level file's decal set is loaded.
+struct NodeDecal {
+  ecs::Entity entity;
+  json entry;
+  ExtrasReader reader;
+};
+
 std::string kind_name(render::SceneObject::Kind k) {
   return k == render::SceneObject::Kind::model ? "model"
          : k == render::SceneObject::Kind::box ? "box"
@@ -243,9 +278,19 @@ std::string kind_name(render::SceneObject::Kind k) {
 // node, looking down its -Z), "cast_shadows" (a light's, read by render::append_gltf_level).
 // A content tool exports every custom property, so any other key is an error, not ignored.
 void apply_node_extras(Level& level, const ExtrasReader& reader, const json& extras, ecs::Entity e,
-                       const glm::mat4& world) {
+                       const glm::mat4& world, std::vector<NodeDecal>& decals) {
   ExtrasReader{reader.file, reader.where + ": extras"}.only_keys(
-      extras, {"path", "script", "params", "animation", "destroyable", "emitter", "player_start", "cast_shadows"});
+      extras, {"path", "script", "params", "animation", "destroyable", "emitter", "player_start", "cast_shadows", "probe",
+               "decal"});
+  // "probe": true marks a probe position (read by the bake and by add_baked_light through
+  // bake::listed_probe_positions, which checks it the same way).
+  if (extras.contains("probe") && !extras["probe"].is_boolean()) reader.fail("extras.probe: expected true or false");
+  if (extras.contains("decal")) {
+    const json& entry = extras["decal"];
+    if (!entry.is_object()) reader.fail("extras.decal: expected an object with kind, size, depth");
+    ExtrasReader{reader.file, reader.where + ": extras.decal"}.only_keys(entry, {"kind", "size", "depth"});
+    decals.push_back({e, entry, reader});
+  }
   if (extras.contains("emitter")) {
     const json& entry = extras["emitter"];
     for (const char* key : {"position", "parent"})
@@ -360,7 +405,7 @@ void apply_entry_extras(Level& level, const ExtrasReader& reader, const json& ex
 // under its glTF parent, its extras applied; the instances' and lights' entities exist already.
 void add_objects(Level& level, const render::LoadedScene& scene, const std::vector<ecs::Entity>& instance_entity,
                  const std::vector<ecs::Entity>& light_entity, const std::vector<glm::mat4>& light_placement,
-                 std::vector<PendingParent>& parents) {
+                 std::vector<PendingParent>& parents, std::vector<NodeDecal>& decals) {
   ecs::Registry& r = *level.registry;
   std::vector<ecs::Entity> object_entity(scene.objects.size(), ecs::null_entity);  // each object's first
   std::vector<glm::mat4> object_placement(scene.objects.size(), glm::mat4(1.0f));  // and where the file put it
@@ -399,7 +444,7 @@ void add_objects(Level& level, const render::LoadedScene& scene, const std::vect
       reader.fail(std::string("extras: ") + e.what());
     }
     if (!obj.origin.empty() && !extras.is_object()) reader.fail("extras: expected an object");
-    if (!obj.origin.empty() && !entities.empty()) apply_node_extras(level, reader, extras, entities.front().first, obj.world);
+    if (!obj.origin.empty() && !entities.empty()) apply_node_extras(level, reader, extras, entities.front().first, obj.world, decals);
     apply_entry_extras(level, reader, extras, entities, parents);
   }
 }
@@ -439,7 +484,8 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
     r.emplace<gameplay::LightComponent>(e, gameplay::LightComponent{scene.lights[i], true});
     light_entity[i] = e;
   }
-  add_objects(level, scene, instance_entity, light_entity, light_placement, parents);
+  std::vector<NodeDecal> node_decals;  // kinds looked up once the file's decal set is loaded
+  add_objects(level, scene, instance_entity, light_entity, light_placement, parents, node_decals);
   level.instance_entities = instance_entity;
   {  // The weapon held in view: a placeholder (receiver and barrel) until the weapon pass lands.
     render::MaterialAsset gunmetal;
@@ -523,25 +569,13 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
         const json& p = placed[i];
         if (!p.is_object()) pr.fail("expected an object");
         pr.only_keys(p, {"kind", "position", "normal", "size", "depth"});
-        if (!p.contains("kind") || !p["kind"].is_string()) pr.fail("kind: expected the name of a kind of the set");
-        const int kind = level.decals.find(p["kind"].get<std::string>());
-        if (kind < 0) pr.fail("kind: the set has no kind '" + p["kind"].get<std::string>() + "'");
         gameplay::DecalComponent decal;
-        decal.material = static_cast<uint32_t>(kind);
+        decal.material = decal_kind(level, pr, p, "");
         gameplay::Transform t;
         t.position = pr.vec3(p.value("position", json()), "position");
         decal.normal = pr.vec3(p.value("normal", json()), "normal");
         if (!(glm::length(decal.normal) > 1e-3f)) pr.fail("normal: must not be zero");
-        const json size = p.value("size", json::array({0.5, 0.5}));
-        if (!size.is_array() || size.size() != 2 || !size[0].is_number() || !size[1].is_number() ||
-            !(size[0].get<float>() > 0.0f && size[0].get<float>() <= 100.0f) ||
-            !(size[1].get<float>() > 0.0f && size[1].get<float>() <= 100.0f))
-          pr.fail("size: expected [width, height] in metres, each in (0, 100]");
-        decal.size = {size[0].get<float>(), size[1].get<float>()};
-        const json depth = p.value("depth", json(0.2));
-        if (!depth.is_number() || !(depth.get<float>() > 0.0f && depth.get<float>() <= 100.0f))
-          pr.fail("depth: expected metres in (0, 100]");
-        decal.depth = depth.get<float>();
+        read_decal_shape(pr, p, "", decal);
         const ecs::Entity e = r.create();
         r.emplace<gameplay::Transform>(e, t);
         r.emplace<gameplay::DecalComponent>(e, decal);  // lifetime 0: forever
@@ -556,6 +590,13 @@ Level make_level(const render::LoadedScene& scene, float aspect, const std::stri
         level.scripts.push_back({ecs::null_entity, s[i].get<std::string>(), {}});
       }
     }
+  }
+  for (const NodeDecal& d : node_decals) {
+    gameplay::DecalComponent decal;
+    decal.normal = glm::vec3(0.0f, 0.0f, 1.0f);  // the node's +Z: it projects down the node's -Z
+    decal.material = decal_kind(level, d.reader, d.entry, "extras.decal.");
+    read_decal_shape(d.reader, d.entry, "extras.decal.", decal);
+    r.emplace<gameplay::DecalComponent>(d.entity, decal);  // lifetime 0: forever
   }
   apply_scene_extras(level, scene, doc);
   link_parents(level, parents, scene.source);

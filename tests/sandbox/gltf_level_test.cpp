@@ -143,6 +143,53 @@ TEST(GltfLevel, WhatHangsOnTheMovingPlatformMovesWithIt) {
   EXPECT_TRUE(game.scripts().errors().empty());
 }
 
+// Nodes marked "probe" are the level's probe positions (the bake's and the ProbeComponents'),
+// and a node's "decal" is a decal at the node facing down its -Z; the deck's stain rides the
+// moving platform, its projection box following the deck in the frame's decal list.
+TEST(GltfLevel, ProbeAndDecalNodesPlaceProbesAndDecalsThatFollowTheirParents) {
+  jobs::JobScheduler jobs(jobs::SchedulerConfig{});
+  Game game(load_level(render::asset_path("levels/blockout.json"), 16.0f / 9.0f), jobs);
+  ecs::Registry& r = *game.level().registry;
+  std::vector<glm::dvec3> probes;
+  r.view<const gameplay::ProbeComponent>().each([&](const gameplay::ProbeComponent& p) { probes.push_back(p.position); });
+  ASSERT_EQ(probes.size(), 9u);
+  for (int i = 0; i < 9; ++i)
+    EXPECT_NEAR(glm::distance(probes[i], glm::dvec3(-4.5 + 4.5 * (i % 3), 1.5, -4.5 + 4.5 * (i / 3))), 0.0, 1e-6) << i;
+  EXPECT_EQ(game.level().probe_bake.state, "baked") << game.level().probe_bake.message;
+  const auto named = entities_by_name(r);
+  const render::DecalSet& set = game.level().decals;
+  ASSERT_TRUE(r.has<gameplay::DecalComponent>(named.at("poster")));
+  const gameplay::DecalComponent& poster = r.get<gameplay::DecalComponent>(named.at("poster"));
+  EXPECT_EQ(int(poster.material), set.find("poster"));
+  EXPECT_EQ(poster.size, glm::vec2(1.2f, 1.6f));
+  EXPECT_FLOAT_EQ(poster.depth, 0.3f);
+  ASSERT_TRUE(r.has<gameplay::DecalComponent>(named.at("deck stain")));
+  EXPECT_EQ(int(r.get<gameplay::DecalComponent>(named.at("deck stain")).material), set.find("stain"));
+  EXPECT_EQ(parent_of(r, named.at("deck stain")), named.at("platform"));
+
+  // The frame's decal boxes: the stain's centre on the deck, its normal up, wherever the deck is.
+  auto stain_box = [&](glm::dvec3* deck_at) {  // and where the node is, in the frame's space
+    render::FrameDescription frame;
+    EXPECT_TRUE(jobs.run_main([&] { game.extract_tick(16.0f / 9.0f, frame, 720.0f); }).ok());
+    *deck_at = glm::dvec3(r.get<gameplay::WorldTransform>(named.at("platform")).world * glm::dvec4(0.8, 0.15, -0.3, 1.0)) -
+               frame.origin;
+    for (const render::Decal& d : frame.decals)
+      if (int(d.material) == set.find("stain")) return d.box;
+    ADD_FAILURE() << "no stain in the frame's decals";
+    return glm::mat4(1.0f);
+  };
+  for (int round = 0; round < 2; ++round) {
+    glm::dvec3 stain;  // where the deck carries the stain's node
+    const glm::mat4 box = stain_box(&stain);
+    EXPECT_NEAR(glm::distance(glm::dvec3(box[3]), stain), 0.0, 1e-4) << round;
+    EXPECT_NEAR(glm::distance(glm::normalize(glm::vec3(box[2])), glm::vec3(0, 1, 0)), 0.0f, 1e-5f) << round;
+    ASSERT_TRUE(jobs.run_main([&] {
+                      for (int t = 0; t < 90; ++t) game.tick();
+                    }).ok());
+  }
+  EXPECT_GT(glm::distance(world_position(r, named.at("platform")), glm::dvec3(-3.0, 0.15, -3.0)), 1.0);
+}
+
 // The light conversions alone, against glTF's units.
 TEST(GltfLevel, LightUnitsFollowTheDocumentedConversion) {
   render::LightAsset point;
@@ -182,7 +229,13 @@ struct EditedLevel {
     json doc = json::parse(in);
     edit(doc);
     std::ofstream(dir / "blockout.gltf") << doc.dump(1);
-    std::ofstream(dir / "level.json") << R"({"gltf_level": "blockout.gltf"})";
+    std::ofstream(dir / "level.json") << level_file(json::object());
+  }
+  // The wrapping level file: the glTF, the decal set its decal nodes name, and `more`.
+  static std::string level_file(json more) {
+    more["gltf_level"] = "blockout.gltf";
+    more["decals"] = {{"set", render::asset_path("decals/decals.json")}};
+    return more.dump();
   }
   ~EditedLevel() { fs::remove_all(dir); }
   std::string level() const { return (dir / "level.json").string(); }
@@ -259,7 +312,7 @@ TEST(GltfLevel, BadSceneExtrasNameTheFileTheSceneAndTheField) {
                  {"scene", "extras.scripts[1]: expected a path"});
   // A key in both the level file and the scene: which one was meant is not guessed.
   const EditedLevel both("scene_and_file", [](json& d) { d["scenes"][0]["extras"] = {{"seed", 1}}; });
-  std::ofstream(both.dir / "level.json") << R"({"gltf_level": "blockout.gltf", "seed": 2})";
+  std::ofstream(both.dir / "level.json") << EditedLevel::level_file({{"seed", 2}});
   try {
     load_level(both.level(), 1.0f);
     ADD_FAILURE() << "a seed in both places was accepted";
@@ -296,6 +349,24 @@ TEST(GltfLevel, BadLightsAndExtrasNameTheFileTheNodeAndTheField) {
                  {"'crate'", "extras.script: expected a string"});
   expect_refused("parent_extra", [](json& d) { node_named(d, "crate")["extras"] = {{"parent", "deck"}}; },
                  {"'crate'", "unknown key 'parent'"});
+  expect_refused("probe_flag", [](json& d) { node_named(d, "probe 4")["extras"]["probe"] = "yes"; },
+                 {"'probe 4'", "extras.probe: expected true or false"});
+  expect_refused("decal_kind", [](json& d) { node_named(d, "poster")["extras"]["decal"]["kind"] = "graffiti"; },
+                 {"'poster'", "extras.decal.kind: the set has no kind 'graffiti'"});
+  expect_refused("decal_size", [](json& d) { node_named(d, "poster")["extras"]["decal"]["size"] = {0, 1}; },
+                 {"'poster'", "extras.decal.size: expected [width, height]"});
+  expect_refused("decal_key", [](json& d) { node_named(d, "poster")["extras"]["decal"]["normal"] = {0, 0, 1}; },
+                 {"'poster'", "extras.decal", "unknown key 'normal'"});
+  // A decal node in a level without a decal set.
+  const EditedLevel no_set("decal_no_set", [](json&) {});
+  std::ofstream(no_set.dir / "level.json") << R"({"gltf_level": "blockout.gltf"})";
+  try {
+    load_level(no_set.level(), 1.0f);
+    ADD_FAILURE() << "a decal node without a decal set was accepted";
+  } catch (const render::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'deck stain': extras.decal.kind: the level has no decal set"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

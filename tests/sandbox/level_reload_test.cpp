@@ -50,7 +50,7 @@ std::string level_text(float lamp_intensity, const std::string& extra = "") {
   "boxes": [{"name": "slab", "half_extents": [2, 0.1, 2], "position": [0, -0.1, 0]}],
   "lights": [{"name": "test lamp", "type": "point", "position": [0, 2, 0], "radius": 5, "intensity": )" +
          std::to_string(lamp_intensity) + R"(}],
-  "scripts": ["lamp.lua"])" + extra + "}";
+  "scripts": ["lamp.lua"], "decals": {"set": ")" + render::asset_path("decals/decals.json") + R"("})" + extra + "}";
 }
 
 float lamp_intensity(const Game& game) {

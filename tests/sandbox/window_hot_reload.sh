@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # window_hot_reload.sh LEVELS_DIR SCRATCH SANDBOX ARGS...: plays a copy of the example glTF level
-# (blockout.json, .gltf, .bin) in window mode (ctest runs this under xvfb-run) with a reload
+# (blockout.json, .gltf, .bin, and the decal set) in window mode (ctest runs this under xvfb-run) with a reload
 # look every frame, breaks the level file on disk, waits for the error naming it, then saves a
 # good edit and waits for the reload; the run must then close cleanly, without a validation
 # message. Each wait gives up after 120 s.
@@ -8,10 +8,11 @@ set -u
 levels=$1 scratch=$2
 shift 2
 rm -rf "$scratch"
-mkdir -p "$scratch"
-cp "$levels/blockout.json" "$levels/blockout.gltf" "$levels/blockout.bin" "$scratch/"
+mkdir -p "$scratch/levels"
+cp "$levels/blockout.json" "$levels/blockout.gltf" "$levels/blockout.bin" "$scratch/levels/"
+cp -r "$levels/../decals" "$scratch/decals"  # the decal set the level file names (../decals)
 log="$scratch/run.log"
-stdbuf -oL "$@" --scene "$scratch/blockout.json" >"$log" 2>&1 &
+stdbuf -oL "$@" --scene "$scratch/levels/blockout.json" >"$log" 2>&1 &
 pid=$!
 wait_for() {  # wait_for REGEX WHAT
   for _ in $(seq 1200); do
@@ -25,10 +26,10 @@ wait_for() {  # wait_for REGEX WHAT
   exit 1
 }
 wait_for "^hot reload: watching [0-9]+ files of '.*blockout.json' every 1 frames" "the sandbox did not watch the level"
-echo '{"gltf_level": "blockout.gltf", "seed": ' >"$scratch/blockout.json"  # saved half-way
+echo '{"gltf_level": "blockout.gltf", "seed": ' >"$scratch/levels/blockout.json"  # saved half-way
 wait_for "error: level '.*blockout.json' not reloaded, the running level is kept: scene '.*blockout.json' is not valid JSON" \
   "the broken edit was not reported"
-sed 's/"seed": 11/"seed": 12/' "$levels/blockout.json" >"$scratch/blockout.json"
+sed 's/"seed": 11/"seed": 12/' "$levels/blockout.json" >"$scratch/levels/blockout.json"
 wait_for "level '.*blockout.json' reloaded \\(changed: .*blockout.json\\)" "the fixed edit was not reloaded"
 wait "$pid"
 rc=$?

@@ -1,6 +1,6 @@
 // What the bake command bakes for a level (or any scene file, docs/SCENES.md): the loaded
-// scene, its probe positions (the file's top-level "probes": [[x, y, z], ...], else the
-// automatic grid over its geometry's bounds), its lightmapped parts (boxes, and models with
+// scene, its probe positions (the file's top-level "probes": [[x, y, z], ...] and its glTF
+// level's "probe" nodes, else the automatic grid over its geometry's bounds), its lightmapped parts (boxes, and models with
 // TEXCOORD_1), its static lights, the content hash of all of it,
 // and where the result lives (<level>.probes.json beside it). Shared by tools/bake_level.cpp
 // and the test that checks the committed probe file of the default level is current.
@@ -38,10 +38,11 @@ struct LevelBake {
 ProbeBakeSettings level_probe_settings();
 LightmapSettings level_lightmap_settings();
 
-// The positions a level lists ("probes": [[x, y, z], ...] of `level_json`, the file's text;
-// `path` names it in errors) into `out`: false when it lists none. Throws bake::Error naming
-// an entry that is not [x, y, z] or not finite.
-bool listed_probe_positions(const std::string& path, const std::string& level_json, std::vector<glm::vec3>& out);
+// The positions a level lists into `out`: the file's "probes": [[x, y, z], ...] (of
+// `level_json`, the file's text), then its glTF level's nodes whose extras say "probe": true,
+// at the node's origin (docs/LEVELS.md); false when it lists none. Throws bake::Error naming
+// the file and the entry or node that is not [x, y, z], not finite, or not a true/false.
+bool listed_probe_positions(const render::LoadedScene& scene, const std::string& level_json, std::vector<glm::vec3>& out);
 
 // The TraceScene::instance_parts indices of the lightmapped geometry: the scene's boxes, and
 // the primitives of its models that have TEXCOORD_1 (models without it get no lightmap: the
