@@ -30,7 +30,7 @@ struct ParticleRandom {
   float unit() { return float(next() >> 40) * (1.0f / 16777216.0f); }  // [0, 1), 24 bits
 };
 
-// The checks run for every emitter every tick, in the tick's serial part: the test is inline,
+// The checks run for every emitter every tick, on the budget's jobs: the test is inline,
 // the message built out of line only on failure.
 [[noreturn]] [[gnu::noinline]] void range_error(const std::string& where, const char* field, float v, float lo, float hi) {
   throw std::invalid_argument(where + ": " + field + " is " + std::to_string(v) + ", outside " + std::to_string(lo) + ".." +
@@ -178,59 +178,93 @@ template <class World>
 void ParticleSystem::run(jobs::JobScheduler& scheduler, World& world, float dt) {
   if (!(dt >= 0.0f) || !std::isfinite(dt)) throw std::invalid_argument("particles: tick of " + std::to_string(dt) + " s");
   stats_ = ParticleStats{};
-  // 1. budget, serially in the registry's order, so the total cap falls the same way every run.
-  // Both caps count the particles alive at the start of the tick (those that die in it free
-  // their places next tick).
+  // 1. the emitters in the registry's order (the pools' arrays only: no component is read here)
+  static const glm::dmat4 kOrigin(1.0);
   entries_.clear();
-  uint64_t total = 0;
+  const ecs::Pool<WorldTransform>* transforms = world.template find_pool<WorldTransform>();
   world.template view<ParticleEmitterComponent>().each([&](ecs::Entity e, ParticleEmitterComponent& em) {
-    try {  // the entity named only on failure: no string is built for a valid emitter
-      validate_emitter(em.settings, "emitter");
-    } catch (const std::invalid_argument& error) {
-      throw std::invalid_argument(std::string(error.what()) + " (the ParticleEmitterComponent of entity " +
-                                  std::to_string(e.index) + "v" + std::to_string(e.generation) + ")");
-    }
-    total += em.particles.size();
-    const WorldTransform* w = world.template try_get<WorldTransform>(e);
-    entries_.push_back({&em, w ? w->world : glm::dmat4(1.0), 0});
+    const WorldTransform* w = transforms ? transforms->try_get(e) : nullptr;
+    entries_.push_back({&em, w ? &w->world : &kOrigin, e});
   });
-  uint64_t room = total < settings_.max_total ? settings_.max_total - total : 0;
-  for (Entry& entry : entries_) {
-    ParticleEmitterComponent& em = *entry.emitter;
-    uint64_t want = 0;
-    if (em.emitting) {
-      if (!em.started) want += em.settings.burst;
-      em.started = true;
-      const double due = em.pending + double(em.settings.rate) * double(dt);
-      want += static_cast<uint64_t>(due);
-      em.pending = due - std::floor(due);
-    } else {
-      em.pending = 0.0;
+  const std::size_t n = entries_.size();
+  budgets_.resize(n);
+  spawn_.resize(n);
+  results_.resize(n);
+  auto jobs = [&](const char* what, std::size_t grain, auto&& body) {
+    jobs::Counter counter;
+    const jobs::JobStatus status = jobs::parallel_for(scheduler, counter, 0, n, grain,
+                                                      [&](std::size_t a, std::size_t b) {
+                                                        for (std::size_t i = a; i < b; ++i) body(i);
+                                                      });
+    if (!status.ok())
+      throw std::runtime_error(std::string("particles: a ") + what + " job failed: " +
+                               (counter.failed() ? counter.error_message() : status.message));
+  };
+  // 2. what each emitter wants, on jobs (each reads its own component, on the core that steps
+  // it); nothing is changed yet, so a refused emitter leaves every emitter as it was.
+  // One chunk per worker: the caller takes the front and a helper the back, as they split the
+  // simulation's chunks (a few microseconds of work, too little to balance).
+  const std::size_t workers = std::max<std::size_t>(1, scheduler.worker_count());
+  jobs("budget", std::max(settings_.emitters_per_job, (n + workers - 1) / workers), [&](std::size_t i) {
+    static const std::string kWhere = "emitter";
+    const ParticleEmitterComponent& em = *entries_[i].emitter;
+    Budget& budget = budgets_[i];
+    budget = Budget{0, 0.0, 0, 0, true};
+    try {  // the message is built again, naming the entity, in the serial part below
+      validate_emitter(em.settings, kWhere);
+    } catch (const std::invalid_argument&) {
+      budget.valid = false;
+      return;
     }
-    const uint64_t live = em.particles.size();
-    const uint64_t own_room = live < em.settings.max_particles ? em.settings.max_particles - live : 0;
-    const uint64_t spawn = std::min({want, own_room, room});
+    budget.live = static_cast<uint32_t>(em.particles.size());  // at most max_particles (1e5)
+    budget.own_room = budget.live < em.settings.max_particles ? em.settings.max_particles - budget.live : 0;
+    if (em.emitting) {
+      if (!em.started) budget.want += em.settings.burst;
+      const double due = em.pending + double(em.settings.rate) * double(dt);
+      budget.want += static_cast<uint64_t>(due);
+      budget.pending = due - std::floor(due);
+    }
+  });
+  // 3. the budget, serially in the registry's order, so the total cap falls the same way every
+  // run. Both caps count the particles alive at the start of the tick (those that die in it
+  // free their places next tick).
+  uint64_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!budgets_[i].valid) {
+      const ecs::Entity e = entries_[i].entity;
+      try {  // the entity named only on failure: no string is built for a valid emitter
+        validate_emitter(entries_[i].emitter->settings, "emitter");
+      } catch (const std::invalid_argument& error) {
+        throw std::invalid_argument(std::string(error.what()) + " (the ParticleEmitterComponent of entity " +
+                                    std::to_string(e.index) + "v" + std::to_string(e.generation) + ")");
+      }
+    }
+    total += budgets_[i].live;
+  }
+  uint64_t room = total < settings_.max_total ? settings_.max_total - total : 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Budget& budget = budgets_[i];
+    const uint64_t spawn = std::min({budget.want, uint64_t(budget.own_room), room});
     room -= spawn;
-    entry.spawn = static_cast<uint32_t>(spawn);
-    em.dropped += want - spawn;
-    stats_.dropped += want - spawn;
+    spawn_[i] = static_cast<uint32_t>(spawn);
+    stats_.dropped += budget.want - spawn;
     stats_.spawned += spawn;
   }
-  // 2. step, one job per emitters_per_job emitters
-  jobs::Counter counter;
-  const jobs::JobStatus status = jobs::parallel_for(scheduler, counter, 0, entries_.size(), settings_.emitters_per_job,
-                                                    [&](std::size_t a, std::size_t b) {
-                                                      for (std::size_t i = a; i < b; ++i)
-                                                        step(*entries_[i].emitter, entries_[i].world, entries_[i].spawn, dt,
-                                                             settings_.collision);
-                                                    });
-  if (!status.ok())
-    throw std::runtime_error(std::string("particles: a simulation job failed: ") +
-                             (counter.failed() ? counter.error_message() : status.message));
-  stats_.emitters = static_cast<uint32_t>(entries_.size());
-  for (const Entry& e : entries_) {
-    stats_.live += e.emitter->particles.size();
-    stats_.collisions += e.emitter->collisions;
+  // 4. step, on jobs of emitters_per_job emitters
+  const CollisionWorld* collision = settings_.collision;
+  jobs("simulation", settings_.emitters_per_job, [&](std::size_t i) {
+    ParticleEmitterComponent& em = *entries_[i].emitter;
+    const Budget& budget = budgets_[i];
+    if (em.emitting) em.started = true;
+    em.pending = budget.pending;
+    em.dropped += budget.want - spawn_[i];
+    step(em, *entries_[i].world, spawn_[i], dt, collision);
+    results_[i] = Result{em.particles.size(), em.collisions};
+  });
+  stats_.emitters = static_cast<uint32_t>(n);
+  for (const Result& r : results_) {
+    stats_.live += r.live;
+    stats_.collisions += r.collisions;
   }
 }
 

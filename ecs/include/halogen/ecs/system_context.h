@@ -40,6 +40,12 @@ class SystemContext {
     require<const T>();
     return registry_.try_get<T>(e);
   }
+  // T's pool, for many look-ups in a loop (null: nothing has T); needs read access.
+  template <class T>
+  const Pool<T>* find_pool() const {
+    require<const T>();
+    return registry_.find_pool<T>();
+  }
   template <class T>
   T& write(Entity e) const {
     require<T>();

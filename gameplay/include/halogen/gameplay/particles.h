@@ -151,14 +151,33 @@ class ParticleSystem {
  private:
   template <class World>
   void run(jobs::JobScheduler& scheduler, World& world, float dt);
+  // One emitter's tick, in three arrays by who writes them, so that a core reads what the other
+  // wrote only where it must (the 10k simulation's ticks are ~40 us on two cores, and a cache
+  // line the other core last wrote costs ~50 ns): the main thread's gather writes `entries_`,
+  // the budget jobs `budgets_` (the serial budget reads them), the serial budget `spawn_`
+  // (the simulation jobs read them), the simulation jobs `results_` (the stats read them).
   struct Entry {
     ParticleEmitterComponent* emitter;
-    glm::dmat4 world;
-    uint32_t spawn;  // this tick's budget
+    const glm::dmat4* world;  // its WorldTransform's (unchanged while the system runs)
+    ecs::Entity entity;
   };
+  struct Budget {
+    uint64_t want;      // particles due this tick
+    double pending;     // the rate's fraction carried to the next tick
+    uint32_t live;      // at the start of the tick
+    uint32_t own_room;  // below its max_particles
+    bool valid;
+  };
+  struct Result {
+    uint64_t live;  // at the end of the tick
+    uint64_t collisions;
+  };
+  std::vector<Entry> entries_;
+  std::vector<Budget> budgets_;
+  std::vector<uint32_t> spawn_;
+  std::vector<Result> results_;
   ParticleSettings settings_;
   ParticleStats stats_;
-  std::vector<Entry> entries_;
 };
 
 }  // namespace halogen::gameplay
