@@ -30,7 +30,7 @@ struct ParticleRandom {
   float unit() { return float(next() >> 40) * (1.0f / 16777216.0f); }  // [0, 1), 24 bits
 };
 
-// The checks run for every emitter every tick, on the budget's jobs: the test is inline,
+// The checks run for every emitter every tick, in the tick's serial part: the test is inline,
 // the message built out of line only on failure.
 [[noreturn]] [[gnu::noinline]] void range_error(const std::string& where, const char* field, float v, float lo, float hi) {
   throw std::invalid_argument(where + ": " + field + " is " + std::to_string(v) + ", outside " + std::to_string(lo) + ".." +
@@ -93,6 +93,8 @@ void collide(Particle& p, const glm::dvec3& from, const CollisionWorld& world, c
   ++collisions;
 }
 
+void measure(ParticleEmitterComponent& e, const glm::dmat4& world);
+
 // Ages, removes and moves the live particles (stopping colliding ones at the collision world),
 // then spawns `count`.
 void step(ParticleEmitterComponent& e, const glm::dmat4& world, uint32_t count, float dt, const CollisionWorld* collision) {
@@ -113,6 +115,11 @@ void step(ParticleEmitterComponent& e, const glm::dmat4& world, uint32_t count, 
   e.particles.resize(kept);
   for (uint32_t k = 0; k < count; ++k) e.particles.push_back(spawn(s, world, e.emitted + k));
   e.emitted += count;
+  measure(e, world);
+}
+
+// The live particles' bounds and top speed (the vertex jobs' culling and sorting read them).
+void measure(ParticleEmitterComponent& e, const glm::dmat4& world) {
   if (e.particles.empty()) {
     e.max_speed = 0.0f;
     e.bounds_min = e.bounds_max = glm::dvec3(world[3]);
@@ -146,7 +153,8 @@ void validate_emitter(const ParticleEmitterSettings& s, const std::string& where
     check_range(where, "color_end", s.color_end[c], 0.0f, 1e3f);
   }
   const auto sprite = static_cast<uint32_t>(s.sprite);
-  if (sprite >= render::kParticleSprites || s.sprite_frames < 1 || sprite + s.sprite_frames > render::kParticleSprites)
+  if (sprite >= render::kParticleSprites || s.sprite_frames < 1 ||
+      uint64_t(sprite) + s.sprite_frames > render::kParticleSprites)
     throw std::invalid_argument(where + ": sprite " + std::to_string(sprite) + " with " + std::to_string(s.sprite_frames) +
                                 " frames is outside the atlas' " + std::to_string(render::kParticleSprites) + " frames");
   check_range(where, "sun_exposure", s.sun_exposure, 0.0f, 1.0f);
@@ -159,6 +167,24 @@ void validate_emitter(const ParticleEmitterSettings& s, const std::string& where
   if (s.burst > s.max_particles)
     throw std::invalid_argument(where + ": burst is " + std::to_string(s.burst) + ", more than max_particles (" +
                                 std::to_string(s.max_particles) + ")");
+}
+
+bool emitter_valid(const ParticleEmitterSettings& s) noexcept {
+  // validate_emitter's checks, each a compare that NaN fails, combined with & (no branch per
+  // field): tests/gameplay/particles_test.cpp holds the two to agree.
+  auto in = [](float v, float lo, float hi) { return (v >= lo) & (v <= hi); };
+  auto vec = [](glm::vec3 v, float max_length) { return glm::dot(v, v) <= max_length * max_length; };
+  bool ok = in(s.rate, 0.0f, kMaxParticleRate) & in(s.lifetime, 1e-4f, kMaxParticleLifetime) &
+            in(s.lifetime_jitter, 0.0f, 1.0f) & vec(s.velocity, kMaxParticleSpeed) & in(s.spread, 0.0f, kPi) &
+            in(s.speed_jitter, 0.0f, 1.0f) & vec(s.gravity, kMaxParticleSpeed) & in(s.drag, 0.0f, 1e3f) &
+            in(s.size_start, 0.0f, 1e3f) & in(s.size_end, 0.0f, 1e3f) & in(s.sun_exposure, 0.0f, 1.0f) &
+            in(s.softness, 0.0f, 100.0f) & in(s.bounce, 0.0f, 1.0f) & in(s.friction, 0.0f, 1.0f);
+  for (int c = 0; c < 4; ++c) ok &= in(s.color_start[c], 0.0f, 1e3f) & in(s.color_end[c], 0.0f, 1e3f);
+  const auto sprite = static_cast<uint32_t>(s.sprite);
+  ok &= (sprite < render::kParticleSprites) & (s.sprite_frames >= 1) &
+        (uint64_t(sprite) + s.sprite_frames <= render::kParticleSprites);
+  ok &= (s.max_particles >= 1) & (s.max_particles <= kMaxParticlesPerEmitter) & (s.burst <= s.max_particles);
+  return ok;
 }
 
 ParticleSystem::ParticleSystem(ParticleSettings settings) : settings_(settings) {
@@ -178,93 +204,85 @@ template <class World>
 void ParticleSystem::run(jobs::JobScheduler& scheduler, World& world, float dt) {
   if (!(dt >= 0.0f) || !std::isfinite(dt)) throw std::invalid_argument("particles: tick of " + std::to_string(dt) + " s");
   stats_ = ParticleStats{};
-  // 1. the emitters in the registry's order (the pools' arrays only: no component is read here)
+  // 1. the emitters in the registry's order, each checked before any is touched (settings are
+  // only read here and by the jobs: their cache lines stay shared between the cores).
   static const glm::dmat4 kOrigin(1.0);
   entries_.clear();
   const ecs::Pool<WorldTransform>* transforms = world.template find_pool<WorldTransform>();
   world.template view<ParticleEmitterComponent>().each([&](ecs::Entity e, ParticleEmitterComponent& em) {
-    const WorldTransform* w = transforms ? transforms->try_get(e) : nullptr;
-    entries_.push_back({&em, w ? &w->world : &kOrigin, e});
-  });
-  const std::size_t n = entries_.size();
-  budgets_.resize(n);
-  spawn_.resize(n);
-  results_.resize(n);
-  auto jobs = [&](const char* what, std::size_t grain, auto&& body) {
-    jobs::Counter counter;
-    const jobs::JobStatus status = jobs::parallel_for(scheduler, counter, 0, n, grain,
-                                                      [&](std::size_t a, std::size_t b) {
-                                                        for (std::size_t i = a; i < b; ++i) body(i);
-                                                      });
-    if (!status.ok())
-      throw std::runtime_error(std::string("particles: a ") + what + " job failed: " +
-                               (counter.failed() ? counter.error_message() : status.message));
-  };
-  // 2. what each emitter wants, on jobs (each reads its own component, on the core that steps
-  // it); nothing is changed yet, so a refused emitter leaves every emitter as it was.
-  // One chunk per worker: the caller takes the front and a helper the back, as they split the
-  // simulation's chunks (a few microseconds of work, too little to balance).
-  const std::size_t workers = std::max<std::size_t>(1, scheduler.worker_count());
-  jobs("budget", std::max(settings_.emitters_per_job, (n + workers - 1) / workers), [&](std::size_t i) {
-    static const std::string kWhere = "emitter";
-    const ParticleEmitterComponent& em = *entries_[i].emitter;
-    Budget& budget = budgets_[i];
-    budget = Budget{0, 0.0, 0, 0, true};
-    try {  // the message is built again, naming the entity, in the serial part below
-      validate_emitter(em.settings, kWhere);
-    } catch (const std::invalid_argument&) {
-      budget.valid = false;
-      return;
-    }
-    budget.live = static_cast<uint32_t>(em.particles.size());  // at most max_particles (1e5)
-    budget.own_room = budget.live < em.settings.max_particles ? em.settings.max_particles - budget.live : 0;
-    if (em.emitting) {
-      if (!em.started) budget.want += em.settings.burst;
-      const double due = em.pending + double(em.settings.rate) * double(dt);
-      budget.want += static_cast<uint64_t>(due);
-      budget.pending = due - std::floor(due);
-    }
-  });
-  // 3. the budget, serially in the registry's order, so the total cap falls the same way every
-  // run. Both caps count the particles alive at the start of the tick (those that die in it
-  // free their places next tick).
-  uint64_t total = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!budgets_[i].valid) {
-      const ecs::Entity e = entries_[i].entity;
-      try {  // the entity named only on failure: no string is built for a valid emitter
-        validate_emitter(entries_[i].emitter->settings, "emitter");
+    if (!emitter_valid(em.settings)) [[unlikely]] {
+      try {  // the message, naming the entity
+        validate_emitter(em.settings, "emitter");
       } catch (const std::invalid_argument& error) {
         throw std::invalid_argument(std::string(error.what()) + " (the ParticleEmitterComponent of entity " +
                                     std::to_string(e.index) + "v" + std::to_string(e.generation) + ")");
       }
     }
-    total += budgets_[i].live;
-  }
-  uint64_t room = total < settings_.max_total ? settings_.max_total - total : 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Budget& budget = budgets_[i];
-    const uint64_t spawn = std::min({budget.want, uint64_t(budget.own_room), room});
-    room -= spawn;
-    spawn_[i] = static_cast<uint32_t>(spawn);
-    stats_.dropped += budget.want - spawn;
-    stats_.spawned += spawn;
-  }
-  // 4. step, on jobs of emitters_per_job emitters
-  const CollisionWorld* collision = settings_.collision;
-  jobs("simulation", settings_.emitters_per_job, [&](std::size_t i) {
-    ParticleEmitterComponent& em = *entries_[i].emitter;
-    const Budget& budget = budgets_[i];
-    if (em.emitting) em.started = true;
-    em.pending = budget.pending;
-    em.dropped += budget.want - spawn_[i];
-    step(em, *entries_[i].world, spawn_[i], dt, collision);
-    results_[i] = Result{em.particles.size(), em.collisions};
+    const WorldTransform* w = transforms ? transforms->try_get(e) : nullptr;
+    entries_.push_back({&em, w ? &w->world : &kOrigin});
   });
+  const std::size_t n = entries_.size();
+  results_.resize(n);
+  // 2. step, on jobs of emitters_per_job emitters: each emitter spawns what it wants within its
+  // own max_particles, assuming the total cap leaves room (the tail it spawned is cut below if
+  // not: spawning fewer gives the same first particles, each from its own index's stream).
+  jobs::Counter counter;
+  const CollisionWorld* collision = settings_.collision;
+  const jobs::JobStatus status = jobs::parallel_for(
+      scheduler, counter, 0, n, settings_.emitters_per_job, [&](std::size_t a, std::size_t b) {
+        for (std::size_t i = a; i < b; ++i) {
+          ParticleEmitterComponent& em = *entries_[i].emitter;
+          Result& r = results_[i];
+          r.live_before = em.particles.size();  // at most max_particles (1e5)
+          const uint64_t own_room = r.live_before < em.settings.max_particles ? em.settings.max_particles - r.live_before : 0;
+          r.want = 0;
+          if (em.emitting) {
+            if (!em.started) r.want += em.settings.burst;
+            em.started = true;
+            const double due = em.pending + double(em.settings.rate) * double(dt);
+            r.want += static_cast<uint64_t>(due);
+            em.pending = due - std::floor(due);
+          } else {
+            em.pending = 0.0;
+          }
+          r.spawned = static_cast<uint32_t>(std::min(r.want, own_room));
+          em.dropped += r.want - r.spawned;
+          step(em, *entries_[i].world, r.spawned, dt, collision);
+          r.collisions = em.collisions;
+          r.live_after = static_cast<uint32_t>(em.particles.size());
+        }
+      });
+  if (!status.ok())
+    throw std::runtime_error(std::string("particles: a simulation job failed: ") +
+                             (counter.failed() ? counter.error_message() : status.message));
+  // 3. the total cap, serially in the registry's order, so it falls the same way every run; it
+  // counts the particles alive at the start of the tick (those that die in it free their places
+  // next tick). Past it, an emitter's newest particles are taken back.
+  uint64_t total = 0, spawned = 0;
+  for (const Result& r : results_) total += r.live_before, spawned += r.spawned;
+  uint64_t room = total < settings_.max_total ? settings_.max_total - total : 0;
+  if (spawned > room) {
+    for (std::size_t i = 0; i < n; ++i) {
+      Result& r = results_[i];
+      const uint64_t keep = std::min<uint64_t>(r.spawned, room);
+      room -= keep;
+      if (keep == r.spawned) continue;
+      ParticleEmitterComponent& em = *entries_[i].emitter;
+      const uint64_t cut = r.spawned - keep;
+      em.particles.resize(em.particles.size() - cut);
+      em.emitted -= cut;
+      em.dropped += cut;
+      measure(em, *entries_[i].world);
+      r.spawned = static_cast<uint32_t>(keep);
+      r.live_after = static_cast<uint32_t>(em.particles.size());
+    }
+  }
   stats_.emitters = static_cast<uint32_t>(n);
   for (const Result& r : results_) {
-    stats_.live += r.live;
+    stats_.spawned += r.spawned;
+    stats_.dropped += r.want - r.spawned;
     stats_.collisions += r.collisions;
+    stats_.live += r.live_after;
   }
 }
 

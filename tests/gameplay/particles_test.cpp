@@ -147,6 +147,62 @@ TEST(Particles, BothCapsHoldAndCountWhatTheyRefuse) {
   EXPECT_EQ(t.of(third).particles.size(), 1u);
   EXPECT_EQ(stats.dropped, 11u);
   EXPECT_EQ(stats.live, 25u);
+  // What the total cap refused is as if never spawned: the stream index, the count and the
+  // bounds are those of the one particle kept (the system spawns optimistically and cuts).
+  const ParticleEmitterComponent& cut = t.of(third);
+  EXPECT_EQ(cut.emitted, 1u);
+  EXPECT_EQ(cut.dropped, 11u);
+  EXPECT_EQ(stats.spawned, 25u);
+  EXPECT_EQ(cut.bounds_min, cut.particles[0].position);
+  EXPECT_EQ(cut.bounds_max, cut.particles[0].position);
+  World alone;  // the same emitter given room for one particle only: the same particle
+  const ecs::Entity only = alone.emitter(s);
+  ParticleSettings one;
+  one.max_total = 1;
+  run(alone, 1, 1, one);
+  ASSERT_EQ(alone.of(only).particles.size(), 1u);
+  EXPECT_EQ(alone.of(only).particles[0].velocity, cut.particles[0].velocity);
+}
+
+// The system's per-tick check (branch-free) accepts exactly what validate_emitter accepts: every
+// scalar field at, inside and past its bounds, NaN and infinities, the vectors, the counts.
+TEST(Particles, TheBranchFreeCheckAgreesWithValidateEmitter) {
+  auto accepted = [](const ParticleEmitterSettings& s) {
+    try {
+      validate_emitter(s, "x");
+      return true;
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
+  };
+  const float values[] = {-1e30f, -1.0f, -1e-6f, 0.0f, 1e-5f, 1e-4f, 0.5f, 1.0f, 1.0001f, 3.1415927f, 3.2f, 99.0f,
+                          100.0f, 100.5f, 600.0f, 601.0f, 1e3f, 1001.0f, 1e6f, 2e6f, INFINITY, -INFINITY, NAN};
+  std::vector<float*> (*fields)(ParticleEmitterSettings&) = [](ParticleEmitterSettings& s) {
+    return std::vector<float*>{&s.rate,       &s.lifetime,     &s.lifetime_jitter, &s.spread,       &s.speed_jitter,
+                               &s.drag,       &s.size_start,   &s.size_end,        &s.sun_exposure, &s.softness,
+                               &s.bounce,     &s.friction,     &s.velocity.x,      &s.velocity.z,   &s.gravity.y,
+                               &s.color_start.r, &s.color_start.a, &s.color_end.g, &s.color_end.a};
+  };
+  int checked = 0, refused = 0;
+  for (std::size_t f = 0; f < fields(*std::make_unique<ParticleEmitterSettings>()).size(); ++f)
+    for (float v : values) {
+      ParticleEmitterSettings s;
+      *fields(s)[f] = v;
+      EXPECT_EQ(emitter_valid(s), accepted(s)) << "field " << f << " = " << v;
+      ++checked, refused += accepted(s) ? 0 : 1;
+    }
+  for (uint32_t max : {0u, 1u, 1000u, kMaxParticlesPerEmitter, kMaxParticlesPerEmitter + 1})
+    for (uint32_t burst : {0u, 1u, 1000u, 1001u})
+      for (uint32_t frames : {0u, 1u, 2u, render::kParticleSprites, 0xFFFFFFFFu}) {
+        ParticleEmitterSettings s;
+        s.max_particles = max;
+        s.burst = burst;
+        s.sprite_frames = frames;
+        EXPECT_EQ(emitter_valid(s), accepted(s)) << max << " " << burst << " " << frames;
+        ++checked, refused += accepted(s) ? 0 : 1;
+      }
+  EXPECT_GT(refused, 200);  // both sides of every bound were reached
+  EXPECT_GT(checked - refused, 100);
 }
 
 TEST(Particles, BadSettingsAreRefusedNamingTheField) {

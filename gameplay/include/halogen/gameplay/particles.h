@@ -75,6 +75,8 @@ struct ParticleEmitterSettings {
 // non-finite or out-of-range setting (zero or negative lifetime, a request for ten million
 // particles, a NaN velocity, ...).
 void validate_emitter(const ParticleEmitterSettings& s, const std::string& where);
+// Whether validate_emitter accepts `s`, without the message: the per-tick check, branch-free.
+bool emitter_valid(const ParticleEmitterSettings& s) noexcept;
 
 // The settings by field name, for the level file and scripts (particle_presets.cpp; the fields
 // are the members above, "blend" is "alpha" or "additive", "sprite" a ParticleSprite's name,
@@ -151,30 +153,20 @@ class ParticleSystem {
  private:
   template <class World>
   void run(jobs::JobScheduler& scheduler, World& world, float dt);
-  // One emitter's tick, in three arrays by who writes them, so that a core reads what the other
-  // wrote only where it must (the 10k simulation's ticks are ~40 us on two cores, and a cache
-  // line the other core last wrote costs ~50 ns): the main thread's gather writes `entries_`,
-  // the budget jobs `budgets_` (the serial budget reads them), the serial budget `spawn_`
-  // (the simulation jobs read them), the simulation jobs `results_` (the stats read them).
+  // One emitter's tick: what the main thread's gather gives the jobs, and what each job gives
+  // the serial cap and the stats (packed: a line the other core last wrote costs ~50 ns).
   struct Entry {
     ParticleEmitterComponent* emitter;
     const glm::dmat4* world;  // its WorldTransform's (unchanged while the system runs)
-    ecs::Entity entity;
-  };
-  struct Budget {
-    uint64_t want;      // particles due this tick
-    double pending;     // the rate's fraction carried to the next tick
-    uint32_t live;      // at the start of the tick
-    uint32_t own_room;  // below its max_particles
-    bool valid;
   };
   struct Result {
-    uint64_t live;  // at the end of the tick
-    uint64_t collisions;
+    uint64_t want;         // particles due this tick
+    uint32_t live_before;  // alive at the start of the tick
+    uint32_t spawned;      // within its max_particles, then within the total cap
+    uint32_t collisions;
+    uint32_t live_after;   // alive at its end
   };
   std::vector<Entry> entries_;
-  std::vector<Budget> budgets_;
-  std::vector<uint32_t> spawn_;
   std::vector<Result> results_;
   ParticleSettings settings_;
   ParticleStats stats_;
