@@ -1,12 +1,12 @@
 // Particles (issue 22): ParticleEmitterComponent in the ECS and the system that simulates every
 // emitter on the fiber job system, as the design card has it.
-//   1. budget  (serial, entity order) each emitter's spawns this tick: its burst when it starts,
-//              the rate's due (fractions carried to the next tick), capped by its
-//              max_particles and by ParticleSettings::max_total over all emitters; what a cap
-//              refuses is counted in `dropped`
-//   2. step    parallel_for over emitters (ParticleSettings::emitters_per_job each): age and
-//              remove, integrate gravity and drag (semi-implicit Euler at the fixed tick), spawn
-//              the budget, bounds
+//   1. check   (serial, entity order) every emitter's settings, before any is touched
+//   2. step    parallel_for over emitters (ParticleSettings::emitters_per_job each): its spawns
+//              this tick (its burst when it starts, the rate's due, fractions carried to the
+//              next tick) within its max_particles; age and remove, integrate gravity and drag
+//              (semi-implicit Euler at the fixed tick), spawn, bounds
+//   3. cap     (serial, entity order) ParticleSettings::max_total over all emitters: past it an
+//              emitter's newest particles are taken back; what a cap refuses is in `dropped`
 // Every particle's randomness comes from a hash of the emitter's seed and the particle's index
 // (splitmix64), never from a shared generator or the worker that ran it, so a tick's result is
 // bit-identical for any worker count and a replay reproduces it. Must run inside a job.
