@@ -250,6 +250,10 @@ void Context::pick_physical_device(const std::string& name_override) {
             info_.pipeline_cache_uuid.begin());
   info_.timestamp_period_ns = properties_.limits.timestampPeriod;
   info_.timestamps = info_.timestamps && properties_.limits.timestampComputeAndGraphics;
+  const VkPhysicalDeviceLimits& limits = properties_.limits;
+  info_.sample_counts = limits.framebufferColorSampleCounts & limits.framebufferDepthSampleCounts &
+                        limits.framebufferStencilSampleCounts & limits.sampledImageColorSampleCounts &
+                        limits.sampledImageDepthSampleCounts;
 
   if (properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) {
     // lavapipe mallocs and frees its vertex-shading buffers on every draw. glibc serves blocks
@@ -313,6 +317,9 @@ void Context::create_device(const ContextDesc& desc) {
   enable12.pNext = &enable13;
   enable.features.samplerAnisotropy = features.features.samplerAnisotropy;
   enable.features.sampleRateShading = features.features.sampleRateShading;
+  info_.sample_rate_shading = features.features.sampleRateShading;
+  enable.features.shaderStorageImageMultisample = features.features.shaderStorageImageMultisample;
+  info_.storage_image_multisample = features.features.shaderStorageImageMultisample;
   enable.features.occlusionQueryPrecise = features.features.occlusionQueryPrecise;
   enable.features.fillModeNonSolid = features.features.fillModeNonSolid;
   enable.features.depthClamp = features.features.depthClamp;
@@ -403,6 +410,13 @@ void Context::submit_and_wait(const std::function<void(VkCommandBuffer)>& record
   submit.pCommandBuffers = &cmd;
   HALOGEN_VK(vkQueueSubmit(queue_, 1, &submit, fence));
   HALOGEN_VK(vkWaitForFences(device_, 1, &raw_fence, VK_TRUE, UINT64_MAX));
+}
+
+std::string sample_count_list(VkSampleCountFlags counts) {
+  std::string out;
+  for (uint32_t bit = 1; bit <= VK_SAMPLE_COUNT_64_BIT; bit <<= 1)
+    if (counts & bit) out += (out.empty() ? "" : ", ") + std::to_string(bit);
+  return out.empty() ? "none" : out;
 }
 
 }  // namespace halogen::render

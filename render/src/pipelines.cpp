@@ -86,6 +86,12 @@ OwnedPipeline create_compute_pipeline(const Context& ctx, VkPipelineCache cache,
   return OwnedPipeline(ctx.device(), pipeline);
 }
 
+namespace {
+std::string pipeline_name(const GraphicsPipelineDesc& desc) {
+  return desc.fragment_shader.empty() ? desc.vertex_shader : desc.vertex_shader + " + " + desc.fragment_shader;
+}
+}  // namespace
+
 OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache, const GraphicsPipelineDesc& desc) {
   OwnedShaderModule vs = load_shader(ctx, desc.vertex_shader);
   OwnedShaderModule fs;
@@ -130,6 +136,16 @@ OwnedPipeline create_graphics_pipeline(const Context& ctx, VkPipelineCache cache
 
   VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
   multisample.rasterizationSamples = desc.samples;
+  if (!(ctx.info().sample_counts & desc.samples))
+    throw Error("pipeline '" + pipeline_name(desc) + "': " + std::to_string(desc.samples) + " samples; device '" +
+                ctx.info().name + "' renders " + sample_count_list(ctx.info().sample_counts));
+  if (desc.sample_shading) {
+    if (!ctx.info().sample_rate_shading)
+      throw Error("pipeline '" + pipeline_name(desc) + "': per-sample shading; device '" + ctx.info().name +
+                  "' lacks sampleRateShading");
+    multisample.sampleShadingEnable = VK_TRUE;
+    multisample.minSampleShading = 1.0f;
+  }
 
   VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
   depth.depthTestEnable = desc.depth_test;

@@ -169,3 +169,19 @@ halogen_golden_tests(transparent_ibl_tests LABELS render transparent particles i
 add_test(NAME TransparentIbl.IsCleanUnderSynchronizationValidation COMMAND transparent_ibl_tests --gtest_filter=VulkanTest.*)
 set_tests_properties(TransparentIbl.IsCleanUnderSynchronizationValidation PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;transparent;particles;ibl;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")
+
+# MSAA (issue 24, docs/plans/msaa.md): ctest label `msaa`. Step 1, the plumbing: the device's
+# sample counts, pipelines at a count and shading per sample, a multisampled target resolved,
+# with its own test shaders beside the renderer's; also under synchronization validation.
+halogen_add_shaders(msaa_test_shaders OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/shaders/msaa_triangle.vert
+                            ${CMAKE_CURRENT_SOURCE_DIR}/shaders/msaa_coverage.frag)
+add_executable(msaa_tests msaa_test.cpp)
+target_link_libraries(msaa_tests PRIVATE halogen::testing GTest::gtest_main)
+add_dependencies(msaa_tests msaa_test_shaders)
+gtest_discover_tests(msaa_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0")
+halogen_discovered_labels(msaa_tests LABELS render msaa)
+add_test(NAME Msaa.IsCleanUnderSynchronizationValidation COMMAND msaa_tests)
+set_tests_properties(Msaa.IsCleanUnderSynchronizationValidation PROPERTIES
+  ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;msaa;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")

@@ -57,7 +57,17 @@ struct DeviceInfo {
   // Pipeline statistics queries: what the device ran (vertex and fragment shader invocations),
   // FrameStats' observed counts.
   bool pipeline_statistics = false;
+  // Multisampling (issue 24, docs/plans/msaa.md): the sample counts that colour, depth and
+  // stencil attachments and sampled colour and depth images all support (lavapipe: 1 and 4),
+  // per-sample shading (GraphicsPipelineDesc::sample_shading), and multisampled storage images
+  // (shaderStorageImageMultisample, enabled when present).
+  VkSampleCountFlags sample_counts = VK_SAMPLE_COUNT_1_BIT;
+  bool sample_rate_shading = false;
+  bool storage_image_multisample = false;
 };
+
+// "1, 4": the counts of `counts` (DeviceInfo::sample_counts), for messages.
+std::string sample_count_list(VkSampleCountFlags counts);
 
 // Counts of debug-messenger callbacks, by severity. Atomic because the layer may call back
 // from any thread that records or submits.

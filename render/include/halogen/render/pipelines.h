@@ -34,7 +34,12 @@ struct GraphicsPipelineDesc {
   std::vector<VkPipelineColorBlendAttachmentState> blend;
   VkFormat depth_format = VK_FORMAT_UNDEFINED;
   VkFormat stencil_format = VK_FORMAT_UNDEFINED;
+  // One of DeviceInfo::sample_counts (checked). `sample_shading`: every covered sample runs the
+  // fragment shader, its inputs at the sample's position (minSampleShading 1); needs
+  // DeviceInfo::sample_rate_shading (checked). A shader that reads gl_SampleID shades per sample
+  // whatever this says (the Vulkan rule).
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+  bool sample_shading = false;
 
   VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
   VkFrontFace front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
