@@ -11,8 +11,8 @@
 // default (shadow maps, PCF, cascades, biases) show only there. Decals and the weapon are not
 // traced, so the ground-truth figures compare the setting's frame rendered again without them. It also holds the frame's physical floor, measured in the
 // same run: the G-buffer clear, plus the constant fill per covered pixel, plus one full-screen
-// light's shading per shaded pixel. frame / floor says how far the frame is from what its
-// pixels must cost.
+// light's shading per shaded pixel, plus the geometry pass's cost per triangle. frame / floor
+// says how far the frame is from what its pixels and triangles must cost.
 //
 // Scenes: the sandbox level at two replay markers (the courtyard fight's burst at the spray
 // wall, tick 240; the corridor walk at the hall door, tick 200), FlightHelmet (the smoke
@@ -305,12 +305,23 @@ using bench::pass_ms;
 using bench::time_frames;
 using bench::Timed;
 
+std::size_t covered_pixels(render::DeferredRenderer& r) {
+  std::size_t n = 0;
+  for (float d : r.read_depth()) n += d < 1.0f ? 1 : 0;
+  return n;
+}
+
 // The physical floor at one size: the G-buffer clear (an empty frame), the constant fill of a
 // screen-filling plane, and one full-screen light over it; per-pixel costs from their difference.
+// Plus the triangle term: a dense sphere far away (a quarter of a million triangles over a few
+// hundred pixels) gives the geometry pass's cost per triangle drawn beyond its pixels' fill.
+// The frame's floor counts its geometry pass's triangles (FrameStats::triangles); its shadow
+// passes redraw triangles too and are left out, so the floor stays below what the frame must cost.
 struct Floor {
-  double clear_ms = 0.0, fill_ms_per_px = 0.0, shade_ms_per_px = 0.0;
-  double of(std::size_t covered, uint64_t shaded) const {
-    return clear_ms + fill_ms_per_px * double(covered) + shade_ms_per_px * double(shaded);
+  double clear_ms = 0.0, fill_ms_per_px = 0.0, shade_ms_per_px = 0.0, ms_per_triangle = 0.0;
+  double of(std::size_t covered, uint64_t shaded, uint64_t triangles) const {
+    return clear_ms + fill_ms_per_px * double(covered) + shade_ms_per_px * double(shaded) +
+           ms_per_triangle * double(triangles);
   }
 };
 
@@ -326,6 +337,13 @@ Floor measure_floor(const render::Context& ctx, render::PipelineCache& cache, ui
                                  float(w) / float(h), 0.1f, 100.0f);
   FrameDescription filled = empty;
   scene->append_draws(asset, glm::mat4(1.0f), filled.opaque);
+  // The dense sphere: 256 rings of 512 segments, 0.5 m across at 40 m, in its own scene.
+  render::SceneAsset dense_asset;
+  render::add_sphere(dense_asset, 0.25f, 256, 512, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -38.0f, 0.0f)),
+                     render::add_material(dense_asset, m));
+  const auto dense_scene = r.upload(dense_asset);
+  FrameDescription dense = empty;
+  dense_scene->append_draws(dense_asset, glm::mat4(1.0f), dense.opaque);
   FrameDescription lit = filled;
   render::LocalLight l;
   l.position = {0.0f, 1.0f, 0.0f};
@@ -333,25 +351,29 @@ Floor measure_floor(const render::Context& ctx, render::PipelineCache& cache, ui
   lit.lights.push_back(l);
   r.settings().lighting = render::LightingMethod::full_screen;  // one full-screen light: every pixel shaded once
   Floor f;
-  std::vector<double> clear, fill, shade;
+  std::vector<double> clear, fill, shade, sphere;
+  uint64_t sphere_triangles = 0;
+  std::size_t sphere_pixels = 0;
   for (int i = 0; i < frames + 1; ++i) {
     const render::FrameStats e = r.render(empty, *scene), g = r.render(filled, *scene), s = r.render(lit, *scene);
-    if (i == 0) continue;
+    const render::FrameStats d = r.render(dense, *dense_scene);
+    if (i == 0) {
+      sphere_triangles = d.triangles;
+      sphere_pixels = covered_pixels(r);
+      continue;
+    }
     clear.push_back(pass_ms(e, "geometry"));
     fill.push_back(pass_ms(g, "geometry"));
     shade.push_back(pass_ms(s, "lighting"));
+    sphere.push_back(pass_ms(d, "geometry"));
   }
   const double px = double(w) * double(h);
   f.clear_ms = median(clear);
   f.fill_ms_per_px = std::max(median(fill) - f.clear_ms, 0.0) / px;
   f.shade_ms_per_px = median(shade) / px;
+  f.ms_per_triangle = std::max(median(sphere) - f.clear_ms - f.fill_ms_per_px * double(sphere_pixels), 0.0) /
+                      double(std::max<uint64_t>(sphere_triangles, 1));
   return f;
-}
-
-std::size_t covered_pixels(render::DeferredRenderer& r) {
-  std::size_t n = 0;
-  for (float d : r.read_depth()) n += d < 1.0f ? 1 : 0;
-  return n;
 }
 
 // The frame as the ground truth sees it: no decals, no weapon view-model (neither is traced).
@@ -434,8 +456,8 @@ int main(int argc, char** argv) {
       if (!no_post) bench::run_post_knobs(ctx, cache, w, h, post, rows);
       if (post_only) continue;
       const Floor floor = measure_floor(ctx, cache, w, h, frames);
-      std::printf("floor %ux%u: clear %.2f ms, fill %.2f ns/px, one full-screen light %.2f ns/px\n", w, h, floor.clear_ms,
-                  floor.fill_ms_per_px * 1e6, floor.shade_ms_per_px * 1e6);
+      std::printf("floor %ux%u: clear %.2f ms, fill %.2f ns/px, one full-screen light %.2f ns/px, %.2f ns a triangle\n", w, h,
+                  floor.clear_ms, floor.fill_ms_per_px * 1e6, floor.shade_ms_per_px * 1e6, floor.ms_per_triangle * 1e6);
       {  // an empty frame against the clear-only floor ("a pass with nothing to do costs nothing")
         render::DeferredRenderer r(ctx, cache, {w, h});
         const render::SceneAsset none;
@@ -449,7 +471,8 @@ int main(int argc, char** argv) {
                         {"ratio", t.gpu / floor.clear_ms}});
       }
       rows.push_back({{"floor", true}, {"width", w}, {"height", h}, {"clear_ms", floor.clear_ms},
-                      {"fill_ns_per_px", floor.fill_ms_per_px * 1e6}, {"shade_ns_per_px", floor.shade_ms_per_px * 1e6}});
+                      {"fill_ns_per_px", floor.fill_ms_per_px * 1e6}, {"shade_ns_per_px", floor.shade_ms_per_px * 1e6},
+                      {"triangle_ns", floor.ms_per_triangle * 1e6}});
       for (Scene& s : scenes) {
         render::RendererDesc ref_desc{w, h};
         ref_desc.precision = render::GBufferPrecision::reference;
@@ -486,11 +509,11 @@ int main(int argc, char** argv) {
           const double p = render::psnr(ref_image, image);
           const int md = render::max_channel_difference(ref_image, image);
           const uint64_t shaded = t.last.pixels_shaded + t.last.sun_marked_pixels;
-          const double floor_ms = floor.of(covered, shaded);
+          const double floor_ms = floor.of(covered, shaded, t.last.triangles);
           nlohmann::json row = {{"scene", s.name}, {"width", w}, {"height", h}, {"knob", knob}, {"value", value}, {"gpu_ms", t.gpu},
                                 {"wall_ms", t.wall}, {"flip_mean", fr.mean}, {"flip_p99", fr.p99}, {"psnr", std::isinf(p) ? 999.0 : p},
                                 {"max_diff", md}, {"floor_ms", floor_ms}, {"frame_over_floor", t.gpu / floor_ms},
-                                {"pixels_shaded", shaded}, {"covered_pixels", covered}, {"draws", t.last.draws},
+                                {"pixels_shaded", shaded}, {"covered_pixels", covered}, {"triangles", t.last.triangles}, {"draws", t.last.draws},
                                 {"shadow_maps", t.last.shadow_maps}, {"cascades", t.last.cascades}};
           std::printf("%-18s %4ux%-4u %-27s %-9s %8.2f %8.2f %8.5f %7.4f %6.2f %4d %7.2f", s.name.c_str(), w, h, knob.c_str(),
                       value.c_str(), t.gpu, t.wall, fr.mean, fr.p99, std::isinf(p) ? 999.0 : p, md, t.gpu / floor_ms);
