@@ -13,10 +13,12 @@
 namespace halogen::testing {
 namespace {
 
-bool update_requested() {
-  const char* v = std::getenv("HALOGEN_UPDATE_GOLDENS");
+bool env_flag(const char* name) {
+  const char* v = std::getenv(name);
   return v && *v && std::string(v) != "0";
 }
+
+bool update_requested() { return env_flag("HALOGEN_UPDATE_GOLDENS"); }
 
 }  // namespace
 
@@ -27,8 +29,11 @@ std::string golden_dir() {
 
 std::string test_output_dir() { return HALOGEN_TEST_OUTPUT_DIR; }
 
-CompareReport check_golden(const std::string& name, const render::HostImage& rendered, const GoldenThresholds& t) {
+CompareReport check_golden(const std::string& name, const render::HostImage& rendered, const GoldenThresholds& thresholds) {
   const std::string path = golden_dir() + "/" + name + ".png";
+  // HALOGEN_GOLDEN_STRICT=1: any difference at all fails (and, updating, rewrites): the check
+  // that a change keeps the images bit for bit (tools/golden-identity.sh).
+  const GoldenThresholds t = env_flag("HALOGEN_GOLDEN_STRICT") ? GoldenThresholds{0.0f, 0.0f, 0.0f} : thresholds;
   // ctest runs the binary's tests with HALOGEN_GOLDEN_LABEL=0 and the ones carrying the label
   // `golden` with 1 (tests/CMakeLists.txt): a golden test without the label would be missed by
   // the one-lavapipe-thread rerun and by tools/update-goldens.sh.

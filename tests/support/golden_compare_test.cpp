@@ -77,7 +77,11 @@ class GoldenFiles : public ::testing::Test {
     setenv("HALOGEN_GOLDEN_DIR", dir_.c_str(), 1);
     unsetenv("HALOGEN_UPDATE_GOLDENS");
   }
-  void TearDown() override { unsetenv("HALOGEN_GOLDEN_DIR"); }
+  void TearDown() override {
+    unsetenv("HALOGEN_GOLDEN_DIR");
+    unsetenv("HALOGEN_GOLDEN_STRICT");
+    unsetenv("HALOGEN_UPDATE_GOLDENS");
+  }
   std::filesystem::path dir_;
 };
 
@@ -108,6 +112,27 @@ TEST_F(GoldenFiles, UpdateWritesGoldenOnlyWhenAsked) {
   EXPECT_FALSE(shifted.passed);
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(test_output_dir()) / "card.rendered.png"));
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(test_output_dir()) / "card.diff.png"));
+}
+
+// HALOGEN_GOLDEN_STRICT=1 (tools/golden-identity.sh): one step of one channel fails what the
+// thresholds pass, and updating rewrites a golden the thresholds would have kept.
+TEST_F(GoldenFiles, StrictModeFailsAnyDifferenceAndUpdatesOnIt) {
+  std::filesystem::remove(dir_ / "strict.png");  // a run before left its last golden
+  setenv("HALOGEN_UPDATE_GOLDENS", "1", 1);
+  EXPECT_TRUE(check_golden("strict", test_card()).passed);
+  unsetenv("HALOGEN_UPDATE_GOLDENS");
+  render::HostImage nudged = test_card();
+  nudged.pixels[(10 * 64 + 10) * 4 + 1] = std::byte(static_cast<uint8_t>(uint8_t(nudged.pixels[(10 * 64 + 10) * 4 + 1]) + 1));
+  EXPECT_TRUE(check_golden("strict", nudged).passed);  // within the default thresholds
+  setenv("HALOGEN_GOLDEN_STRICT", "1", 1);
+  EXPECT_TRUE(check_golden("strict", test_card()).passed);
+  EXPECT_FALSE(check_golden("strict", nudged).passed);
+  setenv("HALOGEN_UPDATE_GOLDENS", "1", 1);
+  EXPECT_TRUE(check_golden("strict", nudged).passed);  // rewritten: strictly, it changed
+  unsetenv("HALOGEN_UPDATE_GOLDENS");
+  EXPECT_TRUE(check_golden("strict", nudged).passed);
+  EXPECT_FALSE(check_golden("strict", test_card()).passed);
+  unsetenv("HALOGEN_GOLDEN_STRICT");
 }
 
 }  // namespace
