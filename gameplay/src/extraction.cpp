@@ -324,12 +324,13 @@ void FrameExtractor::extract(jobs::JobScheduler& scheduler, const ecs::Registry&
   // lifetime (the decal pass draws them in this order, so newer ones land on top)
   frame.decals.clear();
   decal_order_.clear();
+  const ecs::Pool<WorldTransform>* placements = registry.find_pool<WorldTransform>();  // once, not per decal
   registry.view<const Transform, const DecalComponent>().each(
       [&](ecs::Entity e, const Transform& t, const DecalComponent& d) {
         render::Decal decal;
         glm::vec3 position(t.position - origin);
         DecalComponent placed = d;
-        if (const WorldTransform* w = registry.try_get<WorldTransform>(e)) {
+        if (const WorldTransform* w = placements ? placements->try_get(e) : nullptr) {
           // Placed by the hierarchy (a decal under a parent follows it, a glTF node's decal is
           // the node's): the normal is in the entity's own frame, turned by its world rotation.
           const glm::dmat4 world = alpha < 1.0 ? interpolate_ticks(w->prev_world, w->world, alpha) : w->world;

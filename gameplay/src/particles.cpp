@@ -137,30 +137,52 @@ void measure(ParticleEmitterComponent& e, const glm::dmat4& world) {
 
 }  // namespace
 
-void validate_emitter(const ParticleEmitterSettings& s, const std::string& where) {
-  check_range(where, "rate", s.rate, 0.0f, kMaxParticleRate);
-  check_range(where, "lifetime", s.lifetime, 1e-4f, kMaxParticleLifetime);
-  check_range(where, "lifetime_jitter", s.lifetime_jitter, 0.0f, 1.0f);
-  check_vec(where, "velocity", s.velocity, kMaxParticleSpeed);
-  check_range(where, "spread", s.spread, 0.0f, kPi);
-  check_range(where, "speed_jitter", s.speed_jitter, 0.0f, 1.0f);
-  check_vec(where, "gravity", s.gravity, kMaxParticleSpeed);
-  check_range(where, "drag", s.drag, 0.0f, 1e3f);
-  check_range(where, "size_start", s.size_start, 0.0f, 1e3f);
-  check_range(where, "size_end", s.size_end, 0.0f, 1e3f);
-  for (int c = 0; c < 4; ++c) {
-    check_range(where, "color_start", s.color_start[c], 0.0f, 1e3f);
-    check_range(where, "color_end", s.color_end[c], 0.0f, 1e3f);
-  }
+namespace {
+
+// The settings' bounds, one list for validate_emitter (which names the first field outside
+// them) and emitter_valid (which only says whether any is).
+using Settings = ParticleEmitterSettings;
+struct Range {
+  const char* field;
+  float Settings::*member;
+  float lo, hi;
+};
+constexpr Range kRanges[] = {
+    {"rate", &Settings::rate, 0.0f, kMaxParticleRate},        {"lifetime", &Settings::lifetime, 1e-4f, kMaxParticleLifetime},
+    {"lifetime_jitter", &Settings::lifetime_jitter, 0.0f, 1.0f}, {"spread", &Settings::spread, 0.0f, kPi},
+    {"speed_jitter", &Settings::speed_jitter, 0.0f, 1.0f},     {"drag", &Settings::drag, 0.0f, 1e3f},
+    {"size_start", &Settings::size_start, 0.0f, 1e3f},         {"size_end", &Settings::size_end, 0.0f, 1e3f},
+    {"sun_exposure", &Settings::sun_exposure, 0.0f, 1.0f},     {"softness", &Settings::softness, 0.0f, 100.0f},
+    {"bounce", &Settings::bounce, 0.0f, 1.0f},                 {"friction", &Settings::friction, 0.0f, 1.0f}};
+struct Vector {
+  const char* field;
+  glm::vec3 Settings::*member;
+};
+constexpr Vector kVectors[] = {{"velocity", &Settings::velocity}, {"gravity", &Settings::gravity}};  // |v| <= kMaxParticleSpeed
+struct Colour {
+  const char* field;
+  glm::vec4 Settings::*member;
+};
+constexpr Colour kColours[] = {{"color_start", &Settings::color_start}, {"color_end", &Settings::color_end}};  // 0..1e3
+constexpr float kMaxColour = 1e3f;
+
+bool sprite_fits(const Settings& s) {
   const auto sprite = static_cast<uint32_t>(s.sprite);
-  if (sprite >= render::kParticleSprites || s.sprite_frames < 1 ||
-      uint64_t(sprite) + s.sprite_frames > render::kParticleSprites)
-    throw std::invalid_argument(where + ": sprite " + std::to_string(sprite) + " with " + std::to_string(s.sprite_frames) +
-                                " frames is outside the atlas' " + std::to_string(render::kParticleSprites) + " frames");
-  check_range(where, "sun_exposure", s.sun_exposure, 0.0f, 1.0f);
-  check_range(where, "softness", s.softness, 0.0f, 100.0f);
-  check_range(where, "bounce", s.bounce, 0.0f, 1.0f);
-  check_range(where, "friction", s.friction, 0.0f, 1.0f);
+  return (sprite < render::kParticleSprites) & (s.sprite_frames >= 1) &
+         (uint64_t(sprite) + s.sprite_frames <= render::kParticleSprites);
+}
+
+}  // namespace
+
+void validate_emitter(const ParticleEmitterSettings& s, const std::string& where) {
+  for (const Range& r : kRanges) check_range(where, r.field, s.*r.member, r.lo, r.hi);
+  for (const Vector& v : kVectors) check_vec(where, v.field, s.*v.member, kMaxParticleSpeed);
+  for (const Colour& c : kColours)
+    for (int i = 0; i < 4; ++i) check_range(where, c.field, (s.*c.member)[i], 0.0f, kMaxColour);
+  if (!sprite_fits(s))
+    throw std::invalid_argument(where + ": sprite " + std::to_string(static_cast<uint32_t>(s.sprite)) + " with " +
+                                std::to_string(s.sprite_frames) + " frames is outside the atlas' " +
+                                std::to_string(render::kParticleSprites) + " frames");
   if (s.max_particles < 1 || s.max_particles > kMaxParticlesPerEmitter)
     throw std::invalid_argument(where + ": max_particles is " + std::to_string(s.max_particles) + ", outside 1.." +
                                 std::to_string(kMaxParticlesPerEmitter));
@@ -170,19 +192,13 @@ void validate_emitter(const ParticleEmitterSettings& s, const std::string& where
 }
 
 bool emitter_valid(const ParticleEmitterSettings& s) noexcept {
-  // validate_emitter's checks, each a compare that NaN fails, combined with & (no branch per
-  // field): tests/gameplay/particles_test.cpp holds the two to agree.
-  auto in = [](float v, float lo, float hi) { return (v >= lo) & (v <= hi); };
-  auto vec = [](glm::vec3 v, float max_length) { return glm::dot(v, v) <= max_length * max_length; };
-  bool ok = in(s.rate, 0.0f, kMaxParticleRate) & in(s.lifetime, 1e-4f, kMaxParticleLifetime) &
-            in(s.lifetime_jitter, 0.0f, 1.0f) & vec(s.velocity, kMaxParticleSpeed) & in(s.spread, 0.0f, kPi) &
-            in(s.speed_jitter, 0.0f, 1.0f) & vec(s.gravity, kMaxParticleSpeed) & in(s.drag, 0.0f, 1e3f) &
-            in(s.size_start, 0.0f, 1e3f) & in(s.size_end, 0.0f, 1e3f) & in(s.sun_exposure, 0.0f, 1.0f) &
-            in(s.softness, 0.0f, 100.0f) & in(s.bounce, 0.0f, 1.0f) & in(s.friction, 0.0f, 1.0f);
-  for (int c = 0; c < 4; ++c) ok &= in(s.color_start[c], 0.0f, 1e3f) & in(s.color_end[c], 0.0f, 1e3f);
-  const auto sprite = static_cast<uint32_t>(s.sprite);
-  ok &= (sprite < render::kParticleSprites) & (s.sprite_frames >= 1) &
-        (uint64_t(sprite) + s.sprite_frames <= render::kParticleSprites);
+  // The same checks, each a compare that NaN fails, combined with & (no branch per field).
+  bool ok = true;
+  for (const Range& r : kRanges) ok &= (s.*r.member >= r.lo) & (s.*r.member <= r.hi);
+  for (const Vector& v : kVectors) ok &= glm::dot(s.*v.member, s.*v.member) <= kMaxParticleSpeed * kMaxParticleSpeed;
+  for (const Colour& c : kColours)
+    for (int i = 0; i < 4; ++i) ok &= ((s.*c.member)[i] >= 0.0f) & ((s.*c.member)[i] <= kMaxColour);
+  ok &= sprite_fits(s);
   ok &= (s.max_particles >= 1) & (s.max_particles <= kMaxParticlesPerEmitter) & (s.burst <= s.max_particles);
   return ok;
 }
