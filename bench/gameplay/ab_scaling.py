@@ -3,7 +3,7 @@
 
 Runs each given particle_bench binary in turn, ROUNDS times, each run with its repetitions
 interleaved at random (so a slow second core hurts the 1- and 2-worker cases alike), and prints
-per benchmark the median ns per particle (ns per chunk for BM_TwoCoreCeiling) of 1 and 2
+per benchmark the median ns per particle (ns per run for BM_TwoCoreCeiling) of 1 and 2
 workers and the median of the per-run ratios, with every run's ratio; then the best (least
 disturbed: the neighbours' noise only adds time) repetition of 1 and 2 workers over all rounds
 and their ratio.
@@ -26,7 +26,7 @@ def run_once(binary, pattern, min_time):
     per = collections.defaultdict(list)
     for b in json.loads(out)["benchmarks"]:
         if b.get("run_type") == "iteration":
-            per[b["run_name"]].append(b.get("ns_per_particle", b.get("ns_per_chunk")))
+            per[b["run_name"]].append(b.get("ns_per_particle", b.get("ns_per_run", b.get("ns_per_chunk"))))
     return {name: statistics.median(v) for name, v in per.items()}, {name: min(v) for name, v in per.items()}
 
 

@@ -11,11 +11,12 @@
 //                                              its 2-against-1 ratio falls well below 2, the
 //                                              second core was not free while the run was made
 // P = 10000 and 100000; T = 1 and T = 2 in one run (best with --benchmark_enable_random_interleaving).
-// Counters: ns_per_particle (real time per iteration / live particles), live. Timed with
+// Counters: ns_per_particle (real time per iteration / live particles), live; the ceiling's
+// ns_per_run (real time per iteration). Timed with
 // steady_clock inside the loop (fibers make Google Benchmark's CPU time meaningless).
 // Run: build/bench/gameplay/particle_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //        --benchmark_out=bench/gameplay/results/particle_bench.json --benchmark_out_format=json
-#include <array>
+#include <vector>
 #include <chrono>
 
 #include <benchmark/benchmark.h>
@@ -74,7 +75,6 @@ void BM_ParticleSystem(benchmark::State& state) {
   jobs::JobScheduler scheduler(config);
   ParticleSettings settings;
   settings.max_total = total;
-  settings.emitters_per_job = 4;
   ParticleSystem system(settings);
   double ns = 0;
   uint64_t live = 0;
@@ -140,17 +140,19 @@ void BM_TwoCoreCeiling(benchmark::State& state) {
   jobs::SchedulerConfig config;
   config.threads = static_cast<uint32_t>(state.range(0));
   jobs::JobScheduler scheduler(config);
-  constexpr std::size_t kChunks = 25;          // the 10k simulation's jobs of four emitters
-  constexpr int kStepsPerChunk = 2000;         // about 4 us of dependent multiply-adds
-  std::array<double, kChunks> sums{};
+  // Split as the 10k simulation is: ParticleSettings::jobs_per_worker even jobs per worker,
+  // about 100 us of dependent multiply-adds in all.
+  const std::size_t chunks = ParticleSettings{}.jobs_per_worker * config.threads;
+  const int steps_per_chunk = int(50000 / chunks);
+  std::vector<double> sums(chunks);
   double ns = 0;
   (void)scheduler.run_main([&] {
     for (auto _ : state) {
       const auto t0 = Clock::now();
-      (void)jobs::parallel_for(scheduler, 0, kChunks, 1, [&](std::size_t a, std::size_t b) {
+      (void)jobs::parallel_for(scheduler, 0, chunks, 1, [&](std::size_t a, std::size_t b) {
         for (std::size_t c = a; c < b; ++c) {
           double x = double(c) + 1.0;
-          for (int k = 0; k < kStepsPerChunk; ++k) x = x * 1.0000001 + 1e-7;
+          for (int k = 0; k < steps_per_chunk; ++k) x = x * 1.0000001 + 1e-7;
           sums[c] = x;
         }
       });
@@ -158,7 +160,7 @@ void BM_TwoCoreCeiling(benchmark::State& state) {
       ns += std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
     }
   });
-  state.counters["ns_per_chunk"] = ns / double(state.iterations() * kChunks);
+  state.counters["ns_per_run"] = ns / double(state.iterations());
 }
 BENCHMARK(BM_TwoCoreCeiling)->ArgsProduct({{1, 2}})->ArgNames({"threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 

@@ -204,7 +204,7 @@ bool emitter_valid(const ParticleEmitterSettings& s) noexcept {
 }
 
 ParticleSystem::ParticleSystem(ParticleSettings settings) : settings_(settings) {
-  if (settings_.emitters_per_job == 0) settings_.emitters_per_job = 1;
+  if (settings_.jobs_per_worker == 0) settings_.jobs_per_worker = 1;
 }
 
 void ParticleSystem::update(jobs::JobScheduler& scheduler, ecs::Registry& registry, float dt) {
@@ -214,6 +214,22 @@ void ParticleSystem::update(jobs::JobScheduler& scheduler, ecs::Registry& regist
 void ParticleSystem::add_to(ecs::Scheduler& systems, jobs::JobScheduler& scheduler, float tick_seconds) {
   systems.add_system("particles", ecs::Access().write<ParticleEmitterComponent>().read<WorldTransform>(),
                      [this, &scheduler, tick_seconds](ecs::SystemContext& ctx) { run(scheduler, ctx, tick_seconds); });
+}
+
+void ParticleSystem::cut_into_jobs(uint32_t workers) {
+  const std::size_t n = entries_.size();
+  cuts_.assign(1, 0);
+  if (settings_.emitters_per_job != 0) {
+    for (std::size_t i = 0; i < n;) cuts_.push_back(i = std::min(n, i + settings_.emitters_per_job));
+    return;
+  }
+  // jobs_per_worker runs per worker, of n / jobs emitters each (one more for the first
+  // n % jobs): a count the workers share evenly. Weighing the runs by live particles would read
+  // every emitter's particle count here, on lines the other core wrote last tick (about 50 ns
+  // each: more than the balance gains). The cut changes with the worker count; the result does
+  // not (every emitter is stepped alone, from its own streams).
+  const std::size_t jobs = std::min<std::size_t>(n, std::size_t(std::max<uint32_t>(workers, 1)) * settings_.jobs_per_worker);
+  for (std::size_t j = 1; j <= jobs; ++j) cuts_.push_back(j * n / jobs);
 }
 
 template <class World>
@@ -239,14 +255,15 @@ void ParticleSystem::run(jobs::JobScheduler& scheduler, World& world, float dt) 
   });
   const std::size_t n = entries_.size();
   results_.resize(n);
-  // 2. step, on jobs of emitters_per_job emitters: each emitter spawns what it wants within its
+  cut_into_jobs(scheduler.worker_count());
+  // 2. step, on jobs of runs of emitters: each emitter spawns what it wants within its
   // own max_particles, assuming the total cap leaves room (the tail it spawned is cut below if
   // not: spawning fewer gives the same first particles, each from its own index's stream).
   jobs::Counter counter;
   const CollisionWorld* collision = settings_.collision;
   const jobs::JobStatus status = jobs::parallel_for(
-      scheduler, counter, 0, n, settings_.emitters_per_job, [&](std::size_t a, std::size_t b) {
-        for (std::size_t i = a; i < b; ++i) {
+      scheduler, counter, 0, cuts_.size() - 1, 1, [&](std::size_t first_job, std::size_t last_job) {
+        for (std::size_t i = cuts_[first_job]; i < cuts_[last_job]; ++i) {
           ParticleEmitterComponent& em = *entries_[i].emitter;
           Result& r = results_[i];
           r.live_before = em.particles.size();  // at most max_particles (1e5)

@@ -1,7 +1,8 @@
 // Particles (issue 22): ParticleEmitterComponent in the ECS and the system that simulates every
 // emitter on the fiber job system, as the design card has it.
 //   1. check   (serial, entity order) every emitter's settings, before any is touched
-//   2. step    parallel_for over emitters (ParticleSettings::emitters_per_job each): its spawns
+//   2. step    parallel_for over runs of emitters (ParticleSettings::jobs_per_worker per worker,
+//              or emitters_per_job each): each emitter's spawns
 //              this tick (its burst when it starts, the rate's due, fractions carried to the
 //              next tick) within its max_particles; age and remove, integrate gravity and drag
 //              (semi-implicit Euler at the fixed tick), spawn, bounds
@@ -111,8 +112,8 @@ struct ParticleEmitterComponent {
   // A one-shot (a shot's flash and sparks): the game destroys its entity once it has started,
   // stopped emitting and its last particle has died.
   bool expires = false;
-  float step_seconds = 0.0f;
-  uint32_t collisions = 0;  // particles the collision world stopped in the last tick  // the last tick's length: a particle was at position - velocity x this before it
+  float step_seconds = 0.0f;  // the last tick's length: a particle was at position - velocity x this before it
+  uint32_t collisions = 0;  // particles the collision world stopped in the last tick
   std::vector<Particle> particles;  // alive, oldest first
   glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // of the live particles' positions (equal when none)
   float max_speed = 0.0f;  // of the live particles: how far one tick's step can have moved any
@@ -120,7 +121,11 @@ struct ParticleEmitterComponent {
 
 struct ParticleSettings {
   uint32_t max_total = 200000;       // live particles over all emitters
-  std::size_t emitters_per_job = 1;  // emitters per simulation job
+  // Emitters per simulation job. 0 (the default): jobs_per_worker jobs per worker, of equal
+  // emitter counts (a fixed count per job leaves one core idle at the end when the jobs' number
+  // is odd: 25 jobs of four emitters split 13 to 12).
+  std::size_t emitters_per_job = 0;
+  std::size_t jobs_per_worker = 16;
   // What colliding emitters collide with (built, and unchanged while the system runs; read by
   // every simulation job at once); null: nothing, their particles fly through.
   const CollisionWorld* collision = nullptr;
@@ -153,6 +158,7 @@ class ParticleSystem {
  private:
   template <class World>
   void run(jobs::JobScheduler& scheduler, World& world, float dt);
+  void cut_into_jobs(uint32_t workers);  // cuts_, from entries_
   // One emitter's tick: what the main thread's gather gives the jobs, and what each job gives
   // the serial cap and the stats (packed: a line the other core last wrote costs ~50 ns).
   struct Entry {
@@ -168,6 +174,7 @@ class ParticleSystem {
   };
   std::vector<Entry> entries_;
   std::vector<Result> results_;
+  std::vector<std::size_t> cuts_;  // job j steps entries_[cuts_[j], cuts_[j + 1])
   ParticleSettings settings_;
   ParticleStats stats_;
 };
