@@ -41,6 +41,7 @@ add_library(halogen_render
   src/passes/shadow_maps.cpp
   src/passes/sun.cpp
   src/passes/tiled_lights.cpp
+  src/passes/msaa_pass.cpp
   src/passes/particle_pass.cpp
   src/passes/transparent_pass.cpp
   src/passes/volume_lights.cpp

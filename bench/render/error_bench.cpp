@@ -191,12 +191,14 @@ Scene light_grid_scene() {
 }
 
 // One setting of the sweep: a knob at a value, applied to a copy of the frame and the
-// renderer's settings; `scale` < 1 renders smaller and upsamples to the full size.
+// renderer's settings; `scale` < 1 renders smaller and upsamples to the full size; `samples` > 1
+// renders multisampled (RendererDesc::samples, skipped where the device lacks the count).
 struct Setting {
   std::string knob;
   std::string value;
   std::function<void(FrameDescription&, render::RendererSettings&)> apply;
   float scale = 1.0f;
+  uint32_t samples = 1;
 };
 
 std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene) {
@@ -297,6 +299,13 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
                      [r](FrameDescription&, render::RendererSettings& s) { s.particle_resolution = r; }});
   for (float scale : {0.75f, 0.5f})
     out.push_back({"resolution_scale", std::to_string(scale), [](FrameDescription&, render::RendererSettings&) {}, scale});
+  // MSAA (issue 24): the G-buffer at 4 samples, lit once per pixel but per sample on edges; and
+  // with looser and stricter edges.
+  out.push_back({"msaa_samples", "4", [](FrameDescription&, render::RendererSettings&) {}, 1.0f, 4});
+  out.push_back({"msaa_edge_normal", "0.5", [](FrameDescription&, render::RendererSettings& rs) { rs.msaa_edge_normal = 0.5f; },
+                 1.0f, 4});
+  out.push_back({"msaa_edge_depth", "0.002", [](FrameDescription&, render::RendererSettings& rs) { rs.msaa_edge_depth = 0.002f; },
+                 1.0f, 4});
   return out;
 }
 
@@ -548,6 +557,19 @@ int main(int argc, char** argv) {
           FrameDescription f = base;
           render::RendererSettings rs;
           setting.apply(f, rs);
+          if (setting.samples > 1) {
+            if (!(ctx.info().sample_counts & setting.samples)) continue;  // not on this device
+            render::RendererDesc md{w, h};
+            md.samples = setting.samples;
+            render::DeferredRenderer msaa(ctx, cache, md);
+            msaa.settings() = rs;
+            const auto msaa_scene = msaa.upload(s.asset, &s.lightmaps);
+            if (!s.decals.kinds.empty()) msaa.set_decals(s.decals);
+            const Timed t = time_frames(msaa, f, *msaa_scene, frames);
+            const HostImage image = msaa.read_output();
+            emit(setting.knob, setting.value, t, image, comparable(msaa, f, *msaa_scene, image), covered_pixels(msaa));
+            continue;
+          }
           if (setting.scale < 1.0f) {
             const uint32_t sw = std::max(16u, uint32_t(float(w) * setting.scale)), sh = std::max(16u, uint32_t(float(h) * setting.scale));
             render::DeferredRenderer small(ctx, cache, {sw, sh});

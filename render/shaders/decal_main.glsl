@@ -1,4 +1,3 @@
-#version 460
 // Decal pass ("primitives updating a subset of the G-buffer"): runs on the pixels the decal's
 // box covers on decal-receiving surfaces (stencil), rebuilds the surface position from depth,
 // projects it into the box and blends the decal's kind into the G-buffer. Never writes depth.
@@ -9,10 +8,11 @@
 //   RT2 specular    power' = lerp(power, decal power, a); intensity' = lerp(intensity, the blend
 //                   constant, a), for kinds that write specular (motion vectors kept)
 // a = image coverage * lifetime opacity * angle fade * fade towards the box's ends.
-#extension GL_GOOGLE_include_directive : require
+// Included by decal.frag and, per sample of a multisampled G-buffer, decal_ms.frag.
 #include "common.glsl"
+#include "gbuffer_fetch.glsl"
 
-layout(set = HALOGEN_SET_DECAL, binding = HALOGEN_BINDING_DECAL_DEPTH) uniform sampler2D u_depth;
+layout(set = HALOGEN_SET_DECAL, binding = HALOGEN_BINDING_DECAL_DEPTH) uniform gbuffer_sampler u_depth;
 layout(set = HALOGEN_SET_DECAL, binding = HALOGEN_BINDING_DECAL_ALBEDO) uniform sampler2DArray u_decal_albedo;
 layout(set = HALOGEN_SET_DECAL, binding = HALOGEN_BINDING_DECAL_NORMAL) uniform sampler2DArray u_decal_normal;
 layout(set = HALOGEN_SET_DECAL, binding = HALOGEN_BINDING_DECALS, std430) readonly buffer DecalBlock { DecalData u_decals[]; };
@@ -34,7 +34,7 @@ vec2 capped(vec2 d) { return d * min(1.0, 0.05 / max(length(d), 1e-8)); }
 void main() {
   DecalData d = u_decals[v_decal];
   // The stencil passes world surfaces only: the world's projection rebuilds the position.
-  float depth = gbuffer_world_depth(texelFetch(u_depth, ivec2(gl_FragCoord.xy), 0).r);
+  float depth = gbuffer_world_depth(gbuffer_fetch(u_depth, ivec2(gl_FragCoord.xy)).r);
   vec3 p = view_position_from_depth(u_view.inv_proj, gl_FragCoord.xy * u_view.viewport.zw, depth);
   vec3 local = (d.view_to_box * vec4(p, 1.0)).xyz;
   vec2 uv = vec2(local.x + 0.5, 0.5 - local.y);

@@ -1,7 +1,6 @@
-#version 460
 // Point and spot lights: runs on the pixels the stencil marked inside the light volume, reads
-// and unpacks the G-buffer, rebuilds the position from depth, adds Phong into RT0.
-#extension GL_GOOGLE_include_directive : require
+// and unpacks the G-buffer, rebuilds the position from depth, adds Phong into RT0. Included by
+// local_light.frag and, per sample of a multisampled G-buffer, local_light_ms.frag.
 #include "local_light.glsl"
 
 #include "gbuffer_set.glsl"
@@ -17,16 +16,16 @@ layout(location = 0) out vec4 out_light;
 
 void main() {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
-  float depth = texelFetch(u_depth, pixel, 0).r;
+  float depth = gbuffer_fetch(u_depth, pixel).r;
   // Volumes are depth-clamped, so a light crossing the far plane would reach sky pixels. Each
   // draw shades one depth range: the world's, or the weapon's (its volume in the weapon's projection).
   float range = u_light.params.w;
   if (is_background_depth(depth) || (range < 1.5 && gbuffer_is_weapon_depth(depth) != (range > 0.5))) discard;
-  vec3 position = view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, depth);
+  vec3 position = view_position_from_depth(gbuffer_frag_coord() * u_view.viewport.zw, depth);
   vec3 l;
   float distance;
   float attenuation = local_light_attenuation(u_light, position, l, distance);
-  vec3 n = gbuffer_decode_normal(texelFetch(u_normal, pixel, 0).xy);
+  vec3 n = gbuffer_decode_normal(gbuffer_fetch(u_normal, pixel).xy);
   if (u_light.params.z >= 0.0 && attenuation > 0.0) {
     // k x k PCF (RendererSettings::shadow_filter_taps; 3x3 by default), each tap a hardware 2x2
     // bilinear compare; the position is pushed along the normal by a distance that grows with
@@ -64,8 +63,8 @@ void main() {
                        vec3(clamp(uv + vec2(float(ix) - centre, float(iy) - centre) * sd.params.y, lo, hi), ndc.z));
     attenuation *= mix(1.0, lit / float(k * k), sd.params.x);
   }
-  vec4 ms = texelFetch(u_motion_spec, pixel, 0);
-  vec3 albedo = texelFetch(u_albedo, pixel, 0).rgb;
+  vec4 ms = gbuffer_fetch(u_motion_spec, pixel);
+  vec3 albedo = gbuffer_fetch(u_albedo, pixel).rgb;
   vec3 irradiance = u_light.color.rgb * attenuation;
   vec3 light = irradiance * phong(albedo, ms.w, decode_spec_power(ms.z), n, l, normalize(-position));
   out_light = gbuffer_encode_accumulation(light, irradiance * max(dot(n, l), 0.0));

@@ -1,4 +1,5 @@
-// The sun (directional light), included by sun.frag and sun_cascades.frag: full-screen,
+// The sun (directional light), included by sun.frag and sun_cascades.frag (and their _ms
+// variants, per sample of a multisampled G-buffer): full-screen,
 // Phong, added into the light accumulation (RT0), scaled by min(real-time shadow from the
 // cascades, the G-buffer's sun occlusion). Two pipelines rather than a branch: lavapipe runs
 // both sides of a uniform branch, and the cascade lookup would cost every unshadowed sun.
@@ -18,11 +19,11 @@ layout(location = 0) out vec4 out_light;
 
 void main() {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
-  float depth = texelFetch(u_depth, pixel, 0).r;
-  vec3 position = view_position_from_depth(gl_FragCoord.xy * u_view.viewport.zw, depth);
-  vec3 n = gbuffer_decode_normal(texelFetch(u_normal, pixel, 0).xy);
-  vec4 ms = texelFetch(u_motion_spec, pixel, 0);
-  vec4 albedo_occlusion = texelFetch(u_albedo, pixel, 0);
+  float depth = gbuffer_fetch(u_depth, pixel).r;
+  vec3 position = view_position_from_depth(gbuffer_frag_coord() * u_view.viewport.zw, depth);
+  vec3 n = gbuffer_decode_normal(gbuffer_fetch(u_normal, pixel).xy);
+  vec4 ms = gbuffer_fetch(u_motion_spec, pixel);
+  vec4 albedo_occlusion = gbuffer_fetch(u_albedo, pixel);
   vec3 v = normalize(-position);
   vec3 l = u_sun.direction.xyz;
 #if SUN_CASCADES

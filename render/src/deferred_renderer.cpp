@@ -24,6 +24,7 @@
 #include "passes/light_list.h"
 #include "passes/light_methods.h"
 #include "passes/lighting_pass.h"
+#include "passes/msaa_pass.h"
 #include "passes/post_pass.h"
 #include "passes/prebaked_light.h"
 #include "passes/shadow_maps.h"
@@ -35,7 +36,7 @@
 namespace halogen::render {
 namespace {
 
-constexpr uint32_t kMaxPasses = 32;  // timestamp pairs per frame
+constexpr uint32_t kMaxPasses = 48;  // timestamp pairs per frame
 
 // The overlay (render_to()'s callback: the debug UI) draws into the display image after the output.
 class OverlayPass : public PassModule {
@@ -116,6 +117,9 @@ struct DeferredRenderer::Impl {
   LightingPass lighting{core, sun};
   TransparentPass transparent{core, geometry};
   ParticlePass particles{core};
+  GBufferResolvePass gbuffer_resolve{core};            // multisampled only
+  EdgePass msaa_edges{core};                           // multisampled only
+  AccumulationResolvePass accumulation_resolve{core};  // multisampled only
   PostPass post{core};
   OutputPass output{core};
   CapturePass capture{core};
@@ -184,6 +188,7 @@ struct DeferredRenderer::Impl {
       tiled.write_target_descriptors();
     });
     output.write_target_descriptors();
+    accumulation_resolve.write_target_descriptors();
     post.create_targets(w, h);
     particles.drop_targets();
   }
@@ -196,6 +201,10 @@ struct DeferredRenderer::Impl {
     weapon.add(pc);               // the view-model in the first 5% of the depth range
     forward_multi.pass().add(pc); // forward multi-pass: objects again per light
     decals.add(pc);               // a subset of the G-buffer under box volumes
+    if (core.multisampled()) {
+      gbuffer_resolve.add(pc);  // RT1-3 and depth, sample 0, into 1x images
+      msaa_edges.add(pc);       // the stencil's edge bit where a pixel's samples differ
+    }
     stencil_volumes.query_pass().add(pc);  // determine lit pixels: stencil marks, occlusion queries
     sun.add_passes(pc);           // the sun's reach, then its cascaded shadow maps
     lighting.add(pc);             // shade lit pixels: sky, sun, local lights (with their shadow maps)
@@ -203,6 +212,7 @@ struct DeferredRenderer::Impl {
     transparent.add(pc);          // alpha-blended parts, back to front, forward-lit
     particles.add(pc);            // particles, lit per vertex by extraction, at full or low resolution
     for (auto& pass : extra_passes) pass->add(pc);
+    if (core.multisampled()) accumulation_resolve.add(pc);  // RT0's samples averaged into its 1x image
     post.add(pc);                 // post-processing: bloom, tone curve, colour correction, grain
     output.add(pc);               // RT0 to the display image (when post-processing is off)
     upscale.add(pc);              // dynamic resolution: the display onto the larger window image
@@ -217,15 +227,25 @@ struct DeferredRenderer::Impl {
     const ResourceUse discard{VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE};
     static const char* kTargetNames[kGBufferTargets] = {"RT0 accumulation", "RT1 normals", "RT2 motion, specular",
                                                         "RT3 albedo, sun occlusion"};
+    static const char* kResolvedNames[kGBufferTargets] = {"RT0 resolved", "RT1 resolved", "RT2 resolved",
+                                                          "RT3 resolved"};
+    // Multisampled, the targets live within the frame and their 1x resolves are kept instead.
+    const bool ms = core.multisampled();
     for (uint32_t i = 0; i < kGBufferTargets; ++i) {
       f.gbuffer[i] = graph.import_image(kTargetNames[i], core.gbuffer[i].handle(), VK_IMAGE_ASPECT_COLOR_BIT, discard);
-      graph.keep(f.gbuffer[i], use::sampled);  // read_gbuffer() after the frame
+      f.resolved[i] = ms ? graph.import_image(kResolvedNames[i], core.resolved(i).handle(), VK_IMAGE_ASPECT_COLOR_BIT, discard)
+                         : f.gbuffer[i];
+      graph.keep(f.resolved[i], use::sampled);  // read_gbuffer() after the frame
       pc.gbuffer[i] = f.gbuffer[i];
       pc.gbuffer_views[i] = core.gbuffer[i].view();
     }
     pc.gbuffer_formats = {core.accumulation_format, core.normal_format, kMotionSpecFormat, kAlbedoFormat};
+    pc.samples = core.samples;
     f.depth = pc.depth = graph.import_image("depth-stencil", core.depth.handle(), core.depth.aspect(), discard);
-    graph.keep(f.depth, use::depth_sampled);  // read_depth()
+    f.resolved_depth = ms ? graph.import_image("depth resolved", core.resolved_depth().handle(),
+                                               core.resolved_depth().aspect(), discard)
+                          : f.depth;
+    graph.keep(f.resolved_depth, use::depth_sampled);  // read_depth()
     f.cascade_map = graph.import_image("sun cascades", sun.cascade_map().handle(), VK_IMAGE_ASPECT_DEPTH_BIT, use::sampled);
     graph.keep(f.cascade_map, use::sampled);  // the lighting set names it in every frame
     const ResourceUse idle{VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE};
@@ -296,7 +316,13 @@ struct DeferredRenderer::Impl {
     f.volume_lights.clear();
     f.tiled_lights.clear();
     const LightingMethod m = f.method->kind();
-    const bool split = m == LightingMethod::adaptive && f.light_count > settings.adaptive_tiled_above;
+    // Multisampled, the tiled pass does not exist yet (it would read RT0 as a multisampled
+    // storage image): the adaptive method gives every light to the volumes.
+    if (m == LightingMethod::tiled && core.multisampled())
+      throw Error("renderer: the tiled lighting method is not built for " + std::to_string(core.samples) +
+                  " samples (RendererDesc::samples); use stencil_volumes or adaptive");
+    const bool split = m == LightingMethod::adaptive && f.light_count > settings.adaptive_tiled_above &&
+                       !core.multisampled();
     for (uint32_t i = 0; i < f.light_count; ++i) {
       if (m == LightingMethod::tiled || (split && f.lights[i].shadow < 0)) {
         f.tiled_lights.push_back(i);
@@ -329,6 +355,7 @@ struct DeferredRenderer::Impl {
     if (fl.pending) keep_unclaimed(collect());  // the slot's previous frame
     const FrameDescription& frame = with_depth_convention(input);
     fl.stats = FrameStats{};
+    fl.stats.msaa_samples = core.samples;
     fl.start = std::chrono::steady_clock::now();
     prepare(frame, scene, settings, w, h, fl.stats);
     FrameState& f = core.frame;
@@ -356,7 +383,8 @@ struct DeferredRenderer::Impl {
                                                     VK_ACCESS_2_MEMORY_READ_BIT});
     build_graph(pc);
     graph.compile();
-    if (graph.passes().size() > kMaxPasses) throw Error("frame graph: more than 32 passes");
+    if (graph.passes().size() > kMaxPasses)
+      throw Error("frame graph: more than " + std::to_string(kMaxPasses) + " passes");
     record(fl);
     note_passes(fl.stats);
     fl.stats.cpu_record_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - fl.start).count();
@@ -439,6 +467,7 @@ struct DeferredRenderer::Impl {
     }
     sun.read_results(stats);
     stencil_volumes.read_results(stats);
+    msaa_edges.read_results(stats);
     capture.read(result);
     std::erase_if(retired, [&](const auto& r) { return r.first <= fl.serial; });
     return result;
@@ -686,7 +715,7 @@ HostImage DeferredRenderer::read_gbuffer(uint32_t target) {
   image.type = target == 1 ? (ref ? PixelType::f32 : PixelType::f16) : (target == 0 && ref ? PixelType::f16 : PixelType::u8);
   const VkDeviceSize size = VkDeviceSize(width_) * height_ * image.bytes_per_pixel();
   // Every frame leaves the targets sampled (the graph's final state for them).
-  const Buffer readback = impl_->read_image(impl_->core.gbuffer[target].handle(), VK_IMAGE_ASPECT_COLOR_BIT,
+  const Buffer readback = impl_->read_image(impl_->core.resolved(target).handle(), VK_IMAGE_ASPECT_COLOR_BIT,
                                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, width_, height_, size);
   image.pixels.resize(size);
   std::memcpy(image.pixels.data(), readback.mapped(), size);
@@ -694,7 +723,7 @@ HostImage DeferredRenderer::read_gbuffer(uint32_t target) {
 }
 
 std::vector<float> DeferredRenderer::read_depth() {
-  const Image& depth = impl_->core.depth;
+  const Image& depth = impl_->core.resolved_depth();
   const VkDeviceSize size = VkDeviceSize(width_) * height_ * 4;  // D24 copies as 32-bit texels, D32 as float
   // Every frame leaves depth in the lighting layout (the graph's final state for it).
   const Buffer readback = impl_->read_image(depth.handle(), depth.aspect(), kLightingDepthLayout, width_, height_, size);
@@ -735,7 +764,10 @@ void DeferredRenderer::resize(uint32_t width, uint32_t height) {
 }
 
 std::size_t DeferredRenderer::gbuffer_bytes() const {
-  return std::size_t(width_) * height_ * 4 * (kGBufferTargets + 1);
+  // Four 32-bit targets and the depth-stencil per sample (the reference mode's wider formats
+  // aside), and multisampled their 1x resolves.
+  const std::size_t samples = impl_->core.samples;
+  return std::size_t(width_) * height_ * 4 * (kGBufferTargets + 1) * (samples + (samples > 1 ? 1 : 0));
 }
 
 }  // namespace halogen::render

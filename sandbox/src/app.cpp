@@ -166,6 +166,7 @@ SandboxApp::SandboxApp(const Options& opt)
   const auto t_pipelines = Clock::now();
   render::RendererDesc rd{opt.width, opt.height};
   rd.frames_in_flight = opt.frames_in_flight;
+  rd.samples = opt.msaa;
   if (windowed_) {
     window_ = std::make_unique<render::Window>(ctx_, "Halogen sandbox", opt.width, opt.height);
     rd.external_format = window_->format();
@@ -580,7 +581,7 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
   {
     std::ofstream summary(out / "summary.json");
     summary << "{\"frames\": " << rec.times.size() << ", \"ticks\": " << game_->ticks() << ", \"width\": " << opt_.width
-            << ", \"height\": " << opt_.height << ", \"frames_in_flight\": " << renderer_->frames_in_flight()
+            << ", \"height\": " << opt_.height << ", \"frames_in_flight\": " << renderer_->frames_in_flight() << ", \"msaa\": " << opt_.msaa
             << ", \"frame_ms_median\": " << median(rec.times)
             << ", \"frame_interval_ms_median\": " << median(rec.intervals) << ", \"pass_gpu_ms_median\": {";
     for (std::size_t p = 0; p < last.passes.size(); ++p)

@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
   app.add_option("--frames-in-flight", opt.frames_in_flight,
                  "frames the CPU prepares while the device renders earlier ones (1: none)")
       ->check(CLI::Range(1u, halogen::render::kMaxFramesInFlight));
+  app.add_option("--msaa", opt.msaa,
+                 "samples per pixel of the G-buffer (1: off; 4 on lavapipe; the device's counts otherwise; "
+                 "docs/RENDERING.md, \"MSAA\")")
+      ->check(CLI::IsMember({1u, 2u, 4u, 8u}));
   app.add_option("--workers", opt.workers, "job system threads (0: one per hardware thread)")->check(CLI::Range(0u, 256u));
   app.add_flag("--loop-replay", opt.loop_replay,
                "play the replay's inputs again from the start when they run out, the player back at the level's start");

@@ -176,12 +176,15 @@ set_tests_properties(TransparentIbl.IsCleanUnderSynchronizationValidation PROPER
 halogen_add_shaders(msaa_test_shaders OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/shaders/msaa_triangle.vert
                             ${CMAKE_CURRENT_SOURCE_DIR}/shaders/msaa_coverage.frag)
-add_executable(msaa_tests msaa_test.cpp)
+add_executable(msaa_tests msaa_test.cpp msaa_deferred_test.cpp)
 target_link_libraries(msaa_tests PRIVATE halogen::testing GTest::gtest_main)
 add_dependencies(msaa_tests msaa_test_shaders)
 gtest_discover_tests(msaa_tests PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
                      ENVIRONMENT_MODIFICATION "HALOGEN_GOLDEN_LABEL=set:0")
 halogen_discovered_labels(msaa_tests LABELS render msaa)
+halogen_golden_tests(msaa_tests LABELS render msaa TESTS
+  MsaaDeferred.CornellBoxAt4xMatchesGolden
+  MsaaDeferred.FlightHelmetUnderTheSunAt4xMatchesGolden)
 add_test(NAME Msaa.IsCleanUnderSynchronizationValidation COMMAND msaa_tests)
 set_tests_properties(Msaa.IsCleanUnderSynchronizationValidation PROPERTIES
   ENVIRONMENT "HALOGEN_VALIDATION=sync" LABELS "render;msaa;sync" FAIL_REGULAR_EXPRESSION "SYNC-HAZARD")

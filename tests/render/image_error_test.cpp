@@ -171,5 +171,28 @@ TEST(ResizeImage, InterpolatesBilinearlyAndKeepsFlatImagesFlat) {
   EXPECT_EQ(flat.pixels, solid(20, 12, 90, 140, 30).pixels);
 }
 
+// A supersampled render's reference: blocks averaged in linear light. Half black and half
+// white is linear 0.5, sRGB code 188 (not 128, the mean of the codes); alpha is averaged as it is.
+TEST(DownsampleBox, AveragesEachBlockInLinearLight) {
+  HostImage img = solid(4, 2, 0, 0, 0);
+  set(img, 0, 0, 255, 255, 255);
+  set(img, 1, 1, 255, 255, 255);  // the left block: two white of four
+  for (uint32_t y = 0; y < 2; ++y)
+    for (uint32_t x = 2; x < 4; ++x) set(img, x, y, 90, 140, 30);  // the right block: flat
+  img.pixels[3] = std::byte{0};  // the first pixel's alpha: 0, 255, 255, 255 -> 191
+  const HostImage small = downsample_box(img, 2);
+  ASSERT_EQ(small.width, 2u);
+  ASSERT_EQ(small.height, 1u);
+  const auto at = [&](uint32_t x, uint32_t c) { return std::to_integer<int>(small.pixels[x * 4 + c]); };
+  EXPECT_EQ(at(0, 0), 188);
+  EXPECT_EQ(at(0, 1), 188);
+  EXPECT_EQ(at(0, 3), 191);
+  EXPECT_EQ(at(1, 0), 90);
+  EXPECT_EQ(at(1, 1), 140);
+  EXPECT_EQ(at(1, 2), 30);
+  EXPECT_EQ(at(1, 3), 255);
+  EXPECT_THROW(downsample_box(solid(5, 4, 0, 0, 0), 2), Error);
+}
+
 }  // namespace
 }  // namespace halogen::render

@@ -63,6 +63,21 @@ add_test(NAME Sandbox.CourtyardSceneRendersSunCascades
                  --out ${CMAKE_BINARY_DIR}/test-output/sandbox-courtyard)
 set_tests_properties(Sandbox.CourtyardSceneRendersSunCascades PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1")
 
+# MSAA (issue 24): the demo level and replay at 4x, everything it draws (decals, the weapon, the
+# glass, particles, post-processing) into the multisampled targets and through the resolves,
+# under the validation layer. Where the device has no 4x the run must fail naming its counts.
+add_test(NAME Sandbox.DemoLevelAt4xMsaaRendersThroughTheResolves
+         COMMAND sh -c "if ${sandbox} --headless --frames 1 --width 16 --height 16 --msaa 4 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-msaa-probe 2>&1 | grep -q 'samples; device'; then echo 'no 4x: skipped'; exit 0; fi; ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh 'accumulation_resolve [0-9.]+ ms' ${sandbox} --headless --msaa 4 --frames 40 --width 240 --height 136 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-msaa")
+set_tests_properties(Sandbox.DemoLevelAt4xMsaaRendersThroughTheResolves PROPERTIES
+                     ENVIRONMENT "HALOGEN_VALIDATION=1;EXPECT_ALSO=gbuffer_resolve [0-9.]+ ms" LABELS "sandbox;msaa")
+
+# ... and its golden at 4x: the industrial level's ten frames (decals, the weapon, glass, the
+# Foxes, particles, post-processing) through the multisampled targets (skipped without 4x).
+add_test(NAME Sandbox.IndustrialLevelAt4xMsaaMatchesGolden
+         COMMAND sh -c "if ${sandbox} --headless --frames 1 --width 16 --height 16 --msaa 4 --out ${CMAKE_BINARY_DIR}/test-output/sandbox-msaa-probe2 2>&1 | grep -q 'samples; device'; then echo 'no 4x: skipped'; exit 0; fi; ${CMAKE_CURRENT_SOURCE_DIR}/matches_golden.sh ${PROJECT_SOURCE_DIR}/tests/golden/sandbox_industrial_320x180_msaa4.png ${CMAKE_BINARY_DIR}/test-output/sandbox-industrial-msaa ${sandbox} --headless --frames 10 --width 320 --height 180 --msaa 4 --scene ${PROJECT_SOURCE_DIR}/assets/levels/industrial.json")
+set_tests_properties(Sandbox.IndustrialLevelAt4xMsaaMatchesGolden PROPERTIES ENVIRONMENT "HALOGEN_VALIDATION=1"
+                     FAIL_REGULAR_EXPRESSION "vulkan validation" LABELS "golden;msaa" RESOURCE_LOCK sandbox_golden_outputs)
+
 # The industrial level (assets/levels/industrial.json) through the whole loop, headless: ten
 # frames at 30 fps (20 simulation ticks: the Foxes and drone lights have moved), golden-checked.
 set(level ${PROJECT_SOURCE_DIR}/assets/levels/industrial.json)

@@ -124,7 +124,9 @@ std::string stats_to_json(const FrameStats& s) {
   for (const LightStats& l : s.lights)
     lights.push_back({{"queried", l.queried},
                       {"tiled", l.tiled},
+                      {"lit_samples", l.lit_samples},
                       {"lit_pixels", l.lit_pixels},
+                      {"pixels_per_sample", l.pixels_per_sample},
                       {"marked", l.marked},
                       {"camera_inside", l.camera_inside},
                       {"lit_nothing", l.lit_nothing},
@@ -137,6 +139,9 @@ std::string stats_to_json(const FrameStats& s) {
   j["lights_submitted"] = s.lights_submitted;
   j["lights_lit_nothing"] = s.lights_lit_nothing;
   j["pixels_shaded"] = s.pixels_shaded;
+  j["msaa_samples"] = s.msaa_samples;
+  j["msaa_edge_pixels"] = s.msaa_edge_pixels;
+  j["msaa_edge_share"] = s.msaa_edge_share;
   j["lights_unshadowed"] = s.lights_unshadowed;
   j["lights_tiled"] = s.lights_tiled;
   j["tiles"] = s.tiles;

@@ -2,6 +2,8 @@
 #include "halogen/render/image_compare.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -9,6 +11,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "halogen/render/error.h"
+#include "halogen/render/srgb.h"
 
 namespace halogen::render {
 namespace {
@@ -85,6 +88,40 @@ HostImage resize_image(const HostImage& image, uint32_t w, uint32_t h) {
   out.pixels.resize(std::size_t(w) * h * image.bytes_per_pixel());
   if (!dst.get_pixels(OIIO::ROI::All(), src.spec().format, out.pixels.data()))
     throw Error("cannot read a resampled image: " + dst.geterror());
+  return out;
+}
+
+HostImage downsample_box(const HostImage& image, uint32_t factor) {
+  if (image.type != PixelType::u8 || image.channels == 0 || image.channels > 4)
+    throw Error("downsample_box: needs an 8-bit image of 1 to 4 channels");
+  if (factor == 0 || image.width % factor != 0 || image.height % factor != 0)
+    throw Error("downsample_box: " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                " does not divide by " + std::to_string(factor));
+  std::array<float, 256> linear{};
+  for (int i = 0; i < 256; ++i) linear[std::size_t(i)] = srgb8_to_linear(static_cast<uint8_t>(i));
+  HostImage out;
+  out.width = image.width / factor;
+  out.height = image.height / factor;
+  out.channels = image.channels;
+  out.type = PixelType::u8;
+  out.pixels.resize(std::size_t(out.width) * out.height * out.channels);
+  const auto* in = reinterpret_cast<const uint8_t*>(image.pixels.data());
+  const float scale = 1.0f / float(factor * factor);
+  const bool has_alpha = image.channels == 4 || image.channels == 2;
+  for (uint32_t y = 0; y < out.height; ++y)
+    for (uint32_t x = 0; x < out.width; ++x)
+      for (uint32_t c = 0; c < out.channels; ++c) {
+        const bool alpha = has_alpha && c == out.channels - 1;
+        float sum = 0.0f;
+        for (uint32_t dy = 0; dy < factor; ++dy)
+          for (uint32_t dx = 0; dx < factor; ++dx) {
+            const uint8_t v = in[(std::size_t(y * factor + dy) * image.width + x * factor + dx) * image.channels + c];
+            sum += alpha ? float(v) / 255.0f : linear[v];
+          }
+        const float mean = sum * scale;
+        out.pixels[(std::size_t(y) * out.width + x) * out.channels + c] =
+            static_cast<std::byte>(alpha ? uint8_t(std::lround(mean * 255.0f)) : linear_to_srgb8(mean));
+      }
   return out;
 }
 

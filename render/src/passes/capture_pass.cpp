@@ -8,8 +8,8 @@ namespace halogen::render {
 const Image& CapturePass::image(What what) const {
   switch (what) {
     case What::output: return core_.output;
-    case What::depth: return core_.depth;
-    default: return core_.gbuffer[uint32_t(what) - uint32_t(What::gbuffer0)];
+    case What::depth: return core_.resolved_depth();
+    default: return core_.resolved(uint32_t(what) - uint32_t(What::gbuffer0));
   }
 }
 
@@ -61,8 +61,8 @@ void CapturePass::add(PassContext& pc) {
   }
   for (Item& item : pf.items)
     item.resource = item.what == What::output ? f.display
-                    : item.what == What::depth ? f.depth
-                                               : f.gbuffer[uint32_t(item.what) - uint32_t(What::gbuffer0)];
+                    : item.what == What::depth ? f.resolved_depth
+                                               : f.resolved[uint32_t(item.what) - uint32_t(What::gbuffer0)];
   pc.graph.add_pass(
       name(),
       [&](PassBuilder& b) {

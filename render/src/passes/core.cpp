@@ -107,7 +107,16 @@ Core::Core(const Context& c, const PipelineCache& pc, const RendererDesc& d)
       accumulation_format(reference ? kReferenceAccumulationFormat : kAccumulationFormat),
       normal_format(reference ? kReferenceNormalFormat : kNormalFormat),
       depth_format(reference ? kReferenceDepthFormat : c.depth_stencil_format()),
-      far_depth(reversed_z ? 0.0f : 1.0f) {
+      far_depth(reversed_z ? 0.0f : 1.0f), samples(d.samples),
+      sample_bits(static_cast<VkSampleCountFlagBits>(d.samples)) {
+  // The count must be one every attachment and sampled image takes on this device; more than
+  // one also needs per-sample shading (the lighting shaders' _ms variants read gl_SampleID).
+  if (samples == 0 || (samples & (samples - 1)) != 0 || !(ctx.info().sample_counts & samples))
+    throw Error("renderer: " + std::to_string(samples) + " samples; device '" + ctx.info().name + "' renders " +
+                sample_count_list(ctx.info().sample_counts));
+  if (samples > 1 && !ctx.info().sample_rate_shading)
+    throw Error("renderer: " + std::to_string(samples) + " samples need per-sample shading, which device '" +
+                ctx.info().name + "' lacks (sampleRateShading)");
   if (reference) {
     for (VkFormat f : {kReferenceAccumulationFormat, kReferenceNormalFormat, kReferenceDepthFormat}) {
       VkFormatProperties fp;
@@ -164,28 +173,82 @@ Core::Core(const Context& c, const PipelineCache& pc, const RendererDesc& d)
   // One pool for every module's sets, each set once per frame in flight (allocate_set).
   frames_in_flight = d.frames_in_flight;
   const uint32_t n = frames_in_flight;
-  VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 4 * n},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 12 * n},
-                                  {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16 * n},
+  // Multisampled: a second lighting set per slot (the resolves') and the resolve passes' sets.
+  const uint32_t ms = samples > 1 ? 1 : 0;
+  VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, (4 + ms) * n},
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (12 + ms) * n},
+                                  {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, (16 + 8 * ms) * n},
                                   {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2 * n},
                                   {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1 * n}};
   VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pool_info.maxSets = 8 * n;
+  pool_info.maxSets = (8 + 2 * ms) * n;
   pool_info.poolSizeCount = 5;
   pool_info.pPoolSizes = sizes;
   VkDescriptorPool p;
   HALOGEN_VK(vkCreateDescriptorPool(ctx.device(), &pool_info, nullptr, &p));
   pool = OwnedDescriptorPool(ctx.device(), p);
+  if (multisampled()) {  // the stencil reset draws (reset_stencil): the low seven bits to 0
+    GraphicsPipelineDesc r;
+    r.layout = light_pipeline_layout;
+    r.vertex_shader = "fullscreen.vert";
+    r.samples = sample_bits;
+    r.depth_format = r.stencil_format = depth_format;
+    r.cull = VK_CULL_MODE_NONE;
+    r.stencil_test = true;
+    r.stencil_front = r.stencil_back = {VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_REPLACE,
+                                        VK_COMPARE_OP_ALWAYS, 0x00, 0x7F, 0};
+    reset_stencil_[0] = make_pipeline(r);
+    r.color_formats = {accumulation_format};
+    r.blend = {VkPipelineColorBlendAttachmentState{}};  // attached, not written
+    reset_stencil_[1] = make_pipeline(r);
+  }
   for_each_slot([&] {
     PerFrameData& pf = *per_frame;
     pf.frame_set = allocate_set(frame_layout);
     pf.gbuffer_set = allocate_set(gbuffer_layout);
+    if (multisampled()) pf.resolved_set = allocate_set(gbuffer_layout);
     pf.view_buffer = Buffer(ctx, sizeof(shader::ViewData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
     pf.draw_capacity = 256;
     pf.draw_buffer = Buffer(ctx, pf.draw_capacity * sizeof(shader::DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
     write_frame_set(pf.frame_set, pf.draw_buffer);
     ensure_local_light_capacity(64);
   });
+}
+
+std::string Core::gbuffer_reader(const std::string& shader) const {
+  if (!multisampled()) return shader;
+  const std::size_t dot = shader.rfind('.');
+  return shader.substr(0, dot) + "_ms" + shader.substr(dot);
+}
+
+std::array<OwnedPipeline, 2> Core::make_rate_pipelines(GraphicsPipelineDesc d, const std::string& shader) const {
+  std::array<OwnedPipeline, 2> out;
+  if (!multisampled()) {
+    d.fragment_shader = shader;
+    out[0] = make_pipeline(d);
+    return out;
+  }
+  if (d.stencil_test) {
+    d.stencil_front.compareMask |= kEdgeStencil;
+    d.stencil_back.compareMask |= kEdgeStencil;
+  } else {
+    d.stencil_test = true;
+    d.stencil_front = d.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL,
+                                        kEdgeStencil, 0x00, 0};
+  }
+  const std::size_t dot = shader.rfind('.');
+  d.fragment_shader = shader.substr(0, dot) + "_msp" + shader.substr(dot);
+  out[0] = make_pipeline(d);
+  d.fragment_shader = shader.substr(0, dot) + "_ms" + shader.substr(dot);
+  out[1] = make_pipeline(d);
+  return out;
+}
+
+void Core::reset_stencil(VkCommandBuffer cmd, bool with_rt0) const {
+  set_viewport(cmd, frame.w, frame.h);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, reset_stencil_[with_rt0 ? 1 : 0]);
+  vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, 0);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
 }
 
 OwnedPipeline Core::make_pipeline(GraphicsPipelineDesc d) const {
@@ -253,23 +316,39 @@ void Core::ensure_local_light_capacity(std::size_t lights) {
 
 void Core::create_targets(uint32_t w, uint32_t h) {
   const VkFormat formats[kGBufferTargets] = {accumulation_format, normal_format, kMotionSpecFormat, kAlbedoFormat};
+  // Multisampled targets are drawn and sampled only (copies refuse them): the readbacks and the
+  // tiled method's storage view are the 1x resolves' (the tiled method at more than one sample
+  // is not built: DeferredRenderer throws naming it).
+  const VkImageUsageFlags readable = multisampled() ? 0 : VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   for (uint32_t i = 0; i < kGBufferTargets; ++i) {
     ImageDesc d;
     d.width = w;
     d.height = h;
     d.format = formats[i];
-    d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    d.samples = sample_bits;
+    d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | readable;
     // RT0 is also the tiled method's storage image: the talk's sRGB target through a UNORM
     // view (sRGB formats have no storage support), the reference's RGBA16F as it is.
-    if (i == 0) d.storage_format = reference ? accumulation_format : VK_FORMAT_R8G8B8A8_UNORM;
+    if (i == 0 && !multisampled()) d.storage_format = reference ? accumulation_format : VK_FORMAT_R8G8B8A8_UNORM;
     gbuffer[i] = Image(ctx, d);
+    if (multisampled()) {
+      d.samples = VK_SAMPLE_COUNT_1_BIT;
+      d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+      resolved_[i] = Image(ctx, d);
+    }
   }
   ImageDesc dd;
   dd.width = w;
   dd.height = h;
   dd.format = depth_format;
-  dd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  dd.samples = sample_bits;
+  dd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | readable;
   depth = Image(ctx, dd);
+  if (multisampled()) {
+    dd.samples = VK_SAMPLE_COUNT_1_BIT;
+    dd.usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    resolved_depth_ = Image(ctx, dd);
+  }
   ImageDesc od;
   od.width = w;
   od.height = h;
@@ -285,6 +364,14 @@ void Core::write_target_descriptors() {
                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   write_image_descriptor(gbuffer_set(), HALOGEN_BINDING_GBUFFER_DEPTH, t, point_sampler, depth.depth_view(),
                          kLightingDepthLayout);
+  if (!multisampled()) return;
+  // The resolves are sampled in the read-only layouts the frame leaves them in (the graph's
+  // sampled and depth-sampled uses).
+  for (uint32_t i = 1; i < kGBufferTargets; ++i)
+    write_image_descriptor(resolved_set(), HALOGEN_BINDING_GBUFFER_NORMAL + i - 1, t, point_sampler,
+                           resolved_[i].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  write_image_descriptor(resolved_set(), HALOGEN_BINDING_GBUFFER_DEPTH, t, point_sampler, resolved_depth_.depth_view(),
+                         kLightingDepthLayout);
 }
 
 void Core::write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t h, const RendererSettings& settings) {
@@ -296,7 +383,13 @@ void Core::write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t 
   vd.viewport = glm::vec4(float(w), float(h), 1.0f / float(w), 1.0f / float(h));
   vd.ambient = glm::vec4(frame.ambient, 0.0f);
   // The PCF kernel: the reference takes the largest, 4x4.
-  vd.options = glm::vec4(reference ? 4.0f : float(shadow_kernel_width(settings.shadow_filter_taps)), 0.0f, 0.0f, 0.0f);
+  // zw: multisampled, sample 0's offset from the pixel centre (the standard locations), where
+  // the once-per-pixel lighting variants rebuild the position they light (gbuffer_fetch.glsl).
+  const glm::vec2 sample0 = samples == 2   ? glm::vec2(0.25f, 0.25f)
+                            : samples == 4 ? glm::vec2(-0.125f, -0.375f)
+                            : samples == 8 ? glm::vec2(0.0625f, -0.1875f)
+                                           : glm::vec2(0.0f);
+  vd.options = glm::vec4(reference ? 4.0f : float(shadow_kernel_width(settings.shadow_filter_taps)), 0.0f, sample0);
   PerFrameData& pf = *per_frame;
   std::memcpy(pf.view_buffer.mapped(), &vd, sizeof vd);
 
@@ -433,7 +526,8 @@ GraphicsPipelineDesc Core::fullscreen_light_desc(const char* fragment_shader) co
   GraphicsPipelineDesc d;
   d.layout = light_pipeline_layout;
   d.vertex_shader = "fullscreen.vert";
-  d.fragment_shader = fragment_shader;
+  d.fragment_shader = gbuffer_reader(fragment_shader);
+  d.samples = sample_bits;
   d.color_formats = {accumulation_format};
   d.blend = {additive_blend()};
   d.depth_format = depth_format;
@@ -446,9 +540,10 @@ GraphicsPipelineDesc Core::fullscreen_light_desc(const char* fragment_shader) co
 
 void Core::begin_lighting(VkCommandBuffer cmd, bool clear_stencil) const {
   VkRenderingAttachmentInfo stencil = depth_read();
-  if (clear_stencil) stencil.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  if (clear_stencil && !multisampled()) stencil.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   stencil.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   begin_rt0_pass(cmd, &stencil);
+  if (clear_stencil && multisampled()) reset_stencil(cmd, true);  // the edge bits stay
 }
 
 void Core::begin_conditional(VkCommandBuffer cmd, VkBuffer buffer, VkDeviceSize offset) const {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -47,10 +48,13 @@ static_assert(2 * kCascadeSize == kShadowSize);  // the sun's 2x2 cascade tiles 
 // (static world surfaces), 0 elsewhere (kDrawNoDecals parts, the weapon, the sky). The light
 // passes clear it and reuse it for light marking: 1 marks sun-reachable pixels (the sun
 // pre-pass), 2..255 name the local light that marked a pixel; wrapping clears the stencil.
+// Multisampled (MSAA), bit 7 is the edge bit the msaa_edges pass sets on pixels whose samples
+// differ and every later stencil write leaves alone: light values then run 2..127, and the
+// in-frame clears become draws that reset the low seven bits (Core::reset_stencil).
 constexpr uint32_t kDecalReceiverStencil = 1;
 constexpr uint32_t kSunStencilRef = 1;
 constexpr uint32_t kStencilRefs = 254;
-inline uint32_t stencil_ref(std::size_t light) { return static_cast<uint32_t>(light % kStencilRefs) + 2; }
+constexpr uint32_t kEdgeStencil = 0x80;
 // Every pipeline on the geometry pass's vertex shaders (geometry, shadow, forward multi-pass,
 // transparent) reads the draw's index from push constant offset 0 (draw_index.glsl says why);
 // a pass's own push constants follow it.
@@ -121,6 +125,11 @@ struct FrameState {
   // Graph resources of the frame.
   std::array<ResourceId, kGBufferTargets> gbuffer{};
   ResourceId depth = 0, display = 0, cascade_map = 0, predicates = 0, sun_predicate = 0;
+  // The 1x G-buffer and depth that post-processing, the output, the particles' depth reads and
+  // the readbacks see: the multisampled targets' resolves (Core::resolved), or at one sample
+  // the targets themselves (the same ids as gbuffer and depth).
+  std::array<ResourceId, kGBufferTargets> resolved{};
+  ResourceId resolved_depth = 0;
   // The image the window shows: the display itself, or (dynamic resolution) the caller's
   // larger image the upscale pass blits the display onto, and its size.
   ResourceId present = 0;
@@ -180,6 +189,40 @@ class Core {
   bool reversed_z;
   VkFormat accumulation_format, normal_format, depth_format;
   float far_depth;  // what depth is cleared to
+  // MSAA (RendererDesc::samples): the G-buffer's and depth-stencil's samples per pixel. Every
+  // pipeline drawing into them takes `sample_bits`, and a shader reading them its `_ms` variant
+  // (gbuffer_reader). Above 1 the frame resolves them into `resolved`/`resolved_depth`.
+  uint32_t samples = 1;
+  VkSampleCountFlagBits sample_bits = VK_SAMPLE_COUNT_1_BIT;
+  bool multisampled() const { return samples > 1; }
+  // `shader` (e.g. "local_light.frag"), or at more than one sample its variant reading the
+  // multisampled G-buffer per sample ("local_light_ms.frag": HALOGEN_MSAA, gbuffer_set.glsl).
+  std::string gbuffer_reader(const std::string& shader) const;
+  // Light values per stencil wrap (254, or 126 beside the edge bit) and light k's value.
+  uint32_t stencil_refs() const { return multisampled() ? 126 : kStencilRefs; }
+  uint32_t stencil_ref(std::size_t light) const { return static_cast<uint32_t>(light % stencil_refs()) + 2; }
+  // The write mask of every stencil mark made in the light passes: all bits, or all but the edge bit.
+  uint32_t light_stencil_mask() const { return multisampled() ? 0x7Fu : 0xFFu; }
+  // A lighting draw's pipelines: [0] at one sample the only one; multisampled [0] shades each
+  // pixel the edge pass left unmarked once (`<shader>_msp`: sample 0's G-buffer, at sample 0)
+  // and [1] each sample of the edge pixels (`<shader>_ms`), the edge bit added to `d`'s stencil
+  // test (none: compare mask 0x80). Draw [1] with the reference | kEdgeStencil (draw_at_rates).
+  std::array<OwnedPipeline, 2> make_rate_pipelines(GraphicsPipelineDesc d, const std::string& shader) const;
+  // Binds each pipeline of `rate` that exists, sets the stencil reference (`reference`, with the
+  // edge bit for [1]) and calls draw(r): the pixels once (r = 0), then the edge pixels' samples.
+  template <class Draw>
+  void draw_at_rates(VkCommandBuffer cmd, const std::array<OwnedPipeline, 2>& rate, uint32_t reference, Draw&& draw) const {
+    for (uint32_t r = 0; r < 2; ++r) {
+      if (!rate[r]) continue;
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, rate[r]);
+      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, reference | (r ? kEdgeStencil : 0u));
+      draw(r);
+    }
+  }
+  // Multisampled: clears the low seven stencil bits of the whole target, keeping the edge bit, in
+  // a render pass instance with RT0 attached (`with_rt0`) or depth-stencil only; the stencil
+  // reference is left 0. At one sample the callers clear instead (load op, vkCmdClearAttachments).
+  void reset_stencil(VkCommandBuffer cmd, bool with_rt0) const;
 
   OwnedSampler material_sampler;
   OwnedSampler point_sampler;
@@ -195,6 +238,10 @@ class Core {
   std::array<Image, kGBufferTargets> gbuffer;
   Image depth;
   Image output;
+  // The 1x images of a multisampled frame (the targets themselves at one sample): what
+  // post-processing, the output and the readbacks read.
+  const Image& resolved(uint32_t target) const { return multisampled() ? resolved_[target] : gbuffer[target]; }
+  const Image& resolved_depth() const { return multisampled() ? resolved_depth_ : depth; }
 
   // Frames in flight (RendererDesc::frames_in_flight) and the slot of the frame being recorded.
   uint32_t frames_in_flight = 1;
@@ -213,6 +260,7 @@ class Core {
   struct PerFrameData {
     VkDescriptorSet frame_set = VK_NULL_HANDLE;
     VkDescriptorSet gbuffer_set = VK_NULL_HANDLE;
+    VkDescriptorSet resolved_set = VK_NULL_HANDLE;  // multisampled: the lighting layout over the resolves
     Buffer view_buffer;
     Buffer draw_buffer;
     std::size_t draw_capacity = 0;
@@ -226,9 +274,26 @@ class Core {
   PerFrame<PerFrameData> per_frame{slot};
   VkDescriptorSet frame_set() const { return per_frame->frame_set; }      // set 0 of every pass
   VkDescriptorSet gbuffer_set() const { return per_frame->gbuffer_set; }  // set 1 of the light passes
+  // The lighting layout naming the 1x images (resolved): set 1 of post-processing, the output,
+  // the particles and set 3 of the transparents. gbuffer_set() at one sample.
+  VkDescriptorSet resolved_set() const { return multisampled() ? per_frame->resolved_set : per_frame->gbuffer_set; }
+  // Runs fn(set) for the slot's lighting set and, multisampled, its resolved set: the shadow and
+  // sun bindings both name.
+  template <class F>
+  void for_each_lighting_set(F&& fn) const {
+    fn(per_frame->gbuffer_set);
+    if (multisampled()) fn(per_frame->resolved_set);
+  }
   const Buffer& local_light_buffer() const { return per_frame->local_light_buffer; }
 
   FrameState frame;  // the frame being recorded
+
+ private:
+  std::array<Image, kGBufferTargets> resolved_;
+  Image resolved_depth_;
+  std::array<OwnedPipeline, 2> reset_stencil_;  // [with_rt0]
+
+ public:
 
   // Every G-buffer pipeline through here: the precision as specialization constant 0 (others the
   // caller sets stay), and the depth test flipped for reversed Z on the G-buffer's depth (shadow
@@ -249,7 +314,7 @@ class Core {
                            VkDescriptorSet set, uint32_t binding, VkBufferUsageFlags extra_usage = 0);
   void ensure_local_light_capacity(std::size_t lights);
   void create_targets(uint32_t w, uint32_t h);
-  // Points the G-buffer bindings of the slot's lighting set at the current targets.
+  // Points the G-buffer bindings of the slot's lighting set (and resolved set) at the current targets.
   void write_target_descriptors();
 
   // Per frame: the view block and per-draw matrices, and the skinned vertices.

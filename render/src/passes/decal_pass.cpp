@@ -26,7 +26,8 @@ DecalPass::DecalPass(Core& core) : core_(core) {
   GraphicsPipelineDesc dp;
   dp.layout = pipeline_layout_;
   dp.vertex_shader = "decal.vert";
-  dp.fragment_shader = "decal.frag";
+  dp.fragment_shader = core_.gbuffer_reader("decal.frag");
+  dp.samples = core_.sample_bits;
   dp.vertex_bindings = {{0, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX}};
   dp.vertex_attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
   dp.color_formats = {core_.accumulation_format, core_.normal_format, kMotionSpecFormat, kAlbedoFormat};

@@ -40,6 +40,7 @@ GraphicsPipelineDesc GeometryPass::pipeline_desc(bool skinned, bool double_sided
     g.vertex_attributes.push_back({4, 1, VK_FORMAT_R32G32B32_SFLOAT, 0});
   }
   g.color_formats = {core_.accumulation_format, core_.normal_format, kMotionSpecFormat, kAlbedoFormat};
+  g.samples = core_.sample_bits;
   g.depth_format = core_.depth_format;
   g.stencil_format = core_.depth_format;
   g.depth_test = true;

@@ -75,9 +75,9 @@ class StencilVolumes : public LocalLighting {
   OwnedPipeline mark_;              // in the query pass (depth-stencil only)
   OwnedPipeline mark_in_lighting_;  // in the lighting pass (RT0 attached, not written)
   OwnedPipeline query_[3];          // [VolumeMode]
-  OwnedPipeline shade_[3];
+  std::array<OwnedPipeline, 2> shade_[3];  // [VolumeMode][rate] (Core::make_rate_pipelines)
   struct PerFrameData {
-    OwnedQueryPool occlusion;  // one query per light
+    OwnedQueryPool occlusion;  // [k]: light k's lit samples; multisampled [capacity + k]: those it shaded per sample
     uint32_t capacity = 0;
     Buffer predicates;  // one uint32 per light: its query result, read by conditional rendering
     bool ran_query = false;
@@ -103,7 +103,7 @@ class FullScreenLights : public LocalLighting {
   Core& core_;
   ShadowMaps& shadows_;
   VolumeMeshes& volumes_;
-  OwnedPipeline pipeline_;
+  std::array<OwnedPipeline, 2> pipeline_;  // [rate]
 };
 
 // The modern answer: one pass of two compute dispatches after the lighting pass (an invocation

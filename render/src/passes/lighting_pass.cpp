@@ -53,7 +53,7 @@ VkPipeline OutputPass::pipeline(GBufferView view, bool offscreen) {
 
 void OutputPass::write_target_descriptors() {
   core_.write_image_descriptor(set_, HALOGEN_BINDING_ACCUMULATION, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.point_sampler,
-                               core_.gbuffer[0].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+                               core_.resolved(0).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
 
 void OutputPass::add(PassContext& pc) {
@@ -61,9 +61,9 @@ void OutputPass::add(PassContext& pc) {
   pc.graph.add_pass(
       name(),
       [&](PassBuilder& b) {
-        // output.frag reads every G-buffer target (the debug views).
-        for (ResourceId rt : f.gbuffer) b.use(rt, use::sampled);
-        b.use(f.depth, use::depth_sampled);
+        // output.frag reads every G-buffer target (the debug views), resolved when multisampled.
+        for (ResourceId rt : f.resolved) b.use(rt, use::sampled);
+        b.use(f.resolved_depth, use::depth_sampled);
         b.use(f.display, use::color_write);
         b.side_effects();
         b.has_work(!f.post_writes_display, "post-processing writes the display");
@@ -93,7 +93,7 @@ void OutputPass::record(VkCommandBuffer cmd) {
   if (!background_only) {
     set_viewport(cmd, f.w, f.h);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline(f.settings->view, f.offscreen));
-    VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), set_};
+    VkDescriptorSet sets[] = {core_.frame_set(), core_.resolved_set(), set_};
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets, 0, nullptr);
     vkCmdDraw(cmd, 3, 1, 0, 0);
   }

@@ -195,6 +195,8 @@ void ParticlePass::add(PassContext& pc) {
         [&](PassBuilder& b) {
           b.use(f.gbuffer[0], use::color_blend);
           b.use(f.depth, use::depth_read_stencil_write);
+          // Soft edges read the depth: multisampled, its 1x resolve (sample 0).
+          if (f.resolved_depth != f.depth) b.use(f.resolved_depth, use::depth_sampled);
           b.has_work(work, "no particles");
         },
         [this](VkCommandBuffer cmd) { record(cmd, 1); });
@@ -208,7 +210,7 @@ void ParticlePass::add(PassContext& pc) {
   pc.graph.add_pass(
       "particle_depth",
       [&](PassBuilder& b) {
-        b.use(f.depth, use::depth_sampled);
+        b.use(f.resolved_depth, use::depth_sampled);
         b.use(depth, use::color_write);
       },
       [this, s](VkCommandBuffer cmd) { record_depth(cmd, s); });
@@ -224,16 +226,17 @@ void ParticlePass::add(PassContext& pc) {
       [&](PassBuilder& b) {
         b.use(light, use::sampled);
         b.use(depth, use::sampled);
-        b.use(f.depth, use::depth_sampled);
+        b.use(f.resolved_depth, use::depth_sampled);
         b.use(f.gbuffer[0], use::color_blend);
       },
       [this, s](VkCommandBuffer cmd) { record_composite(cmd, s); });
 }
 
 VkPipeline ParticlePass::fullscreen(OwnedPipeline& pso, const char* fragment, VkFormat format,
-                                    const VkPipelineColorBlendAttachmentState* blend_state) {
+                                    const VkPipelineColorBlendAttachmentState* blend_state, VkSampleCountFlagBits samples) {
   if (pso) return pso;
   GraphicsPipelineDesc d;
+  d.samples = samples;
   d.layout = pipeline_layout_;
   d.vertex_shader = "fullscreen.vert";
   d.fragment_shader = fragment;
@@ -259,6 +262,7 @@ void ParticlePass::record(VkCommandBuffer cmd, uint32_t scale) {
                            {2, 0, VK_FORMAT_R32G32_UINT, offsetof(ParticleVertex, color)}};
     d.cull = VK_CULL_MODE_NONE;
     if (scale == 1) {
+      d.samples = core_.sample_bits;
       d.color_formats = {core_.accumulation_format};
       d.blend = {kOverRt0};
       d.depth_format = d.stencil_format = core_.depth_format;
@@ -281,7 +285,7 @@ void ParticlePass::record(VkCommandBuffer cmd, uint32_t scale) {
     set2 = l.set;
   }
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
-  const std::array<VkDescriptorSet, 3> sets = {core_.frame_set(), core_.gbuffer_set(), set2};
+  const std::array<VkDescriptorSet, 3> sets = {core_.frame_set(), core_.resolved_set(), set2};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets.data(), 0, nullptr);
   const PerFrameData& pf = *per_frame_;
   const VkBuffer vb = pf.vertices.handle();
@@ -309,13 +313,15 @@ void ParticlePass::record_depth(VkCommandBuffer cmd, uint32_t scale) {
 void ParticlePass::record_composite(VkCommandBuffer cmd, uint32_t scale) {
   const FrameState& f = core_.frame;
   begin_color(cmd, core_.gbuffer[0].view(), f.w, f.h, rect_, VK_ATTACHMENT_LOAD_OP_LOAD);
-  draw_fullscreen(cmd, fullscreen(composite_pipeline_, "particle_composite.frag", core_.accumulation_format, &kComposite),
+  draw_fullscreen(cmd,
+                  fullscreen(composite_pipeline_, "particle_composite.frag", core_.accumulation_format, &kComposite,
+                             core_.sample_bits),
                   scale);
 }
 
 void ParticlePass::draw_fullscreen(VkCommandBuffer cmd, VkPipeline pso, uint32_t scale) {
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
-  const std::array<VkDescriptorSet, 3> sets = {core_.frame_set(), core_.gbuffer_set(), low(scale).set};
+  const std::array<VkDescriptorSet, 3> sets = {core_.frame_set(), core_.resolved_set(), low(scale).set};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets.data(), 0, nullptr);
   shader::ParticleData push{};
   push.params = glm::vec4(0.0f, float(scale), kUpsampleDepthTolerance, 0.0f);

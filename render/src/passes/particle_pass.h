@@ -51,7 +51,8 @@ class ParticlePass : public PassModule {
   // pass instance the caller began.
   void draw_fullscreen(VkCommandBuffer cmd, VkPipeline pso, uint32_t scale);
   VkPipeline fullscreen(OwnedPipeline& pso, const char* fragment, VkFormat format,
-                        const VkPipelineColorBlendAttachmentState* blend);
+                        const VkPipelineColorBlendAttachmentState* blend,
+                        VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
 
   Core& core_;
   uint32_t scale_ = 1;  // this frame's particle_resolution

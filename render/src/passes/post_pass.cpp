@@ -156,9 +156,9 @@ void PostPass::make_luts(Slot& slot, uint32_t size) {
 void PostPass::write_slot_set(Slot& slot) {
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   constexpr VkImageLayout read = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-  if (core_.gbuffer[0])
+  if (core_.resolved(0))
     core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_ACCUMULATION, t, core_.point_sampler,
-                                 core_.gbuffer[0].view(), read);
+                                 core_.resolved(0).view(), read);
   if (bloom_[0])
     core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_BLOOM, t, linear_sampler_, bloom_[0].view(), read);
   core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_LUT_NEAR, t, linear_sampler_, slot.near_lut.view(), read);
@@ -201,7 +201,7 @@ void PostPass::create_targets(uint32_t w, uint32_t h) {
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   constexpr VkImageLayout read = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   for (uint32_t i = 0; i < kMaxBloomLevels; ++i) {
-    const VkImageView source = i == 0 ? core_.gbuffer[0].view() : bloom_[i - 1].view();
+    const VkImageView source = i == 0 ? core_.resolved(0).view() : bloom_[i - 1].view();
     core_.write_image_descriptor(down_sets_[i], HALOGEN_BINDING_BLOOM_SOURCE, t, linear_sampler_, source, read);
     if (i + 1 < kMaxBloomLevels)
       core_.write_image_descriptor(up_sets_[i], HALOGEN_BINDING_BLOOM_SOURCE, t, linear_sampler_, bloom_[i + 1].view(),
@@ -211,7 +211,7 @@ void PostPass::create_targets(uint32_t w, uint32_t h) {
                                motion_tiles_.view(), read);
   core_.write_image_descriptor(dof_gather_set_, HALOGEN_BINDING_BLOOM_SOURCE, t, linear_sampler_, dof_half_.view(), read);
   core_.write_image_descriptor(motion_blur_set_, HALOGEN_BINDING_MOTION_BLUR_SOURCE, t, core_.point_sampler,
-                               core_.gbuffer[0].view(), read);
+                               core_.resolved(0).view(), read);
   core_.write_image_descriptor(motion_blur_set_, HALOGEN_BINDING_MOTION_BLUR_TILES, t, core_.point_sampler,
                                motion_neighbors_.view(), read);
   core_.write_image_descriptor(blurred_set_, HALOGEN_BINDING_BLOOM_SOURCE, t, linear_sampler_, blurred_.view(), read);
@@ -309,7 +309,7 @@ ResourceId PostPass::add_motion_blur(PassContext& pc) {
   const ResourceId neighbors = keep_image(pc, "motion neighbours", motion_neighbors_);
   const ResourceId blurred = keep_image(pc, "motion blurred", blurred_);
   pc.graph.add_pass(
-      "motion_tiles", [&](PassBuilder& b) { b.use(f.gbuffer[2], use::sampled).use(tiles, use::color_write); },
+      "motion_tiles", [&](PassBuilder& b) { b.use(f.resolved[2], use::sampled).use(tiles, use::color_write); },
       [this](VkCommandBuffer cmd) { record_motion(cmd, false); });
   pc.graph.add_pass(
       "motion_neighbors", [&](PassBuilder& b) { b.use(tiles, use::sampled).use(neighbors, use::color_write); },
@@ -318,8 +318,8 @@ ResourceId PostPass::add_motion_blur(PassContext& pc) {
       "motion_blur",
       [&](PassBuilder& b) {
         // The lighting set names every G-buffer target and depth: all in their sampled layouts.
-        for (ResourceId rt : f.gbuffer) b.use(rt, use::sampled);
-        b.use(f.depth, use::depth_sampled).use(neighbors, use::sampled).use(blurred, use::color_write);
+        for (ResourceId rt : f.resolved) b.use(rt, use::sampled);
+        b.use(f.resolved_depth, use::depth_sampled).use(neighbors, use::sampled).use(blurred, use::color_write);
       },
       [this](VkCommandBuffer cmd) { record_motion_blur(cmd); });
   return blurred;
@@ -332,7 +332,7 @@ std::pair<ResourceId, ResourceId> PostPass::add_dof(PassContext& pc, ResourceId 
   const ResourceId dof_near = keep_image(pc, "dof near", dof_near_);
   pc.graph.add_pass(
       "dof_prepare",
-      [&](PassBuilder& b) { b.use(source, use::sampled).use(f.depth, use::depth_sampled).use(dof_half, use::color_write); },
+      [&](PassBuilder& b) { b.use(source, use::sampled).use(f.resolved_depth, use::depth_sampled).use(dof_half, use::color_write); },
       [this](VkCommandBuffer cmd) { record_dof(cmd, false); });
   ResourceId dilated = 0;
   if (near_field_) {
@@ -383,7 +383,7 @@ void PostPass::add(PassContext& pc) {
         });
   }
   // What the passes after the motion blur read as the frame's light: RT0, or its blurred image.
-  const ResourceId source = blur_ ? add_motion_blur(pc) : f.gbuffer[0];
+  const ResourceId source = blur_ ? add_motion_blur(pc) : f.resolved[0];
   ResourceId dof_blur = 0, dof_near = 0;
   if (dof_) std::tie(dof_blur, dof_near) = add_dof(pc, source);
   std::array<ResourceId, kMaxBloomLevels> level{};
@@ -416,8 +416,8 @@ void PostPass::add(PassContext& pc) {
         if (!active_) return;
         // Every G-buffer target and depth, as the output pass: the post pipelines name RT2 and
         // depth in every variant, so they must be in their sampled layouts whatever ran before.
-        for (ResourceId rt : f.gbuffer) b.use(rt, use::sampled);
-        b.use(f.depth, use::depth_sampled);
+        for (ResourceId rt : f.resolved) b.use(rt, use::sampled);
+        b.use(f.resolved_depth, use::depth_sampled);
         if (grade) b.use(near_lut, use::sampled).use(far_lut, use::sampled);
         if (blur_) b.use(source, use::sampled);
         if (dof_) b.use(dof_blur, use::sampled).use(dof_near, use::sampled);
@@ -479,7 +479,7 @@ void PostPass::record_motion(VkCommandBuffer cmd, bool neighbors) {
   const Image& target = neighbors ? motion_neighbors_ : motion_tiles_;
   begin_target(cmd, target.view(), target.desc().width, target.desc().height, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
-  VkDescriptorSet sets[] = {core_.frame_set(), neighbors ? neighbors_set_ : core_.gbuffer_set()};
+  VkDescriptorSet sets[] = {core_.frame_set(), neighbors ? neighbors_set_ : core_.resolved_set()};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 2, sets, 0, nullptr);
   shader::BloomData data{};
   data.params = glm::vec4(f.desc->post.motion_blur.shutter, 0.0f, 0.0f, 0.0f);
@@ -494,7 +494,7 @@ void PostPass::record_motion_blur(VkCommandBuffer cmd) {
       fullscreen_pipeline(motion_blur_pipeline_, motion_blur_layout_, "post_motion_blur.frag", kBloomFormat);
   begin_target(cmd, blurred_.view(), f.w, f.h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
-  VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), motion_blur_set_};
+  VkDescriptorSet sets[] = {core_.frame_set(), core_.resolved_set(), motion_blur_set_};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, motion_blur_layout_, 0, 3, sets, 0, nullptr);
   const PostProcess& p = f.desc->post;
   shader::MotionBlurData data{};
@@ -557,7 +557,7 @@ void PostPass::record_dof(VkCommandBuffer cmd, bool gather) {
     begin_target(cmd, dof_half_.view(), w, h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
                       fullscreen_pipeline(dof_prepare_pipeline_, layout, "post_dof_prepare.frag", kBloomFormat));
-    VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), frame_source_set()};  // bilinear
+    VkDescriptorSet sets[] = {core_.frame_set(), core_.resolved_set(), frame_source_set()};  // bilinear
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 3, sets, 0, nullptr);
   }
   shader::DofData data{};
@@ -580,7 +580,7 @@ void PostPass::record_post(VkCommandBuffer cmd) {
   vkCmdBeginRendering(cmd, &ri);
   set_viewport(cmd, f.w, f.h);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline(!f.offscreen));
-  VkDescriptorSet sets[] = {core_.frame_set(), core_.gbuffer_set(), slots_->set};
+  VkDescriptorSet sets[] = {core_.frame_set(), core_.resolved_set(), slots_->set};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline_layout_, 0, 3, sets, 0, nullptr);
   shader::PostData data{};
   data.tone = glm::vec4(p.exposure, p.white, p.bloom.intensity / float(std::max(1u, p.bloom.levels)), p.grain.intensity);

@@ -36,8 +36,10 @@ ShadowMaps::ShadowMaps(Core& core) : core_(core) {
 }
 
 void ShadowMaps::write_map_descriptor() const {
-  core_.write_image_descriptor(core_.gbuffer_set(), HALOGEN_BINDING_SHADOW_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                               core_.shadow_sampler, map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  core_.for_each_lighting_set([&](VkDescriptorSet set) {
+    core_.write_image_descriptor(set, HALOGEN_BINDING_SHADOW_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                 core_.shadow_sampler, map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  });
 }
 
 Image ShadowMaps::make_map(uint32_t size, VkImageUsageFlags extra_usage) const {
@@ -76,8 +78,10 @@ void ShadowMaps::ensure_capacity(std::size_t draws, std::size_t lists) {
     pf.data_capacity = std::max(lists, pf.data_capacity * 2);
     pf.data_buffer =
         Buffer(core_.ctx, pf.data_capacity * sizeof(shader::ShadowData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
-    core_.write_buffer_descriptor(core_.gbuffer_set(), HALOGEN_BINDING_SHADOW_DATA, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                  pf.data_buffer, VK_WHOLE_SIZE);
+    core_.for_each_lighting_set([&](VkDescriptorSet set) {
+      core_.write_buffer_descriptor(set, HALOGEN_BINDING_SHADOW_DATA, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pf.data_buffer,
+                                    VK_WHOLE_SIZE);
+    });
   }
 }
 

@@ -31,23 +31,23 @@ Sun::Sun(Core& core, ShadowMaps& shadows) : core_(core), shadows_(shadows) {
   marked.stencil_front = marked.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP,
                                                 VK_COMPARE_OP_EQUAL, 0xFF, 0x00, 0};
   for (int cascades = 0; cascades < 2; ++cascades) {
-    sun.fragment_shader = marked.fragment_shader = cascades ? "sun_cascades.frag" : "sun.frag";
-    sun_[cascades] = core_.make_pipeline(sun);
-    sun_marked_[cascades] = core_.make_pipeline(marked);
+    const char* shader = cascades ? "sun_cascades.frag" : "sun.frag";
+    sun_[cascades] = core_.make_rate_pipelines(sun, shader);
+    sun_marked_[cascades] = core_.make_rate_pipelines(marked, shader);
   }
-  sun.fragment_shader = "sun.frag";
+  sun.fragment_shader = core_.gbuffer_reader("sun.frag");
   GraphicsPipelineDesc mark = sun;
-  mark.fragment_shader = "sun_mark.frag";
+  mark.fragment_shader = core_.gbuffer_reader("sun_mark.frag");
   mark.blend = {VkPipelineColorBlendAttachmentState{}};  // RT0 attached, not written
   mark.stencil_test = true;
   mark.stencil_front = mark.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP,
-                                            VK_COMPARE_OP_ALWAYS, 0xFF, 0xFF, 0};
+                                            VK_COMPARE_OP_ALWAYS, 0xFF, core_.light_stencil_mask(), 0};
   mark_ = core_.make_pipeline(mark);
   GraphicsPipelineDesc reach = mark;  // the same test, counted by a query, nothing written
   reach.stencil_test = false;
   reach_ = core_.make_pipeline(reach);
   GraphicsPipelineDesc sky = sun;  // the same triangle on the far plane: EQUAL finds the sky
-  sky.fragment_shader = "sky.frag";
+  sky.fragment_shader = "sky.frag";  // reads no G-buffer: at the pixel rate it fills every sky sample
   sky.blend = {VkPipelineColorBlendAttachmentState{
       VK_FALSE, {}, {}, {}, {}, {}, {},
       VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT}};
@@ -64,11 +64,13 @@ Sun::Sun(Core& core, ShadowMaps& shadows) : core_(core), shadows_(shadows) {
     if (core_.ctx.info().conditional_rendering)
       pf.predicate = Buffer(core_.ctx, sizeof(uint32_t),
                             VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT, false);
-    core_.write_image_descriptor(core_.gbuffer_set(), HALOGEN_BINDING_CASCADE_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                                 core_.shadow_sampler, cascade_map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     pf.shadow_buffer = Buffer(core_.ctx, sizeof(shader::SunShadowData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
-    core_.write_buffer_descriptor(core_.gbuffer_set(), HALOGEN_BINDING_SUN_SHADOW, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-                                  pf.shadow_buffer, sizeof(shader::SunShadowData));
+    core_.for_each_lighting_set([&](VkDescriptorSet set) {
+      core_.write_image_descriptor(set, HALOGEN_BINDING_CASCADE_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                   core_.shadow_sampler, cascade_map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+      core_.write_buffer_descriptor(set, HALOGEN_BINDING_SUN_SHADOW, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, pf.shadow_buffer,
+                                    sizeof(shader::SunShadowData));
+    });
   });
 }
 
@@ -201,14 +203,14 @@ void Sun::record_lighting(VkCommandBuffer cmd) {
   for (std::size_t s = 0; s < frame.suns.size(); ++s) {
     const DirectionalLight& sun = frame.suns[s];
     const int cascades = sun_shadowed && frame.sun_shadow.sun == s ? 1 : 0;
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                      settings.sun_stencil ? sun_marked_[cascades].get() : sun_[cascades].get());
     shader::SunLightData push{};
     const glm::vec3 to_light = -glm::normalize(glm::mat3(frame.view.view) * sun.direction);
     push.direction = glm::vec4(to_light, 0.0f);
     push.color = glm::vec4(sun.color * sun.intensity, 0.0f);
     vkCmdPushConstants(cmd, core_.light_pipeline_layout, kVertexFragment, 0, sizeof push, &push);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
+    // Unmarked: no stencil test at one sample, multisampled only the edge bit's.
+    core_.draw_at_rates(cmd, settings.sun_stencil ? sun_marked_[cascades] : sun_[cascades],
+                        settings.sun_stencil ? kSunStencilRef : 0u, [&](uint32_t) { vkCmdDraw(cmd, 3, 1, 0, 0); });
   }
 }
 
@@ -228,6 +230,7 @@ void Sun::read_results(FrameStats& stats) const {
   if (pf.ran_mark) {
     HALOGEN_VK(vkGetQueryPoolResults(device, pf.mark_query, 0, 1, sizeof(uint64_t), &stats.sun_marked_pixels,
                                      sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    stats.sun_marked_pixels /= core_.samples;  // the query counts samples
     stats.sun_stencil = true;
   }
 }

@@ -44,6 +44,7 @@ void TiledLights::ensure_pipelines() {
 }
 
 void TiledLights::write_target_descriptors() {
+  if (core_.multisampled()) return;  // not built at more than one sample: the frame refuses the method
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   const VkDescriptorSet set_ = per_frame_->set;
   for (uint32_t i = 1; i < kGBufferTargets; ++i)

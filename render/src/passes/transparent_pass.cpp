@@ -120,7 +120,7 @@ void TransparentPass::record(VkCommandBuffer cmd) {
   // Both layouts share sets 0 to 3 (compatible for them), so the sets bound through the first
   // stay bound under the second; set 4 is bound once, before the first IBL draw.
   core_.bind_scene(cmd, scene, pipeline_layout_, core_.frame_set());
-  const std::array<VkDescriptorSet, 2> sets = {per_frame_->set, core_.gbuffer_set()};  // sets 2 and 3
+  const std::array<VkDescriptorSet, 2> sets = {per_frame_->set, core_.resolved_set()};  // sets 2 and 3 (the cascades)
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, HALOGEN_SET_TRANSPARENT, 2, sets.data(),
                           0, nullptr);
   const auto first_draw = static_cast<uint32_t>(frame.opaque.size() + frame.weapon.size());

@@ -7,9 +7,15 @@
 namespace halogen::render {
 namespace {
 
-// The stencil wraps after kStencilRefs lights: cleared before the next light marks.
-void clear_stencil_on_wrap(VkCommandBuffer cmd, uint32_t light, uint32_t w, uint32_t h) {
-  if (light == 0 || light % kStencilRefs != 0) return;
+// The stencil wraps after Core::stencil_refs() lights: cleared before the next light marks
+// (multisampled, its low seven bits reset by a draw, in an instance with RT0 or without).
+void clear_stencil_on_wrap(const Core& core, VkCommandBuffer cmd, uint32_t light, bool with_rt0) {
+  if (light == 0 || light % core.stencil_refs() != 0) return;
+  if (core.multisampled()) {
+    core.reset_stencil(cmd, with_rt0);
+    return;
+  }
+  const uint32_t w = core.frame.w, h = core.frame.h;
   VkClearAttachment clear{VK_IMAGE_ASPECT_STENCIL_BIT, 0, {}};
   clear.clearValue.depthStencil = {1.0f, 0};
   VkClearRect rect{{{0, 0}, {w, h}}, 0, 1};
@@ -59,13 +65,16 @@ StencilVolumes::StencilVolumes(Core& core, LightList& list, ShadowMaps& shadows,
   vol.vertex_attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0}};
   vol.depth_format = core_.depth_format;
   vol.stencil_format = core_.depth_format;
+  vol.samples = core_.sample_bits;
   vol.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;  // volume meshes are CCW seen from outside
   vol.depth_clamp = true;
   vol.depth_test = true;
+  // The light's value: all eight bits, or multisampled the seven beside the edge bit.
+  const uint32_t bits = core_.light_stencil_mask();
   const VkStencilOpState keep_equal{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL,
-                                    0xFF, 0x00, 0};
+                                    bits, 0x00, 0};
   const VkStencilOpState mark{VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_ALWAYS,
-                              0xFF, 0xFF, 0};
+                              0xFF, bits, 0};
   // Mark: back faces, depth test GREATER, write the light's value where the depth test passes.
   // (The talk says GREATER_EQUAL. With depth clamp, back faces beyond the far plane land on
   // exactly 1.0, the cleared sky depth, and GREATER_EQUAL would mark the sky; a surface lying
@@ -95,10 +104,9 @@ StencilVolumes::StencilVolumes(Core& core, LightList& list, ShadowMaps& shadows,
       d.stencil_front = d.stencil_back = keep_equal;
     }
     query_[mode] = core_.make_pipeline(d);  // no colour, no writes
-    d.fragment_shader = "local_light.frag";
     d.color_formats = {core_.accumulation_format};
     d.blend = {additive_blend()};
-    shade_[mode] = core_.make_pipeline(d);
+    shade_[mode] = core_.make_rate_pipelines(d, "local_light.frag");
   }
 }
 
@@ -107,7 +115,7 @@ void StencilVolumes::prepare() {
   PerFrameData& pf = *per_frame_;
   if (lights > pf.capacity || !pf.occlusion) {
     pf.capacity = std::max({lights, pf.capacity * 2, 64u});
-    pf.occlusion = core_.make_query_pool(VK_QUERY_TYPE_OCCLUSION, pf.capacity);
+    pf.occlusion = core_.make_query_pool(VK_QUERY_TYPE_OCCLUSION, (core_.multisampled() ? 2 : 1) * pf.capacity);
     VkBufferUsageFlags usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     if (core_.ctx.info().conditional_rendering) usage |= VK_BUFFER_USAGE_CONDITIONAL_RENDERING_BIT_EXT;
     pf.predicates = Buffer(core_.ctx, sizeof(uint32_t) * pf.capacity, usage, false);
@@ -124,6 +132,7 @@ void StencilVolumes::reset_queries(VkCommandBuffer cmd) const {
   const auto lights = static_cast<uint32_t>(core_.frame.desc->lights.size());
   if (lights == 0) return;
   vkCmdResetQueryPool(cmd, per_frame_->occlusion, 0, lights);
+  if (core_.multisampled()) vkCmdResetQueryPool(cmd, per_frame_->occlusion, per_frame_->capacity, lights);
   if (per_frame_->statistics) {
     vkCmdResetQueryPool(cmd, per_frame_->statistics, 0, lights);
     vkCmdResetQueryPool(cmd, per_frame_->statistics, per_frame_->capacity, lights);
@@ -152,7 +161,7 @@ void StencilVolumes::record_query(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
   VkRenderingAttachmentInfo depth_read = core_.depth_read();
   VkRenderingAttachmentInfo stencil_clear = depth_read;
-  stencil_clear.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  if (!core_.multisampled()) stencil_clear.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;  // else the reset draw below
   stencil_clear.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   VkRenderingInfo qi{VK_STRUCTURE_TYPE_RENDERING_INFO};
   qi.renderArea = {{0, 0}, {f.w, f.h}};
@@ -160,6 +169,7 @@ void StencilVolumes::record_query(VkCommandBuffer cmd) {
   qi.pDepthAttachment = &depth_read;
   qi.pStencilAttachment = &stencil_clear;
   vkCmdBeginRendering(cmd, &qi);
+  if (core_.multisampled()) core_.reset_stencil(cmd, false);  // the edge bits stay
   set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
   volumes_.bind(cmd);
   const VkQueryControlFlags precise = core_.ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0;
@@ -168,14 +178,17 @@ void StencilVolumes::record_query(VkCommandBuffer cmd) {
   const auto count = static_cast<uint32_t>(f.volume_lights.size());
   for (uint32_t k = 0; k < count; ++k) {
     const LightDraw& ld = f.lights[f.volume_lights[k]];
-    clear_stencil_on_wrap(cmd, k, f.w, f.h);
+    if (k > 0 && k % core_.stencil_refs() == 0) {
+      clear_stencil_on_wrap(core_, cmd, k, false);
+      set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
+    }
     if (ld.mode == VolumeMode::marked) {
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mark_);
-      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(k));
+      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, core_.stencil_ref(k));
       volumes_.draw(cmd, ld);
     }
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, query_[int(ld.mode)]);
-    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(k));
+    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, core_.stencil_ref(k));
     vkCmdBeginQuery(cmd, pf.occlusion, k, precise);
     volumes_.draw(cmd, ld);
     vkCmdEndQuery(cmd, pf.occlusion, k);
@@ -216,6 +229,7 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
   const bool predicated = conditional();
   const VkQueryPool statistics = per_frame_->statistics;
   per_frame_->observed = statistics != VK_NULL_HANDLE;
+  const VkQueryControlFlags precise = core_.ctx.info().precise_occlusion ? VK_QUERY_CONTROL_PRECISE_BIT : 0;
   volumes_.bind(cmd);
   set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
   for (uint32_t k = 0; k < f.volume_lights.size(); ++k) {
@@ -235,24 +249,31 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
       volumes_.bind(cmd);
       stats.shadow_maps += 1;
     }
-    clear_stencil_on_wrap(cmd, k, f.w, f.h);
+    if (k > 0 && k % core_.stencil_refs() == 0) {
+      clear_stencil_on_wrap(core_, cmd, k, true);
+      set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
+    }
     if (statistics) vkCmdBeginQuery(cmd, statistics, k, 0);
     if (predicated) core_.ctx.cmd_begin_conditional_rendering(cmd, &predicate);
-    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, stencil_ref(k));
+    vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, core_.stencil_ref(k));
     if (ld.mode == VolumeMode::marked) {
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mark_in_lighting_);
       volumes_.draw(cmd, ld);
     }
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shade_[int(ld.mode)]);
-    volumes_.draw(cmd, ld);
+    // Multisampled, the samples the per-sample pipeline shaded are counted (the edge pixels the
+    // light reached): the rest of its pixels it shaded once.
+    core_.draw_at_rates(cmd, shade_[int(ld.mode)], core_.stencil_ref(k), [&](uint32_t rate) {
+      if (rate == 1) vkCmdBeginQuery(cmd, per_frame_->occlusion, per_frame_->capacity + k, precise);
+      volumes_.draw(cmd, ld);
+      if (rate == 1) vkCmdEndQuery(cmd, per_frame_->occlusion, per_frame_->capacity + k);
+    });
     if (predicated) core_.ctx.cmd_end_conditional_rendering(cmd);
     if (statistics) vkCmdEndQuery(cmd, statistics, k);
     if (const int32_t wl = list_.weapon_index[i]; wl >= 0) {  // the same light over the weapon
       const LightDraw& wd = list_.weapon_draws[wl];
       set_viewport(cmd, f.w, f.h, DepthRange::weapon, core_.reversed_z);
       vkCmdSetScissor(cmd, 0, 1, &list_.weapon_scissor);
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shade_[int(wd.mode)]);
-      volumes_.draw(cmd, wd);
+      core_.draw_at_rates(cmd, shade_[int(wd.mode)], core_.stencil_ref(k), [&](uint32_t) { volumes_.draw(cmd, wd); });
       set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);  // and the whole scissor again
       stats.weapon_lights += 1;
     }
@@ -266,13 +287,19 @@ void StencilVolumes::read_results(FrameStats& stats) {
   std::vector<uint64_t> samples(n);
   HALOGEN_VK(vkGetQueryPoolResults(core_.ctx.device(), pf.occlusion, 0, n, samples.size() * sizeof(uint64_t),
                                    samples.data(), sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  std::vector<uint64_t> per_sample(core_.multisampled() ? n : 0);
+  if (!per_sample.empty())
+    HALOGEN_VK(vkGetQueryPoolResults(core_.ctx.device(), pf.occlusion, pf.capacity, n, per_sample.size() * sizeof(uint64_t),
+                                     per_sample.data(), sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
   for (uint32_t k = 0; k < n; ++k) {
     LightStats& ls = stats.lights[pf.lights[k]];
-    ls.lit_pixels = samples[k];
+    if (!per_sample.empty()) ls.pixels_per_sample = per_sample[k] / core_.samples;
+    ls.lit_samples = samples[k];
+    ls.lit_pixels = samples[k] / core_.samples;
     ls.lit_nothing = pf.conditional && samples[k] == 0;
     if (ls.shadowed && ls.lit_nothing) stats.shadow_maps_lit_nothing += 1;
     stats.lights_lit_nothing += samples[k] == 0 ? 1 : 0;
-    stats.pixels_shaded += samples[k];
+    stats.pixels_shaded += ls.lit_pixels;
   }
   if (!pf.observed) return;
   // What the device ran: each light's shading, and its shadow map where it has one.
@@ -289,13 +316,12 @@ void StencilVolumes::read_results(FrameStats& stats) {
 
 FullScreenLights::FullScreenLights(Core& core, ShadowMaps& shadows, VolumeMeshes& volumes)
     : core_(core), shadows_(shadows), volumes_(volumes) {
-  pipeline_ = core_.make_pipeline(core_.fullscreen_light_desc("local_light.frag"));
+  pipeline_ = core_.make_rate_pipelines(core_.fullscreen_light_desc("local_light.frag"), "local_light.frag");
 }
 
 void FullScreenLights::record_lighting(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
   volumes_.bind(cmd);  // the lighting sets (no volume is drawn)
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
   for (uint32_t i = 0; i < f.light_count; ++i) {
     const LightDraw& ld = f.lights[i];
     if (ld.shadow >= 0) {  // its shadow map first, as with volumes (no query to skip it)
@@ -305,11 +331,10 @@ void FullScreenLights::record_lighting(VkCommandBuffer cmd) {
       core_.begin_lighting(cmd, false);
       set_viewport(cmd, f.w, f.h);
       volumes_.bind(cmd);
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
       f.stats->shadow_maps += 1;
     }
     vkCmdPushConstants(cmd, core_.light_pipeline_layout, kVertexFragment, 0, sizeof ld.push, &ld.push);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
+    core_.draw_at_rates(cmd, pipeline_, 0, [&](uint32_t) { vkCmdDraw(cmd, 3, 1, 0, 0); });
   }
 }
 

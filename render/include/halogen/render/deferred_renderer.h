@@ -147,6 +147,14 @@ struct RendererSettings {
   // (docs/BENCHMARKS.md "Pre-baked light": the two compared).
   bool ibl_map = true;
   GBufferView view = GBufferView::final_image;
+  // MSAA (RendererDesc::samples above 1): what makes a pixel an edge, shaded per sample rather
+  // than once (docs/RENDERING.md "MSAA"): a sample's view depth differs from sample 0's by more
+  // than msaa_edge_depth of it, its normal by more than the angle whose cosine is
+  // msaa_edge_normal, or its albedo, sun occlusion, specular power or intensity by more than
+  // msaa_edge_material; and always background against geometry, weapon against world.
+  float msaa_edge_depth = 0.02f;
+  float msaa_edge_normal = 0.95f;
+  float msaa_edge_material = 0.05f;
 };
 
 // The G-buffer's precision. `talk`: the talk's packing (gbuffer_encoding.h: 4x RGBA8-class
@@ -177,6 +185,11 @@ struct RendererDesc {
   // has its own command buffer, fence, host-written buffers, descriptor sets and query pools.
   // 1 waits for every frame before the next is prepared.
   uint32_t frames_in_flight = 2;
+  // MSAA (docs/RENDERING.md "MSAA"): samples per pixel of the G-buffer, its depth-stencil and
+  // every pass drawing into them; a count the device offers (DeviceInfo::sample_counts:
+  // lavapipe 1 and 4). Above 1 the frame resolves the G-buffer and the light accumulation into
+  // 1x images, which post-processing, the output and every readback read.
+  uint32_t samples = 1;
 };
 
 // The image render_to() writes into, with the layouts it arrives in and must leave in.

@@ -38,6 +38,9 @@ struct PassContext {
   std::array<VkImageView, 4> gbuffer_views{};
   std::array<VkFormat, 4> gbuffer_formats{};
   ResourceId depth = 0;
+  // Samples per pixel of those (RendererDesc::samples): a pass drawing into them sets its
+  // pipelines' GraphicsPipelineDesc::samples to match.
+  uint32_t samples = 1;
   // The image the output pass writes (the offscreen output or the caller's).
   ResourceId display = 0;
   // Frames in flight: a pass that writes buffers or descriptor sets on the CPU keeps one per

@@ -294,7 +294,13 @@ struct LightStats {
   // adaptive's tiled share, `tiled`).
   bool queried = false;
   bool tiled = false;          // shaded by the tiled compute pass (methods tiled and adaptive)
-  uint64_t lit_pixels = 0;     // occlusion query: pixels inside the volume (samples)
+  // Occlusion query: the samples inside the volume, and as pixels (samples / FrameStats::
+  // msaa_samples: a pixel the volume's edge crosses counts in part; equal at one sample).
+  uint64_t lit_samples = 0;
+  uint64_t lit_pixels = 0;
+  // Multisampled: of those, the edge pixels (FrameStats::msaa_edge_pixels) it shaded per sample
+  // (occlusion query around its per-sample draw); it shaded the others once. 0 at one sample.
+  uint64_t pixels_per_sample = 0;
   bool marked = false;         // stencil-marked (false: small light, or camera inside)
   bool camera_inside = false;  // drawn with back faces, depth GREATER_EQUAL
   // Inferred on the CPU from the occlusion query, under conditional rendering: the query found
@@ -348,7 +354,7 @@ struct FrameStats {
   bool observed = false;
   uint64_t pixels_shaded = 0;      // sum of lit pixels over local lights
   bool sun_stencil = false;        // the sun pre-pass ran
-  uint64_t sun_marked_pixels = 0;  // pixels it marked (shaded by the sun); the rest were skipped
+  uint64_t sun_marked_pixels = 0;  // pixels it marked (shaded by the sun; multisampled, samples / msaa_samples)
   uint32_t decals = 0;           // decal volumes drawn
   uint32_t decal_draws = 0;      // instanced draws they took (runs sharing a blend constant)
   uint32_t weapon_draws = 0;     // view-model parts drawn (also counted in draws)
@@ -357,6 +363,11 @@ struct FrameStats {
   uint32_t particle_draws = 0;     // the particle pass's draws, one per batch (not counted in draws)
   uint32_t particle_quads = 0;     // particles it drew
   uint32_t particle_scale = 0;     // their target's size divisor: 1 full, 2 half, 4 quarter (0: none drawn)
+  uint32_t msaa_samples = 1;  // RendererDesc::samples
+  // Multisampled: the pixels the edge pass marked (their samples differ: shaded per sample, the
+  // rest once), and their share of the frame's pixels.
+  uint64_t msaa_edge_pixels = 0;
+  double msaa_edge_share = 0.0;
   uint32_t draws = 0;
   uint32_t skinned_draws = 0;  // of the geometry pass's draws, those reading skinned vertices
   uint64_t triangles = 0;

@@ -40,4 +40,9 @@ void write_diff_image(const HostImage& a, const HostImage& b, float gain, const 
 // `image` resampled to w x h with bilinear interpolation (ImageBufAlgo::resample), same type.
 HostImage resize_image(const HostImage& image, uint32_t w, uint32_t h);
 
+// An 8-bit sRGB image (1 to 4 channels) reduced by `factor` in each direction, each output
+// pixel the mean of its factor x factor block in linear light, encoded again (alpha averaged
+// as it is): a supersampled render's reference image. The size must divide by `factor`.
+HostImage downsample_box(const HostImage& image, uint32_t factor);
+
 }  // namespace halogen::render

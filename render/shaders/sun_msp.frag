@@ -1,0 +1,6 @@
+#version 460
+// The sun without real-time shadows on a multisampled G-buffer, once per pixel whose samples agree (see sun.glsl).
+#extension GL_GOOGLE_include_directive : require
+#define SUN_CASCADES 0
+#define HALOGEN_MSAA_PIXEL 1
+#include "sun.glsl"

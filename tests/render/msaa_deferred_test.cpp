@@ -1,0 +1,434 @@
+// MSAA in the deferred path (issue 24, docs/plans/msaa.md steps 2 and 3): RendererDesc::samples,
+// the multisampled G-buffer, every pass drawing into it at that count, the lighting shaders'
+// per-sample variants, and the resolves the output, post-processing and readbacks read.
+// ctest label `msaa`; every 4x test skips on a device without 4x.
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include "halogen/render/deferred_renderer.h"
+#include "halogen/render/error.h"
+#include "halogen/render/scene_asset.h"
+#include "halogen/render/image_compare.h"
+#include "halogen/render/image_error.h"
+#include "halogen/render/pipeline_cache.h"
+#include "halogen/render/procedural.h"
+#include "halogen/render/smoke_scene.h"
+#include "halogen/testing/golden.h"
+#include "halogen/testing/vulkan_test.h"
+
+namespace halogen::render {
+namespace {
+
+using MsaaDeferred = testing::VulkanTest;
+
+bool has_4x(const Context& ctx) { return (ctx.info().sample_counts & VK_SAMPLE_COUNT_4_BIT) != 0; }
+
+RendererDesc desc_of(uint32_t w, uint32_t h, uint32_t samples) {
+  RendererDesc d;
+  d.width = w;
+  d.height = h;
+  d.samples = samples;
+  return d;
+}
+
+struct Fixture {
+  PipelineCache cache;
+  DeferredRenderer renderer;
+  Fixture(const Context& ctx, uint32_t w, uint32_t h, uint32_t samples)
+      : cache(ctx, ""), renderer(ctx, cache, desc_of(w, h, samples)) {}
+};
+
+bool ran(const FrameStats& stats, const char* pass) {
+  const PassStats* p = stats.pass(pass);
+  return p && p->recorded;
+}
+
+// The Cornell box under a point light, a spot light and the sun (lights_test.cpp's frame).
+struct CornellFrame {
+  SceneAsset asset = load_gltf(asset_path("gltf/CornellBox/CornellBox.glb"));
+  FrameDescription frame(const GpuScene& scene, float aspect) const {
+    const Bounds b = asset.world_bounds();
+    FrameDescription f;
+    f.view = frame_bounds(b.min, b.max, {0.0f, 0.0f, 1.0f}, 0.8f, aspect);
+    scene.append_draws(asset, glm::mat4(1.0f), f.opaque);
+    const glm::vec3 centre = 0.5f * (b.min + b.max);
+    const float size = glm::length(b.max - b.min);
+    LocalLight point;
+    point.position = centre + glm::vec3(0.0f, 0.25f, 0.0f) * size;
+    point.radius = 0.8f * size;
+    point.color = {1.0f, 0.9f, 0.75f};
+    point.intensity = 1.2f;
+    f.lights.push_back(point);
+    LocalLight spot = point;
+    spot.type = LocalLightType::spot;
+    spot.position = centre + glm::vec3(-0.2f, 0.1f, 0.35f) * size;
+    spot.radius = 0.9f * size;
+    spot.color = {0.4f, 0.7f, 1.0f};
+    spot.intensity = 1.5f;
+    spot.direction = glm::normalize(glm::vec3(0.5f, -0.6f, -1.0f));
+    spot.outer_angle = 0.3f;
+    spot.inner_angle = 0.2f;
+    f.lights.push_back(spot);
+    f.suns.push_back({glm::normalize(glm::vec3(0.2f, -0.3f, -1.0f)), glm::vec3(1.0f, 0.8f, 0.6f), 0.3f});
+    f.ambient = glm::vec3(0.03f);
+    return f;
+  }
+};
+
+TEST_F(MsaaDeferred, ASampleCountTheDeviceLacksIsRefusedNamingTheCountsItHas) {
+  const Context& ctx = context();
+  PipelineCache cache(ctx, "");
+  for (uint32_t samples : {0u, 3u, 2u, 8u, 16u, 64u}) {
+    if (ctx.info().sample_counts & samples) continue;  // a count this device has
+    try {
+      DeferredRenderer renderer(ctx, cache, desc_of(64, 64, samples));
+      ADD_FAILURE() << samples << " samples were accepted";
+    } catch (const Error& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(std::to_string(samples) + " samples"), std::string::npos) << message;
+      EXPECT_NE(message.find("renders " + sample_count_list(ctx.info().sample_counts)), std::string::npos) << message;
+    }
+  }
+}
+
+// A dark box in front of a white background, unlit: at 1x every pixel is the box's or the
+// background's; at 4x the pixels its silhouette crosses take the covered share of samples (the
+// mean of 1, 2 or 3 of 4 in linear light), and only those.
+TEST_F(MsaaDeferred, ASilhouetteBlendsItsTwoSidesAt4xAndNotAt1x) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  constexpr uint32_t kW = 96, kH = 64;
+  SceneAsset asset;
+  MaterialAsset dark;
+  dark.base_color = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+  const uint32_t material = add_material(asset, dark);
+  // Turned about two axes: no edge along a pixel row or column.
+  add_box(asset, glm::vec3(0.6f),
+          glm::rotate(glm::rotate(glm::mat4(1.0f), 0.5f, glm::vec3(0, 1, 0)), 0.35f, glm::vec3(1, 0, 0)), material);
+  auto render = [&](uint32_t samples, FrameStats& stats) {
+    Fixture fx(context(), kW, kH, samples);
+    const auto scene = fx.renderer.upload(asset);
+    FrameDescription f;
+    f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(0, 0, 3), glm::vec3(0), glm::vec3(0, 1, 0))), 0.9f,
+                       float(kW) / float(kH), 0.1f, 20.0f);
+    scene->append_draws(asset, glm::mat4(1.0f), f.opaque);
+    f.background = glm::vec3(1.0f);
+    f.ambient = glm::vec3(0.0f);  // the box: black
+    stats = fx.renderer.render(f, *scene);
+    return fx.renderer.read_output();
+  };
+  FrameStats one_stats, four_stats;
+  const HostImage one = render(1, one_stats), four = render(4, four_stats);
+  auto red = [](const HostImage& img, int x, int y) {
+    return std::to_integer<int>(img.pixels[(std::size_t(y) * img.width + x) * 4]);
+  };
+  // The 1x image's silhouette: a pixel with a 4-neighbour of the other side.
+  auto on_edge = [&](int x, int y) {
+    const bool box = red(one, x, y) < 128;
+    for (auto [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+      const int nx = std::clamp(x + dx, 0, int(kW) - 1), ny = std::clamp(y + dy, 0, int(kH) - 1);
+      if ((red(one, nx, ny) < 128) != box) return true;
+    }
+    return false;
+  };
+  int partial_one = 0, partial_four = 0, edge_pixels = 0, box_pixels = 0;
+  for (int y = 0; y < int(kH); ++y)
+    for (int x = 0; x < int(kW); ++x) {
+      const int r1 = red(one, x, y), r4 = red(four, x, y);
+      partial_one += (r1 != 0 && r1 != 255) ? 1 : 0;
+      box_pixels += r1 == 0 ? 1 : 0;
+      edge_pixels += on_edge(x, y) ? 1 : 0;
+      if (r4 == 0 || r4 == 255) {
+        if (!on_edge(x, y)) {
+          EXPECT_EQ(r4, r1) << "away from the silhouette 4x is 1x, at " << x << ", " << y;
+        }
+        continue;
+      }
+      ++partial_four;
+      EXPECT_TRUE(on_edge(x, y)) << "a blended pixel off the silhouette at " << x << ", " << y;
+      // 1, 2 or 3 of 4 samples white: linear 0.25, 0.5, 0.75 -> sRGB 137, 188, 225.
+      const int nearest = std::min({std::abs(r4 - 137), std::abs(r4 - 188), std::abs(r4 - 225)});
+      EXPECT_LE(nearest, 1) << "value " << r4 << " at " << x << ", " << y;
+    }
+  EXPECT_EQ(partial_one, 0);
+  EXPECT_GT(box_pixels, 500);
+  EXPECT_GT(partial_four, edge_pixels / 4) << "most silhouette pixels are partly covered";
+  EXPECT_EQ(one_stats.msaa_samples, 1u);
+  EXPECT_EQ(four_stats.msaa_samples, 4u);
+  EXPECT_EQ(one_stats.pass("gbuffer_resolve"), nullptr) << "no resolve pass at one sample";
+  EXPECT_EQ(one_stats.pass("accumulation_resolve"), nullptr);
+  EXPECT_TRUE(ran(four_stats, "gbuffer_resolve"));
+  EXPECT_TRUE(ran(four_stats, "accumulation_resolve"));
+}
+
+// The same lit frame at 1x, at 4x and supersampled (1x at four times the width and height, each
+// 4x4 block averaged in linear light): 4x lands much nearer the supersampled image than 1x does.
+// (Against 2x2 supersampling, as many samples as 4x in an ordered grid, the two measured the
+// same mean FLIP, 0.0154 and 0.0155: a different pattern of four, not a better estimate.) The
+// per-light queries count samples; as pixels they match 1x's.
+TEST_F(MsaaDeferred, FourSamplesAreCloserToTheSupersampledReferenceThanOne) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  constexpr uint32_t kW = 192, kH = 108;
+  const CornellFrame cornell;
+  auto render = [&](uint32_t w, uint32_t h, uint32_t samples, FrameStats& stats) {
+    Fixture fx(context(), w, h, samples);
+    const auto scene = fx.renderer.upload(cornell.asset);
+    stats = fx.renderer.render(cornell.frame(*scene, float(w) / float(h)), *scene);
+    return fx.renderer.read_output();
+  };
+  FrameStats s1, s4, ss;
+  const HostImage one = render(kW, kH, 1, s1), four = render(kW, kH, 4, s4);
+  const HostImage reference = downsample_box(render(4 * kW, 4 * kH, 1, ss), 4);
+  const double e1 = flip(reference, one).mean, e4 = flip(reference, four).mean;
+  std::printf("mean FLIP against the 4x4 supersampled frame: 1x %.4f, 4x %.4f\n", e1, e4);
+  EXPECT_GT(s4.msaa_edge_pixels, 0u);
+  EXPECT_LT(e4, 0.6 * e1);
+  ASSERT_EQ(s4.lights.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(s4.lights[i].lit_pixels, s4.lights[i].lit_samples / 4);
+    EXPECT_EQ(s1.lights[i].lit_pixels, s1.lights[i].lit_samples);
+    EXPECT_NEAR(double(s4.lights[i].lit_pixels), double(s1.lights[i].lit_pixels), 0.03 * double(s1.lights[i].lit_pixels))
+        << "light " << i;
+  }
+  EXPECT_TRUE(s4.sun_stencil);
+  EXPECT_NEAR(double(s4.sun_marked_pixels), double(s1.sun_marked_pixels), 0.03 * double(s1.sun_marked_pixels));
+}
+
+// The readbacks at 4x are the resolves: 1x images of the renderer's size, RT1-3 and depth
+// sample 0, RT0 the mean. Sample 0 of the standard 4x pattern lies at (0.375, 0.125) in its
+// pixel: the depth read back equals a 1x render whose projection moves the scene by the other
+// (0.125, 0.375) of a pixel, so that each pixel centre lands where sample 0 was. The normals
+// are the geometry pass's, shaded once per pixel at its centre: 1x's unmoved normals.
+TEST_F(MsaaDeferred, TheReadbacksAreTheOneSampleResolves) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  constexpr uint32_t kW = 128, kH = 72;
+  const CornellFrame cornell;
+  auto render = [&](uint32_t samples, bool moved, std::vector<float>& depth, HostImage& normals) {
+    Fixture fx(context(), kW, kH, samples);
+    const auto scene = fx.renderer.upload(cornell.asset);
+    FrameDescription f = cornell.frame(*scene, float(kW) / float(kH));
+    if (moved)
+      f.view.proj = glm::translate(glm::mat4(1.0f), glm::vec3(2.0f * 0.125f / kW, 2.0f * 0.375f / kH, 0.0f)) * f.view.proj;
+    fx.renderer.render(f, *scene);
+    depth = fx.renderer.read_depth();
+    normals = fx.renderer.read_gbuffer(1);
+    const HostImage rt0 = fx.renderer.read_gbuffer(0);
+    EXPECT_EQ(rt0.width, kW);
+    EXPECT_EQ(rt0.height, kH);
+  };
+  std::vector<float> depth4, depth_moved, depth1;
+  HostImage normals4, normals_moved, normals1;
+  render(4, false, depth4, normals4);
+  render(1, true, depth_moved, normals_moved);
+  render(1, false, depth1, normals1);
+  ASSERT_EQ(depth4.size(), std::size_t(kW) * kH);
+  ASSERT_EQ(normals4.pixels.size(), normals1.pixels.size());
+  std::size_t equal_moved = 0, equal_unmoved = 0, same_normal = 0, background = 0;
+  for (std::size_t i = 0; i < depth4.size(); ++i) {
+    equal_moved += std::abs(depth4[i] - depth_moved[i]) <= 1e-6f ? 1 : 0;
+    equal_unmoved += std::abs(depth4[i] - depth1[i]) <= 1e-6f ? 1 : 0;
+    background += depth1[i] >= 1.0f ? 1 : 0;
+    same_normal += std::equal(normals1.pixels.begin() + 4 * i, normals1.pixels.begin() + 4 * i + 4,
+                              normals4.pixels.begin() + 4 * i)
+                       ? 1
+                       : 0;
+  }
+  std::printf("depth equal to the moved 1x render %zu, to the unmoved %zu (background %zu); normals equal %zu of %zu\n",
+              equal_moved, equal_unmoved, background, same_normal, depth4.size());
+  EXPECT_GT(equal_moved, depth4.size() * 99 / 100);
+  EXPECT_LT(equal_unmoved, background + (depth4.size() - background) / 2) << "sample 0 is not the pixel centre";
+  EXPECT_GT(same_normal, depth4.size() * 95 / 100);
+}
+
+// Every lighting method but the tiled one draws at 4x (adaptive gives all its lights to the
+// volumes), the reference precision too, with three frames in flight and a resize between
+// frames; the tiled method is refused, naming the sample count.
+TEST_F(MsaaDeferred, TheLightingMethodsThePrecisionsAndAResizeRenderAt4x) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  constexpr uint32_t kW = 96, kH = 54;
+  const CornellFrame cornell;
+  Fixture volumes(context(), kW, kH, 4);
+  const auto scene = volumes.renderer.upload(cornell.asset);
+  volumes.renderer.settings().lighting = LightingMethod::stencil_volumes;
+  const FrameDescription f = cornell.frame(*scene, float(kW) / float(kH));
+  volumes.renderer.render(f, *scene);
+  const HostImage reference = volumes.renderer.read_output();
+  for (LightingMethod m : {LightingMethod::adaptive, LightingMethod::full_screen, LightingMethod::forward_single_pass,
+                           LightingMethod::forward_multi_pass}) {
+    volumes.renderer.settings().lighting = m;
+    const FrameStats stats = volumes.renderer.render(f, *scene);
+    EXPECT_EQ(stats.lights_tiled, 0u) << lighting_method_name(m);
+    const double e = flip(reference, volumes.renderer.read_output()).mean;
+    EXPECT_LT(e, 0.05) << lighting_method_name(m) << " against stencil volumes, both at 4x";
+  }
+  volumes.renderer.settings().lighting = LightingMethod::tiled;
+  try {
+    volumes.renderer.render(f, *scene);
+    ADD_FAILURE() << "the tiled method rendered at 4x";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("tiled lighting method is not built for 4 samples"), std::string::npos)
+        << e.what();
+  }
+  volumes.renderer.settings().lighting = LightingMethod::stencil_volumes;
+  volumes.renderer.resize(2 * kW, 2 * kH);
+  const FrameDescription wide = cornell.frame(*scene, float(kW) / float(kH));
+  for (int i = 0; i < 2; ++i) volumes.renderer.render(wide, *scene);
+  EXPECT_EQ(volumes.renderer.read_output().width, 2 * kW);
+
+  PipelineCache cache(context(), "");
+  RendererDesc d = desc_of(kW, kH, 4);
+  d.precision = GBufferPrecision::reference;
+  d.frames_in_flight = 3;
+  DeferredRenderer reference_mode(context(), cache, d);
+  const auto ref_scene = reference_mode.upload(cornell.asset);
+  const FrameDescription rf = cornell.frame(*ref_scene, float(kW) / float(kH));
+  std::vector<FrameTicket> tickets;
+  for (int i = 0; i < 4; ++i) tickets.push_back(reference_mode.submit(rf, *ref_scene));
+  for (FrameTicket t : tickets) EXPECT_EQ(reference_mode.finish(t).stats.msaa_samples, 4u);
+  EXPECT_LT(flip(reference, reference_mode.read_output()).mean, 0.05) << "the reference precision at 4x";
+}
+
+// A wall filling the view, and optionally a box standing in front of it, inside a light whose
+// volume holds the camera (shaded over every pixel: one draw, no stencil mark).
+struct WallFrame {
+  static constexpr uint32_t kW = 96, kH = 64;
+  SceneAsset asset;
+  explicit WallFrame(bool box) {
+    MaterialAsset m;
+    m.base_color = glm::vec4(0.7f, 0.7f, 0.7f, 1.0f);
+    const uint32_t material = add_material(asset, m);
+    add_box(asset, glm::vec3(20.0f, 20.0f, 0.1f), glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -2.0f)), material);
+    if (box)
+      add_box(asset, glm::vec3(0.5f),
+              glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -1.0f)), 0.6f, glm::vec3(0.3f, 1, 0.2f)),
+              material);
+  }
+  FrameDescription frame(const GpuScene& scene) const {
+    FrameDescription f;
+    f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(0, 0, 1.5f), glm::vec3(0, 0, -2.0f), glm::vec3(0, 1, 0))), 0.9f,
+                       float(kW) / float(kH), 0.1f, 20.0f);
+    scene.append_draws(asset, glm::mat4(1.0f), f.opaque);
+    LocalLight l;
+    l.position = glm::vec3(0.3f, 0.4f, 1.0f);
+    l.radius = 8.0f;  // the camera inside, the whole visible wall within reach
+    l.color = glm::vec3(1.0f, 0.9f, 0.8f);
+    l.intensity = 1.5f;
+    f.lights.push_back(l);
+    f.ambient = glm::vec3(0.05f);
+    return f;
+  }
+};
+
+// The talk's point: a pixel whose samples agree is lit once, an edge pixel per sample. On the flat
+// wall no pixel is an edge and every pixel the light reached it shaded once; with the box the
+// edge pass marks its silhouette and creases, and the light shaded exactly those per sample
+// (an occlusion query around its per-sample draw), the rest once. The once-per-pixel pipeline's
+// shader reads no sample index, so by Vulkan's rule it runs once per pixel (llvmpipe's fragment
+// invocation counter counts 4x4 blocks per sample, so it cannot show this).
+TEST_F(MsaaDeferred, AFlatWallIsLitOncePerPixelAndEdgePixelsPerSample) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  constexpr uint64_t kPixels = uint64_t(WallFrame::kW) * WallFrame::kH;
+  uint64_t edges[2] = {}, per_sample[2] = {};
+  for (int box = 0; box < 2; ++box) {
+    const WallFrame wall(box == 1);
+    Fixture fx(context(), WallFrame::kW, WallFrame::kH, 4);
+    fx.renderer.settings().lighting = LightingMethod::stencil_volumes;
+    const auto scene = fx.renderer.upload(wall.asset);
+    const FrameStats stats = fx.renderer.render(wall.frame(*scene), *scene);
+    ASSERT_EQ(stats.lights.size(), 1u);
+    EXPECT_TRUE(stats.lights[0].camera_inside);
+    EXPECT_EQ(stats.lights[0].lit_pixels, kPixels);
+    EXPECT_TRUE(ran(stats, "msaa_edges"));
+    edges[box] = stats.msaa_edge_pixels;
+    per_sample[box] = stats.lights[0].pixels_per_sample;
+    EXPECT_DOUBLE_EQ(stats.msaa_edge_share, double(edges[box]) / double(kPixels));
+  }
+  std::printf("flat wall: %llu edge pixels, %llu lit per sample; with the box: %llu edge pixels, %llu lit per sample\n",
+              (unsigned long long)edges[0], (unsigned long long)per_sample[0], (unsigned long long)edges[1],
+              (unsigned long long)per_sample[1]);
+  EXPECT_EQ(edges[0], 0u);
+  EXPECT_EQ(per_sample[0], 0u) << "every pixel of the wall lit once";
+  EXPECT_GT(edges[1], 60u);
+  EXPECT_LT(edges[1], kPixels / 4);
+  EXPECT_EQ(per_sample[1], edges[1]) << "the edge pixels lit per sample, the rest once";
+}
+
+// The edge bit outlives the stencil's wraps (multisampled, 126 light values; a wrap resets the
+// other seven bits by a draw): of 300 lights, each holding the camera and lighting every pixel,
+// every one lit the edge pixels per sample.
+TEST_F(MsaaDeferred, TheEdgeBitOutlivesTheStencilWraps) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  const WallFrame wall(true);
+  Fixture fx(context(), WallFrame::kW, WallFrame::kH, 4);
+  fx.renderer.settings().lighting = LightingMethod::stencil_volumes;
+  const auto scene = fx.renderer.upload(wall.asset);
+  FrameDescription f = wall.frame(*scene);
+  const LocalLight light = f.lights[0];
+  f.lights.clear();
+  for (int i = 0; i < 300; ++i) {
+    LocalLight l = light;
+    l.intensity = 0.005f;
+    l.position.x += 0.001f * float(i);
+    f.lights.push_back(l);
+  }
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  ASSERT_EQ(stats.lights.size(), 300u);
+  ASSERT_GT(stats.msaa_edge_pixels, 60u);
+  for (std::size_t i = 0; i < stats.lights.size(); ++i)
+    EXPECT_EQ(stats.lights[i].pixels_per_sample, stats.msaa_edge_pixels) << "light " << i;
+}
+
+// Goldens at 4x: the Cornell box under a point light, a spot light and the sun (its creases and
+// silhouettes lit per sample, the walls once), and FlightHelmet under the sun (lights_test.cpp's
+// frames at one sample).
+TEST_F(MsaaDeferred, CornellBoxAt4xMatchesGolden) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  constexpr uint32_t kW = 320, kH = 180;
+  const CornellFrame cornell;
+  Fixture fx(context(), kW, kH, 4);
+  const auto scene = fx.renderer.upload(cornell.asset);
+  const FrameStats stats = fx.renderer.render(cornell.frame(*scene, float(kW) / float(kH)), *scene);
+  EXPECT_GT(stats.msaa_edge_pixels, 0u);
+  const auto r = testing::check_golden("msaa_cornellbox_4x", fx.renderer.read_output());
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST_F(MsaaDeferred, FlightHelmetUnderTheSunAt4xMatchesGolden) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  constexpr uint32_t kW = 320, kH = 180;
+  Fixture fx(context(), kW, kH, 4);
+  const SceneAsset asset = load_gltf(asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
+  const auto scene = fx.renderer.upload(asset);
+  const FrameStats stats = fx.renderer.render(smoke_frame(asset, float(kW) / float(kH)), *scene);
+  EXPECT_GT(stats.msaa_edge_pixels, 0u);
+  const auto r = testing::check_golden("msaa_flighthelmet_sun_4x", fx.renderer.read_output());
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
+TEST_F(MsaaDeferred, EdgeThresholdsOutOfRangeAreRefusedNamingTheSetting) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  const WallFrame wall(false);
+  Fixture fx(context(), WallFrame::kW, WallFrame::kH, 4);
+  const auto scene = fx.renderer.upload(wall.asset);
+  fx.renderer.settings().msaa_edge_depth = std::numeric_limits<float>::quiet_NaN();
+  try {
+    fx.renderer.render(wall.frame(*scene), *scene);
+    ADD_FAILURE() << "a NaN threshold rendered";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("msaa_edge_depth is nan"), std::string::npos) << e.what();
+  }
+  fx.renderer.settings().msaa_edge_depth = 0.02f;
+  fx.renderer.settings().msaa_edge_normal = 2.0f;
+  EXPECT_THROW(fx.renderer.render(wall.frame(*scene), *scene), Error);
+  fx.renderer.settings().msaa_edge_normal = 0.95f;
+  EXPECT_EQ(fx.renderer.render(wall.frame(*scene), *scene).msaa_edge_pixels, 0u) << "the renderer still renders";
+}
+
+}  // namespace
+}  // namespace halogen::render
