@@ -57,11 +57,23 @@ void main() {
     float lit = 0.0;
     int k = int(u_view.options.x);
     float centre = 0.5 * float(k - 1);
+#ifdef HALOGEN_MSAA
+    // Per sample on an edge: the talk's alternating taps. Sample s takes the kernel's taps
+    // s, s + stride, ... (stride: the sample count, or 1 for the whole kernel:
+    // RendererSettings::msaa_shadow_taps_alternate, the view's options.y), so the pixel's
+    // samples together take the kernel once.
+    int stride = max(int(u_view.options.y), 1), taken = 0;
+    for (int t = gl_SampleID % stride; t < k * k; t += stride, ++taken)
+      lit += texture(u_shadow_map, vec3(clamp(uv + vec2(float(t % k) - centre, float(t / k) - centre) * sd.params.y, lo, hi),
+                                        ndc.z));
+    attenuation *= mix(1.0, lit / float(max(taken, 1)), sd.params.x);
+#else
     for (int iy = 0; iy < k; ++iy)
       for (int ix = 0; ix < k; ++ix)
         lit += texture(u_shadow_map,
                        vec3(clamp(uv + vec2(float(ix) - centre, float(iy) - centre) * sd.params.y, lo, hi), ndc.z));
     attenuation *= mix(1.0, lit / float(k * k), sd.params.x);
+#endif
   }
   vec4 ms = gbuffer_fetch(u_motion_spec, pixel);
   vec3 albedo = gbuffer_fetch(u_albedo, pixel).rgb;

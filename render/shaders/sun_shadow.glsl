@@ -31,9 +31,17 @@ float sun_shadow(vec3 position, vec3 n) {
   vec2 uv = clamp(ndc.xy * 0.5 + 0.5, vec2(2.0 * texel), vec2(1.0 - 2.0 * texel));
   uv = (vec2(c % 2, c / 2) + uv) * 0.5;
   float lit = 0.0;
+  float fade = clamp((view_depth - u_sun_shadow.params.y) * u_sun_shadow.params.z, 0.0, 1.0);
+#ifdef HALOGEN_MSAA
+  // Per sample on an edge: the talk's alternating taps (local_light_main.glsl).
+  int stride = max(int(u_view.options.y), 1), taken = 0;
+  for (int t = gl_SampleID % stride; t < 9; t += stride, ++taken)
+    lit += texture(u_cascades, vec3(uv + vec2(t % 3 - 1, t / 3 - 1) * (0.5 * texel), ndc.z));
+  return mix(lit / float(max(taken, 1)), 1.0, fade);
+#else
   for (int y = -1; y <= 1; ++y)
     for (int x = -1; x <= 1; ++x) lit += texture(u_cascades, vec3(uv + vec2(x, y) * (0.5 * texel), ndc.z));
-  float fade = clamp((view_depth - u_sun_shadow.params.y) * u_sun_shadow.params.z, 0.0, 1.0);
   return mix(lit / 9.0, 1.0, fade);
+#endif
 }
 #endif

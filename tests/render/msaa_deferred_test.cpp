@@ -17,6 +17,7 @@
 #include "halogen/render/scene_asset.h"
 #include "halogen/render/image_compare.h"
 #include "halogen/render/image_error.h"
+#include "halogen/render/light_volumes.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
 #include "halogen/render/smoke_scene.h"
@@ -409,6 +410,44 @@ TEST_F(MsaaDeferred, FlightHelmetUnderTheSunAt4xMatchesGolden) {
   EXPECT_GT(stats.msaa_edge_pixels, 0u);
   const auto r = testing::check_golden("msaa_flighthelmet_sun_4x", fx.renderer.read_output());
   EXPECT_TRUE(r.passed) << r.message;
+}
+
+// The talk's alternating shadow taps: an edge pixel's four samples split the spot light's 4x4
+// PCF kernel between them (four taps each) instead of each taking all sixteen. Off the edges
+// nothing changes; on them the image stays within a small FLIP of every sample's full kernel.
+TEST_F(MsaaDeferred, EdgeSamplesAlternateTheShadowTapsWithinAFlipBoundOfTheFullKernel) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  constexpr uint32_t kW = 192, kH = 108;
+  const CornellFrame cornell;
+  Fixture fx(context(), kW, kH, 4);
+  fx.renderer.settings().lighting = LightingMethod::stencil_volumes;
+  fx.renderer.settings().shadow_map_size = 256;  // a wide penumbra, crossing many edges
+  fx.renderer.settings().shadow_filter_taps = 16;
+  const auto scene = fx.renderer.upload(cornell.asset);
+  FrameDescription f = cornell.frame(*scene, float(kW) / float(kH));
+  LocalLight& spot = f.lights[1];
+  spot.cast_shadows = true;
+  spot.shadow_list = 0;
+  spot.shadow_strength = 1.0f;
+  ShadowList list;
+  list.view_proj[0] = spot_shadow_view_proj(spot);
+  list.parts = f.opaque;
+  f.shadow_lists.push_back(list);
+  const FrameStats stats = fx.renderer.render(f, *scene);
+  ASSERT_EQ(stats.shadow_maps, 1u);
+  const HostImage alternate = fx.renderer.read_output();
+  fx.renderer.settings().msaa_shadow_taps_alternate = false;
+  fx.renderer.render(f, *scene);
+  const HostImage full = fx.renderer.read_output();
+  const double e = flip(full, alternate).mean;
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < full.pixels.size(); i += 4)
+    differing += std::equal(full.pixels.begin() + i, full.pixels.begin() + i + 3, alternate.pixels.begin() + i) ? 0 : 1;
+  std::printf("alternating against full taps: mean FLIP %.5f, %zu pixels differ (%llu edge pixels)\n", e, differing,
+              (unsigned long long)stats.msaa_edge_pixels);
+  EXPECT_GT(differing, 0u) << "the edge samples took fewer taps";
+  EXPECT_LE(differing, stats.msaa_edge_pixels) << "only edge pixels shade per sample";
+  EXPECT_LT(e, 0.005);
 }
 
 TEST_F(MsaaDeferred, EdgeThresholdsOutOfRangeAreRefusedNamingTheSetting) {

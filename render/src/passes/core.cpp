@@ -389,7 +389,10 @@ void Core::write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t 
                             : samples == 4 ? glm::vec2(-0.125f, -0.375f)
                             : samples == 8 ? glm::vec2(0.0625f, -0.1875f)
                                            : glm::vec2(0.0f);
-  vd.options = glm::vec4(reference ? 4.0f : float(shadow_kernel_width(settings.shadow_filter_taps)), 0.0f, sample0);
+  // y: multisampled, the stride of an edge sample's shadow taps (the sample count: the talk's
+  // alternating taps; 1: the whole kernel per sample); 0 at one sample.
+  const float tap_stride = samples > 1 ? (settings.msaa_shadow_taps_alternate ? float(samples) : 1.0f) : 0.0f;
+  vd.options = glm::vec4(reference ? 4.0f : float(shadow_kernel_width(settings.shadow_filter_taps)), tap_stride, sample0);
   PerFrameData& pf = *per_frame;
   std::memcpy(pf.view_buffer.mapped(), &vd, sizeof vd);
 

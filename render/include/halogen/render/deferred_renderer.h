@@ -155,6 +155,11 @@ struct RendererSettings {
   float msaa_edge_depth = 0.02f;
   float msaa_edge_normal = 0.95f;
   float msaa_edge_material = 0.05f;
+  // MSAA: an edge pixel's samples split the shadow kernel's taps between them, each taking every
+  // samples-th (the talk: "alternate taps between both samples: half quality on edges, full
+  // quality elsewhere"), so the pixel's samples together take the kernel once; false: each
+  // sample takes the whole kernel (local lights' PCF and the sun's cascades).
+  bool msaa_shadow_taps_alternate = true;
 };
 
 // The G-buffer's precision. `talk`: the talk's packing (gbuffer_encoding.h: 4x RGBA8-class

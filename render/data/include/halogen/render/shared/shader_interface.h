@@ -19,7 +19,10 @@ struct ViewData {
   mat4 inv_weapon_proj;  // the weapon view-model's projection, inverted (stored depth < kWeaponDepthEnd)
   vec4 viewport;  // width, height, 1/width, 1/height
   vec4 ambient;   // rgb: ambient light, a: unused
-  vec4 options;   // x: the local lights' shadow PCF kernel width in taps (1..4: 1, 4, 9, 16 taps)
+  // x: the local lights' shadow PCF kernel width in taps (1..4: 1, 4, 9, 16 taps); multisampled
+  // (0 at one sample): y the stride of an edge sample's shadow taps, zw sample 0's offset from
+  // the pixel centre (gbuffer_fetch.glsl)
+  vec4 options;
 };
 
 // set 0, binding 1: per draw, indexed by gl_InstanceIndex (the draw's firstInstance).
