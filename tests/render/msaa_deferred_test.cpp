@@ -388,28 +388,30 @@ TEST_F(MsaaDeferred, TheEdgeBitOutlivesTheStencilWraps) {
 // Goldens at 4x: the Cornell box under a point light, a spot light and the sun (its creases and
 // silhouettes lit per sample, the walls once), and FlightHelmet under the sun (lights_test.cpp's
 // frames at one sample).
+// `asset` at 320x180 and 4x with the frame `make_frame(scene, aspect)` gives, against the golden.
+template <class MakeFrame>
+void expect_4x_golden(const Context& ctx, const SceneAsset& asset, MakeFrame&& make_frame, const char* golden) {
+  constexpr uint32_t kW = 320, kH = 180;
+  Fixture fx(ctx, kW, kH, 4);
+  const auto scene = fx.renderer.upload(asset);
+  const FrameStats stats = fx.renderer.render(make_frame(*scene, float(kW) / float(kH)), *scene);
+  EXPECT_GT(stats.msaa_edge_pixels, 0u);
+  const auto r = testing::check_golden(golden, fx.renderer.read_output());
+  EXPECT_TRUE(r.passed) << r.message;
+}
+
 TEST_F(MsaaDeferred, CornellBoxAt4xMatchesGolden) {
   if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
-  constexpr uint32_t kW = 320, kH = 180;
   const CornellFrame cornell;
-  Fixture fx(context(), kW, kH, 4);
-  const auto scene = fx.renderer.upload(cornell.asset);
-  const FrameStats stats = fx.renderer.render(cornell.frame(*scene, float(kW) / float(kH)), *scene);
-  EXPECT_GT(stats.msaa_edge_pixels, 0u);
-  const auto r = testing::check_golden("msaa_cornellbox_4x", fx.renderer.read_output());
-  EXPECT_TRUE(r.passed) << r.message;
+  expect_4x_golden(context(), cornell.asset, [&](const GpuScene& scene, float aspect) { return cornell.frame(scene, aspect); },
+                   "msaa_cornellbox_4x");
 }
 
 TEST_F(MsaaDeferred, FlightHelmetUnderTheSunAt4xMatchesGolden) {
   if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
-  constexpr uint32_t kW = 320, kH = 180;
-  Fixture fx(context(), kW, kH, 4);
   const SceneAsset asset = load_gltf(asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
-  const auto scene = fx.renderer.upload(asset);
-  const FrameStats stats = fx.renderer.render(smoke_frame(asset, float(kW) / float(kH)), *scene);
-  EXPECT_GT(stats.msaa_edge_pixels, 0u);
-  const auto r = testing::check_golden("msaa_flighthelmet_sun_4x", fx.renderer.read_output());
-  EXPECT_TRUE(r.passed) << r.message;
+  expect_4x_golden(context(), asset, [&](const GpuScene&, float aspect) { return smoke_frame(asset, aspect); },
+                   "msaa_flighthelmet_sun_4x");
 }
 
 // The talk's alternating shadow taps: an edge pixel's four samples split the spot light's 4x4

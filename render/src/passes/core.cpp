@@ -54,6 +54,18 @@ VkRenderingAttachmentInfo color_attachment(VkImageView view, VkAttachmentLoadOp 
   return a;
 }
 
+void begin_color_target(VkCommandBuffer cmd, VkImageView view, uint32_t w, uint32_t h, VkAttachmentLoadOp load,
+                        VkClearColorValue clear) {
+  const VkRenderingAttachmentInfo a = color_attachment(view, load, clear);
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, {w, h}};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachments = &a;
+  vkCmdBeginRendering(cmd, &ri);
+  set_viewport(cmd, w, h);
+}
+
 void attachment_barrier(VkCommandBuffer cmd) {
   constexpr VkPipelineStageFlags2 stages = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT |
                                            VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
@@ -215,16 +227,21 @@ Core::Core(const Context& c, const PipelineCache& pc, const RendererDesc& d)
   });
 }
 
-std::string Core::gbuffer_reader(const std::string& shader) const {
-  if (!multisampled()) return shader;
+namespace {
+// "local_light.frag", "_ms" -> "local_light_ms.frag".
+std::string shader_variant(const std::string& shader, const char* suffix) {
   const std::size_t dot = shader.rfind('.');
-  return shader.substr(0, dot) + "_ms" + shader.substr(dot);
+  return shader.substr(0, dot) + suffix + shader.substr(dot);
+}
+}  // namespace
+
+std::string Core::gbuffer_reader(const std::string& shader) const {
+  return multisampled() ? shader_variant(shader, "_ms") : shader;
 }
 
-std::array<OwnedPipeline, 2> Core::make_rate_pipelines(GraphicsPipelineDesc d, const std::string& shader) const {
+std::array<OwnedPipeline, 2> Core::make_rate_pipelines(GraphicsPipelineDesc d) const {
   std::array<OwnedPipeline, 2> out;
   if (!multisampled()) {
-    d.fragment_shader = shader;
     out[0] = make_pipeline(d);
     return out;
   }
@@ -236,10 +253,10 @@ std::array<OwnedPipeline, 2> Core::make_rate_pipelines(GraphicsPipelineDesc d, c
     d.stencil_front = d.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL,
                                         kEdgeStencil, 0x00, 0};
   }
-  const std::size_t dot = shader.rfind('.');
-  d.fragment_shader = shader.substr(0, dot) + "_msp" + shader.substr(dot);
+  const std::string shader = d.fragment_shader;
+  d.fragment_shader = shader_variant(shader, "_msp");
   out[0] = make_pipeline(d);
-  d.fragment_shader = shader.substr(0, dot) + "_ms" + shader.substr(dot);
+  d.fragment_shader = shader_variant(shader, "_ms");
   out[1] = make_pipeline(d);
   return out;
 }
@@ -529,7 +546,7 @@ GraphicsPipelineDesc Core::fullscreen_light_desc(const char* fragment_shader) co
   GraphicsPipelineDesc d;
   d.layout = light_pipeline_layout;
   d.vertex_shader = "fullscreen.vert";
-  d.fragment_shader = gbuffer_reader(fragment_shader);
+  d.fragment_shader = fragment_shader;
   d.samples = sample_bits;
   d.color_formats = {accumulation_format};
   d.blend = {additive_blend()};

@@ -163,6 +163,10 @@ OwnedPipelineLayout make_pipeline_layout(const Context& ctx, std::initializer_li
                                                                           VK_SHADER_STAGE_FRAGMENT_BIT);
 OwnedSampler make_sampler(const Context& ctx, VkFilter filter, VkSamplerAddressMode address, bool mips);
 VkRenderingAttachmentInfo color_attachment(VkImageView view, VkAttachmentLoadOp load, VkClearColorValue clear);
+// A render pass instance over one colour target of w x h (`load`, cleared to `clear`), with
+// its viewport: the full-screen passes into images of their own (resolves, post, output).
+void begin_color_target(VkCommandBuffer cmd, VkImageView view, uint32_t w, uint32_t h, VkAttachmentLoadOp load,
+                        VkClearColorValue clear = {});
 VkRenderingAttachmentInfo depth_attachment(VkImageView view, VkImageLayout layout, VkAttachmentLoadOp load,
                                            VkAttachmentStoreOp store, float clear_depth = 1.0f);
 // Orders attachment writes of one render pass instance before the next instance's loads and
@@ -203,11 +207,12 @@ class Core {
   uint32_t stencil_ref(std::size_t light) const { return static_cast<uint32_t>(light % stencil_refs()) + 2; }
   // The write mask of every stencil mark made in the light passes: all bits, or all but the edge bit.
   uint32_t light_stencil_mask() const { return multisampled() ? 0x7Fu : 0xFFu; }
-  // A lighting draw's pipelines: [0] at one sample the only one; multisampled [0] shades each
-  // pixel the edge pass left unmarked once (`<shader>_msp`: sample 0's G-buffer, at sample 0)
-  // and [1] each sample of the edge pixels (`<shader>_ms`), the edge bit added to `d`'s stencil
-  // test (none: compare mask 0x80). Draw [1] with the reference | kEdgeStencil (draw_at_rates).
-  std::array<OwnedPipeline, 2> make_rate_pipelines(GraphicsPipelineDesc d, const std::string& shader) const;
+  // A lighting draw's pipelines, `d` with its 1x fragment shader: [0] at one sample the only
+  // one; multisampled [0] shades each pixel the edge pass left unmarked once (`<shader>_msp`:
+  // sample 0's G-buffer, at sample 0) and [1] each sample of the edge pixels (`<shader>_ms`),
+  // the edge bit added to `d`'s stencil test (none: compare mask 0x80). Draw [1] with the
+  // reference | kEdgeStencil (draw_at_rates).
+  std::array<OwnedPipeline, 2> make_rate_pipelines(GraphicsPipelineDesc d) const;
   // Binds each pipeline of `rate` that exists, sets the stencil reference (`reference`, with the
   // edge bit for [1]) and calls draw(r): the pixels once (r = 0), then the edge pixels' samples.
   template <class Draw>
@@ -346,7 +351,8 @@ class Core {
   // weapon (depth written) and decal (depth read-only) passes.
   void begin_gbuffer_load(VkCommandBuffer cmd, const VkRenderingAttachmentInfo& depth_stencil) const;
   // A full-screen triangle on the far plane, depth GREATER (geometry only), additive into RT0 with
-  // the lighting sets: the sun's and the full-screen lights' pipelines start from it.
+  // the lighting sets: the sun's and the full-screen lights' pipelines start from it (the 1x
+  // fragment shader as given: make_rate_pipelines or gbuffer_reader pick the variants).
   GraphicsPipelineDesc fullscreen_light_desc(const char* fragment_shader) const;
   // The lighting pass's render pass instance over RT0 and the depth-stencil: the stencil cleared
   // at its start, or loaded when it resumes after a shadow map (the light values must stay

@@ -80,18 +80,11 @@ void OutputPass::record(VkCommandBuffer cmd) {
   // clear encodes the linear colour exactly as the shader's write does.
   const bool background_only = frame.opaque.empty() && frame.weapon.empty() && !frame.sky.enabled &&
                                f.settings->view == GBufferView::final_image && f.offscreen;
-  VkRenderingAttachmentInfo out = color_attachment(
-      f.display_view, background_only ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE,
-      {{std::clamp(frame.background.x, 0.0f, 1.0f), std::clamp(frame.background.y, 0.0f, 1.0f),
-        std::clamp(frame.background.z, 0.0f, 1.0f), 1.0f}});
-  VkRenderingInfo oi{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  oi.renderArea = {{0, 0}, {f.w, f.h}};
-  oi.layerCount = 1;
-  oi.colorAttachmentCount = 1;
-  oi.pColorAttachments = &out;
-  vkCmdBeginRendering(cmd, &oi);
+  begin_color_target(cmd, f.display_view, f.w, f.h,
+                     background_only ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_DONT_CARE,
+                     {{std::clamp(frame.background.x, 0.0f, 1.0f), std::clamp(frame.background.y, 0.0f, 1.0f),
+                       std::clamp(frame.background.z, 0.0f, 1.0f), 1.0f}});
   if (!background_only) {
-    set_viewport(cmd, f.w, f.h);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline(f.settings->view, f.offscreen));
     VkDescriptorSet sets[] = {core_.frame_set(), core_.resolved_set(), set_};
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets, 0, nullptr);

@@ -1,8 +1,8 @@
 // See msaa_pass.h.
 #include "passes/msaa_pass.h"
 
+#include <initializer_list>
 #include <string>
-#include <utility>
 
 #include "halogen/render/error.h"
 #include "halogen/render/vk_check.h"
@@ -77,12 +77,16 @@ EdgePass::EdgePass(Core& core) : core_(core) {
 void EdgePass::add(PassContext& pc) {
   const FrameState& f = core_.frame;
   const RendererSettings& s = *f.settings;
-  const std::pair<const char*, float> thresholds[] = {
-      {"msaa_edge_depth", s.msaa_edge_depth}, {"msaa_edge_normal", s.msaa_edge_normal}, {"msaa_edge_material", s.msaa_edge_material}};
-  for (const auto& [setting, value] : thresholds)
-    if (!(value >= (setting == thresholds[1].first ? -1.0f : 0.0f) && value <= 1.0f))
-      throw Error(std::string("renderer settings: ") + setting + " is " + std::to_string(value) + ", outside " +
-                  (setting == thresholds[1].first ? "-1..1" : "0..1"));
+  struct Threshold {
+    const char* setting;
+    float value, lowest;  // and at most 1 (a relative depth, a cosine, a material difference)
+  };
+  for (const Threshold& t : {Threshold{"msaa_edge_depth", s.msaa_edge_depth, 0.0f},
+                             Threshold{"msaa_edge_normal", s.msaa_edge_normal, -1.0f},
+                             Threshold{"msaa_edge_material", s.msaa_edge_material, 0.0f}})
+    if (!(t.value >= t.lowest && t.value <= 1.0f))  // NaN fails too
+      throw Error(std::string("renderer settings: ") + t.setting + " is " + std::to_string(t.value) + ", outside " +
+                  (t.lowest < 0.0f ? "-1..1" : "0..1"));
   pc.graph.add_pass(
       name(),
       [&](PassBuilder& b) {
@@ -162,15 +166,7 @@ void AccumulationResolvePass::add(PassContext& pc) {
 
 void AccumulationResolvePass::record(VkCommandBuffer cmd) const {
   const FrameState& f = core_.frame;
-  const VkRenderingAttachmentInfo target =
-      color_attachment(core_.resolved(0).view(), VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
-  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  info.renderArea = {{0, 0}, {f.w, f.h}};
-  info.layerCount = 1;
-  info.colorAttachmentCount = 1;
-  info.pColorAttachments = &target;
-  vkCmdBeginRendering(cmd, &info);
-  set_viewport(cmd, f.w, f.h);
+  begin_color_target(cmd, core_.resolved(0).view(), f.w, f.h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
   const VkDescriptorSet sets[] = {core_.frame_set(), set_};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 2, sets, 0, nullptr);

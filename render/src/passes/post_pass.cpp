@@ -441,23 +441,12 @@ VkPipeline PostPass::fullscreen_pipeline(OwnedPipeline& pso, VkPipelineLayout la
   return pso;
 }
 
-void PostPass::begin_target(VkCommandBuffer cmd, VkImageView view, uint32_t w, uint32_t h, VkAttachmentLoadOp load) {
-  VkRenderingAttachmentInfo a = color_attachment(view, load, {});
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachments = &a;
-  vkCmdBeginRendering(cmd, &ri);
-  set_viewport(cmd, w, h);
-}
-
 void PostPass::record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSet source, glm::vec2 source_size,
                             int kind) {
   const FrameState& f = core_.frame;
   const PostProcess& p = f.desc->post;
   const glm::uvec2 size = bloom_size(f.w, f.h, target);
-  begin_target(cmd, bloom_[target].view(), size.x, size.y,
+  begin_color_target(cmd, bloom_[target].view(), size.x, size.y,
                kind == 2 ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bloom_pipeline(kind));
   VkDescriptorSet sets[] = {core_.frame_set(), source};
@@ -477,7 +466,7 @@ void PostPass::record_motion(VkCommandBuffer cmd, bool neighbors) {
       fullscreen_pipeline(neighbors ? motion_neighbors_pipeline_ : motion_tiles_pipeline_, layout,
                           neighbors ? "post_motion_neighbors.frag" : "post_motion_tiles.frag", VK_FORMAT_R16G16_SFLOAT);
   const Image& target = neighbors ? motion_neighbors_ : motion_tiles_;
-  begin_target(cmd, target.view(), target.desc().width, target.desc().height, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+  begin_color_target(cmd, target.view(), target.desc().width, target.desc().height, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
   VkDescriptorSet sets[] = {core_.frame_set(), neighbors ? neighbors_set_ : core_.resolved_set()};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 2, sets, 0, nullptr);
@@ -492,7 +481,7 @@ void PostPass::record_motion_blur(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
   const VkPipeline pso =
       fullscreen_pipeline(motion_blur_pipeline_, motion_blur_layout_, "post_motion_blur.frag", kBloomFormat);
-  begin_target(cmd, blurred_.view(), f.w, f.h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+  begin_color_target(cmd, blurred_.view(), f.w, f.h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
   VkDescriptorSet sets[] = {core_.frame_set(), core_.resolved_set(), motion_blur_set_};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, motion_blur_layout_, 0, 3, sets, 0, nullptr);
@@ -510,7 +499,7 @@ void PostPass::record_dof_tiles(VkCommandBuffer cmd, bool dilate) {
                                              dilate ? "post_dof_dilate.frag" : "post_dof_tiles.frag",
                                              VK_FORMAT_R16G16_SFLOAT);
   const Image& target = dilate ? dof_dilated_ : dof_tiles_;
-  begin_target(cmd, target.view(), target.desc().width, target.desc().height, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+  begin_color_target(cmd, target.view(), target.desc().width, target.desc().height, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pso);
   VkDescriptorSet sets[] = {core_.frame_set(), dilate ? dof_tiles_set_ : dof_gather_set_};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bloom_pipeline_layout_, 0, 2, sets, 0, nullptr);
@@ -554,7 +543,7 @@ void PostPass::record_dof(VkCommandBuffer cmd, bool gather) {
     VkDescriptorSet sets[] = {core_.frame_set(), dof_gather_set_, dof_dilated_set_};
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 3, sets, 0, nullptr);
   } else {
-    begin_target(cmd, dof_half_.view(), w, h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+    begin_color_target(cmd, dof_half_.view(), w, h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
                       fullscreen_pipeline(dof_prepare_pipeline_, layout, "post_dof_prepare.frag", kBloomFormat));
     VkDescriptorSet sets[] = {core_.frame_set(), core_.resolved_set(), frame_source_set()};  // bilinear
@@ -571,14 +560,7 @@ void PostPass::record_dof(VkCommandBuffer cmd, bool gather) {
 void PostPass::record_post(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
   const PostProcess& p = f.desc->post;
-  VkRenderingAttachmentInfo out = color_attachment(f.display_view, VK_ATTACHMENT_LOAD_OP_DONT_CARE, {});
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {f.w, f.h}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachments = &out;
-  vkCmdBeginRendering(cmd, &ri);
-  set_viewport(cmd, f.w, f.h);
+  begin_color_target(cmd, f.display_view, f.w, f.h, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline(!f.offscreen));
   VkDescriptorSet sets[] = {core_.frame_set(), core_.resolved_set(), slots_->set};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline_layout_, 0, 3, sets, 0, nullptr);

@@ -59,8 +59,6 @@ class PostPass : public PassModule {
   // A full-screen triangle's pipeline drawing `fragment` into one `format` target, made the first
   // time it is asked for.
   VkPipeline fullscreen_pipeline(OwnedPipeline& pso, VkPipelineLayout layout, const char* fragment, VkFormat format);
-  // Begins rendering into `view` (w x h) and sets the viewport to it.
-  static void begin_target(VkCommandBuffer cmd, VkImageView view, uint32_t w, uint32_t h, VkAttachmentLoadOp load);
   void record_bloom(VkCommandBuffer cmd, uint32_t target, VkDescriptorSet source, glm::vec2 source_size, int kind);
   void record_post(VkCommandBuffer cmd);
   // An image of this module's in the graph, kept sampled between frames.

@@ -31,11 +31,10 @@ Sun::Sun(Core& core, ShadowMaps& shadows) : core_(core), shadows_(shadows) {
   marked.stencil_front = marked.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP,
                                                 VK_COMPARE_OP_EQUAL, 0xFF, 0x00, 0};
   for (int cascades = 0; cascades < 2; ++cascades) {
-    const char* shader = cascades ? "sun_cascades.frag" : "sun.frag";
-    sun_[cascades] = core_.make_rate_pipelines(sun, shader);
-    sun_marked_[cascades] = core_.make_rate_pipelines(marked, shader);
+    sun.fragment_shader = marked.fragment_shader = cascades ? "sun_cascades.frag" : "sun.frag";
+    sun_[cascades] = core_.make_rate_pipelines(sun);
+    sun_marked_[cascades] = core_.make_rate_pipelines(marked);
   }
-  sun.fragment_shader = core_.gbuffer_reader("sun.frag");
   GraphicsPipelineDesc mark = sun;
   mark.fragment_shader = core_.gbuffer_reader("sun_mark.frag");
   mark.blend = {VkPipelineColorBlendAttachmentState{}};  // RT0 attached, not written

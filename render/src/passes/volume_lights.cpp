@@ -8,11 +8,13 @@ namespace halogen::render {
 namespace {
 
 // The stencil wraps after Core::stencil_refs() lights: cleared before the next light marks
-// (multisampled, its low seven bits reset by a draw, in an instance with RT0 or without).
+// (multisampled, its low seven bits reset by a draw, in an instance with RT0 or without, after
+// which the world's depth range is set again).
 void clear_stencil_on_wrap(const Core& core, VkCommandBuffer cmd, uint32_t light, bool with_rt0) {
   if (light == 0 || light % core.stencil_refs() != 0) return;
   if (core.multisampled()) {
     core.reset_stencil(cmd, with_rt0);
+    set_viewport(cmd, core.frame.w, core.frame.h, DepthRange::world, core.reversed_z);
     return;
   }
   const uint32_t w = core.frame.w, h = core.frame.h;
@@ -104,9 +106,10 @@ StencilVolumes::StencilVolumes(Core& core, LightList& list, ShadowMaps& shadows,
       d.stencil_front = d.stencil_back = keep_equal;
     }
     query_[mode] = core_.make_pipeline(d);  // no colour, no writes
+    d.fragment_shader = "local_light.frag";
     d.color_formats = {core_.accumulation_format};
     d.blend = {additive_blend()};
-    shade_[mode] = core_.make_rate_pipelines(d, "local_light.frag");
+    shade_[mode] = core_.make_rate_pipelines(d);
   }
 }
 
@@ -178,10 +181,7 @@ void StencilVolumes::record_query(VkCommandBuffer cmd) {
   const auto count = static_cast<uint32_t>(f.volume_lights.size());
   for (uint32_t k = 0; k < count; ++k) {
     const LightDraw& ld = f.lights[f.volume_lights[k]];
-    if (k > 0 && k % core_.stencil_refs() == 0) {
-      clear_stencil_on_wrap(core_, cmd, k, false);
-      set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
-    }
+    clear_stencil_on_wrap(core_, cmd, k, false);
     if (ld.mode == VolumeMode::marked) {
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mark_);
       vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, core_.stencil_ref(k));
@@ -249,10 +249,7 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
       volumes_.bind(cmd);
       stats.shadow_maps += 1;
     }
-    if (k > 0 && k % core_.stencil_refs() == 0) {
-      clear_stencil_on_wrap(core_, cmd, k, true);
-      set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);
-    }
+    clear_stencil_on_wrap(core_, cmd, k, true);
     if (statistics) vkCmdBeginQuery(cmd, statistics, k, 0);
     if (predicated) core_.ctx.cmd_begin_conditional_rendering(cmd, &predicate);
     vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, core_.stencil_ref(k));
@@ -316,7 +313,7 @@ void StencilVolumes::read_results(FrameStats& stats) {
 
 FullScreenLights::FullScreenLights(Core& core, ShadowMaps& shadows, VolumeMeshes& volumes)
     : core_(core), shadows_(shadows), volumes_(volumes) {
-  pipeline_ = core_.make_rate_pipelines(core_.fullscreen_light_desc("local_light.frag"), "local_light.frag");
+  pipeline_ = core_.make_rate_pipelines(core_.fullscreen_light_desc("local_light.frag"));
 }
 
 void FullScreenLights::record_lighting(VkCommandBuffer cmd) {
