@@ -306,6 +306,13 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
                  1.0f, 4});
   out.push_back({"msaa_edge_depth", "0.002", [](FrameDescription&, render::RendererSettings& rs) { rs.msaa_edge_depth = 0.002f; },
                  1.0f, 4});
+  // The talk's scheme (each pixel once, looping over its samples) and every sample on its own,
+  // against the edges' default; each sample taking the whole shadow kernel.
+  for (render::MsaaLighting m : {render::MsaaLighting::talk, render::MsaaLighting::every_sample})
+    out.push_back({"msaa_lighting", render::msaa_lighting_name(m),
+                   [m](FrameDescription&, render::RendererSettings& rs) { rs.msaa_lighting = m; }, 1.0f, 4});
+  out.push_back({"msaa_shadow_taps", "full",
+                 [](FrameDescription&, render::RendererSettings& rs) { rs.msaa_shadow_taps_alternate = false; }, 1.0f, 4});
   return out;
 }
 
@@ -434,6 +441,12 @@ int main(int argc, char** argv) {
   app.add_option("--ground-truth-dir", ground_truth_dir,
                  "write each ground truth there as <scene>_<W>x<H>.exr/.png, with the default's and the reference's "
                  "frames and FLIP maps against it");
+  bool no_ss = false;
+  app.add_flag("--no-ss", no_ss,
+               "skip the supersampled frame (2W x 2H at one sample, box-filtered) and the ss_ columns against it "
+               "(the default, the reference and the MSAA rows)");
+  std::string knobs_arg;
+  app.add_option("--knobs", knobs_arg, "only the knobs named (comma-separated; the default and the reference always run)");
   bool post_only = false, no_post = false;
   bench::PostKnobOptions post;
   app.add_flag("--post-only", post_only, "only the post-processing knobs (motion blur, depth of field)");
@@ -512,6 +525,16 @@ int main(int argc, char** argv) {
           if (!ground_truth_dir.empty())
             bake::write_ground_truth(gt, ground_truth_dir + "/" + s.name + "_" + std::to_string(w) + "x" + std::to_string(h));
         }
+        // Aliasing's measure (issue 24): the same frame at four times the pixels, one sample
+        // each, averaged 2x2 in linear light; the talk's precision and the default settings.
+        HostImage ss_image;
+        if (!no_ss) {
+          render::DeferredRenderer ss(ctx, cache, {2 * w, 2 * h});
+          const auto ss_scene = ss.upload(s.asset, &s.lightmaps);
+          if (!s.decals.kinds.empty()) ss.set_decals(s.decals);
+          ss.render(base, *ss_scene);
+          ss_image = render::downsample_box(ss.read_output(), 2);
+        }
         auto emit = [&](const std::string& knob, const std::string& value, const Timed& t, const HostImage& image,
                         const HostImage& comparable, std::size_t covered) {
           const render::FlipResult fr = render::flip(ref_image, image);
@@ -526,6 +549,12 @@ int main(int argc, char** argv) {
                                 {"shadow_maps", t.last.shadow_maps}, {"cascades", t.last.cascades}};
           std::printf("%-18s %4ux%-4u %-27s %-9s %8.2f %8.2f %8.5f %7.4f %6.2f %4d %7.2f", s.name.c_str(), w, h, knob.c_str(),
                       value.c_str(), t.gpu, t.wall, fr.mean, fr.p99, std::isinf(p) ? 999.0 : p, md, t.gpu / floor_ms);
+          if (!ss_image.empty() && (knob == "default" || knob == "reference" || knob.rfind("msaa_", 0) == 0)) {
+            const render::FlipResult sf = render::flip(ss_image, image);
+            std::printf(" SS %8.5f", sf.mean);
+            row["ss_flip_mean"] = sf.mean;
+            row["ss_flip_p99"] = sf.p99;
+          }
           if (!gt_image.empty()) {
             const render::FlipResult gf = render::flip(gt_image, comparable);
             const double gp = render::psnr(gt_image, comparable);
@@ -554,6 +583,9 @@ int main(int argc, char** argv) {
           emit("reference", "reference", ref_t, ref_image, comparable(reference, ref_frame, *ref_scene, ref_image), covered);
         }
         for (const Setting& setting : settings_for(base, s)) {
+          if (!knobs_arg.empty() && setting.knob != "default" &&
+              ("," + knobs_arg + ",").find("," + setting.knob + ",") == std::string::npos)
+            continue;
           FrameDescription f = base;
           render::RendererSettings rs;
           setting.apply(f, rs);

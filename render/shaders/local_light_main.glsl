@@ -14,13 +14,14 @@ layout(early_fragment_tests) in;
 layout(push_constant) uniform LightBlock { LocalLightData u_light; };
 layout(location = 0) out vec4 out_light;
 
-void main() {
-  ivec2 pixel = ivec2(gl_FragCoord.xy);
+// The light at the pixel's G-buffer texel (gbuffer_fetch.glsl: the pixel, or the sample being
+// lit), encoded for RT0; false where the light does not shade it.
+bool light_texel(ivec2 pixel, out vec4 result) {
   float depth = gbuffer_fetch(u_depth, pixel).r;
   // Volumes are depth-clamped, so a light crossing the far plane would reach sky pixels. Each
   // draw shades one depth range: the world's, or the weapon's (its volume in the weapon's projection).
   float range = u_light.params.w;
-  if (is_background_depth(depth) || (range < 1.5 && gbuffer_is_weapon_depth(depth) != (range > 0.5))) discard;
+  if (is_background_depth(depth) || (range < 1.5 && gbuffer_is_weapon_depth(depth) != (range > 0.5))) return false;
   vec3 position = view_position_from_depth(gbuffer_frag_coord() * u_view.viewport.zw, depth);
   vec3 l;
   float distance;
@@ -57,13 +58,13 @@ void main() {
     float lit = 0.0;
     int k = int(u_view.options.x);
     float centre = 0.5 * float(k - 1);
-#ifdef HALOGEN_MSAA
+#if defined(HALOGEN_MSAA) || defined(HALOGEN_MSAA_TALK)
     // Per sample on an edge: the talk's alternating taps. Sample s takes the kernel's taps
     // s, s + stride, ... (stride: the sample count, or 1 for the whole kernel:
     // RendererSettings::msaa_shadow_taps_alternate, the view's options.y), so the pixel's
     // samples together take the kernel once.
     int stride = max(int(u_view.options.y), 1), taken = 0;
-    for (int t = gl_SampleID % stride; t < k * k; t += stride, ++taken)
+    for (int t = gbuffer_first_tap() % stride; t < k * k; t += stride, ++taken)
       lit += texture(u_shadow_map, vec3(clamp(uv + vec2(float(t % k) - centre, float(t / k) - centre) * sd.params.y, lo, hi),
                                         ndc.z));
     attenuation *= mix(1.0, lit / float(max(taken, 1)), sd.params.x);
@@ -79,5 +80,14 @@ void main() {
   vec3 albedo = gbuffer_fetch(u_albedo, pixel).rgb;
   vec3 irradiance = u_light.color.rgb * attenuation;
   vec3 light = irradiance * phong(albedo, ms.w, decode_spec_power(ms.z), n, l, normalize(-position));
-  out_light = gbuffer_encode_accumulation(light, irradiance * max(dot(n, l), 0.0));
+  result = gbuffer_encode_accumulation(light, irradiance * max(dot(n, l), 0.0));
+  return true;
 }
+
+#ifdef HALOGEN_MSAA_TALK
+#include "msaa_talk.glsl"
+#else
+void main() {
+  if (!light_texel(ivec2(gl_FragCoord.xy), out_light)) discard;
+}
+#endif

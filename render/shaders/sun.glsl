@@ -17,8 +17,9 @@ layout(location = 0) out vec4 out_light;
 #include "sun_shadow.glsl"
 #endif
 
-void main() {
-  ivec2 pixel = ivec2(gl_FragCoord.xy);
+// The sun at the pixel's G-buffer texel (gbuffer_fetch.glsl: the pixel, or the sample being
+// lit), encoded for RT0.
+bool light_texel(ivec2 pixel, out vec4 result) {
   float depth = gbuffer_fetch(u_depth, pixel).r;
   vec3 position = view_position_from_depth(gbuffer_frag_coord() * u_view.viewport.zw, depth);
   vec3 n = gbuffer_decode_normal(gbuffer_fetch(u_normal, pixel).xy);
@@ -33,5 +34,12 @@ void main() {
 #endif
   vec3 irradiance = u_sun.color.rgb * min(shadow, albedo_occlusion.a);
   vec3 light = irradiance * phong(albedo_occlusion.rgb, ms.w, decode_spec_power(ms.z), n, l, v);
-  out_light = gbuffer_encode_accumulation(light, irradiance * max(dot(n, l), 0.0));
+  result = gbuffer_encode_accumulation(light, irradiance * max(dot(n, l), 0.0));
+  return true;
 }
+
+#ifdef HALOGEN_MSAA_TALK
+#include "msaa_talk.glsl"
+#else
+void main() { light_texel(ivec2(gl_FragCoord.xy), out_light); }
+#endif

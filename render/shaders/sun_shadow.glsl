@@ -32,10 +32,10 @@ float sun_shadow(vec3 position, vec3 n) {
   uv = (vec2(c % 2, c / 2) + uv) * 0.5;
   float lit = 0.0;
   float fade = clamp((view_depth - u_sun_shadow.params.y) * u_sun_shadow.params.z, 0.0, 1.0);
-#ifdef HALOGEN_MSAA
+#if defined(HALOGEN_MSAA) || defined(HALOGEN_MSAA_TALK)
   // Per sample on an edge: the talk's alternating taps (local_light_main.glsl).
   int stride = max(int(u_view.options.y), 1), taken = 0;
-  for (int t = gl_SampleID % stride; t < 9; t += stride, ++taken)
+  for (int t = gbuffer_first_tap() % stride; t < 9; t += stride, ++taken)
     lit += texture(u_cascades, vec3(uv + vec2(t % 3 - 1, t / 3 - 1) * (0.5 * texel), ndc.z));
   return mix(lit / float(max(taken, 1)), 1.0, fade);
 #else

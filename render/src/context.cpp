@@ -292,6 +292,8 @@ void Context::create_device(const ContextDesc& desc) {
   }
   info_.conditional_rendering = has_extension(available, VK_EXT_CONDITIONAL_RENDERING_EXTENSION_NAME);
   if (info_.conditional_rendering) extensions.push_back(VK_EXT_CONDITIONAL_RENDERING_EXTENSION_NAME);
+  info_.post_depth_coverage = has_extension(available, VK_EXT_POST_DEPTH_COVERAGE_EXTENSION_NAME);
+  if (info_.post_depth_coverage) extensions.push_back(VK_EXT_POST_DEPTH_COVERAGE_EXTENSION_NAME);
 
   VkPhysicalDeviceConditionalRenderingFeaturesEXT conditional{
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CONDITIONAL_RENDERING_FEATURES_EXT};

@@ -70,6 +70,13 @@ const char* lighting_method_name(LightingMethod method) {
   return i < std::size(kNames) ? kNames[i] : "unknown";
 }
 
+const char* msaa_lighting_name(MsaaLighting scheme) {
+  static constexpr const char* kNames[] = {"edges", "talk", "every_sample"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(MsaaLighting::count));
+  const auto i = static_cast<std::size_t>(scheme);
+  return i < std::size(kNames) ? kNames[i] : "unknown";
+}
+
 // output.frag switches on the same numbers (shared/bindings.h).
 static_assert(uint32_t(GBufferView::final_image) == HALOGEN_VIEW_FINAL && uint32_t(GBufferView::albedo) == HALOGEN_VIEW_ALBEDO &&
               uint32_t(GBufferView::normals) == HALOGEN_VIEW_NORMALS &&
@@ -356,6 +363,7 @@ struct DeferredRenderer::Impl {
     const FrameDescription& frame = with_depth_convention(input);
     fl.stats = FrameStats{};
     fl.stats.msaa_samples = core.samples;
+    if (core.multisampled()) fl.stats.msaa_lighting = msaa_lighting_name(settings.msaa_lighting);
     fl.start = std::chrono::steady_clock::now();
     prepare(frame, scene, settings, w, h, fl.stats);
     FrameState& f = core.frame;

@@ -21,6 +21,7 @@
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
 #include "halogen/render/smoke_scene.h"
+#include "halogen/render/srgb.h"
 #include "halogen/testing/golden.h"
 #include "halogen/testing/vulkan_test.h"
 
@@ -166,6 +167,63 @@ TEST_F(MsaaDeferred, ASilhouetteBlendsItsTwoSidesAt4xAndNotAt1x) {
   EXPECT_EQ(one_stats.pass("accumulation_resolve"), nullptr);
   EXPECT_TRUE(ran(four_stats, "gbuffer_resolve"));
   EXPECT_TRUE(ran(four_stats, "accumulation_resolve"));
+}
+
+// Resolving after the tone map (RendererSettings::msaa_resolve_after_tone_map): a box lit
+// twice as bright as white (ambient 4 on albedo 0.5, RT0's whole range) on black. Each sample is
+// clamped or tone mapped first, then averaged, so a silhouette pixel is the covered share of
+// the box's display value: 1, 2 or 3 quarters. Resolved before, the linear mean saturates:
+// half covered is already white, and the edge is as aliased as at one sample. Both through the
+// output pass (the clamp) and the post pass (Reinhard).
+TEST_F(MsaaDeferred, ResolvingAfterTheToneMapKeepsABrightEdgesCoverage) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  constexpr uint32_t kW = 96, kH = 64;
+  SceneAsset asset;
+  MaterialAsset grey;
+  grey.base_color = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+  add_box(asset, glm::vec3(0.6f), glm::rotate(glm::rotate(glm::mat4(1.0f), 0.5f, glm::vec3(0, 1, 0)), 0.35f, glm::vec3(1, 0, 0)),
+          add_material(asset, grey));
+  Fixture fx(context(), kW, kH, 4);
+  const auto scene = fx.renderer.upload(asset);
+  FrameDescription f;
+  f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(0, 0, 3), glm::vec3(0), glm::vec3(0, 1, 0))), 0.9f,
+                     float(kW) / float(kH), 0.1f, 20.0f);
+  scene->append_draws(asset, glm::mat4(1.0f), f.opaque);
+  f.background = glm::vec3(0.0f);
+  f.ambient = glm::vec3(4.0f);
+  for (const bool post : {false, true}) {
+    SCOPED_TRACE(post ? "post pass, Reinhard" : "output pass, clamp");
+    f.post.tone = post ? ToneCurve::reinhard : ToneCurve::clamp;
+    HostImage image[2];
+    FrameStats stats[2];
+    for (int after = 0; after < 2; ++after) {
+      fx.renderer.settings().msaa_resolve_after_tone_map = after == 1;
+      stats[after] = fx.renderer.render(f, *scene);
+      image[after] = fx.renderer.read_output();
+      EXPECT_EQ(ran(stats[after], "post"), post);
+    }
+    auto linear = [](const HostImage& img, std::size_t i) { return double(srgb8_to_linear(std::to_integer<uint8_t>(img.pixels[i * 4]))); };
+    // The box's display value: the brightest pixel (fully covered).
+    double box = 0.0;
+    for (std::size_t i = 0; i < std::size_t(kW) * kH; ++i) box = std::max(box, linear(image[1], i));
+    ASSERT_GT(box, 0.5);
+    int partial = 0, off_quarter = 0;
+    double sum[2] = {};
+    for (std::size_t i = 0; i < std::size_t(kW) * kH; ++i) {
+      const double a = linear(image[1], i) / box;
+      if (a < 0.01 || a > 0.99) continue;  // background or box
+      ++partial;
+      sum[0] += linear(image[0], i) / box;
+      sum[1] += a;
+      const double nearest = std::min({std::abs(a - 0.25), std::abs(a - 0.5), std::abs(a - 0.75)});
+      off_quarter += nearest > 0.02 ? 1 : 0;
+    }
+    std::printf("%s: %d silhouette pixels, their mean share of the box %.3f resolved after the tone map, %.3f before\n",
+                post ? "post (Reinhard)" : "output (clamp)", partial, sum[1] / partial, sum[0] / partial);
+    EXPECT_GT(partial, 40);
+    EXPECT_EQ(off_quarter, 0) << "after the tone map a silhouette pixel is 1, 2 or 3 quarters of the box";
+    EXPECT_GT(sum[0] / partial, sum[1] / partial + 0.1) << "before, the bright side saturates the edge";
+  }
 }
 
 // The same lit frame at 1x, at 4x and supersampled (1x at four times the width and height, each
@@ -452,7 +510,75 @@ TEST_F(MsaaDeferred, EdgeSamplesAlternateTheShadowTapsWithinAFlipBoundOfTheFullK
   EXPECT_LT(e, 0.005);
 }
 
-TEST_F(MsaaDeferred, EdgeThresholdsOutOfRangeAreRefusedNamingTheSetting) {
+// The three ways of lighting a multisampled G-buffer (MsaaLighting) on the shadowed Cornell
+// box: edges (once per pixel, per sample on the edge pixels), the talk's (once per pixel, its
+// shader looping over the samples its tests passed) and every sample on its own. All three are
+// far closer to the 4x4 supersampled frame than one sample is, and close to each other; the
+// stats say which ran and how many pixels each shaded per sample (every sample: all of them;
+// the talk's: none, it loops instead).
+TEST_F(MsaaDeferred, TheTalksSchemeEdgesAndEverySampleAgreeAndSayWhatTheyShadedPerSample) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  if (!context().info().post_depth_coverage) GTEST_SKIP() << "no VK_EXT_post_depth_coverage on " << context().info().name;
+  constexpr uint32_t kW = 192, kH = 108;
+  const CornellFrame cornell;
+  auto shadowed = [&](const GpuScene& scene, float aspect) {
+    FrameDescription f = cornell.frame(scene, aspect);
+    LocalLight& spot = f.lights[1];
+    spot.cast_shadows = true;
+    spot.shadow_list = 0;
+    spot.shadow_strength = 1.0f;
+    ShadowList list;
+    list.view_proj[0] = spot_shadow_view_proj(spot);
+    list.parts = f.opaque;
+    f.shadow_lists.push_back(list);
+    return f;
+  };
+  auto render_ss = [&](uint32_t w, uint32_t h) {
+    Fixture fx(context(), w, h, 1);
+    fx.renderer.settings().lighting = LightingMethod::stencil_volumes;
+    const auto scene = fx.renderer.upload(cornell.asset);
+    fx.renderer.render(shadowed(*scene, float(w) / float(h)), *scene);
+    return fx.renderer.read_output();
+  };
+  const HostImage reference = downsample_box(render_ss(4 * kW, 4 * kH), 4);
+  const double e1 = flip(reference, render_ss(kW, kH)).mean;
+
+  Fixture fx(context(), kW, kH, 4);
+  fx.renderer.settings().lighting = LightingMethod::stencil_volumes;
+  const auto scene = fx.renderer.upload(cornell.asset);
+  const FrameDescription f = shadowed(*scene, float(kW) / float(kH));
+  HostImage image[3];
+  FrameStats stats[3];
+  for (int s = 0; s < 3; ++s) {
+    fx.renderer.settings().msaa_lighting = MsaaLighting(s);
+    stats[s] = fx.renderer.render(f, *scene);
+    image[s] = fx.renderer.read_output();
+    EXPECT_EQ(stats[s].msaa_lighting, msaa_lighting_name(MsaaLighting(s)));
+    ASSERT_EQ(stats[s].lights.size(), 2u);
+    ASSERT_EQ(stats[s].shadow_maps, 1u);
+  }
+  const FrameStats &edges = stats[0], &talk = stats[1], &every = stats[2];
+  ASSERT_GT(edges.msaa_edge_pixels, 0u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_GT(edges.lights[i].pixels_per_sample, 0u) << "light " << i;
+    EXPECT_LE(edges.lights[i].pixels_per_sample, edges.msaa_edge_pixels) << "light " << i;
+    EXPECT_EQ(talk.lights[i].pixels_per_sample, 0u) << "light " << i;
+    EXPECT_EQ(every.lights[i].pixels_per_sample, every.lights[i].lit_pixels) << "light " << i;
+    EXPECT_GT(every.lights[i].pixels_per_sample, 2 * edges.lights[i].pixels_per_sample) << "light " << i;
+  }
+  double against_reference[3], against_every[2];
+  for (int s = 0; s < 3; ++s) against_reference[s] = flip(reference, image[s]).mean;
+  for (int s = 0; s < 2; ++s) against_every[s] = flip(image[2], image[s]).mean;
+  std::printf("mean FLIP against the 4x4 supersampled frame: 1x %.4f; 4x edges %.4f, talk %.4f, every sample %.4f; "
+              "against every sample: edges %.5f, talk %.5f (%llu edge pixels)\n",
+              e1, against_reference[0], against_reference[1], against_reference[2], against_every[0], against_every[1],
+              (unsigned long long)edges.msaa_edge_pixels);
+  for (int s = 0; s < 3; ++s) EXPECT_LT(against_reference[s], 0.6 * e1) << msaa_lighting_name(MsaaLighting(s));
+  for (int s = 0; s < 2; ++s) EXPECT_LT(against_every[s], 0.01) << msaa_lighting_name(MsaaLighting(s));
+  EXPECT_GT(against_every[0] + against_every[1], 0.0) << "the schemes light differently";
+}
+
+TEST_F(MsaaDeferred, MsaaSettingsOutOfRangeAreRefusedNamingTheSetting) {
   if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
   const WallFrame wall(false);
   Fixture fx(context(), WallFrame::kW, WallFrame::kH, 4);
@@ -468,6 +594,14 @@ TEST_F(MsaaDeferred, EdgeThresholdsOutOfRangeAreRefusedNamingTheSetting) {
   fx.renderer.settings().msaa_edge_normal = 2.0f;
   EXPECT_THROW(fx.renderer.render(wall.frame(*scene), *scene), Error);
   fx.renderer.settings().msaa_edge_normal = 0.95f;
+  fx.renderer.settings().msaa_lighting = MsaaLighting::count;
+  try {
+    fx.renderer.render(wall.frame(*scene), *scene);
+    ADD_FAILURE() << "an unknown MSAA lighting scheme rendered";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("msaa_lighting"), std::string::npos) << e.what();
+  }
+  fx.renderer.settings().msaa_lighting = MsaaLighting::edges;
   EXPECT_EQ(fx.renderer.render(wall.frame(*scene), *scene).msaa_edge_pixels, 0u) << "the renderer still renders";
 }
 

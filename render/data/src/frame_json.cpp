@@ -142,6 +142,7 @@ std::string stats_to_json(const FrameStats& s) {
   j["msaa_samples"] = s.msaa_samples;
   j["msaa_edge_pixels"] = s.msaa_edge_pixels;
   j["msaa_edge_share"] = s.msaa_edge_share;
+  j["msaa_lighting"] = s.msaa_lighting;
   j["lights_unshadowed"] = s.lights_unshadowed;
   j["lights_tiled"] = s.lights_tiled;
   j["tiles"] = s.tiles;

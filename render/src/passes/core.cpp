@@ -12,9 +12,13 @@
 namespace halogen::render {
 
 OwnedDescriptorSetLayout make_set_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayoutBinding> b) {
+  return make_set_layout(ctx, b.begin(), static_cast<uint32_t>(b.size()));
+}
+
+OwnedDescriptorSetLayout make_set_layout(const Context& ctx, const VkDescriptorSetLayoutBinding* b, uint32_t count) {
   VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  info.bindingCount = static_cast<uint32_t>(b.size());
-  info.pBindings = b.begin();
+  info.bindingCount = count;
+  info.pBindings = b;
   VkDescriptorSetLayout layout;
   HALOGEN_VK(vkCreateDescriptorSetLayout(ctx.device(), &info, nullptr, &layout));
   return OwnedDescriptorSetLayout(ctx.device(), layout);
@@ -239,11 +243,21 @@ std::string Core::gbuffer_reader(const std::string& shader) const {
   return multisampled() ? shader_variant(shader, "_ms") : shader;
 }
 
-std::array<OwnedPipeline, 2> Core::make_rate_pipelines(GraphicsPipelineDesc d) const {
-  std::array<OwnedPipeline, 2> out;
+RatePipelines Core::make_rate_pipelines(GraphicsPipelineDesc d) const {
+  RatePipelines out;
   if (!multisampled()) {
-    out[0] = make_pipeline(d);
+    out.pixel = make_pipeline(d);
     return out;
+  }
+  const std::string shader = d.fragment_shader;
+  GraphicsPipelineDesc any = d;  // `d`'s own test, the edge bit left out of it
+  any.stencil_front.compareMask &= ~kEdgeStencil;
+  any.stencil_back.compareMask &= ~kEdgeStencil;
+  any.fragment_shader = shader_variant(shader, "_ms");
+  out.every_sample = make_pipeline(any);
+  if (ctx.info().post_depth_coverage) {
+    any.fragment_shader = shader_variant(shader, "_mst");
+    out.talk = make_pipeline(any);
   }
   if (d.stencil_test) {
     d.stencil_front.compareMask |= kEdgeStencil;
@@ -253,11 +267,10 @@ std::array<OwnedPipeline, 2> Core::make_rate_pipelines(GraphicsPipelineDesc d) c
     d.stencil_front = d.stencil_back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL,
                                         kEdgeStencil, 0x00, 0};
   }
-  const std::string shader = d.fragment_shader;
   d.fragment_shader = shader_variant(shader, "_msp");
-  out[0] = make_pipeline(d);
+  out.pixel = make_pipeline(d);
   d.fragment_shader = shader_variant(shader, "_ms");
-  out[1] = make_pipeline(d);
+  out.sample = make_pipeline(d);
   return out;
 }
 
@@ -400,16 +413,10 @@ void Core::write_frame_data(const FrameDescription& frame, uint32_t w, uint32_t 
   vd.viewport = glm::vec4(float(w), float(h), 1.0f / float(w), 1.0f / float(h));
   vd.ambient = glm::vec4(frame.ambient, 0.0f);
   // The PCF kernel: the reference takes the largest, 4x4.
-  // zw: multisampled, sample 0's offset from the pixel centre (the standard locations), where
-  // the once-per-pixel lighting variants rebuild the position they light (gbuffer_fetch.glsl).
-  const glm::vec2 sample0 = samples == 2   ? glm::vec2(0.25f, 0.25f)
-                            : samples == 4 ? glm::vec2(-0.125f, -0.375f)
-                            : samples == 8 ? glm::vec2(0.0625f, -0.1875f)
-                                           : glm::vec2(0.0f);
   // y: multisampled, the stride of an edge sample's shadow taps (the sample count: the talk's
   // alternating taps; 1: the whole kernel per sample); 0 at one sample.
   const float tap_stride = samples > 1 ? (settings.msaa_shadow_taps_alternate ? float(samples) : 1.0f) : 0.0f;
-  vd.options = glm::vec4(reference ? 4.0f : float(shadow_kernel_width(settings.shadow_filter_taps)), tap_stride, sample0);
+  vd.options = glm::vec4(reference ? 4.0f : float(shadow_kernel_width(settings.shadow_filter_taps)), tap_stride, 0.0f, 0.0f);
   PerFrameData& pf = *per_frame;
   std::memcpy(pf.view_buffer.mapped(), &vd, sizeof vd);
 

@@ -157,6 +157,9 @@ struct DrawBindings {
 };
 
 OwnedDescriptorSetLayout make_set_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayoutBinding> b);
+// The first `count` of `b` (a layout whose last bindings exist only in some configurations:
+// lavapipe reads every binding of a bound set, so none may be left unwritten).
+OwnedDescriptorSetLayout make_set_layout(const Context& ctx, const VkDescriptorSetLayoutBinding* b, uint32_t count);
 OwnedPipelineLayout make_pipeline_layout(const Context& ctx, std::initializer_list<VkDescriptorSetLayout> sets,
                                          uint32_t push_bytes,
                                          VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT |
@@ -180,6 +183,15 @@ bool is_finite(const LocalLight& l);
 const char* idle_lights_reason(const FrameState& f, bool active_method);
 constexpr VkShaderStageFlags kVertexFragment = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
 
+// A lighting draw's pipelines, one per rate it may shade a multisampled G-buffer at
+// (Core::make_rate_pipelines, draw_at_rates; MsaaLighting). At one sample only `pixel`.
+struct RatePipelines {
+  OwnedPipeline pixel;         // once per pixel the edge pass left unmarked (`<shader>_msp`: sample 0)
+  OwnedPipeline sample;        // each sample of the marked pixels (`<shader>_ms`)
+  OwnedPipeline talk;          // every pixel once, looping over its samples (`<shader>_mst`; null without post depth coverage)
+  OwnedPipeline every_sample;  // every sample (`<shader>_ms`, the edge bit not tested)
+};
+
 class Core {
  public:
   Core(const Context& ctx, const PipelineCache& cache, const RendererDesc& desc);
@@ -199,6 +211,9 @@ class Core {
   uint32_t samples = 1;
   VkSampleCountFlagBits sample_bits = VK_SAMPLE_COUNT_1_BIT;
   bool multisampled() const { return samples > 1; }
+  // Multisampled, the final image is resolved after the tone map this frame
+  // (RendererSettings::msaa_resolve_after_tone_map): the output and post passes read RT0's samples.
+  bool resolves_after_tone_map() const { return multisampled() && frame.settings->msaa_resolve_after_tone_map; }
   // `shader` (e.g. "local_light.frag"), or at more than one sample its variant reading the
   // multisampled G-buffer per sample ("local_light_ms.frag": HALOGEN_MSAA, gbuffer_set.glsl).
   std::string gbuffer_reader(const std::string& shader) const;
@@ -207,22 +222,26 @@ class Core {
   uint32_t stencil_ref(std::size_t light) const { return static_cast<uint32_t>(light % stencil_refs()) + 2; }
   // The write mask of every stencil mark made in the light passes: all bits, or all but the edge bit.
   uint32_t light_stencil_mask() const { return multisampled() ? 0x7Fu : 0xFFu; }
-  // A lighting draw's pipelines, `d` with its 1x fragment shader: [0] at one sample the only
-  // one; multisampled [0] shades each pixel the edge pass left unmarked once (`<shader>_msp`:
-  // sample 0's G-buffer, at sample 0) and [1] each sample of the edge pixels (`<shader>_ms`),
-  // the edge bit added to `d`'s stencil test (none: compare mask 0x80). Draw [1] with the
-  // reference | kEdgeStencil (draw_at_rates).
-  std::array<OwnedPipeline, 2> make_rate_pipelines(GraphicsPipelineDesc d) const;
-  // Binds each pipeline of `rate` that exists, sets the stencil reference (`reference`, with the
-  // edge bit for [1]) and calls draw(r): the pixels once (r = 0), then the edge pixels' samples.
+  // A lighting draw's pipelines (RatePipelines), `d` with its 1x fragment shader and stencil
+  // test; multisampled, the edge bit is added to the test of `pixel` and `sample` (compare mask
+  // 0x80 where `d` has none) and left out of `talk`'s and `every_sample`'s.
+  RatePipelines make_rate_pipelines(GraphicsPipelineDesc d) const;
+  // Draws a lighting draw at the rates the frame's MsaaLighting asks for: binds each pipeline,
+  // sets the stencil reference (`reference`, with the edge bit for the edge pixels' samples) and
+  // calls draw(per_sample): at one sample `pixel` once; multisampled `edges` `pixel` then
+  // `sample`, `talk` and `every_sample` their own one.
   template <class Draw>
-  void draw_at_rates(VkCommandBuffer cmd, const std::array<OwnedPipeline, 2>& rate, uint32_t reference, Draw&& draw) const {
-    for (uint32_t r = 0; r < 2; ++r) {
-      if (!rate[r]) continue;
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, rate[r]);
-      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, reference | (r ? kEdgeStencil : 0u));
-      draw(r);
-    }
+  void draw_at_rates(VkCommandBuffer cmd, const RatePipelines& p, uint32_t reference, Draw&& draw) const {
+    const auto at = [&](VkPipeline pipeline, uint32_t ref, bool per_sample) {
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+      vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_AND_BACK, ref);
+      draw(per_sample);
+    };
+    const MsaaLighting scheme = multisampled() ? frame.settings->msaa_lighting : MsaaLighting::edges;
+    if (scheme == MsaaLighting::talk) return at(p.talk, reference, false);
+    if (scheme == MsaaLighting::every_sample) return at(p.every_sample, reference, true);
+    at(p.pixel, reference, false);
+    if (multisampled()) at(p.sample, reference | kEdgeStencil, true);
   }
   // Multisampled: clears the low seven stencil bits of the whole target, keeping the edge bit, in
   // a render pass instance with RT0 attached (`with_rt0`) or depth-stencil only; the stencil

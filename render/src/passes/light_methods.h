@@ -75,7 +75,7 @@ class StencilVolumes : public LocalLighting {
   OwnedPipeline mark_;              // in the query pass (depth-stencil only)
   OwnedPipeline mark_in_lighting_;  // in the lighting pass (RT0 attached, not written)
   OwnedPipeline query_[3];          // [VolumeMode]
-  std::array<OwnedPipeline, 2> shade_[3];  // [VolumeMode][rate] (Core::make_rate_pipelines)
+  RatePipelines shade_[3];  // [VolumeMode] (Core::make_rate_pipelines)
   struct PerFrameData {
     OwnedQueryPool occlusion;  // [k]: light k's lit samples; multisampled [capacity + k]: those it shaded per sample
     uint32_t capacity = 0;
@@ -103,7 +103,7 @@ class FullScreenLights : public LocalLighting {
   Core& core_;
   ShadowMaps& shadows_;
   VolumeMeshes& volumes_;
-  std::array<OwnedPipeline, 2> pipeline_;  // [rate]
+  RatePipelines pipeline_;
 };
 
 // The modern answer: one pass of two compute dispatches after the lighting pass (an invocation

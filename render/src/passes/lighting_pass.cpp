@@ -29,21 +29,26 @@ void LightingPass::add(PassContext& pc) {
 }
 
 OutputPass::OutputPass(Core& core) : core_(core) {
-  layout_ = make_set_layout(core_.ctx, {{HALOGEN_BINDING_ACCUMULATION, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                                         VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
+  const VkDescriptorSetLayoutBinding bindings[] = {  // RT0's samples multisampled only
+      {HALOGEN_BINDING_ACCUMULATION, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {HALOGEN_BINDING_ACCUMULATION_MS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+  layout_ = make_set_layout(core_.ctx, bindings, core_.multisampled() ? 2 : 1);
   pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, core_.gbuffer_layout, layout_}, 0);
   set_ = core_.allocate_set(layout_);
-  pipeline(GBufferView::final_image, true);
-  if (has_external_format()) pipeline(GBufferView::final_image, false);
+  for (const bool after : {false, core_.multisampled()}) {
+    pipeline(GBufferView::final_image, true, after);
+    if (has_external_format()) pipeline(GBufferView::final_image, false, after);
+  }
 }
 
-VkPipeline OutputPass::pipeline(GBufferView view, bool offscreen) {
-  OwnedPipeline& pso = pipelines_[offscreen ? 1 : 0][static_cast<std::size_t>(view)];
+VkPipeline OutputPass::pipeline(GBufferView view, bool offscreen, bool after_tone_map) {
+  const bool after = view == GBufferView::final_image && after_tone_map;
+  OwnedPipeline& pso = after ? after_tone_map_[offscreen ? 1 : 0] : pipelines_[offscreen ? 1 : 0][static_cast<std::size_t>(view)];
   if (pso) return pso;
   GraphicsPipelineDesc out;
   out.layout = pipeline_layout_;
   out.vertex_shader = "fullscreen.vert";
-  out.fragment_shader = "output.frag";
+  out.fragment_shader = after ? "output_ms.frag" : "output.frag";
   out.specialization = {0, static_cast<uint32_t>(view)};  // [0]: the precision, set by make_pipeline
   out.color_formats = {offscreen ? kOutputFormat : core_.desc.external_format};
   out.cull = VK_CULL_MODE_NONE;
@@ -54,6 +59,9 @@ VkPipeline OutputPass::pipeline(GBufferView view, bool offscreen) {
 void OutputPass::write_target_descriptors() {
   core_.write_image_descriptor(set_, HALOGEN_BINDING_ACCUMULATION, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, core_.point_sampler,
                                core_.resolved(0).view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  if (core_.multisampled())
+    core_.write_image_descriptor(set_, HALOGEN_BINDING_ACCUMULATION_MS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                 core_.point_sampler, core_.gbuffer[0].view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
 }
 
 void OutputPass::add(PassContext& pc) {
@@ -64,6 +72,7 @@ void OutputPass::add(PassContext& pc) {
         // output.frag reads every G-buffer target (the debug views), resolved when multisampled.
         for (ResourceId rt : f.resolved) b.use(rt, use::sampled);
         b.use(f.resolved_depth, use::depth_sampled);
+        if (core_.resolves_after_tone_map()) b.use(f.gbuffer[0], use::sampled);
         b.use(f.display, use::color_write);
         b.side_effects();
         b.has_work(!f.post_writes_display, "post-processing writes the display");
@@ -85,7 +94,7 @@ void OutputPass::record(VkCommandBuffer cmd) {
                      {{std::clamp(frame.background.x, 0.0f, 1.0f), std::clamp(frame.background.y, 0.0f, 1.0f),
                        std::clamp(frame.background.z, 0.0f, 1.0f), 1.0f}});
   if (!background_only) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline(f.settings->view, f.offscreen));
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline(f.settings->view, f.offscreen, core_.resolves_after_tone_map()));
     VkDescriptorSet sets[] = {core_.frame_set(), core_.resolved_set(), set_};
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_layout_, 0, 3, sets, 0, nullptr);
     vkCmdDraw(cmd, 3, 1, 0, 0);

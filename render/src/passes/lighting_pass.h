@@ -35,12 +35,14 @@ class OutputPass : public PassModule {
   // (RendererDesc::external_format). The view is a specialization constant, not a push
   // constant: lavapipe ran every case of output.frag's switch for every pixel (152 ms at
   // 1280x720 against 28 ms for the same decode in the post pass). The final image's two are
-  // made with the pass; a debug view's the first time it is shown.
-  VkPipeline pipeline(GBufferView view, bool offscreen);
+  // made with the pass (multisampled, also those resolving after the tone map); a debug view's
+  // the first time it is shown.
+  VkPipeline pipeline(GBufferView view, bool offscreen, bool after_tone_map);
   Core& core_;
-  OwnedDescriptorSetLayout layout_;  // set 2: RT0
+  OwnedDescriptorSetLayout layout_;  // set 2: RT0's resolve, and multisampled its samples
   OwnedPipelineLayout pipeline_layout_;
   std::array<std::array<OwnedPipeline, static_cast<std::size_t>(GBufferView::count)>, 2> pipelines_;  // [offscreen]
+  std::array<OwnedPipeline, 2> after_tone_map_;  // [offscreen] multisampled: the final image from RT0's samples
   VkDescriptorSet set_ = VK_NULL_HANDLE;
 };
 

@@ -87,6 +87,11 @@ void EdgePass::add(PassContext& pc) {
     if (!(t.value >= t.lowest && t.value <= 1.0f))  // NaN fails too
       throw Error(std::string("renderer settings: ") + t.setting + " is " + std::to_string(t.value) + ", outside " +
                   (t.lowest < 0.0f ? "-1..1" : "0..1"));
+  if (s.msaa_lighting >= MsaaLighting::count)
+    throw Error("renderer settings: msaa_lighting is " + std::to_string(int(s.msaa_lighting)) + ", not a scheme");
+  if (s.msaa_lighting == MsaaLighting::talk && !core_.ctx.info().post_depth_coverage)
+    throw Error("renderer settings: msaa_lighting talk needs VK_EXT_post_depth_coverage, which device '" +
+                core_.ctx.info().name + "' lacks");
   pc.graph.add_pass(
       name(),
       [&](PassBuilder& b) {

@@ -26,10 +26,12 @@ glm::uvec2 bloom_size(uint32_t w, uint32_t h, uint32_t level) {
   return {std::max(1u, w >> (level + 1)), std::max(1u, h >> (level + 1))};
 }
 
-uint32_t post_key(const PostProcess& p, bool blur, bool dof, bool dof_near, bool external) {
+// The post pipeline's effects and target (the specialization constants), and bit 10 its shader:
+// post_ms.frag, the resolve after the tone map.
+uint32_t post_key(const PostProcess& p, bool blur, bool dof, bool dof_near, bool external, bool after_tone_map) {
   return uint32_t(p.tone) | (p.bloom.enabled ? 4u : 0u) | (p.color.enabled ? 8u : 0u) | (p.grain.enabled ? 16u : 0u) |
          (blur ? 32u : 0u) | (dof ? 64u : 0u) | (p.lens.enabled ? 128u : 0u) | (external ? 256u : 0u) |
-         (dof_near ? 512u : 0u);
+         (dof_near ? 512u : 0u) | (after_tone_map ? 1024u : 0u);
 }
 
 ImageDesc tile_desc(uint32_t w, uint32_t h, uint32_t tile) {
@@ -76,10 +78,10 @@ void to_sampled(const Context& ctx, std::initializer_list<const Image*> images) 
 }  // namespace
 
 PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
-  // Sets: the bloom's down and up sources, one post set per slot (7 images), the neighbour
+  // Sets: the bloom's down and up sources, one post set per slot (8 images), the neighbour
   // tiles', the motion blur's (2), the blurred image's, and the DoF gather's, tiles' and dilated tiles'.
   constexpr uint32_t kSets = 2 * kMaxBloomLevels + kMaxFramesInFlight + 6;
-  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxBloomLevels + 7 * kMaxFramesInFlight + 7};
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxBloomLevels + 8 * kMaxFramesInFlight + 7};
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pi.maxSets = kSets;
   pi.poolSizeCount = 1;
@@ -91,13 +93,16 @@ PostPass::PostPass(Core& core) : core_(core), slots_(core.slot) {
 
   constexpr VkDescriptorType kSampler = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   constexpr VkShaderStageFlags kFrag = VK_SHADER_STAGE_FRAGMENT_BIT;
-  post_layout_ = make_set_layout(core.ctx, {{HALOGEN_BINDING_POST_ACCUMULATION, kSampler, 1, kFrag, nullptr},
-                                            {HALOGEN_BINDING_POST_BLOOM, kSampler, 1, kFrag, nullptr},
-                                            {HALOGEN_BINDING_POST_LUT_NEAR, kSampler, 1, kFrag, nullptr},
-                                            {HALOGEN_BINDING_POST_LUT_FAR, kSampler, 1, kFrag, nullptr},
-                                            {HALOGEN_BINDING_POST_BLURRED, kSampler, 1, kFrag, nullptr},
-                                            {HALOGEN_BINDING_POST_DOF, kSampler, 1, kFrag, nullptr},
-                                            {HALOGEN_BINDING_POST_DOF_NEAR, kSampler, 1, kFrag, nullptr}});
+  const VkDescriptorSetLayoutBinding post_bindings[] = {{HALOGEN_BINDING_POST_ACCUMULATION, kSampler, 1, kFrag, nullptr},
+                                                        {HALOGEN_BINDING_POST_BLOOM, kSampler, 1, kFrag, nullptr},
+                                                        {HALOGEN_BINDING_POST_LUT_NEAR, kSampler, 1, kFrag, nullptr},
+                                                        {HALOGEN_BINDING_POST_LUT_FAR, kSampler, 1, kFrag, nullptr},
+                                                        {HALOGEN_BINDING_POST_BLURRED, kSampler, 1, kFrag, nullptr},
+                                                        {HALOGEN_BINDING_POST_DOF, kSampler, 1, kFrag, nullptr},
+                                                        {HALOGEN_BINDING_POST_DOF_NEAR, kSampler, 1, kFrag, nullptr},
+                                                        // multisampled only: RT0's samples
+                                                        {HALOGEN_BINDING_POST_ACCUMULATION_MS, kSampler, 1, kFrag, nullptr}};
+  post_layout_ = make_set_layout(core.ctx, post_bindings, core.multisampled() ? 8 : 7);
   motion_blur_set_layout_ = make_set_layout(core.ctx, {{HALOGEN_BINDING_MOTION_BLUR_SOURCE, kSampler, 1, kFrag, nullptr},
                                                        {HALOGEN_BINDING_MOTION_BLUR_TILES, kSampler, 1, kFrag, nullptr}});
   bloom_layout_ = make_set_layout(core.ctx, {{HALOGEN_BINDING_BLOOM_SOURCE, kSampler, 1, kFrag, nullptr}});
@@ -159,6 +164,9 @@ void PostPass::write_slot_set(Slot& slot) {
   if (core_.resolved(0))
     core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_ACCUMULATION, t, core_.point_sampler,
                                  core_.resolved(0).view(), read);
+  if (core_.multisampled() && core_.gbuffer[0])  // RT0's samples, for the resolve after the tone map
+    core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_ACCUMULATION_MS, t, core_.point_sampler,
+                                 core_.gbuffer[0].view(), read);
   if (bloom_[0])
     core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_BLOOM, t, linear_sampler_, bloom_[0].view(), read);
   core_.write_image_descriptor(slot.set, HALOGEN_BINDING_POST_LUT_NEAR, t, linear_sampler_, slot.near_lut.view(), read);
@@ -244,7 +252,7 @@ void PostPass::prepare(const FrameDescription& frame, const RendererSettings& se
   active_ = final_image && (others || blur_ || dof_);
   core_.frame.post_writes_display = active_;
   if (!active_) return;
-  key_ = post_key(p, blur_, dof_, near_field_, !core_.frame.offscreen);
+  key_ = post_key(p, blur_, dof_, near_field_, !core_.frame.offscreen, core_.resolves_after_tone_map());
   if (!p.color.enabled) return;
   const ColorCorrection& c = p.color;
   const std::size_t texels = std::size_t(c.lut_size) * c.lut_size * c.lut_size;
@@ -265,7 +273,7 @@ VkPipeline PostPass::post_pipeline(bool external) {
   GraphicsPipelineDesc d;
   d.layout = post_pipeline_layout_;
   d.vertex_shader = "fullscreen.vert";
-  d.fragment_shader = "post.frag";
+  d.fragment_shader = (key_ & 1024u) ? "post_ms.frag" : "post.frag";
   d.color_formats = {external ? core_.desc.external_format : kOutputFormat};
   d.cull = VK_CULL_MODE_NONE;
   d.specialization = {0u,           key_ & 3u,          (key_ >> 2) & 1u, (key_ >> 3) & 1u, (key_ >> 4) & 1u,
@@ -422,6 +430,7 @@ void PostPass::add(PassContext& pc) {
         if (blur_) b.use(source, use::sampled);
         if (dof_) b.use(dof_blur, use::sampled).use(dof_near, use::sampled);
         if (bloom) b.use(level[0], use::sampled);
+        if (core_.resolves_after_tone_map()) b.use(f.gbuffer[0], use::sampled);
         b.use(f.display, use::color_write);
         b.side_effects();
       },

@@ -209,7 +209,7 @@ void Sun::record_lighting(VkCommandBuffer cmd) {
     vkCmdPushConstants(cmd, core_.light_pipeline_layout, kVertexFragment, 0, sizeof push, &push);
     // Unmarked: no stencil test at one sample, multisampled only the edge bit's.
     core_.draw_at_rates(cmd, settings.sun_stencil ? sun_marked_[cascades] : sun_[cascades],
-                        settings.sun_stencil ? kSunStencilRef : 0u, [&](uint32_t) { vkCmdDraw(cmd, 3, 1, 0, 0); });
+                        settings.sun_stencil ? kSunStencilRef : 0u, [&](bool) { vkCmdDraw(cmd, 3, 1, 0, 0); });
   }
 }
 

@@ -46,8 +46,8 @@ class Sun {
 
   Core& core_;
   ShadowMaps& shadows_;
-  std::array<OwnedPipeline, 2> sun_[2];         // [cascades][rate]: every pixel with geometry
-  std::array<OwnedPipeline, 2> sun_marked_[2];  // [cascades][rate]: the marked pixels only
+  RatePipelines sun_[2];         // [cascades]: every pixel with geometry
+  RatePipelines sun_marked_[2];  // [cascades]: the marked pixels only
   OwnedPipeline mark_;           // pre-pass: stencil-mark pixels with sun occlusion > 0
   OwnedPipeline reach_;          // the same test before the cascades, only counted
   OwnedPipeline sky_;            // the background, on pixels at the far plane

@@ -259,18 +259,25 @@ void StencilVolumes::record_lighting(VkCommandBuffer cmd) {
     }
     // Multisampled, the samples the per-sample pipeline shaded are counted (the edge pixels the
     // light reached): the rest of its pixels it shaded once.
-    core_.draw_at_rates(cmd, shade_[int(ld.mode)], core_.stencil_ref(k), [&](uint32_t rate) {
-      if (rate == 1) vkCmdBeginQuery(cmd, per_frame_->occlusion, per_frame_->capacity + k, precise);
+    // (MsaaLighting::talk shades none on its own: its query is ended empty, read as 0.)
+    bool counted = false;
+    core_.draw_at_rates(cmd, shade_[int(ld.mode)], core_.stencil_ref(k), [&](bool per_sample) {
+      if (per_sample) vkCmdBeginQuery(cmd, per_frame_->occlusion, per_frame_->capacity + k, precise);
       volumes_.draw(cmd, ld);
-      if (rate == 1) vkCmdEndQuery(cmd, per_frame_->occlusion, per_frame_->capacity + k);
+      if (per_sample) vkCmdEndQuery(cmd, per_frame_->occlusion, per_frame_->capacity + k);
+      counted = counted || per_sample;
     });
+    if (core_.multisampled() && !counted) {
+      vkCmdBeginQuery(cmd, per_frame_->occlusion, per_frame_->capacity + k, precise);
+      vkCmdEndQuery(cmd, per_frame_->occlusion, per_frame_->capacity + k);
+    }
     if (predicated) core_.ctx.cmd_end_conditional_rendering(cmd);
     if (statistics) vkCmdEndQuery(cmd, statistics, k);
     if (const int32_t wl = list_.weapon_index[i]; wl >= 0) {  // the same light over the weapon
       const LightDraw& wd = list_.weapon_draws[wl];
       set_viewport(cmd, f.w, f.h, DepthRange::weapon, core_.reversed_z);
       vkCmdSetScissor(cmd, 0, 1, &list_.weapon_scissor);
-      core_.draw_at_rates(cmd, shade_[int(wd.mode)], core_.stencil_ref(k), [&](uint32_t) { volumes_.draw(cmd, wd); });
+      core_.draw_at_rates(cmd, shade_[int(wd.mode)], core_.stencil_ref(k), [&](bool) { volumes_.draw(cmd, wd); });
       set_viewport(cmd, f.w, f.h, DepthRange::world, core_.reversed_z);  // and the whole scissor again
       stats.weapon_lights += 1;
     }
@@ -331,7 +338,7 @@ void FullScreenLights::record_lighting(VkCommandBuffer cmd) {
       f.stats->shadow_maps += 1;
     }
     vkCmdPushConstants(cmd, core_.light_pipeline_layout, kVertexFragment, 0, sizeof ld.push, &ld.push);
-    core_.draw_at_rates(cmd, pipeline_, 0, [&](uint32_t) { vkCmdDraw(cmd, 3, 1, 0, 0); });
+    core_.draw_at_rates(cmd, pipeline_, 0, [&](bool) { vkCmdDraw(cmd, 3, 1, 0, 0); });
   }
 }
 

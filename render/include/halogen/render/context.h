@@ -60,10 +60,13 @@ struct DeviceInfo {
   // Multisampling (issue 24, docs/plans/msaa.md): the sample counts that colour, depth and
   // stencil attachments and sampled colour and depth images all support (lavapipe: 1 and 4),
   // per-sample shading (GraphicsPipelineDesc::sample_shading), and multisampled storage images
-  // (shaderStorageImageMultisample, enabled when present).
+  // (shaderStorageImageMultisample, enabled when present). VK_EXT_post_depth_coverage (enabled
+  // when present): a pixel-rate shader's sample mask after the depth and stencil tests, which
+  // the talk's MSAA lighting loop (MsaaLighting::talk) needs.
   VkSampleCountFlags sample_counts = VK_SAMPLE_COUNT_1_BIT;
   bool sample_rate_shading = false;
   bool storage_image_multisample = false;
+  bool post_depth_coverage = false;
 };
 
 // "1, 4": the counts of `counts` (DeviceInfo::sample_counts), for messages.

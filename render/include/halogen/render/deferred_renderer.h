@@ -90,6 +90,22 @@ enum class LightingMethod : uint8_t {
 };
 const char* lighting_method_name(LightingMethod method);
 
+// MSAA (RendererDesc::samples above 1): how the lighting passes (local lights, the sun) shade
+// a multisampled G-buffer (docs/RENDERING.md "MSAA").
+enum class MsaaLighting : uint8_t {
+  // Each pixel whose samples agree once, each sample of the pixels the edge pass marked on its
+  // own (two draws per light, split by the stencil's edge bit).
+  edges,
+  // The talk's: every pixel once, its shader reading, lighting and averaging each of its samples
+  // the light's tests passed (the sample mask after them: VK_EXT_post_depth_coverage; a device
+  // without it refuses the scheme).
+  talk,
+  // Every sample on its own: the reference the other two are measured against.
+  every_sample,
+  count
+};
+const char* msaa_lighting_name(MsaaLighting scheme);
+
 // Optimisation switches. The defaults are the talk's method but for the local lights' method
 // (adaptive: the talk's volumes for a few lights and for every shadowed one, the tiled pass for
 // the rest, docs/BENCHMARKS.md "Adaptive lighting"); turning one off gives the comparison point
@@ -160,6 +176,12 @@ struct RendererSettings {
   // quality elsewhere"), so the pixel's samples together take the kernel once; false: each
   // sample takes the whole kernel (local lights' PCF and the sun's cascades).
   bool msaa_shadow_taps_alternate = true;
+  MsaaLighting msaa_lighting = MsaaLighting::edges;
+  // MSAA: the final image resolved after the tone map (each of RT0's samples through the output's
+  // clamp or the post pass's tone curve, then their mean: a bright edge keeps its coverage);
+  // false: the tone map of the linear mean (the resolve every post effect reads), where an edge
+  // between light brighter than white and dark saturates to white.
+  bool msaa_resolve_after_tone_map = true;
 };
 
 // The G-buffer's precision. `talk`: the talk's packing (gbuffer_encoding.h: 4x RGBA8-class

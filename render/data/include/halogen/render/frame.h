@@ -368,6 +368,9 @@ struct FrameStats {
   // rest once), and their share of the frame's pixels.
   uint64_t msaa_edge_pixels = 0;
   double msaa_edge_share = 0.0;
+  // Multisampled: how the lighting shaded the samples (msaa_lighting_name: "edges", "talk",
+  // "every_sample"); empty at one sample.
+  std::string msaa_lighting;
   uint32_t draws = 0;
   uint32_t skinned_draws = 0;  // of the geometry pass's draws, those reading skinned vertices
   uint64_t triangles = 0;

@@ -42,7 +42,8 @@
 
 // Set 2 of the output pass: the accumulation.
 #define HALOGEN_SET_OUTPUT 2
-#define HALOGEN_BINDING_ACCUMULATION 0  // RT0
+#define HALOGEN_BINDING_ACCUMULATION 0     // RT0 (multisampled: its 1x resolve)
+#define HALOGEN_BINDING_ACCUMULATION_MS 1  // multisampled: RT0's samples (output_ms.frag)
 
 // Set 2 of the post pass (post.frag; set 1 is the lighting set, for depth): the accumulation,
 // the bloom's first level, the near and far colour-correction LUTs (3D).
@@ -54,6 +55,7 @@
 #define HALOGEN_BINDING_POST_BLURRED 4  // the motion-blurred accumulation (as RT0 stores it, RGBA16F)
 #define HALOGEN_BINDING_POST_DOF 5      // the depth of field's half-size blurred image
 #define HALOGEN_BINDING_POST_DOF_NEAR 6 // its near field, premultiplied by its coverage
+#define HALOGEN_BINDING_POST_ACCUMULATION_MS 7  // multisampled: RT0's samples (post_ms.frag)
 // Set 2 of the depth of field's prepare pass (set 1: the lighting set, for depth): RT0 or the
 // motion-blurred accumulation, bilinear.
 #define HALOGEN_SET_DOF_SOURCE 2

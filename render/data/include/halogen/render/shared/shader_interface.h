@@ -20,8 +20,8 @@ struct ViewData {
   vec4 viewport;  // width, height, 1/width, 1/height
   vec4 ambient;   // rgb: ambient light, a: unused
   // x: the local lights' shadow PCF kernel width in taps (1..4: 1, 4, 9, 16 taps); multisampled
-  // (0 at one sample): y the stride of an edge sample's shadow taps, zw sample 0's offset from
-  // the pixel centre (gbuffer_fetch.glsl)
+  // (0 at one sample): y the stride of an edge sample's shadow taps (gbuffer_fetch.glsl); zw
+  // unused
   vec4 options;
 };
 
