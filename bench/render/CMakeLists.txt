@@ -11,8 +11,12 @@ target_link_libraries(decal_bench PRIVATE halogen::render halogen::sandbox bench
 # Benchmark: each setting is one measurement with its own FLIP; JSON rows of its own).
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+add_library(halogen_bench_scenes STATIC bench_scenes.cpp)
+target_link_libraries(halogen_bench_scenes PUBLIC halogen::render halogen::sandbox)
+target_compile_definitions(halogen_bench_scenes PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
+
 add_executable(error_bench error_bench.cpp error_post.cpp)
-target_link_libraries(error_bench PRIVATE halogen::render halogen::sandbox halogen::bake CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(error_bench PRIVATE halogen_bench_scenes halogen::render halogen::sandbox halogen::bake CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(error_bench PRIVATE HALOGEN_TEST_REPLAY_DIR="${PROJECT_SOURCE_DIR}/tests/replays")
 
 # The talk's comparison: frame time against light count for the five lighting methods.
@@ -35,3 +39,7 @@ target_link_libraries(transparent_bench PRIVATE halogen::render CLI11::CLI11 nlo
 # The pre-baked light against the ground truth (issue 21): lightmap texel density and form, probe spacing.
 add_executable(prebaked_error_bench prebaked_error_bench.cpp)
 target_link_libraries(prebaked_error_bench PRIVATE halogen::render halogen::bake CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# MSAA (issue 24): one sample against four, per pass, each way of lighting the samples.
+add_executable(msaa_bench msaa_bench.cpp)
+target_link_libraries(msaa_bench PRIVATE halogen_bench_scenes halogen::render CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -42,6 +42,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_common.h"
+#include "bench_scenes.h"
 #include "error_post.h"
 #include "halogen/bake/ground_truth.h"
 #include "halogen/bake/trace_scene.h"
@@ -68,127 +69,10 @@ namespace {
 using render::FrameDescription;
 using render::HostImage;
 
-// A scene: its asset and one frame of it (the frame's aspect is the sizes' 16:9). Scenes from
-// the sandbox also hold the frame extracted with other small-object thresholds for shadow
-// maps (0: nothing skipped, the reference's; the default's is `frame`). `complete` adds what
-// needs the uploaded scene (display lists built from the asset's instances).
-struct Scene {
-  std::string name;
-  render::SceneAsset asset;
-  FrameDescription frame;
-  std::function<void(const Scene&, const render::GpuScene&, FrameDescription&)> complete;
-  render::DecalSet decals;
-  render::LightmapSet lightmaps;  // the sandbox level's, which its frame's lightmapped parts name
-  std::map<float, FrameDescription> by_shadow_min_size;
-  // Scenes with LOD trees: the frame with other LOD biases (the reference's: the finest level
-  // everywhere; the default's is `frame`).
-  std::map<float, FrameDescription> by_lod_bias;
-};
-
-constexpr float kReferenceLodBias = 1e6f;  // every object at its finest level
+using bench::Scene;
+using bench::kReferenceLodBias;
 
 constexpr float kDefaultShadowMinSize = gameplay::ExtractionSettings{}.shadow_min_object_size;
-
-Scene sandbox_scene(const std::string& name, const std::string& replay_file, uint64_t tick) {
-  const std::string path = std::string(HALOGEN_TEST_REPLAY_DIR) + "/" + replay_file;
-  const sandbox::Replay replay = sandbox::load_replay(path);
-  sandbox::Level level = sandbox::load_replay_level(replay, path, 16.0f / 9.0f);
-  Scene s;
-  s.name = name;
-  s.asset = level.asset;
-  s.decals = level.decals;
-  s.lightmaps = level.lightmaps;
-  jobs::JobScheduler jobs(jobs::SchedulerConfig{});
-  sandbox::Game game(std::move(level), jobs, replay.tick_seconds);
-  const jobs::JobStatus status = jobs.run_main([&] {
-    for (uint64_t t = 0; t < tick && t < replay.inputs.size(); ++t) game.tick(replay.inputs[t]);
-    game.extract_tick(16.0f / 9.0f, s.frame);
-    for (float size : {0.0f, 0.05f, 0.1f}) {
-      gameplay::ExtractionSettings es;
-      es.shadow_min_object_size = size;
-      game.set_extraction_settings(es);
-      game.extract_tick(16.0f / 9.0f, s.by_shadow_min_size[size]);
-    }
-  });
-  if (!status.ok()) throw std::runtime_error(std::string("replay job failed: ") + status.message);
-  s.asset.instances.clear();  // the frame's display lists already place everything
-  return s;
-}
-
-Scene helmet_scene() {
-  Scene s;
-  s.name = "flighthelmet";
-  s.asset = render::load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
-  s.complete = [](const Scene& scene, const render::GpuScene&, FrameDescription& f) {
-    f = render::smoke_frame(scene.asset, 16.0f / 9.0f);
-  };
-  return s;
-}
-
-// Ten FlightHelmets receding from the camera, each of its meshes with three simplified levels
-// (meshoptimizer: 50, 25 and 10 % of the triangles, at 30, 15 and 7 % of the screen height),
-// under the smoke test's sun.
-Scene lod_field_scene() {
-  Scene s;
-  s.name = "lod_field";
-  const render::SceneAsset helmet = render::load_gltf(render::asset_path("gltf/FlightHelmet/FlightHelmet.gltf"));
-  s.asset = helmet;
-  s.asset.instances.clear();
-  std::vector<render::DrawTree> trees;
-  for (uint32_t m = 0; m < helmet.meshes.size(); ++m)
-    trees.push_back(render::make_lod_tree(s.asset, m, {0.5f, 0.25f, 0.1f}, {0.3f, 0.15f, 0.07f, 0.0f}));
-  const glm::mat4 camera = glm::inverse(glm::lookAt(glm::vec3(0.0f, 0.4f, 1.3f), glm::vec3(0.0f, 0.25f, -6.0f), glm::vec3(0, 1, 0)));
-  FrameDescription base;
-  base.view = render::make_view(camera, 0.8f, 16.0f / 9.0f, 0.05f, 60.0f);
-  render::DirectionalLight sun;
-  sun.direction = glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f));
-  sun.intensity = 2.0f;
-  base.suns.push_back(sun);
-  base.ambient = glm::vec3(0.08f);
-  base.background = glm::vec3(0.3f, 0.35f, 0.4f);
-  auto frame_with_bias = [&](float bias) {
-    FrameDescription f = base;
-    render::DrawContext ctx;
-    ctx.eye = glm::vec3(camera[3]);
-    ctx.proj_scale_y = std::abs(f.view.proj[1][1]);
-    ctx.lod_bias = bias;
-    for (int k = 0; k < 10; ++k) {
-      const glm::mat4 at = glm::translate(glm::mat4(1.0f), {k % 2 ? 0.45f : -0.45f, 0.0f, -1.2f * float(k)});
-      for (const render::InstanceAsset& inst : helmet.instances)
-        render::evaluate_draw_tree(trees[inst.mesh], at * inst.world, at * inst.world, ctx, f.opaque);
-    }
-    return f;
-  };
-  s.frame = frame_with_bias(1.0f);
-  for (float bias : {0.5f, 2.0f, kReferenceLodBias}) s.by_lod_bias[bias] = frame_with_bias(bias);
-  return s;
-}
-
-Scene light_grid_scene() {
-  Scene s;
-  s.name = "light_grid_64";
-  render::MaterialAsset m;
-  m.base_color = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
-  m.metallic = 0.0f;
-  m.roughness = 0.7f;
-  render::add_plane(s.asset, 20.0f, glm::mat4(1.0f), render::add_material(s.asset, m));
-  s.frame.view = render::make_view(glm::inverse(glm::lookAt(glm::vec3(0.0f, 9.0f, 12.0f), glm::vec3(0.0f, 0.0f, 0.5f), glm::vec3(0, 1, 0))),
-                                   0.9f, 16.0f / 9.0f, 0.1f, 60.0f);
-  s.frame.ambient = glm::vec3(0.02f);
-  for (int z = 0; z < 8; ++z)
-    for (int x = 0; x < 8; ++x) {
-      render::LocalLight l;
-      l.position = {-7.0f + 2.0f * float(x), 0.4f, -7.0f + 2.0f * float(z)};
-      l.radius = 1.2f;
-      l.color = {0.3f + 0.7f * float(x) / 7.0f, 0.3f + 0.7f * float(z) / 7.0f, 1.0f - 0.6f * float(x) / 7.0f};
-      l.intensity = 1.5f;
-      s.frame.lights.push_back(l);
-    }
-  s.complete = [](const Scene& scene, const render::GpuScene& gpu, FrameDescription& f) {
-    gpu.append_draws(scene.asset, glm::mat4(1.0f), f.opaque);
-  };
-  return s;
-}
 
 // One setting of the sweep: a knob at a value, applied to a copy of the frame and the
 // renderer's settings; `scale` < 1 renders smaller and upsamples to the full size; `samples` > 1
@@ -463,11 +347,11 @@ int main(int argc, char** argv) {
     auto wanted = [&](const std::string& name) {
       return !post_only && (scenes_arg.empty() || scenes_arg.find(name) != std::string::npos);
     };
-    if (wanted("sandbox_courtyard")) scenes.push_back(sandbox_scene("sandbox_courtyard", "courtyard_fight.hreplay", 240));
-    if (wanted("sandbox_hall")) scenes.push_back(sandbox_scene("sandbox_hall", "corridor_walk.hreplay", 200));
-    if (wanted("flighthelmet")) scenes.push_back(helmet_scene());
-    if (wanted("light_grid_64")) scenes.push_back(light_grid_scene());
-    if (wanted("lod_field")) scenes.push_back(lod_field_scene());
+    if (wanted("sandbox_courtyard")) scenes.push_back(bench::sandbox_scene("sandbox_courtyard", "courtyard_fight.hreplay", 240));
+    if (wanted("sandbox_hall")) scenes.push_back(bench::sandbox_scene("sandbox_hall", "corridor_walk.hreplay", 200));
+    if (wanted("flighthelmet")) scenes.push_back(bench::helmet_scene());
+    if (wanted("light_grid_64")) scenes.push_back(bench::light_grid_scene());
+    if (wanted("lod_field")) scenes.push_back(bench::lod_field_scene());
 
     nlohmann::json rows = nlohmann::json::array();
     jobs::JobScheduler trace_jobs(jobs::SchedulerConfig{});

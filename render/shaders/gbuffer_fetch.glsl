@@ -6,13 +6,17 @@
 //                       being shaded (gl_SampleID makes the shader run per sample, gl_FragCoord
 //                       at the sample)
 //   HALOGEN_MSAA_PIXEL  the multisampled G-buffer once per pixel (the _msp variants, for pixels
-//                       whose samples agree): sample 0, at sample 0's position
-//   HALOGEN_MSAA_TALK   the multisampled G-buffer once per pixel, the shader looping over the
-//                       samples (the _mst variants, MsaaLighting::talk): the loop's sample
-//                       (gbuffer_sample), at its position
+//                       whose samples agree): sample 0's normal and material, and the mean of
+//                       the samples' depths at the pixel centre (gbuffer_depth(): for the one
+//                       surface they agree on, its depth at the centre, which the standard
+//                       sample locations average to; lit there, a pixel is lit as at one sample,
+//                       where sample 0's own position, a quarter pixel off, would err to first order)
+//   HALOGEN_MSAA_LOOP   the multisampled G-buffer, the shader looping over the samples itself
+//                       (the talk's _mst variants, MsaaLighting::talk; the tiled compute's _ms):
+//                       the loop's sample (gbuffer_sample), at its position
 #ifndef HALOGEN_GBUFFER_FETCH_GLSL
 #define HALOGEN_GBUFFER_FETCH_GLSL
-#if defined(HALOGEN_MSAA) || defined(HALOGEN_MSAA_PIXEL) || defined(HALOGEN_MSAA_TALK)
+#if defined(HALOGEN_MSAA) || defined(HALOGEN_MSAA_PIXEL) || defined(HALOGEN_MSAA_LOOP)
 // Sample s's offset from the pixel centre in a pixel of `count` samples: Vulkan's standard
 // sample locations (DeviceInfo::sample_counts are 1, 2, 4 or 8 where they are used; other
 // counts read at the centre).
@@ -31,19 +35,23 @@ vec2 gbuffer_sample_offset(int count, int s) {
 #endif
 #if defined(HALOGEN_MSAA)
 #define gbuffer_fetch(target, pixel) texelFetch(target, pixel, gl_SampleID)
+#define gbuffer_depth(pixel) texelFetch(u_depth, pixel, gl_SampleID).r
 #define gbuffer_frag_coord() gl_FragCoord.xy
 #define gbuffer_first_tap() gl_SampleID
 #elif defined(HALOGEN_MSAA_PIXEL)
 #define gbuffer_fetch(target, pixel) texelFetch(target, pixel, 0)
-#define gbuffer_frag_coord() (gl_FragCoord.xy + gbuffer_sample_offset(textureSamples(u_depth), 0))
-#elif defined(HALOGEN_MSAA_TALK)
+#define gbuffer_depth(pixel) gbuffer_mean_depth(pixel)  // gbuffer_set.glsl
+#define gbuffer_frag_coord() gl_FragCoord.xy
+#elif defined(HALOGEN_MSAA_LOOP)
 int gbuffer_sample = 0;  // the sample the loop is lighting
 #define gbuffer_fetch(target, pixel) texelFetch(target, pixel, gbuffer_sample)
+#define gbuffer_depth(pixel) texelFetch(u_depth, pixel, gbuffer_sample).r
 #define gbuffer_frag_coord() (gl_FragCoord.xy + gbuffer_sample_offset(textureSamples(u_depth), gbuffer_sample))
 #define gbuffer_first_tap() gbuffer_sample
 #else
 #define gbuffer_sampler sampler2D
 #define gbuffer_fetch(target, pixel) texelFetch(target, pixel, 0)
+#define gbuffer_depth(pixel) texelFetch(u_depth, pixel, 0).r
 #define gbuffer_frag_coord() gl_FragCoord.xy
 #endif
 #endif

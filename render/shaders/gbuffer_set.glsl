@@ -10,4 +10,13 @@ layout(set = HALOGEN_SET_LIGHTING, binding = HALOGEN_BINDING_GBUFFER_NORMAL) uni
 layout(set = HALOGEN_SET_LIGHTING, binding = HALOGEN_BINDING_GBUFFER_MOTION_SPEC) uniform gbuffer_sampler u_motion_spec;  // RT2
 layout(set = HALOGEN_SET_LIGHTING, binding = HALOGEN_BINDING_GBUFFER_ALBEDO) uniform gbuffer_sampler u_albedo;            // RT3
 layout(set = HALOGEN_SET_LIGHTING, binding = HALOGEN_BINDING_GBUFFER_DEPTH) uniform gbuffer_sampler u_depth;
+#if defined(HALOGEN_MSAA_PIXEL) || defined(HALOGEN_MSAA_LOOP)
+// The mean of the pixel's samples' depths (gbuffer_fetch.glsl: the depth at the centre).
+float gbuffer_mean_depth(ivec2 pixel) {
+  const int samples = textureSamples(u_depth);
+  float sum = 0.0;
+  for (int s = 0; s < samples; ++s) sum += texelFetch(u_depth, pixel, s).r;
+  return sum / float(samples);
+}
+#endif
 #endif

@@ -17,7 +17,7 @@ layout(location = 0) out vec4 out_light;
 // The light at the pixel's G-buffer texel (gbuffer_fetch.glsl: the pixel, or the sample being
 // lit), encoded for RT0; false where the light does not shade it.
 bool light_texel(ivec2 pixel, out vec4 result) {
-  float depth = gbuffer_fetch(u_depth, pixel).r;
+  float depth = gbuffer_depth(pixel);
   // Volumes are depth-clamped, so a light crossing the far plane would reach sky pixels. Each
   // draw shades one depth range: the world's, or the weapon's (its volume in the weapon's projection).
   float range = u_light.params.w;
@@ -58,7 +58,7 @@ bool light_texel(ivec2 pixel, out vec4 result) {
     float lit = 0.0;
     int k = int(u_view.options.x);
     float centre = 0.5 * float(k - 1);
-#if defined(HALOGEN_MSAA) || defined(HALOGEN_MSAA_TALK)
+#if defined(HALOGEN_MSAA) || defined(HALOGEN_MSAA_LOOP)
     // Per sample on an edge: the talk's alternating taps. Sample s takes the kernel's taps
     // s, s + stride, ... (stride: the sample count, or 1 for the whole kernel:
     // RendererSettings::msaa_shadow_taps_alternate, the view's options.y), so the pixel's
@@ -84,7 +84,7 @@ bool light_texel(ivec2 pixel, out vec4 result) {
   return true;
 }
 
-#ifdef HALOGEN_MSAA_TALK
+#ifdef HALOGEN_MSAA_LOOP
 #include "msaa_talk.glsl"
 #else
 void main() {

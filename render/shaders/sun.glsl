@@ -20,7 +20,7 @@ layout(location = 0) out vec4 out_light;
 // The sun at the pixel's G-buffer texel (gbuffer_fetch.glsl: the pixel, or the sample being
 // lit), encoded for RT0.
 bool light_texel(ivec2 pixel, out vec4 result) {
-  float depth = gbuffer_fetch(u_depth, pixel).r;
+  float depth = gbuffer_depth(pixel);
   vec3 position = view_position_from_depth(gbuffer_frag_coord() * u_view.viewport.zw, depth);
   vec3 n = gbuffer_decode_normal(gbuffer_fetch(u_normal, pixel).xy);
   vec4 ms = gbuffer_fetch(u_motion_spec, pixel);
@@ -38,7 +38,7 @@ bool light_texel(ivec2 pixel, out vec4 result) {
   return true;
 }
 
-#ifdef HALOGEN_MSAA_TALK
+#ifdef HALOGEN_MSAA_LOOP
 #include "msaa_talk.glsl"
 #else
 void main() { light_texel(ivec2(gl_FragCoord.xy), out_light); }

@@ -4,5 +4,5 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_ARB_post_depth_coverage : require
 #define SUN_CASCADES 1
-#define HALOGEN_MSAA_TALK 1
+#define HALOGEN_MSAA_LOOP 1
 #include "sun.glsl"

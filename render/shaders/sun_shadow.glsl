@@ -32,7 +32,7 @@ float sun_shadow(vec3 position, vec3 n) {
   uv = (vec2(c % 2, c / 2) + uv) * 0.5;
   float lit = 0.0;
   float fade = clamp((view_depth - u_sun_shadow.params.y) * u_sun_shadow.params.z, 0.0, 1.0);
-#if defined(HALOGEN_MSAA) || defined(HALOGEN_MSAA_TALK)
+#if defined(HALOGEN_MSAA) || defined(HALOGEN_MSAA_LOOP)
   // Per sample on an edge: the talk's alternating taps (local_light_main.glsl).
   int stride = max(int(u_view.options.y), 1), taken = 0;
   for (int t = gbuffer_first_tap() % stride; t < 9; t += stride, ++taken)

@@ -16,6 +16,10 @@ layout(push_constant) uniform TiledBlock {
   uint tiles_y;
   uint mask_words;  // ceil(light_count / 32)
   uint first_word;  // this dispatch's window of lights: 32 * first_word onwards
+  // Multisampled only: RendererSettings::msaa_lighting (0 edges, 1 talk, 2 every_sample) and
+  // the edge thresholds (msaa_edge.glsl).
+  uint scheme;
+  float edge_depth, edge_normal, edge_material;
 } u_tiled;
 
 // The window: lights 32 * u_tiled.first_word onwards (bindings.h: why a uniform buffer).

@@ -323,13 +323,14 @@ struct DeferredRenderer::Impl {
     f.volume_lights.clear();
     f.tiled_lights.clear();
     const LightingMethod m = f.method->kind();
-    // Multisampled, the tiled pass does not exist yet (it would read RT0 as a multisampled
-    // storage image): the adaptive method gives every light to the volumes.
-    if (m == LightingMethod::tiled && core.multisampled())
-      throw Error("renderer: the tiled lighting method is not built for " + std::to_string(core.samples) +
-                  " samples (RendererDesc::samples); use stencil_volumes or adaptive");
-    const bool split = m == LightingMethod::adaptive && f.light_count > settings.adaptive_tiled_above &&
-                       !core.multisampled();
+    // Multisampled, the tiled pass stores to RT0 as a multisampled storage image; on a device
+    // without those, it does not exist and the adaptive method gives every light to the volumes.
+    const bool tiled_built = !core.multisampled() || core.tiled_msaa();
+    if (m == LightingMethod::tiled && !tiled_built)
+      throw Error("renderer: the tiled lighting method at " + std::to_string(core.samples) +
+                  " samples (RendererDesc::samples) needs shaderStorageImageMultisample, which device '" +
+                  core.ctx.info().name + "' lacks; use stencil_volumes or adaptive");
+    const bool split = m == LightingMethod::adaptive && f.light_count > settings.adaptive_tiled_above && tiled_built;
     for (uint32_t i = 0; i < f.light_count; ++i) {
       if (m == LightingMethod::tiled || (split && f.lights[i].shadow < 0)) {
         f.tiled_lights.push_back(i);

@@ -305,9 +305,10 @@ TEST_F(MsaaDeferred, TheReadbacksAreTheOneSampleResolves) {
   EXPECT_GT(same_normal, depth4.size() * 95 / 100);
 }
 
-// Every lighting method but the tiled one draws at 4x (adaptive gives all its lights to the
-// volumes), the reference precision too, with three frames in flight and a resize between
-// frames; the tiled method is refused, naming the sample count.
+// Every lighting method draws at 4x, the reference precision too, with three frames in flight
+// and a resize between frames; the tiled method (RT0 a multisampled storage image) agrees with
+// the volumes under each way of lighting the samples, or is refused on a device without
+// multisampled storage images, naming the feature.
 TEST_F(MsaaDeferred, TheLightingMethodsThePrecisionsAndAResizeRenderAt4x) {
   if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
   constexpr uint32_t kW = 96, kH = 54;
@@ -327,12 +328,29 @@ TEST_F(MsaaDeferred, TheLightingMethodsThePrecisionsAndAResizeRenderAt4x) {
     EXPECT_LT(e, 0.05) << lighting_method_name(m) << " against stencil volumes, both at 4x";
   }
   volumes.renderer.settings().lighting = LightingMethod::tiled;
-  try {
-    volumes.renderer.render(f, *scene);
-    ADD_FAILURE() << "the tiled method rendered at 4x";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("tiled lighting method is not built for 4 samples"), std::string::npos)
-        << e.what();
+  if (context().info().storage_image_multisample) {  // RT0 a multisampled storage image
+    for (int scheme = 0; scheme < int(MsaaLighting::count); ++scheme) {
+      const MsaaLighting m = MsaaLighting(scheme);
+      if (m == MsaaLighting::talk && !context().info().post_depth_coverage) continue;
+      volumes.renderer.settings().msaa_lighting = m;
+      volumes.renderer.settings().lighting = LightingMethod::stencil_volumes;
+      volumes.renderer.render(f, *scene);
+      const HostImage by_volumes = volumes.renderer.read_output();
+      volumes.renderer.settings().lighting = LightingMethod::tiled;
+      const FrameStats stats = volumes.renderer.render(f, *scene);
+      EXPECT_EQ(stats.lights_tiled, 2u);
+      const double e = flip(by_volumes, volumes.renderer.read_output()).mean;
+      std::printf("tiled against stencil volumes at 4x, %s: mean FLIP %.5f\n", msaa_lighting_name(m), e);
+      EXPECT_LT(e, 0.02) << msaa_lighting_name(m);  // lighting_methods_test's bound at one sample
+    }
+    volumes.renderer.settings().msaa_lighting = MsaaLighting::edges;
+  } else {
+    try {
+      volumes.renderer.render(f, *scene);
+      ADD_FAILURE() << "the tiled method rendered at 4x without multisampled storage images";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("shaderStorageImageMultisample"), std::string::npos) << e.what();
+    }
   }
   volumes.renderer.settings().lighting = LightingMethod::stencil_volumes;
   volumes.renderer.resize(2 * kW, 2 * kH);

@@ -358,8 +358,10 @@ void Core::create_targets(uint32_t w, uint32_t h) {
     d.samples = sample_bits;
     d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | readable;
     // RT0 is also the tiled method's storage image: the talk's sRGB target through a UNORM
-    // view (sRGB formats have no storage support), the reference's RGBA16F as it is.
-    if (i == 0 && !multisampled()) d.storage_format = reference ? accumulation_format : VK_FORMAT_R8G8B8A8_UNORM;
+    // view (sRGB formats have no storage support), the reference's RGBA16F as it is;
+    // multisampled, where the device stores to multisampled images (tiled_msaa()).
+    if (i == 0 && (!multisampled() || tiled_msaa()))
+      d.storage_format = reference ? accumulation_format : VK_FORMAT_R8G8B8A8_UNORM;
     gbuffer[i] = Image(ctx, d);
     if (multisampled()) {
       d.samples = VK_SAMPLE_COUNT_1_BIT;

@@ -214,6 +214,9 @@ class Core {
   // Multisampled, the final image is resolved after the tone map this frame
   // (RendererSettings::msaa_resolve_after_tone_map): the output and post passes read RT0's samples.
   bool resolves_after_tone_map() const { return multisampled() && frame.settings->msaa_resolve_after_tone_map; }
+  // Multisampled, the tiled method is built: the device stores to multisampled images
+  // (DeviceInfo::storage_image_multisample), which RT0 is then (tiled_lights.glsl).
+  bool tiled_msaa() const { return multisampled() && ctx.info().storage_image_multisample; }
   // `shader` (e.g. "local_light.frag"), or at more than one sample its variant reading the
   // multisampled G-buffer per sample ("local_light_ms.frag": HALOGEN_MSAA, gbuffer_set.glsl).
   std::string gbuffer_reader(const std::string& shader) const;

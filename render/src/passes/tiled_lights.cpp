@@ -8,11 +8,22 @@ constexpr uint32_t kTileSize = 16;  // tiled_common.glsl's
 
 // The tiled method's push constants (tiled_common.glsl), for a w x h frame and its lights;
 // first_word: the shading dispatch's window of lights starts at light 32 * first_word.
+// Multisampled: the MsaaLighting scheme and the edge thresholds (msaa_edge.glsl).
 struct TiledPush {
   uint32_t light_count, tiles_x, tiles_y, mask_words, first_word;
+  uint32_t scheme = 0;
+  float edge_depth = 0.0f, edge_normal = 0.0f, edge_material = 0.0f;
 };
-TiledPush tiled_push(uint32_t w, uint32_t h, uint32_t light_count) {
-  return {light_count, (w + kTileSize - 1) / kTileSize, (h + kTileSize - 1) / kTileSize, (light_count + 31) / 32, 0};
+TiledPush tiled_push(uint32_t w, uint32_t h, uint32_t light_count, const RendererSettings& s) {
+  return {light_count,
+          (w + kTileSize - 1) / kTileSize,
+          (h + kTileSize - 1) / kTileSize,
+          (light_count + 31) / 32,
+          0,
+          static_cast<uint32_t>(s.msaa_lighting),
+          s.msaa_edge_depth,
+          s.msaa_edge_normal,
+          s.msaa_edge_material};
 }
 
 }  // namespace
@@ -38,13 +49,14 @@ TiledLights::TiledLights(Core& core) : core_(core) {
 void TiledLights::ensure_pipelines() {
   if (shade_) return;
   const uint32_t precision = core_.reference ? 1u : 0u;
-  cull_ = create_compute_pipeline(core_.ctx, core_.cache.handle(), pipeline_layout_, "tiled_cull.comp", {precision});
+  const std::string ms = core_.multisampled() ? "_ms" : "";
+  cull_ = create_compute_pipeline(core_.ctx, core_.cache.handle(), pipeline_layout_, "tiled_cull" + ms + ".comp", {precision});
   shade_ = create_compute_pipeline(core_.ctx, core_.cache.handle(), pipeline_layout_,
-                                   core_.reference ? "tiled_lights_reference.comp" : "tiled_lights.comp", {precision});
+                                   (core_.reference ? "tiled_lights_reference" : "tiled_lights") + ms + ".comp", {precision});
 }
 
 void TiledLights::write_target_descriptors() {
-  if (core_.multisampled()) return;  // not built at more than one sample: the frame refuses the method
+  if (core_.multisampled() && !core_.tiled_msaa()) return;  // not built: the frame refuses the method
   constexpr VkDescriptorType t = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   const VkDescriptorSet set_ = per_frame_->set;
   for (uint32_t i = 1; i < kGBufferTargets; ++i)
@@ -70,7 +82,7 @@ void TiledLights::prepare() {
     core_.write_buffer_descriptor(pf.set, HALOGEN_BINDING_TILED_LIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC,
                                   core_.local_light_buffer(), kLightWindowBytes);
   }
-  const TiledPush grid = tiled_push(f.w, f.h, static_cast<uint32_t>(f.tiled_lights.size()));
+  const TiledPush grid = tiled_push(f.w, f.h, static_cast<uint32_t>(f.tiled_lights.size()), *f.settings);
   core_.grow_storage_buffer(pf.tile_masks, pf.tile_mask_capacity,
                             VkDeviceSize(grid.tiles_x) * grid.tiles_y * grid.mask_words * sizeof(uint32_t), false, pf.set,
                             HALOGEN_BINDING_TILE_MASKS);
@@ -93,7 +105,7 @@ void TiledLights::Pass::add(PassContext& pc) {
 
 void TiledLights::record(VkCommandBuffer cmd) {
   const FrameState& f = core_.frame;
-  TiledPush push = tiled_push(f.w, f.h, static_cast<uint32_t>(f.tiled_lights.size()));
+  TiledPush push = tiled_push(f.w, f.h, static_cast<uint32_t>(f.tiled_lights.size()), *f.settings);
   VkDescriptorSet sets[] = {core_.frame_set(), per_frame_->set};
   const auto bind = [&](uint32_t window) {
     const uint32_t offset = static_cast<uint32_t>(window * kLightWindowBytes);
