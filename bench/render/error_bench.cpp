@@ -197,6 +197,8 @@ std::vector<Setting> settings_for(const FrameDescription& f, const Scene& scene)
                    [m](FrameDescription&, render::RendererSettings& rs) { rs.msaa_lighting = m; }, 1.0f, 4});
   out.push_back({"msaa_shadow_taps", "full",
                  [](FrameDescription&, render::RendererSettings& rs) { rs.msaa_shadow_taps_alternate = false; }, 1.0f, 4});
+  out.push_back({"msaa_resolve", "before_tone_map",
+                 [](FrameDescription&, render::RendererSettings& rs) { rs.msaa_resolve_after_tone_map = false; }, 1.0f, 4});
   return out;
 }
 

@@ -48,7 +48,7 @@ struct Samples {
 };
 
 // The passes MSAA touches, in frame order, for the printed table (the JSON has every pass).
-constexpr const char* kTablePasses[] = {"geometry", "msaa_edges", "gbuffer_resolve", "light_query", "sun_shadow", "lighting",
+constexpr const char* kTablePasses[] = {"geometry", "msaa_edges", "gbuffer_resolve", "light_query", "sun_shadow", "lighting", "tiled_lights",
                                         "accumulation_resolve", "post", "output"};
 
 }  // namespace

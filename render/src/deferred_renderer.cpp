@@ -94,6 +94,15 @@ const char* gbuffer_view_name(GBufferView view) {
   return i < static_cast<uint32_t>(GBufferView::count) ? names[i] : "unknown";
 }
 
+uint32_t pick_sample_count(const std::vector<SampleCountTime>& measured, double budget_ms) {
+  uint32_t chosen = 1;
+  for (const SampleCountTime& m : measured) {
+    if (!(m.frame_ms <= budget_ms)) break;  // NaN too
+    chosen = std::max(chosen, m.samples);
+  }
+  return chosen;
+}
+
 uint32_t shadow_map_size_of(uint32_t requested) {
   uint32_t size = 256;
   while (size < 4096 && size * 3 < requested * 2) size *= 2;  // past 1.5x the size: the next one

@@ -128,6 +128,9 @@ class SandboxApp {
   void write_soak(const std::filesystem::path& out, const HeadlessRecord& rec) const;
   void poll_reload();
   void upload_level(const Level& level);
+  std::unique_ptr<render::GpuScene> upload_level(const Level& level, render::DeferredRenderer& renderer) const;
+  void apply_settings(render::DeferredRenderer& renderer) const;
+  void choose_msaa(render::RendererDesc rd);
 
   const Options& opt_;
   const bool windowed_;
@@ -138,6 +141,7 @@ class SandboxApp {
   std::unique_ptr<render::Window> window_;
   std::unique_ptr<render::GpuScene> gpu_scene_;  // destroyed after the renderer, which waits for its frames
   std::unique_ptr<render::DeferredRenderer> renderer_;
+  uint32_t msaa_ = 1;  // the renderer's samples per pixel (--msaa, or what auto chose)
   Replay replay_;  // the inputs played, and the hashes compared
   std::string replay_path_;
   Replay recording_;  // --record
@@ -166,7 +170,7 @@ SandboxApp::SandboxApp(const Options& opt)
   const auto t_pipelines = Clock::now();
   render::RendererDesc rd{opt.width, opt.height};
   rd.frames_in_flight = opt.frames_in_flight;
-  rd.samples = opt.msaa;
+  rd.samples = std::max(opt.msaa, 1u);  // auto: measured once the level is loaded (choose_msaa)
   if (windowed_) {
     window_ = std::make_unique<render::Window>(ctx_, "Halogen sandbox", opt.width, opt.height);
     rd.external_format = window_->format();
@@ -174,12 +178,7 @@ SandboxApp::SandboxApp(const Options& opt)
     rd.height = window_->height();
   }
   renderer_ = std::make_unique<render::DeferredRenderer>(ctx_, cache_, rd);
-  for (uint32_t v = 0; v < static_cast<uint32_t>(render::GBufferView::count); ++v)
-    if (opt.view == render::gbuffer_view_name(static_cast<render::GBufferView>(v)))
-      renderer_->settings().view = static_cast<render::GBufferView>(v);
-  renderer_->settings().lighting = opt.lighting;
-  renderer_->settings().particle_resolution = opt.particle_resolution;
-  renderer_->settings().ibl_map = opt.ibl != "sh";
+  apply_settings(*renderer_);
   cache_.save();
   const double t_pipeline_ms = ms_since(t_pipelines);
 
@@ -226,6 +225,8 @@ SandboxApp::SandboxApp(const Options& opt)
   }
   if (!opt.post.empty()) game_->post_override() = render::load_scene_file(opt.post).post;
   game_->set_after_tick([this] { after_tick(); });
+  msaa_ = rd.samples;
+  if (opt.msaa == 0) choose_msaa(rd);
   if (windowed_ && is_description && opt.reload_every > 0 && replay_path_.empty() && opt.record.empty()) {
     ReloadOptions ro;
     ro.aspect = start_aspect;
@@ -240,10 +241,65 @@ SandboxApp::SandboxApp(const Options& opt)
 }
 
 // The level's geometry, its lightmaps (unless --lightmaps off) and decal kinds on the device.
-void SandboxApp::upload_level(const Level& level) {
-  gpu_scene_ = renderer_->upload(level.asset, opt_.lightmaps == "off" ? nullptr : &level.lightmaps,
-                                 opt_.lightmaps == "half" ? render::LightmapFormat::half_float : render::LightmapFormat::yuv_bc3);
-  if (!level.decals.kinds.empty()) renderer_->set_decals(level.decals);
+void SandboxApp::upload_level(const Level& level) { gpu_scene_ = upload_level(level, *renderer_); }
+
+std::unique_ptr<render::GpuScene> SandboxApp::upload_level(const Level& level, render::DeferredRenderer& renderer) const {
+  auto scene = renderer.upload(level.asset, opt_.lightmaps == "off" ? nullptr : &level.lightmaps,
+                               opt_.lightmaps == "half" ? render::LightmapFormat::half_float : render::LightmapFormat::yuv_bc3);
+  if (!level.decals.kinds.empty()) renderer.set_decals(level.decals);
+  return scene;
+}
+
+// The command line's renderer settings (--view, --lighting, --particle-resolution, --ibl).
+void SandboxApp::apply_settings(render::DeferredRenderer& renderer) const {
+  for (uint32_t v = 0; v < static_cast<uint32_t>(render::GBufferView::count); ++v)
+    if (opt_.view == render::gbuffer_view_name(static_cast<render::GBufferView>(v)))
+      renderer.settings().view = static_cast<render::GBufferView>(v);
+  renderer.settings().lighting = opt_.lighting;
+  renderer.settings().particle_resolution = opt_.particle_resolution;
+  renderer.settings().ibl_map = opt_.ibl != "sh";
+}
+
+// --msaa auto: MSAA's default from measurement on this device (render::pick_sample_count). The
+// level's first frame is timed at one sample (the renderer made with it), then at each higher
+// count the device has while the count before fit the frame budget (--target-frame-ms), each
+// in a renderer of its own with the level uploaded; the largest count that fit is kept, its
+// renderer replacing the first. Prints what it measured. The extra extraction advances no tick.
+void SandboxApp::choose_msaa(render::RendererDesc rd) {
+  const double budget = opt_.target_frame_ms;
+  run_frame_jobs([&] { game_->extract(float(rd.width) / float(rd.height), frame_, float(rd.height)); });
+  const auto time = [&](render::DeferredRenderer& r, const render::GpuScene& scene) {
+    std::vector<double> ms;
+    for (int i = 0; i < 4; ++i) {
+      const render::FrameStats st = r.render(frame_, scene);
+      if (i > 0) ms.push_back(st.frame_ms);  // the first makes what the frame needs
+    }
+    std::sort(ms.begin(), ms.end());
+    return ms[ms.size() / 2];
+  };
+  std::vector<render::SampleCountTime> measured{{1, time(*renderer_, *gpu_scene_)}};
+  for (const uint32_t samples : {2u, 4u, 8u}) {
+    if (!(ctx_.info().sample_counts & samples)) continue;
+    if (!(measured.back().frame_ms <= budget)) break;  // the last missed
+    rd.samples = samples;
+    auto candidate = std::make_unique<render::DeferredRenderer>(ctx_, cache_, rd);
+    apply_settings(*candidate);
+    auto scene = upload_level(game_->level(), *candidate);
+    measured.push_back({samples, time(*candidate, *scene)});
+    if (measured.back().frame_ms <= budget) {  // the best so far: it replaces the renderer
+      gpu_scene_.reset();
+      renderer_ = std::move(candidate);
+      gpu_scene_ = std::move(scene);
+    }
+  }
+  msaa_ = render::pick_sample_count(measured, budget);
+  std::string report;
+  for (const render::SampleCountTime& m : measured)
+    report += (report.empty() ? "" : ", ") + std::to_string(m.samples) + "x " + std::to_string(int(m.frame_ms + 0.5)) + " ms";
+  std::printf("msaa auto: the first frame took %s against a %.1f ms budget: %u sample%s\n", report.c_str(), budget, msaa_,
+              msaa_ == 1 ? "" : "s");
+  std::fflush(stdout);
+  cache_.save();
 }
 
 // Window mode, between frames: a changed level on disk replaces the running one (its geometry
@@ -581,7 +637,7 @@ void SandboxApp::write_outputs(const std::filesystem::path& out, const HeadlessR
   {
     std::ofstream summary(out / "summary.json");
     summary << "{\"frames\": " << rec.times.size() << ", \"ticks\": " << game_->ticks() << ", \"width\": " << opt_.width
-            << ", \"height\": " << opt_.height << ", \"frames_in_flight\": " << renderer_->frames_in_flight() << ", \"msaa\": " << opt_.msaa
+            << ", \"height\": " << opt_.height << ", \"frames_in_flight\": " << renderer_->frames_in_flight() << ", \"msaa\": " << msaa_
             << ", \"frame_ms_median\": " << median(rec.times)
             << ", \"frame_interval_ms_median\": " << median(rec.intervals) << ", \"pass_gpu_ms_median\": {";
     for (std::size_t p = 0; p < last.passes.size(); ++p)

@@ -24,7 +24,10 @@ struct Options {
   double fps = 30.0;
   uint32_t window_frames = 0;  // 0: until closed
   uint32_t frames_in_flight = 2;
-  uint32_t msaa = 1;  // samples per pixel (RendererDesc::samples)
+  // Samples per pixel (RendererDesc::samples); 0 `auto`: chosen at start-up from the level's
+  // first frame timed on this device (render::pick_sample_count against target_frame_ms). Not
+  // given: auto in a window, 1 headless (whose frames must not depend on the device's speed).
+  uint32_t msaa = 0;
   uint32_t workers = 0;  // job system threads (0: one per hardware thread)
   bool loop_replay = false;  // start the replay's inputs again when they run out
   uint32_t soak_every = 0;   // headless: sample memory, Vulkan objects and frame time every N frames

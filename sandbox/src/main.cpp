@@ -34,10 +34,12 @@ int main(int argc, char** argv) {
   app.add_option("--frames-in-flight", opt.frames_in_flight,
                  "frames the CPU prepares while the device renders earlier ones (1: none)")
       ->check(CLI::Range(1u, halogen::render::kMaxFramesInFlight));
-  app.add_option("--msaa", opt.msaa,
-                 "samples per pixel of the G-buffer (1: off; 4 on lavapipe; the device's counts otherwise; "
-                 "docs/RENDERING.md, \"MSAA\")")
-      ->check(CLI::IsMember({1u, 2u, 4u, 8u}));
+  std::string msaa = "";
+  app.add_option("--msaa", msaa,
+                 "samples per pixel of the G-buffer: 1 (off), 2, 4 or 8 where the device has them (lavapipe: 4), or "
+                 "auto: the most whose first frame fits --target-frame-ms on this device (default: auto in a window, "
+                 "1 headless; docs/RENDERING.md, \"MSAA\")")
+      ->check(CLI::IsMember({"auto", "1", "2", "4", "8"}));
   app.add_option("--workers", opt.workers, "job system threads (0: one per hardware thread)")->check(CLI::Range(0u, 256u));
   app.add_flag("--loop-replay", opt.loop_replay,
                "play the replay's inputs again from the start when they run out, the player back at the level's start");
@@ -108,6 +110,7 @@ int main(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case));
   CLI11_PARSE(app, argc, argv);
   opt.frames_given = frames_option->count() > 0;
+  opt.msaa = msaa.empty() ? (opt.headless ? 1u : 0u) : msaa == "auto" ? 0u : static_cast<uint32_t>(std::stoul(msaa));
   try {
     return halogen::sandbox::run_sandbox(opt);
   } catch (const std::exception& e) {

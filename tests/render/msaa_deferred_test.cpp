@@ -100,6 +100,19 @@ TEST_F(MsaaDeferred, ASampleCountTheDeviceLacksIsRefusedNamingTheCountsItHas) {
   }
 }
 
+// MSAA's default from measurement (the sandbox's --msaa auto): the largest count whose
+// measured frame fits the budget, counts past a miss not taken, one sample when even one
+// sample's frame misses (lavapipe's case: nothing to spend on more).
+TEST(MsaaDefault, TheLargestCountWhoseFrameFitsTheBudgetIsChosen) {
+  EXPECT_EQ(pick_sample_count({{1, 5.0}, {2, 8.0}, {4, 12.0}, {8, 40.0}}, 33.0), 4u);
+  EXPECT_EQ(pick_sample_count({{1, 5.0}, {4, 30.0}}, 33.0), 4u);
+  EXPECT_EQ(pick_sample_count({{1, 5.0}, {2, 40.0}, {4, 20.0}}, 33.0), 1u) << "a miss ends the choice";
+  EXPECT_EQ(pick_sample_count({{1, 120.0}}, 33.0), 1u);
+  EXPECT_EQ(pick_sample_count({{1, 120.0}, {4, 20.0}}, 33.0), 1u);
+  EXPECT_EQ(pick_sample_count({}, 33.0), 1u);
+  EXPECT_EQ(pick_sample_count({{1, 5.0}, {4, std::numeric_limits<double>::quiet_NaN()}}, 33.0), 1u);
+}
+
 // A dark box in front of a white background, unlit: at 1x every pixel is the box's or the
 // background's; at 4x the pixels its silhouette crosses take the covered share of samples (the
 // mean of 1, 2 or 3 of 4 in linear light), and only those.

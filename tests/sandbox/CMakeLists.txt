@@ -71,6 +71,14 @@ add_test(NAME Sandbox.DemoLevelAt4xMsaaRendersThroughTheResolves
 set_tests_properties(Sandbox.DemoLevelAt4xMsaaRendersThroughTheResolves PROPERTIES
                      ENVIRONMENT "HALOGEN_VALIDATION=1;EXPECT_ALSO=gbuffer_resolve [0-9.]+ ms" LABELS "sandbox;msaa")
 
+# --msaa auto (MSAA's default from measurement): a budget no frame fits keeps one sample and
+# measures no other count; a budget every frame fits takes the device's largest count up to 8
+# (4 on lavapipe; where the device has only 1x, 1), recorded in summary.json.
+add_test(NAME Sandbox.MsaaAutoTakesTheMostSamplesWhoseFrameFitsTheBudget
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/msaa_auto.sh ${sandbox} ${CMAKE_BINARY_DIR}/test-output/sandbox-msaa-auto)
+set_tests_properties(Sandbox.MsaaAutoTakesTheMostSamplesWhoseFrameFitsTheBudget PROPERTIES
+                     ENVIRONMENT "HALOGEN_VALIDATION=1" LABELS "sandbox;msaa")
+
 # ... and its golden at 4x: the industrial level's ten frames (decals, the weapon, glass, the
 # Foxes, particles, post-processing) through the multisampled targets (skipped without 4x).
 add_test(NAME Sandbox.IndustrialLevelAt4xMsaaMatchesGolden

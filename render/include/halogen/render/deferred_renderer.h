@@ -28,6 +28,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <vector>
 #include <string>
 
 #include "halogen/render/decal_set.h"
@@ -218,6 +219,17 @@ struct RendererDesc {
   // 1x images, which post-processing, the output and every readback read.
   uint32_t samples = 1;
 };
+
+// MSAA's default from measurement (the sandbox's `--msaa auto`, docs/RENDERING.md "MSAA"): the
+// frame times a device took at the sample counts measured, ascending from 1, each its median;
+// the largest count whose frame fits `budget_ms`, and one sample when even one sample's frame
+// does not (a device that cannot hold the frame rate at one sample has nothing to spend on
+// more). A count measured past the budget ends the choice: the counts above it are not taken.
+struct SampleCountTime {
+  uint32_t samples = 1;
+  double frame_ms = 0.0;
+};
+uint32_t pick_sample_count(const std::vector<SampleCountTime>& measured, double budget_ms);
 
 // The image render_to() writes into, with the layouts it arrives in and must leave in.
 struct ExternalTarget {
