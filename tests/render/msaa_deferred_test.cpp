@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include "halogen/render/decal_set.h"
 #include "halogen/render/deferred_renderer.h"
 #include "halogen/render/error.h"
 #include "halogen/render/scene_asset.h"
@@ -20,6 +21,7 @@
 #include "halogen/render/light_volumes.h"
 #include "halogen/render/pipeline_cache.h"
 #include "halogen/render/procedural.h"
+#include "halogen/render/shared/gbuffer_encoding.h"
 #include "halogen/render/smoke_scene.h"
 #include "halogen/render/srgb.h"
 #include "halogen/testing/golden.h"
@@ -472,6 +474,129 @@ TEST_F(MsaaDeferred, TheEdgeBitOutlivesTheStencilWraps) {
   ASSERT_GT(stats.msaa_edge_pixels, 60u);
   for (std::size_t i = 0; i < stats.lights.size(); ++i)
     EXPECT_EQ(stats.lights[i].pixels_per_sample, stats.msaa_edge_pixels) << "light " << i;
+}
+
+// The weapon and a decal at 4x: a wall, a crate that moves (no decals) and the held gun, a
+// solid decal box through the crate onto the wall and up to the eye. Away from every edge, 4x
+// is 1x; the decal still skips the crate and the weapon (their samples are not receivers); and
+// the gun's silhouette blends it with the wall behind, as the world's edges do.
+TEST_F(MsaaDeferred, TheWeaponAndADecalResolveAt4x) {
+  if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
+  constexpr uint32_t kW = 160, kH = 90;
+  SceneAsset asset;
+  MaterialAsset grey, metal;
+  grey.base_color = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
+  metal.base_color = glm::vec4(0.1f, 0.1f, 0.12f, 1.0f);
+  const uint32_t g = add_material(asset, grey), m = add_material(asset, metal);
+  const uint32_t wall_mesh = add_box(asset, {6.0f, 3.0f, 0.2f}, glm::translate(glm::mat4(1.0f), {0.0f, 1.5f, -3.0f}), g);
+  const uint32_t crate_mesh = add_box(asset, {0.3f, 0.3f, 0.3f}, glm::translate(glm::mat4(1.0f), {0.0f, 1.0f, -2.5f}), g);
+  const uint32_t gun_mesh = add_box(asset, {0.05f, 0.05f, 0.25f}, glm::mat4(1.0f), m);
+  asset.instances.pop_back();  // the gun is placed per frame
+  (void)wall_mesh;
+  DecalSet decals;
+  decals.size = 16;
+  DecalKind solid;
+  solid.name = "solid";
+  solid.albedo = HostImage{16, 16, 4, PixelType::u8, {}};
+  for (int i = 0; i < 16 * 16; ++i)
+    for (const uint8_t c : {uint8_t(220), uint8_t(200), uint8_t(20), uint8_t(255)}) solid.albedo.pixels.push_back(std::byte{c});
+  decals.kinds.push_back(solid);
+  auto render = [&](uint32_t samples, bool decal, std::vector<float>* depth) {
+    Fixture fx(context(), kW, kH, samples);
+    fx.renderer.set_decals(decals);
+    const auto scene = fx.renderer.upload(asset);
+    const glm::mat4 cam = glm::inverse(glm::lookAt(glm::vec3(0.0f, 1.0f, -1.2f), glm::vec3(0.0f, 1.0f, -3.0f), glm::vec3(0, 1, 0)));
+    FrameDescription f;
+    f.view = make_view(cam, 1.0f, float(kW) / float(kH), 0.1f, 40.0f);
+    f.ambient = glm::vec3(0.3f);
+    scene->append_draws(asset, glm::mat4(1.0f), f.opaque);
+    for (DrawPart& part : f.opaque)
+      if (part.primitive == crate_mesh) part.flags |= kDrawNoDecals;
+    DrawPart gun;
+    gun.primitive = gun_mesh;
+    gun.material = scene->primitives()[gun_mesh].material;
+    gun.world = gun.prev_world = cam * glm::translate(glm::mat4(1.0f), {0.12f, -0.1f, -0.4f});
+    f.weapon.push_back(gun);
+    if (decal) {
+      glm::mat4 box(1.0f);  // 2.5 wide, 2.2 deep, centred at (0, 1, -2) facing +Z
+      box[0] = glm::vec4(2.5f, 0.0f, 0.0f, 0.0f);
+      box[1] = glm::vec4(0.0f, 2.5f, 0.0f, 0.0f);
+      box[2] = glm::vec4(0.0f, 0.0f, 2.2f, 0.0f);
+      box[3] = glm::vec4(0.0f, 1.0f, -2.0f, 1.0f);
+      f.decals.push_back({box, 0, 1.0f});
+    }
+    fx.renderer.render(f, *scene);
+    if (depth) *depth = fx.renderer.read_depth();
+    return fx.renderer.read_output();
+  };
+  std::vector<float> depth1, depth4;
+  const HostImage one = render(1, true, &depth1), four = render(4, true, &depth4), four_bare = render(4, false, nullptr);
+  // The largest channel difference between pixel i of `a` and pixel j of `b`.
+  auto diff_at = [](const HostImage& a, std::size_t i, const HostImage& b, std::size_t j) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(std::to_integer<int>(a.pixels[4 * i + c]) - std::to_integer<int>(b.pixels[4 * j + c])));
+    return worst;
+  };
+  auto diff = [&](const HostImage& a, const HostImage& b, std::size_t i) { return diff_at(a, i, b, i); };
+  // A pixel whose 3x3 neighbourhood at 1x is one class (weapon or world) and one colour.
+  auto interior = [&](int x, int y) {
+    if (x < 1 || y < 1 || x >= int(kW) - 1 || y >= int(kH) - 1) return false;
+    const std::size_t i = std::size_t(y) * kW + x;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const std::size_t j = std::size_t(y + dy) * kW + (x + dx);
+        if (encoding::is_weapon_depth(depth1[j]) != encoding::is_weapon_depth(depth1[i]) || diff_at(one, i, one, j) > 3)
+          return false;
+      }
+    return true;
+  };
+  int inside = 0, inside_off = 0, weapon = 0, weapon_decalled = 0, silhouette = 0, blended = 0;
+  for (int y = 0; y < int(kH); ++y)
+    for (int x = 0; x < int(kW); ++x) {
+      const std::size_t i = std::size_t(y) * kW + x;
+      const bool is_weapon = encoding::is_weapon_depth(depth1[i]);
+      if (interior(x, y)) {
+        ++inside;
+        inside_off += diff(one, four, i) > 2 ? 1 : 0;
+        if (is_weapon) {
+          ++weapon;
+          weapon_decalled += diff(four, four_bare, i) > 0 ? 1 : 0;
+        }
+        continue;
+      }
+      // The gun's silhouette: a weapon pixel at 1x beside a world one.
+      if (!is_weapon || x < 1 || y < 1 || x >= int(kW) - 1 || y >= int(kH) - 1) continue;
+      bool beside_world = false;
+      for (auto [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}})
+        beside_world = beside_world || !encoding::is_weapon_depth(depth1[std::size_t(y + dy) * kW + (x + dx)]);
+      if (!beside_world) continue;
+      ++silhouette;
+      blended += diff(one, four, i) > 8 ? 1 : 0;
+    }
+  // The crate: the world's interior pixels nearer than the wall (up and left of the centre,
+  // inside the decal's box).
+  const std::size_t wall = std::size_t(kH / 4) * kW + kW / 4;
+  int crate = 0, crate_decalled = 0;
+  for (int y = 0; y < int(kH); ++y)
+    for (int x = 0; x < int(kW); ++x) {
+      const std::size_t i = std::size_t(y) * kW + x;
+      if (encoding::is_weapon_depth(depth1[i]) || !(depth1[i] < depth1[wall] - 0.01f) || !interior(x, y)) continue;
+      ++crate;
+      crate_decalled += diff(four, four_bare, i) > 0 ? 1 : 0;
+    }
+  std::printf("interior pixels %d (%d differ from 1x), weapon interior %d (%d changed by the decal), crate interior %d (%d "
+              "changed), gun silhouette %d (%d blended)\n",
+              inside, inside_off, weapon, weapon_decalled, crate, crate_decalled, silhouette, blended);
+  EXPECT_GT(inside, int(kW * kH) / 2);
+  EXPECT_LE(inside_off, inside / 100) << "away from the edges 4x is 1x";
+  EXPECT_GT(weapon, 20);
+  EXPECT_EQ(weapon_decalled, 0) << "the decal reached the weapon at 4x";
+  EXPECT_GT(crate, 50);
+  EXPECT_EQ(crate_decalled, 0) << "the decal reached the crate at 4x";
+  EXPECT_GT(diff(four, four_bare, wall), 20) << "the decal is on the wall";
+  EXPECT_GT(silhouette, 10);
+  EXPECT_GT(blended, silhouette / 4) << "the gun's silhouette blends at 4x";
 }
 
 // Goldens at 4x: the Cornell box under a point light, a spot light and the sun (its creases and
