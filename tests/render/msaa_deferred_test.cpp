@@ -84,6 +84,19 @@ struct CornellFrame {
     f.ambient = glm::vec3(0.03f);
     return f;
   }
+  // The same with the spot light casting a shadow (the whole box its casters).
+  FrameDescription shadowed_frame(const GpuScene& scene, float aspect) const {
+    FrameDescription f = frame(scene, aspect);
+    LocalLight& spot = f.lights[1];
+    spot.cast_shadows = true;
+    spot.shadow_list = 0;
+    spot.shadow_strength = 1.0f;
+    ShadowList list;
+    list.view_proj[0] = spot_shadow_view_proj(spot);
+    list.parts = f.opaque;
+    f.shadow_lists.push_back(list);
+    return f;
+  }
 };
 
 TEST_F(MsaaDeferred, ASampleCountTheDeviceLacksIsRefusedNamingTheCountsItHas) {
@@ -640,15 +653,7 @@ TEST_F(MsaaDeferred, EdgeSamplesAlternateTheShadowTapsWithinAFlipBoundOfTheFullK
   fx.renderer.settings().shadow_map_size = 256;  // a wide penumbra, crossing many edges
   fx.renderer.settings().shadow_filter_taps = 16;
   const auto scene = fx.renderer.upload(cornell.asset);
-  FrameDescription f = cornell.frame(*scene, float(kW) / float(kH));
-  LocalLight& spot = f.lights[1];
-  spot.cast_shadows = true;
-  spot.shadow_list = 0;
-  spot.shadow_strength = 1.0f;
-  ShadowList list;
-  list.view_proj[0] = spot_shadow_view_proj(spot);
-  list.parts = f.opaque;
-  f.shadow_lists.push_back(list);
+  const FrameDescription f = cornell.shadowed_frame(*scene, float(kW) / float(kH));
   const FrameStats stats = fx.renderer.render(f, *scene);
   ASSERT_EQ(stats.shadow_maps, 1u);
   const HostImage alternate = fx.renderer.read_output();
@@ -677,23 +682,11 @@ TEST_F(MsaaDeferred, TheTalksSchemeEdgesAndEverySampleAgreeAndSayWhatTheyShadedP
   if (!context().info().post_depth_coverage) GTEST_SKIP() << "no VK_EXT_post_depth_coverage on " << context().info().name;
   constexpr uint32_t kW = 192, kH = 108;
   const CornellFrame cornell;
-  auto shadowed = [&](const GpuScene& scene, float aspect) {
-    FrameDescription f = cornell.frame(scene, aspect);
-    LocalLight& spot = f.lights[1];
-    spot.cast_shadows = true;
-    spot.shadow_list = 0;
-    spot.shadow_strength = 1.0f;
-    ShadowList list;
-    list.view_proj[0] = spot_shadow_view_proj(spot);
-    list.parts = f.opaque;
-    f.shadow_lists.push_back(list);
-    return f;
-  };
   auto render_ss = [&](uint32_t w, uint32_t h) {
     Fixture fx(context(), w, h, 1);
     fx.renderer.settings().lighting = LightingMethod::stencil_volumes;
     const auto scene = fx.renderer.upload(cornell.asset);
-    fx.renderer.render(shadowed(*scene, float(w) / float(h)), *scene);
+    fx.renderer.render(cornell.shadowed_frame(*scene, float(w) / float(h)), *scene);
     return fx.renderer.read_output();
   };
   const HostImage reference = downsample_box(render_ss(4 * kW, 4 * kH), 4);
@@ -702,7 +695,7 @@ TEST_F(MsaaDeferred, TheTalksSchemeEdgesAndEverySampleAgreeAndSayWhatTheyShadedP
   Fixture fx(context(), kW, kH, 4);
   fx.renderer.settings().lighting = LightingMethod::stencil_volumes;
   const auto scene = fx.renderer.upload(cornell.asset);
-  const FrameDescription f = shadowed(*scene, float(kW) / float(kH));
+  const FrameDescription f = cornell.shadowed_frame(*scene, float(kW) / float(kH));
   HostImage image[3];
   FrameStats stats[3];
   for (int s = 0; s < 3; ++s) {
