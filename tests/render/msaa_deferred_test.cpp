@@ -397,6 +397,18 @@ TEST_F(MsaaDeferred, TheLightingMethodsThePrecisionsAndAResizeRenderAt4x) {
   for (int i = 0; i < 4; ++i) tickets.push_back(reference_mode.submit(rf, *ref_scene));
   for (FrameTicket t : tickets) EXPECT_EQ(reference_mode.finish(t).stats.msaa_samples, 4u);
   EXPECT_LT(flip(reference, reference_mode.read_output()).mean, 0.05) << "the reference precision at 4x";
+  if (!context().info().storage_image_multisample) return;
+  // The tiled method there too (RT0 RGBA16F, multisampled storage), frames in flight, and after
+  // a resize (its set rewritten for the new targets).
+  reference_mode.settings().lighting = LightingMethod::tiled;
+  tickets.clear();
+  for (int i = 0; i < 4; ++i) tickets.push_back(reference_mode.submit(rf, *ref_scene));
+  for (FrameTicket t : tickets) EXPECT_EQ(reference_mode.finish(t).stats.lights_tiled, 2u);
+  EXPECT_LT(flip(reference, reference_mode.read_output()).mean, 0.05) << "tiled in the reference precision at 4x";
+  reference_mode.resize(2 * kW, 2 * kH);
+  const FrameDescription wide_ref = cornell.frame(*ref_scene, float(kW) / float(kH));
+  EXPECT_EQ(reference_mode.render(wide_ref, *ref_scene).lights_tiled, 2u);
+  EXPECT_EQ(reference_mode.read_output().width, 2 * kW);
 }
 
 // A wall filling the view, and optionally a box standing in front of it, inside a light whose

@@ -186,7 +186,7 @@ constexpr VkShaderStageFlags kVertexFragment = VK_SHADER_STAGE_VERTEX_BIT | VK_S
 // A lighting draw's pipelines, one per rate it may shade a multisampled G-buffer at
 // (Core::make_rate_pipelines, draw_at_rates; MsaaLighting). At one sample only `pixel`.
 struct RatePipelines {
-  OwnedPipeline pixel;         // once per pixel the edge pass left unmarked (`<shader>_msp`: sample 0)
+  OwnedPipeline pixel;         // once per pixel the edge pass left unmarked (`<shader>_msp`: at the centre)
   OwnedPipeline sample;        // each sample of the marked pixels (`<shader>_ms`)
   OwnedPipeline talk;          // every pixel once, looping over its samples (`<shader>_mst`; null without post depth coverage)
   OwnedPipeline every_sample;  // every sample (`<shader>_ms`, the edge bit not tested)
