@@ -426,7 +426,9 @@ int main(int argc, char** argv) {
           const render::FlipResult fr = render::flip(ref_image, image);
           const double p = render::psnr(ref_image, image);
           const int md = render::max_channel_difference(ref_image, image);
-          const uint64_t shaded = t.last.pixels_shaded + t.last.sun_marked_pixels;
+          // Pixels lit by a light: the volumes' (queried), the sun's marked ones, and the tiled
+          // pass's light evaluations (each a light at a pixel, priced as one full-screen light's).
+          const uint64_t shaded = t.last.pixels_shaded + t.last.sun_marked_pixels + t.last.tiled_pixel_lights;
           const double floor_ms = floor.of(covered, shaded, t.last.triangles);
           nlohmann::json row = {{"scene", s.name}, {"width", w}, {"height", h}, {"knob", knob}, {"value", value}, {"gpu_ms", t.gpu},
                                 {"wall_ms", t.wall}, {"flip_mean", fr.mean}, {"flip_p99", fr.p99}, {"psnr", std::isinf(p) ? 999.0 : p},

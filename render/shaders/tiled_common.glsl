@@ -22,6 +22,9 @@ layout(push_constant) uniform TiledBlock {
   float edge_depth, edge_normal, edge_material;
 } u_tiled;
 
+// The light evaluations (a light at a pixel, or at a sample) the shading made this frame.
+layout(set = HALOGEN_SET_TILED, binding = HALOGEN_BINDING_TILED_COUNT, std430) buffer TiledCountBlock { uint u_pixel_lights; };
+
 // The window: lights 32 * u_tiled.first_word onwards (bindings.h: why a uniform buffer).
 layout(set = HALOGEN_SET_TILED, binding = HALOGEN_BINDING_TILED_LIGHTS, std140) uniform TiledLightBlock {
   LocalLightData u_window_lights[HALOGEN_LIGHT_WINDOW];

@@ -23,6 +23,8 @@ vec3 linear_to_srgb(vec3 c) {
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, greaterThan(c, vec3(0.0031308)));
 }
 
+uint evaluated = 0u;  // this invocation's light evaluations (u_pixel_lights)
+
 // The tile's lights of mask words [first, last) at the G-buffer texel gbuffer_fetch reads (the
 // pixel, or the loop's sample) at depth `depth`, whose position lies at `at` (pixels), encoded
 // for RT0; false where they add nothing.
@@ -42,6 +44,7 @@ bool light_texel(ivec2 pixel, uint base, uint first, uint last, vec2 at, float d
       const int b = findLSB(bits);
       bits &= bits - 1u;
       add_local_light(u_window_lights[(w - first) * 32u + uint(b)], position, n, albedo, ms.w, spec_power, light, irradiance);
+      ++evaluated;
     }
   }
   if (light == vec3(0.0) && irradiance == vec3(0.0)) return false;
@@ -70,7 +73,7 @@ void add_to_rt0(ivec2 pixel, int s, vec4 added) {
 #endif
 }
 
-void main() {
+void shade() {
   const ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
   if (pixel.x >= int(u_view.viewport.x) || pixel.y >= int(u_view.viewport.y)) return;
   // A tile no light reaches (or all sky) costs one look at its mask.
@@ -115,4 +118,9 @@ void main() {
 #else
   if (light_texel(pixel, base, first, last, centre, gbuffer_depth(pixel), added)) add_to_rt0(pixel, 0, added);
 #endif
+}
+
+void main() {
+  shade();
+  if (evaluated != 0u) atomicAdd(u_pixel_lights, evaluated);
 }

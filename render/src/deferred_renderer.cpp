@@ -485,6 +485,7 @@ struct DeferredRenderer::Impl {
     }
     sun.read_results(stats);
     stencil_volumes.read_results(stats);
+    tiled.read_results(stats);
     msaa_edges.read_results(stats);
     capture.read(result);
     std::erase_if(retired, [&](const auto& r) { return r.first <= fl.serial; });

@@ -476,6 +476,30 @@ TEST_F(MsaaDeferred, AFlatWallIsLitOncePerPixelAndEdgePixelsPerSample) {
   EXPECT_EQ(per_sample[1], edges[1]) << "the edge pixels lit per sample, the rest once";
 }
 
+// The tiled pass counts its light evaluations (FrameStats::tiled_pixel_lights): one light over
+// every pixel of the wall. At one sample one per pixel; at 4x the flat wall once per pixel too,
+// and with the box each edge pixel's four samples apart (the same pixels the edge pass marks).
+TEST_F(MsaaDeferred, TheTiledPassLightsAFlatPixelOnceAndAnEdgePixelPerSample) {
+  constexpr uint64_t kPixels = uint64_t(WallFrame::kW) * WallFrame::kH;
+  for (uint32_t samples : {1u, 4u}) {
+    if (samples == 4 && (!has_4x(context()) || !context().info().storage_image_multisample)) continue;
+    for (int box = 0; box < 2; ++box) {
+      const WallFrame wall(box == 1);
+      Fixture fx(context(), WallFrame::kW, WallFrame::kH, samples);
+      fx.renderer.settings().lighting = LightingMethod::tiled;
+      const auto scene = fx.renderer.upload(wall.asset);
+      const FrameStats stats = fx.renderer.render(wall.frame(*scene), *scene);
+      ASSERT_EQ(stats.lights_tiled, 1u);
+      std::printf("%ux, %s: %llu light evaluations (%llu edge pixels)\n", samples, box ? "box" : "flat wall",
+                  (unsigned long long)stats.tiled_pixel_lights, (unsigned long long)stats.msaa_edge_pixels);
+      EXPECT_EQ(stats.tiled_pixel_lights, kPixels + 3 * stats.msaa_edge_pixels) << samples << "x, box " << box;
+      if (samples == 4 && box == 1) {
+        EXPECT_GT(stats.msaa_edge_pixels, 60u);
+      }
+    }
+  }
+}
+
 // The edge bit outlives the stencil's wraps (multisampled, 126 light values; a wrap resets the
 // other seven bits by a draw): of 300 lights, each holding the camera and lighting every pixel,
 // every one lit the edge pixels per sample.

@@ -143,6 +143,7 @@ std::string stats_to_json(const FrameStats& s) {
   j["msaa_edge_pixels"] = s.msaa_edge_pixels;
   j["msaa_edge_share"] = s.msaa_edge_share;
   j["msaa_lighting"] = s.msaa_lighting;
+  j["tiled_pixel_lights"] = s.tiled_pixel_lights;
   j["lights_unshadowed"] = s.lights_unshadowed;
   j["lights_tiled"] = s.lights_tiled;
   j["tiles"] = s.tiles;

@@ -192,7 +192,7 @@ Core::Core(const Context& c, const PipelineCache& pc, const RendererDesc& d)
   // Multisampled: a second lighting set per slot (the resolves') and the resolve passes' sets.
   const uint32_t ms = samples > 1 ? 1 : 0;
   VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, (4 + ms) * n},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (12 + ms) * n},
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, (13 + ms) * n},
                                   {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, (16 + 8 * ms) * n},
                                   {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 2 * n},
                                   {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1 * n}};

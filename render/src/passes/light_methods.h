@@ -118,6 +118,8 @@ class TiledLights : public LocalLighting {
   void prepare() override;
   // Its set's G-buffer bindings, after the targets are made again.
   void write_target_descriptors();
+  // FrameStats::tiled_pixel_lights of the slot's frame, once it has finished.
+  void read_results(FrameStats& stats) override;
   PassModule& pass() { return pass_; }
 
  private:
@@ -143,6 +145,8 @@ class TiledLights : public LocalLighting {
     Buffer tile_masks;
     VkDeviceSize tile_mask_capacity = 0;
     VkBuffer light_window_of = VK_NULL_HANDLE;  // the local light buffer its window binding names
+    Buffer evaluations;  // host-visible: the shading's light evaluations (tiled_common.glsl)
+    bool ran = false;
   };
   PerFrame<PerFrameData> per_frame_{core_.slot};
 };

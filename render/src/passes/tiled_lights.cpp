@@ -37,12 +37,16 @@ TiledLights::TiledLights(Core& core) : core_(core) {
                                         {HALOGEN_BINDING_GBUFFER_DEPTH, tex, 1, cs, nullptr},
                                         {HALOGEN_BINDING_TILED_ACCUMULATION, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, cs, nullptr},
                                         {HALOGEN_BINDING_TILE_MASKS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr},
-                                        {HALOGEN_BINDING_TILED_LIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1, cs, nullptr}});
+                                        {HALOGEN_BINDING_TILED_LIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 1, cs, nullptr},
+                                        {HALOGEN_BINDING_TILED_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, nullptr}});
   pipeline_layout_ = make_pipeline_layout(core_.ctx, {core_.frame_layout, layout_}, sizeof(TiledPush), cs);
   core_.for_each_slot([&] {
     PerFrameData& pf = *per_frame_;
     pf.set = core_.allocate_set(layout_);
     core_.grow_storage_buffer(pf.tile_masks, pf.tile_mask_capacity, 4096, false, pf.set, HALOGEN_BINDING_TILE_MASKS);
+    pf.evaluations = Buffer(core_.ctx, sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    core_.write_buffer_descriptor(pf.set, HALOGEN_BINDING_TILED_COUNT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, pf.evaluations,
+                                  sizeof(uint32_t));
   });
 }
 
@@ -112,6 +116,9 @@ void TiledLights::record(VkCommandBuffer cmd) {
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_, 0, 2, sets, 1, &offset);
   };
   const uint32_t tiles = push.tiles_x * push.tiles_y;
+  vkCmdFillBuffer(cmd, per_frame_->evaluations.handle(), 0, sizeof(uint32_t), 0);
+  memory_barrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
   // Per window of kLightWindow lights (one window up to 128): the cull writes the window's mask
   // words, the shading adds the window's sum into RT0. Each window's shading waits for its masks
   // and for the previous window's RT0 writes.
@@ -128,7 +135,17 @@ void TiledLights::record(VkCommandBuffer cmd) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shade_);
     vkCmdDispatch(cmd, (f.w + 7) / 8, (f.h + 7) / 8, 1);
   }
+  memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                 VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
   f.stats->tiles = tiles;
+  per_frame_->ran = true;
+}
+
+void TiledLights::read_results(FrameStats& stats) {
+  PerFrameData& pf = *per_frame_;
+  if (!pf.ran) return;
+  pf.ran = false;
+  stats.tiled_pixel_lights = *static_cast<const uint32_t*>(pf.evaluations.mapped());
 }
 
 }  // namespace halogen::render

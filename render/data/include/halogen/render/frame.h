@@ -335,6 +335,9 @@ struct FrameStats {
   // Lights the tiled compute pass shaded (all of them with the tiled method; with adaptive, the
   // frame's choice: 0 when it took stencil volumes for every light).
   uint32_t lights_tiled = 0;
+  // The tiled pass's light evaluations: a light at a pixel (multisampled: at each sample of an
+  // edge pixel, or once for a pixel whose samples agree), counted by the shader.
+  uint64_t tiled_pixel_lights = 0;
   uint32_t shadow_maps = 0;          // shadow passes recorded
   // Of those, the ones whose light lit nothing (inferred, like LightStats::lit_nothing: left to
   // conditional rendering to skip; LightStats::shadow_vertices is what the device ran).

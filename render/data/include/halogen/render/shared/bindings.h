@@ -89,6 +89,7 @@
 #define HALOGEN_BINDING_TILED_ACCUMULATION 4
 #define HALOGEN_BINDING_TILE_MASKS 5
 #define HALOGEN_BINDING_TILED_LIGHTS 6
+#define HALOGEN_BINDING_TILED_COUNT 7  // the light evaluations the shading made (FrameStats::tiled_pixel_lights)
 #define HALOGEN_LIGHT_WINDOW 128  // lights per window: 16384 bytes / sizeof(LocalLightData)
 
 // The forward transparent pass (transparent*.frag): set 0 the frame, set 1 the material, set 3
