@@ -94,11 +94,14 @@ glm::vec3 traced_cosine_mean(const TraceScene& scene, const StaticLights& static
 std::vector<glm::vec3> probe_grid(const render::Bounds& bounds, float spacing, float margin, uint32_t max_probes) {
   glm::vec3 lo = bounds.min + margin, hi = bounds.max - margin;
   if (!detail::finite(lo) || !detail::finite(hi) || !(spacing > 0.0f) || max_probes == 0) return {};
-  lo = glm::min(lo, (bounds.min + bounds.max) * 0.5f);
-  hi = glm::max(hi, lo);
+  // Bounds past +-1e37 m are clamped (so that the extent stays a finite float), and the count
+  // per axis is taken in double (a huge box over a small spacing would not fit an unsigned int).
+  lo = glm::clamp(glm::min(lo, (bounds.min + bounds.max) * 0.5f), glm::vec3(-1e37f), glm::vec3(1e37f));
+  hi = glm::clamp(glm::max(hi, lo), glm::vec3(-1e37f), glm::vec3(1e37f));
   for (;;) {
-    const glm::uvec3 n = glm::uvec3(glm::floor((hi - lo) / spacing)) + 1u;
-    if (uint64_t(n.x) * n.y * n.z <= max_probes) {
+    const glm::dvec3 count = glm::dvec3(glm::floor((hi - lo) / spacing)) + 1.0;  // the float division, as before
+    if (count.x * count.y * count.z <= double(max_probes)) {
+      const glm::uvec3 n(count);
       std::vector<glm::vec3> out;
       const glm::vec3 offset = ((hi - lo) - glm::vec3(n - 1u) * spacing) * 0.5f;  // centred in the box
       for (uint32_t z = 0; z < n.z; ++z)

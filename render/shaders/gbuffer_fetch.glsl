@@ -17,6 +17,9 @@
 #ifndef HALOGEN_GBUFFER_FETCH_GLSL
 #define HALOGEN_GBUFFER_FETCH_GLSL
 #if defined(HALOGEN_MSAA) || defined(HALOGEN_MSAA_PIXEL) || defined(HALOGEN_MSAA_LOOP)
+#define gbuffer_sampler sampler2DMS
+#endif
+#if defined(HALOGEN_MSAA_LOOP)
 // Sample s's offset from the pixel centre in a pixel of `count` samples: Vulkan's standard
 // sample locations (DeviceInfo::sample_counts are 1, 2, 4 or 8 where they are used; other
 // counts read at the centre).
@@ -31,7 +34,6 @@ vec2 gbuffer_sample_offset(int count, int s) {
   if (count == 8) at = eight[s];
   return at - 0.5;
 }
-#define gbuffer_sampler sampler2DMS
 #endif
 #if defined(HALOGEN_MSAA)
 #define gbuffer_fetch(target, pixel) texelFetch(target, pixel, gl_SampleID)

@@ -158,6 +158,13 @@ TEST(Probes, TheAutomaticGridFillsTheBoundsAndKeepsToItsLimit) {
   }
   EXPECT_LE(probe_grid(b, 0.1f, 0.5f, 64).size(), 64u);
   EXPECT_TRUE(probe_grid(b, 0.0f, 0.5f, 64).empty());
+  // A level's bounds as absurd as a float allows (the scene fuzzer's find: the count per axis
+  // overflowed an unsigned int): still within the limit, every probe finite.
+  const render::Bounds huge{glm::vec3(-3.0e38f), glm::vec3(3.0e38f)};
+  const auto wide = probe_grid(huge, 2.0f, 0.5f, 4096);
+  EXPECT_GE(wide.size(), 1u);
+  EXPECT_LE(wide.size(), 4096u);
+  for (const glm::vec3& p : wide) EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
 }
 
 }  // namespace

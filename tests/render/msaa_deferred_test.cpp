@@ -128,29 +128,39 @@ TEST(MsaaDefault, TheLargestCountWhoseFrameFitsTheBudgetIsChosen) {
   EXPECT_EQ(pick_sample_count({{1, 5.0}, {4, std::numeric_limits<double>::quiet_NaN()}}, 33.0), 1u);
 }
 
+// A grey box (albedo 0.5) turned about two axes, so that no edge runs along a pixel row or
+// column, seen from 3 m in front: the silhouette and resolve tests' frame, unlit but for
+// `ambient` on `background`.
+struct TurnedBox {
+  SceneAsset asset;
+  TurnedBox() {
+    MaterialAsset grey;
+    grey.base_color = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
+    add_box(asset, glm::vec3(0.6f), glm::rotate(glm::rotate(glm::mat4(1.0f), 0.5f, glm::vec3(0, 1, 0)), 0.35f, glm::vec3(1, 0, 0)),
+            add_material(asset, grey));
+  }
+  FrameDescription frame(const GpuScene& scene, float aspect, glm::vec3 background, glm::vec3 ambient) const {
+    FrameDescription f;
+    f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(0, 0, 3), glm::vec3(0), glm::vec3(0, 1, 0))), 0.9f, aspect, 0.1f, 20.0f);
+    scene.append_draws(asset, glm::mat4(1.0f), f.opaque);
+    f.background = background;
+    f.ambient = ambient;
+    return f;
+  }
+};
+
 // A dark box in front of a white background, unlit: at 1x every pixel is the box's or the
 // background's; at 4x the pixels its silhouette crosses take the covered share of samples (the
 // mean of 1, 2 or 3 of 4 in linear light), and only those.
 TEST_F(MsaaDeferred, ASilhouetteBlendsItsTwoSidesAt4xAndNotAt1x) {
   if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
   constexpr uint32_t kW = 96, kH = 64;
-  SceneAsset asset;
-  MaterialAsset dark;
-  dark.base_color = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
-  const uint32_t material = add_material(asset, dark);
-  // Turned about two axes: no edge along a pixel row or column.
-  add_box(asset, glm::vec3(0.6f),
-          glm::rotate(glm::rotate(glm::mat4(1.0f), 0.5f, glm::vec3(0, 1, 0)), 0.35f, glm::vec3(1, 0, 0)), material);
+  const TurnedBox box;
   auto render = [&](uint32_t samples, FrameStats& stats) {
     Fixture fx(context(), kW, kH, samples);
-    const auto scene = fx.renderer.upload(asset);
-    FrameDescription f;
-    f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(0, 0, 3), glm::vec3(0), glm::vec3(0, 1, 0))), 0.9f,
-                       float(kW) / float(kH), 0.1f, 20.0f);
-    scene->append_draws(asset, glm::mat4(1.0f), f.opaque);
-    f.background = glm::vec3(1.0f);
-    f.ambient = glm::vec3(0.0f);  // the box: black
-    stats = fx.renderer.render(f, *scene);
+    const auto scene = fx.renderer.upload(box.asset);
+    // The box black (no light), the background white.
+    stats = fx.renderer.render(box.frame(*scene, float(kW) / float(kH), glm::vec3(1.0f), glm::vec3(0.0f)), *scene);
     return fx.renderer.read_output();
   };
   FrameStats one_stats, four_stats;
@@ -206,19 +216,10 @@ TEST_F(MsaaDeferred, ASilhouetteBlendsItsTwoSidesAt4xAndNotAt1x) {
 TEST_F(MsaaDeferred, ResolvingAfterTheToneMapKeepsABrightEdgesCoverage) {
   if (!has_4x(context())) GTEST_SKIP() << "no 4x on " << context().info().name;
   constexpr uint32_t kW = 96, kH = 64;
-  SceneAsset asset;
-  MaterialAsset grey;
-  grey.base_color = glm::vec4(0.5f, 0.5f, 0.5f, 1.0f);
-  add_box(asset, glm::vec3(0.6f), glm::rotate(glm::rotate(glm::mat4(1.0f), 0.5f, glm::vec3(0, 1, 0)), 0.35f, glm::vec3(1, 0, 0)),
-          add_material(asset, grey));
+  const TurnedBox box;
   Fixture fx(context(), kW, kH, 4);
-  const auto scene = fx.renderer.upload(asset);
-  FrameDescription f;
-  f.view = make_view(glm::inverse(glm::lookAt(glm::vec3(0, 0, 3), glm::vec3(0), glm::vec3(0, 1, 0))), 0.9f,
-                     float(kW) / float(kH), 0.1f, 20.0f);
-  scene->append_draws(asset, glm::mat4(1.0f), f.opaque);
-  f.background = glm::vec3(0.0f);
-  f.ambient = glm::vec3(4.0f);
+  const auto scene = fx.renderer.upload(box.asset);
+  FrameDescription f = box.frame(*scene, float(kW) / float(kH), glm::vec3(0.0f), glm::vec3(4.0f));
   for (const bool post : {false, true}) {
     SCOPED_TRACE(post ? "post pass, Reinhard" : "output pass, clamp");
     f.post.tone = post ? ToneCurve::reinhard : ToneCurve::clamp;
@@ -537,11 +538,10 @@ TEST_F(MsaaDeferred, TheWeaponAndADecalResolveAt4x) {
   grey.base_color = glm::vec4(0.6f, 0.6f, 0.6f, 1.0f);
   metal.base_color = glm::vec4(0.1f, 0.1f, 0.12f, 1.0f);
   const uint32_t g = add_material(asset, grey), m = add_material(asset, metal);
-  const uint32_t wall_mesh = add_box(asset, {6.0f, 3.0f, 0.2f}, glm::translate(glm::mat4(1.0f), {0.0f, 1.5f, -3.0f}), g);
+  add_box(asset, {6.0f, 3.0f, 0.2f}, glm::translate(glm::mat4(1.0f), {0.0f, 1.5f, -3.0f}), g);
   const uint32_t crate_mesh = add_box(asset, {0.3f, 0.3f, 0.3f}, glm::translate(glm::mat4(1.0f), {0.0f, 1.0f, -2.5f}), g);
   const uint32_t gun_mesh = add_box(asset, {0.05f, 0.05f, 0.25f}, glm::mat4(1.0f), m);
   asset.instances.pop_back();  // the gun is placed per frame
-  (void)wall_mesh;
   DecalSet decals;
   decals.size = 16;
   DecalKind solid;
